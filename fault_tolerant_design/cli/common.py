@@ -1,0 +1,77 @@
+"""Helpers shared by the CLI subcommands: JSON output, argument types, progress bars."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "emit_json",
+    "positive_int",
+    "progress_bar",
+    "to_jsonable",
+    "unit_interval",
+]
+
+
+def to_jsonable(obj: Any) -> Any:
+    """Convert numpy scalars/arrays (nested) to plain Python; non-finite floats become None."""
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, (np.bool_, bool)):
+        return bool(obj)
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (np.floating, float)):
+        f = float(obj)
+        return f if math.isfinite(f) else None
+    return obj
+
+
+def emit_json(obj: Any) -> None:
+    """Print exactly one JSON object on stdout."""
+    sys.stdout.write(json.dumps(to_jsonable(obj), indent=2) + "\n")
+
+
+def positive_int(text: str) -> int:
+    """argparse type: an integer >= 1."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a positive integer")
+    return v
+
+
+def unit_interval(text: str) -> float:
+    """argparse type: a float in (0, 1]."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (0 < v <= 1):
+        raise argparse.ArgumentTypeError(f"{text!r} is not in (0, 1]")
+    return v
+
+
+@contextmanager
+def progress_bar(total: int, desc: str) -> Iterator[Callable[[int], None]]:
+    """A tqdm progress bar on stderr; yields ``advance(n)``. Hidden when stderr is not a TTY
+    unless the job is long (tqdm decides refresh); library code receives ``advance`` as a
+    ``progress`` callback and never prints."""
+    from tqdm import tqdm
+
+    with tqdm(total=total, desc=desc, file=sys.stderr, leave=False, dynamic_ncols=True) as bar:
+        yield bar.update
