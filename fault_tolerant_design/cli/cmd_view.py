@@ -1,0 +1,152 @@
+"""``ftd view ROBOT [ROBOT ...] [--q ...] [--html FILE] [--highlight ...]``: arms in MeshCat.
+
+Without ``--html`` a MeshCat server is started, its URL printed, and it serves until Ctrl-C or
+SIGTERM (or SIGHUP); the server is shut down in every case. With ``--html`` one self-contained
+HTML file is written atomically (no server).
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+from types import FrameType
+from typing import TYPE_CHECKING, Any
+
+from ..errors import InvalidArgumentError
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..viewer import ArmViewer
+
+_STOP_SIGNALS = (signal.SIGTERM, signal.SIGHUP)
+
+
+class _Stop(BaseException):  # like KeyboardInterrupt: not caught by `except Exception`
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "view",
+        help="show arms at a pose in MeshCat (live server or one offline HTML file)",
+        description="Show one or several arms at a configuration in MeshCat: visual geometry, "
+        "joint axes, tool frame, and (with --highlight critical) the joint(s) whose locking is "
+        "worst at that pose (the critical failure sets of K, eq 5) in magenta. Several arms are "
+        "laid out side by side. Without --html a MeshCat server serves until interrupted.",
+    )
+    p.add_argument(
+        "robots",
+        nargs="+",
+        metavar="ROBOT",
+        help="catalog name, URDF file or example-robot-data name",
+    )
+    p.add_argument(
+        "--q",
+        default="design",
+        metavar="design|zero|LIST",
+        help="configuration: design (default), zero, or comma-separated joint angles [rad]",
+    )
+    p.add_argument("--html", metavar="FILE", help="write one self-contained HTML file instead")
+    p.add_argument(
+        "--highlight",
+        metavar="critical|JOINTS",
+        help="highlight the critical joint(s) or the given 1-based joints, e.g. 1,3",
+    )
+    p.add_argument(
+        "--task",
+        choices=("auto", "full", "position", "planar"),
+        default="auto",
+        help="task rows of the Jacobian for K (default auto: planar arms 2, n>6 all 6, else 3)",
+    )
+    p.add_argument(
+        "--port",
+        type=int,
+        default=7000,
+        help="web port of the live viewer; the next free one is used if busy (default 7000)",
+    )
+    p.set_defaults(func=run)
+
+
+def _parse_q(text: str) -> Any:
+    t = text.strip()
+    if t in ("design", "zero"):
+        return t
+    vals = []
+    for item in t.split(","):
+        try:
+            vals.append(float(item))
+        except ValueError:
+            raise InvalidArgumentError(
+                f"--q {text!r}: {item.strip()!r} is not a number; give design, zero or "
+                "comma-separated joint angles [rad]",
+                text,
+            ) from None
+    return vals
+
+
+def _summary(viewer: Any) -> list[str]:
+    lines = []
+    for pose, off in zip(viewer.poses, viewer.offsets, strict=True):
+        q = ", ".join(f"{v:.4g}" for v in pose.q)
+        k = "K undefined (not redundant)" if pose.K is None else f"K = {pose.K:.6g}"
+        crit = "; ".join(",".join(map(str, fs)) for fs in pose.critical) or "-"
+        hl = ",".join(map(str, pose.highlight)) or "none"
+        lines.append(
+            f"  {pose.robot.name}: q = [{q}] rad, {pose.task} task, {k}, critical {crit}, "
+            f"highlighted {hl}, at ({off[0]:.3g}, {off[1]:.3g}) m"
+        )
+    return lines
+
+
+def _raise_stop(signum: int, frame: FrameType | None) -> None:
+    raise _Stop(signum)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..viewer import parse_highlight, show, write_html
+
+    q = _parse_q(args.q)
+    highlight = parse_highlight(args.highlight)
+    if args.html:
+        written = write_html(args.robots, args.html, q, highlight=highlight, task=args.task)
+        print(f"wrote {args.html} ({len(written.poses)} arm(s), renders offline)")
+        print("\n".join(_summary(written)))
+        return 0
+    if not 1 <= args.port <= 65535:
+        raise InvalidArgumentError(f"--port {args.port} is not in 1..65535", args.port)
+    old = {s: signal.signal(s, _raise_stop) for s in _STOP_SIGNALS}
+    # a shell starts background jobs with SIGINT ignored; serving "until interrupted" needs it
+    old[signal.SIGINT] = signal.signal(signal.SIGINT, signal.default_int_handler)
+    viewer: ArmViewer | None = None
+    try:
+        viewer = show(args.robots, q, highlight=highlight, task=args.task, port=args.port)
+        if viewer.port != args.port:
+            print(
+                f"ftd view: port {args.port} is in use; serving on {viewer.port}", file=sys.stderr
+            )
+        print(f"MeshCat viewer: {viewer.url}  (Ctrl-C to stop)")
+        print("\n".join(_summary(viewer)), flush=True)
+        while True:
+            signal.pause()
+    except KeyboardInterrupt:
+        status = 130
+    except _Stop as stop:
+        status = 128 + stop.signum
+    finally:
+        if viewer is not None:
+            # no second signal may interrupt the shutdown
+            blocked = {signal.SIGINT, *_STOP_SIGNALS}
+            mask = signal.pthread_sigmask(signal.SIG_BLOCK, blocked)
+            try:
+                viewer.close()
+            finally:
+                for s, h in old.items():
+                    signal.signal(s, h)
+                signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+        else:
+            for s, h in old.items():
+                signal.signal(s, h)
+    print("ftd view: MeshCat server stopped", file=sys.stderr)
+    return status
