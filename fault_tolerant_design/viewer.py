@@ -723,9 +723,9 @@ class _RecordingWindow:
 
 
 def _main_min_js() -> str:
-    from meshcat.servers import zmqserver
+    import meshcat
 
-    return (Path(zmqserver.VIEWER_ROOT) / "main.min.js").read_text(encoding="utf-8")
+    return (Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js").read_text("utf-8")
 
 
 _SERVER_SCRIPT = r"""

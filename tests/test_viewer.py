@@ -1,0 +1,323 @@
+"""The viewer without a browser: poses, critical joints, layout, offline HTML, the live server's
+life cycle and the bad-input behaviour of ``ftd view``."""
+
+from __future__ import annotations
+
+import base64
+import os
+import re
+import signal
+import socket
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from fault_tolerant_design import viewer as v
+from fault_tolerant_design.cli import main
+from fault_tolerant_design.errors import (
+    InputFileError,
+    InvalidArgumentError,
+    ModelError,
+    UnknownNameError,
+)
+from fault_tolerant_design.measures import measure
+
+ROOT = Path(__file__).parents[1]
+ARM = ROOT / "tests" / "data" / "planar3r_test.urdf"  # unit links, design q in its .json sidecar
+
+
+def planar_fk(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Joint origins (3, 2) and tool point (2,) of the unit-link planar 3R arm, by hand."""
+    c = np.cumsum(q)
+    pts = np.vstack([[0.0, 0.0], np.cumsum(np.stack([np.cos(c), np.sin(c)], axis=1), axis=0)])
+    return pts[:3], pts[3]
+
+
+def planar_jacobian(q: np.ndarray) -> np.ndarray:
+    joints, tool = planar_fk(q)
+    d = tool - joints
+    return np.stack([-d[:, 1], d[:, 0]])  # (2, 3): z x (tool - joint)
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def pid_alive(pid: int) -> bool:
+    """Whether ``pid`` exists and is not a zombie (/proc, no psutil)."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return False
+    return stat.rsplit(")", 1)[1].split()[0] != "Z"
+
+
+def wait_gone(pid: int, timeout: float = 10.0) -> bool:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if not pid_alive(pid):
+            return True
+        time.sleep(0.05)
+    return not pid_alive(pid)
+
+
+def decoded_commands(html: str) -> list[bytes]:
+    return [base64.b64decode(b) for b in re.findall(r"base64,([A-Za-z0-9+/=]+)\"\)", html)]
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def test_resolve_urdf_reads_sidecar():
+    rob = v.resolve_robot(str(ARM))
+    assert rob.name == "planar3r_test" and rob.tool_frame == "tool"
+    np.testing.assert_allclose(rob.design_q, [0.3, 1.2, 0.9])
+    assert rob.visual_model is not None and len(rob.visual_model.geometryObjects) == 4
+
+
+def test_pose_matches_hand_kinematics_and_measures():
+    q = np.array([0.3, 1.2, 0.9])
+    pose = v.pose_arm(str(ARM), "design", highlight="critical")
+    joints, tool = planar_fk(q)
+    # Pinocchio's placements against the hand-written planar FK (exact up to rounding)
+    np.testing.assert_allclose(pose.joint_origins[:, :2], joints, atol=1e-12)
+    np.testing.assert_allclose(pose.joint_origins[:, 2], 0.0, atol=1e-12)
+    np.testing.assert_allclose(pose.tool_transform[:2, 3], tool, atol=1e-12)
+    np.testing.assert_allclose(pose.joint_axes, np.tile([0.0, 0.0, 1.0], (3, 1)), atol=1e-12)
+    assert pose.task == "planar" and pose.reach == pytest.approx(3.0)
+    rep = measure(planar_jacobian(q), 1)
+    assert pose.K == pytest.approx(rep.K, abs=1e-12)
+    assert pose.critical == rep.critical
+    assert pose.highlight == tuple(sorted({j for fs in rep.critical for j in fs}))
+    # the critical joint is the one whose column, removed, leaves the smallest sigma_2
+    saf = [
+        np.linalg.svd(np.delete(planar_jacobian(q), j, axis=1), compute_uv=False)[-1]
+        for j in range(3)
+    ]
+    assert pose.highlight == (int(np.argmin(saf)) + 1,)
+
+
+def test_pose_at_other_configurations():
+    zero = v.pose_arm(str(ARM), "zero")
+    np.testing.assert_allclose(zero.q, 0.0)
+    assert zero.K == pytest.approx(0.0, abs=1e-12)  # stretched out: singular
+    q = [0.5, -0.4, 1.1]
+    pose = v.pose_arm(str(ARM), q, highlight=[3, 1])
+    np.testing.assert_allclose(pose.tool_transform[:2, 3], planar_fk(np.array(q))[1], atol=1e-12)
+    assert pose.highlight == (1, 3)
+
+
+@pytest.mark.parametrize(
+    ("q", "match"),
+    [
+        ([0.1, 0.2], "needs 3"),
+        ([0.1, 0.2, 0.3, 0.4], "needs 3"),
+        ([0.1, float("nan"), 0.3], "finite"),
+        ("upright", "design, zero"),
+    ],
+)
+def test_bad_configuration(q, match):
+    with pytest.raises(InvalidArgumentError, match=match):
+        v.pose_arm(str(ARM), q)
+
+
+def test_highlight_parsing_and_range():
+    assert v.parse_highlight("critical") == "critical"
+    assert v.parse_highlight("1,3") == (1, 3)
+    assert v.parse_highlight(None) is None
+    for bad in ("a", "1,b", "0", "-1"):
+        with pytest.raises(InvalidArgumentError):
+            v.parse_highlight(bad)
+    with pytest.raises(InvalidArgumentError, match=r"out of range.*1\.\.3"):
+        v.pose_arm(str(ARM), highlight=[4])
+    # a 6-row task leaves the 3R arm non-redundant: no K, so no critical joint
+    with pytest.raises(ModelError, match="redundant"):
+        v.pose_arm(str(ARM), highlight="critical", task="full")
+    assert v.pose_arm(str(ARM), task="full").K is None
+
+
+def test_unknown_robot():
+    with pytest.raises(UnknownNameError, match="no_such_robot"):
+        v.resolve_robot("no_such_robot")
+    with pytest.raises(InputFileError):
+        v.resolve_robot("missing.urdf")
+
+
+def test_robot_model_duck_typing():
+    rob = v.resolve_robot(str(ARM))
+    rm = SimpleNamespace(model=rob.model, tool_frame="tool", name="rm", design_q=None)
+    pose = v.pose_arm(rm, [0.3, 1.2, 0.9], highlight="critical")
+    assert pose.robot.name == "rm" and pose.robot.visual_model is None
+    assert pose.highlight == v.pose_arm(rob, highlight="critical").highlight
+
+
+@pytest.mark.parametrize("n", [1, 4, 14])
+def test_grid_layout(n):
+    radii = np.linspace(1.0, 2.0, n)
+    off = v.grid_offsets(radii)
+    assert off.shape == (n, 3)
+    np.testing.assert_allclose(off.mean(axis=0)[2], 0.0)
+    cols = len(np.unique(off[:, 0].round(9)))
+    rows = len(np.unique(off[:, 1].round(9)))
+    assert (cols, rows) == {1: (1, 1), 4: (4, 1), 14: (4, 4)}[n]  # Fig 6: a row; Fig 12: a grid
+    if n > 1:
+        d = np.linalg.norm(off[:, None] - off[None], axis=2) + np.eye(n) * 1e9
+        assert d.min() >= 2 * radii.max()  # discs of the arms never overlap
+    with pytest.raises(InvalidArgumentError):
+        v.grid_offsets([])
+
+
+def test_offline_html_is_self_contained(tmp_path):
+    out = tmp_path / "arms.html"
+    viewer = v.write_html([str(ARM), str(ARM)], out, highlight="critical")
+    html = out.read_text()
+    assert not viewer.live and viewer.url is None
+    assert "<script src" not in html and "MeshCat.Viewer" in html
+    cmds = decoded_commands(html)
+    # per arm: 4 visuals + 3 joint axes + 1 critical marker + 3 tool axes (set_object each)
+    objects = [c for c in cmds if b"set_object" in c]
+    assert len(objects) == 2 * (4 + 3 + 1 + 3)
+    assert sum(b"joint_1_marker" in c for c in objects) == 2
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+def test_offline_html_no_half_written_file(tmp_path):
+    out = tmp_path / "x.html"
+    with pytest.raises(InvalidArgumentError):
+        v.write_html(str(ARM), out, highlight=[7])
+    with pytest.raises(InputFileError):
+        v.write_html(str(ARM), tmp_path / "nodir" / "x.html")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_live_server_matches_offline_scene_and_stops():
+    with v.show(str(ARM), highlight=[2], port=free_port()) as viewer:
+        assert viewer.live and viewer.url.startswith("http://127.0.0.1:")
+        pid = viewer.server_pid
+        assert pid_alive(pid)
+        live_html = viewer.static_html()
+        assert 'iframe src="http://127.0.0.1' in viewer._repr_html_()
+    assert wait_gone(pid) and not viewer.live
+    offline = v.show(str(ARM), highlight=[2], live=False)
+    assert "srcdoc=" in offline._repr_html_()
+
+    def paths(html: str) -> list[str]:
+        return sorted(
+            re.findall(rb"meshcat/arms/[A-Za-z0-9_/.<>-]+", b"".join(decoded_commands(html)))
+        )
+
+    # the recorder keeps the same scene tree as MeshCat's own server
+    assert paths(live_html) == paths(offline.static_html())
+    assert len(paths(live_html)) > 10
+
+
+def test_busy_port_takes_next_free_one():
+    busy = socket.socket()
+    busy.bind(("127.0.0.1", 0))
+    busy.listen()
+    port = busy.getsockname()[1]
+    try:
+        with v.show(str(ARM), port=port) as viewer:
+            assert viewer.port is not None and viewer.port > port
+    finally:
+        busy.close()
+
+
+def test_server_dies_with_killed_parent(tmp_path):
+    script = textwrap.dedent(
+        f"""
+        import sys, time
+        sys.path.insert(0, {str(ROOT)!r})
+        from fault_tolerant_design import viewer
+        vw = viewer.show({str(ARM)!r}, port={free_port()})
+        print(vw.server_pid, flush=True)
+        time.sleep(120)
+        """
+    )
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout is not None
+        server = int(proc.stdout.readline())
+        assert pid_alive(server)
+        proc.kill()  # SIGKILL: no cleanup code runs in the parent
+        proc.wait()
+        assert wait_gone(server), "MeshCat server orphaned after SIGKILL of its parent"
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+
+
+# ---------------------------------------------------------------------------------------------
+# ftd view: bad input
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["no_such_robot"], "unknown robot 'no_such_robot'"),
+        ([str(ARM), "--q", "1,2"], "needs 3 finite joint values"),
+        ([str(ARM), "--q", "1,x,2"], "'x' is not a number"),
+        ([str(ARM), "--highlight", "4"], "out of range"),
+        ([str(ARM), "--highlight", "first"], "neither 'critical'"),
+        ([str(ARM), "--port", "70000"], "not in 1..65535"),
+    ],
+)
+def test_cli_bad_input_one_line(args, message, tmp_path, capsys):
+    out = tmp_path / "v.html"
+    assert (
+        main(["view", *args, "--html", str(out)] if "--port" not in args else ["view", *args]) == 2
+    )
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1 and err.startswith("ftd view: error:")
+    assert not out.exists()
+
+
+def test_cli_unwritable_html(tmp_path, capsys):
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    try:
+        dests = [tmp_path / "missing" / "v.html", tmp_path]
+        if os.geteuid() != 0:  # root may write anyway
+            dests.append(locked / "v.html")
+        for dest in dests:
+            assert main(["view", str(ARM), "--html", str(dest)]) == 2
+            err = capsys.readouterr().err
+            assert "cannot write" in err and err.count("\n") == 1
+        assert list(locked.iterdir()) == [] and sorted(p.name for p in tmp_path.iterdir()) == [
+            "locked"
+        ]
+    finally:
+        locked.chmod(0o700)
+
+
+def test_cli_html_summary(tmp_path, capsys):
+    out = tmp_path / "v.html"
+    assert (
+        main(
+            [
+                "view",
+                str(ARM),
+                str(ARM),
+                "--q",
+                "0.3,1.2,0.9",
+                "--highlight",
+                "critical",
+                "--html",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    text = capsys.readouterr().out
+    assert f"wrote {out}" in text and text.count("critical 1, highlighted 1") == 2
+    assert out.stat().st_size > 100_000  # three.js inlined
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
