@@ -1,0 +1,38 @@
+#!/usr/bin/env python3
+"""Regenerate the design catalog: urdf/NAME.urdf and urdf/NAME.json for every design.
+
+Usage: python scripts/generate_urdfs.py [--out DIR] [NAME ...]
+
+The designs are computed by fault_tolerant_design.catalog.catalog_designs() from the reference's
+data (Tables 2, 3, 8, 11, 13, 16, 18 and eqs 32, 41, 91, 98, 99, 125). tests/test_catalog.py fails
+if a committed file differs from what this script writes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from fault_tolerant_design.catalog import CATALOG_DIR, catalog_names, write_catalog
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "--out", type=Path, default=CATALOG_DIR, help="output folder (default urdf/)"
+    )
+    parser.add_argument(
+        "names", nargs="*", help=f"designs (default all: {', '.join(catalog_names())})"
+    )
+    args = parser.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    paths = write_catalog(args.out, names=args.names or None)
+    print(f"wrote {len(paths)} files to {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,250 @@
+"""The catalog in urdf/: every design loads, validates, and has its source's Gram matrix; reading
+existing URDF arms (example-robot-data's panda and xarm7) back into DH parameters."""
+
+import json
+import math
+import re
+import shutil
+import subprocess
+import sys
+import zlib
+from pathlib import Path
+
+import example_robot_data as erd
+import numpy as np
+import pinocchio as pin
+import pytest
+import yourdfpy
+
+from fault_tolerant_design.catalog import (
+    CATALOG_DIR,
+    PLANAR4R_LINKS,
+    catalog_designs,
+    catalog_dh,
+    catalog_names,
+    catalog_path,
+    catalog_sidecar,
+    dh_from_urdf,
+    write_catalog,
+)
+from fault_tolerant_design.dh import dh_jacobian, dh_tool_pose
+from fault_tolerant_design.errors import (
+    InvalidArgumentError,
+    UnknownNameError,
+    URDFError,
+)
+from fault_tolerant_design.jacobians import gram
+
+CHECK_URDF = shutil.which("check_urdf") or str(Path(sys.executable).parent / "check_urdf")
+NAMES = catalog_names()
+DESIGNS = catalog_designs()
+TASK_ROWS = {"planar": [0, 1], "position": [0, 1, 2], "full": list(range(6))}
+
+
+def _pin_jacobian(model, q):
+    data = model.createData()
+    fid = model.getFrameId("tool")
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    J = np.reshape(pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED), (6, -1))
+    return data.oMf[fid].homogeneous, J
+
+
+def test_names():
+    expected = (
+        [f"planar3r_{k}" for k in range(1, 5)]
+        + [f"planar4r_{k}" for k in range(1, 15)]
+        + ["positioning_table8"]
+        + [f"7r_{j}{s}" for j in ("eq98", "eq99") for s in ("", "_min", "_max")]
+        + ["pa10", "modified_arm"]
+    )
+    assert NAMES == expected
+    assert list(DESIGNS) == expected
+    with pytest.raises(UnknownNameError, match="planar3r_1"):
+        catalog_path("nope")
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_catalog_entry(name):
+    path = catalog_path(name)
+    side = catalog_sidecar(name)
+    assert side["name"] == name and side["tool_frame"] == "tool"
+    assert side["dof"] == len(side["design_q_rad"])
+    dh = catalog_dh(name)
+    np.testing.assert_allclose(side["design_q_rad"], dh.theta, atol=0)
+    model, collision, visual = pin.buildModelsFromUrdf(str(path))
+    assert model.nq == dh.n
+    assert len(collision.geometryObjects) >= dh.n and len(visual.geometryObjects) >= dh.n
+    assert yourdfpy.URDF.load(str(path)).validate()
+    # At design_q_rad the Pinocchio Jacobian has the Gram matrix of the source Jacobian.
+    des = DESIGNS[name]
+    _, J = _pin_jacobian(model, np.array(side["design_q_rad"]))
+    S = des.source_jacobian
+    Jt = J[TASK_ROWS[des.task]] if S.shape[0] == len(TASK_ROWS[des.task]) else J
+    err = np.abs(gram(Jt) - gram(S)).max()
+    if des.residual == 0.0:
+        assert err < 1e-9
+    else:
+        # 4-decimal sources: the Gram error of a perturbation of size r is <= 2 ||J|| r + r^2.
+        r = side["source"]["residual"]
+        assert r == pytest.approx(des.residual)
+        assert err <= 2 * np.linalg.norm(S, 2) * r + r * r
+    # The Pinocchio model has the DH kinematics at random q (1e-10).
+    rng = np.random.default_rng(zlib.crc32(name.encode()))
+    for q in rng.uniform(-np.pi, np.pi, (2, dh.n)):
+        T, Jq = _pin_jacobian(model, dh.theta + q)
+        np.testing.assert_allclose(T, dh_tool_pose(dh, q), atol=1e-10)
+        np.testing.assert_allclose(Jq, dh_jacobian(dh, q), atol=1e-10)
+
+
+def test_check_urdf_accepts_every_file():
+    for name in NAMES:
+        out = subprocess.run([CHECK_URDF, str(catalog_path(name))], capture_output=True, text=True)
+        assert out.returncode == 0, (name, out.stdout, out.stderr)
+
+
+_NUM = re.compile(r"-?\d+\.\d*(?:e[-+]?\d+)?|-?\d+e[-+]?\d+")
+
+
+def _same_up_to_rounding(a: str, b: str) -> bool:
+    # Regenerated numbers may differ in the last bit on another libm: compare them to 1e-12.
+    na, nb = _NUM.findall(a), _NUM.findall(b)
+    if _NUM.sub("#", a) != _NUM.sub("#", b) or len(na) != len(nb):
+        return False
+    return all(
+        math.isclose(float(x), float(y), rel_tol=1e-12, abs_tol=1e-12)
+        for x, y in zip(na, nb, strict=True)
+    )
+
+
+def test_committed_catalog_is_up_to_date(tmp_path):
+    write_catalog(tmp_path)
+    generated = sorted(p.name for p in tmp_path.iterdir())
+    committed = sorted(p.name for p in CATALOG_DIR.iterdir() if p.suffix in (".urdf", ".json"))
+    assert generated == committed
+    stale = [
+        f
+        for f in generated
+        if not _same_up_to_rounding((tmp_path / f).read_text(), (CATALOG_DIR / f).read_text())
+    ]
+    assert not stale, f"stale catalog files (run scripts/generate_urdfs.py): {stale}"
+
+
+def test_table_2_planar_3r():
+    # Table 2: theta_i [deg] and a_i (L_s = sqrt(2/3), L_l = sqrt 2) in its column order.
+    ls, ll = math.sqrt(2 / 3), math.sqrt(2)
+    table = [
+        ([60, 120, 150], [ll, ll, ls]),
+        ([150, -60, -120], [ls, ls, ls]),
+        ([150, -150, 150], [ls, ll, ls]),
+        ([60, -150, -120], [ll, ls, ls]),
+    ]
+    for k, (theta, a) in enumerate(table, start=1):
+        dh = catalog_dh(f"planar3r_{k}")
+        np.testing.assert_allclose(np.rad2deg(dh.theta), theta, atol=1e-9)
+        np.testing.assert_allclose(dh.a, a, atol=1e-12)
+        np.testing.assert_allclose(dh.alpha, 0) and np.testing.assert_allclose(dh.d, 0)
+
+
+def test_table_3_planar_4r_and_exact_planar_jacobians():
+    L = {
+        "a": math.sqrt(1 - 1 / math.sqrt(2)),
+        "b": 1 / math.sqrt(2),
+        "c": 1.0,
+        "d": math.sqrt(1 + 1 / math.sqrt(2)),
+    }
+    for k, letters in enumerate(PLANAR4R_LINKS, start=1):
+        dh = catalog_dh(f"planar4r_{k}")
+        np.testing.assert_allclose(dh.a, [L[c] for c in letters], atol=1e-12)
+    for name in NAMES[:18]:
+        des = DESIGNS[name]
+        # Planar designs reproduce the source Jacobian itself (rows x, y), not only its Gram.
+        np.testing.assert_allclose(dh_jacobian(des.dh)[:2], des.source_jacobian, atol=1e-12)
+    assert len({tuple(np.round(catalog_dh(f"planar4r_{k}").a, 9)) for k in range(1, 15)}) == 14
+
+
+def test_table_16_and_18_arms():
+    pa10 = catalog_sidecar("pa10")
+    np.testing.assert_allclose(pa10["dh"]["alpha_deg"], [-90, 90, -90, 90, -90, 90, 0])
+    np.testing.assert_allclose(pa10["dh"]["d"], [0, 0, 0.45, 0, 0.5, 0, 0.08])
+    np.testing.assert_allclose(np.rad2deg(pa10["design_q_rad"]), [0, 0, 0, -90, 0, 0, 0])
+    mod = catalog_sidecar("modified_arm")
+    np.testing.assert_allclose(mod["dh"]["a"], [0, 2, 0, 2, 0, 0, 0])
+    np.testing.assert_allclose(mod["dh"]["d"], [0, 0, 0, 0, 0, 0, 1.1])
+    np.testing.assert_allclose(np.rad2deg(mod["design_q_rad"]), [0, 23, 132, 316, 307, 273, 114])
+
+
+def test_solved_entries_record_their_source():
+    src = catalog_sidecar("7r_eq98_min")["source"]
+    assert src["jacobian"] == "eq98" and src["columns"] == [1, 2, 5, 7, 4, 3, 6]
+    assert src["convention"] == "away"
+    assert catalog_sidecar("7r_eq99_max")["source"]["columns"] == [3, 5, 2, 4, 7, 1, 6]
+    assert "eq98" in catalog_path("7r_eq98").read_text().split("-->")[0]
+
+
+# ---------------------------------------------------------------------------------------------
+# Existing arms.
+
+
+def _erd_urdf(sub):
+    return Path(erd.getModelPath(sub)) / sub
+
+
+PANDA = _erd_urdf("panda_description/urdf/panda.urdf")
+XARM7 = _erd_urdf("xarm_description/urdf/xarm7.urdf")
+
+
+def _without_fingers(text):
+    for tag in ("joint", "link"):
+        text = re.sub(
+            rf'<{tag} name="panda_(?:left|right)?finger[^"]*".*?</{tag}>', "", text, flags=re.S
+        )
+    return text
+
+
+@pytest.mark.parametrize("which", ["panda", "xarm7"])
+def test_dh_from_existing_urdf(which, tmp_path):
+    if which == "panda":
+        path = tmp_path / "panda.urdf"
+        path.write_text(_without_fingers(PANDA.read_text()))
+        tool = "panda_hand_tcp"
+    else:
+        path, tool = XARM7, None
+    q = np.random.default_rng(7).uniform(-1.5, 1.5, 7)
+    reading = dh_from_urdf(path, q, tool_frame=tool)
+    assert len(reading.joint_names) == 7
+    sol = reading.solution
+    assert sol.residual < 1e-12
+    np.testing.assert_allclose(gram(dh_jacobian(sol.dh)), gram(reading.jacobian), atol=1e-9)
+
+
+def test_bad_urdfs(tmp_path):
+    with pytest.raises(URDFError, match=r"panda_finger_joint1.*prismatic"):
+        dh_from_urdf(PANDA, np.zeros(9))
+    text = _without_fingers(PANDA.read_text())
+    with pytest.raises(UnknownNameError, match="unknown tool frame 'nope'"):
+        dh_from_urdf(text, np.zeros(7), tool_frame="nope")
+    with pytest.raises(InvalidArgumentError, match="7 revolute joint"):
+        dh_from_urdf(text, np.zeros(3))
+    mimic = text.replace(
+        '<joint name="panda_joint7" type="revolute">',
+        '<joint name="panda_joint7" type="revolute"><mimic joint="panda_joint6"/>',
+    )
+    with pytest.raises(URDFError, match=r"panda_joint7.*mimic"):
+        dh_from_urdf(mimic, np.zeros(7))
+    floating = text.replace(
+        '<joint name="panda_joint1" type="revolute">', '<joint name="panda_joint1" type="floating">'
+    )
+    with pytest.raises(URDFError, match=r"panda_joint1.*floating"):
+        dh_from_urdf(floating, np.zeros(7))
+    branch = text.replace(
+        "</robot>",
+        '<link name="extra"/><joint name="extra_joint" type="revolute"><parent link="panda_link3"/>'
+        '<child link="extra"/><axis xyz="0 0 1"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>',
+    )
+    with pytest.raises(URDFError, match=r"extra_joint.*branching"):
+        dh_from_urdf(branch, np.zeros(8), tool_frame="panda_hand")
+    with pytest.raises(URDFError, match="well-formed"):
+        dh_from_urdf("<robot", np.zeros(1))
+    json.dumps(catalog_sidecar("pa10"))  # sidecars are plain JSON

@@ -1,0 +1,105 @@
+"""DH -> URDF: Pinocchio reproduces the DH kinematics; yourdfpy and check_urdf accept the file."""
+
+import json
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import yourdfpy
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fault_tolerant_design.dh import DHTable, dh_jacobian, dh_tool_pose
+from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.urdf import DEFAULT_JOINT_LIMIT, TOOL_FRAME, dh_to_urdf
+
+CHECK_URDF = shutil.which("check_urdf") or str(Path(sys.executable).parent / "check_urdf")
+
+
+def _pin_kinematics(model, q):
+    data = model.createData()
+    fid = model.getFrameId(TOOL_FRAME)
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    J = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+    Jl = pin.getFrameJacobian(model, data, fid, pin.LOCAL)
+    return data.oMf[fid].homogeneous, np.reshape(J, (6, -1)), np.reshape(Jl, (6, -1))
+
+
+def _sample_dh(seed=5, n=7):
+    rng = np.random.default_rng(seed)
+    return DHTable(
+        rng.uniform(-np.pi, np.pi, n),
+        rng.uniform(-1, 1, n),
+        rng.uniform(-1, 1, n),
+        rng.uniform(-np.pi, np.pi, n),
+    )
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    st.integers(1, 8),
+    st.integers(0, 2**32 - 1),
+)
+def test_pinocchio_model_reproduces_dh_kinematics(n, seed):
+    # URDF joint values = theta + q (design q = theta): FK and Jacobians agree to 1e-10.
+    rng = np.random.default_rng(seed)
+    dh = DHTable(
+        rng.choice([0.0, np.pi / 2, -np.pi / 2, 1.0], n) * rng.uniform(0.5, 1.5, n),
+        rng.choice([0.0, 1.0], n) * rng.uniform(-2, 2, n),
+        rng.choice([0.0, 1.0], n) * rng.uniform(-2, 2, n),
+        rng.uniform(-np.pi, np.pi, n),
+    )
+    model = pin.buildModelFromXML(dh_to_urdf(dh, "random"))
+    assert model.nq == n
+    for q in rng.uniform(-np.pi, np.pi, (3, n)):
+        T, J, Jl = _pin_kinematics(model, dh.theta + q)
+        np.testing.assert_allclose(T, dh_tool_pose(dh, q), atol=1e-10)
+        np.testing.assert_allclose(J, dh_jacobian(dh, q), atol=1e-10)
+        np.testing.assert_allclose(Jl, dh_jacobian(dh, q, frame="tool"), atol=1e-10)
+
+
+def test_file_is_accepted_by_three_parsers(tmp_path):
+    dh = _sample_dh()
+    path = tmp_path / "arm.urdf"
+    path.write_text(dh_to_urdf(dh, "arm", source={"jacobian": "test", "columns": [1, -2]}))
+    model, collision, visual = pin.buildModelsFromUrdf(str(path))
+    assert model.nq == 7
+    assert len(collision.geometryObjects) > 7 and len(visual.geometryObjects) > 7
+    assert yourdfpy.URDF.load(str(path)).validate()
+    out = subprocess.run([CHECK_URDF, str(path)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "robot name is: arm" in out.stdout
+
+
+def test_structure_limits_materials_and_source_comment():
+    dh = _sample_dh(n=3)
+    text = dh_to_urdf(dh, "arm", source={"jacobian": "eq98", "note": "x--y"}, joint_limit=2.5)
+    model = pin.buildModelFromXML(text)
+    np.testing.assert_allclose(model.upperPositionLimit, 2.5)
+    np.testing.assert_allclose(model.lowerPositionLimit, -2.5)
+    assert model.existFrame(TOOL_FRAME)
+    assert text.count('type="revolute"') == 3 and text.count('type="fixed"') == 1
+    assert text.count("<visual") == text.count("<collision") > 3
+    assert "<material" in text and "<cylinder" in text
+    comment = re.search(r"<!-- (.*) -->", text).group(1)
+    assert "--" not in comment  # XML forbids "--" inside comments
+    header = json.loads(comment.replace("- -", "--"))
+    assert header["source"]["jacobian"] == "eq98"
+    np.testing.assert_allclose(header["dh"]["a"], dh.a)
+    assert DEFAULT_JOINT_LIMIT == pytest.approx(2 * np.pi)
+
+
+def test_invalid_arguments():
+    dh = _sample_dh(n=2)
+    with pytest.raises(InvalidArgumentError, match="name"):
+        dh_to_urdf(dh, "")
+    with pytest.raises(InvalidArgumentError, match="joint_limit"):
+        dh_to_urdf(dh, "x", joint_limit=0)
+    with pytest.raises(InvalidArgumentError, match="radius"):
+        dh_to_urdf(dh, "x", radius=-1)
