@@ -43,13 +43,13 @@ from .jacobians import apply_signed_permutation, named_jacobian, signed_permutat
 from .urdf import DEFAULT_JOINT_LIMIT, TOOL_FRAME, dh_to_urdf, joint_names
 
 __all__ = [
+    "ArmDH",
     "CATALOG_DIR",
+    "CatalogDesign",
     "MAX_ORDERS",
     "MIN_ORDERS",
     "PLANAR3R_COLUMNS",
     "PLANAR4R_LINKS",
-    "ArmDH",
-    "CatalogDesign",
     "catalog_designs",
     "catalog_dh",
     "catalog_names",

@@ -248,3 +248,27 @@ def test_bad_urdfs(tmp_path):
     with pytest.raises(URDFError, match="well-formed"):
         dh_from_urdf("<robot", np.zeros(1))
     json.dumps(catalog_sidecar("pa10"))  # sidecars are plain JSON
+
+
+def _max_reach(dh, seed=0):
+    """Largest distance of the tool from the base origin: batched multi-start, then BFGS with the
+    analytic gradient p^T J_v / |p|."""
+    from scipy.optimize import minimize
+
+    Q = np.random.default_rng(seed).uniform(-np.pi, np.pi, (400, dh.n))
+    r = np.linalg.norm(dh_tool_pose(dh, Q)[:, :3, 3], axis=1)
+
+    def f(q):
+        p = dh_tool_pose(dh, q)[:3, 3]
+        nr = np.linalg.norm(p)
+        return -nr, -(p @ dh_jacobian(dh, q)[:3]) / nr
+
+    return max(-minimize(f, q, jac=True, method="BFGS").fun for q in Q[np.argsort(-r)[:8]])
+
+
+@pytest.mark.parametrize(
+    "name, printed", [("7r_eq98", 9.4), ("7r_eq99", 8.7), ("7r_eq98_min", 6.0)]
+)
+def test_section_7_4_1_maximum_reach(name, printed):
+    # Section 7.4.1 / Table 15 print R_max to one decimal for these designs: half a unit.
+    assert abs(_max_reach(catalog_dh(name)) - printed) <= 0.05 + 1e-9

@@ -236,3 +236,13 @@ def test_round_trip_random_chains(dh, convention):
     np.testing.assert_allclose(gram(J2), gram(J), atol=1e-9 * scale)
     if convention == "away":
         assert np.all(sol.dh.a >= 0)
+
+
+def test_module_all_sorted():
+    import importlib
+
+    for mod in ("dh", "dh_solver", "urdf", "catalog"):
+        m = importlib.import_module(f"fault_tolerant_design.{mod}")
+        assert list(m.__all__) == sorted(m.__all__), mod
+        for name in m.__all__:
+            assert hasattr(m, name), (mod, name)
