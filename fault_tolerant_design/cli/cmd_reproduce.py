@@ -1,0 +1,49 @@
+"""``ftd reproduce [--out DIR] [--quick] [--seed S] [--only SECTIONS]``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ..seeds import DEFAULT_SEED
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "reproduce",
+        help="regenerate the reference's tables and figures beside the published values",
+        description="Regenerate every table and figure of the reference that the toolkit "
+        "computes, beside the published values, into DIR (report.md, report.html, results.json, "
+        "figures/, urdf/, viewer/).",
+    )
+    p.add_argument("--out", default="report", metavar="DIR", help="output directory (report/)")
+    p.add_argument("--quick", action="store_true", help="small samples (about 3 minutes)")
+    p.add_argument("--seed", type=int, default=DEFAULT_SEED, help=f"base seed ({DEFAULT_SEED})")
+    p.add_argument("--only", default=None, metavar="SECTIONS", help="comma-separated section keys")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from ..report import reproduce, section_names
+
+    only = [s.strip() for s in args.only.split(",") if s.strip()] if args.only else None
+    total = len(only) if only else len(section_names())
+    with tqdm(total=total, desc="reproduce", file=sys.stderr, leave=False) as bar:
+        started: list[str] = []
+
+        def progress(key: str) -> None:
+            if started:
+                bar.update(1)
+            started.append(key)
+            bar.set_postfix_str(key)
+
+        res = reproduce(args.out, quick=args.quick, seed=args.seed, only=only, progress=progress)
+        bar.update(1)
+    print(
+        f"report written to {res.out_dir}/report.md: {res.n_items} published values reproduced, "
+        f"{res.n_within} within tolerance, {res.n_differing} differing (docs/errata.md), "
+        f"{res.n_withheld} withheld by the reference"
+    )
+    return 0
