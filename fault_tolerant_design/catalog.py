@@ -43,13 +43,13 @@ from .jacobians import apply_signed_permutation, named_jacobian, signed_permutat
 from .urdf import DEFAULT_JOINT_LIMIT, TOOL_FRAME, dh_to_urdf, joint_names
 
 __all__ = [
-    "ArmDH",
     "CATALOG_DIR",
-    "CatalogDesign",
     "MAX_ORDERS",
     "MIN_ORDERS",
     "PLANAR3R_COLUMNS",
     "PLANAR4R_LINKS",
+    "ReferenceDesign",
+    "URDFArmDH",
     "catalog_designs",
     "catalog_dh",
     "catalog_names",
@@ -117,7 +117,7 @@ _MODIFIED_ARM = DHTable.from_degrees(
 
 
 @dataclass(frozen=True)
-class CatalogDesign:
+class ReferenceDesign:
     """One catalog entry, computed from the reference's data.
 
     Attributes:
@@ -199,13 +199,13 @@ def _planar_link_letters(J: NDArray[np.float64]) -> str:
     return out
 
 
-def _planar_designs() -> list[CatalogDesign]:
+def _planar_designs() -> list[ReferenceDesign]:
     designs = []
     J32 = named_jacobian("eq32")
     for k, cols in enumerate(PLANAR3R_COLUMNS, start=1):
         J = apply_signed_permutation(J32, cols)
         designs.append(
-            CatalogDesign(
+            ReferenceDesign(
                 name=f"planar3r_{k}",
                 dh=planar_dh_from_jacobian(J),
                 task="planar",
@@ -227,7 +227,7 @@ def _planar_designs() -> list[CatalogDesign]:
         cols = first[letters]
         J = apply_signed_permutation(J41, cols)
         designs.append(
-            CatalogDesign(
+            ReferenceDesign(
                 name=f"planar4r_{k}",
                 dh=planar_dh_from_jacobian(J),
                 task="planar",
@@ -247,10 +247,10 @@ def _planar_designs() -> list[CatalogDesign]:
 
 def _solved(
     name: str, jac: str, cols: tuple[int, ...] | None, task: str, reference: str
-) -> CatalogDesign:
+) -> ReferenceDesign:
     J = named_jacobian(jac)
     sol = dh_from_jacobian(J, columns=cols)
-    return CatalogDesign(
+    return ReferenceDesign(
         name=name,
         dh=sol.dh,
         task=task,
@@ -267,8 +267,8 @@ def _solved(
     )
 
 
-def _table(name: str, dh: DHTable, reference: str) -> CatalogDesign:
-    return CatalogDesign(
+def _table(name: str, dh: DHTable, reference: str) -> ReferenceDesign:
+    return ReferenceDesign(
         name=name,
         dh=dh,
         task="full",
@@ -277,7 +277,7 @@ def _table(name: str, dh: DHTable, reference: str) -> CatalogDesign:
     )
 
 
-def _all_designs() -> list[CatalogDesign]:
+def _all_designs() -> list[ReferenceDesign]:
     designs = _planar_designs()
     designs.append(_solved("positioning_table8", "eq91", None, "position", "eq 91, Table 8"))
     for jac, ref in (("eq98", "Table 11"), ("eq99", "Section 7.4.1")):
@@ -305,7 +305,7 @@ def _all_designs() -> list[CatalogDesign]:
     return designs
 
 
-def catalog_designs() -> dict[str, CatalogDesign]:
+def catalog_designs() -> dict[str, ReferenceDesign]:
     """Compute every catalog design from the reference's data (no files read).
 
     Returns:
@@ -449,7 +449,7 @@ def write_catalog(
 
 
 @dataclass(frozen=True)
-class ArmDH:
+class URDFArmDH:
     """DH parameters of an existing URDF arm at one configuration.
 
     Attributes:
@@ -510,7 +510,7 @@ def dh_from_urdf(
     tool_frame: str | None = None,
     convention: str = "away",
     tolerance: float = DEFAULT_REVOLUTE_TOLERANCE,
-) -> ArmDH:
+) -> URDFArmDH:
     """DH parameters of an arm with the same Jacobian as a URDF arm at configuration ``q``.
 
     Args:
@@ -586,4 +586,6 @@ def dh_from_urdf(
     pin.updateFramePlacements(model, data)
     J = np.reshape(pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED), (6, n))
     sol = dh_from_jacobian(J, convention=convention, tolerance=tolerance)  # type: ignore[arg-type]
-    return ArmDH(solution=sol, jacobian=J, joint_names=names, tool_frame=tool_frame, q=qv.copy())
+    return URDFArmDH(
+        solution=sol, jacobian=J, joint_names=names, tool_frame=tool_frame, q=qv.copy()
+    )
