@@ -1,0 +1,840 @@
+"""Batched kinematics: FK, J, dJ/dq, K, grad K, isotropy and grad I over arrays of configurations.
+
+:class:`Kinematics` evaluates a :class:`~fault_tolerant_design.model.RobotModel` for ``(N, n)``
+joint angles at once with compiled (numba, ``cache=True``, compiled on first use) kernels. The
+kernels read the arm from the Pinocchio model -- ``model.jointPlacements``, each joint's motion
+axis and the tool frame's placement -- and nothing else; ``tests/test_kernels.py`` checks them
+against Pinocchio to 1e-10.
+
+Conventions.
+  * Joint angles ``Q``: shape ``(N, n)`` (or ``(n,)`` for one configuration) [rad], ``n = nv``;
+    see :mod:`fault_tolerant_design.model` for unbounded joints. An array whose last dimension is
+    ``nq != nv`` is read as Pinocchio configurations and converted.
+  * ``J``: the geometric Jacobian at the tool point with base-aligned axes (Pinocchio's
+    ``LOCAL_WORLD_ALIGNED``), linear rows first; the task selects rows: ``"full"`` (6),
+    ``"position"`` (x, y, z) or ``"planar"`` (x, y).
+  * ``dJ/dq``: ``D[..., r, c, i] = dJ[r, c] / dq_i``. Closed form (eqs 119-120, with the
+    corrected distal case): column ``k`` moves with joint ``i <= k`` as ``(z_i x v_k, z_i x w_k)``
+    and with a distal joint ``i > k`` as ``(w_k x v_i, 0)``.
+
+Fault tolerance. ``K_k = min_F sigma_m(^F J)`` with the semantics of
+:func:`fault_tolerant_design.measures.sigma_after_failure`. For one failure the kernel uses one
+eigendecomposition of ``G = J J^T`` (cyclic Jacobi) and, per failed joint ``f``, the smallest root
+of the secular equation of the rank-one downdate ``G - j_f j_f^T``, solved by a monotone Newton
+iteration in ``s = 1/(lambda_1 - mu)``. This Gram route has absolute error about
+``eps ||J||^2 / sigma``, so -- exactly as :mod:`~fault_tolerant_design.measures` does -- every
+configuration whose smallest value is below ``1e-3 ||J||`` is recomputed by SVD. For ``k >= 2``
+the engine calls :func:`~fault_tolerant_design.measures.sigma_after_failure` on the batch.
+
+Gradients. ``dK/dq_i = u^T (d ^F J / dq_i) v`` (eq 118) for the critical failure set ``F`` with
+``u``, ``v`` the singular vectors of ``sigma_m(^F J)``; the contraction with the closed-form
+``dJ/dq`` costs ``O(n)`` per configuration (prefix/suffix sums). ``dI/dq`` by eq 124. Where
+several failure sets attain ``K`` within ``tie_tolerance * ||J||`` (``K`` is not differentiable),
+the returned vector is the minimum-norm element of the convex hull of their gradients -- the
+steepest-ascent direction of ``min_F sigma_m(^F J)`` (a Clarke subgradient); it is zero at a
+stationary tie. Appendix B.2 instead scales steps by ``K' - K``; see ``docs/engine.md``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numba as nb
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import InvalidArgumentError
+from .measures import failure_sets, sigma_after_failure
+from .model import RobotModel, load_robot
+
+__all__ = [
+    "FaultToleranceGradient",
+    "Kinematics",
+    "Task",
+]
+
+Task = Literal["full", "position", "planar"]
+
+_TASK_ROWS: dict[str, tuple[int, ...]] = {
+    "full": (0, 1, 2, 3, 4, 5),
+    "position": (0, 1, 2),
+    "planar": (0, 1),
+}
+_RECHECK = 1e-3  # same relative threshold as measures: smaller values are redone by SVD
+_CHUNK = 64
+
+
+# ---------------------------------------------------------------------------- numba kernels
+@nb.njit(cache=True, nogil=True)
+def _fk_one(q, Xr, Xp, Tr, Tp, J6, Z, pos, rot):  # pragma: no cover - compiled
+    """FK + geometric Jacobian of one configuration (tool point, base-aligned axes)."""
+    n = q.shape[0]
+    r00 = 1.0
+    r01 = 0.0
+    r02 = 0.0
+    r10 = 0.0
+    r11 = 1.0
+    r12 = 0.0
+    r20 = 0.0
+    r21 = 0.0
+    r22 = 1.0
+    px = 0.0
+    py = 0.0
+    pz = 0.0
+    for i in range(n):
+        tx = Xp[i, 0]
+        ty = Xp[i, 1]
+        tz = Xp[i, 2]
+        px += r00 * tx + r01 * ty + r02 * tz
+        py += r10 * tx + r11 * ty + r12 * tz
+        pz += r20 * tx + r21 * ty + r22 * tz
+        # R1 = R @ Xr[i]
+        a00 = r00 * Xr[i, 0, 0] + r01 * Xr[i, 1, 0] + r02 * Xr[i, 2, 0]
+        a01 = r00 * Xr[i, 0, 1] + r01 * Xr[i, 1, 1] + r02 * Xr[i, 2, 1]
+        a02 = r00 * Xr[i, 0, 2] + r01 * Xr[i, 1, 2] + r02 * Xr[i, 2, 2]
+        a10 = r10 * Xr[i, 0, 0] + r11 * Xr[i, 1, 0] + r12 * Xr[i, 2, 0]
+        a11 = r10 * Xr[i, 0, 1] + r11 * Xr[i, 1, 1] + r12 * Xr[i, 2, 1]
+        a12 = r10 * Xr[i, 0, 2] + r11 * Xr[i, 1, 2] + r12 * Xr[i, 2, 2]
+        a20 = r20 * Xr[i, 0, 0] + r21 * Xr[i, 1, 0] + r22 * Xr[i, 2, 0]
+        a21 = r20 * Xr[i, 0, 1] + r21 * Xr[i, 1, 1] + r22 * Xr[i, 2, 1]
+        a22 = r20 * Xr[i, 0, 2] + r21 * Xr[i, 1, 2] + r22 * Xr[i, 2, 2]
+        c = math.cos(q[i])
+        s = math.sin(q[i])
+        # R = R1 @ Rz(q)
+        r00 = c * a00 + s * a01
+        r01 = c * a01 - s * a00
+        r02 = a02
+        r10 = c * a10 + s * a11
+        r11 = c * a11 - s * a10
+        r12 = a12
+        r20 = c * a20 + s * a21
+        r21 = c * a21 - s * a20
+        r22 = a22
+        Z[i, 0] = a02
+        Z[i, 1] = a12
+        Z[i, 2] = a22
+        Z[i, 3] = px
+        Z[i, 4] = py
+        Z[i, 5] = pz
+    tx = Tp[0]
+    ty = Tp[1]
+    tz = Tp[2]
+    ex = px + r00 * tx + r01 * ty + r02 * tz
+    ey = py + r10 * tx + r11 * ty + r12 * tz
+    ez = pz + r20 * tx + r21 * ty + r22 * tz
+    pos[0] = ex
+    pos[1] = ey
+    pos[2] = ez
+    for a in range(3):
+        rot[0, a] = r00 * Tr[0, a] + r01 * Tr[1, a] + r02 * Tr[2, a]
+        rot[1, a] = r10 * Tr[0, a] + r11 * Tr[1, a] + r12 * Tr[2, a]
+        rot[2, a] = r20 * Tr[0, a] + r21 * Tr[1, a] + r22 * Tr[2, a]
+    for i in range(n):
+        zx = Z[i, 0]
+        zy = Z[i, 1]
+        zz = Z[i, 2]
+        dx = ex - Z[i, 3]
+        dy = ey - Z[i, 4]
+        dz = ez - Z[i, 5]
+        J6[0, i] = zy * dz - zz * dy
+        J6[1, i] = zz * dx - zx * dz
+        J6[2, i] = zx * dy - zy * dx
+        J6[3, i] = zx
+        J6[4, i] = zy
+        J6[5, i] = zz
+
+
+@nb.njit(cache=True, nogil=True)
+def _contract_one(J6, u6, v, out):  # pragma: no cover - compiled
+    """``out[i] = u6^T (dJ6/dq_i) v`` in O(n) (prefix/suffix sums of the closed-form dJ/dq)."""
+    n = J6.shape[1]
+    ux = u6[0]
+    uy = u6[1]
+    uz = u6[2]
+    wx = u6[3]
+    wy = u6[4]
+    wz = u6[5]
+    # suffix S_i = sum_{k >= i} v_k (V_k x u_v + W_k x u_w); g_i += z_i . S_i
+    sx = 0.0
+    sy = 0.0
+    sz = 0.0
+    for i in range(n - 1, -1, -1):
+        vk = v[i]
+        Vx = J6[0, i]
+        Vy = J6[1, i]
+        Vz = J6[2, i]
+        Wx = J6[3, i]
+        Wy = J6[4, i]
+        Wz = J6[5, i]
+        sx += vk * ((Vy * uz - Vz * uy) + (Wy * wz - Wz * wy))
+        sy += vk * ((Vz * ux - Vx * uz) + (Wz * wx - Wx * wz))
+        sz += vk * ((Vx * uy - Vy * ux) + (Wx * wy - Wy * wx))
+        out[i] = Wx * sx + Wy * sy + Wz * sz
+    # prefix A_i = sum_{k < i} v_k W_k; g_i += V_i . (u_v x A_i)
+    ax = 0.0
+    ay = 0.0
+    az = 0.0
+    for i in range(n):
+        cx = uy * az - uz * ay
+        cy = uz * ax - ux * az
+        cz = ux * ay - uy * ax
+        out[i] += J6[0, i] * cx + J6[1, i] * cy + J6[2, i] * cz
+        ax += v[i] * J6[3, i]
+        ay += v[i] * J6[4, i]
+        az += v[i] * J6[5, i]
+
+
+@nb.njit(cache=True, nogil=True)
+def _jacobi_eig(A, U, lam, m):  # pragma: no cover - compiled
+    """Eigen-decomposition of the symmetric ``A[:m, :m]`` (destroyed): ascending ``lam``, ``U``."""
+    for i in range(m):
+        for j in range(m):
+            U[i, j] = 0.0
+        U[i, i] = 1.0
+    for _sweep in range(40):
+        off = 0.0
+        dia = 0.0
+        for p in range(m):
+            dia += A[p, p] * A[p, p]
+            for q in range(p + 1, m):
+                off += A[p, q] * A[p, q]
+        if off <= 1e-34 * dia or off == 0.0:
+            break
+        for p in range(m - 1):
+            for q in range(p + 1, m):
+                apq = A[p, q]
+                if apq == 0.0:
+                    continue
+                app = A[p, p]
+                aqq = A[q, q]
+                theta = (aqq - app) / (2.0 * apq)
+                at = abs(theta)
+                if at > 1e150:
+                    t = 0.5 / theta
+                else:
+                    t = 1.0 / (at + math.sqrt(theta * theta + 1.0))
+                    if theta < 0.0:
+                        t = -t
+                c = 1.0 / math.sqrt(t * t + 1.0)
+                s = t * c
+                for k in range(m):
+                    if k != p and k != q:
+                        akp = A[k, p]
+                        akq = A[k, q]
+                        A[k, p] = c * akp - s * akq
+                        A[p, k] = A[k, p]
+                        A[k, q] = s * akp + c * akq
+                        A[q, k] = A[k, q]
+                A[p, p] = app - t * apq
+                A[q, q] = aqq + t * apq
+                A[p, q] = 0.0
+                A[q, p] = 0.0
+                for k in range(m):
+                    ukp = U[k, p]
+                    ukq = U[k, q]
+                    U[k, p] = c * ukp - s * ukq
+                    U[k, q] = s * ukp + c * ukq
+    for i in range(m):
+        lam[i] = A[i, i]
+    # insertion sort, ascending, with eigenvector columns
+    for i in range(1, m):
+        j = i
+        while j > 0 and lam[j - 1] > lam[j]:
+            tmp = lam[j - 1]
+            lam[j - 1] = lam[j]
+            lam[j] = tmp
+            for k in range(m):
+                tmp = U[k, j - 1]
+                U[k, j - 1] = U[k, j]
+                U[k, j] = tmp
+            j -= 1
+
+
+@nb.njit(cache=True, nogil=True)
+def _downdate_tau(lam, z, m):  # pragma: no cover - compiled
+    """``tau = lam_1 - mu`` for the smallest eigenvalue ``mu`` of ``diag(lam) - z z^T``.
+
+    Monotone Newton on the convex decreasing secular function of ``s = 1 / tau``, started at
+    an upper bound ``tau_0 = min(lam_1, ||z||^2)`` of the root.
+    """
+    l1 = lam[0]
+    nz2 = 0.0
+    for i in range(m):
+        nz2 += z[i] * z[i]
+    tau0 = min(l1, nz2)
+    if tau0 <= 0.0:
+        return max(l1, 0.0)
+    s = 1.0 / tau0
+    z0 = z[0] * z[0]
+    for _it in range(60):
+        g = 1.0 - z0 * s
+        gp = -z0
+        for i in range(1, m):
+            d = lam[i] - l1
+            den = d * s + 1.0
+            zi = z[i] * z[i]
+            g -= zi * s / den
+            gp -= zi / (den * den)
+        if gp >= 0.0:
+            break
+        ds = -g / gp
+        s += ds
+        if abs(ds) <= 1e-15 * s:
+            break
+        if s > 1e300:
+            return 0.0
+    return 1.0 / s
+
+
+@nb.njit(cache=True, parallel=True)
+def _fk_jac_batch(Q, Xr, Xp, Tr, Tp, POS, ROT, J6):  # pragma: no cover - compiled
+    N, n = Q.shape
+    nchunk = (N + 63) // 64
+    for ch in nb.prange(nchunk):
+        Z = np.empty((n, 6))
+        for idx in range(ch * 64, min(N, ch * 64 + 64)):
+            _fk_one(Q[idx], Xr, Xp, Tr, Tp, J6[idx], Z, POS[idx], ROT[idx])
+
+
+@nb.njit(cache=True, parallel=True)
+def _k1_batch(Q, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD):  # pragma: no cover
+    """Fused FK + J + (K for one failure) [+ grad K] for every configuration."""
+    N, n = Q.shape
+    m = rows.shape[0]
+    nchunk = (N + 63) // 64
+    for ch in nb.prange(nchunk):
+        Z = np.empty((n, 6))
+        J6 = np.empty((6, n))
+        Jt = np.empty((m, n))
+        G = np.empty((m, m))
+        U = np.empty((m, m))
+        lam = np.empty(m)
+        z = np.empty(m)
+        zb = np.empty(m)
+        u6 = np.zeros(6)
+        v = np.empty(n)
+        g = np.empty(n)
+        pos = np.empty(3)
+        rot = np.empty((3, 3))
+        for idx in range(ch * 64, min(N, ch * 64 + 64)):
+            _fk_one(Q[idx], Xr, Xp, Tr, Tp, J6, Z, pos, rot)
+            cmax = 0.0
+            for c in range(n):
+                cn = 0.0
+                for r in range(m):
+                    Jt[r, c] = J6[rows[r], c]
+                    cn += Jt[r, c] * Jt[r, c]
+                cmax = max(cmax, cn)
+            scale = math.sqrt(cmax * n)
+            for a in range(m):
+                for b in range(a, m):
+                    acc = 0.0
+                    for c in range(n):
+                        acc += Jt[a, c] * Jt[b, c]
+                    G[a, b] = acc
+                    G[b, a] = acc
+            _jacobi_eig(G, U, lam, m)
+            best = np.inf
+            F = 0
+            tauF = 0.0
+            for f in range(n):
+                for a in range(m):
+                    acc = 0.0
+                    for r in range(m):
+                        acc += U[r, a] * Jt[r, f]
+                    z[a] = acc
+                tau = _downdate_tau(lam, z, m)
+                mu = lam[0] - tau
+                sg = math.sqrt(mu) if mu > 0.0 else 0.0
+                SIG[idx, f] = sg
+                if sg < best:
+                    best = sg
+                    F = f
+                    tauF = tau
+                    for a in range(m):
+                        zb[a] = z[a]
+            K[idx] = best
+            LOW[idx] = best < 1e-3 * scale
+            if want_grad:
+                for i in range(n):
+                    GRAD[idx, i] = 0.0
+                if LOW[idx] or best <= 0.0:
+                    continue
+                # eigenvector of G - j_F j_F^T for mu in the eigenbasis: y_i = z_i / (lam_i - mu)
+                nrm = 0.0
+                for a in range(m):
+                    den = (lam[a] - lam[0]) + tauF
+                    y = zb[a] / den if den > 0.0 else 0.0
+                    z[a] = y
+                    nrm += y * y
+                nrm = math.sqrt(nrm)
+                if nrm == 0.0:
+                    continue
+                for k in range(6):
+                    u6[k] = 0.0
+                for r in range(m):
+                    acc = 0.0
+                    for a in range(m):
+                        acc += U[r, a] * z[a]
+                    u6[rows[r]] = acc / nrm
+                for c in range(n):
+                    if c == F:
+                        v[c] = 0.0
+                        continue
+                    acc = 0.0
+                    for r in range(m):
+                        acc += Jt[r, c] * u6[rows[r]]
+                    v[c] = acc / best
+                _contract_one(J6, u6, v, g)
+                for i in range(n):
+                    GRAD[idx, i] = g[i]
+
+
+@nb.njit(cache=True)
+def _contract_batch(J6, U6, V, OUT):  # pragma: no cover - compiled
+    for idx in range(J6.shape[0]):
+        _contract_one(J6[idx], U6[idx], V[idx], OUT[idx])
+
+
+@nb.njit(cache=True)
+def _djdq_batch(J6, OUT):  # pragma: no cover - compiled
+    """``OUT[., r, c, i] = dJ6[r, c] / dq_i`` from the closed form."""
+    M, _, n = J6.shape
+    for idx in range(M):
+        A = J6[idx]
+        for c in range(n):
+            Vx, Vy, Vz = A[0, c], A[1, c], A[2, c]
+            Wx, Wy, Wz = A[3, c], A[4, c], A[5, c]
+            for i in range(n):
+                zx, zy, zz = A[3, i], A[4, i], A[5, i]
+                if i <= c:
+                    OUT[idx, 0, c, i] = zy * Vz - zz * Vy
+                    OUT[idx, 1, c, i] = zz * Vx - zx * Vz
+                    OUT[idx, 2, c, i] = zx * Vy - zy * Vx
+                    OUT[idx, 3, c, i] = zy * Wz - zz * Wy
+                    OUT[idx, 4, c, i] = zz * Wx - zx * Wz
+                    OUT[idx, 5, c, i] = zx * Wy - zy * Wx
+                else:
+                    ix, iy, iz = A[0, i], A[1, i], A[2, i]
+                    OUT[idx, 0, c, i] = Wy * iz - Wz * iy
+                    OUT[idx, 1, c, i] = Wz * ix - Wx * iz
+                    OUT[idx, 2, c, i] = Wx * iy - Wy * ix
+                    OUT[idx, 3, c, i] = 0.0
+                    OUT[idx, 4, c, i] = 0.0
+                    OUT[idx, 5, c, i] = 0.0
+
+
+# ---------------------------------------------------------------------------- results
+@dataclass(frozen=True)
+class FaultToleranceGradient:
+    """``K`` and its (sub)gradient over a batch of configurations.
+
+    Attributes:
+        K: Fault tolerance ``K_k``, shape ``(N,)``.
+        gradient: ``dK/dq`` [1/rad], shape ``(N, n)``; at ties the minimum-norm element of the
+            convex hull of the active failure sets' gradients.
+        critical: The critical failure set (0-based joints), shape ``(N, k)``.
+        ties: Whether more than one failure set attains ``K`` within the tie tolerance, ``(N,)``.
+        sigma_after_failure: ``sigma_m`` after every failure set, shape ``(N, C)`` (order of
+            :func:`~fault_tolerant_design.measures.failure_sets`).
+        failures: ``k``.
+    """
+
+    K: NDArray[np.float64]
+    gradient: NDArray[np.float64]
+    critical: NDArray[np.intp]
+    ties: NDArray[np.bool_]
+    sigma_after_failure: NDArray[np.float64]
+    failures: int
+
+
+def _axis_to_z(axis: NDArray[np.float64]) -> NDArray[np.float64]:
+    """A rotation ``C`` with ``C @ e_z = axis`` (unit)."""
+    a = axis / np.linalg.norm(axis)
+    ref = np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = ref - a * (ref @ a)
+    x /= np.linalg.norm(x)
+    y = np.cross(a, x)
+    return np.column_stack([x, y, a])
+
+
+def _min_norm_hull(Gs: NDArray[np.float64], mask: NDArray[np.bool_]) -> NDArray[np.float64]:
+    """Minimum-norm point of ``conv{Gs[b, j] : mask[b, j]}`` for each batch row.
+
+    Solved exactly as a non-negative least-squares problem with the simplex constraint as a
+    heavily weighted extra row. Only rows with ties reach this (a measure-zero set of
+    configurations), so the per-row loop is not a hot path.
+
+    Args:
+        Gs: Shape ``(B, A, n)``.
+        mask: Shape ``(B, A)``, at least one True per row.
+
+    Returns:
+        Shape ``(B, n)``.
+    """
+    from scipy.optimize import nnls
+
+    out = np.empty((Gs.shape[0], Gs.shape[2]))
+    for b in range(Gs.shape[0]):
+        G = Gs[b, mask[b]]  # (a, n)
+        rho = 1e3 * max(1.0, float(np.abs(G).max()))
+        A = np.vstack([G.T, np.full((1, G.shape[0]), rho)])
+        rhs = np.zeros(A.shape[0])
+        rhs[-1] = rho
+        lam, _ = nnls(A, rhs, maxiter=50 * A.shape[1])
+        lam = lam / max(lam.sum(), 1e-300)
+        out[b] = lam @ G
+    return out
+
+
+class Kinematics:
+    """Batched kinematics and fault-tolerance measures of a robot for one task space.
+
+    Args:
+        robot: A :class:`~fault_tolerant_design.model.RobotModel` or anything
+            :func:`~fault_tolerant_design.model.load_robot` accepts.
+        task: ``"full"`` (6 rows), ``"position"`` (3 rows) or ``"planar"`` (rows x, y).
+
+    Raises:
+        InvalidArgumentError: If ``task`` is unknown.
+        UnknownNameError: If ``robot`` is a name that cannot be resolved.
+    """
+
+    def __init__(self, robot: RobotModel | str, task: Task = "full") -> None:
+        if task not in _TASK_ROWS:
+            raise InvalidArgumentError(
+                f"unknown task {task!r}; valid: {', '.join(_TASK_ROWS)}", task
+            )
+        self.robot: RobotModel = robot if isinstance(robot, RobotModel) else load_robot(robot)
+        self.task: Task = task
+        self.rows = np.array(_TASK_ROWS[task], dtype=np.int64)
+        self._describe()
+
+    def _describe(self) -> None:
+        """Joint placements (re-expressed so each axis is the local z), axes and tool offset."""
+        import pinocchio as pin
+
+        model = self.robot.model
+        data = model.createData()
+        q0 = pin.neutral(model)
+        n = model.nv
+        Xr = np.empty((n, 3, 3))
+        Xp = np.empty((n, 3))
+        C_prev = np.eye(3)
+        for j in range(1, model.njoints):
+            Jl = pin.computeJointJacobian(model, data, q0, j)
+            col = np.asarray(Jl[:, model.joints[j].idx_v])
+            axis = col[3:]
+            C = _axis_to_z(axis)
+            M = model.jointPlacements[j]
+            Xr[j - 1] = C_prev.T @ M.rotation @ C
+            Xp[j - 1] = C_prev.T @ M.translation
+            C_prev = C
+        frame = model.frames[self.robot.tool_frame_id]
+        self._Xr = np.ascontiguousarray(Xr)
+        self._Xp = np.ascontiguousarray(Xp)
+        self._Tr = np.ascontiguousarray(C_prev.T @ frame.placement.rotation)
+        self._Tp = np.ascontiguousarray(C_prev.T @ frame.placement.translation)
+
+    # ------------------------------------------------------------------ basics
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return self.robot.nv
+
+    @property
+    def m(self) -> int:
+        """Number of task rows."""
+        return int(self.rows.size)
+
+    def __repr__(self) -> str:
+        return f"Kinematics({self.robot.name!r}, task={self.task!r}, m={self.m}, n={self.n})"
+
+    def _q(self, Q: ArrayLike) -> tuple[NDArray[np.float64], bool]:
+        try:
+            A = np.asarray(Q, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise InvalidArgumentError(f"joint angles must be numeric; got {Q!r}", Q) from None
+        single = A.ndim == 1
+        if A.ndim not in (1, 2):
+            raise InvalidArgumentError(
+                f"joint angles must have shape (N, {self.n}) or ({self.n},); got {A.shape}",
+                A.shape,
+            )
+        A = A.reshape(-1, A.shape[-1])
+        if A.shape[1] != self.n:
+            if A.shape[1] == self.robot.nq:
+                A = self.robot.q_to_angles(A)
+            else:
+                raise InvalidArgumentError(
+                    f"joint angles must have last dimension {self.n}; got shape {A.shape}",
+                    A.shape,
+                )
+        if not np.all(np.isfinite(A)):
+            raise InvalidArgumentError("joint angles must be finite", None)
+        return np.ascontiguousarray(A), single
+
+    def _fk(self, A: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
+        N = A.shape[0]
+        pos = np.empty((N, 3))
+        rot = np.empty((N, 3, 3))
+        J6 = np.empty((N, 6, self.n))
+        _fk_jac_batch(A, self._Xr, self._Xp, self._Tr, self._Tp, pos, rot, J6)
+        return pos, rot, J6
+
+    # ------------------------------------------------------------------ kinematics
+    def forward(self, Q: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Tool position ``(N, 3)`` [m] and orientation ``(N, 3, 3)`` in the base frame.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        A, single = self._q(Q)
+        pos, rot, _ = self._fk(A)
+        return (pos[0], rot[0]) if single else (pos, rot)
+
+    def tool_position(self, Q: ArrayLike) -> NDArray[np.float64]:
+        """Tool-point position in the base frame, ``(N, 3)`` [m] (``(3,)`` for one config).
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        return self.forward(Q)[0]
+
+    def transform_tool_to_base(self, Q: ArrayLike) -> NDArray[np.float64]:
+        """Homogeneous tool-to-base transforms ``(N, 4, 4)``.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        A, single = self._q(Q)
+        pos, rot, _ = self._fk(A)
+        T = np.zeros((A.shape[0], 4, 4))
+        T[:, :3, :3] = rot
+        T[:, :3, 3] = pos
+        T[:, 3, 3] = 1.0
+        return T[0] if single else T
+
+    def jacobian_world_aligned(self, Q: ArrayLike) -> NDArray[np.float64]:
+        """All six rows of the Jacobian at the tool point, base-aligned: ``(N, 6, n)``.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        A, single = self._q(Q)
+        J6 = self._fk(A)[2]
+        return J6[0] if single else J6
+
+    def jacobian(self, Q: ArrayLike) -> NDArray[np.float64]:
+        """Task Jacobian at the tool point, base-aligned: ``(N, m, n)`` (rows = the task).
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        A, single = self._q(Q)
+        J = self._fk(A)[2][:, self.rows]
+        return J[0] if single else J
+
+    def jacobian_derivative(self, Q: ArrayLike) -> NDArray[np.float64]:
+        """``D[., r, c, i] = dJ[r, c] / dq_i`` of the task Jacobian: ``(N, m, n, n)`` [per rad].
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        A, single = self._q(Q)
+        J6 = self._fk(A)[2]
+        D = np.empty((A.shape[0], 6, self.n, self.n))
+        _djdq_batch(J6, D)
+        D = D[:, self.rows]
+        return D[0] if single else D
+
+    # ------------------------------------------------------------------ fault tolerance
+    def _k_arrays(
+        self, A: NDArray[np.float64], k: int, want_grad: bool
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+        """(SIG (N, C), GRAD of the argmin set (N, n), LOW mask (N,))."""
+        N, n, m = A.shape[0], self.n, self.m
+        failure_sets(n, k)  # validates k
+        C = math.comb(n, k)
+        if n - k < m:
+            return (np.zeros((N, C)), np.zeros((N, n)), np.zeros(N, bool))
+        if k == 1:
+            K = np.empty(N)
+            SIG = np.empty((N, n))
+            LOW = np.empty(N, dtype=np.bool_)
+            GRAD = np.empty((N, n)) if want_grad else np.empty((1, n))
+            _k1_batch(
+                A, self._Xr, self._Xp, self._Tr, self._Tp, self.rows, want_grad, K, SIG, LOW, GRAD
+            )
+            if np.any(LOW):
+                idx = np.flatnonzero(LOW)
+                J6 = self._fk(A[idx])[2]
+                SIG[idx] = sigma_after_failure(J6[:, self.rows], 1)
+                if want_grad:
+                    F = np.argmin(SIG[idx], axis=1)[:, None]
+                    GRAD[idx] = self._grad_svd(J6, F)
+            return SIG, GRAD, LOW
+        J6 = self._fk(A)[2]
+        SIG = sigma_after_failure(J6[:, self.rows], k)
+        GRAD = np.empty((N, n))
+        if want_grad:
+            sets = failure_sets(n, k)
+            GRAD = self._grad_svd(J6, sets[np.argmin(SIG, axis=1)])
+        return SIG, GRAD, np.zeros(N, bool)
+
+    def _grad_svd(self, J6: NDArray[np.float64], F: NDArray[np.intp]) -> NDArray[np.float64]:
+        """Gradient of ``sigma_m(^F J)`` by SVD for each row's failure set ``F`` ``(M, k)``."""
+        M, n, m = J6.shape[0], self.n, self.m
+        if M == 0:
+            return np.zeros((0, n))
+        keep_mask = np.ones((M, n), dtype=bool)
+        keep_mask[np.arange(M)[:, None], F] = False
+        keep = np.nonzero(keep_mask)[1].reshape(M, n - F.shape[1])
+        Jt = J6[:, self.rows]
+        JF = np.take_along_axis(Jt, keep[:, None, :], axis=2)  # (M, m, p)
+        U, s, Vt = np.linalg.svd(JF, full_matrices=False)
+        u = U[:, :, m - 1]
+        vF = Vt[:, m - 1, :]
+        U6 = np.zeros((M, 6))
+        U6[:, self.rows] = u
+        V = np.zeros((M, n))
+        np.put_along_axis(V, keep, vF, axis=1)
+        out = np.empty((M, n))
+        _contract_batch(np.ascontiguousarray(J6), U6, V, out)
+        out[s[:, m - 1] <= 0] = 0.0
+        return out
+
+    def sigma_after_failure(self, Q: ArrayLike, k: int = 1) -> NDArray[np.float64]:
+        """``sigma_m`` of every post-failure Jacobian: ``(N, C)``, sets as in ``failure_sets``.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` or ``k`` is invalid.
+        """
+        A, single = self._q(Q)
+        SIG = self._k_arrays(A, k, False)[0]
+        return SIG[0] if single else SIG
+
+    def fault_tolerance(self, Q: ArrayLike, k: int = 1) -> NDArray[np.float64]:
+        """``K_k`` for every configuration: ``(N,)`` (a float array of shape ``()`` for one).
+
+        Raises:
+            InvalidArgumentError: If ``Q`` or ``k`` is invalid.
+        """
+        A, single = self._q(Q)
+        K = self._k_arrays(A, k, False)[0].min(axis=1)
+        return K[0] if single else K
+
+    def fault_tolerance_details(
+        self, Q: ArrayLike, k: int = 1, *, tie_tolerance: float = 1e-9
+    ) -> FaultToleranceGradient:
+        """``K_k``, its (sub)gradient, the critical failure sets and tie flags.
+
+        Args:
+            Q: Joint angles ``(N, n)`` [rad].
+            k: Number of simultaneously locked joints.
+            tie_tolerance: Failure sets with ``sigma <= K + tie_tolerance * ||J||`` are active;
+                with more than one active set the gradient is the minimum-norm convex
+                combination of theirs.
+
+        Returns:
+            The batched result (always with the leading ``N`` axis).
+
+        Raises:
+            InvalidArgumentError: If ``Q``, ``k`` or ``tie_tolerance`` is invalid.
+        """
+        if not (isinstance(tie_tolerance, (int, float)) and 0 <= tie_tolerance < 1):
+            raise InvalidArgumentError(
+                f"tie_tolerance must be in [0, 1); got {tie_tolerance!r}", tie_tolerance
+            )
+        A, _ = self._q(Q)
+        N, n = A.shape
+        SIG, GRAD, _ = self._k_arrays(A, k, True)
+        sets = failure_sets(n, k)
+        K = SIG.min(axis=1)
+        crit = np.argmin(SIG, axis=1)
+        ties = np.zeros(N, dtype=bool)
+        if n - k >= self.m and SIG.shape[1] > 1:
+            J6 = None
+            # ||J|| bound without recomputing J: sigma after failure <= ||J||; use max sigma
+            scale = np.maximum(SIG.max(axis=1), 1e-300)
+            active = SIG <= (K + tie_tolerance * scale)[:, None]
+            ties = active.sum(axis=1) > 1
+            if np.any(ties):
+                idx = np.flatnonzero(ties)
+                J6 = self._fk(A[idx])[2]
+                act = active[idx]
+                Cn = SIG.shape[1]
+                Gs = np.zeros((idx.size, Cn, n))
+                for c in range(Cn):  # loop over failure sets (C <= 35 for 7 joints), not samples
+                    rows_c = np.flatnonzero(act[:, c])
+                    if rows_c.size:
+                        F = np.repeat(sets[c][None, :], rows_c.size, axis=0)
+                        Gs[rows_c, c] = self._grad_svd(J6[rows_c], F)
+                GRAD[idx] = _min_norm_hull(Gs, act)
+        return FaultToleranceGradient(
+            K=K,
+            gradient=GRAD,
+            critical=sets[crit],
+            ties=ties,
+            sigma_after_failure=SIG,
+            failures=int(k),
+        )
+
+    def fault_tolerance_and_gradient(
+        self, Q: ArrayLike, k: int = 1, *, tie_tolerance: float = 1e-9
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """``K_k`` ``(N,)`` and ``dK/dq`` ``(N, n)`` [1/rad] (eqs 116-120); ties as documented.
+
+        Raises:
+            InvalidArgumentError: If ``Q``, ``k`` or ``tie_tolerance`` is invalid.
+        """
+        single = np.ndim(Q) == 1
+        r = self.fault_tolerance_details(Q, k, tie_tolerance=tie_tolerance)
+        return (r.K[0], r.gradient[0]) if single else (r.K, r.gradient)
+
+    def isotropy(self, Q: ArrayLike) -> NDArray[np.float64]:
+        """Isotropy index ``I = sigma_m / sigma_1`` of the task Jacobian (eq 114): ``(N,)``.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` is invalid.
+        """
+        return self.isotropy_and_gradient(Q)[0]
+
+    def isotropy_and_gradient(
+        self, Q: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """``I = sigma_m / sigma_1`` ``(N,)`` and ``dI/dq`` ``(N, n)`` by eq 124.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` is invalid.
+        """
+        A, single = self._q(Q)
+        N, n, m = A.shape[0], self.n, self.m
+        J6 = np.ascontiguousarray(self._fk(A)[2])
+        U, s, Vt = np.linalg.svd(J6[:, self.rows], full_matrices=False)
+        s1, sm = s[:, 0], s[:, m - 1] if m <= n else np.zeros(N)
+        grads = []
+        for j in (0, m - 1):
+            U6 = np.zeros((N, 6))
+            U6[:, self.rows] = U[:, :, j]
+            out = np.empty((N, n))
+            _contract_batch(J6, U6, np.ascontiguousarray(Vt[:, j, :]), out)
+            grads.append(out)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            I = np.where(s1 > 0, sm / np.where(s1 > 0, s1, 1.0), 0.0)
+            gI = (s1[:, None] * grads[1] - sm[:, None] * grads[0]) / np.where(s1 > 0, s1, 1.0)[
+                :, None
+            ] ** 2
+        gI[s1 <= 0] = 0.0
+        return (I[0], gI[0]) if single else (I, gI)
+
+    def describe(self) -> dict[str, Any]:
+        """The arm description the kernels use (read from the Pinocchio model)."""
+        return {
+            "joint_rotations": self._Xr.copy(),
+            "joint_translations": self._Xp.copy(),
+            "tool_rotation": self._Tr.copy(),
+            "tool_translation": self._Tp.copy(),
+        }

@@ -1,0 +1,140 @@
+"""Batched engine vs Pinocchio (<= 1e-10), vs measures, and analytic derivatives vs FD."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.kernels import Kinematics
+from fault_tolerant_design.measures import fault_tolerance_index, sigma_after_failure
+from fault_tolerant_design.model import RobotModel, load_robot
+
+from tests.test_model import MODIFIED_ARM, TWO_LINK_URDF
+
+ERD_ARMS = ["panda", "xarm7", "kinova", "ur5", "talos_arm"]
+
+
+def _robot(name):
+    if name == "modified_arm_dh":
+        return RobotModel.from_dh(MODIFIED_ARM, name="modified_arm")
+    if name == "two_link":
+        return RobotModel.from_urdf(TWO_LINK_URDF, "tool")
+    return load_robot(name)
+
+
+@pytest.mark.parametrize("name", [*ERD_ARMS, "modified_arm_dh", "two_link"])
+def test_matches_pinocchio(name):
+    robot = _robot(name)
+    kin = Kinematics(robot, "full")
+    Q = robot.random_angles(40, seed=11)
+    J = kin.jacobian(Q)
+    T = kin.transform_tool_to_base(Q)
+    D = kin.jacobian_derivative(Q[:4])
+    for i, q in enumerate(Q):
+        assert np.abs(J[i] - robot.jacobian(q)).max() <= 1e-10
+        assert np.abs(T[i] - robot.transform_tool_to_base(q)).max() <= 1e-10
+    for i, q in enumerate(Q[:4]):
+        assert np.abs(D[i] - robot.jacobian_derivative(q)).max() <= 1e-10
+
+
+@pytest.mark.parametrize(("name", "task"), [("panda", "full"), ("kinova", "position"), ("xarm7", "position")])
+def test_K_agrees_with_measures(name, task):
+    robot = _robot(name)
+    kin = Kinematics(robot, task)
+    Q = robot.random_angles(300, seed=5)
+    J = kin.jacobian(Q)
+    for k in (1, 2):
+        if kin.n - k < kin.m:
+            continue
+        assert np.abs(kin.fault_tolerance(Q, k) - fault_tolerance_index(J, k)).max() <= 1e-10
+        assert np.abs(kin.sigma_after_failure(Q, k) - sigma_after_failure(J, k)).max() <= 1e-10
+
+
+def test_full_task_six_dof_has_zero_K():
+    kin = Kinematics("ur5", "full")
+    Q = kin.robot.random_angles(10, seed=1)
+    K, g = kin.fault_tolerance_and_gradient(Q)
+    assert np.all(K == 0) and np.all(g == 0)
+
+
+def _fd(f, Q, h=1e-6):
+    n = Q.shape[1]
+    E = np.eye(n)
+    return np.stack([(f(Q + h * E[i]) - f(Q - h * E[i])) / (2 * h) for i in range(n)], axis=1)
+
+
+@pytest.mark.parametrize(
+    ("name", "task", "k"),
+    [
+        ("modified_arm_dh", "full", 1),
+        ("panda", "full", 1),
+        ("xarm7", "full", 1),
+        ("panda", "position", 2),
+        ("kinova", "position", 1),
+    ],
+)
+def test_gradients_match_finite_differences(name, task, k):
+    robot = _robot(name)
+    kin = Kinematics(robot, task)
+    Q = robot.random_angles(30, seed=7)
+    res = kin.fault_tolerance_details(Q, k)
+
+    def K_svd(X):  # reference K through SVD of the Jacobian (no Gram-route noise in the FD)
+        return fault_tolerance_index(kin.jacobian(X), k, method="svd")
+
+    FD = _fd(K_svd, Q)
+    sig = np.sort(res.sigma_after_failure, axis=1)
+    clear = (sig[:, 1] - sig[:, 0] > 1e-4) & (sig[:, 0] > 1e-3)  # away from ties and K = 0
+    assert clear.sum() >= 10
+    rel = np.abs(FD - res.gradient).max(axis=1) / np.abs(FD).max(axis=1)
+    assert rel[clear].max() <= 1e-6
+
+    _I, gI = kin.isotropy_and_gradient(Q)
+    FDI = _fd(kin.isotropy, Q)
+    relI = np.abs(FDI - gI).max(axis=1) / np.abs(FDI).max(axis=1)
+    assert relI.max() <= 1e-6
+
+
+def test_ties_use_min_norm_subgradient():
+    # The modified arm at its design point: compare the two smallest failure values; force a
+    # tie by a huge tolerance and check the result is a convex combination of active gradients.
+    robot = _robot("modified_arm_dh")
+    kin = Kinematics(robot, "full")
+    q = robot.design_q[None, :]
+    res = kin.fault_tolerance_details(q, 1, tie_tolerance=0.5)
+    assert res.ties[0]
+    act = res.sigma_after_failure[0] <= res.K[0] + 0.5 * res.sigma_after_failure[0].max()
+    grads = []
+    for f in np.flatnonzero(act):
+        grads.append(kin._grad_svd(kin.jacobian_world_aligned(q), np.array([[f]]))[0])
+    G = np.array(grads)
+    # min-norm element: its inner product with every active gradient is >= its squared norm
+    x = res.gradient[0]
+    assert np.all(G @ x >= x @ x - 1e-6 * max(1.0, np.abs(G).max() ** 2))
+    assert np.linalg.norm(x) <= np.linalg.norm(G, axis=1).min() + 1e-9
+
+
+def test_single_configuration_and_bad_input():
+    kin = Kinematics("panda", "position")
+    q = np.zeros(7)
+    assert kin.tool_position(q).shape == (3,)
+    assert kin.jacobian(q).shape == (3, 7)
+    assert np.ndim(kin.fault_tolerance(q)) == 0
+    with pytest.raises(InvalidArgumentError):
+        kin.jacobian(np.zeros((2, 5)))
+    with pytest.raises(InvalidArgumentError):
+        Kinematics("panda", "bogus")  # type: ignore[arg-type]
+
+
+def test_kinova_accepts_pinocchio_q():
+    kin = Kinematics("kinova", "position")
+    a = kin.robot.random_angles(6, seed=2)
+    q = kin.robot.angles_to_q(a)
+    assert np.allclose(kin.tool_position(q), kin.tool_position(a), atol=1e-12)
+
+
+def test_planar_task_rows():
+    kin = Kinematics("panda", "planar")
+    Q = kin.robot.random_angles(3, seed=0)
+    assert np.allclose(kin.jacobian(Q), Kinematics("panda").jacobian(Q)[:, :2])
