@@ -117,7 +117,10 @@ class Configuration:
         pin = _pin()
         return np.array(
             pin.getFrameJacobian(
-                self.model, self.data, _frame_id(self.model, frame), _reference_frame(reference_frame)
+                self.model,
+                self.data,
+                _frame_id(self.model, frame),
+                _reference_frame(reference_frame),
             )
         )
 
@@ -365,9 +368,7 @@ class RobotModel:
             jid = model.addJoint(parent, pin.JointModelRZ(), placement, f"joint{i + 1}")
             model.appendBodyToJoint(jid, pin.Inertia.Zero(), pin.SE3.Identity())
             model.addJointFrame(jid)
-            model.addFrame(
-                pin.Frame(f"link{i + 1}", jid, pin.SE3.Identity(), pin.FrameType.BODY)
-            )
+            model.addFrame(pin.Frame(f"link{i + 1}", jid, pin.SE3.Identity(), pin.FrameType.BODY))
             placement = _dh_link(alpha[i], a[i], d[i])
             parent = jid
         model.addFrame(pin.Frame("tool", parent, placement, pin.FrameType.OP_FRAME))
@@ -401,7 +402,9 @@ class RobotModel:
             try:
                 meta = json.loads(side.read_text())
             except (OSError, ValueError) as exc:
-                raise InputFileError(f"cannot read sidecar {str(side)!r}: {exc}", str(side)) from None
+                raise InputFileError(
+                    f"cannot read sidecar {str(side)!r}: {exc}", str(side)
+                ) from None
         frame = tool_frame or meta.get("tool_frame") or None
         robot = cls.from_urdf(path, frame, name=name)
         dq = meta.get("design_q_rad")
@@ -582,7 +585,9 @@ class RobotModel:
         pin = _pin()
         a = _angles(angles, self.nv)
         if a.ndim != 1:
-            raise InvalidArgumentError(f"expected one configuration ({self.nv},); got {a.shape}", a.shape)
+            raise InvalidArgumentError(
+                f"expected one configuration ({self.nv},); got {a.shape}", a.shape
+            )
         q = self.angles_to_q(a)
         data = self.model.createData()
         pin.computeJointJacobians(self.model, data, q)
@@ -728,7 +733,9 @@ def _catalog_urdf(name: str) -> Path | None:
     return Path(catalog.catalog_path(name))
 
 
-def load_robot(spec: str | os.PathLike[str] | RobotModel, tool_frame: str | None = None) -> RobotModel:
+def load_robot(
+    spec: str | os.PathLike[str] | RobotModel, tool_frame: str | None = None
+) -> RobotModel:
     """A robot from a catalog name, a URDF path (or XML string) or an example-robot-data name.
 
     Args:
@@ -747,9 +754,7 @@ def load_robot(spec: str | os.PathLike[str] | RobotModel, tool_frame: str | None
     if isinstance(spec, RobotModel):
         if tool_frame is None:
             return spec
-        return RobotModel.from_pinocchio(
-            spec.model, tool_frame, name=spec.name, source=spec.source
-        )
+        return RobotModel.from_pinocchio(spec.model, tool_frame, name=spec.name, source=spec.source)
     text = str(spec)
     if text.lstrip().startswith("<"):
         return RobotModel.from_urdf(text, tool_frame)

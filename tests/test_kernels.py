@@ -9,7 +9,6 @@ from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.kernels import Kinematics
 from fault_tolerant_design.measures import fault_tolerance_index, sigma_after_failure
 from fault_tolerant_design.model import RobotModel, load_robot
-
 from tests.test_model import MODIFIED_ARM, TWO_LINK_URDF
 
 ERD_ARMS = ["panda", "xarm7", "kinova", "ur5", "talos_arm"]
@@ -38,7 +37,9 @@ def test_matches_pinocchio(name):
         assert np.abs(D[i] - robot.jacobian_derivative(q)).max() <= 1e-10
 
 
-@pytest.mark.parametrize(("name", "task"), [("panda", "full"), ("kinova", "position"), ("xarm7", "position")])
+@pytest.mark.parametrize(
+    ("name", "task"), [("panda", "full"), ("kinova", "position"), ("xarm7", "position")]
+)
 def test_K_agrees_with_measures(name, task):
     robot = _robot(name)
     kin = Kinematics(robot, task)

@@ -61,7 +61,12 @@ def test_dh_forward_kinematics_matches_dh_product():
         ca, sa = np.cos(MODIFIED_ARM.alpha[i]), np.sin(MODIFIED_ARM.alpha[i])
         Rz = np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
         L = np.array(
-            [[1, 0, 0, MODIFIED_ARM.a[i]], [0, ca, -sa, 0], [0, sa, ca, MODIFIED_ARM.d[i]], [0, 0, 0, 1]]
+            [
+                [1, 0, 0, MODIFIED_ARM.a[i]],
+                [0, ca, -sa, 0],
+                [0, sa, ca, MODIFIED_ARM.d[i]],
+                [0, 0, 0, 1],
+            ]
         )
         T = T @ Rz @ L
     assert np.allclose(robot.transform_tool_to_base(q), T, atol=1e-12)
