@@ -13,11 +13,16 @@ Every function here is batched: ``J`` of shape ``(..., m, n)`` gives results of 
 (or ``(..., C)`` for per-failure-set values, ``C = binom(n, k)``), computed without Python loops
 over the batch.
 
-Accuracy: singular values are computed by a Gram-matrix eigenvalue route, which is fast but
-has an absolute error of about ``eps * ||J||^2 / sigma`` -- near ``sigma = 0`` it loses relative
+Routes (``method=``): for one failure the default computes one eigendecomposition of ``J J^T``
+per Jacobian and gets every post-failure ``sigma_m`` from a rank-one downdate, solved as a
+secular equation (vectorised over the batch); for ``k > 1`` it takes the smallest eigenvalue of
+each reduced ``m x m`` Gram matrix ``R R^T``. Both are eigenvalue routes: fast, but with an
+absolute error of about ``eps * ||J||^2 / sigma``, so near ``sigma = 0`` they lose relative
 accuracy (``sqrt(eps) ||J||`` absolute). Every value below ``1e-3 ||J||`` is therefore recomputed
-by an SVD of the reduced matrix, so small values (e.g. ``K = 0`` of a structurally singular arm)
-come out at the ``eps ||J||`` level. ``method="svd"`` forces SVD everywhere.
+by an SVD of the reduced matrix, and small values (e.g. ``K = 0`` of a structurally singular
+arm) come out at the ``eps ||J||`` level. ``method="svd"`` forces SVD everywhere. A faster
+(compiled) backend drops in as another route of :func:`sigma_after_failure` with the same
+``(..., m, n) -> (..., C)`` contract.
 """
 
 from __future__ import annotations
@@ -45,9 +50,14 @@ __all__ = [
     "singular_values",
 ]
 
-Method = Literal["auto", "svd", "gram"]
+Method = Literal["auto", "secular", "gram", "svd"]
 
+_METHODS = ("auto", "secular", "gram", "svd")
 _RECHECK = 1e-3  # relative threshold below which the Gram route is redone by SVD
+_EPS = float(np.finfo(float).eps)
+_SECULAR_MAXIT = 40
+_SECULAR_FULL_STEPS = 3
+_CHUNK_ENTRIES = 1 << 22  # reduced-matrix entries per chunk (bounds memory to ~100 MB)
 
 
 @cache
@@ -99,11 +109,145 @@ def singular_values(J: ArrayLike) -> NDArray[np.float64]:
     return np.asarray(np.linalg.svd(A, compute_uv=False), dtype=np.float64)
 
 
+def _validate(J: ArrayLike, k: int, method: str) -> NDArray[np.float64]:
+    A = as_jacobian(J)
+    m, n = A.shape[-2:]
+    if n <= m:
+        raise InvalidJacobianError(
+            f"Jacobian must be redundant (more columns than rows, n > m); got shape {m}x{n}",
+            A.shape,
+        )
+    failure_sets(n, k)  # validates k
+    if method not in _METHODS:
+        raise InvalidArgumentError(
+            f"unknown method {method!r}; valid: {', '.join(repr(x) for x in _METHODS)}", method
+        )
+    if method == "secular" and k != 1:
+        raise InvalidArgumentError(
+            f"method 'secular' handles one failure only; got k = {k} (use 'auto', 'gram' or 'svd')",
+            method,
+        )
+    return A
+
+
+def _reduced(A: NDArray[np.float64], k: int) -> NDArray[np.float64]:
+    """The post-failure Jacobians ``(..., C, m, n - k)`` in :func:`failure_sets` order."""
+    keep = _kept_columns(A.shape[-1], k)
+    return np.moveaxis(A[..., :, keep], -2, -3)
+
+
 def _sigma_min_svd(R: NDArray[np.float64], m: int) -> NDArray[np.float64]:
     """m-th singular value of each ``(m, p)`` matrix in ``R`` (zero where ``p < m``)."""
     if R.shape[-1] < m:
         return np.zeros(R.shape[:-2])
     return np.asarray(np.linalg.svd(R, compute_uv=False)[..., m - 1], dtype=np.float64)
+
+
+def _sigma_min_gram(R: NDArray[np.float64]) -> NDArray[np.float64]:
+    """sqrt of the smallest eigenvalue of ``R R^T`` for each ``(m, p)`` matrix, ``p >= m``."""
+    M = R @ np.swapaxes(R, -1, -2)
+    lam = np.linalg.eigvalsh(M)[..., 0]
+    return np.sqrt(np.clip(lam, 0.0, None))
+
+
+def _sigma_min_secular(A: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Single-failure ``sigma_m`` of every column removal, ``(B, m, n) -> (B, n)``.
+
+    One eigendecomposition ``J J^T = U diag(lam) U^T`` per Jacobian; removing column ``j_f`` is
+    the rank-one downdate ``diag(lam) - z z^T`` with ``z = U^T j_f``, whose smallest eigenvalue is
+    ``lam_1 - t`` where ``t`` is the root of the secular equation
+
+        g(t) = 1 - sum_i z_i^2 / (d_i + t) = 0,   d_i = lam_i - lam_1 >= 0,
+
+    in ``(0, min(|z|^2, lam_1)]`` (``t = 0`` when ``g(0) >= 0``, i.e. ``z`` misses the smallest
+    eigenvector). ``g`` is increasing and concave there; each step solves the two-pole model
+    ``1 - e - z_1^2 / t - s / (d_2 + t)`` fitted to the other terms at the current ``t`` (the
+    "middle way" of LAPACK's dlaed4), which converges monotonically from the right endpoint in
+    a few steps. Entries that have not converged after ``_SECULAR_MAXIT`` steps are redone by
+    the Gram route.
+    """
+    B, m, n = A.shape
+    M = A @ np.swapaxes(A, -1, -2)
+    lam, U = np.linalg.eigh(M)  # ascending
+    Z = np.swapaxes(U, -1, -2) @ A  # (B, m, n): column f is U^T j_f
+    w = np.swapaxes(Z * Z, -1, -2)  # (B, n, m)
+    lam1 = np.clip(lam[:, :1], 0.0, None)  # (B, 1)
+    t = np.minimum(w.sum(-1), lam1)  # right end of the bracket, (B, n)
+    if m == 1:
+        return np.sqrt(np.clip(lam1 - w[..., 0], 0.0, None))
+    d = np.clip(lam - lam[:, :1], 0.0, None)  # (B, m)
+    w1 = np.ascontiguousarray(w[..., 0]).reshape(-1)
+    wr = np.ascontiguousarray(w[..., 1:]).reshape(-1, m - 1)
+    dr = np.repeat(d[:, 1:], n, axis=0)  # (B n, m - 1)
+    d2 = dr[:, 0].copy()
+    t = t.reshape(-1).copy()
+    active = np.flatnonzero(t > 0)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for it in range(_SECULAR_MAXIT):
+            if active.size == 0:
+                break
+            full = it < _SECULAR_FULL_STEPS  # first steps on whole arrays: no gather/scatter
+            sel = slice(None) if full else active
+            ta, a1, ar, dra, da = t[sel], w1[sel], wr[sel], dr[sel], d2[sel]
+            den = dra + ta[:, None]
+            q = ar / den
+            psi = q.sum(-1)
+            dpsi = (q / den).sum(-1)
+            dt = da + ta
+            s = dpsi * dt * dt
+            c = 1.0 - (psi - s / dt)
+            bq = c * da - a1 - s
+            disc = np.sqrt(bq * bq + 4.0 * c * a1 * da)
+            pos = bq > 0
+            tn = np.where(
+                pos, 2.0 * a1 * da / np.where(pos, bq + disc, 1.0), (disc - bq) / (2.0 * c)
+            )
+            ok = np.isfinite(tn) & (tn >= 0)
+            tn = np.where(ok, np.minimum(tn, ta), ta)
+            tn = np.where(ta > 0, tn, ta)  # t = 0 is final
+            done = ~ok | (ta - tn <= 4.0 * _EPS * ta)
+            tn = np.where(ok, tn, np.nan)
+            if full:
+                t[:] = tn
+                active = np.flatnonzero(~done)
+            else:
+                t[active] = tn
+                active = active[~done]
+    t = t.reshape(B, n)
+    sig = np.sqrt(np.clip(lam1 - t, 0.0, None))
+    redo = ~np.isfinite(sig)
+    if active.size:
+        redo.reshape(-1)[active] = True
+    if np.any(redo):
+        b, f = np.nonzero(redo)
+        keep = _kept_columns(n, 1)[f]  # (r, n - 1)
+        R = np.take_along_axis(A[b], keep[:, None, :], axis=-1)
+        sig[b, f] = _sigma_min_gram(R)
+    return sig
+
+
+def _sigma_after_failure_chunk(A: NDArray[np.float64], k: int, method: str) -> NDArray[np.float64]:
+    """``(B, m, n) -> (B, C)`` for one chunk."""
+    m, n = A.shape[-2:]
+    if method == "svd":
+        return _sigma_min_svd(_reduced(A, k), m)
+    if k == 1 and method in ("auto", "secular"):
+        sig = _sigma_min_secular(A)
+    elif n - k < m:
+        return np.zeros((A.shape[0], _kept_columns(n, k).shape[0]))
+    else:
+        sig = _sigma_min_gram(_reduced(A, k))
+    if method != "auto":
+        return sig
+    # Gram / secular routes lose relative accuracy near zero: redo small values by SVD.
+    scale = np.sqrt(np.max(np.sum(A * A, axis=-2), axis=-1, keepdims=True) * n)  # >= ||J||
+    low = sig < _RECHECK * scale
+    if np.any(low):
+        b, c = np.nonzero(low)
+        keep = _kept_columns(n, k)[c]  # (r, n - k)
+        R = np.take_along_axis(A[b], keep[:, None, :], axis=-1)
+        sig[b, c] = _sigma_min_svd(R, m)
+    return sig
 
 
 def sigma_after_failure(
@@ -112,44 +256,32 @@ def sigma_after_failure(
     """``sigma_m`` of every post-failure Jacobian, one per failure set of :func:`failure_sets`.
 
     Args:
-        J: Jacobian(s), shape ``(..., m, n)``.
-        k: Number of simultaneously locked joints, ``0 <= k < n``.
-        method: ``"auto"`` (Gram eigenvalues, small values redone by SVD), ``"svd"`` or ``"gram"``.
+        J: Jacobian(s), shape ``(..., m, n)`` with ``n > m``.
+        k: Number of simultaneously locked joints, ``0 <= k < n``. If ``n - k < m`` every
+            value is zero.
+        method: ``"auto"`` (fastest route -- the secular route for ``k = 1``, Gram eigenvalues
+            otherwise -- with every value below ``1e-3 ||J||`` redone by SVD), ``"secular"``
+            (``k = 1`` only, no recheck), ``"gram"`` (no recheck) or ``"svd"`` (SVD of every
+            reduced matrix; the reference route).
 
     Returns:
         Shape ``(..., binom(n, k))``.
 
     Raises:
-        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array.
-        InvalidArgumentError: If ``k`` is out of range or ``method`` unknown.
+        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array or ``n <= m``.
+        InvalidArgumentError: If ``k`` is out of range, ``method`` unknown, or ``"secular"``
+            is asked for ``k != 1``.
     """
-    A = as_jacobian(J)
+    A = _validate(J, k, method)
     m, n = A.shape[-2:]
-    failure_sets(n, k)  # validates k
-    if method not in ("auto", "svd", "gram"):
-        raise InvalidArgumentError(
-            f"unknown method {method!r}; valid: 'auto', 'svd', 'gram'", method
-        )
-    keep = _kept_columns(n, k)
-    p = n - k
-    if p < m:
-        return np.zeros((*A.shape[:-2], keep.shape[0]))
-    R = A[..., :, keep]  # (..., m, C, p)
-    R = np.moveaxis(R, -2, -3)  # (..., C, m, p)
-    if method == "svd":
-        return _sigma_min_svd(R, m)
-    # Gram route on the smaller side: m x m (R R^T) when m <= p.
-    M = R @ np.swapaxes(R, -1, -2)
-    lam = np.linalg.eigvalsh(M)[..., 0]
-    sig = np.sqrt(np.clip(lam, 0.0, None))
-    if method == "gram":
-        return sig
-    scale = np.sqrt(np.max(np.sum(A * A, axis=-2), axis=-1, keepdims=True) * n)  # >= ||J||
-    low = sig < _RECHECK * scale
-    if np.any(low):
-        sig = sig.copy()
-        sig[low] = _sigma_min_svd(R[low], m)
-    return sig
+    C = _kept_columns(n, k).shape[0]
+    batch = A.shape[:-2]
+    flat = A.reshape(-1, m, n)
+    out = np.empty((flat.shape[0], C))
+    step = max(1, _CHUNK_ENTRIES // max(1, C * m * (n - k)))
+    for lo in range(0, flat.shape[0], step):
+        out[lo : lo + step] = _sigma_after_failure_chunk(flat[lo : lo + step], k, method)
+    return out.reshape(*batch, C)
 
 
 def fault_tolerance_index(
@@ -158,15 +290,15 @@ def fault_tolerance_index(
     """The fault-tolerance measure ``K_k`` (eq 5): worst ``sigma_m`` over all ``k``-failure sets.
 
     Args:
-        J: Jacobian(s), shape ``(..., m, n)``.
-        k: Number of simultaneously locked joints.
+        J: Jacobian(s), shape ``(..., m, n)`` with ``n > m``.
+        k: Number of simultaneously locked joints, ``0 <= k < n``.
         method: See :func:`sigma_after_failure`.
 
     Returns:
         Shape ``(...)``.
 
     Raises:
-        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array.
+        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array or ``n <= m``.
         InvalidArgumentError: If ``k`` is out of range or ``method`` unknown.
     """
     return np.min(sigma_after_failure(J, k, method=method), axis=-1)
@@ -209,7 +341,10 @@ class FaultToleranceReport:
         isotropic: All singular values equal within ``tolerance`` (relative to ``sigma_1``).
         equal_column_norms: All column norms equal within ``tolerance``.
         equal_null_row_norms: All rows of an orthonormal null-space basis have equal norms.
-        optimal: Isotropic, equal column norms and equal null-space row norms.
+        optimal: Isotropic, equal column norms and equal null-space row norms -- the criteria of
+            Section 2.2, which make ``K`` attain the bound of eq (6) for one failure. For
+            ``failures > 1`` they are necessary, not sufficient (Section 5.2 adds a spreading
+            condition on the null-space rows that is not checked).
         reasons: One sentence for each condition that fails (empty when optimal).
         tolerance: The relative tolerance used for every comparison.
     """
@@ -276,11 +411,17 @@ def measure(J: ArrayLike, failures: int = 1, *, tolerance: float = 1e-6) -> Faul
         raise InvalidJacobianError(
             f"Jacobian must be redundant (more columns than rows); got shape {m}x{n}", A.shape
         )
-    if not isinstance(failures, (int, np.integer)) or not 1 <= failures < n:
+    if (
+        isinstance(failures, bool)
+        or not isinstance(failures, (int, np.integer))
+        or not 1 <= failures < n
+    ):
         raise InvalidArgumentError(
             f"failures must be an integer in 1..{n - 1} for {n} joints; got {failures!r}", failures
         )
-    if not (isinstance(tolerance, (int, float)) and 0 < tolerance < 1):
+    if isinstance(tolerance, bool) or not (
+        isinstance(tolerance, (int, float, np.floating)) and 0 < tolerance < 1
+    ):
         raise InvalidArgumentError(f"tolerance must be in (0, 1); got {tolerance!r}", tolerance)
     k = int(failures)
     _U, s, Vt = np.linalg.svd(A)
@@ -294,7 +435,7 @@ def measure(J: ArrayLike, failures: int = 1, *, tolerance: float = 1e-6) -> Faul
         tuple(int(j) + 1 for j in sets[i]) for i in np.flatnonzero(saf <= K + tolerance * scale)
     )
     rank_def = bool(sig[-1] <= tolerance * scale)
-    isotropic = bool(sig[0] - sig[-1] <= tolerance * scale)
+    isotropic = bool(not rank_def and sig[0] - sig[-1] <= tolerance * scale)
     norms = np.linalg.norm(A, axis=0)
     eq_cols = bool(norms.max() - norms.min() <= tolerance * max(norms.max(), 1e-300))
     N = Vt[m:].T  # (n, n - m) orthonormal null-space basis (when rank m)
@@ -303,9 +444,10 @@ def measure(J: ArrayLike, failures: int = 1, *, tolerance: float = 1e-6) -> Faul
     reasons: list[str] = []
     if rank_def:
         reasons.append(
-            f"J is rank deficient (sigma_{m} = {sig[-1]:.3g} <= {tolerance:g} * sigma_1), so K = 0"
+            f"J is rank deficient (sigma_{m} = {sig[-1]:.3g} <= {tolerance:g} * sigma_1), so K = 0 "
+            "and J is not isotropic"
         )
-    if not isotropic:
+    if not isotropic and not rank_def:
         reasons.append(
             f"not isotropic: singular values range from {sig[-1]:.6g} to {sig[0]:.6g} "
             f"(relative spread {(sig[0] - sig[-1]) / scale:.3g} > tolerance {tolerance:g})"

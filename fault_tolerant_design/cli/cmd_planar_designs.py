@@ -1,0 +1,60 @@
+"""``ftd planar-designs JAC [--json]``: the distinct planar arms of a planar Jacobian."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..jacobians import JACOBIAN_NAMES, load_jacobian
+from ..planar import planar_designs
+from .common import emit_json
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "planar-designs",
+        help="the physically distinct planar arms of a 2 x n Jacobian (Tables 2 and 3)",
+        description="Apply all n! 2^n signed column permutations to a planar Jacobian and list "
+        "the physically distinct arms (equal link lengths = same arm; base rotations and mirror "
+        "images are the same arm): link lengths, design joint angles, reach and the signed "
+        "permutations yielding each. eq32 is numbered as Table 2, eq41 as Table 3.",
+    )
+    p.add_argument(
+        "jac",
+        metavar="JAC",
+        help=f"built-in name ({', '.join(JACOBIAN_NAMES)}) or a .npy/.csv/.json file (2 x n)",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def _perm(p: tuple[int, ...]) -> str:
+    return ",".join(str(i) for i in p)
+
+
+def run(args: argparse.Namespace) -> int:
+    J = load_jacobian(args.jac)
+    designs = planar_designs(J)
+    if args.json:
+        emit_json({"jacobian": args.jac, "designs": [d.to_dict() for d in designs]})
+        return 0
+    n = J.shape[1]
+    total = sum(len(d.permutations) for d in designs)
+    lines = [
+        f"Jacobian {args.jac}: 2 x {n}, {total} signed permutations -> {len(designs)} distinct "
+        "planar arm(s)",
+        f"  {'#':>3}  {'from':<16} {'link lengths a_i [m]':<{8 * n}} "
+        f"{'design angles theta_i [deg]':<{9 * n}} {'reach [m]':>9}  perms  configs",
+    ]
+    for d in designs:
+        a = " ".join(f"{x:7.4f}" for x in d.link_lengths)
+        t = " ".join(f"{x:8.2f}" for x in d.theta_deg)
+        lines.append(
+            f"  {d.number:>3}  {d.label:<16} {a:<{8 * n}} {t:<{9 * n}} {d.reach:9.4f}  "
+            f"{len(d.permutations):>5}  {len(d.configurations):>7}"
+        )
+    lines.append(
+        "  (perms = signed column permutations giving the arm; configs = its distinct design "
+        "configurations up to base rotation and mirror image; see --json for the lists)"
+    )
+    print("\n".join(lines))
+    return 0
