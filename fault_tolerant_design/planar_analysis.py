@@ -20,6 +20,7 @@ algorithmic singularities (distances where staying at max ``K`` forces a jump).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -282,12 +283,12 @@ class PlanarAnalysis:
         ft_workspace_pct_by_distance: Fault-tolerant share of the distance range [%].
         ft_smaller_piece_pct: When the region is split, the area share of the piece containing
             the design point [%]; ``None`` if not split.
-        path: Followed max-K configurations per distance ``(D, n)`` [rad] (joint motion path).
-        K_followed: ``K`` along ``path`` ``(D,)``.
+        path: The least-motion sequence of max-K configurations inside the fault-tolerant
+            region ``(D, n)`` [rad] (NaN outside it).
         K_local: ``K`` when the locally optimal configuration is followed without jumps ``(D,)``.
-        joint_motion_deg_per_m: Sum over joints of ``|dq|`` [deg] along ``path`` inside the
-            fault-tolerant region, per metre of distance; ``None`` if the region is empty.
-        joint_motion_l2_deg_per_m: The same with the Euclidean norm of ``dq``.
+        joint_motion_deg_per_m: Euclidean norm of ``dq`` [deg] summed along ``path`` inside
+            the fault-tolerant region, per metre of distance; ``None`` if the region is empty.
+        joint_motion_l1_deg_per_m: The same with the sum over joints of ``|dq|``.
         algorithmic_singularities: Distances [m] where staying at max ``K`` forces a jump.
         ft_workspace_pct_before_singularity: Area share of the design piece cut at the nearest
             algorithmic singularities on either side [%] (``None`` without singularities there).
@@ -305,10 +306,9 @@ class PlanarAnalysis:
     ft_workspace_pct_by_distance: float
     ft_smaller_piece_pct: float | None
     path: FloatArray
-    K_followed: FloatArray
     K_local: FloatArray
     joint_motion_deg_per_m: float | None
-    joint_motion_l2_deg_per_m: float | None
+    joint_motion_l1_deg_per_m: float | None
     algorithmic_singularities: tuple[float, ...]
     ft_workspace_pct_before_singularity: float | None
     joint_motion_before_singularity: float | None
@@ -322,7 +322,6 @@ class PlanarAnalysis:
             "failure_sets": c.failure_sets.tolist(),
             "used_failure_sets": (c.failure_sets[c.used_sets]).tolist(),
             "sigma_after_failure": c.sigma_after_failure.T.tolist(),
-            "K_followed": self.K_followed.tolist(),
             "K_local": self.K_local.tolist(),
             "reach": self.reach,
             "inner_radius": self.inner_radius,
@@ -334,7 +333,7 @@ class PlanarAnalysis:
             "ft_workspace_pct_by_distance": self.ft_workspace_pct_by_distance,
             "ft_smaller_piece_pct": self.ft_smaller_piece_pct,
             "joint_motion_deg_per_m": self.joint_motion_deg_per_m,
-            "joint_motion_l2_deg_per_m": self.joint_motion_l2_deg_per_m,
+            "joint_motion_l1_deg_per_m": self.joint_motion_l1_deg_per_m,
             "algorithmic_singularities": list(self.algorithmic_singularities),
             "ft_workspace_pct_before_singularity": self.ft_workspace_pct_before_singularity,
             "joint_motion_before_singularity": self.joint_motion_before_singularity,
@@ -421,6 +420,74 @@ def _follow(
     return path, K, jumps
 
 
+def _dedup(Q: FloatArray, radius: float) -> NDArray[np.intp]:
+    """Indices of a subset of ``Q`` with pairwise wrapped distances above ``radius``."""
+    keep: list[int] = []
+    for i in range(len(Q)):
+        if all(np.linalg.norm(wrap_angle(Q[i] - Q[j])) > radius for j in keep):
+            keep.append(i)
+    return np.array(keep, dtype=np.intp)
+
+
+def _least_motion_path(
+    task: TaskKinematics,
+    curve: MaxKCurve,
+    ia: int,
+    ib: int,
+    *,
+    failures: int,
+    only: Sequence[Sequence[int]] | None,
+    tol: float,
+    max_nodes: int = 24,
+) -> tuple[FloatArray, list[float]]:
+    """Least joint motion sequence of maximisers over grid indices ``ia..ib`` (inclusive).
+
+    Nodes at each distance are the maximisers found by :func:`max_k_curve` plus the
+    continuations (local maximisation from the previous distance's nodes, all in lockstep);
+    dynamic programming picks the chain with the least total Euclidean joint motion.
+
+    Returns:
+        ``(path (ib - ia + 1, n), edge motions [rad])``.
+    """
+    d = curve.distance
+
+    def maximisers(i: int) -> FloatArray:
+        ok = curve.candidate_K[i] >= curve.K_max[i] - tol
+        Q = curve.candidates[i][ok]
+        Q = Q[np.argsort(-curve.candidate_K[i][ok])]
+        return Q[_dedup(Q, 1e-3)][:max_nodes]
+
+    nodes = [maximisers(ia)]
+    for i in range(ia, ib):
+        prev = nodes[-1]
+        T = np.tile([d[i + 1], 0.0], (len(prev), 1))
+        res = maximize_on_manifold(
+            task, prev, T, failures=failures, only=only, initial_radius=0.02, max_iterations=60
+        )
+        good = (res.K >= curve.K_max[i + 1] - tol) & (res.position_error < 1e-9)
+        Q = np.concatenate([res.configurations[good], maximisers(i + 1)])
+        if len(Q) == 0:
+            Q = curve.configurations[i + 1][None]
+        nodes.append(Q[_dedup(Q, 1e-3)][:max_nodes])
+    cost = np.zeros(len(nodes[0]))
+    back: list[NDArray[np.intp]] = []
+    for a, b in itertools.pairwise(nodes):
+        dist = np.linalg.norm(wrap_angle(b[None, :, :] - a[:, None, :]), axis=-1)  # (A, B)
+        tot = cost[:, None] + dist
+        arg = np.argmin(tot, axis=0)
+        back.append(arg)
+        cost = tot[arg, np.arange(len(b))]
+    j = int(np.argmin(cost))
+    idx = [j]
+    for arg in reversed(back):
+        j = int(arg[j])
+        idx.append(j)
+    idx.reverse()
+    path = np.array([nodes[t][idx[t]] for t in range(len(nodes))])
+    steps = np.linalg.norm(wrap_angle(np.diff(path, axis=0)), axis=1).tolist()
+    return path, steps
+
+
 def analyze_planar(
     task: TaskKinematics,
     design_q: ArrayLike,
@@ -431,6 +498,8 @@ def analyze_planar(
     rtol: float = 1e-6,
     starts: int = 12,
     cloud_size: int = 20000,
+    jump_deg_per_m: float = 2000.0,
+    jump_factor: float = 20.0,
     seed: int | None = None,
     progress: Callable[[int], None] | None = None,
 ) -> PlanarAnalysis:
@@ -454,6 +523,9 @@ def analyze_planar(
         rtol: Relative tolerance of the fault-tolerance comparison.
         starts: Cloud starts per distance.
         cloud_size: Size of the random cloud.
+        jump_deg_per_m: A path step faster than this [deg/m] ...
+        jump_factor: ... and faster than this multiple of the median rate is a jump
+            (an algorithmic singularity).
         seed: Seed of the random cloud.
         progress: Progress callback (passes of the curve, then one for the path).
 
@@ -506,38 +578,46 @@ def analyze_planar(
         ok = curve.candidate_K[i0] >= curve.K_max[i0] - tol
         cq = curve.candidates[i0][ok]
         q_start = cq[int(np.argmin(np.abs(wrap_angle(cq - q_start)).sum(axis=1)))]
-    path, K_f, jumps = _follow(
-        task, curve, i0, q_start, failures=k, only=only, jump=True, jump_tol=max(tol, 1e-9)
-    )
     _, K_loc, _ = _follow(
         task, curve, i0, q_start, failures=k, only=only, jump=False, jump_tol=max(tol, 1e-9)
     )
-    if progress is not None:
-        progress(1)
     f = curve.K_max - (K_design - tol)
     d = curve.distance
-    ivs = _intervals(d, f)
-    ivs = [iv for iv in ivs if iv[1] > iv[0]]
+    ivs = [iv for iv in _intervals(d, f) if iv[1] > iv[0]]
     pct = _area_pct(ivs, r0, r1)
     pct_d = float(100 * sum(b - a for a, b in ivs) / (r1 - r0))
     piece = next((iv for iv in ivs if iv[0] - 1e-12 <= d0 <= iv[1] + 1e-12), None)
     smaller = _area_pct([piece], r0, r1) if (len(ivs) > 1 and piece is not None) else None
     inside = f >= 0
-    pairs = inside[:-1] & inside[1:]
+    path = np.full_like(curve.configurations, np.nan)
+    pairs = np.zeros(len(d) - 1, dtype=bool)
+    jump_pairs: list[int] = []
+    runs = np.flatnonzero(np.diff(np.concatenate([[0], inside.astype(np.int8), [0]])))
+    for ia, ib in zip(runs[::2], runs[1::2] - 1, strict=True):
+        if ib <= ia:
+            continue
+        pth, steps = _least_motion_path(task, curve, ia, ib, failures=k, only=only, tol=tol)
+        path[ia : ib + 1] = pth
+        pairs[ia:ib] = True
+        rate = np.array(steps) / np.diff(d[ia : ib + 1])
+        limit = max(np.radians(jump_deg_per_m), jump_factor * float(np.median(rate)))
+        jump_pairs.extend(int(ia + t) for t in np.flatnonzero(rate > limit))
+    if progress is not None:
+        progress(1)
     mot = _motion(path, d, pairs)
-    sing = tuple(float(d[i]) for i in sorted(jumps) if inside[i])
+    sing = tuple(float(0.5 * (d[i] + d[i + 1])) for i in jump_pairs)
     pct_b = mot_b = None
     if piece is not None and sing:
-        below = [s for s in sing if s < d0]
-        above = [s for s in sing if s > d0]
+        below = [x for x in sing if x < d0]
+        above = [x for x in sing if x > d0]
         lo = max(below) if below else piece[0]
         hi = min(above) if above else piece[1]
         lo, hi = max(lo, piece[0]), min(hi, piece[1])
         if below or above:
             pct_b = _area_pct([(lo, hi)], r0, r1)
-            cut = pairs & (d[:-1] >= lo) & (d[1:] < hi)
+            cut = pairs & (d[:-1] >= lo) & (d[1:] <= hi)
             mb = _motion(path, d, cut)
-            mot_b = None if mb is None else mb[0]
+            mot_b = None if mb is None else mb[1]
     return PlanarAnalysis(
         curve=curve,
         reach=r1,
@@ -550,10 +630,9 @@ def analyze_planar(
         ft_workspace_pct_by_distance=pct_d,
         ft_smaller_piece_pct=smaller,
         path=path,
-        K_followed=K_f,
         K_local=K_loc,
-        joint_motion_deg_per_m=None if mot is None else mot[0],
-        joint_motion_l2_deg_per_m=None if mot is None else mot[1],
+        joint_motion_deg_per_m=None if mot is None else mot[1],
+        joint_motion_l1_deg_per_m=None if mot is None else mot[0],
         algorithmic_singularities=sing,
         ft_workspace_pct_before_singularity=pct_b,
         joint_motion_before_singularity=mot_b,
