@@ -1,0 +1,254 @@
+"""The beta-parameterised positioning family of Chapter 6 (eqs 45-96, Tables 5-10)."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fault_tolerant_design import positioning as P
+from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.measures import fault_tolerance_index
+
+s = math.sqrt
+angles = st.floats(0.0, 2 * math.pi, allow_nan=False)
+beta4 = st.tuples(angles, angles, angles, angles)
+
+
+def _printed_omegas(b):
+    """Eqs 52, 66, 73, 74 exactly as printed."""
+    b1, b2, b3, b4 = b
+    c, sn = math.cos, math.sin
+    w1 = [0.0, c(b1), sn(b1)]
+    w2 = [2 * s(2) / 3 * c(b2), c(b2) / 3, sn(b2)]
+    w3 = [
+        2 * s(2) / 3 * sn(b3),
+        -(s(3) / 2 * c(b3) + sn(b3) / 6),
+        -0.5 * c(b3) + s(3) / 6 * sn(b3),
+    ]
+    w4 = [
+        2 * s(2) / 3 * sn(b4),
+        -(s(3) / 2 * c(b4) + sn(b4) / 6),
+        -(-0.5 * c(b4) + s(3) / 6 * sn(b4)),
+    ]
+    return np.array([w1, w2, w3, w4]).T
+
+
+@settings(max_examples=60, deadline=None)
+@given(beta4)
+def test_omega_matches_printed_equations_and_is_revolute(b):
+    W = P.j_omega(np.array(b))
+    np.testing.assert_allclose(W, _printed_omegas(b), atol=1e-14)
+    J = P.family_jacobian(np.array(b))
+    np.testing.assert_allclose(np.linalg.norm(J[3:], axis=0), 1.0, atol=1e-14)  # unit axes
+    np.testing.assert_allclose(np.sum(J[:3] * J[3:], axis=0), 0.0, atol=1e-14)  # omega _|_ v
+    # beta_from_omega inverts the parameterisation
+    for i in range(4):
+        bi = P.beta_from_omega(W[:, i], i + 1)
+        assert abs(((bi - b[i] + math.pi) % (2 * math.pi)) - math.pi) < 1e-12
+
+
+def test_jv_is_optimally_fault_tolerant():
+    Jv = P.j_v()
+    np.testing.assert_allclose(Jv @ Jv.T, np.eye(3), atol=1e-15)  # isotropic, sigma = 1
+    # eq 47: null space (1,1,1,1)/2; eq 48: K = 1/2 for every single failure
+    np.testing.assert_allclose(Jv @ np.full(4, 0.5), 0.0, atol=1e-15)
+    assert fault_tolerance_index(Jv) == pytest.approx(P.K_MAX, abs=1e-14)
+
+
+def test_eq90_table8_j_omega_exact():
+    """Eq 90: J_omega at beta = (30, 330, 0, 300) deg (exact entries)."""
+    W = P.j_omega(np.deg2rad(P.TABLE8_BETA_DEG))
+    eq90 = np.array(
+        [
+            [0, s(2 / 3), 0, -s(2 / 3)],
+            [s(3 / 4), s(1 / 12), -s(3 / 4), -s(1 / 12)],
+            [0.5, -0.5, -0.5, 0.5],
+        ]
+    )
+    np.testing.assert_allclose(W, eq90, atol=1e-15)
+
+
+@settings(max_examples=60, deadline=None)
+@given(angles)
+def test_perpendicular_relations_solve_dot_zero_and_match_printed(x):
+    for i in (1, 2, 3):
+        nxt = P.perpendicular_beta(i, x)
+        prev = P.perpendicular_beta_previous(i, x)
+        for k in (0, 1):
+            b = np.zeros(4)
+            b[i - 1], b[i] = x, nxt[k]
+            assert abs(P.twist_cosines(b)[i - 1]) < 1e-12
+            b = np.zeros(4)
+            b[i - 1], b[i] = prev[k], x
+            assert abs(P.twist_cosines(b)[i - 1]) < 1e-12
+    # The printed closed forms (eqs 84-88) give the same angles modulo pi.
+    pairs = [
+        (84, P.perpendicular_beta(1, x)),
+        (85, P.perpendicular_beta(2, x)),
+        (86, P.perpendicular_beta(3, x)),
+        (87, P.perpendicular_beta_previous(1, x)),
+        (88, P.perpendicular_beta_previous(2, x)),
+    ]
+    if min(abs(math.sin(x)), abs(math.cos(x))) < 1e-6:
+        return  # tan singular
+    for eq, exact in pairs:
+        printed = P.perpendicular_beta_printed(eq, x)  # type: ignore[arg-type]
+        d = (float(printed) - exact[0]) % math.pi
+        assert min(d, math.pi - d) < 1e-9, eq
+
+
+def test_table5_parallel_pairs():
+    """Table 5 (degrees); for i = 1 the reference lists one of the two mirror-image pairs."""
+    assert P.parallel_beta_pairs(1, 0) == [(90.0, 90.0), (270.0, 270.0)]
+    assert P.parallel_beta_pairs(1, 180) == [(90.0, 270.0), (270.0, 90.0)]
+    assert P.parallel_beta_pairs(2, 0) == [(30.0, 120.0), (210.0, 300.0)]
+    assert P.parallel_beta_pairs(2, 180) == [(30.0, 300.0), (210.0, 120.0)]
+    assert P.parallel_beta_pairs(3, 0) == [(60.0, 60.0), (240.0, 240.0)]
+    assert P.parallel_beta_pairs(3, 180) == [(60.0, 240.0), (240.0, 60.0)]
+    for i, alpha in itertools.product((1, 2, 3), (0, 180)):
+        for pair in P.parallel_beta_pairs(i, alpha):
+            b = np.zeros(4)
+            b[i - 1 : i + 1] = np.deg2rad(pair)
+            assert P.twist_cosines(b)[i - 1] == pytest.approx(1 if alpha == 0 else -1, abs=1e-12)
+
+
+def test_table6_group_sizes_and_eq89():
+    groups = P.robot_groups()
+    assert [g.size for g in groups] == [0, 0, 0, 8, 8, 8, 8, None]  # None = infinitely many
+    expect = {"||": (1.0,), "⊥": (0.0,)}
+    for g in groups:
+        for arm in g.arms:
+            for rel, c in zip(g.axes[:3], arm.twist_cos, strict=True):
+                assert abs(abs(c) - expect[rel][0]) < 1e-12
+    # eq 89: the four alpha_2 = 0 arms of group 6
+    g6 = {a.beta_deg for a in groups[5].arms}
+    for b in [(150, 30, 120, 0), (150, 30, 120, 180), (150, 210, 300, 0), (150, 210, 300, 180)]:
+        assert tuple(float(x) for x in b) in g6
+    # Table 7's rows are members of their groups
+    for gnum, b in P.TABLE7_BETA_DEG.items():
+        assert b in {a.beta_deg for a in groups[gnum - 1].arms}
+
+
+def test_groups_mirror_identified_and_distinct():
+    for g in P.robot_groups()[3:7]:
+        betas = [np.deg2rad(a.beta_deg) for a in g.arms]
+        for i, j in itertools.combinations(range(len(betas)), 2):
+            for other in (betas[j], P.mirror_beta(betas[j])):
+                assert not np.allclose(np.cos(betas[i] - other), 1.0)
+
+
+def test_group8_branches_contain_table8_arm():
+    arms = P.group8_arms(math.radians(30.0))
+    assert len(arms) == 8
+    assert P.TABLE8_BETA_DEG in {a.beta_deg for a in arms}
+    for a in arms:
+        np.testing.assert_allclose(a.twist_cos, 0.0, atol=1e-12)
+
+
+def _rot(k, th):
+    k = np.asarray(k, float)
+    S = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    kk = np.outer(k, k)
+    return kk + math.cos(th) * (np.eye(3) - kk) + math.sin(th) * S  # eq 93
+
+
+def _rotoref(k, th):
+    return _rot(k, th) - 2 * np.outer(k, k)  # eq 95: -kk^T + cos(I - kk^T) + sin S
+
+
+r3, r6, r2 = s(1 / 3), s(1 / 6), s(1 / 2)
+v1 = [-1, 0, 0]
+v2 = [1 / 3, -2 * s(2) / 3, 0]
+v3 = [1 / 3, s(2) / 3, -s(2 / 3)]
+v4 = [1 / 3, s(2) / 3, s(2 / 3)]
+TABLE9 = {  # permutation -> (axis k, theta [deg]), as printed
+    (1, 2, 3, 4): ([-1, 0, 0], 0),
+    (1, 4, 2, 3): (v1, 120),
+    (1, 3, 4, 2): (v1, 240),
+    (3, 2, 4, 1): (v2, 120),
+    (4, 2, 1, 3): (v2, 240),
+    (4, 1, 3, 2): (v3, 120),
+    (2, 4, 3, 1): (v3, 240),
+    (2, 3, 1, 4): (v4, 120),
+    (3, 1, 2, 4): (v4, 240),
+    (2, 1, 4, 3): ([-r3, -s(2 / 3), 0], 180),
+    (3, 4, 1, 2): ([-r3, r6, -r2], 180),
+    (4, 3, 2, 1): ([-r3, r6, r2], 180),
+}
+TABLE10 = {  # reflections (theta = 0) and rotoreflections, as printed except rows 4-5 (errata)
+    (2, 1, 3, 4): ([-s(2 / 3), r3, 0], 0),
+    (3, 2, 1, 4): ([-s(2 / 3), -s(1 / 12), 0.5], 0),
+    (4, 2, 3, 1): ([-s(2 / 3), -s(1 / 12), -0.5], 0),
+    # printed (0, -sqrt(2/3), sqrt(1/3)) and (0, -sqrt(2/3), -sqrt(1/3)), which are not
+    # (v2 - v3)/|v2 - v3| and (v2 - v4)/|v2 - v4|; the normalised differences are:
+    (1, 3, 2, 4): ([0, -s(3) / 2, 0.5], 0),
+    (1, 4, 3, 2): ([0, -s(3) / 2, -0.5], 0),
+    (1, 2, 4, 3): ([0, 0, -1], 0),
+    (3, 4, 2, 1): ([-r3, -s(2 / 3), 0], 90),
+    (4, 3, 1, 2): ([-r3, -s(2 / 3), 0], -90),
+    (4, 1, 2, 3): ([-r3, r6, -r2], 90),
+    (2, 3, 4, 1): ([-r3, r6, -r2], -90),
+    (2, 4, 1, 3): ([-r3, r6, r2], 90),
+    (3, 1, 4, 2): ([-r3, r6, r2], -90),
+}
+TABLE10_PRINTED_ROWS_4_5 = {(1, 3, 2, 4): [0, -s(2 / 3), r3], (1, 4, 3, 2): [0, -s(2 / 3), -r3]}
+
+
+def test_tetrahedral_symmetry_tables_9_and_10():
+    ops = P.tetrahedral_symmetries()
+    assert len(ops) == 24
+    Jv = P.j_v()
+    kinds = [o.kind for o in ops]
+    assert kinds.count("identity") + kinds.count("rotation") == 12
+    assert kinds.count("reflection") == 6 and kinds.count("rotoreflection") == 6
+    for o in ops:
+        Q = o.matrix
+        np.testing.assert_allclose(Q @ Q.T, np.eye(3), atol=1e-14)
+        np.testing.assert_allclose(Q @ Jv, Jv[:, [c - 1 for c in o.permutation]], atol=1e-14)
+        if o.permutation in TABLE9:
+            k, th = TABLE9[o.permutation]
+            assert o.is_rotation
+            np.testing.assert_allclose(Q, _rot(k, math.radians(th)), atol=1e-12)
+            # the module's own axis/angle description reproduces Q (eq 93)
+            np.testing.assert_allclose(Q, _rot(o.axis, o.angle), atol=1e-9)
+        else:
+            k, th = TABLE10[o.permutation]
+            assert not o.is_rotation
+            np.testing.assert_allclose(Q, _rotoref(k, math.radians(th)), atol=1e-12)
+            np.testing.assert_allclose(Q, _rotoref(o.axis, o.angle), atol=1e-9)
+    for perm, k in TABLE10_PRINTED_ROWS_4_5.items():  # the printed axes do not permute J_v
+        F = np.eye(3) - 2 * np.outer(k, k)
+        assert not np.allclose(F @ Jv, Jv[:, [c - 1 for c in perm]], atol=1e-3)
+
+
+@settings(max_examples=25, deadline=None)
+@given(beta4)
+def test_eq96_permuted_family_is_transformed_copy(b):
+    b = np.array(b)
+    J = P.family_jacobian(b)
+    for perm in itertools.permutations((1, 2, 3, 4)):
+        bp, Q = P.permuted_family_beta(b, perm)
+        Jp = J[:, [c - 1 for c in perm]]
+        R6 = np.zeros((6, 6))
+        R6[:3, :3] = R6[3:, 3:] = Q
+        np.testing.assert_allclose(Jp, R6 @ P.family_jacobian(bp), atol=1e-12)
+
+
+def test_bad_input():
+    with pytest.raises(InvalidArgumentError):
+        P.j_omega([1.0, 2.0, 3.0])
+    with pytest.raises(InvalidArgumentError):
+        P.j_omega(["a", "b", "c", "d"])
+    with pytest.raises(InvalidArgumentError):
+        P.perpendicular_beta(4, 0.0)
+    with pytest.raises(InvalidArgumentError):
+        P.parallel_beta_pairs(1, 90)
+    with pytest.raises(InvalidArgumentError):
+        P.permuted_family_beta(np.zeros(4), (1, 2, 2, 4))
+    with pytest.raises(InvalidArgumentError):
+        P.group8_arms(float("nan"))
