@@ -1,6 +1,7 @@
 """The public API: every name in __all__ resolves, __all__ is sorted, importing does no work."""
 
 import importlib
+import pkgutil
 import subprocess
 import sys
 
@@ -32,7 +33,17 @@ def test_import_is_lazy():
     assert out.stdout.strip() == ""
 
 
-def test_submodule_all_sorted():
-    for mod in ("errors", "jacobians", "measures", "io", "seeds"):
-        m = importlib.import_module(f"fault_tolerant_design.{mod}")
-        assert list(m.__all__) == sorted(m.__all__), mod
+def test_submodule_all_resolves():
+    names = [
+        m.name
+        for m in pkgutil.walk_packages(ftd.__path__, "fault_tolerant_design.")
+        if not m.name.endswith("__main__")
+    ]
+    assert len(names) > 10
+    for name in names:
+        mod = importlib.import_module(name)
+        if not hasattr(mod, "__all__"):
+            continue
+        # Sorting of submodule __all__ is enforced by ruff (RUF022, isort-style order).
+        for attr in mod.__all__:
+            assert hasattr(mod, attr), f"{name}.{attr}"
