@@ -272,3 +272,37 @@ def _max_reach(dh, seed=0):
 def test_section_7_4_1_maximum_reach(name, printed):
     # Section 7.4.1 / Table 15 print R_max to one decimal for these designs: half a unit.
     assert abs(_max_reach(catalog_dh(name)) - printed) <= 0.05 + 1e-9
+
+
+def test_fault_tolerance_of_catalog_arms_at_design():
+    from fault_tolerant_design.measures import fault_tolerance_index
+
+    def K(name, rows=slice(None)):
+        side = catalog_sidecar(name)
+        model = pin.buildModelFromUrdf(str(catalog_path(name)))
+        return float(
+            fault_tolerance_index(_pin_jacobian(model, np.array(side["design_q_rad"]))[1][rows], 1)
+        )
+
+    # Section 7.2 prints K = 0.5196 for (98) and ^f sigma_6 = 0.5714 for (99) (4 decimals).
+    assert abs(K("7r_eq98") - 0.5196) <= 5e-5
+    assert abs(K("7r_eq98_min") - 0.5196) <= 5e-5
+    assert abs(K("7r_eq99") - 0.5714) <= 5e-5
+    # Table 8's arm is optimal for positioning: K = sigma sqrt((n - m)/n) = 1/2.
+    assert K("positioning_table8", slice(0, 3)) == pytest.approx(0.5, abs=1e-12)
+    # Fig. 36's PA-10 pose (theta_6 = 0 aligns joints 5 and 7) is singular: K = 0.
+    assert K("pa10") < 1e-12
+
+
+def test_modified_arm_K_at_eq125():
+    # Section 7.4.2 prints K = 0.3672 at eq (125), whose angles are printed in integer degrees.
+    # At the printed angles K = 0.3668; over the +-0.5 degree rounding box K spans about
+    # [0.356, 0.368], which contains 0.3672.
+    from fault_tolerant_design.measures import fault_tolerance_index
+
+    dh = catalog_dh("modified_arm")
+    K0 = float(fault_tolerance_index(dh_jacobian(dh), 1))
+    assert abs(K0 - 0.3672) < 1e-3
+    Q = np.deg2rad(np.random.default_rng(0).uniform(-0.5, 0.5, (4000, 7)))
+    K = fault_tolerance_index(dh_jacobian(dh, Q), 1)
+    assert K.min() <= 0.3672 <= K.max()

@@ -103,3 +103,25 @@ def test_invalid_arguments():
         dh_to_urdf(dh, "x", joint_limit=0)
     with pytest.raises(InvalidArgumentError, match="radius"):
         dh_to_urdf(dh, "x", radius=-1)
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.integers(2, 8), st.integers(0, 2**32 - 1))
+def test_round_trip_through_urdf_and_pinocchio(n, seed):
+    # Random revolute chain at random q -> J -> DH -> URDF -> Pinocchio J at design_q = theta:
+    # the Gram matrix is the original's (1e-9).
+    from fault_tolerant_design.dh_solver import dh_from_jacobian
+    from fault_tolerant_design.jacobians import gram
+
+    rng = np.random.default_rng(seed)
+    arm = DHTable(
+        rng.uniform(-np.pi, np.pi, n),
+        rng.uniform(-1, 1, n),
+        rng.uniform(-1, 1, n),
+        rng.uniform(-np.pi, np.pi, n),
+    )
+    J = dh_jacobian(arm, rng.uniform(-np.pi, np.pi, n))
+    sol = dh_from_jacobian(J)
+    model = pin.buildModelFromXML(dh_to_urdf(sol.dh, "round_trip"))
+    _, Jp, _ = _pin_kinematics(model, sol.dh.theta)
+    np.testing.assert_allclose(gram(Jp), gram(J), atol=1e-9)
