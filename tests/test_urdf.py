@@ -125,3 +125,50 @@ def test_round_trip_through_urdf_and_pinocchio(n, seed):
     model = pin.buildModelFromXML(dh_to_urdf(sol.dh, "round_trip"))
     _, Jp, _ = _pin_kinematics(model, sol.dh.theta)
     np.testing.assert_allclose(gram(Jp), gram(J), atol=1e-9)
+
+
+def test_geometry_sits_on_the_dh_frames(tmp_path):
+    # The drawing follows the kinematics: joint cylinders on the axes z_{i-1} at o_{i-1}, offset
+    # cylinders from o_{i-1} along z_{i-1} by d_i, common-normal cylinders along x_i ending at o_i.
+    from fault_tolerant_design.dh import dh_joint_frames
+
+    dh = _sample_dh(seed=8, n=5)
+    path = tmp_path / "arm.urdf"
+    path.write_text(dh_to_urdf(dh, "arm"))
+    model, _, visual = pin.buildModelsFromUrdf(str(path))
+    data, gdata = model.createData(), pin.GeometryData(visual)
+    q = np.random.default_rng(9).uniform(-np.pi, np.pi, 5)
+    pin.forwardKinematics(model, data, dh.theta + q)
+    pin.updateGeometryPlacements(model, data, visual, gdata)
+    F = dh_joint_frames(dh, q)
+    seen = set()
+    for k, obj in enumerate(visual.geometryObjects):
+        M = gdata.oMg[k]
+        # Pinocchio names shapes LINK_k in URDF order: axis, offset (if d_i != 0), normal (a_i).
+        m = re.match(r"link_(\d+)_(\d+)$", obj.name)
+        if not m:
+            continue
+        i = int(m.group(1))  # link i carries joint i (axis z_{i-1}) and the segments d_i, a_i
+        kinds = (
+            ["axis"]
+            + ["offset"] * int(abs(dh.d[i - 1]) > 1e-9)
+            + ["normal"] * int(abs(dh.a[i - 1]) > 1e-9)
+        )
+        kind = kinds[int(m.group(2))]
+        seen.add(kind)
+        o, z = F[i - 1, :3, 3], F[i - 1, :3, 2]
+        axis = M.rotation[:, 2]
+        if kind == "axis":
+            np.testing.assert_allclose(M.translation, o, atol=1e-10)
+            assert abs(abs(axis @ z) - 1) < 1e-10
+        elif kind == "offset":
+            np.testing.assert_allclose(M.translation, o + 0.5 * dh.d[i - 1] * z, atol=1e-10)
+            assert abs(abs(axis @ z) - 1) < 1e-10
+            assert obj.geometry.halfLength * 2 == pytest.approx(abs(dh.d[i - 1]))
+        else:
+            end = F[i, :3, 3]
+            start = o + dh.d[i - 1] * z
+            np.testing.assert_allclose(M.translation, 0.5 * (start + end), atol=1e-10)
+            assert abs(abs(axis @ F[i, :3, 0]) - 1) < 1e-10
+            assert obj.geometry.halfLength * 2 == pytest.approx(abs(dh.a[i - 1]))
+    assert seen == {"axis", "offset", "normal"}
