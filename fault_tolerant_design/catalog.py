@@ -34,12 +34,12 @@ from .dh_solver import DEFAULT_REVOLUTE_TOLERANCE, DHSolution, dh_from_jacobian
 from .errors import (
     InputFileError,
     InvalidArgumentError,
-    InvalidJacobianError,
     UnknownNameError,
     URDFError,
 )
 from .io import atomic_write_json, atomic_write_text
-from .jacobians import apply_signed_permutation, named_jacobian, signed_permutations
+from .jacobians import apply_signed_permutation, named_jacobian
+from .planar import TABLE_2_ORDER, TABLE_3_ORDER, planar_arm, planar_designs
 from .urdf import DEFAULT_JOINT_LIMIT, TOOL_FRAME, dh_to_urdf, joint_names
 
 __all__ = [
@@ -63,32 +63,12 @@ __all__ = [
 #: The top-level ``urdf/`` folder of the repository.
 CATALOG_DIR = Path(__file__).resolve().parents[1] / "urdf"
 
-#: Table 2's column orders of eq (32): J_123, J_1(-2)3, J_1(-2)(-3), J_12(-3).
-PLANAR3R_COLUMNS: tuple[tuple[int, ...], ...] = ((1, 2, 3), (1, -2, 3), (1, -2, -3), (1, 2, -3))
+#: Table 2's column orders of eq (32): J_123, J_1(-2)3, J_1(-2)(-3), J_12(-3) (from ``planar``).
+PLANAR3R_COLUMNS: tuple[tuple[int, ...], ...] = TABLE_2_ORDER
 
-_LA = math.sqrt(1 - 1 / math.sqrt(2))
-_LB = 1 / math.sqrt(2)
-_LC = 1.0
-_LD = math.sqrt(1 + 1 / math.sqrt(2))
-_L4 = {"a": _LA, "b": _LB, "c": _LC, "d": _LD}
-
-#: Table 3: link lengths (a_1, a_2, a_3, a_4) of the 14 planar 4R designs, as L_a..L_d letters.
-PLANAR4R_LINKS: tuple[str, ...] = (
-    "aaab",
-    "acab",
-    "daab",
-    "aadb",
-    "adab",
-    "cacb",
-    "acdb",
-    "dcab",
-    "addb",
-    "ddab",
-    "dadb",
-    "cdcb",
-    "dcdb",
-    "dddb",
-)
+#: Table 3: link lengths (a_1, a_2, a_3, a_4) of the 14 planar 4R designs as L_a..L_d letters
+#: (Section 5.3: L_a = sqrt(1 - 1/sqrt 2), L_b = 1/sqrt 2, L_c = 1, L_d = sqrt(1 + 1/sqrt 2)).
+PLANAR4R_LINKS: tuple[str, ...] = TABLE_3_ORDER
 
 #: Section 7.4.1: column orders of the minimum and maximum reach robots from (98) and (99).
 MIN_ORDERS: dict[str, tuple[int, ...]] = {
@@ -159,89 +139,48 @@ class ReferenceDesign:
 def planar_dh_from_jacobian(J: ArrayLike) -> DHTable:
     """DH table (``alpha = d = 0``) of the planar arm with positional Jacobian ``J`` (eqs 12-15).
 
-    ``j*_i = j_i - j_{i+1}`` (``j*_n = j_n``) is ``a_i [-sin phi_i, cos phi_i]`` with
-    ``phi_i = theta_1 + ... + theta_i``, so ``a_i = ||j*_i||`` (eq 13) and
-    ``theta_i = phi_i - phi_{i-1}`` wrapped to ``(-pi, pi]``. The arm's base-frame Jacobian rows
-    x, y at ``q = 0`` equal ``J`` exactly (no base rotation).
+    Uses :func:`fault_tolerant_design.planar.planar_arm`: ``a_i = ||j*_i||`` (eq 13) and the
+    relative joint angles ``theta_i`` in ``(-pi, pi]``. The arm's base-frame Jacobian rows x, y
+    at ``q = 0`` equal ``J`` exactly (no base rotation).
 
     Args:
-        J: Planar positional Jacobian, shape ``(2, n)``.
+        J: Planar positional Jacobian, shape ``(2, n)`` with ``n >= 2``.
 
     Returns:
         The planar arm.
 
     Raises:
-        InvalidJacobianError: If ``J`` is not a finite 2 x n array.
+        InvalidJacobianError: If ``J`` is not a finite 2-D array.
+        NotPlanarError: If ``J`` does not have 2 rows and at least 2 columns.
     """
-    from .jacobians import as_jacobian
-
-    A = as_jacobian(J, batched=False)
-    if A.shape[0] != 2:
-        raise InvalidJacobianError(f"a planar Jacobian has 2 rows; got shape {A.shape}", A.shape)
-    n = A.shape[1]
-    star = A - np.concatenate([A[:, 1:], np.zeros((2, 1))], axis=1)
-    a = np.linalg.norm(star, axis=0)
-    phi = np.zeros(n)
-    prev = 0.0
-    for i in range(n):
-        phi[i] = math.atan2(-star[0, i], star[1, i]) if a[i] > 1e-12 else prev
-        prev = phi[i]
-    theta = np.diff(np.concatenate([[0.0], phi]))
-    theta = -np.remainder(-theta + math.pi, 2 * math.pi) + math.pi  # (-pi, pi]
-    return DHTable(alpha=np.zeros(n), a=a, d=np.zeros(n), theta=theta)
-
-
-def _planar_link_letters(J: NDArray[np.float64]) -> str:
-    dh = planar_dh_from_jacobian(J)
-    out = ""
-    for x in dh.a:
-        out += min(_L4, key=lambda k: abs(_L4[k] - x))
-    return out
+    arm = planar_arm(J)
+    n = arm.link_lengths.shape[0]
+    return DHTable(alpha=np.zeros(n), a=arm.link_lengths, d=np.zeros(n), theta=arm.theta)
 
 
 def _planar_designs() -> list[ReferenceDesign]:
     designs = []
-    J32 = named_jacobian("eq32")
-    for k, cols in enumerate(PLANAR3R_COLUMNS, start=1):
-        J = apply_signed_permutation(J32, cols)
-        designs.append(
-            ReferenceDesign(
-                name=f"planar3r_{k}",
-                dh=planar_dh_from_jacobian(J),
-                task="planar",
-                source={
-                    "reference": "Table 2",
-                    "jacobian": "eq32",
-                    "columns": list(cols),
-                    "method": "planar eqs 12-15",
-                },
-                source_jacobian=J,
+    for jac, stem, table in (("eq32", "planar3r", "Table 2"), ("eq41", "planar4r", "Table 3")):
+        J = named_jacobian(jac)
+        for des in planar_designs(J):
+            cols = des.representative
+            Js = apply_signed_permutation(J, cols)
+            source: dict[str, Any] = {
+                "reference": table if jac == "eq32" else f"{table}, robot {des.number}",
+                "jacobian": jac,
+                "columns": list(cols),
+                "label": des.label,
+                "method": "planar.planar_designs (eqs 12-17)",
+            }
+            designs.append(
+                ReferenceDesign(
+                    name=f"{stem}_{des.number}",
+                    dh=planar_dh_from_jacobian(Js),
+                    task="planar",
+                    source=source,
+                    source_jacobian=Js,
+                )
             )
-        )
-    J41 = named_jacobian("eq41")
-    first: dict[str, tuple[int, ...]] = {}
-    for perm in signed_permutations(4):
-        letters = _planar_link_letters(apply_signed_permutation(J41, perm))
-        first.setdefault(letters, perm)
-    for k, letters in enumerate(PLANAR4R_LINKS, start=1):
-        cols = first[letters]
-        J = apply_signed_permutation(J41, cols)
-        designs.append(
-            ReferenceDesign(
-                name=f"planar4r_{k}",
-                dh=planar_dh_from_jacobian(J),
-                task="planar",
-                source={
-                    "reference": f"Table 3, robot {k}",
-                    "jacobian": "eq41",
-                    "columns": list(cols),
-                    "links": "".join(f"L_{c}" for c in letters),
-                    "method": "planar eqs 12-15; first signed permutation of eq 41 (in "
-                    "jacobians.signed_permutations order) with these link lengths",
-                },
-                source_jacobian=J,
-            )
-        )
     return designs
 
 

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [1.4142135623730951, 1.4142135623730951, 0.816496580927726], "alpha_deg": [0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0], "theta_deg": [59.999999999999986, 120.00000000000001, 150.0]}, "generator": "fault_tolerant_design.urdf.dh_to_urdf", "source": {"columns": [1, 2, 3], "jacobian": "eq32", "method": "planar eqs 12-15", "reference": "Table 2"}} -->
+<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [1.414213562373095, 1.4142135623730951, 0.816496580927726], "alpha_deg": [0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0], "theta_deg": [59.99999999999999, 120.00000000000001, 150.0]}, "generator": "fault_tolerant_design.urdf.dh_to_urdf", "source": {"columns": [1, 2, 3], "jacobian": "eq32", "label": "J123", "method": "planar.planar_designs (eqs 12-17)", "reference": "Table 2"}} -->
 <robot name="planar3r_1">
   <material name="ftd_base">
     <color rgba="0.35 0.35 0.38 1"/>
@@ -19,12 +19,12 @@
   <link name="base_link">
     <visual name="base_link_base">
       <origin xyz="0 0 -0.12727922061357855" rpy="0 0 0"/>
-      <geometry><box size="0.5091168824543142 0.5091168824543142 0.08485281374238571"/></geometry>
+      <geometry><box size="0.5091168824543142 0.5091168824543142 0.0848528137423857"/></geometry>
       <material name="ftd_base"/>
     </visual>
     <collision name="base_link_base">
       <origin xyz="0 0 -0.12727922061357855" rpy="0 0 0"/>
-      <geometry><box size="0.5091168824543142 0.5091168824543142 0.08485281374238571"/></geometry>
+      <geometry><box size="0.5091168824543142 0.5091168824543142 0.0848528137423857"/></geometry>
     </collision>
   </link>
   <link name="link_1">
@@ -35,21 +35,21 @@
     </inertial>
     <visual name="link_1_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.08485281374238571" length="0.33941125496954283"/></geometry>
+      <geometry><cylinder radius="0.0848528137423857" length="0.3394112549695428"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_1_normal">
-      <origin xyz="0.7071067811865476 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.05091168824543142" length="1.4142135623730951"/></geometry>
+      <origin xyz="0.7071067811865475 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.050911688245431415" length="1.414213562373095"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_1_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.08485281374238571" length="0.33941125496954283"/></geometry>
+      <geometry><cylinder radius="0.0848528137423857" length="0.3394112549695428"/></geometry>
     </collision>
     <collision name="link_1_normal">
-      <origin xyz="0.7071067811865476 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.05091168824543142" length="1.4142135623730951"/></geometry>
+      <origin xyz="0.7071067811865475 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.050911688245431415" length="1.414213562373095"/></geometry>
     </collision>
   </link>
   <link name="link_2">
@@ -60,21 +60,21 @@
     </inertial>
     <visual name="link_2_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.08485281374238571" length="0.33941125496954283"/></geometry>
+      <geometry><cylinder radius="0.0848528137423857" length="0.3394112549695428"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_2_normal">
       <origin xyz="0.7071067811865476 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.05091168824543142" length="1.4142135623730951"/></geometry>
+      <geometry><cylinder radius="0.050911688245431415" length="1.4142135623730951"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_2_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.08485281374238571" length="0.33941125496954283"/></geometry>
+      <geometry><cylinder radius="0.0848528137423857" length="0.3394112549695428"/></geometry>
     </collision>
     <collision name="link_2_normal">
       <origin xyz="0.7071067811865476 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.05091168824543142" length="1.4142135623730951"/></geometry>
+      <geometry><cylinder radius="0.050911688245431415" length="1.4142135623730951"/></geometry>
     </collision>
   </link>
   <link name="link_3">
@@ -85,32 +85,32 @@
     </inertial>
     <visual name="link_3_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.08485281374238571" length="0.33941125496954283"/></geometry>
+      <geometry><cylinder radius="0.0848528137423857" length="0.3394112549695428"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_3_normal">
       <origin xyz="0.408248290463863 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.05091168824543142" length="0.816496580927726"/></geometry>
+      <geometry><cylinder radius="0.050911688245431415" length="0.816496580927726"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_3_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.08485281374238571" length="0.33941125496954283"/></geometry>
+      <geometry><cylinder radius="0.0848528137423857" length="0.3394112549695428"/></geometry>
     </collision>
     <collision name="link_3_normal">
       <origin xyz="0.408248290463863 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.05091168824543142" length="0.816496580927726"/></geometry>
+      <geometry><cylinder radius="0.050911688245431415" length="0.816496580927726"/></geometry>
     </collision>
   </link>
   <link name="tool">
     <visual name="tool_tip">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.10182337649086284"/></geometry>
+      <geometry><sphere radius="0.10182337649086283"/></geometry>
       <material name="ftd_tool"/>
     </visual>
     <collision name="tool_tip">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.10182337649086284"/></geometry>
+      <geometry><sphere radius="0.10182337649086283"/></geometry>
     </collision>
   </link>
   <joint name="joint_1" type="revolute">
@@ -123,7 +123,7 @@
   <joint name="joint_2" type="revolute">
     <parent link="link_1"/>
     <child link="link_2"/>
-    <origin xyz="1.4142135623730951 0 0" rpy="0 0 0"/>
+    <origin xyz="1.414213562373095 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="100" velocity="2"/>
   </joint>

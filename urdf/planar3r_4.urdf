@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [1.4142135623730951, 0.816496580927726, 0.816496580927726], "alpha_deg": [0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0], "theta_deg": [59.999999999999986, -149.99999999999997, -119.99999999999997]}, "generator": "fault_tolerant_design.urdf.dh_to_urdf", "source": {"columns": [1, 2, -3], "jacobian": "eq32", "method": "planar eqs 12-15", "reference": "Table 2"}} -->
+<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [1.414213562373095, 0.816496580927726, 0.816496580927726], "alpha_deg": [0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0], "theta_deg": [59.99999999999999, -149.99999999999997, -119.99999999999997]}, "generator": "fault_tolerant_design.urdf.dh_to_urdf", "source": {"columns": [1, 2, -3], "jacobian": "eq32", "label": "J12(-3)", "method": "planar.planar_designs (eqs 12-17)", "reference": "Table 2"}} -->
 <robot name="planar3r_4">
   <material name="ftd_base">
     <color rgba="0.35 0.35 0.38 1"/>
@@ -39,8 +39,8 @@
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_1_normal">
-      <origin xyz="0.7071067811865476 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.029393876913398134" length="1.4142135623730951"/></geometry>
+      <origin xyz="0.7071067811865475 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.029393876913398134" length="1.414213562373095"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_1_axis">
@@ -48,8 +48,8 @@
       <geometry><cylinder radius="0.04898979485566356" length="0.19595917942265423"/></geometry>
     </collision>
     <collision name="link_1_normal">
-      <origin xyz="0.7071067811865476 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.029393876913398134" length="1.4142135623730951"/></geometry>
+      <origin xyz="0.7071067811865475 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.029393876913398134" length="1.414213562373095"/></geometry>
     </collision>
   </link>
   <link name="link_2">
@@ -123,7 +123,7 @@
   <joint name="joint_2" type="revolute">
     <parent link="link_1"/>
     <child link="link_2"/>
-    <origin xyz="1.4142135623730951 0 0" rpy="0 0 0"/>
+    <origin xyz="1.414213562373095 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="100" velocity="2"/>
   </joint>

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [0.5411961001461969, 1.3065629648763766, 0.5411961001461969, 0.7071067811865476], "alpha_deg": [0.0, 0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0, 0.0], "theta_deg": [-157.49999999999997, 135.0, 135.0, 112.50000000000003]}, "generator": "fault_tolerant_design.urdf.dh_to_urdf", "source": {"columns": [1, 2, -3, -4], "jacobian": "eq41", "links": "L_aL_dL_aL_b", "method": "planar eqs 12-15; first signed permutation of eq 41 (in jacobians.signed_permutations order) with these link lengths", "reference": "Table 3, robot 5"}} -->
+<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [0.541196100146197, 1.3065629648763766, 0.541196100146197, 0.7071067811865476], "alpha_deg": [0.0, 0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0, 0.0], "theta_deg": [-157.50000000000003, 135.00000000000003, 135.0, 112.50000000000004]}, "generator": "fault_tolerant_design.urdf.dh_to_urdf", "source": {"columns": [1, 2, -3, -4], "jacobian": "eq41", "label": "J12(-3)(-4)", "method": "planar.planar_designs (eqs 12-17)", "reference": "Table 3, robot 5"}} -->
 <robot name="planar4r_5">
   <material name="ftd_base">
     <color rgba="0.35 0.35 0.38 1"/>
@@ -18,13 +18,13 @@
   </material>
   <link name="base_link">
     <visual name="base_link_base">
-      <origin xyz="0 0 -0.056173629659973495" rpy="0 0 0"/>
-      <geometry><box size="0.22469451863989398 0.22469451863989398 0.03744908643998233"/></geometry>
+      <origin xyz="0 0 -0.0561736296599735" rpy="0 0 0"/>
+      <geometry><box size="0.224694518639894 0.224694518639894 0.037449086439982335"/></geometry>
       <material name="ftd_base"/>
     </visual>
     <collision name="base_link_base">
-      <origin xyz="0 0 -0.056173629659973495" rpy="0 0 0"/>
-      <geometry><box size="0.22469451863989398 0.22469451863989398 0.03744908643998233"/></geometry>
+      <origin xyz="0 0 -0.0561736296599735" rpy="0 0 0"/>
+      <geometry><box size="0.224694518639894 0.224694518639894 0.037449086439982335"/></geometry>
     </collision>
   </link>
   <link name="link_1">
@@ -35,21 +35,21 @@
     </inertial>
     <visual name="link_1_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.03744908643998233" length="0.1497963457599293"/></geometry>
+      <geometry><cylinder radius="0.037449086439982335" length="0.14979634575992934"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_1_normal">
-      <origin xyz="0.27059805007309845 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.022469451863989395" length="0.5411961001461969"/></geometry>
+      <origin xyz="0.2705980500730985 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0224694518639894" length="0.541196100146197"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_1_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.03744908643998233" length="0.1497963457599293"/></geometry>
+      <geometry><cylinder radius="0.037449086439982335" length="0.14979634575992934"/></geometry>
     </collision>
     <collision name="link_1_normal">
-      <origin xyz="0.27059805007309845 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.022469451863989395" length="0.5411961001461969"/></geometry>
+      <origin xyz="0.2705980500730985 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0224694518639894" length="0.541196100146197"/></geometry>
     </collision>
   </link>
   <link name="link_2">
@@ -60,21 +60,21 @@
     </inertial>
     <visual name="link_2_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.03744908643998233" length="0.1497963457599293"/></geometry>
+      <geometry><cylinder radius="0.037449086439982335" length="0.14979634575992934"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_2_normal">
       <origin xyz="0.6532814824381883 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.022469451863989395" length="1.3065629648763766"/></geometry>
+      <geometry><cylinder radius="0.0224694518639894" length="1.3065629648763766"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_2_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.03744908643998233" length="0.1497963457599293"/></geometry>
+      <geometry><cylinder radius="0.037449086439982335" length="0.14979634575992934"/></geometry>
     </collision>
     <collision name="link_2_normal">
       <origin xyz="0.6532814824381883 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.022469451863989395" length="1.3065629648763766"/></geometry>
+      <geometry><cylinder radius="0.0224694518639894" length="1.3065629648763766"/></geometry>
     </collision>
   </link>
   <link name="link_3">
@@ -85,21 +85,21 @@
     </inertial>
     <visual name="link_3_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.03744908643998233" length="0.1497963457599293"/></geometry>
+      <geometry><cylinder radius="0.037449086439982335" length="0.14979634575992934"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_3_normal">
-      <origin xyz="0.27059805007309845 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.022469451863989395" length="0.5411961001461969"/></geometry>
+      <origin xyz="0.2705980500730985 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0224694518639894" length="0.541196100146197"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_3_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.03744908643998233" length="0.1497963457599293"/></geometry>
+      <geometry><cylinder radius="0.037449086439982335" length="0.14979634575992934"/></geometry>
     </collision>
     <collision name="link_3_normal">
-      <origin xyz="0.27059805007309845 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.022469451863989395" length="0.5411961001461969"/></geometry>
+      <origin xyz="0.2705980500730985 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0224694518639894" length="0.541196100146197"/></geometry>
     </collision>
   </link>
   <link name="link_4">
@@ -110,32 +110,32 @@
     </inertial>
     <visual name="link_4_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.03744908643998233" length="0.1497963457599293"/></geometry>
+      <geometry><cylinder radius="0.037449086439982335" length="0.14979634575992934"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_4_normal">
       <origin xyz="0.3535533905932738 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.022469451863989395" length="0.7071067811865476"/></geometry>
+      <geometry><cylinder radius="0.0224694518639894" length="0.7071067811865476"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_4_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.03744908643998233" length="0.1497963457599293"/></geometry>
+      <geometry><cylinder radius="0.037449086439982335" length="0.14979634575992934"/></geometry>
     </collision>
     <collision name="link_4_normal">
       <origin xyz="0.3535533905932738 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.022469451863989395" length="0.7071067811865476"/></geometry>
+      <geometry><cylinder radius="0.0224694518639894" length="0.7071067811865476"/></geometry>
     </collision>
   </link>
   <link name="tool">
     <visual name="tool_tip">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.04493890372797879"/></geometry>
+      <geometry><sphere radius="0.0449389037279788"/></geometry>
       <material name="ftd_tool"/>
     </visual>
     <collision name="tool_tip">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.04493890372797879"/></geometry>
+      <geometry><sphere radius="0.0449389037279788"/></geometry>
     </collision>
   </link>
   <joint name="joint_1" type="revolute">
@@ -148,7 +148,7 @@
   <joint name="joint_2" type="revolute">
     <parent link="link_1"/>
     <child link="link_2"/>
-    <origin xyz="0.5411961001461969 0 0" rpy="0 0 0"/>
+    <origin xyz="0.541196100146197 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="100" velocity="2"/>
   </joint>
@@ -162,7 +162,7 @@
   <joint name="joint_4" type="revolute">
     <parent link="link_3"/>
     <child link="link_4"/>
-    <origin xyz="0.5411961001461969 0 0" rpy="0 0 0"/>
+    <origin xyz="0.541196100146197 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="100" velocity="2"/>
   </joint>

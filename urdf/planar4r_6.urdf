@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [0.9999999999999999, 0.5411961001461969, 1.0, 0.7071067811865476], "alpha_deg": [0.0, 0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0, 0.0], "theta_deg": [-135.0, -157.49999999999997, -157.50000000000003, 135.0]}, "generator": "fault_tolerant_design.urdf.dh_to_urdf", "source": {"columns": [1, 3, 2, 4], "jacobian": "eq41", "links": "L_cL_aL_cL_b", "method": "planar eqs 12-15; first signed permutation of eq 41 (in jacobians.signed_permutations order) with these link lengths", "reference": "Table 3, robot 6"}} -->
+<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [0.9999999999999999, 0.541196100146197, 1.0, 0.7071067811865476], "alpha_deg": [0.0, 0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0, 0.0], "theta_deg": [-135.0, -157.49999999999997, -157.50000000000003, 135.0]}, "generator": "fault_tolerant_design.urdf.dh_to_urdf", "source": {"columns": [1, 3, 2, 4], "jacobian": "eq41", "label": "J1324", "method": "planar.planar_designs (eqs 12-17)", "reference": "Table 3, robot 6"}} -->
 <robot name="planar4r_6">
   <material name="ftd_base">
     <color rgba="0.35 0.35 0.38 1"/>
@@ -64,8 +64,8 @@
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_2_normal">
-      <origin xyz="0.27059805007309845 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.03072792206135785" length="0.5411961001461969"/></geometry>
+      <origin xyz="0.2705980500730985 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.03072792206135785" length="0.541196100146197"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_2_axis">
@@ -73,8 +73,8 @@
       <geometry><cylinder radius="0.05121320343559642" length="0.20485281374238568"/></geometry>
     </collision>
     <collision name="link_2_normal">
-      <origin xyz="0.27059805007309845 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.03072792206135785" length="0.5411961001461969"/></geometry>
+      <origin xyz="0.2705980500730985 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.03072792206135785" length="0.541196100146197"/></geometry>
     </collision>
   </link>
   <link name="link_3">
@@ -155,7 +155,7 @@
   <joint name="joint_3" type="revolute">
     <parent link="link_2"/>
     <child link="link_3"/>
-    <origin xyz="0.5411961001461969 0 0" rpy="0 0 0"/>
+    <origin xyz="0.541196100146197 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="100" velocity="2"/>
   </joint>

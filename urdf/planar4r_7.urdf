@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [0.5411961001461969, 1.0, 1.3065629648763766, 0.7071067811865475], "alpha_deg": [0.0, 0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0, 0.0], "theta_deg": [-157.49999999999997, 67.5, 112.5, 157.5]}, "generator": "fault_tolerant_design.urdf.dh_to_urdf", "source": {"columns": [1, 2, 4, -3], "jacobian": "eq41", "links": "L_aL_cL_dL_b", "method": "planar eqs 12-15; first signed permutation of eq 41 (in jacobians.signed_permutations order) with these link lengths", "reference": "Table 3, robot 7"}} -->
+<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [0.541196100146197, 1.0, 1.3065629648763766, 0.7071067811865475], "alpha_deg": [0.0, 0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0, 0.0], "theta_deg": [-157.50000000000003, 67.50000000000003, 112.5, 157.5]}, "generator": "fault_tolerant_design.urdf.dh_to_urdf", "source": {"columns": [1, 2, 4, -3], "jacobian": "eq41", "label": "J124(-3)", "method": "planar.planar_designs (eqs 12-17)", "reference": "Table 3, robot 7"}} -->
 <robot name="planar4r_7">
   <material name="ftd_base">
     <color rgba="0.35 0.35 0.38 1"/>
@@ -39,8 +39,8 @@
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_1_normal">
-      <origin xyz="0.27059805007309845 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.03072792206135785" length="0.5411961001461969"/></geometry>
+      <origin xyz="0.2705980500730985 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.03072792206135785" length="0.541196100146197"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_1_axis">
@@ -48,8 +48,8 @@
       <geometry><cylinder radius="0.05121320343559642" length="0.20485281374238568"/></geometry>
     </collision>
     <collision name="link_1_normal">
-      <origin xyz="0.27059805007309845 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.03072792206135785" length="0.5411961001461969"/></geometry>
+      <origin xyz="0.2705980500730985 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.03072792206135785" length="0.541196100146197"/></geometry>
     </collision>
   </link>
   <link name="link_2">
@@ -148,7 +148,7 @@
   <joint name="joint_2" type="revolute">
     <parent link="link_1"/>
     <child link="link_2"/>
-    <origin xyz="0.5411961001461969 0 0" rpy="0 0 0"/>
+    <origin xyz="0.541196100146197 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="100" velocity="2"/>
   </joint>
