@@ -267,10 +267,17 @@ def _max_reach(dh, seed=0):
 
 
 @pytest.mark.parametrize(
-    "name, printed", [("7r_eq98", 9.4), ("7r_eq99", 8.7), ("7r_eq98_min", 6.0)]
+    "name, printed",
+    [
+        ("7r_eq98", 9.4),
+        ("7r_eq99", 8.7),
+        ("7r_eq98_min", 6.0),
+        ("positioning_table8", 5.5),
+        ("modified_arm", 5.1),
+    ],
 )
 def test_section_7_4_1_maximum_reach(name, printed):
-    # Section 7.4.1 / Table 15 print R_max to one decimal for these designs: half a unit.
+    # R_max printed to one decimal (Section 7.4.1 / Table 15, Section 6.5.5, Table 19): half a unit.
     assert abs(_max_reach(catalog_dh(name)) - printed) <= 0.05 + 1e-9
 
 
