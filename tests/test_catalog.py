@@ -313,3 +313,19 @@ def test_modified_arm_K_at_eq125():
     Q = np.deg2rad(np.random.default_rng(0).uniform(-0.5, 0.5, (4000, 7)))
     K = fault_tolerance_index(dh_jacobian(dh, Q), 1)
     assert K.min() <= 0.3672 <= K.max()
+
+
+def test_continuous_joints_are_read_as_revolute():
+    # Pinocchio gives a continuous joint two coordinates (cos, sin); dh_from_urdf takes angles.
+    text = XARM7.read_text()
+    cont = re.sub(
+        r'(<joint name="joint1" type=")revolute(">.*?)<limit[^>]*/>',
+        r"\1continuous\2",
+        text,
+        count=1,
+        flags=re.S,
+    )
+    assert pin.buildModelFromXML(cont).nq == 8  # joint1 is now continuous
+    q = np.linspace(0.2, 1.4, 7)
+    a, b = dh_from_urdf(text, q), dh_from_urdf(cont, q)
+    np.testing.assert_allclose(b.jacobian, a.jacobian, atol=1e-12)
