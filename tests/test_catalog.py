@@ -329,3 +329,16 @@ def test_continuous_joints_are_read_as_revolute():
     q = np.linspace(0.2, 1.4, 7)
     a, b = dh_from_urdf(text, q), dh_from_urdf(cont, q)
     np.testing.assert_allclose(b.jacobian, a.jacobian, atol=1e-12)
+
+
+def test_generate_script_writes_selected_designs(tmp_path):
+    root = Path(__file__).parents[1]
+    proc = subprocess.run(
+        [sys.executable, "scripts/generate_urdfs.py", "--out", str(tmp_path), "pa10"],
+        cwd=root,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pa10.json", "pa10.urdf"]
+    assert (tmp_path / "pa10.urdf").read_text() == catalog_path("pa10").read_text()
