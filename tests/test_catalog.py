@@ -97,10 +97,10 @@ def test_catalog_entry(name):
         np.testing.assert_allclose(Jq, dh_jacobian(dh, q), atol=1e-10)
 
 
-def test_check_urdf_accepts_every_file():
-    for name in NAMES:
-        out = subprocess.run([CHECK_URDF, str(catalog_path(name))], capture_output=True, text=True)
-        assert out.returncode == 0, (name, out.stdout, out.stderr)
+@pytest.mark.parametrize("name", NAMES)
+def test_check_urdf_accepts(name):
+    out = subprocess.run([CHECK_URDF, str(catalog_path(name))], capture_output=True, text=True)
+    assert out.returncode == 0, (name, out.stdout, out.stderr)
 
 
 _NUM = re.compile(r"-?\d+\.\d*(?:e[-+]?\d+)?|-?\d+e[-+]?\d+")

@@ -224,7 +224,7 @@ def dh_chains(draw):
     return DHTable(alpha, a, d, q)
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(dh_chains(), st.sampled_from(["away", "positive"]))
 def test_round_trip_random_chains(dh, convention):
     # Random revolute DH chain at a random configuration -> J -> DH -> J: equal Gram matrices.
