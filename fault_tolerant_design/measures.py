@@ -62,8 +62,8 @@ _CHUNK_ENTRIES = 1 << 22  # reduced-matrix entries per chunk (bounds memory to ~
 
 @cache
 def _failure_sets_cached(n: int, k: int) -> NDArray[np.intp]:
-    sets = np.array(list(itertools.combinations(range(n), k)), dtype=np.intp)
-    return sets.reshape(-1, k)
+    combos = list(itertools.combinations(range(n), k))
+    return np.array(combos, dtype=np.intp).reshape(len(combos), k)
 
 
 def failure_sets(n: int, k: int = 1) -> NDArray[np.intp]:

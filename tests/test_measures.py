@@ -1,0 +1,309 @@
+"""Fault-tolerance measures (Ch. 2.2): every printed K / sigma, routes, batching, invariances."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fault_tolerant_design.errors import InvalidArgumentError, InvalidJacobianError
+from fault_tolerant_design.jacobians import apply_signed_permutation, named_jacobian
+from fault_tolerant_design.measures import (
+    failure_sets,
+    fault_tolerance_index,
+    isotropy_index,
+    measure,
+    sigma_after_failure,
+    singular_values,
+)
+
+r = math.sqrt
+
+
+def test_eq32_optimal():
+    # eq (34): every ^f sigma_2 = sqrt(1/3) = 0.57735 (printed to 5 decimals: +-1e-5).
+    rep = measure(named_jacobian("eq32"))
+    assert rep.K == pytest.approx(0.57735, abs=1e-5)
+    np.testing.assert_allclose(rep.sigma_after_failure, r(1 / 3), atol=1e-12)
+    assert len(rep.critical) == 3
+    assert rep.optimal and rep.isotropic and rep.reasons == ()
+    assert rep.bound == pytest.approx(rep.K, abs=1e-12)  # eq (6) attained
+
+
+def test_eq46_optimal():
+    # eq (48): K_max = 1/2, exact.
+    rep = measure(named_jacobian("eq46"))
+    assert rep.K == pytest.approx(0.5, abs=1e-12)
+    np.testing.assert_allclose(rep.sigma_after_failure, 0.5, atol=1e-12)
+    assert rep.optimal
+    assert rep.bound == pytest.approx(0.5, abs=1e-12)
+
+
+def test_eq98_printed_values():
+    # Section 7.2, printed to 4 decimals (+-5e-5); the matrix itself is printed to 4 decimals.
+    rep = measure(named_jacobian("eq98"))
+    assert rep.K == pytest.approx(0.5196, abs=5e-5)
+    assert rep.sigma[0] == pytest.approx(1.5829, abs=5e-5)
+    assert rep.sigma[-1] == pytest.approx(1.4726, abs=5e-5)
+    assert not rep.optimal and not rep.isotropic
+    assert rep.bound is None
+    assert any("not isotropic" in s for s in rep.reasons)
+    # "the optimal value of K from (6) is 0.5774": sigma = sqrt(7/3), n = 7, m = 6.
+    assert r(7 / 3) * r(1 / 7) == pytest.approx(0.5774, abs=5e-5)
+    assert r(7 / 3) == pytest.approx(1.5275, abs=5e-5)
+
+
+def test_eq99_printed_values():
+    # Section 7.2: every ^f sigma_6 = 0.5714 (within 2e-4: the matrix is printed to 4 decimals),
+    # sigma_1 = 1.6455 and sigma_6 = 1.4169 (4 decimals).
+    rep = measure(named_jacobian("eq99"))
+    assert rep.K == pytest.approx(0.5714, abs=5e-5)
+    np.testing.assert_allclose(rep.sigma_after_failure, 0.5714, atol=2e-4)
+    assert rep.sigma[0] == pytest.approx(1.6455, abs=5e-5)
+    assert rep.sigma[-1] == pytest.approx(1.4169, abs=5e-5)
+
+
+def test_eq97_canonical_isotropic():
+    # eq (97) as printed has unit singular values and K = sqrt(1/7) = bound of eq (6);
+    # the text's sigma = 1.5275 = sqrt(7/3) is the revolute scaling (docs/errata/core.md).
+    J = named_jacobian("eq97")
+    rep = measure(J)
+    np.testing.assert_allclose(rep.sigma, 1.0, atol=1e-12)
+    assert rep.K == pytest.approx(r(1 / 7), abs=1e-12)
+    assert rep.optimal
+    scaled = measure(r(7 / 3) * J)
+    assert scaled.K == pytest.approx(0.5774, abs=5e-5)
+
+
+def test_eq41_one_and_two_failures():
+    J = named_jacobian("eq41")
+    one = measure(J, 1)
+    assert one.K == pytest.approx(r(1 / 2), abs=1e-12)  # sigma sqrt((n-m)/n), sigma = 1
+    assert one.optimal
+    two = measure(J, 2)
+    # The mathematics: adjacent columns 45 deg apart, each of norm 1/sqrt2:
+    # sigma_2 = sqrt((1 - cos 45)/2) = sin(22.5 deg). The text's (1/2)sqrt(1 - 1/sqrt2) = 0.2706
+    # is sqrt(1/2) times this (docs/errata/core.md).
+    assert two.K == pytest.approx(math.sin(math.radians(22.5)), abs=1e-12)
+    assert two.K == pytest.approx(0.38268, abs=1e-5)
+    assert 0.5 * r(1 - 1 / r(2)) == pytest.approx(two.K / r(2), abs=1e-12)
+    assert set(two.critical) == {(1, 2), (2, 3), (3, 4), (1, 4)}
+    assert two.bound is None
+    np.testing.assert_allclose(sorted(two.sigma_after_failure)[-2:], r(1 / 2), atol=1e-12)
+
+
+def test_report_dict_keys():
+    d = measure(named_jacobian("eq32")).to_dict()
+    for key in (
+        "K",
+        "failures",
+        "sigma",
+        "sigma_after_failure",
+        "critical",
+        "isotropy",
+        "bound",
+        "optimal",
+        "reasons",
+        "tolerance",
+        "rank_deficient",
+    ):
+        assert key in d
+    assert d["sigma_after_failure"][0] == {"locked": [1], "sigma_min": pytest.approx(r(1 / 3))}
+    assert d["critical"] == [[1], [2], [3]]
+
+
+def test_rank_deficient_is_valid_and_reported():
+    rng = np.random.default_rng(3)
+    J = rng.standard_normal((3, 2)) @ rng.standard_normal((2, 5))  # rank 2 < m = 3
+    rep = measure(J)
+    assert rep.rank_deficient and not rep.optimal and not rep.isotropic
+    assert rep.K <= 1e-14
+    assert any("rank deficient" in s and "K = 0" in s for s in rep.reasons)
+    assert fault_tolerance_index(J) <= 1e-14
+    assert measure(np.zeros((2, 3))).K == 0.0
+
+
+def test_structural_zero_after_failure():
+    # Column 3 alone spans the y direction: locking it leaves K = 0 exactly (SVD recheck).
+    J = np.array([[1.0, 2.0, 0.0], [0.0, 0.0, 1.0]])
+    saf = sigma_after_failure(J)
+    assert saf[2] == pytest.approx(0.0, abs=1e-15)
+    assert fault_tolerance_index(J) <= 1e-15
+
+
+def test_small_values_accurate():
+    # Near K = 0 the eigenvalue routes lose relative accuracy; the SVD recheck restores it.
+    rng = np.random.default_rng(5)
+    J = rng.standard_normal((20, 6, 7))
+    J[:, :, 6] = J[:, :, 5] + 1e-9 * rng.standard_normal((20, 6))  # near-parallel pair
+    J[:, :, 4] = J[:, :, 3] + 1e-9 * rng.standard_normal((20, 6))
+    auto = sigma_after_failure(J)
+    svd = sigma_after_failure(J, method="svd")
+    np.testing.assert_allclose(auto, svd, rtol=1e-9, atol=1e-22)
+
+
+@pytest.mark.parametrize("shape", [(50, 6, 7), (40, 2, 3), (40, 3, 4), (30, 1, 3), (20, 6, 9)])
+def test_routes_agree(shape):
+    rng = np.random.default_rng(sum(shape))
+    J = rng.standard_normal(shape)
+    ref = sigma_after_failure(J, method="svd")
+    for method in ("auto", "secular", "gram"):
+        np.testing.assert_allclose(sigma_after_failure(J, method=method), ref, atol=1e-10)
+    # Singular inputs: a repeated column, a zero column, an isotropic J.
+    Jd = J.copy()
+    Jd[..., -1] = Jd[..., 0]
+    np.testing.assert_allclose(
+        sigma_after_failure(Jd), sigma_after_failure(Jd, method="svd"), atol=1e-12
+    )
+    Jd[..., 1] = 0.0
+    np.testing.assert_allclose(
+        sigma_after_failure(Jd), sigma_after_failure(Jd, method="svd"), atol=1e-12
+    )
+
+
+def test_isotropic_stack_secular_exact():
+    rng = np.random.default_rng(8)
+    Q = np.linalg.qr(rng.standard_normal((30, 7, 7)))[0][:, :6, :]
+    np.testing.assert_allclose(
+        sigma_after_failure(Q), sigma_after_failure(Q, method="svd"), atol=1e-12
+    )
+
+
+@pytest.mark.parametrize("k", [0, 1, 2, 3, 4])
+def test_any_k_batched(k):
+    rng = np.random.default_rng(k)
+    J = rng.standard_normal((3, 4, 2, 5))
+    saf = sigma_after_failure(J, k)
+    assert saf.shape == (3, 4, math.comb(5, k))
+    K = fault_tolerance_index(J, k)
+    assert K.shape == (3, 4)
+    sets = failure_sets(5, k)
+    for idx in np.ndindex(3, 4):
+        for c, fs in enumerate(sets):
+            R = np.delete(J[idx], fs, axis=1)
+            want = np.linalg.svd(R, compute_uv=False)[1] if R.shape[1] >= 2 else 0.0
+            assert saf[idx][c] == pytest.approx(want, abs=1e-12)
+    if k == 4:
+        assert np.all(saf == 0.0)  # n - k < m: one column cannot span the plane
+
+
+def test_failure_sets_order():
+    np.testing.assert_array_equal(failure_sets(4, 2)[:3], [[0, 1], [0, 2], [0, 3]])
+    assert failure_sets(7, 1).shape == (7, 1)
+
+
+def test_isotropy_and_singular_values():
+    J = named_jacobian("eq98")
+    s = singular_values(J)
+    assert isotropy_index(J) == pytest.approx(s[-1] / s[0])
+    assert isotropy_index(np.zeros((2, 3))) == 0.0
+    assert isotropy_index(np.zeros((4, 2, 3))).shape == (4,)
+
+
+@pytest.mark.parametrize(
+    ("J", "k", "err"),
+    [
+        (np.zeros((3, 3)), 1, InvalidJacobianError),  # n <= m
+        (np.zeros((3, 2)), 1, InvalidJacobianError),
+        (np.zeros(3), 1, InvalidJacobianError),  # wrong array rank
+        (np.array([[1.0, np.nan, 0.0]]), 1, InvalidJacobianError),
+        (np.ones((2, 3)), 3, InvalidArgumentError),  # k >= n
+        (np.ones((2, 3)), -1, InvalidArgumentError),
+        (np.ones((2, 3)), 1.5, InvalidArgumentError),
+    ],
+)
+def test_bad_input(J, k, err):
+    with pytest.raises(err) as e:
+        fault_tolerance_index(J, k)
+    assert e.value.value is not None
+    with pytest.raises(err):
+        measure(J, k)
+
+
+def test_bad_options():
+    J = named_jacobian("eq32")
+    with pytest.raises(InvalidArgumentError) as e:
+        sigma_after_failure(J, method="fast")  # type: ignore[arg-type]
+    assert e.value.value == "fast"
+    with pytest.raises(InvalidArgumentError):
+        sigma_after_failure(named_jacobian("eq41"), 2, method="secular")
+    for tol in (0, 1, -1e-3, True):
+        with pytest.raises(InvalidArgumentError):
+            measure(J, tolerance=tol)
+    with pytest.raises(InvalidArgumentError):
+        measure(J, 0)  # measure needs at least one failure
+    with pytest.raises(InvalidArgumentError):
+        measure(J, True)
+
+
+def _orthogonal(rng, m):
+    Q, R = np.linalg.qr(rng.standard_normal((m, m)))
+    return Q * np.sign(np.diag(R))
+
+
+def _signed_perm(rng, n):
+    return tuple(
+        int(s * (p + 1)) for s, p in zip(rng.choice([-1, 1], n), rng.permutation(n), strict=True)
+    )
+
+
+_named = st.sampled_from(["eq32", "eq41", "eq46", "eq97", "eq98", "eq99"])
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), name=_named, k=st.integers(1, 2))
+def test_invariance_under_rotation_and_similarity(seed, name, k):
+    rng = np.random.default_rng(seed)
+    J = named_jacobian(name) if seed % 3 else rng.standard_normal((3, 5))
+    m, n = J.shape
+    a = measure(J, k)
+    J2 = _orthogonal(rng, m) @ apply_signed_permutation(J, _signed_perm(rng, n))
+    b = measure(J2, k)
+    assert b.K == pytest.approx(a.K, abs=1e-12)
+    assert (b.optimal, b.isotropic, b.equal_column_norms, b.equal_null_row_norms) == (
+        a.optimal,
+        a.isotropic,
+        a.equal_column_norms,
+        a.equal_null_row_norms,
+    )
+    np.testing.assert_allclose(np.sort(b.sigma_after_failure), np.sort(a.sigma_after_failure))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    m=st.integers(1, 6),
+    extra=st.integers(1, 3),
+    sigma=st.floats(0.1, 10),
+)
+def test_isotropic_never_exceeds_bound(seed, m, extra, sigma):
+    # eq (6): for isotropic J, K <= sigma sqrt((n-m)/n).
+    rng = np.random.default_rng(seed)
+    n = m + extra
+    J = sigma * np.linalg.qr(rng.standard_normal((n, n)))[0][:m]  # orthonormal rows, scaled
+    rep = measure(J)
+    assert rep.isotropic and rep.bound is not None
+    assert rep.bound == pytest.approx(sigma * math.sqrt((n - m) / n), rel=1e-12)
+    assert rep.K <= rep.bound * (1 + 1e-12)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    m=st.integers(1, 6),
+    extra=st.integers(1, 3),
+    batch=st.integers(1, 40),
+    k=st.integers(1, 2),
+)
+def test_stack_equals_members(seed, m, extra, batch, k):
+    rng = np.random.default_rng(seed)
+    n = m + extra
+    k = min(k, n - 1)
+    J = rng.standard_normal((batch, m, n))
+    if batch > 2:
+        J[1] = J[0] @ np.diag(rng.choice([0.0, 1.0], n))  # some rank-deficient members
+    K = fault_tolerance_index(J, k)
+    for i in range(batch):
+        assert K[i] == pytest.approx(fault_tolerance_index(J[i], k), abs=1e-12)
+        assert K[i] == pytest.approx(measure(J[i], k).K, abs=1e-12)
