@@ -52,13 +52,24 @@ def run(args: argparse.Namespace) -> int:
         "  singular values: " + ", ".join(f"{s:.6g}" for s in rep.sigma),
         f"  isotropy sigma_m/sigma_1 = {rep.isotropy:.6g}",
         "  bound sigma*sqrt((n-m)/n) = "
-        + (f"{rep.bound:.6g}" if rep.bound is not None else "undefined (J not isotropic or k > 1)"),
+        + (
+            f"{rep.bound:.6g}"
+            if rep.bound is not None
+            else (
+                "undefined (the bound of eq 6 is for one failure)"
+                if rep.failures > 1
+                else "undefined (J is not isotropic)"
+            )
+        ),
         "  sigma_m after failure:",
     ]
     for fs, v in zip(rep.failure_sets.tolist(), rep.sigma_after_failure, strict=True):
         mark = "  <- critical" if tuple(fs) in rep.critical else ""
         lines.append(f"    locked {','.join(map(str, fs)):>8}: {v:.6g}{mark}")
-    lines.append(f"  optimally fault tolerant: {'yes' if rep.optimal else 'no'}")
+    lines.append(
+        f"  optimally fault tolerant: {'yes' if rep.optimal else 'no'} (isotropic, equal column "
+        f"norms, equal null-space row norms; relative tolerance {rep.tolerance:g})"
+    )
     lines.extend(f"    - {r}" for r in rep.reasons)
     print("\n".join(lines))
     return 0

@@ -39,22 +39,23 @@ def run(args: argparse.Namespace) -> int:
         return 0
     n = J.shape[1]
     total = sum(len(d.permutations) for d in designs)
+    wa, wt = 8 * n - 1, 9 * n - 1
     lines = [
         f"Jacobian {args.jac}: 2 x {n}, {total} signed permutations -> {len(designs)} distinct "
         "planar arm(s)",
-        f"  {'#':>3}  {'from':<16} {'link lengths a_i [m]':<{8 * n}} "
-        f"{'design angles theta_i [deg]':<{9 * n}} {'reach [m]':>9}  perms  configs",
+        f"  {'#':>3}  {'from':<16} {'link lengths a_i [m]':>{wa}}  "
+        f"{'theta_i [deg]':>{wt}}  {'reach [m]':>9}  perms  configs",
     ]
     for d in designs:
         a = " ".join(f"{x:7.4f}" for x in d.link_lengths)
         t = " ".join(f"{x:8.2f}" for x in d.theta_deg)
         lines.append(
-            f"  {d.number:>3}  {d.label:<16} {a:<{8 * n}} {t:<{9 * n}} {d.reach:9.4f}  "
+            f"  {d.number:>3}  {d.label:<16} {a:<{wa}}  {t:<{wt}}  {d.reach:9.4f}  "
             f"{len(d.permutations):>5}  {len(d.configurations):>7}"
         )
     lines.append(
-        "  (perms = signed column permutations giving the arm; configs = its distinct design "
-        "configurations up to base rotation and mirror image; see --json for the lists)"
+        "  perms: signed column permutations giving the arm; configs: its distinct design\n"
+        "  configurations (up to base rotation and mirror image). --json lists them."
     )
     print("\n".join(lines))
     return 0
