@@ -40,15 +40,18 @@ from numpy.typing import ArrayLike, NDArray
 from .errors import InvalidArgumentError
 from .jacobians import named_jacobian
 
-__all__ = [
+__all__ = [  # noqa: RUF022 - plain sorted() order
+    "CATALOG_BETA_DEG",
     "GROUP_AXES",
-    "K_MAX",
-    "TABLE7_BETA_DEG",
-    "TABLE8_BETA_DEG",
     "GroupArm",
+    "K_MAX",
+    "PositioningDesign",
     "RobotGroup",
     "SymmetryOperation",
+    "TABLE7_BETA_DEG",
+    "TABLE8_BETA_DEG",
     "beta_from_omega",
+    "catalog_dh_tables",
     "family_jacobian",
     "group8_arms",
     "j_omega",
@@ -59,6 +62,7 @@ __all__ = [
     "perpendicular_beta",
     "perpendicular_beta_previous",
     "perpendicular_beta_printed",
+    "positioning_design",
     "robot_groups",
     "tetrahedral_symmetries",
     "twist_cosines",
@@ -75,6 +79,11 @@ TABLE7_BETA_DEG: dict[int, tuple[float, float, float, float]] = {
     5: (90.0, 90.0, 240.0, 330.0),
     6: (150.0, 30.0, 120.0, 180.0),
     7: (0.0, 270.0, 240.0, 240.0),
+}
+
+#: Catalog entries (``urdf/NAME.urdf``): the Table 7 arms, beta in degrees.
+CATALOG_BETA_DEG: dict[str, tuple[float, float, float, float]] = {
+    f"positioning_group{g}_best": b for g, b in sorted(TABLE7_BETA_DEG.items())
 }
 
 #: The globally optimal arm of Table 8 / eq 90 (group 8), beta in degrees.
@@ -367,6 +376,83 @@ def mirror_beta(beta: ArrayLike) -> NDArray[np.float64]:
         InvalidArgumentError: If ``beta`` is not a finite ``(..., 4)`` array.
     """
     return np.mod(_as_beta(beta) + np.pi, 2 * np.pi)
+
+
+# --------------------------------------------------------------------------- DH of a family member
+
+
+@dataclass(frozen=True)
+class PositioningDesign:
+    """A member of the family: its Jacobian and DH parameters.
+
+    Attributes:
+        beta: ``(beta_1, ..., beta_4)`` [rad], shape ``(4,)``.
+        jacobian: ``J(beta)`` of :func:`family_jacobian`, shape ``(6, 4)``.
+        solution: The ``fault_tolerant_design.dh_solver.DHSolution`` (``.dh`` the DH table with
+            ``theta`` the design configuration, ``.residual``, ``.rotation``, ...).
+    """
+
+    beta: NDArray[np.float64]
+    jacobian: NDArray[np.float64]
+    solution: Any
+
+    @property
+    def dh(self) -> Any:
+        """The DH table (``fault_tolerant_design.dh.DHTable``)."""
+        return self.solution.dh
+
+    @property
+    def j_omega(self) -> NDArray[np.float64]:
+        """``J_omega(beta)``, shape ``(3, 4)``."""
+        return self.jacobian[3:]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: ``beta_deg``, ``J_omega`` and the DH fields of ``ftd dh``."""
+        out: dict[str, Any] = {
+            "beta_deg": np.rad2deg(self.beta).tolist(),
+            "J_omega": self.j_omega.tolist(),
+        }
+        out.update(self.solution.to_dict())
+        return out
+
+
+def positioning_design(
+    beta: ArrayLike, *, convention: Literal["away", "positive"] = "away"
+) -> PositioningDesign:
+    """DH parameters of the family member ``beta`` through the DH-from-Jacobian solver.
+
+    The tool frame follows eqs 77-78: DH frame 4 is parallel to frame 3 (``alpha_4 = 0``) with
+    its origin at the tool point, ``a_4 = |v_4| = sqrt(3)/2``; ``theta_1 = d_1 = 0``.
+
+    Args:
+        beta: ``(beta_1, ..., beta_4)`` [rad], shape ``(4,)``.
+        convention: DH sign convention of the solver (``"away"``: ``a_i >= 0``, the
+            reference's Table 8).
+
+    Returns:
+        The design.
+
+    Raises:
+        InvalidArgumentError: If ``beta`` is not four finite angles or ``convention`` unknown.
+    """
+    from .dh_solver import dh_from_jacobian
+
+    b = _as_beta(beta)
+    if b.shape != (4,):
+        raise InvalidArgumentError(f"beta must have shape (4,); got {b.shape}", b.shape)
+    J = family_jacobian(b)
+    sol = dh_from_jacobian(J, frame="base", convention=convention)
+    return PositioningDesign(beta=b.copy(), jacobian=J, solution=sol)
+
+
+def catalog_dh_tables() -> dict[str, Any]:
+    """DH tables of the catalog arms ``positioning_group4_best`` .. ``positioning_group7_best``.
+
+    Returns:
+        ``{name: DHTable}`` for the beta of :data:`CATALOG_BETA_DEG` (Table 7); each table's
+        ``theta`` is the design configuration (``K = 1/2`` there).
+    """
+    return {name: positioning_design(np.deg2rad(b)).dh for name, b in CATALOG_BETA_DEG.items()}
 
 
 # --------------------------------------------------------------------------- robot groups
