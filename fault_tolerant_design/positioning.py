@@ -65,6 +65,7 @@ __all__ = [  # noqa: RUF022 - plain sorted() order
     "positioning_design",
     "robot_groups",
     "tetrahedral_symmetries",
+    "twist_combinations",
     "twist_cosines",
 ]
 
@@ -659,6 +660,62 @@ def robot_groups(beta1_group8_deg: float = TABLE8_BETA_DEG[0]) -> list[RobotGrou
             arms = _solve_group(rel, None)
             groups.append(RobotGroup(g, axes, len(arms), tuple(arms)))
     return groups
+
+
+def twist_combinations(beta1_grid_deg: ArrayLike | None = None) -> list[dict[str, Any]]:
+    """Every combination of ``alpha_1..alpha_3`` in ``{90, -90, 0, 180}`` degrees: feasible or not.
+
+    Feasibility is a property of the parallel/perpendicular pattern (the group of Table 6):
+    the sign of a ``+-90`` twist is a convention -- for intersecting axes (``a_i = 0``) it is
+    the free choice of the direction of ``x_i``, for skew axes it flips with the mirror image.
+    ``n_arms_signed`` counts the group's arms whose twists have exactly these signs in the DH
+    solver's ``"away"`` convention (as in Table 8) for the mirror representative listed by
+    :func:`robot_groups`; group 8's arms are sampled over ``beta1_grid_deg``.
+
+    Args:
+        beta1_grid_deg: ``beta_1`` values [deg] for group 8 (default every 5 degrees in
+            ``[0, 180)``).
+
+    Returns:
+        64 dicts ``{"alpha_deg": [a1, a2, a3, 0], "group": g, "feasible": bool,
+        "n_arms_group": int | "inf", "n_arms_signed": int | "inf"}``.
+    """
+    grid = np.arange(0.0, 180.0, 5.0) if beta1_grid_deg is None else np.asarray(beta1_grid_deg)
+    counts: dict[tuple[int, ...], int] = {}
+    inf: set[tuple[int, ...]] = set()
+
+    def signs(beta_deg: Sequence[float]) -> tuple[int, ...]:
+        al = np.rad2deg(positioning_design(np.deg2rad(beta_deg)).dh.alpha[:3])
+        r = [round(float(x)) % 360 for x in al]
+        r = [x - 360 if x > 180 else x for x in r]
+        return tuple(r)
+
+    groups = robot_groups()
+    for g in groups:
+        if g.size:
+            for arm in g.arms:
+                key = signs(arm.beta_deg)
+                counts[key] = counts.get(key, 0) + 1
+    for b1 in grid:
+        for arm in group8_arms(math.radians(float(b1))):
+            inf.add(signs(arm.beta_deg))
+    out = []
+    rel = {0: "||", 180: "||", 90: "⊥", -90: "⊥"}
+    pattern_to_group = {v: k for k, v in GROUP_AXES.items()}
+    for combo in itertools.product((90, -90, 0, 180), repeat=3):
+        grp = pattern_to_group[(rel[combo[0]], rel[combo[1]], rel[combo[2]])]
+        size = groups[grp - 1].size
+        signed: int | str = "inf" if combo in inf else counts.get(combo, 0)
+        out.append(
+            {
+                "alpha_deg": [*combo, 0],
+                "group": grp,
+                "feasible": size is None or size > 0,
+                "n_arms_group": "inf" if size is None else size,
+                "n_arms_signed": signed,
+            }
+        )
+    return out
 
 
 # --------------------------------------------------------------------------- tetrahedral symmetry

@@ -20,7 +20,7 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .errors import InvalidArgumentError, ModelError
+from .errors import InvalidArgumentError
 
 __all__ = [
     "DHPositionTask",
@@ -111,16 +111,25 @@ class _EngineTask:
 def as_position_task(robot: Any) -> Any:
     """A :class:`PositionTask` for ``robot``.
 
+    DH arms (a ``DHTable`` or a catalog name, whose sidecar holds the DH table) use the batched
+    DH kinematics of :mod:`.dh`; other robots the engine's ``kernels.Kinematics`` with
+    ``task="position"`` (both agree to 1e-12, tested; the DH route is faster for the many
+    small batches of the tracer). Joint values are then displacements from the DH ``theta``
+    (DH route) or the robot's joint angles (engine route) -- immaterial for the workspace
+    estimate, which samples every joint uniformly over a full turn.
+
     Args:
         robot: A :class:`PositionTask`; an engine ``Kinematics`` (``tool_position``/``jacobian``);
             a ``DHTable``; or anything ``fault_tolerant_design.model.load_robot`` accepts
-            (catalog name, URDF path, robot model).
+            (catalog name, URDF path, example-robot-data name, ``RobotModel``).
 
     Returns:
         An object with ``task_dim``, ``dof``, ``position(Q)`` and ``jacobian(Q)``.
 
     Raises:
-        ModelError: If the robot cannot be loaded or is not positional (3 task rows).
+        UnknownNameError: If ``robot`` is a name that cannot be resolved.
+        InputFileError: If a URDF file cannot be read.
+        ModelError: If the robot is not a serial revolute chain.
     """
     if all(hasattr(robot, a) for a in ("task_dim", "dof", "position", "jacobian")):
         return robot
@@ -128,13 +137,15 @@ def as_position_task(robot: Any) -> Any:
         return DHPositionTask(robot)
     if hasattr(robot, "tool_position") and hasattr(robot, "jacobian"):
         return _EngineTask(robot)
-    try:
-        from .kernels import Kinematics  # type: ignore[import-not-found]
-        from .model import load_robot  # type: ignore[import-not-found]
-    except ImportError as exc:  # pragma: no cover - engine not installed
-        raise ModelError(f"cannot load robot {robot!r}: {exc}", robot) from None
-    model = robot if hasattr(robot, "model") else load_robot(robot)
-    return _EngineTask(Kinematics(model, task="position"))
+    if isinstance(robot, str):
+        from .catalog import catalog_dh, catalog_names
+
+        if robot in catalog_names():
+            return DHPositionTask(catalog_dh(robot))
+    from .kernels import Kinematics
+    from .model import load_robot
+
+    return _EngineTask(Kinematics(load_robot(robot), task="position"))
 
 
 def _pos_jac(task: Any, Q: FloatArray) -> tuple[FloatArray, FloatArray]:

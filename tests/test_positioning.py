@@ -252,3 +252,140 @@ def test_bad_input():
         P.permuted_family_beta(np.zeros(4), (1, 2, 2, 4))
     with pytest.raises(InvalidArgumentError):
         P.group8_arms(float("nan"))
+
+
+# --------------------------------------------------------------------------- DH of the family
+
+
+def _ang(x_deg, y_deg):
+    """Angle difference modulo 360 [deg]."""
+    return abs((x_deg - y_deg + 180.0) % 360.0 - 180.0)
+
+
+def test_table8_dh_exact():
+    """Table 8 (exact values; theta_4 printed rounded to 145 deg, true 180 - atan(1/sqrt 2))."""
+    des = P.positioning_design(np.deg2rad(P.TABLE8_BETA_DEG))
+    dh = des.dh
+    assert des.solution.residual == pytest.approx(0.0, abs=1e-12)
+    np.testing.assert_allclose(np.rad2deg(dh.alpha), [90, -90, 90, 0], atol=1e-9)
+    np.testing.assert_allclose(dh.a, [s(2), s(2), s(2), s(3) / 2], atol=1e-12)
+    np.testing.assert_allclose(dh.d, [0, 1, -1, 0.5], atol=1e-12)
+    theta = np.rad2deg(dh.theta)
+    for got, want in zip(theta[:3], [0, 180, 180], strict=True):
+        assert _ang(got, want) < 1e-9
+    assert _ang(theta[3], 180 - math.degrees(math.atan(1 / s(2)))) < 1e-9
+    assert _ang(theta[3], 145) < 0.5  # printed precision
+    # K = 1/2 at the design configuration of the DH arm
+    from fault_tolerant_design.dh import dh_jacobian
+
+    assert fault_tolerance_index(dh_jacobian(dh)[:3]) == pytest.approx(0.5, abs=1e-12)
+
+
+def test_eq91_is_a_rotated_table8_arm():
+    """eq 91 (named_jacobian('eq91'), 4th row set to 0) describes the same arm as eq 90."""
+    from fault_tolerant_design.dh_solver import dh_from_jacobian
+    from fault_tolerant_design.jacobians import are_equivalent, named_jacobian
+
+    J91 = named_jacobian("eq91")
+    J90 = P.family_jacobian(np.deg2rad(P.TABLE8_BETA_DEG))
+    assert are_equivalent(J91[:3], J90[:3])
+    a = dh_from_jacobian(J91).dh
+    b = P.positioning_design(np.deg2rad(P.TABLE8_BETA_DEG)).dh
+    np.testing.assert_allclose(a.a, b.a, atol=1e-12)
+    np.testing.assert_allclose(np.abs(a.d), np.abs(b.d), atol=1e-12)
+    np.testing.assert_allclose(np.abs(np.rad2deg(a.alpha)), np.abs(np.rad2deg(b.alpha)), atol=1e-9)
+
+
+@pytest.mark.parametrize("group", [4, 5, 6, 7])
+def test_table7_twists(group):
+    """Table 7's twist angles; group 6's alpha_1 sign differs (intersecting axes, errata)."""
+    printed = {4: (0, 90, 0, 0), 5: (0, 90, 90, 0), 6: (-90, 0, -90, 0), 7: (90, 90, 0, 0)}
+    dh = P.positioning_design(np.deg2rad(P.TABLE7_BETA_DEG[group])).dh
+    got = np.rad2deg(dh.alpha)
+    want = np.array(printed[group], float)
+    if group == 6:
+        assert dh.a[0] == pytest.approx(0.0, abs=1e-12)  # axes 1, 2 intersect: sign is a choice
+        want[0] = 90.0
+    np.testing.assert_allclose(got, want, atol=1e-9)
+
+
+def test_catalog_tables_and_combinations():
+    tables = P.catalog_dh_tables()
+    assert sorted(tables) == [f"positioning_group{g}_best" for g in (4, 5, 6, 7)]
+    from fault_tolerant_design.dh import dh_jacobian
+
+    for dh in tables.values():
+        assert fault_tolerance_index(dh_jacobian(dh)[:3]) == pytest.approx(0.5, abs=1e-12)
+    combos = P.twist_combinations(beta1_grid_deg=[10.0, 30.0, 100.0])
+    assert len(combos) == 64
+    assert sum(c["feasible"] for c in combos) == 64 - 3 * 8  # groups 1-3 infeasible
+    for c in combos:
+        assert c["feasible"] == (c["group"] >= 4)
+    assert any(c["alpha_deg"] == [90, -90, 90, 0] and c["n_arms_signed"] == "inf" for c in combos)
+
+
+# --------------------------------------------------------------------------- CLI
+
+
+def _ftd(*args):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    return subprocess.run(
+        [sys.executable, "-m", "fault_tolerant_design", *args],
+        cwd=root,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+
+
+def test_cli_positioning_design_json_and_urdf(tmp_path):
+    import json
+
+    out = tmp_path / "arm.urdf"
+    r = _ftd("positioning-design", "30", "330", "0", "300", "--json", "--urdf", str(out))
+    assert r.returncode == 0, r.stderr
+    d = json.loads(r.stdout)
+    for k in ("J_omega", "alpha_deg", "a", "d", "theta_deg", "convention", "residual"):
+        assert k in d
+    np.testing.assert_allclose(d["J_omega"], P.j_omega(np.deg2rad(P.TABLE8_BETA_DEG)), atol=1e-12)
+    np.testing.assert_allclose(d["alpha_deg"], [90, -90, 90, 0], atol=1e-9)
+    from fault_tolerant_design.kernels import Kinematics
+    from fault_tolerant_design.model import RobotModel
+
+    robot = RobotModel.from_urdf(out)
+    kin = Kinematics(robot, task="position")
+    J = kin.jacobian(np.deg2rad(d["theta_deg"]))
+    assert fault_tolerance_index(J) == pytest.approx(0.5, abs=1e-9)
+
+
+def test_cli_positioning_groups_json():
+    import json
+
+    r = _ftd("positioning-groups", "--json")
+    assert r.returncode == 0, r.stderr
+    d = json.loads(r.stdout)
+    assert [g["size"] for g in d["groups"]] == [0, 0, 0, 8, 8, 8, 8, "inf"]
+    for g in d["groups"]:
+        for robot in g["robots"]:
+            assert set(robot) >= {"alpha_deg", "beta_deg"}
+            assert "W_K_pct" not in robot
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("positioning-design", "30", "abc", "0", "300"),
+        ("positioning-design", "30", "nan", "0", "300"),
+        ("positioning-groups", "--points", "0"),
+        ("positioning-groups", "--seed", "-3"),
+    ],
+)
+def test_cli_bad_input(args):
+    r = _ftd(*args)
+    assert r.returncode == 2
+    assert "Traceback" not in r.stderr
+    assert r.stderr.strip()

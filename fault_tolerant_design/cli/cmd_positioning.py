@@ -1,0 +1,238 @@
+"""``ftd positioning-design`` and ``ftd positioning-groups``: the beta family of Chapter 6.
+
+``ftd positioning-design B1 B2 B3 B4 [--convention away|positive] [--json] [--urdf FILE]``
+``ftd positioning-groups [--evaluate] [--points N] [--cloud M] [--seed S] [--figures DIR] [--json]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import InvalidArgumentError
+from .common import emit_json, positive_int, progress_bar
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "positioning-design",
+        help="J_omega and DH parameters of the positioning arm beta_1..beta_4 (Chapter 6)",
+        description="The member (beta_1, ..., beta_4) [deg] of the family of optimally "
+        "fault-tolerant 4R positioning arms with J_v of eq 46: J_omega (eqs 52, 66, 73, 74) and "
+        "the DH parameters (DH-from-Jacobian solver, tool frame of eqs 77-78).",
+    )
+    p.add_argument("beta", nargs=4, metavar="B", help="beta_1 .. beta_4 [deg]")
+    p.add_argument(
+        "--convention",
+        choices=("away", "positive"),
+        default="away",
+        help="DH sign convention (default 'away': a_i >= 0, as in Table 8)",
+    )
+    p.add_argument("--urdf", metavar="FILE", help="also write the arm as URDF")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run_design)
+
+    g = sub.add_parser(
+        "positioning-groups",
+        help="robot groups of Table 6 (twists in {+-90, 0, 180}); --evaluate ranks them by W_K",
+        description="The eight robot groups of Table 6 with their physically distinct arms "
+        "(mirror images identified). --evaluate estimates W_K and the maximum reach of every arm "
+        "of groups 4-7 and searches group 8 over beta_1 for the best arm.",
+    )
+    g.add_argument("--evaluate", action="store_true", help="estimate W_K and R_max of the arms")
+    g.add_argument(
+        "--points",
+        type=positive_int,
+        default=2000,
+        metavar="N",
+        help="Monte Carlo points per arm (default 2000; the group-8 search uses N/4 per arm)",
+    )
+    g.add_argument(
+        "--cloud", type=positive_int, default=100_000, metavar="M", help="cloud size per arm"
+    )
+    g.add_argument("--seed", type=int, default=None, metavar="S", help="random seed")
+    g.add_argument("--figures", metavar="DIR", help="write Figs 16-17 (alpha_1, a_1) as PNG")
+    g.add_argument("--json", action="store_true", help="print one JSON object")
+    g.set_defaults(func=run_groups)
+
+
+def _betas(texts: list[str]) -> np.ndarray:
+    vals = []
+    for t in texts:
+        try:
+            v = float(t)
+        except ValueError:
+            raise InvalidArgumentError(
+                f"beta {t!r} is not a number (give beta_1 .. beta_4 in degrees)", t
+            ) from None
+        if not math.isfinite(v):
+            raise InvalidArgumentError(f"beta {t!r} is not a finite number of degrees", t)
+        vals.append(v)
+    return np.array(vals)
+
+
+def run_design(args: argparse.Namespace) -> int:
+    from ..positioning import positioning_design
+
+    beta_deg = _betas(args.beta)
+    des = positioning_design(np.deg2rad(beta_deg), convention=args.convention)
+    sol = des.solution
+    if args.urdf is not None:
+        from ..io import atomic_write_text
+        from ..urdf import dh_to_urdf
+
+        name = Path(args.urdf).stem or "positioning_arm"
+        source = {
+            "reference": "Chapter 6, eqs 46, 52, 66, 73, 74",
+            "beta_deg": beta_deg.tolist(),
+            "convention": sol.convention,
+        }
+        atomic_write_text(args.urdf, dh_to_urdf(des.dh, name, source=source))
+    d = des.dh.to_dict()
+    if args.json:
+        emit_json(
+            {
+                "beta_deg": beta_deg.tolist(),
+                "J_omega": des.j_omega.tolist(),
+                "alpha_deg": d["alpha_deg"],
+                "a": d["a"],
+                "d": d["d"],
+                "theta_deg": d["theta_deg"],
+                "convention": sol.convention,
+                "residual": sol.residual,
+                **({"urdf": str(args.urdf)} if args.urdf is not None else {}),
+            }
+        )
+        return 0
+    lines = [f"Positioning arm beta = ({', '.join(f'{b:g}' for b in beta_deg)}) deg", "  J_omega:"]
+    for row in des.j_omega:
+        lines.append("    " + "  ".join(f"{x:9.5f}" for x in row))
+    lines.append(f"  DH parameters ({sol.convention} convention):")
+    lines.append(f"  {'i':>2} {'alpha [deg]':>12} {'a [m]':>10} {'d [m]':>10} {'theta [deg]':>12}")
+    for i in range(des.dh.n):
+        lines.append(
+            f"  {i + 1:>2} {d['alpha_deg'][i]:12.4f} {d['a'][i]:10.4f} {d['d'][i]:10.4f} "
+            f"{d['theta_deg'][i]:12.4f}"
+        )
+    if args.urdf is not None:
+        lines.append(f"  URDF written to {args.urdf} (design q = theta)")
+    print("\n".join(lines))
+    return 0
+
+
+def _robot_entry(beta_deg: tuple[float, ...], res: Any | None) -> dict[str, Any]:
+    from ..positioning import positioning_design
+
+    dh = positioning_design(np.deg2rad(beta_deg)).dh
+    out: dict[str, Any] = {
+        "alpha_deg": [round(float(x), 9) + 0.0 for x in np.rad2deg(dh.alpha)],
+        "beta_deg": list(beta_deg),
+    }
+    if res is not None:
+        out["W_K_pct"] = res.W_K_pct
+        out["W_K_stderr_pct"] = res.W_K_stderr_pct
+        out["W_K_ci95_pct"] = list(res.W_K_ci95_pct)
+        out["R_max"] = res.R_max
+        out["V_r"] = res.V_r
+        out["n_points"] = res.n_points
+        out["seed"] = res.seed
+    return out
+
+
+def run_groups(args: argparse.Namespace) -> int:
+    from ..positioning import robot_groups
+
+    if args.seed is not None and args.seed < 0:
+        raise InvalidArgumentError(
+            f"--seed must be a non-negative integer; got {args.seed}", args.seed
+        )
+    groups = robot_groups()
+    figures: list[str] = []
+    if args.figures is not None:
+        from ..positioning_figures import plot_link_parameters
+
+        figures = [str(p) for p in plot_link_parameters(args.figures)]
+    out_groups: list[dict[str, Any]] = []
+    if args.evaluate:
+        from ..workspace import evaluate_design, search_group8
+
+        n_arms = sum(len(g.arms) for g in groups if g.size)
+        coarse = max(50, args.points // 4)
+        total = n_arms + 8 * 18 + 3 * 6
+        with progress_bar(total, "arms") as advance:
+            results: dict[tuple[float, ...], Any] = {}
+            for g in groups:
+                if not g.size:
+                    continue
+                for arm in g.arms:
+                    results[arm.beta_deg] = evaluate_design(
+                        arm.beta, n_points=args.points, n_cloud=args.cloud, seed=args.seed
+                    )
+                    advance(1)
+            g8 = search_group8(
+                n_points_coarse=coarse,
+                n_points=args.points,
+                n_cloud=min(args.cloud, 50_000),
+                seed=args.seed,
+                progress=advance,
+            )
+    for g in groups:
+        entry: dict[str, Any] = {
+            "group": g.group,
+            "axes": g.axes_text,
+            "size": "inf" if g.size is None else g.size,
+        }
+        if g.size is None:
+            if args.evaluate:
+                entry["robots"] = [_robot_entry(g8.beta_deg, g8.result)]
+                entry["search"] = {
+                    "beta1_free": True,
+                    "evaluations": len(g8.grid),
+                    "points_per_search_arm": coarse,
+                    "best_branch": list(g8.branch),
+                }
+            else:
+                entry["robots"] = [_robot_entry(a.beta_deg, None) for a in g.arms]
+                entry["beta1_free"] = True
+        else:
+            entry["robots"] = [
+                _robot_entry(a.beta_deg, results[a.beta_deg] if args.evaluate else None)
+                for a in g.arms
+            ]
+            if args.evaluate:
+                entry["robots"].sort(key=lambda r: -r["W_K_pct"])
+        out_groups.append(entry)
+    if args.json:
+        from ..positioning import twist_combinations
+
+        doc: dict[str, Any] = {"groups": out_groups, "combinations": twist_combinations()}
+        if figures:
+            doc["figures"] = figures
+        emit_json(doc)
+        return 0
+    lines = []
+    for e in out_groups:
+        lines.append(f"Group {e['group']} {e['axes']}: size {e['size']}")
+        if e["size"] == "inf" and not args.evaluate:
+            lines.append(
+                "  (one-parameter family in beta_1; the eight branches at beta_1 = 30 deg)"
+            )
+        for r in e["robots"]:
+            s = (
+                f"  alpha = ({', '.join(f'{x:g}' for x in r['alpha_deg'])}) deg, "
+                f"beta = ({', '.join(f'{x:g}' for x in r['beta_deg'])}) deg"
+            )
+            if "W_K_pct" in r:
+                lo, hi = r["W_K_ci95_pct"]
+                s += (
+                    f", W_K = {r['W_K_pct']:.1f} % (95 %: {lo:.1f}..{hi:.1f}), "
+                    f"R_max = {r['R_max']:.3f} m"
+                )
+            lines.append(s)
+    lines.extend(f"figure written: {f}" for f in figures)
+    print("\n".join(lines))
+    return 0

@@ -1,0 +1,157 @@
+"""``ftd workspace ROBOT``: Monte Carlo reachable volume V_r and fault-tolerant fraction W_K.
+
+``ftd workspace ROBOT [--points N] [--cloud M] [--gamma G] [--k-max X] [--starts S] [--seed S]
+[--json] [--figure FILE]`` (Section 6.4). Ctrl-C stops after the current chunk of points is
+abandoned and prints the estimate of the points finished so far, with its sample count.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from typing import TYPE_CHECKING
+
+from ..errors import InvalidArgumentError
+from .common import emit_json, positive_int, progress_bar, unit_interval
+
+if TYPE_CHECKING:
+    from ..workspace import WorkspaceResult
+
+
+def _positive_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a positive number")
+    return v
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "workspace",
+        help="Monte Carlo reachable volume and fault-tolerant workspace fraction W_K (Sec. 6.4)",
+        description="Estimate the reachable volume V_r and the fraction W_K of it where the best "
+        "K over all self-motion manifolds is >= gamma * K_max, for a 4-joint spatial positioning "
+        "arm (Section 6.4). Seeded; prints standard errors and 95 %% intervals.",
+    )
+    p.add_argument(
+        "robot",
+        metavar="ROBOT",
+        help="catalog name (e.g. positioning_table8), URDF file or example-robot-data name",
+    )
+    p.add_argument(
+        "--points",
+        type=positive_int,
+        default=10_000,
+        metavar="N",
+        help="Monte Carlo points (default 10000)",
+    )
+    p.add_argument(
+        "--cloud",
+        type=positive_int,
+        default=200_000,
+        metavar="M",
+        help="random configurations (default 200000)",
+    )
+    p.add_argument(
+        "--gamma",
+        type=unit_interval,
+        default=0.9,
+        metavar="G",
+        help="threshold fraction in (0, 1] (default 0.9)",
+    )
+    p.add_argument(
+        "--k-max", type=_positive_float, default=0.5, metavar="X", help="K_max (default 0.5)"
+    )
+    p.add_argument(
+        "--starts",
+        type=positive_int,
+        default=5,
+        metavar="S",
+        help="nearest cloud configurations per point (default 5)",
+    )
+    p.add_argument(
+        "--seed",
+        type=int,
+        default=None,
+        metavar="S",
+        help="random seed (default: the package seed)",
+    )
+    p.add_argument(
+        "--figure", metavar="FILE", help="also write cross-sections of the estimate (PNG)"
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def _summary(r: WorkspaceResult, robot: str) -> str:
+    lo, hi = r.W_K_ci95_pct
+    vlo, vhi = r.V_r_ci95
+    state = "" if r.complete else f"  (INTERRUPTED: {r.n_points} of {r.n_points_requested} points)"
+    return "\n".join(
+        [
+            f"Workspace of {robot}{state}",
+            f"  max reach R_max = {r.R_max:.4f} m; sampling ball radius {r.radius:.4f} m",
+            f"  V_r = {r.V_r:.2f} +- {r.V_r_stderr:.2f} m^3 (95 %: {vlo:.2f} .. {vhi:.2f})",
+            f"  W_K = {r.W_K_pct:.2f} +- {r.W_K_stderr_pct:.2f} % (95 %: {lo:.2f} .. {hi:.2f}), "
+            f"K >= {r.gamma} * {r.k_max}",
+            f"  points {r.n_points}, reachable {r.n_reachable}, fault tolerant "
+            f"{r.n_fault_tolerant}; cloud {r.n_cloud}, starts {r.n_starts}, seed {r.seed}, "
+            f"{r.seconds:.1f} s",
+        ]
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..workspace import iter_workspace
+
+    if args.seed is not None and args.seed < 0:
+        raise InvalidArgumentError(
+            f"--seed must be a non-negative integer; got {args.seed}", args.seed
+        )
+    last = None
+    interrupted = False
+    with progress_bar(args.points, "workspace points") as advance:
+        it = iter_workspace(
+            args.robot,
+            n_points=args.points,
+            n_cloud=args.cloud,
+            gamma=args.gamma,
+            k_max=args.k_max,
+            n_starts=args.starts,
+            seed=args.seed,
+            progress=advance,
+        )
+        try:
+            for res in it:
+                last = res
+        except KeyboardInterrupt:
+            interrupted = True
+    if last is None:
+        if interrupted:
+            print("ftd workspace: interrupted before any point was evaluated", file=sys.stderr)
+            return 130
+        raise InvalidArgumentError("no points evaluated", args.points)  # pragma: no cover
+    if args.figure is not None and not interrupted:
+        from ..positioning_figures import plot_workspace_sections
+
+        plot_workspace_sections(last, args.figure, title=f"{args.robot}")
+    if args.json:
+        d = last.to_dict()
+        d["robot"] = args.robot
+        if args.figure is not None and not interrupted:
+            d["figure"] = args.figure
+        emit_json(d)
+    else:
+        print(_summary(last, args.robot))
+    if interrupted:
+        print(
+            f"ftd workspace: interrupted; partial estimate from {last.n_points} of "
+            f"{last.n_points_requested} points",
+            file=sys.stderr,
+        )
+        return 130
+    return 0
