@@ -27,7 +27,6 @@ server, or the static page as ``srcdoc`` when offline).
 
 from __future__ import annotations
 
-import base64
 import contextlib
 import importlib
 import io
@@ -35,10 +34,7 @@ import json
 import math
 import os
 import re
-import selectors
 import subprocess
-import sys
-import time
 import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -53,11 +49,17 @@ from .errors import (
     InputFileError,
     InvalidArgumentError,
     ModelError,
-    UnknownNameError,
-    URDFError,
     ViewerError,
 )
 from .io import atomic_write_text
+from .meshcat_backend import (
+    RecordingWindow,
+    connect,
+    import_meshcat,
+    shutdown,
+    start_server,
+    stop_process,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
     import meshcat
@@ -93,8 +95,6 @@ TOOL_COLORS = (0xE02020, 0x20B020, 0x2040E0)
 Task = Literal["auto", "full", "position", "planar"]
 _TASKS = ("auto", "full", "position", "planar")
 DEFAULT_PORT = 7000
-_STARTUP_TIMEOUT = 30.0  # [s] for the server subprocess to print its URLs
-_REQUEST_TIMEOUT_MS = 30_000  # for one command to the live server
 
 
 # --------------------------------------------------------------------------------------------
@@ -109,9 +109,13 @@ class ViewerRobot:
     Attributes:
         name: Display name (also the node name in the MeshCat tree, sanitised).
         model: The Pinocchio kinematic model (fixed base, 1-DoF joints for axes and highlights).
-        visual_model: Visual geometry, or ``None`` (then a skeleton of links is drawn).
+        visual_model: Visual geometry of ``model``, or ``None`` (then a skeleton of links is
+            drawn).
         tool_frame: Name of the tool frame in ``model``.
-        design_q: The design configuration, shape ``(nq,)`` [rad], or ``None`` (neutral).
+        design_q: The design pose: joint angles ``(nv,)`` or a configuration ``(nq,)`` [rad], or
+            ``None`` (neutral).
+        task: The arm's task space (``"full"``, ``"position"``, ``"planar"``) when its source
+            says (a catalog sidecar), else ``None``.
     """
 
     name: str
@@ -119,76 +123,68 @@ class ViewerRobot:
     visual_model: pin.GeometryModel | None
     tool_frame: str
     design_q: NDArray[np.float64] | None = None
+    task: str | None = None
 
 
-def _robot_from_urdf(path: Path, name: str | None = None) -> ViewerRobot:
+def _visual_for(reduced: pin.Model, full: pin.Model, visual: pin.GeometryModel, tool: str) -> Any:
+    """Reduce ``visual`` of ``full`` the way ``model.RobotModel`` reduces the kinematics (lock
+    every joint not supporting the tool frame, at the neutral configuration)."""
     import pinocchio as pin
 
-    if not path.is_file():
-        raise InputFileError(f"URDF file {str(path)!r} does not exist", str(path))
+    if not full.existFrame(tool):
+        return None
+    parent = int(full.frames[full.getFrameId(tool)].parentJoint)
+    support = {int(j) for j in full.supports[parent]}
+    lock = [j for j in range(1, full.njoints) if j not in support]
+    if lock:
+        _m, visual = pin.buildReducedModel(full, visual, lock, pin.neutral(full))
+        model_names = list(_m.names)
+    else:
+        model_names = list(full.names)
+    if model_names != list(reduced.names):  # pragma: no cover - another reduction rule
+        return None
+    return visual
+
+
+def _urdf_visual(path: Path, reduced: pin.Model, tool: str, package_dirs: list[str]) -> Any:
+    import pinocchio as pin
+
     try:
-        model = pin.buildModelFromUrdf(str(path))
-    except (RuntimeError, ValueError) as exc:
-        raise URDFError(f"cannot read URDF {str(path)!r}: {exc}", str(path)) from None
-    try:
-        visual: pin.GeometryModel | None = pin.buildGeomFromUrdf(
-            model, str(path), pin.GeometryType.VISUAL, package_dirs=[str(path.parent)]
+        full = pin.buildModelFromUrdf(str(path))
+        visual = pin.buildGeomFromUrdf(
+            full, str(path), pin.GeometryType.VISUAL, package_dirs=package_dirs
         )
     except (RuntimeError, ValueError):
-        visual = None  # meshes that cannot be found: draw the skeleton instead
-    tool_frame = None
-    design_q = None
-    sidecar = path.with_suffix(".json")
-    if sidecar.is_file():
-        try:
-            meta = json.loads(sidecar.read_text())
-        except (OSError, ValueError) as exc:
-            raise InputFileError(
-                f"cannot read sidecar {str(sidecar)!r}: {exc}", str(sidecar)
-            ) from None
-        tool_frame = meta.get("tool_frame")
-        if meta.get("design_q_rad") is not None:
-            design_q = np.asarray(meta["design_q_rad"], dtype=float)
-    if tool_frame is None:
-        tool_frame = model.frames[len(model.frames) - 1].name
-    if not model.existFrame(tool_frame):
-        raise ModelError(f"tool frame {tool_frame!r} is not a frame of {str(path)!r}", tool_frame)
-    return ViewerRobot(name or path.stem, model, visual, tool_frame, design_q)
+        return None  # meshes that cannot be found: draw the skeleton instead
+    return _visual_for(reduced, full, visual, tool)
 
 
-def _example_robot_names() -> list[str]:
-    try:
-        from example_robot_data.robots_loader import ROBOTS
-    except ImportError:  # pragma: no cover
-        return []
-    return sorted(ROBOTS)
-
-
-def _robot_from_example_robot_data(name: str) -> ViewerRobot:
+def _erd_visual(name: str, reduced: pin.Model, tool: str) -> Any:
     import example_robot_data
 
-    with contextlib.redirect_stdout(io.StringIO()):
-        wrapper = example_robot_data.load(name)
-    model = wrapper.model
-    q0 = getattr(wrapper, "q0", None)
-    tool = model.frames[len(model.frames) - 1].name
-    design = None if q0 is None else np.asarray(q0, dtype=float).copy()
-    return ViewerRobot(name, model, wrapper.visual_model, tool, design)
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            wrapper = example_robot_data.load(name)
+    except Exception:  # pragma: no cover - missing mesh files
+        return None
+    return _visual_for(reduced, wrapper.model, wrapper.visual_model, tool)
 
 
 def _catalog() -> Any | None:
     try:
         return importlib.import_module(f"{__package__}.catalog")
-    except ImportError:
+    except ImportError:  # pragma: no cover
         return None
 
 
 def resolve_robot(spec: str) -> ViewerRobot:
     """Resolve a robot name: a catalog name, a URDF file or an example-robot-data name.
 
-    A URDF's sidecar ``NAME.json`` (``"tool_frame"``, ``"design_q_rad"``) is read when present;
-    otherwise the tool frame is the model's last frame. Example-robot-data arms use their
-    reference configuration ``q0`` as design pose.
+    The kinematics, tool frame and design pose come from
+    :func:`fault_tolerant_design.model.load_robot`; the visual geometry from the same URDF,
+    reduced to the same joints. Example-robot-data arms use their reference posture as design
+    pose. A URDF's sidecar ``NAME.json`` may give ``"tool_frame"``, ``"design_q_rad"`` and
+    ``"task"``.
 
     Args:
         spec: The name or path.
@@ -198,28 +194,39 @@ def resolve_robot(spec: str) -> ViewerRobot:
 
     Raises:
         UnknownNameError: If ``spec`` is none of these.
-        InputFileError: If a URDF path does not exist or its sidecar is unreadable.
-        URDFError: If the URDF cannot be parsed.
-        ModelError: If the sidecar's tool frame is not in the model.
+        InputFileError: If a URDF path does not exist, cannot be parsed, or its sidecar is
+            unreadable.
+        ModelError: If the arm is not a serial revolute chain or the tool frame is missing.
     """
+    from .model import RobotModel, load_robot
+
+    path: Path | None = None
+    meta: dict[str, Any] = {}
     catalog = _catalog()
-    names: list[str] = []
-    if catalog is not None:
-        names = list(catalog.catalog_names())
-        if spec in names:
-            return _robot_from_urdf(Path(catalog.catalog_path(spec)), spec)
-    path = Path(spec)
-    if spec.lower().endswith(".urdf") or path.is_file():
-        return _robot_from_urdf(path)
-    erd = _example_robot_names()
-    if spec in erd:
-        return _robot_from_example_robot_data(spec)
-    shown = ", ".join(names) if names else "(no catalog)"
-    raise UnknownNameError(
-        f"unknown robot {spec!r}: not a catalog name ({shown}), not a URDF file and not an "
-        f"example-robot-data name (e.g. {', '.join(n for n in erd if n.startswith(('ur', 'pa')))})",
-        spec,
-    )
+    if catalog is not None and spec in catalog.catalog_names():
+        path = Path(catalog.catalog_path(spec))
+    elif spec.lower().endswith(".urdf") or Path(spec).is_file():
+        path = Path(spec)
+    if path is not None and path.with_suffix(".json").is_file():
+        side = path.with_suffix(".json")
+        try:
+            meta = json.loads(side.read_text())
+        except (OSError, ValueError) as exc:
+            raise InputFileError(f"cannot read sidecar {str(side)!r}: {exc}", str(side)) from None
+    if path is None or (catalog is not None and spec in catalog.catalog_names()):
+        rm = load_robot(spec)  # catalog or example-robot-data (or UnknownNameError)
+    else:
+        if not path.is_file():
+            raise InputFileError(f"URDF file {spec!r} does not exist", spec)
+        design = meta.get("design_q_rad")
+        rm = RobotModel.from_urdf(path, meta.get("tool_frame"), name=path.stem, design_q=design)
+    if path is not None:
+        visual = _urdf_visual(path, rm.model, rm.tool_frame, [str(path.parent)])
+    else:
+        visual = _erd_visual(spec, rm.model, rm.tool_frame)
+    design_q = rm.design_q if rm.design_q is not None else rm.reference_q
+    task = meta.get("task") if meta.get("task") in ("full", "position", "planar") else None
+    return ViewerRobot(rm.name, rm.model, visual, rm.tool_frame, design_q, task)
 
 
 def _as_robot(robot: Any) -> ViewerRobot:
@@ -230,12 +237,15 @@ def _as_robot(robot: Any) -> ViewerRobot:
     model = getattr(robot, "model", None)
     tool = getattr(robot, "tool_frame", None)
     if model is not None and isinstance(tool, str):  # a model.RobotModel
+        design = getattr(robot, "design_q", None)
+        if design is None:
+            design = getattr(robot, "reference_q", None)
         return ViewerRobot(
             str(getattr(robot, "name", "robot")),
             model,
             getattr(robot, "visual_model", None),
             tool,
-            getattr(robot, "design_q", None),
+            design,
         )
     raise InvalidArgumentError(
         f"cannot show {robot!r}: give a ViewerRobot, a RobotModel or a robot name", robot
@@ -439,8 +449,10 @@ def pose_arm(
 
     J6 = np.asarray(pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED))
     n = model.nv
-    chosen = task
-    if task == "auto":
+    chosen: str = task
+    if task == "auto" and rob.task is not None:
+        chosen = rob.task
+    elif task == "auto":
         parallel = (
             len(joints) == n
             and n > 0
@@ -545,49 +557,47 @@ def _segment(vis: meshcat.Visualizer, p0: Any, p1: Any, radius: float, color: in
     vis.set_transform(_y_to(b - a, (a + b) / 2.0))
 
 
+def _link_scale(pose: ArmPose) -> float:
+    """The longest link (distance between successive chain points) [m]: sizes of the markers."""
+    chain = np.vstack([np.zeros((1, 3)), pose.joint_origins, pose.tool_transform[None, :3, 3]])
+    return max(float(np.max(np.linalg.norm(np.diff(chain, axis=0), axis=1))), 0.02)
+
+
 def _draw_arm(vis: meshcat.Visualizer, pose: ArmPose, offset: NDArray[np.float64]) -> None:
+    """Draw one arm below ``vis``; marker sizes are fractions of the longest link ``L`` (the
+    catalog's URDF joint cylinders have radius 0.06 L: a highlighted joint, 0.1 L thick with a
+    0.16 L ball, covers them)."""
     import meshcat.geometry as mg
     from pinocchio.visualize import MeshcatVisualizer
 
-    node = vis
-    node.set_transform(_translation(offset))
+    vis.set_transform(_translation(offset))
     rob = pose.robot
-    has_visuals = rob.visual_model is not None and len(rob.visual_model.geometryObjects) > 0
-    scale = max(pose.reach, 0.05)
-    per_link = max(scale / max(pose.n, 1), 0.08 * scale)
-    axis_len = max(0.6 * per_link, 0.25 * scale) if has_visuals else 0.6 * per_link
-    axis_r = 0.05 * axis_len if has_visuals else 0.1 * axis_len
-    if has_visuals:
+    L = _link_scale(pose)
+    if rob.visual_model is not None and len(rob.visual_model.geometryObjects) > 0:
         with warnings_ignored():
             pv = MeshcatVisualizer(rob.model, None, rob.visual_model)
-            pv.initViewer(viewer=node)
+            pv.initViewer(viewer=vis)
             pv.loadViewerModel(rootNodeName="model")
             pv.display(pose.q)
     else:
         chain = np.vstack([np.zeros((1, 3)), pose.joint_origins, pose.tool_transform[None, :3, 3]])
         for i in range(chain.shape[0] - 1):
-            _segment(node[f"links/link_{i}"], chain[i], chain[i + 1], 0.4 * axis_r, LINK_COLOR)
+            _segment(vis[f"links/link_{i}"], chain[i], chain[i + 1], 0.03 * L, LINK_COLOR)
     hl = set(pose.highlight)
     for i in range(pose.n):
-        color = HIGHLIGHT_COLOR if i + 1 in hl else JOINT_COLOR
+        on = i + 1 in hl
         o, a = pose.joint_origins[i], pose.joint_axes[i]
-        _segment(
-            node[f"joints/joint_{i + 1}"],
-            o - 0.5 * axis_len * a,
-            o + 0.5 * axis_len * a,
-            axis_r,
-            color,
-        )
-        if i + 1 in hl:
-            marker = node[f"joints/joint_{i + 1}_marker"]
-            marker.set_object(mg.Sphere(1.8 * axis_r), mg.MeshPhongMaterial(color=HIGHLIGHT_COLOR))
+        half = 0.3 * L
+        radius = 0.1 * L if on else 0.025 * L
+        color = HIGHLIGHT_COLOR if on else JOINT_COLOR
+        _segment(vis[f"joints/joint_{i + 1}"], o - half * a, o + half * a, radius, color)
+        if on:
+            marker = vis[f"joints/joint_{i + 1}_marker"]
+            marker.set_object(mg.Sphere(0.16 * L), mg.MeshPhongMaterial(color=HIGHLIGHT_COLOR))
             marker.set_transform(_translation(o))
     T = pose.tool_transform
-    tool_len = 0.6 * per_link if not has_visuals else 0.15 * scale
     for k, (label, color) in enumerate(zip("xyz", TOOL_COLORS, strict=True)):
-        _segment(
-            node[f"tool/{label}"], T[:3, 3], T[:3, 3] + tool_len * T[:3, k], 0.4 * axis_r, color
-        )
+        _segment(vis[f"tool/{label}"], T[:3, 3], T[:3, 3] + 0.4 * L * T[:3, k], 0.02 * L, color)
 
 
 def _translation(p: ArrayLike) -> NDArray[np.float64]:
@@ -614,7 +624,7 @@ def _set_camera(
             for p, off in zip(poses, offsets, strict=True)
         ]
     )
-    pad = 0.15 * max(p.radius for p in poses)
+    pad = 0.2 * max(_link_scale(p) for p in poses)
     lo, hi = pts.min(axis=0) - pad, pts.max(axis=0) + pad
     center = (lo + hi) / 2.0
     width, depth, height = (float(v) for v in hi - lo)
@@ -622,198 +632,23 @@ def _set_camera(
         p.task == "planar" and p.n and abs(abs(p.joint_axes[0, 2]) - 1) < 1e-9 for p in poses
     )
     # MeshCat's camera: vertical field of view 75 deg; fit the box for a 4:3 page
-    dist = 1.15 * max(0.5 * width, 0.65 * max(depth, height), 0.1)
+    if planar:  # seen from above: fit the (flat) box
+        dist = 1.2 * max(0.55 * width, 0.7 * depth, 0.1)
+    else:  # fit the box's bounding sphere (near parts look larger in perspective)
+        dist = (
+            1.05 * max(0.5 * math.hypot(width, depth, height), 0.05) / math.sin(math.radians(37.5))
+        )
     u = np.array([0.0, -0.3, 1.0]) if planar else np.array([0.25, -1.0, 0.5])
     world = dist * u / np.linalg.norm(u)
-    # MeshCat's orbit controls always look at the world origin: move the arms (and the floor grid
-    # and axes with them) so that the centre of their box is there
+    # MeshCat's orbit controls always look at the world origin: move the arms (and the axes with
+    # them) so that the centre of their box is there; the floor grid goes just below them
     vis["arms"].set_transform(_translation(-center))
-    vis["/Grid"].set_transform(_translation([0.0, 0.0, -center[2]]))
+    vis["/Grid"].set_transform(_translation([0.0, 0.0, lo[2] - center[2]]))
     vis["/Axes"].set_transform(_translation(-center))
     # the camera node is y-up: its coordinates are (x, z, -y) of the world's
     cam = vis["/Cameras/default/rotated/<object>"]
     cam.set_property("position", [float(world[0]), float(world[2]), float(-world[1])])
     cam.set_property("far", float(50.0 * dist))
-
-
-# --------------------------------------------------------------------------------------------
-# Back ends
-# --------------------------------------------------------------------------------------------
-
-
-_HTML = """<!DOCTYPE html>
-<html>
-    <head> <meta charset=utf-8> <title>{title}</title> </head>
-    <body>
-        <div id="meshcat-pane">
-        </div>
-        <script>
-            {mainminjs}
-        </script>
-        <script>
-            var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
-            {commands}
-        </script>
-        <style>
-            body {{margin: 0; }}
-            #meshcat-pane {{
-                width: 100vw;
-                height: 100vh;
-                overflow: hidden;
-            }}
-        </style>
-        <script id="embedded-json"></script>
-    </body>
-</html>
-"""
-
-
-class _RecordingWindow:
-    """Stands in for ``meshcat.visualizer.ViewerWindow``: keeps the scene tree that MeshCat's
-    server would keep, and renders it as the server's static HTML, without any server."""
-
-    def __init__(self) -> None:
-        from meshcat.servers.tree import SceneTree
-
-        self.tree = SceneTree()
-        self.server_proc = None
-        self.web_url = None
-
-    def send(self, command: Any) -> None:
-        import umsgpack
-        from meshcat.servers.tree import SceneTree, find_node
-
-        data = command.lower()
-        packed = umsgpack.packb(data)
-        path = [p for p in str(data.get("path", "")).split("/") if p]
-        kind = data["type"]
-        if kind == "set_transform":
-            find_node(self.tree, path).transform = packed
-        elif kind == "set_object":
-            node = find_node(self.tree, path)
-            node.object = packed
-            node.properties = []
-        elif kind == "set_property":
-            find_node(self.tree, path).properties.append(packed)
-        elif kind == "set_animation":
-            find_node(self.tree, path).animation = packed
-        elif kind == "delete":
-            if path:
-                parent = find_node(self.tree, path[:-1])
-                parent.pop(path[-1], None)
-            else:
-                self.tree = SceneTree()
-
-    def get_scene(self, title: str = "MeshCat") -> str:
-        from meshcat.servers.tree import walk
-
-        def command(blob: bytes) -> str:
-            b64 = base64.b64encode(blob).decode("ascii")
-            return (
-                f'\nfetch("data:application/octet-binary;base64,{b64}")\n'
-                "    .then(res => res.arrayBuffer())\n"
-                "    .then(buffer => viewer.handle_command_bytearray(new Uint8Array(buffer)));\n"
-            )
-
-        parts: list[str] = []
-        for node in walk(self.tree):
-            blobs = [node.object, *node.properties, node.transform, node.animation]
-            parts.extend(command(b) for b in blobs if b is not None)
-        return _HTML.format(title=title, mainminjs=_main_min_js(), commands="".join(parts))
-
-
-def _main_min_js() -> str:
-    import meshcat
-
-    return (Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js").read_text("utf-8")
-
-
-_SERVER_SCRIPT = r"""
-import ctypes, os, signal, sys
-parent = int(sys.argv[2])
-try:  # die with the process that started us, even after its SIGKILL (Linux)
-    ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM))
-except Exception:
-    pass
-if os.getppid() != parent:
-    sys.exit(0)
-from meshcat.servers import zmqserver
-zmqserver.DEFAULT_FILESERVER_PORT = int(sys.argv[1])
-bridge = zmqserver.ZMQWebSocketBridge()
-print("zmq_url=" + bridge.zmq_url)
-print("web_url=" + bridge.web_url, flush=True)
-devnull = os.open(os.devnull, os.O_WRONLY)
-os.dup2(devnull, 1)
-os.dup2(devnull, 2)
-try:
-    bridge.run()
-except KeyboardInterrupt:
-    pass
-"""
-
-
-def _start_server(port: int) -> tuple[subprocess.Popen[bytes], str, str]:
-    """Start a MeshCat server serving on ``port`` or the next free port; (proc, zmq, web url)."""
-    proc = subprocess.Popen(
-        [sys.executable, "-u", "-c", _SERVER_SCRIPT, str(port), str(os.getpid())],
-        stdin=subprocess.DEVNULL,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        start_new_session=True,
-    )
-    assert proc.stdout is not None and proc.stderr is not None
-    urls: dict[str, str] = {}
-    buf = b""
-    deadline = time.monotonic() + _STARTUP_TIMEOUT
-    try:
-        with selectors.DefaultSelector() as sel:
-            sel.register(proc.stdout, selectors.EVENT_READ)
-            while len(urls) < 2:
-                left = deadline - time.monotonic()
-                if left <= 0 or not sel.select(left):
-                    raise ViewerError(
-                        f"the MeshCat server did not start within {_STARTUP_TIMEOUT:g} s", port
-                    )
-                chunk = os.read(proc.stdout.fileno(), 4096)
-                if not chunk:
-                    err = proc.stderr.read().decode("utf-8", "replace").strip().splitlines()
-                    raise ViewerError(
-                        "the MeshCat server exited at start-up: "
-                        + (err[-1] if err else f"status {proc.wait()}"),
-                        port,
-                    )
-                buf += chunk
-                *lines, buf = buf.split(b"\n")
-                for line in lines:
-                    key, _, value = line.decode("utf-8", "replace").strip().partition("=")
-                    if key in ("zmq_url", "web_url"):
-                        urls[key] = value
-    except BaseException:
-        _stop_process(proc)
-        raise
-    finally:
-        proc.stdout.close()
-        proc.stderr.close()
-    return proc, urls["zmq_url"], urls["web_url"]
-
-
-def _stop_process(proc: subprocess.Popen[bytes] | None) -> None:
-    if proc is None or proc.poll() is not None:
-        return
-    proc.terminate()
-    try:
-        proc.wait(timeout=5)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.wait()
-
-
-def _shutdown(proc: subprocess.Popen[bytes] | None, window: Any) -> None:
-    sock = getattr(window, "zmq_socket", None)
-    if sock is not None:
-        with contextlib.suppress(Exception):
-            sock.close(linger=0)
-    _stop_process(proc)
 
 
 class ArmViewer:
@@ -840,7 +675,7 @@ class ArmViewer:
         self._proc = server_proc
         self.url: str | None = visualizer.window.web_url if server_proc is not None else None
         self.server_pid: int | None = server_proc.pid if server_proc is not None else None
-        self._finalizer = weakref.finalize(self, _shutdown, server_proc, visualizer.window)
+        self._finalizer = weakref.finalize(self, shutdown, server_proc, visualizer.window)
 
     @property
     def live(self) -> bool:
@@ -860,7 +695,7 @@ class ArmViewer:
             ViewerError: If the live server does not answer.
         """
         window = self.visualizer.window
-        if isinstance(window, _RecordingWindow):
+        if isinstance(window, RecordingWindow):
             return window.get_scene(title=self._title())
         try:
             html = str(self.visualizer.static_html())
@@ -906,17 +741,6 @@ class ArmViewer:
         return f"<ArmViewer {', '.join(p.robot.name for p in self.poses)} ({where})>"
 
 
-def _connect(zmq_url: str) -> meshcat.Visualizer:
-    import meshcat
-    import zmq
-
-    with contextlib.redirect_stdout(io.StringIO()):
-        vis = meshcat.Visualizer(zmq_url=zmq_url)
-    vis.window.zmq_socket.setsockopt(zmq.RCVTIMEO, _REQUEST_TIMEOUT_MS)
-    vis.window.zmq_socket.setsockopt(zmq.SNDTIMEO, _REQUEST_TIMEOUT_MS)
-    return vis
-
-
 def show(
     robots: Any,
     q: str | ArrayLike | Sequence[Any] = "design",
@@ -946,7 +770,7 @@ def show(
         ModelError: See :func:`pose_arm`.
         ViewerError: If the MeshCat server cannot be started or does not answer.
     """
-    import meshcat
+    meshcat = import_meshcat()
 
     items = list(robots) if isinstance(robots, (list, tuple)) else [robots]
     if not items:
@@ -968,15 +792,15 @@ def show(
     offsets = grid_offsets([p.radius for p in poses])
     proc = None
     if live:
-        proc, zmq_url, _web_url = _start_server(port)
+        proc, zmq_url, _web_url = start_server(port)
         try:
-            vis = _connect(zmq_url)
+            vis = connect(zmq_url)
             vis.window.server_proc = proc
         except BaseException:
-            _stop_process(proc)
+            stop_process(proc)
             raise
     else:
-        vis = meshcat.Visualizer(window=_RecordingWindow())
+        vis = meshcat.Visualizer(window=RecordingWindow())
     viewer = ArmViewer(poses, offsets, vis, proc)
     try:
         for i, (pose, off) in enumerate(zip(poses, offsets, strict=True)):

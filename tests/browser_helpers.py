@@ -132,4 +132,5 @@ def fraction_changed(a: np.ndarray, b: np.ndarray, threshold: int = 40) -> float
 def highlight_pixels(img: np.ndarray) -> int:
     """Pixels of magenta hue (the viewer's highlight colour under Phong shading)."""
     r, g, b = (img[..., k].astype(np.int16) for k in range(3))
-    return int(np.sum((r > 110) & (b > 110) & (g < 0.45 * np.minimum(r, b)) & (np.abs(r - b) < 70)))
+    # a red/blue antialiasing blend is about (128, 48, 128): too dark to count
+    return int(np.sum((r > 150) & (b > 150) & (g < 70) & (np.abs(r - b) < 60)))

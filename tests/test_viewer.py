@@ -321,3 +321,20 @@ def test_cli_html_summary(tmp_path, capsys):
     assert f"wrote {out}" in text and text.count("critical 1, highlighted 1") == 2
     assert out.stat().st_size > 100_000  # three.js inlined
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+
+
+@pytest.mark.parametrize("name", ["modified_arm", "planar3r_2", "planar4r_3"])
+def test_catalog_pose_agrees_with_kernels(name):
+    """The viewer's K, tool point and task agree with the engine's batched kernels."""
+    from fault_tolerant_design.kernels import Kinematics
+    from fault_tolerant_design.model import load_robot
+
+    robot = load_robot(name)
+    pose = v.pose_arm(name, highlight="critical")
+    assert pose.task == ("full" if name == "modified_arm" else "planar")
+    kin = Kinematics(robot, task=pose.task)
+    q = robot.design_q[None]
+    np.testing.assert_allclose(pose.tool_transform[:3, 3], kin.tool_position(q)[0], atol=1e-12)
+    assert pose.K == pytest.approx(float(kin.fault_tolerance(q)[0]), rel=1e-9)
+    rep = measure(kin.jacobian(q)[0], 1)
+    assert pose.critical == rep.critical

@@ -19,6 +19,7 @@ import time
 from collections import Counter
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from fault_tolerant_design import viewer as v
@@ -35,9 +36,8 @@ from .test_viewer import ARM, ROOT, free_port, pid_alive, wait_gone
 
 pytestmark = pytest.mark.browser
 
-# per planar test arm: 4 visual boxes (base, 3 links), 3 joint axes, 3 tool axes
-PER_ARM = 4 + 3 + 3
-QS = [[0.3, 1.2, 0.9], [1.0, -1.2, 1.4], [0.2, 0.7, 2.1], [-0.5, 1.9, 0.4]]
+QS = [[0.3, 1.2, 0.9], [1.0, -1.2, 1.4]]
+PLANAR = ["planar3r_1", "planar3r_2", "planar3r_3", "planar3r_4"]
 
 
 @pytest.fixture(scope="module")
@@ -49,16 +49,28 @@ def ctx():
 @pytest.fixture(scope="module")
 def empty_shot(ctx, tmp_path_factory):
     """Screenshot of MeshCat's page with no arm: just its default grid, axes and background."""
-    import meshcat
+    from fault_tolerant_design.meshcat_backend import RecordingWindow, import_meshcat
 
     path = tmp_path_factory.mktemp("empty") / "empty.html"
-    path.write_text(meshcat.Visualizer(window=v._RecordingWindow()).static_html())
+    path.write_text(import_meshcat().Visualizer(window=RecordingWindow()).static_html())
     page, blocked = open_page(ctx, path.as_uri(), ("file://",))
     page.evaluate("() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
     img = screenshot(page)
     page.close()
     assert not blocked
     return img
+
+
+def expected_meshes(pose: v.ArmPose) -> int:
+    """Visual geometries (or one skeleton link per non-zero segment base -> joints -> tool),
+    joint axes, tool axes, highlight markers."""
+    vm = pose.robot.visual_model
+    if vm is not None and len(vm.geometryObjects):
+        visuals = len(vm.geometryObjects)
+    else:
+        chain = np.vstack([np.zeros((1, 3)), pose.joint_origins, pose.tool_transform[None, :3, 3]])
+        visuals = int(np.sum(np.linalg.norm(np.diff(chain, axis=0), axis=1) > 1e-9))
+    return visuals + pose.n + 3 + len(pose.highlight)
 
 
 def by_arm(ms: list[dict]) -> dict[str, list[dict]]:
@@ -71,62 +83,107 @@ def by_arm(ms: list[dict]) -> dict[str, list[dict]]:
 
 
 def check_scene(ms: list[dict], poses: list[v.ArmPose]) -> None:
+    """Every arm's meshes are there, visible, and coloured as asked."""
     arms = by_arm(ms)
     assert len(arms) == len(poses)
     for (node, arm), pose in zip(sorted(arms.items()), poses, strict=True):
         assert node.endswith(pose.robot.name)
-        assert len(arm) == PER_ARM + len(pose.highlight), node
+        assert len(arm) == expected_meshes(pose), node
         assert all(m["visible"] for m in arm)
         joint_colors = {
             int(re.search(r"joint_(\d+)/", m["path"]).group(1)): m["color"]
             for m in arm
             if re.search(r"/joints/joint_\d+/$", m["path"])
         }
-        assert sorted(joint_colors) == [1, 2, 3]
+        assert sorted(joint_colors) == list(range(1, pose.n + 1))
         for j, color in joint_colors.items():
             assert color == (v.HIGHLIGHT_COLOR if j in pose.highlight else v.JOINT_COLOR), (node, j)
         colors = Counter(m["color"] for m in arm)
         assert colors[v.HIGHLIGHT_COLOR] == 2 * len(pose.highlight)  # axis + marker
-        assert {colors[c] for c in v.TOOL_COLORS} == {1}
+        assert all(colors[c] >= 1 for c in v.TOOL_COLORS)
 
 
-@pytest.mark.parametrize("highlight", ["critical", None])
-def test_static_html_renders_four_arms(ctx, empty_shot, tmp_path, highlight):
-    rob = v.resolve_robot(str(ARM))
-    robots = [
-        v.ViewerRobot(f"arm{i + 1}", rob.model, rob.visual_model, "tool", None) for i in range(4)
-    ]
-    out = tmp_path / "four.html"
-    viewer = v.write_html(robots, out, QS, highlight=highlight)
-    poses = list(viewer.poses)
-    if highlight:
-        assert all(p.highlight for p in poses)
-    page, blocked = open_page(ctx, out.as_uri(), ("file://",))
-    ms = wait_for_meshes(page, "meshcat/arms/", 4 * PER_ARM)
-    check_scene(ms, poses)
+def render(ctx, path: Path, poses: list[v.ArmPose]) -> tuple[list[dict], object]:
+    page, blocked = open_page(ctx, path.as_uri(), ("file://",))
+    ms = wait_for_meshes(page, "meshcat/arms/", sum(expected_meshes(p) for p in poses))
     img = screenshot(page)
     page.close()
-    assert blocked == []
+    assert blocked == []  # nothing but file:// and data: URLs: renders offline
+    return ms, img
+
+
+@pytest.mark.parametrize("highlight", [None, "critical"])
+def test_cli_html_four_planar_arms(ctx, empty_shot, tmp_path, highlight):
+    """Done-when: `ftd view planar3r_1 .. planar3r_4 --html out.html` renders the four arms."""
+    out = tmp_path / "out.html"
+    extra = ["--highlight", highlight] if highlight else []
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "fault_tolerant_design",
+            "view",
+            *PLANAR,
+            "--html",
+            str(out),
+            *extra,
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr
+    poses = [v.pose_arm(name, highlight=highlight) for name in PLANAR]
+    ms, img = render(ctx, out, poses)
+    check_scene(ms, poses)
     changed = fraction_changed(img, empty_shot)
-    assert changed > 0.01, changed  # four arms in view: well above antialiasing noise (0)
+    assert changed > 0.01, changed  # four arms in view, far above antialiasing noise
     hp = highlight_pixels(img)
-    if highlight:
+    if highlight:  # the optimal 3R designs: every joint is critical (equal sigma after failure)
+        assert all(p.highlight == (1, 2, 3) for p in poses)
         assert hp > 50, hp
     else:
         assert hp == 0, hp
         assert v.HIGHLIGHT_COLOR not in {m["color"] for m in ms}
 
 
+def test_modified_arm_critical_joint(ctx, empty_shot, tmp_path):
+    """Done-when: `ftd view modified_arm --highlight critical --html m.html` shows the critical
+    joint in the highlight colour, and only that joint."""
+    out = tmp_path / "m.html"
+    from fault_tolerant_design.cli import main
+
+    assert main(["view", "modified_arm", "--highlight", "critical", "--html", str(out)]) == 0
+    pose = v.pose_arm("modified_arm", highlight="critical")
+    assert pose.highlight and len(pose.highlight) < pose.n
+    ms, img = render(ctx, out, [pose])
+    check_scene(ms, [pose])
+    assert fraction_changed(img, empty_shot) > 0.01
+    assert highlight_pixels(img) > 50
+
+
+def test_skeleton_arms_explicit_highlight(ctx, empty_shot, tmp_path):
+    """Arms without visual geometry get a skeleton; explicit joints are highlighted."""
+    rob = v.resolve_robot(str(ARM))
+    robots = [v.ViewerRobot(f"arm{i + 1}", rob.model, None, "tool", None) for i in range(2)]
+    out = tmp_path / "sk.html"
+    viewer = v.write_html(robots, out, QS, highlight=[3])
+    poses = list(viewer.poses)
+    ms, img = render(ctx, out, poses)
+    check_scene(ms, poses)
+    assert sum("/links/" in m["path"] for m in ms) == 2 * 3  # joint 1 sits on the base
+    assert fraction_changed(img, empty_shot) > 0.005
+    assert highlight_pixels(img) > 20
+
+
 def test_static_html_embeds_meshes(ctx, tmp_path):
     """An example-robot-data arm with Collada meshes: the meshes load from the file itself."""
     out = tmp_path / "ur5.html"
     viewer = v.write_html("ur5", out, [0.0, -1.0, 1.2, -0.5, 1.0, 0.3], highlight=[2])
-    n_visual = len(viewer.poses[0].robot.visual_model.geometryObjects)
-    page, blocked = open_page(ctx, out.as_uri(), ("file://",))
-    ms = wait_for_meshes(page, "meshcat/arms/01_ur5/model/visuals/", n_visual)
-    img = screenshot(page)
-    page.close()
-    assert blocked == []
+    pose = viewer.poses[0]
+    ms, img = render(ctx, out, [pose])
+    n_visual = len(pose.robot.visual_model.geometryObjects)
     visual_nodes = {m["path"].split("/")[5] for m in ms if "/model/visuals/" in m["path"]}
     assert len(visual_nodes) == n_visual
     assert [m["color"] for m in ms if "/joints/joint_2" in m["path"]] == [v.HIGHLIGHT_COLOR] * 2
@@ -181,8 +238,8 @@ def test_live_server_renders_and_stops(ctx, empty_shot, sig):
         origin = url.split("/static/")[0]
         assert (origin == f"http://127.0.0.1:{port}") == (busy is None)
         page, blocked = open_page(ctx, url, (origin,))
-        ms = wait_for_meshes(page, "meshcat/arms/", 2 * PER_ARM)
         pose = v.pose_arm(str(ARM), highlight="critical")
+        ms = wait_for_meshes(page, "meshcat/arms/", 2 * expected_meshes(pose))
         check_scene(ms, [pose, pose])
         img = screenshot(page)
         page.close()
