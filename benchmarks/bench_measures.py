@@ -54,26 +54,45 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--naive", type=int, default=2_000, help="Jacobians for the naive loop")
     p.add_argument("--repeats", type=int, default=3, help="best of this many runs per route")
     p.add_argument("--seed", type=int, default=None, help="random seed (default: DEFAULT_SEED)")
+    p.add_argument("--no-numba", action="store_true", help="skip the compiled route")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     args = p.parse_args(argv)
 
     rng = make_rng(args.seed)
     J = rng.standard_normal((args.n, 6, 7))
     sub = J[: min(args.naive, args.n)]
-    t_naive, K_naive = _best_time(lambda: naive_K(sub), 1)
-    per_naive = t_naive / sub.shape[0]
-
+    methods = ["auto", "gram", "svd"]
+    compile_s = None
+    if not args.no_numba:
+        t0 = time.perf_counter()
+        fault_tolerance_index(J[:8], 1, method="numba")  # compile (or load the cache) once
+        compile_s = time.perf_counter() - t0
+        methods.insert(0, "numba")
+    # Interleave the routes round by round and keep each one's best time, so that a change in
+    # machine load hits the baseline and the batched routes alike.
+    best = dict.fromkeys(("naive", *methods), float("inf"))
+    values: dict[str, np.ndarray] = {}
+    for _ in range(args.repeats):
+        t, values["naive"] = _best_time(lambda: naive_K(sub), 1)
+        best["naive"] = min(best["naive"], t)
+        for method in methods:
+            t, values[method] = _best_time(
+                lambda m=method: fault_tolerance_index(J, 1, method=m), 1
+            )
+            best[method] = min(best[method], t)
+    per_naive = best["naive"] / sub.shape[0]
     rows = []
-    for method in ("auto", "gram", "svd"):
-        t, K = _best_time(lambda m=method: fault_tolerance_index(J, 1, method=m), args.repeats)
-        per = t / args.n
+    for method in methods:
+        per = best[method] / args.n
         rows.append(
             {
                 "method": method,
-                "total_s": t,
+                "total_s": best[method],
                 "us_per_jacobian": per * 1e6,
                 "speedup_vs_naive": per_naive / per,
-                "max_abs_diff_vs_naive": float(np.max(np.abs(K[: sub.shape[0]] - K_naive))),
+                "max_abs_diff_vs_naive": float(
+                    np.max(np.abs(values[method][: sub.shape[0]] - values["naive"]))
+                ),
             }
         )
     result = {
@@ -83,6 +102,8 @@ def main(argv: list[str] | None = None) -> int:
         "seed": args.seed,
         "naive_jacobians": int(sub.shape[0]),
         "naive_us_per_jacobian": per_naive * 1e6,
+        "repeats": args.repeats,
+        "numba_first_call_s": compile_s,
         "routes": rows,
         "numpy": np.__version__,
         "python": platform.python_version(),
@@ -92,8 +113,10 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     print(
         f"K of {args.n} random 6x7 Jacobians (one failure); naive loop on {sub.shape[0]}: "
-        f"{per_naive * 1e6:.1f} us/Jacobian"
+        f"{per_naive * 1e6:.1f} us/Jacobian (best of {args.repeats} interleaved rounds)"
     )
+    if compile_s is not None:
+        print(f"  (numba: first call incl. compilation or cache load {compile_s:.1f} s, not timed)")
     print(f"  {'route':<8} {'total [s]':>10} {'us/Jacobian':>12} {'x naive':>8} {'max |dK|':>10}")
     for r in rows:
         print(

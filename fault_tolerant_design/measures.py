@@ -20,9 +20,11 @@ each reduced ``m x m`` Gram matrix ``R R^T``. Both are eigenvalue routes: fast, 
 absolute error of about ``eps * ||J||^2 / sigma``, so near ``sigma = 0`` they lose relative
 accuracy (``sqrt(eps) ||J||`` absolute). Every value below ``1e-3 ||J||`` is therefore recomputed
 by an SVD of the reduced matrix, and small values (e.g. ``K = 0`` of a structurally singular
-arm) come out at the ``eps ||J||`` level. ``method="svd"`` forces SVD everywhere. A faster
-(compiled) backend drops in as another route of :func:`sigma_after_failure` with the same
-``(..., m, n) -> (..., C)`` contract.
+arm) come out at the ``eps ||J||`` level. ``method="svd"`` forces SVD everywhere.
+``method="numba"`` runs the single-failure secular route as a compiled kernel (symmetric QL
+eigendecomposition per Jacobian, one thread; compiled on first use and cached),
+with the same recheck. Further backends drop in as routes of :func:`sigma_after_failure` with the
+same ``(..., m, n) -> (..., C)`` contract.
 """
 
 from __future__ import annotations
@@ -50,9 +52,9 @@ __all__ = [
     "singular_values",
 ]
 
-Method = Literal["auto", "secular", "gram", "svd"]
+Method = Literal["auto", "secular", "numba", "gram", "svd"]
 
-_METHODS = ("auto", "secular", "gram", "svd")
+_METHODS = ("auto", "secular", "numba", "gram", "svd")
 _RECHECK = 1e-3  # relative threshold below which the Gram route is redone by SVD
 _EPS = float(np.finfo(float).eps)
 _SECULAR_MAXIT = 40
@@ -122,9 +124,10 @@ def _validate(J: ArrayLike, k: int, method: str) -> NDArray[np.float64]:
         raise InvalidArgumentError(
             f"unknown method {method!r}; valid: {', '.join(repr(x) for x in _METHODS)}", method
         )
-    if method == "secular" and k != 1:
+    if method in ("secular", "numba") and k != 1:
         raise InvalidArgumentError(
-            f"method 'secular' handles one failure only; got k = {k} (use 'auto', 'gram' or 'svd')",
+            f"method {method!r} handles one failure only; got k = {k} (use 'auto', 'gram' or "
+            "'svd')",
             method,
         )
     return A
@@ -180,6 +183,8 @@ def _sigma_min_secular(A: NDArray[np.float64]) -> NDArray[np.float64]:
     wr = np.ascontiguousarray(w[..., 1:]).reshape(-1, m - 1)
     dr = np.repeat(d[:, 1:], n, axis=0)  # (B n, m - 1)
     d2 = dr[:, 0].copy()
+    # Stop when the step is below the eigen route's own error, a few eps * lambda_max.
+    tol = np.repeat(4.0 * _EPS * np.abs(lam[:, -1]), n)
     t = t.reshape(-1).copy()
     active = np.flatnonzero(t > 0)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -188,7 +193,7 @@ def _sigma_min_secular(A: NDArray[np.float64]) -> NDArray[np.float64]:
                 break
             full = it < _SECULAR_FULL_STEPS  # first steps on whole arrays: no gather/scatter
             sel = slice(None) if full else active
-            ta, a1, ar, dra, da = t[sel], w1[sel], wr[sel], dr[sel], d2[sel]
+            ta, a1, ar, dra, da, tl = t[sel], w1[sel], wr[sel], dr[sel], d2[sel], tol[sel]
             den = dra + ta[:, None]
             q = ar / den
             psi = q.sum(-1)
@@ -205,7 +210,7 @@ def _sigma_min_secular(A: NDArray[np.float64]) -> NDArray[np.float64]:
             ok = np.isfinite(tn) & (tn >= 0)
             tn = np.where(ok, np.minimum(tn, ta), ta)
             tn = np.where(ta > 0, tn, ta)  # t = 0 is final
-            done = ~ok | (ta - tn <= 4.0 * _EPS * ta)
+            done = ~ok | (ta - tn <= tl)
             tn = np.where(ok, tn, np.nan)
             if full:
                 t[:] = tn
@@ -231,13 +236,22 @@ def _sigma_after_failure_chunk(A: NDArray[np.float64], k: int, method: str) -> N
     m, n = A.shape[-2:]
     if method == "svd":
         return _sigma_min_svd(_reduced(A, k), m)
-    if k == 1 and method in ("auto", "secular"):
+    if method == "numba":
+        from ._secular_numba import sigma_min_secular_numba
+
+        sig = sigma_min_secular_numba(A)
+        redo = ~np.isfinite(sig)
+        if np.any(redo):
+            b, f = np.nonzero(redo)
+            keep = _kept_columns(n, 1)[f]
+            sig[b, f] = _sigma_min_gram(np.take_along_axis(A[b], keep[:, None, :], axis=-1))
+    elif k == 1 and method in ("auto", "secular"):
         sig = _sigma_min_secular(A)
     elif n - k < m:
         return np.zeros((A.shape[0], _kept_columns(n, k).shape[0]))
     else:
         sig = _sigma_min_gram(_reduced(A, k))
-    if method != "auto":
+    if method not in ("auto", "numba"):
         return sig
     # Gram / secular routes lose relative accuracy near zero: redo small values by SVD.
     scale = np.sqrt(np.max(np.sum(A * A, axis=-2), axis=-1, keepdims=True) * n)  # >= ||J||
@@ -259,18 +273,19 @@ def sigma_after_failure(
         J: Jacobian(s), shape ``(..., m, n)`` with ``n > m``.
         k: Number of simultaneously locked joints, ``0 <= k < n``. If ``n - k < m`` every
             value is zero.
-        method: ``"auto"`` (fastest route -- the secular route for ``k = 1``, Gram eigenvalues
-            otherwise -- with every value below ``1e-3 ||J||`` redone by SVD), ``"secular"``
-            (``k = 1`` only, no recheck), ``"gram"`` (no recheck) or ``"svd"`` (SVD of every
-            reduced matrix; the reference route).
+        method: ``"auto"`` (NumPy: the secular route for ``k = 1``, Gram eigenvalues otherwise,
+            with every value below ``1e-3 ||J||`` redone by SVD), ``"numba"`` (``k = 1`` only:
+            the compiled secular route, compiled on first use, with the same SVD recheck),
+            ``"secular"`` (``k = 1`` only, no recheck), ``"gram"`` (no recheck) or ``"svd"``
+            (SVD of every reduced matrix; the reference route).
 
     Returns:
         Shape ``(..., binom(n, k))``.
 
     Raises:
         InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array or ``n <= m``.
-        InvalidArgumentError: If ``k`` is out of range, ``method`` unknown, or ``"secular"``
-            is asked for ``k != 1``.
+        InvalidArgumentError: If ``k`` is out of range, ``method`` unknown, or ``"secular"`` /
+            ``"numba"`` is asked for ``k != 1``.
     """
     A = _validate(J, k, method)
     m, n = A.shape[-2:]
@@ -278,7 +293,13 @@ def sigma_after_failure(
     batch = A.shape[:-2]
     flat = A.reshape(-1, m, n)
     out = np.empty((flat.shape[0], C))
-    step = max(1, _CHUNK_ENTRIES // max(1, C * m * (n - k)))
+    if method == "numba":
+        per = n * m  # the compiled kernel needs no intermediates
+    elif k == 1 and method in ("auto", "secular"):
+        per = 24 * n * m  # about 24 arrays of n m numbers per Jacobian; ~4000 per chunk at 6x7
+    else:
+        per = C * m * (n - k)  # the reduced matrices of every failure set
+    step = max(1, _CHUNK_ENTRIES // max(1, per))
     for lo in range(0, flat.shape[0], step):
         out[lo : lo + step] = _sigma_after_failure_chunk(flat[lo : lo + step], k, method)
     return out.reshape(*batch, C)

@@ -162,6 +162,26 @@ def test_routes_agree(shape):
     )
 
 
+def test_numba_route_agrees():
+    # The compiled route (compiled on first use) against SVD, including singular inputs.
+    pytest.importorskip("numba")
+    rng = np.random.default_rng(21)
+    cases = [rng.standard_normal(s) for s in ((200, 6, 7), (50, 2, 3), (20, 1, 3), (30, 3, 5))]
+    iso = np.linalg.qr(rng.standard_normal((20, 7, 7)))[0][:, :6, :]
+    low = rng.standard_normal((20, 6, 3)) @ rng.standard_normal((20, 3, 7))  # rank 3
+    dup = rng.standard_normal((20, 6, 7))
+    dup[..., 6] = dup[..., 5]
+    for J in [*cases, iso, low, dup, np.zeros((2, 6, 7))]:
+        np.testing.assert_allclose(
+            sigma_after_failure(J, method="numba"),
+            sigma_after_failure(J, method="svd"),
+            atol=1e-12,
+        )
+    assert fault_tolerance_index(named_jacobian("eq32"), method="numba") == pytest.approx(
+        r(1 / 3), abs=1e-12
+    )
+
+
 def test_isotropic_stack_secular_exact():
     rng = np.random.default_rng(8)
     Q = np.linalg.qr(rng.standard_normal((30, 7, 7)))[0][:, :6, :]
@@ -228,6 +248,8 @@ def test_bad_options():
     assert e.value.value == "fast"
     with pytest.raises(InvalidArgumentError):
         sigma_after_failure(named_jacobian("eq41"), 2, method="secular")
+    with pytest.raises(InvalidArgumentError):
+        sigma_after_failure(named_jacobian("eq41"), 2, method="numba")
     for tol in (0, 1, -1e-3, True):
         with pytest.raises(InvalidArgumentError):
             measure(J, tolerance=tol)
