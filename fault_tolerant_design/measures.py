@@ -362,7 +362,8 @@ class FaultToleranceReport:
         isotropic: All singular values equal within ``tolerance`` (relative to ``sigma_1``).
         equal_column_norms: All column norms equal within ``tolerance``.
         equal_null_row_norms: All rows of an orthonormal null-space basis have equal norms.
-        optimal: Isotropic, equal column norms and equal null-space row norms -- the criteria of
+        optimal: Isotropic, equal column norms and equal null-space row norms (and at least ``m``
+            columns left after the failures) -- the criteria of
             Section 2.2, which make ``K`` attain the bound of eq (6) for one failure. For
             ``failures > 1`` they are necessary, not sufficient (Section 5.2 adds a spreading
             condition on the null-space rows that is not checked).
@@ -485,8 +486,14 @@ def measure(J: ArrayLike, failures: int = 1, *, tolerance: float = 1e-6) -> Faul
                 f"null-space row norms differ: {rn.min():.6g} to {rn.max():.6g} "
                 f"(should all be sqrt((n-m)/n) = {math.sqrt((n - m) / n):.6g} when optimal)"
             )
+    too_many = n - k < m
+    if too_many:
+        reasons.append(
+            f"after {k} locked joints only {n - k} column(s) remain for a {m}-dimensional task, "
+            "so K = 0 for every J"
+        )
     bound = s1 * math.sqrt((n - m) / n) if (isotropic and k == 1) else None
-    optimal = isotropic and eq_cols and eq_null and not rank_def
+    optimal = isotropic and eq_cols and eq_null and not rank_def and not too_many
     return FaultToleranceReport(
         K=K,
         failures=k,

@@ -31,7 +31,7 @@ convention that reproduces Table 2; eq (15) as printed, ``arctan2(j*_{1i}, j*_{2
 in Table 2's column order ``J123, J1(-2)3, J1(-2)(-3), J12(-3)`` and each design's angles are those
 of that printed permutation. For a Jacobian equivalent to eq (41) they are numbered as the rows
 of Table 3, by an explicit mapping of Table 3's symbolic rows (``L_a..L_d`` of Section 5.3) to
-the enumerated link-length lists (:data:`TABLE_3_ORDER`); the reference gives no rule. Otherwise
+the enumerated link-length lists (:data:`NUMBERING_TABLE_3`); the reference gives no rule. Otherwise
 designs are ordered by reach, then by link lengths (lexicographic). Every design's
 representative permutation, unless fixed by Table 2, is the first one in the order of
 :func:`~fault_tolerant_design.jacobians.signed_permutations` that yields it; its angles are
@@ -52,8 +52,8 @@ from .jacobians import as_jacobian, gram, named_jacobian, signed_permutations
 
 __all__ = [
     "MAX_PLANAR_JOINTS",
-    "TABLE_2_ORDER",
-    "TABLE_3_ORDER",
+    "NUMBERING_TABLE_2",
+    "NUMBERING_TABLE_3",
     "PlanarArm",
     "PlanarConfiguration",
     "PlanarDesign",
@@ -62,17 +62,18 @@ __all__ = [
     "planar_arm_from_gram",
     "planar_designs",
     "planar_jacobian",
+    "reference_planar_designs",
 ]
 
 #: Largest ``n`` for :func:`planar_designs` (``7! 2^7 = 645120`` signed permutations).
 MAX_PLANAR_JOINTS = 7
 
 #: Table 2's column order for eq (32): the printed signed permutations, designs 1..4.
-TABLE_2_ORDER: tuple[tuple[int, ...], ...] = ((1, 2, 3), (1, -2, 3), (1, -2, -3), (1, 2, -3))
+NUMBERING_TABLE_2: tuple[tuple[int, ...], ...] = ((1, 2, 3), (1, -2, 3), (1, -2, -3), (1, 2, -3))
 
 #: Table 3's rows for eq (41), designs 1..14, in the link lengths of Section 5.3:
 #: ``a = sqrt(1 - 1/sqrt 2)``, ``b = 1/sqrt 2``, ``c = 1``, ``d = sqrt(1 + 1/sqrt 2)``.
-TABLE_3_ORDER: tuple[str, ...] = (
+NUMBERING_TABLE_3: tuple[str, ...] = (
     "aaab",
     "acab",
     "daab",
@@ -405,11 +406,11 @@ def planar_designs(J: ArrayLike, *, atol: float = 1e-9) -> tuple[PlanarDesign, .
     table = _reference_table(A, atol)
     rep_of_arm = arm_first.copy()  # first permutation (in enumeration order) of each arm
     if table == "eq32":
-        reps = [perms.index(p) for p in TABLE_2_ORDER]
+        reps = [perms.index(p) for p in NUMBERING_TABLE_2]
         order = [int(arm_of[i]) for i in reps]
         rep_of_arm[order] = reps
     elif table == "eq41":
-        rows = np.array([[_SECTION_5_3_LENGTHS[c] for c in row] for row in TABLE_3_ORDER])
+        rows = np.array([[_SECTION_5_3_LENGTHS[c] for c in row] for row in NUMBERING_TABLE_3])
         row_of, _ = _groups(np.concatenate([rows, a_all[arm_first]]) / scale)
         lookup = {int(g): i for i, g in enumerate(row_of[len(rows) :])}
         order = [lookup[int(g)] for g in row_of[: len(rows)]]
@@ -456,3 +457,21 @@ def planar_designs(J: ArrayLike, *, atol: float = 1e-9) -> tuple[PlanarDesign, .
             )
         )
     return tuple(designs)
+
+
+def reference_planar_designs() -> dict[str, PlanarDesign]:
+    """The reference's planar arms under catalog names: ``planar3r_1..4`` (Table 2, from eq 32)
+    and ``planar4r_1..14`` (Table 3, from eq 41).
+
+    Each value gives ``link_lengths`` [m] and the design joint angles ``theta`` [rad]: a planar
+    DH chain with ``alpha = d = 0``, ``a = link_lengths`` and joint angles ``theta`` realises the
+    Jacobian ``J S`` of the design's representative permutation at that configuration.
+
+    Returns:
+        Name -> design, in catalog order.
+    """
+    out: dict[str, PlanarDesign] = {}
+    for prefix, name in (("planar3r", "eq32"), ("planar4r", "eq41")):
+        for d in planar_designs(named_jacobian(name)):
+            out[f"{prefix}_{d.number}"] = d
+    return out

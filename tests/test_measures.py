@@ -329,3 +329,10 @@ def test_stack_equals_members(seed, m, extra, batch, k):
     for i in range(batch):
         assert K[i] == pytest.approx(fault_tolerance_index(J[i], k), abs=1e-12)
         assert K[i] == pytest.approx(measure(J[i], k).K, abs=1e-12)
+
+
+def test_too_many_failures_reported():
+    # Two locked joints of a planar 3R leave one column: K = 0 structurally, not optimal.
+    rep = measure(named_jacobian("eq32"), 2)
+    assert rep.K == 0.0 and not rep.optimal
+    assert any("only 1 column(s) remain" in s for s in rep.reasons)

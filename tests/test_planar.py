@@ -17,12 +17,13 @@ from fault_tolerant_design.jacobians import (
 )
 from fault_tolerant_design.measures import fault_tolerance_index
 from fault_tolerant_design.planar import (
-    TABLE_2_ORDER,
+    NUMBERING_TABLE_2,
     link_lengths_from_gram,
     planar_arm,
     planar_arm_from_gram,
     planar_designs,
     planar_jacobian,
+    reference_planar_designs,
 )
 
 r = math.sqrt
@@ -38,7 +39,7 @@ def test_table_2_exactly():
         assert d.label == label
         np.testing.assert_allclose(d.theta_deg, theta, atol=1e-9)
         np.testing.assert_allclose(d.link_lengths, links, atol=1e-12)
-    assert [d.representative for d in designs] == list(TABLE_2_ORDER)
+    assert [d.representative for d in designs] == list(NUMBERING_TABLE_2)
 
 
 def test_table_2_partition_and_mirrors():
@@ -233,3 +234,22 @@ def test_bad_planar_input():
         planar_designs(np.ones((2, 8)))
     with pytest.raises(InvalidArgumentError):
         planar_jacobian([1.0, 1.0], [0.0])
+
+
+def test_module_all_sorted():
+    import fault_tolerant_design._secular_numba as nbmod
+    import fault_tolerant_design.planar as planar
+
+    for mod in (planar, nbmod):
+        assert list(mod.__all__) == sorted(mod.__all__)
+        for name in mod.__all__:
+            assert hasattr(mod, name)
+
+
+def test_reference_planar_designs_catalog_names():
+    ref = reference_planar_designs()
+    assert list(ref) == [f"planar3r_{i}" for i in range(1, 5)] + [
+        f"planar4r_{i}" for i in range(1, 15)
+    ]
+    np.testing.assert_allclose(ref["planar3r_2"].theta_deg, P.TABLE_2[1][1], atol=1e-9)
+    np.testing.assert_allclose(ref["planar4r_14"].link_lengths, P.TABLE_3_LINKS[13], atol=1e-12)
