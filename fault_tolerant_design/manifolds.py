@@ -535,14 +535,14 @@ class MaximizeResult:
     iterations: int
 
 
-def _lp_candidates(c: FloatArray, G: FloatArray, h: FloatArray) -> FloatArray:
+def _lp_candidates(c: FloatArray, G: FloatArray, h: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Best step of the linearised max-min problem, ``max_{|u|_inf <= h} min_f c_f + G_f u``.
 
     Args:
         c: ``(N, L)`` values; G: ``(N, L, r)`` null-space gradients (``r`` in 1, 2); h: ``(N,)``.
 
     Returns:
-        ``(N, r)`` step in null-space coordinates.
+        ``(N, r)`` step in null-space coordinates and ``(N,)`` model value there.
     """
     N, L, r = G.shape
     hh = h[:, None]
@@ -597,7 +597,8 @@ def _lp_candidates(c: FloatArray, G: FloatArray, h: FloatArray) -> FloatArray:
     gscale = np.abs(G).max(axis=(1, 2))[:, None] + 1e-300
     score = model.min(axis=-1) - 1e-6 * gscale * (U * U).sum(-1) / hh
     best = np.argmax(score, axis=1)
-    return np.asarray(U[np.arange(N), best], dtype=np.float64)
+    rows = np.arange(N)
+    return np.asarray(U[rows, best], dtype=np.float64), model.min(axis=-1)[rows, best]
 
 
 def maximize_on_manifold(
@@ -609,43 +610,48 @@ def maximize_on_manifold(
     only: Sequence[Sequence[int]] | None = None,
     initial_radius: float = 0.2,
     max_radius: float = 0.5,
-    min_radius: float = 1e-9,
+    min_radius: float = 1e-8,
     max_iterations: int = 200,
     active: int = 6,
     fd_step: float = 1e-6,
     tolerance: float = 1e-11,
+    threshold: ArrayLike | None = None,
 ) -> MaximizeResult:
     """Maximise ``K`` locally on the self-motion manifold of each start (B.2, eq 130), batched.
 
-    Eq 130 moves along the null-space projection of ``grad K``; because ``K`` is the minimum over
-    failure sets it is not differentiable where two sets tie (B.2 step 6). Here every step uses
-    the null-space projections of the gradients of the ``active`` smallest ``sigma_f`` and
-    solves the linearised problem ``max_u min_f sigma_f + (grad sigma_f)^T N u`` exactly over a
-    trust region ``|u|_inf <= h`` (``N``: orthonormal null basis, ``u`` of dimension 1 or 2), so
-    ties are followed along their ridge instead of stalling. The trial point is driven back onto
-    the task point (:func:`project_to_task`); it is accepted if ``K`` increases (then ``h`` may
-    double), otherwise ``h`` is halved. Stops when ``h < min_radius``. Gradients are central
-    differences of the batched ``sigma`` along the null directions.
+        Eq 130 moves along the null-space projection of ``grad K``; because ``K`` is the minimum over
+        failure sets it is not differentiable where two sets tie (B.2 step 6). Here every step uses
+        the null-space projections of the gradients of the ``active`` smallest ``sigma_f`` and
+        solves the linearised problem ``max_u min_f sigma_f + (grad sigma_f)^T N u`` exactly over a
+        trust region ``|u|_inf <= h`` (``N``: orthonormal null basis, ``u`` of dimension 1 or 2), so
+        ties are followed along their ridge instead of stalling (ties between equally good steps go
+    to the shortest). The trial point is driven back onto
+        the task point (:func:`project_to_task`); it is accepted if ``K`` increases (then ``h`` may
+        double), otherwise ``h`` is halved. An entry stops when ``h < min_radius`` or when even the
+    linear model promises no increase. Gradients are central
+        differences of the batched ``sigma`` along the null directions.
 
-    Args:
-        task: Task kinematics with a null space of dimension 1 or 2.
-        Q0: Start configurations ``(N, n)`` [rad].
-        targets: Task points ``(N, m)`` [m]; default: the positions of ``Q0``.
-        failures: Number ``k`` of simultaneously locked joints.
-        only: Restrict ``K`` to these failure sets (1-based), see :func:`kept_failure_sets`.
-        initial_radius: Initial trust radius ``h`` [rad].
-        max_radius: Largest trust radius [rad].
-        min_radius: Stop radius [rad].
-        max_iterations: Iteration limit.
-        active: Number of smallest ``sigma_f`` linearised per step.
-        fd_step: Central-difference step [rad].
-        tolerance: Task-position error of the results [m].
+        Args:
+            task: Task kinematics with a null space of dimension 1 or 2.
+            Q0: Start configurations ``(N, n)`` [rad].
+            targets: Task points ``(N, m)`` [m]; default: the positions of ``Q0``.
+            failures: Number ``k`` of simultaneously locked joints.
+            only: Restrict ``K`` to these failure sets (1-based), see :func:`kept_failure_sets`.
+            initial_radius: Initial trust radius ``h`` [rad].
+            max_radius: Largest trust radius [rad].
+            min_radius: Stop radius [rad].
+            max_iterations: Iteration limit.
+            active: Number of smallest ``sigma_f`` linearised per step.
+            fd_step: Central-difference step [rad].
+            tolerance: Task-position error of the results [m].
+            threshold: Stop an entry once its ``K`` reaches this value (scalar or ``(N,)``;
+                footnote 5 of the reference).
 
-    Returns:
-        A :class:`MaximizeResult`.
+        Returns:
+            A :class:`MaximizeResult`.
 
-    Raises:
-        InvalidArgumentError: If the null space is not of dimension 1 or 2.
+        Raises:
+            InvalidArgumentError: If the null space is not of dimension 1 or 2.
     """
     task = as_task_kinematics(task)
     n, m = task.dof, task.task_dim
@@ -668,9 +674,12 @@ def maximize_on_manifold(
     S = sigma_after_failure(J, failures)
     K = S[:, keep].min(axis=1)
     h = np.full(N, float(initial_radius))
+    thr = None if threshold is None else np.broadcast_to(np.asarray(threshold, float), (N,))
     L = min(active, len(keep))
     it = 0
     for it in range(1, max_iterations + 1):  # noqa: B007
+        if thr is not None:
+            h[K >= thr] = 0.0
         A = np.flatnonzero(h >= min_radius)
         if A.size == 0:
             break
@@ -684,7 +693,14 @@ def maximize_on_manifold(
             sp = sigma_after_failure(task.jacobian(Q[A] + d), failures)[:, keep]
             sm = sigma_after_failure(task.jacobian(Q[A] - d), failures)[:, keep]
             G[:, :, j] = np.take_along_axis((sp - sm) / (2 * fd_step), order, axis=1)
-        u = _lp_candidates(c, G, h[A])
+        u, predicted = _lp_candidates(c, G, h[A])
+        stalled = predicted <= K[A] + 1e-15 * (1.0 + np.abs(K[A]))
+        if np.any(stalled):  # no ascent direction even in the linear model: a (kinked) maximum
+            h[A[stalled]] = 0.0
+            keep_a = ~stalled
+            A, Na, u = A[keep_a], Na[keep_a], u[keep_a]
+            if A.size == 0:
+                break
         step_q = np.einsum("ar,arn->an", u, Na)
         trial = project_to_task(task, Q[A] + step_q, X[A], tolerance=tolerance, max_iterations=10)
         Jt = task.jacobian(trial.configurations)

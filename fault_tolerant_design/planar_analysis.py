@@ -290,9 +290,10 @@ class PlanarAnalysis:
             the fault-tolerant region, per metre of distance; ``None`` if the region is empty.
         joint_motion_l1_deg_per_m: The same with the sum over joints of ``|dq|``.
         algorithmic_singularities: Distances [m] where staying at max ``K`` forces a jump.
-        ft_workspace_pct_before_singularity: Area share of the design piece cut at the nearest
-            algorithmic singularities on either side [%] (``None`` without singularities there).
-        joint_motion_before_singularity: Joint motion [deg/m] over that cut piece (or ``None``).
+        ft_workspace_pct_before_singularity: Area share of the fault-tolerant region between
+            the nearest algorithmic singularities below and above the design distance [%]
+            (``None`` without singularities).
+        joint_motion_before_singularity: Joint motion [deg/m] over that region (or ``None``).
     """
 
     curve: MaxKCurve
@@ -341,15 +342,21 @@ class PlanarAnalysis:
         }
 
 
-def _intervals(d: FloatArray, f: FloatArray) -> list[tuple[float, float]]:
-    """Intervals where the piecewise-linear interpolant of ``f`` on ``d`` is ``>= 0``."""
+def _intervals(
+    d: FloatArray, f: FloatArray, crossings: dict[int, float] | None = None
+) -> list[tuple[float, float]]:
+    """Intervals where ``f >= 0``; a sign change between ``d[i]`` and ``d[i+1]`` is placed at
+    ``crossings[i]`` when given, else by linear interpolation."""
     out: list[tuple[float, float]] = []
     start: float | None = float(d[0]) if f[0] >= 0 else None
     for i in range(len(d) - 1):
         a, b = f[i], f[i + 1]
         if (a >= 0) == (b >= 0):
             continue
-        x = float(d[i] + (d[i + 1] - d[i]) * a / (a - b))
+        if crossings is not None and i in crossings:
+            x = crossings[i]
+        else:
+            x = float(d[i] + (d[i + 1] - d[i]) * a / (a - b))
         if a >= 0:
             out.append((start if start is not None else float(d[i]), x))
             start = None
@@ -358,6 +365,52 @@ def _intervals(d: FloatArray, f: FloatArray) -> list[tuple[float, float]]:
     if start is not None:
         out.append((start, float(d[-1])))
     return out
+
+
+def _bisect_crossings(
+    task: TaskKinematics,
+    curve: MaxKCurve,
+    level: float,
+    *,
+    failures: int,
+    only: Sequence[Sequence[int]] | None,
+    rounds: int,
+    starts: int,
+    seed: int | None,
+) -> dict[int, float]:
+    """Locate each crossing of ``K_max = level`` between grid points by bisection (lockstep).
+
+    Each midpoint's max ``K`` is computed like the grid's (cloud starts) plus starts from the
+    maximisers at both ends of every bracket.
+    """
+    d, K = curve.distance, curve.K_max
+    ins = K >= level
+    idx = np.flatnonzero(ins[:-1] != ins[1:])
+    if idx.size == 0 or rounds <= 0:
+        return {}
+    lo, hi = d[idx].copy(), d[idx + 1].copy()
+    q_lo, q_hi = curve.configurations[idx].copy(), curve.configurations[idx + 1].copy()
+    in_lo = ins[idx]
+    for _ in range(rounds):
+        mid = 0.5 * (lo + hi)
+        c = max_k_curve(
+            task,
+            mid,
+            failures=failures,
+            only=only,
+            starts=starts,
+            cloud_size=5000,
+            sweeps=0,
+            extra_starts=np.concatenate([q_lo, q_hi]),
+            seed=seed,
+        )
+        good = c.K_max >= level
+        same_as_lo = good == in_lo
+        lo = np.where(same_as_lo, mid, lo)
+        hi = np.where(same_as_lo, hi, mid)
+        q_lo = np.where(same_as_lo[:, None], c.configurations, q_lo)
+        q_hi = np.where(same_as_lo[:, None], q_hi, c.configurations)
+    return {int(i): float(0.5 * (x + y)) for i, x, y in zip(idx, lo, hi, strict=True)}
 
 
 def _area_pct(ivs: Sequence[tuple[float, float]], r0: float, r1: float) -> float:
@@ -404,7 +457,15 @@ def _follow(
         Q = np.array([state[c] for c in chains])
         T = np.stack([d[idx], np.zeros(len(idx))], axis=1)
         res = maximize_on_manifold(
-            task, Q, T, failures=failures, only=only, initial_radius=0.02, max_iterations=120
+            task,
+            Q,
+            T,
+            failures=failures,
+            only=only,
+            initial_radius=0.02,
+            min_radius=1e-6,
+            max_iterations=120,
+            threshold=curve.K_max[idx] - 0.1 * jump_tol,
         )
         for j, (c, i) in enumerate(zip(chains, idx, strict=True)):
             q, k = res.configurations[j], res.K[j]
@@ -438,7 +499,7 @@ def _least_motion_path(
     failures: int,
     only: Sequence[Sequence[int]] | None,
     tol: float,
-    max_nodes: int = 24,
+    max_nodes: int = 12,
 ) -> tuple[FloatArray, list[float]]:
     """Least joint motion sequence of maximisers over grid indices ``ia..ib`` (inclusive).
 
@@ -462,7 +523,15 @@ def _least_motion_path(
         prev = nodes[-1]
         T = np.tile([d[i + 1], 0.0], (len(prev), 1))
         res = maximize_on_manifold(
-            task, prev, T, failures=failures, only=only, initial_radius=0.02, max_iterations=60
+            task,
+            prev,
+            T,
+            failures=failures,
+            only=only,
+            initial_radius=0.02,
+            min_radius=1e-6,
+            max_iterations=60,
+            threshold=curve.K_max[i + 1] - 0.1 * tol,
         )
         good = (res.K >= curve.K_max[i + 1] - tol) & (res.position_error < 1e-9)
         Q = np.concatenate([res.configurations[good], maximisers(i + 1)])
@@ -499,6 +568,8 @@ def analyze_planar(
     starts: int = 12,
     cloud_size: int = 20000,
     jump_deg_per_m: float = 2000.0,
+    min_motion_pct: float = 1.0,
+    bisection_rounds: int = 10,
     jump_factor: float = 20.0,
     seed: int | None = None,
     progress: Callable[[int], None] | None = None,
@@ -526,6 +597,10 @@ def analyze_planar(
         jump_deg_per_m: A path step faster than this [deg/m] ...
         jump_factor: ... and faster than this multiple of the median rate is a jump
             (an algorithmic singularity).
+        bisection_rounds: Bisection steps locating each boundary of the fault-tolerant
+            region between grid points (0: linear interpolation).
+        min_motion_pct: Joint motion per metre is reported only when the fault-tolerant
+            region covers at least this share [%] of the distance range.
         seed: Seed of the random cloud.
         progress: Progress callback (passes of the curve, then one for the path).
 
@@ -583,7 +658,17 @@ def analyze_planar(
     )
     f = curve.K_max - (K_design - tol)
     d = curve.distance
-    ivs = [iv for iv in _intervals(d, f) if iv[1] > iv[0]]
+    cross = _bisect_crossings(
+        task,
+        curve,
+        K_design - tol,
+        failures=k,
+        only=only,
+        rounds=bisection_rounds,
+        starts=starts,
+        seed=seed,
+    )
+    ivs = [iv for iv in _intervals(d, f, cross) if iv[1] > iv[0]]
     pct = _area_pct(ivs, r0, r1)
     pct_d = float(100 * sum(b - a for a, b in ivs) / (r1 - r0))
     piece = next((iv for iv in ivs if iv[0] - 1e-12 <= d0 <= iv[1] + 1e-12), None)
@@ -607,17 +692,17 @@ def analyze_planar(
     mot = _motion(path, d, pairs)
     sing = tuple(float(0.5 * (d[i] + d[i + 1])) for i in jump_pairs)
     pct_b = mot_b = None
-    if piece is not None and sing:
+    if sing:
         below = [x for x in sing if x < d0]
         above = [x for x in sing if x > d0]
-        lo = max(below) if below else piece[0]
-        hi = min(above) if above else piece[1]
-        lo, hi = max(lo, piece[0]), min(hi, piece[1])
-        if below or above:
-            pct_b = _area_pct([(lo, hi)], r0, r1)
-            cut = pairs & (d[:-1] >= lo) & (d[1:] <= hi)
-            mb = _motion(path, d, cut)
-            mot_b = None if mb is None else mb[1]
+        lo = max(below) if below else r0
+        hi = min(above) if above else r1
+        cut_ivs = [(max(a, lo), min(b, hi)) for a, b in ivs if min(b, hi) > max(a, lo)]
+        pct_b = _area_pct(cut_ivs, r0, r1)
+        mb = _motion(path, d, pairs & (d[:-1] >= lo) & (d[1:] <= hi))
+        mot_b = None if mb is None else mb[1]
+    if pct_d < min_motion_pct:
+        mot = None
     return PlanarAnalysis(
         curve=curve,
         reach=r1,

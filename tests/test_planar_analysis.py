@@ -1,0 +1,154 @@
+"""Global analysis of planar arms: max K versus distance (Sections 4.4-4.5) and Table 4 (5.4).
+
+Arms come from the closed-form planar adapter (tests only) with the link lengths of Tables 2-3;
+their design configurations are computed from the Jacobians (32) and (41) and their signed
+column permutations.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from _planar_closed_form import PlanarArm, design_configuration
+
+from fault_tolerant_design.cli import main
+from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.jacobians import (
+    apply_signed_permutation,
+    named_jacobian,
+    signed_permutations,
+)
+from fault_tolerant_design.planar_analysis import analyze_planar, max_k_curve, reach_limits
+
+LS, LL = np.sqrt(2 / 3), np.sqrt(2)
+LA, LB, LC, LD = np.sqrt(1 - 1 / np.sqrt(2)), 1 / np.sqrt(2), 1.0, np.sqrt(1 + 1 / np.sqrt(2))
+TABLE3 = {
+    1: "aaab", 2: "acab", 3: "daab", 4: "aadb", 5: "adab", 6: "cacb", 7: "acdb",
+    8: "dcab", 9: "addb", 10: "ddab", 11: "dadb", 12: "cdcb", 13: "dcdb", 14: "dddb",
+}  # fmt: skip
+LEN = {"a": LA, "b": LB, "c": LC, "d": LD}
+# Table 4 "Reach [m]" column, printed to 2 decimals
+TABLE4_REACH = {
+    1: 2.33, 2: 2.79, 3: 3.10, 4: 3.10, 5: 3.10, 6: 3.25, 7: 3.56,
+    8: 3.56, 9: 3.86, 10: 3.86, 11: 3.86, 12: 4.01, 13: 4.32, 14: 4.63,
+}  # fmt: skip
+
+
+def _design(jac: str, lengths) -> tuple[PlanarArm, np.ndarray]:
+    J = named_jacobian(jac)
+    for p in signed_permutations(J.shape[1]):
+        q, a = design_configuration(apply_signed_permutation(J, p))
+        if np.allclose(a, lengths, atol=1e-9):
+            return PlanarArm(a), q
+    raise AssertionError(f"no signed permutation of {jac} has link lengths {lengths}")
+
+
+def robot4(i: int) -> tuple[PlanarArm, np.ndarray]:
+    return _design("eq41", [LEN[c] for c in TABLE3[i]])
+
+
+def test_reach_matches_table_4():
+    for i, printed in TABLE4_REACH.items():
+        arm, _ = robot4(i)
+        r0, r1 = reach_limits(arm)
+        assert r0 == 0.0
+        assert r1 == pytest.approx(sum(LEN[c] for c in TABLE3[i]), abs=1e-12)
+        # printed to 2 decimals; robots 7 and 8 (L_a + L_c + L_d + L_b = 3.5549) print 3.56,
+        # not 3.55 (docs/errata/manifolds.md), hence 0.006 rather than 0.005
+        assert r1 == pytest.approx(printed, abs=0.006), i
+
+
+def test_section_4_5_flat_sigma_for_joint_3_locked():
+    # planar3r_3 (L_s, L_l, L_s), only joint 3 locked: max 3sigma_2 = a1/sqrt(2) = 0.5774 on
+    # |a2 - a3| = 0.5977 <= d <= a2 + a3 = 2.2307 and strictly less outside (eqs 37-40).
+    arm = PlanarArm([LS, LL, LS])
+    inside = np.linspace(0.5977 + 1e-4, 2.2307 - 1e-4, 14)
+    outside = np.array([0.2, 0.45, 0.585, 2.245, 2.5, 2.9])
+    c = max_k_curve(arm, np.concatenate([inside, outside]), failures=1, only=[[3]], seed=1)
+    k_in, k_out = c.K_max[: inside.size], c.K_max[inside.size :]
+    np.testing.assert_allclose(k_in, 0.5774, atol=1e-4)  # printed to 4 decimals
+    np.testing.assert_allclose(k_in, 1 / np.sqrt(3), atol=1e-9)  # and exactly a1/sqrt(2)
+    assert np.all(k_out < 1 / np.sqrt(3) - 1e-6)
+    # for d < a1/sqrt(2) the maximum is d itself (z* = a1^2 - d^2 in Section 4.5)
+    assert k_out[0] == pytest.approx(0.2, abs=1e-9)
+    assert k_out[1] == pytest.approx(0.45, abs=1e-9)
+
+
+def test_fig_8_peak_at_design_point():
+    # (L_s, L_s, L_s): K peaks at its optimum 1/sqrt(3) at the design distance and decreases
+    # monotonically away from it (Section 4.4, Fig 8).
+    arm, q = _design("eq32", [LS, LS, LS])
+    d0 = float(np.linalg.norm(arm.position(q[None])))
+    d = np.concatenate([np.linspace(0.15, d0, 8)[:-1], [d0], np.linspace(d0, 2.3, 8)[1:]])
+    c = max_k_curve(arm, d, failures=1, extra_starts=q[None], seed=2)
+    assert c.K_max[7] == pytest.approx(1 / np.sqrt(3), abs=1e-9)
+    assert np.all(np.diff(c.K_max[:8]) > 0) and np.all(np.diff(c.K_max[7:]) < 0)
+    # sigma after each failure at the maximiser: K is their minimum
+    np.testing.assert_allclose(c.sigma_after_failure.min(axis=1), c.K_max, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("robot", "pct", "motion"),
+    [(1, 0.00, None), (6, 47.76, None), (14, 80.23, 70.7)],  # Table 4
+)
+def test_table_4_fault_tolerant_workspace(robot, pct, motion):
+    arm, q = robot4(robot)
+    a = analyze_planar(arm, q, distances=80, seed=7)
+    assert a.K_design == pytest.approx(np.sqrt(2 - np.sqrt(2)) / 2, abs=1e-12)  # see errata
+    assert a.ft_workspace_pct == pytest.approx(pct, abs=1.0)  # the issue's +-1 point
+    if motion is not None:
+        assert a.joint_motion_deg_per_m == pytest.approx(motion, rel=0.05)  # the issue's 5 %
+    assert a.algorithmic_singularities == ()
+    if robot == 6:
+        # Weighting by distance instead of area misses the printed value by > 5 points.
+        assert abs(a.ft_workspace_pct_by_distance - pct) > 5
+        # the max-K plateau equals K_design over a whole distance interval
+        (lo, hi) = a.ft_intervals[0]
+        assert hi - lo > 1.5
+        mid = (a.curve.distance > lo + 0.05) & (a.curve.distance < hi - 0.05)
+        np.testing.assert_allclose(a.curve.K_max[mid], a.K_design, atol=1e-9)
+    d = a.to_dict()
+    for key in (
+        "distance", "K_max", "sigma_after_failure", "K_design", "ft_workspace_pct",
+        "ft_smaller_piece_pct", "joint_motion_deg_per_m", "algorithmic_singularities",
+    ):  # fmt: skip
+        assert key in d
+    assert len(d["sigma_after_failure"]) == 6 and len(d["sigma_after_failure"][0]) == len(
+        d["distance"]
+    )
+    json.dumps(d)
+
+
+def test_plot_writes_png(tmp_path):
+    from fault_tolerant_design.plotting import plot_planar_analysis, plot_planar_comparison
+
+    arm, q = _design("eq32", [LS, LL, LS])
+    a = analyze_planar(arm, q, distances=16, seed=3, bisection_rounds=0)
+    out = plot_planar_analysis(a, tmp_path / "k.png", title="planar3r_3", show_local=True)
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    out2 = plot_planar_comparison([a], ["planar3r_3"], tmp_path / "c.png")
+    assert out2.stat().st_size > 1000
+    assert [p.name for p in tmp_path.iterdir()] == sorted(["k.png", "c.png"]) or len(
+        list(tmp_path.iterdir())
+    ) == 2  # no temporary files left behind
+
+
+def test_bad_arguments():
+    arm, q = robot4(1)
+    with pytest.raises(InvalidArgumentError):
+        max_k_curve(arm, [-1.0, 0.5], failures=2)
+    with pytest.raises(InvalidArgumentError):
+        analyze_planar(arm, q[:3])
+    with pytest.raises(InvalidArgumentError):
+        max_k_curve(PlanarArm([1.0] * 5), [0.5])
+
+
+def test_cli_bad_input_is_one_line_exit_2(capsys):
+    assert main(["planar-analysis", "no_such_arm_xyz"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "planar-analysis" in err
+    with pytest.raises(SystemExit) as exc:
+        main(["planar-analysis", "planar3r_3", "--distances", "1:2"])
+    assert exc.value.code == 2
