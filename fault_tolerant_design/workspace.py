@@ -55,6 +55,7 @@ __all__ = [
     "iter_workspace",
     "search_group8",
     "workspace_cloud",
+    "workspace_task",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -193,13 +194,34 @@ class WorkspaceCloud:
     tree: Any = field(repr=False)
 
 
-def _build_cloud(task: Any, n_cloud: int, rng: np.random.Generator, seed: int) -> WorkspaceCloud:
+def workspace_task(robot: Any) -> Any:
+    """The validated positional task of ``robot`` for the workspace estimate.
+
+    Args:
+        robot: Anything :func:`~fault_tolerant_design.workspace_kernels.as_position_task`
+            accepts.
+
+    Returns:
+        The task (``task_dim == 3``, ``dof == 4``).
+
+    Raises:
+        UnknownNameError: If ``robot`` is a name that cannot be resolved.
+        InputFileError: If a URDF file cannot be read.
+        ModelError: If the robot is not a serial revolute chain, or not a 3-D positioning arm
+            with 4 joints (a 1-D null space).
+    """
+    task = as_position_task(robot)
     if task.task_dim != 3 or task.dof != 4:
         raise ModelError(
             f"the workspace estimate needs a 3-D positioning arm with 4 joints (a 1-D null "
             f"space); got task dimension {task.task_dim} with {task.dof} joints",
             (task.task_dim, task.dof),
         )
+    return task
+
+
+def _build_cloud(task: Any, n_cloud: int, rng: np.random.Generator, seed: int) -> WorkspaceCloud:
+    task = workspace_task(task)
     from scipy.spatial import cKDTree
 
     cq_parts, cx_parts = [], []
@@ -271,7 +293,14 @@ def evaluate_points(
     _, nn = cloud.tree.query(X, k=k)
     nn = np.asarray(nn).reshape(len(X), k)
     Q0 = cloud.configurations[nn].reshape(-1, n)
-    Qs, err = position_ik(task, Q0, np.repeat(X, k, axis=0), iterations=40, tolerance=tol)
+    Qs, err = position_ik(
+        task,
+        Q0,
+        np.repeat(X, k, axis=0),
+        iterations=40,
+        tolerance=tol,
+        max_error_step=0.1 * cloud.R_max + 0.1,  # fixed: results independent of the chunking
+    )
     valid = (err <= tol).reshape(len(X), k)
     reach = valid.any(axis=1)
     kbest = np.full(len(X), np.nan)
@@ -496,7 +525,7 @@ def search_group8(
     (common random numbers), which makes the comparisons between arms less noisy.
 
     Args:
-        beta1_step_deg: Coarse grid step [deg], in ``(0, 180)``.
+        beta1_step_deg: Coarse grid step [deg], in ``(0, 180]``.
         n_points_coarse: Points per arm in the search.
         n_points: Points of the final estimate.
         n_cloud: Cloud size per arm.
@@ -512,9 +541,9 @@ def search_group8(
     """
     from .positioning import group8_arms
 
-    if not (isinstance(beta1_step_deg, (int, float)) and 0 < beta1_step_deg < 180):
+    if not (isinstance(beta1_step_deg, (int, float)) and 0 < beta1_step_deg <= 180):
         raise InvalidArgumentError(
-            f"beta1_step_deg must be in (0, 180); got {beta1_step_deg!r}", beta1_step_deg
+            f"beta1_step_deg must be in (0, 180]; got {beta1_step_deg!r}", beta1_step_deg
         )
     refine_top = _check_count("refine_top", refine_top)
     seed_used = int(DEFAULT_SEED if seed is None else seed)

@@ -310,20 +310,21 @@ def max_reach(
     cloud_x: FloatArray,
     *,
     candidates: int = 32,
-    iterations: int = 300,
+    iterations: int = 400,
 ) -> tuple[float, FloatArray]:
     """Maximum reach: the farthest cloud points driven outwards to the workspace boundary.
 
     Each of the ``candidates`` farthest cloud configurations is pushed radially outwards by
-    damped least squares (step 2 % of its distance, shrinking as the Jacobian becomes singular
-    at the boundary); the largest distance reached is ``R_max``.
+    damped least squares steps of ``f |x|``; a step that increases ``|x|`` is accepted and
+    ``f`` grows (up to 5 %), otherwise ``f`` is halved. Near the boundary the Jacobian becomes
+    singular and the steps shrink; the iteration stops when every ``f`` is below ``1e-9``.
 
     Args:
         task: :class:`PositionTask`.
         cloud_q: Cloud configurations ``(M, n)`` [rad].
         cloud_x: Their positions ``(M, m)`` [m].
         candidates: How many of the farthest cloud points to drive.
-        iterations: Iterations per candidate.
+        iterations: Iteration limit.
 
     Returns:
         ``(R_max [m], q_at_R_max (n,) [rad])``.
@@ -332,24 +333,26 @@ def max_reach(
     k = min(candidates, len(r))
     idx = np.argpartition(-r, k - 1)[:k]
     Q = cloud_q[idx].copy()
-    best = np.linalg.norm(cloud_x[idx], axis=1)
-    for _ in range(iterations):
-        x, J = _pos_jac(task, Q)
-        nx = np.linalg.norm(x, axis=1)
-        best = np.maximum(best, nx)
-        step = 0.02 * np.maximum(nx, 1e-3)
-        e = x / np.maximum(nx, 1e-300)[:, None] * step[:, None]
-        dq = _solve_rows(J, e, 1e-4 * float(np.max(nx)) + 1e-9)
-        Q_new = Q + dq
-        x_new = _pos_jac(task, Q_new)[0]
-        better = np.linalg.norm(x_new, axis=1) > nx
-        Q[better] = Q_new[better]
-        if not np.any(better):
-            break
-    x = _pos_jac(task, Q)[0]
+    f = np.full(k, 0.02)
+    x, J = _pos_jac(task, Q)
     nx = np.linalg.norm(x, axis=1)
+    for _ in range(iterations):
+        act = np.flatnonzero(f > 1e-9)
+        if act.size == 0:
+            break
+        u = x[act] / np.maximum(nx[act], 1e-300)[:, None]
+        e = u * (f[act] * np.maximum(nx[act], 1e-3))[:, None]
+        dq = _solve_rows(J[act], e, 1e-6 * float(np.max(nx)) + 1e-12)
+        Qn = Q[act] + dq
+        xn, Jn = _pos_jac(task, Qn)
+        nn = np.linalg.norm(xn, axis=1)
+        up = nn > nx[act]
+        a_up, a_dn = act[up], act[~up]
+        Q[a_up], x[a_up], J[a_up], nx[a_up] = Qn[up], xn[up], Jn[up], nn[up]
+        f[a_up] = np.minimum(0.05, f[a_up] * 1.5)
+        f[a_dn] *= 0.5
     i = int(np.argmax(nx))
-    return float(max(nx[i], best.max())), Q[i]
+    return float(nx[i]), Q[i].copy()
 
 
 def _unit_null(J: FloatArray) -> FloatArray:

@@ -106,17 +106,18 @@ def _summary(r: WorkspaceResult, robot: str) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..workspace import iter_workspace
+    from ..workspace import iter_workspace, workspace_task
 
     if args.seed is not None and args.seed < 0:
         raise InvalidArgumentError(
             f"--seed must be a non-negative integer; got {args.seed}", args.seed
         )
+    task = workspace_task(args.robot)  # bad robots fail here, before the progress bar
     last = None
     interrupted = False
     with progress_bar(args.points, "workspace points") as advance:
         it = iter_workspace(
-            args.robot,
+            task,
             n_points=args.points,
             n_cloud=args.cloud,
             gamma=args.gamma,
