@@ -389,3 +389,49 @@ def test_cli_bad_input(args):
     assert r.returncode == 2
     assert "Traceback" not in r.stderr
     assert r.stderr.strip()
+
+
+def test_eq72_rotation_and_eq73_matrix():
+    """eq 72: R = Rx(2 acos sqrt(2/3)) Rz(120) Ry(90); omega_3 = R^T (cos, sin, 0) (eq 71).
+    The first two columns of the printed matrix of eq 73 are those of R^T; its third column
+    (multiplied by 0) is printed as (1/3, sqrt2/3, sqrt(2/3)) but is -v3/|v3| (errata)."""
+
+    def rx(t):
+        return np.array([[1, 0, 0], [0, math.cos(t), -math.sin(t)], [0, math.sin(t), math.cos(t)]])
+
+    def ry(t):
+        return np.array([[math.cos(t), 0, math.sin(t)], [0, 1, 0], [-math.sin(t), 0, math.cos(t)]])
+
+    def rz(t):
+        return np.array([[math.cos(t), -math.sin(t), 0], [math.sin(t), math.cos(t), 0], [0, 0, 1]])
+
+    assert math.degrees(2 * math.acos(s(2 / 3))) == pytest.approx(70.53, abs=5e-3)  # footnote 2
+    R = rx(2 * math.acos(s(2 / 3))) @ rz(math.radians(120)) @ ry(math.radians(90))
+    printed = np.array(
+        [[0, 2 * s(2) / 3, 1 / 3], [-s(3) / 2, -1 / 6, s(2) / 3], [-0.5, s(3) / 6, s(2 / 3)]]
+    )
+    np.testing.assert_allclose(R.T[:, :2], printed[:, :2], atol=1e-12)
+    v3 = P.j_v()[:, 2]
+    np.testing.assert_allclose(R.T[:, 2], -v3 / np.linalg.norm(v3), atol=1e-12)
+    assert abs(printed[:, 0] @ printed[:, 2]) > 0.5  # the printed third column is not orthogonal
+    for b3 in np.linspace(0, 2 * math.pi, 7):
+        w = R.T @ np.array([math.cos(b3), math.sin(b3), 0.0])
+        np.testing.assert_allclose(w, P.j_omega(np.array([0, 0, b3, 0]))[:, 2], atol=1e-12)
+
+
+def test_figs16_17_ranges():
+    """Section 6.3.2: alpha_1 spans 0..180 deg and a_1 spans 0..sqrt(3) over (beta_1, beta_2)."""
+    from fault_tolerant_design.positioning_figures import link_parameter_grid
+
+    _, _, alpha, a1 = link_parameter_grid(15.0)
+    assert alpha.min() == pytest.approx(0.0, abs=1e-9)
+    assert alpha.max() == pytest.approx(180.0, abs=1e-9)
+    assert a1.min() == pytest.approx(0.0, abs=1e-9)
+    assert a1.max() == pytest.approx(s(3), abs=1e-9)
+
+
+def test_fig16_17_png(tmp_path):
+    from fault_tolerant_design.positioning_figures import plot_link_parameters
+
+    for p in plot_link_parameters(tmp_path, resolution_deg=30.0):
+        assert p.read_bytes()[:4] == b"\x89PNG"
