@@ -52,6 +52,7 @@ __all__ = [  # noqa: RUF022 - plain sorted() order
     "TABLE8_BETA_DEG",
     "beta_from_omega",
     "catalog_dh_tables",
+    "catalog_entries",
     "family_jacobian",
     "group8_arms",
     "j_omega",
@@ -446,6 +447,29 @@ def positioning_design(
     return PositioningDesign(beta=b.copy(), jacobian=J, solution=sol)
 
 
+def catalog_entries() -> list[tuple[str, Any, dict[str, Any], NDArray[np.float64]]]:
+    """The catalog arms ``positioning_group4_best`` .. ``positioning_group7_best`` (Table 7).
+
+    Returns:
+        ``(name, DHTable, source, J)`` per arm: the DH table (``theta`` = design configuration,
+        ``K = 1/2`` there), a JSON-ready provenance dict and the 6 x 4 Jacobian ``J(beta)`` it
+        reproduces up to a rotation of the base frame.
+    """
+    out = []
+    for name, b in CATALOG_BETA_DEG.items():
+        des = positioning_design(np.deg2rad(b))
+        group = int(name.removeprefix("positioning_group").removesuffix("_best"))
+        source = {
+            "reference": f"Table 7, group {group}",
+            "beta_deg": list(b),
+            "method": "positioning_design: J(beta) of eqs 46, 52, 66, 73, 74 -> dh_from_jacobian",
+            "convention": des.solution.convention,
+            "residual": des.solution.residual,
+        }
+        out.append((name, des.dh, source, des.jacobian))
+    return out
+
+
 def catalog_dh_tables() -> dict[str, Any]:
     """DH tables of the catalog arms ``positioning_group4_best`` .. ``positioning_group7_best``.
 
@@ -453,7 +477,7 @@ def catalog_dh_tables() -> dict[str, Any]:
         ``{name: DHTable}`` for the beta of :data:`CATALOG_BETA_DEG` (Table 7); each table's
         ``theta`` is the design configuration (``K = 1/2`` there).
     """
-    return {name: positioning_design(np.deg2rad(b)).dh for name, b in CATALOG_BETA_DEG.items()}
+    return {name: dh for name, dh, _, _ in catalog_entries()}
 
 
 # --------------------------------------------------------------------------- robot groups
