@@ -54,6 +54,7 @@ __all__ = [
     "evaluate_points",
     "iter_workspace",
     "search_group8",
+    "uniform_ball",
     "workspace_cloud",
     "workspace_task",
 ]
@@ -164,6 +165,18 @@ def _check_count(name: str, v: Any) -> int:
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
         raise InvalidArgumentError(f"{name} must be a positive integer; got {v!r}", v)
     return int(v)
+
+
+def uniform_ball(count: int, radius: float, *, seed: int | None = None) -> FloatArray:
+    """``count`` points uniform in the ball of ``radius`` [m] about the origin, ``(count, 3)``.
+
+    Raises:
+        InvalidArgumentError: If ``count`` is not a positive integer or ``radius <= 0``.
+    """
+    count = _check_count("count", count)
+    if not (isinstance(radius, (int, float)) and radius > 0 and math.isfinite(radius)):
+        raise InvalidArgumentError(f"radius must be a positive number; got {radius!r}", radius)
+    return _uniform_ball(make_rng(seed), count, float(radius))
 
 
 def _uniform_ball(rng: np.random.Generator, count: int, radius: float) -> FloatArray:

@@ -91,7 +91,7 @@ def test_tracer_finds_the_manifold_maximum():
     point (minus the refinement's sampling error)."""
     cloud = W.workspace_cloud(TABLE8_DH, n_cloud=30_000, seed=4)
     rng = np.random.default_rng(9)
-    pts = W._uniform_ball(rng, 12, 0.9 * cloud.R_max)
+    pts = W.uniform_ball(12, 0.9 * cloud.R_max, seed=9)
     reach, kmax = W.evaluate_points(cloud, pts, threshold=None, n_starts=20)
     assert reach.sum() >= 4
     task = cloud.task
