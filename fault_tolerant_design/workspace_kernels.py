@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import InvalidArgumentError
+from .nullspace import damped_least_squares
 
 __all__ = [
     "DHPositionTask",
@@ -230,11 +231,8 @@ def _wrap(a: FloatArray) -> FloatArray:
 
 
 def _solve_rows(J: FloatArray, e: FloatArray, damping: float) -> FloatArray:
-    """``J^T (J J^T + damping^2 I)^-1 e`` batched: ``(N, m, n)``, ``(N, m)`` -> ``(N, n)``."""
-    m = J.shape[-2]
-    A = J @ np.swapaxes(J, -1, -2) + (damping**2) * np.eye(m)
-    y = np.linalg.solve(A, e[..., None])[..., 0]
-    return np.einsum("nmi,nm->ni", J, y)
+    """``J^T (J J^T + damping^2 I)^-1 e`` (eq 126) batched, via :mod:`.nullspace`."""
+    return damped_least_squares(J, e, damping**2)
 
 
 # --------------------------------------------------------------------------- building blocks
