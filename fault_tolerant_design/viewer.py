@@ -171,9 +171,12 @@ def _erd_visual(name: str, reduced: pin.Model, tool: str) -> Any:
 
 
 def _catalog() -> Any | None:
+    name = f"{__package__}.catalog"
     try:
-        return importlib.import_module(f"{__package__}.catalog")
-    except ImportError:  # pragma: no cover
+        return importlib.import_module(name)
+    except ModuleNotFoundError as exc:  # pragma: no cover - a broken catalog must not hide
+        if exc.name != name:
+            raise
         return None
 
 
@@ -633,12 +636,12 @@ def _set_camera(
     )
     # MeshCat's camera: vertical field of view 75 deg; fit the box for a 4:3 page
     if planar:  # seen from above: fit the (flat) box
-        dist = 1.2 * max(0.55 * width, 0.7 * depth, 0.1)
+        dist = 1.3 * max(0.55 * width, 0.7 * depth, 0.1)
     else:  # fit the box's bounding sphere (near parts look larger in perspective)
         dist = (
             1.05 * max(0.5 * math.hypot(width, depth, height), 0.05) / math.sin(math.radians(37.5))
         )
-    u = np.array([0.0, -0.3, 1.0]) if planar else np.array([0.25, -1.0, 0.5])
+    u = np.array([0.0, -0.15, 1.0]) if planar else np.array([0.25, -1.0, 0.5])
     world = dist * u / np.linalg.norm(u)
     # MeshCat's orbit controls always look at the world origin: move the arms (and the axes with
     # them) so that the centre of their box is there; the floor grid goes just below them

@@ -11,12 +11,11 @@ import socket
 import subprocess
 import sys
 import textwrap
-import time
-from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from viewer_helpers import ARM, ROOT, free_port, pid_alive, wait_gone
 
 from fault_tolerant_design import viewer as v
 from fault_tolerant_design.cli import main
@@ -27,9 +26,6 @@ from fault_tolerant_design.errors import (
     UnknownNameError,
 )
 from fault_tolerant_design.measures import measure
-
-ROOT = Path(__file__).parents[1]
-ARM = ROOT / "tests" / "data" / "planar3r_test.urdf"  # unit links, design q in its .json sidecar
 
 
 def planar_fk(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -43,30 +39,6 @@ def planar_jacobian(q: np.ndarray) -> np.ndarray:
     joints, tool = planar_fk(q)
     d = tool - joints
     return np.stack([-d[:, 1], d[:, 0]])  # (2, 3): z x (tool - joint)
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-def pid_alive(pid: int) -> bool:
-    """Whether ``pid`` exists and is not a zombie (/proc, no psutil)."""
-    try:
-        stat = Path(f"/proc/{pid}/stat").read_text()
-    except OSError:
-        return False
-    return stat.rsplit(")", 1)[1].split()[0] != "Z"
-
-
-def wait_gone(pid: int, timeout: float = 10.0) -> bool:
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if not pid_alive(pid):
-            return True
-        time.sleep(0.05)
-    return not pid_alive(pid)
 
 
 def decoded_commands(html: str) -> list[bytes]:
@@ -338,3 +310,43 @@ def test_catalog_pose_agrees_with_kernels(name):
     assert pose.K == pytest.approx(float(kin.fault_tolerance(q)[0]), rel=1e-9)
     rep = measure(kin.jacobian(q)[0], 1)
     assert pose.critical == rep.critical
+
+
+def test_exception_while_drawing_stops_server(monkeypatch):
+    started: list[int] = []
+    real_start = v.start_server
+
+    def spy(port):
+        proc, zmq_url, web_url = real_start(port)
+        started.append(proc.pid)
+        return proc, zmq_url, web_url
+
+    def boom(*args, **kwargs):
+        raise RuntimeError("drawing failed")
+
+    monkeypatch.setattr(v, "start_server", spy)
+    monkeypatch.setattr(v, "_draw_arm", boom)
+    with pytest.raises(Exception, match="drawing failed"):
+        v.show(str(ARM), port=free_port())
+    assert len(started) == 1 and wait_gone(started[0])
+
+
+def test_notebook_display():
+    """In Jupyter the viewer displays itself: IPython's formatter finds its HTML."""
+    from IPython.core.formatters import format_display_data
+
+    viewer = v.show([str(ARM)], live=False)
+    data, _meta = format_display_data(viewer)
+    assert "<iframe srcdoc=" in data["text/html"] and "MeshCat.Viewer" in data["text/html"]
+    assert "offline" in data["text/plain"]
+
+
+def test_fig12_grid_of_fourteen_4r_arms():
+    from fault_tolerant_design.catalog import catalog_names
+
+    names = [n for n in catalog_names() if n.startswith("planar4r_")]
+    assert len(names) == 14
+    viewer = v.show(names, live=False, highlight="critical")
+    xs, ys = np.unique(viewer.offsets[:, 0].round(9)), np.unique(viewer.offsets[:, 1].round(9))
+    assert (len(xs), len(ys)) == (4, 4)
+    assert all(p.task == "planar" and p.K is not None for p in viewer.poses)

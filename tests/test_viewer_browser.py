@@ -21,18 +21,21 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from fault_tolerant_design import viewer as v
-
-from .browser_helpers import (
+from viewer_helpers import (
+    ARM,
+    ROOT,
     browser_context,
     fraction_changed,
+    free_port,
     highlight_pixels,
     open_page,
+    pid_alive,
     screenshot,
     wait_for_meshes,
+    wait_gone,
 )
-from .test_viewer import ARM, ROOT, free_port, pid_alive, wait_gone
+
+from fault_tolerant_design import viewer as v
 
 pytestmark = pytest.mark.browser
 

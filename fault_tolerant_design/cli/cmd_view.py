@@ -10,10 +10,11 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
+import time
 from types import FrameType
 from typing import TYPE_CHECKING, Any
 
-from ..errors import InvalidArgumentError
+from ..errors import InvalidArgumentError, ViewerError
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..viewer import ArmViewer
@@ -128,8 +129,9 @@ def run(args: argparse.Namespace) -> int:
             )
         print(f"MeshCat viewer: {viewer.url}  (Ctrl-C to stop)")
         print("\n".join(_summary(viewer)), flush=True)
-        while True:
-            signal.pause()
+        while viewer.live:
+            time.sleep(0.25)
+        raise ViewerError("the MeshCat server exited unexpectedly", viewer.server_pid)
     except KeyboardInterrupt:
         status = 130
     except _Stop as stop:

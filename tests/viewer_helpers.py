@@ -1,4 +1,5 @@
-"""Headless Chromium (Debian's ``chromium``) driven by Playwright, for the viewer's browser tests.
+"""Helpers of the viewer tests: processes (/proc, no psutil) and headless Chromium (Debian's
+``chromium``) driven by Playwright.
 
 Never ``playwright install``: ``executable_path`` is ``shutil.which("chromium")``. Each browser
 gets a fresh ``--user-data-dir`` (Playwright's persistent context) and flags that keep it off the
@@ -9,12 +10,43 @@ from __future__ import annotations
 
 import io
 import shutil
+import socket
 import tempfile
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
+from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+ROOT = Path(__file__).parents[1]
+ARM = ROOT / "tests" / "data" / "planar3r_test.urdf"  # unit links, design q in its .json sidecar
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def pid_alive(pid: int) -> bool:
+    """Whether ``pid`` exists and is not a zombie (/proc, no psutil)."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return False
+    return stat.rsplit(")", 1)[1].split()[0] != "Z"
+
+
+def wait_gone(pid: int, timeout: float = 10.0) -> bool:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if not pid_alive(pid):
+            return True
+        time.sleep(0.05)
+    return not pid_alive(pid)
+
 
 CHROMIUM_FLAGS = [
     "--headless",
