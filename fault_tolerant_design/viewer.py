@@ -45,7 +45,6 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import (
-    FaultTolerantDesignError,
     InputFileError,
     InvalidArgumentError,
     ModelError,
@@ -72,7 +71,6 @@ __all__ = [
     "TOOL_COLORS",
     "ArmPose",
     "ArmViewer",
-    "Task",
     "ViewerRobot",
     "grid_offsets",
     "joint_configuration",
@@ -92,7 +90,7 @@ LINK_COLOR = 0x8C8C8C
 TOOL_COLORS = (0xE02020, 0x20B020, 0x2040E0)
 """Colours of the tool frame's x, y and z axes."""
 
-Task = Literal["auto", "full", "position", "planar"]
+_Task = Literal["auto", "full", "position", "planar"]
 _TASKS = ("auto", "full", "position", "planar")
 DEFAULT_PORT = 7000
 
@@ -392,7 +390,7 @@ def pose_arm(
     q: str | ArrayLike = "design",
     *,
     highlight: str | Sequence[int] | None = None,
-    task: Task = "auto",
+    task: _Task = "auto",
 ) -> ArmPose:
     """Place an arm at ``q`` and find its critical joints.
 
@@ -702,7 +700,7 @@ class ArmViewer:
             return window.get_scene(title=self._title())
         try:
             html = str(self.visualizer.static_html())
-        except Exception as exc:  # zmq.Again on timeout
+        except Exception as exc:  # zmq.Again on a time-out, zmq.ZMQError once closed
             raise ViewerError(f"the MeshCat server does not answer: {exc!r}", self.url) from None
         return html.replace("<title>MeshCat</title>", f"<title>{self._title()}</title>", 1)
 
@@ -749,7 +747,7 @@ def show(
     q: str | ArrayLike | Sequence[Any] = "design",
     *,
     highlight: str | Sequence[int] | None = None,
-    task: Task = "auto",
+    task: _Task = "auto",
     live: bool = True,
     port: int = DEFAULT_PORT,
 ) -> ArmViewer:
@@ -809,12 +807,11 @@ def show(
         for i, (pose, off) in enumerate(zip(poses, offsets, strict=True)):
             _draw_arm(vis[f"arms/{_node_name(i, pose.robot.name)}"], pose, off)
         _set_camera(vis, poses, offsets)
-    except FaultTolerantDesignError:
-        viewer.close()
-        raise
     except BaseException as exc:
-        viewer.close()
-        if isinstance(exc, Exception) and live:
+        viewer.close()  # never leave a server behind
+        import zmq
+
+        if isinstance(exc, zmq.ZMQError):  # e.g. zmq.Again: a request timed out
             raise ViewerError(f"the MeshCat server does not answer: {exc!r}", port) from None
         raise
     return viewer
@@ -826,7 +823,7 @@ def write_html(
     q: str | ArrayLike | Sequence[Any] = "design",
     *,
     highlight: str | Sequence[int] | None = None,
-    task: Task = "auto",
+    task: _Task = "auto",
 ) -> ArmViewer:
     """Write the scene of :func:`show` as one self-contained HTML file, atomically, no server.
 
