@@ -39,7 +39,7 @@ from .errors import (
 )
 from .io import atomic_write_json, atomic_write_text
 from .jacobians import apply_signed_permutation, named_jacobian
-from .planar import TABLE_2_ORDER, TABLE_3_ORDER, planar_arm, planar_designs
+from .planar import NUMBERING_TABLE_2, NUMBERING_TABLE_3, planar_arm, planar_designs
 from .urdf import DEFAULT_JOINT_LIMIT, TOOL_FRAME, dh_to_urdf, joint_names
 
 __all__ = [
@@ -64,11 +64,11 @@ __all__ = [
 CATALOG_DIR = Path(__file__).resolve().parents[1] / "urdf"
 
 #: Table 2's column orders of eq (32): J_123, J_1(-2)3, J_1(-2)(-3), J_12(-3) (from ``planar``).
-PLANAR3R_COLUMNS: tuple[tuple[int, ...], ...] = TABLE_2_ORDER
+PLANAR3R_COLUMNS: tuple[tuple[int, ...], ...] = NUMBERING_TABLE_2
 
 #: Table 3: link lengths (a_1, a_2, a_3, a_4) of the 14 planar 4R designs as L_a..L_d letters
 #: (Section 5.3: L_a = sqrt(1 - 1/sqrt 2), L_b = 1/sqrt 2, L_c = 1, L_d = sqrt(1 + 1/sqrt 2)).
-PLANAR4R_LINKS: tuple[str, ...] = TABLE_3_ORDER
+PLANAR4R_LINKS: tuple[str, ...] = NUMBERING_TABLE_3
 
 #: Section 7.4.1: column orders of the minimum and maximum reach robots from (98) and (99).
 MIN_ORDERS: dict[str, tuple[int, ...]] = {

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from _planar_closed_form import PlanarArm, design_configuration
 
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.jacobians import named_jacobian
@@ -22,6 +21,7 @@ from fault_tolerant_design.manifolds import (
     wrap_angle,
 )
 from fault_tolerant_design.measures import fault_tolerance_index, sigma_after_failure
+from tests._planar_closed_form import PlanarArm, design_configuration
 
 LS, LL = np.sqrt(2 / 3), np.sqrt(2)
 ARM3 = PlanarArm([LS, LL, LS])  # planar3r_3 of Table 2: (L_s, L_l, L_s)

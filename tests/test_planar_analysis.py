@@ -11,7 +11,6 @@ import json
 
 import numpy as np
 import pytest
-from _planar_closed_form import PlanarArm, design_configuration
 
 from fault_tolerant_design.cli import main
 from fault_tolerant_design.errors import InvalidArgumentError
@@ -21,6 +20,7 @@ from fault_tolerant_design.jacobians import (
     signed_permutations,
 )
 from fault_tolerant_design.planar_analysis import analyze_planar, max_k_curve, reach_limits
+from tests._planar_closed_form import PlanarArm, design_configuration
 
 LS, LL = np.sqrt(2 / 3), np.sqrt(2)
 LA, LB, LC, LD = np.sqrt(1 - 1 / np.sqrt(2)), 1 / np.sqrt(2), 1.0, np.sqrt(1 + 1 / np.sqrt(2))
