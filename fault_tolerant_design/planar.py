@@ -90,6 +90,10 @@ NUMBERING_TABLE_3: tuple[str, ...] = (
     "dddb",
 )
 
+#: Former names of :data:`NUMBERING_TABLE_2` / :data:`NUMBERING_TABLE_3` (used by ``catalog``).
+TABLE_2_ORDER = NUMBERING_TABLE_2
+TABLE_3_ORDER = NUMBERING_TABLE_3
+
 _SECTION_5_3_LENGTHS = {
     "a": math.sqrt(1 - 1 / math.sqrt(2)),
     "b": 1 / math.sqrt(2),
