@@ -67,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
         mark = "  <- critical" if tuple(fs) in rep.critical else ""
         lines.append(f"    locked {','.join(map(str, fs)):>8}: {v:.6g}{mark}")
     lines.append(
-        f"  optimally fault tolerant: {'yes' if rep.optimal else 'no'} (isotropic, equal column "
+        f"  optimally fault tolerant: {'yes' if rep.optimal else 'no'} (criteria: isotropic, equal column "
         f"norms, equal null-space row norms; relative tolerance {rep.tolerance:g})"
     )
     lines.extend(f"    - {r}" for r in rep.reasons)
