@@ -81,7 +81,7 @@ def failure_sets(n: int, k: int = 1) -> NDArray[np.intp]:
     Raises:
         InvalidArgumentError: If ``k`` is not in ``0..n-1``.
     """
-    if not (isinstance(k, (int, np.integer)) and 0 <= k < n):
+    if isinstance(k, bool) or not (isinstance(k, (int, np.integer)) and 0 <= k < n):
         raise InvalidArgumentError(
             f"number of failures must be an integer in 0..{n - 1} for {n} joints; got {k!r}", k
         )

@@ -222,6 +222,13 @@ def _arm_arrays(A: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np
     star[..., :, :-1] -= A[..., :, 1:]  # j*_i = j_i - j_{i+1}, j*_n = j_n (eq 12)
     a = np.hypot(star[..., 0, :], star[..., 1, :])  # eq 13
     phi = np.arctan2(-star[..., 0, :], star[..., 1, :])  # absolute link angles (eq 15 corrected)
+    scale = np.max(np.abs(A), axis=(-2, -1), keepdims=True)[..., 0]
+    zero = a <= 1e-14 * np.maximum(scale, 1e-300)
+    if np.any(zero):  # a zero-length link keeps the direction of the previous link
+        phi = phi.copy()
+        phi[..., 0] = np.where(zero[..., 0], 0.0, phi[..., 0])
+        for i in range(1, phi.shape[-1]):
+            phi[..., i] = np.where(zero[..., i], phi[..., i - 1], phi[..., i])
     rel = phi.copy()
     rel[..., 1:] -= phi[..., :-1]
     return a, _wrap(rel)
@@ -245,7 +252,6 @@ def planar_arm(J: ArrayLike) -> PlanarArm:
     """
     A = _planar(J)
     a, theta = _arm_arrays(A)
-    theta = np.where(a > 0, theta, 0.0) if np.any(a == 0) else theta
     return PlanarArm(link_lengths=a, theta=theta)
 
 

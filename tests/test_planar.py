@@ -253,3 +253,12 @@ def test_reference_planar_designs_catalog_names():
     ]
     np.testing.assert_allclose(ref["planar3r_2"].theta_deg, P.TABLE_2[1][1], atol=1e-9)
     np.testing.assert_allclose(ref["planar4r_14"].link_lengths, P.TABLE_3_LINKS[13], atol=1e-12)
+
+
+def test_zero_length_link_keeps_direction():
+    # j_2 = j_3 means a_2 = 0: theta_2 = 0 and theta_3 is measured from link 1.
+    a = np.array([1.0, 0.0, 0.5])
+    theta = np.array([0.3, 0.0, 0.7])
+    arm = planar_arm(planar_jacobian(a, theta))
+    np.testing.assert_allclose(arm.link_lengths, a, atol=1e-15)
+    np.testing.assert_allclose(arm.theta, theta, atol=1e-12)
