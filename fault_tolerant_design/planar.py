@@ -13,7 +13,7 @@ convention that reproduces Table 2; eq (15) as printed, ``arctan2(j*_{1i}, j*_{2
 ``-phi_i``, the absolute link angles of the mirror image (docs/errata/core.md).
 
 **What counts as the same arm.** A signed column permutation ``S`` turns ``J`` into ``J S``
-(similar Jacobians, same local fault tolerance). Three levels are distinguished:
+(similar Jacobians, same local fault tolerance). Two levels are distinguished:
 
 1. ``J S`` and ``Q J S`` (``Q`` orthogonal) describe the same arm in the same configuration seen
    from a rotated base (``theta_1`` changes, eq 9) or in a mirror (all angles negated, eq 10).
@@ -25,7 +25,9 @@ convention that reproduces Table 2; eq (15) as printed, ``arctan2(j*_{1i}, j*_{2
    same arm in two different optimal design configurations. One link-length list is one
    :class:`PlanarDesign` -- the reference's count: 4 arms for eq (32) (Table 2), 14 for eq (41)
    (Table 3, "14 different link length combinations"; eq (41) has 24 Gram classes).
-3. Link lengths are compared after scaling by the largest column norm of ``J``, to 1e-8.
+
+Link lengths and Gram matrices are compared after scaling by the largest column norm of ``J``,
+rounded to 8 decimals.
 
 **Numbering.** For a Jacobian equivalent to eq (32) (equal Gram matrix) the designs are numbered
 in Table 2's column order ``J123, J1(-2)3, J1(-2)(-3), J12(-3)`` and each design's angles are those
