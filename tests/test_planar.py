@@ -262,3 +262,15 @@ def test_zero_length_link_keeps_direction():
     arm = planar_arm(planar_jacobian(a, theta))
     np.testing.assert_allclose(arm.link_lengths, a, atol=1e-15)
     np.testing.assert_allclose(arm.theta, theta, atol=1e-12)
+
+
+def test_section_5_3_four_families_of_3r():
+    # Section 5.3: the four Gram matrices I - n n^T, n = (1, +-1, +-1)/sqrt3, one per arm.
+    designs = planar_designs(named_jacobian("eq32"))
+    grams = {tuple(np.round(d.configurations[0].gram, 12).ravel()) for d in designs}
+    want = set()
+    for s2 in (1, -1):
+        for s3 in (1, -1):
+            nv = np.array([1.0, s2, s3]) / r(3)
+            want.add(tuple(np.round(np.eye(3) - np.outer(nv, nv), 12).ravel()))
+    assert grams == want
