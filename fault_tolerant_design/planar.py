@@ -13,7 +13,7 @@ convention that reproduces Table 2; eq (15) as printed, ``arctan2(j*_{1i}, j*_{2
 ``-phi_i``, the absolute link angles of the mirror image (docs/errata/core.md).
 
 **What counts as the same arm.** A signed column permutation ``S`` turns ``J`` into ``J S``
-(similar Jacobians, same local fault tolerance). Three levels are distinguished:
+(similar Jacobians, same local fault tolerance). Two levels are distinguished:
 
 1. ``J S`` and ``Q J S`` (``Q`` orthogonal) describe the same arm in the same configuration seen
    from a rotated base (``theta_1`` changes, eq 9) or in a mirror (all angles negated, eq 10).
@@ -25,7 +25,9 @@ convention that reproduces Table 2; eq (15) as printed, ``arctan2(j*_{1i}, j*_{2
    same arm in two different optimal design configurations. One link-length list is one
    :class:`PlanarDesign` -- the reference's count: 4 arms for eq (32) (Table 2), 14 for eq (41)
    (Table 3, "14 different link length combinations"; eq (41) has 24 Gram classes).
-3. Link lengths are compared after scaling by the largest column norm of ``J``, to 1e-8.
+
+Link lengths and Gram matrices are compared after scaling by the largest column norm of ``J``,
+rounded to 8 decimals.
 
 **Numbering.** For a Jacobian equivalent to eq (32) (equal Gram matrix) the designs are numbered
 in Table 2's column order ``J123, J1(-2)3, J1(-2)(-3), J12(-3)`` and each design's angles are those
@@ -89,6 +91,10 @@ NUMBERING_TABLE_3: tuple[str, ...] = (
     "dcdb",
     "dddb",
 )
+
+#: Former names of :data:`NUMBERING_TABLE_2` / :data:`NUMBERING_TABLE_3` (used by ``catalog``).
+TABLE_2_ORDER = NUMBERING_TABLE_2
+TABLE_3_ORDER = NUMBERING_TABLE_3
 
 _SECTION_5_3_LENGTHS = {
     "a": math.sqrt(1 - 1 / math.sqrt(2)),
@@ -218,6 +224,13 @@ def _arm_arrays(A: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np
     star[..., :, :-1] -= A[..., :, 1:]  # j*_i = j_i - j_{i+1}, j*_n = j_n (eq 12)
     a = np.hypot(star[..., 0, :], star[..., 1, :])  # eq 13
     phi = np.arctan2(-star[..., 0, :], star[..., 1, :])  # absolute link angles (eq 15 corrected)
+    scale = np.max(np.abs(A), axis=(-2, -1), keepdims=True)[..., 0]
+    zero = a <= 1e-14 * np.maximum(scale, 1e-300)
+    if np.any(zero):  # a zero-length link keeps the direction of the previous link
+        phi = phi.copy()
+        phi[..., 0] = np.where(zero[..., 0], 0.0, phi[..., 0])
+        for i in range(1, phi.shape[-1]):
+            phi[..., i] = np.where(zero[..., i], phi[..., i - 1], phi[..., i])
     rel = phi.copy()
     rel[..., 1:] -= phi[..., :-1]
     return a, _wrap(rel)
@@ -241,7 +254,6 @@ def planar_arm(J: ArrayLike) -> PlanarArm:
     """
     A = _planar(J)
     a, theta = _arm_arrays(A)
-    theta = np.where(a > 0, theta, 0.0) if np.any(a == 0) else theta
     return PlanarArm(link_lengths=a, theta=theta)
 
 
