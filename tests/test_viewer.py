@@ -15,7 +15,6 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from viewer_helpers import ARM, ROOT, free_port, pid_alive, wait_gone
 
 from fault_tolerant_design import viewer as v
 from fault_tolerant_design.cli import main
@@ -26,6 +25,7 @@ from fault_tolerant_design.errors import (
     UnknownNameError,
 )
 from fault_tolerant_design.measures import measure
+from tests.viewer_helpers import ARM, ROOT, free_port, pid_alive, wait_gone
 
 
 def planar_fk(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -21,7 +21,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from viewer_helpers import (
+
+from fault_tolerant_design import viewer as v
+from tests.viewer_helpers import (
     ARM,
     ROOT,
     browser_context,
@@ -34,8 +36,6 @@ from viewer_helpers import (
     wait_for_meshes,
     wait_gone,
 )
-
-from fault_tolerant_design import viewer as v
 
 pytestmark = pytest.mark.browser
 
