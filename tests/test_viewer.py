@@ -25,7 +25,7 @@ from fault_tolerant_design.errors import (
     UnknownNameError,
 )
 from fault_tolerant_design.measures import measure
-from tests.viewer_helpers import ARM, ROOT, free_port, pid_alive, wait_gone
+from tests.viewer_helpers import ARM, ROOT, free_port, pid_alive, read_line, wait_gone
 
 
 def planar_fk(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -217,7 +217,7 @@ def test_server_dies_with_killed_parent(tmp_path):
     proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
     try:
         assert proc.stdout is not None
-        server = int(proc.stdout.readline())
+        server = int(read_line(proc))
         assert pid_alive(server)
         proc.kill()  # SIGKILL: no cleanup code runs in the parent
         proc.wait()

@@ -4,8 +4,9 @@ What is checked, for the static HTML page and for the live server alike:
 - the scene (the page's global ``viewer.scene``) holds the expected meshes for every arm: visual
   geometry, one axis per joint, the tool frame, plus a marker per highlighted joint;
 - material colours: the highlight colour on exactly the highlighted joints, nowhere otherwise;
-- pixels: a screenshot differs from the empty scene's by a clear margin, and has magenta
-  (highlight) pixels exactly when a highlight was asked for;
+- pixels: a screenshot differs from MeshCat's empty scene by a clear margin, and from the same
+  page with the arms hidden (same camera) by > 1000 pixels, and has magenta (highlight) pixels
+  exactly when a highlight was asked for;
 - no request leaves ``file://`` / ``data:`` (static) or the server's ``http://127.0.0.1:PORT``.
 """
 
@@ -32,7 +33,10 @@ from tests.viewer_helpers import (
     highlight_pixels,
     open_page,
     pid_alive,
+    pixels_changed,
+    read_line,
     screenshot,
+    screenshot_without_arms,
     wait_for_meshes,
     wait_gone,
 )
@@ -106,12 +110,22 @@ def check_scene(ms: list[dict], poses: list[v.ArmPose]) -> None:
         assert all(colors[c] >= 1 for c in v.TOOL_COLORS)
 
 
+# Rendering is deterministic (SwiftShader): an unchanged scene gives 0 changed pixels, so 1000
+# (0.2 % of 800 x 600) is a clear margin; the thin planar arms change about 2700.
+MIN_ARM_PIXELS = 1000
+
+
 def render(ctx, path: Path, poses: list[v.ArmPose]) -> tuple[list[dict], object]:
+    """Open the page, wait for every mesh, take a screenshot; check that the arms themselves
+    (not just the camera) change the picture: hiding them changes enough pixels."""
     page, blocked = open_page(ctx, path.as_uri(), ("file://",))
     ms = wait_for_meshes(page, "meshcat/arms/", sum(expected_meshes(p) for p in poses))
     img = screenshot(page)
+    hidden = screenshot_without_arms(page)
     page.close()
     assert blocked == []  # nothing but file:// and data: URLs: renders offline
+    assert pixels_changed(img, hidden) > MIN_ARM_PIXELS
+    assert highlight_pixels(hidden) == 0
     return ms, img
 
 
@@ -214,7 +228,7 @@ def _start_cli(*args: str) -> tuple[subprocess.Popen, str, str]:
         text=True,
     )
     assert proc.stdout is not None
-    line = proc.stdout.readline()
+    line = read_line(proc)
     m = re.search(r"(http://127\.0\.0\.1:\d+/static/)", line)
     if not m:
         proc.kill()
@@ -245,9 +259,11 @@ def test_live_server_renders_and_stops(ctx, empty_shot, sig):
         ms = wait_for_meshes(page, "meshcat/arms/", 2 * expected_meshes(pose))
         check_scene(ms, [pose, pose])
         img = screenshot(page)
+        hidden = screenshot_without_arms(page)
         page.close()
         assert blocked == []
         assert fraction_changed(img, empty_shot) > 0.01
+        assert pixels_changed(img, hidden) > MIN_ARM_PIXELS
         assert highlight_pixels(img) > 50
         time.sleep(0.2)
         proc.send_signal(sig)

@@ -48,6 +48,18 @@ def wait_gone(pid: int, timeout: float = 10.0) -> bool:
     return not pid_alive(pid)
 
 
+def read_line(proc: Any, timeout: float = 60.0) -> str:
+    """One line of ``proc``'s text stdout, or fail after ``timeout`` seconds (never hang)."""
+    import selectors
+
+    with selectors.DefaultSelector() as sel:
+        sel.register(proc.stdout, selectors.EVENT_READ)
+        if not sel.select(timeout):
+            proc.kill()
+            raise AssertionError(f"no output from {proc.args!r} within {timeout:g} s")
+    return str(proc.stdout.readline())
+
+
 CHROMIUM_FLAGS = [
     "--headless",
     "--no-sandbox",
@@ -147,6 +159,19 @@ def wait_for_meshes(
     return meshes(page)
 
 
+_HIDE_ARMS_JS = """() => new Promise(r => {
+    viewer.scene_tree.find(["meshcat", "arms"]).object.visible = false;
+    viewer.set_dirty();
+    requestAnimationFrame(() => requestAnimationFrame(r));
+})"""
+
+
+def screenshot_without_arms(page: Any) -> np.ndarray:
+    """Hide every arm (same camera, grid, lights) and take the screenshot again."""
+    page.evaluate(_HIDE_ARMS_JS)
+    return screenshot(page)
+
+
 def screenshot(page: Any) -> np.ndarray:
     """The page as an RGB array (H, W, 3) of uint8."""
     from PIL import Image
@@ -159,6 +184,12 @@ def fraction_changed(a: np.ndarray, b: np.ndarray, threshold: int = 40) -> float
     """Fraction of pixels whose colour differs by more than ``threshold`` (max over channels)."""
     d = np.abs(a.astype(np.int16) - b.astype(np.int16)).max(axis=2)
     return float(np.mean(d > threshold))
+
+
+def pixels_changed(a: np.ndarray, b: np.ndarray, threshold: int = 40) -> int:
+    """Number of pixels whose colour differs by more than ``threshold``."""
+    d = np.abs(a.astype(np.int16) - b.astype(np.int16)).max(axis=2)
+    return int(np.sum(d > threshold))
 
 
 def highlight_pixels(img: np.ndarray) -> int:
