@@ -16,6 +16,10 @@ if ! command -v chromium >/dev/null 2>&1; then
       || echo "warning: could not install chromium; browser tests will fail" >&2
   fi
 fi
+# The browser tests (pytest -m browser) fail, never skip, without it: say which one they use.
+if command -v chromium >/dev/null 2>&1; then
+  echo "browser tests: $(chromium --version 2>/dev/null)" >&2
+fi
 .venv/bin/ruff check .
 .venv/bin/ruff format --check .
 .venv/bin/mypy
