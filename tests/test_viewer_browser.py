@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 from fault_tolerant_design import viewer as v
+from fault_tolerant_design.cli import main
 from tests.viewer_helpers import (
     ARM,
     ROOT,
@@ -134,23 +135,7 @@ def test_cli_html_four_planar_arms(ctx, empty_shot, tmp_path, highlight):
     """Done-when: `ftd view planar3r_1 .. planar3r_4 --html out.html` renders the four arms."""
     out = tmp_path / "out.html"
     extra = ["--highlight", highlight] if highlight else []
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "fault_tolerant_design",
-            "view",
-            *PLANAR,
-            "--html",
-            str(out),
-            *extra,
-        ],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    assert done.returncode == 0, done.stderr
+    assert main(["view", *PLANAR, "--html", str(out), *extra]) == 0  # in-process `ftd view`
     poses = [v.pose_arm(name, highlight=highlight) for name in PLANAR]
     ms, img = render(ctx, out, poses)
     check_scene(ms, poses)
@@ -169,8 +154,6 @@ def test_modified_arm_critical_joint(ctx, empty_shot, tmp_path):
     """Done-when: `ftd view modified_arm --highlight critical --html m.html` shows the critical
     joint in the highlight colour, and only that joint."""
     out = tmp_path / "m.html"
-    from fault_tolerant_design.cli import main
-
     assert main(["view", "modified_arm", "--highlight", "critical", "--html", str(out)]) == 0
     pose = v.pose_arm("modified_arm", highlight="critical")
     assert pose.highlight and len(pose.highlight) < pose.n

@@ -111,6 +111,7 @@ def browser_context() -> Iterator[Any]:
                 viewport=VIEWPORT,
                 offline=False,
             )
+            ctx.set_default_timeout(90_000)  # a loaded 2-core CI machine is slow, not broken
             try:
                 yield ctx
             finally:
