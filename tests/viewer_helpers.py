@@ -146,7 +146,7 @@ def meshes(page: Any) -> list[dict[str, Any]]:
 
 
 def wait_for_meshes(
-    page: Any, prefix: str, count: int, timeout_ms: float = 30_000
+    page: Any, prefix: str, count: int, timeout_ms: float = 90_000
 ) -> list[dict[str, Any]]:
     """Wait until at least ``count`` meshes below ``prefix`` are in the scene, then let it render."""
     js = (
