@@ -170,7 +170,7 @@ def analyze(
     samples: int = 10_000,
     seed: int | None = None,
     failures: int = 1,
-    task: str = "full",
+    task: str | None = None,
     tool_frame: str | None = None,
     starts: int = 8,
     iterations: int = 150,
@@ -184,7 +184,8 @@ def analyze(
         samples: Number of uniform random configurations within the joint limits.
         seed: Random seed (``None`` -> :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`).
         failures: Number ``k`` of simultaneously locked joints.
-        task: ``"full"``, ``"position"`` or ``"planar"``.
+        task: ``"full"``, ``"position"`` or ``"planar"`` (default: the robot's
+            :attr:`~fault_tolerant_design.model.RobotModel.task`).
         tool_frame: Tool frame override.
         starts: Gradient-ascent starts (the best samples, plus the design configuration).
         iterations: Gradient-ascent iterations.
@@ -204,6 +205,7 @@ def analyze(
     if not isinstance(starts, (int, np.integer)) or starts < 0:
         raise InvalidArgumentError(f"starts must be a non-negative integer; got {starts!r}", starts)
     rob = load_robot(robot, tool_frame)
+    task = rob.task if task is None else task
     kin = Kinematics(rob, task)  # type: ignore[arg-type]
     n, m = kin.n, kin.m
     sets = failure_sets(n, failures)  # validates failures

@@ -41,7 +41,6 @@ import math
 from dataclasses import dataclass
 from typing import Any, Literal
 
-import numba as nb
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -63,367 +62,16 @@ _TASK_ROWS: dict[str, tuple[int, ...]] = {
     "planar": (0, 1),
 }
 _RECHECK = 1e-3  # same relative threshold as measures: smaller values are redone by SVD
-_CHUNK = 64
 
 
-# ---------------------------------------------------------------------------- numba kernels
-@nb.njit(cache=True, nogil=True)
-def _fk_one(q, Xr, Xp, Tr, Tp, J6, Z, pos, rot):  # pragma: no cover - compiled
-    """FK + geometric Jacobian of one configuration (tool point, base-aligned axes)."""
-    n = q.shape[0]
-    r00 = 1.0
-    r01 = 0.0
-    r02 = 0.0
-    r10 = 0.0
-    r11 = 1.0
-    r12 = 0.0
-    r20 = 0.0
-    r21 = 0.0
-    r22 = 1.0
-    px = 0.0
-    py = 0.0
-    pz = 0.0
-    for i in range(n):
-        tx = Xp[i, 0]
-        ty = Xp[i, 1]
-        tz = Xp[i, 2]
-        px += r00 * tx + r01 * ty + r02 * tz
-        py += r10 * tx + r11 * ty + r12 * tz
-        pz += r20 * tx + r21 * ty + r22 * tz
-        # R1 = R @ Xr[i]
-        a00 = r00 * Xr[i, 0, 0] + r01 * Xr[i, 1, 0] + r02 * Xr[i, 2, 0]
-        a01 = r00 * Xr[i, 0, 1] + r01 * Xr[i, 1, 1] + r02 * Xr[i, 2, 1]
-        a02 = r00 * Xr[i, 0, 2] + r01 * Xr[i, 1, 2] + r02 * Xr[i, 2, 2]
-        a10 = r10 * Xr[i, 0, 0] + r11 * Xr[i, 1, 0] + r12 * Xr[i, 2, 0]
-        a11 = r10 * Xr[i, 0, 1] + r11 * Xr[i, 1, 1] + r12 * Xr[i, 2, 1]
-        a12 = r10 * Xr[i, 0, 2] + r11 * Xr[i, 1, 2] + r12 * Xr[i, 2, 2]
-        a20 = r20 * Xr[i, 0, 0] + r21 * Xr[i, 1, 0] + r22 * Xr[i, 2, 0]
-        a21 = r20 * Xr[i, 0, 1] + r21 * Xr[i, 1, 1] + r22 * Xr[i, 2, 1]
-        a22 = r20 * Xr[i, 0, 2] + r21 * Xr[i, 1, 2] + r22 * Xr[i, 2, 2]
-        c = math.cos(q[i])
-        s = math.sin(q[i])
-        # R = R1 @ Rz(q)
-        r00 = c * a00 + s * a01
-        r01 = c * a01 - s * a00
-        r02 = a02
-        r10 = c * a10 + s * a11
-        r11 = c * a11 - s * a10
-        r12 = a12
-        r20 = c * a20 + s * a21
-        r21 = c * a21 - s * a20
-        r22 = a22
-        Z[i, 0] = a02
-        Z[i, 1] = a12
-        Z[i, 2] = a22
-        Z[i, 3] = px
-        Z[i, 4] = py
-        Z[i, 5] = pz
-    tx = Tp[0]
-    ty = Tp[1]
-    tz = Tp[2]
-    ex = px + r00 * tx + r01 * ty + r02 * tz
-    ey = py + r10 * tx + r11 * ty + r12 * tz
-    ez = pz + r20 * tx + r21 * ty + r22 * tz
-    pos[0] = ex
-    pos[1] = ey
-    pos[2] = ez
-    for a in range(3):
-        rot[0, a] = r00 * Tr[0, a] + r01 * Tr[1, a] + r02 * Tr[2, a]
-        rot[1, a] = r10 * Tr[0, a] + r11 * Tr[1, a] + r12 * Tr[2, a]
-        rot[2, a] = r20 * Tr[0, a] + r21 * Tr[1, a] + r22 * Tr[2, a]
-    for i in range(n):
-        zx = Z[i, 0]
-        zy = Z[i, 1]
-        zz = Z[i, 2]
-        dx = ex - Z[i, 3]
-        dy = ey - Z[i, 4]
-        dz = ez - Z[i, 5]
-        J6[0, i] = zy * dz - zz * dy
-        J6[1, i] = zz * dx - zx * dz
-        J6[2, i] = zx * dy - zy * dx
-        J6[3, i] = zx
-        J6[4, i] = zy
-        J6[5, i] = zz
+_PARALLEL_MIN = 2048  # below this many configurations the serial kernels are faster
 
 
-@nb.njit(cache=True, nogil=True)
-def _contract_one(J6, u6, v, out):  # pragma: no cover - compiled
-    """``out[i] = u6^T (dJ6/dq_i) v`` in O(n) (prefix/suffix sums of the closed-form dJ/dq)."""
-    n = J6.shape[1]
-    ux = u6[0]
-    uy = u6[1]
-    uz = u6[2]
-    wx = u6[3]
-    wy = u6[4]
-    wz = u6[5]
-    # suffix S_i = sum_{k >= i} v_k (V_k x u_v + W_k x u_w); g_i += z_i . S_i
-    sx = 0.0
-    sy = 0.0
-    sz = 0.0
-    for i in range(n - 1, -1, -1):
-        vk = v[i]
-        Vx = J6[0, i]
-        Vy = J6[1, i]
-        Vz = J6[2, i]
-        Wx = J6[3, i]
-        Wy = J6[4, i]
-        Wz = J6[5, i]
-        sx += vk * ((Vy * uz - Vz * uy) + (Wy * wz - Wz * wy))
-        sy += vk * ((Vz * ux - Vx * uz) + (Wz * wx - Wx * wz))
-        sz += vk * ((Vx * uy - Vy * ux) + (Wx * wy - Wy * wx))
-        out[i] = Wx * sx + Wy * sy + Wz * sz
-    # prefix A_i = sum_{k < i} v_k W_k; g_i += V_i . (u_v x A_i)
-    ax = 0.0
-    ay = 0.0
-    az = 0.0
-    for i in range(n):
-        cx = uy * az - uz * ay
-        cy = uz * ax - ux * az
-        cz = ux * ay - uy * ax
-        out[i] += J6[0, i] * cx + J6[1, i] * cy + J6[2, i] * cz
-        ax += v[i] * J6[3, i]
-        ay += v[i] * J6[4, i]
-        az += v[i] * J6[5, i]
+def _lanes() -> Any:
+    """The compiled-kernel module (imports numba on first use; kernels compile lazily)."""
+    from . import _lanes as mod
 
-
-@nb.njit(cache=True, nogil=True)
-def _jacobi_eig(A, U, lam, m):  # pragma: no cover - compiled
-    """Eigen-decomposition of the symmetric ``A[:m, :m]`` (destroyed): ascending ``lam``, ``U``."""
-    for i in range(m):
-        for j in range(m):
-            U[i, j] = 0.0
-        U[i, i] = 1.0
-    for _sweep in range(40):
-        off = 0.0
-        dia = 0.0
-        for p in range(m):
-            dia += A[p, p] * A[p, p]
-            for q in range(p + 1, m):
-                off += A[p, q] * A[p, q]
-        if off <= 1e-34 * dia or off == 0.0:
-            break
-        for p in range(m - 1):
-            for q in range(p + 1, m):
-                apq = A[p, q]
-                if apq == 0.0:
-                    continue
-                app = A[p, p]
-                aqq = A[q, q]
-                theta = (aqq - app) / (2.0 * apq)
-                at = abs(theta)
-                if at > 1e150:
-                    t = 0.5 / theta
-                else:
-                    t = 1.0 / (at + math.sqrt(theta * theta + 1.0))
-                    if theta < 0.0:
-                        t = -t
-                c = 1.0 / math.sqrt(t * t + 1.0)
-                s = t * c
-                for k in range(m):
-                    if k != p and k != q:
-                        akp = A[k, p]
-                        akq = A[k, q]
-                        A[k, p] = c * akp - s * akq
-                        A[p, k] = A[k, p]
-                        A[k, q] = s * akp + c * akq
-                        A[q, k] = A[k, q]
-                A[p, p] = app - t * apq
-                A[q, q] = aqq + t * apq
-                A[p, q] = 0.0
-                A[q, p] = 0.0
-                for k in range(m):
-                    ukp = U[k, p]
-                    ukq = U[k, q]
-                    U[k, p] = c * ukp - s * ukq
-                    U[k, q] = s * ukp + c * ukq
-    for i in range(m):
-        lam[i] = A[i, i]
-    # insertion sort, ascending, with eigenvector columns
-    for i in range(1, m):
-        j = i
-        while j > 0 and lam[j - 1] > lam[j]:
-            tmp = lam[j - 1]
-            lam[j - 1] = lam[j]
-            lam[j] = tmp
-            for k in range(m):
-                tmp = U[k, j - 1]
-                U[k, j - 1] = U[k, j]
-                U[k, j] = tmp
-            j -= 1
-
-
-@nb.njit(cache=True, nogil=True)
-def _downdate_tau(lam, z, m):  # pragma: no cover - compiled
-    """``tau = lam_1 - mu`` for the smallest eigenvalue ``mu`` of ``diag(lam) - z z^T``.
-
-    Monotone Newton on the convex decreasing secular function of ``s = 1 / tau``, started at
-    an upper bound ``tau_0 = min(lam_1, ||z||^2)`` of the root.
-    """
-    l1 = lam[0]
-    nz2 = 0.0
-    for i in range(m):
-        nz2 += z[i] * z[i]
-    tau0 = min(l1, nz2)
-    if tau0 <= 0.0:
-        return max(l1, 0.0)
-    s = 1.0 / tau0
-    z0 = z[0] * z[0]
-    for _it in range(60):
-        g = 1.0 - z0 * s
-        gp = -z0
-        for i in range(1, m):
-            d = lam[i] - l1
-            den = d * s + 1.0
-            zi = z[i] * z[i]
-            g -= zi * s / den
-            gp -= zi / (den * den)
-        if gp >= 0.0:
-            break
-        ds = -g / gp
-        s += ds
-        if abs(ds) <= 1e-15 * s:
-            break
-        if s > 1e300:
-            return 0.0
-    return 1.0 / s
-
-
-@nb.njit(cache=True, parallel=True)
-def _fk_jac_batch(Q, Xr, Xp, Tr, Tp, POS, ROT, J6):  # pragma: no cover - compiled
-    N, n = Q.shape
-    nchunk = (N + 63) // 64
-    for ch in nb.prange(nchunk):
-        Z = np.empty((n, 6))
-        for idx in range(ch * 64, min(N, ch * 64 + 64)):
-            _fk_one(Q[idx], Xr, Xp, Tr, Tp, J6[idx], Z, POS[idx], ROT[idx])
-
-
-@nb.njit(cache=True, parallel=True)
-def _k1_batch(Q, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD):  # pragma: no cover
-    """Fused FK + J + (K for one failure) [+ grad K] for every configuration."""
-    N, n = Q.shape
-    m = rows.shape[0]
-    nchunk = (N + 63) // 64
-    for ch in nb.prange(nchunk):
-        Z = np.empty((n, 6))
-        J6 = np.empty((6, n))
-        Jt = np.empty((m, n))
-        G = np.empty((m, m))
-        U = np.empty((m, m))
-        lam = np.empty(m)
-        z = np.empty(m)
-        zb = np.empty(m)
-        u6 = np.zeros(6)
-        v = np.empty(n)
-        g = np.empty(n)
-        pos = np.empty(3)
-        rot = np.empty((3, 3))
-        for idx in range(ch * 64, min(N, ch * 64 + 64)):
-            _fk_one(Q[idx], Xr, Xp, Tr, Tp, J6, Z, pos, rot)
-            cmax = 0.0
-            for c in range(n):
-                cn = 0.0
-                for r in range(m):
-                    Jt[r, c] = J6[rows[r], c]
-                    cn += Jt[r, c] * Jt[r, c]
-                cmax = max(cmax, cn)
-            scale = math.sqrt(cmax * n)
-            for a in range(m):
-                for b in range(a, m):
-                    acc = 0.0
-                    for c in range(n):
-                        acc += Jt[a, c] * Jt[b, c]
-                    G[a, b] = acc
-                    G[b, a] = acc
-            _jacobi_eig(G, U, lam, m)
-            best = np.inf
-            F = 0
-            tauF = 0.0
-            for f in range(n):
-                for a in range(m):
-                    acc = 0.0
-                    for r in range(m):
-                        acc += U[r, a] * Jt[r, f]
-                    z[a] = acc
-                tau = _downdate_tau(lam, z, m)
-                mu = lam[0] - tau
-                sg = math.sqrt(mu) if mu > 0.0 else 0.0
-                SIG[idx, f] = sg
-                if sg < best:
-                    best = sg
-                    F = f
-                    tauF = tau
-                    for a in range(m):
-                        zb[a] = z[a]
-            K[idx] = best
-            LOW[idx] = best < 1e-3 * scale
-            if want_grad:
-                for i in range(n):
-                    GRAD[idx, i] = 0.0
-                if LOW[idx] or best <= 0.0:
-                    continue
-                # eigenvector of G - j_F j_F^T for mu in the eigenbasis: y_i = z_i / (lam_i - mu)
-                nrm = 0.0
-                for a in range(m):
-                    den = (lam[a] - lam[0]) + tauF
-                    y = zb[a] / den if den > 0.0 else 0.0
-                    z[a] = y
-                    nrm += y * y
-                nrm = math.sqrt(nrm)
-                if nrm == 0.0:
-                    continue
-                for k in range(6):
-                    u6[k] = 0.0
-                for r in range(m):
-                    acc = 0.0
-                    for a in range(m):
-                        acc += U[r, a] * z[a]
-                    u6[rows[r]] = acc / nrm
-                for c in range(n):
-                    if c == F:
-                        v[c] = 0.0
-                        continue
-                    acc = 0.0
-                    for r in range(m):
-                        acc += Jt[r, c] * u6[rows[r]]
-                    v[c] = acc / best
-                _contract_one(J6, u6, v, g)
-                for i in range(n):
-                    GRAD[idx, i] = g[i]
-
-
-@nb.njit(cache=True)
-def _contract_batch(J6, U6, V, OUT):  # pragma: no cover - compiled
-    for idx in range(J6.shape[0]):
-        _contract_one(J6[idx], U6[idx], V[idx], OUT[idx])
-
-
-@nb.njit(cache=True)
-def _djdq_batch(J6, OUT):  # pragma: no cover - compiled
-    """``OUT[., r, c, i] = dJ6[r, c] / dq_i`` from the closed form."""
-    M, _, n = J6.shape
-    for idx in range(M):
-        A = J6[idx]
-        for c in range(n):
-            Vx, Vy, Vz = A[0, c], A[1, c], A[2, c]
-            Wx, Wy, Wz = A[3, c], A[4, c], A[5, c]
-            for i in range(n):
-                zx, zy, zz = A[3, i], A[4, i], A[5, i]
-                if i <= c:
-                    OUT[idx, 0, c, i] = zy * Vz - zz * Vy
-                    OUT[idx, 1, c, i] = zz * Vx - zx * Vz
-                    OUT[idx, 2, c, i] = zx * Vy - zy * Vx
-                    OUT[idx, 3, c, i] = zy * Wz - zz * Wy
-                    OUT[idx, 4, c, i] = zz * Wx - zx * Wz
-                    OUT[idx, 5, c, i] = zx * Wy - zy * Wx
-                else:
-                    ix, iy, iz = A[0, i], A[1, i], A[2, i]
-                    OUT[idx, 0, c, i] = Wy * iz - Wz * iy
-                    OUT[idx, 1, c, i] = Wz * ix - Wx * iz
-                    OUT[idx, 2, c, i] = Wx * iy - Wy * ix
-                    OUT[idx, 3, c, i] = 0.0
-                    OUT[idx, 4, c, i] = 0.0
-                    OUT[idx, 5, c, i] = 0.0
+    return mod
 
 
 # ---------------------------------------------------------------------------- results
@@ -581,7 +229,9 @@ class Kinematics:
         pos = np.empty((N, 3))
         rot = np.empty((N, 3, 3))
         J6 = np.empty((N, 6, self.n))
-        _fk_jac_batch(A, self._Xr, self._Xp, self._Tr, self._Tp, pos, rot, J6)
+        lk = _lanes()
+        run = lk.fk_parallel if N >= _PARALLEL_MIN else lk.fk_serial
+        run(N, np.cos(A), np.sin(A), self._Xr, self._Xp, self._Tr, self._Tp, pos, rot, J6)
         return pos, rot, J6
 
     # ------------------------------------------------------------------ kinematics
@@ -646,7 +296,7 @@ class Kinematics:
         A, single = self._q(Q)
         J6 = self._fk(A)[2]
         D = np.empty((A.shape[0], 6, self.n, self.n))
-        _djdq_batch(J6, D)
+        _lanes().djdq_batch(J6, D)
         D = D[:, self.rows]
         return D[0] if single else D
 
@@ -665,16 +315,23 @@ class Kinematics:
             SIG = np.empty((N, n))
             LOW = np.empty(N, dtype=np.bool_)
             GRAD = np.empty((N, n)) if want_grad else np.empty((1, n))
-            _k1_batch(
-                A, self._Xr, self._Xp, self._Tr, self._Tp, self.rows, want_grad, K, SIG, LOW, GRAD
+            lk = _lanes()
+            run = lk.k1_parallel if N >= _PARALLEL_MIN else lk.k1_serial
+            run(
+                N,
+                np.cos(A),
+                np.sin(A),
+                self._Xr,
+                self._Xp,
+                self._Tr,
+                self._Tp,
+                self.rows,
+                want_grad,
+                K,
+                SIG,
+                LOW,
+                GRAD,
             )
-            if np.any(LOW):
-                idx = np.flatnonzero(LOW)
-                J6 = self._fk(A[idx])[2]
-                SIG[idx] = sigma_after_failure(J6[:, self.rows], 1)
-                if want_grad:
-                    F = np.argmin(SIG[idx], axis=1)[:, None]
-                    GRAD[idx] = self._grad_svd(J6, F)
             return SIG, GRAD, LOW
         J6 = self._fk(A)[2]
         SIG = sigma_after_failure(J6[:, self.rows], k)
@@ -702,7 +359,7 @@ class Kinematics:
         V = np.zeros((M, n))
         np.put_along_axis(V, keep, vF, axis=1)
         out = np.empty((M, n))
-        _contract_batch(np.ascontiguousarray(J6), U6, V, out)
+        _lanes().contract_batch(np.ascontiguousarray(J6), U6, V, out)
         out[s[:, m - 1] <= 0] = 0.0
         return out
 
@@ -820,7 +477,7 @@ class Kinematics:
             U6 = np.zeros((N, 6))
             U6[:, self.rows] = U[:, :, j]
             out = np.empty((N, n))
-            _contract_batch(J6, U6, np.ascontiguousarray(Vt[:, j, :]), out)
+            _lanes().contract_batch(J6, U6, np.ascontiguousarray(Vt[:, j, :]), out)
             grads.append(out)
         with np.errstate(invalid="ignore", divide="ignore"):
             I = np.where(s1 > 0, sm / np.where(s1 > 0, s1, 1.0), 0.0)

@@ -213,6 +213,8 @@ class RobotModel:
             ``"example-robot-data"``, ``"pinocchio"``).
         reference_q: A named reference posture ``(nv,)`` [rad] from the source (e.g. an SRDF
             posture), or ``None``.
+        task: The task space the arm was designed for (``"full"``, ``"position"`` or
+            ``"planar"``; catalog sidecar ``task``, else ``"full"``).
     """
 
     model: Any
@@ -223,6 +225,7 @@ class RobotModel:
     upper: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     source: str = "pinocchio"
     reference_q: NDArray[np.float64] | None = None
+    task: str = "full"
 
     # ------------------------------------------------------------------ constructors
     @classmethod
@@ -331,8 +334,9 @@ class RobotModel:
     ) -> RobotModel:
         """Build from a standard DH table (``T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)``).
 
-        The joint angle of joint ``i`` is the DH joint variable ``theta_i + q_i``; angle 0 is the
-        DH zero (so the design configuration is ``dh.theta``, stored as :attr:`design_q`). The
+        The joint angle of joint ``i`` is the full DH joint variable ``theta_i + q_i`` (``q`` =
+        the displacement of ``fault_tolerant_design.dh``); angle 0 is the DH zero, so the design
+        configuration is ``dh.theta`` (stored as :attr:`design_q`), as in the catalog URDFs. The
         tool frame ``"tool"`` is DH frame ``n`` (after ``d_n``, ``a_n``, ``alpha_n``).
 
         Args:
@@ -417,6 +421,7 @@ class RobotModel:
             lower=robot.lower,
             upper=robot.upper,
             source="catalog",
+            task=str(meta.get("task", "full")),
         )
 
     @classmethod

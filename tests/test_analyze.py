@@ -27,6 +27,48 @@ def test_modified_arm_design_and_best():
     assert sum(res.critical_joint_counts.values()) >= res.samples
 
 
+def test_cli_modified_arm_K_design():
+    # Done-when: K_design = 0.3668 +- 0.0005 (Table 18 prints 0.3672 for integer-degree angles;
+    # docs/errata/engine.md).
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "fault_tolerant_design",
+            "analyze",
+            "modified_arm",
+            "--samples",
+            "500",
+            "--starts",
+            "2",
+            "--json",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    d = json.loads(out.stdout)
+    assert abs(d["K_design"] - 0.3668) <= 5e-4
+    assert d["dof"] == 7 and len(d["q_best_rad"]) == 7 and d["K_best"] >= d["K_design"] - 1e-12
+
+
+def test_pa10_zero_everywhere_joint4_critical():
+    # Section 7.4.2: the PA-10's elbow (joint 4) is the only joint that changes the
+    # shoulder-wrist distance; locking it leaves a rank-5 Jacobian. 10^4 samples as the issue asks.
+    res = analyze("pa10", samples=10_000, seed=4)
+    assert res.K_quantiles["1.0"] <= 1e-12
+    assert res.zero_everywhere and res.rank_deficient_failures == [[4]]
+    assert res.critical_joint_counts[4] == res.samples
+    assert "joint 4" in (res.reason or "") and "rank at most 5" in (res.reason or "")
+
+
+def test_planar_catalog_uses_sidecar_task():
+    res = analyze("planar3r_1", samples=500, seed=1, starts=1, iterations=10)
+    assert res.task == "planar" and res.task_dim == 2
+    assert res.K_design is not None and abs(res.K_design - 1 / np.sqrt(3)) < 1e-9  # eq 32
+
+
 def test_six_dof_full_task_reason_and_position_task():
     res = analyze("ur5", samples=500, seed=2, starts=2)
     assert res.zero_everywhere and res.K_quantiles["1.0"] == 0.0

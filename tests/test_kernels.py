@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from fault_tolerant_design.catalog import catalog_names
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.kernels import Kinematics
 from fault_tolerant_design.measures import fault_tolerance_index, sigma_after_failure
@@ -24,9 +25,19 @@ def _robot(name):
 
 @pytest.mark.parametrize("name", [*ERD_ARMS, "modified_arm_dh", "two_link"])
 def test_matches_pinocchio(name):
-    robot = _robot(name)
+    _check_against_pinocchio(_robot(name), 40)
+
+
+def test_matches_pinocchio_on_every_catalog_arm():
+    names = catalog_names()
+    assert {"modified_arm", "pa10", "7r_eq98"} <= set(names)
+    for name in names:
+        _check_against_pinocchio(load_robot(name), 6)
+
+
+def _check_against_pinocchio(robot, count):
     kin = Kinematics(robot, "full")
-    Q = robot.random_angles(40, seed=11)
+    Q = robot.random_angles(count, seed=11)
     J = kin.jacobian(Q)
     T = kin.transform_tool_to_base(Q)
     D = kin.jacobian_derivative(Q[:4])
@@ -69,6 +80,10 @@ def _fd(f, Q, h=1e-6):
     ("name", "task", "k"),
     [
         ("modified_arm_dh", "full", 1),
+        ("modified_arm", "full", 1),
+        ("7r_eq98", "full", 1),
+        ("7r_eq98", "position", 2),
+        ("planar4r_1", "planar", 2),
         ("panda", "full", 1),
         ("xarm7", "full", 1),
         ("panda", "position", 2),

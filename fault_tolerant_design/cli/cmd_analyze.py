@@ -29,8 +29,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument(
         "--task",
         choices=("full", "position", "planar"),
-        default="full",
-        help="task space: full 6-D, positional 3-D, or planar x, y (default full)",
+        default=None,
+        help="task space: full 6-D, positional 3-D, or planar x, y (default: the catalog "
+        "sidecar's task, else full)",
     )
     p.add_argument("--tool-frame", default=None, metavar="NAME", help="tool frame of the arm")
     p.add_argument(
