@@ -23,6 +23,9 @@ __all__: list[str] = []
 
 L = 8  # lanes per block
 BLOCKS = 16  # blocks per parallel work item
+#: Values below ``RECHECK * ||J||`` are recomputed without a Gram matrix (QR + inverse
+#: iteration); above it the Gram route's error ``eps ||J||^2 / sigma`` is below ``3e-12 ||J||``.
+RECHECK = 1e-4
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
@@ -239,7 +242,7 @@ def _eigh_small(a, d, e, m):  # pragma: no cover - compiled
             if mm == l:
                 break
             g = (d[l + 1] - d[l]) / (2.0 * e[l])
-            r = math.hypot(g, 1.0)
+            r = math.sqrt(g * g + 1.0)
             g = d[mm] - d[l] + e[l] / (g + math.copysign(r, g))
             s = 1.0
             c = 1.0
@@ -249,7 +252,7 @@ def _eigh_small(a, d, e, m):  # pragma: no cover - compiled
             while i >= l:
                 f = s * e[i]
                 b = c * e[i]
-                r = math.hypot(f, g)
+                r = math.sqrt(f * f + g * g)
                 e[i + 1] = r
                 if r == 0.0:
                     d[i + 1] -= p
@@ -541,7 +544,7 @@ def _k1_range(
             lmin[l] = np.inf
             best[l] = np.inf
             Fb[l] = 0
-            thr[l] = 1e-3 * math.sqrt(scale[l] * n)
+            thr[l] = RECHECK * math.sqrt(scale[l] * n)
         for a in range(m):
             for l in range(Ln):
                 lmin[l] = min(lmin[l], lam[a, l])

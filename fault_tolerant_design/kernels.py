@@ -18,13 +18,16 @@ Conventions.
     and with a distal joint ``i > k`` as ``(w_k x v_i, 0)``.
 
 Fault tolerance. ``K_k = min_F sigma_m(^F J)`` with the semantics of
-:func:`fault_tolerant_design.measures.sigma_after_failure`. For one failure the kernel uses one
-eigendecomposition of ``G = J J^T`` (cyclic Jacobi) and, per failed joint ``f``, the smallest root
-of the secular equation of the rank-one downdate ``G - j_f j_f^T``, solved by a monotone Newton
-iteration in ``s = 1/(lambda_1 - mu)``. This Gram route has absolute error about
-``eps ||J||^2 / sigma``, so -- exactly as :mod:`~fault_tolerant_design.measures` does -- every
-configuration whose smallest value is below ``1e-3 ||J||`` is recomputed by SVD. For ``k >= 2``
-the engine calls :func:`~fault_tolerant_design.measures.sigma_after_failure` on the batch.
+:func:`fault_tolerant_design.measures.sigma_after_failure`. For one failure the compiled kernel
+(:mod:`fault_tolerant_design._lanes`) uses one symmetric eigendecomposition of ``G = J J^T``
+(Householder + implicit QL) and, per locked joint ``f``, the smallest root of the secular
+equation of the rank-one downdate ``G - j_f j_f^T`` (monotone Newton in
+``s = 1/(lambda_min - mu)``). A Gram route has absolute error about ``eps ||J||^2 / sigma``, so
+every value below ``1e-4 ||J||`` is recomputed without a Gram matrix: Householder QR of
+``(^f J)^T`` and inverse iteration on ``R`` from the Gram singular vector, which has the absolute
+accuracy of an SVD (``eps ||J||``; ``K`` of a structurally singular arm comes out ~1e-16). Values
+agree with :mod:`~fault_tolerant_design.measures` to ~1e-12. For ``k >= 2`` the engine calls
+:func:`~fault_tolerant_design.measures.sigma_after_failure` on the batch.
 
 Gradients. ``dK/dq_i = u^T (d ^F J / dq_i) v`` (eq 118) for the critical failure set ``F`` with
 ``u``, ``v`` the singular vectors of ``sigma_m(^F J)``; the contraction with the closed-form

@@ -75,6 +75,8 @@ def test_six_dof_full_task_reason_and_position_task():
     assert "only 5 remain" in (res.reason or "")
     pos = analyze("ur5", samples=500, seed=2, task="position", starts=2, iterations=20)
     assert pos.K_quantiles["0.5"] > 0 and not pos.zero_everywhere
+    kin = analyze("kinova", samples=300, seed=2, starts=1)
+    assert kin.zero_everywhere and "only 5 remain" in (kin.reason or "")
 
 
 def test_cli_json_keys():

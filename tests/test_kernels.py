@@ -154,3 +154,25 @@ def test_planar_task_rows():
     kin = Kinematics("panda", "planar")
     Q = kin.robot.random_angles(3, seed=0)
     assert np.allclose(kin.jacobian(Q), Kinematics("panda").jacobian(Q)[:, :2])
+
+
+def test_small_values_have_svd_accuracy():
+    # pa10: locking joint 4 leaves a rank-5 Jacobian, so its sigma is ~eps ||J||; other sets are
+    # O(1). The Gram route alone would give ~sqrt(eps) ||J|| ~ 1e-8 here.
+    kin = Kinematics("pa10")
+    Q = kin.robot.random_angles(200, seed=9)
+    S = kin.sigma_after_failure(Q)
+    ref = sigma_after_failure(kin.jacobian(Q), 1, method="svd")
+    assert np.abs(S - ref).max() <= 1e-12
+    assert S[:, 3].max() <= 1e-14
+
+
+def test_near_singular_configurations_agree_with_svd():
+    # configurations approaching a rank drop of the modified arm (joint 4 -> 0 stretches the arm)
+    rob = load_robot("modified_arm")
+    kin = Kinematics(rob)
+    Q = np.repeat(rob.design_q[None], 8, axis=0)
+    Q[:, 3] = np.array([1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 0.0])
+    S = kin.sigma_after_failure(Q)
+    ref = sigma_after_failure(kin.jacobian(Q), 1, method="svd")
+    assert np.abs(S - ref).max() <= 1e-12

@@ -1,0 +1,102 @@
+"""Benchmark of the batched engine against the naive Pinocchio + SVD loop, in one run.
+
+    python benchmarks/bench_engine.py [--robot modified_arm] [--n 100000] [--naive 2000] [--json]
+
+Times per configuration (best of ``--repeat`` interleaved rounds, so that machine load affects
+both sides alike):
+
+* ``us_fk_j_k``  -- ``Kinematics.fault_tolerance(Q)``: FK + J + K (one failure) from joint angles;
+* ``us_k_grad``  -- ``Kinematics.fault_tolerance_and_gradient(Q)``: K and grad K;
+* ``us_naive``   -- Pinocchio ``computeJointJacobians`` + ``updateFramePlacements`` +
+  ``getFrameJacobian`` and ``n`` ``np.linalg.svd`` calls in a Python loop (on ``--naive``
+  configurations);
+* ``ratio_naive`` = ``us_naive / us_fk_j_k``.
+
+Also checks that the two K agree (``max_abs_diff``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+import numpy as np
+
+from fault_tolerant_design.kernels import Kinematics
+from fault_tolerant_design.model import load_robot
+
+
+def naive_K(robot, Q):  # type: ignore[no-untyped-def]
+    import pinocchio as pin
+
+    model = robot.model
+    data = model.createData()
+    fid = robot.tool_frame_id
+    n = robot.nv
+    out = np.empty(len(Q))
+    for i, q in enumerate(robot.angles_to_q(Q)):
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        J = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+        out[i] = min(np.linalg.svd(np.delete(J, f, axis=1), compute_uv=False)[-1] for f in range(n))
+    return out
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--robot", default="modified_arm")
+    ap.add_argument("--n", type=int, default=100_000, help="configurations in the batch")
+    ap.add_argument("--naive", type=int, default=2000, help="configurations for the naive loop")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+
+    robot = load_robot(args.robot)
+    kin = Kinematics(robot, "full")
+    Q = robot.random_angles(args.n, seed=args.seed)
+    kin.fault_tolerance_and_gradient(Q[:16])  # compile / load the kernels
+    kin.fault_tolerance(Q[:16])
+    kin.fault_tolerance(Q[:4096])
+
+    t_k, t_g, t_n = [], [], []
+    for _ in range(args.repeat):
+        t = time.perf_counter()
+        K = kin.fault_tolerance(Q)
+        t_k.append((time.perf_counter() - t) / args.n)
+        t = time.perf_counter()
+        kin.fault_tolerance_and_gradient(Q)
+        t_g.append((time.perf_counter() - t) / args.n)
+        t = time.perf_counter()
+        Kn = naive_K(robot, Q[: args.naive])
+        t_n.append((time.perf_counter() - t) / args.naive)
+    us_k, us_g, us_n = (1e6 * min(x) for x in (t_k, t_g, t_n))
+    res = {
+        "n": int(args.n),
+        "dof": int(robot.nv),
+        "robot": robot.name,
+        "us_fk_j_k": round(us_k, 4),
+        "us_k_grad": round(us_g, 4),
+        "us_naive": round(us_n, 3),
+        "ratio_naive": round(us_n / us_k, 2),
+        "max_abs_diff": float(np.abs(K[: args.naive] - Kn).max()),
+        "threads": int(__import__("numba").get_num_threads()),
+        "nproc": os.cpu_count(),
+        "load_average": [round(x, 2) for x in os.getloadavg()],
+    }
+    if args.json:
+        print(json.dumps(res))
+    else:
+        for k, v in res.items():
+            print(f"{k:>14}: {v}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
