@@ -17,12 +17,13 @@ from fault_tolerant_design.jacobians import (
 )
 from fault_tolerant_design.measures import fault_tolerance_index
 from fault_tolerant_design.planar import (
-    TABLE_2_ORDER,
+    NUMBERING_TABLE_2,
     link_lengths_from_gram,
     planar_arm,
     planar_arm_from_gram,
     planar_designs,
     planar_jacobian,
+    reference_planar_designs,
 )
 
 r = math.sqrt
@@ -38,7 +39,7 @@ def test_table_2_exactly():
         assert d.label == label
         np.testing.assert_allclose(d.theta_deg, theta, atol=1e-9)
         np.testing.assert_allclose(d.link_lengths, links, atol=1e-12)
-    assert [d.representative for d in designs] == list(TABLE_2_ORDER)
+    assert [d.representative for d in designs] == list(NUMBERING_TABLE_2)
 
 
 def test_table_2_partition_and_mirrors():
@@ -233,3 +234,43 @@ def test_bad_planar_input():
         planar_designs(np.ones((2, 8)))
     with pytest.raises(InvalidArgumentError):
         planar_jacobian([1.0, 1.0], [0.0])
+
+
+def test_module_all_sorted():
+    import fault_tolerant_design._secular_numba as nbmod
+    import fault_tolerant_design.planar as planar
+
+    for mod in (planar, nbmod):
+        assert list(mod.__all__) == sorted(mod.__all__)
+        for name in mod.__all__:
+            assert hasattr(mod, name)
+
+
+def test_reference_planar_designs_catalog_names():
+    ref = reference_planar_designs()
+    assert list(ref) == [f"planar3r_{i}" for i in range(1, 5)] + [
+        f"planar4r_{i}" for i in range(1, 15)
+    ]
+    np.testing.assert_allclose(ref["planar3r_2"].theta_deg, P.TABLE_2[1][1], atol=1e-9)
+    np.testing.assert_allclose(ref["planar4r_14"].link_lengths, P.TABLE_3_LINKS[13], atol=1e-12)
+
+
+def test_zero_length_link_keeps_direction():
+    # j_2 = j_3 means a_2 = 0: theta_2 = 0 and theta_3 is measured from link 1.
+    a = np.array([1.0, 0.0, 0.5])
+    theta = np.array([0.3, 0.0, 0.7])
+    arm = planar_arm(planar_jacobian(a, theta))
+    np.testing.assert_allclose(arm.link_lengths, a, atol=1e-15)
+    np.testing.assert_allclose(arm.theta, theta, atol=1e-12)
+
+
+def test_section_5_3_four_families_of_3r():
+    # Section 5.3: the four Gram matrices I - n n^T, n = (1, +-1, +-1)/sqrt3, one per arm.
+    designs = planar_designs(named_jacobian("eq32"))
+    grams = {tuple(np.round(d.configurations[0].gram, 12).ravel()) for d in designs}
+    want = set()
+    for s2 in (1, -1):
+        for s3 in (1, -1):
+            nv = np.array([1.0, s2, s3]) / r(3)
+            want.add(tuple(np.round(np.eye(3) - np.outer(nv, nv), 12).ravel()))
+    assert grams == want
