@@ -13,6 +13,7 @@ __all__ = [
     "EQ_90_J_OMEGA",
     "MODIFIED_ARM_K",
     "NAMED_JACOBIAN_K",
+    "PA10",
     "SECTION_4_5_FLAT",
     "TABLE_2",
     "TABLE_3_LINKS",
@@ -162,3 +163,7 @@ TABLE_18 = {
 
 #: K of the modified arm at eq (125) as printed (Section 7.4.2).
 MODIFIED_ARM_K = 0.3672
+
+#: PA-10 (Table 16, Section 7.4.2): "very fault intolerant ... the fourth joint, i.e., the elbow,
+#: is ... critical": K = 0 for the full 6-D task, joint 4 critical.
+PA10 = {"K": 0.0, "critical_joint": 4}

@@ -13,10 +13,13 @@ value, the difference, the tolerance and whether it holds), free text, figures a
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import time
-from collections.abc import Callable, Sequence
+import zlib
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import AbstractContextManager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,12 +30,14 @@ from .seeds import DEFAULT_SEED
 
 __all__ = [
     "Comparison",
+    "ProgressFactory",
     "ReportContext",
     "ReproduceResult",
     "Section",
     "compare",
     "reproduce",
     "section_names",
+    "serial_kernels",
 ]
 
 
@@ -119,6 +124,17 @@ class Section:
     data: dict[str, Any] = field(default_factory=dict)
 
 
+#: ``factory(total, description)`` -> a context manager yielding ``advance(n)``; how a caller (the
+#: CLI) shows the progress of a long step inside a section. The library never prints.
+ProgressFactory = Callable[[int, str], AbstractContextManager[Callable[[int], None]]]
+
+
+@contextlib.contextmanager
+def _no_progress(total: int, desc: str) -> Iterator[Callable[[int], None]]:
+    del total, desc
+    yield lambda n: None
+
+
 @dataclass(frozen=True)
 class ReportContext:
     """What every section function receives.
@@ -127,11 +143,23 @@ class ReportContext:
         out_dir: Output directory (exists).
         quick: Small samples (CI).
         seed: Base seed; sections derive their own seeds from it deterministically.
+        progress_factory: Shows the progress of long steps (``None``: silent).
     """
 
     out_dir: Path
     quick: bool
     seed: int
+    progress_factory: ProgressFactory | None = None
+
+    def steps(self, total: int, desc: str) -> AbstractContextManager[Callable[[int], None]]:
+        """A context manager yielding ``advance(n)`` for a long step of ``total`` units."""
+        factory = self.progress_factory or _no_progress
+        return factory(total, desc)
+
+    def derive_seed(self, *labels: object) -> int:
+        """A seed for one Monte Carlo step, a deterministic function of ``seed`` and ``labels``."""
+        text = "/".join(str(x) for x in labels)
+        return (self.seed * 1_000_003 + zlib.crc32(text.encode())) % (2**31 - 1)
 
     def figure_path(self, name: str) -> Path:
         """``out_dir/figures/name`` (directory created)."""
@@ -152,6 +180,7 @@ class ReproduceResult:
         n_differing: Comparisons outside tolerance.
         n_withheld: Comparisons whose published value is withheld.
         seconds: Wall time per section [s].
+        errata: Errata references of the differing comparisons.
     """
 
     out_dir: Path
@@ -161,6 +190,28 @@ class ReproduceResult:
     n_differing: int
     n_withheld: int
     seconds: dict[str, float]
+    errata: tuple[str, ...] = ()
+
+
+@contextlib.contextmanager
+def serial_kernels() -> Iterator[None]:
+    """Run numba's parallel kernels on one thread inside the block (restored afterwards).
+
+    The manifold tracers call the batched kernels on a few configurations at a time; with two
+    threads (OpenMP layer) on a loaded machine each such call costs milliseconds of thread
+    synchronisation instead of microseconds, so the planar analyses run 10-20x faster serially.
+    """
+    try:
+        import numba
+    except ImportError:  # pragma: no cover - numba is a dependency
+        yield
+        return
+    before = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        yield
+    finally:
+        numba.set_num_threads(before)
 
 
 def section_names() -> tuple[str, ...]:
@@ -210,6 +261,16 @@ def _section_markdown(s: Section) -> str:
     return "\n".join(out)
 
 
+def _contents(sections: Sequence[Section]) -> list[str]:
+    out = ["Contents:", ""]
+    for s in sections:
+        comps = [c for c in s.comparisons if c.published is not None]
+        ok = sum(c.holds is True for c in comps)
+        out.append(f"- {s.title}: {ok}/{len(comps)} within tolerance")
+    out.append("")
+    return out
+
+
 def _json_default(o: object) -> object:
     import numpy as np
 
@@ -246,6 +307,7 @@ def reproduce(
     seed: int | None = None,
     only: Sequence[str] | None = None,
     progress: Callable[[str], None] | None = None,
+    progress_factory: ProgressFactory | None = None,
 ) -> ReproduceResult:
     """Regenerate the reference's results and write the report.
 
@@ -255,6 +317,7 @@ def reproduce(
         seed: Base seed (default :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`).
         only: Section keys to run (default: all); see :func:`section_names`.
         progress: Called with a section key when that section starts.
+        progress_factory: Progress of long steps inside sections (see :data:`ProgressFactory`).
 
     Returns:
         The result, with counts of items reproduced, within tolerance and differing.
@@ -275,7 +338,7 @@ def reproduce(
         )
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    ctx = ReportContext(out_dir=out, quick=quick, seed=seed)
+    ctx = ReportContext(out_dir=out, quick=quick, seed=seed, progress_factory=progress_factory)
     sections: list[Section] = []
     seconds: dict[str, float] = {}
     for key in keys:
@@ -289,16 +352,20 @@ def reproduce(
     n_within = sum(c.holds is True for c in comps)
     n_diff = sum(c.holds is False for c in comps)
     n_withheld = sum(c.published is None for c in comps)
+    errata = sorted({c.errata for c in comps if c.errata and c.holds is False})
     summary = (
         f"{n_items} published values reproduced: {n_within} within tolerance, {n_diff} differing "
         f"(see docs/errata.md); {n_withheld} values computed where the reference withholds them."
     )
+    if errata:
+        summary += " Differing items are explained in docs/errata.md: " + "; ".join(errata) + "."
     md = [
         "# fault_tolerant_design: the reference reproduced",
         "",
         f"Seed {seed}, {'quick' if quick else 'default'} sample sizes. {summary}",
         "",
     ]
+    md += _contents(sections)
     md += [_section_markdown(s) for s in sections]
     md_text = "\n".join(md)
     atomic_write_text(out / "report.md", md_text)
@@ -316,6 +383,7 @@ def reproduce(
         "seed": seed,
         "quick": quick,
         "summary": {
+            "errata": errata,
             "items": n_items,
             "within_tolerance": n_within,
             "differing": n_diff,
@@ -353,4 +421,5 @@ def reproduce(
         n_differing=n_diff,
         n_withheld=n_withheld,
         seconds=seconds,
+        errata=tuple(errata),
     )

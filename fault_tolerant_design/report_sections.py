@@ -63,7 +63,18 @@ def _named_jacobians(ctx: ReportContext) -> Section:
     )
 
 
+def _sections() -> dict[str, Callable[[ReportContext], Section]]:
+    from . import report_sections_planar as planar
+
+    return {
+        "jacobians": _named_jacobians,
+        "table2": planar.section_table_2,
+        "table3": planar.section_table_3,
+        "planar3r": planar.section_planar3r_global,
+        "section4_5": planar.section_section_4_5,
+        "table4": planar.section_table_4,
+    }
+
+
 #: Section key -> function, in report order.
-SECTIONS: dict[str, Callable[[ReportContext], Section]] = {
-    "jacobians": _named_jacobians,
-}
+SECTIONS: dict[str, Callable[[ReportContext], Section]] = _sections()
