@@ -40,15 +40,19 @@ from numpy.typing import ArrayLike, NDArray
 from .errors import InvalidArgumentError
 from .jacobians import named_jacobian
 
-__all__ = [
+__all__ = [  # noqa: RUF022 - plain sorted() order
+    "CATALOG_BETA_DEG",
     "GROUP_AXES",
-    "K_MAX",
-    "TABLE7_BETA_DEG",
-    "TABLE8_BETA_DEG",
     "GroupArm",
+    "K_MAX",
+    "PositioningDesign",
     "RobotGroup",
     "SymmetryOperation",
+    "TABLE7_BETA_DEG",
+    "TABLE8_BETA_DEG",
     "beta_from_omega",
+    "catalog_dh_tables",
+    "catalog_entries",
     "family_jacobian",
     "group8_arms",
     "j_omega",
@@ -59,8 +63,10 @@ __all__ = [
     "perpendicular_beta",
     "perpendicular_beta_previous",
     "perpendicular_beta_printed",
+    "positioning_design",
     "robot_groups",
     "tetrahedral_symmetries",
+    "twist_combinations",
     "twist_cosines",
 ]
 
@@ -75,6 +81,11 @@ TABLE7_BETA_DEG: dict[int, tuple[float, float, float, float]] = {
     5: (90.0, 90.0, 240.0, 330.0),
     6: (150.0, 30.0, 120.0, 180.0),
     7: (0.0, 270.0, 240.0, 240.0),
+}
+
+#: Catalog entries (``urdf/NAME.urdf``): the Table 7 arms, beta in degrees.
+CATALOG_BETA_DEG: dict[str, tuple[float, float, float, float]] = {
+    f"positioning_group{g}_best": b for g, b in sorted(TABLE7_BETA_DEG.items())
 }
 
 #: The globally optimal arm of Table 8 / eq 90 (group 8), beta in degrees.
@@ -369,6 +380,106 @@ def mirror_beta(beta: ArrayLike) -> NDArray[np.float64]:
     return np.mod(_as_beta(beta) + np.pi, 2 * np.pi)
 
 
+# --------------------------------------------------------------------------- DH of a family member
+
+
+@dataclass(frozen=True)
+class PositioningDesign:
+    """A member of the family: its Jacobian and DH parameters.
+
+    Attributes:
+        beta: ``(beta_1, ..., beta_4)`` [rad], shape ``(4,)``.
+        jacobian: ``J(beta)`` of :func:`family_jacobian`, shape ``(6, 4)``.
+        solution: The ``fault_tolerant_design.dh_solver.DHSolution`` (``.dh`` the DH table with
+            ``theta`` the design configuration, ``.residual``, ``.rotation``, ...).
+    """
+
+    beta: NDArray[np.float64]
+    jacobian: NDArray[np.float64]
+    solution: Any
+
+    @property
+    def dh(self) -> Any:
+        """The DH table (``fault_tolerant_design.dh.DHTable``)."""
+        return self.solution.dh
+
+    @property
+    def j_omega(self) -> NDArray[np.float64]:
+        """``J_omega(beta)``, shape ``(3, 4)``."""
+        return self.jacobian[3:]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: ``beta_deg``, ``J_omega`` and the DH fields of ``ftd dh``."""
+        out: dict[str, Any] = {
+            "beta_deg": np.rad2deg(self.beta).tolist(),
+            "J_omega": self.j_omega.tolist(),
+        }
+        out.update(self.solution.to_dict())
+        return out
+
+
+def positioning_design(
+    beta: ArrayLike, *, convention: Literal["away", "positive"] = "away"
+) -> PositioningDesign:
+    """DH parameters of the family member ``beta`` through the DH-from-Jacobian solver.
+
+    The tool frame follows eqs 77-78: DH frame 4 is parallel to frame 3 (``alpha_4 = 0``) with
+    its origin at the tool point, ``a_4 = |v_4| = sqrt(3)/2``; ``theta_1 = d_1 = 0``.
+
+    Args:
+        beta: ``(beta_1, ..., beta_4)`` [rad], shape ``(4,)``.
+        convention: DH sign convention of the solver (``"away"``: ``a_i >= 0``, the
+            reference's Table 8).
+
+    Returns:
+        The design.
+
+    Raises:
+        InvalidArgumentError: If ``beta`` is not four finite angles or ``convention`` unknown.
+    """
+    from .dh_solver import dh_from_jacobian
+
+    b = _as_beta(beta)
+    if b.shape != (4,):
+        raise InvalidArgumentError(f"beta must have shape (4,); got {b.shape}", b.shape)
+    J = family_jacobian(b)
+    sol = dh_from_jacobian(J, frame="base", convention=convention)
+    return PositioningDesign(beta=b.copy(), jacobian=J, solution=sol)
+
+
+def catalog_entries() -> list[tuple[str, Any, dict[str, Any], NDArray[np.float64]]]:
+    """The catalog arms ``positioning_group4_best`` .. ``positioning_group7_best`` (Table 7).
+
+    Returns:
+        ``(name, DHTable, source, J)`` per arm: the DH table (``theta`` = design configuration,
+        ``K = 1/2`` there), a JSON-ready provenance dict and the 6 x 4 Jacobian ``J(beta)`` it
+        reproduces up to a rotation of the base frame.
+    """
+    out = []
+    for name, b in CATALOG_BETA_DEG.items():
+        des = positioning_design(np.deg2rad(b))
+        group = int(name.removeprefix("positioning_group").removesuffix("_best"))
+        source = {
+            "reference": f"Table 7, group {group}",
+            "beta_deg": list(b),
+            "method": "positioning_design: J(beta) of eqs 46, 52, 66, 73, 74 -> dh_from_jacobian",
+            "convention": des.solution.convention,
+            "residual": des.solution.residual,
+        }
+        out.append((name, des.dh, source, des.jacobian))
+    return out
+
+
+def catalog_dh_tables() -> dict[str, Any]:
+    """DH tables of the catalog arms ``positioning_group4_best`` .. ``positioning_group7_best``.
+
+    Returns:
+        ``{name: DHTable}`` for the beta of :data:`CATALOG_BETA_DEG` (Table 7); each table's
+        ``theta`` is the design configuration (``K = 1/2`` there).
+    """
+    return {name: dh for name, dh, _, _ in catalog_entries()}
+
+
 # --------------------------------------------------------------------------- robot groups
 
 
@@ -573,6 +684,62 @@ def robot_groups(beta1_group8_deg: float = TABLE8_BETA_DEG[0]) -> list[RobotGrou
             arms = _solve_group(rel, None)
             groups.append(RobotGroup(g, axes, len(arms), tuple(arms)))
     return groups
+
+
+def twist_combinations(beta1_grid_deg: ArrayLike | None = None) -> list[dict[str, Any]]:
+    """Every combination of ``alpha_1..alpha_3`` in ``{90, -90, 0, 180}`` degrees: feasible or not.
+
+    Feasibility is a property of the parallel/perpendicular pattern (the group of Table 6):
+    the sign of a ``+-90`` twist is a convention -- for intersecting axes (``a_i = 0``) it is
+    the free choice of the direction of ``x_i``, for skew axes it flips with the mirror image.
+    ``n_arms_signed`` counts the group's arms whose twists have exactly these signs in the DH
+    solver's ``"away"`` convention (as in Table 8) for the mirror representative listed by
+    :func:`robot_groups`; group 8's arms are sampled over ``beta1_grid_deg``.
+
+    Args:
+        beta1_grid_deg: ``beta_1`` values [deg] for group 8 (default every 5 degrees in
+            ``[0, 180)``).
+
+    Returns:
+        64 dicts ``{"alpha_deg": [a1, a2, a3, 0], "group": g, "feasible": bool,
+        "n_arms_group": int | "inf", "n_arms_signed": int | "inf"}``.
+    """
+    grid = np.arange(0.0, 180.0, 5.0) if beta1_grid_deg is None else np.asarray(beta1_grid_deg)
+    counts: dict[tuple[int, ...], int] = {}
+    inf: set[tuple[int, ...]] = set()
+
+    def signs(beta_deg: Sequence[float]) -> tuple[int, ...]:
+        al = np.rad2deg(positioning_design(np.deg2rad(beta_deg)).dh.alpha[:3])
+        r = [round(float(x)) % 360 for x in al]
+        r = [x - 360 if x > 180 else x for x in r]
+        return tuple(r)
+
+    groups = robot_groups()
+    for g in groups:
+        if g.size:
+            for arm in g.arms:
+                key = signs(arm.beta_deg)
+                counts[key] = counts.get(key, 0) + 1
+    for b1 in grid:
+        for arm in group8_arms(math.radians(float(b1))):
+            inf.add(signs(arm.beta_deg))
+    out = []
+    rel = {0: "||", 180: "||", 90: "⊥", -90: "⊥"}
+    pattern_to_group = {v: k for k, v in GROUP_AXES.items()}
+    for combo in itertools.product((90, -90, 0, 180), repeat=3):
+        grp = pattern_to_group[(rel[combo[0]], rel[combo[1]], rel[combo[2]])]
+        size = groups[grp - 1].size
+        signed: int | str = "inf" if combo in inf else counts.get(combo, 0)
+        out.append(
+            {
+                "alpha_deg": [*combo, 0],
+                "group": grp,
+                "feasible": size is None or size > 0,
+                "n_arms_group": "inf" if size is None else size,
+                "n_arms_signed": signed,
+            }
+        )
+    return out
 
 
 # --------------------------------------------------------------------------- tetrahedral symmetry

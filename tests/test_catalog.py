@@ -97,10 +97,10 @@ def test_catalog_entry(name):
         np.testing.assert_allclose(Jq, dh_jacobian(dh, q), atol=1e-10)
 
 
-def test_check_urdf_accepts_every_file():
-    for name in NAMES:
-        out = subprocess.run([CHECK_URDF, str(catalog_path(name))], capture_output=True, text=True)
-        assert out.returncode == 0, (name, out.stdout, out.stderr)
+@pytest.mark.parametrize("name", NAMES)
+def test_check_urdf_accepts(name):
+    out = subprocess.run([CHECK_URDF, str(catalog_path(name))], capture_output=True, text=True)
+    assert out.returncode == 0, (name, out.stdout, out.stderr)
 
 
 _NUM = re.compile(r"-?\d+\.\d*(?:e[-+]?\d+)?|-?\d+e[-+]?\d+")
@@ -267,8 +267,78 @@ def _max_reach(dh, seed=0):
 
 
 @pytest.mark.parametrize(
-    "name, printed", [("7r_eq98", 9.4), ("7r_eq99", 8.7), ("7r_eq98_min", 6.0)]
+    "name, printed",
+    [
+        ("7r_eq98", 9.4),
+        ("7r_eq99", 8.7),
+        ("7r_eq98_min", 6.0),
+        ("positioning_table8", 5.5),
+        ("modified_arm", 5.1),
+    ],
 )
 def test_section_7_4_1_maximum_reach(name, printed):
-    # Section 7.4.1 / Table 15 print R_max to one decimal for these designs: half a unit.
+    # R_max printed to one decimal (Section 7.4.1 / Table 15, Section 6.5.5, Table 19): half a unit.
     assert abs(_max_reach(catalog_dh(name)) - printed) <= 0.05 + 1e-9
+
+
+def test_fault_tolerance_of_catalog_arms_at_design():
+    from fault_tolerant_design.measures import fault_tolerance_index
+
+    def K(name, rows=slice(None)):
+        side = catalog_sidecar(name)
+        model = pin.buildModelFromUrdf(str(catalog_path(name)))
+        return float(
+            fault_tolerance_index(_pin_jacobian(model, np.array(side["design_q_rad"]))[1][rows], 1)
+        )
+
+    # Section 7.2 prints K = 0.5196 for (98) and ^f sigma_6 = 0.5714 for (99) (4 decimals).
+    assert abs(K("7r_eq98") - 0.5196) <= 5e-5
+    assert abs(K("7r_eq98_min") - 0.5196) <= 5e-5
+    assert abs(K("7r_eq99") - 0.5714) <= 5e-5
+    # Table 8's arm is optimal for positioning: K = sigma sqrt((n - m)/n) = 1/2.
+    assert K("positioning_table8", slice(0, 3)) == pytest.approx(0.5, abs=1e-12)
+    # Fig. 36's PA-10 pose (theta_6 = 0 aligns joints 5 and 7) is singular: K = 0.
+    assert K("pa10") < 1e-12
+
+
+def test_modified_arm_K_at_eq125():
+    # Section 7.4.2 prints K = 0.3672 at eq (125), whose angles are printed in integer degrees.
+    # At the printed angles K = 0.3668; over the +-0.5 degree rounding box K spans about
+    # [0.356, 0.368], which contains 0.3672.
+    from fault_tolerant_design.measures import fault_tolerance_index
+
+    dh = catalog_dh("modified_arm")
+    K0 = float(fault_tolerance_index(dh_jacobian(dh), 1))
+    assert abs(K0 - 0.3672) < 1e-3
+    Q = np.deg2rad(np.random.default_rng(0).uniform(-0.5, 0.5, (4000, 7)))
+    K = fault_tolerance_index(dh_jacobian(dh, Q), 1)
+    assert K.min() <= 0.3672 <= K.max()
+
+
+def test_continuous_joints_are_read_as_revolute():
+    # Pinocchio gives a continuous joint two coordinates (cos, sin); dh_from_urdf takes angles.
+    text = XARM7.read_text()
+    cont = re.sub(
+        r'(<joint name="joint1" type=")revolute(">.*?)<limit[^>]*/>',
+        r"\1continuous\2",
+        text,
+        count=1,
+        flags=re.S,
+    )
+    assert pin.buildModelFromXML(cont).nq == 8  # joint1 is now continuous
+    q = np.linspace(0.2, 1.4, 7)
+    a, b = dh_from_urdf(text, q), dh_from_urdf(cont, q)
+    np.testing.assert_allclose(b.jacobian, a.jacobian, atol=1e-12)
+
+
+def test_generate_script_writes_selected_designs(tmp_path):
+    root = Path(__file__).parents[1]
+    proc = subprocess.run(
+        [sys.executable, "scripts/generate_urdfs.py", "--out", str(tmp_path), "pa10"],
+        cwd=root,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pa10.json", "pa10.urdf"]
+    assert (tmp_path / "pa10.urdf").read_text() == catalog_path("pa10").read_text()
