@@ -230,7 +230,7 @@ def _fmt(v: object) -> str:
         if v == 0:
             return "0"
         a = abs(v)
-        return f"{v:.4g}" if (a < 1e-3 or a >= 1e4) else f"{v:.4f}".rstrip("0").rstrip(".")
+        return f"{v:.4g}" if (a < 1e-3 or a >= 1e5) else f"{v:.6g}"
     return str(v)
 
 

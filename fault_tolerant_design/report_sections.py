@@ -63,8 +63,54 @@ def _named_jacobians(ctx: ReportContext) -> Section:
     )
 
 
+def _catalog(ctx: ReportContext) -> Section:
+    """The URDF catalog copied into DIR/urdf/ and a static MeshCat page per family."""
+    import shutil
+
+    from .catalog import CATALOG_DIR, catalog_names
+
+    names = catalog_names()
+    dest = ctx.out_dir / "urdf"
+    dest.mkdir(parents=True, exist_ok=True)
+    for name in names:
+        for ext in (".urdf", ".json"):
+            src = CATALOG_DIR / f"{name}{ext}"
+            if src.exists():
+                shutil.copyfile(src, dest / src.name)
+    families = {
+        "planar3r": [n for n in names if n.startswith("planar3r_")],
+        "planar4r": [n for n in names if n.startswith("planar4r_")],
+        "positioning": [n for n in names if n.startswith("positioning")],
+        "7r": [n for n in names if n.startswith("7r_")],
+        "anthropomorphic": [n for n in names if n in ("pa10", "modified_arm")],
+    }
+    from .viewer import write_html
+
+    pages: list[str] = []
+    vdir = ctx.out_dir / "viewer"
+    vdir.mkdir(parents=True, exist_ok=True)
+    with ctx.steps(len(families), "MeshCat pages") as advance:
+        for fam, members in families.items():
+            if members:
+                write_html(members, vdir / f"{fam}.html", highlight="critical")
+                pages.append(f"viewer/{fam}.html")
+            advance(1)
+    links = ", ".join(f"[{p}]({p})" for p in pages)
+    return Section(
+        key="catalog",
+        title="The design catalog (URDF) and MeshCat scenes",
+        text=(
+            f"{len(names)} designs copied into `urdf/` (URDF + JSON sidecar each; regenerate with "
+            "`scripts/generate_urdfs.py`). Static MeshCat pages (open offline in a browser; the "
+            "critical joints at the design pose highlighted): " + (links or "none") + "."
+        ),
+        data={"designs": names, "families": families, "viewer_pages": pages},
+    )
+
+
 def _sections() -> dict[str, Callable[[ReportContext], Section]]:
     from . import report_sections_planar as planar
+    from . import report_sections_spatial as spatial
 
     return {
         "jacobians": _named_jacobians,
@@ -73,6 +119,16 @@ def _sections() -> dict[str, Callable[[ReportContext], Section]]:
         "planar3r": planar.section_planar3r_global,
         "section4_5": planar.section_section_4_5,
         "table4": planar.section_table_4,
+        "table5": spatial.section_table_5,
+        "table6": spatial.section_table_6,
+        "figs16_17": spatial.section_figs_16_17,
+        "table7": spatial.section_table_7,
+        "table8": spatial.section_table_8,
+        "table11": spatial.section_table_11,
+        "table13": spatial.section_table_13,
+        "modified_arm": spatial.section_modified_arm,
+        "pa10": spatial.section_pa10,
+        "catalog": _catalog,
     }
 
 

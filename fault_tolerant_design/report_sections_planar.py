@@ -37,7 +37,7 @@ def _symbols(lengths: Any, table: dict[str, float], scale: float = 1.0) -> str:
     return ", ".join(out)
 
 
-def _settings(ctx: ReportContext) -> dict[str, int]:
+def _settings(ctx: ReportContext) -> dict[str, Any]:
     """Sample sizes of the planar global analyses."""
     if ctx.quick:
         return {"distances": 40, "starts": 4, "cloud_size": 2000}
@@ -176,8 +176,8 @@ def section_table_3(ctx: ReportContext) -> Section:
 # --------------------------------------------------------------------------- Figs 7-11
 def section_planar3r_global(ctx: ReportContext) -> Section:
     """Figs 7-11: max K versus distance for the four 3R arms."""
-    from .plotting import plot_planar_analysis
     from .planar_analysis import analyze_planar
+    from .plotting import plot_planar_analysis
 
     st = _settings(ctx)
     figs: list[str] = []
@@ -268,9 +268,7 @@ def section_section_4_5(ctx: ReportContext) -> Section:
             lo, hi = int(inside[0]), int(inside[-1])
             for a, b, side in ((max(lo - 1, 0), lo, "lo"), (hi, min(hi + 1, len(d) - 1), "hi")):
                 fine = np.linspace(d[a], d[b], n_fine)
-                c2 = max_k_curve(
-                    task, fine, only=[[3]], starts=starts, cloud_size=cloud, seed=seed
-                )
+                c2 = max_k_curve(task, fine, only=[[3]], starts=starts, cloud_size=cloud, seed=seed)
                 ok = fine[c2.K_max >= level]
                 all_d.append(fine)
                 all_k.append(c2.K_max)
@@ -348,8 +346,8 @@ def section_section_4_5(ctx: ReportContext) -> Section:
 def section_table_4(ctx: ReportContext) -> Section:
     """Table 4: global properties of the 14 planar 4R arms; Figs 13, 14, 15."""
     from .catalog import catalog_dh
-    from .plotting import plot_planar_comparison
     from .planar_analysis import analyze_planar
+    from .plotting import plot_planar_comparison
     from .report_figures import draw_planar_configurations, plot_curves
 
     st = _settings(ctx)
@@ -429,7 +427,8 @@ def section_table_4(ctx: ReportContext) -> Section:
     )
     figs.append(f13)
     # Fig 14: robots 9, 10, 11 at three max-K configurations along the x axis.
-    confs, labels = [], []
+    confs: list[list[Any]] = []
+    labels: list[str] = []
     for k in (9, 10, 11):
         res = results[k - 1]
         idx = np.flatnonzero(np.all(np.isfinite(res.path), axis=1))

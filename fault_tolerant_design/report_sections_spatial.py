@@ -44,9 +44,17 @@ def _decimals(v: float) -> int:
 
 
 def _dh_comparisons(
-    label: str, dh: Any, table: dict[str, Any], errata: dict[str, str] | None = None
+    label: str,
+    dh: Any,
+    table: dict[str, Any],
+    errata: dict[str, str] | None = None,
+    *,
+    exact_lengths: bool = False,
 ) -> list[Comparison]:
-    """Entry-by-entry comparison of a DH table with a printed one (angles mod 360)."""
+    """Entry-by-entry comparison of a DH table with a printed one (angles mod 360).
+
+    ``exact_lengths``: the printed lengths are exact symbolic values (Table 8), compared to 1e-9.
+    """
     errata = errata or {}
     out = []
     alpha = np.degrees(dh.alpha)
@@ -64,15 +72,18 @@ def _dh_comparisons(
                 ours = pub + _wrap_deg(ours - pub)  # the representative nearest the printed one
                 dec = 0
                 basis = "angles: half a unit of the printed integer degree (mod 360)"
+            elif exact_lengths:
+                dec = 9
+                basis = "lengths: exact symbolic values (sqrt 2, sqrt(3)/2, ...) to 1e-9"
             else:
                 dec = max(2, _decimals(pub))
                 basis = "lengths: half a unit of the last printed decimal"
-            tol = 0.5 * 10.0**-dec
+            tol = 0.5 * 10.0**-dec if dec < 9 else 1e-9
             name = f"{key}_{i + 1}"
             out.append(
                 compare(
                     f"{label}: {name} [{unit}]",
-                    round(ours, 6),
+                    round(ours, 10),
                     pub,
                     tol,
                     basis,
@@ -150,30 +161,16 @@ def section_table_6(ctx: ReportContext) -> Section:
 # --------------------------------------------------------------------------- Figs 16, 17
 def section_figs_16_17(ctx: ReportContext) -> Section:
     """Figs 16, 17: alpha_1 and a_1 over (beta_1, beta_2)."""
-    from .dh_solver import dh_from_jacobian
-    from .errors import FaultTolerantDesignError
-    from .positioning import family_jacobian
+    from .positioning_figures import link_parameter_grid
     from .report_figures import plot_contour
 
-    step = 20 if ctx.quick else 10
-    b = np.arange(0, 360 + step, step, dtype=np.float64)
-    alpha = np.full((b.size, b.size), np.nan)
-    a1 = np.full((b.size, b.size), np.nan)
-    with ctx.steps(b.size, "Figs 16-17: DH over (beta_1, beta_2)") as advance:
-        for j, b2 in enumerate(b):
-            for i, b1 in enumerate(b):
-                # alpha_1 and a_1 depend only on axes 1 and 2; beta_3, beta_4 are arbitrary.
-                J = family_jacobian(np.radians([b1, b2, 45.0, 45.0]))
-                try:
-                    sol = dh_from_jacobian(J)
-                except FaultTolerantDesignError:
-                    continue
-                alpha[j, i] = np.degrees(sol.dh.alpha[0])
-                a1[j, i] = sol.dh.a[0]
-            advance(1)
+    step = 15.0 if ctx.quick else 5.0
+    with ctx.steps(1, "Figs 16-17: DH over (beta_1, beta_2)") as advance:
+        b1, b2, alpha, a1 = link_parameter_grid(step)
+        advance(1)
     f16 = plot_contour(
-        b,
-        b,
+        b1,
+        b2,
         alpha,
         ctx.figure_path("fig16_alpha1_beta.png"),
         xlabel="beta_1 [deg]",
@@ -182,8 +179,8 @@ def section_figs_16_17(ctx: ReportContext) -> Section:
         title="Fig 16: link twist alpha_1 over (beta_1, beta_2)",
     )
     f17 = plot_contour(
-        b,
-        b,
+        b1,
+        b2,
         a1,
         ctx.figure_path("fig17_a1_beta.png"),
         xlabel="beta_1 [deg]",
@@ -194,10 +191,12 @@ def section_figs_16_17(ctx: ReportContext) -> Section:
     return Section(
         key="figs16_17",
         title="Figs 16-17: alpha_1 and a_1 of the positioning family over (beta_1, beta_2)",
-        text=f"DH solver on J(beta) on a {step}-degree grid; the reference prints no values.",
+        text=f"`positioning_figures.link_parameter_grid` on a {step:g}-degree grid (DH solver, "
+        "'positive' convention so alpha_1 is in [0, 180]); the reference prints no values.",
         figures=(_rel(ctx, f16), _rel(ctx, f17)),
         data={
-            "beta_deg": b,
+            "beta1_deg": b1,
+            "beta2_deg": b2,
             "alpha1_deg": np.round(alpha, 8),
             "a1": np.round(a1, 8),
         },
@@ -247,10 +246,9 @@ def _wk_compare(item: str, r: Any, pub: float) -> Comparison:
 
 
 def _family_dh(beta_deg: Any) -> Any:
-    from .dh_solver import dh_from_jacobian
-    from .positioning import family_jacobian
+    from .positioning import positioning_design
 
-    return dh_from_jacobian(family_jacobian(np.radians(beta_deg))).dh
+    return positioning_design(np.radians(beta_deg)).dh
 
 
 def section_table_7(ctx: ReportContext) -> Section:
@@ -264,6 +262,8 @@ def section_table_7(ctx: ReportContext) -> Section:
     data: dict[str, Any] = {"rows": {}, "ranking": {}, "settings": main, "ranking_settings": rank}
     dhs, labels = [], []
     groups = {g.group: g for g in robot_groups() if g.group in (4, 5, 6, 7)}
+    if ctx.quick:  # the ranking of all 32 arms runs with the default sample sizes only
+        groups = {}
     n_rank = sum(len(g.arms) for g in groups.values())
     with serial_kernels(), ctx.steps(4 + n_rank, "Table 7: W_K of groups 4-7") as advance:
         for group, (alpha_pub, beta_pub, wk_pub, reach_pub) in P.TABLE_7.items():
@@ -272,7 +272,7 @@ def section_table_7(ctx: ReportContext) -> Section:
             labels.append(f"group {group}: beta = {beta_pub}")
             seed = ctx.derive_seed("table7", group)
             r = _workspace(dh, seed, main)
-            alpha = tuple(int(round(_wrap_deg(x))) for x in np.degrees(dh.alpha))
+            alpha = tuple(round(_wrap_deg(x)) for x in np.degrees(dh.alpha))
             comps.append(
                 Comparison(
                     f"group {group}: |alpha| [deg]",
@@ -332,9 +332,13 @@ def section_table_7(ctx: ReportContext) -> Section:
         "per Table 7 arm; seeds, counts and standard errors are in results.json. The DH solver's "
         "default ('away') convention may give alpha_i of the opposite sign to the printed one "
         "(the sign of x_i); the arms are the same up to a mirror image.\n\n"
-        f"All arms of groups 4-7 ranked with {rank['n_points']} points each "
-        "(Appendix D's values are not printed in the text):\n\n"
-        "| group | best beta [deg] | its W_K [%] | Table 7 beta | its W_K [%] |\n"
+        + (
+            "The ranking of all 32 arms of groups 4-7 runs without --quick.\n\n"
+            if ctx.quick
+            else f"All arms of groups 4-7 ranked with {rank['n_points']} points each "
+            "(Appendix D's values are not printed in the text):\n\n"
+        )
+        + "| group | best beta [deg] | its W_K [%] | Table 7 beta | its W_K [%] |\n"
         "| ---: | --- | ---: | --- | ---: |\n" + "\n".join(best_rows)
     )
     return Section(
@@ -355,7 +359,8 @@ def section_table_8(ctx: ReportContext) -> Section:
     from .jacobians import are_equivalent, named_jacobian
     from .measures import fault_tolerance_index
     from .positioning import family_jacobian, j_omega
-    from .report_figures import draw_spatial_arms, plot_cross_sections
+    from .positioning_figures import plot_workspace_sections
+    from .report_figures import draw_spatial_arms
 
     beta = np.radians(P.TABLE_8["beta_deg"])
     comps: list[Comparison] = []
@@ -392,9 +397,9 @@ def section_table_8(ctx: ReportContext) -> Section:
         )
     )
     dh = dh_from_jacobian(J).dh
-    comps += _dh_comparisons("Table 8 from J(beta)", dh, P.TABLE_8)
+    comps += _dh_comparisons("Table 8 from J(beta)", dh, P.TABLE_8, exact_lengths=True)
     dh91 = dh_from_jacobian(J91).dh
-    comps += _dh_comparisons("Table 8 from eq (91)", dh91, P.TABLE_8)
+    comps += _dh_comparisons("Table 8 from eq (91)", dh91, P.TABLE_8, exact_lengths=True)
     st = _ws_settings(ctx, main=True)
     seed = ctx.derive_seed("table8")
     with serial_kernels(), ctx.steps(st["n_points"], "Table 8 arm: V_r and W_K") as advance:
@@ -425,15 +430,11 @@ def section_table_8(ctx: ReportContext) -> Section:
         ctx.figure_path("fig22_table8_arm.png"),
         title="Fig 22",
     )
-    ft = np.nan_to_num(r.max_K, nan=-1.0) >= r.gamma * r.k_max
-    fig23 = plot_cross_sections(
-        r.points,
-        r.reachable,
-        ft,
-        r.radius,
+    fig23 = plot_workspace_sections(
+        r,
         ctx.figure_path("fig23_table8_workspace.png"),
-        slab=0.12 * r.radius if ctx.quick else 0.06 * r.radius,
-        title="Fig 23: reachable (blue) and fault-tolerant (yellow) workspace, Table 8 arm",
+        slab=0.12 if ctx.quick else 0.06,
+        title="Fig 23: Table 8 arm",
     )
     return Section(
         key="table8",
@@ -455,6 +456,7 @@ def section_table_8(ctx: ReportContext) -> Section:
 # --------------------------------------------------------------------------- Tables 11, 13
 _TABLE_13_ERRATA = {
     "alpha_3": "Table 13 alpha_3 (docs/errata/dh.md)",
+    "a_4": "Table 13 a_4 (docs/errata/reproduce.md)",
     "d_6": "Table 13 d_6 (docs/errata/dh.md)",
     "d_7": "Table 13 d_7 (docs/errata/dh.md)",
 }
@@ -482,15 +484,16 @@ def section_table_13(ctx: ReportContext) -> Section:
     from .jacobians import named_jacobian
 
     cols = P.TABLE_13["columns"]
-    sol = dh_from_jacobian(named_jacobian("eq98"), columns=list(cols))
+    sol = dh_from_jacobian(named_jacobian("eq98"), columns=[int(c) for c in cols])
     return Section(
         key="table13",
         title="Table 13: DH parameters of the min robot from eq (98)",
         comparisons=tuple(_dh_comparisons("Table 13", sol.dh, P.TABLE_13, _TABLE_13_ERRATA)),
-        text="`ftd dh eq98 --columns 1,2,5,7,4,3,6`. Three entries differ from the rounded value "
-        "by one unit of the last printed digit; the reference's table was presumably computed "
-        "from a more precise (98) (docs/errata/dh.md).",
-        data={"dh": sol.dh.to_dict(), "residual": sol.residual, "columns": list(cols)},
+        text="`ftd dh eq98 --columns 1,2,5,7,4,3,6`. Four entries differ from the rounded value "
+        "by one unit of the last printed digit (alpha_3, a_4, d_6, d_7); the reference's table "
+        "was presumably computed from a more precise (98) (docs/errata/dh.md, "
+        "docs/errata/reproduce.md).",
+        data={"dh": sol.dh.to_dict(), "residual": sol.residual, "columns": [int(c) for c in cols]},
     )
 
 
@@ -529,7 +532,7 @@ def section_modified_arm(ctx: ReportContext) -> Section:
             q0,
             method="Powell",
             bounds=list(zip(q0 - half, q0 + half, strict=True)),
-            options={"xtol": 1e-6, "ftol": 1e-10, "maxfev": 4000 if ctx.quick else 20000},
+            options={"xtol": 1e-6, "ftol": 1e-10, "maxfev": 1000 if ctx.quick else 6000},
         )
     K_box = -float(opt.fun)
     shift = np.degrees(opt.x - q0)
@@ -556,64 +559,57 @@ def section_modified_arm(ctx: ReportContext) -> Section:
 
 def section_pa10(ctx: ReportContext) -> Section:
     """The PA-10: K = 0 everywhere, the elbow (joint 4) critical."""
-    from .kernels import Kinematics
-    from .model import load_robot
+    from .analysis import analyze
 
-    robot = load_robot("pa10")
-    kin = Kinematics(robot, task="full")
     n = 1000 if ctx.quick else 10000
     seed = ctx.derive_seed("pa10")
-    Q = robot.random_angles(n, seed=seed)
-    S = kin.sigma_after_failure(Q)  # (N, 7)
-    K = S.min(axis=1)
-    scale = float(np.max(np.linalg.norm(kin.jacobian(Q), axis=(1, 2))))
-    zero = S <= 1e-12 * max(scale, 1.0)
-    always = [j + 1 for j in range(S.shape[1]) if bool(np.all(zero[:, j]))]
-    counts = {str(j + 1): int(np.sum(np.argmin(S, axis=1) == j)) for j in range(S.shape[1])}
-    K_design = float(kin.fault_tolerance(np.asarray(robot.design_q)[None])[0])
+    with serial_kernels(), ctx.steps(n, "PA-10: K over random configurations") as advance:
+        res = analyze("pa10", samples=n, seed=seed, task="full", progress=advance)
     pub = P.PA10
+    always = sorted({j for fs in res.rank_deficient_failures for j in fs})
     comps = [
         compare(
             f"max K over {n} random configurations",
-            float(np.max(K)),
+            float(res.K_quantiles["1.0"]),
             pub["K"],
             1e-12,
             "K = 0: round-off 1e-12",
         ),
         compare(
             "K at the Fig 36 pose",
-            K_design,
+            None if res.K_design is None else float(res.K_design),
             pub["K"],
             1e-12,
             "K = 0: round-off 1e-12",
         ),
         compare(
-            "joints whose loss is always rank-deficient",
+            "joints whose loss is rank-deficient at every sample",
             ", ".join(str(j) for j in always),
             str(pub["critical_joint"]),
             None,
             "exact",
         ),
     ]
+    counts = {str(k): int(v) for k, v in res.critical_joint_counts.items()}
     return Section(
         key="pa10",
         title="PA-10 (Table 16): structurally fault intolerant",
         comparisons=tuple(comps),
         text=(
-            "Locking the elbow (joint 4) leaves a spherical shoulder and a spherical wrist at a "
-            "fixed distance: the remaining Jacobian is rank-deficient at every configuration "
-            f"(Section 7.4.2). {n} configurations uniform within the joint limits (seed {seed}); "
-            "critical joint counts (argmin of sigma_6 after each failure): "
+            f"`ftd analyze pa10 --samples {n}` (full 6-D task, seed {seed}). Reason: "
+            f"{res.reason or '-'} Critical-joint counts: "
             + ", ".join(f"{k}: {v}" for k, v in counts.items())
             + "."
         ),
         data={
             "samples": n,
             "seed": seed,
-            "K_max": float(np.max(K)),
-            "K_design": K_design,
-            "always_singular_joints": always,
+            "K_quantiles": res.K_quantiles,
+            "K_design": res.K_design,
+            "zero_everywhere": res.zero_everywhere,
+            "reason": res.reason,
+            "rank_deficient_failures": res.rank_deficient_failures,
             "critical_joint_counts": counts,
-            "sigma_max_per_failure": S.max(axis=0),
+            "max_sigma_after_failure": res.max_sigma_after_failure,
         },
     )

@@ -27,6 +27,7 @@ def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from ..report import reproduce, section_names
+    from .common import progress_bar
 
     only = [s.strip() for s in args.only.split(",") if s.strip()] if args.only else None
     total = len(only) if only else len(section_names())
@@ -39,11 +40,21 @@ def run(args: argparse.Namespace) -> int:
             started.append(key)
             bar.set_postfix_str(key)
 
-        res = reproduce(args.out, quick=args.quick, seed=args.seed, only=only, progress=progress)
+        res = reproduce(
+            args.out,
+            quick=args.quick,
+            seed=args.seed,
+            only=only,
+            progress=progress,
+            progress_factory=progress_bar,
+        )
         bar.update(1)
     print(
         f"report written to {res.out_dir}/report.md: {res.n_items} published values reproduced, "
         f"{res.n_within} within tolerance, {res.n_differing} differing (docs/errata.md), "
         f"{res.n_withheld} withheld by the reference"
     )
+    if res.errata:
+        print("differing items explained in the errata: " + "; ".join(res.errata))
+    print(f"total {sum(res.seconds.values()):.0f} s")
     return 0
