@@ -40,8 +40,8 @@ def _symbols(lengths: Any, table: dict[str, float], scale: float = 1.0) -> str:
 def _settings(ctx: ReportContext) -> dict[str, Any]:
     """Sample sizes of the planar global analyses."""
     if ctx.quick:
-        return {"distances": 40, "starts": 4, "cloud_size": 2000}
-    return {"distances": 200, "starts": 12, "cloud_size": 20000}
+        return {"distances": 28, "starts": 3, "cloud_size": 1500}
+    return {"distances": 200, "starts": 8, "cloud_size": 10000}
 
 
 def _task(name: str) -> tuple[Any, np.ndarray]:
@@ -185,12 +185,13 @@ def section_planar3r_global(ctx: ReportContext) -> Section:
     rows = []
     labels = ["(L_l, L_l, L_s)", "(L_s, L_s, L_s)", "(L_s, L_l, L_s)", "(L_l, L_s, L_s)"]
     comps: list[Comparison] = []
-    with serial_kernels(), ctx.steps(4, "planar 3R max-K curves") as advance:
+    # analyze_planar reports 5 progress units per arm (as in `ftd planar-analysis`).
+    with serial_kernels(), ctx.steps(4 * 5, "planar 3R max-K curves") as advance:
         for k in range(4):
             name = f"planar3r_{k + 1}"
             task, q = _task(name)
             seed = ctx.derive_seed("planar3r", name)
-            res = analyze_planar(task, q, seed=seed, **st)
+            res = analyze_planar(task, q, seed=seed, progress=advance, **st)
             fig = plot_planar_analysis(
                 res,
                 ctx.figure_path(f"fig{7 + k:02d}_{name}_maxK.png"),
@@ -221,7 +222,6 @@ def section_planar3r_global(ctx: ReportContext) -> Section:
                 f"{res.ft_workspace_pct:.2f} |"
             )
             data[name] = {"seed": seed, **_curve_data(res)}
-            advance(1)
     text = (
         "Best K over all configurations at each distance from the base (Section 4.4; "
         f"{st['distances']} distances, {st['starts']} starts per distance, a cloud of "
@@ -353,15 +353,14 @@ def section_table_4(ctx: ReportContext) -> Section:
     st = _settings(ctx)
     results = []
     data: dict[str, Any] = {"settings": st, "robots": {}}
-    with serial_kernels(), ctx.steps(14, "Table 4: planar 4R analyses") as advance:
+    with serial_kernels(), ctx.steps(14 * 5, "Table 4: planar 4R analyses") as advance:
         for k in range(1, 15):
             name = f"planar4r_{k}"
             task, q = _task(name)
             seed = ctx.derive_seed("table4", name)
-            res = analyze_planar(task, q, seed=seed, **st)
+            res = analyze_planar(task, q, seed=seed, progress=advance, **st)
             results.append(res)
             data["robots"][str(k)] = {"seed": seed, **_curve_data(res)}
-            advance(1)
     comps: list[Comparison] = []
     rows = []
     for k, (res, (reach, ft, motion)) in enumerate(zip(results, P.TABLE_4, strict=True), 1):
@@ -372,6 +371,7 @@ def section_table_4(ctx: ReportContext) -> Section:
                 reach,
                 0.005,
                 "reach: half a unit of the printed 2nd decimal",
+                "Table 4 reach of robots 7 and 8 (docs/errata/core.md)" if k in (7, 8) else "",
             )
         )
         comps.append(

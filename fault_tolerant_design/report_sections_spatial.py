@@ -330,8 +330,8 @@ def section_table_7(ctx: ReportContext) -> Section:
         "manifolds is >= 0.9 K_max (K_max = 1/2), by `ftd workspace` (Section 6.4): "
         f"{main['n_points']} Monte Carlo points and a cloud of {main['n_cloud']} configurations "
         "per Table 7 arm; seeds, counts and standard errors are in results.json. The DH solver's "
-        "default ('away') convention may give alpha_i of the opposite sign to the printed one "
-        "(the sign of x_i); the arms are the same up to a mirror image.\n\n"
+        "default ('away') convention gives alpha_1 = +90 for group 6 where Table 7 prints -90 "
+        "(the sign of x_1; docs/errata/positioning.md), so twist magnitudes are compared.\n\n"
         + (
             "The ranking of all 32 arms of groups 4-7 runs without --quick.\n\n"
             if ctx.quick
@@ -518,7 +518,7 @@ def section_modified_arm(ctx: ReportContext) -> Section:
             P.MODIFIED_ARM_K,
             0.5e-4,
             "K: half a unit of the printed 4th decimal",
-            "modified arm K at eq (125) (docs/errata/reproduce.md)",
+            "Table 18 / eq 125 K (docs/errata/engine.md)",
         )
     )
     half = np.radians(0.5)
