@@ -13,11 +13,11 @@ largest arm radius at its pose; the camera looks at the whole grid (from above w
 
 Two back ends draw the same commands:
 
-* live: :func:`show_arms` starts a MeshCat server in a subprocess (web port ``port`` or the next free
+* live: :func:`show` starts a MeshCat server in a subprocess (web port ``port`` or the next free
   one) and returns an :class:`ArmViewer` whose ``url`` a browser opens; ``close()`` (or leaving the
   ``with`` block, or interpreter exit) terminates the server. The server also dies with the
   process that started it (``PR_SET_PDEATHSIG`` on Linux), even after ``SIGKILL``.
-* offline: :func:`show_arms` with ``live=False`` (or :func:`write_arms_html`) records the commands without
+* offline: :func:`show` with ``live=False`` (or :func:`write_html`) records the commands without
   any server and produces the same self-contained page as MeshCat's ``static_html()`` (three.js
   inlined, geometry as ``data:`` URLs): it renders with no network.
 
@@ -71,14 +71,15 @@ __all__ = [
     "TOOL_COLORS",
     "ArmPose",
     "ArmViewer",
+    "Task",
     "ViewerRobot",
     "grid_offsets",
     "joint_configuration",
     "parse_highlight",
     "pose_arm",
     "resolve_robot",
-    "show_arms",
-    "write_arms_html",
+    "show",
+    "write_html",
 ]
 
 HIGHLIGHT_COLOR = 0xFF00FF
@@ -90,7 +91,8 @@ LINK_COLOR = 0x8C8C8C
 TOOL_COLORS = (0xE02020, 0x20B020, 0x2040E0)
 """Colours of the tool frame's x, y and z axes."""
 
-_Task = Literal["auto", "full", "position", "planar"]
+Task = Literal["auto", "full", "position", "planar"]
+"""Task of ``K``: ``"auto"`` or the rows of the Jacobian (see :func:`pose_arm`)."""
 _TASKS = ("auto", "full", "position", "planar")
 DEFAULT_PORT = 7000
 
@@ -390,7 +392,7 @@ def pose_arm(
     q: str | ArrayLike = "design",
     *,
     highlight: str | Sequence[int] | None = None,
-    task: _Task = "auto",
+    task: Task = "auto",
 ) -> ArmPose:
     """Place an arm at ``q`` and find its critical joints.
 
@@ -653,7 +655,7 @@ def _set_camera(
 
 
 class ArmViewer:
-    """Arms shown in MeshCat; returned by :func:`show_arms`.
+    """Arms shown in MeshCat; returned by :func:`show`.
 
     Attributes:
         poses: The arms drawn, in layout order.
@@ -742,12 +744,12 @@ class ArmViewer:
         return f"<ArmViewer {', '.join(p.robot.name for p in self.poses)} ({where})>"
 
 
-def show_arms(
+def show(
     robots: Any,
     q: str | ArrayLike | Sequence[Any] = "design",
     *,
     highlight: str | Sequence[int] | None = None,
-    task: _Task = "auto",
+    task: Task = "auto",
     live: bool = True,
     port: int = DEFAULT_PORT,
 ) -> ArmViewer:
@@ -817,36 +819,36 @@ def show_arms(
     return viewer
 
 
-def write_arms_html(
+def write_html(
     robots: Any,
     path: str | os.PathLike[str],
     q: str | ArrayLike | Sequence[Any] = "design",
     *,
     highlight: str | Sequence[int] | None = None,
-    task: _Task = "auto",
+    task: Task = "auto",
 ) -> ArmViewer:
-    """Write the scene of :func:`show_arms` as one self-contained HTML file, atomically, no server.
+    """Write the scene of :func:`show` as one self-contained HTML file, atomically, no server.
 
     Args:
-        robots: See :func:`show_arms`.
+        robots: See :func:`show`.
         path: Destination file.
-        q: See :func:`show_arms`.
-        highlight: See :func:`show_arms`.
-        task: See :func:`show_arms`.
+        q: See :func:`show`.
+        highlight: See :func:`show`.
+        task: See :func:`show`.
 
     Returns:
         The (offline) viewer whose page was written.
 
     Raises:
         InputFileError: If ``path`` cannot be written (nothing is written then).
-        InvalidArgumentError: See :func:`show_arms`.
-        UnknownNameError: See :func:`show_arms`.
-        ModelError: See :func:`show_arms`.
+        InvalidArgumentError: See :func:`show`.
+        UnknownNameError: See :func:`show`.
+        ModelError: See :func:`show`.
     """
     dest = Path(path)
     directory = dest.parent if str(dest.parent) else Path(".")
     if not directory.is_dir() or not os.access(directory, os.W_OK | os.X_OK) or dest.is_dir():
         raise InputFileError(f"cannot write {str(dest)!r}: not a writable file location", str(dest))
-    viewer = show_arms(robots, q, highlight=highlight, task=task, live=False)
+    viewer = show(robots, q, highlight=highlight, task=task, live=False)
     viewer.save_html(dest)
     return viewer
