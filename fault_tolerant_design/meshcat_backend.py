@@ -3,8 +3,9 @@ offline recorder.
 
 * :func:`start_server` runs MeshCat's own ZMQ/web server (``meshcat.servers.zmqserver``) in a
   subprocess whose web port is ``port`` or the next free one. The subprocess asks the kernel to
-  end it when its parent dies (``PR_SET_PDEATHSIG``), so not even a ``SIGKILL`` of the parent
-  orphans it; :func:`stop_process` terminates and reaps it.
+  end it when its parent dies (``PR_SET_PDEATHSIG``; strictly: when the parent *thread* that
+  started it exits, so start servers from the main thread), so not even a ``SIGKILL`` of the
+  parent orphans it; :func:`stop_process` terminates and reaps it.
 * :class:`RecordingWindow` stands in for ``meshcat.visualizer.ViewerWindow``: it keeps the scene
   tree the server would keep and renders it as the server's ``static_html()`` page (three.js
   inlined, every command a ``data:`` URL), with no server at all.
