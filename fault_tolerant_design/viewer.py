@@ -13,11 +13,11 @@ largest arm radius at its pose; the camera looks at the whole grid (from above w
 
 Two back ends draw the same commands:
 
-* live: :func:`show` starts a MeshCat server in a subprocess (web port ``port`` or the next free
+* live: :func:`show_arms` starts a MeshCat server in a subprocess (web port ``port`` or the next free
   one) and returns an :class:`ArmViewer` whose ``url`` a browser opens; ``close()`` (or leaving the
   ``with`` block, or interpreter exit) terminates the server. The server also dies with the
   process that started it (``PR_SET_PDEATHSIG`` on Linux), even after ``SIGKILL``.
-* offline: :func:`show` with ``live=False`` (or :func:`write_html`) records the commands without
+* offline: :func:`show_arms` with ``live=False`` (or :func:`write_arms_html`) records the commands without
   any server and produces the same self-contained page as MeshCat's ``static_html()`` (three.js
   inlined, geometry as ``data:`` URLs): it renders with no network.
 
@@ -79,6 +79,8 @@ __all__ = [
     "pose_arm",
     "resolve_robot",
     "show",
+    "show_arms",
+    "write_arms_html",
     "write_html",
 ]
 
@@ -655,7 +657,7 @@ def _set_camera(
 
 
 class ArmViewer:
-    """Arms shown in MeshCat; returned by :func:`show`.
+    """Arms shown in MeshCat; returned by :func:`show_arms`.
 
     Attributes:
         poses: The arms drawn, in layout order.
@@ -744,7 +746,7 @@ class ArmViewer:
         return f"<ArmViewer {', '.join(p.robot.name for p in self.poses)} ({where})>"
 
 
-def show(
+def show_arms(
     robots: Any,
     q: str | ArrayLike | Sequence[Any] = "design",
     *,
@@ -819,7 +821,7 @@ def show(
     return viewer
 
 
-def write_html(
+def write_arms_html(
     robots: Any,
     path: str | os.PathLike[str],
     q: str | ArrayLike | Sequence[Any] = "design",
@@ -827,28 +829,34 @@ def write_html(
     highlight: str | Sequence[int] | None = None,
     task: Task = "auto",
 ) -> ArmViewer:
-    """Write the scene of :func:`show` as one self-contained HTML file, atomically, no server.
+    """Write the scene of :func:`show_arms` as one self-contained HTML file, atomically, no server.
 
     Args:
-        robots: See :func:`show`.
+        robots: See :func:`show_arms`.
         path: Destination file.
-        q: See :func:`show`.
-        highlight: See :func:`show`.
-        task: See :func:`show`.
+        q: See :func:`show_arms`.
+        highlight: See :func:`show_arms`.
+        task: See :func:`show_arms`.
 
     Returns:
         The (offline) viewer whose page was written.
 
     Raises:
         InputFileError: If ``path`` cannot be written (nothing is written then).
-        InvalidArgumentError: See :func:`show`.
-        UnknownNameError: See :func:`show`.
-        ModelError: See :func:`show`.
+        InvalidArgumentError: See :func:`show_arms`.
+        UnknownNameError: See :func:`show_arms`.
+        ModelError: See :func:`show_arms`.
     """
     dest = Path(path)
     directory = dest.parent if str(dest.parent) else Path(".")
     if not directory.is_dir() or not os.access(directory, os.W_OK | os.X_OK) or dest.is_dir():
         raise InputFileError(f"cannot write {str(dest)!r}: not a writable file location", str(dest))
-    viewer = show(robots, q, highlight=highlight, task=task, live=False)
+    viewer = show_arms(robots, q, highlight=highlight, task=task, live=False)
     viewer.save_html(dest)
     return viewer
+
+
+show = show_arms
+"""Alias of :func:`show_arms` (``viewer.show``)."""
+write_html = write_arms_html
+"""Alias of :func:`write_arms_html` (``viewer.write_html``)."""

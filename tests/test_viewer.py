@@ -149,7 +149,7 @@ def test_grid_layout(n):
 
 def test_offline_html_is_self_contained(tmp_path):
     out = tmp_path / "arms.html"
-    viewer = v.write_html([str(ARM), str(ARM)], out, highlight="critical")
+    viewer = v.write_arms_html([str(ARM), str(ARM)], out, highlight="critical")
     html = out.read_text()
     assert not viewer.live and viewer.url is None
     assert "<script src" not in html and "MeshCat.Viewer" in html
@@ -164,21 +164,21 @@ def test_offline_html_is_self_contained(tmp_path):
 def test_offline_html_no_half_written_file(tmp_path):
     out = tmp_path / "x.html"
     with pytest.raises(InvalidArgumentError):
-        v.write_html(str(ARM), out, highlight=[7])
+        v.write_arms_html(str(ARM), out, highlight=[7])
     with pytest.raises(InputFileError):
-        v.write_html(str(ARM), tmp_path / "nodir" / "x.html")
+        v.write_arms_html(str(ARM), tmp_path / "nodir" / "x.html")
     assert list(tmp_path.iterdir()) == []
 
 
 def test_live_server_matches_offline_scene_and_stops():
-    with v.show(str(ARM), highlight=[2], port=free_port()) as viewer:
+    with v.show_arms(str(ARM), highlight=[2], port=free_port()) as viewer:
         assert viewer.live and viewer.url.startswith("http://127.0.0.1:")
         pid = viewer.server_pid
         assert pid_alive(pid)
         live_html = viewer.static_html()
         assert 'iframe src="http://127.0.0.1' in viewer._repr_html_()
     assert wait_gone(pid) and not viewer.live
-    offline = v.show(str(ARM), highlight=[2], live=False)
+    offline = v.show_arms(str(ARM), highlight=[2], live=False)
     assert "srcdoc=" in offline._repr_html_()
 
     def paths(html: str) -> list[str]:
@@ -197,7 +197,7 @@ def test_busy_port_takes_next_free_one():
     busy.listen()
     port = busy.getsockname()[1]
     try:
-        with v.show(str(ARM), port=port) as viewer:
+        with v.show_arms(str(ARM), port=port) as viewer:
             assert viewer.port is not None and viewer.port > port
     finally:
         busy.close()
@@ -209,7 +209,7 @@ def test_server_dies_with_killed_parent(tmp_path):
         import sys, time
         sys.path.insert(0, {str(ROOT)!r})
         from fault_tolerant_design import viewer
-        vw = viewer.show({str(ARM)!r}, port={free_port()})
+        vw = viewer.show_arms({str(ARM)!r}, port={free_port()})
         print(vw.server_pid, flush=True)
         time.sleep(120)
         """
@@ -327,7 +327,7 @@ def test_exception_while_drawing_stops_server(monkeypatch):
     monkeypatch.setattr(v, "start_server", spy)
     monkeypatch.setattr(v, "_draw_arm", boom)
     with pytest.raises(Exception, match="drawing failed"):
-        v.show(str(ARM), port=free_port())
+        v.show_arms(str(ARM), port=free_port())
     assert len(started) == 1 and wait_gone(started[0])
 
 
@@ -335,7 +335,7 @@ def test_notebook_display():
     """In Jupyter the viewer displays itself: IPython's formatter finds its HTML."""
     from IPython.core.formatters import format_display_data
 
-    viewer = v.show([str(ARM)], live=False)
+    viewer = v.show_arms([str(ARM)], live=False)
     data, _meta = format_display_data(viewer)
     assert "<iframe srcdoc=" in data["text/html"] and "MeshCat.Viewer" in data["text/html"]
     assert "offline" in data["text/plain"]
@@ -346,7 +346,7 @@ def test_fig12_grid_of_fourteen_4r_arms():
 
     names = [n for n in catalog_names() if n.startswith("planar4r_")]
     assert len(names) == 14
-    viewer = v.show(names, live=False, highlight="critical")
+    viewer = v.show_arms(names, live=False, highlight="critical")
     xs, ys = np.unique(viewer.offsets[:, 0].round(9)), np.unique(viewer.offsets[:, 1].round(9))
     assert (len(xs), len(ys)) == (4, 4)
     assert all(p.task == "planar" and p.K is not None for p in viewer.poses)

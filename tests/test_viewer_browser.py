@@ -168,7 +168,7 @@ def test_skeleton_arms_explicit_highlight(ctx, empty_shot, tmp_path):
     rob = v.resolve_robot(str(ARM))
     robots = [v.ViewerRobot(f"arm{i + 1}", rob.model, None, "tool", None) for i in range(2)]
     out = tmp_path / "sk.html"
-    viewer = v.write_html(robots, out, QS, highlight=[3])
+    viewer = v.write_arms_html(robots, out, QS, highlight=[3])
     poses = list(viewer.poses)
     ms, img = render(ctx, out, poses)
     check_scene(ms, poses)
@@ -180,7 +180,7 @@ def test_skeleton_arms_explicit_highlight(ctx, empty_shot, tmp_path):
 def test_static_html_embeds_meshes(ctx, tmp_path):
     """An example-robot-data arm with Collada meshes: the meshes load from the file itself."""
     out = tmp_path / "ur5.html"
-    viewer = v.write_html("ur5", out, [0.0, -1.0, 1.2, -0.5, 1.0, 0.3], highlight=[2])
+    viewer = v.write_arms_html("ur5", out, [0.0, -1.0, 1.2, -0.5, 1.0, 0.3], highlight=[2])
     pose = viewer.poses[0]
     ms, img = render(ctx, out, [pose])
     n_visual = len(pose.robot.visual_model.geometryObjects)

@@ -106,12 +106,12 @@ def _raise_stop(signum: int, frame: FrameType | None) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..viewer import parse_highlight, show, write_html
+    from ..viewer import parse_highlight, show_arms, write_arms_html
 
     q = _parse_q(args.q)
     highlight = parse_highlight(args.highlight)
     if args.html:
-        written = write_html(args.robots, args.html, q, highlight=highlight, task=args.task)
+        written = write_arms_html(args.robots, args.html, q, highlight=highlight, task=args.task)
         print(f"wrote {args.html} ({len(written.poses)} arm(s), renders offline)")
         print("\n".join(_summary(written)))
         return 0
@@ -122,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
     old[signal.SIGINT] = signal.signal(signal.SIGINT, signal.default_int_handler)
     viewer: ArmViewer | None = None
     try:
-        viewer = show(args.robots, q, highlight=highlight, task=args.task, port=args.port)
+        viewer = show_arms(args.robots, q, highlight=highlight, task=args.task, port=args.port)
         if viewer.port != args.port:
             print(
                 f"ftd view: port {args.port} is in use; serving on {viewer.port}", file=sys.stderr
