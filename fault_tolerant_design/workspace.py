@@ -366,7 +366,9 @@ def iter_workspace(
     Raises:
         InvalidArgumentError: On non-positive counts, ``gamma`` outside ``(0, 1]``,
             ``k_max <= 0`` or a bad seed.
-        ModelError: If the robot is not a 3-D positioning arm with 4 joints.
+        UnknownNameError: If ``robot`` is a name that cannot be resolved.
+        InputFileError: If a URDF file cannot be read.
+        ModelError: If the robot is not a serial revolute 3-D positioning arm with 4 joints.
     """
     n_points = _check_count("n_points", n_points)
     n_cloud = _check_count("n_cloud", n_cloud)
@@ -474,6 +476,8 @@ def estimate_workspace(robot: Any, **kwargs: Any) -> WorkspaceResult:
 
     Raises:
         InvalidArgumentError: See :func:`iter_workspace`.
+        UnknownNameError: See :func:`iter_workspace`.
+        InputFileError: See :func:`iter_workspace`.
         ModelError: See :func:`iter_workspace`.
     """
     results = list(iter_workspace(robot, **kwargs))

@@ -180,6 +180,7 @@ def run_groups(args: argparse.Namespace) -> int:
                 seed=args.seed,
                 progress=advance,
             )
+            advance(max(0, total - n_arms - len(g8.grid)))  # the search's count is not known ahead
     for g in groups:
         entry: dict[str, Any] = {
             "group": g.group,
