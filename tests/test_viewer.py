@@ -11,8 +11,6 @@ import socket
 import subprocess
 import sys
 import textwrap
-import time
-from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
@@ -27,9 +25,7 @@ from fault_tolerant_design.errors import (
     UnknownNameError,
 )
 from fault_tolerant_design.measures import measure
-
-ROOT = Path(__file__).parents[1]
-ARM = ROOT / "tests" / "data" / "planar3r_test.urdf"  # unit links, design q in its .json sidecar
+from tests.viewer_helpers import ARM, ROOT, free_port, pid_alive, read_line, wait_gone
 
 
 def planar_fk(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -43,30 +39,6 @@ def planar_jacobian(q: np.ndarray) -> np.ndarray:
     joints, tool = planar_fk(q)
     d = tool - joints
     return np.stack([-d[:, 1], d[:, 0]])  # (2, 3): z x (tool - joint)
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-def pid_alive(pid: int) -> bool:
-    """Whether ``pid`` exists and is not a zombie (/proc, no psutil)."""
-    try:
-        stat = Path(f"/proc/{pid}/stat").read_text()
-    except OSError:
-        return False
-    return stat.rsplit(")", 1)[1].split()[0] != "Z"
-
-
-def wait_gone(pid: int, timeout: float = 10.0) -> bool:
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if not pid_alive(pid):
-            return True
-        time.sleep(0.05)
-    return not pid_alive(pid)
 
 
 def decoded_commands(html: str) -> list[bytes]:
@@ -177,7 +149,7 @@ def test_grid_layout(n):
 
 def test_offline_html_is_self_contained(tmp_path):
     out = tmp_path / "arms.html"
-    viewer = v.write_html([str(ARM), str(ARM)], out, highlight="critical")
+    viewer = v.write_arms_html([str(ARM), str(ARM)], out, highlight="critical")
     html = out.read_text()
     assert not viewer.live and viewer.url is None
     assert "<script src" not in html and "MeshCat.Viewer" in html
@@ -192,21 +164,21 @@ def test_offline_html_is_self_contained(tmp_path):
 def test_offline_html_no_half_written_file(tmp_path):
     out = tmp_path / "x.html"
     with pytest.raises(InvalidArgumentError):
-        v.write_html(str(ARM), out, highlight=[7])
+        v.write_arms_html(str(ARM), out, highlight=[7])
     with pytest.raises(InputFileError):
-        v.write_html(str(ARM), tmp_path / "nodir" / "x.html")
+        v.write_arms_html(str(ARM), tmp_path / "nodir" / "x.html")
     assert list(tmp_path.iterdir()) == []
 
 
 def test_live_server_matches_offline_scene_and_stops():
-    with v.show(str(ARM), highlight=[2], port=free_port()) as viewer:
+    with v.show_arms(str(ARM), highlight=[2], port=free_port()) as viewer:
         assert viewer.live and viewer.url.startswith("http://127.0.0.1:")
         pid = viewer.server_pid
         assert pid_alive(pid)
         live_html = viewer.static_html()
         assert 'iframe src="http://127.0.0.1' in viewer._repr_html_()
     assert wait_gone(pid) and not viewer.live
-    offline = v.show(str(ARM), highlight=[2], live=False)
+    offline = v.show_arms(str(ARM), highlight=[2], live=False)
     assert "srcdoc=" in offline._repr_html_()
 
     def paths(html: str) -> list[str]:
@@ -225,7 +197,7 @@ def test_busy_port_takes_next_free_one():
     busy.listen()
     port = busy.getsockname()[1]
     try:
-        with v.show(str(ARM), port=port) as viewer:
+        with v.show_arms(str(ARM), port=port) as viewer:
             assert viewer.port is not None and viewer.port > port
     finally:
         busy.close()
@@ -237,7 +209,7 @@ def test_server_dies_with_killed_parent(tmp_path):
         import sys, time
         sys.path.insert(0, {str(ROOT)!r})
         from fault_tolerant_design import viewer
-        vw = viewer.show({str(ARM)!r}, port={free_port()})
+        vw = viewer.show_arms({str(ARM)!r}, port={free_port()})
         print(vw.server_pid, flush=True)
         time.sleep(120)
         """
@@ -245,7 +217,7 @@ def test_server_dies_with_killed_parent(tmp_path):
     proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
     try:
         assert proc.stdout is not None
-        server = int(proc.stdout.readline())
+        server = int(read_line(proc))
         assert pid_alive(server)
         proc.kill()  # SIGKILL: no cleanup code runs in the parent
         proc.wait()
@@ -321,3 +293,60 @@ def test_cli_html_summary(tmp_path, capsys):
     assert f"wrote {out}" in text and text.count("critical 1, highlighted 1") == 2
     assert out.stat().st_size > 100_000  # three.js inlined
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+
+
+@pytest.mark.parametrize("name", ["modified_arm", "planar3r_2", "planar4r_3"])
+def test_catalog_pose_agrees_with_kernels(name):
+    """The viewer's K, tool point and task agree with the engine's batched kernels."""
+    from fault_tolerant_design.kernels import Kinematics
+    from fault_tolerant_design.model import load_robot
+
+    robot = load_robot(name)
+    pose = v.pose_arm(name, highlight="critical")
+    assert pose.task == ("full" if name == "modified_arm" else "planar")
+    kin = Kinematics(robot, task=pose.task)
+    q = robot.design_q[None]
+    np.testing.assert_allclose(pose.tool_transform[:3, 3], kin.tool_position(q)[0], atol=1e-12)
+    assert pose.K == pytest.approx(float(kin.fault_tolerance(q)[0]), rel=1e-9)
+    rep = measure(kin.jacobian(q)[0], 1)
+    assert pose.critical == rep.critical
+
+
+def test_exception_while_drawing_stops_server(monkeypatch):
+    started: list[int] = []
+    real_start = v.start_server
+
+    def spy(port):
+        proc, zmq_url, web_url = real_start(port)
+        started.append(proc.pid)
+        return proc, zmq_url, web_url
+
+    def boom(*args, **kwargs):
+        raise RuntimeError("drawing failed")
+
+    monkeypatch.setattr(v, "start_server", spy)
+    monkeypatch.setattr(v, "_draw_arm", boom)
+    with pytest.raises(Exception, match="drawing failed"):
+        v.show_arms(str(ARM), port=free_port())
+    assert len(started) == 1 and wait_gone(started[0])
+
+
+def test_notebook_display():
+    """In Jupyter the viewer displays itself: IPython's formatter finds its HTML."""
+    from IPython.core.formatters import format_display_data
+
+    viewer = v.show_arms([str(ARM)], live=False)
+    data, _meta = format_display_data(viewer)
+    assert "<iframe srcdoc=" in data["text/html"] and "MeshCat.Viewer" in data["text/html"]
+    assert "offline" in data["text/plain"]
+
+
+def test_fig12_grid_of_fourteen_4r_arms():
+    from fault_tolerant_design.catalog import catalog_names
+
+    names = [n for n in catalog_names() if n.startswith("planar4r_")]
+    assert len(names) == 14
+    viewer = v.show_arms(names, live=False, highlight="critical")
+    xs, ys = np.unique(viewer.offsets[:, 0].round(9)), np.unique(viewer.offsets[:, 1].round(9))
+    assert (len(xs), len(ys)) == (4, 4)
+    assert all(p.task == "planar" and p.K is not None for p in viewer.poses)

@@ -10,10 +10,11 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
+import time
 from types import FrameType
 from typing import TYPE_CHECKING, Any
 
-from ..errors import InvalidArgumentError
+from ..errors import InvalidArgumentError, ViewerError
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..viewer import ArmViewer
@@ -105,12 +106,12 @@ def _raise_stop(signum: int, frame: FrameType | None) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..viewer import parse_highlight, show, write_html
+    from ..viewer import parse_highlight, show_arms, write_arms_html
 
     q = _parse_q(args.q)
     highlight = parse_highlight(args.highlight)
     if args.html:
-        written = write_html(args.robots, args.html, q, highlight=highlight, task=args.task)
+        written = write_arms_html(args.robots, args.html, q, highlight=highlight, task=args.task)
         print(f"wrote {args.html} ({len(written.poses)} arm(s), renders offline)")
         print("\n".join(_summary(written)))
         return 0
@@ -121,15 +122,16 @@ def run(args: argparse.Namespace) -> int:
     old[signal.SIGINT] = signal.signal(signal.SIGINT, signal.default_int_handler)
     viewer: ArmViewer | None = None
     try:
-        viewer = show(args.robots, q, highlight=highlight, task=args.task, port=args.port)
+        viewer = show_arms(args.robots, q, highlight=highlight, task=args.task, port=args.port)
         if viewer.port != args.port:
             print(
                 f"ftd view: port {args.port} is in use; serving on {viewer.port}", file=sys.stderr
             )
         print(f"MeshCat viewer: {viewer.url}  (Ctrl-C to stop)")
         print("\n".join(_summary(viewer)), flush=True)
-        while True:
-            signal.pause()
+        while viewer.live:
+            time.sleep(0.25)
+        raise ViewerError("the MeshCat server exited unexpectedly", viewer.server_pid)
     except KeyboardInterrupt:
         status = 130
     except _Stop as stop:
