@@ -186,8 +186,8 @@ def fault_tolerance_position(J: ArrayLike) -> FloatArray:
     """``K`` for one locked joint of ``3 x 4`` Jacobians, by closed-form eigenvalues.
 
     ``K = min_j sigma_3(J without column j)`` (eq 5); ``sigma_3^2`` is the smallest eigenvalue
-    of the ``3 x 3`` Gram matrix, computed in closed form (absolute accuracy about
-    ``sqrt(eps) ||J||`` near zero -- ample for comparisons with ``gamma K_max``). Agrees with
+    of the ``3 x 3`` Gram matrix, computed in closed form; values below ``1e-3 ||J||`` (where
+    the closed form loses relative accuracy) are recomputed by SVD. Agrees with
     :func:`fault_tolerant_design.measures.fault_tolerance_index` (tested).
 
     Args:
@@ -208,7 +208,17 @@ def fault_tolerance_position(J: ArrayLike) -> FloatArray:
         keep = [c for c in range(4) if c != j]
         ks.append(_sym3_min_eig(G[..., keep, :][..., :, keep]))
     lam = np.min(np.stack(ks, axis=-1), axis=-1)
-    return np.sqrt(np.clip(lam, 0.0, None))
+    K = np.sqrt(np.clip(lam, 0.0, None))
+    # The trigonometric eigenvalue formula loses accuracy for small (and nearly repeated)
+    # eigenvalues; as in .measures, values below 1e-3 ||J|| are recomputed by SVD.
+    scale = np.sqrt(np.max(np.sum(A * A, axis=-2), axis=-1) * 4.0)  # >= ||J||
+    low = K < 1e-3 * scale
+    if np.any(low):
+        from .measures import fault_tolerance_index
+
+        K = np.array(K, dtype=np.float64, copy=True)
+        K[low] = fault_tolerance_index(A[low], method="svd")
+    return np.asarray(K)
 
 
 def _null_vector(J: FloatArray) -> FloatArray:

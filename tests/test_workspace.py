@@ -29,12 +29,12 @@ ROOT = Path(__file__).resolve().parents[1]
 TABLE8_DH = P.positioning_design(np.deg2rad(P.TABLE8_BETA_DEG)).dh
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=60, deadline=None)
 @given(arrays(np.float64, (5, 3, 4), elements=st.floats(-2, 2)))
 def test_closed_form_K_matches_measures(J):
-    """Closed-form 3 x 3 eigenvalues vs the measures module (absolute sqrt(eps)-level error)."""
+    """Closed-form 3 x 3 eigenvalues (small values by SVD) vs the measures module."""
     np.testing.assert_allclose(
-        WK.fault_tolerance_position(J), fault_tolerance_index(J), atol=1e-6, rtol=0
+        WK.fault_tolerance_position(J), fault_tolerance_index(J, method="svd"), atol=1e-9, rtol=0
     )
 
 
