@@ -219,6 +219,10 @@ def _table(name: str, dh: DHTable, reference: str) -> ReferenceDesign:
 def _all_designs() -> list[ReferenceDesign]:
     designs = _planar_designs()
     designs.append(_solved("positioning_table8", "eq91", None, "position", "eq 91, Table 8"))
+    from .positioning import catalog_entries
+
+    for name, dh, source, J in catalog_entries():
+        designs.append(ReferenceDesign(name, dh, "position", source, source_jacobian=J))
     for jac, ref in (("eq98", "Table 11"), ("eq99", "Section 7.4.1")):
         designs.append(_solved(f"7r_{jac}", jac, None, "full", f"eq {jac[2:]}, {ref}"))
         designs.append(
@@ -257,6 +261,7 @@ _NAMES: tuple[str, ...] = (
     *(f"planar3r_{k}" for k in range(1, 5)),
     *(f"planar4r_{k}" for k in range(1, 15)),
     "positioning_table8",
+    *(f"positioning_group{g}_best" for g in (4, 5, 6, 7)),
     "7r_eq98",
     "7r_eq98_min",
     "7r_eq98_max",

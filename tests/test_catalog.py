@@ -55,6 +55,7 @@ def test_names():
         [f"planar3r_{k}" for k in range(1, 5)]
         + [f"planar4r_{k}" for k in range(1, 15)]
         + ["positioning_table8"]
+        + [f"positioning_group{g}_best" for g in (4, 5, 6, 7)]
         + [f"7r_{j}{s}" for j in ("eq98", "eq99") for s in ("", "_min", "_max")]
         + ["pa10", "modified_arm"]
     )
