@@ -89,11 +89,10 @@ class EngineTask:
 
     def __init__(self, kinematics: Any) -> None:
         self.kinematics = kinematics
-        n = int(
-            getattr(kinematics, "nv", 0) or getattr(getattr(kinematics, "robot", None), "nv", 0)
-        )
-        if n <= 0:
-            n = int(kinematics.jacobian(np.zeros((1, int(kinematics.robot.nq)))).shape[-1])
+        n = getattr(kinematics, "n", None)
+        if n is None:
+            n = kinematics.robot.nv
+        n = int(n)
         J = np.asarray(kinematics.jacobian(np.zeros((1, n))))
         m = int(J.shape[-2])
         if m not in (2, 3):
@@ -800,9 +799,10 @@ def find_all_manifolds(
     """Find and trace every 1-D manifold at each task point, lockstep over the points.
 
     For each point the ``starts`` cloud configurations whose positions are nearest are driven
-    exactly onto it (:func:`project_to_task`); round ``j`` traces the ``j``-th start of every
-    point at once, skipping starts that lie on a manifold already traced at that point
-    (within ``2 step``) and points whose ``K`` already reached ``threshold``.
+    exactly onto it (:func:`project_to_task`). Each round traces, for every point at once, its
+    first start that does not lie on a manifold already traced there (within ``2 step``), so
+    the number of rounds is about the largest number of manifolds of a point; points whose
+    ``K`` reached ``threshold`` stop.
 
     Args:
         task: Task kinematics with a 1-D null space.
@@ -817,7 +817,7 @@ def find_all_manifolds(
         lower: Lower joint limits ``(n,)`` [rad] for tracing (``None``: none).
         upper: Upper joint limits ``(n,)`` [rad].
         seed: Seed of the new cloud.
-        progress: Called with the number of points finished in each round.
+        progress: Called with the number of manifolds traced in each round.
 
     Returns:
         One :class:`ManifoldSet` per task point.
@@ -853,30 +853,37 @@ def find_all_manifolds(
     reached = pr.converged.reshape(len(P), starts)
     found: list[list[ManifoldTrace]] = [[] for _ in range(len(P))]
     done = np.zeros(len(P), dtype=bool)
-    for j in range(starts):
-        todo = []
+    pending = reached.copy()  # starts not yet traced nor lying on a traced manifold
+    while True:
+        todo, which = [], []
         for p in range(len(P)):
-            if done[p] or not reached[p, j]:
+            if done[p]:
                 continue
-            if any(_on_trace(start_q[p, j], tr, 2 * step) for tr in found[p]):
-                continue
-            todo.append(p)
-        if todo:
-            traces = trace_manifolds(
-                task,
-                start_q[todo, j],
-                P[todo],
-                failures=failures,
-                only=only,
-                step=step,
-                lower=lower,
-                upper=upper,
-                threshold=threshold,
-            )
-            for p, tr in zip(todo, traces, strict=True):
-                found[p].append(tr)
-                if threshold is not None and tr.K_max >= threshold:
-                    done[p] = True
+            for j in np.flatnonzero(pending[p]).tolist():
+                if any(_on_trace(start_q[p, j], tr, 2 * step) for tr in found[p]):
+                    pending[p, j] = False
+                    continue
+                todo.append(p)
+                which.append(j)
+                pending[p, j] = False
+                break
+        if not todo:
+            break
+        traces = trace_manifolds(
+            task,
+            start_q[todo, which],
+            P[todo],
+            failures=failures,
+            only=only,
+            step=step,
+            lower=lower,
+            upper=upper,
+            threshold=threshold,
+        )
+        for p, tr in zip(todo, traces, strict=True):
+            found[p].append(tr)
+            if threshold is not None and tr.K_max >= threshold:
+                done[p] = True
         if progress is not None:
             progress(len(todo))
     out = []

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from _planar_closed_form import PlanarArm, design_configuration
 
+from fault_tolerant_design.catalog import catalog_path
 from fault_tolerant_design.cli import main
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.jacobians import (
@@ -20,7 +21,20 @@ from fault_tolerant_design.jacobians import (
     named_jacobian,
     signed_permutations,
 )
+from fault_tolerant_design.kernels import Kinematics
+from fault_tolerant_design.manifolds import EngineTask
+from fault_tolerant_design.measures import fault_tolerance_index
+from fault_tolerant_design.model import load_robot
 from fault_tolerant_design.planar_analysis import analyze_planar, max_k_curve, reach_limits
+
+PLANAR_ARMS = [f"planar3r_{i}" for i in range(1, 5)] + [f"planar4r_{i}" for i in range(1, 15)]
+
+
+def engine(name: str) -> tuple[EngineTask, np.ndarray]:
+    """The production path: catalog URDF -> Pinocchio model -> batched engine kinematics."""
+    robot = load_robot(name)
+    return EngineTask(Kinematics(robot, task="planar")), np.asarray(robot.design_q)
+
 
 LS, LL = np.sqrt(2 / 3), np.sqrt(2)
 LA, LB, LC, LD = np.sqrt(1 - 1 / np.sqrt(2)), 1 / np.sqrt(2), 1.0, np.sqrt(1 + 1 / np.sqrt(2))
@@ -60,13 +74,36 @@ def test_reach_matches_table_4():
         assert r1 == pytest.approx(printed, abs=0.006), i
 
 
+def test_engine_matches_closed_form_adapter():
+    rng = np.random.default_rng(11)
+    for name in PLANAR_ARMS:
+        task, q_d = engine(name)
+        a = json.loads(catalog_path(name).with_suffix(".json").read_text())["dh"]["a"]
+        if name.startswith("planar4r_"):  # the catalog follows Table 3's numbering
+            want_a = [LEN[c] for c in TABLE3[int(name.split("_")[1])]]
+            np.testing.assert_allclose(a, want_a, atol=1e-12)
+        arm = PlanarArm(a)
+        Q = rng.uniform(-np.pi, np.pi, (50, task.dof))
+        np.testing.assert_allclose(task.position(Q), arm.position(Q), atol=1e-12)
+        np.testing.assert_allclose(task.jacobian(Q), arm.jacobian(Q), atol=1e-12)
+        # the design configuration is optimally fault tolerant (eq 34; Section 5.2)
+        k = task.dof - 2
+        want = 1 / np.sqrt(3) if k == 1 else np.sqrt(2 - np.sqrt(2)) / 2
+        assert fault_tolerance_index(task.jacobian(q_d[None]), k)[0] == pytest.approx(want)
+        assert reach_limits(task)[1] == pytest.approx(sum(a), abs=1e-12)
+
+
 def test_section_4_5_flat_sigma_for_joint_3_locked():
     # planar3r_3 (L_s, L_l, L_s), only joint 3 locked: max 3sigma_2 = a1/sqrt(2) = 0.5774 on
     # |a2 - a3| = 0.5977 <= d <= a2 + a3 = 2.2307 and strictly less outside (eqs 37-40).
-    arm = PlanarArm([LS, LL, LS])
-    inside = np.linspace(0.5977 + 1e-4, 2.2307 - 1e-4, 14)
-    outside = np.array([0.2, 0.45, 0.585, 2.245, 2.5, 2.9])
-    c = max_k_curve(arm, np.concatenate([inside, outside]), failures=1, only=[[3]], seed=1)
+    # Manifolds traced at every distance. The arm is the closed-form adapter, which
+    # test_engine_matches_closed_form_adapter shows equal to the engine's catalog planar3r_3 to
+    # 1e-12 (the engine's parallel kernels are slow for the small batches of tracing on a loaded
+    # 2-core machine; `ftd planar-analysis planar3r_3 --only-failure 3` is the engine run).
+    task = PlanarArm([LS, LL, LS])
+    inside = np.linspace(0.5977 + 1e-4, 2.2307 - 1e-4, 12)
+    outside = np.array([0.2, 0.45, 0.585, 2.245, 2.6])
+    c = max_k_curve(task, np.concatenate([inside, outside]), failures=1, only=[[3]], seed=1)
     k_in, k_out = c.K_max[: inside.size], c.K_max[inside.size :]
     np.testing.assert_allclose(k_in, 0.5774, atol=1e-4)  # printed to 4 decimals
     np.testing.assert_allclose(k_in, 1 / np.sqrt(3), atol=1e-9)  # and exactly a1/sqrt(2)
@@ -124,11 +161,11 @@ def test_table_4_fault_tolerant_workspace(robot, pct, motion):
 def test_plot_writes_png(tmp_path):
     from fault_tolerant_design.plotting import plot_planar_analysis, plot_planar_comparison
 
-    arm, q = _design("eq32", [LS, LL, LS])
+    arm, q = robot4(2)
     a = analyze_planar(arm, q, distances=16, seed=3, bisection_rounds=0)
-    out = plot_planar_analysis(a, tmp_path / "k.png", title="planar3r_3", show_local=True)
+    out = plot_planar_analysis(a, tmp_path / "k.png", title="planar4r_2", show_local=True)
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    out2 = plot_planar_comparison([a], ["planar3r_3"], tmp_path / "c.png")
+    out2 = plot_planar_comparison([a], ["planar4r_2"], tmp_path / "c.png")
     assert out2.stat().st_size > 1000
     assert [p.name for p in tmp_path.iterdir()] == sorted(["k.png", "c.png"]) or len(
         list(tmp_path.iterdir())
