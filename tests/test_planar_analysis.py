@@ -162,7 +162,7 @@ def test_plot_writes_png(tmp_path):
     from fault_tolerant_design.plotting import plot_planar_analysis, plot_planar_comparison
 
     arm, q = robot4(2)
-    a = analyze_planar(arm, q, distances=16, seed=3, bisection_rounds=0)
+    a = analyze_planar(arm, q, distances=8, starts=4, cloud_size=2000, seed=3, bisection_rounds=0)
     out = plot_planar_analysis(a, tmp_path / "k.png", title="planar4r_2", show_local=True)
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     out2 = plot_planar_comparison([a], ["planar4r_2"], tmp_path / "c.png")
