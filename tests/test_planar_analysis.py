@@ -96,11 +96,8 @@ def test_engine_matches_closed_form_adapter():
 def test_section_4_5_flat_sigma_for_joint_3_locked():
     # planar3r_3 (L_s, L_l, L_s), only joint 3 locked: max 3sigma_2 = a1/sqrt(2) = 0.5774 on
     # |a2 - a3| = 0.5977 <= d <= a2 + a3 = 2.2307 and strictly less outside (eqs 37-40).
-    # Manifolds traced at every distance. The arm is the closed-form adapter, which
-    # test_engine_matches_closed_form_adapter shows equal to the engine's catalog planar3r_3 to
-    # 1e-12 (the engine's parallel kernels are slow for the small batches of tracing on a loaded
-    # 2-core machine; `ftd planar-analysis planar3r_3 --only-failure 3` is the engine run).
-    task = PlanarArm([LS, LL, LS])
+    # Production path: catalog arm through the engine, every manifold traced at each distance.
+    task, _ = engine("planar3r_3")
     inside = np.linspace(0.5977 + 1e-4, 2.2307 - 1e-4, 12)
     outside = np.array([0.2, 0.45, 0.585, 2.245, 2.6])
     c = max_k_curve(task, np.concatenate([inside, outside]), failures=1, only=[[3]], seed=1)
@@ -189,3 +186,24 @@ def test_cli_bad_input_is_one_line_exit_2(capsys):
     with pytest.raises(SystemExit) as exc:
         main(["planar-analysis", "planar3r_3", "--distances", "1:2"])
     assert exc.value.code == 2
+
+
+def test_cli_json_and_plot_on_catalog_arm(tmp_path, capsys):
+    png = tmp_path / "r1.png"
+    code = main(
+        ["planar-analysis", "planar4r_1", "--distances", "0.6:0.8:3", "--json", "--plot", str(png)]
+    )
+    assert code == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["distance"] == pytest.approx([0.6, 0.7, 0.7071067811865476, 0.8])  # + design
+    assert out["K_design"] == pytest.approx(np.sqrt(2 - np.sqrt(2)) / 2)
+    assert len(out["sigma_after_failure"]) == 6
+    # robot 1 peaks at its design point: K_max there is K_design, lower elsewhere
+    assert out["K_max"][2] == pytest.approx(out["K_design"], abs=1e-9)
+    assert max(out["K_max"][:2] + out["K_max"][3:]) < out["K_design"]
+    assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_engine_task_rejects_full_task():
+    with pytest.raises(InvalidArgumentError):
+        EngineTask(Kinematics(load_robot("planar4r_1"), task="full"))
