@@ -11,7 +11,6 @@ import json
 
 import numpy as np
 import pytest
-from _planar_closed_form import PlanarArm, design_configuration
 
 from fault_tolerant_design.catalog import catalog_path
 from fault_tolerant_design.cli import main
@@ -26,6 +25,7 @@ from fault_tolerant_design.manifolds import EngineTask
 from fault_tolerant_design.measures import fault_tolerance_index
 from fault_tolerant_design.model import load_robot
 from fault_tolerant_design.planar_analysis import analyze_planar, max_k_curve, reach_limits
+from tests._planar_closed_form import PlanarArm, design_configuration
 
 PLANAR_ARMS = [f"planar3r_{i}" for i in range(1, 5)] + [f"planar4r_{i}" for i in range(1, 15)]
 
