@@ -18,7 +18,6 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "tests"))
 
 from fault_tolerant_design.kernels import Kinematics  # noqa: E402
 from fault_tolerant_design.manifolds import EngineTask  # noqa: E402

@@ -68,7 +68,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         type=_distances,
         default=None,
         metavar="START:STOP:COUNT",
-        help="distance grid [m] (default: 400 points across the workspace)",
+        help="distance grid [m] (default: 200 points across the workspace)",
     )
     p.add_argument("--seed", type=int, default=None, help="seed of the random start cloud")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -103,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
     from ..planar_analysis import analyze_planar
 
     task, q_d, name = load_planar_task(args.arm)
-    dist: Any = 400
+    dist: Any = 200
     if args.distances is not None:
         a, b, n = args.distances
         dist = np.linspace(a, b, n)
