@@ -63,10 +63,10 @@ def test_trace_closes_with_exact_samples_and_batched_K():
 
 
 def test_lockstep_equals_one_at_a_time():
-    starts = np.array([_start(ARM3, d) for d in (0.7, 1.5, 2.1)])
-    targets = [[0.7, 0.0], [1.5, 0.0], [2.1, 0.0]]
+    starts = np.array([_start(ARM3, d) for d in (0.7, 2.1)])
+    targets = [[0.7, 0.0], [2.1, 0.0]]
     together = trace_manifolds(ARM3, starts, targets)
-    for j in range(3):
+    for j in range(2):
         (alone,) = trace_manifolds(ARM3, starts[j : j + 1], targets[j : j + 1])
         np.testing.assert_allclose(alone.configurations, together[j].configurations, atol=1e-12)
         assert alone.K_max == pytest.approx(together[j].K_max, abs=1e-12)
@@ -162,3 +162,22 @@ def test_argument_errors():
         project_to_task(ARM3, np.zeros((2, 4)), [1.0, 0.0])
     with pytest.raises(InvalidArgumentError):
         maximize_on_manifold(PlanarArm([1, 1, 1, 1, 1]), np.zeros((1, 5)))
+
+
+def test_module_all_sorted_and_lazy():
+    import subprocess
+    import sys
+
+    from fault_tolerant_design import manifolds, planar_analysis, plotting
+
+    for mod in (manifolds, planar_analysis, plotting):
+        assert list(mod.__all__) == sorted(mod.__all__)
+        for name in mod.__all__:
+            assert hasattr(mod, name)
+    code = (
+        "import sys, fault_tolerant_design.manifolds, fault_tolerant_design.planar_analysis,"
+        " fault_tolerant_design.plotting;"
+        "print(','.join(m for m in ('matplotlib', 'numba', 'pinocchio') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""

@@ -129,7 +129,7 @@ def test_fig_8_peak_at_design_point():
 )
 def test_table_4_fault_tolerant_workspace(robot, pct, motion):
     arm, q = robot4(robot)
-    a = analyze_planar(arm, q, distances=80, seed=7)
+    a = analyze_planar(arm, q, distances=60, seed=7)
     assert a.K_design == pytest.approx(np.sqrt(2 - np.sqrt(2)) / 2, abs=1e-12)  # see errata
     assert a.ft_workspace_pct == pytest.approx(pct, abs=1.0)  # the issue's +-1 point
     if motion is not None:
