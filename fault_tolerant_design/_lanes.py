@@ -22,7 +22,6 @@ import numpy as np
 __all__: list[str] = []
 
 L = 8  # lanes per block
-BLOCKS = 16  # blocks per parallel work item
 #: Values below ``RECHECK * ||J||`` are recomputed without a Gram matrix (QR + inverse
 #: iteration); above it the Gram route's error ``eps ||J||^2 / sigma`` is below ``3e-12 ||J||``.
 RECHECK = 1e-4
@@ -424,7 +423,7 @@ def _refine_lanes(J6, rows, f, B, w, x, nv, sg):  # pragma: no cover - compiled
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _fk_range(b0, b1, N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no cover
+def fk_range(b0, b1, N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no cover
     n = Xp.shape[0]
     Cb = np.empty((n, L))
     Sb = np.empty((n, L))
@@ -451,23 +450,8 @@ def _fk_range(b0, b1, N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no c
                     J6o[base + l, r, c] = J6[r, c, l]
 
 
-@nb.njit(cache=True, parallel=True, error_model="numpy", fastmath={"contract"})
-def fk_parallel(N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no cover
-    nblk = (N + L - 1) // L
-    nitem = (nblk + BLOCKS - 1) // BLOCKS
-    for it in nb.prange(nitem):
-        _fk_range(
-            it * BLOCKS, min(nblk, it * BLOCKS + BLOCKS), N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o
-        )
-
-
-@nb.njit(cache=True, error_model="numpy", fastmath={"contract"})
-def fk_serial(N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no cover
-    _fk_range(0, (N + L - 1) // L, N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o)
-
-
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _k1_range(
+def k1_range(
     b0, b1, N, CQ, SQ, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD
 ):  # pragma: no cover
     n = Xp.shape[0]
@@ -629,35 +613,6 @@ def _k1_range(
             ok = best[l] > 0.0
             for i in range(n):
                 GRAD[base + l, i] = g[i, l] if ok else 0.0
-
-
-@nb.njit(cache=True, parallel=True, error_model="numpy", fastmath={"contract"})
-def k1_parallel(N, CQ, SQ, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD):  # pragma: no cover
-    nblk = (N + L - 1) // L
-    nitem = (nblk + BLOCKS - 1) // BLOCKS
-    for it in nb.prange(nitem):
-        _k1_range(
-            it * BLOCKS,
-            min(nblk, it * BLOCKS + BLOCKS),
-            N,
-            CQ,
-            SQ,
-            Xr,
-            Xp,
-            Tr,
-            Tp,
-            rows,
-            want_grad,
-            K,
-            SIG,
-            LOW,
-            GRAD,
-        )
-
-
-@nb.njit(cache=True, error_model="numpy", fastmath={"contract"})
-def k1_serial(N, CQ, SQ, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD):  # pragma: no cover
-    _k1_range(0, (N + L - 1) // L, N, CQ, SQ, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD)
 
 
 @nb.njit(cache=True, error_model="numpy", fastmath={"contract"})

@@ -41,6 +41,7 @@ stationary tie. Appendix B.2 instead scales steps by ``K' - K``; see ``docs/engi
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -67,7 +68,8 @@ _TASK_ROWS: dict[str, tuple[int, ...]] = {
 _RECHECK = 1e-3  # same relative threshold as measures: smaller values are redone by SVD
 
 
-_PARALLEL_MIN = 2048  # below this many configurations the serial kernels are faster
+_PARALLEL_MIN = 2048  # below this many configurations one thread is faster
+_POOL: Any = None
 
 
 def _lanes() -> Any:
@@ -75,6 +77,41 @@ def _lanes() -> Any:
     from . import _lanes as mod
 
     return mod
+
+
+def _threads() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _run_blocks(fn: Any, N: int, *args: Any) -> None:
+    """Run a lane kernel ``fn(b0, b1, N, *args)`` over all blocks, split across threads.
+
+    The kernels release the GIL (``nogil=True``), so plain Python threads use every core; this
+    avoids compiling separate ``parallel=True`` variants (compile time counts in CI).
+    """
+    global _POOL
+    L = _lanes().L
+    nblk = (N + L - 1) // L
+    T = _threads()
+    if N < _PARALLEL_MIN or T == 1:
+        fn(0, nblk, N, *args)
+        return
+    if _POOL is None:
+        from concurrent.futures import ThreadPoolExecutor
+
+        _POOL = ThreadPoolExecutor(max_workers=T, thread_name_prefix="ftd-kernels")
+    parts = 4 * T
+    edges = np.linspace(0, nblk, parts + 1).astype(int)
+    futures = [
+        _POOL.submit(fn, int(edges[i]), int(edges[i + 1]), N, *args)
+        for i in range(parts)
+        if edges[i + 1] > edges[i]
+    ]
+    for fut in futures:
+        fut.result()
 
 
 # ---------------------------------------------------------------------------- results
@@ -232,9 +269,19 @@ class Kinematics:
         pos = np.empty((N, 3))
         rot = np.empty((N, 3, 3))
         J6 = np.empty((N, 6, self.n))
-        lk = _lanes()
-        run = lk.fk_parallel if N >= _PARALLEL_MIN else lk.fk_serial
-        run(N, np.cos(A), np.sin(A), self._Xr, self._Xp, self._Tr, self._Tp, pos, rot, J6)
+        _run_blocks(
+            _lanes().fk_range,
+            N,
+            np.cos(A),
+            np.sin(A),
+            self._Xr,
+            self._Xp,
+            self._Tr,
+            self._Tp,
+            pos,
+            rot,
+            J6,
+        )
         return pos, rot, J6
 
     # ------------------------------------------------------------------ kinematics
@@ -318,9 +365,8 @@ class Kinematics:
             SIG = np.empty((N, n))
             LOW = np.empty(N, dtype=np.bool_)
             GRAD = np.empty((N, n)) if want_grad else np.empty((1, n))
-            lk = _lanes()
-            run = lk.k1_parallel if N >= _PARALLEL_MIN else lk.k1_serial
-            run(
+            _run_blocks(
+                _lanes().k1_range,
                 N,
                 np.cos(A),
                 np.sin(A),
