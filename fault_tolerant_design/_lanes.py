@@ -316,11 +316,10 @@ def _secular_lanes(lam, lmin, z, m, s, gv, gp, act, tau):  # pragma: no cover - 
             gp[l] = 0.0
         for a in range(m):
             for l in range(Ln):
-                d = lam[a, l] - lmin[l]
-                den = d * s[l] + 1.0
-                zz = z[a, l] * z[a, l]
-                gv[l] -= zz * s[l] / den
-                gp[l] -= zz / (den * den)
+                inv = 1.0 / ((lam[a, l] - lmin[l]) * s[l] + 1.0)
+                zi = z[a, l] * z[a, l] * inv
+                gv[l] -= zi * s[l]
+                gp[l] -= zi * inv
         busy = 0
         for l in range(Ln):
             g = gv[l]
@@ -334,6 +333,32 @@ def _secular_lanes(lam, lmin, z, m, s, gv, gp, act, tau):  # pragma: no cover - 
             break
     for l in range(Ln):
         tau[l] = 1.0 / s[l] if s[l] > 0.0 else 0.0
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def _gram_u(U, lam, lmin, z, tau, m, u, w1, w2):  # pragma: no cover - compiled
+    """Gram-route left singular vector ``u = U y / ||y||``, ``y_a = z_a / (lam_a - mu)``, with
+    ``lam_a - mu = (lam_a - lam_min) + tau`` (no cancellation)."""
+    Ln = u.shape[-1]
+    for l in range(Ln):
+        w1[l] = 0.0
+    for a in range(m):
+        for l in range(Ln):
+            den = (lam[a, l] - lmin[l]) + tau[l]
+            y = z[a, l] / den if den > 0.0 else 0.0
+            w1[l] += y * y
+    for l in range(Ln):
+        w2[l] = 1.0 / math.sqrt(w1[l]) if w1[l] > 0.0 else 0.0
+    for r in range(m):
+        for l in range(Ln):
+            u[r, l] = 0.0
+        for a in range(m):
+            for l in range(Ln):
+                den = (lam[a, l] - lmin[l]) + tau[l]
+                y = z[a, l] / den if den > 0.0 else 0.0
+                u[r, l] += U[r, a, l] * y
+        for l in range(Ln):
+            u[r, l] = u[r, l] * w2[l] if w1[l] > 0.0 else (1.0 if r == 0 else 0.0)
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
@@ -475,6 +500,9 @@ def k1_range(
     low = np.empty(L, dtype=np.bool_)
     uf = np.empty((m, L))
     ub = np.empty((m, L))
+    zb = np.empty((m, L))
+    taub = np.empty(L)
+    refb = np.zeros(L, dtype=np.bool_)
     wr = np.empty((m, L))
     xq = np.empty((m, L))
     nq = np.empty(L)
@@ -549,41 +577,26 @@ def k1_range(
                 lw = sg < thr[l]
                 low[l] = lw
                 nlow += 1 if lw else 0
-            # the Gram-route singular vector u = U y / ||y||, y_a = z_a / (lam_a - mu)
-            for l in range(Ln):
-                w1[l] = 0.0
-            for a in range(m):
-                for l in range(Ln):
-                    den = (lam[a, l] - lmin[l]) + tau[l]
-                    y = z[a, l] / den if den > 0.0 else 0.0
-                    z[a, l] = y
-                    w1[l] += y * y
-            for r in range(m):
-                for l in range(Ln):
-                    uf[r, l] = 0.0
-                for a in range(m):
-                    for l in range(Ln):
-                        uf[r, l] += U[r, a, l] * z[a, l]
-                for l in range(Ln):
-                    nrm = math.sqrt(w1[l])
-                    uf[r, l] = uf[r, l] / nrm if nrm > 0.0 else (1.0 if r == 0 else 0.0)
             if nlow > 0:
+                _gram_u(U, lam, lmin, z, tau, m, uf, w1, w2)
                 for r in range(m):
                     for l in range(Ln):
                         wr[r, l] = uf[r, l]
                 _refine_lanes(J6, rows, f, Bq, wr, xq, nq, sref)
                 for l in range(Ln):
                     sig[f, l] = sref[l] if low[l] else sig[f, l]
-                for r in range(m):
-                    for l in range(Ln):
-                        uf[r, l] = wr[r, l] if low[l] else uf[r, l]
             for l in range(Ln):
                 better = sig[f, l] < best[l]
                 best[l] = sig[f, l] if better else best[l]
                 Fb[l] = f if better else Fb[l]
-            for r in range(m):
+                taub[l] = tau[l] if better else taub[l]
+                refb[l] = (low[l] and nlow > 0) if better else refb[l]
+            for a in range(m):
                 for l in range(Ln):
-                    ub[r, l] = uf[r, l] if Fb[l] == f else ub[r, l]
+                    keep = Fb[l] == f
+                    zb[a, l] = z[a, l] if keep else zb[a, l]
+                    if nlow > 0:
+                        ub[a, l] = wr[a, l] if keep and low[l] else ub[a, l]
         for l in range(cnt):
             K[base + l] = best[l]
             LOW[base + l] = best[l] < thr[l]
@@ -591,13 +604,14 @@ def k1_range(
                 SIG[base + l, f] = sig[f, l]
         if not want_grad:
             continue
+        _gram_u(U, lam, lmin, zb, taub, m, uf, w1, w2)
         for k in range(6):
             for l in range(Ln):
                 u6[k, l] = 0.0
         for r in range(m):
             rr = rows[r]
             for l in range(Ln):
-                u6[rr, l] = ub[r, l]
+                u6[rr, l] = ub[r, l] if refb[l] else uf[r, l]
         for c in range(n):
             for l in range(Ln):
                 w2[l] = 0.0
