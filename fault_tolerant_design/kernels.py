@@ -518,9 +518,12 @@ class Kinematics:
         """
         A, single = self._q(Q)
         N, n, m = A.shape[0], self.n, self.m
+        if m > n:  # fewer joints than task rows: sigma_m = 0 identically
+            zI, zg = np.zeros(N), np.zeros((N, n))
+            return (zI[0], zg[0]) if single else (zI, zg)
         J6 = np.ascontiguousarray(self._fk(A)[2])
         U, s, Vt = np.linalg.svd(J6[:, self.rows], full_matrices=False)
-        s1, sm = s[:, 0], s[:, m - 1] if m <= n else np.zeros(N)
+        s1, sm = s[:, 0], s[:, m - 1]
         grads = []
         for j in (0, m - 1):
             U6 = np.zeros((N, 6))

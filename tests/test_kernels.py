@@ -176,3 +176,9 @@ def test_near_singular_configurations_agree_with_svd():
     S = kin.sigma_after_failure(Q)
     ref = sigma_after_failure(kin.jacobian(Q), 1, method="svd")
     assert np.abs(S - ref).max() <= 1e-12
+
+
+def test_isotropy_zero_when_fewer_joints_than_rows():
+    kin = Kinematics("planar3r_1", "full")  # 3 joints, 6 rows
+    I, g = kin.isotropy_and_gradient(np.zeros((2, 3)))
+    assert np.all(I == 0) and np.all(g == 0)
