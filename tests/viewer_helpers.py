@@ -1,4 +1,5 @@
-"""Headless Chromium (Debian's ``chromium``) driven by Playwright, for the viewer's browser tests.
+"""Helpers of the viewer tests: processes (/proc, no psutil) and headless Chromium (Debian's
+``chromium``) driven by Playwright.
 
 Never ``playwright install``: ``executable_path`` is ``shutil.which("chromium")``. Each browser
 gets a fresh ``--user-data-dir`` (Playwright's persistent context) and flags that keep it off the
@@ -9,12 +10,55 @@ from __future__ import annotations
 
 import io
 import shutil
+import socket
 import tempfile
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
+from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+ROOT = Path(__file__).parents[1]
+ARM = ROOT / "tests" / "data" / "planar3r_test.urdf"  # unit links, design q in its .json sidecar
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def pid_alive(pid: int) -> bool:
+    """Whether ``pid`` exists and is not a zombie (/proc, no psutil)."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return False
+    return stat.rsplit(")", 1)[1].split()[0] != "Z"
+
+
+def wait_gone(pid: int, timeout: float = 10.0) -> bool:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if not pid_alive(pid):
+            return True
+        time.sleep(0.05)
+    return not pid_alive(pid)
+
+
+def read_line(proc: Any, timeout: float = 60.0) -> str:
+    """One line of ``proc``'s text stdout, or fail after ``timeout`` seconds (never hang)."""
+    import selectors
+
+    with selectors.DefaultSelector() as sel:
+        sel.register(proc.stdout, selectors.EVENT_READ)
+        if not sel.select(timeout):
+            proc.kill()
+            raise AssertionError(f"no output from {proc.args!r} within {timeout:g} s")
+    return str(proc.stdout.readline())
+
 
 CHROMIUM_FLAGS = [
     "--headless",
@@ -115,6 +159,19 @@ def wait_for_meshes(
     return meshes(page)
 
 
+_HIDE_ARMS_JS = """() => new Promise(r => {
+    viewer.scene_tree.find(["meshcat", "arms"]).object.visible = false;
+    viewer.set_dirty();
+    requestAnimationFrame(() => requestAnimationFrame(r));
+})"""
+
+
+def screenshot_without_arms(page: Any) -> np.ndarray:
+    """Hide every arm (same camera, grid, lights) and take the screenshot again."""
+    page.evaluate(_HIDE_ARMS_JS)
+    return screenshot(page)
+
+
 def screenshot(page: Any) -> np.ndarray:
     """The page as an RGB array (H, W, 3) of uint8."""
     from PIL import Image
@@ -129,7 +186,14 @@ def fraction_changed(a: np.ndarray, b: np.ndarray, threshold: int = 40) -> float
     return float(np.mean(d > threshold))
 
 
+def pixels_changed(a: np.ndarray, b: np.ndarray, threshold: int = 40) -> int:
+    """Number of pixels whose colour differs by more than ``threshold``."""
+    d = np.abs(a.astype(np.int16) - b.astype(np.int16)).max(axis=2)
+    return int(np.sum(d > threshold))
+
+
 def highlight_pixels(img: np.ndarray) -> int:
     """Pixels of magenta hue (the viewer's highlight colour under Phong shading)."""
     r, g, b = (img[..., k].astype(np.int16) for k in range(3))
-    return int(np.sum((r > 110) & (b > 110) & (g < 0.45 * np.minimum(r, b)) & (np.abs(r - b) < 70)))
+    # a red/blue antialiasing blend is about (128, 48, 128): too dark to count
+    return int(np.sum((r > 150) & (b > 150) & (g < 70) & (np.abs(r - b) < 60)))
