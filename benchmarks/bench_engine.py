@@ -12,7 +12,8 @@ both sides alike):
   configurations);
 * ``ratio_naive`` = ``us_naive / us_fk_j_k``.
 
-Also checks that the two K agree (``max_abs_diff``).
+Also checks that the two K agree (``max_abs_diff``) and reports CPU times (``cpu_us_*``, summed
+over threads), which other jobs on a shared machine disturb far less than wall times.
 """
 
 from __future__ import annotations
@@ -66,17 +67,22 @@ def main() -> int:
     kin.fault_tolerance(Q[:4096])
 
     t_k, t_g, t_n = [], [], []
+    c_k, c_g, c_n = [], [], []
     for _ in range(args.repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         K = kin.fault_tolerance(Q)
         t_k.append((time.perf_counter() - t) / args.n)
-        t = time.perf_counter()
+        c_k.append((time.process_time() - c) / args.n)
+        t, c = time.perf_counter(), time.process_time()
         kin.fault_tolerance_and_gradient(Q)
         t_g.append((time.perf_counter() - t) / args.n)
-        t = time.perf_counter()
+        c_g.append((time.process_time() - c) / args.n)
+        t, c = time.perf_counter(), time.process_time()
         Kn = naive_K(robot, Q[: args.naive])
         t_n.append((time.perf_counter() - t) / args.naive)
+        c_n.append((time.process_time() - c) / args.naive)
     us_k, us_g, us_n = (1e6 * min(x) for x in (t_k, t_g, t_n))
+    cu_k, cu_g, cu_n = (1e6 * min(x) for x in (c_k, c_g, c_n))
     res = {
         "n": int(args.n),
         "dof": int(robot.nv),
@@ -86,6 +92,12 @@ def main() -> int:
         "us_naive": round(us_n, 3),
         "ratio_naive": round(us_n / us_k, 2),
         "max_abs_diff": float(np.abs(K[: args.naive] - Kn).max()),
+        # CPU time per configuration (all threads): robust to other jobs on the machine; on an
+        # idle machine the wall time of the threaded engine is about cpu / threads.
+        "cpu_us_fk_j_k": round(cu_k, 4),
+        "cpu_us_k_grad": round(cu_g, 4),
+        "cpu_us_naive": round(cu_n, 3),
+        "ratio_naive_cpu": round(cu_n / cu_k, 2),
         "threads": int(__import__("numba").get_num_threads()),
         "nproc": os.cpu_count(),
         "load_average": [round(x, 2) for x in os.getloadavg()],
