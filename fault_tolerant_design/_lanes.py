@@ -1,10 +1,13 @@
 """Compiled kernels of :mod:`fault_tolerant_design.kernels` (numba, ``cache=True``, lazy).
 
 Every kernel works on *lanes*: blocks of ``L = 8`` configurations stored as the last (contiguous)
-axis of its scratch arrays, so that each arithmetic statement is one SIMD instruction over eight
-configurations (AVX-512) -- the compiler vectorises the innermost ``for l in range(L)`` loops.
-Branches depend only on loop indices, never on a lane's data (lane-dependent choices are
-selects), except the "all lanes converged" tests of the iterative parts.
+axis of its scratch arrays, written so that the innermost ``for l in range(Ln)`` loops are
+SIMD-friendly: branches depend only on loop indices, never on a lane's data (lane-dependent
+choices are selects), except the "all lanes converged" tests of the iterative parts, and the lane
+count is a runtime value (a constant 8 gets fully unrolled into scalar code). How much LLVM
+actually vectorises is limited (see ``docs/engine.md``); the per-lane eigendecomposition
+(``_eigh_small``) is scalar. Every kernel releases the GIL; ``kernels._run_blocks`` spreads
+blocks over Python threads.
 
 The arm is described by arrays read from the Pinocchio model (see ``Kinematics._describe``):
 ``Xr (n, 3, 3)``, ``Xp (n, 3)`` joint placements re-expressed so each joint turns about its local

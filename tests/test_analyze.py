@@ -27,28 +27,11 @@ def test_modified_arm_design_and_best():
     assert sum(res.critical_joint_counts.values()) >= res.samples
 
 
-def test_cli_modified_arm_K_design():
+def test_cli_modified_arm_K_design(capsys):
     # Done-when: K_design = 0.3668 +- 0.0005 (Table 18 prints 0.3672 for integer-degree angles;
-    # docs/errata/engine.md).
-    out = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "fault_tolerant_design",
-            "analyze",
-            "modified_arm",
-            "--samples",
-            "500",
-            "--starts",
-            "2",
-            "--json",
-        ],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    d = json.loads(out.stdout)
+    # docs/errata/engine.md). In-process (a subprocess would compile the kernels again).
+    assert main(["analyze", "modified_arm", "--samples", "500", "--starts", "2", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
     assert abs(d["K_design"] - 0.3668) <= 5e-4
     assert d["dof"] == 7 and len(d["q_best_rad"]) == 7 and d["K_best"] >= d["K_design"] - 1e-12
 
@@ -80,6 +63,7 @@ def test_six_dof_full_task_reason_and_position_task():
 
 
 def test_cli_json_keys():
+    # one real `python -m fault_tolerant_design` run: stdout is exactly one JSON object
     out = subprocess.run(
         [
             sys.executable,
