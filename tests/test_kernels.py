@@ -182,3 +182,15 @@ def test_isotropy_zero_when_fewer_joints_than_rows():
     kin = Kinematics("planar3r_1", "full")  # 3 joints, 6 rows
     I, g = kin.isotropy_and_gradient(np.zeros((2, 3)))
     assert np.all(I == 0) and np.all(g == 0)
+
+
+def test_threaded_path_equals_serial_path():
+    kin = Kinematics("modified_arm")
+    Q = kin.robot.random_angles(3000, seed=12)  # >= 2048: blocks run on threads
+    K, g = kin.fault_tolerance_and_gradient(Q)
+    parts = [kin.fault_tolerance_and_gradient(Q[i : i + 1000]) for i in range(0, 3000, 1000)]
+    assert np.array_equal(K, np.concatenate([p[0] for p in parts]))
+    assert np.array_equal(g, np.concatenate([p[1] for p in parts]))
+    assert np.array_equal(
+        kin.jacobian(Q), np.concatenate([kin.jacobian(Q[:1000]), kin.jacobian(Q[1000:])])
+    )
