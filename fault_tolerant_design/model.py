@@ -738,6 +738,34 @@ def _catalog_urdf(name: str) -> Path | None:
     return Path(catalog.catalog_path(name))
 
 
+def _urdf_with_sidecar(path: Path, tool_frame: str | None) -> RobotModel:
+    """A URDF file; a sidecar ``NAME.json`` beside it (catalog format) supplies the tool frame,
+    design angles and task when present."""
+    side = path.with_suffix(".json")
+    meta: dict[str, Any] = {}
+    if path.is_file() and side.is_file():
+        try:
+            meta = json.loads(side.read_text())
+        except (OSError, ValueError):
+            meta = {}
+        if not isinstance(meta, dict):
+            meta = {}
+    robot = RobotModel.from_urdf(path, tool_frame or meta.get("tool_frame"))
+    dq = meta.get("design_q_rad")
+    if dq is None or len(dq) != robot.nv:
+        return robot
+    return RobotModel(
+        model=robot.model,
+        tool_frame=robot.tool_frame,
+        name=robot.name,
+        design_q=_vector(dq, robot.nv, "design_q_rad"),
+        lower=robot.lower,
+        upper=robot.upper,
+        source="urdf",
+        task=str(meta.get("task", "full")),
+    )
+
+
 def load_robot(
     spec: str | os.PathLike[str] | RobotModel, tool_frame: str | None = None
 ) -> RobotModel:
@@ -767,7 +795,7 @@ def load_robot(
         return RobotModel.from_catalog(text, tool_frame)
     p = Path(text)
     if p.suffix.lower() == ".urdf" or p.is_file():
-        return RobotModel.from_urdf(p, tool_frame)
+        return _urdf_with_sidecar(p, tool_frame)
     from example_robot_data.robots_loader import ROBOTS
 
     if text in ROBOTS:

@@ -108,3 +108,14 @@ def test_cli_bad_robot_is_one_line_error(capsys):
     assert main(["analyze", "no_such_robot_xyz", "--samples", "10"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "no_such_robot_xyz" in err[0]
+
+
+def test_urdf_path_reads_catalog_sidecar():
+    res = analyze(str(ROOT / "urdf" / "modified_arm.urdf"), samples=200, seed=1, starts=0)
+    assert res.K_design is not None and abs(res.K_design - 0.3668) <= 5e-4
+
+
+def test_cli_bad_failures_is_one_line_error(capsys):
+    assert main(["analyze", "panda", "--failures", "7", "--samples", "10"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "failures" in err[0]

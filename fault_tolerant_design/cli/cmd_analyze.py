@@ -43,10 +43,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def run(args: argparse.Namespace) -> int:
     from ..analysis import analyze
+    from ..measures import failure_sets
     from ..model import load_robot
     from .common import progress_bar
 
     robot = load_robot(args.robot, args.tool_frame)  # errors before any progress bar
+    failure_sets(robot.nv, args.failures)  # validates --failures
     with progress_bar(args.samples, "sampling K") as advance:
         res = analyze(
             robot,
