@@ -1,10 +1,13 @@
 """Compiled kernels of :mod:`fault_tolerant_design.kernels` (numba, ``cache=True``, lazy).
 
 Every kernel works on *lanes*: blocks of ``L = 8`` configurations stored as the last (contiguous)
-axis of its scratch arrays, so that each arithmetic statement is one SIMD instruction over eight
-configurations (AVX-512) -- the compiler vectorises the innermost ``for l in range(L)`` loops.
-Branches depend only on loop indices, never on a lane's data (lane-dependent choices are
-selects), except the "all lanes converged" tests of the iterative parts.
+axis of its scratch arrays, written so that the innermost ``for l in range(Ln)`` loops are
+SIMD-friendly: branches depend only on loop indices, never on a lane's data (lane-dependent
+choices are selects), except the "all lanes converged" tests of the iterative parts, and the lane
+count is a runtime value (a constant 8 gets fully unrolled into scalar code). How much LLVM
+actually vectorises is limited (see ``docs/engine.md``); the per-lane eigendecomposition
+(``_eigh_small``) is scalar. Every kernel releases the GIL; ``kernels._run_blocks`` spreads
+blocks over Python threads.
 
 The arm is described by arrays read from the Pinocchio model (see ``Kinematics._describe``):
 ``Xr (n, 3, 3)``, ``Xp (n, 3)`` joint placements re-expressed so each joint turns about its local
@@ -22,7 +25,6 @@ import numpy as np
 __all__: list[str] = []
 
 L = 8  # lanes per block
-BLOCKS = 16  # blocks per parallel work item
 #: Values below ``RECHECK * ||J||`` are recomputed without a Gram matrix (QR + inverse
 #: iteration); above it the Gram route's error ``eps ||J||^2 / sigma`` is below ``3e-12 ||J||``.
 RECHECK = 1e-4
@@ -317,11 +319,10 @@ def _secular_lanes(lam, lmin, z, m, s, gv, gp, act, tau):  # pragma: no cover - 
             gp[l] = 0.0
         for a in range(m):
             for l in range(Ln):
-                d = lam[a, l] - lmin[l]
-                den = d * s[l] + 1.0
-                zz = z[a, l] * z[a, l]
-                gv[l] -= zz * s[l] / den
-                gp[l] -= zz / (den * den)
+                inv = 1.0 / ((lam[a, l] - lmin[l]) * s[l] + 1.0)
+                zi = z[a, l] * z[a, l] * inv
+                gv[l] -= zi * s[l]
+                gp[l] -= zi * inv
         busy = 0
         for l in range(Ln):
             g = gv[l]
@@ -335,6 +336,32 @@ def _secular_lanes(lam, lmin, z, m, s, gv, gp, act, tau):  # pragma: no cover - 
             break
     for l in range(Ln):
         tau[l] = 1.0 / s[l] if s[l] > 0.0 else 0.0
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def _gram_u(U, lam, lmin, z, tau, m, u, w1, w2):  # pragma: no cover - compiled
+    """Gram-route left singular vector ``u = U y / ||y||``, ``y_a = z_a / (lam_a - mu)``, with
+    ``lam_a - mu = (lam_a - lam_min) + tau`` (no cancellation)."""
+    Ln = u.shape[-1]
+    for l in range(Ln):
+        w1[l] = 0.0
+    for a in range(m):
+        for l in range(Ln):
+            den = (lam[a, l] - lmin[l]) + tau[l]
+            y = z[a, l] / den if den > 0.0 else 0.0
+            w1[l] += y * y
+    for l in range(Ln):
+        w2[l] = 1.0 / math.sqrt(w1[l]) if w1[l] > 0.0 else 0.0
+    for r in range(m):
+        for l in range(Ln):
+            u[r, l] = 0.0
+        for a in range(m):
+            for l in range(Ln):
+                den = (lam[a, l] - lmin[l]) + tau[l]
+                y = z[a, l] / den if den > 0.0 else 0.0
+                u[r, l] += U[r, a, l] * y
+        for l in range(Ln):
+            u[r, l] = u[r, l] * w2[l] if w1[l] > 0.0 else (1.0 if r == 0 else 0.0)
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
@@ -424,7 +451,7 @@ def _refine_lanes(J6, rows, f, B, w, x, nv, sg):  # pragma: no cover - compiled
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _fk_range(b0, b1, N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no cover
+def fk_range(b0, b1, N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no cover
     n = Xp.shape[0]
     Cb = np.empty((n, L))
     Sb = np.empty((n, L))
@@ -451,23 +478,8 @@ def _fk_range(b0, b1, N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no c
                     J6o[base + l, r, c] = J6[r, c, l]
 
 
-@nb.njit(cache=True, parallel=True, error_model="numpy", fastmath={"contract"})
-def fk_parallel(N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no cover
-    nblk = (N + L - 1) // L
-    nitem = (nblk + BLOCKS - 1) // BLOCKS
-    for it in nb.prange(nitem):
-        _fk_range(
-            it * BLOCKS, min(nblk, it * BLOCKS + BLOCKS), N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o
-        )
-
-
-@nb.njit(cache=True, error_model="numpy", fastmath={"contract"})
-def fk_serial(N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no cover
-    _fk_range(0, (N + L - 1) // L, N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o)
-
-
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _k1_range(
+def k1_range(
     b0, b1, N, CQ, SQ, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD
 ):  # pragma: no cover
     n = Xp.shape[0]
@@ -491,6 +503,9 @@ def _k1_range(
     low = np.empty(L, dtype=np.bool_)
     uf = np.empty((m, L))
     ub = np.empty((m, L))
+    zb = np.empty((m, L))
+    taub = np.empty(L)
+    refb = np.zeros(L, dtype=np.bool_)
     wr = np.empty((m, L))
     xq = np.empty((m, L))
     nq = np.empty(L)
@@ -565,41 +580,26 @@ def _k1_range(
                 lw = sg < thr[l]
                 low[l] = lw
                 nlow += 1 if lw else 0
-            # the Gram-route singular vector u = U y / ||y||, y_a = z_a / (lam_a - mu)
-            for l in range(Ln):
-                w1[l] = 0.0
-            for a in range(m):
-                for l in range(Ln):
-                    den = (lam[a, l] - lmin[l]) + tau[l]
-                    y = z[a, l] / den if den > 0.0 else 0.0
-                    z[a, l] = y
-                    w1[l] += y * y
-            for r in range(m):
-                for l in range(Ln):
-                    uf[r, l] = 0.0
-                for a in range(m):
-                    for l in range(Ln):
-                        uf[r, l] += U[r, a, l] * z[a, l]
-                for l in range(Ln):
-                    nrm = math.sqrt(w1[l])
-                    uf[r, l] = uf[r, l] / nrm if nrm > 0.0 else (1.0 if r == 0 else 0.0)
             if nlow > 0:
+                _gram_u(U, lam, lmin, z, tau, m, uf, w1, w2)
                 for r in range(m):
                     for l in range(Ln):
                         wr[r, l] = uf[r, l]
                 _refine_lanes(J6, rows, f, Bq, wr, xq, nq, sref)
                 for l in range(Ln):
                     sig[f, l] = sref[l] if low[l] else sig[f, l]
-                for r in range(m):
-                    for l in range(Ln):
-                        uf[r, l] = wr[r, l] if low[l] else uf[r, l]
             for l in range(Ln):
                 better = sig[f, l] < best[l]
                 best[l] = sig[f, l] if better else best[l]
                 Fb[l] = f if better else Fb[l]
-            for r in range(m):
+                taub[l] = tau[l] if better else taub[l]
+                refb[l] = (low[l] and nlow > 0) if better else refb[l]
+            for a in range(m):
                 for l in range(Ln):
-                    ub[r, l] = uf[r, l] if Fb[l] == f else ub[r, l]
+                    keep = Fb[l] == f
+                    zb[a, l] = z[a, l] if keep else zb[a, l]
+                    if nlow > 0:
+                        ub[a, l] = wr[a, l] if keep and low[l] else ub[a, l]
         for l in range(cnt):
             K[base + l] = best[l]
             LOW[base + l] = best[l] < thr[l]
@@ -607,13 +607,14 @@ def _k1_range(
                 SIG[base + l, f] = sig[f, l]
         if not want_grad:
             continue
+        _gram_u(U, lam, lmin, zb, taub, m, uf, w1, w2)
         for k in range(6):
             for l in range(Ln):
                 u6[k, l] = 0.0
         for r in range(m):
             rr = rows[r]
             for l in range(Ln):
-                u6[rr, l] = ub[r, l]
+                u6[rr, l] = ub[r, l] if refb[l] else uf[r, l]
         for c in range(n):
             for l in range(Ln):
                 w2[l] = 0.0
@@ -629,35 +630,6 @@ def _k1_range(
             ok = best[l] > 0.0
             for i in range(n):
                 GRAD[base + l, i] = g[i, l] if ok else 0.0
-
-
-@nb.njit(cache=True, parallel=True, error_model="numpy", fastmath={"contract"})
-def k1_parallel(N, CQ, SQ, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD):  # pragma: no cover
-    nblk = (N + L - 1) // L
-    nitem = (nblk + BLOCKS - 1) // BLOCKS
-    for it in nb.prange(nitem):
-        _k1_range(
-            it * BLOCKS,
-            min(nblk, it * BLOCKS + BLOCKS),
-            N,
-            CQ,
-            SQ,
-            Xr,
-            Xp,
-            Tr,
-            Tp,
-            rows,
-            want_grad,
-            K,
-            SIG,
-            LOW,
-            GRAD,
-        )
-
-
-@nb.njit(cache=True, error_model="numpy", fastmath={"contract"})
-def k1_serial(N, CQ, SQ, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD):  # pragma: no cover
-    _k1_range(0, (N + L - 1) // L, N, CQ, SQ, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD)
 
 
 @nb.njit(cache=True, error_model="numpy", fastmath={"contract"})
