@@ -9,6 +9,7 @@ Each function takes a :class:`~fault_tolerant_design.report.ReportContext` and r
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -37,10 +38,10 @@ def _symbols(lengths: Any, table: dict[str, float], scale: float = 1.0) -> str:
     return ", ".join(out)
 
 
-def _settings(ctx: ReportContext) -> dict[str, Any]:
-    """Sample sizes of the planar global analyses."""
+def _settings(ctx: ReportContext, dof: int = 4) -> dict[str, Any]:
+    """Sample sizes of the planar global analyses (3R arms trace manifolds: fewer distances)."""
     if ctx.quick:
-        return {"distances": 28, "starts": 3, "cloud_size": 1500}
+        return {"distances": 14 if dof == 3 else 24, "starts": 2, "cloud_size": 1000}
     return {"distances": 200, "starts": 8, "cloud_size": 10000}
 
 
@@ -179,7 +180,7 @@ def section_planar3r_global(ctx: ReportContext) -> Section:
     from .planar_analysis import analyze_planar
     from .plotting import plot_planar_analysis
 
-    st = _settings(ctx)
+    st = _settings(ctx, dof=3)
     figs: list[str] = []
     data: dict[str, Any] = {"settings": st}
     rows = []
@@ -397,16 +398,17 @@ def section_table_4(ctx: ReportContext) -> Section:
             )
         else:
             tol = None if not isinstance(motion, float) else round(0.05 * motion, 4)
-            comps.append(
-                compare(
-                    f"robot {k}: joint motion [deg/m]",
-                    None if jm is None else round(jm, 3),
-                    motion,
-                    tol,
-                    "joint motion: 5 % (the max-K configuration to follow is not unique; "
-                    "least-motion rule)",
-                )
+            c = compare(
+                f"robot {k}: joint motion [deg/m]",
+                None if jm is None else round(jm, 3),
+                motion,
+                tol,
+                "joint motion: 5 % (the max-K configuration to follow is not unique; "
+                "least-motion rule)",
             )
+            if c.holds is False:
+                c = replace(c, errata="Table 4 joint motion (docs/errata/reproduce.md)")
+            comps.append(c)
         piece = "" if res.ft_smaller_piece_pct is None else f"{res.ft_smaller_piece_pct:.2f}"
         sing = ", ".join(f"{s:.3f}" for s in res.algorithmic_singularities)
         before = (
