@@ -84,11 +84,12 @@ def _catalog(ctx: ReportContext) -> Section:
         "7r": [n for n in names if n.startswith("7r_")],
         "anthropomorphic": [n for n in names if n in ("pa10", "modified_arm")],
     }
-    from .viewer import write_html
+    from . import viewer
 
     pages: list[str] = []
     vdir = ctx.out_dir / "viewer"
     vdir.mkdir(parents=True, exist_ok=True)
+    write_html = viewer.write_arms_html
     with ctx.steps(len(families), "MeshCat pages") as advance:
         for fam, members in families.items():
             if members:
