@@ -71,14 +71,17 @@ __all__ = [
     "TOOL_COLORS",
     "ArmPose",
     "ArmViewer",
+    "Task",
     "ViewerRobot",
     "grid_offsets",
     "joint_configuration",
     "parse_highlight",
     "pose_arm",
     "resolve_robot",
+    "show",
     "show_arms",
     "write_arms_html",
+    "write_html",
 ]
 
 HIGHLIGHT_COLOR = 0xFF00FF
@@ -90,7 +93,8 @@ LINK_COLOR = 0x8C8C8C
 TOOL_COLORS = (0xE02020, 0x20B020, 0x2040E0)
 """Colours of the tool frame's x, y and z axes."""
 
-_Task = Literal["auto", "full", "position", "planar"]
+Task = Literal["auto", "full", "position", "planar"]
+"""Task of ``K``: ``"auto"`` or the rows of the Jacobian (see :func:`pose_arm`)."""
 _TASKS = ("auto", "full", "position", "planar")
 DEFAULT_PORT = 7000
 
@@ -390,7 +394,7 @@ def pose_arm(
     q: str | ArrayLike = "design",
     *,
     highlight: str | Sequence[int] | None = None,
-    task: _Task = "auto",
+    task: Task = "auto",
 ) -> ArmPose:
     """Place an arm at ``q`` and find its critical joints.
 
@@ -747,7 +751,7 @@ def show_arms(
     q: str | ArrayLike | Sequence[Any] = "design",
     *,
     highlight: str | Sequence[int] | None = None,
-    task: _Task = "auto",
+    task: Task = "auto",
     live: bool = True,
     port: int = DEFAULT_PORT,
 ) -> ArmViewer:
@@ -823,7 +827,7 @@ def write_arms_html(
     q: str | ArrayLike | Sequence[Any] = "design",
     *,
     highlight: str | Sequence[int] | None = None,
-    task: _Task = "auto",
+    task: Task = "auto",
 ) -> ArmViewer:
     """Write the scene of :func:`show_arms` as one self-contained HTML file, atomically, no server.
 
@@ -850,3 +854,9 @@ def write_arms_html(
     viewer = show_arms(robots, q, highlight=highlight, task=task, live=False)
     viewer.save_html(dest)
     return viewer
+
+
+show = show_arms
+"""Alias of :func:`show_arms` (``viewer.show``)."""
+write_html = write_arms_html
+"""Alias of :func:`write_arms_html` (``viewer.write_html``)."""

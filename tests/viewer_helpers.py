@@ -39,7 +39,7 @@ def pid_alive(pid: int) -> bool:
     return stat.rsplit(")", 1)[1].split()[0] != "Z"
 
 
-def wait_gone(pid: int, timeout: float = 10.0) -> bool:
+def wait_gone(pid: int, timeout: float = 20.0) -> bool:
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         if not pid_alive(pid):
@@ -111,6 +111,7 @@ def browser_context() -> Iterator[Any]:
                 viewport=VIEWPORT,
                 offline=False,
             )
+            ctx.set_default_timeout(90_000)  # a loaded 2-core CI machine is slow, not broken
             try:
                 yield ctx
             finally:
@@ -145,7 +146,7 @@ def meshes(page: Any) -> list[dict[str, Any]]:
 
 
 def wait_for_meshes(
-    page: Any, prefix: str, count: int, timeout_ms: float = 30_000
+    page: Any, prefix: str, count: int, timeout_ms: float = 90_000
 ) -> list[dict[str, Any]]:
     """Wait until at least ``count`` meshes below ``prefix`` are in the scene, then let it render."""
     js = (
