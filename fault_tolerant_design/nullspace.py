@@ -7,7 +7,7 @@ whole batch at once.
 * :func:`pseudoinverse`, :func:`nullspace_basis`, :func:`nullspace_projector` -- from the SVD
   ``J = U D V^T``: ``P = sum_{i > r} v_i v_i^T = I - J^+ J`` (eq 130).
 * :func:`damped_least_squares` -- ``J^T (J J^T + lambda I)^{-1} x`` (eq 126), the minimiser of
-  ``||x - J q'||^2 + lambda ||q'||^2`` (eq 127 prints ``lambda^2``; see ``docs/errata/engine.md``).
+  ``||x - J q'||^2 + lambda ||q'||^2`` (eq 127 prints ``lambda^2``; see ``docs/errata.md``).
 * :func:`solve_ik` -- DLS inverse kinematics with position (and, optionally, orientation)
   feedback ``x_c = x_D' + K_p (x_D - x_A) / dt`` (eq 128) iterated to convergence; the
   position-only variant is :func:`solve_ik_position`.

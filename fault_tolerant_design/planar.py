@@ -10,7 +10,7 @@ so the differences ``j*_i = j_i - j_{i+1}`` (``j*_n = j_n``, eq 12) are the link
 ``phi_i = arctan2(-j*_{1i}, j*_{2i})``. The design joint angles are the *relative* angles
 ``theta_i = phi_i - phi_{i-1}`` (``phi_0 = 0``), wrapped to ``(-180, 180]`` degrees. This is the
 convention that reproduces Table 2; eq (15) as printed, ``arctan2(j*_{1i}, j*_{2i})``, gives
-``-phi_i``, the absolute link angles of the mirror image (docs/errata/core.md).
+``-phi_i``, the absolute link angles of the mirror image (docs/errata.md).
 
 **What counts as the same arm.** A signed column permutation ``S`` turns ``J`` into ``J S``
 (similar Jacobians, same local fault tolerance). Two levels are distinguished:

@@ -118,7 +118,7 @@ def section_table_2(ctx: ReportContext) -> Section:
         comparisons=tuple(comps),
         text="The distinct arms of the signed column permutations of eq (32) "
         "(`ftd planar-designs eq32`), numbered in Table 2's column order; angles are the "
-        "relative joint angles (eq 15 as printed gives the mirror image, docs/errata/core.md).",
+        "relative joint angles (eq 15 as printed gives the mirror image, docs/errata.md).",
         figures=(str(fig.relative_to(ctx.out_dir)),),
         data=data,
     )
@@ -372,7 +372,7 @@ def section_table_4(ctx: ReportContext) -> Section:
                 reach,
                 0.005,
                 "reach: half a unit of the printed 2nd decimal",
-                "Table 4 reach of robots 7 and 8 (docs/errata/core.md)" if k in (7, 8) else "",
+                "Table 4 reach of robots 7 and 8 (docs/errata.md)" if k in (7, 8) else "",
             )
         )
         comps.append(
@@ -382,7 +382,7 @@ def section_table_4(ctx: ReportContext) -> Section:
                 ft,
                 1.0,
                 "FT workspace: 1 point (distance-grid resolution and the K >= K_design tie "
-                "rule; docs/errata/manifolds.md)",
+                "rule; docs/errata.md)",
             )
         )
         jm = res.joint_motion_deg_per_m
@@ -407,7 +407,7 @@ def section_table_4(ctx: ReportContext) -> Section:
                 "least-motion rule)",
             )
             if c.holds is False:
-                c = replace(c, errata="Table 4 joint motion (docs/errata/reproduce.md)")
+                c = replace(c, errata="Table 4 joint motion (docs/errata.md)")
             comps.append(c)
         piece = "" if res.ft_smaller_piece_pct is None else f"{res.ft_smaller_piece_pct:.2f}"
         sing = ", ".join(f"{s:.3f}" for s in res.algorithmic_singularities)

@@ -331,7 +331,7 @@ def section_table_7(ctx: ReportContext) -> Section:
         f"{main['n_points']} Monte Carlo points and a cloud of {main['n_cloud']} configurations "
         "per Table 7 arm; seeds, counts and standard errors are in results.json. The DH solver's "
         "default ('away') convention gives alpha_1 = +90 for group 6 where Table 7 prints -90 "
-        "(the sign of x_1; docs/errata/positioning.md), so twist magnitudes are compared.\n\n"
+        "(the sign of x_1; docs/errata.md), so twist magnitudes are compared.\n\n"
         + (
             "The ranking of all 32 arms of groups 4-7 runs without --quick.\n\n"
             if ctx.quick
@@ -446,7 +446,7 @@ def section_table_8(ctx: ReportContext) -> Section:
             f"6.5.5 by `ftd workspace positioning_table8` ({r.n_points} points, cloud "
             f"{r.n_cloud}, seed {r.seed}; W_K = {100 * r.W_K:.2f} +- {100 * r.W_K_stderr:.2f} %, "
             f"V_r = {r.V_r:.1f} +- {r.V_r_stderr:.1f} m^3). theta_4 is "
-            "180 - atan(1/sqrt 2) = 144.74 degrees, printed as 145 (docs/errata/dh.md)."
+            "180 - atan(1/sqrt 2) = 144.74 degrees, printed as 145 (docs/errata.md)."
         ),
         figures=(_rel(ctx, fig22), _rel(ctx, fig23)),
         data={"dh_from_beta": dh.to_dict(), "dh_from_eq91": dh91.to_dict(), **_ws_data(r)},
@@ -455,10 +455,10 @@ def section_table_8(ctx: ReportContext) -> Section:
 
 # --------------------------------------------------------------------------- Tables 11, 13
 _TABLE_13_ERRATA = {
-    "alpha_3": "Table 13 alpha_3 (docs/errata/dh.md)",
-    "a_4": "Table 13 a_4 (docs/errata/reproduce.md)",
-    "d_6": "Table 13 d_6 (docs/errata/dh.md)",
-    "d_7": "Table 13 d_7 (docs/errata/dh.md)",
+    "alpha_3": "Table 13 alpha_3 (docs/errata.md)",
+    "a_4": "Table 13 a_4 (docs/errata.md)",
+    "d_6": "Table 13 d_6 (docs/errata.md)",
+    "d_7": "Table 13 d_7 (docs/errata.md)",
 }
 
 
@@ -491,8 +491,8 @@ def section_table_13(ctx: ReportContext) -> Section:
         comparisons=tuple(_dh_comparisons("Table 13", sol.dh, P.TABLE_13, _TABLE_13_ERRATA)),
         text="`ftd dh eq98 --columns 1,2,5,7,4,3,6`. Four entries differ from the rounded value "
         "by one unit of the last printed digit (alpha_3, a_4, d_6, d_7); the reference's table "
-        "was presumably computed from a more precise (98) (docs/errata/dh.md, "
-        "docs/errata/reproduce.md).",
+        "was presumably computed from a more precise (98) (docs/errata.md, "
+        "docs/errata.md).",
         data={"dh": sol.dh.to_dict(), "residual": sol.residual, "columns": [int(c) for c in cols]},
     )
 
@@ -518,7 +518,7 @@ def section_modified_arm(ctx: ReportContext) -> Section:
             P.MODIFIED_ARM_K,
             0.5e-4,
             "K: half a unit of the printed 4th decimal",
-            "Table 18 / eq 125 K (docs/errata/engine.md)",
+            "Table 18 / eq 125 K (docs/errata.md)",
         )
     )
     half = np.radians(0.5)

@@ -29,7 +29,7 @@ def test_modified_arm_design_and_best():
 
 def test_cli_modified_arm_K_design(capsys):
     # Done-when: K_design = 0.3668 +- 0.0005 (Table 18 prints 0.3672 for integer-degree angles;
-    # docs/errata/engine.md). In-process (a subprocess would compile the kernels again).
+    # docs/errata.md). In-process (a subprocess would compile the kernels again).
     assert main(["analyze", "modified_arm", "--samples", "500", "--starts", "2", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert abs(d["K_design"] - 0.3668) <= 5e-4

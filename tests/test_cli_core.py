@@ -49,7 +49,7 @@ def test_measure_named_printed_values(capsys):
 
 def test_measure_eq41_two_failures(capsys):
     # The mathematics gives sin(22.5 deg) = 0.38268; Section 5.4 prints (1/2)sqrt(1 - 1/sqrt2)
-    # = 0.2706 (docs/errata/core.md).
+    # = 0.2706 (docs/errata.md).
     d = run_json(capsys, "measure", "eq41", "--failures", "2")
     assert d["K"] == pytest.approx(math.sin(math.radians(22.5)), abs=1e-12)
     assert d["K"] != pytest.approx(P.NAMED_JACOBIAN_K["eq41 (2 failures)"]["K"], abs=1e-3)

@@ -66,7 +66,7 @@ def test_eq99_printed_values():
 
 def test_eq97_canonical_isotropic():
     # eq (97) as printed has unit singular values and K = sqrt(1/7) = bound of eq (6);
-    # the text's sigma = 1.5275 = sqrt(7/3) is the revolute scaling (docs/errata/core.md).
+    # the text's sigma = 1.5275 = sqrt(7/3) is the revolute scaling (docs/errata.md).
     J = named_jacobian("eq97")
     rep = measure(J)
     np.testing.assert_allclose(rep.sigma, 1.0, atol=1e-12)
@@ -84,7 +84,7 @@ def test_eq41_one_and_two_failures():
     two = measure(J, 2)
     # The mathematics: adjacent columns 45 deg apart, each of norm 1/sqrt2:
     # sigma_2 = sqrt((1 - cos 45)/2) = sin(22.5 deg). The text's (1/2)sqrt(1 - 1/sqrt2) = 0.2706
-    # is sqrt(1/2) times this (docs/errata/core.md).
+    # is sqrt(1/2) times this (docs/errata.md).
     assert two.K == pytest.approx(math.sin(math.radians(22.5)), abs=1e-12)
     assert two.K == pytest.approx(0.38268, abs=1e-5)
     assert 0.5 * r(1 - 1 / r(2)) == pytest.approx(two.K / r(2), abs=1e-12)

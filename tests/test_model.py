@@ -45,7 +45,7 @@ TWO_LINK_URDF = """<?xml version="1.0"?>
 
 def test_from_dh_modified_arm_design_K():
     # Table 18 prints K = 0.3672 for the integer-degree angles; the mathematics gives 0.36675
-    # (docs/errata/engine.md). Tolerance 5e-4 = the issue's acceptance band around 0.3668.
+    # (docs/errata.md). Tolerance 5e-4 = the issue's acceptance band around 0.3668.
     robot = RobotModel.from_dh(MODIFIED_ARM, name="modified_arm")
     assert robot.nv == 7 and robot.tool_frame == "tool"
     J = robot.jacobian(robot.design_q)

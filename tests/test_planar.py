@@ -85,7 +85,7 @@ def test_table_3_link_lengths():
 
 def test_table_4_reach():
     # Table 4's reach column, printed to 2 decimals (+-0.005). Robots 7 and 8 are printed 3.56;
-    # the mathematics gives L_a + L_c + L_d + L_b = 3.5549 (docs/errata/core.md).
+    # the mathematics gives L_a + L_c + L_d + L_b = 3.5549 (docs/errata.md).
     designs = planar_designs(named_jacobian("eq41"))
     for d, (reach, _ft, _motion) in zip(designs, P.TABLE_4, strict=True):
         if d.number in (7, 8):

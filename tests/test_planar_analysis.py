@@ -70,7 +70,7 @@ def test_reach_matches_table_4():
         assert r0 == 0.0
         assert r1 == pytest.approx(sum(LEN[c] for c in TABLE3[i]), abs=1e-12)
         # printed to 2 decimals; robots 7 and 8 (L_a + L_c + L_d + L_b = 3.5549) print 3.56,
-        # not 3.55 (docs/errata/manifolds.md), hence 0.006 rather than 0.005
+        # not 3.55 (docs/errata.md), hence 0.006 rather than 0.005
         assert r1 == pytest.approx(printed, abs=0.006), i
 
 
