@@ -78,10 +78,8 @@ __all__ = [
     "parse_highlight",
     "pose_arm",
     "resolve_robot",
-    "show",
     "show_arms",
     "write_arms_html",
-    "write_html",
 ]
 
 HIGHLIGHT_COLOR = 0xFF00FF
@@ -855,8 +853,3 @@ def write_arms_html(
     viewer.save_html(dest)
     return viewer
 
-
-show = show_arms
-"""Alias of :func:`show_arms` (``viewer.show``)."""
-write_html = write_arms_html
-"""Alias of :func:`write_arms_html` (``viewer.write_html``)."""
