@@ -51,6 +51,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .errors import InvalidArgumentError, NotPlanarError
 from .jacobians import as_jacobian, gram, named_jacobian, signed_permutations
+from .published import TABLE_3_ROWS
 
 __all__ = [
     "MAX_PLANAR_JOINTS",
@@ -75,22 +76,7 @@ NUMBERING_TABLE_2: tuple[tuple[int, ...], ...] = ((1, 2, 3), (1, -2, 3), (1, -2,
 
 #: Table 3's rows for eq (41), designs 1..14, in the link lengths of Section 5.3:
 #: ``a = sqrt(1 - 1/sqrt 2)``, ``b = 1/sqrt 2``, ``c = 1``, ``d = sqrt(1 + 1/sqrt 2)``.
-NUMBERING_TABLE_3: tuple[str, ...] = (
-    "aaab",
-    "acab",
-    "daab",
-    "aadb",
-    "adab",
-    "cacb",
-    "acdb",
-    "dcab",
-    "addb",
-    "ddab",
-    "dadb",
-    "cdcb",
-    "dcdb",
-    "dddb",
-)
+NUMBERING_TABLE_3: tuple[str, ...] = TABLE_3_ROWS
 
 #: Former names of :data:`NUMBERING_TABLE_2` / :data:`NUMBERING_TABLE_3` (used by ``catalog``).
 TABLE_2_ORDER = NUMBERING_TABLE_2

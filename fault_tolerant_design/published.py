@@ -17,6 +17,7 @@ __all__ = [
     "SECTION_4_5_FLAT",
     "TABLE_2",
     "TABLE_3_LINKS",
+    "TABLE_3_ROWS",
     "TABLE_4",
     "TABLE_5",
     "TABLE_6_SIZES",
@@ -53,25 +54,29 @@ TABLE_2: tuple[tuple[str, tuple[int, int, int], tuple[float, float, float]], ...
     ("J12(-3)", (60, -150, -120), (L_L, L_S, L_S)),
 )
 
-#: Table 3: link lengths of the 14 planar 4R arms (robot 1..14).
+#: Table 3: the 14 planar 4R arms (robot 1..14) as link-length letters of Section 5.3:
+#: ``a = sqrt(1 - 1/sqrt 2)``, ``b = 1/sqrt 2``, ``c = 1``, ``d = sqrt(1 + 1/sqrt 2)``.
+TABLE_3_ROWS: tuple[str, ...] = (
+    "aaab",
+    "acab",
+    "daab",
+    "aadb",
+    "adab",
+    "cacb",
+    "acdb",
+    "dcab",
+    "addb",
+    "ddab",
+    "dadb",
+    "cdcb",
+    "dcdb",
+    "dddb",
+)
+
+#: Table 3: link lengths [m] of the 14 planar 4R arms (robot 1..14).
 TABLE_3_LINKS: tuple[tuple[float, float, float, float], ...] = tuple(
     tuple({"a": L_A, "b": L_B, "c": L_C, "d": L_D}[ch] for ch in row)  # type: ignore[misc]
-    for row in (
-        "aaab",
-        "acab",
-        "daab",
-        "aadb",
-        "adab",
-        "cacb",
-        "acdb",
-        "dcab",
-        "addb",
-        "ddab",
-        "dadb",
-        "cdcb",
-        "dcdb",
-        "dddb",
-    )
+    for row in TABLE_3_ROWS
 )
 
 #: Table 4: reach [m] (2 decimals), fault-tolerant workspace [%] (2 decimals), joint motion

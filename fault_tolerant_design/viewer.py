@@ -852,4 +852,3 @@ def write_arms_html(
     viewer = show_arms(robots, q, highlight=highlight, task=task, live=False)
     viewer.save_html(dest)
     return viewer
-

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..errors import InvalidArgumentError
 from ..jacobians import JACOBIAN_NAMES, load_jacobian
-from .common import emit_json
+from .common import dh_table_lines, emit_json
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -147,13 +147,8 @@ def run(args: argparse.Namespace) -> int:
     lines = [
         f"DH parameters ({sol.convention} convention) of {title}",
         f"  residual to the nearest exact revolute Jacobian: {sol.residual:.3g}",
-        f"  {'i':>2} {'alpha [deg]':>12} {'a [m]':>10} {'d [m]':>10} {'theta [deg]':>12}",
+        *dh_table_lines(d),
     ]
-    for i in range(sol.dh.n):
-        lines.append(
-            f"  {i + 1:>2} {d['alpha_deg'][i]:12.4f} {d['a'][i]:10.4f} {d['d'][i]:10.4f} "
-            f"{d['theta_deg'][i]:12.4f}"
-        )
     if args.urdf is not None:
         lines.append(f"  URDF written to {args.urdf} (design q = theta)")
     print("\n".join(lines))

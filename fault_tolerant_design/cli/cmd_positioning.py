@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InvalidArgumentError
-from .common import emit_json, positive_int, progress_bar
+from .common import dh_table_lines, emit_json, positive_int, progress_bar
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -112,12 +112,7 @@ def run_design(args: argparse.Namespace) -> int:
     for row in des.j_omega:
         lines.append("    " + "  ".join(f"{x:9.5f}" for x in row))
     lines.append(f"  DH parameters ({sol.convention} convention):")
-    lines.append(f"  {'i':>2} {'alpha [deg]':>12} {'a [m]':>10} {'d [m]':>10} {'theta [deg]':>12}")
-    for i in range(des.dh.n):
-        lines.append(
-            f"  {i + 1:>2} {d['alpha_deg'][i]:12.4f} {d['a'][i]:10.4f} {d['d'][i]:10.4f} "
-            f"{d['theta_deg'][i]:12.4f}"
-        )
+    lines.extend(dh_table_lines(d))
     if args.urdf is not None:
         lines.append(f"  URDF written to {args.urdf} (design q = theta)")
     print("\n".join(lines))

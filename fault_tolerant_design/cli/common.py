@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "dh_table_lines",
     "emit_json",
     "positive_int",
     "progress_bar",
@@ -75,3 +76,14 @@ def progress_bar(total: int, desc: str) -> Iterator[Callable[[int], None]]:
 
     with tqdm(total=total, desc=desc, file=sys.stderr, leave=False, dynamic_ncols=True) as bar:
         yield bar.update
+
+
+def dh_table_lines(d: dict[str, Any]) -> list[str]:
+    """Rows of a readable DH table from a dict with ``alpha_deg``, ``a``, ``d``, ``theta_deg``."""
+    lines = [f"  {'i':>2} {'alpha [deg]':>12} {'a [m]':>10} {'d [m]':>10} {'theta [deg]':>12}"]
+    for i in range(len(d["a"])):
+        lines.append(
+            f"  {i + 1:>2} {d['alpha_deg'][i]:12.4f} {d['a'][i]:10.4f} {d['d'][i]:10.4f} "
+            f"{d['theta_deg'][i]:12.4f}"
+        )
+    return lines
