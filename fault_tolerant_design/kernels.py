@@ -68,7 +68,11 @@ _TASK_ROWS: dict[str, tuple[int, ...]] = {
 _RECHECK = 1e-3  # same relative threshold as measures: smaller values are redone by SVD
 
 
-_PARALLEL_MIN = 2048  # below this many configurations one thread is faster
+# Batches below this many configurations run on the calling thread: thread dispatch costs
+# ~0.1-0.3 ms per call, and on this 2-core machine (loaded) threads only break even between
+# 1024 and 4096 configurations (jacobian / fault_tolerance, planar4r_14 and
+# positioning_table8); the manifold tracer's batches (tens to hundreds) always run serially.
+_PARALLEL_MIN = 2048
 _POOL: Any = None
 
 

@@ -87,9 +87,6 @@ class EngineTask:
         InvalidArgumentError: If the task is not positional (``m`` not 2 or 3).
     """
 
-    serial_below: int = 512
-    """Batches of at most this many configurations run single-threaded (see ``_call``)."""
-
     def __init__(self, kinematics: Any) -> None:
         self.kinematics = kinematics
         n = getattr(kinematics, "n", None)
@@ -107,30 +104,14 @@ class EngineTask:
         self.task_dim = m
         self.dof = n
 
-    def _call(self, fn: Callable[[FloatArray], Any], Q: FloatArray) -> FloatArray:
-        # The engine's compiled kernels are numba ``parallel=True``; for small batches the
-        # thread dispatch dominates (0.2 ms -> 13 ms per call measured on a loaded 2-core
-        # machine), so small batches run on the calling thread (numba's thread count is
-        # thread-local and restored afterwards).
-        if len(Q) <= self.serial_below:
-            import numba
-
-            prev = numba.get_num_threads()
-            if prev != 1:
-                numba.set_num_threads(1)
-                try:
-                    return np.asarray(fn(Q), dtype=np.float64)
-                finally:
-                    numba.set_num_threads(prev)
-        return np.asarray(fn(Q), dtype=np.float64)
-
     def position(self, Q: FloatArray) -> FloatArray:
         """Task position ``(N, m)`` [m] (the first ``m`` coordinates of the tool point)."""
-        return self._call(self.kinematics.tool_position, Q)[:, : self.task_dim]
+        Y = np.asarray(self.kinematics.tool_position(Q), dtype=np.float64)
+        return Y[:, : self.task_dim]
 
     def jacobian(self, Q: FloatArray) -> FloatArray:
         """Task Jacobian ``(N, m, n)``."""
-        return self._call(self.kinematics.jacobian, Q)
+        return np.asarray(self.kinematics.jacobian(Q), dtype=np.float64)
 
 
 def as_task_kinematics(obj: Any) -> TaskKinematics:
