@@ -307,6 +307,19 @@ class Kinematics:
         """
         return self.forward(Q)[0]
 
+    def position_and_jacobian(
+        self, Q: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Tool position ``(N, 3)`` [m] and task Jacobian ``(N, m, n)`` from one kinematics pass.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        A, single = self._q(Q)
+        pos, _, J6 = self._fk(A)
+        J = J6[:, self.rows]
+        return (pos[0], J[0]) if single else (pos, J)
+
     def transform_tool_to_base(self, Q: ArrayLike) -> NDArray[np.float64]:
         """Homogeneous tool-to-base transforms ``(N, 4, 4)``.
 

@@ -3,8 +3,8 @@
 The building blocks of :mod:`fault_tolerant_design.workspace` (Section 6.4 of the reference) for
 positioning arms with a one-dimensional null space (``n = m + 1``):
 
-* :class:`PositionTask` -- batched tool position and positional Jacobian (adapters for a DH
-  table via :mod:`.dh` and for the engine's ``kernels.Kinematics``);
+* :class:`PositionTask` -- batched tool position and positional Jacobian (the engine's
+  ``kernels.Kinematics``, also for DH tables and catalog arms);
 * :func:`fault_tolerance_position` -- ``K`` of ``3 x 4`` Jacobians by closed-form eigenvalues;
 * :func:`position_ik` -- damped least squares position IK (eqs 126-128) over ``(P, n)`` arrays;
 * :func:`max_reach` -- the farthest configurations driven to the workspace boundary;
@@ -24,7 +24,6 @@ from .errors import InvalidArgumentError
 from .nullspace import damped_least_squares
 
 __all__ = [
-    "DHPositionTask",
     "PositionTask",
     "as_position_task",
     "fault_tolerance_position",
@@ -58,40 +57,6 @@ class PositionTask(Protocol):
         ...
 
 
-class DHPositionTask:
-    """:class:`PositionTask` of a DH arm (tool point of DH frame ``n``), via :mod:`.dh`.
-
-    Args:
-        dh: A ``fault_tolerant_design.dh.DHTable``; ``q`` are displacements from ``dh.theta``.
-    """
-
-    def __init__(self, dh: Any) -> None:
-        self.dh = dh
-        self.dof = int(dh.n)
-        self.task_dim = 3
-
-    def position_and_jacobian(self, Q: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """``(N, 3)`` tool positions [m] and ``(N, 3, n)`` positional Jacobians."""
-        from .dh import dh_joint_frames
-
-        F = dh_joint_frames(self.dh, Q)
-        z = F[..., :-1, :3, 2]
-        o = F[..., :-1, :3, 3]
-        p = F[..., -1, :3, 3]
-        v = np.cross(z, p[..., None, :] - o)
-        return p, np.swapaxes(v, -1, -2)
-
-    def position(self, Q: FloatArray) -> FloatArray:
-        """Tool positions ``(N, 3)`` [m]."""
-        from .dh import dh_tool_pose
-
-        return np.asarray(dh_tool_pose(self.dh, Q)[..., :3, 3])
-
-    def jacobian(self, Q: FloatArray) -> FloatArray:
-        """Positional Jacobians ``(N, 3, n)``."""
-        return self.position_and_jacobian(Q)[1]
-
-
 class _EngineTask:
     """:class:`PositionTask` view of an engine ``Kinematics(robot, task="position")``."""
 
@@ -108,16 +73,21 @@ class _EngineTask:
     def jacobian(self, Q: FloatArray) -> FloatArray:
         return np.asarray(self.kin.jacobian(Q), dtype=np.float64)
 
+    def position_and_jacobian(self, Q: FloatArray) -> tuple[FloatArray, FloatArray]:
+        f = getattr(self.kin, "position_and_jacobian", None)
+        if f is None:
+            return self.position(Q), self.jacobian(Q)
+        X, J = f(Q)
+        return np.asarray(X, dtype=np.float64)[:, : self.task_dim], np.asarray(J, dtype=np.float64)
+
 
 def as_position_task(robot: Any) -> Any:
-    """A :class:`PositionTask` for ``robot``.
+    """A :class:`PositionTask` for ``robot``: the engine's ``kernels.Kinematics``, task "position".
 
-    DH arms (a ``DHTable`` or a catalog name, whose sidecar holds the DH table) use the batched
-    DH kinematics of :mod:`.dh`; other robots the engine's ``kernels.Kinematics`` with
-    ``task="position"`` (both agree to 1e-12, tested; the DH route is faster for the many
-    small batches of the tracer). Joint values are then displacements from the DH ``theta``
-    (DH route) or the robot's joint angles (engine route) -- immaterial for the workspace
-    estimate, which samples every joint uniformly over a full turn.
+    Every arm -- DH tables and catalog names included -- goes through the engine (one
+    implementation of the kinematics). For a ``DHTable`` the joint values are the full DH joint
+    variables ``theta + q`` (see ``RobotModel.from_dh``), immaterial for the workspace estimate,
+    which samples every joint uniformly over a full turn.
 
     Args:
         robot: A :class:`PositionTask`; an engine ``Kinematics`` (``tool_position``/``jacobian``);
@@ -134,18 +104,13 @@ def as_position_task(robot: Any) -> Any:
     """
     if all(hasattr(robot, a) for a in ("task_dim", "dof", "position", "jacobian")):
         return robot
-    if all(hasattr(robot, a) for a in ("alpha", "a", "d", "theta")):
-        return DHPositionTask(robot)
     if hasattr(robot, "tool_position") and hasattr(robot, "jacobian"):
         return _EngineTask(robot)
-    if isinstance(robot, str):
-        from .catalog import catalog_dh, catalog_names
-
-        if robot in catalog_names():
-            return DHPositionTask(catalog_dh(robot))
     from .kernels import Kinematics
-    from .model import load_robot
+    from .model import RobotModel, load_robot
 
+    if all(hasattr(robot, a) for a in ("alpha", "a", "d", "theta")):
+        return _EngineTask(Kinematics(RobotModel.from_dh(robot), task="position"))
     return _EngineTask(Kinematics(load_robot(robot), task="position"))
 
 

@@ -38,30 +38,33 @@ def test_closed_form_K_matches_measures(J):
     )
 
 
-def test_dh_task_matches_pinocchio_engine():
-    """The DH route (dh.py) agrees with the engine's Pinocchio-based Kinematics."""
-    from fault_tolerant_design.kernels import Kinematics
-    from fault_tolerant_design.model import RobotModel
+def test_engine_task_matches_dh_model():
+    """The workspace task of a DH table (the engine) agrees with the DH model of dh.py."""
+    from fault_tolerant_design.dh import dh_joint_frames, dh_tool_pose
 
-    kin = Kinematics(RobotModel.from_dh(TABLE8_DH), task="position")
-    task = WK.DHPositionTask(TABLE8_DH)
+    task = WK.as_position_task(TABLE8_DH)
+    assert (task.task_dim, task.dof) == (3, 4)
     Q = np.random.default_rng(0).uniform(-np.pi, np.pi, (50, 4))
-    x, J = task.position_and_jacobian(Q)
     A = Q + TABLE8_DH.theta  # engine angles are absolute DH joint variables
-    np.testing.assert_allclose(x, kin.tool_position(A), atol=1e-12)
-    np.testing.assert_allclose(J, kin.jacobian(A), atol=1e-12)
-    np.testing.assert_allclose(task.position(Q), x, atol=1e-15)
+    x, J = task.position_and_jacobian(A)
+    np.testing.assert_allclose(x, dh_tool_pose(TABLE8_DH, Q)[:, :3, 3], atol=1e-12)
+    F = dh_joint_frames(TABLE8_DH, Q)
+    z, o = F[:, :-1, :3, 2], F[:, :-1, :3, 3]
+    J_dh = np.swapaxes(np.cross(z, x[:, None, :] - o), -1, -2)  # z_i x (p - o_i)
+    np.testing.assert_allclose(J, J_dh, atol=1e-12)
+    np.testing.assert_allclose(task.position(A), x, atol=1e-15)
+    np.testing.assert_allclose(task.jacobian(A), J, atol=1e-15)
     # null vector by signed minors
     n = WK._null_vector(J)
     np.testing.assert_allclose(np.einsum("nij,nj->ni", J, n), 0.0, atol=1e-12)
-    # the engine route of as_position_task gives the same positions
-    et = WK.as_position_task(kin)
-    np.testing.assert_allclose(et.position(A), x, atol=1e-12)
-    assert (et.task_dim, et.dof) == (3, 4)
+    # a catalog name goes through the engine as well
+    cat = WK.as_position_task("positioning_table8")
+    assert (cat.task_dim, cat.dof) == (3, 4)
+    assert np.all(np.isfinite(cat.position(A)))
 
 
 def test_position_ik_converges_to_reachable_targets():
-    task = WK.DHPositionTask(TABLE8_DH)
+    task = WK.as_position_task(TABLE8_DH)
     rng = np.random.default_rng(1)
     Qt = rng.uniform(-np.pi, np.pi, (200, 4))
     X = task.position(Qt)
@@ -107,7 +110,7 @@ def test_tracer_finds_the_manifold_maximum():
 def test_design_point_is_fault_tolerant():
     """The tool point at the design configuration has K = K_max = 1/2 on its manifold."""
     cloud = W.workspace_cloud(TABLE8_DH, n_cloud=5_000, seed=1)
-    x = cloud.task.position(np.zeros((1, 4)))
+    x = cloud.task.position(TABLE8_DH.theta[None])  # engine angles: the design is theta
     reach, k = W.evaluate_points(cloud, x, threshold=None)
     # K has a kink at its maximum; the refined sampling (step 0.005 rad) resolves it to ~1e-3
     assert reach[0] and k[0] >= 0.5 - 1e-3
