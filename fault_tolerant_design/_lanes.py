@@ -632,6 +632,60 @@ def k1_range(
                 GRAD[base + l, i] = g[i, l] if ok else 0.0
 
 
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def secular_batch(A, OUT):  # pragma: no cover - compiled
+    """``OUT[b, f] = sigma_m`` of ``A[b]`` without column ``f``, for given Jacobians ``A (B, m, n)``.
+
+    The Gram route of ``k1_range`` (one eigendecomposition of ``A A^T`` per Jacobian, then the
+    secular root of each rank-one downdate) without the small-value refinement: the caller
+    (:mod:`fault_tolerant_design.measures`, ``method="numba"``) rechecks small values by SVD.
+    """
+    B, m, n = A.shape
+    G = np.empty((m, m, L))
+    U = np.empty((m, m, L))
+    lam = np.empty((m, L))
+    lmin = np.empty(L)
+    z = np.empty((m, L))
+    ea = np.empty((m + 1, m + 1))
+    ed = np.empty(m + 1)
+    ee = np.empty(m + 1)
+    s = np.empty(L)
+    gv = np.empty(L)
+    gp = np.empty(L)
+    act = np.empty(L, dtype=np.bool_)
+    tau = np.empty(L)
+    Ln = s.shape[0]
+    for base in range(0, B, L):
+        cnt = min(L, B - base)
+        for a in range(m):
+            for b in range(a, m):
+                for l in range(Ln):
+                    acc = 0.0
+                    if l < cnt:
+                        for c in range(n):
+                            acc += A[base + l, a, c] * A[base + l, b, c]
+                    G[a, b, l] = acc
+                    G[b, a, l] = acc
+        _eig_lanes(G, U, lam, m, ea, ed, ee)
+        for l in range(Ln):
+            lmin[l] = np.inf
+        for a in range(m):
+            for l in range(Ln):
+                lmin[l] = min(lmin[l], lam[a, l])
+        for f in range(n):
+            for a in range(m):
+                for l in range(Ln):
+                    acc = 0.0
+                    if l < cnt:
+                        for r in range(m):
+                            acc += U[r, a, l] * A[base + l, r, f]
+                    z[a, l] = acc
+            _secular_lanes(lam, lmin, z, m, s, gv, gp, act, tau)
+            for l in range(cnt):
+                mu = lmin[l] - tau[l]
+                OUT[base + l, f] = math.sqrt(mu) if mu > 0.0 else 0.0
+
+
 @nb.njit(cache=True, error_model="numpy", fastmath={"contract"})
 def contract_batch(J6o, U6o, Vo, OUT):  # pragma: no cover - compiled
     """``OUT[j, i] = U6o[j]^T (dJ6/dq_i)(J6o[j]) Vo[j]`` for every row ``j``."""

@@ -21,8 +21,9 @@ absolute error of about ``eps * ||J||^2 / sigma``, so near ``sigma = 0`` they lo
 accuracy (``sqrt(eps) ||J||`` absolute). Every value below ``1e-3 ||J||`` is therefore recomputed
 by an SVD of the reduced matrix, and small values (e.g. ``K = 0`` of a structurally singular
 arm) come out at the ``eps ||J||`` level. ``method="svd"`` forces SVD everywhere.
-``method="numba"`` runs the single-failure secular route as a compiled kernel (symmetric QL
-eigendecomposition per Jacobian, one thread; compiled on first use and cached),
+``method="numba"`` runs the single-failure secular route as a compiled kernel (the engine's
+``_lanes.secular_batch``: symmetric QL eigendecomposition per Jacobian, one thread; compiled on
+first use and cached),
 with the same recheck. Further backends drop in as routes of :func:`sigma_after_failure` with the
 same ``(..., m, n) -> (..., C)`` contract.
 """
