@@ -68,7 +68,11 @@ _TASK_ROWS: dict[str, tuple[int, ...]] = {
 _RECHECK = 1e-3  # same relative threshold as measures: smaller values are redone by SVD
 
 
-_PARALLEL_MIN = 2048  # below this many configurations one thread is faster
+# Batches below this many configurations run on the calling thread: thread dispatch costs
+# ~0.1-0.3 ms per call, and on this 2-core machine (loaded) threads only break even between
+# 1024 and 4096 configurations (jacobian / fault_tolerance, planar4r_14 and
+# positioning_table8); the manifold tracer's batches (tens to hundreds) always run serially.
+_PARALLEL_MIN = 2048
 _POOL: Any = None
 
 
@@ -302,6 +306,19 @@ class Kinematics:
             InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
         """
         return self.forward(Q)[0]
+
+    def position_and_jacobian(
+        self, Q: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Tool position ``(N, 3)`` [m] and task Jacobian ``(N, m, n)`` from one kinematics pass.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        A, single = self._q(Q)
+        pos, _, J6 = self._fk(A)
+        J = J6[:, self.rows]
+        return (pos[0], J[0]) if single else (pos, J)
 
     def transform_tool_to_base(self, Q: ArrayLike) -> NDArray[np.float64]:
         """Homogeneous tool-to-base transforms ``(N, 4, 4)``.
