@@ -37,7 +37,6 @@ __all__ = [
     "compare",
     "reproduce",
     "section_names",
-    "serial_kernels",
 ]
 
 
@@ -191,27 +190,6 @@ class ReproduceResult:
     n_withheld: int
     seconds: dict[str, float]
     errata: tuple[str, ...] = ()
-
-
-@contextlib.contextmanager
-def serial_kernels() -> Iterator[None]:
-    """Run numba's parallel kernels on one thread inside the block (restored afterwards).
-
-    The manifold tracers call the batched kernels on a few configurations at a time; with two
-    threads (OpenMP layer) on a loaded machine each such call costs milliseconds of thread
-    synchronisation instead of microseconds, so the planar analyses run 10-20x faster serially.
-    """
-    try:
-        import numba
-    except ImportError:  # pragma: no cover - numba is a dependency
-        yield
-        return
-    before = numba.get_num_threads()
-    numba.set_num_threads(1)
-    try:
-        yield
-    finally:
-        numba.set_num_threads(before)
 
 
 def section_names() -> tuple[str, ...]:

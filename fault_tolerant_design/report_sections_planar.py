@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from . import published as P
-from .report import Comparison, ReportContext, Section, compare, serial_kernels
+from .report import Comparison, ReportContext, Section, compare
 
 __all__ = [
     "section_planar3r_global",
@@ -187,7 +187,7 @@ def section_planar3r_global(ctx: ReportContext) -> Section:
     labels = ["(L_l, L_l, L_s)", "(L_s, L_s, L_s)", "(L_s, L_l, L_s)", "(L_l, L_s, L_s)"]
     comps: list[Comparison] = []
     # analyze_planar reports 5 progress units per arm (as in `ftd planar-analysis`).
-    with serial_kernels(), ctx.steps(4 * 5, "planar 3R max-K curves") as advance:
+    with ctx.steps(4 * 5, "planar 3R max-K curves") as advance:
         for k in range(4):
             name = f"planar3r_{k + 1}"
             task, q = _task(name)
@@ -255,7 +255,7 @@ def section_section_4_5(ctx: ReportContext) -> Section:
     n_coarse, n_fine = (24, 9) if ctx.quick else (80, 21)
     starts, cloud = (4, 2000) if ctx.quick else (8, 10000)
     seed = ctx.derive_seed("section-4.5")
-    with serial_kernels(), ctx.steps(3, "Section 4.5 flat region") as advance:
+    with ctx.steps(3, "Section 4.5 flat region") as advance:
         task, _ = _task("planar3r_3")
         d = np.linspace(0.3, 2.6, n_coarse)
         curve = max_k_curve(task, d, only=[[3]], starts=starts, cloud_size=cloud, seed=seed)
@@ -354,7 +354,7 @@ def section_table_4(ctx: ReportContext) -> Section:
     st = _settings(ctx)
     results = []
     data: dict[str, Any] = {"settings": st, "robots": {}}
-    with serial_kernels(), ctx.steps(14 * 5, "Table 4: planar 4R analyses") as advance:
+    with ctx.steps(14 * 5, "Table 4: planar 4R analyses") as advance:
         for k in range(1, 15):
             name = f"planar4r_{k}"
             task, q = _task(name)

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from . import published as P
-from .report import Comparison, ReportContext, Section, compare, serial_kernels
+from .report import Comparison, ReportContext, Section, compare
 
 __all__ = [
     "section_figs_16_17",
@@ -265,7 +265,7 @@ def section_table_7(ctx: ReportContext) -> Section:
     if ctx.quick:  # the ranking of all 32 arms runs with the default sample sizes only
         groups = {}
     n_rank = sum(len(g.arms) for g in groups.values())
-    with serial_kernels(), ctx.steps(4 + n_rank, "Table 7: W_K of groups 4-7") as advance:
+    with ctx.steps(4 + n_rank, "Table 7: W_K of groups 4-7") as advance:
         for group, (alpha_pub, beta_pub, wk_pub, reach_pub) in P.TABLE_7.items():
             dh = _family_dh(beta_pub)
             dhs.append(dh)
@@ -402,7 +402,7 @@ def section_table_8(ctx: ReportContext) -> Section:
     comps += _dh_comparisons("Table 8 from eq (91)", dh91, P.TABLE_8, exact_lengths=True)
     st = _ws_settings(ctx, main=True)
     seed = ctx.derive_seed("table8")
-    with serial_kernels(), ctx.steps(st["n_points"], "Table 8 arm: V_r and W_K") as advance:
+    with ctx.steps(st["n_points"], "Table 8 arm: V_r and W_K") as advance:
         r = _workspace("positioning_table8", seed, st, advance)
     g = P.TABLE_8_ARM_GLOBAL
     comps.append(_wk_compare("W_K [%]", r, g["W_K_pct"]))
@@ -526,14 +526,13 @@ def section_modified_arm(ctx: ReportContext) -> Section:
     def neg_k(x: np.ndarray) -> float:
         return -float(kin.fault_tolerance(x[None])[0])
 
-    with serial_kernels():
-        opt = minimize(
-            neg_k,
-            q0,
-            method="Powell",
-            bounds=list(zip(q0 - half, q0 + half, strict=True)),
-            options={"xtol": 1e-6, "ftol": 1e-10, "maxfev": 1000 if ctx.quick else 6000},
-        )
+    opt = minimize(
+        neg_k,
+        q0,
+        method="Powell",
+        bounds=list(zip(q0 - half, q0 + half, strict=True)),
+        options={"xtol": 1e-6, "ftol": 1e-10, "maxfev": 1000 if ctx.quick else 6000},
+    )
     K_box = -float(opt.fun)
     shift = np.degrees(opt.x - q0)
     return Section(
@@ -563,7 +562,7 @@ def section_pa10(ctx: ReportContext) -> Section:
 
     n = 1000 if ctx.quick else 10000
     seed = ctx.derive_seed("pa10")
-    with serial_kernels(), ctx.steps(n, "PA-10: K over random configurations") as advance:
+    with ctx.steps(n, "PA-10: K over random configurations") as advance:
         res = analyze("pa10", samples=n, seed=seed, task="full", progress=advance)
     pub = P.PA10
     always = sorted({j for fs in res.rank_deficient_failures for j in fs})
