@@ -43,6 +43,7 @@ from .errors import InvalidArgumentError, InvalidJacobianError
 from .jacobians import as_jacobian
 
 __all__ = [
+    "AUTO_NUMBA_MIN_STACK",
     "FaultToleranceReport",
     "Method",
     "failure_sets",
@@ -52,6 +53,10 @@ __all__ = [
     "sigma_after_failure",
     "singular_values",
 ]
+
+#: ``method="auto"`` switches to the compiled route for single-failure stacks at least this large
+#: (below it the one-off compilation and call overhead outweigh the gain; values agree to 1e-12).
+AUTO_NUMBA_MIN_STACK = 4096
 
 Method = Literal["auto", "secular", "numba", "gram", "svd"]
 
@@ -274,8 +279,10 @@ def sigma_after_failure(
         J: Jacobian(s), shape ``(..., m, n)`` with ``n > m``.
         k: Number of simultaneously locked joints, ``0 <= k < n``. If ``n - k < m`` every
             value is zero.
-        method: ``"auto"`` (NumPy: the secular route for ``k = 1``, Gram eigenvalues otherwise,
-            with every value below ``1e-3 ||J||`` redone by SVD), ``"numba"`` (``k = 1`` only:
+        method: ``"auto"`` (for ``k = 1`` stacks of at least :data:`AUTO_NUMBA_MIN_STACK`
+            Jacobians the ``"numba"`` route; otherwise NumPy: the secular route for ``k = 1``,
+            Gram eigenvalues for ``k > 1``, with every value below ``1e-3 ||J||`` redone by
+            SVD), ``"numba"`` (``k = 1`` only:
             the compiled secular route, compiled on first use, with the same SVD recheck),
             ``"secular"`` (``k = 1`` only, no recheck), ``"gram"`` (no recheck) or ``"svd"``
             (SVD of every reduced matrix; the reference route).
@@ -294,6 +301,8 @@ def sigma_after_failure(
     batch = A.shape[:-2]
     flat = A.reshape(-1, m, n)
     out = np.empty((flat.shape[0], C))
+    if method == "auto" and k == 1 and flat.shape[0] >= AUTO_NUMBA_MIN_STACK:
+        method = "numba"  # large single-failure stacks: the compiled route (same SVD recheck)
     if method == "numba":
         per = n * m  # the compiled kernel needs no intermediates
     elif k == 1 and method in ("auto", "secular"):
