@@ -51,7 +51,7 @@ def _named_jacobians(ctx: ReportContext) -> Section:
             round(float(pub2["K"]), 6),
             0.5e-4,
             "half a unit of the 4th decimal",
-            errata="eq (41), two failures",
+            errata="eq (41), two failures (docs/errata.md)",
         )
     )
     return Section(
