@@ -19,10 +19,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from fault_tolerant_design.kernels import Kinematics  # noqa: E402
-from fault_tolerant_design.manifolds import EngineTask  # noqa: E402
-from fault_tolerant_design.model import load_robot  # noqa: E402
-from fault_tolerant_design.planar_analysis import max_k_curve, reach_limits  # noqa: E402
+from fault_tolerant_design.analysis.manifolds import EngineTask  # noqa: E402
+from fault_tolerant_design.analysis.planar_global import max_k_curve, reach_limits  # noqa: E402
+from fault_tolerant_design.engine.kinematics import Kinematics  # noqa: E402
+from fault_tolerant_design.engine.model import load_robot  # noqa: E402
 
 
 def main() -> None:

@@ -22,7 +22,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from fault_tolerant_design.measures import fault_tolerance_index
+from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.seeds import make_rng
 
 

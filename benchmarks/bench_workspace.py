@@ -19,7 +19,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 
-from fault_tolerant_design import workspace as W
+from fault_tolerant_design.analysis import workspace as W
 
 
 def main(argv: list[str] | None = None) -> int:

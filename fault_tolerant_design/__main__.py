@@ -2,6 +2,6 @@
 
 import sys
 
-from .cli import main
+from fault_tolerant_design.cli import main
 
 sys.exit(main())

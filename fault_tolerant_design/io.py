@@ -8,7 +8,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from .errors import InputFileError
+from fault_tolerant_design.errors import InputFileError
 
 __all__ = ["atomic_write_bytes", "atomic_write_json", "atomic_write_text"]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import InvalidArgumentError
+from fault_tolerant_design.errors import InvalidArgumentError
 
 __all__ = ["DEFAULT_SEED", "make_rng"]
 

@@ -3,7 +3,7 @@
 
 Usage: python scripts/generate_urdfs.py [--out DIR] [NAME ...]
 
-The designs are computed by fault_tolerant_design.catalog.catalog_designs() from the reference's
+The designs are computed by fault_tolerant_design.design.catalog.catalog_designs() from the reference's
 data (Tables 2, 3, 8, 11, 13, 16, 18 and eqs 32, 41, 91, 98, 99, 125). tests/test_catalog.py fails
 if a committed file differs from what this script writes.
 """
@@ -16,7 +16,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from fault_tolerant_design.catalog import CATALOG_DIR, catalog_names, write_catalog
+from fault_tolerant_design.design.catalog import CATALOG_DIR, catalog_names, write_catalog
 
 
 def main(argv: list[str] | None = None) -> int:

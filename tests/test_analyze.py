@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from fault_tolerant_design.analysis import analyze
+from fault_tolerant_design.analysis.joint_space import analyze
 from fault_tolerant_design.cli import main
-from fault_tolerant_design.model import RobotModel
+from fault_tolerant_design.engine.model import RobotModel
 from tests.test_model import MODIFIED_ARM
 
 ROOT = Path(__file__).parents[1]

@@ -16,7 +16,8 @@ import pinocchio as pin
 import pytest
 import yourdfpy
 
-from fault_tolerant_design.catalog import (
+from fault_tolerant_design.core.jacobians import gram
+from fault_tolerant_design.design.catalog import (
     CATALOG_DIR,
     PLANAR4R_LINKS,
     catalog_designs,
@@ -27,13 +28,12 @@ from fault_tolerant_design.catalog import (
     dh_from_urdf,
     write_catalog,
 )
-from fault_tolerant_design.dh import dh_jacobian, dh_tool_pose
+from fault_tolerant_design.design.dh import dh_jacobian, dh_tool_pose
 from fault_tolerant_design.errors import (
     InvalidArgumentError,
     UnknownNameError,
     URDFError,
 )
-from fault_tolerant_design.jacobians import gram
 
 CHECK_URDF = shutil.which("check_urdf") or str(Path(sys.executable).parent / "check_urdf")
 NAMES = catalog_names()
@@ -283,7 +283,7 @@ def test_section_7_4_1_maximum_reach(name, printed):
 
 
 def test_fault_tolerance_of_catalog_arms_at_design():
-    from fault_tolerant_design.measures import fault_tolerance_index
+    from fault_tolerant_design.core.measures import fault_tolerance_index
 
     def K(name, rows=slice(None)):
         side = catalog_sidecar(name)
@@ -306,7 +306,7 @@ def test_modified_arm_K_at_eq125():
     # Section 7.4.2 prints K = 0.3672 at eq (125), whose angles are printed in integer degrees.
     # At the printed angles K = 0.3668; over the +-0.5 degree rounding box K spans about
     # [0.356, 0.368], which contains 0.3672.
-    from fault_tolerant_design.measures import fault_tolerance_index
+    from fault_tolerant_design.core.measures import fault_tolerance_index
 
     dh = catalog_dh("modified_arm")
     K0 = float(fault_tolerance_index(dh_jacobian(dh), 1))

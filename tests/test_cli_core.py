@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fault_tolerant_design import published as P
 from fault_tolerant_design.cli import main
+from fault_tolerant_design.report import published as P
 
 ROOT = Path(__file__).parents[1]
 

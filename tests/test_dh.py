@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from fault_tolerant_design.dh import (
+from fault_tolerant_design.design.dh import (
     DHTable,
     dh_jacobian,
     dh_joint_frames,

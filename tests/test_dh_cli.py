@@ -10,7 +10,7 @@ import pinocchio as pin
 import pytest
 
 from fault_tolerant_design.cli import main
-from fault_tolerant_design.jacobians import gram, named_jacobian
+from fault_tolerant_design.core.jacobians import gram, named_jacobian
 
 ROOT = Path(__file__).parents[1]
 

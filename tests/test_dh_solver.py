@@ -5,15 +5,18 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fault_tolerant_design.catalog import planar_dh_from_jacobian
-from fault_tolerant_design.dh import DHTable, dh_jacobian
-from fault_tolerant_design.dh_solver import dh_from_jacobian, nearest_revolute_jacobian
+from fault_tolerant_design.core.jacobians import apply_signed_permutation, gram, named_jacobian
+from fault_tolerant_design.design.catalog import planar_dh_from_jacobian
+from fault_tolerant_design.design.dh import DHTable, dh_jacobian
+from fault_tolerant_design.design.dh_from_jacobian import (
+    dh_from_jacobian,
+    nearest_revolute_jacobian,
+)
 from fault_tolerant_design.errors import (
     InvalidArgumentError,
     InvalidJacobianError,
     NotRevoluteError,
 )
-from fault_tolerant_design.jacobians import apply_signed_permutation, gram, named_jacobian
 
 # Tables as printed: (alpha_deg, a, d, theta_deg) per row.
 TABLE_11 = [
@@ -241,7 +244,7 @@ def test_round_trip_random_chains(dh, convention):
 def test_module_all_sorted():
     import importlib
 
-    for mod in ("dh", "dh_solver", "urdf", "catalog"):
+    for mod in ("design.dh", "design.dh_from_jacobian", "design.urdf", "design.catalog"):
         m = importlib.import_module(f"fault_tolerant_design.{mod}")
         assert list(m.__all__) == sorted(m.__all__), mod
         for name in m.__all__:

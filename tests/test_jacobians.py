@@ -9,14 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fault_tolerant_design.errors import (
-    FaultTolerantDesignError,
-    InputFileError,
-    InvalidArgumentError,
-    InvalidJacobianError,
-    UnknownNameError,
-)
-from fault_tolerant_design.jacobians import (
+from fault_tolerant_design.core.jacobians import (
     JACOBIAN_NAMES,
     apply_signed_permutation,
     are_equivalent,
@@ -28,6 +21,13 @@ from fault_tolerant_design.jacobians import (
     parse_signed_permutation,
     signed_permutation_matrix,
     signed_permutations,
+)
+from fault_tolerant_design.errors import (
+    FaultTolerantDesignError,
+    InputFileError,
+    InvalidArgumentError,
+    InvalidJacobianError,
+    UnknownNameError,
 )
 
 r = math.sqrt

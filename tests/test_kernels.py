@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fault_tolerant_design.catalog import catalog_names
+from fault_tolerant_design.core.measures import fault_tolerance_index, sigma_after_failure
+from fault_tolerant_design.design.catalog import catalog_names
+from fault_tolerant_design.engine.kinematics import Kinematics
+from fault_tolerant_design.engine.model import RobotModel, load_robot
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.kernels import Kinematics
-from fault_tolerant_design.measures import fault_tolerance_index, sigma_after_failure
-from fault_tolerant_design.model import RobotModel, load_robot
 from tests.test_model import MODIFIED_ARM, TWO_LINK_URDF
 
 ERD_ARMS = ["panda", "xarm7", "kinova", "ur5", "talos_arm"]

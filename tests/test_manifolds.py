@@ -9,9 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.jacobians import named_jacobian
-from fault_tolerant_design.manifolds import (
+from fault_tolerant_design.analysis.manifolds import (
     find_all_manifolds,
     kept_failure_sets,
     maximize_on_manifold,
@@ -20,7 +18,9 @@ from fault_tolerant_design.manifolds import (
     trace_manifolds,
     wrap_angle,
 )
-from fault_tolerant_design.measures import fault_tolerance_index, sigma_after_failure
+from fault_tolerant_design.core.jacobians import named_jacobian
+from fault_tolerant_design.core.measures import fault_tolerance_index, sigma_after_failure
+from fault_tolerant_design.errors import InvalidArgumentError
 from tests._planar_closed_form import PlanarArm, design_configuration
 
 LS, LL = np.sqrt(2 / 3), np.sqrt(2)
@@ -168,15 +168,17 @@ def test_module_all_sorted_and_lazy():
     import subprocess
     import sys
 
-    from fault_tolerant_design import manifolds, planar_analysis, plotting
+    from fault_tolerant_design.analysis import manifolds
+    from fault_tolerant_design.analysis import planar_global as planar_analysis
+    from fault_tolerant_design.report import plot_planar as plotting
 
     for mod in (manifolds, planar_analysis, plotting):
         assert list(mod.__all__) == sorted(mod.__all__)
         for name in mod.__all__:
             assert hasattr(mod, name)
     code = (
-        "import sys, fault_tolerant_design.manifolds, fault_tolerant_design.planar_analysis,"
-        " fault_tolerant_design.plotting;"
+        "import sys, fault_tolerant_design.analysis.manifolds, fault_tolerant_design.analysis.planar_global,"
+        " fault_tolerant_design.report.plot_planar;"
         "print(','.join(m for m in ('matplotlib', 'numba', 'pinocchio') if m in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

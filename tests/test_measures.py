@@ -7,9 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fault_tolerant_design.errors import InvalidArgumentError, InvalidJacobianError
-from fault_tolerant_design.jacobians import apply_signed_permutation, named_jacobian
-from fault_tolerant_design.measures import (
+from fault_tolerant_design.core.jacobians import apply_signed_permutation, named_jacobian
+from fault_tolerant_design.core.measures import (
     failure_sets,
     fault_tolerance_index,
     isotropy_index,
@@ -17,6 +16,7 @@ from fault_tolerant_design.measures import (
     sigma_after_failure,
     singular_values,
 )
+from fault_tolerant_design.errors import InvalidArgumentError, InvalidJacobianError
 
 r = math.sqrt
 

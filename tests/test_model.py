@@ -8,9 +8,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from fault_tolerant_design.core.measures import fault_tolerance_index
+from fault_tolerant_design.engine.model import RobotModel, load_robot
 from fault_tolerant_design.errors import InputFileError, ModelError, UnknownNameError
-from fault_tolerant_design.measures import fault_tolerance_index
-from fault_tolerant_design.model import RobotModel, load_robot
 
 DEG = np.pi / 180
 

@@ -5,10 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.kernels import Kinematics
-from fault_tolerant_design.model import RobotModel
-from fault_tolerant_design.nullspace import (
+from fault_tolerant_design.core.nullspace import (
     ascend_in_nullspace,
     damped_least_squares,
     gradient_projection_rate,
@@ -19,6 +16,9 @@ from fault_tolerant_design.nullspace import (
     solve_ik,
     solve_ik_position,
 )
+from fault_tolerant_design.engine.kinematics import Kinematics
+from fault_tolerant_design.engine.model import RobotModel
+from fault_tolerant_design.errors import InvalidArgumentError
 from tests.test_model import MODIFIED_ARM
 
 

@@ -7,16 +7,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fault_tolerant_design import published as P
-from fault_tolerant_design.errors import InvalidArgumentError, NotPlanarError
-from fault_tolerant_design.jacobians import (
+from fault_tolerant_design.core.jacobians import (
     apply_signed_permutation,
     gram,
     named_jacobian,
     signed_permutations,
 )
-from fault_tolerant_design.measures import fault_tolerance_index
-from fault_tolerant_design.planar import (
+from fault_tolerant_design.core.measures import fault_tolerance_index
+from fault_tolerant_design.design.planar import (
     NUMBERING_TABLE_2,
     link_lengths_from_gram,
     planar_arm,
@@ -25,6 +23,8 @@ from fault_tolerant_design.planar import (
     planar_jacobian,
     reference_planar_designs,
 )
+from fault_tolerant_design.errors import InvalidArgumentError, NotPlanarError
+from fault_tolerant_design.report import published as P
 
 r = math.sqrt
 L_S, L_L = r(2 / 3), r(2)
@@ -237,8 +237,8 @@ def test_bad_planar_input():
 
 
 def test_module_all_sorted():
-    import fault_tolerant_design._secular_numba as nbmod
-    import fault_tolerant_design.planar as planar
+    import fault_tolerant_design.core._secular as nbmod
+    import fault_tolerant_design.design.planar as planar
 
     for mod in (planar, nbmod):
         assert list(mod.__all__) == sorted(mod.__all__)

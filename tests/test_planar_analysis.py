@@ -12,19 +12,19 @@ import json
 import numpy as np
 import pytest
 
-from fault_tolerant_design.catalog import catalog_path
+from fault_tolerant_design.analysis.manifolds import EngineTask
+from fault_tolerant_design.analysis.planar_global import analyze_planar, max_k_curve, reach_limits
 from fault_tolerant_design.cli import main
-from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.jacobians import (
+from fault_tolerant_design.core.jacobians import (
     apply_signed_permutation,
     named_jacobian,
     signed_permutations,
 )
-from fault_tolerant_design.kernels import Kinematics
-from fault_tolerant_design.manifolds import EngineTask
-from fault_tolerant_design.measures import fault_tolerance_index
-from fault_tolerant_design.model import load_robot
-from fault_tolerant_design.planar_analysis import analyze_planar, max_k_curve, reach_limits
+from fault_tolerant_design.core.measures import fault_tolerance_index
+from fault_tolerant_design.design.catalog import catalog_path
+from fault_tolerant_design.engine.kinematics import Kinematics
+from fault_tolerant_design.engine.model import load_robot
+from fault_tolerant_design.errors import InvalidArgumentError
 from tests._planar_closed_form import PlanarArm, design_configuration
 
 PLANAR_ARMS = [f"planar3r_{i}" for i in range(1, 5)] + [f"planar4r_{i}" for i in range(1, 15)]
@@ -156,7 +156,10 @@ def test_table_4_fault_tolerant_workspace(robot, pct, motion):
 
 
 def test_plot_writes_png(tmp_path):
-    from fault_tolerant_design.plotting import plot_planar_analysis, plot_planar_comparison
+    from fault_tolerant_design.report.plot_planar import (
+        plot_planar_analysis,
+        plot_planar_comparison,
+    )
 
     arm, q = robot4(2)
     a = analyze_planar(arm, q, distances=8, starts=4, cloud_size=2000, seed=3, bisection_rounds=0)

@@ -10,9 +10,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fault_tolerant_design import positioning as P
+from fault_tolerant_design.core.measures import fault_tolerance_index
+from fault_tolerant_design.design import positioning as P
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.measures import fault_tolerance_index
 
 s = math.sqrt
 angles = st.floats(0.0, 2 * math.pi, allow_nan=False)
@@ -276,15 +276,15 @@ def test_table8_dh_exact():
     assert _ang(theta[3], 180 - math.degrees(math.atan(1 / s(2)))) < 1e-9
     assert _ang(theta[3], 145) < 0.5  # printed precision
     # K = 1/2 at the design configuration of the DH arm
-    from fault_tolerant_design.dh import dh_jacobian
+    from fault_tolerant_design.design.dh import dh_jacobian
 
     assert fault_tolerance_index(dh_jacobian(dh)[:3]) == pytest.approx(0.5, abs=1e-12)
 
 
 def test_eq91_is_a_rotated_table8_arm():
     """eq 91 (named_jacobian('eq91'), 4th row set to 0) describes the same arm as eq 90."""
-    from fault_tolerant_design.dh_solver import dh_from_jacobian
-    from fault_tolerant_design.jacobians import are_equivalent, named_jacobian
+    from fault_tolerant_design.core.jacobians import are_equivalent, named_jacobian
+    from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
 
     J91 = named_jacobian("eq91")
     J90 = P.family_jacobian(np.deg2rad(P.TABLE8_BETA_DEG))
@@ -312,7 +312,7 @@ def test_table7_twists(group):
 def test_catalog_tables_and_combinations():
     tables = P.catalog_dh_tables()
     assert sorted(tables) == [f"positioning_group{g}_best" for g in (4, 5, 6, 7)]
-    from fault_tolerant_design.dh import dh_jacobian
+    from fault_tolerant_design.design.dh import dh_jacobian
 
     for dh in tables.values():
         assert fault_tolerance_index(dh_jacobian(dh)[:3]) == pytest.approx(0.5, abs=1e-12)
@@ -353,8 +353,8 @@ def test_cli_positioning_design_json_and_urdf(tmp_path):
         assert k in d
     np.testing.assert_allclose(d["J_omega"], P.j_omega(np.deg2rad(P.TABLE8_BETA_DEG)), atol=1e-12)
     np.testing.assert_allclose(d["alpha_deg"], [90, -90, 90, 0], atol=1e-9)
-    from fault_tolerant_design.kernels import Kinematics
-    from fault_tolerant_design.model import RobotModel
+    from fault_tolerant_design.engine.kinematics import Kinematics
+    from fault_tolerant_design.engine.model import RobotModel
 
     robot = RobotModel.from_urdf(out)
     kin = Kinematics(robot, task="position")
@@ -421,7 +421,7 @@ def test_eq72_rotation_and_eq73_matrix():
 
 def test_figs16_17_ranges():
     """Section 6.3.2: alpha_1 spans 0..180 deg and a_1 spans 0..sqrt(3) over (beta_1, beta_2)."""
-    from fault_tolerant_design.positioning_figures import link_parameter_grid
+    from fault_tolerant_design.report.figures_positioning import link_parameter_grid
 
     _, _, alpha, a1 = link_parameter_grid(15.0)
     assert alpha.min() == pytest.approx(0.0, abs=1e-9)
@@ -431,7 +431,7 @@ def test_figs16_17_ranges():
 
 
 def test_fig16_17_png(tmp_path):
-    from fault_tolerant_design.positioning_figures import plot_link_parameters
+    from fault_tolerant_design.report.figures_positioning import plot_link_parameters
 
     for p in plot_link_parameters(tmp_path, resolution_deg=30.0):
         assert p.read_bytes()[:4] == b"\x89PNG"

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.report import (
+from fault_tolerant_design.report.runner import (
     ReportContext,
     Section,
     _section_markdown,

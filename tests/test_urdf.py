@@ -14,9 +14,9 @@ import yourdfpy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fault_tolerant_design.dh import DHTable, dh_jacobian, dh_tool_pose
+from fault_tolerant_design.design.dh import DHTable, dh_jacobian, dh_tool_pose
+from fault_tolerant_design.design.urdf import DEFAULT_JOINT_LIMIT, TOOL_FRAME, dh_to_urdf
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.urdf import DEFAULT_JOINT_LIMIT, TOOL_FRAME, dh_to_urdf
 
 CHECK_URDF = shutil.which("check_urdf") or str(Path(sys.executable).parent / "check_urdf")
 
@@ -110,8 +110,8 @@ def test_invalid_arguments():
 def test_round_trip_through_urdf_and_pinocchio(n, seed):
     # Random revolute chain at random q -> J -> DH -> URDF -> Pinocchio J at design_q = theta:
     # the Gram matrix is the original's (1e-9).
-    from fault_tolerant_design.dh_solver import dh_from_jacobian
-    from fault_tolerant_design.jacobians import gram
+    from fault_tolerant_design.core.jacobians import gram
+    from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
 
     rng = np.random.default_rng(seed)
     arm = DHTable(
@@ -130,7 +130,7 @@ def test_round_trip_through_urdf_and_pinocchio(n, seed):
 def test_geometry_sits_on_the_dh_frames(tmp_path):
     # The drawing follows the kinematics: joint cylinders on the axes z_{i-1} at o_{i-1}, offset
     # cylinders from o_{i-1} along z_{i-1} by d_i, common-normal cylinders along x_i ending at o_i.
-    from fault_tolerant_design.dh import dh_joint_frames
+    from fault_tolerant_design.design.dh import dh_joint_frames
 
     dh = _sample_dh(seed=8, n=5)
     path = tmp_path / "arm.urdf"

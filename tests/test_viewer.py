@@ -16,15 +16,15 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from fault_tolerant_design import viewer as v
 from fault_tolerant_design.cli import main
+from fault_tolerant_design.core.measures import measure
 from fault_tolerant_design.errors import (
     InputFileError,
     InvalidArgumentError,
     ModelError,
     UnknownNameError,
 )
-from fault_tolerant_design.measures import measure
+from fault_tolerant_design.viewer import scene as v
 from tests.viewer_helpers import ARM, ROOT, free_port, pid_alive, read_line, wait_gone
 
 
@@ -208,7 +208,7 @@ def test_server_dies_with_killed_parent(tmp_path):
         f"""
         import sys, time
         sys.path.insert(0, {str(ROOT)!r})
-        from fault_tolerant_design import viewer
+        from fault_tolerant_design.viewer import scene as viewer
         vw = viewer.show_arms({str(ARM)!r}, port={free_port()})
         print(vw.server_pid, flush=True)
         time.sleep(120)
@@ -298,8 +298,8 @@ def test_cli_html_summary(tmp_path, capsys):
 @pytest.mark.parametrize("name", ["modified_arm", "planar3r_2", "planar4r_3"])
 def test_catalog_pose_agrees_with_kernels(name):
     """The viewer's K, tool point and task agree with the engine's batched kernels."""
-    from fault_tolerant_design.kernels import Kinematics
-    from fault_tolerant_design.model import load_robot
+    from fault_tolerant_design.engine.kinematics import Kinematics
+    from fault_tolerant_design.engine.model import load_robot
 
     robot = load_robot(name)
     pose = v.pose_arm(name, highlight="critical")
@@ -342,7 +342,7 @@ def test_notebook_display():
 
 
 def test_fig12_grid_of_fourteen_4r_arms():
-    from fault_tolerant_design.catalog import catalog_names
+    from fault_tolerant_design.design.catalog import catalog_names
 
     names = [n for n in catalog_names() if n.startswith("planar4r_")]
     assert len(names) == 14

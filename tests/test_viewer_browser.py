@@ -23,8 +23,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fault_tolerant_design import viewer as v
 from fault_tolerant_design.cli import main
+from fault_tolerant_design.viewer import scene as v
 from tests.viewer_helpers import (
     ARM,
     ROOT,
@@ -57,7 +57,7 @@ def ctx():
 @pytest.fixture(scope="module")
 def empty_shot(ctx, tmp_path_factory):
     """Screenshot of MeshCat's page with no arm: just its default grid, axes and background."""
-    from fault_tolerant_design.meshcat_backend import RecordingWindow, import_meshcat
+    from fault_tolerant_design.viewer.meshcat_backend import RecordingWindow, import_meshcat
 
     path = tmp_path_factory.mktemp("empty") / "empty.html"
     path.write_text(import_meshcat().Visualizer(window=RecordingWindow()).static_html())

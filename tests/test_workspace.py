@@ -19,11 +19,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from fault_tolerant_design import positioning as P
-from fault_tolerant_design import workspace as W
-from fault_tolerant_design import workspace_kernels as WK
+from fault_tolerant_design.analysis import workspace as W
+from fault_tolerant_design.analysis import workspace_kernels as WK
+from fault_tolerant_design.core.measures import fault_tolerance_index
+from fault_tolerant_design.design import positioning as P
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
-from fault_tolerant_design.measures import fault_tolerance_index
 
 ROOT = Path(__file__).resolve().parents[1]
 TABLE8_DH = P.positioning_design(np.deg2rad(P.TABLE8_BETA_DEG)).dh
@@ -40,7 +40,7 @@ def test_closed_form_K_matches_measures(J):
 
 def test_engine_task_matches_dh_model():
     """The workspace task of a DH table (the engine) agrees with the DH model of dh.py."""
-    from fault_tolerant_design.dh import dh_joint_frames, dh_tool_pose
+    from fault_tolerant_design.design.dh import dh_joint_frames, dh_tool_pose
 
     task = WK.as_position_task(TABLE8_DH)
     assert (task.task_dim, task.dof) == (3, 4)

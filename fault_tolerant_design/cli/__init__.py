@@ -15,7 +15,7 @@ import sys
 from collections.abc import Sequence
 from typing import NoReturn
 
-from ..errors import FaultTolerantDesignError
+from fault_tolerant_design.errors import FaultTolerantDesignError
 
 __all__ = ["build_parser", "main"]
 

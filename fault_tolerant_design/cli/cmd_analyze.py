@@ -42,9 +42,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..analysis import analyze
-    from ..measures import failure_sets
-    from ..model import load_robot
+    from fault_tolerant_design.analysis.joint_space import analyze
+    from fault_tolerant_design.core.measures import failure_sets
+    from fault_tolerant_design.engine.model import load_robot
+
     from .common import progress_bar
 
     robot = load_robot(args.robot, args.tool_frame)  # errors before any progress bar

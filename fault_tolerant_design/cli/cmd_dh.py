@@ -10,8 +10,9 @@ import argparse
 
 import numpy as np
 
-from ..errors import InvalidArgumentError
-from ..jacobians import JACOBIAN_NAMES, load_jacobian
+from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, load_jacobian
+from fault_tolerant_design.errors import InvalidArgumentError
+
 from .common import dh_table_lines, emit_json
 
 
@@ -78,7 +79,10 @@ def _parse_q(text: str | None, degrees: bool) -> np.ndarray:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..dh_solver import DEFAULT_REVOLUTE_TOLERANCE, dh_from_jacobian
+    from fault_tolerant_design.design.dh_from_jacobian import (
+        DEFAULT_REVOLUTE_TOLERANCE,
+        dh_from_jacobian,
+    )
 
     tol = DEFAULT_REVOLUTE_TOLERANCE if args.tolerance is None else args.tolerance
     if args.from_urdf is not None:
@@ -86,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
             raise InvalidArgumentError(
                 "give either JAC (with --columns) or --from-urdf FILE --q LIST, not both", args.jac
             )
-        from ..catalog import dh_from_urdf
+        from fault_tolerant_design.design.catalog import dh_from_urdf
 
         reading = dh_from_urdf(
             args.from_urdf,
@@ -124,8 +128,8 @@ def run(args: argparse.Namespace) -> int:
     if args.urdf is not None:
         from pathlib import Path
 
-        from ..io import atomic_write_text
-        from ..urdf import dh_to_urdf
+        from fault_tolerant_design.design.urdf import dh_to_urdf
+        from fault_tolerant_design.io import atomic_write_text
 
         name = Path(args.urdf).stem or "arm"
         atomic_write_text(args.urdf, dh_to_urdf(sol.dh, name, source=source))

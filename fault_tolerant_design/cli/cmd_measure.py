@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import argparse
 
-from ..jacobians import JACOBIAN_NAMES, load_jacobian
-from ..measures import measure
+from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, load_jacobian
+from fault_tolerant_design.core.measures import measure
+
 from .common import emit_json, positive_int
 
 

@@ -3,12 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import importlib
 from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidArgumentError, ModelError
 from .common import emit_json, positive_int, progress_bar
 
 
@@ -76,31 +74,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.set_defaults(func=run)
 
 
-def load_planar_task(spec: str) -> tuple[Any, np.ndarray, str]:
-    """``(task kinematics, design configuration, name)`` of a planar arm from the engine.
-
-    Raises:
-        ModelError: If the kinematics engine is not available.
-        InvalidArgumentError: If the robot has no design configuration.
-    """
-    try:
-        model = importlib.import_module("fault_tolerant_design.model")
-        kernels = importlib.import_module("fault_tolerant_design.kernels")
-    except ImportError as exc:  # pragma: no cover - only before the engine is merged
-        raise ModelError(f"the kinematics engine is not available: {exc}", spec) from None
-    from ..manifolds import EngineTask
-
-    robot = model.load_robot(spec)
-    kin = kernels.Kinematics(robot, task="planar")
-    if getattr(robot, "design_q", None) is None:
-        raise InvalidArgumentError(
-            f"robot {spec!r} has no design configuration (design_q_rad in its JSON sidecar)", spec
-        )
-    return EngineTask(kin), np.asarray(robot.design_q, dtype=np.float64), str(robot.name)
-
-
 def run(args: argparse.Namespace) -> int:
-    from ..planar_analysis import analyze_planar
+    from fault_tolerant_design.analysis.planar_global import analyze_planar, load_planar_task
 
     task, q_d, name = load_planar_task(args.arm)
     dist: Any = 200
@@ -118,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
             progress=advance,
         )
     if args.plot:
-        from ..plotting import plot_planar_analysis
+        from fault_tolerant_design.report.plot_planar import plot_planar_analysis
 
         plot_planar_analysis(res, args.plot, title=f"{name}: max K versus distance")
     if args.json:

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import argparse
 
-from ..jacobians import JACOBIAN_NAMES, load_jacobian
-from ..planar import planar_designs
+from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, load_jacobian
+from fault_tolerant_design.design.planar import planar_designs
+
 from .common import emit_json
 
 

@@ -13,7 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InvalidArgumentError
+from fault_tolerant_design.errors import InvalidArgumentError
+
 from .common import dh_table_lines, emit_json, positive_int, progress_bar
 
 
@@ -76,14 +77,14 @@ def _betas(texts: list[str]) -> np.ndarray:
 
 
 def run_design(args: argparse.Namespace) -> int:
-    from ..positioning import positioning_design
+    from fault_tolerant_design.design.positioning import positioning_design
 
     beta_deg = _betas(args.beta)
     des = positioning_design(np.deg2rad(beta_deg), convention=args.convention)
     sol = des.solution
     if args.urdf is not None:
-        from ..io import atomic_write_text
-        from ..urdf import dh_to_urdf
+        from fault_tolerant_design.design.urdf import dh_to_urdf
+        from fault_tolerant_design.io import atomic_write_text
 
         name = Path(args.urdf).stem or "positioning_arm"
         source = {
@@ -120,7 +121,7 @@ def run_design(args: argparse.Namespace) -> int:
 
 
 def _robot_entry(beta_deg: tuple[float, ...], res: Any | None) -> dict[str, Any]:
-    from ..positioning import positioning_design
+    from fault_tolerant_design.design.positioning import positioning_design
 
     dh = positioning_design(np.deg2rad(beta_deg)).dh
     out: dict[str, Any] = {
@@ -139,7 +140,7 @@ def _robot_entry(beta_deg: tuple[float, ...], res: Any | None) -> dict[str, Any]
 
 
 def run_groups(args: argparse.Namespace) -> int:
-    from ..positioning import robot_groups
+    from fault_tolerant_design.design.positioning import robot_groups
 
     if args.seed is not None and args.seed < 0:
         raise InvalidArgumentError(
@@ -148,12 +149,12 @@ def run_groups(args: argparse.Namespace) -> int:
     groups = robot_groups()
     figures: list[str] = []
     if args.figures is not None:
-        from ..positioning_figures import plot_link_parameters
+        from fault_tolerant_design.report.figures_positioning import plot_link_parameters
 
         figures = [str(p) for p in plot_link_parameters(args.figures)]
     out_groups: list[dict[str, Any]] = []
     if args.evaluate:
-        from ..workspace import evaluate_design, search_group8
+        from fault_tolerant_design.analysis.workspace import evaluate_design, search_group8
 
         n_arms = sum(len(g.arms) for g in groups if g.size)
         coarse = max(50, args.points // 4)
@@ -203,7 +204,7 @@ def run_groups(args: argparse.Namespace) -> int:
                 entry["robots"].sort(key=lambda r: -r["W_K_pct"])
         out_groups.append(entry)
     if args.json:
-        from ..positioning import twist_combinations
+        from fault_tolerant_design.design.positioning import twist_combinations
 
         doc: dict[str, Any] = {"groups": out_groups, "combinations": twist_combinations()}
         if figures:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..seeds import DEFAULT_SEED
+from fault_tolerant_design.seeds import DEFAULT_SEED
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -26,7 +26,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from ..report import reproduce, section_names
+    from fault_tolerant_design.report.runner import reproduce, section_names
+
     from .common import progress_bar
 
     only = [s.strip() for s in args.only.split(",") if s.strip()] if args.only else None

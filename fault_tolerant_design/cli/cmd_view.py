@@ -14,10 +14,10 @@ import time
 from types import FrameType
 from typing import TYPE_CHECKING, Any
 
-from ..errors import InvalidArgumentError, ViewerError
+from fault_tolerant_design.errors import InvalidArgumentError, ViewerError
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..viewer import ArmViewer
+    from fault_tolerant_design.viewer.scene import ArmViewer
 
 _STOP_SIGNALS = (signal.SIGTERM, signal.SIGHUP)
 
@@ -106,7 +106,7 @@ def _raise_stop(signum: int, frame: FrameType | None) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..viewer import parse_highlight, show_arms, write_arms_html
+    from fault_tolerant_design.viewer.scene import parse_highlight, show_arms, write_arms_html
 
     q = _parse_q(args.q)
     highlight = parse_highlight(args.highlight)

@@ -12,11 +12,12 @@ import math
 import sys
 from typing import TYPE_CHECKING
 
-from ..errors import InvalidArgumentError
+from fault_tolerant_design.errors import InvalidArgumentError
+
 from .common import emit_json, positive_int, progress_bar, unit_interval
 
 if TYPE_CHECKING:
-    from ..workspace import WorkspaceResult
+    from fault_tolerant_design.analysis.workspace import WorkspaceResult
 
 
 def _positive_float(text: str) -> float:
@@ -106,7 +107,7 @@ def _summary(r: WorkspaceResult, robot: str) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..workspace import iter_workspace, workspace_task
+    from fault_tolerant_design.analysis.workspace import iter_workspace, workspace_task
 
     if args.seed is not None and args.seed < 0:
         raise InvalidArgumentError(
@@ -137,7 +138,7 @@ def run(args: argparse.Namespace) -> int:
             return 130
         raise InvalidArgumentError("no points evaluated", args.points)  # pragma: no cover
     if args.figure is not None and not interrupted:
-        from ..positioning_figures import plot_workspace_sections
+        from fault_tolerant_design.report.figures_positioning import plot_workspace_sections
 
         plot_workspace_sections(last, args.figure, title=f"{args.robot}")
     if args.json:

@@ -1,0 +1,524 @@
+"""Local fault-tolerance measures of a Jacobian (Chapter 2.2 of the reference).
+
+For a Jacobian ``J`` (``m x n``, ``n > m``) and a number ``k`` of simultaneously locked joints,
+the post-failure Jacobian ``^F J`` drops the columns in the failure set ``F`` (``|F| = k``).
+The fault-tolerance measure is (eq 5, generalised to ``k`` failures)
+
+    K_k(J) = min over F of sigma_m(^F J),
+
+the worst-case minimum singular value after any ``k`` locked joints. If fewer than ``m`` columns
+remain, ``sigma_m`` is zero.
+
+Every function here is batched: ``J`` of shape ``(..., m, n)`` gives results of shape ``(...)``
+(or ``(..., C)`` for per-failure-set values, ``C = binom(n, k)``), computed without Python loops
+over the batch.
+
+Routes (``method=``): for one failure the default computes one eigendecomposition of ``J J^T``
+per Jacobian and gets every post-failure ``sigma_m`` from a rank-one downdate, solved as a
+secular equation (vectorised over the batch); for ``k > 1`` it takes the smallest eigenvalue of
+each reduced ``m x m`` Gram matrix ``R R^T``. Both are eigenvalue routes: fast, but with an
+absolute error of about ``eps * ||J||^2 / sigma``, so near ``sigma = 0`` they lose relative
+accuracy (``sqrt(eps) ||J||`` absolute). Every value below ``1e-3 ||J||`` is therefore recomputed
+by an SVD of the reduced matrix, and small values (e.g. ``K = 0`` of a structurally singular
+arm) come out at the ``eps ||J||`` level. ``method="svd"`` forces SVD everywhere.
+``method="numba"`` runs the single-failure secular route as a compiled kernel (the engine's
+``_lanes.secular_batch``: symmetric QL eigendecomposition per Jacobian, one thread; compiled on
+first use and cached),
+with the same recheck. Further backends drop in as routes of :func:`sigma_after_failure` with the
+same ``(..., m, n) -> (..., C)`` contract.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+from functools import cache
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fault_tolerant_design.core.jacobians import as_jacobian
+from fault_tolerant_design.errors import InvalidArgumentError, InvalidJacobianError
+
+__all__ = [
+    "AUTO_NUMBA_MIN_STACK",
+    "FaultToleranceReport",
+    "Method",
+    "failure_sets",
+    "fault_tolerance_index",
+    "isotropy_index",
+    "measure",
+    "sigma_after_failure",
+    "singular_values",
+]
+
+#: ``method="auto"`` switches to the compiled route for single-failure stacks at least this large
+#: (below it the one-off compilation and call overhead outweigh the gain; values agree to 1e-12).
+AUTO_NUMBA_MIN_STACK = 4096
+
+Method = Literal["auto", "secular", "numba", "gram", "svd"]
+
+_METHODS = ("auto", "secular", "numba", "gram", "svd")
+_RECHECK = 1e-3  # relative threshold below which the Gram route is redone by SVD
+_EPS = float(np.finfo(float).eps)
+_SECULAR_MAXIT = 40
+_SECULAR_FULL_STEPS = 3
+_CHUNK_ENTRIES = 1 << 22  # reduced-matrix entries per chunk (bounds memory to ~100 MB)
+
+
+@cache
+def _failure_sets_cached(n: int, k: int) -> NDArray[np.intp]:
+    combos = list(itertools.combinations(range(n), k))
+    return np.array(combos, dtype=np.intp).reshape(len(combos), k)
+
+
+def failure_sets(n: int, k: int = 1) -> NDArray[np.intp]:
+    """All ``k``-subsets of ``n`` joints, 0-based, in lexicographic order.
+
+    Args:
+        n: Number of joints.
+        k: Number of simultaneously locked joints, ``0 <= k < n``.
+
+    Returns:
+        Integer array of shape ``(binom(n, k), k)``.
+
+    Raises:
+        InvalidArgumentError: If ``k`` is not in ``0..n-1``.
+    """
+    if isinstance(k, bool) or not (isinstance(k, (int, np.integer)) and 0 <= k < n):
+        raise InvalidArgumentError(
+            f"number of failures must be an integer in 0..{n - 1} for {n} joints; got {k!r}", k
+        )
+    return _failure_sets_cached(int(n), int(k)).copy()
+
+
+@cache
+def _kept_columns(n: int, k: int) -> NDArray[np.intp]:
+    sets = _failure_sets_cached(n, k)
+    keep = [[c for c in range(n) if c not in set(s)] for s in sets.tolist()]
+    return np.array(keep, dtype=np.intp).reshape(len(sets), n - k)
+
+
+def singular_values(J: ArrayLike) -> NDArray[np.float64]:
+    """Singular values of ``J``, largest first.
+
+    Args:
+        J: Shape ``(..., m, n)``.
+
+    Returns:
+        Shape ``(..., min(m, n))``.
+
+    Raises:
+        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array.
+    """
+    A = as_jacobian(J)
+    return np.asarray(np.linalg.svd(A, compute_uv=False), dtype=np.float64)
+
+
+def _validate(J: ArrayLike, k: int, method: str) -> NDArray[np.float64]:
+    A = as_jacobian(J)
+    m, n = A.shape[-2:]
+    if n <= m:
+        raise InvalidJacobianError(
+            f"Jacobian must be redundant (more columns than rows, n > m); got shape {m}x{n}",
+            A.shape,
+        )
+    failure_sets(n, k)  # validates k
+    if method not in _METHODS:
+        raise InvalidArgumentError(
+            f"unknown method {method!r}; valid: {', '.join(repr(x) for x in _METHODS)}", method
+        )
+    if method in ("secular", "numba") and k != 1:
+        raise InvalidArgumentError(
+            f"method {method!r} handles one failure only; got k = {k} (use 'auto', 'gram' or "
+            "'svd')",
+            method,
+        )
+    return A
+
+
+def _reduced(A: NDArray[np.float64], k: int) -> NDArray[np.float64]:
+    """The post-failure Jacobians ``(..., C, m, n - k)`` in :func:`failure_sets` order."""
+    keep = _kept_columns(A.shape[-1], k)
+    return np.moveaxis(A[..., :, keep], -2, -3)
+
+
+def _sigma_min_svd(R: NDArray[np.float64], m: int) -> NDArray[np.float64]:
+    """m-th singular value of each ``(m, p)`` matrix in ``R`` (zero where ``p < m``)."""
+    if R.shape[-1] < m:
+        return np.zeros(R.shape[:-2])
+    return np.asarray(np.linalg.svd(R, compute_uv=False)[..., m - 1], dtype=np.float64)
+
+
+def _sigma_min_gram(R: NDArray[np.float64]) -> NDArray[np.float64]:
+    """sqrt of the smallest eigenvalue of ``R R^T`` for each ``(m, p)`` matrix, ``p >= m``."""
+    M = R @ np.swapaxes(R, -1, -2)
+    lam = np.linalg.eigvalsh(M)[..., 0]
+    return np.sqrt(np.clip(lam, 0.0, None))
+
+
+def _sigma_min_secular(A: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Single-failure ``sigma_m`` of every column removal, ``(B, m, n) -> (B, n)``.
+
+    One eigendecomposition ``J J^T = U diag(lam) U^T`` per Jacobian; removing column ``j_f`` is
+    the rank-one downdate ``diag(lam) - z z^T`` with ``z = U^T j_f``, whose smallest eigenvalue is
+    ``lam_1 - t`` where ``t`` is the root of the secular equation
+
+        g(t) = 1 - sum_i z_i^2 / (d_i + t) = 0,   d_i = lam_i - lam_1 >= 0,
+
+    in ``(0, min(|z|^2, lam_1)]`` (``t = 0`` when ``g(0) >= 0``, i.e. ``z`` misses the smallest
+    eigenvector). ``g`` is increasing and concave there; each step solves the two-pole model
+    ``1 - e - z_1^2 / t - s / (d_2 + t)`` (the ``z_1`` pole exact, the other terms fitted by one
+    pole at ``-d_2`` in value and slope at the current ``t``, as in LAPACK's dlaed4); started at
+    the right end of the bracket it descends to the root in 3-6 steps for random 6 x 7 stacks. Entries that have not converged after ``_SECULAR_MAXIT`` steps are redone by
+    the Gram route.
+    """
+    B, m, n = A.shape
+    M = A @ np.swapaxes(A, -1, -2)
+    lam, U = np.linalg.eigh(M)  # ascending
+    Z = np.swapaxes(U, -1, -2) @ A  # (B, m, n): column f is U^T j_f
+    w = np.swapaxes(Z * Z, -1, -2)  # (B, n, m)
+    lam1 = np.clip(lam[:, :1], 0.0, None)  # (B, 1)
+    t = np.minimum(w.sum(-1), lam1)  # right end of the bracket, (B, n)
+    if m == 1:
+        return np.sqrt(np.clip(lam1 - w[..., 0], 0.0, None))
+    d = np.clip(lam - lam[:, :1], 0.0, None)  # (B, m)
+    w1 = np.ascontiguousarray(w[..., 0]).reshape(-1)
+    wr = np.ascontiguousarray(w[..., 1:]).reshape(-1, m - 1)
+    dr = np.repeat(d[:, 1:], n, axis=0)  # (B n, m - 1)
+    d2 = dr[:, 0].copy()
+    # Stop when the step is below the eigen route's own error, a few eps * lambda_max.
+    tol = np.repeat(4.0 * _EPS * np.abs(lam[:, -1]), n)
+    t = t.reshape(-1).copy()
+    active = np.flatnonzero(t > 0)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for it in range(_SECULAR_MAXIT):
+            if active.size == 0:
+                break
+            full = it < _SECULAR_FULL_STEPS  # first steps on whole arrays: no gather/scatter
+            sel = slice(None) if full else active
+            ta, a1, ar, dra, da, tl = t[sel], w1[sel], wr[sel], dr[sel], d2[sel], tol[sel]
+            den = dra + ta[:, None]
+            q = ar / den
+            psi = q.sum(-1)
+            dpsi = (q / den).sum(-1)
+            dt = da + ta
+            s = dpsi * dt * dt
+            c = 1.0 - (psi - s / dt)
+            bq = c * da - a1 - s
+            disc = np.sqrt(bq * bq + 4.0 * c * a1 * da)
+            pos = bq > 0
+            tn = np.where(
+                pos, 2.0 * a1 * da / np.where(pos, bq + disc, 1.0), (disc - bq) / (2.0 * c)
+            )
+            ok = np.isfinite(tn) & (tn >= 0)
+            tn = np.where(ok, np.minimum(tn, ta), ta)
+            tn = np.where(ta > 0, tn, ta)  # t = 0 is final
+            done = ~ok | (ta - tn <= tl)
+            tn = np.where(ok, tn, np.nan)
+            if full:
+                t[:] = tn
+                active = np.flatnonzero(~done)
+            else:
+                t[active] = tn
+                active = active[~done]
+    t = t.reshape(B, n)
+    sig = np.sqrt(np.clip(lam1 - t, 0.0, None))
+    redo = ~np.isfinite(sig)
+    if active.size:
+        redo.reshape(-1)[active] = True
+    if np.any(redo):
+        b, f = np.nonzero(redo)
+        keep = _kept_columns(n, 1)[f]  # (r, n - 1)
+        R = np.take_along_axis(A[b], keep[:, None, :], axis=-1)
+        sig[b, f] = _sigma_min_gram(R)
+    return sig
+
+
+def _sigma_after_failure_chunk(A: NDArray[np.float64], k: int, method: str) -> NDArray[np.float64]:
+    """``(B, m, n) -> (B, C)`` for one chunk."""
+    m, n = A.shape[-2:]
+    if method == "svd":
+        return _sigma_min_svd(_reduced(A, k), m)
+    if method == "numba":
+        from fault_tolerant_design.core._secular import sigma_min_secular_numba
+
+        sig = sigma_min_secular_numba(A)
+        redo = ~np.isfinite(sig)
+        if np.any(redo):
+            b, f = np.nonzero(redo)
+            keep = _kept_columns(n, 1)[f]
+            sig[b, f] = _sigma_min_gram(np.take_along_axis(A[b], keep[:, None, :], axis=-1))
+    elif k == 1 and method in ("auto", "secular"):
+        sig = _sigma_min_secular(A)
+    elif n - k < m:
+        return np.zeros((A.shape[0], _kept_columns(n, k).shape[0]))
+    else:
+        sig = _sigma_min_gram(_reduced(A, k))
+    if method not in ("auto", "numba"):
+        return sig
+    # Gram / secular routes lose relative accuracy near zero: redo small values by SVD.
+    scale = np.sqrt(np.max(np.sum(A * A, axis=-2), axis=-1, keepdims=True) * n)  # >= ||J||
+    low = sig < _RECHECK * scale
+    if np.any(low):
+        b, c = np.nonzero(low)
+        keep = _kept_columns(n, k)[c]  # (r, n - k)
+        R = np.take_along_axis(A[b], keep[:, None, :], axis=-1)
+        sig[b, c] = _sigma_min_svd(R, m)
+    return sig
+
+
+def sigma_after_failure(
+    J: ArrayLike, k: int = 1, *, method: Method = "auto"
+) -> NDArray[np.float64]:
+    """``sigma_m`` of every post-failure Jacobian, one per failure set of :func:`failure_sets`.
+
+    Args:
+        J: Jacobian(s), shape ``(..., m, n)`` with ``n > m``.
+        k: Number of simultaneously locked joints, ``0 <= k < n``. If ``n - k < m`` every
+            value is zero.
+        method: ``"auto"`` (for ``k = 1`` stacks of at least :data:`AUTO_NUMBA_MIN_STACK`
+            Jacobians the ``"numba"`` route; otherwise NumPy: the secular route for ``k = 1``,
+            Gram eigenvalues for ``k > 1``, with every value below ``1e-3 ||J||`` redone by
+            SVD), ``"numba"`` (``k = 1`` only:
+            the compiled secular route, compiled on first use, with the same SVD recheck),
+            ``"secular"`` (``k = 1`` only, no recheck), ``"gram"`` (no recheck) or ``"svd"``
+            (SVD of every reduced matrix; the reference route).
+
+    Returns:
+        Shape ``(..., binom(n, k))``.
+
+    Raises:
+        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array or ``n <= m``.
+        InvalidArgumentError: If ``k`` is out of range, ``method`` unknown, or ``"secular"`` /
+            ``"numba"`` is asked for ``k != 1``.
+    """
+    A = _validate(J, k, method)
+    m, n = A.shape[-2:]
+    C = _kept_columns(n, k).shape[0]
+    batch = A.shape[:-2]
+    flat = A.reshape(-1, m, n)
+    out = np.empty((flat.shape[0], C))
+    if method == "auto" and k == 1 and flat.shape[0] >= AUTO_NUMBA_MIN_STACK:
+        method = "numba"  # large single-failure stacks: the compiled route (same SVD recheck)
+    if method == "numba":
+        per = n * m  # the compiled kernel needs no intermediates
+    elif k == 1 and method in ("auto", "secular"):
+        per = 24 * n * m  # about 24 arrays of n m numbers per Jacobian; ~4000 per chunk at 6x7
+    else:
+        per = C * m * (n - k)  # the reduced matrices of every failure set
+    step = max(1, _CHUNK_ENTRIES // max(1, per))
+    for lo in range(0, flat.shape[0], step):
+        out[lo : lo + step] = _sigma_after_failure_chunk(flat[lo : lo + step], k, method)
+    return out.reshape(*batch, C)
+
+
+def fault_tolerance_index(
+    J: ArrayLike, k: int = 1, *, method: Method = "auto"
+) -> NDArray[np.float64]:
+    """The fault-tolerance measure ``K_k`` (eq 5): worst ``sigma_m`` over all ``k``-failure sets.
+
+    Args:
+        J: Jacobian(s), shape ``(..., m, n)`` with ``n > m``.
+        k: Number of simultaneously locked joints, ``0 <= k < n``.
+        method: See :func:`sigma_after_failure`.
+
+    Returns:
+        Shape ``(...)``.
+
+    Raises:
+        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array or ``n <= m``.
+        InvalidArgumentError: If ``k`` is out of range or ``method`` unknown.
+    """
+    return np.min(sigma_after_failure(J, k, method=method), axis=-1)
+
+
+def isotropy_index(J: ArrayLike) -> NDArray[np.float64]:
+    """Isotropy index ``sigma_m / sigma_1`` (1 for an isotropic Jacobian, 0 when singular).
+
+    Args:
+        J: Shape ``(..., m, n)``.
+
+    Returns:
+        Shape ``(...)``.
+
+    Raises:
+        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array.
+    """
+    s = singular_values(J)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = np.where(s[..., 0] > 0, s[..., -1] / np.where(s[..., 0] > 0, s[..., 0], 1.0), 0.0)
+    return out
+
+
+@dataclass(frozen=True)
+class FaultToleranceReport:
+    """Local fault tolerance of one Jacobian.
+
+    Attributes:
+        K: Worst-case ``sigma_m`` after ``failures`` locked joints (eq 5).
+        failures: Number ``k`` of simultaneously locked joints.
+        shape: ``(m, n)`` of the Jacobian.
+        sigma: Singular values of ``J``, largest first, shape ``(m,)``.
+        failure_sets: Locked joints of each failure set, 1-based, shape ``(C, k)``.
+        sigma_after_failure: ``sigma_m`` of each post-failure Jacobian, shape ``(C,)``.
+        critical: The failure sets (1-based) attaining ``K`` within ``tolerance``.
+        isotropy: ``sigma_m / sigma_1``.
+        bound: Single-failure bound ``sigma sqrt((n - m) / n)`` (eq 6) when ``J`` is isotropic and
+            ``failures == 1``; ``None`` otherwise.
+        rank_deficient: Whether ``sigma_m <= tolerance * sigma_1`` (then ``K = 0``).
+        isotropic: All singular values equal within ``tolerance`` (relative to ``sigma_1``).
+        equal_column_norms: All column norms equal within ``tolerance``.
+        equal_null_row_norms: All rows of an orthonormal null-space basis have equal norms.
+        optimal: Isotropic, equal column norms and equal null-space row norms (and at least ``m``
+            columns left after the failures) -- the criteria of
+            Section 2.2, which make ``K`` attain the bound of eq (6) for one failure. For
+            ``failures > 1`` they are necessary, not sufficient (Section 5.2 adds a spreading
+            condition on the null-space rows that is not checked).
+        reasons: One sentence for each condition that fails (empty when optimal).
+        tolerance: The relative tolerance used for every comparison.
+    """
+
+    K: float
+    failures: int
+    shape: tuple[int, int]
+    sigma: NDArray[np.float64]
+    failure_sets: NDArray[np.intp]
+    sigma_after_failure: NDArray[np.float64]
+    critical: tuple[tuple[int, ...], ...]
+    isotropy: float
+    bound: float | None
+    rank_deficient: bool
+    isotropic: bool
+    equal_column_norms: bool
+    equal_null_row_norms: bool
+    optimal: bool
+    reasons: tuple[str, ...] = field(default=())
+    tolerance: float = 1e-6
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready dictionary (1-based joint numbers)."""
+        return {
+            "K": self.K,
+            "failures": self.failures,
+            "shape": list(self.shape),
+            "sigma": self.sigma.tolist(),
+            "sigma_after_failure": [
+                {"locked": [int(j) for j in fs], "sigma_min": float(v)}
+                for fs, v in zip(self.failure_sets.tolist(), self.sigma_after_failure, strict=True)
+            ],
+            "critical": [list(c) for c in self.critical],
+            "isotropy": self.isotropy,
+            "bound": self.bound,
+            "rank_deficient": self.rank_deficient,
+            "isotropic": self.isotropic,
+            "equal_column_norms": self.equal_column_norms,
+            "equal_null_row_norms": self.equal_null_row_norms,
+            "optimal": self.optimal,
+            "reasons": list(self.reasons),
+            "tolerance": self.tolerance,
+        }
+
+
+def measure(J: ArrayLike, failures: int = 1, *, tolerance: float = 1e-6) -> FaultToleranceReport:
+    """Full local fault-tolerance report of one Jacobian, with an optimality verdict.
+
+    Args:
+        J: Jacobian, shape ``(m, n)`` with ``n > m``.
+        failures: Number of simultaneously locked joints, ``1 <= failures < n``.
+        tolerance: Relative tolerance for equalities (singular values, norms, critical sets).
+
+    Returns:
+        The report.
+
+    Raises:
+        InvalidJacobianError: If ``J`` is not a finite 2-D array or ``n <= m``.
+        InvalidArgumentError: If ``failures`` or ``tolerance`` is out of range.
+    """
+    A = as_jacobian(J, batched=False)
+    m, n = A.shape
+    if n <= m:
+        raise InvalidJacobianError(
+            f"Jacobian must be redundant (more columns than rows); got shape {m}x{n}", A.shape
+        )
+    if (
+        isinstance(failures, bool)
+        or not isinstance(failures, (int, np.integer))
+        or not 1 <= failures < n
+    ):
+        raise InvalidArgumentError(
+            f"failures must be an integer in 1..{n - 1} for {n} joints; got {failures!r}", failures
+        )
+    if isinstance(tolerance, bool) or not (
+        isinstance(tolerance, (int, float, np.floating)) and 0 < tolerance < 1
+    ):
+        raise InvalidArgumentError(f"tolerance must be in (0, 1); got {tolerance!r}", tolerance)
+    k = int(failures)
+    _U, s, Vt = np.linalg.svd(A)
+    sig = s[:m]
+    s1 = float(sig[0])
+    scale = s1 if s1 > 0 else 1.0
+    sets = failure_sets(n, k)
+    saf = sigma_after_failure(A, k)
+    K = float(np.min(saf))
+    crit = tuple(
+        tuple(int(j) + 1 for j in sets[i]) for i in np.flatnonzero(saf <= K + tolerance * scale)
+    )
+    rank_def = bool(sig[-1] <= tolerance * scale)
+    isotropic = bool(not rank_def and sig[0] - sig[-1] <= tolerance * scale)
+    norms = np.linalg.norm(A, axis=0)
+    eq_cols = bool(norms.max() - norms.min() <= tolerance * max(norms.max(), 1e-300))
+    N = Vt[m:].T  # (n, n - m) orthonormal null-space basis (when rank m)
+    rn = np.linalg.norm(N, axis=1)
+    eq_null = bool(not rank_def and rn.max() - rn.min() <= tolerance * max(rn.max(), 1e-300))
+    reasons: list[str] = []
+    if rank_def:
+        reasons.append(
+            f"J is rank deficient (sigma_{m} = {sig[-1]:.3g} <= {tolerance:g} * sigma_1), so K = 0 "
+            "and J is not isotropic"
+        )
+    if not isotropic and not rank_def:
+        reasons.append(
+            f"not isotropic: singular values range from {sig[-1]:.6g} to {sig[0]:.6g} "
+            f"(relative spread {(sig[0] - sig[-1]) / scale:.3g} > tolerance {tolerance:g})"
+        )
+    if not eq_cols:
+        reasons.append(
+            f"column norms differ: {norms.min():.6g} to {norms.max():.6g} (tolerance {tolerance:g})"
+        )
+    if not eq_null:
+        if rank_def:
+            reasons.append("null-space row norms undefined for a rank-deficient J")
+        else:
+            reasons.append(
+                f"null-space row norms differ: {rn.min():.6g} to {rn.max():.6g} "
+                f"(should all be sqrt((n-m)/n) = {math.sqrt((n - m) / n):.6g} when optimal)"
+            )
+    too_many = n - k < m
+    if too_many:
+        reasons.append(
+            f"after {k} locked joints only {n - k} column(s) remain for a {m}-dimensional task, "
+            "so K = 0 for every J"
+        )
+    bound = s1 * math.sqrt((n - m) / n) if (isotropic and k == 1) else None
+    optimal = isotropic and eq_cols and eq_null and not rank_def and not too_many
+    return FaultToleranceReport(
+        K=K,
+        failures=k,
+        shape=(m, n),
+        sigma=sig.copy(),
+        failure_sets=sets + 1,
+        sigma_after_failure=saf,
+        critical=crit,
+        isotropy=float(sig[-1] / s1) if s1 > 0 else 0.0,
+        bound=bound,
+        rank_deficient=rank_def,
+        isotropic=isotropic,
+        equal_column_norms=eq_cols,
+        equal_null_row_norms=eq_null,
+        optimal=optimal,
+        reasons=tuple(reasons),
+        tolerance=float(tolerance),
+    )

@@ -1,0 +1,549 @@
+"""The design catalog in the top-level ``urdf/`` folder, and DH parameters of existing URDF arms.
+
+Every design the reference defines is stored as ``urdf/NAME.urdf`` (written by
+:func:`fault_tolerant_design.design.urdf.dh_to_urdf`) plus a sidecar ``urdf/NAME.json``::
+
+    {"name", "dof", "design_q_rad", "tool_frame": "tool", "task", "joint_names",
+     "joint_limit_rad", "dh": {"alpha_deg", "a", "d", "theta_deg"}, "source": {...}}
+
+``design_q_rad`` are the URDF joint values of the design configuration (equal to the DH
+``theta``); ``task`` is ``"planar"`` (rows x, y of the base-frame Jacobian), ``"position"``
+(rows x, y, z) or ``"full"`` (all six rows). :func:`catalog_designs` computes every entry from the
+reference's data; ``scripts/generate_urdfs.py`` (i.e. :func:`write_catalog`) regenerates the folder.
+
+:func:`dh_from_urdf` reads an existing serial revolute arm: its Pinocchio Jacobian at a given
+configuration and tool frame, solved for DH parameters by
+:func:`fault_tolerant_design.design.dh_from_jacobian.dh_from_jacobian`.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import xml.etree.ElementTree as ET
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fault_tolerant_design.core.jacobians import apply_signed_permutation, named_jacobian
+from fault_tolerant_design.design.dh import DHTable, dh_jacobian
+from fault_tolerant_design.design.dh_from_jacobian import (
+    DEFAULT_REVOLUTE_TOLERANCE,
+    DHSolution,
+    dh_from_jacobian,
+)
+from fault_tolerant_design.design.planar import (
+    NUMBERING_TABLE_2,
+    NUMBERING_TABLE_3,
+    planar_arm,
+    planar_designs,
+)
+from fault_tolerant_design.design.urdf import (
+    DEFAULT_JOINT_LIMIT,
+    TOOL_FRAME,
+    dh_to_urdf,
+    joint_names,
+)
+from fault_tolerant_design.errors import (
+    InputFileError,
+    InvalidArgumentError,
+    UnknownNameError,
+    URDFError,
+)
+from fault_tolerant_design.io import atomic_write_json, atomic_write_text
+
+__all__ = [
+    "CATALOG_DIR",
+    "MAX_ORDERS",
+    "MIN_ORDERS",
+    "PLANAR3R_COLUMNS",
+    "PLANAR4R_LINKS",
+    "ReferenceDesign",
+    "URDFArmDH",
+    "catalog_designs",
+    "catalog_dh",
+    "catalog_names",
+    "catalog_path",
+    "catalog_sidecar",
+    "dh_from_urdf",
+    "planar_dh_from_jacobian",
+    "write_catalog",
+]
+
+#: The top-level ``urdf/`` folder of the repository.
+CATALOG_DIR = Path(__file__).resolve().parents[2] / "urdf"
+
+#: Table 2's column orders of eq (32): J_123, J_1(-2)3, J_1(-2)(-3), J_12(-3) (from ``planar``).
+PLANAR3R_COLUMNS: tuple[tuple[int, ...], ...] = NUMBERING_TABLE_2
+
+#: Table 3: link lengths (a_1, a_2, a_3, a_4) of the 14 planar 4R designs as L_a..L_d letters
+#: (Section 5.3: L_a = sqrt(1 - 1/sqrt 2), L_b = 1/sqrt 2, L_c = 1, L_d = sqrt(1 + 1/sqrt 2)).
+PLANAR4R_LINKS: tuple[str, ...] = NUMBERING_TABLE_3
+
+#: Section 7.4.1: column orders of the minimum and maximum reach robots from (98) and (99).
+MIN_ORDERS: dict[str, tuple[int, ...]] = {
+    "eq98": (1, 2, 5, 7, 4, 3, 6),
+    "eq99": (5, 1, 4, 6, 2, 3, 7),
+}
+MAX_ORDERS: dict[str, tuple[int, ...]] = {
+    "eq98": (2, 7, 3, 5, 4, 1, 6),
+    "eq99": (3, 5, 2, 4, 7, 1, 6),
+}
+
+_PA10 = DHTable.from_degrees(
+    [-90, 90, -90, 90, -90, 90, 0],
+    [0, 0, 0, 0, 0, 0, 0],
+    [0, 0, 0.450, 0, 0.5, 0, 0.08],
+    # Fig. 36: "the joint values for the PA-10 are set to [0, 0, 0, -90, 0, 0, 0] degrees".
+    [0, 0, 0, -90, 0, 0, 0],
+)
+_MODIFIED_ARM = DHTable.from_degrees(
+    [-90, 90, -90, 90, -90, 90, 0],
+    [0, 2, 0, 2, 0, 0, 0],
+    [0, 0, 0, 0, 0, 0, 1.1],
+    # eq (125), the optimised design configuration (Table 18's theta column).
+    [0, 23, 132, 316, 307, 273, 114],
+)
+
+
+@dataclass(frozen=True)
+class ReferenceDesign:
+    """One catalog entry, computed from the reference's data.
+
+    Attributes:
+        name: Catalog name (file stem).
+        dh: The arm; ``dh.theta`` is the design configuration [rad].
+        task: ``"planar"``, ``"position"`` or ``"full"``: the rows of the base-frame Jacobian the
+            design prescribes.
+        source: JSON-ready provenance (reference table/equation, Jacobian name, column order,
+            convention, residual).
+        source_jacobian: The Jacobian the design reproduces at its design configuration up to a
+            rotation, shape ``(m, n)`` with ``m`` = 2, 6 or 6 (task rows; ``None`` for arms given
+            by a DH table); compare Gram matrices.
+        residual: Distance of ``source_jacobian`` to the exact Jacobian that was realised
+            (0 for exact sources; about 1e-4 for the 4-decimal (98) and (99)).
+    """
+
+    name: str
+    dh: DHTable
+    task: str
+    source: dict[str, Any]
+    source_jacobian: NDArray[np.float64] | None = field(default=None, repr=False)
+    residual: float = 0.0
+
+    def sidecar(self, joint_limit: float = DEFAULT_JOINT_LIMIT) -> dict[str, Any]:
+        """The ``NAME.json`` content."""
+        return {
+            "name": self.name,
+            "dof": self.dh.n,
+            "design_q_rad": self.dh.theta.tolist(),
+            "tool_frame": TOOL_FRAME,
+            "task": self.task,
+            "joint_names": joint_names(self.dh.n),
+            "joint_limit_rad": joint_limit,
+            "dh": self.dh.to_dict(),
+            "source": self.source,
+        }
+
+
+def planar_dh_from_jacobian(J: ArrayLike) -> DHTable:
+    """DH table (``alpha = d = 0``) of the planar arm with positional Jacobian ``J`` (eqs 12-15).
+
+    Uses :func:`fault_tolerant_design.design.planar.planar_arm`: ``a_i = ||j*_i||`` (eq 13) and the
+    relative joint angles ``theta_i`` in ``(-pi, pi]``. The arm's base-frame Jacobian rows x, y
+    at ``q = 0`` equal ``J`` exactly (no base rotation).
+
+    Args:
+        J: Planar positional Jacobian, shape ``(2, n)`` with ``n >= 2``.
+
+    Returns:
+        The planar arm.
+
+    Raises:
+        InvalidJacobianError: If ``J`` is not a finite 2-D array.
+        NotPlanarError: If ``J`` does not have 2 rows and at least 2 columns.
+    """
+    arm = planar_arm(J)
+    n = arm.link_lengths.shape[0]
+    return DHTable(alpha=np.zeros(n), a=arm.link_lengths, d=np.zeros(n), theta=arm.theta)
+
+
+def _planar_designs() -> list[ReferenceDesign]:
+    designs = []
+    for jac, stem, table in (("eq32", "planar3r", "Table 2"), ("eq41", "planar4r", "Table 3")):
+        J = named_jacobian(jac)
+        for des in planar_designs(J):
+            cols = des.representative
+            Js = apply_signed_permutation(J, cols)
+            source: dict[str, Any] = {
+                "reference": table if jac == "eq32" else f"{table}, robot {des.number}",
+                "jacobian": jac,
+                "columns": list(cols),
+                "label": des.label,
+                "method": "planar.planar_designs (eqs 12-17)",
+            }
+            designs.append(
+                ReferenceDesign(
+                    name=f"{stem}_{des.number}",
+                    dh=planar_dh_from_jacobian(Js),
+                    task="planar",
+                    source=source,
+                    source_jacobian=Js,
+                )
+            )
+    return designs
+
+
+def _solved(
+    name: str, jac: str, cols: tuple[int, ...] | None, task: str, reference: str
+) -> ReferenceDesign:
+    J = named_jacobian(jac)
+    sol = dh_from_jacobian(J, columns=cols)
+    return ReferenceDesign(
+        name=name,
+        dh=sol.dh,
+        task=task,
+        source={
+            "reference": reference,
+            "jacobian": jac,
+            "columns": list(sol.columns),
+            "convention": sol.convention,
+            "residual": sol.residual,
+            "method": "dh_from_jacobian (Chapter 3)",
+        },
+        source_jacobian=apply_signed_permutation(J, sol.columns),
+        residual=sol.residual,
+    )
+
+
+def _table(name: str, dh: DHTable, reference: str) -> ReferenceDesign:
+    return ReferenceDesign(
+        name=name,
+        dh=dh,
+        task="full",
+        source={"reference": reference, "method": "DH table"},
+        source_jacobian=dh_jacobian(dh),
+    )
+
+
+def _all_designs() -> list[ReferenceDesign]:
+    designs = _planar_designs()
+    designs.append(_solved("positioning_table8", "eq91", None, "position", "eq 91, Table 8"))
+    from fault_tolerant_design.design.positioning import catalog_entries
+
+    for name, dh, source, J in catalog_entries():
+        designs.append(ReferenceDesign(name, dh, "position", source, source_jacobian=J))
+    for jac, ref in (("eq98", "Table 11"), ("eq99", "Section 7.4.1")):
+        designs.append(_solved(f"7r_{jac}", jac, None, "full", f"eq {jac[2:]}, {ref}"))
+        designs.append(
+            _solved(
+                f"7r_{jac}_min",
+                jac,
+                MIN_ORDERS[jac],
+                "full",
+                f"eq {jac[2:]}, Section 7.4.1 min reach" + (", Table 13" if jac == "eq98" else ""),
+            )
+        )
+        designs.append(
+            _solved(
+                f"7r_{jac}_max",
+                jac,
+                MAX_ORDERS[jac],
+                "full",
+                f"eq {jac[2:]}, Section 7.4.1 max reach" + (", Table 14" if jac == "eq98" else ""),
+            )
+        )
+    designs.append(_table("pa10", _PA10, "Table 16; design pose from Fig. 36's joint values"))
+    designs.append(_table("modified_arm", _MODIFIED_ARM, "Table 18; design configuration eq 125"))
+    return designs
+
+
+def catalog_designs() -> dict[str, ReferenceDesign]:
+    """Compute every catalog design from the reference's data (no files read).
+
+    Returns:
+        Name -> design, in catalog order.
+    """
+    return {d.name: d for d in _all_designs()}
+
+
+_NAMES: tuple[str, ...] = (
+    *(f"planar3r_{k}" for k in range(1, 5)),
+    *(f"planar4r_{k}" for k in range(1, 15)),
+    "positioning_table8",
+    *(f"positioning_group{g}_best" for g in (4, 5, 6, 7)),
+    "7r_eq98",
+    "7r_eq98_min",
+    "7r_eq98_max",
+    "7r_eq99",
+    "7r_eq99_min",
+    "7r_eq99_max",
+    "pa10",
+    "modified_arm",
+)
+
+
+def catalog_names() -> list[str]:
+    """The catalog's design names, in catalog order (planar 3R, planar 4R, positioning, 7R, ...)."""
+    return list(_NAMES)
+
+
+def _check_name(name: str) -> None:
+    if name not in _NAMES:
+        raise UnknownNameError(
+            f"unknown catalog design {name!r}; known designs: {', '.join(_NAMES)}", name
+        )
+
+
+def catalog_path(name: str, directory: str | Path | None = None) -> Path:
+    """Path of a catalog URDF, ``urdf/NAME.urdf``.
+
+    Args:
+        name: One of :func:`catalog_names`.
+        directory: Catalog folder (default :data:`CATALOG_DIR`).
+
+    Returns:
+        The path (not checked for existence).
+
+    Raises:
+        UnknownNameError: If ``name`` is not a catalog design.
+    """
+    _check_name(name)
+    return Path(directory or CATALOG_DIR) / f"{name}.urdf"
+
+
+def catalog_sidecar(name: str, directory: str | Path | None = None) -> dict[str, Any]:
+    """The sidecar ``urdf/NAME.json`` of a catalog design.
+
+    Args:
+        name: One of :func:`catalog_names`.
+        directory: Catalog folder (default :data:`CATALOG_DIR`).
+
+    Returns:
+        The parsed JSON object.
+
+    Raises:
+        UnknownNameError: If ``name`` is not a catalog design.
+        InputFileError: If the sidecar is missing or not valid JSON.
+    """
+    path = catalog_path(name, directory).with_suffix(".json")
+    try:
+        data = json.loads(path.read_text())
+    except OSError as exc:
+        raise InputFileError(
+            f"cannot read catalog sidecar {str(path)!r}: {exc.strerror}; run "
+            "scripts/generate_urdfs.py",
+            str(path),
+        ) from None
+    except json.JSONDecodeError as exc:
+        raise InputFileError(
+            f"catalog sidecar {str(path)!r} is not valid JSON: {exc}", str(path)
+        ) from None
+    if not isinstance(data, dict):
+        raise InputFileError(f"catalog sidecar {str(path)!r} is not a JSON object", str(path))
+    return data
+
+
+def catalog_dh(name: str, directory: str | Path | None = None) -> DHTable:
+    """The DH table of a catalog design, read from its sidecar.
+
+    Args:
+        name: One of :func:`catalog_names`.
+        directory: Catalog folder (default :data:`CATALOG_DIR`).
+
+    Returns:
+        The arm, with ``theta`` = the design configuration.
+
+    Raises:
+        UnknownNameError: If ``name`` is not a catalog design.
+        InputFileError: If the sidecar is missing or unreadable.
+        DHError: If the sidecar's ``dh`` entry is malformed.
+    """
+    return DHTable.from_dict(catalog_sidecar(name, directory)["dh"])
+
+
+def write_catalog(
+    directory: str | Path | None = None,
+    *,
+    names: Sequence[str] | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> list[Path]:
+    """Write ``NAME.urdf`` and ``NAME.json`` for catalog designs (atomically).
+
+    Args:
+        directory: Destination folder (default :data:`CATALOG_DIR`); must exist.
+        names: Designs to write (default all).
+        progress: Called with 1 after each design.
+
+    Returns:
+        The written paths (URDF and JSON per design).
+
+    Raises:
+        UnknownNameError: If a name is not a catalog design.
+        InputFileError: If the folder does not exist or is not writable.
+    """
+    out_dir = Path(directory or CATALOG_DIR)
+    wanted = list(names) if names is not None else catalog_names()
+    for nm in wanted:
+        _check_name(nm)
+    designs = catalog_designs()
+    written = []
+    for nm in wanted:
+        des = designs[nm]
+        text = dh_to_urdf(des.dh, nm, source=des.source)
+        written.append(atomic_write_text(out_dir / f"{nm}.urdf", text))
+        written.append(atomic_write_json(out_dir / f"{nm}.json", des.sidecar()))
+        if progress is not None:
+            progress(1)
+    return written
+
+
+# --------------------------------------------------------------------------------------------
+# Reading an existing arm.
+
+
+@dataclass(frozen=True)
+class URDFArmDH:
+    """DH parameters of an existing URDF arm at one configuration.
+
+    Attributes:
+        solution: The DH solution; its arm's Jacobian at ``q = 0`` equals :attr:`jacobian` up to
+            a rotation.
+        jacobian: The URDF arm's Jacobian at the tool frame, base-aligned, shape ``(6, n)``.
+        joint_names: The ``n`` revolute joints from the root to the tool frame.
+        tool_frame: The Pinocchio frame used as the tool.
+        q: The joint values [rad], shape ``(n,)``.
+    """
+
+    solution: DHSolution
+    jacobian: NDArray[np.float64]
+    joint_names: tuple[str, ...]
+    tool_frame: str
+    q: NDArray[np.float64]
+
+
+def _read_urdf_text(urdf: str | Path) -> tuple[str, str]:
+    s = str(urdf)
+    if s.lstrip().startswith("<"):
+        return s, "<string>"
+    path = Path(s)
+    try:
+        return path.read_text(), s
+    except OSError as exc:
+        raise InputFileError(f"cannot read URDF {s!r}: {exc.strerror}", s) from None
+
+
+def _check_serial_revolute(text: str, where: str) -> None:
+    try:
+        root = ET.fromstring(text)
+    except ET.ParseError as exc:
+        raise URDFError(f"URDF {where} is not well-formed XML: {exc}", where) from None
+    if root.tag != "robot":
+        raise URDFError(f"URDF {where} has root <{root.tag}>, not <robot>", where)
+    for j in root.findall("joint"):
+        name = j.get("name", "?")
+        jtype = j.get("type", "?")
+        if j.find("mimic") is not None:
+            raise URDFError(
+                f"URDF {where}: joint {name!r} is a mimic joint; only independent revolute "
+                "joints are supported (remove it or make it fixed)",
+                name,
+            )
+        if jtype not in ("revolute", "continuous", "fixed"):
+            raise URDFError(
+                f"URDF {where}: joint {name!r} is {jtype}; only revolute, continuous and fixed "
+                "joints are supported",
+                name,
+            )
+
+
+def dh_from_urdf(
+    urdf: str | Path,
+    q: ArrayLike,
+    *,
+    tool_frame: str | None = None,
+    convention: str = "away",
+    tolerance: float = DEFAULT_REVOLUTE_TOLERANCE,
+) -> URDFArmDH:
+    """DH parameters of an arm with the same Jacobian as a URDF arm at configuration ``q``.
+
+    Args:
+        urdf: Path to a URDF file, or the URDF text itself.
+        q: Joint values [rad] of the ``n`` revolute joints in chain order, shape ``(n,)``.
+        tool_frame: Name of a Pinocchio frame (URDF link or joint) to use as the tool; default
+            the last link of the chain.
+        convention: ``"away"`` or ``"positive"`` (see :func:`dh_from_jacobian`).
+        tolerance: Revolute tolerance passed to :func:`dh_from_jacobian`.
+
+    Returns:
+        The DH solution and the URDF arm's Jacobian.
+
+    Raises:
+        InputFileError: If the file cannot be read.
+        URDFError: If the URDF is malformed, has prismatic, floating, planar or mimic joints, or
+            a revolute joint that is not on the chain from the root to the tool frame (a branching
+            tree), or Pinocchio rejects it.
+        UnknownNameError: If ``tool_frame`` is not a frame of the model.
+        InvalidArgumentError: If ``q`` does not have one value per revolute joint, or
+            ``convention`` is unknown.
+    """
+    import pinocchio as pin
+
+    text, where = _read_urdf_text(urdf)
+    _check_serial_revolute(text, where)
+    try:
+        model = pin.buildModelFromXML(text)
+    except (RuntimeError, ValueError) as exc:
+        raise URDFError(f"Pinocchio cannot build URDF {where}: {exc}", where) from None
+    frames = [f.name for f in model.frames]
+    if tool_frame is None:
+        # The last body frame in the model's order (the leaf of a serial chain).
+        bodies = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
+        tool_frame = bodies[-1]
+    if tool_frame not in frames or not model.existFrame(tool_frame):
+        raise UnknownNameError(
+            f"unknown tool frame {tool_frame!r} in URDF {where}; frames: {', '.join(frames)}",
+            tool_frame,
+        )
+    fid = model.getFrameId(tool_frame)
+    parent = model.frames[fid].parentJoint
+    chain = set(model.supports[parent])
+    for jid in range(1, model.njoints):
+        if jid not in chain:
+            raise URDFError(
+                f"URDF {where}: joint {model.names[jid]!r} is not on the chain from the root to "
+                f"the tool frame {tool_frame!r} (branching tree); remove it or lock it as fixed",
+                model.names[jid],
+            )
+    n = model.nv
+    try:
+        qv = np.asarray(q, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise InvalidArgumentError(f"joint values are not numeric: {q!r}", q) from None
+    names = tuple(model.names[j] for j in range(1, model.njoints))
+    if qv.shape[0] != n or not np.all(np.isfinite(qv)):
+        raise InvalidArgumentError(
+            f"URDF {where} has {n} revolute joint(s) ({', '.join(names)}); got {qv.shape[0]} "
+            "finite joint value(s)",
+            q,
+        )
+    qpin = pin.neutral(model)
+    for k, jid in enumerate(range(1, model.njoints)):
+        jm = model.joints[jid]
+        if jm.nq == 1:
+            qpin[jm.idx_q] = qv[k]
+        else:  # continuous joint: (cos, sin)
+            qpin[jm.idx_q] = math.cos(qv[k])
+            qpin[jm.idx_q + 1] = math.sin(qv[k])
+    data = model.createData()
+    pin.computeJointJacobians(model, data, qpin)
+    pin.updateFramePlacements(model, data)
+    J = np.reshape(pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED), (6, n))
+    sol = dh_from_jacobian(J, convention=convention, tolerance=tolerance)  # type: ignore[arg-type]
+    return URDFArmDH(
+        solution=sol, jacobian=J, joint_names=names, tool_frame=tool_frame, q=qv.copy()
+    )

@@ -1,0 +1,308 @@
+"""Denavit-Hartenberg (DH) chains: the :class:`DHTable` type, forward kinematics and Jacobians.
+
+Standard (distal) DH as in Table 1 of the reference: link ``i`` is
+
+    T_i(q_i) = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i),
+
+frame ``0`` is the base frame, joint ``i`` rotates about ``z_{i-1}``, and the *tool frame* is DH
+frame ``n`` (the hand frame of Chapter 3; footnote 3 gives its ``alpha_n = 0`` for designs made by
+:func:`fault_tolerant_design.design.dh_from_jacobian.dh_from_jacobian`). ``theta`` holds the *design* joint
+angles, so ``q`` is the joint displacement from the design configuration: ``q = 0`` is the design
+configuration. The URDF joint values of :func:`fault_tolerant_design.design.urdf.dh_to_urdf` are the DH
+joint angles ``theta + q``.
+
+Every routine is batched over leading dimensions of ``q``: ``q`` of shape ``(..., n)`` gives
+results of shape ``(..., ...)``; no Python loop runs over configurations (only over the ``n``
+links).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fault_tolerant_design.errors import DHError, InvalidArgumentError
+
+__all__ = [
+    "DHTable",
+    "dh_jacobian",
+    "dh_joint_frames",
+    "dh_link_transform",
+    "dh_tool_pose",
+]
+
+Frame = Literal["base", "tool"]
+
+
+def _as_vector(name: str, value: ArrayLike, n: int | None = None) -> NDArray[np.float64]:
+    try:
+        arr = np.array(value, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise DHError(f"DH parameter {name} is not a numeric vector: {value!r}", value) from None
+    if n is not None and arr.shape[0] != n:
+        raise DHError(
+            f"DH parameter {name} has {arr.shape[0]} entries; expected {n} (one per joint)", value
+        )
+    if not np.all(np.isfinite(arr)):
+        raise DHError(f"DH parameter {name} has a non-finite entry: {arr.tolist()}", value)
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class DHTable:
+    """The standard DH parameters of a serial revolute arm, with its design configuration.
+
+    Attributes:
+        alpha: Link twists ``alpha_i``, shape ``(n,)`` [rad].
+        a: Link lengths ``a_i``, shape ``(n,)`` [m].
+        d: Link offsets ``d_i``, shape ``(n,)`` [m].
+        theta: Design joint angles ``theta_i``, shape ``(n,)`` [rad]; the kinematics routines add
+            the joint displacement ``q`` to them.
+    """
+
+    alpha: NDArray[np.float64]
+    a: NDArray[np.float64]
+    d: NDArray[np.float64]
+    theta: NDArray[np.float64] = field(default=None)  # type: ignore[arg-type]
+
+    def __post_init__(self) -> None:
+        alpha = _as_vector("alpha", self.alpha)
+        n = alpha.shape[0]
+        if n < 1:
+            raise DHError("a DH table needs at least one joint", n)
+        object.__setattr__(self, "alpha", alpha)
+        object.__setattr__(self, "a", _as_vector("a", self.a, n))
+        object.__setattr__(self, "d", _as_vector("d", self.d, n))
+        theta = np.zeros(n) if self.theta is None else self.theta
+        object.__setattr__(self, "theta", _as_vector("theta", theta, n))
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return int(self.alpha.shape[0])
+
+    @classmethod
+    def from_degrees(
+        cls,
+        alpha_deg: ArrayLike,
+        a: ArrayLike,
+        d: ArrayLike,
+        theta_deg: ArrayLike | None = None,
+    ) -> DHTable:
+        """Build a table from angles in degrees (as the reference prints them).
+
+        Args:
+            alpha_deg: Link twists [deg], shape ``(n,)``.
+            a: Link lengths [m], shape ``(n,)``.
+            d: Link offsets [m], shape ``(n,)``.
+            theta_deg: Design joint angles [deg], shape ``(n,)``; default zeros.
+
+        Returns:
+            The table.
+
+        Raises:
+            DHError: If the vectors are not finite or have different lengths.
+        """
+        alpha = np.deg2rad(_as_vector("alpha_deg", alpha_deg))
+        theta = None if theta_deg is None else np.deg2rad(_as_vector("theta_deg", theta_deg))
+        return cls(
+            alpha=alpha,
+            a=np.asarray(a, dtype=float),
+            d=np.asarray(d, dtype=float),
+            theta=theta,  # type: ignore[arg-type]
+        )
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> DHTable:
+        """Inverse of :meth:`to_dict` (keys ``alpha_deg``, ``a``, ``d``, ``theta_deg``).
+
+        Args:
+            data: Mapping with the four keys.
+
+        Returns:
+            The table.
+
+        Raises:
+            DHError: If a key is missing or a vector is invalid.
+        """
+        missing = [k for k in ("alpha_deg", "a", "d", "theta_deg") if k not in data]
+        if missing:
+            raise DHError(f"DH dictionary lacks the key(s) {', '.join(missing)}", data)
+        return cls.from_degrees(data["alpha_deg"], data["a"], data["d"], data["theta_deg"])
+
+    def to_dict(self) -> dict[str, list[float]]:
+        """The table as plain lists: ``alpha_deg``, ``a``, ``d``, ``theta_deg`` ([deg], [m])."""
+        return {
+            "alpha_deg": np.rad2deg(self.alpha).tolist(),
+            "a": self.a.tolist(),
+            "d": self.d.tolist(),
+            "theta_deg": np.rad2deg(self.theta).tolist(),
+        }
+
+    def with_theta(self, theta: ArrayLike) -> DHTable:
+        """The same arm with other design joint angles.
+
+        Args:
+            theta: New design joint angles [rad], shape ``(n,)``.
+
+        Returns:
+            A new table.
+
+        Raises:
+            DHError: If ``theta`` does not have ``n`` finite entries.
+        """
+        return DHTable(self.alpha, self.a, self.d, _as_vector("theta", theta, self.n))
+
+    def reach(self) -> float:
+        """Upper bound on the distance from the base origin to the tool: ``sum(|a_i| + |d_i|)`` [m].
+
+        Not the exact maximum reach (that needs a search over configurations); used to scale
+        drawings.
+        """
+        return float(np.sum(np.abs(self.a)) + np.sum(np.abs(self.d)))
+
+    def __repr__(self) -> str:
+        rows = ", ".join(
+            f"({np.rad2deg(al):.6g}, {a:.6g}, {d:.6g}, {np.rad2deg(th):.6g})"
+            for al, a, d, th in zip(self.alpha, self.a, self.d, self.theta, strict=True)
+        )
+        return f"DHTable[n={self.n}; (alpha_deg, a, d, theta_deg): {rows}]"
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, DHTable):
+            return NotImplemented
+        return all(
+            np.array_equal(getattr(self, k), getattr(other, k))
+            for k in ("alpha", "a", "d", "theta")
+        )
+
+    def __hash__(self) -> int:
+        return hash(tuple(np.concatenate([self.alpha, self.a, self.d, self.theta]).tolist()))
+
+
+def _joint_displacements(dh: DHTable, q: ArrayLike | None) -> NDArray[np.float64]:
+    if q is None:
+        return np.zeros(dh.n)
+    try:
+        Q = np.asarray(q, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidArgumentError(f"joint values are not numeric: {q!r}", q) from None
+    if Q.ndim < 1 or Q.shape[-1] != dh.n:
+        raise InvalidArgumentError(
+            f"joint values must have shape (..., {dh.n}); got {Q.shape}", Q.shape
+        )
+    return Q
+
+
+def dh_link_transform(
+    alpha: ArrayLike, a: ArrayLike, d: ArrayLike, theta: ArrayLike
+) -> NDArray[np.float64]:
+    """``Rz(theta) Tz(d) Tx(a) Rx(alpha)`` as homogeneous matrices, broadcast over the inputs.
+
+    Args:
+        alpha: Link twist(s) [rad].
+        a: Link length(s) [m].
+        d: Link offset(s) [m].
+        theta: Joint angle(s) [rad].
+
+    Returns:
+        Shape ``(..., 4, 4)`` (the broadcast shape of the inputs, then ``4 x 4``).
+    """
+    al, aa, dd, th = np.broadcast_arrays(
+        *(np.asarray(x, dtype=float) for x in (alpha, a, d, theta))
+    )
+    ct, st = np.cos(th), np.sin(th)
+    ca, sa = np.cos(al), np.sin(al)
+    T = np.zeros((*th.shape, 4, 4))
+    T[..., 0, 0] = ct
+    T[..., 0, 1] = -st * ca
+    T[..., 0, 2] = st * sa
+    T[..., 0, 3] = aa * ct
+    T[..., 1, 0] = st
+    T[..., 1, 1] = ct * ca
+    T[..., 1, 2] = -ct * sa
+    T[..., 1, 3] = aa * st
+    T[..., 2, 1] = sa
+    T[..., 2, 2] = ca
+    T[..., 2, 3] = dd
+    T[..., 3, 3] = 1.0
+    return T
+
+
+def dh_joint_frames(dh: DHTable, q: ArrayLike | None = None) -> NDArray[np.float64]:
+    """Poses of DH frames ``0..n`` in the base frame.
+
+    Args:
+        dh: The arm.
+        q: Joint displacements from the design configuration [rad], shape ``(..., n)``;
+            ``None`` means the design configuration.
+
+    Returns:
+        ``transform_frame_to_base`` of shape ``(..., n + 1, 4, 4)``; entry ``[..., 0]`` is the
+        identity (the base frame), entry ``[..., n]`` the tool frame.
+
+    Raises:
+        InvalidArgumentError: If ``q`` does not have shape ``(..., n)``.
+    """
+    Q = _joint_displacements(dh, q)
+    batch = Q.shape[:-1]
+    links = dh_link_transform(dh.alpha, dh.a, dh.d, dh.theta + Q)  # (..., n, 4, 4)
+    frames = np.empty((*batch, dh.n + 1, 4, 4))
+    frames[..., 0, :, :] = np.eye(4)
+    for i in range(dh.n):
+        frames[..., i + 1, :, :] = frames[..., i, :, :] @ links[..., i, :, :]
+    return frames
+
+
+def dh_tool_pose(dh: DHTable, q: ArrayLike | None = None) -> NDArray[np.float64]:
+    """Pose of the tool frame (DH frame ``n``) in the base frame.
+
+    Args:
+        dh: The arm.
+        q: Joint displacements from the design configuration [rad], shape ``(..., n)``.
+
+    Returns:
+        ``transform_tool_to_base``, shape ``(..., 4, 4)``.
+
+    Raises:
+        InvalidArgumentError: If ``q`` does not have shape ``(..., n)``.
+    """
+    return dh_joint_frames(dh, q)[..., -1, :, :]
+
+
+def dh_jacobian(
+    dh: DHTable, q: ArrayLike | None = None, *, frame: Frame = "base"
+) -> NDArray[np.float64]:
+    """Geometric Jacobian at the tool point: columns ``[v_i; w_i]`` (eq 18).
+
+    ``w_i = z_{i-1}`` and ``v_i = z_{i-1} x (p_tool - o_{i-1})``.
+
+    Args:
+        dh: The arm.
+        q: Joint displacements from the design configuration [rad], shape ``(..., n)``.
+        frame: ``"base"``: both blocks in base coordinates (Pinocchio's
+            ``LOCAL_WORLD_ALIGNED`` for a fixed base); ``"tool"``: in tool-frame coordinates
+            (Pinocchio's ``LOCAL``).
+
+    Returns:
+        Shape ``(..., 6, n)``; rows ``vx, vy, vz`` [m/rad] then ``wx, wy, wz`` [1].
+
+    Raises:
+        InvalidArgumentError: If ``q`` has the wrong shape or ``frame`` is unknown.
+    """
+    if frame not in ("base", "tool"):
+        raise InvalidArgumentError(f"frame must be 'base' or 'tool'; got {frame!r}", frame)
+    F = dh_joint_frames(dh, q)
+    z = F[..., :-1, :3, 2]  # (..., n, 3)
+    o = F[..., :-1, :3, 3]
+    p = F[..., -1:, :3, 3]
+    v = np.cross(z, p - o)
+    J = np.concatenate([np.swapaxes(v, -1, -2), np.swapaxes(z, -1, -2)], axis=-2)
+    if frame == "tool":
+        Rt = np.swapaxes(F[..., -1, :3, :3], -1, -2)
+        J = np.concatenate([Rt @ J[..., :3, :], Rt @ J[..., 3:, :]], axis=-2)
+    return J

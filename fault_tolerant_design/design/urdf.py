@@ -1,0 +1,252 @@
+"""DH chain -> URDF text, with primitive geometry a viewer can draw.
+
+The URDF of a :class:`~fault_tolerant_design.design.dh.DHTable` with ``n`` joints has the links
+``base_link, link_1, ..., link_n, tool``:
+
+* revolute joint ``joint_i`` (parent ``link_{i-1}``, ``link_0 = base_link``) rotates about the DH
+  axis ``z_{i-1}``; its origin is the DH frame ``i-1`` expressed in the parent link frame, i.e.
+  ``Tz(d_{i-1}) Tx(a_{i-1}) Rx(alpha_{i-1})`` (identity for ``joint_1``);
+* the frame of ``link_i`` is DH frame ``i-1`` rotated by ``Rz(q_i)``;
+* the fixed joint ``tool_joint`` puts the link ``tool`` at DH frame ``n``.
+
+**Joint values.** The URDF joint value of ``joint_i`` is the DH joint angle ``theta_i`` itself (not
+the displacement from the design): at URDF ``q = dh.theta`` the model is in its design
+configuration, and URDF ``q = dh.theta + q_dh`` corresponds to
+:func:`fault_tolerant_design.design.dh.dh_jacobian` ``(dh, q_dh)``. The sidecar's ``design_q_rad`` is
+``dh.theta``.
+
+**Limits.** Revolute joints need limits in URDF (a ``continuous`` joint would become a 2-variable
+unit-complex joint in Pinocchio). The default is ``[-2 pi, 2 pi]`` so that every design angle of
+the catalog (printed in ``(-360, 360)`` degrees) lies strictly inside; samplers that want one
+covering of the circle should draw from ``[-pi, pi)``.
+
+**Geometry** (visual and collision, identical): a cylinder along each joint axis, a cylinder along
+each offset ``d_i`` (along ``z_{i-1}``) and each common normal ``a_i`` (along ``x_i``), a box at the
+base and a sphere at the tool, with named materials. Radii scale with the arm's size.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping
+from typing import Any
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+from fault_tolerant_design.design.dh import DHTable
+from fault_tolerant_design.errors import InvalidArgumentError
+
+__all__ = [
+    "DEFAULT_JOINT_LIMIT",
+    "TOOL_FRAME",
+    "dh_to_urdf",
+    "joint_names",
+]
+
+#: Default symmetric joint limit [rad] of :func:`dh_to_urdf`.
+DEFAULT_JOINT_LIMIT = 2 * math.pi
+
+#: Name of the tool link (and Pinocchio frame) in every URDF this module writes.
+TOOL_FRAME = "tool"
+
+_MATERIALS = {
+    "ftd_base": "0.35 0.35 0.38 1",
+    "ftd_joint": "0.90 0.45 0.10 1",
+    "ftd_link": "0.20 0.45 0.80 1",
+    "ftd_offset": "0.30 0.65 0.35 1",
+    "ftd_tool": "0.85 0.15 0.15 1",
+}
+
+
+def joint_names(n: int) -> list[str]:
+    """The revolute joint names of an ``n``-joint URDF from :func:`dh_to_urdf`: ``joint_1..joint_n``."""
+    return [f"joint_{i}" for i in range(1, n + 1)]
+
+
+def _f(x: float) -> str:
+    """Shortest round-tripping decimal of a float (exact in the URDF)."""
+    x = float(x)
+    if x == 0.0:
+        return "0"
+    return repr(x)
+
+
+def _xyz_rpy(xyz: tuple[float, float, float], rpy: tuple[float, float, float]) -> str:
+    return (
+        f'xyz="{_f(xyz[0])} {_f(xyz[1])} {_f(xyz[2])}" rpy="{_f(rpy[0])} {_f(rpy[1])} {_f(rpy[2])}"'
+    )
+
+
+def _comment_text(text: str) -> str:
+    # "--" is not allowed inside XML comments.
+    while "--" in text:
+        text = text.replace("--", "- -")
+    return text.rstrip("-")
+
+
+def _geometry_block(
+    tag: str, origin: str, geometry: str, material: str | None, name: str
+) -> list[str]:
+    lines = [f'    <{tag} name="{name}">', f"      <origin {origin}/>"]
+    lines.append(f"      <geometry>{geometry}</geometry>")
+    if material is not None:
+        lines.append(f'      <material name="{material}"/>')
+    lines.append(f"    </{tag}>")
+    return lines
+
+
+def _shapes(
+    name: str, shapes: list[tuple[str, str, str, str]], with_inertial: bool, mass: float
+) -> list[str]:
+    """A link with (label, origin, geometry, material) shapes as visual and collision."""
+    lines = [f'  <link name="{name}">']
+    if with_inertial:
+        inertia = f"{_f(mass * 1e-2)}"
+        lines += [
+            "    <inertial>",
+            '      <origin xyz="0 0 0" rpy="0 0 0"/>',
+            f'      <mass value="{_f(mass)}"/>',
+            f'      <inertia ixx="{inertia}" ixy="0" ixz="0" iyy="{inertia}" iyz="0" izz="{inertia}"/>',
+            "    </inertial>",
+        ]
+    for label, origin, geom, mat in shapes:
+        lines += _geometry_block("visual", origin, geom, mat, f"{name}_{label}")
+    for label, origin, geom, _mat in shapes:
+        lines += _geometry_block("collision", origin, geom, None, f"{name}_{label}")
+    lines.append("  </link>")
+    return lines
+
+
+def _size_scale(dh: DHTable) -> float:
+    lengths = np.concatenate([np.abs(dh.a), np.abs(dh.d)])
+    lengths = lengths[lengths > 1e-9]
+    return float(np.median(lengths)) if lengths.size else 1.0
+
+
+def dh_to_urdf(
+    dh: DHTable,
+    name: str,
+    *,
+    joint_limit: float = DEFAULT_JOINT_LIMIT,
+    source: Mapping[str, Any] | None = None,
+    radius: float | None = None,
+) -> str:
+    """URDF text of a DH arm (see the module docstring for frames, joint values and geometry).
+
+    Args:
+        dh: The arm.
+        name: Robot name (``<robot name=...>``).
+        joint_limit: Symmetric joint limit ``[-joint_limit, joint_limit]`` [rad], ``> 0``.
+        source: Where the design comes from (Jacobian name, column order, convention, ...),
+            written with the DH table into an XML comment as JSON.
+        radius: Radius of the joint cylinders [m]; default 6 % of the median non-zero length.
+
+    Returns:
+        The URDF document as a string.
+
+    Raises:
+        InvalidArgumentError: If ``name`` is empty, or ``joint_limit`` or ``radius`` is not a
+            positive finite number.
+    """
+    if not name or not isinstance(name, str):
+        raise InvalidArgumentError(f"robot name must be a non-empty string; got {name!r}", name)
+    if not (math.isfinite(joint_limit) and joint_limit > 0):
+        raise InvalidArgumentError(
+            f"joint_limit must be a positive number of radians; got {joint_limit!r}", joint_limit
+        )
+    scale = _size_scale(dh)
+    r = 0.06 * scale if radius is None else float(radius)
+    if not (math.isfinite(r) and r > 0):
+        raise InvalidArgumentError(f"radius must be a positive length; got {radius!r}", radius)
+    n = dh.n
+    header = {
+        "generator": "fault_tolerant_design.design.urdf.dh_to_urdf",
+        "convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); "
+        "URDF joint_i value = DH joint angle; design q = theta",
+        "dh": dh.to_dict(),
+        "source": dict(source or {}),
+    }
+    comment = _comment_text(json.dumps(header, sort_keys=True, default=str))
+    out = [
+        '<?xml version="1.0"?>',
+        f"<!-- {comment} -->",
+        f"<robot name={quoteattr(name)}>",
+    ]
+    for mat, rgba in _MATERIALS.items():
+        out += [f'  <material name="{mat}">', f'    <color rgba="{rgba}"/>', "  </material>"]
+    zero = _xyz_rpy((0, 0, 0), (0, 0, 0))
+    base_h = r
+    out += _shapes(
+        "base_link",
+        [
+            (
+                "base",
+                _xyz_rpy((0, 0, -0.5 * base_h - r), (0, 0, 0)),
+                f'<box size="{_f(6 * r)} {_f(6 * r)} {_f(base_h)}"/>',
+                "ftd_base",
+            )
+        ],
+        with_inertial=False,
+        mass=1.0,
+    )
+    half_pi = math.pi / 2
+    for i in range(n):
+        a, d = float(dh.a[i]), float(dh.d[i])
+        shapes: list[tuple[str, str, str, str]] = [
+            ("axis", zero, f'<cylinder radius="{_f(r)}" length="{_f(4 * r)}"/>', "ftd_joint")
+        ]
+        if abs(d) > 1e-9:
+            shapes.append(
+                (
+                    "offset",
+                    _xyz_rpy((0, 0, 0.5 * d), (0, 0, 0)),
+                    f'<cylinder radius="{_f(0.6 * r)}" length="{_f(abs(d))}"/>',
+                    "ftd_offset",
+                )
+            )
+        if abs(a) > 1e-9:
+            shapes.append(
+                (
+                    "normal",
+                    _xyz_rpy((0.5 * a, 0, d), (0, half_pi, 0)),
+                    f'<cylinder radius="{_f(0.6 * r)}" length="{_f(abs(a))}"/>',
+                    "ftd_link",
+                )
+            )
+        out += _shapes(f"link_{i + 1}", shapes, with_inertial=True, mass=1.0)
+    out += _shapes(
+        TOOL_FRAME,
+        [("tip", zero, f'<sphere radius="{_f(1.2 * r)}"/>', "ftd_tool")],
+        with_inertial=False,
+        mass=1.0,
+    )
+    lim = _f(joint_limit)
+    for i in range(n):
+        parent = "base_link" if i == 0 else f"link_{i}"
+        if i == 0:
+            origin = zero
+        else:
+            origin = _xyz_rpy(
+                (float(dh.a[i - 1]), 0.0, float(dh.d[i - 1])), (float(dh.alpha[i - 1]), 0.0, 0.0)
+            )
+        out += [
+            f'  <joint name="joint_{i + 1}" type="revolute">',
+            f'    <parent link="{parent}"/>',
+            f'    <child link="link_{i + 1}"/>',
+            f"    <origin {origin}/>",
+            '    <axis xyz="0 0 1"/>',
+            f'    <limit lower="-{lim}" upper="{lim}" effort="100" velocity="2"/>',
+            "  </joint>",
+        ]
+    out += [
+        f'  <joint name="{TOOL_FRAME}_joint" type="fixed">',
+        f'    <parent link="link_{n}"/>',
+        f'    <child link="{TOOL_FRAME}"/>',
+        f"    <origin {_xyz_rpy((float(dh.a[-1]), 0.0, float(dh.d[-1])), (float(dh.alpha[-1]), 0.0, 0.0))}/>",
+        "  </joint>",
+        "</robot>",
+        "",
+    ]
+    return "\n".join(out)

@@ -1,0 +1,566 @@
+"""Batched kinematics: FK, J, dJ/dq, K, grad K, isotropy and grad I over arrays of configurations.
+
+:class:`Kinematics` evaluates a :class:`~fault_tolerant_design.engine.model.RobotModel` for ``(N, n)``
+joint angles at once with compiled (numba, ``cache=True``, compiled on first use) kernels. The
+kernels read the arm from the Pinocchio model -- ``model.jointPlacements``, each joint's motion
+axis and the tool frame's placement -- and nothing else; ``tests/test_kernels.py`` checks them
+against Pinocchio to 1e-10.
+
+Conventions.
+  * Joint angles ``Q``: shape ``(N, n)`` (or ``(n,)`` for one configuration) [rad], ``n = nv``;
+    see :mod:`fault_tolerant_design.engine.model` for unbounded joints. An array whose last dimension is
+    ``nq != nv`` is read as Pinocchio configurations and converted.
+  * ``J``: the geometric Jacobian at the tool point with base-aligned axes (Pinocchio's
+    ``LOCAL_WORLD_ALIGNED``), linear rows first; the task selects rows: ``"full"`` (6),
+    ``"position"`` (x, y, z) or ``"planar"`` (x, y).
+  * ``dJ/dq``: ``D[..., r, c, i] = dJ[r, c] / dq_i``. Closed form (eqs 119-120, with the
+    corrected distal case): column ``k`` moves with joint ``i <= k`` as ``(z_i x v_k, z_i x w_k)``
+    and with a distal joint ``i > k`` as ``(w_k x v_i, 0)``.
+
+Fault tolerance. ``K_k = min_F sigma_m(^F J)`` with the semantics of
+:func:`fault_tolerant_design.core.measures.sigma_after_failure`. For one failure the compiled kernel
+(:mod:`fault_tolerant_design.engine._lanes`) uses one symmetric eigendecomposition of ``G = J J^T``
+(Householder + implicit QL) and, per locked joint ``f``, the smallest root of the secular
+equation of the rank-one downdate ``G - j_f j_f^T`` (monotone Newton in
+``s = 1/(lambda_min - mu)``). A Gram route has absolute error about ``eps ||J||^2 / sigma``, so
+every value below ``1e-4 ||J||`` is recomputed without a Gram matrix: Householder QR of
+``(^f J)^T`` and inverse iteration on ``R`` from the Gram singular vector, which has the absolute
+accuracy of an SVD (``eps ||J||``; ``K`` of a structurally singular arm comes out ~1e-16). Values
+agree with :mod:`~fault_tolerant_design.core.measures` to ~1e-12. For ``k >= 2`` the engine calls
+:func:`~fault_tolerant_design.core.measures.sigma_after_failure` on the batch.
+
+Gradients. ``dK/dq_i = u^T (d ^F J / dq_i) v`` (eq 118) for the critical failure set ``F`` with
+``u``, ``v`` the singular vectors of ``sigma_m(^F J)``; the contraction with the closed-form
+``dJ/dq`` costs ``O(n)`` per configuration (prefix/suffix sums). ``dI/dq`` by eq 124. Where
+several failure sets attain ``K`` within ``tie_tolerance * ||J||`` (``K`` is not differentiable),
+the returned vector is the minimum-norm element of the convex hull of their gradients -- the
+steepest-ascent direction of ``min_F sigma_m(^F J)`` (a Clarke subgradient); it is zero at a
+stationary tie. Appendix B.2 instead scales steps by ``K' - K``; see ``docs/engine.md``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fault_tolerant_design.core.measures import failure_sets, sigma_after_failure
+from fault_tolerant_design.engine.model import RobotModel, load_robot
+from fault_tolerant_design.errors import InvalidArgumentError
+
+__all__ = [
+    "FaultToleranceGradient",
+    "Kinematics",
+    "Task",
+]
+
+Task = Literal["full", "position", "planar"]
+
+_TASK_ROWS: dict[str, tuple[int, ...]] = {
+    "full": (0, 1, 2, 3, 4, 5),
+    "position": (0, 1, 2),
+    "planar": (0, 1),
+}
+_RECHECK = 1e-3  # same relative threshold as measures: smaller values are redone by SVD
+
+
+# Batches below this many configurations run on the calling thread: thread dispatch costs
+# ~0.1-0.3 ms per call, and on this 2-core machine (loaded) threads only break even between
+# 1024 and 4096 configurations (jacobian / fault_tolerance, planar4r_14 and
+# positioning_table8); the manifold tracer's batches (tens to hundreds) always run serially.
+_PARALLEL_MIN = 2048
+_POOL: Any = None
+
+
+def _lanes() -> Any:
+    """The compiled-kernel module (imports numba on first use; kernels compile lazily)."""
+    from fault_tolerant_design.engine import _lanes as mod
+
+    return mod
+
+
+def _threads() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _run_blocks(fn: Any, N: int, *args: Any) -> None:
+    """Run a lane kernel ``fn(b0, b1, N, *args)`` over all blocks, split across threads.
+
+    The kernels release the GIL (``nogil=True``), so plain Python threads use every core; this
+    avoids compiling separate ``parallel=True`` variants (compile time counts in CI).
+    """
+    global _POOL
+    L = _lanes().L
+    nblk = (N + L - 1) // L
+    T = _threads()
+    if N < _PARALLEL_MIN or T == 1:
+        fn(0, nblk, N, *args)
+        return
+    if _POOL is None:
+        from concurrent.futures import ThreadPoolExecutor
+
+        _POOL = ThreadPoolExecutor(max_workers=T, thread_name_prefix="ftd-kernels")
+    parts = 4 * T
+    edges = np.linspace(0, nblk, parts + 1).astype(int)
+    futures = [
+        _POOL.submit(fn, int(edges[i]), int(edges[i + 1]), N, *args)
+        for i in range(parts)
+        if edges[i + 1] > edges[i]
+    ]
+    for fut in futures:
+        fut.result()
+
+
+# ---------------------------------------------------------------------------- results
+@dataclass(frozen=True)
+class FaultToleranceGradient:
+    """``K`` and its (sub)gradient over a batch of configurations.
+
+    Attributes:
+        K: Fault tolerance ``K_k``, shape ``(N,)``.
+        gradient: ``dK/dq`` [1/rad], shape ``(N, n)``; at ties the minimum-norm element of the
+            convex hull of the active failure sets' gradients.
+        critical: The critical failure set (0-based joints), shape ``(N, k)``.
+        ties: Whether more than one failure set attains ``K`` within the tie tolerance, ``(N,)``.
+        sigma_after_failure: ``sigma_m`` after every failure set, shape ``(N, C)`` (order of
+            :func:`~fault_tolerant_design.core.measures.failure_sets`).
+        failures: ``k``.
+    """
+
+    K: NDArray[np.float64]
+    gradient: NDArray[np.float64]
+    critical: NDArray[np.intp]
+    ties: NDArray[np.bool_]
+    sigma_after_failure: NDArray[np.float64]
+    failures: int
+
+
+def _axis_to_z(axis: NDArray[np.float64]) -> NDArray[np.float64]:
+    """A rotation ``C`` with ``C @ e_z = axis`` (unit)."""
+    a = axis / np.linalg.norm(axis)
+    ref = np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = ref - a * (ref @ a)
+    x /= np.linalg.norm(x)
+    y = np.cross(a, x)
+    return np.column_stack([x, y, a])
+
+
+def _min_norm_hull(Gs: NDArray[np.float64], mask: NDArray[np.bool_]) -> NDArray[np.float64]:
+    """Minimum-norm point of ``conv{Gs[b, j] : mask[b, j]}`` for each batch row.
+
+    Solved exactly as a non-negative least-squares problem with the simplex constraint as a
+    heavily weighted extra row. Only rows with ties reach this (a measure-zero set of
+    configurations), so the per-row loop is not a hot path.
+
+    Args:
+        Gs: Shape ``(B, A, n)``.
+        mask: Shape ``(B, A)``, at least one True per row.
+
+    Returns:
+        Shape ``(B, n)``.
+    """
+    from scipy.optimize import nnls
+
+    out = np.empty((Gs.shape[0], Gs.shape[2]))
+    for b in range(Gs.shape[0]):
+        G = Gs[b, mask[b]]  # (a, n)
+        rho = 1e3 * max(1.0, float(np.abs(G).max()))
+        A = np.vstack([G.T, np.full((1, G.shape[0]), rho)])
+        rhs = np.zeros(A.shape[0])
+        rhs[-1] = rho
+        lam, _ = nnls(A, rhs, maxiter=50 * A.shape[1])
+        lam = lam / max(lam.sum(), 1e-300)
+        out[b] = lam @ G
+    return out
+
+
+class Kinematics:
+    """Batched kinematics and fault-tolerance measures of a robot for one task space.
+
+    Args:
+        robot: A :class:`~fault_tolerant_design.engine.model.RobotModel` or anything
+            :func:`~fault_tolerant_design.engine.model.load_robot` accepts.
+        task: ``"full"`` (6 rows), ``"position"`` (3 rows) or ``"planar"`` (rows x, y).
+
+    Raises:
+        InvalidArgumentError: If ``task`` is unknown.
+        UnknownNameError: If ``robot`` is a name that cannot be resolved.
+    """
+
+    def __init__(self, robot: RobotModel | str, task: Task = "full") -> None:
+        if task not in _TASK_ROWS:
+            raise InvalidArgumentError(
+                f"unknown task {task!r}; valid: {', '.join(_TASK_ROWS)}", task
+            )
+        self.robot: RobotModel = robot if isinstance(robot, RobotModel) else load_robot(robot)
+        self.task: Task = task
+        self.rows = np.array(_TASK_ROWS[task], dtype=np.int64)
+        self._describe()
+
+    def _describe(self) -> None:
+        """Joint placements (re-expressed so each axis is the local z), axes and tool offset."""
+        import pinocchio as pin
+
+        model = self.robot.model
+        data = model.createData()
+        q0 = pin.neutral(model)
+        n = model.nv
+        Xr = np.empty((n, 3, 3))
+        Xp = np.empty((n, 3))
+        C_prev = np.eye(3)
+        for j in range(1, model.njoints):
+            Jl = pin.computeJointJacobian(model, data, q0, j)
+            col = np.asarray(Jl[:, model.joints[j].idx_v])
+            axis = col[3:]
+            C = _axis_to_z(axis)
+            M = model.jointPlacements[j]
+            Xr[j - 1] = C_prev.T @ M.rotation @ C
+            Xp[j - 1] = C_prev.T @ M.translation
+            C_prev = C
+        frame = model.frames[self.robot.tool_frame_id]
+        self._Xr = np.ascontiguousarray(Xr)
+        self._Xp = np.ascontiguousarray(Xp)
+        self._Tr = np.ascontiguousarray(C_prev.T @ frame.placement.rotation)
+        self._Tp = np.ascontiguousarray(C_prev.T @ frame.placement.translation)
+
+    # ------------------------------------------------------------------ basics
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return self.robot.nv
+
+    @property
+    def m(self) -> int:
+        """Number of task rows."""
+        return int(self.rows.size)
+
+    def __repr__(self) -> str:
+        return f"Kinematics({self.robot.name!r}, task={self.task!r}, m={self.m}, n={self.n})"
+
+    def _q(self, Q: ArrayLike) -> tuple[NDArray[np.float64], bool]:
+        try:
+            A = np.asarray(Q, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise InvalidArgumentError(f"joint angles must be numeric; got {Q!r}", Q) from None
+        single = A.ndim == 1
+        if A.ndim not in (1, 2):
+            raise InvalidArgumentError(
+                f"joint angles must have shape (N, {self.n}) or ({self.n},); got {A.shape}",
+                A.shape,
+            )
+        A = A.reshape(-1, A.shape[-1])
+        if A.shape[1] != self.n:
+            if A.shape[1] == self.robot.nq:
+                A = self.robot.q_to_angles(A)
+            else:
+                raise InvalidArgumentError(
+                    f"joint angles must have last dimension {self.n}; got shape {A.shape}",
+                    A.shape,
+                )
+        if not np.all(np.isfinite(A)):
+            raise InvalidArgumentError("joint angles must be finite", None)
+        return np.ascontiguousarray(A), single
+
+    def _fk(self, A: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
+        N = A.shape[0]
+        pos = np.empty((N, 3))
+        rot = np.empty((N, 3, 3))
+        J6 = np.empty((N, 6, self.n))
+        _run_blocks(
+            _lanes().fk_range,
+            N,
+            np.cos(A),
+            np.sin(A),
+            self._Xr,
+            self._Xp,
+            self._Tr,
+            self._Tp,
+            pos,
+            rot,
+            J6,
+        )
+        return pos, rot, J6
+
+    # ------------------------------------------------------------------ kinematics
+    def forward(self, Q: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Tool position ``(N, 3)`` [m] and orientation ``(N, 3, 3)`` in the base frame.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        A, single = self._q(Q)
+        pos, rot, _ = self._fk(A)
+        return (pos[0], rot[0]) if single else (pos, rot)
+
+    def tool_position(self, Q: ArrayLike) -> NDArray[np.float64]:
+        """Tool-point position in the base frame, ``(N, 3)`` [m] (``(3,)`` for one config).
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        return self.forward(Q)[0]
+
+    def position_and_jacobian(
+        self, Q: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Tool position ``(N, 3)`` [m] and task Jacobian ``(N, m, n)`` from one kinematics pass.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        A, single = self._q(Q)
+        pos, _, J6 = self._fk(A)
+        J = J6[:, self.rows]
+        return (pos[0], J[0]) if single else (pos, J)
+
+    def transform_tool_to_base(self, Q: ArrayLike) -> NDArray[np.float64]:
+        """Homogeneous tool-to-base transforms ``(N, 4, 4)``.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        A, single = self._q(Q)
+        pos, rot, _ = self._fk(A)
+        T = np.zeros((A.shape[0], 4, 4))
+        T[:, :3, :3] = rot
+        T[:, :3, 3] = pos
+        T[:, 3, 3] = 1.0
+        return T[0] if single else T
+
+    def jacobian_world_aligned(self, Q: ArrayLike) -> NDArray[np.float64]:
+        """All six rows of the Jacobian at the tool point, base-aligned: ``(N, 6, n)``.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        A, single = self._q(Q)
+        J6 = self._fk(A)[2]
+        return J6[0] if single else J6
+
+    def jacobian(self, Q: ArrayLike) -> NDArray[np.float64]:
+        """Task Jacobian at the tool point, base-aligned: ``(N, m, n)`` (rows = the task).
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        A, single = self._q(Q)
+        J = self._fk(A)[2][:, self.rows]
+        return J[0] if single else J
+
+    def jacobian_derivative(self, Q: ArrayLike) -> NDArray[np.float64]:
+        """``D[., r, c, i] = dJ[r, c] / dq_i`` of the task Jacobian: ``(N, m, n, n)`` [per rad].
+
+        Raises:
+            InvalidArgumentError: If ``Q`` has the wrong shape or non-finite entries.
+        """
+        A, single = self._q(Q)
+        J6 = self._fk(A)[2]
+        D = np.empty((A.shape[0], 6, self.n, self.n))
+        _lanes().djdq_batch(J6, D)
+        D = D[:, self.rows]
+        return D[0] if single else D
+
+    # ------------------------------------------------------------------ fault tolerance
+    def _k_arrays(
+        self, A: NDArray[np.float64], k: int, want_grad: bool
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+        """(SIG (N, C), GRAD of the argmin set (N, n), LOW mask (N,))."""
+        N, n, m = A.shape[0], self.n, self.m
+        failure_sets(n, k)  # validates k
+        C = math.comb(n, k)
+        if n - k < m:
+            return (np.zeros((N, C)), np.zeros((N, n)), np.zeros(N, bool))
+        if k == 1:
+            K = np.empty(N)
+            SIG = np.empty((N, n))
+            LOW = np.empty(N, dtype=np.bool_)
+            GRAD = np.empty((N, n)) if want_grad else np.empty((1, n))
+            _run_blocks(
+                _lanes().k1_range,
+                N,
+                np.cos(A),
+                np.sin(A),
+                self._Xr,
+                self._Xp,
+                self._Tr,
+                self._Tp,
+                self.rows,
+                want_grad,
+                K,
+                SIG,
+                LOW,
+                GRAD,
+            )
+            return SIG, GRAD, LOW
+        J6 = self._fk(A)[2]
+        SIG = sigma_after_failure(J6[:, self.rows], k)
+        GRAD = np.empty((N, n))
+        if want_grad:
+            sets = failure_sets(n, k)
+            GRAD = self._grad_svd(J6, sets[np.argmin(SIG, axis=1)])
+        return SIG, GRAD, np.zeros(N, bool)
+
+    def _grad_svd(self, J6: NDArray[np.float64], F: NDArray[np.intp]) -> NDArray[np.float64]:
+        """Gradient of ``sigma_m(^F J)`` by SVD for each row's failure set ``F`` ``(M, k)``."""
+        M, n, m = J6.shape[0], self.n, self.m
+        if M == 0:
+            return np.zeros((0, n))
+        keep_mask = np.ones((M, n), dtype=bool)
+        keep_mask[np.arange(M)[:, None], F] = False
+        keep = np.nonzero(keep_mask)[1].reshape(M, n - F.shape[1])
+        Jt = J6[:, self.rows]
+        JF = np.take_along_axis(Jt, keep[:, None, :], axis=2)  # (M, m, p)
+        U, s, Vt = np.linalg.svd(JF, full_matrices=False)
+        u = U[:, :, m - 1]
+        vF = Vt[:, m - 1, :]
+        U6 = np.zeros((M, 6))
+        U6[:, self.rows] = u
+        V = np.zeros((M, n))
+        np.put_along_axis(V, keep, vF, axis=1)
+        out = np.empty((M, n))
+        _lanes().contract_batch(np.ascontiguousarray(J6), U6, V, out)
+        out[s[:, m - 1] <= 0] = 0.0
+        return out
+
+    def sigma_after_failure(self, Q: ArrayLike, k: int = 1) -> NDArray[np.float64]:
+        """``sigma_m`` of every post-failure Jacobian: ``(N, C)``, sets as in ``failure_sets``.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` or ``k`` is invalid.
+        """
+        A, single = self._q(Q)
+        SIG = self._k_arrays(A, k, False)[0]
+        return SIG[0] if single else SIG
+
+    def fault_tolerance(self, Q: ArrayLike, k: int = 1) -> NDArray[np.float64]:
+        """``K_k`` for every configuration: ``(N,)`` (a float array of shape ``()`` for one).
+
+        Raises:
+            InvalidArgumentError: If ``Q`` or ``k`` is invalid.
+        """
+        A, single = self._q(Q)
+        K = self._k_arrays(A, k, False)[0].min(axis=1)
+        return K[0] if single else K
+
+    def fault_tolerance_details(
+        self, Q: ArrayLike, k: int = 1, *, tie_tolerance: float = 1e-9
+    ) -> FaultToleranceGradient:
+        """``K_k``, its (sub)gradient, the critical failure sets and tie flags.
+
+        Args:
+            Q: Joint angles ``(N, n)`` [rad].
+            k: Number of simultaneously locked joints.
+            tie_tolerance: Failure sets with ``sigma <= K + tie_tolerance * ||J||`` are active;
+                with more than one active set the gradient is the minimum-norm convex
+                combination of theirs.
+
+        Returns:
+            The batched result (always with the leading ``N`` axis).
+
+        Raises:
+            InvalidArgumentError: If ``Q``, ``k`` or ``tie_tolerance`` is invalid.
+        """
+        if not (isinstance(tie_tolerance, (int, float)) and 0 <= tie_tolerance < 1):
+            raise InvalidArgumentError(
+                f"tie_tolerance must be in [0, 1); got {tie_tolerance!r}", tie_tolerance
+            )
+        A, _ = self._q(Q)
+        N, n = A.shape
+        SIG, GRAD, _ = self._k_arrays(A, k, True)
+        sets = failure_sets(n, k)
+        K = SIG.min(axis=1)
+        crit = np.argmin(SIG, axis=1)
+        ties = np.zeros(N, dtype=bool)
+        if n - k >= self.m and SIG.shape[1] > 1:
+            J6 = None
+            # ||J|| bound without recomputing J: sigma after failure <= ||J||; use max sigma
+            scale = np.maximum(SIG.max(axis=1), 1e-300)
+            active = SIG <= (K + tie_tolerance * scale)[:, None]
+            ties = active.sum(axis=1) > 1
+            if np.any(ties):
+                idx = np.flatnonzero(ties)
+                J6 = self._fk(A[idx])[2]
+                act = active[idx]
+                Cn = SIG.shape[1]
+                Gs = np.zeros((idx.size, Cn, n))
+                for c in range(Cn):  # loop over failure sets (C <= 35 for 7 joints), not samples
+                    rows_c = np.flatnonzero(act[:, c])
+                    if rows_c.size:
+                        F = np.repeat(sets[c][None, :], rows_c.size, axis=0)
+                        Gs[rows_c, c] = self._grad_svd(J6[rows_c], F)
+                GRAD[idx] = _min_norm_hull(Gs, act)
+        return FaultToleranceGradient(
+            K=K,
+            gradient=GRAD,
+            critical=sets[crit],
+            ties=ties,
+            sigma_after_failure=SIG,
+            failures=int(k),
+        )
+
+    def fault_tolerance_and_gradient(
+        self, Q: ArrayLike, k: int = 1, *, tie_tolerance: float = 1e-9
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """``K_k`` ``(N,)`` and ``dK/dq`` ``(N, n)`` [1/rad] (eqs 116-120); ties as documented.
+
+        Raises:
+            InvalidArgumentError: If ``Q``, ``k`` or ``tie_tolerance`` is invalid.
+        """
+        single = np.ndim(Q) == 1
+        r = self.fault_tolerance_details(Q, k, tie_tolerance=tie_tolerance)
+        return (r.K[0], r.gradient[0]) if single else (r.K, r.gradient)
+
+    def isotropy(self, Q: ArrayLike) -> NDArray[np.float64]:
+        """Isotropy index ``I = sigma_m / sigma_1`` of the task Jacobian (eq 114): ``(N,)``.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` is invalid.
+        """
+        return self.isotropy_and_gradient(Q)[0]
+
+    def isotropy_and_gradient(
+        self, Q: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """``I = sigma_m / sigma_1`` ``(N,)`` and ``dI/dq`` ``(N, n)`` by eq 124.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` is invalid.
+        """
+        A, single = self._q(Q)
+        N, n, m = A.shape[0], self.n, self.m
+        if m > n:  # fewer joints than task rows: sigma_m = 0 identically
+            zI, zg = np.zeros(N), np.zeros((N, n))
+            return (zI[0], zg[0]) if single else (zI, zg)
+        J6 = np.ascontiguousarray(self._fk(A)[2])
+        U, s, Vt = np.linalg.svd(J6[:, self.rows], full_matrices=False)
+        s1, sm = s[:, 0], s[:, m - 1]
+        grads = []
+        for j in (0, m - 1):
+            U6 = np.zeros((N, 6))
+            U6[:, self.rows] = U[:, :, j]
+            out = np.empty((N, n))
+            _lanes().contract_batch(J6, U6, np.ascontiguousarray(Vt[:, j, :]), out)
+            grads.append(out)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            I = np.where(s1 > 0, sm / np.where(s1 > 0, s1, 1.0), 0.0)
+            gI = (s1[:, None] * grads[1] - sm[:, None] * grads[0]) / np.where(s1 > 0, s1, 1.0)[
+                :, None
+            ] ** 2
+        gI[s1 <= 0] = 0.0
+        return (I[0], gI[0]) if single else (I, gI)
+
+    def describe(self) -> dict[str, Any]:
+        """The arm description the kernels use (read from the Pinocchio model)."""
+        return {
+            "joint_rotations": self._Xr.copy(),
+            "joint_translations": self._Xp.copy(),
+            "tool_rotation": self._Tr.copy(),
+            "tool_translation": self._Tp.copy(),
+        }

@@ -1,0 +1,806 @@
+"""Robot models on Pinocchio: one serial revolute arm, its tool frame, limits and design angles.
+
+A :class:`RobotModel` wraps a ``pinocchio.Model`` reduced to the serial chain of revolute joints that
+moves a chosen tool frame (finger and gripper joints, and any joint that does not move the tool,
+are locked with ``pin.buildReducedModel``). It is built from a URDF file or string, a DH table, a
+catalog name (``urdf/``), an example-robot-data name, or an existing ``pin.Model`` plus a frame.
+
+Joint coordinates. Every arm here is a chain of 1-DoF revolute joints, so the toolkit works with
+one joint *angle* per joint: arrays of shape ``(..., nv)`` in [rad]. Pinocchio's configuration
+vector ``q`` (shape ``(nq,)``) differs from the angles only for unbounded ("continuous") joints,
+which Pinocchio stores as ``(cos, sin)``; :meth:`RobotModel.angles_to_q` and
+:meth:`RobotModel.q_to_angles` convert (``pin.integrate`` / ``pin.difference`` from
+``pin.neutral``). Angle 0 of a joint is its Pinocchio neutral position.
+
+The per-configuration functions here call Pinocchio directly and are the reference every batched
+kernel of :mod:`fault_tolerant_design.engine.kinematics` is checked against.
+
+Pinocchio 4.1 traps handled here (see ``docs/engine.md``): ``getFrameKinematicHessian`` returns a
+``(6, nv, nv)`` array whose memory must be read in Fortran order to give ``H[r, c, i] =
+dJ[r, c]/dq_i``; ``computeFrameJacobian(..., LOCAL)`` does not refresh ``data.oMf``, so Jacobians
+are taken with ``computeJointJacobians`` + ``updateFramePlacements`` + ``getFrameJacobian``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fault_tolerant_design.design import catalog
+from fault_tolerant_design.errors import (
+    InputFileError,
+    InvalidArgumentError,
+    ModelError,
+    UnknownNameError,
+)
+from fault_tolerant_design.seeds import make_rng
+
+__all__ = [
+    "EXAMPLE_ROBOTS",
+    "Configuration",
+    "ReferenceFrame",
+    "RobotModel",
+    "load_robot",
+]
+
+ReferenceFrame = Literal["local_world_aligned", "world", "local"]
+
+#: example-robot-data arms this toolkit knows a default tool frame for (others work too).
+EXAMPLE_ROBOTS: dict[str, str] = {
+    "kinova": "j2s6s200_end_effector",
+    "panda": "panda_hand_tcp",
+    "talos_arm": "wrist_left_ft_tool_link",
+    "ur10": "tool0",
+    "ur3": "tool0",
+    "ur5": "tool0",
+    "xarm7": "link_eef",
+    "z1": "gripperStator",
+}
+
+_REVOLUTE = {
+    "JointModelRX",
+    "JointModelRY",
+    "JointModelRZ",
+    "JointModelRevoluteUnaligned",
+    "JointModelRUBX",
+    "JointModelRUBY",
+    "JointModelRUBZ",
+    "JointModelRevoluteUnboundedUnaligned",
+}
+_HAND_WORDS = ("finger", "gripper", "hand_joint", "thumb", "knuckle")
+_TOOL_WORDS = ("tcp", "tool0", "eef", "end_effector", "tool", "ee_link", "hand")
+
+
+def _pin() -> Any:
+    import pinocchio
+
+    return pinocchio
+
+
+def _reference_frame(name: str) -> Any:
+    pin = _pin()
+    table = {
+        "local_world_aligned": pin.LOCAL_WORLD_ALIGNED,
+        "world": pin.WORLD,
+        "local": pin.LOCAL,
+    }
+    if name not in table:
+        raise InvalidArgumentError(
+            f"unknown reference frame {name!r}; valid: {', '.join(sorted(table))}", name
+        )
+    return table[name]
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """One configuration of a robot with its Pinocchio data already updated (FK + frames).
+
+    Attributes:
+        model: The Pinocchio model.
+        data: Pinocchio data after ``computeJointJacobians`` + ``updateFramePlacements``.
+        q: Pinocchio configuration, shape ``(nq,)`` (read-only).
+        angles: Joint angles, shape ``(nv,)`` [rad] (read-only).
+    """
+
+    model: Any
+    data: Any
+    q: NDArray[np.float64]
+    angles: NDArray[np.float64]
+
+    def frame_placement(self, frame: str) -> Any:
+        """``pin.SE3`` placement of ``frame`` in the base (world) frame (transform frame -> base)."""
+        return self.data.oMf[_frame_id(self.model, frame)].copy()
+
+    def frame_jacobian(self, frame: str, reference_frame: ReferenceFrame) -> NDArray[np.float64]:
+        """Geometric Jacobian ``(6, nv)`` (linear rows first) of ``frame`` in ``reference_frame``."""
+        pin = _pin()
+        return np.array(
+            pin.getFrameJacobian(
+                self.model,
+                self.data,
+                _frame_id(self.model, frame),
+                _reference_frame(reference_frame),
+            )
+        )
+
+
+def _frame_id(model: Any, frame: str) -> int:
+    if not model.existFrame(frame):
+        names = [f.name for f in model.frames]
+        raise UnknownNameError(
+            f"no frame {frame!r} in model {model.name!r}; frames: {', '.join(names)}", frame
+        )
+    return int(model.getFrameId(frame))
+
+
+def _revolute_chain(model: Any, tool_frame: str) -> Any:
+    """Reduce ``model`` to the revolute joints supporting ``tool_frame``; validate the chain."""
+    pin = _pin()
+    fid = _frame_id(model, tool_frame)
+    parent = int(model.frames[fid].parentJoint)
+    support = set(int(j) for j in model.supports[parent])
+    lock = [j for j in range(1, model.njoints) if j not in support]
+    if lock:
+        model = pin.buildReducedModel(model, lock, pin.neutral(model))
+    for j in range(1, model.njoints):
+        jm = model.joints[j]
+        kind = jm.shortname()
+        if kind not in _REVOLUTE or jm.nv != 1:
+            raise ModelError(
+                f"joint {model.names[j]!r} of type {kind} is not a 1-DoF revolute joint; "
+                "only serial revolute arms are supported",
+                model.names[j],
+            )
+        if int(model.parents[j]) != j - 1:
+            raise ModelError(f"joints of {model.name!r} do not form a serial chain", model.name)
+    if model.njoints < 2:
+        raise ModelError(f"frame {tool_frame!r} is not moved by any joint", tool_frame)
+    return model
+
+
+def _default_tool_frame(model: Any) -> str:
+    """Deepest non-hand joint's frame whose name says tool/tcp/eef..., else its last body frame."""
+    pin = _pin()
+    arm = [
+        j
+        for j in range(1, model.njoints)
+        if not any(w in model.names[j].lower() for w in _HAND_WORDS)
+    ]
+    if not arm:
+        raise ModelError(f"model {model.name!r} has no arm joints", model.name)
+    last = max(arm, key=lambda j: len(model.supports[j]))
+    frames = [
+        f for f in model.frames if int(f.parentJoint) == last and f.type == pin.FrameType.BODY
+    ]
+    if not frames:  # pragma: no cover - every joint has a child body frame in URDF models
+        return str(model.names[last])
+    for word in _TOOL_WORDS:
+        for f in reversed(frames):
+            name = f.name.lower()
+            if word in name and not any(w in name for w in ("finger", "thumb")):
+                return str(f.name)
+    return str(frames[-1].name)
+
+
+def _angle_limits(model: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Angle limits ``(nv,)`` [rad]; unbounded or unset joints get ``[-pi, pi]``."""
+    lo = np.full(model.nv, -math.pi)
+    hi = np.full(model.nv, math.pi)
+    for j in range(1, model.njoints):
+        jm = model.joints[j]
+        if jm.nq != 1:
+            continue
+        a = float(model.lowerPositionLimit[jm.idx_q])
+        b = float(model.upperPositionLimit[jm.idx_q])
+        if math.isfinite(a) and math.isfinite(b) and b > a and b - a < 1e3:
+            lo[jm.idx_v], hi[jm.idx_v] = a, b
+    return lo, hi
+
+
+@dataclass(frozen=True, eq=False)
+class RobotModel:
+    """A serial revolute arm on Pinocchio with a tool frame.
+
+    Attributes:
+        model: The reduced ``pin.Model`` (only the joints that move the tool).
+        tool_frame: Name of the tool frame (the task point and orientation).
+        name: Human-readable name (catalog / example-robot-data name or the URDF robot name).
+        design_q: Design joint angles ``(nv,)`` [rad], or ``None`` when the source has none.
+        lower: Lower joint-angle limits ``(nv,)`` [rad] (``-pi`` where the source has none).
+        upper: Upper joint-angle limits ``(nv,)`` [rad] (``pi`` where the source has none).
+        source: Where the model came from (``"urdf"``, ``"dh"``, ``"catalog"``,
+            ``"example-robot-data"``, ``"pinocchio"``).
+        reference_q: A named reference posture ``(nv,)`` [rad] from the source (e.g. an SRDF
+            posture), or ``None``.
+        task: The task space the arm was designed for (``"full"``, ``"position"`` or
+            ``"planar"``; catalog sidecar ``task``, else ``"full"``).
+    """
+
+    model: Any
+    tool_frame: str
+    name: str
+    design_q: NDArray[np.float64] | None = None
+    lower: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    upper: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    source: str = "pinocchio"
+    reference_q: NDArray[np.float64] | None = None
+    task: str = "full"
+
+    # ------------------------------------------------------------------ constructors
+    @classmethod
+    def from_pinocchio(
+        cls,
+        model: Any,
+        frame: str | None = None,
+        *,
+        name: str | None = None,
+        design_q: ArrayLike | None = None,
+        source: str = "pinocchio",
+        limits: tuple[ArrayLike, ArrayLike] | None = None,
+        reference_q: ArrayLike | None = None,
+    ) -> RobotModel:
+        """Wrap an existing ``pin.Model`` and a tool frame (the Pinocchio user's entry point).
+
+        Args:
+            model: A ``pinocchio.Model`` of a (possibly branching) arm.
+            frame: Tool frame name; default: a tool/tcp/eef frame of the deepest non-hand joint.
+            name: Display name (default: ``model.name``).
+            design_q: Design joint angles of the *reduced* chain ``(nv,)`` [rad].
+            source: Label stored in :attr:`source`.
+            limits: ``(lower, upper)`` angle limits of the reduced chain [rad] (default: the
+                model's position limits, ``[-pi, pi]`` for unbounded joints).
+            reference_q: A reference posture of the reduced chain ``(nv,)`` [rad].
+
+        Returns:
+            The robot model.
+
+        Raises:
+            ModelError: If the chain to the frame is not serial revolute or ``model`` is not a
+                ``pin.Model``.
+            UnknownNameError: If ``frame`` is not a frame of ``model``.
+            InvalidArgumentError: If ``design_q`` / ``limits`` have the wrong shape.
+        """
+        pin = _pin()
+        if not isinstance(model, pin.Model):
+            raise ModelError(f"expected a pinocchio.Model; got {type(model).__name__}", model)
+        tool = frame if frame is not None else _default_tool_frame(model)
+        reduced = _revolute_chain(model, tool)
+        nv = reduced.nv
+        lo, hi = _angle_limits(reduced)
+        if limits is not None:
+            lo = _vector(limits[0], nv, "lower limits")
+            hi = _vector(limits[1], nv, "upper limits")
+        dq = None if design_q is None else _vector(design_q, nv, "design_q")
+        rq = None if reference_q is None else _vector(reference_q, nv, "reference_q")
+        return cls(
+            model=reduced,
+            tool_frame=tool,
+            name=name or str(model.name) or "robot",
+            design_q=dq,
+            lower=lo,
+            upper=hi,
+            source=source,
+            reference_q=rq,
+        )
+
+    @classmethod
+    def from_urdf(
+        cls,
+        path_or_string: str | os.PathLike[str],
+        tool_frame: str | None = None,
+        *,
+        name: str | None = None,
+        design_q: ArrayLike | None = None,
+    ) -> RobotModel:
+        """Build from a URDF file path or a URDF XML string.
+
+        Args:
+            path_or_string: Path to a ``.urdf`` file, or the XML text itself.
+            tool_frame: Tool frame (a link or fixed-joint name); default as in
+                :meth:`from_pinocchio`.
+            name: Display name (default: the URDF robot name).
+            design_q: Design angles of the reduced chain ``(nv,)`` [rad].
+
+        Returns:
+            The robot model.
+
+        Raises:
+            InputFileError: If the file does not exist or the URDF cannot be parsed.
+            ModelError: If the arm is not a serial revolute chain.
+            UnknownNameError: If ``tool_frame`` is not a frame of the URDF.
+        """
+        pin = _pin()
+        text = str(path_or_string)
+        try:
+            if text.lstrip().startswith("<"):
+                model = pin.buildModelFromXML(text)
+            else:
+                p = Path(text)
+                if not p.is_file():
+                    raise InputFileError(f"URDF file {text!r} does not exist", text)
+                model = pin.buildModelFromUrdf(str(p))
+        except (RuntimeError, ValueError) as exc:
+            raise InputFileError(f"cannot parse URDF {text[:60]!r}: {exc}", text[:200]) from None
+        return cls.from_pinocchio(model, tool_frame, name=name, design_q=design_q, source="urdf")
+
+    @classmethod
+    def from_dh(
+        cls,
+        dh: Any,
+        *,
+        name: str = "dh_arm",
+        design_q: ArrayLike | None = None,
+    ) -> RobotModel:
+        """Build from a standard DH table (``T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)``).
+
+        The joint angle of joint ``i`` is the full DH joint variable ``theta_i + q_i`` (``q`` =
+        the displacement of ``fault_tolerant_design.design.dh``); angle 0 is the DH zero, so the design
+        configuration is ``dh.theta`` (stored as :attr:`design_q`), as in the catalog URDFs. The
+        tool frame ``"tool"`` is DH frame ``n`` (after ``d_n``, ``a_n``, ``alpha_n``).
+
+        Args:
+            dh: A ``DHTable`` (or any object with ``alpha``, ``a``, ``d``, ``theta`` arrays of
+                shape ``(n,)`` in [rad] and [m]).
+            name: Display name.
+            design_q: Override the design angles ``(n,)`` [rad] (default ``dh.theta``).
+
+        Returns:
+            The robot model.
+
+        Raises:
+            ModelError: If the table's arrays are missing, of unequal length or not finite.
+        """
+        pin = _pin()
+        try:
+            alpha, a, d, theta = (
+                np.asarray(getattr(dh, k), dtype=np.float64).reshape(-1)
+                for k in ("alpha", "a", "d", "theta")
+            )
+        except (AttributeError, TypeError, ValueError) as exc:
+            raise ModelError(f"not a DH table: {exc}", dh) from None
+        n = alpha.size
+        if not (n == a.size == d.size == theta.size) or n == 0:
+            raise ModelError("DH arrays alpha, a, d, theta must have the same length >= 1", dh)
+        if not all(np.all(np.isfinite(x)) for x in (alpha, a, d, theta)):
+            raise ModelError("DH table has non-finite entries", dh)
+        model = pin.Model()
+        model.name = name
+        parent = 0
+        placement = pin.SE3.Identity()
+        for i in range(n):
+            jid = model.addJoint(parent, pin.JointModelRZ(), placement, f"joint{i + 1}")
+            model.appendBodyToJoint(jid, pin.Inertia.Zero(), pin.SE3.Identity())
+            model.addJointFrame(jid)
+            model.addFrame(pin.Frame(f"link{i + 1}", jid, pin.SE3.Identity(), pin.FrameType.BODY))
+            placement = _dh_link(alpha[i], a[i], d[i])
+            parent = jid
+        model.addFrame(pin.Frame("tool", parent, placement, pin.FrameType.OP_FRAME))
+        dq = theta if design_q is None else _vector(design_q, n, "design_q")
+        return cls.from_pinocchio(model, "tool", name=name, design_q=dq, source="dh")
+
+    @classmethod
+    def from_catalog(cls, name: str, tool_frame: str | None = None) -> RobotModel:
+        """Load a catalog arm (``urdf/NAME.urdf`` + ``NAME.json`` sidecar with ``design_q_rad``).
+
+        Args:
+            name: Catalog name (see ``fault_tolerant_design.design.catalog.catalog_names()``).
+            tool_frame: Override the sidecar's ``tool_frame``.
+
+        Returns:
+            The robot model, with :attr:`design_q` from the sidecar.
+
+        Raises:
+            UnknownNameError: If ``name`` is not in the catalog (or the catalog is unavailable).
+            InputFileError: If the URDF or sidecar cannot be read.
+        """
+        path = _catalog_urdf(name)
+        if path is None:
+            raise UnknownNameError(
+                f"no catalog arm {name!r}; catalog: {', '.join(_catalog_names()) or '(empty)'}",
+                name,
+            )
+        side = path.with_suffix(".json")
+        meta: dict[str, Any] = {}
+        if side.is_file():
+            try:
+                meta = json.loads(side.read_text())
+            except (OSError, ValueError) as exc:
+                raise InputFileError(
+                    f"cannot read sidecar {str(side)!r}: {exc}", str(side)
+                ) from None
+        frame = tool_frame or meta.get("tool_frame") or None
+        robot = cls.from_urdf(path, frame, name=name)
+        dq = meta.get("design_q_rad")
+        design = None if dq is None else _vector(dq, robot.nv, "design_q_rad")
+        return cls(
+            model=robot.model,
+            tool_frame=robot.tool_frame,
+            name=name,
+            design_q=design,
+            lower=robot.lower,
+            upper=robot.upper,
+            source="catalog",
+            task=str(meta.get("task", "full")),
+        )
+
+    @classmethod
+    def from_example_robot_data(cls, name: str, tool_frame: str | None = None) -> RobotModel:
+        """Load an example-robot-data arm (kinematics only; no meshes are loaded).
+
+        Args:
+            name: Loader name, e.g. ``"panda"``, ``"xarm7"``, ``"kinova"``, ``"ur5"``,
+                ``"talos_arm"``.
+            tool_frame: Tool frame (default: see :data:`EXAMPLE_ROBOTS`, else a heuristic).
+
+        Returns:
+            The robot model; :attr:`reference_q` holds the SRDF reference posture if any.
+
+        Raises:
+            UnknownNameError: If example-robot-data has no robot ``name``.
+            ModelError: If the robot is not a fixed-base serial revolute arm to the tool frame.
+        """
+        pin = _pin()
+        from example_robot_data.robots_loader import ROBOTS
+        from example_robot_data.utils import getModelPath
+
+        if name not in ROBOTS:
+            raise UnknownNameError(
+                f"no example-robot-data robot {name!r}; known arms: {', '.join(EXAMPLE_ROBOTS)}",
+                name,
+            )
+        loader = ROBOTS[name]
+        if getattr(loader, "free_flyer", False) or not getattr(loader, "urdf_filename", ""):
+            raise ModelError(f"example-robot-data {name!r} is not a fixed-base URDF arm", name)
+        sub = os.path.join(loader.path, loader.urdf_subpath, loader.urdf_filename)
+        try:
+            root = getModelPath(sub)
+        except OSError:
+            raise ModelError(f"example-robot-data files for {name!r} are missing", name) from None
+        model = pin.buildModelFromUrdf(os.path.join(root, sub))
+        model.name = name
+        ref_full = None
+        srdf = getattr(loader, "srdf_filename", "")
+        posture = getattr(loader, "ref_posture", None)
+        if srdf and posture:
+            srdf_path = os.path.join(root, loader.path, loader.srdf_subpath, srdf)
+            try:
+                pin.loadReferenceConfigurations(model, srdf_path, False)
+                ref_full = np.array(model.referenceConfigurations[posture])
+            except (RuntimeError, KeyError, IndexError):
+                ref_full = None
+        tool = tool_frame or EXAMPLE_ROBOTS.get(name)
+        if tool is not None and not model.existFrame(tool):
+            tool = None if tool_frame is None else tool
+        robot = cls.from_pinocchio(model, tool, name=name, source="example-robot-data")
+        ref = None
+        if ref_full is not None:
+            ref = _project_reference(model, robot.model, ref_full)
+        return cls(
+            model=robot.model,
+            tool_frame=robot.tool_frame,
+            name=name,
+            design_q=None,
+            lower=robot.lower,
+            upper=robot.upper,
+            source="example-robot-data",
+            reference_q=ref,
+        )
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def nq(self) -> int:
+        """Size of Pinocchio's configuration vector."""
+        return int(self.model.nq)
+
+    @property
+    def nv(self) -> int:
+        """Number of joints (= joint angles)."""
+        return int(self.model.nv)
+
+    @property
+    def dof(self) -> int:
+        """Number of joints (alias of :attr:`nv`)."""
+        return int(self.model.nv)
+
+    @property
+    def tool_frame_id(self) -> int:
+        """Pinocchio frame id of :attr:`tool_frame`."""
+        return _frame_id(self.model, self.tool_frame)
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Joint names, base to tool."""
+        return tuple(str(self.model.names[j]) for j in range(1, self.model.njoints))
+
+    # ------------------------------------------------------------------ conversions
+    def angles_to_q(self, angles: ArrayLike) -> NDArray[np.float64]:
+        """Pinocchio configurations from joint angles.
+
+        Args:
+            angles: Shape ``(..., nv)`` [rad].
+
+        Returns:
+            Shape ``(..., nq)``.
+
+        Raises:
+            InvalidArgumentError: If the last dimension is not ``nv``.
+        """
+        A = _angles(angles, self.nv)
+        if self.nq == self.nv:
+            return A.copy()
+        pin = _pin()
+        q0 = pin.neutral(self.model)
+        flat = A.reshape(-1, self.nv)
+        out = np.array([pin.integrate(self.model, q0, a) for a in flat])
+        return out.reshape(*A.shape[:-1], self.nq)
+
+    def q_to_angles(self, q: ArrayLike) -> NDArray[np.float64]:
+        """Joint angles in ``(-pi, pi]`` for unbounded joints from Pinocchio configurations.
+
+        Args:
+            q: Shape ``(..., nq)``.
+
+        Returns:
+            Shape ``(..., nv)`` [rad].
+
+        Raises:
+            InvalidArgumentError: If the last dimension is not ``nq``.
+        """
+        Q = _angles(q, self.nq)
+        if self.nq == self.nv:
+            return Q.copy()
+        pin = _pin()
+        q0 = pin.neutral(self.model)
+        flat = Q.reshape(-1, self.nq)
+        out = np.array([pin.difference(self.model, q0, x) for x in flat])
+        return out.reshape(*Q.shape[:-1], self.nv)
+
+    def random_angles(self, n: int, seed: int | None = None) -> NDArray[np.float64]:
+        """Uniform random joint angles within the limits.
+
+        Args:
+            n: Number of configurations.
+            seed: Random seed (``None`` -> the default seed).
+
+        Returns:
+            Shape ``(n, nv)`` [rad].
+
+        Raises:
+            InvalidArgumentError: If ``n`` is negative or ``seed`` invalid.
+        """
+        if not isinstance(n, (int, np.integer)) or n < 0:
+            raise InvalidArgumentError(f"n must be a non-negative integer; got {n!r}", n)
+        rng = make_rng(seed)
+        return self.lower + (self.upper - self.lower) * rng.random((int(n), self.nv))
+
+    # ------------------------------------------------------------------ Pinocchio reference
+    def configuration(self, angles: ArrayLike) -> Configuration:
+        """Pinocchio data for one configuration (joint Jacobians and frame placements computed).
+
+        Args:
+            angles: Shape ``(nv,)`` [rad].
+
+        Returns:
+            The configuration.
+
+        Raises:
+            InvalidArgumentError: If ``angles`` is not of shape ``(nv,)``.
+        """
+        pin = _pin()
+        a = _angles(angles, self.nv)
+        if a.ndim != 1:
+            raise InvalidArgumentError(
+                f"expected one configuration ({self.nv},); got {a.shape}", a.shape
+            )
+        q = self.angles_to_q(a)
+        data = self.model.createData()
+        pin.computeJointJacobians(self.model, data, q)
+        pin.updateFramePlacements(self.model, data)
+        q.setflags(write=False)
+        a = a.copy()
+        a.setflags(write=False)
+        return Configuration(model=self.model, data=data, q=q, angles=a)
+
+    def transform_tool_to_base(self, angles: ArrayLike) -> NDArray[np.float64]:
+        """Homogeneous transform ``(4, 4)`` of the tool frame in the base frame (Pinocchio)."""
+        return np.array(self.configuration(angles).frame_placement(self.tool_frame).homogeneous)
+
+    def jacobian(
+        self,
+        angles: ArrayLike,
+        reference_frame: ReferenceFrame = "local_world_aligned",
+        frame: str | None = None,
+    ) -> NDArray[np.float64]:
+        """Geometric Jacobian ``(6, nv)`` (linear rows first) through Pinocchio.
+
+        Args:
+            angles: Shape ``(nv,)`` [rad].
+            reference_frame: ``"local_world_aligned"`` (at the frame origin, base-aligned axes;
+                the default and the toolkit's convention), ``"world"`` or ``"local"``.
+            frame: Frame name (default: the tool frame).
+
+        Returns:
+            Shape ``(6, nv)``.
+
+        Raises:
+            InvalidArgumentError: If ``angles`` or ``reference_frame`` is invalid.
+            UnknownNameError: If ``frame`` is unknown.
+        """
+        cfg = self.configuration(angles)
+        return cfg.frame_jacobian(frame or self.tool_frame, reference_frame)
+
+    def jacobian_derivative(
+        self,
+        angles: ArrayLike,
+        reference_frame: ReferenceFrame = "local_world_aligned",
+        frame: str | None = None,
+    ) -> NDArray[np.float64]:
+        """``dJ/dq`` through Pinocchio's kinematic Hessian: ``H[r, c, i] = dJ[r, c] / dq_i``.
+
+        Pinocchio 4.1's ``getFrameKinematicHessian`` returns the tensor with a memory order that
+        numpy misreads; its buffer is reinterpreted in Fortran order (verified against finite
+        differences in ``tests/test_model.py``).
+
+        Args:
+            angles: Shape ``(nv,)`` [rad].
+            reference_frame: As in :meth:`jacobian`.
+            frame: Frame name (default: the tool frame).
+
+        Returns:
+            Shape ``(6, nv, nv)``.
+
+        Raises:
+            InvalidArgumentError: If ``angles`` or ``reference_frame`` is invalid.
+            UnknownNameError: If ``frame`` is unknown.
+        """
+        pin = _pin()
+        cfg = self.configuration(angles)
+        rf = _reference_frame(reference_frame)
+        pin.computeJointKinematicHessians(self.model, cfg.data, cfg.q)
+        H = pin.getFrameKinematicHessian(
+            self.model, cfg.data, _frame_id(self.model, frame or self.tool_frame), rf
+        )
+        raw = np.ascontiguousarray(np.asarray(H)).ravel(order="C")
+        return np.array(raw.reshape((6, self.nv, self.nv), order="F"))
+
+    def __repr__(self) -> str:
+        return (
+            f"RobotModel(name={self.name!r}, dof={self.nv}, nq={self.nq}, "
+            f"tool_frame={self.tool_frame!r}, source={self.source!r})"
+        )
+
+
+def _dh_link(alpha: float, a: float, d: float) -> Any:
+    """``Tz(d) Tx(a) Rx(alpha)`` as a ``pin.SE3``."""
+    pin = _pin()
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    R = np.array([[1.0, 0.0, 0.0], [0.0, ca, -sa], [0.0, sa, ca]])
+    return pin.SE3(R, np.array([a, 0.0, d]))
+
+
+def _vector(x: ArrayLike, n: int, what: str) -> NDArray[np.float64]:
+    try:
+        v = np.asarray(x, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise InvalidArgumentError(f"{what} must be numeric; got {x!r}", x) from None
+    if v.shape != (n,) or not np.all(np.isfinite(v)):
+        raise InvalidArgumentError(f"{what} must be {n} finite numbers; got shape {v.shape}", x)
+    return v
+
+
+def _angles(x: ArrayLike, n: int) -> NDArray[np.float64]:
+    try:
+        A = np.asarray(x, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidArgumentError(f"joint angles must be numeric; got {x!r}", x) from None
+    if A.ndim == 0 or A.shape[-1] != n:
+        raise InvalidArgumentError(
+            f"expected joint arrays with last dimension {n}; got shape {A.shape}", A.shape
+        )
+    if not np.all(np.isfinite(A)):
+        raise InvalidArgumentError("joint arrays must be finite", None)
+    return A
+
+
+def _project_reference(full: Any, reduced: Any, q_full: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Angles of the reduced chain's joints taken from a configuration of the full model."""
+    pin = _pin()
+    out = np.zeros(reduced.nv)
+    for j in range(1, reduced.njoints):
+        jname = reduced.names[j]
+        jf = full.getJointId(jname)
+        jm = full.joints[jf]
+        qj = q_full[jm.idx_q : jm.idx_q + jm.nq]
+        if jm.nq == 1:
+            out[reduced.joints[j].idx_v] = float(qj[0])
+        else:
+            out[reduced.joints[j].idx_v] = math.atan2(float(qj[1]), float(qj[0]))
+    del pin
+    return out
+
+
+def _catalog_names() -> list[str]:
+    return list(catalog.catalog_names())
+
+
+def _catalog_urdf(name: str) -> Path | None:
+    if name not in catalog.catalog_names():
+        return None
+    return Path(catalog.catalog_path(name))
+
+
+def _urdf_with_sidecar(path: Path, tool_frame: str | None) -> RobotModel:
+    """A URDF file; a sidecar ``NAME.json`` beside it (catalog format) supplies the tool frame,
+    design angles and task when present."""
+    side = path.with_suffix(".json")
+    meta: dict[str, Any] = {}
+    if path.is_file() and side.is_file():
+        try:
+            meta = json.loads(side.read_text())
+        except (OSError, ValueError):
+            meta = {}
+        if not isinstance(meta, dict):
+            meta = {}
+    robot = RobotModel.from_urdf(path, tool_frame or meta.get("tool_frame"))
+    dq = meta.get("design_q_rad")
+    if dq is None or len(dq) != robot.nv:
+        return robot
+    return RobotModel(
+        model=robot.model,
+        tool_frame=robot.tool_frame,
+        name=robot.name,
+        design_q=_vector(dq, robot.nv, "design_q_rad"),
+        lower=robot.lower,
+        upper=robot.upper,
+        source="urdf",
+        task=str(meta.get("task", "full")),
+    )
+
+
+def load_robot(
+    spec: str | os.PathLike[str] | RobotModel, tool_frame: str | None = None
+) -> RobotModel:
+    """A robot from a catalog name, a URDF path (or XML string) or an example-robot-data name.
+
+    Args:
+        spec: Catalog name, path to a ``.urdf``, URDF XML text, example-robot-data name, or an
+            existing :class:`RobotModel` (returned as is when ``tool_frame`` is ``None``).
+        tool_frame: Tool frame override.
+
+    Returns:
+        The robot model.
+
+    Raises:
+        UnknownNameError: If ``spec`` is none of the above.
+        InputFileError: If a URDF file cannot be read.
+        ModelError: If the arm is not a serial revolute chain.
+    """
+    if isinstance(spec, RobotModel):
+        if tool_frame is None:
+            return spec
+        return RobotModel.from_pinocchio(spec.model, tool_frame, name=spec.name, source=spec.source)
+    text = str(spec)
+    if text.lstrip().startswith("<"):
+        return RobotModel.from_urdf(text, tool_frame)
+    if text in _catalog_names():
+        return RobotModel.from_catalog(text, tool_frame)
+    p = Path(text)
+    if p.suffix.lower() == ".urdf" or p.is_file():
+        return _urdf_with_sidecar(p, tool_frame)
+    from example_robot_data.robots_loader import ROBOTS
+
+    if text in ROBOTS:
+        return RobotModel.from_example_robot_data(text, tool_frame)
+    known = sorted(set(_catalog_names()) | set(EXAMPLE_ROBOTS))
+    raise UnknownNameError(
+        f"unknown robot {text!r}: not a catalog name, URDF file or example-robot-data name; "
+        f"known: {', '.join(known)}",
+        text,
+    )

@@ -1,0 +1,486 @@
+"""Report sections for the planar arms: Tables 2, 3, 4, Figs 6-15 and Section 4.5.
+
+Each function takes a :class:`~fault_tolerant_design.report.runner.ReportContext` and returns a
+:class:`~fault_tolerant_design.report.runner.Section`; the published numbers come from
+:mod:`fault_tolerant_design.report.published`. The global analyses use
+:func:`fault_tolerant_design.analysis.planar_global.analyze_planar` on the catalog arms
+(``planar3r_1..4``, ``planar4r_1..14``) through the kinematics engine.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from fault_tolerant_design.report import published as P
+from fault_tolerant_design.report.runner import Comparison, ReportContext, Section, compare
+
+__all__ = [
+    "section_planar3r_global",
+    "section_section_4_5",
+    "section_table_2",
+    "section_table_3",
+    "section_table_4",
+]
+
+_SYMBOLS_3R = {"Ls": P.L_S, "Ll": P.L_L}
+_SYMBOLS_4R = {"La": P.L_A, "Lb": P.L_B, "Lc": P.L_C, "Ld": P.L_D}
+_ROUND = 8  # decimals kept for curve data in results.json
+
+
+def _symbols(lengths: Any, table: dict[str, float], scale: float = 1.0) -> str:
+    out = []
+    for a in np.asarray(lengths, dtype=np.float64):
+        name = next((k for k, v in table.items() if abs(a - v * scale) <= 1e-9), f"{a:.6g}")
+        out.append(name)
+    return ", ".join(out)
+
+
+def _settings(ctx: ReportContext, dof: int = 4) -> dict[str, Any]:
+    """Sample sizes of the planar global analyses (3R arms trace manifolds: fewer distances)."""
+    if ctx.quick:
+        return {"distances": 14 if dof == 3 else 24, "starts": 2, "cloud_size": 1000}
+    return {"distances": 200, "starts": 8, "cloud_size": 10000}
+
+
+def _task(name: str) -> tuple[Any, np.ndarray]:
+    from fault_tolerant_design.analysis.planar_global import load_planar_task
+
+    task, q, _ = load_planar_task(name)
+    return task, q
+
+
+def _curve_data(res: Any) -> dict[str, Any]:
+    d = res.to_dict()
+    for key in ("distance", "K_max", "K_local"):
+        d[key] = np.round(np.asarray(d[key], dtype=np.float64), _ROUND).tolist()
+    d["sigma_after_failure"] = np.round(
+        np.asarray(d["sigma_after_failure"], dtype=np.float64), _ROUND
+    ).tolist()
+    return d
+
+
+# --------------------------------------------------------------------------- Table 2, Fig 6
+def section_table_2(ctx: ReportContext) -> Section:
+    """Table 2: the four planar 3R arms of eq (32) and Fig 6."""
+    from fault_tolerant_design.design.catalog import catalog_dh
+    from fault_tolerant_design.core.jacobians import named_jacobian
+    from fault_tolerant_design.design.planar import planar_designs
+    from fault_tolerant_design.report.figures import draw_planar_arms
+
+    designs = planar_designs(named_jacobian("eq32"))
+    comps: list[Comparison] = []
+    data: dict[str, Any] = {"designs": []}
+    comps.append(compare("number of distinct 3R arms", len(designs), len(P.TABLE_2), 0))
+    for d, (label, theta_pub, links_pub) in zip(designs, P.TABLE_2, strict=False):
+        theta = np.degrees(d.theta)
+        comps.append(compare(f"arm {d.number}: column order", d.label, label, None))
+        comps.append(
+            compare(
+                f"arm {d.number} ({label}): link lengths",
+                _symbols(d.link_lengths, _SYMBOLS_3R),
+                _symbols(links_pub, _SYMBOLS_3R),
+                None,
+                "link lengths exact (L_s = sqrt(2/3), L_l = sqrt 2) to 1e-9",
+            )
+        )
+        for i in range(3):
+            comps.append(
+                compare(
+                    f"arm {d.number} ({label}): theta_{i + 1} [deg]",
+                    round(float(theta[i]), 6),
+                    float(theta_pub[i]),
+                    0.5,
+                    "angles: half a unit of the printed integer degree",
+                )
+            )
+        data["designs"].append(
+            {
+                "number": d.number,
+                "label": d.label,
+                "link_lengths": d.link_lengths,
+                "theta_deg": np.round(theta, 9),
+                "reach": d.reach,
+            }
+        )
+    names = [f"planar3r_{k}" for k in range(1, 5)]
+    fig = draw_planar_arms(
+        [catalog_dh(n) for n in names],
+        [f"({chr(97 + k)}) {n}: {P.TABLE_2[k][0]}" for k, n in enumerate(names)],
+        ctx.figure_path("fig06_planar3r_arms.png"),
+        title="Fig 6: the four optimally fault-tolerant planar 3R arms at their design pose",
+    )
+    return Section(
+        key="table2",
+        title="Table 2: planar 3R arms from eq (32) (and Fig 6)",
+        comparisons=tuple(comps),
+        text="The distinct arms of the signed column permutations of eq (32) "
+        "(`ftd planar-designs eq32`), numbered in Table 2's column order; angles are the "
+        "relative joint angles (eq 15 as printed gives the mirror image, docs/errata.md).",
+        figures=(str(fig.relative_to(ctx.out_dir)),),
+        data=data,
+    )
+
+
+# --------------------------------------------------------------------------- Table 3, Fig 12
+def section_table_3(ctx: ReportContext) -> Section:
+    """Table 3: the 14 link-length sets of eq (41) and Fig 12."""
+    from fault_tolerant_design.design.catalog import catalog_dh
+    from fault_tolerant_design.core.jacobians import named_jacobian
+    from fault_tolerant_design.design.planar import planar_designs
+    from fault_tolerant_design.report.figures import draw_planar_arms
+
+    designs = planar_designs(named_jacobian("eq41"))
+    comps: list[Comparison] = [
+        compare("number of distinct 4R arms", len(designs), len(P.TABLE_3_LINKS), 0)
+    ]
+    data: dict[str, Any] = {"designs": []}
+    for d, links_pub in zip(designs, P.TABLE_3_LINKS, strict=False):
+        comps.append(
+            compare(
+                f"robot {d.number}: (a_1, a_2, a_3, a_4)",
+                _symbols(d.link_lengths, _SYMBOLS_4R),
+                _symbols(links_pub, _SYMBOLS_4R),
+                None,
+                "link lengths exact (L_a..L_d of Section 5.3) to 1e-9",
+            )
+        )
+        data["designs"].append(
+            {
+                "number": d.number,
+                "label": d.label,
+                "link_lengths": d.link_lengths,
+                "theta_deg": np.round(np.degrees(d.theta), 9),
+                "reach": d.reach,
+            }
+        )
+    names = [f"planar4r_{k}" for k in range(1, 15)]
+    fig = draw_planar_arms(
+        [catalog_dh(n) for n in names],
+        [f"({chr(97 + k)}) robot {k + 1}" for k in range(14)],
+        ctx.figure_path("fig12_planar4r_arms.png"),
+        title="Fig 12: the fourteen optimally fault-tolerant planar 4R arms at their design pose",
+    )
+    return Section(
+        key="table3",
+        title="Table 3: planar 4R arms from eq (41) (and Fig 12)",
+        comparisons=tuple(comps),
+        text="Link lengths of the distinct arms of the signed column permutations of eq (41) "
+        "(`ftd planar-designs eq41`), as symbols L_a..L_d.",
+        figures=(str(fig.relative_to(ctx.out_dir)),),
+        data=data,
+    )
+
+
+# --------------------------------------------------------------------------- Figs 7-11
+def section_planar3r_global(ctx: ReportContext) -> Section:
+    """Figs 7-11: max K versus distance for the four 3R arms."""
+    from fault_tolerant_design.analysis.planar_global import analyze_planar
+    from fault_tolerant_design.report.plot_planar import plot_planar_analysis
+
+    st = _settings(ctx, dof=3)
+    figs: list[str] = []
+    data: dict[str, Any] = {"settings": st}
+    rows = []
+    labels = ["(L_l, L_l, L_s)", "(L_s, L_s, L_s)", "(L_s, L_l, L_s)", "(L_l, L_s, L_s)"]
+    comps: list[Comparison] = []
+    # analyze_planar reports 5 progress units per arm (as in `ftd planar-analysis`).
+    with ctx.steps(4 * 5, "planar 3R max-K curves") as advance:
+        for k in range(4):
+            name = f"planar3r_{k + 1}"
+            task, q = _task(name)
+            seed = ctx.derive_seed("planar3r", name)
+            res = analyze_planar(task, q, seed=seed, progress=advance, **st)
+            fig = plot_planar_analysis(
+                res,
+                ctx.figure_path(f"fig{7 + k:02d}_{name}_maxK.png"),
+                title=f"Fig {7 + k}: {name} {labels[k]}, max K versus distance",
+                show_sigma=(k == 2),
+            )
+            figs.append(str(fig.relative_to(ctx.out_dir)))
+            if k == 2:
+                fig11 = plot_planar_analysis(
+                    res,
+                    ctx.figure_path("fig11_planar3r_3_sigma.png"),
+                    title="Fig 11: (L_s, L_l, L_s), sigma_2 of every failure at the max-K pose",
+                    show_sigma=True,
+                )
+                figs.append(str(fig11.relative_to(ctx.out_dir)))
+            comps.append(
+                compare(
+                    f"{name} {labels[k]}: K at the design point",
+                    round(res.K_design, 9),
+                    P.NAMED_JACOBIAN_K["eq32"]["K"],
+                    0.5e-5,
+                    "half a unit of the 5th decimal of sqrt(1/3)",
+                )
+            )
+            peak = float(np.max(res.curve.K_max))
+            rows.append(
+                f"| {name} {labels[k]} | {res.reach:.4f} | {res.K_design:.5f} | {peak:.5f} | "
+                f"{res.ft_workspace_pct:.2f} |"
+            )
+            data[name] = {"seed": seed, **_curve_data(res)}
+    text = (
+        "Best K over all configurations at each distance from the base (Section 4.4; "
+        f"{st['distances']} distances, {st['starts']} starts per distance, a cloud of "
+        f"{st['cloud_size']} configurations; `ftd planar-analysis planar3r_N`). The reference "
+        "prints no numbers for these curves; the shapes to compare are: Fig 7's arm exceeds "
+        "sqrt(1/3) near the design point, Fig 8's peaks at the design point, Fig 9 is flat in "
+        "the middle (Section 4.5), Fig 10 dips near distance 1.\n\n"
+        "| arm | reach [m] | K at design | max over distance | fault-tolerant area [%] |\n"
+        "| --- | ---: | ---: | ---: | ---: |\n" + "\n".join(rows)
+    )
+    return Section(
+        key="planar3r",
+        title="Figs 7-11: max K versus distance for the planar 3R arms",
+        comparisons=tuple(comps),
+        text=text,
+        figures=tuple(figs),
+        data=data,
+    )
+
+
+# --------------------------------------------------------------------------- Section 4.5
+def section_section_4_5(ctx: ReportContext) -> Section:
+    """Section 4.5: flat region of max sigma_2 with joint 3 locked on (L_s, L_l, L_s)."""
+    from fault_tolerant_design.analysis.planar_global import max_k_curve
+    from fault_tolerant_design.report.figures import plot_curves
+
+    pub = P.SECTION_4_5_FLAT
+    flat = float(np.sqrt(1 / 3))
+    level = flat - 1e-7  # a distance is in the flat region if max sigma_2 >= sqrt(1/3) - 1e-7
+    n_coarse, n_fine = (24, 9) if ctx.quick else (80, 21)
+    starts, cloud = (4, 2000) if ctx.quick else (8, 10000)
+    seed = ctx.derive_seed("section-4.5")
+    with ctx.steps(3, "Section 4.5 flat region") as advance:
+        task, _ = _task("planar3r_3")
+        d = np.linspace(0.3, 2.6, n_coarse)
+        curve = max_k_curve(task, d, only=[[3]], starts=starts, cloud_size=cloud, seed=seed)
+        K = curve.K_max
+        advance(1)
+        inside = np.flatnonzero(K >= level)
+        edges: list[float] = []
+        spacing = []
+        all_d, all_k = [d], [K]
+        if inside.size:
+            lo, hi = int(inside[0]), int(inside[-1])
+            for a, b, side in ((max(lo - 1, 0), lo, "lo"), (hi, min(hi + 1, len(d) - 1), "hi")):
+                fine = np.linspace(d[a], d[b], n_fine)
+                c2 = max_k_curve(task, fine, only=[[3]], starts=starts, cloud_size=cloud, seed=seed)
+                ok = fine[c2.K_max >= level]
+                all_d.append(fine)
+                all_k.append(c2.K_max)
+                if ok.size:
+                    edges.append(float(ok.min() if side == "lo" else ok.max()))
+                else:
+                    edges.append(float(d[b] if side == "lo" else d[a]))
+                spacing.append(float(fine[1] - fine[0]))
+                advance(1)
+    dd = np.concatenate(all_d)
+    kk = np.concatenate(all_k)
+    order = np.argsort(dd)
+    dd, kk = dd[order], kk[order]
+    comps: list[Comparison] = []
+    in_region = kk[(dd >= edges[0]) & (dd <= edges[1])] if len(edges) == 2 else kk[:0]
+    value = float(np.mean(in_region)) if in_region.size else float("nan")
+    comps.append(
+        compare(
+            "max sigma_2 (joint 3 locked) over the flat region",
+            round(value, 9),
+            pub["value"],
+            0.5e-4,
+            "half a unit of the printed 4th decimal",
+        )
+    )
+    if len(edges) == 2:
+        tol = max(spacing) + 0.5e-4
+        for name, ours, ref in (("start", edges[0], pub["d_min"]), ("end", edges[1], pub["d_max"])):
+            comps.append(
+                compare(
+                    f"flat region {name} [m]",
+                    round(ours, 6),
+                    ref,
+                    round(tol, 6),
+                    "the refined distance-grid spacing plus half a printed unit",
+                )
+            )
+    outside = kk[(dd < edges[0]) | (dd > edges[1])] if len(edges) == 2 else kk
+    strictly_less = bool(np.all(outside < flat - 1e-7))
+    fig = plot_curves(
+        [dd],
+        [kk],
+        ["max sigma_2, joint 3 locked"],
+        ctx.figure_path("sec4_5_flat_region.png"),
+        xlabel="distance from the base [m]",
+        ylabel="max sigma_2",
+        title="Section 4.5: (L_s, L_l, L_s), only joint 3 locked",
+        hlines=[(flat, "sqrt(1/3)")],
+    )
+    return Section(
+        key="section4_5",
+        title="Section 4.5: the flat region of (L_s, L_l, L_s) with joint 3 locked",
+        comparisons=tuple(comps),
+        text=(
+            "Maximum over all configurations of sigma_2 after locking joint 3 "
+            "(`ftd planar-analysis planar3r_3 --only-failure 3`), on a grid of "
+            f"{n_coarse} distances refined with {n_fine} points around each edge. A distance is "
+            "in the flat region when the maximum is at least sqrt(1/3) - 1e-7. Strictly less "
+            f"outside the region: {'yes' if strictly_less else 'no'}."
+        ),
+        figures=(str(fig.relative_to(ctx.out_dir)),),
+        data={
+            "seed": seed,
+            "distance": np.round(dd, _ROUND),
+            "sigma_2_max": np.round(kk, _ROUND),
+            "edges": edges,
+            "strictly_less_outside": strictly_less,
+            "starts": starts,
+            "cloud_size": cloud,
+        },
+    )
+
+
+# --------------------------------------------------------------------------- Table 4, Figs 13-15
+def section_table_4(ctx: ReportContext) -> Section:
+    """Table 4: global properties of the 14 planar 4R arms; Figs 13, 14, 15."""
+    from fault_tolerant_design.design.catalog import catalog_dh
+    from fault_tolerant_design.analysis.planar_global import analyze_planar
+    from fault_tolerant_design.report.plot_planar import plot_planar_comparison
+    from fault_tolerant_design.report.figures import draw_planar_configurations, plot_curves
+
+    st = _settings(ctx)
+    results = []
+    data: dict[str, Any] = {"settings": st, "robots": {}}
+    with ctx.steps(14 * 5, "Table 4: planar 4R analyses") as advance:
+        for k in range(1, 15):
+            name = f"planar4r_{k}"
+            task, q = _task(name)
+            seed = ctx.derive_seed("table4", name)
+            res = analyze_planar(task, q, seed=seed, progress=advance, **st)
+            results.append(res)
+            data["robots"][str(k)] = {"seed": seed, **_curve_data(res)}
+    comps: list[Comparison] = []
+    rows = []
+    for k, (res, (reach, ft, motion)) in enumerate(zip(results, P.TABLE_4, strict=True), 1):
+        comps.append(
+            compare(
+                f"robot {k}: reach [m]",
+                round(res.reach, 6),
+                reach,
+                0.005,
+                "reach: half a unit of the printed 2nd decimal",
+                "Table 4 reach of robots 7 and 8 (docs/errata.md)" if k in (7, 8) else "",
+            )
+        )
+        comps.append(
+            compare(
+                f"robot {k}: fault-tolerant workspace [%]",
+                round(res.ft_workspace_pct, 4),
+                ft,
+                1.0,
+                "FT workspace: 1 point (distance-grid resolution and the K >= K_design tie "
+                "rule; docs/errata.md)",
+            )
+        )
+        jm = res.joint_motion_deg_per_m
+        if motion == "-":
+            comps.append(
+                compare(
+                    f"robot {k}: joint motion [deg/m]",
+                    "-" if jm is None else round(jm, 3),
+                    "-",
+                    None,
+                    "joint motion: '-' where the region is empty",
+                )
+            )
+        else:
+            tol = None if not isinstance(motion, float) else round(0.05 * motion, 4)
+            c = compare(
+                f"robot {k}: joint motion [deg/m]",
+                None if jm is None else round(jm, 3),
+                motion,
+                tol,
+                "joint motion: 5 % (the max-K configuration to follow is not unique; "
+                "least-motion rule)",
+            )
+            if c.holds is False:
+                c = replace(c, errata="Table 4 joint motion (docs/errata.md)")
+            comps.append(c)
+        piece = "" if res.ft_smaller_piece_pct is None else f"{res.ft_smaller_piece_pct:.2f}"
+        sing = ", ".join(f"{s:.3f}" for s in res.algorithmic_singularities)
+        before = (
+            ""
+            if res.ft_workspace_pct_before_singularity is None
+            else f"{res.ft_workspace_pct_before_singularity:.2f}"
+        )
+        rows.append(
+            f"| {k} | {res.reach:.2f} | {res.ft_workspace_pct:.2f} | {piece} | "
+            f"{'-' if jm is None else f'{jm:.1f}'} | {sing} | {before} |"
+        )
+    figs = []
+    f13 = plot_planar_comparison(
+        [results[0], results[13]],
+        ["robot 1", "robot 14"],
+        ctx.figure_path("fig13_planar4r_1_14.png"),
+        title="Fig 13: max K (two failures) versus distance, robots 1 and 14",
+    )
+    figs.append(f13)
+    # Fig 14: robots 9, 10, 11 at three max-K configurations along the x axis.
+    confs: list[list[Any]] = []
+    labels: list[str] = []
+    for k in (9, 10, 11):
+        res = results[k - 1]
+        idx = np.flatnonzero(np.all(np.isfinite(res.path), axis=1))
+        if idx.size == 0:
+            confs.append([])
+        else:
+            dist = res.curve.distance[idx]
+            i0 = idx[int(np.argmin(np.abs(dist - res.design_distance)))]
+            i2 = idx[-1]
+            i1 = idx[int(np.argmin(np.abs(dist - 0.5 * (res.curve.distance[i0] + dist[-1]))))]
+            confs.append([res.path[i0], res.path[i1], res.path[i2]])
+        labels.append(f"robot {k}")
+    f14 = draw_planar_configurations(
+        [catalog_dh(f"planar4r_{k}") for k in (9, 10, 11)],
+        confs,
+        labels,
+        ctx.figure_path("fig14_planar4r_9_10_11_poses.png"),
+        legend=["design distance", "middle", "boundary of the FT region"],
+        title="Fig 14: max-K configurations along the x axis (least-motion path)",
+    )
+    figs.append(f14)
+    r3, r4, r5 = results[2], results[3], results[4]
+    lo = max(0.0, r4.design_distance - 0.6)
+    f15 = plot_curves(
+        [r3.curve.distance, r4.curve.distance, r5.curve.distance, r5.curve.distance],
+        [r3.curve.K_max, r4.curve.K_max, r5.curve.K_max, r5.K_local],
+        ["robot 3", "robot 4", "robot 5", "robot 5, followed without jumps"],
+        ctx.figure_path("fig15_planar4r_3_4_5.png"),
+        xlabel="distance from the base [m]",
+        ylabel="K (two failures)",
+        title="Fig 15: robots 3, 4, 5 near the design point",
+        styles=["-", "-", "-", "--"],
+        xlim=(lo, r4.design_distance + 1.2),
+    )
+    figs.append(f15)
+    text = (
+        "`ftd planar-analysis planar4r_N` for every row (two simultaneous failures; "
+        f"{st['distances']} distances, {st['starts']} starts, a cloud of {st['cloud_size']}). "
+        "Fault-tolerant workspace: share of the annulus area where max K >= K at the design "
+        "point (relative tolerance 1e-6); joint motion: least-motion path of max-K "
+        "configurations (docs/manifolds.md).\n\n"
+        "| robot | reach [m] | FT workspace [%] | smaller piece [%] | joint motion [deg/m] | "
+        "algorithmic singularities [m] | FT % before the first |\n"
+        "| ---: | ---: | ---: | ---: | ---: | --- | ---: |\n" + "\n".join(rows)
+    )
+    return Section(
+        key="table4",
+        title="Table 4: global properties of the planar 4R arms (and Figs 13-15)",
+        comparisons=tuple(comps),
+        text=text,
+        figures=tuple(str(f.relative_to(ctx.out_dir)) for f in figs),
+        data=data,
+    )
