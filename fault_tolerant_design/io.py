@@ -1,4 +1,10 @@
-"""Atomic file output: write to a temporary file beside the target, then rename over it."""
+"""Atomic file output: write to a temporary file beside the target, then rename over it.
+
+The temporary file is ``.NAME.PID.XXXXXXXX.tmp`` in the target's directory. A process killed
+mid-write (SIGKILL, power loss) leaves it behind; the next write of the same target removes the
+temporary files of that pattern whose process is gone. :func:`check_output_file` and
+:func:`check_output_dir` tell before any work whether an output can be written at all.
+"""
 
 from __future__ import annotations
 
@@ -10,11 +16,153 @@ from typing import Any
 
 from fault_tolerant_design.errors import InputFileError
 
-__all__ = ["atomic_write_bytes", "atomic_write_json", "atomic_write_text"]
+__all__ = [
+    "atomic_write_bytes",
+    "atomic_write_json",
+    "atomic_write_text",
+    "check_output_dir",
+    "check_output_file",
+    "remove_stale_temporaries",
+]
+
+
+def _nonempty(path: str | os.PathLike[str] | None, what: str) -> Path:
+    if path is None or not isinstance(path, (str, os.PathLike)):
+        raise InputFileError(f"{what} must be a path; got {path!r}", path)
+    s = os.fspath(path)
+    if not isinstance(s, str) or not s.strip():
+        raise InputFileError(f"{what} is an empty path; give a file or directory name", s)
+    if "\0" in s:
+        raise InputFileError(f"{what} {s!r} contains a NUL byte", s)
+    return Path(s)
+
+
+def _existing_ancestor(p: Path, what: str) -> Path:
+    """The nearest existing ancestor of ``p``; it must be a directory."""
+    cur = p.absolute()
+    while True:
+        cur = cur.parent
+        if cur.exists():
+            if not cur.is_dir():
+                raise InputFileError(f"cannot write {what} {str(p)!r}: {str(cur)!r} is a file", str(p))
+            return cur
+        if cur == cur.parent:  # pragma: no cover - the root always exists
+            return cur
+
+
+def _probe(directory: Path, what: str, target: Path) -> None:
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".ftd-write-check.", dir=directory)
+    except OSError as exc:
+        raise InputFileError(
+            f"cannot write {what} {str(target)!r}: {str(directory)!r} is not writable "
+            f"({exc.strerror})",
+            str(target),
+        ) from None
+    os.close(fd)
+    os.unlink(tmp)
+
+
+def check_output_file(path: str | os.PathLike[str], what: str = "output file") -> Path:
+    """Check before any work that ``path`` can be written as a file (its directory must exist).
+
+    Args:
+        path: The file to be written.
+        what: Its description in messages (e.g. ``"--urdf"``).
+
+    Returns:
+        The path.
+
+    Raises:
+        InputFileError: If the path is empty, is a directory, its directory does not exist, lies
+            under a file, or is not writable.
+    """
+    p = _nonempty(path, what)
+    if p.is_dir():
+        raise InputFileError(f"cannot write {what} {str(p)!r}: it is a directory", str(p))
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        anc = _existing_ancestor(p, what)
+        raise InputFileError(
+            f"cannot write {what} {str(p)!r}: directory {str(parent)!r} does not exist "
+            f"(nearest existing: {str(anc)!r})",
+            str(p),
+        )
+    _probe(parent, what, p)
+    return p
+
+
+def check_output_dir(path: str | os.PathLike[str], what: str = "output directory") -> Path:
+    """Check before any work that ``path`` is, or can be created as, a writable directory.
+
+    Args:
+        path: The directory.
+        what: Its description in messages (e.g. ``"--out"``).
+
+    Returns:
+        The path.
+
+    Raises:
+        InputFileError: If the path is empty, is a file, lies under a file, or cannot be written.
+    """
+    p = _nonempty(path, what)
+    if p.exists():
+        if not p.is_dir():
+            raise InputFileError(f"cannot write {what} {str(p)!r}: it is a file", str(p))
+        _probe(p, what, p)
+        return p
+    _probe(_existing_ancestor(p, what), what, p)
+    return p
+
+
+def remove_stale_temporaries(path: str | os.PathLike[str]) -> list[Path]:
+    """Remove temporaries ``.NAME.PID.*.tmp`` of ``path`` left by writers that no longer run.
+
+    Args:
+        path: The target file.
+
+    Returns:
+        The removed files.
+    """
+    dest = Path(path)
+    directory = dest.parent if str(dest.parent) else Path(".")
+    prefix = f".{dest.name}."
+    removed = []
+    try:
+        candidates = [c for c in directory.iterdir() if c.name.startswith(prefix)]
+    except OSError:
+        return []
+    for c in candidates:
+        rest = c.name[len(prefix) :]
+        pid_text, _, tail = rest.partition(".")
+        if not (c.name.endswith(".tmp") and pid_text.isdigit() and tail):
+            continue
+        if int(pid_text) != os.getpid() and _alive(int(pid_text)):
+            continue
+        if int(pid_text) == os.getpid():
+            continue  # our own (possibly concurrent thread's) temporary
+        try:
+            c.unlink()
+            removed.append(c)
+        except OSError:
+            pass
+    return removed
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError, OSError):
+        return True
+    return True
 
 
 def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     """Write ``data`` to ``path`` atomically (no half-written file is ever visible).
+
+    Stale temporaries of earlier, killed writes of the same target are removed first.
 
     Args:
         path: Destination file.
@@ -24,16 +172,22 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
         The destination path.
 
     Raises:
-        InputFileError: If the destination directory does not exist or is not writable.
+        InputFileError: If the path is empty or a directory, or the destination directory does
+            not exist or is not writable.
     """
-    dest = Path(path)
+    dest = _nonempty(path, "output file")
+    if dest.is_dir():
+        raise InputFileError(f"cannot write {str(dest)!r}: it is a directory", str(dest))
     directory = dest.parent if str(dest.parent) else Path(".")
     if not directory.is_dir():
         raise InputFileError(
             f"cannot write {str(dest)!r}: directory {str(directory)!r} does not exist", str(dest)
         )
+    remove_stale_temporaries(dest)
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=directory)
+        fd, tmp = tempfile.mkstemp(
+            prefix=f".{dest.name}.{os.getpid()}.", suffix=".tmp", dir=directory
+        )
     except OSError as exc:
         raise InputFileError(f"cannot write {str(dest)!r}: {exc.strerror}", str(dest)) from None
     try:

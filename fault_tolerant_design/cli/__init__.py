@@ -3,7 +3,9 @@
 Each subcommand lives in a module ``fault_tolerant_design.cli.cmd_<name>`` defining
 ``register(subparsers)``; :func:`main` discovers them, so adding a command touches one file.
 Errors of the library (:class:`~fault_tolerant_design.errors.FaultTolerantDesignError`) are
-printed as one line on stderr with exit status 2; Ctrl-C exits with status 130.
+printed as one line on stderr with exit status 2; anything unexpected as one line naming a bug
+report with exit status 1 (``ftd --debug COMMAND ...`` shows the traceback); Ctrl-C exits with
+status 130.
 """
 
 from __future__ import annotations
@@ -12,6 +14,8 @@ import argparse
 import importlib
 import pkgutil
 import sys
+import traceback
+import warnings
 from collections.abc import Sequence
 from typing import NoReturn
 
@@ -33,6 +37,11 @@ def build_parser() -> argparse.ArgumentParser:
         prog="ftd",
         description="Design and analyse optimally fault-tolerant redundant manipulators.",
     )
+    parser.add_argument(
+        "--debug",
+        action="store_true",
+        help="show the Python traceback of an error (give it before COMMAND)",
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     package = importlib.import_module(__name__)
@@ -45,29 +54,77 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+BUG_REPORT = "please report this bug with the command line at the project's issue tracker"
+
+
+def _one_line(text: str, limit: int = 500) -> str:
+    msg = " ".join(str(text).split())
+    return msg if len(msg) <= limit else msg[: limit - 3] + "..."
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``ftd``; returns the exit status.
+
+    Any :class:`~fault_tolerant_design.errors.FaultTolerantDesignError` becomes one line on
+    stderr and exit status 2; any other exception one line naming a bug report and exit status 1
+    (the traceback only with ``--debug`` before the command); Ctrl-C, also during start-up, one
+    line and 130. Warnings raised while a command runs are held back: printed one line each after
+    a success, dropped after an error (the error line is the whole story).
 
     Args:
         argv: Arguments without the program name (default: ``sys.argv[1:]``).
 
     Returns:
-        0 on success, 2 on a usage or input error, 130 on interruption.
+        0 on success, 1 on an internal error, 2 on a usage or input error, 130 on interruption.
     """
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    debug = bool(args_list) and args_list[0] == "--debug"
+    if debug:
+        args_list = args_list[1:]
+    command = next((a for a in args_list if not a.startswith("-")), "")
+    prog = f"ftd {command}".rstrip()
     try:
-        result = args.func(args)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            parser = build_parser()
+            args = parser.parse_args(args_list)
+            prog = f"ftd {args.command}"
+            result = args.func(args)
     except FaultTolerantDesignError as exc:
-        msg = " ".join(str(exc).split())
-        print(f"ftd {args.command}: error: {msg}", file=sys.stderr)
+        if debug:
+            traceback.print_exc()
+        print(f"{prog}: error: {_one_line(str(exc))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print(f"ftd {args.command}: interrupted", file=sys.stderr)
+        print(f"{prog}: interrupted", file=sys.stderr)
         return 130
     except BrokenPipeError:
         return 1
+    except SystemExit:
+        raise
+    except Exception as exc:  # noqa: BLE001 - the one catch-all of the CLI
+        if debug:
+            traceback.print_exc()
+        print(
+            f"{prog}: internal error ({type(exc).__name__}: {_one_line(str(exc), 200)}); "
+            f"{BUG_REPORT} (rerun with --debug for the traceback)",
+            file=sys.stderr,
+        )
+        return 1
+    for w in _unique(caught):
+        print(f"{prog}: warning: {_one_line(str(w.message), 300)}", file=sys.stderr)
     return int(result or 0)
+
+
+def _unique(caught: list[warnings.WarningMessage]) -> list[warnings.WarningMessage]:
+    seen: set[str] = set()
+    out = []
+    for w in caught:
+        key = f"{w.category.__name__}:{w.message}"
+        if key not in seen:
+            seen.add(key)
+            out.append(w)
+    return out
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -12,6 +12,8 @@ from typing import Any
 
 import numpy as np
 
+from fault_tolerant_design.validation import MAX_ITEMS
+
 __all__ = [
     "dh_table_lines",
     "emit_json",
@@ -46,13 +48,25 @@ def emit_json(obj: Any) -> None:
 
 
 def positive_int(text: str) -> int:
-    """argparse type: an integer >= 1."""
+    """argparse type: an integer in ``1..MAX_ITEMS`` (``1e6`` and ``10_000`` spellings accepted
+    when they are whole numbers); larger counts cannot finish and are refused, naming the size."""
+    t = text.strip().replace("_", "")
     try:
-        v = int(text)
+        v = int(t)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        try:
+            f = float(t)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if not (math.isfinite(f) and f == int(f)):
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        v = int(f)
     if v < 1:
         raise argparse.ArgumentTypeError(f"{text!r} is not a positive integer")
+    if v > MAX_ITEMS:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} ({v:.3g}) is more than one request runs (at most {MAX_ITEMS:.0e})"
+        )
     return v
 
 

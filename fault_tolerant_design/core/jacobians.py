@@ -14,6 +14,7 @@ from __future__ import annotations
 import csv
 import itertools
 import json
+import math
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
@@ -26,6 +27,7 @@ from fault_tolerant_design.errors import (
     InvalidJacobianError,
     UnknownNameError,
 )
+from fault_tolerant_design.validation import integer
 
 __all__ = [
     "JACOBIAN_NAMES",
@@ -37,9 +39,19 @@ __all__ = [
     "load_jacobian",
     "named_jacobian",
     "parse_signed_permutation",
+    "MAX_SIGNED_PERMUTATION_COLUMNS",
+    "signed_permutation_count",
     "signed_permutation_matrix",
     "signed_permutations",
+    "unit_scale",
 ]
+
+#: Largest ``n`` :func:`signed_permutations` enumerates (``8! 2^8 = 10,321,920``; ``n = 9`` gives
+#: 185,794,560, which takes too long in Python).
+MAX_SIGNED_PERMUTATION_COLUMNS = 8
+
+#: Largest Jacobian file accepted by :func:`load_jacobian` [bytes].
+MAX_JACOBIAN_FILE_BYTES = 64 << 20
 
 _s = np.sqrt
 
@@ -174,13 +186,25 @@ def as_jacobian(J: ArrayLike, *, batched: bool = True, min_rows: int = 1) -> NDA
         A float64 array of the same shape.
 
     Raises:
-        InvalidJacobianError: If the array is not numeric, has the wrong number of dimensions,
-            fewer than ``min_rows`` rows, no columns, or non-finite entries.
+        InvalidJacobianError: If the array is not real numeric (complex, text, dates, objects),
+            has the wrong number of dimensions, fewer than ``min_rows`` rows, no columns, or
+            non-finite entries.
     """
-    try:
-        A = np.asarray(J, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidJacobianError(f"Jacobian is not a numeric array: {exc}", J) from None
+    if isinstance(J, np.ndarray) and J.dtype == np.float64:
+        A = J
+    else:
+        try:
+            raw = np.asarray(J)
+        except (TypeError, ValueError, OverflowError, RecursionError) as exc:
+            msg = " ".join(str(exc).split())[:200]
+            raise InvalidJacobianError(f"Jacobian is not a numeric array: {msg}", None) from None
+        if raw.dtype.kind not in "biuf":
+            raise InvalidJacobianError(
+                f"Jacobian must hold real numbers; got dtype {raw.dtype} (complex, text, date and "
+                "object arrays are refused; an integer too large for a float is an object)",
+                str(raw.dtype),
+            )
+        A = np.asarray(raw, dtype=float)
     if A.ndim < 2 or (not batched and A.ndim != 2):
         want = "(..., m, n)" if batched else "(m, n)"
         raise InvalidJacobianError(
@@ -220,41 +244,61 @@ def load_jacobian(source: str | Path) -> NDArray[np.float64]:
     if s in _NAMED:
         return named_jacobian(s)
     path = Path(s)
-    if not path.exists():
+    try:
+        exists = bool(s) and path.exists()
+    except (OSError, ValueError):  # a NUL byte or a name too long for the file system
+        exists = False
+    if not exists:
         raise UnknownNameError(
             f"{s!r} is neither a built-in Jacobian ({', '.join(sorted(_NAMED))}) nor an existing "
             "file (.npy, .csv, .json)",
             s,
         )
+    data = _read_jacobian_file(path, s)
+    if isinstance(data, np.ndarray) and data.size == 0:
+        raise InputFileError(f"Jacobian file {s!r} holds an empty array", s)
+    if isinstance(data, list) and (len(data) == 0 or all(r == [] for r in data)):
+        raise InputFileError(f"Jacobian file {s!r} holds an empty list", s)
+    try:
+        return as_jacobian(data, batched=False)
+    except InvalidJacobianError as exc:
+        raise InvalidJacobianError(f"Jacobian file {s!r}: {exc}", s) from None
+
+
+def _read_jacobian_file(path: Path, s: str) -> object:
+    """The raw content of a ``.npy`` / ``.csv`` / ``.json`` file (one error type per failure)."""
     suffix = path.suffix.lower()
+    if suffix not in (".npy", ".csv", ".json"):
+        raise InputFileError(
+            f"unsupported Jacobian file suffix {suffix!r} in {s!r}; use .npy, .csv or .json", s
+        )
+    try:
+        size = path.stat().st_size
+    except OSError as exc:
+        raise InputFileError(f"cannot read Jacobian file {s!r}: {exc.strerror}", s) from None
+    if not path.is_file():
+        raise InputFileError(f"Jacobian path {s!r} is not a regular file", s)
+    if size == 0:
+        raise InputFileError(f"Jacobian file {s!r} is empty (0 bytes)", s)
+    if size > MAX_JACOBIAN_FILE_BYTES:
+        raise InputFileError(
+            f"Jacobian file {s!r} has {size} bytes; at most {MAX_JACOBIAN_FILE_BYTES} are read", s
+        )
     try:
         if suffix == ".npy":
-            data: object = np.load(path, allow_pickle=False)
-        elif suffix == ".csv":
-            with path.open(newline="") as fh:
-                rows = [r for r in csv.reader(fh) if r and any(c.strip() for c in r)]
-            data = [[float(c) for c in r] for r in rows]
-        elif suffix == ".json":
-            data = json.loads(path.read_text())
-        else:
-            raise InputFileError(
-                f"unsupported Jacobian file suffix {suffix!r} in {s!r}; use .npy, .csv or .json", s
-            )
-    except InputFileError:
-        raise
-    except (OSError, ValueError) as exc:
-        raise InputFileError(f"cannot read Jacobian file {s!r}: {exc}", s) from None
-    if (isinstance(data, list) and len(data) == 0) or (
-        isinstance(data, np.ndarray) and data.size == 0
-    ):
-        raise InputFileError(f"Jacobian file {s!r} is empty", s)
-    try:
-        arr = np.asarray(data, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidJacobianError(
-            f"Jacobian file {s!r} does not hold a rectangular numeric array", s
+            return np.load(path, allow_pickle=False)
+        text = path.read_text(encoding="utf-8")
+        if suffix == ".csv":
+            rows = [r for r in csv.reader(text.splitlines()) if r and any(c.strip() for c in r)]
+            return [[float(c) for c in r] for r in rows]
+        return json.loads(text)
+    except RecursionError:
+        raise InputFileError(
+            f"Jacobian file {s!r} is nested too deeply; a Jacobian is a list of rows", s
         ) from None
-    return as_jacobian(arr, batched=False)
+    except (OSError, ValueError, EOFError, OverflowError) as exc:
+        msg = " ".join(str(exc).split())[:200]
+        raise InputFileError(f"cannot read Jacobian file {s!r}: {msg}", s) from None
 
 
 def gram(J: ArrayLike) -> NDArray[np.float64]:
@@ -314,11 +358,12 @@ def parse_signed_permutation(spec: str | Sequence[int], n: int) -> tuple[int, ..
             ) from None
     else:
         try:
-            items = tuple(int(t) for t in spec)
-        except (TypeError, ValueError):
-            raise InvalidArgumentError(
-                f"column list {spec!r} is not a list of integers", spec
-            ) from None
+            raw = list(spec)
+        except TypeError:
+            raise InvalidArgumentError(f"column list {spec!r} is not a list of integers", spec) from None
+        if any(isinstance(t, bool) or not isinstance(t, (int, np.integer)) for t in raw):
+            raise InvalidArgumentError(f"column list {spec!r} is not a list of integers", spec)
+        items = tuple(int(t) for t in raw)
     if sorted(abs(i) for i in items) != list(range(1, n + 1)):
         raise InvalidArgumentError(
             f"column list {list(items)} is not a signed permutation of 1..{n} (each of 1..{n} "
@@ -332,15 +377,25 @@ def signed_permutation_matrix(perm: Sequence[int]) -> NDArray[np.float64]:
     """The matrix ``S`` with ``J S = J[:, |perm|-1] * sign(perm)``.
 
     Args:
-        perm: Signed 1-based column numbers, a signed permutation of ``1..n``.
+        perm: Signed 1-based column numbers, a signed permutation of ``1..n`` (``n >= 1``; a
+            list, tuple or ``"1,-2,3"`` string).
 
     Returns:
         Shape ``(n, n)``.
 
     Raises:
-        InvalidArgumentError: If ``perm`` is not a signed permutation.
+        InvalidArgumentError: If ``perm`` is not a non-empty signed permutation.
     """
-    p = parse_signed_permutation(perm, len(perm))
+    if isinstance(perm, str):
+        p = parse_signed_permutation(perm, len([t for t in perm.split(",") if t.strip()]))
+    elif not isinstance(perm, (list, tuple, np.ndarray)) or len(perm) == 0:
+        raise InvalidArgumentError(
+            f"a signed permutation is a non-empty list of signed 1-based column numbers such as "
+            f"(1, -2, 3); got {perm!r}",
+            perm,
+        )
+    else:
+        p = parse_signed_permutation(perm, len(perm))
     n = len(p)
     S = np.zeros((n, n))
     for new, old in enumerate(p):
@@ -369,26 +424,80 @@ def apply_signed_permutation(J: ArrayLike, perm: Sequence[int] | str) -> NDArray
     return A[..., idx] * signs
 
 
-def signed_permutations(n: int) -> Iterator[tuple[int, ...]]:
-    """All ``n! 2^n`` signed permutations of ``1..n``, in a stable order.
-
-    Permutations in lexicographic order, each with its sign patterns from all-positive onwards
-    (the last column's sign varying fastest).
+def signed_permutation_count(n: int) -> int:
+    """``n! 2^n``, the number of signed permutations of ``1..n``.
 
     Args:
         n: Number of columns, ``n >= 1``.
 
-    Yields:
-        Tuples of signed 1-based column numbers.
+    Returns:
+        The count.
 
     Raises:
-        InvalidArgumentError: If ``n < 1``.
+        InvalidArgumentError: If ``n`` is not an integer >= 1.
     """
-    if n < 1:
-        raise InvalidArgumentError(f"n must be at least 1; got {n}", n)
+    return math.factorial(integer(n, "n", minimum=1)) * 2 ** int(n)
+
+
+def signed_permutations(n: int) -> Iterator[tuple[int, ...]]:
+    """All ``n! 2^n`` signed permutations of ``1..n``, in a stable order.
+
+    Permutations in lexicographic order, each with its sign patterns from all-positive onwards
+    (the last column's sign varying fastest). The arguments are checked when this is called,
+    not when the iterator is first advanced.
+
+    Args:
+        n: Number of columns, ``1 <= n <= MAX_SIGNED_PERMUTATION_COLUMNS`` (8).
+
+    Returns:
+        An iterator of tuples of signed 1-based column numbers.
+
+    Raises:
+        InvalidArgumentError: If ``n`` is not an integer in ``1..8`` (the message says how many
+            signed permutations ``n`` would give).
+    """
+    count = signed_permutation_count(n)
+    if n > MAX_SIGNED_PERMUTATION_COLUMNS:
+        raise InvalidArgumentError(
+            f"n = {n} columns have {n}! 2^{n} = {count:,} signed permutations; at most "
+            f"n = {MAX_SIGNED_PERMUTATION_COLUMNS} ("
+            f"{signed_permutation_count(MAX_SIGNED_PERMUTATION_COLUMNS):,}) are enumerated",
+            n,
+        )
+    return _signed_permutations(int(n))
+
+
+def _signed_permutations(n: int) -> Iterator[tuple[int, ...]]:
     for perm in itertools.permutations(range(1, n + 1)):
         for signs in itertools.product((1, -1), repeat=n):
             yield tuple(s * p for s, p in zip(signs, perm, strict=True))
+
+
+def unit_scale(J: ArrayLike) -> tuple[NDArray[np.float64], float]:
+    """Scale a Jacobian by a power of two so that its largest entry lies in ``[0.5, 1)``.
+
+    Multiplying by a power of two is exact in floating point, so quantities that scale linearly
+    with ``J`` (singular values, K, link lengths) computed on the scaled matrix and multiplied by
+    ``scale`` are what they would be in exact arithmetic, without the overflow of ``J^T J`` at
+    entries near 1e308 or the underflow near 1e-308.
+
+    Args:
+        J: Jacobian(s), shape ``(..., m, n)``.
+
+    Returns:
+        ``(J / scale, scale)``; ``scale = 1`` for an all-zero ``J``.
+
+    Raises:
+        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array.
+    """
+    A = as_jacobian(J)
+    top = float(np.max(np.abs(A)))
+    if top == 0.0:
+        return A, 1.0
+    e = int(np.frexp(top)[1])
+    if e == 0:
+        return A, 1.0
+    return np.ldexp(A, -e), float(np.ldexp(1.0, e))
 
 
 def find_similarity(J1: ArrayLike, J2: ArrayLike, *, atol: float = 1e-9) -> tuple[int, ...] | None:

@@ -34,6 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.design import catalog
+from fault_tolerant_design.design.urdf_input import build_model, read_urdf_text
 from fault_tolerant_design.errors import (
     InputFileError,
     InvalidArgumentError,
@@ -41,13 +42,17 @@ from fault_tolerant_design.errors import (
     UnknownNameError,
 )
 from fault_tolerant_design.seeds import make_rng
+from fault_tolerant_design.validation import check_work, finite_array, integer
 
 __all__ = [
     "EXAMPLE_ROBOTS",
     "Configuration",
     "ReferenceFrame",
+    "SIDECAR_TASKS",
     "RobotModel",
+    "Sidecar",
     "load_robot",
+    "read_sidecar",
 ]
 
 ReferenceFrame = Literal["local_world_aligned", "world", "local"]
@@ -74,6 +79,9 @@ _REVOLUTE = {
     "JointModelRUBZ",
     "JointModelRevoluteUnboundedUnaligned",
 }
+#: Peak memory of an analysis per sampled joint angle, in units of the angle's 8 bytes (the
+#: angles, their Jacobians and the post-failure singular values of a sample).
+_BYTES_PER_ANGLE_FACTOR = 16
 _HAND_WORDS = ("finger", "gripper", "hand_joint", "thumb", "knuckle")
 _TOOL_WORDS = ("tcp", "tool0", "eef", "end_effector", "tool", "ee_link", "hand")
 
@@ -199,7 +207,13 @@ def _angle_limits(model: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]
             continue
         a = float(model.lowerPositionLimit[jm.idx_q])
         b = float(model.upperPositionLimit[jm.idx_q])
-        if math.isfinite(a) and math.isfinite(b) and b > a and b - a < 1e3:
+        if math.isfinite(a) and math.isfinite(b) and b <= a:
+            raise ModelError(
+                f"joint {model.names[j]!r} has limits lower {a:g} >= upper {b:g}; give "
+                "lower < upper",
+                model.names[j],
+            )
+        if math.isfinite(a) and math.isfinite(b) and b - a < 1e3:
             lo[jm.idx_v], hi[jm.idx_v] = a, b
     return lo, hi
 
@@ -312,22 +326,16 @@ class RobotModel:
             The robot model.
 
         Raises:
-            InputFileError: If the file does not exist or the URDF cannot be parsed.
+            InputFileError: If the file does not exist or cannot be read.
+            URDFError: If the URDF fails the checks of
+                :func:`fault_tolerant_design.design.urdf_input.check_urdf` (not UTF-8, not
+                well-formed, entities, no movable joint, zero axis, huge origins, mimic joints,
+                lower >= upper limits, ...) or Pinocchio rejects it.
             ModelError: If the arm is not a serial revolute chain.
             UnknownNameError: If ``tool_frame`` is not a frame of the URDF.
         """
-        pin = _pin()
-        text = str(path_or_string)
-        try:
-            if text.lstrip().startswith("<"):
-                model = pin.buildModelFromXML(text)
-            else:
-                p = Path(text)
-                if not p.is_file():
-                    raise InputFileError(f"URDF file {text!r} does not exist", text)
-                model = pin.buildModelFromUrdf(str(p))
-        except (RuntimeError, ValueError) as exc:
-            raise InputFileError(f"cannot parse URDF {text[:60]!r}: {exc}", text[:200]) from None
+        text, where = read_urdf_text(path_or_string)
+        model = build_model(text, where)
         return cls.from_pinocchio(model, tool_frame, name=name, design_q=design_q, source="urdf")
 
     @classmethod
@@ -406,29 +414,10 @@ class RobotModel:
                 f"no catalog arm {name!r}; catalog: {', '.join(_catalog_names()) or '(empty)'}",
                 name,
             )
-        side = path.with_suffix(".json")
-        meta: dict[str, Any] = {}
-        if side.is_file():
-            try:
-                meta = json.loads(side.read_text())
-            except (OSError, ValueError) as exc:
-                raise InputFileError(
-                    f"cannot read sidecar {str(side)!r}: {exc}", str(side)
-                ) from None
-        frame = tool_frame or meta.get("tool_frame") or None
+        meta = read_sidecar(path)
+        frame = tool_frame or meta.tool_frame
         robot = cls.from_urdf(path, frame, name=name)
-        dq = meta.get("design_q_rad")
-        design = None if dq is None else _vector(dq, robot.nv, "design_q_rad")
-        return cls(
-            model=robot.model,
-            tool_frame=robot.tool_frame,
-            name=name,
-            design_q=design,
-            lower=robot.lower,
-            upper=robot.upper,
-            source="catalog",
-            task=str(meta.get("task", "full")),
-        )
+        return _with_sidecar(robot, meta, name=name, source="catalog")
 
     @classmethod
     def from_example_robot_data(cls, name: str, tool_frame: str | None = None) -> RobotModel:
@@ -573,10 +562,16 @@ class RobotModel:
             Shape ``(n, nv)`` [rad].
 
         Raises:
-            InvalidArgumentError: If ``n`` is negative or ``seed`` invalid.
+            InvalidArgumentError: If ``n`` is not a non-negative integer, the request cannot fit in
+                memory (see :func:`fault_tolerant_design.validation.check_work`), or ``seed``
+                is invalid.
         """
-        if not isinstance(n, (int, np.integer)) or n < 0:
-            raise InvalidArgumentError(f"n must be a non-negative integer; got {n!r}", n)
+        n = integer(n, "number of configurations", minimum=0)
+        check_work(
+            f"{n} random configurations of a {self.nv}-joint arm",
+            n,
+            n * self.nv * 8 * _BYTES_PER_ANGLE_FACTOR,
+        )
         rng = make_rng(seed)
         return self.lower + (self.upper - self.lower) * rng.random((int(n), self.nv))
 
@@ -686,26 +681,35 @@ def _dh_link(alpha: float, a: float, d: float) -> Any:
 
 
 def _vector(x: ArrayLike, n: int, what: str) -> NDArray[np.float64]:
-    try:
-        v = np.asarray(x, dtype=np.float64).reshape(-1)
-    except (TypeError, ValueError):
-        raise InvalidArgumentError(f"{what} must be numeric; got {x!r}", x) from None
+    v = finite_array(x, what).reshape(-1)
     if v.shape != (n,) or not np.all(np.isfinite(v)):
         raise InvalidArgumentError(f"{what} must be {n} finite numbers; got shape {v.shape}", x)
     return v
 
 
+#: Largest accepted ``|angle|`` of a joint [rad]; beyond it sin/cos keep no meaningful digits.
+MAX_JOINT_ANGLE = 1e6
+
+
 def _angles(x: ArrayLike, n: int) -> NDArray[np.float64]:
-    try:
-        A = np.asarray(x, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InvalidArgumentError(f"joint angles must be numeric; got {x!r}", x) from None
+    if isinstance(x, np.ndarray) and x.dtype == np.float64:
+        A = x
+    else:
+        A = finite_array(x, "joint angles")
     if A.ndim == 0 or A.shape[-1] != n:
         raise InvalidArgumentError(
             f"expected joint arrays with last dimension {n}; got shape {A.shape}", A.shape
         )
-    if not np.all(np.isfinite(A)):
-        raise InvalidArgumentError("joint arrays must be finite", None)
+    if A.size and not np.isfinite(A).all():
+        bad = tuple(int(i) for i in np.argwhere(~np.isfinite(A))[0])
+        raise InvalidArgumentError(
+            f"joint angles must be finite; entry {bad} is {A[bad]!r}", A[bad]
+        )
+    if A.size and float(np.max(np.abs(A))) > MAX_JOINT_ANGLE:
+        raise InvalidArgumentError(
+            f"joint angles must lie within +-{MAX_JOINT_ANGLE:g} rad; got {float(np.max(np.abs(A))):g}",
+            float(np.max(np.abs(A))),
+        )
     return A
 
 
@@ -736,32 +740,113 @@ def _catalog_urdf(name: str) -> Path | None:
     return Path(catalog.catalog_path(name))
 
 
-def _urdf_with_sidecar(path: Path, tool_frame: str | None) -> RobotModel:
-    """A URDF file; a sidecar ``NAME.json`` beside it (catalog format) supplies the tool frame,
-    design angles and task when present."""
-    side = path.with_suffix(".json")
-    meta: dict[str, Any] = {}
-    if path.is_file() and side.is_file():
-        try:
-            meta = json.loads(side.read_text())
-        except (OSError, ValueError):
-            meta = {}
-        if not isinstance(meta, dict):
-            meta = {}
-    robot = RobotModel.from_urdf(path, tool_frame or meta.get("tool_frame"))
+@dataclass(frozen=True)
+class Sidecar:
+    """The sidecar ``NAME.json`` beside a URDF ``NAME.urdf`` (catalog format), validated.
+
+    Attributes:
+        path: The sidecar file, or ``None`` when there is none.
+        tool_frame: ``"tool_frame"``: the tool frame name, or ``None``.
+        design_q_rad: ``"design_q_rad"``: design joint angles [rad], or ``None``.
+        task: ``"task"``: ``"full"``, ``"position"`` or ``"planar"``, or ``None``.
+    """
+
+    path: Path | None = None
+    tool_frame: str | None = None
+    design_q_rad: tuple[float, ...] | None = None
+    task: str | None = None
+
+
+SIDECAR_TASKS = ("full", "position", "planar")
+
+
+def read_sidecar(urdf_path: str | os.PathLike[str]) -> Sidecar:
+    """Read and validate the sidecar ``NAME.json`` beside ``NAME.urdf`` (the only sidecar reader).
+
+    One rule for every command: a sidecar that exists must be a JSON object whose
+    ``tool_frame`` (if present and not null) is a non-empty string, ``design_q_rad`` a list of
+    finite numbers and ``task`` one of :data:`SIDECAR_TASKS`; anything else is an error, never
+    silently ignored. Other keys (``dh``, ``source``, ...) are free.
+
+    Args:
+        urdf_path: The URDF file.
+
+    Returns:
+        The sidecar (all fields ``None`` when there is no sidecar file).
+
+    Raises:
+        InputFileError: If the sidecar cannot be read, is not a JSON object, or has a malformed
+            ``tool_frame``, ``design_q_rad`` or ``task``.
+    """
+    side = Path(urdf_path).with_suffix(".json")
+    try:
+        if not side.is_file():
+            return Sidecar()
+        meta = json.loads(side.read_text(encoding="utf-8"))
+    except (OSError, ValueError, RecursionError) as exc:
+        msg = " ".join(str(exc).split())[:200]
+        raise InputFileError(f"cannot read sidecar {str(side)!r}: {msg}", str(side)) from None
+    where = f"sidecar {str(side)!r}"
+    if not isinstance(meta, dict):
+        raise InputFileError(
+            f"{where} must hold a JSON object; got a {type(meta).__name__}", str(side)
+        )
+    frame = meta.get("tool_frame")
+    if frame is not None and not (isinstance(frame, str) and frame):
+        raise InputFileError(
+            f"{where}: tool_frame must be a frame name (string); got {frame!r}", str(side)
+        )
     dq = meta.get("design_q_rad")
-    if dq is None or len(dq) != robot.nv:
-        return robot
+    design = None
+    if dq is not None:
+        ok = isinstance(dq, list) and all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+            for x in dq
+        )
+        if not ok or not dq:
+            raise InputFileError(
+                f"{where}: design_q_rad must be a list of finite joint angles [rad]; got "
+                f"{str(dq)[:80]}",
+                str(side),
+            )
+        design = tuple(float(x) for x in dq)
+    task = meta.get("task")
+    if task is not None and task not in SIDECAR_TASKS:
+        raise InputFileError(
+            f"{where}: task must be one of {', '.join(SIDECAR_TASKS)}; got {task!r}", str(side)
+        )
+    return Sidecar(path=side, tool_frame=frame, design_q_rad=design, task=task)
+
+
+def _with_sidecar(robot: RobotModel, meta: Sidecar, *, name: str, source: str) -> RobotModel:
+    """``robot`` with the design angles and task of its sidecar (length checked against nv)."""
+    design = robot.design_q
+    if meta.design_q_rad is not None:
+        if len(meta.design_q_rad) != robot.nv:
+            raise InputFileError(
+                f"sidecar {str(meta.path)!r}: design_q_rad has {len(meta.design_q_rad)} angles; "
+                f"the arm has {robot.nv} joints ({', '.join(robot.joint_names)})",
+                str(meta.path),
+            )
+        design = np.array(meta.design_q_rad)
     return RobotModel(
         model=robot.model,
         tool_frame=robot.tool_frame,
-        name=robot.name,
-        design_q=_vector(dq, robot.nv, "design_q_rad"),
+        name=name,
+        design_q=design,
         lower=robot.lower,
         upper=robot.upper,
-        source="urdf",
-        task=str(meta.get("task", "full")),
+        source=source,
+        task=meta.task or "full",
     )
+
+
+def _urdf_with_sidecar(path: Path, tool_frame: str | None) -> RobotModel:
+    """A URDF file; a sidecar ``NAME.json`` beside it (catalog format) supplies the tool frame,
+    design angles and task when present."""
+    meta = read_sidecar(path) if path.is_file() else Sidecar()
+    robot = RobotModel.from_urdf(path, tool_frame or meta.tool_frame)
+    return _with_sidecar(robot, meta, name=robot.name, source="urdf")
 
 
 def load_robot(
