@@ -31,7 +31,7 @@ def _nonempty(path: str | os.PathLike[str] | None, what: str) -> Path:
         raise InputFileError(f"{what} must be a path; got {path!r}", path)
     s = os.fspath(path)
     if not isinstance(s, str) or not s.strip():
-        raise InputFileError(f"{what} is an empty path; give a file or directory name", s)
+        raise InputFileError(f"{what} is an empty path; give a name", s)
     if "\0" in s:
         raise InputFileError(f"{what} {s!r} contains a NUL byte", s)
     return Path(s)

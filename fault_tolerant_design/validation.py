@@ -23,6 +23,7 @@ from fault_tolerant_design.errors import InvalidArgumentError
 
 __all__ = [
     "MAX_ITEMS",
+    "MAX_JOINT_ANGLE",
     "available_memory_bytes",
     "check_work",
     "finite_array",
@@ -33,6 +34,10 @@ __all__ = [
 #: Largest number of elementary work items (samples, failure sets, permutations, grid points) one
 #: request may ask for; above it the request is refused before any work starts.
 MAX_ITEMS = 100_000_000
+
+#: Largest accepted ``|angle|`` of a joint [rad] (beyond it, sin and cos of the angle carry no
+#: useful digits and results print as inf or noise).
+MAX_JOINT_ANGLE = 1e6
 
 _FALLBACK_MEMORY = 8 << 30
 

@@ -29,7 +29,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
-    paths = write_catalog(args.out, names=args.names or None)
+    paths = write_catalog(args.out, names=args.names or None, overwrite_package_catalog=True)
     print(f"wrote {len(paths)} files to {args.out}")
     return 0
 

@@ -42,6 +42,7 @@ from fault_tolerant_design.core.measures import failure_sets, sigma_after_failur
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.model import load_robot
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.validation import check_work
 
 __all__ = [
     "MaxKCurve",
@@ -174,6 +175,15 @@ def max_k_curve(
     d = np.asarray(distances, dtype=np.float64).reshape(-1)
     if d.size == 0 or np.any(~np.isfinite(d)) or np.any(d <= 0):
         raise InvalidArgumentError("distances must be finite and positive", distances)
+    check_work(f"{d.size} distances", d.size, d.size * 8.0 * 64 * n)
+    r_in, r_out = reach_limits(task)
+    outside = d[(d > r_out * (1 + 1e-9)) | (d < r_in * (1 - 1e-9))]
+    if outside.size:
+        raise InvalidArgumentError(
+            f"distance {float(outside[0]):g} m is outside the workspace of the arm (distances "
+            f"{r_in:.6g} .. {r_out:.6g} m from the base are reachable)",
+            float(outside[0]),
+        )
     keep = kept_failure_sets(n, failures, only)
     D = d.size
     targets = np.stack([d, np.zeros(D)], axis=1)

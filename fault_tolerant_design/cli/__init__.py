@@ -95,8 +95,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             traceback.print_exc()
         print(f"{prog}: error: {_one_line(str(exc))}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print(f"{prog}: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        detail = f"; {_one_line(str(exc))}" if str(exc) else ""
+        print(f"{prog}: interrupted{detail}", file=sys.stderr)
         return 130
     except BrokenPipeError:
         return 1

@@ -12,6 +12,7 @@ import numpy as np
 
 from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, load_jacobian
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.io import check_output_file
 
 from .common import dh_table_lines, emit_json
 
@@ -85,6 +86,8 @@ def run(args: argparse.Namespace) -> int:
     )
 
     tol = DEFAULT_REVOLUTE_TOLERANCE if args.tolerance is None else args.tolerance
+    if args.urdf is not None:
+        check_output_file(args.urdf, "--urdf")
     if args.from_urdf is not None:
         if args.jac is not None or args.columns is not None:
             raise InvalidArgumentError(

@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import math
 from typing import Any
 
 import numpy as np
 
 from .common import emit_json, positive_int, progress_bar
+
+#: Largest --distances COUNT (each distance costs a local optimisation from several starts).
+MAX_DISTANCES = 100_000
 
 
 def _distances(text: str) -> tuple[float, float, int]:
@@ -20,8 +24,12 @@ def _distances(text: str) -> tuple[float, float, int]:
         raise argparse.ArgumentTypeError(
             f"{text!r} is not START:STOP:COUNT (e.g. 0.05:2.3:200)"
         ) from None
-    if not (0 < a < b) or n < 3:
+    if not (math.isfinite(a) and math.isfinite(b) and 0 < a < b) or n < 3:
         raise argparse.ArgumentTypeError(f"{text!r}: need 0 < START < STOP and COUNT >= 3")
+    if n > MAX_DISTANCES:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: COUNT {n} is more than {MAX_DISTANCES} distances; ask for fewer"
+        )
     return a, b, n
 
 
@@ -77,6 +85,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.analysis.planar_global import analyze_planar, load_planar_task
 
+    from fault_tolerant_design.io import check_output_file
+
+    if args.plot is not None:
+        check_output_file(args.plot, "--plot")
     task, q_d, name = load_planar_task(args.arm)
     dist: Any = 200
     if args.distances is not None:

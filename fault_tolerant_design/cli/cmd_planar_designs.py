@@ -4,10 +4,14 @@ from __future__ import annotations
 
 import argparse
 
-from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, load_jacobian
-from fault_tolerant_design.design.planar import planar_designs
+from fault_tolerant_design.core.jacobians import (
+    JACOBIAN_NAMES,
+    load_jacobian,
+    signed_permutation_count,
+)
+from fault_tolerant_design.design.planar import MAX_PLANAR_JOINTS, planar_designs
 
-from .common import emit_json
+from .common import emit_json, progress_bar
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -28,13 +32,23 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.set_defaults(func=run)
 
 
+def _length(x: float, width: int = 7) -> str:
+    """A length [m]: 4 decimals, or 4 significant digits far from 1 (1e308, 1e-308 scalings)."""
+    return f"{x:{width}.4f}" if x == 0 or 1e-3 <= abs(x) < 1e4 else f"{x:{width}.4g}"
+
+
 def _perm(p: tuple[int, ...]) -> str:
     return ",".join(str(i) for i in p)
 
 
 def run(args: argparse.Namespace) -> int:
     J = load_jacobian(args.jac)
-    designs = planar_designs(J)
+    n_cols = J.shape[1]
+    if J.shape[0] == 2 and 2 <= n_cols <= MAX_PLANAR_JOINTS:
+        with progress_bar(signed_permutation_count(n_cols), "signed permutations") as advance:
+            designs = planar_designs(J, progress=advance)
+    else:
+        designs = planar_designs(J)  # raises the library's error for a wrong shape
     if args.json:
         emit_json({"jacobian": args.jac, "designs": [d.to_dict() for d in designs]})
         return 0
@@ -48,10 +62,10 @@ def run(args: argparse.Namespace) -> int:
         f"{'theta_i [deg]':>{wt}}  {'reach [m]':>9}  perms  configs",
     ]
     for d in designs:
-        a = " ".join(f"{x:7.4f}" for x in d.link_lengths)
+        a = " ".join(_length(x) for x in d.link_lengths)
         t = " ".join(f"{x:8.2f}" for x in d.theta_deg)
         lines.append(
-            f"  {d.number:>3}  {d.label:<16} {a:<{wa}}  {t:<{wt}}  {d.reach:9.4f}  "
+            f"  {d.number:>3}  {d.label:<16} {a:<{wa}}  {t:<{wt}}  {_length(d.reach, 9)}  "
             f"{len(d.permutations):>5}  {len(d.configurations):>7}"
         )
     lines.append(

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.io import check_output_dir, check_output_file
 
 from .common import dh_table_lines, emit_json, positive_int, progress_bar
 
@@ -79,6 +80,8 @@ def _betas(texts: list[str]) -> np.ndarray:
 def run_design(args: argparse.Namespace) -> int:
     from fault_tolerant_design.design.positioning import positioning_design
 
+    if args.urdf is not None:
+        check_output_file(args.urdf, "--urdf")
     beta_deg = _betas(args.beta)
     des = positioning_design(np.deg2rad(beta_deg), convention=args.convention)
     sol = des.solution
@@ -146,6 +149,8 @@ def run_groups(args: argparse.Namespace) -> int:
         raise InvalidArgumentError(
             f"--seed must be a non-negative integer; got {args.seed}", args.seed
         )
+    if args.figures is not None:
+        check_output_dir(args.figures, "--figures")
     groups = robot_groups()
     figures: list[str] = []
     if args.figures is not None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED
 
 
@@ -28,11 +29,29 @@ def run(args: argparse.Namespace) -> int:
 
     from fault_tolerant_design.report.runner import reproduce, section_names
 
+    from fault_tolerant_design.io import check_output_dir
+
     from .common import progress_bar
 
-    only = [s.strip() for s in args.only.split(",") if s.strip()] if args.only else None
+    only = None
+    if args.only is not None:
+        only = [s.strip() for s in args.only.split(",") if s.strip()]
+        if not only:
+            raise InvalidArgumentError(
+                f"--only {args.only!r} names no section; valid: {', '.join(section_names())}",
+                args.only,
+            )
+        unknown = [s for s in only if s not in section_names()]
+        if unknown:
+            raise InvalidArgumentError(
+                f"--only: unknown section(s) {', '.join(unknown)}; valid: "
+                f"{', '.join(section_names())}",
+                unknown,
+            )
+    check_output_dir(args.out, "--out")
     total = len(only) if only else len(section_names())
-    with tqdm(total=total, desc="reproduce", file=sys.stderr, leave=False) as bar:
+    quiet = not sys.stderr.isatty()
+    with tqdm(total=total, desc="reproduce", file=sys.stderr, leave=False, disable=quiet) as bar:
         started: list[str] = []
 
         def progress(key: str) -> None:

@@ -110,7 +110,10 @@ def run(args: argparse.Namespace) -> int:
 
     q = _parse_q(args.q)
     highlight = parse_highlight(args.highlight)
-    if args.html:
+    if args.html is not None:
+        from fault_tolerant_design.io import check_output_file
+
+        check_output_file(args.html, "--html")
         written = write_arms_html(args.robots, args.html, q, highlight=highlight, task=args.task)
         print(f"wrote {args.html} ({len(written.poses)} arm(s), renders offline)")
         print("\n".join(_summary(written)))

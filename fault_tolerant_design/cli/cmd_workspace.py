@@ -13,6 +13,7 @@ import sys
 from typing import TYPE_CHECKING
 
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.io import check_output_file
 
 from .common import emit_json, positive_int, progress_bar, unit_interval
 
@@ -113,6 +114,8 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidArgumentError(
             f"--seed must be a non-negative integer; got {args.seed}", args.seed
         )
+    if args.figure is not None:
+        check_output_file(args.figure, "--figure")
     task = workspace_task(args.robot)  # bad robots fail here, before the progress bar
     last = None
     interrupted = False

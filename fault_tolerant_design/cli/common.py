@@ -83,12 +83,20 @@ def unit_interval(text: str) -> float:
 
 @contextmanager
 def progress_bar(total: int, desc: str) -> Iterator[Callable[[int], None]]:
-    """A tqdm progress bar on stderr; yields ``advance(n)``. Hidden when stderr is not a TTY
-    unless the job is long (tqdm decides refresh); library code receives ``advance`` as a
-    ``progress`` callback and never prints."""
+    """A tqdm progress bar on stderr; yields ``advance(n)``. Hidden when stderr is not a
+    terminal (a log or a pipe then holds only the result and at most one error line); library
+    code receives ``advance`` as a ``progress`` callback and never prints."""
     from tqdm import tqdm
 
-    with tqdm(total=total, desc=desc, file=sys.stderr, leave=False, dynamic_ncols=True) as bar:
+    quiet = not (hasattr(sys.stderr, "isatty") and sys.stderr.isatty())
+    with tqdm(
+        total=total,
+        desc=desc,
+        file=sys.stderr,
+        leave=False,
+        dynamic_ncols=True,
+        disable=quiet,
+    ) as bar:
         yield bar.update
 
 

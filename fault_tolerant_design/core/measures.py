@@ -39,8 +39,9 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import as_jacobian
+from fault_tolerant_design.core.jacobians import as_jacobian, unit_scale
 from fault_tolerant_design.errors import InvalidArgumentError, InvalidJacobianError
+from fault_tolerant_design.validation import check_work, integer
 
 __all__ = [
     "AUTO_NUMBA_MIN_STACK",
@@ -85,12 +86,15 @@ def failure_sets(n: int, k: int = 1) -> NDArray[np.intp]:
         Integer array of shape ``(binom(n, k), k)``.
 
     Raises:
-        InvalidArgumentError: If ``k`` is not in ``0..n-1``.
+        InvalidArgumentError: If ``n`` is not a positive integer, ``k`` is not in ``0..n-1``,
+            or ``binom(n, k)`` exceeds :data:`fault_tolerant_design.validation.MAX_ITEMS`.
     """
+    n = integer(n, "number of joints", minimum=1)
     if isinstance(k, bool) or not (isinstance(k, (int, np.integer)) and 0 <= k < n):
         raise InvalidArgumentError(
             f"number of failures must be an integer in 0..{n - 1} for {n} joints; got {k!r}", k
         )
+    check_work(f"{n} joints with {k} locked", math.comb(n, int(k)), math.comb(n, int(k)) * k * 8.0)
     return _failure_sets_cached(int(n), int(k)).copy()
 
 
@@ -422,6 +426,12 @@ class FaultToleranceReport:
         }
 
 
+def _work_bytes(m: int, n: int, k: int) -> float:
+    """Peak memory of :func:`measure` [bytes]: the failure sets and a chunk of reduced matrices."""
+    sets = math.comb(n, k)
+    return 8.0 * (sets * (k + 2) + min(sets * m * (n - k), 4 * _CHUNK_ENTRIES) + n * n)
+
+
 def measure(J: ArrayLike, failures: int = 1, *, tolerance: float = 1e-6) -> FaultToleranceReport:
     """Full local fault-tolerance report of one Jacobian, with an optimality verdict.
 
@@ -456,19 +466,23 @@ def measure(J: ArrayLike, failures: int = 1, *, tolerance: float = 1e-6) -> Faul
     ):
         raise InvalidArgumentError(f"tolerance must be in (0, 1); got {tolerance!r}", tolerance)
     k = int(failures)
+    check_work(f"{m} x {n} Jacobian with {k} locked joint(s)", math.comb(n, k), _work_bytes(m, n, k))
+    # Exact power-of-two scaling (no overflow near 1e308, no underflow near 1e-308); every
+    # length-like quantity is multiplied back by `unit`, the verdict is scale-free.
+    A, unit = unit_scale(A)
     _U, s, Vt = np.linalg.svd(A)
-    sig = s[:m]
+    sig = s[:m] * unit
     s1 = float(sig[0])
     scale = s1 if s1 > 0 else 1.0
     sets = failure_sets(n, k)
-    saf = sigma_after_failure(A, k)
+    saf = sigma_after_failure(A, k) * unit
     K = float(np.min(saf))
     crit = tuple(
         tuple(int(j) + 1 for j in sets[i]) for i in np.flatnonzero(saf <= K + tolerance * scale)
     )
     rank_def = bool(sig[-1] <= tolerance * scale)
     isotropic = bool(not rank_def and sig[0] - sig[-1] <= tolerance * scale)
-    norms = np.linalg.norm(A, axis=0)
+    norms = np.linalg.norm(A, axis=0) * unit
     eq_cols = bool(norms.max() - norms.min() <= tolerance * max(norms.max(), 1e-300))
     N = Vt[m:].T  # (n, n - m) orthonormal null-space basis (when rank m)
     rn = np.linalg.norm(N, axis=1)

@@ -54,7 +54,9 @@ from fault_tolerant_design.errors import (
     UnknownNameError,
     URDFError,
 )
+from fault_tolerant_design.design.urdf_input import build_model, check_urdf, read_urdf_text
 from fault_tolerant_design.io import atomic_write_json, atomic_write_text
+from fault_tolerant_design.validation import MAX_JOINT_ANGLE
 
 __all__ = [
     "CATALOG_DIR",
@@ -367,26 +369,43 @@ def catalog_dh(name: str, directory: str | Path | None = None) -> DHTable:
 
 
 def write_catalog(
-    directory: str | Path | None = None,
+    directory: str | Path,
     *,
     names: Sequence[str] | None = None,
     progress: Callable[[int], None] | None = None,
+    overwrite_package_catalog: bool = False,
 ) -> list[Path]:
     """Write ``NAME.urdf`` and ``NAME.json`` for catalog designs (atomically).
 
     Args:
-        directory: Destination folder (default :data:`CATALOG_DIR`); must exist.
+        directory: Destination folder; must exist. The package's own catalog
+            (:data:`CATALOG_DIR`) is refused unless ``overwrite_package_catalog`` is set.
         names: Designs to write (default all).
         progress: Called with 1 after each design.
+        overwrite_package_catalog: Allow ``directory`` to be :data:`CATALOG_DIR` (only
+            ``scripts/generate_urdfs.py`` regenerates the shipped catalog).
 
     Returns:
         The written paths (URDF and JSON per design).
 
     Raises:
         UnknownNameError: If a name is not a catalog design.
-        InputFileError: If the folder does not exist or is not writable.
+        InputFileError: If ``directory`` is missing or empty, does not exist, is not writable,
+            or is the package's catalog without ``overwrite_package_catalog``.
     """
-    out_dir = Path(directory or CATALOG_DIR)
+    if not isinstance(directory, (str, Path)) or not str(directory).strip():
+        raise InputFileError(
+            f"write_catalog needs a destination directory; got {directory!r}", directory
+        )
+    out_dir = Path(directory)
+    if not out_dir.is_dir():
+        raise InputFileError(f"catalog directory {str(out_dir)!r} does not exist", str(out_dir))
+    if out_dir.resolve() == CATALOG_DIR.resolve() and not overwrite_package_catalog:
+        raise InputFileError(
+            f"{str(out_dir)!r} is the package's own catalog; write into another directory "
+            "(scripts/generate_urdfs.py regenerates the shipped one)",
+            str(out_dir),
+        )
     wanted = list(names) if names is not None else catalog_names()
     for nm in wanted:
         _check_name(nm)
@@ -424,17 +443,6 @@ class URDFArmDH:
     joint_names: tuple[str, ...]
     tool_frame: str
     q: NDArray[np.float64]
-
-
-def _read_urdf_text(urdf: str | Path) -> tuple[str, str]:
-    s = str(urdf)
-    if s.lstrip().startswith("<"):
-        return s, "<string>"
-    path = Path(s)
-    try:
-        return path.read_text(), s
-    except OSError as exc:
-        raise InputFileError(f"cannot read URDF {s!r}: {exc.strerror}", s) from None
 
 
 def _check_serial_revolute(text: str, where: str) -> None:
@@ -493,12 +501,10 @@ def dh_from_urdf(
     """
     import pinocchio as pin
 
-    text, where = _read_urdf_text(urdf)
+    text, where = read_urdf_text(urdf)
+    check_urdf(text, where)  # safe XML, a movable joint, axes, origins, limits, no mimic
     _check_serial_revolute(text, where)
-    try:
-        model = pin.buildModelFromXML(text)
-    except (RuntimeError, ValueError) as exc:
-        raise URDFError(f"Pinocchio cannot build URDF {where}: {exc}", where) from None
+    model = build_model(text, where)
     frames = [f.name for f in model.frames]
     if tool_frame is None:
         # The last body frame in the model's order (the leaf of a serial chain).
@@ -525,6 +531,10 @@ def dh_from_urdf(
     except (TypeError, ValueError):
         raise InvalidArgumentError(f"joint values are not numeric: {q!r}", q) from None
     names = tuple(model.names[j] for j in range(1, model.njoints))
+    if qv.shape[0] == n and np.all(np.isfinite(qv)) and np.max(np.abs(qv), initial=0) > MAX_JOINT_ANGLE:
+        raise InvalidArgumentError(
+            f"joint values must lie within +-{MAX_JOINT_ANGLE:g} rad; got {qv.tolist()}", q
+        )
     if qv.shape[0] != n or not np.all(np.isfinite(qv)):
         raise InvalidArgumentError(
             f"URDF {where} has {n} revolute joint(s) ({', '.join(names)}); got {qv.shape[0]} "

@@ -43,7 +43,7 @@ computed from ``J S``, never taken from a table.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,6 +54,7 @@ from fault_tolerant_design.core.jacobians import (
     gram,
     named_jacobian,
     signed_permutations,
+    unit_scale,
 )
 from fault_tolerant_design.errors import InvalidArgumentError, NotPlanarError
 from fault_tolerant_design.report.published import TABLE_3_ROWS
@@ -368,7 +369,12 @@ def _reference_table(A: NDArray[np.float64], atol: float) -> str | None:
     return None
 
 
-def planar_designs(J: ArrayLike, *, atol: float = 1e-9) -> tuple[PlanarDesign, ...]:
+def planar_designs(
+    J: ArrayLike,
+    *,
+    atol: float = 1e-9,
+    progress: Callable[[int], None] | None = None,
+) -> tuple[PlanarDesign, ...]:
     """Every physically distinct planar arm obtainable from ``J`` by signed column permutations.
 
     All ``n! 2^n`` signed permutations ``S`` are applied; each ``J S`` gives an arm (eqs 12-15).
@@ -379,6 +385,8 @@ def planar_designs(J: ArrayLike, *, atol: float = 1e-9) -> tuple[PlanarDesign, .
         J: Planar positional Jacobian, shape ``(2, n)`` with ``2 <= n <= 7``.
         atol: Absolute tolerance for recognising ``J`` as equivalent to eq (32) or eq (41)
             (Gram matrices equal), which selects the Table 2 / Table 3 numbering.
+        progress: Called with the number of signed permutations assigned as each design is
+            built (they sum to ``n! 2^n``); the library never prints.
 
     Returns:
         The designs, numbered 1.. in the stable order.
@@ -388,7 +396,9 @@ def planar_designs(J: ArrayLike, *, atol: float = 1e-9) -> tuple[PlanarDesign, .
         NotPlanarError: If ``J`` does not have 2 rows and at least 2 columns.
         InvalidArgumentError: If ``J`` has more than :data:`MAX_PLANAR_JOINTS` columns.
     """
-    A = _planar(J)
+    # Exact power-of-two scaling: entries near 1e308 / 1e-308 neither overflow nor underflow;
+    # lengths are scaled back at the end (Gram matrices by unit**2).
+    A, unit = unit_scale(_planar(J))
     n = A.shape[1]
     if n > MAX_PLANAR_JOINTS:
         raise InvalidArgumentError(
@@ -444,22 +454,29 @@ def planar_designs(J: ArrayLike, *, atol: float = 1e-9) -> tuple[PlanarDesign, .
                     theta=theta_all[r].copy(),
                     representative=perms[r],
                     permutations=tuple(perms[j] for j in ix),
-                    gram=G_all[r].copy(),
+                    gram=_scaled(_scaled(G_all[r], unit), unit),
                 )
             )
         designs.append(
             PlanarDesign(
                 number=number,
-                link_lengths=a_all[rep].copy(),
+                link_lengths=_scaled(a_all[rep], unit),
                 theta=theta_all[rep].copy(),
-                reach=float(np.sum(a_all[rep])),
+                reach=float(np.sum(a_all[rep])) * unit,
                 representative=perms[rep],
                 permutations=tuple(perms[j] for j in members),
                 configurations=tuple(confs),
                 label=_label(perms[rep]),
             )
         )
+        if progress is not None:
+            progress(len(members))
     return tuple(designs)
+
+
+def _scaled(x: NDArray[np.float64], factor: float) -> NDArray[np.float64]:
+    with np.errstate(over="ignore"):  # a Gram matrix of lengths near 1e308 is out of range
+        return np.asarray(x * factor, dtype=np.float64)
 
 
 def reference_planar_designs() -> dict[str, PlanarDesign]:

@@ -42,7 +42,7 @@ from fault_tolerant_design.errors import (
     UnknownNameError,
 )
 from fault_tolerant_design.seeds import make_rng
-from fault_tolerant_design.validation import check_work, finite_array, integer
+from fault_tolerant_design.validation import MAX_JOINT_ANGLE, check_work, finite_array, integer
 
 __all__ = [
     "EXAMPLE_ROBOTS",
@@ -685,10 +685,6 @@ def _vector(x: ArrayLike, n: int, what: str) -> NDArray[np.float64]:
     if v.shape != (n,) or not np.all(np.isfinite(v)):
         raise InvalidArgumentError(f"{what} must be {n} finite numbers; got shape {v.shape}", x)
     return v
-
-
-#: Largest accepted ``|angle|`` of a joint [rad]; beyond it sin/cos keep no meaningful digits.
-MAX_JOINT_ANGLE = 1e6
 
 
 def _angles(x: ArrayLike, n: int) -> NDArray[np.float64]:

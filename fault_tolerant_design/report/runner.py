@@ -301,14 +301,23 @@ def reproduce(
         The result, with counts of items reproduced, within tolerance and differing.
 
     Raises:
-        InvalidArgumentError: If ``only`` names an unknown section or ``seed`` is invalid.
+        InvalidArgumentError: If ``only`` is empty, names an unknown section, or ``seed`` is
+            invalid.
+        KeyboardInterrupt: Re-raised after an interruption, once report.md, report.html and
+            results.json of the finished sections are written, marked partial.
     """
     from fault_tolerant_design.report.sections import SECTIONS
 
     seed = DEFAULT_SEED if seed is None else seed
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise InvalidArgumentError(f"seed must be a non-negative integer; got {seed!r}", seed)
-    keys = list(SECTIONS) if not only else list(only)
+    if only is not None and (isinstance(only, str) or not list(only)):
+        raise InvalidArgumentError(
+            f"only must be a non-empty list of section keys; got {only!r}; valid: "
+            f"{', '.join(SECTIONS)}",
+            only,
+        )
+    keys = list(SECTIONS) if only is None else list(only)
     unknown = [k for k in keys if k not in SECTIONS]
     if unknown:
         raise InvalidArgumentError(
@@ -319,12 +328,16 @@ def reproduce(
     ctx = ReportContext(out_dir=out, quick=quick, seed=seed, progress_factory=progress_factory)
     sections: list[Section] = []
     seconds: dict[str, float] = {}
-    for key in keys:
-        if progress is not None:
-            progress(key)
-        t0 = time.perf_counter()
-        sections.append(SECTIONS[key](ctx))
-        seconds[key] = round(time.perf_counter() - t0, 3)
+    not_run: list[str] = []  # sections left out by an interruption (Ctrl-C)
+    try:
+        for key in keys:
+            if progress is not None:
+                progress(key)
+            t0 = time.perf_counter()
+            sections.append(SECTIONS[key](ctx))
+            seconds[key] = round(time.perf_counter() - t0, 3)
+    except KeyboardInterrupt:
+        not_run = keys[len(sections) :]
     comps = [c for s in sections for c in s.comparisons]
     n_items = sum(c.published is not None for c in comps)
     n_within = sum(c.holds is True for c in comps)
@@ -343,6 +356,8 @@ def reproduce(
         f"Seed {seed}, {'quick' if quick else 'default'} sample sizes. {summary}",
         "",
     ]
+    if not_run:
+        md += [f"**PARTIAL REPORT** (interrupted): sections not run: {', '.join(not_run)}.", ""]
     md += _contents(sections)
     md += [_section_markdown(s) for s in sections]
     md_text = "\n".join(md)
@@ -358,6 +373,8 @@ def reproduce(
     )
     atomic_write_text(out / "report.html", html)
     results = {
+        "partial": bool(not_run),
+        "sections_not_run": not_run,
         "seed": seed,
         "quick": quick,
         "summary": {
@@ -391,6 +408,10 @@ def reproduce(
     }
     atomic_write_json(out / "results.json", _clean(results))
     atomic_write_json(out / "timings.json", seconds)
+    if not_run:
+        raise KeyboardInterrupt(
+            f"partial report of {len(sections)} of {len(keys)} section(s) written to {out}/report.md"
+        )
     return ReproduceResult(
         out_dir=out,
         sections=tuple(sections),
