@@ -44,7 +44,9 @@ def _existing_ancestor(p: Path, what: str) -> Path:
         cur = cur.parent
         if cur.exists():
             if not cur.is_dir():
-                raise InputFileError(f"cannot write {what} {str(p)!r}: {str(cur)!r} is a file", str(p))
+                raise InputFileError(
+                    f"cannot write {what} {str(p)!r}: {str(cur)!r} is a file", str(p)
+                )
             return cur
         if cur == cur.parent:  # pragma: no cover - the root always exists
             return cur

@@ -144,7 +144,9 @@ def finite_array(
     except OverflowError:  # pragma: no cover - huge Python ints arrive as object dtype
         raise InvalidArgumentError(f"{name} has an entry too large for a float", None) from None
     if shape is not None:
-        ok = A.ndim == len(shape) and all(s is None or s == a for s, a in zip(shape, A.shape))
+        ok = A.ndim == len(shape) and all(
+            s is None or s == a for s, a in zip(shape, A.shape, strict=False)
+        )
         if not ok:
             want = "(" + ", ".join("*" if s is None else str(s) for s in shape) + ")"
             raise InvalidArgumentError(

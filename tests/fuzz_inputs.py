@@ -29,7 +29,9 @@ def planar3r_urdf(**over: dict[str, str]) -> str:
         o.update({"lo": "-3", "hi": "3", "extra": ""})
         o.update(over.get(str(i), {}))
         limit = _LIMIT.format(lo=o["lo"], hi=o["hi"]) if o["lo"] is not None else ""
-        joints += _JOINT.format(i=i, p=i - 1, limit=limit, **{k: o[k] for k in ("type", "xyz", "axis", "extra")})
+        joints += _JOINT.format(
+            i=i, p=i - 1, limit=limit, **{k: o[k] for k in ("type", "xyz", "axis", "extra")}
+        )
     joints += (
         '  <joint name="tool_joint" type="fixed"><parent link="link3"/><child link="tool"/>'
         '<origin xyz="1 0 0"/></joint>\n'
@@ -68,7 +70,9 @@ BAD_URDFS: dict[str, str | bytes] = {
     "duplicate_joint": GOOD.replace('name="joint3"', 'name="joint2"'),
     "unknown_child_link": GOOD.replace('<child link="link3"/>', '<child link="nowhere"/>'),
     "missing_parent": GOOD.replace('<parent link="link1"/>', ""),
-    "two_root_links": GOOD.replace('<link name="tool"/>', '<link name="tool"/><link name="island"/>'),
+    "two_root_links": GOOD.replace(
+        '<link name="tool"/>', '<link name="tool"/><link name="island"/>'
+    ),
     "link_with_two_parents": GOOD.replace('<child link="link3"/>', '<child link="link2"/>'),
     "xxe_entity": (
         '<?xml version="1.0"?><!DOCTYPE robot [<!ENTITY x SYSTEM "file:///etc/passwd">]>'

@@ -103,7 +103,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
     except SystemExit:
         raise
-    except Exception as exc:  # noqa: BLE001 - the one catch-all of the CLI
+    except Exception as exc:
         if debug:
             traceback.print_exc()
         print(

@@ -27,9 +27,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from fault_tolerant_design.report.runner import reproduce, section_names
-
     from fault_tolerant_design.io import check_output_dir
+    from fault_tolerant_design.report.runner import reproduce, section_names
 
     from .common import progress_bar
 

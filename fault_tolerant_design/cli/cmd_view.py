@@ -8,6 +8,7 @@ HTML file is written atomically (no server).
 from __future__ import annotations
 
 import argparse
+import math
 import signal
 import sys
 import time
@@ -15,6 +16,7 @@ from types import FrameType
 from typing import TYPE_CHECKING, Any
 
 from fault_tolerant_design.errors import InvalidArgumentError, ViewerError
+from fault_tolerant_design.validation import MAX_JOINT_ANGLE
 
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.viewer.scene import ArmViewer
@@ -84,6 +86,13 @@ def _parse_q(text: str) -> Any:
                 "comma-separated joint angles [rad]",
                 text,
             ) from None
+    bad = [v for v in vals if not (math.isfinite(v) and abs(v) <= MAX_JOINT_ANGLE)]
+    if bad:
+        raise InvalidArgumentError(
+            f"--q {text!r}: {bad[0]!r} is not a finite joint angle within "
+            f"+-{MAX_JOINT_ANGLE:g} rad",
+            text,
+        )
     return vals
 
 

@@ -31,6 +31,7 @@ from fault_tolerant_design.validation import integer
 
 __all__ = [
     "JACOBIAN_NAMES",
+    "MAX_SIGNED_PERMUTATION_COLUMNS",
     "apply_signed_permutation",
     "are_equivalent",
     "as_jacobian",
@@ -39,7 +40,6 @@ __all__ = [
     "load_jacobian",
     "named_jacobian",
     "parse_signed_permutation",
-    "MAX_SIGNED_PERMUTATION_COLUMNS",
     "signed_permutation_count",
     "signed_permutation_matrix",
     "signed_permutations",
@@ -360,7 +360,9 @@ def parse_signed_permutation(spec: str | Sequence[int], n: int) -> tuple[int, ..
         try:
             raw = list(spec)
         except TypeError:
-            raise InvalidArgumentError(f"column list {spec!r} is not a list of integers", spec) from None
+            raise InvalidArgumentError(
+                f"column list {spec!r} is not a list of integers", spec
+            ) from None
         if any(isinstance(t, bool) or not isinstance(t, (int, np.integer)) for t in raw):
             raise InvalidArgumentError(f"column list {spec!r} is not a list of integers", spec)
         items = tuple(int(t) for t in raw)

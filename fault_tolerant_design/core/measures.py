@@ -466,7 +466,9 @@ def measure(J: ArrayLike, failures: int = 1, *, tolerance: float = 1e-6) -> Faul
     ):
         raise InvalidArgumentError(f"tolerance must be in (0, 1); got {tolerance!r}", tolerance)
     k = int(failures)
-    check_work(f"{m} x {n} Jacobian with {k} locked joint(s)", math.comb(n, k), _work_bytes(m, n, k))
+    check_work(
+        f"{m} x {n} Jacobian with {k} locked joint(s)", math.comb(n, k), _work_bytes(m, n, k)
+    )
     # Exact power-of-two scaling (no overflow near 1e308, no underflow near 1e-308); every
     # length-like quantity is multiplied back by `unit`, the verdict is scale-free.
     A, unit = unit_scale(A)

@@ -48,13 +48,13 @@ from fault_tolerant_design.design.urdf import (
     dh_to_urdf,
     joint_names,
 )
+from fault_tolerant_design.design.urdf_input import build_model, check_urdf, read_urdf_text
 from fault_tolerant_design.errors import (
     InputFileError,
     InvalidArgumentError,
     UnknownNameError,
     URDFError,
 )
-from fault_tolerant_design.design.urdf_input import build_model, check_urdf, read_urdf_text
 from fault_tolerant_design.io import atomic_write_json, atomic_write_text
 from fault_tolerant_design.validation import MAX_JOINT_ANGLE
 
@@ -531,7 +531,11 @@ def dh_from_urdf(
     except (TypeError, ValueError):
         raise InvalidArgumentError(f"joint values are not numeric: {q!r}", q) from None
     names = tuple(model.names[j] for j in range(1, model.njoints))
-    if qv.shape[0] == n and np.all(np.isfinite(qv)) and np.max(np.abs(qv), initial=0) > MAX_JOINT_ANGLE:
+    if (
+        qv.shape[0] == n
+        and np.all(np.isfinite(qv))
+        and np.max(np.abs(qv), initial=0) > MAX_JOINT_ANGLE
+    ):
         raise InvalidArgumentError(
             f"joint values must lie within +-{MAX_JOINT_ANGLE:g} rad; got {qv.tolist()}", q
         )

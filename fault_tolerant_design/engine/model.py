@@ -46,9 +46,9 @@ from fault_tolerant_design.validation import MAX_JOINT_ANGLE, check_work, finite
 
 __all__ = [
     "EXAMPLE_ROBOTS",
+    "SIDECAR_TASKS",
     "Configuration",
     "ReferenceFrame",
-    "SIDECAR_TASKS",
     "RobotModel",
     "Sidecar",
     "load_robot",
@@ -796,8 +796,7 @@ def read_sidecar(urdf_path: str | os.PathLike[str]) -> Sidecar:
     design = None
     if dq is not None:
         ok = isinstance(dq, list) and all(
-            isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
-            for x in dq
+            isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in dq
         )
         if not ok or not dq:
             raise InputFileError(

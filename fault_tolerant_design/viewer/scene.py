@@ -29,14 +29,13 @@ from __future__ import annotations
 
 import contextlib
 import io
-import json
 import math
 import os
 import re
 import subprocess
 import weakref
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -191,33 +190,25 @@ def resolve_robot(spec: str) -> ViewerRobot:
             unreadable.
         ModelError: If the arm is not a serial revolute chain or the tool frame is missing.
     """
-    from fault_tolerant_design.engine.model import RobotModel, load_robot
+    from fault_tolerant_design.engine.model import load_robot, read_sidecar
 
     path: Path | None = None
-    meta: dict[str, Any] = {}
     if spec in catalog.catalog_names():
         path = Path(catalog.catalog_path(spec))
     elif spec.lower().endswith(".urdf") or Path(spec).is_file():
         path = Path(spec)
-    if path is not None and path.with_suffix(".json").is_file():
-        side = path.with_suffix(".json")
-        try:
-            meta = json.loads(side.read_text())
-        except (OSError, ValueError) as exc:
-            raise InputFileError(f"cannot read sidecar {str(side)!r}: {exc}", str(side)) from None
-    if path is None or (catalog is not None and spec in catalog.catalog_names()):
-        rm = load_robot(spec)  # catalog or example-robot-data (or UnknownNameError)
-    else:
         if not path.is_file():
             raise InputFileError(f"URDF file {spec!r} does not exist", spec)
-        design = meta.get("design_q_rad")
-        rm = RobotModel.from_urdf(path, meta.get("tool_frame"), name=path.stem, design_q=design)
+    # one reader and one rule for sidecars (engine.model.read_sidecar), as in `ftd analyze`
+    rm = load_robot(spec)  # catalog, URDF (+ sidecar) or example-robot-data
+    if path is not None and spec not in catalog.catalog_names():
+        rm = replace(rm, name=path.stem)
     if path is not None:
         visual = _urdf_visual(path, rm.model, rm.tool_frame, [str(path.parent)])
     else:
         visual = _erd_visual(spec, rm.model, rm.tool_frame)
     design_q = rm.design_q if rm.design_q is not None else rm.reference_q
-    task = meta.get("task") if meta.get("task") in ("full", "position", "planar") else None
+    task = read_sidecar(path).task if path is not None else None
     return ViewerRobot(rm.name, rm.model, visual, rm.tool_frame, design_q, task)
 
 
