@@ -9,7 +9,6 @@ fd 2 directly, so ``capfd``, not ``capsys``); the cases that once crashed the in
 from __future__ import annotations
 
 import json
-import os
 import signal
 import subprocess
 import sys
@@ -89,7 +88,16 @@ def test_bad_urdf_view_and_dh(name, inputs, capfd, tmp_path):
 def test_no_movable_joint_is_no_segfault(name, inputs):
     # once a segmentation fault in the Jacobian call on a zero-joint model
     p = subprocess.run(
-        [sys.executable, "-m", "fault_tolerant_design", "dh", "--from-urdf", str(inputs[f"urdf:{name}"]), "--q", ""],
+        [
+            sys.executable,
+            "-m",
+            "fault_tolerant_design",
+            "dh",
+            "--from-urdf",
+            str(inputs[f"urdf:{name}"]),
+            "--q",
+            "",
+        ],
         capture_output=True,
         text=True,
         timeout=120,
@@ -190,7 +198,9 @@ def test_bad_options(argv, match, capfd):
 def test_q_beyond_range_is_refused(inputs, capfd, tmp_path):
     rc, out, err = run(["dh", "--from-urdf", inputs["urdf:good"], "--q", "1e308,0,0"], capfd)
     assert_one_line_error(rc, out, err, "1e+06 rad")
-    rc, out, err = run(["view", "planar3r_1", "--q", "1e308,0,0", "--html", tmp_path / "x.html"], capfd)
+    rc, out, err = run(
+        ["view", "planar3r_1", "--q", "1e308,0,0", "--html", tmp_path / "x.html"], capfd
+    )
     assert_one_line_error(rc, out, err, "1e+06 rad")
     assert not (tmp_path / "x.html").exists()
 
@@ -256,7 +266,9 @@ def test_non_optimal_tiny_jacobian_is_not_called_optimal(inputs, capfd):
 def test_eq98_times_1e300_converges(inputs, capfd):
     rc, out, err = run(["measure", inputs["jac:eq98_x1e300.npy"], "--json"], capfd)
     assert rc == 0 and "Traceback" not in err
-    assert json.loads(out)["K"] == pytest.approx(measure(named_jacobian("eq98")).K * 1e300, rel=1e-12)
+    assert json.loads(out)["K"] == pytest.approx(
+        measure(named_jacobian("eq98")).K * 1e300, rel=1e-12
+    )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -334,7 +346,9 @@ def test_stale_temporary_of_a_killed_view_html_is_removed(tmp_path):
     assert list(tmp_path.glob(".*.tmp")) == []
 
 
-def test_reproduce_interrupted_writes_the_finished_sections_marked_partial(tmp_path, monkeypatch, capfd):
+def test_reproduce_interrupted_writes_the_finished_sections_marked_partial(
+    tmp_path, monkeypatch, capfd
+):
     import fault_tolerant_design.report.runner as runner
 
     real = runner.reproduce
@@ -352,7 +366,9 @@ def test_reproduce_interrupted_writes_the_finished_sections_marked_partial(tmp_p
         return real(*a, progress=prog, **k)
 
     monkeypatch.setattr(runner, "reproduce", interrupt_at_second)
-    rc, out, err = run(["reproduce", "--out", tmp_path / "r", "--quick", "--only", "jacobians,table2"], capfd)
+    rc, out, err = run(
+        ["reproduce", "--out", tmp_path / "r", "--quick", "--only", "jacobians,table2"], capfd
+    )
     assert rc == 130 and len(err.splitlines()) == 1 and "partial report of 1 of 2" in err
     results = json.loads((tmp_path / "r" / "results.json").read_text())
     assert results["partial"] is True and results["sections_not_run"] == ["table2"]
@@ -364,4 +380,3 @@ def test_view_html_empty_starts_no_server(capfd):
     rc, out, err = run(["view", "planar3r_1", "--html", ""], capfd)
     assert_one_line_error(rc, out, err, "--html")
     assert "MeshCat" not in out
-

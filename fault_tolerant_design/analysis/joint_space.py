@@ -20,6 +20,7 @@ from fault_tolerant_design.core.measures import failure_sets
 from fault_tolerant_design.engine.model import RobotModel, load_robot
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED
+from fault_tolerant_design.validation import integer
 
 __all__ = ["QUANTILES", "RobotAnalysis", "analyze", "gradient_ascent"]
 
@@ -209,7 +210,7 @@ def analyze(
     kin = Kinematics(rob, task)  # type: ignore[arg-type]
     n, m = kin.n, kin.m
     sets = failure_sets(n, failures)  # validates failures
-    seed_used = DEFAULT_SEED if seed is None else int(seed)
+    seed_used = DEFAULT_SEED if seed is None else integer(seed, "seed", minimum=0)
     Q = rob.random_angles(int(samples), seed_used)
 
     K = np.empty(samples)

@@ -27,7 +27,7 @@ from fault_tolerant_design.errors import (
     InvalidJacobianError,
     UnknownNameError,
 )
-from fault_tolerant_design.validation import integer
+from fault_tolerant_design.validation import finite_float, integer
 
 __all__ = [
     "JACOBIAN_NAMES",
@@ -166,6 +166,8 @@ def named_jacobian(name: str) -> NDArray[np.float64]:
         UnknownNameError: If ``name`` is not a known Jacobian name.
     """
     try:
+        if not isinstance(name, str):
+            raise KeyError(name)
         factory = _NAMED[name][0]
     except KeyError:
         raise UnknownNameError(
@@ -331,6 +333,7 @@ def are_equivalent(J1: ArrayLike, J2: ArrayLike, *, atol: float = 1e-9) -> bool:
     Raises:
         InvalidJacobianError: If either input is not a finite 2-D array.
     """
+    atol = finite_float(atol, "atol", minimum=0.0)
     G1 = gram(as_jacobian(J1, batched=False))
     G2 = gram(as_jacobian(J2, batched=False))
     return G1.shape == G2.shape and bool(np.allclose(G1, G2, atol=atol, rtol=0.0))
@@ -349,6 +352,7 @@ def parse_signed_permutation(spec: str | Sequence[int], n: int) -> tuple[int, ..
     Raises:
         InvalidArgumentError: If ``spec`` is not a signed permutation of ``1..n``.
     """
+    n = integer(n, "number of columns", minimum=0)
     if isinstance(spec, str):
         try:
             items = tuple(int(t) for t in spec.replace(" ", "").split(",") if t != "")
@@ -436,9 +440,10 @@ def signed_permutation_count(n: int) -> int:
         The count.
 
     Raises:
-        InvalidArgumentError: If ``n`` is not an integer >= 1.
+        InvalidArgumentError: If ``n`` is not an integer in ``1..10000``.
     """
-    return math.factorial(integer(n, "n", minimum=1)) * 2 ** int(n)
+    n = integer(n, "n", minimum=1, maximum=10_000)
+    return math.factorial(n) * 2**n
 
 
 def signed_permutations(n: int) -> Iterator[tuple[int, ...]]:
@@ -458,15 +463,20 @@ def signed_permutations(n: int) -> Iterator[tuple[int, ...]]:
         InvalidArgumentError: If ``n`` is not an integer in ``1..8`` (the message says how many
             signed permutations ``n`` would give).
     """
-    count = signed_permutation_count(n)
+    n = integer(n, "n", minimum=1)
     if n > MAX_SIGNED_PERMUTATION_COLUMNS:
+        count = f"{signed_permutation_count(n):,}" if n <= 20 else f"about 10^{_log10_count(n):.0f}"
         raise InvalidArgumentError(
-            f"n = {n} columns have {n}! 2^{n} = {count:,} signed permutations; at most "
+            f"n = {n} columns have {n}! 2^{n} = {count} signed permutations; at most "
             f"n = {MAX_SIGNED_PERMUTATION_COLUMNS} ("
             f"{signed_permutation_count(MAX_SIGNED_PERMUTATION_COLUMNS):,}) are enumerated",
             n,
         )
     return _signed_permutations(int(n))
+
+
+def _log10_count(n: int) -> float:
+    return (math.lgamma(n + 1) + n * math.log(2)) / math.log(10)
 
 
 def _signed_permutations(n: int) -> Iterator[tuple[int, ...]]:
@@ -521,6 +531,7 @@ def find_similarity(J1: ArrayLike, J2: ArrayLike, *, atol: float = 1e-9) -> tupl
     Raises:
         InvalidJacobianError: If either input is not a finite 2-D array.
     """
+    atol = finite_float(atol, "atol", minimum=0.0)
     G1 = gram(as_jacobian(J1, batched=False))
     G2 = gram(as_jacobian(J2, batched=False))
     n = G1.shape[0]

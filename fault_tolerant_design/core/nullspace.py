@@ -21,13 +21,14 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.core.jacobians import as_jacobian
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.validation import finite_array, finite_float
 
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.engine.kinematics import Kinematics
@@ -67,8 +68,10 @@ def pseudoinverse(J: ArrayLike, rcond: float = 1e-12) -> NDArray[np.float64]:
 
     Raises:
         InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array.
+        InvalidArgumentError: If ``rcond`` is not a finite number in ``[0, 1]``.
     """
     A = as_jacobian(J)
+    rcond = finite_float(rcond, "rcond", minimum=0.0, maximum=1.0)
     U, s, Vt = np.linalg.svd(A, full_matrices=False)
     keep = s > _rank_tol(s, rcond)
     sinv = np.where(keep, 1.0 / np.where(keep, s, 1.0), 0.0)
@@ -112,8 +115,10 @@ def nullspace_projector(J: ArrayLike, rank_tolerance: float = 1e-10) -> NDArray[
 
     Raises:
         InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array.
+        InvalidArgumentError: If ``rank_tolerance`` is not a finite number in ``[0, 1]``.
     """
     A = as_jacobian(J)
+    rank_tolerance = finite_float(rank_tolerance, "rank_tolerance", minimum=0.0, maximum=1.0)
     n = A.shape[-1]
     _, s, Vt = np.linalg.svd(A, full_matrices=True)
     sfull = np.zeros((*s.shape[:-1], n))
@@ -141,8 +146,8 @@ def project_gradient(
         InvalidArgumentError: If ``gradient`` does not match ``J``.
     """
     P = nullspace_projector(J, rank_tolerance)
-    g = np.asarray(gradient, dtype=np.float64)
-    if g.shape[-1] != P.shape[-1]:
+    g = finite_array(gradient, "gradient")
+    if g.ndim < 1 or g.shape[-1] != P.shape[-1]:
         raise InvalidArgumentError(
             f"gradient must have last dimension {P.shape[-1]}; got {g.shape}", g.shape
         )
@@ -168,8 +173,8 @@ def gradient_projection_rate(
         InvalidArgumentError: If ``task_rate`` or ``gradient`` does not match ``J``.
     """
     A = as_jacobian(J)
-    x = np.asarray(task_rate, dtype=np.float64)
-    if x.shape[-1] != A.shape[-2]:
+    x = finite_array(task_rate, "task_rate")
+    if x.ndim < 1 or x.shape[-1] != A.shape[-2]:
         raise InvalidArgumentError(
             f"task_rate must have last dimension {A.shape[-2]}; got {x.shape}", x.shape
         )
@@ -196,11 +201,10 @@ def damped_least_squares(J: ArrayLike, task_rate: ArrayLike, damping: float) -> 
         InvalidArgumentError: If ``damping`` is negative or ``task_rate`` does not match.
     """
     A = as_jacobian(J)
-    if not (isinstance(damping, (int, float)) and damping >= 0):
-        raise InvalidArgumentError(f"damping must be a number >= 0; got {damping!r}", damping)
-    x = np.asarray(task_rate, dtype=np.float64)
+    damping = finite_float(damping, "damping", minimum=0.0)
+    x = finite_array(task_rate, "task_rate")
     m = A.shape[-2]
-    if x.shape[-1] != m:
+    if x.ndim < 1 or x.shape[-1] != m:
         raise InvalidArgumentError(
             f"task_rate must have last dimension {m}; got {x.shape}", x.shape
         )
@@ -235,6 +239,13 @@ class IKResult:
     position_error: NDArray[np.float64]
     orientation_error: NDArray[np.float64]
     iterations: int
+
+
+def _check_kinematics(kin: Any) -> None:
+    if not (callable(getattr(kin, "_q", None)) and hasattr(kin, "task")):
+        raise InvalidArgumentError(
+            f"kin must be a fault_tolerant_design.Kinematics; got {type(kin).__name__}", kin
+        )
 
 
 def _check_iter(gain: float, damping: float, max_iterations: int, tolerance: float) -> None:
@@ -286,6 +297,7 @@ def solve_ik(
         InvalidArgumentError: If shapes or parameters are invalid.
     """
     _check_iter(gain, damping, max_iterations, tolerance)
+    _check_kinematics(kin)
     Q, _ = kin._q(Q0)
     Q = Q.copy()
     N = Q.shape[0]
@@ -455,6 +467,7 @@ def ascend_in_nullspace(
         if callable(objective)
         else _named_objective(kin, objective, failures, tie_tolerance)
     )
+    _check_kinematics(kin)
     Q, _ = kin._q(Q0)
     Q = Q.copy()
     N = Q.shape[0]

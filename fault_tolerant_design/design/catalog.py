@@ -295,7 +295,7 @@ def catalog_names() -> list[str]:
 
 
 def _check_name(name: str) -> None:
-    if name not in _NAMES:
+    if not isinstance(name, str) or name not in _NAMES:
         raise UnknownNameError(
             f"unknown catalog design {name!r}; known designs: {', '.join(_NAMES)}", name
         )

@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.errors import DHError, InvalidArgumentError
+from fault_tolerant_design.validation import MAX_JOINT_ANGLE, finite_array
 
 __all__ = [
     "DHTable",
@@ -185,12 +186,16 @@ class DHTable:
 
 
 def _joint_displacements(dh: DHTable, q: ArrayLike | None) -> NDArray[np.float64]:
+    if not isinstance(dh, DHTable):
+        raise DHError(f"expected a DHTable; got {type(dh).__name__}", dh)
     if q is None:
         return np.zeros(dh.n)
-    try:
-        Q = np.asarray(q, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidArgumentError(f"joint values are not numeric: {q!r}", q) from None
+    Q = finite_array(q, "joint values")
+    if Q.size and float(np.max(np.abs(Q))) > MAX_JOINT_ANGLE:
+        raise InvalidArgumentError(
+            f"joint values must lie within +-{MAX_JOINT_ANGLE:g} rad; got {float(np.max(np.abs(Q))):g}",
+            q,
+        )
     if Q.ndim < 1 or Q.shape[-1] != dh.n:
         raise InvalidArgumentError(
             f"joint values must have shape (..., {dh.n}); got {Q.shape}", Q.shape

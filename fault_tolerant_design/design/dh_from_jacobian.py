@@ -54,6 +54,7 @@ from fault_tolerant_design.errors import (
     InvalidJacobianError,
     NotRevoluteError,
 )
+from fault_tolerant_design.validation import finite_float
 
 __all__ = [
     "CONVENTIONS",
@@ -172,10 +173,7 @@ def nearest_revolute_jacobian(
         raise InvalidJacobianError(
             f"a spatial revolute Jacobian has 6 rows [v; w]; got shape {A.shape}", A.shape
         )
-    if not (np.isfinite(tolerance) and tolerance >= 0):
-        raise InvalidArgumentError(
-            f"revolute tolerance must be a finite number >= 0; got {tolerance!r}", tolerance
-        )
+    tolerance = finite_float(tolerance, "revolute tolerance", minimum=0.0)
     out = np.empty_like(A)
     for i in range(A.shape[1]):
         v, w = A[:3, i], A[3:, i]

@@ -58,6 +58,7 @@ from fault_tolerant_design.core.jacobians import (
 )
 from fault_tolerant_design.errors import InvalidArgumentError, NotPlanarError
 from fault_tolerant_design.report.published import TABLE_3_ROWS
+from fault_tolerant_design.validation import finite_array, finite_float
 
 __all__ = [
     "MAX_PLANAR_JOINTS",
@@ -262,8 +263,8 @@ def planar_jacobian(link_lengths: ArrayLike, theta: ArrayLike) -> NDArray[np.flo
     Raises:
         InvalidArgumentError: If the shapes do not match or entries are not finite.
     """
-    a = np.asarray(link_lengths, dtype=float)
-    q = np.asarray(theta, dtype=float)
+    a = finite_array(link_lengths, "link_lengths")
+    q = finite_array(theta, "theta")
     if a.ndim != 1 or q.ndim < 1 or q.shape[-1] != a.shape[0]:
         raise InvalidArgumentError(
             f"link_lengths must have shape (n,) and theta (..., n); got {a.shape} and {q.shape}",
@@ -398,6 +399,7 @@ def planar_designs(
     """
     # Exact power-of-two scaling: entries near 1e308 / 1e-308 neither overflow nor underflow;
     # lengths are scaled back at the end (Gram matrices by unit**2).
+    atol = finite_float(atol, "atol", minimum=0.0)
     A, unit = unit_scale(_planar(J))
     n = A.shape[1]
     if n > MAX_PLANAR_JOINTS:

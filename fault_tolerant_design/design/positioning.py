@@ -39,6 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.validation import finite_float
 
 __all__ = [  # noqa: RUF022 - plain sorted() order
     "CATALOG_BETA_DEG",
@@ -674,6 +675,7 @@ def robot_groups(beta1_group8_deg: float = TABLE8_BETA_DEG[0]) -> list[RobotGrou
     Raises:
         InvalidArgumentError: If ``beta1_group8_deg`` is not a finite number.
     """
+    beta1_group8_deg = finite_float(beta1_group8_deg, "beta1_group8_deg")
     groups = []
     for g, rel in GROUP_AXES.items():
         axes = (*rel, "||")

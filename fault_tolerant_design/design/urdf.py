@@ -36,7 +36,8 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from fault_tolerant_design.design.dh import DHTable
-from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.errors import DHError, InvalidArgumentError
+from fault_tolerant_design.validation import finite_float
 
 __all__ = [
     "DEFAULT_JOINT_LIMIT",
@@ -150,14 +151,13 @@ def dh_to_urdf(
         InvalidArgumentError: If ``name`` is empty, or ``joint_limit`` or ``radius`` is not a
             positive finite number.
     """
-    if not name or not isinstance(name, str):
+    if not isinstance(dh, DHTable):
+        raise DHError(f"expected a DHTable; got {type(dh).__name__}", dh)
+    if not isinstance(name, str) or not name:
         raise InvalidArgumentError(f"robot name must be a non-empty string; got {name!r}", name)
-    if not (math.isfinite(joint_limit) and joint_limit > 0):
-        raise InvalidArgumentError(
-            f"joint_limit must be a positive number of radians; got {joint_limit!r}", joint_limit
-        )
+    joint_limit = finite_float(joint_limit, "joint_limit [rad]", minimum=0.0, open_minimum=True)
     scale = _size_scale(dh)
-    r = 0.06 * scale if radius is None else float(radius)
+    r = 0.06 * scale if radius is None else finite_float(radius, "radius [m]")
     if not (math.isfinite(r) and r > 0):
         raise InvalidArgumentError(f"radius must be a positive length; got {radius!r}", radius)
     n = dh.n

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.io import atomic_write_json, atomic_write_text
+from fault_tolerant_design.io import atomic_write_json, atomic_write_text, check_output_dir
 from fault_tolerant_design.seeds import DEFAULT_SEED
 
 __all__ = [
@@ -303,6 +303,7 @@ def reproduce(
     Raises:
         InvalidArgumentError: If ``only`` is empty, names an unknown section, or ``seed`` is
             invalid.
+        InputFileError: If ``out_dir`` is not a path that can be created and written.
         KeyboardInterrupt: Re-raised after an interruption, once report.md, report.html and
             results.json of the finished sections are written, marked partial.
     """
@@ -323,7 +324,7 @@ def reproduce(
         raise InvalidArgumentError(
             f"unknown report section(s) {', '.join(unknown)}; valid: {', '.join(SECTIONS)}", unknown
         )
-    out = Path(out_dir)
+    out = check_output_dir(out_dir, "report directory")
     out.mkdir(parents=True, exist_ok=True)
     ctx = ReportContext(out_dir=out, quick=quick, seed=seed, progress_factory=progress_factory)
     sections: list[Section] = []

@@ -49,7 +49,7 @@ from fault_tolerant_design.errors import (
     ModelError,
     ViewerError,
 )
-from fault_tolerant_design.io import atomic_write_text
+from fault_tolerant_design.io import atomic_write_text, check_output_file
 from fault_tolerant_design.viewer.meshcat_backend import (
     RecordingWindow,
     connect,
@@ -825,10 +825,7 @@ def write_arms_html(
         UnknownNameError: See :func:`show_arms`.
         ModelError: See :func:`show_arms`.
     """
-    dest = Path(path)
-    directory = dest.parent if str(dest.parent) else Path(".")
-    if not directory.is_dir() or not os.access(directory, os.W_OK | os.X_OK) or dest.is_dir():
-        raise InputFileError(f"cannot write {str(dest)!r}: not a writable file location", str(dest))
+    dest = check_output_file(path, "HTML file")
     viewer = show_arms(robots, q, highlight=highlight, task=task, live=False)
     viewer.save_html(dest)
     return viewer

@@ -1,0 +1,545 @@
+"""Issue 12: hostile Python API calls raise only FaultTolerantDesignError subclasses.
+
+A table of the issue's cases (each with the error class and a word of its message), a sweep of
+every exported function of ``fault_tolerant_design.__all__`` with bad arguments, keyword sweeps of
+the main entry points, and hypothesis properties (scale invariance of K, Jacobian files).
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+import signal
+import warnings
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from fuzz_inputs import GOOD, write_inputs
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import fault_tolerant_design as ftd
+from fault_tolerant_design.core.jacobians import named_jacobian
+from fault_tolerant_design.design.catalog import CATALOG_DIR
+from fault_tolerant_design.design.dh import DHTable
+from fault_tolerant_design.errors import (
+    DHError,
+    FaultTolerantDesignError,
+    InputFileError,
+    InvalidArgumentError,
+    InvalidJacobianError,
+    UnknownNameError,
+    URDFError,
+)
+from fault_tolerant_design.io import atomic_write_text, remove_stale_temporaries
+
+NAN, INF = math.nan, math.inf
+
+
+class _Hang(BaseException):
+    pass
+
+
+@contextmanager
+def time_limit(seconds: int) -> Iterator[None]:
+    """Fail a call that runs past ``seconds`` (a hang) instead of blocking the suite."""
+
+    def alarm(*_: Any) -> None:
+        raise _Hang
+
+    old = signal.signal(signal.SIGALRM, alarm)
+    signal.alarm(seconds)
+    try:
+        yield
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, old)
+
+
+def _dh() -> DHTable:
+    return DHTable(alpha=[0.0, 1.0, 0.5], a=[1.0, 0.5, 0.2], d=[0.0, 0.1, 0.0])
+
+
+# ---------------------------------------------------------------------------------------------
+# The issue's API cases.
+_CASES: list[tuple[str, Callable[[], Any], type[Exception], str]] = [
+    (
+        "analyze(seed=1.5)",
+        lambda: ftd.analyze("planar3r_1", samples=10, seed=1.5),
+        InvalidArgumentError,
+        "seed",
+    ),
+    ("failure_sets(3.5, 1)", lambda: ftd.failure_sets(3.5, 1), InvalidArgumentError, "3.5"),
+    ("failure_sets(30, 15)", lambda: ftd.failure_sets(30, 15), InvalidArgumentError, "1.551e+08"),
+    (
+        "signed_permutation_matrix({})",
+        lambda: ftd.signed_permutation_matrix({}),
+        InvalidArgumentError,
+        "non-empty",
+    ),
+    (
+        "signed_permutation_matrix([])",
+        lambda: ftd.signed_permutation_matrix([]),
+        InvalidArgumentError,
+        "non-empty",
+    ),
+    (
+        "signed_permutation_matrix([1.5])",
+        lambda: ftd.signed_permutation_matrix([1.5]),
+        InvalidArgumentError,
+        "integers",
+    ),
+    (
+        "signed_permutations(12)",
+        lambda: ftd.signed_permutations(12),
+        InvalidArgumentError,
+        "1,961,990,553,600",
+    ),
+    (
+        "signed_permutations(10**30)",
+        lambda: ftd.signed_permutations(10**30),
+        InvalidArgumentError,
+        "at most n = 8",
+    ),
+    (
+        "dh_jacobian(q=nan)",
+        lambda: ftd.dh_jacobian(_dh(), [NAN, 0, 0]),
+        InvalidArgumentError,
+        "non-finite",
+    ),
+    (
+        "dh_jacobian(q=inf)",
+        lambda: ftd.dh_jacobian(_dh(), [INF, 0, 0]),
+        InvalidArgumentError,
+        "non-finite",
+    ),
+    (
+        "dh_jacobian(q=1e308)",
+        lambda: ftd.dh_jacobian(_dh(), [1e308, 0, 0]),
+        InvalidArgumentError,
+        "1e+06",
+    ),
+    (
+        "dh_jacobian(q=complex)",
+        lambda: ftd.dh_jacobian(_dh(), [1j, 0, 0]),
+        InvalidArgumentError,
+        "complex",
+    ),
+    ("dh_jacobian(None)", lambda: ftd.dh_jacobian(None), DHError, "DHTable"),
+    (
+        "dh_tool_pose(q=nan)",
+        lambda: ftd.dh_tool_pose(_dh(), [0, NAN, 0]),
+        InvalidArgumentError,
+        "non-finite",
+    ),
+    (
+        "damped_least_squares(rate=nan)",
+        lambda: ftd.damped_least_squares(named_jacobian("eq32"), [NAN, 0], 0.1),
+        InvalidArgumentError,
+        "non-finite",
+    ),
+    (
+        "damped_least_squares(damping=inf)",
+        lambda: ftd.damped_least_squares(named_jacobian("eq32"), [1, 0], INF),
+        InvalidArgumentError,
+        "damping",
+    ),
+    (
+        "damped_least_squares(J=inf)",
+        lambda: ftd.damped_least_squares([[INF, 0, 0], [0, 1, 0]], [1, 0], 0.1),
+        InvalidJacobianError,
+        "non-finite",
+    ),
+    (
+        "project_gradient(grad=nan)",
+        lambda: ftd.project_gradient(named_jacobian("eq32"), [NAN, 0, 0]),
+        InvalidArgumentError,
+        "non-finite",
+    ),
+    (
+        "project_gradient(grad=inf)",
+        lambda: ftd.project_gradient(named_jacobian("eq32"), [INF, 0, 0]),
+        InvalidArgumentError,
+        "non-finite",
+    ),
+    (
+        "nullspace_projector(rank_tolerance=nan)",
+        lambda: ftd.nullspace_projector(named_jacobian("eq32"), rank_tolerance=NAN),
+        InvalidArgumentError,
+        "rank_tolerance",
+    ),
+    (
+        "pseudoinverse(rcond=-1)",
+        lambda: ftd.pseudoinverse(named_jacobian("eq32"), rcond=-1),
+        InvalidArgumentError,
+        "rcond",
+    ),
+    (
+        "write_catalog(None)",
+        lambda: ftd.write_catalog(None, names=["planar3r_1"]),
+        InputFileError,
+        "destination",
+    ),
+    (
+        "write_catalog('')",
+        lambda: ftd.write_catalog("", names=["planar3r_1"]),
+        InputFileError,
+        "destination",
+    ),
+    (
+        "write_catalog(package)",
+        lambda: ftd.write_catalog(CATALOG_DIR, names=["planar3r_1"]),
+        InputFileError,
+        "package's own catalog",
+    ),
+    (
+        "as_jacobian(complex)",
+        lambda: ftd.as_jacobian(np.ones((2, 3)) * 1j),
+        InvalidJacobianError,
+        "complex",
+    ),
+    (
+        "as_jacobian(datetime)",
+        lambda: ftd.as_jacobian(np.zeros((2, 3), dtype="datetime64[s]")),
+        InvalidJacobianError,
+        "datetime64",
+    ),
+    (
+        "as_jacobian(10**400)",
+        lambda: ftd.as_jacobian([[10**400, 0, 0], [0, 1, 0]]),
+        InvalidJacobianError,
+        "real numbers",
+    ),
+    ("measure(2 x 2e6)", lambda: ftd.measure(np.ones((2, 2_000_000))), InvalidArgumentError, "GiB"),
+    ("named_jacobian([])", lambda: ftd.named_jacobian([]), UnknownNameError, "known names"),
+    (
+        "parse_signed_permutation('1,2', 2.5)",
+        lambda: ftd.parse_signed_permutation("1,2", 2.5),
+        InvalidArgumentError,
+        "integer",
+    ),
+    (
+        "load_robot(no movable joint)",
+        lambda: ftd.load_robot('<robot name="x"><link name="a"/></robot>'),
+        URDFError,
+        "no revolute",
+    ),
+    (
+        "dh_from_urdf(fixed only)",
+        lambda: ftd.dh_from_urdf(
+            '<robot name="x"><link name="a"/><link name="b"/><joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint></robot>',
+            [],
+        ),
+        URDFError,
+        "no revolute",
+    ),
+    (
+        "dh_from_urdf(q=1e308)",
+        lambda: ftd.dh_from_urdf(GOOD, [1e308, 0, 0]),
+        InvalidArgumentError,
+        "1e+06",
+    ),
+    ("dh_from_urdf('')", lambda: ftd.dh_from_urdf("", [0]), InputFileError, "empty URDF path"),
+    (
+        "reproduce(out_dir=-1)",
+        lambda: ftd.reproduce(-1, only=["jacobians"]),
+        InputFileError,
+        "path",
+    ),
+    ("reproduce(only=[])", lambda: ftd.reproduce("x", only=[]), InvalidArgumentError, "non-empty"),
+    (
+        "RobotModel.random_angles(1e12)",
+        lambda: ftd.load_robot("planar3r_1").random_angles(10**12),
+        InvalidArgumentError,
+        "at most",
+    ),
+    (
+        "RobotModel.random_angles(1.5)",
+        lambda: ftd.load_robot("planar3r_1").random_angles(1.5),
+        InvalidArgumentError,
+        "integer",
+    ),
+    (
+        "planar_jacobian(complex)",
+        lambda: ftd.planar_jacobian([1, 1], [1j, 0]),
+        InvalidArgumentError,
+        "complex",
+    ),
+    (
+        "write_arms_html(path=-1)",
+        lambda: ftd.write_arms_html("planar3r_1", -1),
+        InputFileError,
+        "path",
+    ),
+]
+
+
+@pytest.mark.parametrize("label, call, error, word", _CASES, ids=[c[0] for c in _CASES])
+def test_issue_api_cases(label, call, error, word):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no ComplexWarning / RuntimeWarning on the way
+        with time_limit(60), pytest.raises(error) as info:
+            call()
+    assert word.lower() in str(info.value).lower(), str(info.value)
+    assert "\n" not in str(info.value)
+
+
+def test_write_catalog_into_a_user_directory_still_works(tmp_path):
+    before = sorted(p.stat().st_mtime_ns for p in CATALOG_DIR.iterdir())
+    written = ftd.write_catalog(tmp_path, names=["planar3r_1"])
+    assert [p.name for p in written] == ["planar3r_1.urdf", "planar3r_1.json"]
+    assert sorted(p.stat().st_mtime_ns for p in CATALOG_DIR.iterdir()) == before
+
+
+def test_signed_permutations_up_to_the_limit_stream():
+    it = ftd.signed_permutations(8)
+    assert next(it) == (1, 2, 3, 4, 5, 6, 7, 8)
+    assert sum(1 for _ in ftd.signed_permutations(4)) == math.factorial(4) * 2**4
+
+
+def test_planar_designs_reports_progress():
+    seen: list[int] = []
+    designs = ftd.planar_designs(np.random.default_rng(1).normal(size=(2, 4)), progress=seen.append)
+    assert sum(seen) == math.factorial(4) * 2**4  # every signed permutation accounted for
+    assert len(seen) == len(designs)
+
+
+def test_stale_temporaries_of_dead_writers_are_removed(tmp_path):
+    target = tmp_path / "out.txt"
+    dead = tmp_path / ".out.txt.999999999.abcdefgh.tmp"  # no such pid
+    mine = tmp_path / f".out.txt.{__import__('os').getpid()}.abcdefgh.tmp"
+    other = tmp_path / ".other.txt.999999999.abcdefgh.tmp"
+    for p in (dead, mine, other):
+        p.write_bytes(b"x" * 1000)
+    atomic_write_text(target, "hello")
+    assert target.read_text() == "hello"
+    assert not dead.exists() and mine.exists() and other.exists()  # ours and others' kept
+    assert remove_stale_temporaries(tmp_path / "other.txt") == [other]
+
+
+def test_sidecar_one_rule_for_every_reader(tmp_path):
+    from fault_tolerant_design.engine.model import read_sidecar
+    from fault_tolerant_design.viewer.scene import resolve_robot
+
+    (tmp_path / "arm.urdf").write_text(GOOD)
+    (tmp_path / "arm.json").write_text('{"design_q_rad": [0.1, 0.2]}')  # 2 angles, 3 joints
+    for load in (ftd.load_robot, resolve_robot, lambda p: ftd.analyze(p, samples=5, starts=0)):
+        with pytest.raises(InputFileError, match="design_q_rad has 2 angles"):
+            load(str(tmp_path / "arm.urdf"))
+    (tmp_path / "arm.json").write_text('{"design_q_rad": [0.1, 0.2, 0.3], "task": "planar"}')
+    side = read_sidecar(tmp_path / "arm.urdf")
+    assert side.design_q_rad == (0.1, 0.2, 0.3) and side.task == "planar"
+    robot = ftd.load_robot(str(tmp_path / "arm.urdf"))
+    np.testing.assert_array_equal(robot.design_q, [0.1, 0.2, 0.3])
+    assert robot.task == "planar"
+
+
+# ---------------------------------------------------------------------------------------------
+# Sweep: every exported function, every required argument bad at once.
+_BAD: list[Any] = [
+    NAN,
+    INF,
+    -1,
+    1.5,
+    {},
+    [[1, 2], [3]],
+    np.zeros((0, 0)),
+    object(),
+    True,
+    10**30,
+    1 + 1j,
+    np.full((2, 3), NAN),
+]
+
+
+_TYPE_BAD = [_BAD[i] for i in (0, 1, 4, 5, 7, 10)]  # nan, inf, {}, ragged, object(), complex
+
+
+def _functions() -> list[str]:
+    out = []
+    for name in ftd.__all__:
+        obj = getattr(ftd, name)
+        if callable(obj) and not inspect.isclass(obj):
+            out.append(name)
+    return out
+
+
+@pytest.mark.parametrize("name", _functions())
+def test_exported_functions_raise_only_our_errors(name):
+    fn = getattr(ftd, name)
+    params = inspect.signature(fn).parameters.values()
+    required = [
+        p
+        for p in params
+        if p.default is p.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)
+    ]
+    optional = [p for p in params if p.default is not p.empty and p.kind is not p.VAR_KEYWORD]
+    for bad in _BAD:
+        calls: list[tuple[tuple[Any, ...], dict[str, Any]]] = []
+        if required:
+            calls.append(((bad,) * len(required), {}))
+        elif optional and any(bad is t for t in _TYPE_BAD):  # a value no parameter accepts
+            calls.append(((), {optional[0].name: bad}))
+        for args, kwargs in calls:
+            try:
+                with warnings.catch_warnings(), time_limit(30):
+                    warnings.simplefilter("ignore")
+                    r = fn(*args, **kwargs)
+                    if hasattr(r, "__next__"):
+                        next(r)
+            except FaultTolerantDesignError:
+                pass
+            except _Hang:  # pragma: no cover - the failure being tested for
+                pytest.fail(f"{name}(*{args!r:.60}, **{kwargs!r:.60}) did not return within 30 s")
+            except Exception as exc:
+                pytest.fail(f"{name}({bad!r:.40}) raised {type(exc).__name__}: {exc}")
+
+
+# Keyword sweeps of the main entry points: one bad keyword at a time, everything else valid.
+_KW_BAD = [NAN, INF, -1, 1.5, "x", object(), 10**30, None]
+_ENTRY: dict[str, tuple[Callable[..., Any], tuple[Any, ...], dict[str, Any], list[str]]] = {
+    "measure": (ftd.measure, (named_jacobian("eq32"),), {}, ["failures", "tolerance"]),
+    "fault_tolerance_index": (
+        ftd.fault_tolerance_index,
+        (named_jacobian("eq32"),),
+        {},
+        ["k", "method"],
+    ),
+    "sigma_after_failure": (
+        ftd.sigma_after_failure,
+        (named_jacobian("eq32"),),
+        {},
+        ["k", "method"],
+    ),
+    "failure_sets": (ftd.failure_sets, (3,), {}, ["k"]),
+    "dh_from_jacobian": (
+        ftd.dh_from_jacobian,
+        (named_jacobian("eq98"),),
+        {},
+        ["convention", "columns", "tolerance"],
+    ),
+    "pseudoinverse": (ftd.pseudoinverse, (named_jacobian("eq32"),), {}, ["rcond"]),
+    "nullspace_projector": (
+        ftd.nullspace_projector,
+        (named_jacobian("eq32"),),
+        {},
+        ["rank_tolerance"],
+    ),
+    "are_equivalent": (
+        ftd.are_equivalent,
+        (named_jacobian("eq32"), named_jacobian("eq32")),
+        {},
+        ["atol"],
+    ),
+    "analyze": (
+        ftd.analyze,
+        ("planar3r_1",),
+        {"samples": 20, "starts": 0},
+        ["samples", "seed", "failures", "task", "starts"],
+    ),
+    "planar_designs": (ftd.planar_designs, (named_jacobian("eq32"),), {}, ["atol"]),
+    "positioning_design": (ftd.positioning_design, (np.zeros(4),), {}, ["convention"]),
+    "dh_to_urdf": (ftd.dh_to_urdf, (_dh(), "arm"), {}, ["joint_limit", "radius"]),
+    "make_rng": (ftd.make_rng, (), {}, ["seed"]),
+}
+
+
+@pytest.mark.parametrize("entry", sorted(_ENTRY))
+def test_bad_keywords_raise_only_our_errors(entry):
+    fn, args, base, names = _ENTRY[entry]
+    for kw in names:
+        for bad in _KW_BAD:
+            if bad is None and kw in ("seed", "columns", "task", "radius"):
+                continue  # None is the documented default there
+            try:
+                with warnings.catch_warnings(), time_limit(60):
+                    warnings.simplefilter("ignore")
+                    fn(*args, **{**base, kw: bad})
+            except FaultTolerantDesignError:
+                continue
+            except Exception as exc:
+                pytest.fail(f"{entry}({kw}={bad!r:.40}) raised {type(exc).__name__}: {exc}")
+            if isinstance(bad, float) and not math.isfinite(bad):
+                pytest.fail(f"{entry}({kw}={bad!r}) accepted a non-finite value")
+
+
+# ---------------------------------------------------------------------------------------------
+# Properties.
+@settings(max_examples=25, deadline=None)
+@given(
+    e=st.integers(min_value=-1070, max_value=1020),
+    seed=st.integers(min_value=0, max_value=2**31),
+)
+def test_k_scales_exactly_with_a_power_of_two(e, seed):
+    J = np.random.default_rng(seed).normal(size=(2, 4))
+    rep = ftd.measure(J)
+    c = 2.0**e
+    scaled = ftd.measure(J * c)
+    if e >= -1020:  # J * c is exact (no subnormal entries): K, sigma scale exactly
+        assert scaled.K == rep.K * c
+        np.testing.assert_array_equal(scaled.sigma, rep.sigma * c)
+    else:  # subnormal entries carry fewer bits
+        assert scaled.K == pytest.approx(rep.K * c, rel=1e-9)
+    assert scaled.optimal == rep.optimal and scaled.critical == rep.critical
+
+
+@settings(
+    max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    text=st.one_of(
+        st.text(max_size=80),
+        st.recursive(
+            st.one_of(st.integers(), st.floats(), st.text(max_size=3), st.none(), st.booleans()),
+            lambda c: st.lists(c, max_size=4),
+            max_leaves=12,
+        ).map(lambda x: __import__("json").dumps(x)),
+    )
+)
+def test_any_json_jacobian_file_gives_an_array_or_our_error(text, tmp_path_factory):
+    p = tmp_path_factory.mktemp("j") / "J.json"
+    p.write_text(text, encoding="utf-8")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            J = ftd.load_jacobian(p)
+        except FaultTolerantDesignError:
+            return
+    assert J.ndim == 2 and J.dtype == np.float64 and np.isfinite(J).all()
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    xyz=st.lists(st.one_of(st.floats(), st.just(1e308), st.just(0.0)), min_size=3, max_size=3),
+    axis=st.lists(st.sampled_from([0.0, 1.0, -1.0, 1e-12, math.nan]), min_size=3, max_size=3),
+    lo=st.floats(-10, 10),
+    hi=st.floats(-10, 10),
+)
+def test_urdf_joint_values_give_a_model_or_our_error(xyz, axis, lo, hi):
+    from fuzz_inputs import planar3r_urdf
+
+    text = planar3r_urdf(
+        **{
+            "2": {
+                "xyz": " ".join(repr(v) for v in xyz),
+                "axis": " ".join(repr(v) for v in axis),
+                "lo": repr(lo),
+                "hi": repr(hi),
+            }
+        }
+    )
+    try:
+        robot = ftd.load_robot(text)
+    except FaultTolerantDesignError:
+        return
+    J = robot.jacobian(np.zeros(robot.nv))
+    assert np.isfinite(J).all() and np.all(robot.lower < robot.upper)
+
+
+def test_inputs_module_writes_every_case(tmp_path):
+    files = write_inputs(tmp_path)
+    assert all(Path(p).exists() for p in files.values())
