@@ -80,7 +80,10 @@ BAD_URDFS: dict[str, str | bytes] = {
     ),
     "billion_laughs": (
         '<?xml version="1.0"?><!DOCTYPE robot [<!ENTITY a "aaaaaaaaaa">'
-        + "".join(f'<!ENTITY {c} "{("&" + p + ";") * 10}">' for p, c in zip("abcdefgh", "bcdefghi"))
+        + "".join(
+            f'<!ENTITY {c} "{("&" + p + ";") * 10}">'
+            for p, c in zip("abcdefgh", "bcdefghi", strict=True)
+        )
         + "]>"
         + GOOD.split("?>", 1)[1].replace('name="arm"', 'name="&i;"')
     ),

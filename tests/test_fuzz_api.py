@@ -295,6 +295,21 @@ def test_write_catalog_into_a_user_directory_still_works(tmp_path):
     assert sorted(p.stat().st_mtime_ns for p in CATALOG_DIR.iterdir()) == before
 
 
+def test_mimic_joint_off_the_tool_chain_is_allowed():
+    from fuzz_inputs import planar3r_urdf
+
+    text = planar3r_urdf().replace(
+        "</robot>",
+        '<link name="finger"/><joint name="finger_joint" type="revolute"><parent link="link3"/>'
+        '<child link="finger"/><axis xyz="0 0 1"/><mimic joint="joint3"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>',
+    )
+    robot = ftd.load_robot(text, "tool")
+    assert robot.joint_names == ("joint1", "joint2", "joint3")  # the mimic finger is locked
+    with pytest.raises(URDFError, match=r"finger_joint.*mimic"):
+        ftd.load_robot(text, "finger")
+
+
 def test_signed_permutations_up_to_the_limit_stream():
     it = ftd.signed_permutations(8)
     assert next(it) == (1, 2, 3, 4, 5, 6, 7, 8)

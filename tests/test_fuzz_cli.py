@@ -106,10 +106,11 @@ def test_no_movable_joint_is_no_segfault(name, inputs):
 
 
 def test_entities_are_never_expanded(inputs, capfd):
-    rc, out, err = run(["analyze", inputs["urdf:xxe_entity"]], capfd)
-    assert "root:" not in err and "aaaaaaaaaa" not in err  # /etc/passwd, billion laughs
-    rc, out, err = run(["analyze", inputs["urdf:billion_laughs"]], capfd)
-    assert "aaaaaaaaaa" not in err and len(err) < 400
+    for name in ("xxe_entity", "billion_laughs"):
+        rc, out, err = run(["analyze", inputs[f"urdf:{name}"]], capfd)
+        assert rc == 2 and out == ""
+        assert "root:" not in err and "aaaaaaaaaa" not in err  # /etc/passwd, the laughs
+        assert len(err) < 400
 
 
 # ---------------------------------------------------------------------------------------------
@@ -259,7 +260,7 @@ def _designs_json(name: str, capfd: pytest.CaptureFixture[str]) -> str:
 
 def test_non_optimal_tiny_jacobian_is_not_called_optimal(inputs, capfd):
     rc, out, err = run(["measure", inputs["jac:skew_x1e-308.npy"], "--json"], capfd)
-    assert rc == 0
+    assert rc == 0 and err == ""
     assert json.loads(out)["optimal"] is False
 
 
@@ -289,7 +290,12 @@ def test_unexpected_errors_are_one_line_naming_a_bug_report(monkeypatch, capfd):
 
 def test_library_error_under_debug_shows_the_traceback(capfd):
     rc, out, err = run(["--debug", "measure", "nosuch"], capfd)
-    assert rc == 2 and "Traceback" in err and err.splitlines()[-1].startswith("ftd measure: error")
+    assert (
+        rc == 2
+        and out == ""
+        and "Traceback" in err
+        and err.splitlines()[-1].startswith("ftd measure: error")
+    )
 
 
 def test_keyboard_interrupt_during_start_up(monkeypatch, capfd):
@@ -309,11 +315,14 @@ def test_sigint_during_start_up_subprocess():
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        # as from a terminal: a shell's background jobs would inherit SIGINT ignored
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     time.sleep(0.6)  # inside start-up: imports, parser construction, model loading
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=60)
     assert p.returncode == 130, err
+    assert out == ""
     assert "Traceback" not in err and len(err.splitlines()) == 1
 
 
@@ -369,7 +378,8 @@ def test_reproduce_interrupted_writes_the_finished_sections_marked_partial(
     rc, out, err = run(
         ["reproduce", "--out", tmp_path / "r", "--quick", "--only", "jacobians,table2"], capfd
     )
-    assert rc == 130 and len(err.splitlines()) == 1 and "partial report of 1 of 2" in err
+    assert rc == 130 and out == "" and len(err.splitlines()) == 1
+    assert "partial report of 1 of 2" in err
     results = json.loads((tmp_path / "r" / "results.json").read_text())
     assert results["partial"] is True and results["sections_not_run"] == ["table2"]
     assert list(results["sections"]) == ["jacobians"]

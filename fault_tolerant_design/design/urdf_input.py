@@ -12,8 +12,9 @@ or link): UTF-8 text; well-formed XML with a ``<robot>`` root; named, unique lin
 known type, existing parent and child links, one parent per link and one root (no loop); joint
 axes of three finite numbers with a non-zero norm; origins ``xyz`` / ``rpy`` of three finite numbers
 with ``|xyz| <= MAX_URDF_LENGTH`` [m] and ``|rpy| <= MAX_URDF_ANGLE`` [rad]; revolute and prismatic
-joints with a ``<limit>`` whose ``lower < upper`` (both finite); no ``<mimic>`` joint (the toolkit's
-joints are independent); at least one revolute or continuous joint.
+joints with a ``<limit>`` whose ``lower < upper`` (both finite); at least one revolute or continuous
+joint. Mimic joints are listed by :func:`mimic_joints`: Pinocchio would treat them as independent,
+so the model builders refuse one on the chain that moves the tool.
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ __all__ = [
     "MAX_URDF_LENGTH",
     "build_model",
     "check_urdf",
+    "mimic_joints",
     "read_urdf_text",
 ]
 
@@ -74,7 +76,7 @@ def read_urdf_text(source: str | os.PathLike[str]) -> tuple[str, str]:
     path = Path(s)
     try:
         if not path.is_file():
-            raise InputFileError(f"URDF file {s!r} does not exist or is not a file", s)
+            raise InputFileError(f"cannot read URDF {s!r}: no such file", s)
         if path.stat().st_size > MAX_URDF_BYTES:
             raise InputFileError(f"URDF file {s!r} is larger than {MAX_URDF_BYTES} bytes", s)
         data = path.read_bytes()
@@ -166,12 +168,6 @@ def _check_joint(j: ET.Element, links: set[str], where: str) -> tuple[str, str, 
     if jtype not in _JOINT_TYPES:
         raise URDFError(
             f"URDF {where}: joint {name!r} has type {jtype!r}; valid: {', '.join(_JOINT_TYPES)}",
-            name,
-        )
-    if j.find("mimic") is not None:
-        raise URDFError(
-            f"URDF {where}: joint {name!r} is a mimic joint; only independent joints are "
-            "supported (remove it or make it fixed)",
             name,
         )
     ends = []
@@ -284,23 +280,37 @@ def check_urdf(text: str, where: str = "<string>") -> ET.Element:
     return root
 
 
+def mimic_joints(root: ET.Element) -> dict[str, str]:
+    """The mimic joints of a checked URDF: ``{mimic joint: the joint it follows}``.
+
+    Pinocchio treats a ``<mimic>`` joint as independent, so a mimic joint must not be among the
+    joints an analysis moves (callers refuse it once they know the chain to the tool frame).
+    """
+    out = {}
+    for j in root.findall("joint"):
+        m = j.find("mimic")
+        if m is not None:
+            out[str(j.get("name"))] = str(m.get("joint"))
+    return out
+
+
 def build_model(text: str, where: str = "<string>") -> Any:
-    """``pin.buildModelFromXML`` on validated text, with urdfdom's C++ stderr captured.
+    """``pin.buildModelFromXML`` on text that passed :func:`check_urdf`, with urdfdom's C++
+    stderr captured.
 
     Args:
-        text: The URDF XML (validated with :func:`check_urdf` first).
+        text: The URDF XML (checked with :func:`check_urdf` first).
         where: A label for messages.
 
     Returns:
         The ``pinocchio.Model``.
 
     Raises:
-        URDFError: If the text fails :func:`check_urdf` or Pinocchio rejects it (the message
-            carries urdfdom's own output, on one line).
+        URDFError: If Pinocchio rejects the text (the message carries urdfdom's own output, on
+            one line).
     """
     import pinocchio as pin
 
-    check_urdf(text, where)
     sys.stderr.flush()
     with tempfile.TemporaryFile() as sink:
         saved = os.dup(2)

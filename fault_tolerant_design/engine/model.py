@@ -34,12 +34,18 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.design import catalog
-from fault_tolerant_design.design.urdf_input import build_model, read_urdf_text
+from fault_tolerant_design.design.urdf_input import (
+    build_model,
+    check_urdf,
+    mimic_joints,
+    read_urdf_text,
+)
 from fault_tolerant_design.errors import (
     InputFileError,
     InvalidArgumentError,
     ModelError,
     UnknownNameError,
+    URDFError,
 )
 from fault_tolerant_design.seeds import make_rng
 from fault_tolerant_design.validation import MAX_JOINT_ANGLE, check_work, finite_array, integer
@@ -335,8 +341,18 @@ class RobotModel:
             UnknownNameError: If ``tool_frame`` is not a frame of the URDF.
         """
         text, where = read_urdf_text(path_or_string)
+        root = check_urdf(text, where)
         model = build_model(text, where)
-        return cls.from_pinocchio(model, tool_frame, name=name, design_q=design_q, source="urdf")
+        robot = cls.from_pinocchio(model, tool_frame, name=name, design_q=design_q, source="urdf")
+        mimic = [j for j in robot.joint_names if j in mimic_joints(root)]
+        if mimic:
+            raise URDFError(
+                f"URDF {where}: joint {mimic[0]!r} moves the tool frame {robot.tool_frame!r} but "
+                f"is a mimic joint (of {mimic_joints(root)[mimic[0]]!r}); only independent joints "
+                "are supported",
+                mimic[0],
+            )
+        return robot
 
     @classmethod
     def from_dh(
