@@ -17,6 +17,7 @@ import json
 import math
 from collections.abc import Iterator, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -267,7 +268,7 @@ def load_jacobian(source: str | Path) -> NDArray[np.float64]:
         raise InvalidJacobianError(f"Jacobian file {s!r}: {exc}", s) from None
 
 
-def _read_jacobian_file(path: Path, s: str) -> object:
+def _read_jacobian_file(path: Path, s: str) -> Any:
     """The raw content of a ``.npy`` / ``.csv`` / ``.json`` file (one error type per failure)."""
     suffix = path.suffix.lower()
     if suffix not in (".npy", ".csv", ".json"):

@@ -93,7 +93,7 @@ def read_urdf_text(source: str | os.PathLike[str]) -> tuple[str, str]:
         ) from None
 
 
-def _forbid(*_args: Any) -> None:
+def _forbid(*_args: Any) -> Any:
     raise URDFError("entities", None)
 
 
