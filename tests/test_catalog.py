@@ -19,7 +19,6 @@ import yourdfpy
 from fault_tolerant_design.core.jacobians import gram
 from fault_tolerant_design.design.catalog import (
     CATALOG_DIR,
-    PLANAR4R_LINKS,
     catalog_designs,
     catalog_dh,
     catalog_names,
@@ -34,6 +33,7 @@ from fault_tolerant_design.errors import (
     UnknownNameError,
     URDFError,
 )
+from fault_tolerant_design.report import published as P
 
 CHECK_URDF = shutil.which("check_urdf") or str(Path(sys.executable).parent / "check_urdf")
 NAMES = catalog_names()
@@ -154,7 +154,7 @@ def test_table_3_planar_4r_and_exact_planar_jacobians():
         "c": 1.0,
         "d": math.sqrt(1 + 1 / math.sqrt(2)),
     }
-    for k, letters in enumerate(PLANAR4R_LINKS, start=1):
+    for k, letters in enumerate(P.TABLE_3_ROWS, start=1):  # Table 3 as printed
         dh = catalog_dh(f"planar4r_{k}")
         np.testing.assert_allclose(dh.a, [L[c] for c in letters], atol=1e-12)
     for name in NAMES[:18]:

@@ -8,14 +8,9 @@ from pathlib import Path
 import pytest
 
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.report.runner import (
-    ReportContext,
-    Section,
-    _section_markdown,
-    compare,
-    reproduce,
-    section_names,
-)
+from fault_tolerant_design.report.base import ReportContext, Section, compare
+from fault_tolerant_design.report.render import section_markdown
+from fault_tolerant_design.report.runner import reproduce, section_names
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -49,7 +44,7 @@ def test_compare_decides_holds():
 
 def test_withheld_values_are_shown_as_withheld():
     s = Section("k", "T", comparisons=(compare("FT %", 12.5, None, 1.0, "b"),))
-    md = _section_markdown(s)
+    md = section_markdown(s)
     assert "[withheld]" in md and "| withheld |" in md
 
 

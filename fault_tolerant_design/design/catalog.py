@@ -37,8 +37,6 @@ from fault_tolerant_design.design.dh_from_jacobian import (
     dh_from_jacobian,
 )
 from fault_tolerant_design.design.planar import (
-    NUMBERING_TABLE_2,
-    NUMBERING_TABLE_3,
     planar_arm,
     planar_designs,
 )
@@ -60,8 +58,6 @@ __all__ = [
     "CATALOG_DIR",
     "MAX_ORDERS",
     "MIN_ORDERS",
-    "PLANAR3R_COLUMNS",
-    "PLANAR4R_LINKS",
     "ReferenceDesign",
     "URDFArmDH",
     "catalog_designs",
@@ -76,13 +72,6 @@ __all__ = [
 
 #: The top-level ``urdf/`` folder of the repository.
 CATALOG_DIR = Path(__file__).resolve().parents[2] / "urdf"
-
-#: Table 2's column orders of eq (32): J_123, J_1(-2)3, J_1(-2)(-3), J_12(-3) (from ``planar``).
-PLANAR3R_COLUMNS: tuple[tuple[int, ...], ...] = NUMBERING_TABLE_2
-
-#: Table 3: link lengths (a_1, a_2, a_3, a_4) of the 14 planar 4R designs as L_a..L_d letters
-#: (Section 5.3: L_a = sqrt(1 - 1/sqrt 2), L_b = 1/sqrt 2, L_c = 1, L_d = sqrt(1 + 1/sqrt 2)).
-PLANAR4R_LINKS: tuple[str, ...] = NUMBERING_TABLE_3
 
 #: Section 7.4.1: column orders of the minimum and maximum reach robots from (98) and (99).
 MIN_ORDERS: dict[str, tuple[int, ...]] = {

@@ -56,7 +56,6 @@ from fault_tolerant_design.core.jacobians import (
     signed_permutations,
 )
 from fault_tolerant_design.errors import InvalidArgumentError, NotPlanarError
-from fault_tolerant_design.report.published import TABLE_3_ROWS
 
 __all__ = [
     "MAX_PLANAR_JOINTS",
@@ -81,11 +80,26 @@ NUMBERING_TABLE_2: tuple[tuple[int, ...], ...] = ((1, 2, 3), (1, -2, 3), (1, -2,
 
 #: Table 3's rows for eq (41), designs 1..14, in the link lengths of Section 5.3:
 #: ``a = sqrt(1 - 1/sqrt 2)``, ``b = 1/sqrt 2``, ``c = 1``, ``d = sqrt(1 + 1/sqrt 2)``.
-NUMBERING_TABLE_3: tuple[str, ...] = TABLE_3_ROWS
-
-#: Former names of :data:`NUMBERING_TABLE_2` / :data:`NUMBERING_TABLE_3` (used by ``catalog``).
-TABLE_2_ORDER = NUMBERING_TABLE_2
-TABLE_3_ORDER = NUMBERING_TABLE_3
+#: Data, not a rule: the designs are sorted by reach, but the reference orders designs of equal
+#: reach (rows 3-5, 7-8, 9-11) by no rule we can derive, so the printed order is kept here to
+#: number the designs as the reference does. Provenance: Table 3 of the reference (the published
+#: copy that the report compares against is ``report.published.TABLE_3_ROWS``).
+NUMBERING_TABLE_3: tuple[str, ...] = (
+    "aaab",
+    "acab",
+    "daab",
+    "aadb",
+    "adab",
+    "cacb",
+    "acdb",
+    "dcab",
+    "addb",
+    "ddab",
+    "dadb",
+    "cdcb",
+    "dcdb",
+    "dddb",
+)
 
 _SECTION_5_3_LENGTHS = {
     "a": math.sqrt(1 - 1 / math.sqrt(2)),

@@ -1,24 +1,31 @@
-"""The sections of ``ftd reproduce``, one function per reproduced item, in report order.
+"""The sections of ``ftd reproduce``, one function per reproduced item, registered in report order.
 
-Each function takes a :class:`~fault_tolerant_design.report.runner.ReportContext` and returns a
-:class:`~fault_tolerant_design.report.runner.Section`. Monte Carlo sections derive their seeds from
+Each function takes a :class:`~fault_tolerant_design.report.base.ReportContext` and returns a
+:class:`~fault_tolerant_design.report.base.Section`. Monte Carlo sections derive their seeds from
 ``ctx.seed`` and record them with their sample counts.
+
+To add sections: write them in a module ``sections_<topic>.py`` that imports only
+:mod:`~fault_tolerant_design.report.base` of the report machinery, import it here and add its
+keys to :data:`SECTIONS` where they belong in the report's order.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import shutil
 
+from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, named_jacobian
+from fault_tolerant_design.core.measures import measure
+from fault_tolerant_design.design.catalog import CATALOG_DIR, catalog_names
 from fault_tolerant_design.report import published as P
-from fault_tolerant_design.report.runner import ReportContext, Section, compare
+from fault_tolerant_design.report import sections_planar as planar
+from fault_tolerant_design.report import sections_spatial as spatial
+from fault_tolerant_design.report.base import ReportContext, Section, SectionFunction, compare
+from fault_tolerant_design.viewer import scene as viewer
 
 __all__ = ["SECTIONS"]
 
 
 def _named_jacobians(ctx: ReportContext) -> Section:
-    from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, named_jacobian
-    from fault_tolerant_design.core.measures import measure
-
     comps = []
     data: dict[str, object] = {}
     for name in JACOBIAN_NAMES:
@@ -65,10 +72,6 @@ def _named_jacobians(ctx: ReportContext) -> Section:
 
 def _catalog(ctx: ReportContext) -> Section:
     """The URDF catalog copied into DIR/urdf/ and a static MeshCat page per family."""
-    import shutil
-
-    from fault_tolerant_design.design.catalog import CATALOG_DIR, catalog_names
-
     names = catalog_names()
     dest = ctx.out_dir / "urdf"
     dest.mkdir(parents=True, exist_ok=True)
@@ -84,7 +87,6 @@ def _catalog(ctx: ReportContext) -> Section:
         "7r": [n for n in names if n.startswith("7r_")],
         "anthropomorphic": [n for n in names if n in ("pa10", "modified_arm")],
     }
-    from fault_tolerant_design.viewer import scene as viewer
 
     pages: list[str] = []
     vdir = ctx.out_dir / "viewer"
@@ -109,29 +111,22 @@ def _catalog(ctx: ReportContext) -> Section:
     )
 
 
-def _sections() -> dict[str, Callable[[ReportContext], Section]]:
-    from fault_tolerant_design.report import sections_planar as planar
-    from fault_tolerant_design.report import sections_spatial as spatial
-
-    return {
-        "jacobians": _named_jacobians,
-        "table2": planar.section_table_2,
-        "table3": planar.section_table_3,
-        "planar3r": planar.section_planar3r_global,
-        "section4_5": planar.section_section_4_5,
-        "table4": planar.section_table_4,
-        "table5": spatial.section_table_5,
-        "table6": spatial.section_table_6,
-        "figs16_17": spatial.section_figs_16_17,
-        "table7": spatial.section_table_7,
-        "table8": spatial.section_table_8,
-        "table11": spatial.section_table_11,
-        "table13": spatial.section_table_13,
-        "modified_arm": spatial.section_modified_arm,
-        "pa10": spatial.section_pa10,
-        "catalog": _catalog,
-    }
-
-
 #: Section key -> function, in report order.
-SECTIONS: dict[str, Callable[[ReportContext], Section]] = _sections()
+SECTIONS: dict[str, SectionFunction] = {
+    "jacobians": _named_jacobians,
+    "table2": planar.section_table_2,
+    "table3": planar.section_table_3,
+    "planar3r": planar.section_planar3r_global,
+    "section4_5": planar.section_section_4_5,
+    "table4": planar.section_table_4,
+    "table5": spatial.section_table_5,
+    "table6": spatial.section_table_6,
+    "figs16_17": spatial.section_figs_16_17,
+    "table7": spatial.section_table_7,
+    "table8": spatial.section_table_8,
+    "table11": spatial.section_table_11,
+    "table13": spatial.section_table_13,
+    "modified_arm": spatial.section_modified_arm,
+    "pa10": spatial.section_pa10,
+    "catalog": _catalog,
+}

@@ -1,7 +1,7 @@
 """Report sections for the planar arms: Tables 2, 3, 4, Figs 6-15 and Section 4.5.
 
-Each function takes a :class:`~fault_tolerant_design.report.runner.ReportContext` and returns a
-:class:`~fault_tolerant_design.report.runner.Section`; the published numbers come from
+Each function takes a :class:`~fault_tolerant_design.report.base.ReportContext` and returns a
+:class:`~fault_tolerant_design.report.base.Section`; the published numbers come from
 :mod:`fault_tolerant_design.report.published`. The global analyses use
 :func:`fault_tolerant_design.analysis.planar_global.analyze_planar` on the catalog arms
 (``planar3r_1..4``, ``planar4r_1..14``) through the kinematics engine.
@@ -14,8 +14,22 @@ from typing import Any
 
 import numpy as np
 
+from fault_tolerant_design.analysis.planar_global import (
+    analyze_planar,
+    load_planar_task,
+    max_k_curve,
+)
+from fault_tolerant_design.core.jacobians import named_jacobian
+from fault_tolerant_design.design.catalog import catalog_dh
+from fault_tolerant_design.design.planar import planar_designs
 from fault_tolerant_design.report import published as P
-from fault_tolerant_design.report.runner import Comparison, ReportContext, Section, compare
+from fault_tolerant_design.report.base import Comparison, ReportContext, Section, compare
+from fault_tolerant_design.report.figures import (
+    draw_planar_arms,
+    draw_planar_configurations,
+    plot_curves,
+)
+from fault_tolerant_design.report.plot_planar import plot_planar_analysis, plot_planar_comparison
 
 __all__ = [
     "section_planar3r_global",
@@ -46,8 +60,6 @@ def _settings(ctx: ReportContext, dof: int = 4) -> dict[str, Any]:
 
 
 def _task(name: str) -> tuple[Any, np.ndarray]:
-    from fault_tolerant_design.analysis.planar_global import load_planar_task
-
     task, q, _ = load_planar_task(name)
     return task, q
 
@@ -65,11 +77,6 @@ def _curve_data(res: Any) -> dict[str, Any]:
 # --------------------------------------------------------------------------- Table 2, Fig 6
 def section_table_2(ctx: ReportContext) -> Section:
     """Table 2: the four planar 3R arms of eq (32) and Fig 6."""
-    from fault_tolerant_design.design.catalog import catalog_dh
-    from fault_tolerant_design.core.jacobians import named_jacobian
-    from fault_tolerant_design.design.planar import planar_designs
-    from fault_tolerant_design.report.figures import draw_planar_arms
-
     designs = planar_designs(named_jacobian("eq32"))
     comps: list[Comparison] = []
     data: dict[str, Any] = {"designs": []}
@@ -127,11 +134,6 @@ def section_table_2(ctx: ReportContext) -> Section:
 # --------------------------------------------------------------------------- Table 3, Fig 12
 def section_table_3(ctx: ReportContext) -> Section:
     """Table 3: the 14 link-length sets of eq (41) and Fig 12."""
-    from fault_tolerant_design.design.catalog import catalog_dh
-    from fault_tolerant_design.core.jacobians import named_jacobian
-    from fault_tolerant_design.design.planar import planar_designs
-    from fault_tolerant_design.report.figures import draw_planar_arms
-
     designs = planar_designs(named_jacobian("eq41"))
     comps: list[Comparison] = [
         compare("number of distinct 4R arms", len(designs), len(P.TABLE_3_LINKS), 0)
@@ -177,9 +179,6 @@ def section_table_3(ctx: ReportContext) -> Section:
 # --------------------------------------------------------------------------- Figs 7-11
 def section_planar3r_global(ctx: ReportContext) -> Section:
     """Figs 7-11: max K versus distance for the four 3R arms."""
-    from fault_tolerant_design.analysis.planar_global import analyze_planar
-    from fault_tolerant_design.report.plot_planar import plot_planar_analysis
-
     st = _settings(ctx, dof=3)
     figs: list[str] = []
     data: dict[str, Any] = {"settings": st}
@@ -246,9 +245,6 @@ def section_planar3r_global(ctx: ReportContext) -> Section:
 # --------------------------------------------------------------------------- Section 4.5
 def section_section_4_5(ctx: ReportContext) -> Section:
     """Section 4.5: flat region of max sigma_2 with joint 3 locked on (L_s, L_l, L_s)."""
-    from fault_tolerant_design.analysis.planar_global import max_k_curve
-    from fault_tolerant_design.report.figures import plot_curves
-
     pub = P.SECTION_4_5_FLAT
     flat = float(np.sqrt(1 / 3))
     level = flat - 1e-7  # a distance is in the flat region if max sigma_2 >= sqrt(1/3) - 1e-7
@@ -346,11 +342,6 @@ def section_section_4_5(ctx: ReportContext) -> Section:
 # --------------------------------------------------------------------------- Table 4, Figs 13-15
 def section_table_4(ctx: ReportContext) -> Section:
     """Table 4: global properties of the 14 planar 4R arms; Figs 13, 14, 15."""
-    from fault_tolerant_design.design.catalog import catalog_dh
-    from fault_tolerant_design.analysis.planar_global import analyze_planar
-    from fault_tolerant_design.report.plot_planar import plot_planar_comparison
-    from fault_tolerant_design.report.figures import draw_planar_configurations, plot_curves
-
     st = _settings(ctx)
     results = []
     data: dict[str, Any] = {"settings": st, "robots": {}}

@@ -12,8 +12,28 @@ from typing import Any
 
 import numpy as np
 
+from fault_tolerant_design.analysis.joint_space import analyze
+from fault_tolerant_design.analysis.workspace import estimate_workspace
+from fault_tolerant_design.core.jacobians import are_equivalent, named_jacobian
+from fault_tolerant_design.core.measures import fault_tolerance_index
+from fault_tolerant_design.design.catalog import catalog_dh
+from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
+from fault_tolerant_design.design.positioning import (
+    family_jacobian,
+    j_omega,
+    parallel_beta_pairs,
+    positioning_design,
+    robot_groups,
+)
+from fault_tolerant_design.engine.kinematics import Kinematics
+from fault_tolerant_design.engine.model import load_robot
 from fault_tolerant_design.report import published as P
-from fault_tolerant_design.report.runner import Comparison, ReportContext, Section, compare
+from fault_tolerant_design.report.base import Comparison, ReportContext, Section, compare
+from fault_tolerant_design.report.figures import draw_spatial_arms, plot_contour
+from fault_tolerant_design.report.figures_positioning import (
+    link_parameter_grid,
+    plot_workspace_sections,
+)
 
 __all__ = [
     "section_figs_16_17",
@@ -96,8 +116,6 @@ def _dh_comparisons(
 # --------------------------------------------------------------------------- Tables 5, 6
 def section_table_5(ctx: ReportContext) -> Section:
     """Table 5: beta pairs making alpha_i = 0 or 180 degrees."""
-    from fault_tolerant_design.design.positioning import parallel_beta_pairs
-
     comps = []
     data = {}
     for (i, alpha), pub in P.TABLE_5.items():
@@ -128,8 +146,6 @@ def section_table_5(ctx: ReportContext) -> Section:
 
 def section_table_6(ctx: ReportContext) -> Section:
     """Table 6: sizes of the eight robot groups."""
-    from fault_tolerant_design.design.positioning import robot_groups
-
     comps = []
     data = {}
     for g in robot_groups():
@@ -161,9 +177,6 @@ def section_table_6(ctx: ReportContext) -> Section:
 # --------------------------------------------------------------------------- Figs 16, 17
 def section_figs_16_17(ctx: ReportContext) -> Section:
     """Figs 16, 17: alpha_1 and a_1 over (beta_1, beta_2)."""
-    from fault_tolerant_design.report.figures_positioning import link_parameter_grid
-    from fault_tolerant_design.report.figures import plot_contour
-
     step = 15.0 if ctx.quick else 5.0
     with ctx.steps(1, "Figs 16-17: DH over (beta_1, beta_2)") as advance:
         b1, b2, alpha, a1 = link_parameter_grid(step)
@@ -211,8 +224,6 @@ def _ws_settings(ctx: ReportContext, *, main: bool) -> dict[str, int]:
 
 
 def _workspace(robot: Any, seed: int, st: dict[str, int], advance: Any = None) -> Any:
-    from fault_tolerant_design.analysis.workspace import estimate_workspace
-
     return estimate_workspace(robot, seed=seed, progress=advance, **st)
 
 
@@ -246,16 +257,11 @@ def _wk_compare(item: str, r: Any, pub: float) -> Comparison:
 
 
 def _family_dh(beta_deg: Any) -> Any:
-    from fault_tolerant_design.design.positioning import positioning_design
-
     return positioning_design(np.radians(beta_deg)).dh
 
 
 def section_table_7(ctx: ReportContext) -> Section:
     """Table 7: the best arm of groups 4-7 (W_K, max reach) and Fig 21; all 32 arms ranked."""
-    from fault_tolerant_design.design.positioning import robot_groups
-    from fault_tolerant_design.report.figures import draw_spatial_arms
-
     main = _ws_settings(ctx, main=True)
     rank = _ws_settings(ctx, main=False)
     comps: list[Comparison] = []
@@ -354,14 +360,6 @@ def section_table_7(ctx: ReportContext) -> Section:
 # --------------------------------------------------------------------------- Table 8, eqs 90-91
 def section_table_8(ctx: ReportContext) -> Section:
     """Table 8 and eqs 90-91: the globally optimal positioning arm; Figs 22, 23."""
-    from fault_tolerant_design.design.catalog import catalog_dh
-    from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
-    from fault_tolerant_design.core.jacobians import are_equivalent, named_jacobian
-    from fault_tolerant_design.core.measures import fault_tolerance_index
-    from fault_tolerant_design.design.positioning import family_jacobian, j_omega
-    from fault_tolerant_design.report.figures_positioning import plot_workspace_sections
-    from fault_tolerant_design.report.figures import draw_spatial_arms
-
     beta = np.radians(P.TABLE_8["beta_deg"])
     comps: list[Comparison] = []
     Jw = j_omega(beta)
@@ -464,9 +462,6 @@ _TABLE_13_ERRATA = {
 
 def section_table_11(ctx: ReportContext) -> Section:
     """Table 11: DH parameters of the robot from eq (98)."""
-    from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
-    from fault_tolerant_design.core.jacobians import named_jacobian
-
     sol = dh_from_jacobian(named_jacobian("eq98"))
     return Section(
         key="table11",
@@ -480,9 +475,6 @@ def section_table_11(ctx: ReportContext) -> Section:
 
 def section_table_13(ctx: ReportContext) -> Section:
     """Table 13: the min robot from eq (98), columns 1,2,5,7,4,3,6."""
-    from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
-    from fault_tolerant_design.core.jacobians import named_jacobian
-
     cols = P.TABLE_13["columns"]
     sol = dh_from_jacobian(named_jacobian("eq98"), columns=[int(c) for c in cols])
     return Section(
@@ -501,10 +493,6 @@ def section_table_13(ctx: ReportContext) -> Section:
 def section_modified_arm(ctx: ReportContext) -> Section:
     """The modified anthropomorphic arm: K at eq (125) versus the printed 0.3672."""
     from scipy.optimize import minimize
-
-    from fault_tolerant_design.design.catalog import catalog_dh
-    from fault_tolerant_design.engine.kinematics import Kinematics
-    from fault_tolerant_design.engine.model import load_robot
 
     robot = load_robot("modified_arm")
     kin = Kinematics(robot, task="full")
@@ -558,8 +546,6 @@ def section_modified_arm(ctx: ReportContext) -> Section:
 
 def section_pa10(ctx: ReportContext) -> Section:
     """The PA-10: K = 0 everywhere, the elbow (joint 4) critical."""
-    from fault_tolerant_design.analysis.joint_space import analyze
-
     n = 1000 if ctx.quick else 10000
     seed = ctx.derive_seed("pa10")
     with ctx.steps(n, "PA-10: K over random configurations") as advance:
