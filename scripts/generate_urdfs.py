@@ -14,15 +14,19 @@ import argparse
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
 
-from fault_tolerant_design.design.catalog import CATALOG_DIR, catalog_names, write_catalog
+from fault_tolerant_design.design.catalog import catalog_names, write_catalog  # noqa: E402
+
+#: The repository's catalog folder (shipped in the wheel as fault_tolerant_design/catalog_files).
+URDF_DIR = ROOT / "urdf"
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
-        "--out", type=Path, default=CATALOG_DIR, help="output folder (default urdf/)"
+        "--out", type=Path, default=URDF_DIR, help="output folder (default urdf/)"
     )
     parser.add_argument(
         "names", nargs="*", help=f"designs (default all: {', '.join(catalog_names())})"

@@ -23,4 +23,5 @@ fi
 .venv/bin/ruff check .
 .venv/bin/ruff format --check .
 .venv/bin/mypy
-.venv/bin/python -m pytest -n 2 -q "$@"
+# every test, the slow ones too (the bare `pytest` default skips them)
+.venv/bin/python -m pytest -n 2 -q -m "slow or not slow" "$@"

@@ -70,8 +70,19 @@ __all__ = [
     "write_catalog",
 ]
 
-#: The top-level ``urdf/`` folder of the repository.
-CATALOG_DIR = Path(__file__).resolve().parents[2] / "urdf"
+
+def _catalog_dir() -> Path:
+    """The folder of the catalog files: the wheel's ``fault_tolerant_design/catalog_files/`` (the
+    top-level ``urdf/`` packaged, see ``pyproject.toml``) when installed, else the top-level
+    ``urdf/`` of the source tree (checkouts and editable installs)."""
+    package = Path(__file__).resolve().parents[1]
+    installed = package / "catalog_files"
+    return installed if installed.is_dir() else package.parent / "urdf"
+
+
+#: The catalog folder: the top-level ``urdf/`` of the repository, shipped in the wheel as
+#: ``fault_tolerant_design/catalog_files/``.
+CATALOG_DIR: Path = _catalog_dir()
 
 #: Section 7.4.1: column orders of the minimum and maximum reach robots from (98) and (99).
 MIN_ORDERS: dict[str, tuple[int, ...]] = {
