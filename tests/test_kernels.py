@@ -148,6 +148,23 @@ def test_kinova_accepts_pinocchio_q():
     a = kin.robot.random_angles(6, seed=2)
     q = kin.robot.angles_to_q(a)
     assert np.allclose(kin.tool_position(q), kin.tool_position(a), atol=1e-12)
+    A = kin.joint_angles(q)  # the public accessor: (N, n) angles, converted from (N, nq)
+    assert A.shape == (6, kin.n) and np.allclose(A, a, atol=1e-12)
+    assert kin.joint_angles(a[0]).shape == (1, kin.n)
+    with pytest.raises(InvalidArgumentError):
+        kin.joint_angles(np.full((2, kin.n), np.nan))
+
+
+def test_one_task_type():
+    from typing import get_args
+
+    from fault_tolerant_design.engine.kinematics import Task
+
+    assert get_args(Task) == ("planar", "position", "full")
+    assert [Kinematics("panda", t).m for t in get_args(Task)] == [2, 3, 6]
+    with pytest.raises(InvalidArgumentError) as e:
+        Kinematics("panda", "auto")  # type: ignore[arg-type]
+    assert "planar, position, full" in str(e.value)
 
 
 def test_planar_task_rows():

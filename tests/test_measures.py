@@ -182,6 +182,21 @@ def test_numba_route_agrees():
     )
 
 
+@pytest.mark.parametrize(("n", "k"), [(4, 1), (5, 1), (5, 2), (6, 2)])
+def test_closed_form_route_agrees(n, k):
+    # The 3-row closed-form route (positioning arms) against SVD, singular inputs included.
+    rng = np.random.default_rng(10 * n + k)
+    J = rng.standard_normal((300, 3, n))
+    dup = J[:40].copy()
+    dup[..., -1] = dup[..., 0]
+    for A in (J, dup, np.zeros((2, 3, n)), named_jacobian("eq46")):
+        np.testing.assert_allclose(
+            sigma_after_failure(A, k, method="closed-form"),
+            sigma_after_failure(A, k, method="svd"),
+            atol=1e-12,
+        )
+
+
 def test_isotropic_stack_secular_exact():
     rng = np.random.default_rng(8)
     Q = np.linalg.qr(rng.standard_normal((30, 7, 7)))[0][:, :6, :]
@@ -250,6 +265,9 @@ def test_bad_options():
         sigma_after_failure(named_jacobian("eq41"), 2, method="secular")
     with pytest.raises(InvalidArgumentError):
         sigma_after_failure(named_jacobian("eq41"), 2, method="numba")
+    with pytest.raises(InvalidArgumentError) as e:
+        sigma_after_failure(named_jacobian("eq98"), method="closed-form")  # 6 rows
+    assert "3-row" in str(e.value)
     for tol in (0, 1, -1e-3, True):
         with pytest.raises(InvalidArgumentError):
             measure(J, tolerance=tol)

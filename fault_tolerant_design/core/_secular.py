@@ -1,26 +1,466 @@
-"""Compiled single-failure route of :mod:`fault_tolerant_design.core.measures` (``method="numba"``).
+"""Compiled single-failure ``K`` kernel (numba, ``cache=True``; compiled on first use).
 
-Imported only when that route is asked for. The kernel is the engine's
-(:func:`fault_tolerant_design.engine._lanes.secular_batch`: per Jacobian one eigendecomposition of
-``J J^T`` -- Householder tridiagonalisation + implicit QL -- then for every column the secular
-equation of the rank-one downdate ``J J^T - j_f j_f^T``), so there is one implementation of the
-secular kernel; it compiles on its first call (``cache=True``). Small values are rechecked by
-the caller.
+The one implementation of the single-failure secular route, shared by
+:mod:`fault_tolerant_design.core.measures` (``method="numba"``, Jacobians given) and the engine
+(:mod:`fault_tolerant_design.engine._lanes`, Jacobians computed from joint angles in the same
+kernel). Per Jacobian ``J`` (``m x n``): one symmetric eigendecomposition ``J J^T = U diag(lam)
+U^T``; removing column ``f`` is the rank-one downdate ``diag(lam) - z z^T`` (``z = U^T j_f``),
+whose smallest eigenvalue is the root of a secular equation; values below ``RECHECK * ||J||``
+(where the Gram route's absolute error ``eps ||J||^2 / sigma`` is no longer small) are recomputed
+without a Gram matrix (Householder QR + inverse iteration), with the absolute accuracy of an SVD.
+
+Kernels work on *lanes*: blocks of ``L = 8`` Jacobians stored along the last (contiguous) axis of
+their arrays, so the innermost ``for l in range(Ln)`` loops are SIMD-friendly (lane-dependent
+choices are selects; the lane count is a runtime value: a constant 8 is unrolled into scalar
+code). Every kernel releases the GIL.
+
+This module imports numba; :mod:`~fault_tolerant_design.core.measures` imports it only when the
+compiled route is asked for.
 """
 
 from __future__ import annotations
 
+import math
+
+import numba as nb
 import numpy as np
 
-__all__ = ["sigma_min_secular_numba"]
+__all__ = ["RECHECK", "L", "k1_lanes", "k1_scratch", "secular_batch"]
+
+L = 8  # lanes per block
+#: Values below ``RECHECK * ||J||`` are recomputed without a Gram matrix (QR + inverse
+#: iteration); above it the Gram route's error ``eps ||J||^2 / sigma`` is below ``3e-12 ||J||``.
+RECHECK = 1e-4
 
 
-def sigma_min_secular_numba(A: np.ndarray) -> np.ndarray:
-    """Single-failure ``sigma_m`` of every column removal, ``(B, m, n) -> (B, n)``."""
-    from fault_tolerant_design.engine._lanes import secular_batch
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def _eigh_small(a, d, e, m):  # pragma: no cover - compiled
+    """Symmetric eigen-decomposition of ``a[1:m+1, 1:m+1]`` (1-based, destroyed).
 
-    A = np.ascontiguousarray(A, dtype=np.float64)
-    out = np.empty((A.shape[0], A.shape[2]))
-    if out.size:
-        secular_batch(A, out)
-    return out
+    Householder tridiagonalisation (``tred2``) then the implicit QL method (``tqli``), as in
+    EISPACK / Numerical Recipes: about ``9 m^3`` flops with eigenvectors, a third of a cyclic
+    Jacobi. On return ``d[1:m+1]`` holds the eigenvalues (unsorted) and the columns of
+    ``a[1:m+1, 1:m+1]`` the orthonormal eigenvectors.
+    """
+    n = m
+    for i in range(n, 1, -1):
+        l = i - 1
+        h = 0.0
+        scale = 0.0
+        if l > 1:
+            for k in range(1, l + 1):
+                scale += abs(a[i, k])
+            if scale == 0.0:
+                e[i] = a[i, l]
+            else:
+                for k in range(1, l + 1):
+                    a[i, k] /= scale
+                    h += a[i, k] * a[i, k]
+                f = a[i, l]
+                g = -math.sqrt(h) if f >= 0.0 else math.sqrt(h)
+                e[i] = scale * g
+                h -= f * g
+                a[i, l] = f - g
+                f = 0.0
+                for j in range(1, l + 1):
+                    a[j, i] = a[i, j] / h
+                    g = 0.0
+                    for k in range(1, j + 1):
+                        g += a[j, k] * a[i, k]
+                    for k in range(j + 1, l + 1):
+                        g += a[k, j] * a[i, k]
+                    e[j] = g / h
+                    f += e[j] * a[i, j]
+                hh = f / (h + h)
+                for j in range(1, l + 1):
+                    f = a[i, j]
+                    g = e[j] - hh * f
+                    e[j] = g
+                    for k in range(1, j + 1):
+                        a[j, k] -= f * e[k] + g * a[i, k]
+        else:
+            e[i] = a[i, l]
+        d[i] = h
+    d[1] = 0.0
+    e[1] = 0.0
+    for i in range(1, n + 1):
+        l = i - 1
+        if d[i] != 0.0:
+            for j in range(1, l + 1):
+                g = 0.0
+                for k in range(1, l + 1):
+                    g += a[i, k] * a[k, j]
+                for k in range(1, l + 1):
+                    a[k, j] -= g * a[k, i]
+        d[i] = a[i, i]
+        a[i, i] = 1.0
+        for j in range(1, l + 1):
+            a[j, i] = 0.0
+            a[i, j] = 0.0
+    # implicit QL on the tridiagonal (d, e), accumulating into a
+    for i in range(2, n + 1):
+        e[i - 1] = e[i]
+    e[n] = 0.0
+    for l in range(1, n + 1):
+        for _iter in range(60):
+            mm = l
+            while mm < n:
+                dd = abs(d[mm]) + abs(d[mm + 1])
+                if abs(e[mm]) + dd == dd:
+                    break
+                mm += 1
+            if mm == l:
+                break
+            g = (d[l + 1] - d[l]) / (2.0 * e[l])
+            r = math.sqrt(g * g + 1.0)
+            g = d[mm] - d[l] + e[l] / (g + math.copysign(r, g))
+            s = 1.0
+            c = 1.0
+            p = 0.0
+            i = mm - 1
+            early = False
+            while i >= l:
+                f = s * e[i]
+                b = c * e[i]
+                r = math.sqrt(f * f + g * g)
+                e[i + 1] = r
+                if r == 0.0:
+                    d[i + 1] -= p
+                    e[mm] = 0.0
+                    early = True
+                    break
+                s = f / r
+                c = g / r
+                g = d[i + 1] - p
+                r = (d[i] - g) * s + 2.0 * c * b
+                p = s * r
+                d[i + 1] = g + p
+                g = c * r - b
+                for k in range(1, n + 1):
+                    f = a[k, i + 1]
+                    a[k, i + 1] = s * a[k, i] + c * f
+                    a[k, i] = c * a[k, i] - s * f
+                i -= 1
+            if early:
+                continue
+            d[l] -= p
+            e[l] = g
+            e[mm] = 0.0
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def _eig_lanes(G, U, lam, m, a, d, e):  # pragma: no cover - compiled
+    """Per-lane eigen-decomposition of ``G (m, m, L)``: ``lam (m, L)``, ``U (m, m, L)``."""
+    Ln = G.shape[-1]
+    for l in range(Ln):
+        for i in range(m):
+            for j in range(m):
+                a[i + 1, j + 1] = G[i, j, l]
+        _eigh_small(a, d, e, m)
+        for i in range(m):
+            lam[i, l] = d[i + 1]
+            for j in range(m):
+                U[i, j, l] = a[i + 1, j + 1]
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def _secular_lanes(lam, lmin, z, m, s, gv, gp, act, tau):  # pragma: no cover - compiled
+    """``tau = lam_min - mu`` for the smallest eigenvalue ``mu`` of ``diag(lam) - z z^T`` per lane.
+
+    The secular function ``g(s) = 1 - sum_a z_a^2 s / ((lam_a - lam_min) s + 1)`` of
+    ``s = 1 / tau`` is convex and decreasing, so Newton's method started left of the root
+    (``tau_0 = min(lam_min, ||z||^2)``, both upper bounds of ``tau``) increases monotonically to
+    it. No sorting is needed: the pole term has ``lam_a - lam_min = 0``.
+    """
+    Ln = s.shape[-1]
+    for l in range(Ln):
+        nz2 = 0.0
+        for a in range(m):
+            nz2 += z[a, l] * z[a, l]
+        t0 = min(lmin[l], nz2)
+        ok = t0 > 0.0
+        s[l] = 1.0 / t0 if ok else 0.0
+        act[l] = ok
+    for _it in range(60):
+        for l in range(Ln):
+            gv[l] = 1.0
+            gp[l] = 0.0
+        for a in range(m):
+            for l in range(Ln):
+                inv = 1.0 / ((lam[a, l] - lmin[l]) * s[l] + 1.0)
+                zi = z[a, l] * z[a, l] * inv
+                gv[l] -= zi * s[l]
+                gp[l] -= zi * inv
+        busy = 0
+        for l in range(Ln):
+            g = gv[l]
+            dg = gp[l]
+            ds = -g / dg if dg < 0.0 else 0.0
+            live = act[l] and g > 0.0 and ds > 1e-14 * s[l]
+            s[l] = s[l] + ds if act[l] and g > 0.0 else s[l]
+            act[l] = live
+            busy += 1 if live else 0
+        if busy == 0:
+            break
+    for l in range(Ln):
+        tau[l] = 1.0 / s[l] if s[l] > 0.0 else 0.0
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def gram_u(U, lam, lmin, z, tau, m, u, w1, w2):  # pragma: no cover - compiled
+    """Gram-route left singular vector ``u = U y / ||y||``, ``y_a = z_a / (lam_a - mu)``, with
+    ``lam_a - mu = (lam_a - lam_min) + tau`` (no cancellation)."""
+    Ln = u.shape[-1]
+    for l in range(Ln):
+        w1[l] = 0.0
+    for a in range(m):
+        for l in range(Ln):
+            den = (lam[a, l] - lmin[l]) + tau[l]
+            y = z[a, l] / den if den > 0.0 else 0.0
+            w1[l] += y * y
+    for l in range(Ln):
+        w2[l] = 1.0 / math.sqrt(w1[l]) if w1[l] > 0.0 else 0.0
+    for r in range(m):
+        for l in range(Ln):
+            u[r, l] = 0.0
+        for a in range(m):
+            for l in range(Ln):
+                den = (lam[a, l] - lmin[l]) + tau[l]
+                y = z[a, l] / den if den > 0.0 else 0.0
+                u[r, l] += U[r, a, l] * y
+        for l in range(Ln):
+            u[r, l] = u[r, l] * w2[l] if w1[l] > 0.0 else (1.0 if r == 0 else 0.0)
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def _refine_lanes(J6, rows, f, B, w, x, nv, sg):  # pragma: no cover - compiled
+    """Accurate small ``sigma_m(^f J)`` per lane, without a Gram matrix.
+
+    Householder QR of ``B = (^f J)^T`` (``p x m``) gives ``R`` with ``sigma(R) = sigma(^f J)``;
+    a few steps of inverse iteration ``w <- R^{-1} R^{-T} w`` from the Gram-route singular vector
+    ``w (m, L)`` converge at rate ``(sigma_m / sigma_{m-1})^2``, and ``sigma_m = 1 / ||R^{-T} w||``
+    then has the absolute accuracy of an SVD (``eps ||J||``) instead of the Gram route's
+    ``eps ||J||^2 / sigma``. On return ``w`` is the refined left singular vector and ``sg`` the
+    value. Scratch: ``B (p, m, L)``, ``x (m, L)``, ``nv (L,)``.
+    """
+    Ln = w.shape[-1]
+    n = J6.shape[1]
+    m = rows.shape[0]
+    p = 0
+    for c in range(n):
+        if c == f:
+            continue
+        for a in range(m):
+            ra = rows[a]
+            for l in range(Ln):
+                B[p, a, l] = J6[ra, c, l]
+        p += 1
+    for j in range(m):
+        for l in range(Ln):
+            nv[l] = 0.0
+        for r in range(j, p):
+            for l in range(Ln):
+                nv[l] += B[r, j, l] * B[r, j, l]
+        for l in range(Ln):
+            nrm = math.sqrt(nv[l])
+            alpha = -math.copysign(nrm, B[j, j, l])
+            v0 = B[j, j, l] - alpha
+            vtv = nv[l] - B[j, j, l] * B[j, j, l] + v0 * v0
+            B[j, j, l] = v0
+            x[0, l] = 2.0 / vtv if vtv > 0.0 else 0.0  # Householder factor
+            nv[l] = alpha
+        for k in range(j + 1, m):
+            for l in range(Ln):
+                sg[l] = 0.0
+            for r in range(j, p):
+                for l in range(Ln):
+                    sg[l] += B[r, j, l] * B[r, k, l]
+            for r in range(j, p):
+                for l in range(Ln):
+                    B[r, k, l] -= x[0, l] * sg[l] * B[r, j, l]
+        for l in range(Ln):
+            B[j, j, l] = nv[l]  # R[j, j]
+    # B[:m, :m] upper triangle = R. Inverse iteration on (R^T R)^{-1} = (^f J ^f J^T)^{-1}.
+    for _it in range(4):
+        for i in range(m):  # x = R^{-T} w (forward substitution)
+            for l in range(Ln):
+                acc = w[i, l]
+                for j in range(i):
+                    acc -= B[j, i, l] * x[j, l]
+                x[i, l] = acc / B[i, i, l]
+        for i in range(m - 1, -1, -1):  # w = R^{-1} x (back substitution)
+            for l in range(Ln):
+                acc = x[i, l]
+                for j in range(i + 1, m):
+                    acc -= B[i, j, l] * w[j, l]
+                w[i, l] = acc / B[i, i, l]
+        for l in range(Ln):
+            nv[l] = 0.0
+        for i in range(m):
+            for l in range(Ln):
+                nv[l] += w[i, l] * w[i, l]
+        for i in range(m):
+            for l in range(Ln):
+                w[i, l] = w[i, l] / math.sqrt(nv[l])
+    for i in range(m):
+        for l in range(Ln):
+            acc = w[i, l]
+            for j in range(i):
+                acc -= B[j, i, l] * x[j, l]
+            x[i, l] = acc / B[i, i, l]
+    for l in range(Ln):
+        nv[l] = 0.0
+    for i in range(m):
+        for l in range(Ln):
+            nv[l] += x[i, l] * x[i, l]
+    for l in range(Ln):
+        val = 1.0 / math.sqrt(nv[l])
+        sg[l] = val if val == val and val < np.inf else 0.0
+
+
+@nb.njit(cache=True, nogil=True)
+def k1_scratch(m, n):  # pragma: no cover - compiled
+    """Scratch arrays of :func:`k1_lanes` for ``m x n`` Jacobians (allocate once per thread)."""
+    return (
+        np.empty((m, m, L)),  # 0 G
+        np.empty((m, m, L)),  # 1 U (eigenvectors, columns)
+        np.empty((m, L)),  # 2 lam
+        np.empty(L),  # 3 lmin
+        np.empty((m, L)),  # 4 z
+        np.empty(L),  # 5 thr
+        np.empty((m, L)),  # 6 uf
+        np.empty((m, L)),  # 7 ub: refined left singular vector of the best failure
+        np.empty((m, L)),  # 8 zb: z of the best failure
+        np.empty(L),  # 9 taub: tau of the best failure
+        np.empty((m, L)),  # 10 wr
+        np.empty((m, L)),  # 11 xq
+        np.empty(L),  # 12 nq
+        np.empty(L),  # 13 sref
+        np.empty((n, m, L)),  # 14 Bq (QR scratch)
+        np.empty((m + 1, m + 1)),  # 15 eigen scratch a
+        np.empty(m + 1),  # 16 d
+        np.empty(m + 1),  # 17 e
+        np.empty(L),  # 18 w1
+        np.empty(L),  # 19 w2
+        np.empty(L),  # 20 s
+        np.empty(L),  # 21 tau
+        np.empty(L),  # 22 best: K per lane
+        np.empty(L),  # 23 scale
+        np.empty((n, L)),  # 24 sig: sigma_m after each failure
+        np.empty(L, dtype=np.bool_),  # 25 low
+        np.zeros(L, dtype=np.bool_),  # 26 refb: best failure was refined
+        np.empty(L, dtype=np.bool_),  # 27 act
+        np.empty(L, dtype=np.int64),  # 28 Fb: best failure (critical joint)
+    )
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def k1_lanes(J, rows, S):  # pragma: no cover - compiled
+    """``sigma_m`` after each single failure for one block of lanes of Jacobians.
+
+    ``J (R, n, L)`` holds the lanes' Jacobians, of which the rows ``rows (m,)`` are the task
+    (``m x n`` post-selection); ``S`` is :func:`k1_scratch`. On return ``S[24] (n, L)`` holds
+    ``sigma_m(^f J)``, ``S[22]`` the minimum ``K`` and ``S[28]`` the critical joint; ``S[1]``,
+    ``S[2]``, ``S[3]`` the eigendecomposition, ``S[8]``/``S[9]`` the critical failure's ``z``
+    and ``tau``, ``S[26]`` whether it was refined and then ``S[7]`` its left singular vector
+    (what the gradient needs).
+    """
+    G, U, lam, lmin, z, thr, uf, ub, zb, taub = S[0:10]
+    wr, xq, nq, sref, Bq, ea, ed, ee, w1, w2 = S[10:20]
+    s, tau, best, scale, sig, low, refb, act, Fb = S[20:29]
+    n = J.shape[1]
+    m = rows.shape[0]
+    Ln = sig.shape[1]  # a runtime lane count lets LLVM vectorise the lane loops
+    for l in range(Ln):
+        scale[l] = 0.0
+    for c in range(n):
+        for l in range(Ln):
+            cn = 0.0
+            for r in range(m):
+                x = J[rows[r], c, l]
+                cn += x * x
+            scale[l] = max(scale[l], cn)
+    for a in range(m):
+        for b in range(a, m):
+            ra = rows[a]
+            rb = rows[b]
+            for l in range(Ln):
+                w1[l] = 0.0
+            for c in range(n):
+                for l in range(Ln):
+                    w1[l] += J[ra, c, l] * J[rb, c, l]
+            for l in range(Ln):
+                G[a, b, l] = w1[l]
+                G[b, a, l] = w1[l]
+    _eig_lanes(G, U, lam, m, ea, ed, ee)
+    for l in range(Ln):
+        lmin[l] = np.inf
+        best[l] = np.inf
+        Fb[l] = 0
+        refb[l] = False
+        thr[l] = RECHECK * math.sqrt(scale[l] * n)
+    for a in range(m):
+        for l in range(Ln):
+            lmin[l] = min(lmin[l], lam[a, l])
+    for f in range(n):
+        for a in range(m):
+            for l in range(Ln):
+                z[a, l] = 0.0
+            for r in range(m):
+                rr = rows[r]
+                for l in range(Ln):
+                    z[a, l] += U[r, a, l] * J[rr, f, l]
+        _secular_lanes(lam, lmin, z, m, s, w1, w2, act, tau)
+        nlow = 0
+        for l in range(Ln):
+            mu = lmin[l] - tau[l]
+            sg = math.sqrt(mu) if mu > 0.0 else 0.0
+            sig[f, l] = sg
+            lw = sg < thr[l]
+            low[l] = lw
+            nlow += 1 if lw else 0
+        if nlow > 0:
+            gram_u(U, lam, lmin, z, tau, m, uf, w1, w2)
+            for r in range(m):
+                for l in range(Ln):
+                    wr[r, l] = uf[r, l]
+            _refine_lanes(J, rows, f, Bq, wr, xq, nq, sref)
+            for l in range(Ln):
+                sig[f, l] = sref[l] if low[l] else sig[f, l]
+        for l in range(Ln):
+            better = sig[f, l] < best[l]
+            best[l] = sig[f, l] if better else best[l]
+            Fb[l] = f if better else Fb[l]
+            taub[l] = tau[l] if better else taub[l]
+            refb[l] = (low[l] and nlow > 0) if better else refb[l]
+        for a in range(m):
+            for l in range(Ln):
+                keep = Fb[l] == f
+                zb[a, l] = z[a, l] if keep else zb[a, l]
+                if nlow > 0:
+                    ub[a, l] = wr[a, l] if keep and low[l] else ub[a, l]
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def secular_batch(A, OUT):  # pragma: no cover - compiled
+    """``OUT[b, f] = sigma_m`` of ``A[b]`` without column ``f``, for Jacobians ``A (B, m, n)``.
+
+    :func:`k1_lanes` on blocks of ``L`` Jacobians (the last block padded with copies of its last
+    Jacobian), small values refined as documented there.
+    """
+    B, m, n = A.shape
+    S = k1_scratch(m, n)
+    J = np.empty((m, n, L))
+    rows = np.arange(m)
+    sig = S[24]
+    for base in range(0, B, L):
+        cnt = min(L, B - base)
+        for l in range(L):
+            b = base + min(l, cnt - 1)
+            for r in range(m):
+                for c in range(n):
+                    J[r, c, l] = A[b, r, c]
+        k1_lanes(J, rows, S)
+        for l in range(cnt):
+            for f in range(n):
+                OUT[base + l, f] = sig[f, l]

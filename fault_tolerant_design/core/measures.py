@@ -13,19 +13,28 @@ Every function here is batched: ``J`` of shape ``(..., m, n)`` gives results of 
 (or ``(..., C)`` for per-failure-set values, ``C = binom(n, k)``), computed without Python loops
 over the batch.
 
-Routes (``method=``): for one failure the default computes one eigendecomposition of ``J J^T``
-per Jacobian and gets every post-failure ``sigma_m`` from a rank-one downdate, solved as a
-secular equation (vectorised over the batch); for ``k > 1`` it takes the smallest eigenvalue of
-each reduced ``m x m`` Gram matrix ``R R^T``. Both are eigenvalue routes: fast, but with an
-absolute error of about ``eps * ||J||^2 / sigma``, so near ``sigma = 0`` they lose relative
-accuracy (``sqrt(eps) ||J||`` absolute). Every value below ``1e-3 ||J||`` is therefore recomputed
-by an SVD of the reduced matrix, and small values (e.g. ``K = 0`` of a structurally singular
-arm) come out at the ``eps ||J||`` level. ``method="svd"`` forces SVD everywhere.
-``method="numba"`` runs the single-failure secular route as a compiled kernel (the engine's
-``_lanes.secular_batch``: symmetric QL eigendecomposition per Jacobian, one thread; compiled on
-first use and cached),
-with the same recheck. Further backends drop in as routes of :func:`sigma_after_failure` with the
-same ``(..., m, n) -> (..., C)`` contract.
+Routes (``method=``), one per case:
+
+* ``"secular"`` (NumPy, ``k = 1``): one eigendecomposition of ``J J^T`` per Jacobian; every
+  post-failure ``sigma_m`` from a rank-one downdate, solved as a secular equation (vectorised
+  over the batch).
+* ``"numba"`` (compiled, ``k = 1``): the same algorithm as one compiled kernel
+  (:func:`fault_tolerant_design.core._secular.secular_batch`, also the engine's kernel; compiled
+  on first use and cached), with small values refined inside the kernel.
+* ``"closed-form"`` (``m = 3``, any ``k``): the smallest eigenvalue of each reduced ``3 x 3``
+  Gram matrix by the trigonometric solution of its characteristic cubic (the positioning arms).
+* ``"gram"`` (any ``k``): the smallest eigenvalue of each reduced ``m x m`` Gram matrix.
+* ``"svd"``: an SVD of every reduced matrix; the reference route.
+* ``"auto"`` (default): ``"numba"`` for ``k = 1`` stacks of at least
+  :data:`AUTO_NUMBA_MIN_STACK` Jacobians, ``"secular"`` for smaller ones, ``"gram"`` for
+  ``k > 1``.
+
+The eigenvalue routes have an absolute error of about ``eps * ||J||^2 / sigma``, so near
+``sigma = 0`` they lose relative accuracy (``sqrt(eps) ||J||`` absolute). Except with
+``"secular"`` and ``"gram"`` (raw routes, for testing), every value below ``1e-3 ||J||`` is
+therefore recomputed by an SVD of the reduced matrix, and small values (e.g. ``K = 0`` of a
+structurally singular arm) come out at the ``eps ||J||`` level. Further backends drop in as
+routes of :func:`sigma_after_failure` with the same ``(..., m, n) -> (..., C)`` contract.
 """
 
 from __future__ import annotations
@@ -34,7 +43,7 @@ import itertools
 import math
 from dataclasses import dataclass, field
 from functools import cache
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -58,9 +67,10 @@ __all__ = [
 #: (below it the one-off compilation and call overhead outweigh the gain; values agree to 1e-12).
 AUTO_NUMBA_MIN_STACK = 4096
 
-Method = Literal["auto", "secular", "numba", "gram", "svd"]
+Method = Literal["auto", "secular", "numba", "closed-form", "gram", "svd"]
 
-_METHODS = ("auto", "secular", "numba", "gram", "svd")
+_METHODS: tuple[Method, ...] = get_args(Method)
+_RECHECKED = ("auto", "numba", "closed-form")  # routes whose small values are redone by SVD
 _RECHECK = 1e-3  # relative threshold below which the Gram route is redone by SVD
 _EPS = float(np.finfo(float).eps)
 _SECULAR_MAXIT = 40
@@ -136,6 +146,10 @@ def _validate(J: ArrayLike, k: int, method: str) -> NDArray[np.float64]:
             "'svd')",
             method,
         )
+    if method == "closed-form" and m != 3:
+        raise InvalidArgumentError(
+            f"method 'closed-form' needs 3-row Jacobians; got shape {m}x{n} (use 'auto')", method
+        )
     return A
 
 
@@ -157,6 +171,54 @@ def _sigma_min_gram(R: NDArray[np.float64]) -> NDArray[np.float64]:
     M = R @ np.swapaxes(R, -1, -2)
     lam = np.linalg.eigvalsh(M)[..., 0]
     return np.sqrt(np.clip(lam, 0.0, None))
+
+
+def _sym3_min_eig(G: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Smallest eigenvalue of symmetric ``(..., 3, 3)`` matrices (trigonometric closed form)."""
+    a, b, c = G[..., 0, 0], G[..., 1, 1], G[..., 2, 2]
+    d, e, f = G[..., 0, 1], G[..., 1, 2], G[..., 0, 2]
+    q = (a + b + c) / 3.0
+    p1 = d * d + e * e + f * f
+    p2 = (a - q) ** 2 + (b - q) ** 2 + (c - q) ** 2 + 2.0 * p1
+    p = np.sqrt(p2 / 6.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = np.where(p > 0, 1.0 / p, 0.0)
+        B00, B11, B22 = (a - q) * inv, (b - q) * inv, (c - q) * inv
+        B01, B12, B02 = d * inv, e * inv, f * inv
+        detB = (
+            B00 * (B11 * B22 - B12 * B12)
+            - B01 * (B01 * B22 - B12 * B02)
+            + B02 * (B01 * B12 - B11 * B02)
+        )
+    phi = np.arccos(np.clip(detB / 2.0, -1.0, 1.0)) / 3.0
+    return np.asarray(q + 2.0 * p * np.cos(phi + 2.0 * np.pi / 3.0))
+
+
+def _sigma_min_closed3(A: NDArray[np.float64], k: int) -> NDArray[np.float64]:
+    """``sigma_3`` of every ``k``-failure reduction of ``(B, 3, n)`` Jacobians, ``(B, C)``.
+
+    With ``n - k = 3`` columns left the reduced matrix is square and its ``3 x 3`` column Gram
+    (a sub-block of ``J^T J``, formed once) has the same eigenvalues as ``R R^T``.
+    """
+    keep = _kept_columns(A.shape[-1], k)
+    if keep.shape[1] == 3:
+        G = np.swapaxes(A, -1, -2) @ A  # (B, n, n)
+        M = G[:, keep[:, :, None], keep[:, None, :]]  # (B, C, 3, 3)
+    else:
+        R = _reduced(A, k)
+        M = R @ np.swapaxes(R, -1, -2)
+    return np.sqrt(np.clip(_sym3_min_eig(M), 0.0, None))
+
+
+def _sigma_min_compiled(A: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The compiled single-failure route, ``(B, m, n) -> (B, n)`` (imports numba on first use)."""
+    from fault_tolerant_design.core import _secular  # numba only when this route is asked for
+
+    A = np.ascontiguousarray(A, dtype=np.float64)
+    out = np.empty((A.shape[0], A.shape[2]))
+    if out.size:
+        _secular.secular_batch(A, out)
+    return out
 
 
 def _sigma_min_secular(A: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -242,26 +304,21 @@ def _sigma_after_failure_chunk(A: NDArray[np.float64], k: int, method: str) -> N
     m, n = A.shape[-2:]
     if method == "svd":
         return _sigma_min_svd(_reduced(A, k), m)
+    if n - k < m:
+        return np.zeros((A.shape[0], _kept_columns(n, k).shape[0]))
     if method == "numba":
-        from fault_tolerant_design.core._secular import sigma_min_secular_numba
-
-        sig = sigma_min_secular_numba(A)
-        redo = ~np.isfinite(sig)
-        if np.any(redo):
-            b, f = np.nonzero(redo)
-            keep = _kept_columns(n, 1)[f]
-            sig[b, f] = _sigma_min_gram(np.take_along_axis(A[b], keep[:, None, :], axis=-1))
+        sig = _sigma_min_compiled(A)
+    elif method == "closed-form":
+        sig = _sigma_min_closed3(A, k)
     elif k == 1 and method in ("auto", "secular"):
         sig = _sigma_min_secular(A)
-    elif n - k < m:
-        return np.zeros((A.shape[0], _kept_columns(n, k).shape[0]))
     else:
         sig = _sigma_min_gram(_reduced(A, k))
-    if method not in ("auto", "numba"):
+    if method not in _RECHECKED:
         return sig
-    # Gram / secular routes lose relative accuracy near zero: redo small values by SVD.
+    # Eigenvalue routes lose relative accuracy near zero: redo small values by SVD.
     scale = np.sqrt(np.max(np.sum(A * A, axis=-2), axis=-1, keepdims=True) * n)  # >= ||J||
-    low = sig < _RECHECK * scale
+    low = ~(sig >= _RECHECK * scale)  # NaN included
     if np.any(low):
         b, c = np.nonzero(low)
         keep = _kept_columns(n, k)[c]  # (r, n - k)
@@ -279,21 +336,18 @@ def sigma_after_failure(
         J: Jacobian(s), shape ``(..., m, n)`` with ``n > m``.
         k: Number of simultaneously locked joints, ``0 <= k < n``. If ``n - k < m`` every
             value is zero.
-        method: ``"auto"`` (for ``k = 1`` stacks of at least :data:`AUTO_NUMBA_MIN_STACK`
-            Jacobians the ``"numba"`` route; otherwise NumPy: the secular route for ``k = 1``,
-            Gram eigenvalues for ``k > 1``, with every value below ``1e-3 ||J||`` redone by
-            SVD), ``"numba"`` (``k = 1`` only:
-            the compiled secular route, compiled on first use, with the same SVD recheck),
-            ``"secular"`` (``k = 1`` only, no recheck), ``"gram"`` (no recheck) or ``"svd"``
-            (SVD of every reduced matrix; the reference route).
+        method: The route (see the module docstring): ``"auto"``, ``"numba"`` (``k = 1``),
+            ``"closed-form"`` (``m = 3``), ``"svd"`` -- all accurate near zero (values below
+            ``1e-3 ||J||`` redone by SVD) -- or the raw eigenvalue routes ``"secular"``
+            (``k = 1``) and ``"gram"``, without that recheck.
 
     Returns:
         Shape ``(..., binom(n, k))``.
 
     Raises:
         InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array or ``n <= m``.
-        InvalidArgumentError: If ``k`` is out of range, ``method`` unknown, or ``"secular"`` /
-            ``"numba"`` is asked for ``k != 1``.
+        InvalidArgumentError: If ``k`` is out of range, ``method`` unknown, ``"secular"`` /
+            ``"numba"`` is asked for ``k != 1`` or ``"closed-form"`` for ``m != 3``.
     """
     A = _validate(J, k, method)
     m, n = A.shape[-2:]
@@ -305,6 +359,8 @@ def sigma_after_failure(
         method = "numba"  # large single-failure stacks: the compiled route (same SVD recheck)
     if method == "numba":
         per = n * m  # the compiled kernel needs no intermediates
+    elif method == "closed-form":
+        per = C * (9 + n * n)
     elif k == 1 and method in ("auto", "secular"):
         per = 24 * n * m  # about 24 arrays of n m numbers per Jacobian; ~4000 per chunk at 6x7
     else:
@@ -330,7 +386,8 @@ def fault_tolerance_index(
 
     Raises:
         InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array or ``n <= m``.
-        InvalidArgumentError: If ``k`` is out of range or ``method`` unknown.
+        InvalidArgumentError: If ``k`` is out of range, ``method`` unknown or not applicable
+            (see :func:`sigma_after_failure`).
     """
     return np.min(sigma_after_failure(J, k, method=method), axis=-1)
 

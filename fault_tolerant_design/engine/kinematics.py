@@ -43,7 +43,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, Literal, get_args
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -58,14 +58,15 @@ __all__ = [
     "Task",
 ]
 
-Task = Literal["full", "position", "planar"]
+Task = Literal["planar", "position", "full"]
+"""Task space of a :class:`Kinematics`: the rows of the tool Jacobian it keeps -- ``"planar"``
+(x, y), ``"position"`` (x, y, z) or ``"full"`` (linear then angular, 6 rows)."""
 
-_TASK_ROWS: dict[str, tuple[int, ...]] = {
-    "full": (0, 1, 2, 3, 4, 5),
-    "position": (0, 1, 2),
+_TASK_ROWS: dict[Task, tuple[int, ...]] = {
     "planar": (0, 1),
+    "position": (0, 1, 2),
+    "full": (0, 1, 2, 3, 4, 5),
 }
-_RECHECK = 1e-3  # same relative threshold as measures: smaller values are redone by SVD
 
 
 # Batches below this many configurations run on the calling thread: thread dispatch costs
@@ -195,9 +196,9 @@ class Kinematics:
     """
 
     def __init__(self, robot: RobotModel | str, task: Task = "full") -> None:
-        if task not in _TASK_ROWS:
+        if task not in get_args(Task):
             raise InvalidArgumentError(
-                f"unknown task {task!r}; valid: {', '.join(_TASK_ROWS)}", task
+                f"unknown task {task!r}; valid: {', '.join(get_args(Task))}", task
             )
         self.robot: RobotModel = robot if isinstance(robot, RobotModel) else load_robot(robot)
         self.task: Task = task
@@ -243,6 +244,23 @@ class Kinematics:
 
     def __repr__(self) -> str:
         return f"Kinematics({self.robot.name!r}, task={self.task!r}, m={self.m}, n={self.n})"
+
+    def joint_angles(self, Q: ArrayLike) -> NDArray[np.float64]:
+        """Validated joint angles as a C-contiguous ``(N, n)`` array [rad].
+
+        Args:
+            Q: Joint angles ``(N, n)`` or ``(n,)`` [rad], or Pinocchio configurations
+                ``(N, nq)`` / ``(nq,)`` (converted by ``RobotModel.q_to_angles``).
+
+        Returns:
+            Shape ``(N, n)`` (``N = 1`` for one configuration); a new array.
+
+        Raises:
+            InvalidArgumentError: If ``Q`` is not numeric, has the wrong shape or non-finite
+                entries.
+        """
+        A, _ = self._q(Q)
+        return A.copy() if A is Q else A
 
     def _q(self, Q: ArrayLike) -> tuple[NDArray[np.float64], bool]:
         try:
