@@ -14,7 +14,7 @@ __version__ = "0.1.0"
 _EXPORTS: dict[str, str] = {
     "ArmViewer": "viewer.scene",
     "BrowserError": "errors",
-    "Comparison": "report.runner",
+    "Comparison": "report.base",
     "Configuration": "engine.model",
     "DEFAULT_SEED": "seeds",
     "DHError": "errors",

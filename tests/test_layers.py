@@ -37,7 +37,6 @@ NAMES: tuple[str, ...] = tuple(" / ".join(names) for names in LAYERS)
 #: when an entry no longer occurs, so the list only shrinks.
 KNOWN_BACK_EDGES: frozenset[tuple[str, str]] = frozenset(
     {
-        ("core._secular", "engine._lanes"),  # compiled secular route (engineer C)
         ("core.nullspace", "engine.kinematics"),  # TYPE_CHECKING import (engineer A)
     }
 )

@@ -25,7 +25,7 @@ import math
 import numba as nb
 import numpy as np
 
-__all__ = ["RECHECK", "L", "k1_lanes", "k1_scratch", "secular_batch"]
+__all__ = ["RECHECK", "k1_lanes", "k1_scratch", "secular_batch"]
 
 L = 8  # lanes per block
 #: Values below ``RECHECK * ||J||`` are recomputed without a Gram matrix (QR + inverse
