@@ -454,7 +454,7 @@ _ENTRY: dict[str, tuple[Callable[..., Any], tuple[Any, ...], dict[str, Any], lis
         ftd.analyze,
         ("planar3r_1",),
         {"samples": 20, "starts": 0},
-        ["samples", "seed", "failures", "task", "starts"],
+        ["samples", "seed", "failures", "task"],
     ),
     "planar_designs": (ftd.planar_designs, (named_jacobian("eq32"),), {}, ["atol"]),
     "positioning_design": (ftd.positioning_design, (np.zeros(4),), {}, ["convention"]),

@@ -1,6 +1,6 @@
 """The package's layering, read from the source (no import): imports point down the layer order only.
 
-Layer order (docs/architecture.md): the leaf utilities (``errors``, ``seeds``, ``io``), then ``core``,
+Layer order (docs/architecture.md): the leaf utilities (``errors``, ``seeds``, ``io``, ``validation``), then ``core``,
 ``design``, ``engine``, ``analysis``, ``viewer``, ``report``, ``cli``. A module may import its own
 layer or a layer before it, never ``cli`` from library code, and no two modules may import each
 other, directly or through a chain. Every import counts: module level, inside functions, under
@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[1] / PACKAGE
 
 #: Layer of each top-level name of the package, in import order.
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("errors", "seeds", "io"),
+    ("errors", "seeds", "io", "validation"),
     ("core",),
     ("design",),
     ("engine",),
