@@ -558,3 +558,30 @@ def test_urdf_joint_values_give_a_model_or_our_error(xyz, axis, lo, hi):
 def test_inputs_module_writes_every_case(tmp_path):
     files = write_inputs(tmp_path)
     assert all(Path(p).exists() for p in files.values())
+
+
+_CONSTRUCTORS: dict[str, Callable[[Any], Any]] = {
+    "Kinematics(robot)": lambda b: ftd.Kinematics(b),
+    "Kinematics(task=)": lambda b: ftd.Kinematics(ftd.load_robot("planar3r_1"), task=b),
+    "DHTable": lambda b: ftd.DHTable([0.0], [1.0], [b, b] if isinstance(b, (int, float)) else b),
+    "RobotModel.from_dh": lambda b: ftd.RobotModel.from_dh(b),
+    "RobotModel.from_urdf": lambda b: ftd.RobotModel.from_urdf(b),
+    "RobotModel.from_pinocchio": lambda b: ftd.RobotModel.from_pinocchio(b),
+    "RobotModel.from_catalog": lambda b: ftd.RobotModel.from_catalog(b),
+    "RobotModel.random_angles(seed=)": lambda b: ftd.load_robot("planar3r_1").random_angles(3, b),
+    "RobotModel.jacobian": lambda b: ftd.load_robot("planar3r_1").jacobian(b),
+}
+
+
+@pytest.mark.parametrize("label", sorted(_CONSTRUCTORS))
+def test_exported_classes_raise_only_our_errors(label):
+    for bad in [NAN, -1, 1.5, {}, object(), 1 + 1j, "x", np.full((2, 3), NAN)]:
+        try:
+            with warnings.catch_warnings(), time_limit(30):
+                warnings.simplefilter("ignore")
+                _CONSTRUCTORS[label](bad)
+        except FaultTolerantDesignError:
+            continue
+        except Exception as exc:  # noqa: BLE001 - the point of the sweep
+            pytest.fail(f"{label}({bad!r:.40}) raised {type(exc).__name__}: {exc}")
+        pytest.fail(f"{label}({bad!r:.40}) accepted a bad argument")

@@ -196,7 +196,7 @@ class Kinematics:
     """
 
     def __init__(self, robot: RobotModel | str, task: Task = "full") -> None:
-        if task not in get_args(Task):
+        if not isinstance(task, str) or task not in get_args(Task):
             raise InvalidArgumentError(
                 f"unknown task {task!r}; valid: {', '.join(get_args(Task))}", task
             )

@@ -747,7 +747,7 @@ def _catalog_names() -> list[str]:
 
 
 def _catalog_urdf(name: str) -> Path | None:
-    if name not in catalog.catalog_names():
+    if not isinstance(name, str) or name not in catalog.catalog_names():
         return None
     return Path(catalog.catalog_path(name))
 
