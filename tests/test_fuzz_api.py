@@ -582,6 +582,6 @@ def test_exported_classes_raise_only_our_errors(label):
                 _CONSTRUCTORS[label](bad)
         except FaultTolerantDesignError:
             continue
-        except Exception as exc:  # noqa: BLE001 - the point of the sweep
+        except Exception as exc:
             pytest.fail(f"{label}({bad!r:.40}) raised {type(exc).__name__}: {exc}")
         pytest.fail(f"{label}({bad!r:.40}) accepted a bad argument")
