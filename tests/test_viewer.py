@@ -11,19 +11,20 @@ import socket
 import subprocess
 import sys
 import textwrap
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from fault_tolerant_design.cli import main
 from fault_tolerant_design.core.measures import measure
+from fault_tolerant_design.engine.model import RobotModel, load_robot
 from fault_tolerant_design.errors import (
     InputFileError,
     InvalidArgumentError,
     ModelError,
     UnknownNameError,
 )
+from fault_tolerant_design.viewer import pose as vp
 from fault_tolerant_design.viewer import scene as v
 from tests.viewer_helpers import ARM, ROOT, free_port, pid_alive, read_line, wait_gone
 
@@ -48,16 +49,17 @@ def decoded_commands(html: str) -> list[bytes]:
 # ---------------------------------------------------------------------------------------------
 
 
-def test_resolve_urdf_reads_sidecar():
-    rob = v.resolve_robot(str(ARM))
-    assert rob.name == "planar3r_test" and rob.tool_frame == "tool"
+def test_urdf_robot_reads_sidecar_and_visual_geometry():
+    rob = load_robot(str(ARM))
+    assert rob.name == "planar3r_test" and rob.tool_frame == "tool" and rob.task == "planar"
     np.testing.assert_allclose(rob.design_q, [0.3, 1.2, 0.9])
-    assert rob.visual_model is not None and len(rob.visual_model.geometryObjects) == 4
+    visual = rob.visual_model()
+    assert visual is not None and len(visual.geometryObjects) == 4
 
 
 def test_pose_matches_hand_kinematics_and_measures():
     q = np.array([0.3, 1.2, 0.9])
-    pose = v.pose_arm(str(ARM), "design", highlight="critical")
+    pose = vp.pose_arm(str(ARM), "design", highlight="critical")
     joints, tool = planar_fk(q)
     # Pinocchio's placements against the hand-written planar FK (exact up to rounding)
     np.testing.assert_allclose(pose.joint_origins[:, :2], joints, atol=1e-12)
@@ -78,11 +80,11 @@ def test_pose_matches_hand_kinematics_and_measures():
 
 
 def test_pose_at_other_configurations():
-    zero = v.pose_arm(str(ARM), "zero")
+    zero = vp.pose_arm(str(ARM), "zero")
     np.testing.assert_allclose(zero.q, 0.0)
     assert zero.K == pytest.approx(0.0, abs=1e-12)  # stretched out: singular
     q = [0.5, -0.4, 1.1]
-    pose = v.pose_arm(str(ARM), q, highlight=[3, 1])
+    pose = vp.pose_arm(str(ARM), q, highlight=[3, 1])
     np.testing.assert_allclose(pose.tool_transform[:2, 3], planar_fk(np.array(q))[1], atol=1e-12)
     assert pose.highlight == (1, 3)
 
@@ -98,43 +100,43 @@ def test_pose_at_other_configurations():
 )
 def test_bad_configuration(q, match):
     with pytest.raises(InvalidArgumentError, match=match):
-        v.pose_arm(str(ARM), q)
+        vp.pose_arm(str(ARM), q)
 
 
 def test_highlight_parsing_and_range():
-    assert v.parse_highlight("critical") == "critical"
-    assert v.parse_highlight("1,3") == (1, 3)
-    assert v.parse_highlight(None) is None
+    assert vp.parse_highlight("critical") == "critical"
+    assert vp.parse_highlight("1,3") == (1, 3)
+    assert vp.parse_highlight(None) is None
     for bad in ("a", "1,b", "0", "-1"):
         with pytest.raises(InvalidArgumentError):
-            v.parse_highlight(bad)
+            vp.parse_highlight(bad)
     with pytest.raises(InvalidArgumentError, match=r"out of range.*1\.\.3"):
-        v.pose_arm(str(ARM), highlight=[4])
+        vp.pose_arm(str(ARM), highlight=[4])
     # a 6-row task leaves the 3R arm non-redundant: no K, so no critical joint
     with pytest.raises(ModelError, match="redundant"):
-        v.pose_arm(str(ARM), highlight="critical", task="full")
-    assert v.pose_arm(str(ARM), task="full").K is None
+        vp.pose_arm(str(ARM), highlight="critical", task="full")
+    assert vp.pose_arm(str(ARM), task="full").K is None
 
 
 def test_unknown_robot():
     with pytest.raises(UnknownNameError, match="no_such_robot"):
-        v.resolve_robot("no_such_robot")
+        vp.pose_arm("no_such_robot")
     with pytest.raises(InputFileError):
-        v.resolve_robot("missing.urdf")
+        vp.pose_arm("missing.urdf")
 
 
-def test_robot_model_duck_typing():
-    rob = v.resolve_robot(str(ARM))
-    rm = SimpleNamespace(model=rob.model, tool_frame="tool", name="rm", design_q=None)
-    pose = v.pose_arm(rm, [0.3, 1.2, 0.9], highlight="critical")
-    assert pose.robot.name == "rm" and pose.robot.visual_model is None
-    assert pose.highlight == v.pose_arm(rob, highlight="critical").highlight
+def test_pinocchio_model_without_urdf():
+    rob = load_robot(str(ARM))
+    rm = RobotModel.from_pinocchio(rob.model, "tool", name="rm")
+    pose = vp.pose_arm(rm, [0.3, 1.2, 0.9], highlight="critical", task="planar")
+    assert pose.robot.name == "rm" and pose.robot.visual_model() is None  # skeleton drawn
+    assert pose.highlight == vp.pose_arm(rob, highlight="critical").highlight
 
 
 @pytest.mark.parametrize("n", [1, 4, 14])
 def test_grid_layout(n):
     radii = np.linspace(1.0, 2.0, n)
-    off = v.grid_offsets(radii)
+    off = vp.grid_offsets(radii)
     assert off.shape == (n, 3)
     np.testing.assert_allclose(off.mean(axis=0)[2], 0.0)
     cols = len(np.unique(off[:, 0].round(9)))
@@ -144,7 +146,7 @@ def test_grid_layout(n):
         d = np.linalg.norm(off[:, None] - off[None], axis=2) + np.eye(n) * 1e9
         assert d.min() >= 2 * radii.max()  # discs of the arms never overlap
     with pytest.raises(InvalidArgumentError):
-        v.grid_offsets([])
+        vp.grid_offsets([])
 
 
 def test_offline_html_is_self_contained(tmp_path):
@@ -302,7 +304,7 @@ def test_catalog_pose_agrees_with_kernels(name):
     from fault_tolerant_design.engine.model import load_robot
 
     robot = load_robot(name)
-    pose = v.pose_arm(name, highlight="critical")
+    pose = vp.pose_arm(name, highlight="critical")
     assert pose.task == ("full" if name == "modified_arm" else "planar")
     kin = Kinematics(robot, task=pose.task)
     q = robot.design_q[None]

@@ -24,6 +24,8 @@ import numpy as np
 import pytest
 
 from fault_tolerant_design.cli import main
+from fault_tolerant_design.engine.model import RobotModel, load_robot
+from fault_tolerant_design.viewer import pose as vp
 from fault_tolerant_design.viewer import scene as v
 from tests.viewer_helpers import (
     ARM,
@@ -72,7 +74,7 @@ def empty_shot(ctx, tmp_path_factory):
 def expected_meshes(pose: v.ArmPose) -> int:
     """Visual geometries (or one skeleton link per non-zero segment base -> joints -> tool),
     joint axes, tool axes, highlight markers."""
-    vm = pose.robot.visual_model
+    vm = pose.robot.visual_model()
     if vm is not None and len(vm.geometryObjects):
         visuals = len(vm.geometryObjects)
     else:
@@ -136,7 +138,7 @@ def test_cli_html_four_planar_arms(ctx, empty_shot, tmp_path, highlight):
     out = tmp_path / "out.html"
     extra = ["--highlight", highlight] if highlight else []
     assert main(["view", *PLANAR, "--html", str(out), *extra]) == 0  # in-process `ftd view`
-    poses = [v.pose_arm(name, highlight=highlight) for name in PLANAR]
+    poses = [vp.pose_arm(name, highlight=highlight) for name in PLANAR]
     ms, img = render(ctx, out, poses)
     check_scene(ms, poses)
     changed = fraction_changed(img, empty_shot)
@@ -155,7 +157,7 @@ def test_modified_arm_critical_joint(ctx, empty_shot, tmp_path):
     joint in the highlight colour, and only that joint."""
     out = tmp_path / "m.html"
     assert main(["view", "modified_arm", "--highlight", "critical", "--html", str(out)]) == 0
-    pose = v.pose_arm("modified_arm", highlight="critical")
+    pose = vp.pose_arm("modified_arm", highlight="critical")
     assert pose.highlight and len(pose.highlight) < pose.n
     ms, img = render(ctx, out, [pose])
     check_scene(ms, [pose])
@@ -165,8 +167,8 @@ def test_modified_arm_critical_joint(ctx, empty_shot, tmp_path):
 
 def test_skeleton_arms_explicit_highlight(ctx, empty_shot, tmp_path):
     """Arms without visual geometry get a skeleton; explicit joints are highlighted."""
-    rob = v.resolve_robot(str(ARM))
-    robots = [v.ViewerRobot(f"arm{i + 1}", rob.model, None, "tool", None) for i in range(2)]
+    rob = load_robot(str(ARM))
+    robots = [RobotModel(model=rob.model, tool_frame="tool", name=f"arm{i + 1}") for i in range(2)]
     out = tmp_path / "sk.html"
     viewer = v.write_arms_html(robots, out, QS, highlight=[3])
     poses = list(viewer.poses)
@@ -183,7 +185,7 @@ def test_static_html_embeds_meshes(ctx, tmp_path):
     viewer = v.write_arms_html("ur5", out, [0.0, -1.0, 1.2, -0.5, 1.0, 0.3], highlight=[2])
     pose = viewer.poses[0]
     ms, img = render(ctx, out, [pose])
-    n_visual = len(pose.robot.visual_model.geometryObjects)
+    n_visual = len(pose.robot.visual_model().geometryObjects)
     visual_nodes = {m["path"].split("/")[5] for m in ms if "/model/visuals/" in m["path"]}
     assert len(visual_nodes) == n_visual
     assert [m["color"] for m in ms if "/joints/joint_2" in m["path"]] == [v.HIGHLIGHT_COLOR] * 2
@@ -238,7 +240,7 @@ def test_live_server_renders_and_stops(ctx, empty_shot, sig):
         origin = url.split("/static/")[0]
         assert (origin == f"http://127.0.0.1:{port}") == (busy is None)
         page, blocked = open_page(ctx, url, (origin,))
-        pose = v.pose_arm(str(ARM), highlight="critical")
+        pose = vp.pose_arm(str(ARM), highlight="critical")
         ms = wait_for_meshes(page, "meshcat/arms/", 2 * expected_meshes(pose))
         check_scene(ms, [pose, pose])
         img = screenshot(page)

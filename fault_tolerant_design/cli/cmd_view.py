@@ -57,9 +57,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     )
     p.add_argument(
         "--task",
-        choices=("auto", "full", "position", "planar"),
-        default="auto",
-        help="task rows of the Jacobian for K (default auto: planar arms 2, n>6 all 6, else 3)",
+        choices=("full", "position", "planar"),
+        default=None,
+        help="task rows of the Jacobian for K (default: the robot's own task, from its sidecar; "
+        "full when it has none)",
     )
     p.add_argument(
         "--port",
@@ -106,7 +107,8 @@ def _raise_stop(signum: int, frame: FrameType | None) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fault_tolerant_design.viewer.scene import parse_highlight, show_arms, write_arms_html
+    from fault_tolerant_design.viewer.pose import parse_highlight
+    from fault_tolerant_design.viewer.scene import show_arms, write_arms_html
 
     q = _parse_q(args.q)
     highlight = parse_highlight(args.highlight)

@@ -26,14 +26,15 @@ from __future__ import annotations
 import json
 import math
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.design import catalog
+from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.errors import (
     InputFileError,
     InvalidArgumentError,
@@ -41,6 +42,9 @@ from fault_tolerant_design.errors import (
     UnknownNameError,
 )
 from fault_tolerant_design.seeds import make_rng
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pinocchio as pin
 
 __all__ = [
     "EXAMPLE_ROBOTS",
@@ -78,13 +82,13 @@ _HAND_WORDS = ("finger", "gripper", "hand_joint", "thumb", "knuckle")
 _TOOL_WORDS = ("tcp", "tool0", "eef", "end_effector", "tool", "ee_link", "hand")
 
 
-def _pin() -> Any:
+def _pin() -> Any:  # the pinocchio module, imported on first use
     import pinocchio
 
     return pinocchio
 
 
-def _reference_frame(name: str) -> Any:
+def _reference_frame(name: str) -> pin.ReferenceFrame:
     pin = _pin()
     table = {
         "local_world_aligned": pin.LOCAL_WORLD_ALIGNED,
@@ -109,12 +113,30 @@ class Configuration:
         angles: Joint angles, shape ``(nv,)`` [rad] (read-only).
     """
 
-    model: Any
-    data: Any
+    model: pin.Model
+    data: pin.Data
     q: NDArray[np.float64]
     angles: NDArray[np.float64]
 
-    def frame_placement(self, frame: str) -> Any:
+    def joint_frames(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """World positions ``(n, 3)`` [m] and unit world axes ``(n, 3)`` of the ``n`` joints."""
+        pin = _pin()
+        model, data = self.model, self.data
+        joints = range(1, model.njoints)
+        origins = np.array([data.oMi[j].translation for j in joints], dtype=float)
+        axes = np.array(
+            [
+                pin.getJointJacobian(model, data, j, pin.ReferenceFrame.WORLD)[
+                    3:, model.joints[j].idx_v
+                ]
+                for j in joints
+            ],
+            dtype=float,
+        )
+        axes /= np.maximum(np.linalg.norm(axes, axis=1, keepdims=True), 1e-300)
+        return origins.reshape(-1, 3), axes.reshape(-1, 3)
+
+    def frame_placement(self, frame: str) -> pin.SE3:
         """``pin.SE3`` placement of ``frame`` in the base (world) frame (transform frame -> base)."""
         return self.data.oMf[_frame_id(self.model, frame)].copy()
 
@@ -131,7 +153,7 @@ class Configuration:
         )
 
 
-def _frame_id(model: Any, frame: str) -> int:
+def _frame_id(model: pin.Model, frame: str) -> int:
     if not model.existFrame(frame):
         names = [f.name for f in model.frames]
         raise UnknownNameError(
@@ -140,13 +162,17 @@ def _frame_id(model: Any, frame: str) -> int:
     return int(model.getFrameId(frame))
 
 
-def _revolute_chain(model: Any, tool_frame: str) -> Any:
+def _locked_joints(model: pin.Model, tool_frame: str) -> list[int]:
+    """The joints of ``model`` that do not support ``tool_frame`` (locked by the reduction)."""
+    parent = int(model.frames[_frame_id(model, tool_frame)].parentJoint)
+    support = {int(j) for j in model.supports[parent]}
+    return [j for j in range(1, model.njoints) if j not in support]
+
+
+def _revolute_chain(model: pin.Model, tool_frame: str) -> pin.Model:
     """Reduce ``model`` to the revolute joints supporting ``tool_frame``; validate the chain."""
     pin = _pin()
-    fid = _frame_id(model, tool_frame)
-    parent = int(model.frames[fid].parentJoint)
-    support = set(int(j) for j in model.supports[parent])
-    lock = [j for j in range(1, model.njoints) if j not in support]
+    lock = _locked_joints(model, tool_frame)
     if lock:
         model = pin.buildReducedModel(model, lock, pin.neutral(model))
     for j in range(1, model.njoints):
@@ -165,7 +191,7 @@ def _revolute_chain(model: Any, tool_frame: str) -> Any:
     return model
 
 
-def _default_tool_frame(model: Any) -> str:
+def _default_tool_frame(model: pin.Model) -> str:
     """Deepest non-hand joint's frame whose name says tool/tcp/eef..., else its last body frame."""
     pin = _pin()
     arm = [
@@ -189,7 +215,7 @@ def _default_tool_frame(model: Any) -> str:
     return str(frames[-1].name)
 
 
-def _angle_limits(model: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _angle_limits(model: pin.Model) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Angle limits ``(nv,)`` [rad]; unbounded or unset joints get ``[-pi, pi]``."""
     lo = np.full(model.nv, -math.pi)
     hi = np.full(model.nv, math.pi)
@@ -220,10 +246,13 @@ class RobotModel:
         reference_q: A named reference posture ``(nv,)`` [rad] from the source (e.g. an SRDF
             posture), or ``None``.
         task: The task space the arm was designed for (``"full"``, ``"position"`` or
-            ``"planar"``; catalog sidecar ``task``, else ``"full"``).
+            ``"planar"``, the :data:`~fault_tolerant_design.engine.kinematics.Task` of its
+            Jacobian rows; sidecar ``task``, else ``"full"``).
+        urdf: The URDF file the model was built from, or ``None`` (then no visual geometry).
+        package_dirs: Where the URDF's ``package://`` mesh paths are looked up.
     """
 
-    model: Any
+    model: pin.Model
     tool_frame: str
     name: str
     design_q: NDArray[np.float64] | None = None
@@ -232,12 +261,14 @@ class RobotModel:
     source: str = "pinocchio"
     reference_q: NDArray[np.float64] | None = None
     task: str = "full"
+    urdf: Path | None = None
+    package_dirs: tuple[str, ...] = ()
 
     # ------------------------------------------------------------------ constructors
     @classmethod
     def from_pinocchio(
         cls,
-        model: Any,
+        model: pin.Model,
         frame: str | None = None,
         *,
         name: str | None = None,
@@ -318,22 +349,26 @@ class RobotModel:
         """
         pin = _pin()
         text = str(path_or_string)
+        path: Path | None = None
         try:
             if text.lstrip().startswith("<"):
                 model = pin.buildModelFromXML(text)
             else:
-                p = Path(text)
-                if not p.is_file():
+                path = Path(text)
+                if not path.is_file():
                     raise InputFileError(f"URDF file {text!r} does not exist", text)
-                model = pin.buildModelFromUrdf(str(p))
+                model = pin.buildModelFromUrdf(str(path))
         except (RuntimeError, ValueError) as exc:
             raise InputFileError(f"cannot parse URDF {text[:60]!r}: {exc}", text[:200]) from None
-        return cls.from_pinocchio(model, tool_frame, name=name, design_q=design_q, source="urdf")
+        robot = cls.from_pinocchio(model, tool_frame, name=name, design_q=design_q, source="urdf")
+        if path is None:
+            return robot
+        return replace(robot, urdf=path.resolve(), package_dirs=(str(path.resolve().parent),))
 
     @classmethod
     def from_dh(
         cls,
-        dh: Any,
+        dh: DHTable,
         *,
         name: str = "dh_arm",
         design_q: ArrayLike | None = None,
@@ -406,29 +441,7 @@ class RobotModel:
                 f"no catalog arm {name!r}; catalog: {', '.join(_catalog_names()) or '(empty)'}",
                 name,
             )
-        side = path.with_suffix(".json")
-        meta: dict[str, Any] = {}
-        if side.is_file():
-            try:
-                meta = json.loads(side.read_text())
-            except (OSError, ValueError) as exc:
-                raise InputFileError(
-                    f"cannot read sidecar {str(side)!r}: {exc}", str(side)
-                ) from None
-        frame = tool_frame or meta.get("tool_frame") or None
-        robot = cls.from_urdf(path, frame, name=name)
-        dq = meta.get("design_q_rad")
-        design = None if dq is None else _vector(dq, robot.nv, "design_q_rad")
-        return cls(
-            model=robot.model,
-            tool_frame=robot.tool_frame,
-            name=name,
-            design_q=design,
-            lower=robot.lower,
-            upper=robot.upper,
-            source="catalog",
-            task=str(meta.get("task", "full")),
-        )
+        return _from_urdf_file(path, tool_frame, name=name, source="catalog")
 
     @classmethod
     def from_example_robot_data(cls, name: str, tool_frame: str | None = None) -> RobotModel:
@@ -463,7 +476,8 @@ class RobotModel:
             root = getModelPath(sub)
         except OSError:
             raise ModelError(f"example-robot-data files for {name!r} are missing", name) from None
-        model = pin.buildModelFromUrdf(os.path.join(root, sub))
+        urdf = Path(root, sub).resolve()
+        model = pin.buildModelFromUrdf(str(urdf))
         model.name = name
         ref_full = None
         srdf = getattr(loader, "srdf_filename", "")
@@ -482,16 +496,9 @@ class RobotModel:
         ref = None
         if ref_full is not None:
             ref = _project_reference(model, robot.model, ref_full)
-        return cls(
-            model=robot.model,
-            tool_frame=robot.tool_frame,
-            name=name,
-            design_q=None,
-            lower=robot.lower,
-            upper=robot.upper,
-            source="example-robot-data",
-            reference_q=ref,
-        )
+        # example-robot-data resolves package:// paths from two levels above its model path
+        packages = (str(Path(root, "..", "..").resolve()),)
+        return replace(robot, reference_q=ref, urdf=urdf, package_dirs=packages)
 
     # ------------------------------------------------------------------ properties
     @property
@@ -518,6 +525,35 @@ class RobotModel:
     def joint_names(self) -> tuple[str, ...]:
         """Joint names, base to tool."""
         return tuple(str(self.model.names[j]) for j in range(1, self.model.njoints))
+
+    def visual_model(self) -> pin.GeometryModel | None:
+        """The visual geometry of :attr:`urdf`, reduced to :attr:`model`'s joints.
+
+        The full URDF model is reduced exactly as the kinematics were (every joint not
+        supporting the tool frame locked at the neutral configuration).
+
+        Returns:
+            The geometry, or ``None`` when the robot has no URDF or its meshes cannot be loaded
+            (a viewer then draws a skeleton).
+        """
+        if self.urdf is None:
+            return None
+        pin = _pin()
+        try:
+            full = pin.buildModelFromUrdf(str(self.urdf))
+            visual = pin.buildGeomFromUrdf(
+                full, str(self.urdf), pin.GeometryType.VISUAL, package_dirs=list(self.package_dirs)
+            )
+        except (RuntimeError, ValueError):
+            return None  # mesh files that cannot be found
+        if not full.existFrame(self.tool_frame):
+            return None
+        lock = _locked_joints(full, self.tool_frame)
+        if lock:
+            full, visual = pin.buildReducedModel(full, visual, lock, pin.neutral(full))
+        if list(full.names) != list(self.model.names):  # pragma: no cover - another reduction
+            return None
+        return visual
 
     # ------------------------------------------------------------------ conversions
     def angles_to_q(self, angles: ArrayLike) -> NDArray[np.float64]:
@@ -677,7 +713,7 @@ class RobotModel:
         )
 
 
-def _dh_link(alpha: float, a: float, d: float) -> Any:
+def _dh_link(alpha: float, a: float, d: float) -> pin.SE3:
     """``Tz(d) Tx(a) Rx(alpha)`` as a ``pin.SE3``."""
     pin = _pin()
     ca, sa = math.cos(alpha), math.sin(alpha)
@@ -709,7 +745,9 @@ def _angles(x: ArrayLike, n: int) -> NDArray[np.float64]:
     return A
 
 
-def _project_reference(full: Any, reduced: Any, q_full: NDArray[np.float64]) -> NDArray[np.float64]:
+def _project_reference(
+    full: pin.Model, reduced: pin.Model, q_full: NDArray[np.float64]
+) -> NDArray[np.float64]:
     """Angles of the reduced chain's joints taken from a configuration of the full model."""
     pin = _pin()
     out = np.zeros(reduced.nv)
@@ -736,32 +774,36 @@ def _catalog_urdf(name: str) -> Path | None:
     return Path(catalog.catalog_path(name))
 
 
-def _urdf_with_sidecar(path: Path, tool_frame: str | None) -> RobotModel:
-    """A URDF file; a sidecar ``NAME.json`` beside it (catalog format) supplies the tool frame,
-    design angles and task when present."""
+def _read_sidecar(path: Path) -> dict[str, Any]:
+    """The sidecar ``NAME.json`` beside a URDF file (catalog format), ``{}`` when there is none.
+
+    The one reader of sidecars: ``tool_frame``, ``design_q_rad`` and ``task`` come from here.
+
+    Raises:
+        InputFileError: If the sidecar exists but cannot be read or is not a JSON object.
+    """
     side = path.with_suffix(".json")
-    meta: dict[str, Any] = {}
-    if path.is_file() and side.is_file():
-        try:
-            meta = json.loads(side.read_text())
-        except (OSError, ValueError):
-            meta = {}
-        if not isinstance(meta, dict):
-            meta = {}
-    robot = RobotModel.from_urdf(path, tool_frame or meta.get("tool_frame"))
+    if not side.is_file():
+        return {}
+    try:
+        meta = json.loads(side.read_text())
+    except (OSError, ValueError) as exc:
+        raise InputFileError(f"cannot read sidecar {str(side)!r}: {exc}", str(side)) from None
+    if not isinstance(meta, dict):
+        raise InputFileError(f"sidecar {str(side)!r} is not a JSON object", str(side))
+    return meta
+
+
+def _from_urdf_file(
+    path: Path, tool_frame: str | None, *, name: str | None, source: str
+) -> RobotModel:
+    """A URDF file with its sidecar's tool frame, design angles and task (when present)."""
+    meta = _read_sidecar(path)
+    robot = RobotModel.from_urdf(path, tool_frame or meta.get("tool_frame") or None, name=name)
     dq = meta.get("design_q_rad")
-    if dq is None or len(dq) != robot.nv:
-        return robot
-    return RobotModel(
-        model=robot.model,
-        tool_frame=robot.tool_frame,
-        name=robot.name,
-        design_q=_vector(dq, robot.nv, "design_q_rad"),
-        lower=robot.lower,
-        upper=robot.upper,
-        source="urdf",
-        task=str(meta.get("task", "full")),
-    )
+    task = str(meta.get("task", "full"))
+    design = None if dq is None else _vector(dq, robot.nv, "design_q_rad")
+    return replace(robot, design_q=design, source=source, task=task)
 
 
 def load_robot(
@@ -793,7 +835,7 @@ def load_robot(
         return RobotModel.from_catalog(text, tool_frame)
     p = Path(text)
     if p.suffix.lower() == ".urdf" or p.is_file():
-        return _urdf_with_sidecar(p, tool_frame)
+        return _from_urdf_file(p, tool_frame, name=None, source="urdf")
     from example_robot_data.robots_loader import ROBOTS
 
     if text in ROBOTS:

@@ -28,28 +28,21 @@ server, or the static page as ``srcdoc`` when offline).
 from __future__ import annotations
 
 import contextlib
-import io
-import json
 import math
 import os
 import re
 import subprocess
+import warnings
 import weakref
-from collections.abc import Sequence
-from dataclasses import dataclass, field
+from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.design import catalog
-from fault_tolerant_design.errors import (
-    InputFileError,
-    InvalidArgumentError,
-    ModelError,
-    ViewerError,
-)
+from fault_tolerant_design.engine.kinematics import Task
+from fault_tolerant_design.errors import InputFileError, InvalidArgumentError, ViewerError
 from fault_tolerant_design.io import atomic_write_text
 from fault_tolerant_design.viewer.meshcat_backend import (
     RecordingWindow,
@@ -59,25 +52,17 @@ from fault_tolerant_design.viewer.meshcat_backend import (
     start_server,
     stop_process,
 )
+from fault_tolerant_design.viewer.pose import ArmPose, RobotLike, grid_offsets, pose_arm
 
 if TYPE_CHECKING:  # pragma: no cover
     import meshcat
-    import pinocchio as pin
 
 __all__ = [
     "HIGHLIGHT_COLOR",
     "JOINT_COLOR",
     "LINK_COLOR",
     "TOOL_COLORS",
-    "ArmPose",
     "ArmViewer",
-    "Task",
-    "ViewerRobot",
-    "grid_offsets",
-    "joint_configuration",
-    "parse_highlight",
-    "pose_arm",
-    "resolve_robot",
     "show_arms",
     "write_arms_html",
 ]
@@ -91,430 +76,7 @@ LINK_COLOR = 0x8C8C8C
 TOOL_COLORS = (0xE02020, 0x20B020, 0x2040E0)
 """Colours of the tool frame's x, y and z axes."""
 
-Task = Literal["auto", "full", "position", "planar"]
-"""Task of ``K``: ``"auto"`` or the rows of the Jacobian (see :func:`pose_arm`)."""
-_TASKS = ("auto", "full", "position", "planar")
 DEFAULT_PORT = 7000
-
-
-# --------------------------------------------------------------------------------------------
-# Robots
-# --------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class ViewerRobot:
-    """What the viewer needs of an arm.
-
-    Attributes:
-        name: Display name (also the node name in the MeshCat tree, sanitised).
-        model: The Pinocchio kinematic model (fixed base, 1-DoF joints for axes and highlights).
-        visual_model: Visual geometry of ``model``, or ``None`` (then a skeleton of links is
-            drawn).
-        tool_frame: Name of the tool frame in ``model``.
-        design_q: The design pose: joint angles ``(nv,)`` or a configuration ``(nq,)`` [rad], or
-            ``None`` (neutral).
-        task: The arm's task space (``"full"``, ``"position"``, ``"planar"``) when its source
-            says (a catalog sidecar), else ``None``.
-    """
-
-    name: str
-    model: pin.Model
-    visual_model: pin.GeometryModel | None
-    tool_frame: str
-    design_q: NDArray[np.float64] | None = None
-    task: str | None = None
-
-
-def _visual_for(reduced: pin.Model, full: pin.Model, visual: pin.GeometryModel, tool: str) -> Any:
-    """Reduce ``visual`` of ``full`` the way ``model.RobotModel`` reduces the kinematics (lock
-    every joint not supporting the tool frame, at the neutral configuration)."""
-    import pinocchio as pin
-
-    if not full.existFrame(tool):
-        return None
-    parent = int(full.frames[full.getFrameId(tool)].parentJoint)
-    support = {int(j) for j in full.supports[parent]}
-    lock = [j for j in range(1, full.njoints) if j not in support]
-    if lock:
-        _m, visual = pin.buildReducedModel(full, visual, lock, pin.neutral(full))
-        model_names = list(_m.names)
-    else:
-        model_names = list(full.names)
-    if model_names != list(reduced.names):  # pragma: no cover - another reduction rule
-        return None
-    return visual
-
-
-def _urdf_visual(path: Path, reduced: pin.Model, tool: str, package_dirs: list[str]) -> Any:
-    import pinocchio as pin
-
-    try:
-        full = pin.buildModelFromUrdf(str(path))
-        visual = pin.buildGeomFromUrdf(
-            full, str(path), pin.GeometryType.VISUAL, package_dirs=package_dirs
-        )
-    except (RuntimeError, ValueError):
-        return None  # meshes that cannot be found: draw the skeleton instead
-    return _visual_for(reduced, full, visual, tool)
-
-
-def _erd_visual(name: str, reduced: pin.Model, tool: str) -> Any:
-    import example_robot_data
-
-    try:
-        with contextlib.redirect_stdout(io.StringIO()):
-            wrapper = example_robot_data.load(name)
-    except Exception:  # pragma: no cover - missing mesh files
-        return None
-    return _visual_for(reduced, wrapper.model, wrapper.visual_model, tool)
-
-
-def resolve_robot(spec: str) -> ViewerRobot:
-    """Resolve a robot name: a catalog name, a URDF file or an example-robot-data name.
-
-    The kinematics, tool frame and design pose come from
-    :func:`fault_tolerant_design.engine.model.load_robot`; the visual geometry from the same URDF,
-    reduced to the same joints. Example-robot-data arms use their reference posture as design
-    pose. A URDF's sidecar ``NAME.json`` may give ``"tool_frame"``, ``"design_q_rad"`` and
-    ``"task"``.
-
-    Args:
-        spec: The name or path.
-
-    Returns:
-        The robot.
-
-    Raises:
-        UnknownNameError: If ``spec`` is none of these.
-        InputFileError: If a URDF path does not exist, cannot be parsed, or its sidecar is
-            unreadable.
-        ModelError: If the arm is not a serial revolute chain or the tool frame is missing.
-    """
-    from fault_tolerant_design.engine.model import RobotModel, load_robot
-
-    path: Path | None = None
-    meta: dict[str, Any] = {}
-    if spec in catalog.catalog_names():
-        path = Path(catalog.catalog_path(spec))
-    elif spec.lower().endswith(".urdf") or Path(spec).is_file():
-        path = Path(spec)
-    if path is not None and path.with_suffix(".json").is_file():
-        side = path.with_suffix(".json")
-        try:
-            meta = json.loads(side.read_text())
-        except (OSError, ValueError) as exc:
-            raise InputFileError(f"cannot read sidecar {str(side)!r}: {exc}", str(side)) from None
-    if path is None or (catalog is not None and spec in catalog.catalog_names()):
-        rm = load_robot(spec)  # catalog or example-robot-data (or UnknownNameError)
-    else:
-        if not path.is_file():
-            raise InputFileError(f"URDF file {spec!r} does not exist", spec)
-        design = meta.get("design_q_rad")
-        rm = RobotModel.from_urdf(path, meta.get("tool_frame"), name=path.stem, design_q=design)
-    if path is not None:
-        visual = _urdf_visual(path, rm.model, rm.tool_frame, [str(path.parent)])
-    else:
-        visual = _erd_visual(spec, rm.model, rm.tool_frame)
-    design_q = rm.design_q if rm.design_q is not None else rm.reference_q
-    task = meta.get("task") if meta.get("task") in ("full", "position", "planar") else None
-    return ViewerRobot(rm.name, rm.model, visual, rm.tool_frame, design_q, task)
-
-
-def _as_robot(robot: Any) -> ViewerRobot:
-    if isinstance(robot, ViewerRobot):
-        return robot
-    if isinstance(robot, (str, os.PathLike)):
-        return resolve_robot(os.fspath(robot))
-    model = getattr(robot, "model", None)
-    tool = getattr(robot, "tool_frame", None)
-    if model is not None and isinstance(tool, str):  # a model.RobotModel
-        design = getattr(robot, "design_q", None)
-        if design is None:
-            design = getattr(robot, "reference_q", None)
-        return ViewerRobot(
-            str(getattr(robot, "name", "robot")),
-            model,
-            getattr(robot, "visual_model", None),
-            tool,
-            design,
-        )
-    raise InvalidArgumentError(
-        f"cannot show {robot!r}: give a ViewerRobot, a RobotModel or a robot name", robot
-    )
-
-
-# --------------------------------------------------------------------------------------------
-# Poses, critical joints, layout
-# --------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class ArmPose:
-    """One arm at one configuration, with what the scene draws of it.
-
-    Attributes:
-        robot: The robot.
-        q: Configuration, shape ``(nq,)`` [rad].
-        joint_origins: World positions of the 1-DoF joints (base at the world origin), ``(n, 3)``
-            [m].
-        joint_axes: Unit joint axes in the world frame, ``(n, 3)``.
-        tool_transform: Tool frame to base (world) homogeneous transform, ``(4, 4)`` [m].
-        reach: Sum of the distances base -> joint 1 -> ... -> joint n -> tool point [m] (a bound
-            on the distance of any point of the chain from the base, at any configuration).
-        radius: Largest distance of a joint origin or the tool point from the base at ``q`` [m].
-        task: The task of ``K`` (``"full"``: 6 rows, ``"position"``: 3, ``"planar"``: 2).
-        K: Fault tolerance for one locked joint at ``q`` (eq 5), ``None`` when the arm is not
-            redundant for the task.
-        critical: The failure sets attaining ``K`` (1-based joint numbers).
-        highlight: The highlighted joints (1-based).
-    """
-
-    robot: ViewerRobot
-    q: NDArray[np.float64]
-    joint_origins: NDArray[np.float64]
-    joint_axes: NDArray[np.float64]
-    tool_transform: NDArray[np.float64]
-    reach: float
-    radius: float
-    task: str
-    K: float | None
-    critical: tuple[tuple[int, ...], ...]
-    highlight: tuple[int, ...] = field(default=())
-
-    @property
-    def n(self) -> int:
-        """Number of 1-DoF joints."""
-        return int(self.joint_origins.shape[0])
-
-
-def joint_configuration(robot: ViewerRobot, q: str | ArrayLike = "design") -> NDArray[np.float64]:
-    """A configuration of ``robot``: ``"design"``, ``"zero"`` or joint values.
-
-    Args:
-        robot: The robot.
-        q: ``"design"`` (the design pose; the neutral one when the robot has none), ``"zero"``
-            (the neutral configuration, all joint angles 0), or ``nv`` joint values [rad] (for
-            continuous joints the angle, converted to Pinocchio's ``(cos, sin)``).
-
-    Returns:
-        Configuration, shape ``(nq,)``.
-
-    Raises:
-        InvalidArgumentError: If ``q`` is another string, has the wrong length or non-finite values.
-    """
-    import pinocchio as pin
-
-    model = robot.model
-    if isinstance(q, str):
-        if q == "design":
-            if robot.design_q is None:
-                return np.asarray(pin.neutral(model), dtype=float)
-            arr = np.asarray(robot.design_q, dtype=float).reshape(-1)
-            if arr.shape[0] == model.nq:
-                return arr.copy()
-            q = arr
-        elif q == "zero":
-            return np.asarray(pin.neutral(model), dtype=float)
-        else:
-            raise InvalidArgumentError(
-                f"configuration {q!r} is not one of design, zero or a list of joint angles", q
-            )
-    try:
-        v = np.asarray(q, dtype=float).reshape(-1)
-    except (TypeError, ValueError):
-        raise InvalidArgumentError(f"configuration {q!r} is not a list of numbers", q) from None
-    if v.shape[0] != model.nv or not np.all(np.isfinite(v)):
-        raise InvalidArgumentError(
-            f"configuration of {robot.name!r} needs {model.nv} finite joint values [rad]; "
-            f"got {v.shape[0]}: {v.tolist()}",
-            q,
-        )
-    return np.asarray(pin.integrate(model, pin.neutral(model), v), dtype=float)
-
-
-def parse_highlight(text: str | None) -> str | tuple[int, ...] | None:
-    """Parse a highlight option: ``None``/``""``, ``"critical"`` or ``"1,3"`` (1-based joints).
-
-    Args:
-        text: The option text.
-
-    Returns:
-        ``None``, ``"critical"`` or a tuple of 1-based joint numbers.
-
-    Raises:
-        InvalidArgumentError: If ``text`` is neither ``critical`` nor a list of positive integers.
-    """
-    if text is None or text.strip() == "":
-        return None
-    if text.strip() == "critical":
-        return "critical"
-    try:
-        joints = tuple(int(t) for t in text.split(","))
-    except ValueError:
-        raise InvalidArgumentError(
-            f"highlight {text!r} is neither 'critical' nor a comma-separated list of joint "
-            "numbers (1-based)",
-            text,
-        ) from None
-    if any(j < 1 for j in joints):
-        raise InvalidArgumentError(f"highlight {text!r}: joint numbers start at 1", text)
-    return joints
-
-
-def _one_dof_joints(model: pin.Model) -> list[int]:
-    return [j for j in range(1, model.njoints) if model.joints[j].nv == 1]
-
-
-def _plane_rows(axis: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Two orthonormal rows spanning the plane orthogonal to ``axis`` (x, y when axis is z)."""
-    a = axis / np.linalg.norm(axis)
-    if abs(abs(a[2]) - 1.0) < 1e-9:
-        return np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
-    e1 = np.cross([0.0, 0.0, 1.0], a)
-    e1 /= np.linalg.norm(e1)
-    return np.stack([e1, np.cross(a, e1)])
-
-
-def pose_arm(
-    robot: Any,
-    q: str | ArrayLike = "design",
-    *,
-    highlight: str | Sequence[int] | None = None,
-    task: Task = "auto",
-) -> ArmPose:
-    """Place an arm at ``q`` and find its critical joints.
-
-    The task Jacobian (base-aligned, at the tool point) has rows: ``"full"`` all six,
-    ``"position"`` the linear three, ``"planar"`` the two in-plane linear ones (the plane
-    orthogonal to the common joint axis). ``"auto"`` picks planar when every joint axis is
-    parallel, else full when ``n > 6``, else position when ``n > 3``. ``K`` and the critical sets
-    come from :func:`fault_tolerant_design.core.measures.measure` with one locked joint.
-
-    Args:
-        robot: A :class:`ViewerRobot`, a ``RobotModel`` or a robot name (see
-            :func:`resolve_robot`).
-        q: See :func:`joint_configuration`.
-        highlight: ``None``, ``"critical"`` (the joints of the critical failure sets) or 1-based
-            joint numbers.
-        task: The task of ``K``.
-
-    Returns:
-        The pose.
-
-    Raises:
-        InvalidArgumentError: On a bad ``q``, ``task`` or highlight joint number out of range.
-        ModelError: If ``highlight="critical"`` and the arm is not redundant for the task, or the
-            tool frame is missing.
-    """
-    import pinocchio as pin
-
-    from fault_tolerant_design.core.measures import measure
-
-    rob = _as_robot(robot)
-    if task not in _TASKS:
-        raise InvalidArgumentError(f"task {task!r} is not one of {', '.join(_TASKS)}", task)
-    model = rob.model
-    qq = joint_configuration(rob, q)
-    if not model.existFrame(rob.tool_frame):
-        raise ModelError(
-            f"tool frame {rob.tool_frame!r} is not a frame of {rob.name!r}", rob.tool_frame
-        )
-    fid = model.getFrameId(rob.tool_frame)
-    data = model.createData()
-    pin.computeJointJacobians(model, data, qq)
-    pin.updateFramePlacements(model, data)
-    joints = _one_dof_joints(model)
-    origins = np.array([data.oMi[j].translation for j in joints], dtype=float).reshape(-1, 3)
-    axes = np.zeros((len(joints), 3))
-    for i, j in enumerate(joints):
-        col = pin.getJointJacobian(model, data, j, pin.ReferenceFrame.WORLD)[
-            :, model.joints[j].idx_v
-        ]
-        w = col[3:]
-        a = w if np.linalg.norm(w) > 0.5 else col[:3]  # revolute: omega; prismatic: v
-        axes[i] = a / max(np.linalg.norm(a), 1e-300)
-    T_tool = np.asarray(data.oMf[fid].homogeneous, dtype=float)
-    chain = np.vstack([np.zeros((1, 3)), origins, T_tool[None, :3, 3]])
-    reach = float(np.sum(np.linalg.norm(np.diff(chain, axis=0), axis=1)))
-    radius = float(np.max(np.linalg.norm(chain, axis=1)))
-
-    J6 = np.asarray(pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED))
-    n = model.nv
-    chosen: str = task
-    if task == "auto" and rob.task is not None:
-        chosen = rob.task
-    elif task == "auto":
-        parallel = (
-            len(joints) == n
-            and n > 0
-            and bool(np.all(np.linalg.norm(np.cross(axes, axes[0]), axis=1) < 1e-9))
-        )
-        chosen = "planar" if parallel else ("full" if n > 6 else "position")
-    if chosen == "full":
-        Jt = J6
-    elif chosen == "position":
-        Jt = J6[:3]
-    else:
-        Jt = _plane_rows(axes[0] if len(axes) else np.array([0.0, 0.0, 1.0])) @ J6[:3]
-    K: float | None = None
-    critical: tuple[tuple[int, ...], ...] = ()
-    if len(joints) == n and n > Jt.shape[0]:
-        rep = measure(Jt, 1)
-        K, critical = rep.K, rep.critical
-    if isinstance(highlight, str):
-        if highlight != "critical":
-            raise InvalidArgumentError(
-                f"highlight {highlight!r} is neither 'critical' nor joint numbers", highlight
-            )
-        if K is None:
-            raise ModelError(
-                f"--highlight critical needs a redundant arm: {rob.name!r} has {n} joints for a "
-                f"{Jt.shape[0]}-row {chosen} task",
-                rob.name,
-            )
-        hl = tuple(sorted({j for fs in critical for j in fs}))
-    elif highlight is None:
-        hl = ()
-    else:
-        hl = tuple(sorted({int(j) for j in highlight}))
-        bad = [j for j in hl if not 1 <= j <= len(joints)]
-        if bad:
-            raise InvalidArgumentError(
-                f"highlight joint(s) {bad} out of range: {rob.name!r} has joints 1..{len(joints)}",
-                bad,
-            )
-    return ArmPose(rob, qq, origins, axes, T_tool, reach, radius, chosen, K, critical, hl)
-
-
-def grid_offsets(radii: ArrayLike, *, margin: float = 1.25) -> NDArray[np.float64]:
-    """Base positions of arms laid out side by side on a grid in the world ``x``/``y`` plane.
-
-    Up to four arms stand in one row; more fill a ``ceil(sqrt(N))``-column grid, row by row
-    (first row at the top, ``+y``). Cells are ``2 * margin * max(radii)`` wide, so arms whose
-    points lie within ``radii`` of their base (:attr:`ArmPose.radius`) never overlap.
-
-    Args:
-        radii: Radius of each arm about its base, shape ``(N,)`` [m].
-        margin: Spacing factor, > 1.
-
-    Returns:
-        Offsets, shape ``(N, 3)`` [m], centred on the origin.
-
-    Raises:
-        InvalidArgumentError: If ``radii`` is empty or not finite, or ``margin <= 1``.
-    """
-    r = np.asarray(radii, dtype=float).reshape(-1)
-    if r.size == 0 or not np.all(np.isfinite(r)) or not margin > 1:
-        raise InvalidArgumentError(f"need finite radii and margin > 1; got {r}, {margin}", r)
-    N = r.size
-    cols = N if N <= 4 else math.ceil(math.sqrt(N))
-    rows = math.ceil(N / cols)
-    cell = 2.0 * margin * max(float(r.max()), 0.05)
-    idx = np.arange(N)
-    x = (idx % cols - (cols - 1) / 2.0) * cell
-    y = ((rows - 1) / 2.0 - idx // cols) * cell
-    return np.stack([x, y, np.zeros(N)], axis=1)
 
 
 # --------------------------------------------------------------------------------------------
@@ -538,7 +100,9 @@ def _y_to(direction: NDArray[np.float64], origin: NDArray[np.float64]) -> NDArra
     return T
 
 
-def _segment(vis: meshcat.Visualizer, p0: Any, p1: Any, radius: float, color: int) -> None:
+def _segment(
+    vis: meshcat.Visualizer, p0: ArrayLike, p1: ArrayLike, radius: float, color: int
+) -> None:
     import meshcat.geometry as mg
 
     a, b = np.asarray(p0, float), np.asarray(p1, float)
@@ -565,9 +129,10 @@ def _draw_arm(vis: meshcat.Visualizer, pose: ArmPose, offset: NDArray[np.float64
     vis.set_transform(_translation(offset))
     rob = pose.robot
     L = _link_scale(pose)
-    if rob.visual_model is not None and len(rob.visual_model.geometryObjects) > 0:
+    visual = rob.visual_model()
+    if visual is not None and len(visual.geometryObjects) > 0:
         with warnings_ignored():
-            pv = MeshcatVisualizer(rob.model, None, rob.visual_model)
+            pv = MeshcatVisualizer(rob.model, None, visual)
             pv.initViewer(viewer=vis)
             pv.loadViewerModel(rootNodeName="model")
             pv.display(pose.q)
@@ -599,9 +164,7 @@ def _translation(p: ArrayLike) -> NDArray[np.float64]:
 
 
 @contextlib.contextmanager
-def warnings_ignored() -> Any:
-    import warnings
-
+def warnings_ignored() -> Iterator[None]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         yield
@@ -734,22 +297,23 @@ class ArmViewer:
 
 
 def show_arms(
-    robots: Any,
-    q: str | ArrayLike | Sequence[Any] = "design",
+    robots: RobotLike | Sequence[RobotLike],
+    q: str | ArrayLike | Sequence[str | ArrayLike] = "design",
     *,
     highlight: str | Sequence[int] | None = None,
-    task: Task = "auto",
+    task: Task | None = None,
     live: bool = True,
     port: int = DEFAULT_PORT,
 ) -> ArmViewer:
     """Show one or several arms at a configuration in MeshCat.
 
     Args:
-        robots: One robot or a sequence: :class:`ViewerRobot`, ``RobotModel`` or robot names.
+        robots: One robot or a sequence: ``RobotModel`` objects, robot names or URDF paths.
         q: ``"design"``, ``"zero"``, joint values for every arm, or a list with one such entry per
-            arm (see :func:`joint_configuration`).
+            arm (see :func:`~fault_tolerant_design.viewer.pose.joint_configuration`).
         highlight: ``None``, ``"critical"`` or 1-based joint numbers (for every arm).
-        task: The task of ``K`` for ``"critical"`` (see :func:`pose_arm`).
+        task: The task of ``K`` for ``"critical"`` (default: each robot's own; see
+            :func:`~fault_tolerant_design.viewer.pose.pose_arm`).
         live: Start a MeshCat server (else record offline: use ``static_html()``).
         port: First web port to try (the next free one is taken when it is busy).
 
@@ -759,23 +323,22 @@ def show_arms(
     Raises:
         InvalidArgumentError: On bad ``q``, ``highlight``, ``task`` or ``port``.
         UnknownNameError: On an unknown robot name.
-        ModelError: See :func:`pose_arm`.
+        ModelError: See :func:`~fault_tolerant_design.viewer.pose.pose_arm`.
+        InputFileError: See :func:`~fault_tolerant_design.viewer.pose.pose_arm`.
         ViewerError: If the MeshCat server cannot be started or does not answer.
     """
     meshcat = import_meshcat()
 
-    items = list(robots) if isinstance(robots, (list, tuple)) else [robots]
+    items: list[RobotLike] = list(robots) if isinstance(robots, (list, tuple)) else [robots]  # type: ignore[list-item]
     if not items:
         raise InvalidArgumentError("no robot to show", robots)
-    if (
+    per_arm = (
         isinstance(q, (list, tuple))
         and len(q) == len(items)
         and len(items) > 1
         and all(isinstance(v, (str, list, tuple, np.ndarray)) for v in q)
-    ):
-        qs: list[Any] = list(q)
-    else:
-        qs = [q] * len(items)
+    )
+    qs: list[str | ArrayLike] = list(q) if per_arm else [q] * len(items)  # type: ignore[arg-type, list-item]
     if not (isinstance(port, int) and 1 <= port <= 65535):
         raise InvalidArgumentError(f"port {port!r} is not in 1..65535", port)
     poses = tuple(
@@ -809,12 +372,12 @@ def show_arms(
 
 
 def write_arms_html(
-    robots: Any,
+    robots: RobotLike | Sequence[RobotLike],
     path: str | os.PathLike[str],
-    q: str | ArrayLike | Sequence[Any] = "design",
+    q: str | ArrayLike | Sequence[str | ArrayLike] = "design",
     *,
     highlight: str | Sequence[int] | None = None,
-    task: Task = "auto",
+    task: Task | None = None,
 ) -> ArmViewer:
     """Write the scene of :func:`show_arms` as one self-contained HTML file, atomically, no server.
 
