@@ -25,9 +25,7 @@ URDF_DIR = ROOT / "urdf"
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument(
-        "--out", type=Path, default=URDF_DIR, help="output folder (default urdf/)"
-    )
+    parser.add_argument("--out", type=Path, default=URDF_DIR, help="output folder (default urdf/)")
     parser.add_argument(
         "names", nargs="*", help=f"designs (default all: {', '.join(catalog_names())})"
     )
