@@ -1,121 +1,103 @@
 """fault_tolerant_design: kinematic design of optimally fault-tolerant redundant manipulators.
 
-Nothing is computed at import time; submodules are imported lazily on first attribute access.
+The spine, one name per step of the toolkit (docs/architecture.md draws the layers):
+
+- a Jacobian and its fault tolerance: :func:`named_jacobian`, :func:`measure` (core);
+- from a Jacobian to an arm: :func:`planar_designs`, :func:`dh_from_jacobian`,
+  :func:`positioning_design`, :class:`DHTable`, :func:`dh_to_urdf`, :func:`catalog_names` (design);
+- a robot on Pinocchio: :func:`load_robot`, :class:`RobotModel`, :class:`Configuration`,
+  :class:`Kinematics` (engine);
+- analyses: :func:`analyze`, :func:`analyze_planar`, :func:`estimate_workspace` (analysis);
+- seeing and reproducing: :func:`show_arms`, :func:`write_arms_html` (viewer), :func:`reproduce`
+  (report);
+- :mod:`errors` (every exception the toolkit raises) and :data:`DEFAULT_SEED`.
+
+Everything else is imported from its module (``fault_tolerant_design.<layer>.<module>``).
+Nothing is imported at import time: each name loads its module on first access.
 """
 
 from __future__ import annotations
 
 import importlib
-from typing import Any
+from types import ModuleType
+from typing import TYPE_CHECKING
 
 __version__ = "0.1.0"
 
-# name -> submodule that defines it. Keep sorted by name.
+if TYPE_CHECKING:  # pragma: no cover
+    from fault_tolerant_design import errors
+    from fault_tolerant_design.analysis.joint_space import analyze
+    from fault_tolerant_design.analysis.planar_global import analyze_planar
+    from fault_tolerant_design.analysis.workspace import estimate_workspace
+    from fault_tolerant_design.core.jacobians import named_jacobian
+    from fault_tolerant_design.core.measures import measure
+    from fault_tolerant_design.design.catalog import catalog_names
+    from fault_tolerant_design.design.dh import DHTable
+    from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
+    from fault_tolerant_design.design.planar import planar_designs
+    from fault_tolerant_design.design.positioning import positioning_design
+    from fault_tolerant_design.design.urdf import dh_to_urdf
+    from fault_tolerant_design.engine.kinematics import Kinematics
+    from fault_tolerant_design.engine.model import Configuration, RobotModel, load_robot
+    from fault_tolerant_design.report.runner import reproduce
+    from fault_tolerant_design.seeds import DEFAULT_SEED
+    from fault_tolerant_design.viewer.scene import show_arms, write_arms_html
+
+#: name -> module that defines it (``errors`` is the module itself).
 _EXPORTS: dict[str, str] = {
-    "ArmViewer": "viewer.scene",
-    "BrowserError": "errors",
-    "Comparison": "report.runner",
     "Configuration": "engine.model",
     "DEFAULT_SEED": "seeds",
-    "DHError": "errors",
-    "DHSolution": "design.dh_from_jacobian",
     "DHTable": "design.dh",
-    "FaultToleranceGradient": "engine.kinematics",
-    "FaultToleranceReport": "core.measures",
-    "FaultTolerantDesignError": "errors",
-    "Group8Search": "analysis.workspace",
-    "InputFileError": "errors",
-    "InvalidArgumentError": "errors",
-    "InvalidJacobianError": "errors",
-    "JACOBIAN_NAMES": "core.jacobians",
     "Kinematics": "engine.kinematics",
-    "ManifoldSet": "analysis.manifolds",
-    "ManifoldTrace": "analysis.manifolds",
-    "MaxKCurve": "analysis.planar_global",
-    "ModelError": "errors",
-    "NotPlanarError": "errors",
-    "NotRevoluteError": "errors",
-    "PlanarAnalysis": "analysis.planar_global",
-    "PlanarArm": "design.planar",
-    "PlanarDesign": "design.planar",
-    "PositioningDesign": "design.positioning",
-    "ReproduceResult": "report.runner",
-    "RobotAnalysis": "analysis.joint_space",
-    "RobotGroup": "design.positioning",
     "RobotModel": "engine.model",
-    "Section": "report.runner",
-    "URDFError": "errors",
-    "UnknownNameError": "errors",
-    "ViewerError": "errors",
-    "WorkspaceResult": "analysis.workspace",
     "analyze": "analysis.joint_space",
     "analyze_planar": "analysis.planar_global",
-    "apply_signed_permutation": "core.jacobians",
-    "are_equivalent": "core.jacobians",
-    "as_jacobian": "core.jacobians",
-    "ascend_in_nullspace": "core.nullspace",
     "catalog_names": "design.catalog",
-    "catalog_path": "design.catalog",
-    "catalog_sidecar": "design.catalog",
-    "damped_least_squares": "core.nullspace",
     "dh_from_jacobian": "design.dh_from_jacobian",
-    "dh_from_urdf": "design.catalog",
-    "dh_jacobian": "design.dh",
     "dh_to_urdf": "design.urdf",
-    "dh_tool_pose": "design.dh",
+    "errors": "errors",
     "estimate_workspace": "analysis.workspace",
-    "evaluate_design": "analysis.workspace",
-    "failure_sets": "core.measures",
-    "family_jacobian": "design.positioning",
-    "fault_tolerance_index": "core.measures",
-    "find_all_manifolds": "analysis.manifolds",
-    "find_similarity": "core.jacobians",
-    "gram": "core.jacobians",
-    "isotropy_index": "core.measures",
-    "j_omega": "design.positioning",
-    "j_v": "design.positioning",
-    "load_jacobian": "core.jacobians",
     "load_robot": "engine.model",
-    "make_rng": "seeds",
-    "max_k_curve": "analysis.planar_global",
-    "maximize_on_manifold": "analysis.manifolds",
     "measure": "core.measures",
     "named_jacobian": "core.jacobians",
-    "nearest_revolute_jacobian": "design.dh_from_jacobian",
-    "nullspace_projector": "core.nullspace",
-    "parse_signed_permutation": "core.jacobians",
-    "planar_arm": "design.planar",
     "planar_designs": "design.planar",
-    "planar_jacobian": "design.planar",
     "positioning_design": "design.positioning",
-    "project_gradient": "core.nullspace",
-    "pseudoinverse": "core.nullspace",
     "reproduce": "report.runner",
-    "robot_groups": "design.positioning",
-    "search_group8": "analysis.workspace",
-    "section_names": "report.runner",
     "show_arms": "viewer.scene",
-    "sigma_after_failure": "core.measures",
-    "signed_permutation_matrix": "core.jacobians",
-    "signed_permutations": "core.jacobians",
-    "singular_values": "core.measures",
-    "solve_ik": "core.nullspace",
-    "solve_ik_position": "core.nullspace",
-    "tetrahedral_symmetries": "design.positioning",
-    "trace_manifolds": "analysis.manifolds",
     "write_arms_html": "viewer.scene",
-    "write_catalog": "design.catalog",
 }
 
-__all__ = sorted(_EXPORTS)
+__all__ = [
+    "DEFAULT_SEED",
+    "Configuration",
+    "DHTable",
+    "Kinematics",
+    "RobotModel",
+    "analyze",
+    "analyze_planar",
+    "catalog_names",
+    "dh_from_jacobian",
+    "dh_to_urdf",
+    "errors",
+    "estimate_workspace",
+    "load_robot",
+    "measure",
+    "named_jacobian",
+    "planar_designs",
+    "positioning_design",
+    "reproduce",
+    "show_arms",
+    "write_arms_html",
+]
 
 
-def __getattr__(name: str) -> Any:
+def __getattr__(name: str) -> object:
     try:
-        module = _EXPORTS[name]
+        module_name = _EXPORTS[name]
     except KeyError:
         raise AttributeError(f"module 'fault_tolerant_design' has no attribute {name!r}") from None
-    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    module: ModuleType = importlib.import_module(f"{__name__}.{module_name}")
+    value = module if name == module_name else getattr(module, name)
     globals()[name] = value
     return value
 

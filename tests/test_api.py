@@ -1,17 +1,60 @@
-"""The public API: every name in __all__ resolves, __all__ is sorted, importing does no work."""
+"""The public API: the top-level spine resolves lazily, subpackages say what their layer owns,
+and the wheel's package list matches the subpackages on disk."""
 
+import ast
 import importlib
 import pkgutil
 import subprocess
 import sys
+import tomllib
+from pathlib import Path
 
 import fault_tolerant_design as ftd
+from fault_tolerant_design import errors, seeds
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = ROOT / "fault_tolerant_design"
+
+#: The spine a user needs (issue 11), every name a step of the toolkit.
+SPINE = {
+    "Configuration",
+    "DEFAULT_SEED",
+    "DHTable",
+    "Kinematics",
+    "RobotModel",
+    "analyze",
+    "analyze_planar",
+    "catalog_names",
+    "dh_from_jacobian",
+    "dh_to_urdf",
+    "errors",
+    "estimate_workspace",
+    "load_robot",
+    "measure",
+    "named_jacobian",
+    "planar_designs",
+    "positioning_design",
+    "reproduce",
+    "show_arms",
+    "write_arms_html",
+}
 
 
-def test_all_sorted_and_resolves():
-    assert list(ftd.__all__) == sorted(ftd.__all__)
+def _isort_key(name: str) -> tuple[int, str]:
+    """ruff's RUF022 order: SCREAMING_CASE, then CamelCase, then the rest."""
+    return (0 if name.isupper() else 1 if name[0].isupper() else 2, name)
+
+
+def test_all_is_the_sorted_spine_and_resolves():
+    assert set(ftd.__all__) == SPINE
+    assert list(ftd.__all__) == sorted(ftd.__all__, key=_isort_key)
     for name in ftd.__all__:
-        assert getattr(ftd, name) is not None, name
+        value = getattr(ftd, name)
+        assert value is not None, name
+        assert name in dir(ftd)
+    assert ftd.errors is errors and ftd.DEFAULT_SEED == seeds.DEFAULT_SEED
+    assert ftd.load_robot("planar3r_1").dof == 3
+    assert abs(ftd.measure(ftd.named_jacobian("eq32"), 1).K - 3**-0.5) < 1e-12  # eq (34)
 
 
 def test_unknown_attribute_raises():
@@ -26,11 +69,44 @@ def test_unknown_attribute_raises():
 def test_import_is_lazy():
     code = (
         "import sys, fault_tolerant_design;"
-        "heavy=[m for m in ('pinocchio','numba','meshcat','scipy','matplotlib') if m in sys.modules];"
-        "print(','.join(heavy))"
+        "heavy=[m for m in ('pinocchio','numba','meshcat','scipy','matplotlib','numpy') "
+        "if m in sys.modules];"
+        "mine=[m for m in sys.modules if m.startswith('fault_tolerant_design.')];"
+        "print(','.join(heavy + mine))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+def test_subpackages_say_what_their_layer_owns_and_import_nothing():
+    inits = sorted(PACKAGE.glob("*/__init__.py"))
+    assert {p.parent.name for p in inits} >= {
+        "analysis",
+        "cli",
+        "core",
+        "design",
+        "engine",
+        "report",
+        "viewer",
+    }
+    for init in inits:
+        if init.parent.name == "cli":
+            continue  # the CLI's __init__ is its entry point (build_parser, main)
+        tree = ast.parse(init.read_text())
+        doc = ast.get_docstring(tree)
+        assert doc and doc.startswith(f"{init.parent.name}:") and "owns" in doc.lower(), init
+        assert all(isinstance(n, ast.Expr) for n in tree.body), f"{init} does more than document"
+
+
+def test_wheel_package_list_matches_the_tree():
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+    listed = set(config["packages"])
+    on_disk = {"fault_tolerant_design"} | {
+        f"fault_tolerant_design.{p.parent.name}" for p in PACKAGE.glob("*/__init__.py")
+    }
+    data = {name for name, path in config["package-dir"].items() if path == "urdf"}
+    assert data == {"fault_tolerant_design.catalog_files"}
+    assert listed == on_disk | data
 
 
 def test_submodule_all_resolves():
