@@ -9,12 +9,15 @@ Each function takes a :class:`~fault_tolerant_design.report.base.ReportContext` 
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.planar_global import (
+    PlanarAnalysis,
     analyze_planar,
     load_planar_task,
     max_k_curve,
@@ -44,7 +47,7 @@ _SYMBOLS_4R = {"La": P.L_A, "Lb": P.L_B, "Lc": P.L_C, "Ld": P.L_D}
 _ROUND = 8  # decimals kept for curve data in results.json
 
 
-def _symbols(lengths: Any, table: dict[str, float], scale: float = 1.0) -> str:
+def _symbols(lengths: ArrayLike, table: dict[str, float], scale: float = 1.0) -> str:
     out = []
     for a in np.asarray(lengths, dtype=np.float64):
         name = next((k for k, v in table.items() if abs(a - v * scale) <= 1e-9), f"{a:.6g}")
@@ -64,7 +67,7 @@ def _task(name: str) -> tuple[Any, np.ndarray]:
     return task, q
 
 
-def _curve_data(res: Any) -> dict[str, Any]:
+def _curve_data(res: PlanarAnalysis) -> dict[str, Any]:
     d = res.to_dict()
     for key in ("distance", "K_max", "K_local"):
         d[key] = np.round(np.asarray(d[key], dtype=np.float64), _ROUND).tolist()
@@ -243,21 +246,36 @@ def section_planar3r_global(ctx: ReportContext) -> Section:
 
 
 # --------------------------------------------------------------------------- Section 4.5
-def section_section_4_5(ctx: ReportContext) -> Section:
-    """Section 4.5: flat region of max sigma_2 with joint 3 locked on (L_s, L_l, L_s)."""
-    pub = P.SECTION_4_5_FLAT
-    flat = float(np.sqrt(1 / 3))
-    level = flat - 1e-7  # a distance is in the flat region if max sigma_2 >= sqrt(1/3) - 1e-7
-    n_coarse, n_fine = (24, 9) if ctx.quick else (80, 21)
-    starts, cloud = (4, 2000) if ctx.quick else (8, 10000)
-    seed = ctx.derive_seed("section-4.5")
+_FLAT = float(np.sqrt(1 / 3))
+_FLAT_LEVEL = _FLAT - 1e-7  # a distance is in the flat region if max sigma_2 >= sqrt(1/3) - 1e-7
+
+
+@dataclass(frozen=True)
+class _FlatScan:
+    """The Section 4.5 scan: distances [m] and max sigma_2 (sorted by distance), the region's
+    edges [m] and the spacing [m] of the refined grids around them."""
+
+    distance: NDArray[np.float64]
+    sigma_2_max: NDArray[np.float64]
+    edges: list[float]
+    spacing: list[float]
+
+
+def _flat_region_scan(
+    ctx: ReportContext, n_coarse: int, n_fine: int, starts: int, cloud: int, seed: int
+) -> _FlatScan:
+    """Max sigma_2 with joint 3 locked on a coarse grid, refined around each edge of the region."""
     with ctx.steps(3, "Section 4.5 flat region") as advance:
         task, _ = _task("planar3r_3")
+
+        def curve(d: NDArray[np.float64]) -> NDArray[np.float64]:
+            c = max_k_curve(task, d, only=[[3]], starts=starts, cloud_size=cloud, seed=seed)
+            return np.asarray(c.K_max, dtype=np.float64)
+
         d = np.linspace(0.3, 2.6, n_coarse)
-        curve = max_k_curve(task, d, only=[[3]], starts=starts, cloud_size=cloud, seed=seed)
-        K = curve.K_max
+        K = curve(d)
         advance(1)
-        inside = np.flatnonzero(K >= level)
+        inside = np.flatnonzero(K >= _FLAT_LEVEL)
         edges: list[float] = []
         spacing = []
         all_d, all_k = [d], [K]
@@ -265,10 +283,10 @@ def section_section_4_5(ctx: ReportContext) -> Section:
             lo, hi = int(inside[0]), int(inside[-1])
             for a, b, side in ((max(lo - 1, 0), lo, "lo"), (hi, min(hi + 1, len(d) - 1), "hi")):
                 fine = np.linspace(d[a], d[b], n_fine)
-                c2 = max_k_curve(task, fine, only=[[3]], starts=starts, cloud_size=cloud, seed=seed)
-                ok = fine[c2.K_max >= level]
+                k_fine = curve(fine)
+                ok = fine[k_fine >= _FLAT_LEVEL]
                 all_d.append(fine)
-                all_k.append(c2.K_max)
+                all_k.append(k_fine)
                 if ok.size:
                     edges.append(float(ok.min() if side == "lo" else ok.max()))
                 else:
@@ -278,11 +296,16 @@ def section_section_4_5(ctx: ReportContext) -> Section:
     dd = np.concatenate(all_d)
     kk = np.concatenate(all_k)
     order = np.argsort(dd)
-    dd, kk = dd[order], kk[order]
-    comps: list[Comparison] = []
+    return _FlatScan(dd[order], kk[order], edges, spacing)
+
+
+def _flat_region_comparisons(scan: _FlatScan) -> tuple[list[Comparison], bool]:
+    """The flat value and edges against Section 4.5; whether max sigma_2 is less outside."""
+    pub = P.SECTION_4_5_FLAT
+    dd, kk, edges = scan.distance, scan.sigma_2_max, scan.edges
     in_region = kk[(dd >= edges[0]) & (dd <= edges[1])] if len(edges) == 2 else kk[:0]
     value = float(np.mean(in_region)) if in_region.size else float("nan")
-    comps.append(
+    comps = [
         compare(
             "max sigma_2 (joint 3 locked) over the flat region",
             round(value, 9),
@@ -290,9 +313,9 @@ def section_section_4_5(ctx: ReportContext) -> Section:
             0.5e-4,
             "half a unit of the printed 4th decimal",
         )
-    )
+    ]
     if len(edges) == 2:
-        tol = max(spacing) + 0.5e-4
+        tol = max(scan.spacing) + 0.5e-4
         for name, ours, ref in (("start", edges[0], pub["d_min"]), ("end", edges[1], pub["d_max"])):
             comps.append(
                 compare(
@@ -304,7 +327,17 @@ def section_section_4_5(ctx: ReportContext) -> Section:
                 )
             )
     outside = kk[(dd < edges[0]) | (dd > edges[1])] if len(edges) == 2 else kk
-    strictly_less = bool(np.all(outside < flat - 1e-7))
+    return comps, bool(np.all(outside < _FLAT_LEVEL))
+
+
+def section_section_4_5(ctx: ReportContext) -> Section:
+    """Section 4.5: flat region of max sigma_2 with joint 3 locked on (L_s, L_l, L_s)."""
+    n_coarse, n_fine = (24, 9) if ctx.quick else (80, 21)
+    starts, cloud = (4, 2000) if ctx.quick else (8, 10000)
+    seed = ctx.derive_seed("section-4.5")
+    scan = _flat_region_scan(ctx, n_coarse, n_fine, starts, cloud, seed)
+    comps, strictly_less = _flat_region_comparisons(scan)
+    dd, kk, edges, flat = scan.distance, scan.sigma_2_max, scan.edges, _FLAT
     fig = plot_curves(
         [dd],
         [kk],
@@ -340,9 +373,10 @@ def section_section_4_5(ctx: ReportContext) -> Section:
 
 
 # --------------------------------------------------------------------------- Table 4, Figs 13-15
-def section_table_4(ctx: ReportContext) -> Section:
-    """Table 4: global properties of the 14 planar 4R arms; Figs 13, 14, 15."""
-    st = _settings(ctx)
+def _table_4_analyses(
+    ctx: ReportContext, st: dict[str, Any]
+) -> tuple[list[PlanarAnalysis], dict[str, Any]]:
+    """Run ``analyze_planar`` on the 14 planar 4R arms; returns the results and their data."""
     results = []
     data: dict[str, Any] = {"settings": st, "robots": {}}
     with ctx.steps(14 * 5, "Table 4: planar 4R analyses") as advance:
@@ -353,96 +387,88 @@ def section_table_4(ctx: ReportContext) -> Section:
             res = analyze_planar(task, q, seed=seed, progress=advance, **st)
             results.append(res)
             data["robots"][str(k)] = {"seed": seed, **_curve_data(res)}
-    comps: list[Comparison] = []
-    rows = []
-    for k, (res, (reach, ft, motion)) in enumerate(zip(results, P.TABLE_4, strict=True), 1):
-        comps.append(
-            compare(
-                f"robot {k}: reach [m]",
-                round(res.reach, 6),
-                reach,
-                0.005,
-                "reach: half a unit of the printed 2nd decimal",
-                "Table 4 reach of robots 7 and 8 (docs/errata.md)" if k in (7, 8) else "",
-            )
-        )
-        comps.append(
-            compare(
-                f"robot {k}: fault-tolerant workspace [%]",
-                round(res.ft_workspace_pct, 4),
-                ft,
-                1.0,
-                "FT workspace: 1 point (distance-grid resolution and the K >= K_design tie "
-                "rule; docs/errata.md)",
-            )
-        )
-        jm = res.joint_motion_deg_per_m
-        if motion == "-":
-            comps.append(
-                compare(
-                    f"robot {k}: joint motion [deg/m]",
-                    "-" if jm is None else round(jm, 3),
-                    "-",
-                    None,
-                    "joint motion: '-' where the region is empty",
-                )
-            )
-        else:
-            tol = None if not isinstance(motion, float) else round(0.05 * motion, 4)
-            c = compare(
-                f"robot {k}: joint motion [deg/m]",
-                None if jm is None else round(jm, 3),
-                motion,
-                tol,
-                "joint motion: 5 % (the max-K configuration to follow is not unique; "
-                "least-motion rule)",
-            )
-            if c.holds is False:
-                c = replace(c, errata="Table 4 joint motion (docs/errata.md)")
-            comps.append(c)
-        piece = "" if res.ft_smaller_piece_pct is None else f"{res.ft_smaller_piece_pct:.2f}"
-        sing = ", ".join(f"{s:.3f}" for s in res.algorithmic_singularities)
-        before = (
-            ""
-            if res.ft_workspace_pct_before_singularity is None
-            else f"{res.ft_workspace_pct_before_singularity:.2f}"
-        )
-        rows.append(
-            f"| {k} | {res.reach:.2f} | {res.ft_workspace_pct:.2f} | {piece} | "
-            f"{'-' if jm is None else f'{jm:.1f}'} | {sing} | {before} |"
-        )
-    figs = []
+    return results, data
+
+
+def _table_4_motion(k: int, jm: float | None, motion: float | str | None) -> Comparison:
+    """Table 4's joint-motion column of robot ``k`` ("-" where the region is empty)."""
+    item = f"robot {k}: joint motion [deg/m]"
+    if motion == "-":
+        ours = "-" if jm is None else round(jm, 3)
+        return compare(item, ours, "-", None, "joint motion: '-' where the region is empty")
+    tol = None if not isinstance(motion, float) else round(0.05 * motion, 4)
+    c = compare(
+        item,
+        None if jm is None else round(jm, 3),
+        motion,
+        tol,
+        "joint motion: 5 % (the max-K configuration to follow is not unique; least-motion rule)",
+    )
+    return replace(c, errata="Table 4 joint motion (docs/errata.md)") if c.holds is False else c
+
+
+def _table_4_row(k: int, res: PlanarAnalysis) -> tuple[list[Comparison], str]:
+    """The comparisons of robot ``k`` against Table 4 and its row of the report's table."""
+    reach, ft, motion = P.TABLE_4[k - 1]
+    jm = res.joint_motion_deg_per_m
+    comps = [
+        compare(
+            f"robot {k}: reach [m]",
+            round(res.reach, 6),
+            reach,
+            0.005,
+            "reach: half a unit of the printed 2nd decimal",
+            "Table 4 reach of robots 7 and 8 (docs/errata.md)" if k in (7, 8) else "",
+        ),
+        compare(
+            f"robot {k}: fault-tolerant workspace [%]",
+            round(res.ft_workspace_pct, 4),
+            ft,
+            1.0,
+            "FT workspace: 1 point (distance-grid resolution and the K >= K_design tie "
+            "rule; docs/errata.md)",
+        ),
+        _table_4_motion(k, jm, motion),
+    ]
+    piece = "" if res.ft_smaller_piece_pct is None else f"{res.ft_smaller_piece_pct:.2f}"
+    sing = ", ".join(f"{s:.3f}" for s in res.algorithmic_singularities)
+    before = res.ft_workspace_pct_before_singularity
+    row = (
+        f"| {k} | {res.reach:.2f} | {res.ft_workspace_pct:.2f} | {piece} | "
+        f"{'-' if jm is None else f'{jm:.1f}'} | {sing} | "
+        f"{'' if before is None else f'{before:.2f}'} |"
+    )
+    return comps, row
+
+
+def _fig_14_configurations(res: PlanarAnalysis) -> list[NDArray[np.float64]]:
+    """Three max-K configurations along the x axis: design distance, middle, FT boundary."""
+    idx = np.flatnonzero(np.all(np.isfinite(res.path), axis=1))
+    if idx.size == 0:
+        return []
+    dist = res.curve.distance[idx]
+    i0 = idx[int(np.argmin(np.abs(dist - res.design_distance)))]
+    i2 = idx[-1]
+    i1 = idx[int(np.argmin(np.abs(dist - 0.5 * (res.curve.distance[i0] + dist[-1]))))]
+    return [res.path[i0], res.path[i1], res.path[i2]]
+
+
+def _table_4_figures(ctx: ReportContext, results: list[PlanarAnalysis]) -> list[Path]:
+    """Figs 13 (robots 1, 14), 14 (robots 9-11 at max-K poses) and 15 (robots 3-5)."""
     f13 = plot_planar_comparison(
         [results[0], results[13]],
         ["robot 1", "robot 14"],
         ctx.figure_path("fig13_planar4r_1_14.png"),
         title="Fig 13: max K (two failures) versus distance, robots 1 and 14",
     )
-    figs.append(f13)
-    # Fig 14: robots 9, 10, 11 at three max-K configurations along the x axis.
-    confs: list[list[Any]] = []
-    labels: list[str] = []
-    for k in (9, 10, 11):
-        res = results[k - 1]
-        idx = np.flatnonzero(np.all(np.isfinite(res.path), axis=1))
-        if idx.size == 0:
-            confs.append([])
-        else:
-            dist = res.curve.distance[idx]
-            i0 = idx[int(np.argmin(np.abs(dist - res.design_distance)))]
-            i2 = idx[-1]
-            i1 = idx[int(np.argmin(np.abs(dist - 0.5 * (res.curve.distance[i0] + dist[-1]))))]
-            confs.append([res.path[i0], res.path[i1], res.path[i2]])
-        labels.append(f"robot {k}")
     f14 = draw_planar_configurations(
         [catalog_dh(f"planar4r_{k}") for k in (9, 10, 11)],
-        confs,
-        labels,
+        [_fig_14_configurations(results[k - 1]) for k in (9, 10, 11)],
+        [f"robot {k}" for k in (9, 10, 11)],
         ctx.figure_path("fig14_planar4r_9_10_11_poses.png"),
         legend=["design distance", "middle", "boundary of the FT region"],
         title="Fig 14: max-K configurations along the x axis (least-motion path)",
     )
-    figs.append(f14)
     r3, r4, r5 = results[2], results[3], results[4]
     lo = max(0.0, r4.design_distance - 0.6)
     f15 = plot_curves(
@@ -456,7 +482,20 @@ def section_table_4(ctx: ReportContext) -> Section:
         styles=["-", "-", "-", "--"],
         xlim=(lo, r4.design_distance + 1.2),
     )
-    figs.append(f15)
+    return [f13, f14, f15]
+
+
+def section_table_4(ctx: ReportContext) -> Section:
+    """Table 4: global properties of the 14 planar 4R arms; Figs 13, 14, 15."""
+    st = _settings(ctx)
+    results, data = _table_4_analyses(ctx, st)
+    comps: list[Comparison] = []
+    rows = []
+    for k, res in enumerate(results, 1):
+        row_comps, row = _table_4_row(k, res)
+        comps += row_comps
+        rows.append(row)
+    figs = _table_4_figures(ctx, results)
     text = (
         "`ftd planar-analysis planar4r_N` for every row (two simultaneous failures; "
         f"{st['distances']} distances, {st['starts']} starts, a cloud of {st['cloud_size']}). "

@@ -8,17 +8,22 @@ seed and record the seed, the sample counts and the standard errors.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.joint_space import analyze
-from fault_tolerant_design.analysis.workspace import estimate_workspace
+from fault_tolerant_design.analysis.workspace import WorkspaceResult, estimate_workspace
 from fault_tolerant_design.core.jacobians import are_equivalent, named_jacobian
 from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.design.catalog import catalog_dh
+from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
 from fault_tolerant_design.design.positioning import (
+    GroupArm,
     family_jacobian,
     j_omega,
     parallel_beta_pairs,
@@ -26,7 +31,7 @@ from fault_tolerant_design.design.positioning import (
     robot_groups,
 )
 from fault_tolerant_design.engine.kinematics import Kinematics
-from fault_tolerant_design.engine.model import load_robot
+from fault_tolerant_design.engine.model import RobotModel, load_robot
 from fault_tolerant_design.report import published as P
 from fault_tolerant_design.report.base import Comparison, ReportContext, Section, compare
 from fault_tolerant_design.report.figures import draw_spatial_arms, plot_contour
@@ -48,7 +53,7 @@ __all__ = [
 ]
 
 
-def _rel(ctx: ReportContext, p: Any) -> str:
+def _rel(ctx: ReportContext, p: Path) -> str:
     return str(p.relative_to(ctx.out_dir))
 
 
@@ -65,7 +70,7 @@ def _decimals(v: float) -> int:
 
 def _dh_comparisons(
     label: str,
-    dh: Any,
+    dh: DHTable,
     table: dict[str, Any],
     errata: dict[str, str] | None = None,
     *,
@@ -223,11 +228,16 @@ def _ws_settings(ctx: ReportContext, *, main: bool) -> dict[str, int]:
     return {"n_points": 10000 if main else 1000, "n_cloud": 100000 if main else 20000}
 
 
-def _workspace(robot: Any, seed: int, st: dict[str, int], advance: Any = None) -> Any:
+def _workspace(
+    robot: RobotModel | DHTable | str,
+    seed: int,
+    st: dict[str, int],
+    advance: Callable[[int], None] | None = None,
+) -> WorkspaceResult:
     return estimate_workspace(robot, seed=seed, progress=advance, **st)
 
 
-def _ws_data(r: Any) -> dict[str, Any]:
+def _ws_data(r: WorkspaceResult) -> dict[str, Any]:
     return {
         "R_max": r.R_max,
         "V_r": r.V_r,
@@ -245,7 +255,7 @@ def _ws_data(r: Any) -> dict[str, Any]:
     }
 
 
-def _wk_compare(item: str, r: Any, pub: float) -> Comparison:
+def _wk_compare(item: str, r: WorkspaceResult, pub: float) -> Comparison:
     se = 100 * r.W_K_stderr
     return compare(
         item,
@@ -256,82 +266,76 @@ def _wk_compare(item: str, r: Any, pub: float) -> Comparison:
     )
 
 
-def _family_dh(beta_deg: Any) -> Any:
+def _family_dh(beta_deg: ArrayLike) -> DHTable:
     return positioning_design(np.radians(beta_deg)).dh
 
 
-def section_table_7(ctx: ReportContext) -> Section:
-    """Table 7: the best arm of groups 4-7 (W_K, max reach) and Fig 21; all 32 arms ranked."""
-    main = _ws_settings(ctx, main=True)
-    rank = _ws_settings(ctx, main=False)
-    comps: list[Comparison] = []
-    data: dict[str, Any] = {"rows": {}, "ranking": {}, "settings": main, "ranking_settings": rank}
-    dhs, labels = [], []
-    groups = {g.group: g for g in robot_groups() if g.group in (4, 5, 6, 7)}
-    if ctx.quick:  # the ranking of all 32 arms runs with the default sample sizes only
-        groups = {}
-    n_rank = sum(len(g.arms) for g in groups.values())
-    with ctx.steps(4 + n_rank, "Table 7: W_K of groups 4-7") as advance:
-        for group, (alpha_pub, beta_pub, wk_pub, reach_pub) in P.TABLE_7.items():
-            dh = _family_dh(beta_pub)
-            dhs.append(dh)
-            labels.append(f"group {group}: beta = {beta_pub}")
-            seed = ctx.derive_seed("table7", group)
-            r = _workspace(dh, seed, main)
-            alpha = tuple(round(_wrap_deg(x)) for x in np.degrees(dh.alpha))
-            comps.append(
-                Comparison(
-                    f"group {group}: |alpha| [deg]",
-                    str(tuple(abs(x) for x in alpha)),
-                    str(tuple(abs(x) for x in alpha_pub)),
-                    None,
-                    tuple(abs(x) for x in alpha) == tuple(abs(x) for x in alpha_pub),
-                    "twist magnitudes exact (signs: see the text)",
-                )
-            )
-            comps.append(_wk_compare(f"group {group}: W_K [%]", r, wk_pub))
-            comps.append(
-                compare(
-                    f"group {group}: max reach [m]",
-                    round(r.R_max, 4),
-                    reach_pub,
-                    0.05,
-                    "max reach: 0.05 m (the farthest cloud points driven to the boundary)",
-                )
-            )
-            data["rows"][str(group)] = {
-                "beta_deg": beta_pub,
-                "alpha_deg": alpha,
-                "dh": dh.to_dict(),
-                **_ws_data(r),
-            }
-            advance(1)
-        best_rows = []
-        for group, g in groups.items():
-            ranked = []
-            for arm in g.arms:
-                seed = ctx.derive_seed("table7-rank", group, arm.beta_deg)
-                r = _workspace(_family_dh(arm.beta_deg), seed, rank)
-                ranked.append((100 * r.W_K, 100 * r.W_K_stderr, arm.beta_deg, r.R_max, seed))
-                advance(1)
-            ranked.sort(key=lambda t: -t[0])
-            data["ranking"][str(group)] = [
-                {"W_K_pct": w, "W_K_stderr_pct": s, "beta_deg": b, "R_max": rm, "seed": sd}
-                for w, s, b, rm, sd in ranked
-            ]
-            best = ranked[0]
-            pub_beta = P.TABLE_7[group][1]
-            pub_entry = next((t for t in ranked if tuple(t[2]) == tuple(pub_beta)), None)
-            best_rows.append(
-                f"| {group} | {tuple(int(x) for x in best[2])} | {best[0]:.1f} +- {best[1]:.1f} | "
-                f"{pub_beta} | "
-                + ("" if pub_entry is None else f"{pub_entry[0]:.1f} +- {pub_entry[1]:.1f}")
-                + " |"
-            )
-    fig = draw_spatial_arms(
-        dhs, labels, ctx.figure_path("fig21_table7_arms.png"), title="Fig 21: Table 7 arms"
+def _table_7_row(
+    ctx: ReportContext, group: int, settings: dict[str, int]
+) -> tuple[list[Comparison], dict[str, Any], DHTable]:
+    """One row of Table 7: the printed beta's arm, its twists, W_K and max reach."""
+    alpha_pub, beta_pub, wk_pub, reach_pub = P.TABLE_7[group]
+    dh = _family_dh(beta_pub)
+    r = _workspace(dh, ctx.derive_seed("table7", group), settings)
+    alpha = tuple(round(_wrap_deg(x)) for x in np.degrees(dh.alpha))
+    same_twists = tuple(abs(x) for x in alpha) == tuple(abs(x) for x in alpha_pub)
+    comps = [
+        Comparison(
+            f"group {group}: |alpha| [deg]",
+            str(tuple(abs(x) for x in alpha)),
+            str(tuple(abs(x) for x in alpha_pub)),
+            None,
+            same_twists,
+            "twist magnitudes exact (signs: see the text)",
+        ),
+        _wk_compare(f"group {group}: W_K [%]", r, wk_pub),
+        compare(
+            f"group {group}: max reach [m]",
+            round(r.R_max, 4),
+            reach_pub,
+            0.05,
+            "max reach: 0.05 m (the farthest cloud points driven to the boundary)",
+        ),
+    ]
+    data = {"beta_deg": beta_pub, "alpha_deg": alpha, "dh": dh.to_dict(), **_ws_data(r)}
+    return comps, data, dh
+
+
+def _table_7_ranking(
+    ctx: ReportContext,
+    group: int,
+    arms: Sequence[GroupArm],
+    settings: dict[str, int],
+    advance: Callable[[int], None],
+) -> tuple[list[dict[str, Any]], str]:
+    """Every arm of one group ranked by W_K; returns the ranking and the report's table row."""
+    ranked = []
+    for arm in arms:
+        seed = ctx.derive_seed("table7-rank", group, arm.beta_deg)
+        r = _workspace(_family_dh(arm.beta_deg), seed, settings)
+        ranked.append((100 * r.W_K, 100 * r.W_K_stderr, arm.beta_deg, r.R_max, seed))
+        advance(1)
+    ranked.sort(key=lambda t: -t[0])
+    best = ranked[0]
+    pub_beta = P.TABLE_7[group][1]
+    pub_entry = next((t for t in ranked if tuple(t[2]) == tuple(pub_beta)), None)
+    row = (
+        f"| {group} | {tuple(int(x) for x in best[2])} | {best[0]:.1f} +- {best[1]:.1f} | "
+        f"{pub_beta} | "
+        + ("" if pub_entry is None else f"{pub_entry[0]:.1f} +- {pub_entry[1]:.1f}")
+        + " |"
     )
-    text = (
+    data = [
+        {"W_K_pct": w, "W_K_stderr_pct": s, "beta_deg": b, "R_max": rm, "seed": sd}
+        for w, s, b, rm, sd in ranked
+    ]
+    return data, row
+
+
+def _table_7_text(
+    ctx: ReportContext, main: dict[str, int], rank: dict[str, int], rows: list[str]
+) -> str:
+    return (
         "W_K = share of the reachable workspace where the best K over all self-motion "
         "manifolds is >= 0.9 K_max (K_max = 1/2), by `ftd workspace` (Section 6.4): "
         f"{main['n_points']} Monte Carlo points and a cloud of {main['n_cloud']} configurations "
@@ -345,83 +349,112 @@ def section_table_7(ctx: ReportContext) -> Section:
             "(Appendix D's values are not printed in the text):\n\n"
         )
         + "| group | best beta [deg] | its W_K [%] | Table 7 beta | its W_K [%] |\n"
-        "| ---: | --- | ---: | --- | ---: |\n" + "\n".join(best_rows)
+        "| ---: | --- | ---: | --- | ---: |\n" + "\n".join(rows)
+    )
+
+
+def section_table_7(ctx: ReportContext) -> Section:
+    """Table 7: the best arm of groups 4-7 (W_K, max reach) and Fig 21; all 32 arms ranked."""
+    main = _ws_settings(ctx, main=True)
+    rank = _ws_settings(ctx, main=False)
+    comps: list[Comparison] = []
+    data: dict[str, Any] = {"rows": {}, "ranking": {}, "settings": main, "ranking_settings": rank}
+    dhs, labels, best_rows = [], [], []
+    groups = {g.group: g for g in robot_groups() if g.group in (4, 5, 6, 7)}
+    if ctx.quick:  # the ranking of all 32 arms runs with the default sample sizes only
+        groups = {}
+    n_rank = sum(len(g.arms) for g in groups.values())
+    with ctx.steps(4 + n_rank, "Table 7: W_K of groups 4-7") as advance:
+        for group in P.TABLE_7:
+            row_comps, data["rows"][str(group)], dh = _table_7_row(ctx, group, main)
+            comps += row_comps
+            dhs.append(dh)
+            labels.append(f"group {group}: beta = {P.TABLE_7[group][1]}")
+            advance(1)
+        for group, g in groups.items():
+            data["ranking"][str(group)], row = _table_7_ranking(ctx, group, g.arms, rank, advance)
+            best_rows.append(row)
+    fig = draw_spatial_arms(
+        dhs, labels, ctx.figure_path("fig21_table7_arms.png"), title="Fig 21: Table 7 arms"
     )
     return Section(
         key="table7",
         title="Table 7: best arms of robot groups 4-7 (and Fig 21)",
         comparisons=tuple(comps),
-        text=text,
+        text=_table_7_text(ctx, main, rank, best_rows),
         figures=(_rel(ctx, fig),),
         data=data,
     )
 
 
 # --------------------------------------------------------------------------- Table 8, eqs 90-91
-def section_table_8(ctx: ReportContext) -> Section:
-    """Table 8 and eqs 90-91: the globally optimal positioning arm; Figs 22, 23."""
-    beta = np.radians(P.TABLE_8["beta_deg"])
-    comps: list[Comparison] = []
-    Jw = j_omega(beta)
-    err90 = float(np.max(np.abs(Jw - np.array(P.EQ_90_J_OMEGA))))
-    comps.append(
+def _table_8_jacobians(beta: NDArray[np.float64]) -> tuple[list[Comparison], DHTable, DHTable]:
+    """Eqs (90)-(91) and Table 8's DH parameters, from J(beta) and from the printed eq (91)."""
+    err90 = float(np.max(np.abs(j_omega(beta) - np.array(P.EQ_90_J_OMEGA))))
+    J = family_jacobian(beta)
+    J91 = named_jacobian("eq91")
+    same = are_equivalent(J, J91)
+    comps = [
         compare(
             "eq (90): max |J_omega(beta) - printed J_omega|",
             err90,
             0.0,
             1e-12,
             "exact symbolic entries (round-off 1e-12)",
-        )
-    )
-    J = family_jacobian(beta)
-    J91 = named_jacobian("eq91")
-    comps.append(
+        ),
         Comparison(
             "eq (91) is J(beta) in a rotated base frame (equal Gram matrices)",
-            "yes" if are_equivalent(J, J91) else "no",
+            "yes" if same else "no",
             "yes",
             None,
-            are_equivalent(J, J91),
+            same,
             "Gram matrices equal to 1e-9",
-        )
-    )
-    comps.append(
+        ),
         compare(
             "K of the positional rows of eq (91)",
             round(float(fault_tolerance_index(J91[:3])), 9),
             P.NAMED_JACOBIAN_K["eq46"]["K"],
             0.5e-4,
             "K: half a unit of the printed 4th decimal",
-        )
-    )
+        ),
+    ]
     dh = dh_from_jacobian(J).dh
     comps += _dh_comparisons("Table 8 from J(beta)", dh, P.TABLE_8, exact_lengths=True)
     dh91 = dh_from_jacobian(J91).dh
     comps += _dh_comparisons("Table 8 from eq (91)", dh91, P.TABLE_8, exact_lengths=True)
-    st = _ws_settings(ctx, main=True)
-    seed = ctx.derive_seed("table8")
-    with ctx.steps(st["n_points"], "Table 8 arm: V_r and W_K") as advance:
-        r = _workspace("positioning_table8", seed, st, advance)
+    return comps, dh, dh91
+
+
+def _table_8_global(r: WorkspaceResult) -> list[Comparison]:
+    """Section 6.5.5's global figures of the Table 8 arm: W_K, max reach, V_r."""
     g = P.TABLE_8_ARM_GLOBAL
-    comps.append(_wk_compare("W_K [%]", r, g["W_K_pct"]))
-    comps.append(
+    return [
+        _wk_compare("W_K [%]", r, g["W_K_pct"]),
         compare(
             "max reach [m]",
             round(r.R_max, 4),
             g["R_max"],
             0.05,
             "max reach: half a unit of the printed 1st decimal",
-        )
-    )
-    comps.append(
+        ),
         compare(
             "reachable volume V_r [m^3]",
             round(r.V_r, 3),
             g["V_r"],
             round(5.0 + 3 * r.V_r_stderr, 3),
             "V_r: half a unit of the printed 2 significant digits (5 m^3) plus 3 standard errors",
-        )
-    )
+        ),
+    ]
+
+
+def section_table_8(ctx: ReportContext) -> Section:
+    """Table 8 and eqs 90-91: the globally optimal positioning arm; Figs 22, 23."""
+    comps, dh, dh91 = _table_8_jacobians(np.radians(P.TABLE_8["beta_deg"]))
+    st = _ws_settings(ctx, main=True)
+    seed = ctx.derive_seed("table8")
+    with ctx.steps(st["n_points"], "Table 8 arm: V_r and W_K") as advance:
+        r = _workspace("positioning_table8", seed, st, advance)
+    comps += _table_8_global(r)
     fig22 = draw_spatial_arms(
         [catalog_dh("positioning_table8")],
         ["Table 8 arm at its design pose"],
