@@ -93,7 +93,7 @@ def test_catalog_entry(name):
     # The Pinocchio model has the DH kinematics at random q (1e-10).
     rng = np.random.default_rng(zlib.crc32(name.encode()))
     for q in rng.uniform(-np.pi, np.pi, (2, dh.n)):
-        T, Jq = _pin_jacobian(model, dh.theta + q)
+        T, Jq = _pin_jacobian(model, q)
         np.testing.assert_allclose(T, dh_tool_pose(dh, q), atol=1e-10)
         np.testing.assert_allclose(Jq, dh_jacobian(dh, q), atol=1e-10)
 
@@ -312,7 +312,7 @@ def test_modified_arm_K_at_eq125():
     K0 = float(fault_tolerance_index(dh_jacobian(dh), 1))
     assert abs(K0 - 0.3672) < 1e-3
     Q = np.deg2rad(np.random.default_rng(0).uniform(-0.5, 0.5, (4000, 7)))
-    K = fault_tolerance_index(dh_jacobian(dh, Q), 1)
+    K = fault_tolerance_index(dh_jacobian(dh, dh.theta + Q), 1)
     assert K.min() <= 0.3672 <= K.max()
 
 

@@ -64,7 +64,7 @@ def test_invalid_tables_raise():
         DHTable.from_dict({"a": [1]})
 
 
-def test_design_configuration_is_q_zero_and_batching():
+def test_design_configuration_is_theta_and_batching():
     rng = np.random.default_rng(1)
     dh = _random_dh(rng, 5)
     Q = rng.uniform(-3, 3, (4, 3, 5))
@@ -74,8 +74,10 @@ def test_design_configuration_is_q_zero_and_batching():
     J = dh_jacobian(dh, Q)
     assert J.shape == (4, 3, 6, 5)
     np.testing.assert_allclose(J[2, 1], dh_jacobian(dh, Q[2, 1]), atol=1e-14)
-    shifted = dh.with_theta(dh.theta + Q[0, 0])
-    np.testing.assert_allclose(dh_tool_pose(shifted), dh_tool_pose(dh, Q[0, 0]), atol=1e-14)
+    # q is the DH joint angle: no q is the design configuration q = theta
+    np.testing.assert_allclose(dh_jacobian(dh), dh_jacobian(dh, dh.theta), atol=0)
+    moved = dh.with_theta(Q[0, 0])
+    np.testing.assert_allclose(dh_tool_pose(moved), dh_tool_pose(dh, Q[0, 0]), atol=1e-14)
     with pytest.raises(InvalidArgumentError, match=r"\(\.\.\., 5\)"):
         dh_jacobian(dh, np.zeros(4))
     with pytest.raises(InvalidArgumentError, match="frame"):
@@ -131,3 +133,22 @@ def test_planar_chain_matches_eq8():
     np.testing.assert_allclose(J[:2], expected, atol=1e-15)
     np.testing.assert_allclose(J[2], 0, atol=1e-15)
     np.testing.assert_allclose(J[5], 1, atol=1e-15)
+
+
+def test_one_meaning_of_q_for_dh_urdf_and_engine():
+    # q is the DH joint angle everywhere: dh.py, the URDF joint values and RobotModel.from_dh
+    # agree at the same q (Pinocchio against the closed form, 1e-12), and the design is q = theta.
+    import pinocchio as pin
+
+    from fault_tolerant_design.design.urdf import dh_to_urdf
+    from fault_tolerant_design.engine.model import RobotModel
+
+    rng = np.random.default_rng(11)
+    dh = _random_dh(rng, 6)
+    robot = RobotModel.from_dh(dh)
+    urdf = RobotModel.from_pinocchio(pin.buildModelFromXML(dh_to_urdf(dh, "arm")), "tool")
+    np.testing.assert_array_equal(robot.design_q, dh.theta)
+    for q in [dh.theta, *rng.uniform(-np.pi, np.pi, (3, 6))]:
+        np.testing.assert_allclose(robot.transform_tool_to_base(q), dh_tool_pose(dh, q), atol=1e-12)
+        np.testing.assert_allclose(urdf.transform_tool_to_base(q), dh_tool_pose(dh, q), atol=1e-12)
+        np.testing.assert_allclose(robot.jacobian(q), dh_jacobian(dh, q), atol=1e-12)

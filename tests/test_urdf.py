@@ -47,7 +47,7 @@ def _sample_dh(seed=5, n=7):
     st.integers(0, 2**32 - 1),
 )
 def test_pinocchio_model_reproduces_dh_kinematics(n, seed):
-    # URDF joint values = theta + q (design q = theta): FK and Jacobians agree to 1e-10.
+    # URDF joint values = DH joint angles q (design q = theta): FK and Jacobians agree to 1e-10.
     rng = np.random.default_rng(seed)
     dh = DHTable(
         rng.choice([0.0, np.pi / 2, -np.pi / 2, 1.0], n) * rng.uniform(0.5, 1.5, n),
@@ -58,7 +58,7 @@ def test_pinocchio_model_reproduces_dh_kinematics(n, seed):
     model = pin.buildModelFromXML(dh_to_urdf(dh, "random"))
     assert model.nq == n
     for q in rng.uniform(-np.pi, np.pi, (3, n)):
-        T, J, Jl = _pin_kinematics(model, dh.theta + q)
+        T, J, Jl = _pin_kinematics(model, q)
         np.testing.assert_allclose(T, dh_tool_pose(dh, q), atol=1e-10)
         np.testing.assert_allclose(J, dh_jacobian(dh, q), atol=1e-10)
         np.testing.assert_allclose(Jl, dh_jacobian(dh, q, frame="tool"), atol=1e-10)
@@ -138,7 +138,7 @@ def test_geometry_sits_on_the_dh_frames(tmp_path):
     model, _, visual = pin.buildModelsFromUrdf(str(path))
     data, gdata = model.createData(), pin.GeometryData(visual)
     q = np.random.default_rng(9).uniform(-np.pi, np.pi, 5)
-    pin.forwardKinematics(model, data, dh.theta + q)
+    pin.forwardKinematics(model, data, q)
     pin.updateGeometryPlacements(model, data, visual, gdata)
     F = dh_joint_frames(dh, q)
     seen = set()

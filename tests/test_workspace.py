@@ -47,8 +47,8 @@ def test_engine_task_matches_dh_model():
     Q = np.random.default_rng(0).uniform(-np.pi, np.pi, (50, 4))
     A = Q + TABLE8_DH.theta  # engine angles are absolute DH joint variables
     x, J = task.position_and_jacobian(A)
-    np.testing.assert_allclose(x, dh_tool_pose(TABLE8_DH, Q)[:, :3, 3], atol=1e-12)
-    F = dh_joint_frames(TABLE8_DH, Q)
+    np.testing.assert_allclose(x, dh_tool_pose(TABLE8_DH, A)[:, :3, 3], atol=1e-12)
+    F = dh_joint_frames(TABLE8_DH, A)
     z, o = F[:, :-1, :3, 2], F[:, :-1, :3, 3]
     J_dh = np.swapaxes(np.cross(z, x[:, None, :] - o), -1, -2)  # z_i x (p - o_i)
     np.testing.assert_allclose(J, J_dh, atol=1e-12)

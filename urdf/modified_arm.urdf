@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [0.0, 2.0, 0.0, 2.0, 0.0, 0.0, 0.0], "alpha_deg": [-90.0, 90.0, -90.0, 90.0, -90.0, 90.0, 0.0], "d": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.1], "theta_deg": [0.0, 23.0, 132.0, 316.0, 307.0, 273.0, 114.00000000000001]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"method": "DH table", "reference": "Table 18; design configuration eq 125"}} -->
+<!-- {"convention": "standard DH T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle q_i; design q = theta", "dh": {"a": [0.0, 2.0, 0.0, 2.0, 0.0, 0.0, 0.0], "alpha_deg": [-90.0, 90.0, -90.0, 90.0, -90.0, 90.0, 0.0], "d": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.1], "theta_deg": [0.0, 23.0, 132.0, 316.0, 307.0, 273.0, 114.00000000000001]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"method": "DH table", "reference": "Table 18; design configuration eq 125"}} -->
 <robot name="modified_arm">
   <material name="ftd_base">
     <color rgba="0.35 0.35 0.38 1"/>

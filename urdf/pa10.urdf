@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "alpha_deg": [-90.0, 90.0, -90.0, 90.0, -90.0, 90.0, 0.0], "d": [0.0, 0.0, 0.45, 0.0, 0.5, 0.0, 0.08], "theta_deg": [0.0, 0.0, 0.0, -90.0, 0.0, 0.0, 0.0]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"method": "DH table", "reference": "Table 16; design pose from Fig. 36's joint values"}} -->
+<!-- {"convention": "standard DH T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle q_i; design q = theta", "dh": {"a": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], "alpha_deg": [-90.0, 90.0, -90.0, 90.0, -90.0, 90.0, 0.0], "d": [0.0, 0.0, 0.45, 0.0, 0.5, 0.0, 0.08], "theta_deg": [0.0, 0.0, 0.0, -90.0, 0.0, 0.0, 0.0]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"method": "DH table", "reference": "Table 16; design pose from Fig. 36's joint values"}} -->
 <robot name="pa10">
   <material name="ftd_base">
     <color rgba="0.35 0.35 0.38 1"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [1.414213562373095, 1.4142135623730951, 0.816496580927726], "alpha_deg": [0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0], "theta_deg": [59.99999999999999, 120.00000000000001, 150.0]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"columns": [1, 2, 3], "jacobian": "eq32", "label": "J123", "method": "planar.planar_designs (eqs 12-17)", "reference": "Table 2"}} -->
+<!-- {"convention": "standard DH T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle q_i; design q = theta", "dh": {"a": [1.414213562373095, 1.4142135623730951, 0.816496580927726], "alpha_deg": [0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0], "theta_deg": [59.99999999999999, 120.00000000000001, 150.0]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"columns": [1, 2, 3], "jacobian": "eq32", "label": "J123", "method": "planar.planar_designs (eqs 12-17)", "reference": "Table 2"}} -->
 <robot name="planar3r_1">
   <material name="ftd_base">
     <color rgba="0.35 0.35 0.38 1"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [0.541196100146197, 1.0, 0.541196100146197, 0.7071067811865475], "alpha_deg": [0.0, 0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0, 0.0], "theta_deg": [-157.50000000000003, 67.50000000000003, -157.50000000000003, -112.5]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"columns": [1, 2, 4, 3], "jacobian": "eq41", "label": "J1243", "method": "planar.planar_designs (eqs 12-17)", "reference": "Table 3, robot 2"}} -->
+<!-- {"convention": "standard DH T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle q_i; design q = theta", "dh": {"a": [0.541196100146197, 1.0, 0.541196100146197, 0.7071067811865475], "alpha_deg": [0.0, 0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0, 0.0], "theta_deg": [-157.50000000000003, 67.50000000000003, -157.50000000000003, -112.5]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"columns": [1, 2, 4, 3], "jacobian": "eq41", "label": "J1243", "method": "planar.planar_designs (eqs 12-17)", "reference": "Table 3, robot 2"}} -->
 <robot name="planar4r_2">
   <material name="ftd_base">
     <color rgba="0.35 0.35 0.38 1"/>

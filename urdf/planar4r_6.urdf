@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [0.9999999999999999, 0.541196100146197, 1.0, 0.7071067811865476], "alpha_deg": [0.0, 0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0, 0.0], "theta_deg": [-135.0, -157.49999999999997, -157.50000000000003, 135.0]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"columns": [1, 3, 2, 4], "jacobian": "eq41", "label": "J1324", "method": "planar.planar_designs (eqs 12-17)", "reference": "Table 3, robot 6"}} -->
+<!-- {"convention": "standard DH T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle q_i; design q = theta", "dh": {"a": [0.9999999999999999, 0.541196100146197, 1.0, 0.7071067811865476], "alpha_deg": [0.0, 0.0, 0.0, 0.0], "d": [0.0, 0.0, 0.0, 0.0], "theta_deg": [-135.0, -157.49999999999997, -157.50000000000003, 135.0]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"columns": [1, 3, 2, 4], "jacobian": "eq41", "label": "J1324", "method": "planar.planar_designs (eqs 12-17)", "reference": "Table 3, robot 6"}} -->
 <robot name="planar4r_6">
   <material name="ftd_base">
     <color rgba="0.35 0.35 0.38 1"/>

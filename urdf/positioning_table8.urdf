@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [1.414213562373095, 1.414213562373095, 1.414213562373095, 0.8660254037844386], "alpha_deg": [90.0, -90.0, 90.0, 0.0], "d": [0.0, 1.0, -1.0, 0.5], "theta_deg": [0.0, 180.0, 180.0, 144.73561031724535]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"columns": [1, 2, 3, 4], "convention": "away", "jacobian": "eq91", "method": "dh_from_jacobian (Chapter 3)", "reference": "eq 91, Table 8", "residual": 0.0}} -->
+<!-- {"convention": "standard DH T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle q_i; design q = theta", "dh": {"a": [1.414213562373095, 1.414213562373095, 1.414213562373095, 0.8660254037844386], "alpha_deg": [90.0, -90.0, 90.0, 0.0], "d": [0.0, 1.0, -1.0, 0.5], "theta_deg": [0.0, 180.0, 180.0, 144.73561031724535]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"columns": [1, 2, 3, 4], "convention": "away", "jacobian": "eq91", "method": "dh_from_jacobian (Chapter 3)", "reference": "eq 91, Table 8", "residual": 0.0}} -->
 <robot name="positioning_table8">
   <material name="ftd_base">
     <color rgba="0.35 0.35 0.38 1"/>

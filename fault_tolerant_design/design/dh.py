@@ -2,14 +2,16 @@
 
 Standard (distal) DH as in Table 1 of the reference: link ``i`` is
 
-    T_i(q_i) = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i),
+    T_i(q_i) = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i),
 
 frame ``0`` is the base frame, joint ``i`` rotates about ``z_{i-1}``, and the *tool frame* is DH
 frame ``n`` (the hand frame of Chapter 3; footnote 3 gives its ``alpha_n = 0`` for designs made by
-:func:`fault_tolerant_design.design.dh_from_jacobian.dh_from_jacobian`). ``theta`` holds the *design* joint
-angles, so ``q`` is the joint displacement from the design configuration: ``q = 0`` is the design
-configuration. The URDF joint values of :func:`fault_tolerant_design.design.urdf.dh_to_urdf` are the DH
-joint angles ``theta + q``.
+:func:`fault_tolerant_design.design.dh_from_jacobian.dh_from_jacobian`). **Joint values.** ``q`` is the DH joint angle itself, one meaning throughout the toolkit: the
+URDF joint values of :func:`fault_tolerant_design.design.urdf.dh_to_urdf`, the joint angles of
+:meth:`RobotModel.from_dh <fault_tolerant_design.engine.model.RobotModel.from_dh>` and of a catalog
+arm. ``theta`` holds the *design* joint angles: ``q = theta`` (the default, ``q=None``) is the
+design configuration (``tests/test_dh.py`` checks the DH, URDF and engine kinematics agree at
+the same ``q``).
 
 Every routine is batched over leading dimensions of ``q``: ``q`` of shape ``(..., n)`` gives
 results of shape ``(..., ...)``; no Python loop runs over configurations (only over the ``n``
@@ -60,8 +62,8 @@ class DHTable:
         alpha: Link twists ``alpha_i``, shape ``(n,)`` [rad].
         a: Link lengths ``a_i``, shape ``(n,)`` [m].
         d: Link offsets ``d_i``, shape ``(n,)`` [m].
-        theta: Design joint angles ``theta_i``, shape ``(n,)`` [rad]; the kinematics routines add
-            the joint displacement ``q`` to them.
+        theta: Design joint angles ``theta_i``, shape ``(n,)`` [rad]: the configuration the
+            kinematics routines use when no ``q`` is given.
     """
 
     alpha: NDArray[np.float64]
@@ -184,9 +186,9 @@ class DHTable:
         return hash(tuple(np.concatenate([self.alpha, self.a, self.d, self.theta]).tolist()))
 
 
-def _joint_displacements(dh: DHTable, q: ArrayLike | None) -> NDArray[np.float64]:
+def _joint_angles(dh: DHTable, q: ArrayLike | None) -> NDArray[np.float64]:
     if q is None:
-        return np.zeros(dh.n)
+        return dh.theta
     try:
         Q = np.asarray(q, dtype=float)
     except (TypeError, ValueError):
@@ -238,8 +240,8 @@ def dh_joint_frames(dh: DHTable, q: ArrayLike | None = None) -> NDArray[np.float
 
     Args:
         dh: The arm.
-        q: Joint displacements from the design configuration [rad], shape ``(..., n)``;
-            ``None`` means the design configuration.
+        q: Joint angles [rad], shape ``(..., n)``; ``None`` means the design configuration
+            ``dh.theta``.
 
     Returns:
         ``transform_frame_to_base`` of shape ``(..., n + 1, 4, 4)``; entry ``[..., 0]`` is the
@@ -248,9 +250,9 @@ def dh_joint_frames(dh: DHTable, q: ArrayLike | None = None) -> NDArray[np.float
     Raises:
         InvalidArgumentError: If ``q`` does not have shape ``(..., n)``.
     """
-    Q = _joint_displacements(dh, q)
+    Q = _joint_angles(dh, q)
     batch = Q.shape[:-1]
-    links = dh_link_transform(dh.alpha, dh.a, dh.d, dh.theta + Q)  # (..., n, 4, 4)
+    links = dh_link_transform(dh.alpha, dh.a, dh.d, Q)  # (..., n, 4, 4)
     frames = np.empty((*batch, dh.n + 1, 4, 4))
     frames[..., 0, :, :] = np.eye(4)
     for i in range(dh.n):
@@ -263,7 +265,7 @@ def dh_tool_pose(dh: DHTable, q: ArrayLike | None = None) -> NDArray[np.float64]
 
     Args:
         dh: The arm.
-        q: Joint displacements from the design configuration [rad], shape ``(..., n)``.
+        q: Joint angles [rad], shape ``(..., n)``; ``None``: the design configuration.
 
     Returns:
         ``transform_tool_to_base``, shape ``(..., 4, 4)``.
@@ -283,7 +285,7 @@ def dh_jacobian(
 
     Args:
         dh: The arm.
-        q: Joint displacements from the design configuration [rad], shape ``(..., n)``.
+        q: Joint angles [rad], shape ``(..., n)``; ``None``: the design configuration.
         frame: ``"base"``: both blocks in base coordinates (Pinocchio's
             ``LOCAL_WORLD_ALIGNED`` for a fixed base); ``"tool"``: in tool-frame coordinates
             (Pinocchio's ``LOCAL``).

@@ -9,11 +9,10 @@ The URDF of a :class:`~fault_tolerant_design.design.dh.DHTable` with ``n`` joint
 * the frame of ``link_i`` is DH frame ``i-1`` rotated by ``Rz(q_i)``;
 * the fixed joint ``tool_joint`` puts the link ``tool`` at DH frame ``n``.
 
-**Joint values.** The URDF joint value of ``joint_i`` is the DH joint angle ``theta_i`` itself (not
-the displacement from the design): at URDF ``q = dh.theta`` the model is in its design
-configuration, and URDF ``q = dh.theta + q_dh`` corresponds to
-:func:`fault_tolerant_design.design.dh.dh_jacobian` ``(dh, q_dh)``. The sidecar's ``design_q_rad`` is
-``dh.theta``.
+**Joint values.** The URDF joint value of ``joint_i`` is the DH joint angle ``q_i`` of
+:mod:`fault_tolerant_design.design.dh` (one meaning): URDF ``q`` corresponds to
+:func:`fault_tolerant_design.design.dh.dh_jacobian` ``(dh, q)``, and at ``q = dh.theta`` the model is
+in its design configuration. The sidecar's ``design_q_rad`` is ``dh.theta``.
 
 **Limits.** Revolute joints need limits in URDF (a ``continuous`` joint would become a 2-variable
 unit-complex joint in Pinocchio). The default is ``[-2 pi, 2 pi]`` so that every design angle of
@@ -163,8 +162,8 @@ def dh_to_urdf(
     n = dh.n
     header = {
         "generator": "fault_tolerant_design.design.urdf.dh_to_urdf",
-        "convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); "
-        "URDF joint_i value = DH joint angle; design q = theta",
+        "convention": "standard DH T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); "
+        "URDF joint_i value = DH joint angle q_i; design q = theta",
         "dh": dh.to_dict(),
         "source": dict(source or {}),
     }

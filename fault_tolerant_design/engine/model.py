@@ -373,12 +373,12 @@ class RobotModel:
         name: str = "dh_arm",
         design_q: ArrayLike | None = None,
     ) -> RobotModel:
-        """Build from a standard DH table (``T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)``).
+        """Build from a standard DH table (``T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)``).
 
-        The joint angle of joint ``i`` is the full DH joint variable ``theta_i + q_i`` (``q`` =
-        the displacement of ``fault_tolerant_design.design.dh``); angle 0 is the DH zero, so the design
-        configuration is ``dh.theta`` (stored as :attr:`design_q`), as in the catalog URDFs. The
-        tool frame ``"tool"`` is DH frame ``n`` (after ``d_n``, ``a_n``, ``alpha_n``).
+        The joint angle of joint ``i`` is the DH joint angle ``q_i`` of
+        :mod:`fault_tolerant_design.design.dh` (one meaning: also the URDF joint value); the
+        design configuration is ``dh.theta`` (stored as :attr:`design_q`), as in the catalog
+        URDFs. The tool frame ``"tool"`` is DH frame ``n`` (after ``d_n``, ``a_n``, ``alpha_n``).
 
         Args:
             dh: A ``DHTable`` (or any object with ``alpha``, ``a``, ``d``, ``theta`` arrays of

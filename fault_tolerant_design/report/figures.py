@@ -129,7 +129,7 @@ def draw_planar_configurations(
             q = np.asarray(q, dtype=np.float64)
             if not np.all(np.isfinite(q)):
                 continue
-            pts = _joint_points(dh, q - dh.theta)
+            pts = _joint_points(dh, q)
             name = legend[j] if j < len(legend) else ""
             _planar_axes(ax, pts, colors[j % len(colors)], name)
             r = max(r, float(np.max(np.abs(pts[:, :2]))) * 1.15)
