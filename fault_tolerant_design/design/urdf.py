@@ -124,6 +124,108 @@ def _size_scale(dh: DHTable) -> float:
     return float(np.median(lengths)) if lengths.size else 1.0
 
 
+def _check_options(name: str, joint_limit: float, radius: float | None, dh: DHTable) -> float:
+    """Validate the options of :func:`dh_to_urdf`; returns the joint-cylinder radius [m]."""
+    if not name or not isinstance(name, str):
+        raise InvalidArgumentError(f"robot name must be a non-empty string; got {name!r}", name)
+    if not (math.isfinite(joint_limit) and joint_limit > 0):
+        raise InvalidArgumentError(
+            f"joint_limit must be a positive number of radians; got {joint_limit!r}", joint_limit
+        )
+    r = 0.06 * _size_scale(dh) if radius is None else float(radius)
+    if not (math.isfinite(r) and r > 0):
+        raise InvalidArgumentError(f"radius must be a positive length; got {radius!r}", radius)
+    return r
+
+
+def _header(dh: DHTable, name: str, source: Mapping[str, Any] | None) -> list[str]:
+    """XML declaration, the provenance comment (DH table and source as JSON), the materials."""
+    header = {
+        "generator": "fault_tolerant_design.design.urdf.dh_to_urdf",
+        "convention": "standard DH T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); "
+        "URDF joint_i value = DH joint angle q_i; design q = theta",
+        "dh": dh.to_dict(),
+        "source": dict(source or {}),
+    }
+    comment = _comment_text(json.dumps(header, sort_keys=True, default=str))
+    out = ['<?xml version="1.0"?>', f"<!-- {comment} -->", f"<robot name={quoteattr(name)}>"]
+    for mat, rgba in _MATERIALS.items():
+        out += [f'  <material name="{mat}">', f'    <color rgba="{rgba}"/>', "  </material>"]
+    return out
+
+
+def _link_shapes(a: float, d: float, r: float) -> list[tuple[str, str, str, str]]:
+    """Shapes of one moving link: the joint axis, the offset ``d`` and the common normal ``a``."""
+    zero = _xyz_rpy((0, 0, 0), (0, 0, 0))
+    shapes = [("axis", zero, f'<cylinder radius="{_f(r)}" length="{_f(4 * r)}"/>', "ftd_joint")]
+    if abs(d) > 1e-9:
+        shapes.append(
+            (
+                "offset",
+                _xyz_rpy((0, 0, 0.5 * d), (0, 0, 0)),
+                f'<cylinder radius="{_f(0.6 * r)}" length="{_f(abs(d))}"/>',
+                "ftd_offset",
+            )
+        )
+    if abs(a) > 1e-9:
+        shapes.append(
+            (
+                "normal",
+                _xyz_rpy((0.5 * a, 0, d), (0, math.pi / 2, 0)),
+                f'<cylinder radius="{_f(0.6 * r)}" length="{_f(abs(a))}"/>',
+                "ftd_link",
+            )
+        )
+    return shapes
+
+
+def _links(dh: DHTable, r: float) -> list[str]:
+    """``base_link`` (a box), ``link_1..link_n`` and ``tool`` (a sphere)."""
+    base = (
+        "base",
+        _xyz_rpy((0, 0, -1.5 * r), (0, 0, 0)),
+        f'<box size="{_f(6 * r)} {_f(6 * r)} {_f(r)}"/>',
+        "ftd_base",
+    )
+    out = _shapes("base_link", [base], with_inertial=False, mass=1.0)
+    for i in range(dh.n):
+        shapes = _link_shapes(float(dh.a[i]), float(dh.d[i]), r)
+        out += _shapes(f"link_{i + 1}", shapes, with_inertial=True, mass=1.0)
+    tip = ("tip", _xyz_rpy((0, 0, 0), (0, 0, 0)), f'<sphere radius="{_f(1.2 * r)}"/>', "ftd_tool")
+    return out + _shapes(TOOL_FRAME, [tip], with_inertial=False, mass=1.0)
+
+
+def _dh_origin(dh: DHTable, i: int) -> str:
+    """DH frame ``i + 1`` in frame ``i``: ``Tz(d) Tx(a) Rx(alpha)`` of link ``i`` (0-based)."""
+    return _xyz_rpy((float(dh.a[i]), 0.0, float(dh.d[i])), (float(dh.alpha[i]), 0.0, 0.0))
+
+
+def _joints(dh: DHTable, joint_limit: float) -> list[str]:
+    """The revolute joints ``joint_1..joint_n`` and the fixed ``tool_joint``."""
+    lim = _f(joint_limit)
+    out = []
+    for i in range(dh.n):
+        parent = "base_link" if i == 0 else f"link_{i}"
+        origin = _xyz_rpy((0, 0, 0), (0, 0, 0)) if i == 0 else _dh_origin(dh, i - 1)
+        out += [
+            f'  <joint name="joint_{i + 1}" type="revolute">',
+            f'    <parent link="{parent}"/>',
+            f'    <child link="link_{i + 1}"/>',
+            f"    <origin {origin}/>",
+            '    <axis xyz="0 0 1"/>',
+            f'    <limit lower="-{lim}" upper="{lim}" effort="100" velocity="2"/>',
+            "  </joint>",
+        ]
+    out += [
+        f'  <joint name="{TOOL_FRAME}_joint" type="fixed">',
+        f'    <parent link="link_{dh.n}"/>',
+        f'    <child link="{TOOL_FRAME}"/>',
+        f"    <origin {_dh_origin(dh, dh.n - 1)}/>",
+        "  </joint>",
+    ]
+    return out
+
+
 def dh_to_urdf(
     dh: DHTable,
     name: str,
@@ -149,103 +251,6 @@ def dh_to_urdf(
         InvalidArgumentError: If ``name`` is empty, or ``joint_limit`` or ``radius`` is not a
             positive finite number.
     """
-    if not name or not isinstance(name, str):
-        raise InvalidArgumentError(f"robot name must be a non-empty string; got {name!r}", name)
-    if not (math.isfinite(joint_limit) and joint_limit > 0):
-        raise InvalidArgumentError(
-            f"joint_limit must be a positive number of radians; got {joint_limit!r}", joint_limit
-        )
-    scale = _size_scale(dh)
-    r = 0.06 * scale if radius is None else float(radius)
-    if not (math.isfinite(r) and r > 0):
-        raise InvalidArgumentError(f"radius must be a positive length; got {radius!r}", radius)
-    n = dh.n
-    header = {
-        "generator": "fault_tolerant_design.design.urdf.dh_to_urdf",
-        "convention": "standard DH T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); "
-        "URDF joint_i value = DH joint angle q_i; design q = theta",
-        "dh": dh.to_dict(),
-        "source": dict(source or {}),
-    }
-    comment = _comment_text(json.dumps(header, sort_keys=True, default=str))
-    out = [
-        '<?xml version="1.0"?>',
-        f"<!-- {comment} -->",
-        f"<robot name={quoteattr(name)}>",
-    ]
-    for mat, rgba in _MATERIALS.items():
-        out += [f'  <material name="{mat}">', f'    <color rgba="{rgba}"/>', "  </material>"]
-    zero = _xyz_rpy((0, 0, 0), (0, 0, 0))
-    base_h = r
-    out += _shapes(
-        "base_link",
-        [
-            (
-                "base",
-                _xyz_rpy((0, 0, -0.5 * base_h - r), (0, 0, 0)),
-                f'<box size="{_f(6 * r)} {_f(6 * r)} {_f(base_h)}"/>',
-                "ftd_base",
-            )
-        ],
-        with_inertial=False,
-        mass=1.0,
-    )
-    half_pi = math.pi / 2
-    for i in range(n):
-        a, d = float(dh.a[i]), float(dh.d[i])
-        shapes: list[tuple[str, str, str, str]] = [
-            ("axis", zero, f'<cylinder radius="{_f(r)}" length="{_f(4 * r)}"/>', "ftd_joint")
-        ]
-        if abs(d) > 1e-9:
-            shapes.append(
-                (
-                    "offset",
-                    _xyz_rpy((0, 0, 0.5 * d), (0, 0, 0)),
-                    f'<cylinder radius="{_f(0.6 * r)}" length="{_f(abs(d))}"/>',
-                    "ftd_offset",
-                )
-            )
-        if abs(a) > 1e-9:
-            shapes.append(
-                (
-                    "normal",
-                    _xyz_rpy((0.5 * a, 0, d), (0, half_pi, 0)),
-                    f'<cylinder radius="{_f(0.6 * r)}" length="{_f(abs(a))}"/>',
-                    "ftd_link",
-                )
-            )
-        out += _shapes(f"link_{i + 1}", shapes, with_inertial=True, mass=1.0)
-    out += _shapes(
-        TOOL_FRAME,
-        [("tip", zero, f'<sphere radius="{_f(1.2 * r)}"/>', "ftd_tool")],
-        with_inertial=False,
-        mass=1.0,
-    )
-    lim = _f(joint_limit)
-    for i in range(n):
-        parent = "base_link" if i == 0 else f"link_{i}"
-        if i == 0:
-            origin = zero
-        else:
-            origin = _xyz_rpy(
-                (float(dh.a[i - 1]), 0.0, float(dh.d[i - 1])), (float(dh.alpha[i - 1]), 0.0, 0.0)
-            )
-        out += [
-            f'  <joint name="joint_{i + 1}" type="revolute">',
-            f'    <parent link="{parent}"/>',
-            f'    <child link="link_{i + 1}"/>',
-            f"    <origin {origin}/>",
-            '    <axis xyz="0 0 1"/>',
-            f'    <limit lower="-{lim}" upper="{lim}" effort="100" velocity="2"/>',
-            "  </joint>",
-        ]
-    out += [
-        f'  <joint name="{TOOL_FRAME}_joint" type="fixed">',
-        f'    <parent link="link_{n}"/>',
-        f'    <child link="{TOOL_FRAME}"/>',
-        f"    <origin {_xyz_rpy((float(dh.a[-1]), 0.0, float(dh.d[-1])), (float(dh.alpha[-1]), 0.0, 0.0))}/>",
-        "  </joint>",
-        "</robot>",
-        "",
-    ]
-    return "\n".join(out)
+    r = _check_options(name, joint_limit, radius, dh)
+    out = _header(dh, name, source) + _links(dh, r) + _joints(dh, joint_limit)
+    return "\n".join([*out, "</robot>", ""])
