@@ -11,7 +11,6 @@ from __future__ import annotations
 from typing import Any
 
 __all__ = [
-    "BrowserError",
     "DHError",
     "FaultTolerantDesignError",
     "InputFileError",
@@ -79,7 +78,3 @@ class ModelError(FaultTolerantDesignError, ValueError):
 
 class ViewerError(FaultTolerantDesignError, RuntimeError):
     """The MeshCat viewer cannot be started or written."""
-
-
-class BrowserError(FaultTolerantDesignError, RuntimeError):
-    """Headless Chromium cannot be found or started."""

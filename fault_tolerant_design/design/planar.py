@@ -382,6 +382,100 @@ def _reference_table(A: NDArray[np.float64], atol: float) -> str | None:
     return None
 
 
+@dataclass(frozen=True)
+class _Enumeration:
+    """Every ``J S`` of a planar Jacobian: arms and Gram classes, in enumeration order.
+
+    Attributes:
+        perms: The signed permutations (1-based), ``N`` of them.
+        link_lengths: ``(N, n)`` [m]; theta: ``(N, n)`` design angles [rad]; gram: ``(N, n, n)``.
+        arm_of, arm_first: Arm id of each permutation; first permutation of each arm.
+        conf_of, conf_first: Gram-class id of each permutation; first permutation of each class.
+        scale: Largest column norm of ``J`` (keys are compared after dividing by it).
+    """
+
+    perms: list[tuple[int, ...]]
+    link_lengths: NDArray[np.float64]
+    theta: NDArray[np.float64]
+    gram: NDArray[np.float64]
+    arm_of: NDArray[np.intp]
+    arm_first: NDArray[np.intp]
+    conf_of: NDArray[np.intp]
+    conf_first: NDArray[np.intp]
+    scale: float
+
+
+def _enumerate(A: NDArray[np.float64]) -> _Enumeration:
+    """Apply all ``n! 2^n`` signed permutations at once and group the results."""
+    perms = list(signed_permutations(A.shape[1]))
+    P = np.array(perms, dtype=np.intp)  # (N, n), signed 1-based
+    Js = np.moveaxis(A[:, np.abs(P) - 1] * np.sign(P), 1, 0)  # (N, 2, n): J S for every S
+    a_all, theta_all = _arm_arrays(Js)
+    G_all = np.swapaxes(Js, -1, -2) @ Js
+    norms = np.linalg.norm(A, axis=0)
+    scale = float(norms.max()) if norms.max() > 0 else 1.0
+    arm_of, arm_first = _groups(a_all / scale)
+    conf_of, conf_first = _groups(G_all.reshape(len(perms), -1) / scale**2)
+    return _Enumeration(
+        perms, a_all, theta_all, G_all, arm_of, arm_first, conf_of, conf_first, scale
+    )
+
+
+def _numbering(
+    e: _Enumeration, A: NDArray[np.float64], atol: float
+) -> tuple[list[int], NDArray[np.intp]]:
+    """Arm ids in design-number order, and the representative permutation of each arm."""
+    table = _reference_table(A, atol)
+    rep_of_arm = e.arm_first.copy()  # first permutation (in enumeration order) of each arm
+    if table == "eq32":
+        reps = [e.perms.index(p) for p in NUMBERING_TABLE_2]
+        order = [int(e.arm_of[i]) for i in reps]
+        rep_of_arm[order] = reps
+    elif table == "eq41":
+        rows = np.array([[_SECTION_5_3_LENGTHS[c] for c in row] for row in NUMBERING_TABLE_3])
+        row_of, _ = _groups(np.concatenate([rows, e.link_lengths[e.arm_first]]) / e.scale)
+        lookup = {int(g): i for i, g in enumerate(row_of[len(rows) :])}
+        order = [lookup[int(g)] for g in row_of[: len(rows)]]
+    else:
+        reach = e.link_lengths[e.arm_first].sum(-1)
+        keys = np.round(e.link_lengths[e.arm_first] / e.scale, _KEY_DECIMALS)
+        order = sorted(range(len(e.arm_first)), key=lambda g: (round(reach[g], 7), *keys[g]))
+    if sorted(order) != list(range(len(e.arm_first))):
+        raise InvalidArgumentError(  # pragma: no cover - guarded by the tests on eq32/eq41
+            "internal error: the reference numbering does not cover the enumerated arms", order
+        )
+    return order, rep_of_arm
+
+
+def _design(e: _Enumeration, number: int, rep: int, members: NDArray[np.intp]) -> PlanarDesign:
+    """One design: its representative permutation and its Gram classes (configurations)."""
+    cm = e.conf_of[members]
+    rep_conf = int(e.conf_of[rep])
+    conf_ids = sorted({int(c) for c in cm}, key=lambda c: (c != rep_conf, int(e.conf_first[c])))
+    confs = []
+    for c in conf_ids:
+        ix = members[cm == c]
+        r = rep if c == rep_conf else int(ix[0])
+        confs.append(
+            PlanarConfiguration(
+                theta=e.theta[r].copy(),
+                representative=e.perms[r],
+                permutations=tuple(e.perms[j] for j in ix),
+                gram=e.gram[r].copy(),
+            )
+        )
+    return PlanarDesign(
+        number=number,
+        link_lengths=e.link_lengths[rep].copy(),
+        theta=e.theta[rep].copy(),
+        reach=float(np.sum(e.link_lengths[rep])),
+        representative=e.perms[rep],
+        permutations=tuple(e.perms[j] for j in members),
+        configurations=tuple(confs),
+        label=_label(e.perms[rep]),
+    )
+
+
 def planar_designs(J: ArrayLike, *, atol: float = 1e-9) -> tuple[PlanarDesign, ...]:
     """Every physically distinct planar arm obtainable from ``J`` by signed column permutations.
 
@@ -410,70 +504,14 @@ def planar_designs(J: ArrayLike, *, atol: float = 1e-9) -> tuple[PlanarDesign, .
             f"({MAX_PLANAR_JOINTS}! 2^{MAX_PLANAR_JOINTS} signed permutations); got {n}",
             n,
         )
-    perms = list(signed_permutations(n))
-    P = np.array(perms, dtype=np.intp)  # (N, n), signed 1-based
-    Js = np.moveaxis(A[:, np.abs(P) - 1] * np.sign(P), 1, 0)  # (N, 2, n): J S for every S
-    a_all, theta_all = _arm_arrays(Js)
-    G_all = np.swapaxes(Js, -1, -2) @ Js
-    norms = np.linalg.norm(A, axis=0)
-    scale = float(norms.max()) if norms.max() > 0 else 1.0
-    arm_of, arm_first = _groups(a_all / scale)
-    conf_of, conf_first = _groups(G_all.reshape(len(perms), -1) / scale**2)
-
-    table = _reference_table(A, atol)
-    rep_of_arm = arm_first.copy()  # first permutation (in enumeration order) of each arm
-    if table == "eq32":
-        reps = [perms.index(p) for p in NUMBERING_TABLE_2]
-        order = [int(arm_of[i]) for i in reps]
-        rep_of_arm[order] = reps
-    elif table == "eq41":
-        rows = np.array([[_SECTION_5_3_LENGTHS[c] for c in row] for row in NUMBERING_TABLE_3])
-        row_of, _ = _groups(np.concatenate([rows, a_all[arm_first]]) / scale)
-        lookup = {int(g): i for i, g in enumerate(row_of[len(rows) :])}
-        order = [lookup[int(g)] for g in row_of[: len(rows)]]
-    else:
-        reach = a_all[arm_first].sum(-1)
-        keys = np.round(a_all[arm_first] / scale, _KEY_DECIMALS)
-        order = sorted(range(len(arm_first)), key=lambda g: (round(reach[g], 7), *keys[g]))
-    if sorted(order) != list(range(len(arm_first))):
-        raise InvalidArgumentError(  # pragma: no cover - guarded by the tests on eq32/eq41
-            "internal error: the reference numbering does not cover the enumerated arms", order
-        )
-
-    by_arm = np.argsort(arm_of, kind="stable")  # members of each arm, in enumeration order
-    arm_members = np.split(by_arm, np.flatnonzero(np.diff(arm_of[by_arm])) + 1)
-    designs = []
-    for number, g in enumerate(order, start=1):
-        rep = int(rep_of_arm[g])
-        members = arm_members[g]
-        cm = conf_of[members]
-        rep_conf = int(conf_of[rep])
-        conf_ids = sorted({int(c) for c in cm}, key=lambda c: (c != rep_conf, int(conf_first[c])))
-        confs = []
-        for c in conf_ids:
-            ix = members[cm == c]
-            r = rep if c == rep_conf else int(ix[0])
-            confs.append(
-                PlanarConfiguration(
-                    theta=theta_all[r].copy(),
-                    representative=perms[r],
-                    permutations=tuple(perms[j] for j in ix),
-                    gram=G_all[r].copy(),
-                )
-            )
-        designs.append(
-            PlanarDesign(
-                number=number,
-                link_lengths=a_all[rep].copy(),
-                theta=theta_all[rep].copy(),
-                reach=float(np.sum(a_all[rep])),
-                representative=perms[rep],
-                permutations=tuple(perms[j] for j in members),
-                configurations=tuple(confs),
-                label=_label(perms[rep]),
-            )
-        )
-    return tuple(designs)
+    e = _enumerate(A)
+    order, rep_of_arm = _numbering(e, A, atol)
+    by_arm = np.argsort(e.arm_of, kind="stable")  # members of each arm, in enumeration order
+    arm_members = np.split(by_arm, np.flatnonzero(np.diff(e.arm_of[by_arm])) + 1)
+    return tuple(
+        _design(e, number, int(rep_of_arm[g]), arm_members[g])
+        for number, g in enumerate(order, start=1)
+    )
 
 
 def reference_planar_designs() -> dict[str, PlanarDesign]:
