@@ -76,6 +76,7 @@ def test_jacobian_section_and_files(tmp_path):
     assert res.n_items == len(items)
 
 
+@pytest.mark.slow
 def test_quick_report_complete_and_results_json_identical_across_runs(tmp_path):
     """Two --quick runs with the same seed (run concurrently): identical results.json; every
     section of issue 8 present with numbers, figures, the URDF catalog and MeshCat pages."""

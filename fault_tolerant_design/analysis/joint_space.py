@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fault_tolerant_design.core.measures import failure_sets
+from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.model import RobotModel, load_robot
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED
@@ -111,7 +112,7 @@ class RobotAnalysis:
 
 
 def gradient_ascent(
-    kin: Any,
+    kin: Kinematics,
     Q0: NDArray[np.float64],
     failures: int = 1,
     *,
@@ -198,8 +199,6 @@ def analyze(
         InvalidArgumentError: If ``samples``, ``failures``, ``starts`` or ``task`` is invalid.
         UnknownNameError: If ``robot`` cannot be resolved.
     """
-    from fault_tolerant_design.engine.kinematics import Kinematics
-
     if not isinstance(samples, (int, np.integer)) or samples < 1:
         raise InvalidArgumentError(f"samples must be a positive integer; got {samples!r}", samples)
     if not isinstance(starts, (int, np.integer)) or starts < 0:
@@ -207,88 +206,118 @@ def analyze(
     rob = load_robot(robot, tool_frame)
     task = rob.task if task is None else task
     kin = Kinematics(rob, task)  # type: ignore[arg-type]
-    n, m = kin.n, kin.m
-    sets = failure_sets(n, failures)  # validates failures
     seed_used = DEFAULT_SEED if seed is None else int(seed)
-    Q = rob.random_angles(int(samples), seed_used)
-
-    K = np.empty(samples)
-    SIG = np.empty((samples, sets.shape[0]))
-    scale = np.empty(samples)
-    for s0 in range(0, samples, _CHUNK):
-        sl = slice(s0, min(samples, s0 + _CHUNK))
-        SIG[sl] = kin.sigma_after_failure(Q[sl], failures)
-        J = kin.jacobian(Q[sl])
-        scale[sl] = np.linalg.norm(J, axis=(1, 2))
-        K[sl] = SIG[sl].min(axis=1)
-        if progress is not None:
-            progress(sl.stop - sl.start)
-    tol = _ZERO * np.maximum(scale, 1e-300)
-    active = SIG <= (K + tol)[:, None]
-    member = np.zeros((samples, n), dtype=bool)
-    for c in range(sets.shape[0]):
-        for j in sets[c]:
-            member[:, j] |= active[:, c]
-    counts = member.sum(axis=0)
-
-    zero = K <= tol
-    zero_everywhere = bool(np.all(zero))
+    smp = _sample(kin, rob.random_angles(int(samples), seed_used), failures, progress)
+    zero_everywhere = bool(np.all(smp.K <= smp.tol))
     rank_def = [
-        [int(j) + 1 for j in sets[c]] for c in range(sets.shape[0]) if np.all(SIG[:, c] <= tol)
+        [int(j) + 1 for j in smp.sets[c]]
+        for c in range(smp.sets.shape[0])
+        if np.all(smp.SIG[:, c] <= smp.tol)
     ]
-    reason = None
-    if zero_everywhere:
-        reason = _reason(kin, Q, SIG, tol, sets, failures, rank_def)
-
+    reason = _reason(kin, smp, failures, rank_def) if zero_everywhere else None
     K_design = None
     if rob.design_q is not None:
         K_design = float(kin.fault_tolerance(rob.design_q[None, :], failures)[0])
-
-    order = np.argsort(-K)[: max(starts, 1)]
-    starts_Q = Q[order]
-    if rob.design_q is not None and starts > 0:
-        starts_Q = np.vstack([starts_Q, rob.design_q[None, :]])
-    if starts > 0 and not zero_everywhere:
-        Kb, Qb = gradient_ascent(kin, starts_Q, failures, iterations=iterations)
-    else:
-        Kb, Qb = kin.fault_tolerance(starts_Q, failures), starts_Q
+    Kb, Qb, n_starts = _best(kin, smp, rob.design_q, failures, starts, iterations, zero_everywhere)
     ib = int(np.argmax(Kb))
-
-    quant = {str(q): float(np.quantile(K, q)) for q in QUANTILES}
+    K = smp.K
     return RobotAnalysis(
         robot=rob.name,
         tool_frame=rob.tool_frame,
         task=task,
-        dof=n,
-        task_dim=m,
+        dof=kin.n,
+        task_dim=kin.m,
         failures=int(failures),
         samples=int(samples),
         seed=seed_used,
         K_design=K_design,
         design_q_rad=None if rob.design_q is None else [float(x) for x in rob.design_q],
-        K_quantiles=quant,
+        K_quantiles={str(q): float(np.quantile(K, q)) for q in QUANTILES},
         K_mean=float(K.mean()),
         K_mean_stderr=float(K.std(ddof=1) / math.sqrt(samples)) if samples > 1 else float("nan"),
-        critical_joint_counts={j + 1: int(counts[j]) for j in range(n)},
+        critical_joint_counts=_critical_counts(smp, kin.n),
         K_best=float(Kb[ib]),
         q_best_rad=[float(x) for x in Qb[ib]],
         zero_everywhere=zero_everywhere,
         reason=reason,
         rank_deficient_failures=rank_def,
-        max_sigma_after_failure=[float(x) for x in SIG.max(axis=0)],
-        ascent_starts=int(starts_Q.shape[0]) if starts > 0 else 0,
+        max_sigma_after_failure=[float(x) for x in smp.SIG.max(axis=0)],
+        ascent_starts=n_starts,
     )
 
 
-def _reason(
-    kin: Any,
+@dataclass(frozen=True)
+class _Samples:
+    """``K`` over the sampled configurations.
+
+    Attributes:
+        Q: Joint angles ``(N, n)`` [rad].
+        K: ``K_k`` per sample ``(N,)``.
+        SIG: ``sigma_m`` after every failure set ``(N, C)`` (order of ``sets``).
+        tol: Zero threshold per sample, ``1e-9 ||J||`` ``(N,)``.
+        sets: The failure sets (0-based joints) ``(C, k)``.
+    """
+
+    Q: NDArray[np.float64]
+    K: NDArray[np.float64]
+    SIG: NDArray[np.float64]
+    tol: NDArray[np.float64]
+    sets: NDArray[np.intp]
+
+
+def _sample(
+    kin: Kinematics,
     Q: NDArray[np.float64],
-    SIG: NDArray[np.float64],
-    tol: NDArray[np.float64],
-    sets: NDArray[np.intp],
-    k: int,
-    rank_def: list[list[int]],
-) -> str:
+    failures: int,
+    progress: Callable[[int], None] | None,
+) -> _Samples:
+    """``sigma_m`` after every failure set at every sample, in chunks."""
+    sets = failure_sets(kin.n, failures)  # validates failures
+    N = Q.shape[0]
+    SIG = np.empty((N, sets.shape[0]))
+    scale = np.empty(N)
+    for s0 in range(0, N, _CHUNK):
+        sl = slice(s0, min(N, s0 + _CHUNK))
+        SIG[sl] = kin.sigma_after_failure(Q[sl], failures)
+        scale[sl] = np.linalg.norm(kin.jacobian(Q[sl]), axis=(1, 2))
+        if progress is not None:
+            progress(sl.stop - sl.start)
+    K = SIG.min(axis=1)
+    return _Samples(Q, K, SIG, _ZERO * np.maximum(scale, 1e-300), sets)
+
+
+def _critical_counts(smp: _Samples, n: int) -> dict[int, int]:
+    """1-based joint -> samples in which it belongs to a critical failure set (ties: all)."""
+    active = smp.SIG <= (smp.K + smp.tol)[:, None]
+    member = np.zeros((smp.K.shape[0], n), dtype=bool)
+    for c in range(smp.sets.shape[0]):
+        for j in smp.sets[c]:
+            member[:, j] |= active[:, c]
+    counts = member.sum(axis=0)
+    return {j + 1: int(counts[j]) for j in range(n)}
+
+
+def _best(
+    kin: Kinematics,
+    smp: _Samples,
+    design_q: NDArray[np.float64] | None,
+    failures: int,
+    starts: int,
+    iterations: int,
+    zero_everywhere: bool,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
+    """Gradient ascent from the best samples (and the design): ``K``, ``Q``, number of starts."""
+    starts_Q = smp.Q[np.argsort(-smp.K)[: max(starts, 1)]]
+    if design_q is not None and starts > 0:
+        starts_Q = np.vstack([starts_Q, design_q[None, :]])
+    if starts > 0 and not zero_everywhere:
+        Kb, Qb = gradient_ascent(kin, starts_Q, failures, iterations=iterations)
+    else:
+        Kb, Qb = kin.fault_tolerance(starts_Q, failures), starts_Q
+    return Kb, Qb, int(starts_Q.shape[0]) if starts > 0 else 0
+
+
+def _reason(kin: Kinematics, smp: _Samples, k: int, rank_def: list[list[int]]) -> str:
     """One paragraph explaining why ``K`` is zero at every sample."""
     n, m = kin.n, kin.m
     if n - k < m:
@@ -298,7 +327,7 @@ def _reason(
             "identically (the arm has no redundancy to spare for this task"
             + ("; try --task position)" if kin.task == "full" else ")")
         )
-    J = kin.jacobian(Q[: min(len(Q), 2000)])
+    J = kin.jacobian(smp.Q[: min(len(smp.Q), 2000)])
     s = np.linalg.svd(J, compute_uv=False)
     rank_full = int(np.max(np.sum(s > _ZERO * s[:, :1], axis=1)))
     if rank_full < m:

@@ -9,13 +9,17 @@ from __future__ import annotations
 import argparse
 import math
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from fault_tolerant_design.errors import InvalidArgumentError
 
 from .common import dh_table_lines, emit_json, positive_int, progress_bar
+
+if TYPE_CHECKING:  # pragma: no cover
+    from fault_tolerant_design.analysis.workspace import Group8Search, WorkspaceResult
+    from fault_tolerant_design.design.positioning import RobotGroup
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -120,7 +124,7 @@ def run_design(args: argparse.Namespace) -> int:
     return 0
 
 
-def _robot_entry(beta_deg: tuple[float, ...], res: Any | None) -> dict[str, Any]:
+def _robot_entry(beta_deg: tuple[float, ...], res: WorkspaceResult | None) -> dict[str, Any]:
     from fault_tolerant_design.design.positioning import positioning_design
 
     dh = positioning_design(np.deg2rad(beta_deg)).dh
@@ -139,82 +143,68 @@ def _robot_entry(beta_deg: tuple[float, ...], res: Any | None) -> dict[str, Any]
     return out
 
 
-def run_groups(args: argparse.Namespace) -> int:
-    from fault_tolerant_design.design.positioning import robot_groups
+def _evaluate_groups(
+    groups: list[RobotGroup], args: argparse.Namespace
+) -> tuple[dict[tuple[float, ...], WorkspaceResult], Group8Search]:
+    """W_K of every arm of the finite groups, and the group-8 search (with a progress bar)."""
+    from fault_tolerant_design.analysis.workspace import evaluate_design, search_group8
 
-    if args.seed is not None and args.seed < 0:
-        raise InvalidArgumentError(
-            f"--seed must be a non-negative integer; got {args.seed}", args.seed
+    n_arms = sum(len(g.arms) for g in groups if g.size)
+    total = n_arms + 8 * 18 + 3 * 6
+    results: dict[tuple[float, ...], WorkspaceResult] = {}
+    with progress_bar(total, "arms") as advance:
+        for g in groups:
+            for arm in g.arms if g.size else ():
+                results[arm.beta_deg] = evaluate_design(
+                    arm.beta, n_points=args.points, n_cloud=args.cloud, seed=args.seed
+                )
+                advance(1)
+        g8 = search_group8(
+            n_points_coarse=max(50, args.points // 4),
+            n_points=args.points,
+            n_cloud=min(args.cloud, 50_000),
+            seed=args.seed,
+            progress=advance,
         )
-    groups = robot_groups()
-    figures: list[str] = []
-    if args.figures is not None:
-        from fault_tolerant_design.report.figures_positioning import plot_link_parameters
+        advance(max(0, total - n_arms - len(g8.grid)))  # the search's count is not known ahead
+    return results, g8
 
-        figures = [str(p) for p in plot_link_parameters(args.figures)]
-    out_groups: list[dict[str, Any]] = []
-    if args.evaluate:
-        from fault_tolerant_design.analysis.workspace import evaluate_design, search_group8
 
-        n_arms = sum(len(g.arms) for g in groups if g.size)
-        coarse = max(50, args.points // 4)
-        total = n_arms + 8 * 18 + 3 * 6
-        with progress_bar(total, "arms") as advance:
-            results: dict[tuple[float, ...], Any] = {}
-            for g in groups:
-                if not g.size:
-                    continue
-                for arm in g.arms:
-                    results[arm.beta_deg] = evaluate_design(
-                        arm.beta, n_points=args.points, n_cloud=args.cloud, seed=args.seed
-                    )
-                    advance(1)
-            g8 = search_group8(
-                n_points_coarse=coarse,
-                n_points=args.points,
-                n_cloud=min(args.cloud, 50_000),
-                seed=args.seed,
-                progress=advance,
-            )
-            advance(max(0, total - n_arms - len(g8.grid)))  # the search's count is not known ahead
-    for g in groups:
-        entry: dict[str, Any] = {
-            "group": g.group,
-            "axes": g.axes_text,
-            "size": "inf" if g.size is None else g.size,
+def _group_entry(
+    g: RobotGroup,
+    args: argparse.Namespace,
+    results: dict[tuple[float, ...], WorkspaceResult],
+    g8: Group8Search | None,
+) -> dict[str, Any]:
+    """One group's JSON entry (its arms, with W_K when evaluated)."""
+    entry: dict[str, Any] = {
+        "group": g.group,
+        "axes": g.axes_text,
+        "size": "inf" if g.size is None else g.size,
+    }
+    if g.size is None and g8 is not None:
+        entry["robots"] = [_robot_entry(g8.beta_deg, g8.result)]
+        entry["search"] = {
+            "beta1_free": True,
+            "evaluations": len(g8.grid),
+            "points_per_search_arm": max(50, args.points // 4),
+            "best_branch": list(g8.branch),
         }
-        if g.size is None:
-            if args.evaluate:
-                entry["robots"] = [_robot_entry(g8.beta_deg, g8.result)]
-                entry["search"] = {
-                    "beta1_free": True,
-                    "evaluations": len(g8.grid),
-                    "points_per_search_arm": coarse,
-                    "best_branch": list(g8.branch),
-                }
-            else:
-                entry["robots"] = [_robot_entry(a.beta_deg, None) for a in g.arms]
-                entry["beta1_free"] = True
-        else:
-            entry["robots"] = [
-                _robot_entry(a.beta_deg, results[a.beta_deg] if args.evaluate else None)
-                for a in g.arms
-            ]
-            if args.evaluate:
-                entry["robots"].sort(key=lambda r: -r["W_K_pct"])
-        out_groups.append(entry)
-    if args.json:
-        from fault_tolerant_design.design.positioning import twist_combinations
+    elif g.size is None:
+        entry["robots"] = [_robot_entry(a.beta_deg, None) for a in g.arms]
+        entry["beta1_free"] = True
+    else:
+        entry["robots"] = [_robot_entry(a.beta_deg, results.get(a.beta_deg)) for a in g.arms]
+        if args.evaluate:
+            entry["robots"].sort(key=lambda r: -r["W_K_pct"])
+    return entry
 
-        doc: dict[str, Any] = {"groups": out_groups, "combinations": twist_combinations()}
-        if figures:
-            doc["figures"] = figures
-        emit_json(doc)
-        return 0
+
+def _group_lines(out_groups: list[dict[str, Any]], evaluated: bool) -> list[str]:
     lines = []
     for e in out_groups:
         lines.append(f"Group {e['group']} {e['axes']}: size {e['size']}")
-        if e["size"] == "inf" and not args.evaluate:
+        if e["size"] == "inf" and not evaluated:
             lines.append(
                 "  (one-parameter family in beta_1; the eight branches at beta_1 = 30 deg)"
             )
@@ -230,6 +220,30 @@ def run_groups(args: argparse.Namespace) -> int:
                     f"R_max = {r['R_max']:.3f} m"
                 )
             lines.append(s)
+    return lines
+
+
+def run_groups(args: argparse.Namespace) -> int:
+    from fault_tolerant_design.design.positioning import robot_groups, twist_combinations
+    from fault_tolerant_design.report.figures_positioning import plot_link_parameters
+
+    if args.seed is not None and args.seed < 0:
+        raise InvalidArgumentError(
+            f"--seed must be a non-negative integer; got {args.seed}", args.seed
+        )
+    groups = list(robot_groups())
+    figures: list[str] = []
+    if args.figures is not None:
+        figures = [str(p) for p in plot_link_parameters(args.figures)]
+    results, g8 = _evaluate_groups(groups, args) if args.evaluate else ({}, None)
+    out_groups = [_group_entry(g, args, results, g8) for g in groups]
+    if args.json:
+        doc: dict[str, Any] = {"groups": out_groups, "combinations": twist_combinations()}
+        if figures:
+            doc["figures"] = figures
+        emit_json(doc)
+        return 0
+    lines = _group_lines(out_groups, args.evaluate)
     lines.extend(f"figure written: {f}" for f in figures)
     print("\n".join(lines))
     return 0

@@ -417,7 +417,15 @@ def _enumerate(A: NDArray[np.float64]) -> _Enumeration:
     arm_of, arm_first = _groups(a_all / scale)
     conf_of, conf_first = _groups(G_all.reshape(len(perms), -1) / scale**2)
     return _Enumeration(
-        perms, a_all, theta_all, G_all, arm_of, arm_first, conf_of, conf_first, scale
+        perms=perms,
+        link_lengths=a_all,
+        theta=theta_all,
+        gram=G_all,
+        arm_of=arm_of,
+        arm_first=arm_first,
+        conf_of=conf_of,
+        conf_first=conf_first,
+        scale=scale,
     )
 
 

@@ -261,10 +261,21 @@ class _FlatScan:
     spacing: list[float]
 
 
-def _flat_region_scan(
-    ctx: ReportContext, n_coarse: int, n_fine: int, starts: int, cloud: int, seed: int
-) -> _FlatScan:
+@dataclass(frozen=True)
+class _FlatSettings:
+    """Sample sizes of the Section 4.5 scan: coarse and refined grid points, ascent starts and
+    cloud size of ``max_k_curve``, and its seed."""
+
+    n_coarse: int
+    n_fine: int
+    starts: int
+    cloud: int
+    seed: int
+
+
+def _flat_region_scan(ctx: ReportContext, st: _FlatSettings) -> _FlatScan:
     """Max sigma_2 with joint 3 locked on a coarse grid, refined around each edge of the region."""
+    n_fine, starts, cloud, seed = st.n_fine, st.starts, st.cloud, st.seed
     with ctx.steps(3, "Section 4.5 flat region") as advance:
         task, _ = _task("planar3r_3")
 
@@ -272,7 +283,7 @@ def _flat_region_scan(
             c = max_k_curve(task, d, only=[[3]], starts=starts, cloud_size=cloud, seed=seed)
             return np.asarray(c.K_max, dtype=np.float64)
 
-        d = np.linspace(0.3, 2.6, n_coarse)
+        d = np.linspace(0.3, 2.6, st.n_coarse)
         K = curve(d)
         advance(1)
         inside = np.flatnonzero(K >= _FLAT_LEVEL)
@@ -335,7 +346,7 @@ def section_section_4_5(ctx: ReportContext) -> Section:
     n_coarse, n_fine = (24, 9) if ctx.quick else (80, 21)
     starts, cloud = (4, 2000) if ctx.quick else (8, 10000)
     seed = ctx.derive_seed("section-4.5")
-    scan = _flat_region_scan(ctx, n_coarse, n_fine, starts, cloud, seed)
+    scan = _flat_region_scan(ctx, _FlatSettings(n_coarse, n_fine, starts, cloud, seed))
     comps, strictly_less = _flat_region_comparisons(scan)
     dd, kk, edges, flat = scan.distance, scan.sigma_2_max, scan.edges, _FLAT
     fig = plot_curves(

@@ -240,7 +240,19 @@ def pose_arm(
         rep = measure(Jt, 1)
         K, critical = rep.K, rep.critical
     hl = _highlighted(highlight, rob, kin.task, kin.m, critical)
-    return ArmPose(rob, qq, origins, axes, T_tool, reach, radius, kin.task, K, critical or (), hl)
+    return ArmPose(
+        robot=rob,
+        q=qq,
+        joint_origins=origins,
+        joint_axes=axes,
+        tool_transform=T_tool,
+        reach=reach,
+        radius=radius,
+        task=kin.task,
+        K=K,
+        critical=critical or (),
+        highlight=hl,
+    )
 
 
 def grid_offsets(radii: ArrayLike, *, margin: float = 1.25) -> NDArray[np.float64]:
