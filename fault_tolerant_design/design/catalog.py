@@ -40,6 +40,7 @@ from fault_tolerant_design.design.planar import (
     planar_arm,
     planar_designs,
 )
+from fault_tolerant_design.design.positioning import catalog_entries
 from fault_tolerant_design.design.urdf import (
     DEFAULT_JOINT_LIMIT,
     TOOL_FRAME,
@@ -233,7 +234,6 @@ def _table(name: str, dh: DHTable, reference: str) -> ReferenceDesign:
 def _all_designs() -> list[ReferenceDesign]:
     designs = _planar_designs()
     designs.append(_solved("positioning_table8", "eq91", None, "position", "eq 91, Table 8"))
-    from fault_tolerant_design.design.positioning import catalog_entries
 
     for name, dh, source, J in catalog_entries():
         designs.append(ReferenceDesign(name, dh, "position", source, source_jacobian=J))

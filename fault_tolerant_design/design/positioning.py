@@ -38,6 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.core.jacobians import named_jacobian
+from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
 from fault_tolerant_design.errors import InvalidArgumentError
 
 __all__ = [  # noqa: RUF022 - plain sorted() order
@@ -437,8 +438,6 @@ def positioning_design(
     Raises:
         InvalidArgumentError: If ``beta`` is not four finite angles or ``convention`` unknown.
     """
-    from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
-
     b = _as_beta(beta)
     if b.shape != (4,):
         raise InvalidArgumentError(f"beta must have shape (4,); got {b.shape}", b.shape)

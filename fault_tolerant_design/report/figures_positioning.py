@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from fault_tolerant_design.design.positioning import positioning_design
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.io import atomic_write_bytes
 
@@ -43,8 +44,6 @@ def link_parameter_grid(
     Raises:
         InvalidArgumentError: If ``resolution_deg`` is out of range.
     """
-    from fault_tolerant_design.design.positioning import positioning_design
-
     if not (isinstance(resolution_deg, (int, float)) and 0 < resolution_deg <= 90):
         raise InvalidArgumentError(
             f"resolution_deg must be in (0, 90]; got {resolution_deg!r}", resolution_deg
