@@ -25,9 +25,10 @@ import math
 import numba as nb
 import numpy as np
 
+from fault_tolerant_design.core._jacobi import JACOBI_SIZES, L, jacobi_lanes
+
 __all__ = ["RECHECK", "L", "k1_lanes", "k1_scratch", "secular_batch"]
 
-L = 8  # lanes per block
 #: Values below ``RECHECK * ||J||`` are recomputed without a Gram matrix (QR + inverse
 #: iteration); above it the Gram route's error ``eps ||J||^2 / sigma`` is below ``3e-12 ||J||``.
 RECHECK = 1e-4
@@ -149,8 +150,13 @@ def _eigh_small(a, d, e, m):  # pragma: no cover - compiled
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _eig_lanes(G, U, lam, m, a, d, e):  # pragma: no cover - compiled
-    """Per-lane eigen-decomposition of ``G (m, m, L)``: ``lam (m, L)``, ``U (m, m, L)``."""
+def _eig_lanes(G, U, lam, m, a, d, e, off, dia):  # pragma: no cover - compiled
+    """Eigen-decomposition of every lane of ``G (m, m, L)`` (destroyed): ``lam (m, L)``,
+    ``U (m, m, L)``. Sizes with a generated SIMD Jacobi (:mod:`._jacobi`) use it; others run
+    :func:`_eigh_small` lane by lane."""
+    if m in JACOBI_SIZES:
+        jacobi_lanes(G, U, lam, off, dia)
+        return
     Ln = G.shape[-1]
     for l in range(Ln):
         for i in range(m):
@@ -351,6 +357,8 @@ def k1_scratch(m, n):  # pragma: no cover - compiled
         np.zeros(L, dtype=np.bool_),  # 26 refb: best failure was refined
         np.empty(L, dtype=np.bool_),  # 27 act
         np.empty(L, dtype=np.int64),  # 28 Fb: best failure (critical joint)
+        np.empty(L),  # 29 off (Jacobi scratch)
+        np.empty(L),  # 30 dia
     )
 
 
@@ -367,7 +375,7 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
     """
     G, U, lam, lmin, z, thr, uf, ub, zb, taub = S[0:10]
     wr, xq, nq, sref, Bq, ea, ed, ee, w1, w2 = S[10:20]
-    s, tau, best, scale, sig, low, refb, act, Fb = S[20:29]
+    s, tau, best, scale, sig, low, refb, act, Fb, off, dia = S[20:31]
     n = J.shape[1]
     m = rows.shape[0]
     Ln = sig.shape[1]  # a runtime lane count lets LLVM vectorise the lane loops
@@ -392,7 +400,7 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
             for l in range(Ln):
                 G[a, b, l] = w1[l]
                 G[b, a, l] = w1[l]
-    _eig_lanes(G, U, lam, m, ea, ed, ee)
+    _eig_lanes(G, U, lam, m, ea, ed, ee, off, dia)
     for l in range(Ln):
         lmin[l] = np.inf
         best[l] = np.inf
