@@ -18,6 +18,7 @@ configuration and tool frame, solved for DH parameters by
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import xml.etree.ElementTree as ET
@@ -84,7 +85,10 @@ PLANAR3R_COLUMNS: tuple[tuple[int, ...], ...] = NUMBERING_TABLE_2
 #: (Section 5.3: L_a = sqrt(1 - 1/sqrt 2), L_b = 1/sqrt 2, L_c = 1, L_d = sqrt(1 + 1/sqrt 2)).
 PLANAR4R_LINKS: tuple[str, ...] = NUMBERING_TABLE_3
 
-#: Section 7.4.1: column orders of the minimum and maximum reach robots from (98) and (99).
+#: Section 7.4.1's printed column orders of the minimum and maximum reach robots from (98) and
+#: (99). The catalog's ``7r_*_min``/``_max`` arms are chosen by the column-order sweep
+#: (:func:`fault_tolerant_design.design.column_orders.sweep_column_orders`); their sidecars record
+#: the sweep's order, its ``R_max`` and these printed orders beside them.
 MIN_ORDERS: dict[str, tuple[int, ...]] = {
     "eq98": (1, 2, 5, 7, 4, 3, 6),
     "eq99": (5, 1, 4, 6, 2, 3, 7),
@@ -220,6 +224,41 @@ def _solved(
     )
 
 
+@functools.lru_cache(maxsize=4)
+def _sweep(jac: str) -> Any:
+    from fault_tolerant_design.design.column_orders import sweep_column_orders
+
+    return sweep_column_orders(named_jacobian(jac))
+
+
+def _swept(jac: str) -> list[ReferenceDesign]:
+    """``7r_JAC_min`` and ``7r_JAC_max``: the extreme-reach orders of the column-order sweep."""
+    sweep = _sweep(jac)
+    out = []
+    for which, printed, table in (("min", MIN_ORDERS, "13"), ("max", MAX_ORDERS, "14")):
+        i = sweep.chosen(which)
+        order = tuple(int(c) for c in sweep.orders[i])
+        ref = f"eq {jac[2:]}, Section 7.4.1 {which} reach" + (
+            f", Table {table}" if jac == "eq98" else ""
+        )
+        des = _solved(f"7r_{jac}_{which}", jac, order, "full", ref)
+        des.source["method"] = "column-order sweep (all 7! orders, max reach) + dh_from_jacobian"
+        des.source["R_max"] = float(sweep.R_max[i])
+        des.source["sweep"] = {
+            "choice": which,
+            "n_designs": int(len(sweep.R_max)),
+            "ties": [sweep.entry(t) for t in sweep.ties[which]],
+            "printed_columns": list(printed[jac]),
+            "printed_columns_R_max": float(sweep.R_max[sweep.index_of(printed[jac])]),
+            "seed": sweep.seed,
+            "cloud": sweep.cloud,
+            "candidates": sweep.candidates,
+            "tie_tolerance": sweep.tie_tolerance,
+        }
+        out.append(des)
+    return out
+
+
 def _table(name: str, dh: DHTable, reference: str) -> ReferenceDesign:
     return ReferenceDesign(
         name=name,
@@ -239,24 +278,7 @@ def _all_designs() -> list[ReferenceDesign]:
         designs.append(ReferenceDesign(name, dh, "position", source, source_jacobian=J))
     for jac, ref in (("eq98", "Table 11"), ("eq99", "Section 7.4.1")):
         designs.append(_solved(f"7r_{jac}", jac, None, "full", f"eq {jac[2:]}, {ref}"))
-        designs.append(
-            _solved(
-                f"7r_{jac}_min",
-                jac,
-                MIN_ORDERS[jac],
-                "full",
-                f"eq {jac[2:]}, Section 7.4.1 min reach" + (", Table 13" if jac == "eq98" else ""),
-            )
-        )
-        designs.append(
-            _solved(
-                f"7r_{jac}_max",
-                jac,
-                MAX_ORDERS[jac],
-                "full",
-                f"eq {jac[2:]}, Section 7.4.1 max reach" + (", Table 14" if jac == "eq98" else ""),
-            )
-        )
+        designs.extend(_swept(jac))
     designs.append(_table("pa10", _PA10, "Table 16; design pose from Fig. 36's joint values"))
     designs.append(_table("modified_arm", _MODIFIED_ARM, "Table 18; design configuration eq 125"))
     return designs

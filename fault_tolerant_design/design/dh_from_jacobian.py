@@ -128,6 +128,8 @@ def _nearest_revolute_column(
     """
     vv = float(v @ v)
     vw = float(v @ w)
+    if abs(float(w @ w) - 1.0) <= 4e-16 and abs(vw) <= 1e-15 * (1.0 + vv):
+        return v.copy(), w.copy()  # already revolute (e.g. a permutation of a projected J)
 
     def w_of(mu: float) -> NDArray[np.float64]:
         return (w - (vw / (mu + vv)) * v) / mu

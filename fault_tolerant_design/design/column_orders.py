@@ -1,0 +1,289 @@
+"""All ``n!`` column orders of a revolute Jacobian as arms, ordered by maximum reach (Section 7.4.1).
+
+Permuting the columns of an optimally fault-tolerant Jacobian keeps every local property and gives a
+different arm (Chapter 2). :func:`sweep_column_orders` solves the DH parameters of every order
+(Chapter 3, :func:`~fault_tolerant_design.design.dh_from_jacobian.dh_from_jacobian`), finds each
+arm's maximum reach ``R_max`` (:func:`~fault_tolerant_design.design.reach.max_reach`, batched over
+the designs) and picks the minimum, median and maximum designs from the data. Designs whose
+``R_max`` is within ``tie_tolerance`` of a chosen value are reported as ties; the representative of
+a tie group is the first order in lexicographic order (so the choice is reproducible).
+
+Orders are tuples of 1-based column numbers, in :func:`itertools.permutations` order. The input is
+first projected onto the exact revolute Jacobians (column by column, so projecting commutes with
+permuting); every order is then solved from the projected matrix.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fault_tolerant_design.core.jacobians import as_jacobian
+from fault_tolerant_design.design.dh import DHTable
+from fault_tolerant_design.design.dh_from_jacobian import (
+    DEFAULT_REVOLUTE_TOLERANCE,
+    dh_from_jacobian,
+    nearest_revolute_jacobian,
+)
+from fault_tolerant_design.design.reach import (
+    DEFAULT_CANDIDATES,
+    DEFAULT_CLOUD,
+    max_reach_chunk,
+    reach_cloud,
+)
+from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.seeds import DEFAULT_SEED
+
+__all__ = [
+    "ColumnOrderSweep",
+    "DEFAULT_TIE_TOLERANCE",
+    "MAX_UNLIMITED_JOINTS",
+    "column_orders",
+    "order_designs",
+    "sweep_chunk",
+    "sweep_column_orders",
+]
+
+#: ``|R_max - R_chosen|`` [m] at or below which two designs count as tied.
+DEFAULT_TIE_TOLERANCE = 1e-6
+#: Largest ``n`` swept without an explicit ``limit`` (``9! = 362880``; ``10!`` is 3.6 million).
+MAX_UNLIMITED_JOINTS = 9
+_CHUNK = 256
+
+
+def column_orders(n: int, limit: int | None = None) -> Iterator[tuple[int, ...]]:
+    """The column orders of ``1..n`` in lexicographic order (the first ``limit`` of them).
+
+    Raises:
+        InvalidArgumentError: If ``n < 1``, ``limit < 1``, or ``n > 9`` without a ``limit``.
+    """
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise InvalidArgumentError(f"n must be a positive integer; got {n!r}", n)
+    if limit is not None and (
+        isinstance(limit, bool) or not isinstance(limit, (int, np.integer)) or limit < 1
+    ):
+        raise InvalidArgumentError(f"limit must be a positive integer; got {limit!r}", limit)
+    if limit is None and n > MAX_UNLIMITED_JOINTS:
+        raise InvalidArgumentError(
+            f"{n} columns have {math.factorial(n)} orders; pass an explicit limit for n > "
+            f"{MAX_UNLIMITED_JOINTS}",
+            n,
+        )
+    return itertools.islice(itertools.permutations(range(1, n + 1)), limit)
+
+
+def _projected(J: ArrayLike, tolerance: float) -> tuple[NDArray[np.float64], float]:
+    A = as_jacobian(J, batched=False)
+    return nearest_revolute_jacobian(A, tolerance=tolerance)
+
+
+def order_designs(
+    J: ArrayLike,
+    orders: list[tuple[int, ...]] | NDArray[np.int64],
+    *,
+    tolerance: float = DEFAULT_REVOLUTE_TOLERANCE,
+) -> list[DHTable]:
+    """DH tables of the arms of ``J`` with the given column orders (Chapter 3 solver).
+
+    Args:
+        J: Revolute Jacobian, shape ``(6, n)``.
+        orders: Column orders (1-based), each a permutation of ``1..n``.
+        tolerance: Revolute tolerance of the projection.
+
+    Returns:
+        One :class:`~fault_tolerant_design.design.dh.DHTable` per order.
+
+    Raises:
+        InvalidJacobianError: If ``J`` is not a finite 6 x n array.
+        NotRevoluteError: If a column is not revolute within ``tolerance``.
+        InvalidArgumentError: If an order is not a permutation of ``1..n``.
+    """
+    Jrev, _ = _projected(J, tolerance)
+    return [dh_from_jacobian(Jrev, columns=[int(c) for c in o]).dh for o in orders]
+
+
+def sweep_chunk(
+    Jrev: NDArray[np.float64],
+    orders: NDArray[np.int64],
+    cloud_q: NDArray[np.float64],
+    *,
+    candidates: int = DEFAULT_CANDIDATES,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``R_max`` of one chunk of column orders: a pure function for the execution layer.
+
+    Args:
+        Jrev: Exact revolute Jacobian ``(6, n)``.
+        orders: ``(C, n)`` 1-based column orders.
+        cloud_q: Shared cloud ``(M, n)`` [rad] (:func:`~fault_tolerant_design.design.reach.reach_cloud`).
+        candidates: Refined candidates per design.
+
+    Returns:
+        ``(R_max (C,) [m], q_at_R_max (C, n) [rad])``.
+    """
+    tables = [dh_from_jacobian(Jrev, columns=[int(c) for c in o]).dh for o in orders]
+    params = np.stack([np.stack([t.alpha, t.a, t.d]) for t in tables])
+    return max_reach_chunk(params, cloud_q, candidates=candidates)
+
+
+@dataclass(frozen=True)
+class ColumnOrderSweep:
+    """``R_max`` of every column order of a Jacobian, with the min / median / max designs.
+
+    Attributes:
+        orders: ``(N, n)`` 1-based column orders, lexicographic.
+        R_max: ``(N,)`` maximum reach of each order's arm [m].
+        q_at_R_max: ``(N, n)`` DH joint angles attaining it [rad].
+        residual: Distance of the input to the exact revolute Jacobian that was solved.
+        min_index, median_index, max_index: Chosen designs (index into ``orders``): the first in
+            lexicographic order among the designs tied with the smallest, the lower-median and the
+            largest ``R_max``.
+        ties: For ``"min"``, ``"median"``, ``"max"``: the indices tied with the chosen design.
+        tie_tolerance: ``|dR|`` [m] counted as a tie.
+        seed, cloud, candidates: Settings of the reach search.
+        complete: Whether all ``n!`` orders were swept (``False`` with a ``limit``).
+    """
+
+    orders: NDArray[np.int64] = field(repr=False)
+    R_max: NDArray[np.float64] = field(repr=False)
+    q_at_R_max: NDArray[np.float64] = field(repr=False)
+    residual: float
+    min_index: int
+    median_index: int
+    max_index: int
+    ties: dict[str, list[int]]
+    tie_tolerance: float
+    seed: int
+    cloud: int
+    candidates: int
+    complete: bool
+
+    def entry(self, i: int) -> dict[str, Any]:
+        """``{"order": [1-based], "R_max": m}`` of design ``i``."""
+        return {"order": [int(c) for c in self.orders[i]], "R_max": float(self.R_max[i])}
+
+    def index_of(self, order: tuple[int, ...] | list[int]) -> int:
+        """Index of a column order in :attr:`orders`.
+
+        Raises:
+            InvalidArgumentError: If the order was not swept.
+        """
+        hit = np.flatnonzero(np.all(self.orders == np.asarray(order), axis=1))
+        if hit.size == 0:
+            raise InvalidArgumentError(f"column order {list(order)} was not swept", order)
+        return int(hit[0])
+
+    def chosen(self, which: str) -> int:
+        """Index of the ``"min"``, ``"median"`` or ``"max"`` design.
+
+        Raises:
+            InvalidArgumentError: If ``which`` is not one of them.
+        """
+        table = {"min": self.min_index, "median": self.median_index, "max": self.max_index}
+        if which not in table:
+            raise InvalidArgumentError(f"unknown choice {which!r}; valid: min, median, max", which)
+        return table[which]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``ftd permutations --json`` object."""
+        out: dict[str, Any] = {
+            "designs": [self.entry(i) for i in range(len(self.R_max))],
+            "n_designs": len(self.R_max),
+            "complete": self.complete,
+            "residual": self.residual,
+            "tie_tolerance": self.tie_tolerance,
+            "seed": self.seed,
+            "cloud": self.cloud,
+            "candidates": self.candidates,
+        }
+        for k in ("min", "median", "max"):
+            out[k] = self.entry(self.chosen(k))
+            out[f"{k}_ties"] = [self.entry(i) for i in self.ties[k]]
+        return out
+
+
+def _choose(R: NDArray[np.float64], tol: float) -> tuple[dict[str, int], dict[str, list[int]]]:
+    rank = np.argsort(R, kind="stable")
+    picks = {"min": rank[0], "median": rank[(len(R) - 1) // 2], "max": rank[-1]}
+    chosen, ties = {}, {}
+    for k, i in picks.items():
+        group = np.flatnonzero(np.abs(R - R[i]) <= tol)
+        chosen[k] = int(group[0])
+        ties[k] = [int(g) for g in group]
+    return chosen, ties
+
+
+def sweep_column_orders(
+    J: ArrayLike,
+    *,
+    limit: int | None = None,
+    cloud: int = DEFAULT_CLOUD,
+    candidates: int = DEFAULT_CANDIDATES,
+    seed: int | None = None,
+    tie_tolerance: float = DEFAULT_TIE_TOLERANCE,
+    tolerance: float = DEFAULT_REVOLUTE_TOLERANCE,
+    chunk: int = _CHUNK,
+    progress: Callable[[int], None] | None = None,
+) -> ColumnOrderSweep:
+    """Every column order of ``J`` through the DH solver and the maximum-reach search (Figure 32).
+
+    Args:
+        J: Revolute Jacobian, shape ``(6, n)``.
+        limit: Sweep only the first ``limit`` orders (required for ``n > 9``).
+        cloud: Cloud size of the reach search.
+        candidates: Refined candidates per design.
+        seed: Seed of the cloud (default :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`).
+        tie_tolerance: ``|dR|`` [m] counted as a tie.
+        tolerance: Revolute tolerance of the projection.
+        chunk: Designs per chunk (results do not depend on it).
+        progress: Called with the number of designs finished after each chunk.
+
+    Returns:
+        The :class:`ColumnOrderSweep`.
+
+    Raises:
+        InvalidJacobianError: If ``J`` is not a finite 6 x n array.
+        NotRevoluteError: If a column is not revolute within ``tolerance``.
+        InvalidArgumentError: If ``limit``, ``cloud``, ``candidates``, ``chunk``, the seed or
+            ``tie_tolerance`` is invalid, or ``n > 9`` without ``limit``.
+    """
+    Jrev, residual = _projected(J, tolerance)
+    n = Jrev.shape[1]
+    if not (isinstance(tie_tolerance, (int, float)) and tie_tolerance >= 0):
+        raise InvalidArgumentError(
+            f"tie_tolerance must be a number >= 0; got {tie_tolerance!r}", tie_tolerance
+        )
+    if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
+        raise InvalidArgumentError(f"chunk must be a positive integer; got {chunk!r}", chunk)
+    orders = np.array(list(column_orders(n, limit)), dtype=np.int64)
+    seed = DEFAULT_SEED if seed is None else seed
+    Q = reach_cloud(n, cloud, seed)
+    R_parts, q_parts = [], []
+    for lo in range(0, len(orders), chunk):
+        R, q = sweep_chunk(Jrev, orders[lo : lo + chunk], Q, candidates=candidates)
+        R_parts.append(R)
+        q_parts.append(q)
+        if progress is not None:
+            progress(len(R))
+    R_all = np.concatenate(R_parts)
+    chosen, ties = _choose(R_all, float(tie_tolerance))
+    return ColumnOrderSweep(
+        orders=orders,
+        R_max=R_all,
+        q_at_R_max=np.concatenate(q_parts),
+        residual=residual,
+        min_index=chosen["min"],
+        median_index=chosen["median"],
+        max_index=chosen["max"],
+        ties=ties,
+        tie_tolerance=float(tie_tolerance),
+        seed=int(seed),
+        cloud=int(cloud),
+        candidates=int(candidates),
+        complete=len(orders) == math.factorial(n),
+    )
