@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [1.4142135623730951, 1.4142135623730951, 1.4142135623730951, 0.8660254037844386], "alpha_deg": [0.0, 89.99999999999999, 0.0, 0.0], "d": [0.0, -0.5000000000000002, -2.306747024011666e-17, 0.49999999999999944], "theta_deg": [0.0, 180.0, 180.0, -144.73561031724537]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"beta_deg": [90.0, 90.0, 240.0, 240.0], "convention": "away", "method": "positioning_design: J(beta) of eqs 46, 52, 66, 73, 74 -> dh_from_jacobian", "reference": "Table 7, group 4", "residual": 0.0}} -->
+<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [1.4142135623730951, 1.4142135623730956, 1.4142135623730954, 0.8660254037844389], "alpha_deg": [0.0, 89.99999999999999, 0.0, 0.0], "d": [0.0, -0.5000000000000003, 2.845815964904929e-17, 0.4999999999999998], "theta_deg": [0.0, 180.0, 180.0, -144.73561031724537]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"beta_deg": [90.0, 90.0, 240.0, 240.0], "convention": "away", "method": "positioning_design: J(beta) of eqs 46, 52, 66, 73, 74 -> dh_from_jacobian", "reference": "Table 7, group 4", "residual": 2.220850037996563e-16}} -->
 <robot name="positioning_group4_best">
   <material name="ftd_base">
     <color rgba="0.35 0.35 0.38 1"/>
@@ -18,13 +18,13 @@
   </material>
   <link name="base_link">
     <visual name="base_link_base">
-      <origin xyz="0 0 -0.10261075347708902" rpy="0 0 0"/>
-      <geometry><box size="0.4104430139083561 0.4104430139083561 0.06840716898472601"/></geometry>
+      <origin xyz="0 0 -0.10261075347708903" rpy="0 0 0"/>
+      <geometry><box size="0.41044301390835614 0.41044301390835614 0.06840716898472603"/></geometry>
       <material name="ftd_base"/>
     </visual>
     <collision name="base_link_base">
-      <origin xyz="0 0 -0.10261075347708902" rpy="0 0 0"/>
-      <geometry><box size="0.4104430139083561 0.4104430139083561 0.06840716898472601"/></geometry>
+      <origin xyz="0 0 -0.10261075347708903" rpy="0 0 0"/>
+      <geometry><box size="0.41044301390835614 0.41044301390835614 0.06840716898472603"/></geometry>
     </collision>
   </link>
   <link name="link_1">
@@ -35,21 +35,21 @@
     </inertial>
     <visual name="link_1_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06840716898472601" length="0.27362867593890405"/></geometry>
+      <geometry><cylinder radius="0.06840716898472603" length="0.2736286759389041"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_1_normal">
       <origin xyz="0.7071067811865476 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.041044301390835605" length="1.4142135623730951"/></geometry>
+      <geometry><cylinder radius="0.04104430139083561" length="1.4142135623730951"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_1_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06840716898472601" length="0.27362867593890405"/></geometry>
+      <geometry><cylinder radius="0.06840716898472603" length="0.2736286759389041"/></geometry>
     </collision>
     <collision name="link_1_normal">
       <origin xyz="0.7071067811865476 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.041044301390835605" length="1.4142135623730951"/></geometry>
+      <geometry><cylinder radius="0.04104430139083561" length="1.4142135623730951"/></geometry>
     </collision>
   </link>
   <link name="link_2">
@@ -60,30 +60,30 @@
     </inertial>
     <visual name="link_2_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06840716898472601" length="0.27362867593890405"/></geometry>
+      <geometry><cylinder radius="0.06840716898472603" length="0.2736286759389041"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_2_offset">
-      <origin xyz="0 0 -0.2500000000000001" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.041044301390835605" length="0.5000000000000002"/></geometry>
+      <origin xyz="0 0 -0.25000000000000017" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04104430139083561" length="0.5000000000000003"/></geometry>
       <material name="ftd_offset"/>
     </visual>
     <visual name="link_2_normal">
-      <origin xyz="0.7071067811865476 0 -0.5000000000000002" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.041044301390835605" length="1.4142135623730951"/></geometry>
+      <origin xyz="0.7071067811865478 0 -0.5000000000000003" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.04104430139083561" length="1.4142135623730956"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_2_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06840716898472601" length="0.27362867593890405"/></geometry>
+      <geometry><cylinder radius="0.06840716898472603" length="0.2736286759389041"/></geometry>
     </collision>
     <collision name="link_2_offset">
-      <origin xyz="0 0 -0.2500000000000001" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.041044301390835605" length="0.5000000000000002"/></geometry>
+      <origin xyz="0 0 -0.25000000000000017" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04104430139083561" length="0.5000000000000003"/></geometry>
     </collision>
     <collision name="link_2_normal">
-      <origin xyz="0.7071067811865476 0 -0.5000000000000002" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.041044301390835605" length="1.4142135623730951"/></geometry>
+      <origin xyz="0.7071067811865478 0 -0.5000000000000003" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.04104430139083561" length="1.4142135623730956"/></geometry>
     </collision>
   </link>
   <link name="link_3">
@@ -94,21 +94,21 @@
     </inertial>
     <visual name="link_3_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06840716898472601" length="0.27362867593890405"/></geometry>
+      <geometry><cylinder radius="0.06840716898472603" length="0.2736286759389041"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_3_normal">
-      <origin xyz="0.7071067811865476 0 -2.306747024011666e-17" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.041044301390835605" length="1.4142135623730951"/></geometry>
+      <origin xyz="0.7071067811865477 0 2.845815964904929e-17" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.04104430139083561" length="1.4142135623730954"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_3_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06840716898472601" length="0.27362867593890405"/></geometry>
+      <geometry><cylinder radius="0.06840716898472603" length="0.2736286759389041"/></geometry>
     </collision>
     <collision name="link_3_normal">
-      <origin xyz="0.7071067811865476 0 -2.306747024011666e-17" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.041044301390835605" length="1.4142135623730951"/></geometry>
+      <origin xyz="0.7071067811865477 0 2.845815964904929e-17" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.04104430139083561" length="1.4142135623730954"/></geometry>
     </collision>
   </link>
   <link name="link_4">
@@ -119,41 +119,41 @@
     </inertial>
     <visual name="link_4_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06840716898472601" length="0.27362867593890405"/></geometry>
+      <geometry><cylinder radius="0.06840716898472603" length="0.2736286759389041"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_4_offset">
-      <origin xyz="0 0 0.24999999999999972" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.041044301390835605" length="0.49999999999999944"/></geometry>
+      <origin xyz="0 0 0.2499999999999999" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04104430139083561" length="0.4999999999999998"/></geometry>
       <material name="ftd_offset"/>
     </visual>
     <visual name="link_4_normal">
-      <origin xyz="0.4330127018922193 0 0.49999999999999944" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.041044301390835605" length="0.8660254037844386"/></geometry>
+      <origin xyz="0.43301270189221946 0 0.4999999999999998" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.04104430139083561" length="0.8660254037844389"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_4_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06840716898472601" length="0.27362867593890405"/></geometry>
+      <geometry><cylinder radius="0.06840716898472603" length="0.2736286759389041"/></geometry>
     </collision>
     <collision name="link_4_offset">
-      <origin xyz="0 0 0.24999999999999972" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.041044301390835605" length="0.49999999999999944"/></geometry>
+      <origin xyz="0 0 0.2499999999999999" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04104430139083561" length="0.4999999999999998"/></geometry>
     </collision>
     <collision name="link_4_normal">
-      <origin xyz="0.4330127018922193 0 0.49999999999999944" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.041044301390835605" length="0.8660254037844386"/></geometry>
+      <origin xyz="0.43301270189221946 0 0.4999999999999998" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.04104430139083561" length="0.8660254037844389"/></geometry>
     </collision>
   </link>
   <link name="tool">
     <visual name="tool_tip">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.08208860278167121"/></geometry>
+      <geometry><sphere radius="0.08208860278167122"/></geometry>
       <material name="ftd_tool"/>
     </visual>
     <collision name="tool_tip">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.08208860278167121"/></geometry>
+      <geometry><sphere radius="0.08208860278167122"/></geometry>
     </collision>
   </link>
   <joint name="joint_1" type="revolute">
@@ -173,20 +173,20 @@
   <joint name="joint_3" type="revolute">
     <parent link="link_2"/>
     <child link="link_3"/>
-    <origin xyz="1.4142135623730951 0 -0.5000000000000002" rpy="1.5707963267948963 0 0"/>
+    <origin xyz="1.4142135623730956 0 -0.5000000000000003" rpy="1.5707963267948963 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="100" velocity="2"/>
   </joint>
   <joint name="joint_4" type="revolute">
     <parent link="link_3"/>
     <child link="link_4"/>
-    <origin xyz="1.4142135623730951 0 -2.306747024011666e-17" rpy="0 0 0"/>
+    <origin xyz="1.4142135623730954 0 2.845815964904929e-17" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="100" velocity="2"/>
   </joint>
   <joint name="tool_joint" type="fixed">
     <parent link="link_4"/>
     <child link="tool"/>
-    <origin xyz="0.8660254037844386 0 0.49999999999999944" rpy="0 0 0"/>
+    <origin xyz="0.8660254037844389 0 0.4999999999999998" rpy="0 0 0"/>
   </joint>
 </robot>

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [0.0, 1.4142135623730951, 1.414213562373095, 0.8660254037844386], "alpha_deg": [90.00000000000001, 0.0, -90.0, 0.0], "d": [0.0, 1.1102230246251564e-16, 1.0, -0.4999999999999999], "theta_deg": [0.0, -6.721302899741152e-16, 180.0, 144.73561031724535]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"beta_deg": [150.0, 30.0, 120.0, 180.0], "convention": "away", "method": "positioning_design: J(beta) of eqs 46, 52, 66, 73, 74 -> dh_from_jacobian", "reference": "Table 7, group 6", "residual": 0.0}} -->
+<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [0.0, 1.4142135623730951, 1.4142135623730951, 0.8660254037844387], "alpha_deg": [90.00000000000001, 0.0, -90.0, 0.0], "d": [0.0, 5.5511151231257815e-17, 1.0000000000000004, -0.5000000000000001], "theta_deg": [0.0, -6.721302899741152e-16, 180.0, 144.73561031724532]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"beta_deg": [150.0, 30.0, 120.0, 180.0], "convention": "away", "method": "positioning_design: J(beta) of eqs 46, 52, 66, 73, 74 -> dh_from_jacobian", "reference": "Table 7, group 6", "residual": 2.228783957532829e-16}} -->
 <robot name="positioning_group6_best">
   <material name="ftd_base">
     <color rgba="0.35 0.35 0.38 1"/>
@@ -18,13 +18,13 @@
   </material>
   <link name="base_link">
     <visual name="base_link_base">
-      <origin xyz="0 0 -0.09" rpy="0 0 0"/>
-      <geometry><box size="0.36 0.36 0.06"/></geometry>
+      <origin xyz="0 0 -0.09000000000000004" rpy="0 0 0"/>
+      <geometry><box size="0.36000000000000015 0.36000000000000015 0.060000000000000026"/></geometry>
       <material name="ftd_base"/>
     </visual>
     <collision name="base_link_base">
-      <origin xyz="0 0 -0.09" rpy="0 0 0"/>
-      <geometry><box size="0.36 0.36 0.06"/></geometry>
+      <origin xyz="0 0 -0.09000000000000004" rpy="0 0 0"/>
+      <geometry><box size="0.36000000000000015 0.36000000000000015 0.060000000000000026"/></geometry>
     </collision>
   </link>
   <link name="link_1">
@@ -35,12 +35,12 @@
     </inertial>
     <visual name="link_1_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.24"/></geometry>
+      <geometry><cylinder radius="0.060000000000000026" length="0.2400000000000001"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <collision name="link_1_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.24"/></geometry>
+      <geometry><cylinder radius="0.060000000000000026" length="0.2400000000000001"/></geometry>
     </collision>
   </link>
   <link name="link_2">
@@ -51,21 +51,21 @@
     </inertial>
     <visual name="link_2_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.24"/></geometry>
+      <geometry><cylinder radius="0.060000000000000026" length="0.2400000000000001"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_2_normal">
-      <origin xyz="0.7071067811865476 0 1.1102230246251564e-16" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.036" length="1.4142135623730951"/></geometry>
+      <origin xyz="0.7071067811865476 0 5.5511151231257815e-17" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.03600000000000001" length="1.4142135623730951"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_2_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.24"/></geometry>
+      <geometry><cylinder radius="0.060000000000000026" length="0.2400000000000001"/></geometry>
     </collision>
     <collision name="link_2_normal">
-      <origin xyz="0.7071067811865476 0 1.1102230246251564e-16" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.036" length="1.4142135623730951"/></geometry>
+      <origin xyz="0.7071067811865476 0 5.5511151231257815e-17" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.03600000000000001" length="1.4142135623730951"/></geometry>
     </collision>
   </link>
   <link name="link_3">
@@ -76,30 +76,30 @@
     </inertial>
     <visual name="link_3_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.24"/></geometry>
+      <geometry><cylinder radius="0.060000000000000026" length="0.2400000000000001"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_3_offset">
-      <origin xyz="0 0 0.5" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.036" length="1.0"/></geometry>
+      <origin xyz="0 0 0.5000000000000002" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.03600000000000001" length="1.0000000000000004"/></geometry>
       <material name="ftd_offset"/>
     </visual>
     <visual name="link_3_normal">
-      <origin xyz="0.7071067811865475 0 1.0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.036" length="1.414213562373095"/></geometry>
+      <origin xyz="0.7071067811865476 0 1.0000000000000004" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.03600000000000001" length="1.4142135623730951"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_3_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.24"/></geometry>
+      <geometry><cylinder radius="0.060000000000000026" length="0.2400000000000001"/></geometry>
     </collision>
     <collision name="link_3_offset">
-      <origin xyz="0 0 0.5" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.036" length="1.0"/></geometry>
+      <origin xyz="0 0 0.5000000000000002" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.03600000000000001" length="1.0000000000000004"/></geometry>
     </collision>
     <collision name="link_3_normal">
-      <origin xyz="0.7071067811865475 0 1.0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.036" length="1.414213562373095"/></geometry>
+      <origin xyz="0.7071067811865476 0 1.0000000000000004" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.03600000000000001" length="1.4142135623730951"/></geometry>
     </collision>
   </link>
   <link name="link_4">
@@ -110,41 +110,41 @@
     </inertial>
     <visual name="link_4_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.24"/></geometry>
+      <geometry><cylinder radius="0.060000000000000026" length="0.2400000000000001"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_4_offset">
-      <origin xyz="0 0 -0.24999999999999994" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.036" length="0.4999999999999999"/></geometry>
+      <origin xyz="0 0 -0.25000000000000006" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.03600000000000001" length="0.5000000000000001"/></geometry>
       <material name="ftd_offset"/>
     </visual>
     <visual name="link_4_normal">
-      <origin xyz="0.4330127018922193 0 -0.4999999999999999" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.036" length="0.8660254037844386"/></geometry>
+      <origin xyz="0.43301270189221935 0 -0.5000000000000001" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.03600000000000001" length="0.8660254037844387"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_4_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.24"/></geometry>
+      <geometry><cylinder radius="0.060000000000000026" length="0.2400000000000001"/></geometry>
     </collision>
     <collision name="link_4_offset">
-      <origin xyz="0 0 -0.24999999999999994" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.036" length="0.4999999999999999"/></geometry>
+      <origin xyz="0 0 -0.25000000000000006" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.03600000000000001" length="0.5000000000000001"/></geometry>
     </collision>
     <collision name="link_4_normal">
-      <origin xyz="0.4330127018922193 0 -0.4999999999999999" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.036" length="0.8660254037844386"/></geometry>
+      <origin xyz="0.43301270189221935 0 -0.5000000000000001" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.03600000000000001" length="0.8660254037844387"/></geometry>
     </collision>
   </link>
   <link name="tool">
     <visual name="tool_tip">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.072"/></geometry>
+      <geometry><sphere radius="0.07200000000000002"/></geometry>
       <material name="ftd_tool"/>
     </visual>
     <collision name="tool_tip">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.072"/></geometry>
+      <geometry><sphere radius="0.07200000000000002"/></geometry>
     </collision>
   </link>
   <joint name="joint_1" type="revolute">
@@ -164,20 +164,20 @@
   <joint name="joint_3" type="revolute">
     <parent link="link_2"/>
     <child link="link_3"/>
-    <origin xyz="1.4142135623730951 0 1.1102230246251564e-16" rpy="0 0 0"/>
+    <origin xyz="1.4142135623730951 0 5.5511151231257815e-17" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="100" velocity="2"/>
   </joint>
   <joint name="joint_4" type="revolute">
     <parent link="link_3"/>
     <child link="link_4"/>
-    <origin xyz="1.414213562373095 0 1.0" rpy="-1.5707963267948966 0 0"/>
+    <origin xyz="1.4142135623730951 0 1.0000000000000004" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="100" velocity="2"/>
   </joint>
   <joint name="tool_joint" type="fixed">
     <parent link="link_4"/>
     <child link="tool"/>
-    <origin xyz="0.8660254037844386 0 -0.4999999999999999" rpy="0 0 0"/>
+    <origin xyz="0.8660254037844387 0 -0.5000000000000001" rpy="0 0 0"/>
   </joint>
 </robot>

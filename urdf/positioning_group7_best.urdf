@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [0.8164965809277259, 0.0, 1.4142135623730951, 0.8660254037844386], "alpha_deg": [90.00000000000001, 90.00000000000001, 0.0, 0.0], "d": [0.0, 1.3660254037844386, -5.89226027706149e-18, -0.5], "theta_deg": [0.0, 125.26438968275468, -8.59367872742627e-15, -144.73561031724537]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"beta_deg": [0.0, 270.0, 240.0, 240.0], "convention": "away", "method": "positioning_design: J(beta) of eqs 46, 52, 66, 73, 74 -> dh_from_jacobian", "reference": "Table 7, group 7", "residual": 0.0}} -->
+<!-- {"convention": "standard DH T_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); URDF joint_i value = DH joint angle; design q = theta", "dh": {"a": [0.8164965809277259, 0.0, 1.4142135623730954, 0.8660254037844389], "alpha_deg": [90.00000000000001, 90.00000000000001, 0.0, 0.0], "d": [0.0, 1.3660254037844386, 2.8458159649049116e-17, -0.5000000000000001], "theta_deg": [0.0, 125.26438968275468, -8.59367872742627e-15, -144.73561031724537]}, "generator": "fault_tolerant_design.design.urdf.dh_to_urdf", "source": {"beta_deg": [0.0, 270.0, 240.0, 240.0], "convention": "away", "method": "positioning_design: J(beta) of eqs 46, 52, 66, 73, 74 -> dh_from_jacobian", "reference": "Table 7, group 7", "residual": 2.220850037996563e-16}} -->
 <robot name="positioning_group7_best">
   <material name="ftd_base">
     <color rgba="0.35 0.35 0.38 1"/>
@@ -18,13 +18,13 @@
   </material>
   <link name="base_link">
     <visual name="base_link_base">
-      <origin xyz="0 0 -0.07794228634059946" rpy="0 0 0"/>
-      <geometry><box size="0.31176914536239786 0.31176914536239786 0.05196152422706631"/></geometry>
+      <origin xyz="0 0 -0.07794228634059949" rpy="0 0 0"/>
+      <geometry><box size="0.31176914536239797 0.31176914536239797 0.05196152422706633"/></geometry>
       <material name="ftd_base"/>
     </visual>
     <collision name="base_link_base">
-      <origin xyz="0 0 -0.07794228634059946" rpy="0 0 0"/>
-      <geometry><box size="0.31176914536239786 0.31176914536239786 0.05196152422706631"/></geometry>
+      <origin xyz="0 0 -0.07794228634059949" rpy="0 0 0"/>
+      <geometry><box size="0.31176914536239797 0.31176914536239797 0.05196152422706633"/></geometry>
     </collision>
   </link>
   <link name="link_1">
@@ -35,21 +35,21 @@
     </inertial>
     <visual name="link_1_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.05196152422706631" length="0.20784609690826525"/></geometry>
+      <geometry><cylinder radius="0.05196152422706633" length="0.20784609690826533"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_1_normal">
       <origin xyz="0.40824829046386296 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.031176914536239785" length="0.8164965809277259"/></geometry>
+      <geometry><cylinder radius="0.0311769145362398" length="0.8164965809277259"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_1_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.05196152422706631" length="0.20784609690826525"/></geometry>
+      <geometry><cylinder radius="0.05196152422706633" length="0.20784609690826533"/></geometry>
     </collision>
     <collision name="link_1_normal">
       <origin xyz="0.40824829046386296 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.031176914536239785" length="0.8164965809277259"/></geometry>
+      <geometry><cylinder radius="0.0311769145362398" length="0.8164965809277259"/></geometry>
     </collision>
   </link>
   <link name="link_2">
@@ -60,21 +60,21 @@
     </inertial>
     <visual name="link_2_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.05196152422706631" length="0.20784609690826525"/></geometry>
+      <geometry><cylinder radius="0.05196152422706633" length="0.20784609690826533"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_2_offset">
       <origin xyz="0 0 0.6830127018922193" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.031176914536239785" length="1.3660254037844386"/></geometry>
+      <geometry><cylinder radius="0.0311769145362398" length="1.3660254037844386"/></geometry>
       <material name="ftd_offset"/>
     </visual>
     <collision name="link_2_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.05196152422706631" length="0.20784609690826525"/></geometry>
+      <geometry><cylinder radius="0.05196152422706633" length="0.20784609690826533"/></geometry>
     </collision>
     <collision name="link_2_offset">
       <origin xyz="0 0 0.6830127018922193" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.031176914536239785" length="1.3660254037844386"/></geometry>
+      <geometry><cylinder radius="0.0311769145362398" length="1.3660254037844386"/></geometry>
     </collision>
   </link>
   <link name="link_3">
@@ -85,21 +85,21 @@
     </inertial>
     <visual name="link_3_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.05196152422706631" length="0.20784609690826525"/></geometry>
+      <geometry><cylinder radius="0.05196152422706633" length="0.20784609690826533"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_3_normal">
-      <origin xyz="0.7071067811865476 0 -5.89226027706149e-18" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.031176914536239785" length="1.4142135623730951"/></geometry>
+      <origin xyz="0.7071067811865477 0 2.8458159649049116e-17" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0311769145362398" length="1.4142135623730954"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_3_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.05196152422706631" length="0.20784609690826525"/></geometry>
+      <geometry><cylinder radius="0.05196152422706633" length="0.20784609690826533"/></geometry>
     </collision>
     <collision name="link_3_normal">
-      <origin xyz="0.7071067811865476 0 -5.89226027706149e-18" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.031176914536239785" length="1.4142135623730951"/></geometry>
+      <origin xyz="0.7071067811865477 0 2.8458159649049116e-17" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0311769145362398" length="1.4142135623730954"/></geometry>
     </collision>
   </link>
   <link name="link_4">
@@ -110,41 +110,41 @@
     </inertial>
     <visual name="link_4_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.05196152422706631" length="0.20784609690826525"/></geometry>
+      <geometry><cylinder radius="0.05196152422706633" length="0.20784609690826533"/></geometry>
       <material name="ftd_joint"/>
     </visual>
     <visual name="link_4_offset">
-      <origin xyz="0 0 -0.25" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.031176914536239785" length="0.5"/></geometry>
+      <origin xyz="0 0 -0.25000000000000006" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0311769145362398" length="0.5000000000000001"/></geometry>
       <material name="ftd_offset"/>
     </visual>
     <visual name="link_4_normal">
-      <origin xyz="0.4330127018922193 0 -0.5" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.031176914536239785" length="0.8660254037844386"/></geometry>
+      <origin xyz="0.43301270189221946 0 -0.5000000000000001" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0311769145362398" length="0.8660254037844389"/></geometry>
       <material name="ftd_link"/>
     </visual>
     <collision name="link_4_axis">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.05196152422706631" length="0.20784609690826525"/></geometry>
+      <geometry><cylinder radius="0.05196152422706633" length="0.20784609690826533"/></geometry>
     </collision>
     <collision name="link_4_offset">
-      <origin xyz="0 0 -0.25" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.031176914536239785" length="0.5"/></geometry>
+      <origin xyz="0 0 -0.25000000000000006" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0311769145362398" length="0.5000000000000001"/></geometry>
     </collision>
     <collision name="link_4_normal">
-      <origin xyz="0.4330127018922193 0 -0.5" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.031176914536239785" length="0.8660254037844386"/></geometry>
+      <origin xyz="0.43301270189221946 0 -0.5000000000000001" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0311769145362398" length="0.8660254037844389"/></geometry>
     </collision>
   </link>
   <link name="tool">
     <visual name="tool_tip">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.06235382907247957"/></geometry>
+      <geometry><sphere radius="0.0623538290724796"/></geometry>
       <material name="ftd_tool"/>
     </visual>
     <collision name="tool_tip">
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.06235382907247957"/></geometry>
+      <geometry><sphere radius="0.0623538290724796"/></geometry>
     </collision>
   </link>
   <joint name="joint_1" type="revolute">
@@ -171,13 +171,13 @@
   <joint name="joint_4" type="revolute">
     <parent link="link_3"/>
     <child link="link_4"/>
-    <origin xyz="1.4142135623730951 0 -5.89226027706149e-18" rpy="0 0 0"/>
+    <origin xyz="1.4142135623730954 0 2.8458159649049116e-17" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="100" velocity="2"/>
   </joint>
   <joint name="tool_joint" type="fixed">
     <parent link="link_4"/>
     <child link="tool"/>
-    <origin xyz="0.8660254037844386 0 -0.5" rpy="0 0 0"/>
+    <origin xyz="0.8660254037844389 0 -0.5000000000000001" rpy="0 0 0"/>
   </joint>
 </robot>

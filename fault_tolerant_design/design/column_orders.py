@@ -105,7 +105,7 @@ def order_designs(
         InvalidArgumentError: If an order is not a permutation of ``1..n``.
     """
     Jrev, _ = _projected(J, tolerance)
-    return [dh_from_jacobian(Jrev, columns=[int(c) for c in o]).dh for o in orders]
+    return [dh_from_jacobian(Jrev, columns=[int(c) for c in o], exact=True).dh for o in orders]
 
 
 def sweep_chunk(
@@ -126,7 +126,7 @@ def sweep_chunk(
     Returns:
         ``(R_max (C,) [m], q_at_R_max (C, n) [rad])``.
     """
-    tables = [dh_from_jacobian(Jrev, columns=[int(c) for c in o]).dh for o in orders]
+    tables = [dh_from_jacobian(Jrev, columns=[int(c) for c in o], exact=True).dh for o in orders]
     params = np.stack([np.stack([t.alpha, t.a, t.d]) for t in tables])
     return max_reach_chunk(params, cloud_q, candidates=candidates)
 

@@ -128,8 +128,6 @@ def _nearest_revolute_column(
     """
     vv = float(v @ v)
     vw = float(v @ w)
-    if abs(float(w @ w) - 1.0) <= 4e-16 and abs(vw) <= 1e-15 * (1.0 + vv):
-        return v.copy(), w.copy()  # already revolute (e.g. a permutation of a projected J)
 
     def w_of(mu: float) -> NDArray[np.float64]:
         return (w - (vw / (mu + vv)) * v) / mu
@@ -308,6 +306,7 @@ def dh_from_jacobian(
     tolerance: float = DEFAULT_REVOLUTE_TOLERANCE,
     parallel_tol: float = 1e-9,
     intersect_tol: float = 1e-9,
+    exact: bool = False,
 ) -> DHSolution:
     """DH parameters of an arm whose Jacobian at its design configuration is ``J`` up to a rotation.
 
@@ -325,13 +324,16 @@ def dh_from_jacobian(
             :attr:`DHSolution.residual`.
         parallel_tol: ``||w_i x w_{i+1}||`` at or below which consecutive axes count as parallel.
         intersect_tol: ``|a_i|`` [m] at or below which consecutive axes count as intersecting.
+        exact: The input is already an exact revolute Jacobian (e.g. a column order of a
+            projected one): skip the projection after checking the conditions to ``1e-12``.
 
     Returns:
         The solution.
 
     Raises:
         InvalidJacobianError: If ``J`` is not a finite 6 x n array.
-        NotRevoluteError: If a column is not revolute within ``tolerance`` or has ``w = 0``.
+        NotRevoluteError: If a column is not revolute within ``tolerance`` (within ``1e-12`` if
+            ``exact``) or has ``w = 0``.
         InvalidArgumentError: If ``frame``, ``convention``, ``columns`` or a tolerance is invalid.
         DHError: If the constructed arm does not reproduce the Jacobian (an internal check).
     """
@@ -353,7 +355,20 @@ def dh_from_jacobian(
     n = A.shape[1]
     perm = tuple(range(1, n + 1)) if columns is None else parse_signed_permutation(columns, n)
     A = apply_signed_permutation(A, perm)
-    Jrev, residual = nearest_revolute_jacobian(A, tolerance=tolerance)
+    if exact:
+        bad = np.maximum(
+            np.abs(np.linalg.norm(A[3:], axis=0) - 1.0), np.abs(np.sum(A[:3] * A[3:], axis=0))
+        )
+        if np.any(bad > 1e-12):
+            k = int(np.argmax(bad))
+            raise NotRevoluteError(
+                f"column {k + 1} is not exactly revolute (violation {bad[k]:.3g} > 1e-12); "
+                "pass exact=False to project it",
+                k + 1,
+            )
+        Jrev, residual = A, 0.0
+    else:
+        Jrev, residual = nearest_revolute_jacobian(A, tolerance=tolerance)
     dh, R = _solve_exact(Jrev, convention, parallel_tol, intersect_tol)
     Jdh = dh_jacobian(dh)
     expected = np.vstack([R @ Jrev[:3], R @ Jrev[3:]])
