@@ -15,6 +15,7 @@ import csv
 import itertools
 import json
 from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -29,6 +30,8 @@ from fault_tolerant_design.errors import (
 
 __all__ = [
     "JACOBIAN_NAMES",
+    "Alignment",
+    "align_jacobians",
     "apply_signed_permutation",
     "are_equivalent",
     "as_jacobian",
@@ -391,6 +394,39 @@ def signed_permutations(n: int) -> Iterator[tuple[int, ...]]:
             yield tuple(s * p for s, p in zip(signs, perm, strict=True))
 
 
+def _signed_matches(
+    G1: NDArray[np.float64], G2: NDArray[np.float64], atol: float
+) -> Iterator[tuple[int, ...]]:
+    """Every signed permutation ``S`` with ``|S^T G1 S - G2| <= atol`` entrywise (backtracking).
+
+    Columns are matched one at a time by their norms and mutual dot products.
+    """
+    n = G1.shape[0]
+    chosen: list[int] = []
+
+    def extend(i: int) -> Iterator[tuple[int, ...]]:
+        if i == n:
+            yield tuple(chosen)
+            return
+        used = {abs(c) for c in chosen}
+        for col in range(1, n + 1):
+            if col in used or abs(G1[col - 1, col - 1] - G2[i, i]) > atol:
+                continue
+            for sign in (1, -1):
+                ok = True
+                for j, c in enumerate(chosen):
+                    sj = 1 if c > 0 else -1
+                    if abs(sign * sj * G1[col - 1, abs(c) - 1] - G2[i, j]) > atol:
+                        ok = False
+                        break
+                if ok:
+                    chosen.append(sign * col)
+                    yield from extend(i + 1)
+                    chosen.pop()
+
+    yield from extend(0)
+
+
 def find_similarity(J1: ArrayLike, J2: ArrayLike, *, atol: float = 1e-9) -> tuple[int, ...] | None:
     """Find a signed permutation ``S`` with ``J1 S`` equivalent to ``J2`` (equal Gram matrices).
 
@@ -412,30 +448,84 @@ def find_similarity(J1: ArrayLike, J2: ArrayLike, *, atol: float = 1e-9) -> tupl
     """
     G1 = gram(as_jacobian(J1, batched=False))
     G2 = gram(as_jacobian(J2, batched=False))
-    n = G1.shape[0]
     if G2.shape != G1.shape:
         return None
-    chosen: list[int] = []
+    return next(_signed_matches(G1, G2, atol), None)
 
-    def extend(i: int) -> bool:
-        if i == n:
-            return True
-        used = {abs(c) for c in chosen}
-        for col in range(1, n + 1):
-            if col in used or abs(G1[col - 1, col - 1] - G2[i, i]) > atol:
-                continue
-            for sign in (1, -1):
-                ok = True
-                for j, c in enumerate(chosen):
-                    sj = 1 if c > 0 else -1
-                    if abs(sign * sj * G1[col - 1, abs(c) - 1] - G2[i, j]) > atol:
-                        ok = False
-                        break
-                if ok:
-                    chosen.append(sign * col)
-                    if extend(i + 1):
-                        return True
-                    chosen.pop()
-        return False
 
-    return tuple(chosen) if extend(0) else None
+@dataclass(frozen=True)
+class Alignment:
+    """The best alignment ``J2 ~ Q J1 S`` of two Jacobians (Chapter 2's equivalence + similarity).
+
+    Attributes:
+        columns: The signed permutation ``S`` (signed 1-based columns of ``J1``).
+        rotation: ``Q``, orthogonal ``(m, m)``, the Procrustes solution for that ``S``.
+        distance: ``||Q J1 S - J2||_F``.
+        max_entry_error: ``max |Q J1 S - J2|``.
+        gram_error: ``max |S^T G1 S - G2|`` (Gram matrices ``G = J^T J``).
+        candidates: Signed permutations within the Gram tolerance that were compared.
+    """
+
+    columns: tuple[int, ...]
+    rotation: NDArray[np.float64]
+    distance: float
+    max_entry_error: float
+    gram_error: float
+    candidates: int
+
+
+def align_jacobians(
+    J1: ArrayLike, J2: ArrayLike, *, atol: float = 1e-6, max_candidates: int = 100000
+) -> Alignment | None:
+    """Best ``Q`` (orthogonal) and ``S`` (signed permutation) bringing ``Q J1 S`` onto ``J2``.
+
+    Candidate ``S`` are the signed permutations with Gram matrices equal to ``atol``
+    (:func:`find_similarity`'s search, all matches); for each the orthogonal Procrustes problem
+    ``min_Q ||Q J1 S - J2||_F`` is solved by the SVD of ``J2 (J1 S)^T``, and the smallest distance
+    is kept.
+
+    Args:
+        J1: Jacobian, shape ``(m, n)``.
+        J2: Jacobian, shape ``(m, n)``.
+        atol: Gram-entry tolerance of the candidate search.
+        max_candidates: Stop after this many candidates.
+
+    Returns:
+        The :class:`Alignment`, or ``None`` if no signed permutation matches within ``atol``.
+
+    Raises:
+        InvalidJacobianError: If either input is not a finite 2-D array or the shapes differ.
+    """
+    A = as_jacobian(J1, batched=False)
+    B = as_jacobian(J2, batched=False)
+    if A.shape != B.shape:
+        raise InvalidJacobianError(
+            f"cannot align Jacobians of shapes {A.shape} and {B.shape}", (A.shape, B.shape)
+        )
+    G1, G2 = gram(A), gram(B)
+    best: Alignment | None = None
+    count = 0
+    for perm in _signed_matches(G1, G2, atol):
+        count += 1
+        AS = apply_signed_permutation(A, perm)
+        U, _, Vt = np.linalg.svd(B @ AS.T)
+        Q = U @ Vt
+        E = Q @ AS - B
+        dist = float(np.linalg.norm(E))
+        if best is None or dist < best.distance:
+            GS = AS.T @ AS
+            best = Alignment(
+                columns=perm,
+                rotation=Q,
+                distance=dist,
+                max_entry_error=float(np.max(np.abs(E))),
+                gram_error=float(np.max(np.abs(GS - G2))),
+                candidates=0,
+            )
+        if count >= max_candidates:
+            break
+    if best is None:
+        return None
+    return Alignment(
+        best.columns, best.rotation, best.distance, best.max_entry_error, best.gram_error, count
+    )

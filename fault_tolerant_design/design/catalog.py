@@ -71,8 +71,10 @@ __all__ = [
     "catalog_path",
     "catalog_sidecar",
     "dh_from_urdf",
+    "order_design",
     "planar_dh_from_jacobian",
     "write_catalog",
+    "write_design",
 ]
 
 #: The top-level ``urdf/`` folder of the repository.
@@ -415,13 +417,70 @@ def write_catalog(
     designs = catalog_designs()
     written = []
     for nm in wanted:
-        des = designs[nm]
-        text = dh_to_urdf(des.dh, nm, source=des.source)
-        written.append(atomic_write_text(out_dir / f"{nm}.urdf", text))
-        written.append(atomic_write_json(out_dir / f"{nm}.json", des.sidecar()))
+        written.extend(write_design(designs[nm], out_dir))
         if progress is not None:
             progress(1)
     return written
+
+
+def write_design(design: ReferenceDesign, directory: str | Path) -> list[Path]:
+    """Write ``NAME.urdf`` and its sidecar ``NAME.json`` for one design (atomically).
+
+    Args:
+        design: The design (its ``name`` is the file stem).
+        directory: Destination folder; must exist.
+
+    Returns:
+        The two written paths.
+
+    Raises:
+        InputFileError: If the folder does not exist or is not writable.
+    """
+    out_dir = Path(directory)
+    text = dh_to_urdf(design.dh, design.name, source=design.source)
+    return [
+        atomic_write_text(out_dir / f"{design.name}.urdf", text),
+        atomic_write_json(out_dir / f"{design.name}.json", design.sidecar()),
+    ]
+
+
+def order_design(
+    name: str, jacobian: str, J: ArrayLike, order: Sequence[int], R_max: float, note: str
+) -> ReferenceDesign:
+    """A design of one column order of ``J`` (e.g. from ``ftd permutations --urdf-dir``).
+
+    Args:
+        name: File stem.
+        jacobian: Name of the Jacobian (recorded in the sidecar).
+        J: The 6 x n Jacobian.
+        order: 1-based column order.
+        R_max: Its maximum reach [m] (recorded).
+        note: Provenance text (recorded as ``reference``).
+
+    Returns:
+        The design (``task = "full"``).
+
+    Raises:
+        NotRevoluteError: If ``J`` is not revolute within the default tolerance.
+        InvalidArgumentError: If ``order`` is not a permutation of its columns.
+    """
+    sol = dh_from_jacobian(J, columns=[int(c) for c in order])
+    return ReferenceDesign(
+        name=name,
+        dh=sol.dh,
+        task="full",
+        source={
+            "reference": note,
+            "jacobian": jacobian,
+            "columns": list(sol.columns),
+            "convention": sol.convention,
+            "residual": sol.residual,
+            "R_max": float(R_max),
+            "method": "column-order sweep + dh_from_jacobian (Chapter 3)",
+        },
+        source_jacobian=apply_signed_permutation(J, sol.columns),
+        residual=sol.residual,
+    )
 
 
 # --------------------------------------------------------------------------------------------
