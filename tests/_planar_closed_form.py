@@ -1,7 +1,8 @@
 """Closed-form planar nR kinematics for tests ONLY (cross-checks the engine; never in production).
 
 Joint i rotates about z at the tip of link i-1; link lengths ``a``; joint 1 at the origin; the
-absolute angle of link i is ``q_1 + ... + q_i`` (design angles are part of ``q``).
+absolute angle of link i is ``q_1 + ... + q_i`` (design angles are part of ``q``). Follows
+``fault_tolerant_design.analysis.tasks.TaskKinematics`` (task "planar").
 """
 
 from __future__ import annotations
@@ -10,17 +11,22 @@ import numpy as np
 
 
 class PlanarArm:
+    task = "planar"
+    task_dim = 2
+    point_dim = 2
+
     def __init__(self, lengths):
         self.a = np.asarray(lengths, dtype=np.float64)
         self.dof = len(self.a)
-        self.task_dim = 2
 
     def _phi(self, Q):
         return np.cumsum(np.asarray(Q, dtype=np.float64), axis=-1)
 
-    def position(self, Q):
+    def point(self, Q):
         phi = self._phi(Q)
         return np.stack([(self.a * np.cos(phi)).sum(-1), (self.a * np.sin(phi)).sum(-1)], -1)
+
+    position = point
 
     def jacobian(self, Q):
         phi = self._phi(Q)
@@ -30,6 +36,13 @@ class PlanarArm:
         sx = np.cumsum(cx[..., ::-1], -1)[..., ::-1]
         sy = np.cumsum(cy[..., ::-1], -1)[..., ::-1]
         return np.stack([-sy, sx], axis=-2)
+
+    def residual(self, Q, targets):
+        return np.asarray(targets) - self.point(Q), self.jacobian(Q)
+
+    def random_angles(self, count, seed=None):
+        rng = np.random.default_rng(20260101 if seed is None else seed)
+        return -np.pi + 2 * np.pi * rng.random((count, self.dof))
 
 
 def design_configuration(J):

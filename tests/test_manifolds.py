@@ -9,15 +9,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fault_tolerant_design.analysis.manifolds import (
-    find_all_manifolds,
-    kept_failure_sets,
-    maximize_on_manifold,
-    project_to_task,
-    random_cloud,
-    trace_manifolds,
-    wrap_angle,
-)
+from fault_tolerant_design.analysis.ik import project as project_to_task
+from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold
+from fault_tolerant_design.analysis.manifold_search import find_all_manifolds
+from fault_tolerant_design.analysis.manifolds import trace_manifolds
+from fault_tolerant_design.analysis.objective import kept_failure_sets
+from fault_tolerant_design.analysis.tasks import wrap_angle
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.core.measures import fault_tolerance_index, sigma_after_failure
 from fault_tolerant_design.errors import InvalidArgumentError
@@ -25,6 +22,11 @@ from tests._planar_closed_form import PlanarArm, design_configuration
 
 LS, LL = np.sqrt(2 / 3), np.sqrt(2)
 ARM3 = PlanarArm([LS, LL, LS])  # planar3r_3 of Table 2: (L_s, L_l, L_s)
+
+
+def random_cloud(arm, count, seed):
+    Q = arm.random_angles(count, seed)
+    return Q, arm.point(Q)
 
 
 def _start(arm, d, seed=0):
@@ -168,16 +170,25 @@ def test_module_all_sorted_and_lazy():
     import subprocess
     import sys
 
-    from fault_tolerant_design.analysis import manifolds
+    from fault_tolerant_design.analysis import (
+        ik,
+        manifold_max,
+        manifold_search,
+        manifolds,
+        objective,
+        tasks,
+    )
     from fault_tolerant_design.analysis import planar_global as planar_analysis
     from fault_tolerant_design.report import plot_planar as plotting
 
-    for mod in (manifolds, planar_analysis, plotting):
+    mods = (manifolds, manifold_max, manifold_search, objective, tasks, ik, planar_analysis)
+    for mod in (*mods, plotting):
         assert list(mod.__all__) == sorted(mod.__all__)
         for name in mod.__all__:
             assert hasattr(mod, name)
     code = (
         "import sys, fault_tolerant_design.analysis.manifolds, fault_tolerant_design.analysis.planar_global,"
+        " fault_tolerant_design.analysis.manifold_search, fault_tolerant_design.analysis.ik,"
         " fault_tolerant_design.report.plot_planar;"
         "print(','.join(m for m in ('matplotlib', 'numba', 'pinocchio') if m in sys.modules))"
     )

@@ -12,7 +12,7 @@ import json
 import numpy as np
 import pytest
 
-from fault_tolerant_design.analysis.manifolds import EngineTask
+from fault_tolerant_design.analysis.tasks import EngineTask
 from fault_tolerant_design.analysis.planar_global import analyze_planar, max_k_curve, reach_limits
 from fault_tolerant_design.cli import main
 from fault_tolerant_design.core.jacobians import (
@@ -84,7 +84,7 @@ def test_engine_matches_closed_form_adapter():
             np.testing.assert_allclose(a, want_a, atol=1e-12)
         arm = PlanarArm(a)
         Q = rng.uniform(-np.pi, np.pi, (50, task.dof))
-        np.testing.assert_allclose(task.position(Q), arm.position(Q), atol=1e-12)
+        np.testing.assert_allclose(task.point(Q), arm.position(Q), atol=1e-12)
         np.testing.assert_allclose(task.jacobian(Q), arm.jacobian(Q), atol=1e-12)
         # the design configuration is optimally fault tolerant (eq 34; Section 5.2)
         k = task.dof - 2
@@ -207,6 +207,9 @@ def test_cli_json_and_plot_on_catalog_arm(tmp_path, capsys):
     assert png.read_bytes()[:4] == b"\x89PNG"
 
 
-def test_engine_task_rejects_full_task():
+def test_planar_analysis_rejects_full_task():
+    full = EngineTask(Kinematics(load_robot("planar4r_1"), task="full"))
     with pytest.raises(InvalidArgumentError):
-        EngineTask(Kinematics(load_robot("planar4r_1"), task="full"))
+        max_k_curve(full, [0.5])
+    with pytest.raises(InvalidArgumentError):
+        reach_limits(full)

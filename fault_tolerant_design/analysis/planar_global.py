@@ -5,9 +5,9 @@ about the base, so the best ``K`` over every configuration whose tool is at dist
 the base is a function of ``d`` alone. It is computed at the task points ``(d, 0)``:
 
 * 1-D null spaces (3R arm, position task): every self-motion manifold is traced
-  (:func:`~fault_tolerant_design.analysis.manifolds.find_all_manifolds`) and its best sample polished;
+  (:func:`~fault_tolerant_design.analysis.manifold_search.find_all_manifolds`) and its best sample polished;
 * 2-D null spaces (4R arm): ``K`` is maximised by null-space gradient projection
-  (:func:`~fault_tolerant_design.analysis.manifolds.maximize_on_manifold`) from several starts.
+  (:func:`~fault_tolerant_design.analysis.manifold_max.maximize_on_manifold`) from several starts.
 
 Starts come from one random cloud whose configurations are rotated by ``theta_1`` onto the
 ``x`` axis, so the cloud member nearest to ``(d, 0)`` is the one whose reach is nearest ``d``.
@@ -27,17 +27,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.analysis.manifolds import (
-    EngineTask,
-    TaskKinematics,
-    as_task_kinematics,
-    find_all_manifolds,
-    kept_failure_sets,
-    maximize_on_manifold,
-    random_cloud,
-    sigma_objective,
-    wrap_angle,
-)
+from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold
+from fault_tolerant_design.analysis.manifold_search import find_all_manifolds
+from fault_tolerant_design.analysis.objective import kept_failure_sets
+from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics, as_task, wrap_angle
 from fault_tolerant_design.core.measures import failure_sets, sigma_after_failure
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.model import load_robot
@@ -85,7 +78,7 @@ class MaxKCurve:
 
 def _on_axis(task: TaskKinematics, Q: FloatArray) -> FloatArray:
     """Rotate joint 1 so that each tool point lies on the positive ``x`` axis."""
-    X = task.position(Q)
+    X = task.point(Q)
     R = Q.copy()
     R[:, 0] -= np.arctan2(X[:, 1], X[:, 0])
     R[:, 0] = wrap_angle(R[:, 0])
@@ -106,7 +99,7 @@ def _check_planar(task: TaskKinematics) -> None:
         )
     q = np.zeros((1, task.dof))
     J = task.jacobian(q)[0]
-    base = task.position(q)[0] - np.array([J[1, 0], -J[0, 0]])
+    base = task.point(q)[0] - np.array([J[1, 0], -J[0, 0]])
     if np.linalg.norm(base) > 1e-9:
         raise InvalidArgumentError(
             f"planar analysis measures distance from joint 1, whose axis must pass through the "
@@ -125,7 +118,7 @@ def reach_limits(task: TaskKinematics) -> tuple[float, float]:
     Raises:
         InvalidArgumentError: If the task is not planar.
     """
-    task = as_task_kinematics(task)
+    task = as_task(task, "planar")
     _check_planar(task)
     J = task.jacobian(np.zeros((1, task.dof)))[0]
     cols = np.concatenate([J.T, np.zeros((1, 2))])
@@ -168,7 +161,7 @@ def max_k_curve(
     Raises:
         InvalidArgumentError: If the task is not planar 3R/4R or distances are not positive.
     """
-    task = as_task_kinematics(task)
+    task = as_task(task, "planar")
     _check_planar(task)
     n = task.dof
     d = np.asarray(distances, dtype=np.float64).reshape(-1)
@@ -177,9 +170,9 @@ def max_k_curve(
     keep = kept_failure_sets(n, failures, only)
     D = d.size
     targets = np.stack([d, np.zeros(D)], axis=1)
-    CQ, _ = random_cloud(task, cloud_size, seed=seed)
+    CQ = task.random_angles(cloud_size, seed)
     CQ = _on_axis(task, CQ)
-    CX = task.position(CQ)
+    CX = task.point(CQ)
     cr = CX[:, 0]
     order = np.argsort(cr)
     cr_sorted = cr[order]
@@ -449,7 +442,7 @@ def _follow(
     path = np.full((D, n), np.nan)
     K = np.full(D, np.nan)
     path[i0] = q_start
-    K[i0] = sigma_objective(task.jacobian(q_start[None]), failures, curve.used_sets)[0]
+    K[i0] = sigma_after_failure(task.jacobian(q_start[None]), failures)[0, curve.used_sets].min()
     jumps: list[int] = []
     state = {+1: q_start.copy(), -1: q_start.copy()}
     for s in range(1, D):
@@ -589,7 +582,7 @@ def analyze_planar(
 
     Args:
         task: Planar task kinematics (engine ``Kinematics(robot, task="planar")`` or any
-            :class:`~fault_tolerant_design.analysis.manifolds.TaskKinematics`).
+            :class:`~fault_tolerant_design.analysis.tasks.TaskKinematics`).
         design_q: Design configuration ``(n,)`` [rad].
         failures: Locked joints ``k`` (default ``n - 2``: 1 for 3R, 2 for 4R as in the reference).
         only: Use only these failure sets (1-based joints).
@@ -613,7 +606,7 @@ def analyze_planar(
     Raises:
         InvalidArgumentError: If the task is not planar 3R/4R or an argument is out of range.
     """
-    task = as_task_kinematics(task)
+    task = as_task(task, "planar")
     _check_planar(task)
     n = task.dof
     k = n - 2 if failures is None else int(failures)
@@ -623,7 +616,7 @@ def analyze_planar(
     if not (0 <= rtol < 1):
         raise InvalidArgumentError(f"rtol must be in [0, 1); got {rtol}", rtol)
     r0, r1 = reach_limits(task)
-    d0 = float(np.linalg.norm(task.position(q_d[None])[0]))
+    d0 = float(np.linalg.norm(task.point(q_d[None])[0]))
     if isinstance(distances, (int, np.integer)):
         if distances < 3:
             raise InvalidArgumentError(f"need at least 3 distances; got {distances}", distances)
@@ -635,7 +628,7 @@ def analyze_planar(
     grid = np.unique(np.append(grid, d0))
     i0 = int(np.argmin(np.abs(grid - d0)))
     keep = kept_failure_sets(n, k, only)
-    K_design = float(sigma_objective(task.jacobian(q_d[None]), k, keep)[0])
+    K_design = float(sigma_after_failure(task.jacobian(q_d[None]), k)[0, keep].min())
     curve = max_k_curve(
         task,
         grid,

@@ -1,0 +1,430 @@
+"""Inverse kinematics: the one IK projection of the analysis layer (eqs 126-128), batched.
+
+:func:`project` drives configurations onto task targets by damped least squares with task
+feedback: each iteration applies ``dq = J^T (J J^T + lambda I)^-1 K_p e`` (eq 126 with the
+feedback of eq 128 at a fixed target, ``Delta t = 1``), with ``e`` the task error of
+:meth:`~fault_tolerant_design.analysis.tasks.TaskKinematics.residual` (position error, and the
+SO(3) logarithm of ``R_D R_A^T`` for the full pose).
+
+**Damping units (stated once for the whole package).** ``lambda`` (``damping=``) is added to
+``J J^T`` exactly as printed in eq 126, so it carries the units of ``J J^T``: [m^2] for
+positional rows (and [rad^2] for the angular rows of a full-pose task, which share the same
+scalar). Eq 127 prints ``lambda^2`` -- see ``docs/errata.md``.
+
+:func:`solve_ik` / :func:`solve_ik_position` (targets as positions and rotation matrices) and
+:func:`ascend_in_nullspace` (maximise an objective on the self-motion manifold, Section 7.4.2)
+are built on it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics
+from fault_tolerant_design.core.nullspace import damped_least_squares, project_gradient
+from fault_tolerant_design.engine.kinematics import Kinematics
+from fault_tolerant_design.errors import InvalidArgumentError
+
+__all__ = [
+    "AscentResult",
+    "IKResult",
+    "Objective",
+    "Projection",
+    "ascend_in_nullspace",
+    "project",
+    "solve_ik",
+    "solve_ik_position",
+]
+
+FloatArray = NDArray[np.float64]
+
+#: An objective over joint angles: ``f(Q (N, n)) -> (values (N,), gradients (N, n))``.
+Objective = Callable[[FloatArray], tuple[FloatArray, FloatArray]]
+
+
+@dataclass(frozen=True)
+class Projection:
+    """Configurations driven onto their task targets.
+
+    Attributes:
+        configurations: ``(N, n)`` [rad].
+        error: Norm of the task error after the last iteration ``(N,)`` ([m]; [m] and [rad]
+            together for the full pose).
+        converged: ``error <= tolerance``, ``(N,)``.
+        jacobian: Task Jacobian at ``configurations``, ``(N, m, n)``.
+        iterations: Iterations performed (the same for the whole batch).
+    """
+
+    configurations: FloatArray
+    error: FloatArray
+    converged: NDArray[np.bool_]
+    jacobian: FloatArray
+    iterations: int
+
+
+def _check(gain: float, damping: float, max_iterations: int, tolerance: float) -> None:
+    if not (isinstance(gain, (int, float)) and 0 < gain <= 1):
+        raise InvalidArgumentError(f"gain K_p must be in (0, 1]; got {gain!r}", gain)
+    if not (isinstance(damping, (int, float)) and damping >= 0):
+        raise InvalidArgumentError(f"damping must be a number >= 0; got {damping!r}", damping)
+    if not (isinstance(max_iterations, (int, np.integer)) and max_iterations >= 1):
+        raise InvalidArgumentError(
+            f"max_iterations must be a positive integer; got {max_iterations!r}", max_iterations
+        )
+    if not (isinstance(tolerance, (int, float)) and tolerance > 0):
+        raise InvalidArgumentError(f"tolerance must be > 0; got {tolerance!r}", tolerance)
+
+
+def project(
+    task: TaskKinematics,
+    Q: ArrayLike,
+    targets: ArrayLike,
+    *,
+    gain: float = 1.0,
+    damping: float = 1e-10,
+    tolerance: float = 1e-12,
+    max_iterations: int = 50,
+    max_step: float | None = 0.5,
+    max_error: float | None = None,
+) -> Projection:
+    """Drive configurations onto task targets by damped least squares (eqs 126-128), batched.
+
+    With ``K_p = 1`` and a small ``lambda`` this is a Newton iteration (quadratic convergence);
+    the reference used ``K_p = 0.5``. Rows whose error is within ``tolerance`` stop moving.
+
+    Args:
+        task: Task kinematics.
+        Q: Start configurations ``(N, n)`` [rad].
+        targets: Task points ``(N, point_dim)`` or ``(point_dim,)``.
+        gain: Feedback gain ``K_p`` in ``(0, 1]``.
+        damping: ``lambda`` of eq 126 (units of ``J J^T``, see the module docstring).
+        tolerance: Task-error norm at which a row stops.
+        max_iterations: Iteration limit.
+        max_step: Largest joint step norm per iteration [rad] (``None``: unlimited).
+        max_error: Largest task-error norm fed back per iteration (``None``: unlimited); a
+            longer error is shortened, as a clipped feedback.
+
+    Returns:
+        A :class:`Projection`.
+
+    Raises:
+        InvalidArgumentError: On a bad shape or parameter.
+    """
+    _check(gain, damping, max_iterations, tolerance)
+    Q = np.array(Q, dtype=np.float64, ndmin=2)
+    if Q.ndim != 2 or Q.shape[1] != task.dof:
+        raise InvalidArgumentError(f"Q must have shape (N, {task.dof}); got {Q.shape}", Q.shape)
+    try:
+        X = np.broadcast_to(np.asarray(targets, dtype=np.float64), (len(Q), task.point_dim))
+    except ValueError:
+        raise InvalidArgumentError(
+            f"targets must have shape (N, {task.point_dim}) or ({task.point_dim},); got "
+            f"{np.shape(targets)}",
+            np.shape(targets),
+        ) from None
+    N, m = len(Q), task.task_dim
+    err = np.full(N, np.inf)
+    J = np.zeros((N, m, task.dof))
+    active = np.ones(N, dtype=bool)
+    it = 0
+    for it in range(1, max_iterations + 1):  # noqa: B007
+        idx = np.flatnonzero(active)
+        if idx.size == 0:
+            break
+        e, Ja = task.residual(Q[idx], X[idx])
+        err[idx] = np.linalg.norm(e, axis=1)
+        J[idx] = Ja
+        done = err[idx] <= tolerance
+        active[idx[done]] = False
+        go = ~done
+        idx, e, Ja = idx[go], e[go], Ja[go]
+        if idx.size == 0:
+            break
+        if max_error is not None:
+            e = e * np.minimum(1.0, max_error / np.maximum(err[idx], 1e-300))[:, None]
+        dq = damped_least_squares(Ja, gain * e, damping)
+        if max_step is not None:
+            norm = np.linalg.norm(dq, axis=1)
+            dq *= np.minimum(1.0, max_step / np.maximum(norm, 1e-300))[:, None]
+        Q[idx] += dq
+    else:
+        idx = np.flatnonzero(active)
+        if idx.size:
+            e, J[idx] = task.residual(Q[idx], X[idx])
+            err[idx] = np.linalg.norm(e, axis=1)
+    return Projection(Q, err, err <= tolerance, J, it)
+
+
+# --------------------------------------------------------------------------- engine-facing IK
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """Result of :func:`solve_ik`.
+
+    Attributes:
+        q: Joint angles ``(N, n)`` [rad].
+        converged: Whether both errors fell below the tolerance, ``(N,)``.
+        position_error: ``||x_D - x_A||`` ``(N,)`` [m] (planar task: x, y only).
+        orientation_error: Angle of ``R_D R_A^T`` ``(N,)`` [rad] (zeros for position-only IK).
+        iterations: Iterations used (the maximum over the batch).
+    """
+
+    q: FloatArray
+    converged: NDArray[np.bool_]
+    position_error: FloatArray
+    orientation_error: FloatArray
+    iterations: int
+
+
+def _angles(kin: Kinematics, Q0: ArrayLike) -> FloatArray:
+    """``(N, n)`` joint angles from ``(N, n)``, ``(n,)`` or Pinocchio ``(N, nq)`` input."""
+    try:
+        A = np.array(Q0, dtype=np.float64, ndmin=2)
+    except (TypeError, ValueError):
+        raise InvalidArgumentError(f"joint angles must be numeric; got {Q0!r}", Q0) from None
+    if A.ndim != 2:
+        raise InvalidArgumentError(f"joint angles must be (N, {kin.n}); got {A.shape}", A.shape)
+    if A.shape[1] != kin.n and A.shape[1] == kin.robot.nq:
+        A = kin.robot.q_to_angles(A)
+    if A.shape[1] != kin.n or not np.all(np.isfinite(A)):
+        raise InvalidArgumentError(
+            f"joint angles must be finite with last dimension {kin.n}; got shape {A.shape}",
+            A.shape,
+        )
+    return A
+
+
+def solve_ik(
+    kin: Kinematics,
+    Q0: ArrayLike,
+    target_position: ArrayLike,
+    target_rotation: ArrayLike | None = None,
+    *,
+    gain: float = 0.5,
+    damping: float = 1e-8,
+    max_iterations: int = 200,
+    tolerance: float = 1e-10,
+) -> IKResult:
+    """DLS inverse kinematics with position (and orientation) feedback (eqs 126-128).
+
+    :func:`project` on the task of ``kin`` (x, y for ``"planar"``, x, y, z otherwise) or, with
+    a target rotation, on the full pose (rotation error ``log(R_D R_A^T)`` in the base frame).
+
+    Args:
+        kin: The batched kinematics.
+        Q0: Initial joint angles ``(N, n)`` or ``(n,)`` [rad].
+        target_position: ``(N, 3)`` or ``(3,)`` [m] (``(N, 2)`` for a planar task).
+        target_rotation: ``(N, 3, 3)`` or ``(3, 3)`` tool orientations, or ``None``.
+        gain: ``K_p`` in (0, 1] (the reference used 0.5).
+        damping: ``lambda`` of eq 126 (units of ``J J^T``, see the module docstring).
+        max_iterations: Iteration limit.
+        tolerance: Convergence threshold on ``||e||`` ([m] and [rad]).
+
+    Returns:
+        The :class:`IKResult` (batched, even for one configuration).
+
+    Raises:
+        InvalidArgumentError: If shapes or parameters are invalid.
+    """
+    _check(gain, damping, max_iterations, tolerance)
+    Q = _angles(kin, Q0)
+    N = len(Q)
+    planar = kin.task == "planar"
+    X = np.asarray(target_position, dtype=np.float64)
+    p = 2 if planar and target_rotation is None else 3
+    if X.shape[-1:] != (p,):
+        raise InvalidArgumentError(
+            f"target_position must have last dimension {p}; got {X.shape}", X.shape
+        )
+    X = np.broadcast_to(X.reshape(-1, p), (N, p))
+    if target_rotation is None:
+        kind = "planar" if planar else "position"
+        T = X
+    else:
+        kind = "full"
+        Rd = np.broadcast_to(np.asarray(target_rotation, dtype=np.float64), (N, 3, 3))
+        T = np.concatenate([X, Rd.reshape(N, 9)], axis=1)
+    task = EngineTask(kin if kin.task == kind else Kinematics(kin.robot, task=kind))
+    pr = project(
+        task,
+        Q,
+        T,
+        gain=gain,
+        damping=damping,
+        tolerance=tolerance,
+        max_iterations=max_iterations,
+        max_step=None,
+    )
+    e, _ = task.residual(pr.configurations, T)
+    perr = np.linalg.norm(e[:, :p], axis=1)
+    oerr = np.linalg.norm(e[:, 3:], axis=1) if kind == "full" else np.zeros(N)
+    ok = np.maximum(perr, oerr) <= tolerance
+    return IKResult(pr.configurations, ok, perr, oerr, pr.iterations)
+
+
+def solve_ik_position(
+    kin: Kinematics,
+    Q0: ArrayLike,
+    target_position: ArrayLike,
+    *,
+    gain: float = 0.5,
+    damping: float = 1e-8,
+    max_iterations: int = 200,
+    tolerance: float = 1e-10,
+) -> IKResult:
+    """Position-only DLS inverse kinematics; see :func:`solve_ik`.
+
+    Raises:
+        InvalidArgumentError: If shapes or parameters are invalid.
+    """
+    return solve_ik(
+        kin,
+        Q0,
+        target_position,
+        None,
+        gain=gain,
+        damping=damping,
+        max_iterations=max_iterations,
+        tolerance=tolerance,
+    )
+
+
+@dataclass(frozen=True)
+class AscentResult:
+    """Result of :func:`ascend_in_nullspace`.
+
+    Attributes:
+        q: Final joint angles ``(N, n)`` [rad] (same task point as the start, to ``tolerance``).
+        value: Objective at ``q``, ``(N,)``.
+        initial_value: Objective at the start, ``(N,)``.
+        best_q: Best joint angles seen ``(N, n)`` [rad].
+        best_value: Best objective seen ``(N,)``.
+        iterations: Iterations run.
+    """
+
+    q: FloatArray
+    value: FloatArray
+    initial_value: FloatArray
+    best_q: FloatArray
+    best_value: FloatArray
+    iterations: int
+
+
+def _named_objective(kin: Kinematics, name: str, failures: int, tie_tolerance: float) -> Objective:
+    def fK(Q: FloatArray) -> tuple[FloatArray, FloatArray]:
+        r = kin.fault_tolerance_details(Q, failures, tie_tolerance=tie_tolerance)
+        return r.K, r.gradient
+
+    def fI(Q: FloatArray) -> tuple[FloatArray, FloatArray]:
+        I, gI = kin.isotropy_and_gradient(Q)
+        return np.atleast_1d(I), np.atleast_2d(gI)
+
+    def fKI(Q: FloatArray) -> tuple[FloatArray, FloatArray]:
+        a, ga = fK(Q)
+        b, gb = fI(Q)
+        return a + b, ga + gb
+
+    table: dict[str, Objective] = {"K": fK, "I": fI, "K+I": fKI}
+    if name not in table:
+        raise InvalidArgumentError(
+            f"unknown objective {name!r}; valid: {', '.join(table)} or a callable", name
+        )
+    return table[name]
+
+
+def ascend_in_nullspace(
+    kin: Kinematics,
+    Q0: ArrayLike,
+    objective: Literal["K", "I", "K+I"] | Objective = "K",
+    *,
+    failures: int = 1,
+    step: float = 0.05,
+    max_iterations: int = 200,
+    tie_tolerance: float = 1e-3,
+    correction_iterations: int = 5,
+    tolerance: float = 1e-9,
+) -> AscentResult:
+    """Maximise an objective along the self-motion manifold (eqs 115/130, Appendix B.2).
+
+    Each iteration moves ``q += alpha P grad / ||P grad||`` (``alpha <= step`` [rad]) with the
+    null-space projector ``P`` of the task Jacobian, then pulls the task point back to the
+    start by a few :func:`project` corrections (gain 1, no damping). A step is kept only if the
+    objective improves; otherwise ``alpha`` is halved for that row. For ``"K"`` ties between
+    failure sets within ``tie_tolerance * ||J||`` use the min-norm subgradient (the steepest
+    ascent direction of the minimum), which replaces Appendix B.2's ``alpha = K' - K`` step rule.
+
+    Args:
+        kin: Batched kinematics (its task defines the task point held fixed).
+        Q0: Starting joint angles ``(N, n)`` [rad].
+        objective: ``"K"``, ``"I"``, ``"K+I"`` (Section 7.4.2) or a callable
+            ``Q -> (values (N,), gradients (N, n))``.
+        failures: ``k`` for the ``K`` objectives.
+        step: Largest step [rad].
+        max_iterations: Iterations.
+        tie_tolerance: See :meth:`~fault_tolerant_design.engine.kinematics.Kinematics.fault_tolerance_details`.
+        correction_iterations: DLS corrections per step.
+        tolerance: Task-point tolerance of the corrections.
+
+    Returns:
+        The :class:`AscentResult`.
+
+    Raises:
+        InvalidArgumentError: If an argument is invalid.
+    """
+    if not (isinstance(step, (int, float)) and step > 0):
+        raise InvalidArgumentError(f"step must be > 0; got {step!r}", step)
+    if not (isinstance(max_iterations, (int, np.integer)) and max_iterations >= 0):
+        raise InvalidArgumentError(
+            f"max_iterations must be >= 0; got {max_iterations!r}", max_iterations
+        )
+    f = (
+        objective
+        if callable(objective)
+        else _named_objective(kin, objective, failures, tie_tolerance)
+    )
+    task = EngineTask(kin)
+    Q = _angles(kin, Q0)
+    N = Q.shape[0]
+    target = task.point(Q)
+    val, grad = f(Q)
+    val0 = val.copy()
+    best_q, best_v = Q.copy(), val.copy()
+    alpha = np.full(N, float(step))
+    it = 0
+    for it in range(1, max_iterations + 1):  # noqa: B007
+        live = np.flatnonzero(alpha > 1e-6 * step)
+        if live.size == 0:
+            break
+        d = project_gradient(task.jacobian(Q[live]), grad[live])
+        nrm = np.linalg.norm(d, axis=1)
+        moving = nrm > 1e-14
+        alpha[live[~moving]] = 0.0
+        live, d, nrm = live[moving], d[moving], nrm[moving]
+        if live.size == 0:
+            break
+        trial = Q[live] + (alpha[live] / nrm)[:, None] * d
+        res = project(
+            task,
+            trial,
+            target[live],
+            damping=0.0,
+            max_iterations=correction_iterations,
+            tolerance=tolerance,
+            max_step=None,
+        )
+        v_new, g_new = f(res.configurations)
+        ok = (v_new > val[live]) & res.converged
+        acc = live[ok]
+        Q[acc], val[acc], grad[acc] = res.configurations[ok], v_new[ok], g_new[ok]
+        alpha[live[~ok]] *= 0.5
+        better = val > best_v
+        best_q[better], best_v[better] = Q[better], val[better]
+    return AscentResult(
+        q=Q, value=val, initial_value=val0, best_q=best_q, best_value=best_v, iterations=it
+    )
