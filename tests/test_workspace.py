@@ -19,8 +19,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+from fault_tolerant_design.analysis import design_search as DS
 from fault_tolerant_design.analysis import workspace as W
-from fault_tolerant_design.analysis import workspace_kernels as WK
+from fault_tolerant_design.analysis.ik import project
+from fault_tolerant_design.analysis.manifolds import null_vector
+from fault_tolerant_design.analysis.objective import failure_objective
+from fault_tolerant_design.analysis.tasks import as_task
 from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.design import positioning as P
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
@@ -30,11 +34,13 @@ TABLE8_DH = P.positioning_design(np.deg2rad(P.TABLE8_BETA_DEG)).dh
 
 
 @settings(max_examples=60, deadline=None)
-@given(arrays(np.float64, (5, 3, 4), elements=st.floats(-2, 2)))
-def test_closed_form_K_matches_measures(J):
-    """Closed-form 3 x 3 eigenvalues (small values by SVD) vs the measures module."""
+@given(arrays(np.float64, (5, 4), elements=st.floats(-7, 7)))
+def test_workspace_K_route_matches_measures(Q):
+    """The K the workspace traces with (the engine's compiled route) vs SVD of the Jacobian."""
+    task = as_task(TABLE8_DH)
+    J = task.jacobian(Q)
     np.testing.assert_allclose(
-        WK.fault_tolerance_position(J), fault_tolerance_index(J, method="svd"), atol=1e-9, rtol=0
+        failure_objective(task)(Q, J), fault_tolerance_index(J, method="svd"), atol=1e-9, rtol=0
     )
 
 
@@ -42,38 +48,42 @@ def test_engine_task_matches_dh_model():
     """The workspace task of a DH table (the engine) agrees with the DH model of dh.py."""
     from fault_tolerant_design.design.dh import dh_joint_frames, dh_tool_pose
 
-    task = WK.as_position_task(TABLE8_DH)
+    task = as_task(TABLE8_DH)
     assert (task.task_dim, task.dof) == (3, 4)
     Q = np.random.default_rng(0).uniform(-np.pi, np.pi, (50, 4))
     A = Q + TABLE8_DH.theta  # engine angles are absolute DH joint variables
-    x, J = task.position_and_jacobian(A)
+    e, J = task.residual(A, np.zeros((len(A), 3)))
+    x = -e
     np.testing.assert_allclose(x, dh_tool_pose(TABLE8_DH, Q)[:, :3, 3], atol=1e-12)
     F = dh_joint_frames(TABLE8_DH, Q)
     z, o = F[:, :-1, :3, 2], F[:, :-1, :3, 3]
     J_dh = np.swapaxes(np.cross(z, x[:, None, :] - o), -1, -2)  # z_i x (p - o_i)
     np.testing.assert_allclose(J, J_dh, atol=1e-12)
-    np.testing.assert_allclose(task.position(A), x, atol=1e-15)
+    np.testing.assert_allclose(task.point(A), x, atol=1e-15)
     np.testing.assert_allclose(task.jacobian(A), J, atol=1e-15)
     # null vector by signed minors
-    n = WK._null_vector(J)
+    n = null_vector(J)
     np.testing.assert_allclose(np.einsum("nij,nj->ni", J, n), 0.0, atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1.0, atol=1e-12)
     # a catalog name goes through the engine as well
-    cat = WK.as_position_task("positioning_table8")
+    cat = as_task("positioning_table8")
     assert (cat.task_dim, cat.dof) == (3, 4)
-    assert np.all(np.isfinite(cat.position(A)))
+    assert np.all(np.isfinite(cat.point(A)))
 
 
 def test_position_ik_converges_to_reachable_targets():
-    task = WK.as_position_task(TABLE8_DH)
+    task = as_task(TABLE8_DH)
     rng = np.random.default_rng(1)
     Qt = rng.uniform(-np.pi, np.pi, (200, 4))
-    X = task.position(Qt)
+    X = task.point(Qt)
     Q0 = Qt + rng.normal(0, 0.3, Qt.shape)
-    Q, err = WK.position_ik(task, Q0, X, tolerance=1e-10)
+    kw = {"damping": 1e-6, "max_step": None, "max_error": 0.65}  # the workspace's IK settings
+    pr = project(task, Q0, X, tolerance=1e-10, max_iterations=100, **kw)
+    Q, err = pr.configurations, pr.error
     assert np.mean(err <= 1e-10) > 0.97
-    np.testing.assert_allclose(task.position(Q)[err <= 1e-10], X[err <= 1e-10], atol=1e-9)
+    np.testing.assert_allclose(task.point(Q)[err <= 1e-10], X[err <= 1e-10], atol=1e-9)
     far = np.array([[20.0, 0.0, 0.0]])  # beyond the reach: no convergence
-    _, e2 = WK.position_ik(task, np.zeros((1, 4)), far, iterations=30)
+    e2 = project(task, np.zeros((1, 4)), far, max_iterations=30, **kw).error
     assert e2[0] > 1.0
 
 
@@ -82,11 +92,11 @@ def test_max_reach_table8():
     cloud = W.workspace_cloud(TABLE8_DH, n_cloud=20_000, seed=3)
     assert cloud.R_max == pytest.approx(5.5, abs=0.05)
     # the boundary: the Jacobian is singular there (sigma_3 small relative to ||J||)
-    R, q = WK.max_reach(cloud.task, cloud.configurations, cloud.positions)
+    R, q = W.max_reach(cloud.task, cloud.configurations, cloud.positions)
     J = cloud.task.jacobian(q[None])[0]
     s = np.linalg.svd(J, compute_uv=False)
     assert s[-1] / s[0] < 1e-3
-    assert np.linalg.norm(cloud.task.position(q[None])[0]) == pytest.approx(R, abs=1e-9)
+    assert np.linalg.norm(cloud.task.point(q[None])[0]) == pytest.approx(R, abs=1e-9)
 
 
 def test_tracer_finds_the_manifold_maximum():
@@ -95,14 +105,15 @@ def test_tracer_finds_the_manifold_maximum():
     cloud = W.workspace_cloud(TABLE8_DH, n_cloud=30_000, seed=4)
     rng = np.random.default_rng(9)
     pts = W.uniform_ball(12, 0.9 * cloud.R_max, seed=9)
-    reach, kmax = W.evaluate_points(cloud, pts, threshold=None, n_starts=20)
+    s = W.evaluate_points(cloud, pts, threshold=None, effort=2)
+    reach, kmax = s.reachable, s.K_max
     assert reach.sum() >= 4
     task = cloud.task
     for x, k in zip(pts[reach], kmax[reach], strict=True):
         Q0 = rng.uniform(-np.pi, np.pi, (1500, 4))
-        Q, err = WK.position_ik(task, Q0, np.repeat(x[None], 1500, 0), iterations=60)
-        ok = err <= 1e-8
-        sampled = WK.fault_tolerance_position(task.jacobian(Q[ok])).max()
+        pr = project(task, Q0, x, damping=1e-6, max_step=None, max_error=0.65, max_iterations=60)
+        ok = pr.error <= 1e-8
+        sampled = fault_tolerance_index(task.jacobian(pr.configurations[ok])).max()
         assert k >= sampled - 6e-3
         assert k <= 0.5 * math.sqrt(3) + 1e-9  # sanity: <= sqrt(3/4) * ... bounded
 
@@ -110,8 +121,9 @@ def test_tracer_finds_the_manifold_maximum():
 def test_design_point_is_fault_tolerant():
     """The tool point at the design configuration has K = K_max = 1/2 on its manifold."""
     cloud = W.workspace_cloud(TABLE8_DH, n_cloud=5_000, seed=1)
-    x = cloud.task.position(TABLE8_DH.theta[None])  # engine angles: the design is theta
-    reach, k = W.evaluate_points(cloud, x, threshold=None)
+    x = cloud.task.point(TABLE8_DH.theta[None])  # engine angles: the design is theta
+    s = W.evaluate_points(cloud, x, threshold=None)
+    reach, k = s.reachable, s.K_max
     # K has a kink at its maximum; the refined sampling (step 0.005 rad) resolves it to ~1e-3
     assert reach[0] and k[0] >= 0.5 - 1e-3
     assert k[0] <= 0.5 + 1e-9  # K_max = 1/2 is the global optimum (eq 48)
@@ -129,7 +141,7 @@ def _check_mc(res, W_pct, reach_m, V=None):
 
 def test_table8_arm_volume_and_wk():
     """V_r = 560 m^3, max reach 5.5 m, W_K = 75 % (Section 6.5.5)."""
-    res = W.evaluate_design(np.deg2rad(P.TABLE8_BETA_DEG), n_points=700, n_cloud=40_000, seed=11)
+    res = DS.evaluate_design(np.deg2rad(P.TABLE8_BETA_DEG), n_points=700, n_cloud=40_000, seed=11)
     _check_mc(res, 75.0, 5.5, V=560.0)
     assert res.complete and res.n_points == 700 and res.seed == 11
     assert res.n_fault_tolerant <= res.n_reachable <= res.n_points
@@ -139,7 +151,7 @@ def test_table8_arm_volume_and_wk():
 def test_table7_rows(group):
     """Table 7: W_K [%] and max reach [m] of the best arm of each group."""
     published = {6: (67, 3.92), 4: (59, 5.19), 7: (48, 3.93), 5: (30, 4.96)}
-    res = W.evaluate_design(
+    res = DS.evaluate_design(
         np.deg2rad(P.TABLE7_BETA_DEG[group]), n_points=450, n_cloud=30_000, seed=5
     )
     _check_mc(res, *published[group])
@@ -182,14 +194,14 @@ def test_group8_search_logic(monkeypatch):
         calls.append((float(b[0]), n_points))
         return type("R", (), {"W_K": w, "n_points": n_points})()
 
-    monkeypatch.setattr(W, "evaluate_design", fake)
-    s = W.search_group8(beta1_step_deg=30.0, n_points_coarse=10, n_points=99, refine_top=2, seed=2)
+    monkeypatch.setattr(DS, "evaluate_design", fake)
+    s = DS.search_group8(beta1_step_deg=30.0, n_points_coarse=10, n_points=99, refine_top=2, seed=2)
     assert len(calls) == 6 * 8 + 2 * 6 + 1 and calls[-1][1] == 99
     assert s.beta_deg[0] == pytest.approx(37.5) and s.beta_deg[3] > 200
     assert s.beta_deg in {a.beta_deg for a in P.group8_arms(math.radians(37.5))}
     assert s.seed == 2 and s.result.n_points == 99
     with pytest.raises(InvalidArgumentError):
-        W.search_group8(beta1_step_deg=0.0)
+        DS.search_group8(beta1_step_deg=0.0)
 
 
 # --------------------------------------------------------------------------- CLI

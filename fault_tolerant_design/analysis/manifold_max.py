@@ -118,7 +118,6 @@ def _lp_candidates(c: FloatArray, G: FloatArray, h: FloatArray) -> tuple[FloatAr
     return np.asarray(U[rows, best], dtype=np.float64), model.min(axis=-1)[rows, best]
 
 
-
 def maximize_on_manifold(
     task: TaskKinematics,
     Q0: ArrayLike,
@@ -238,5 +237,3 @@ def maximize_on_manifold(
         h[A[~acc]] *= 0.5
     err = np.linalg.norm(task.residual(Q, X)[0], axis=1)
     return MaximizeResult(Q, K, S, err, it)
-
-

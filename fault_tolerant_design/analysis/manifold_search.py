@@ -592,9 +592,7 @@ def find_all_manifolds(
     near = np.argpartition(d2, starts - 1, axis=1)[:, :starts]
     order = np.take_along_axis(d2, near, axis=1).argsort(axis=1)
     near = np.take_along_axis(near, order, axis=1)
-    pr = project(
-        task, CQ[near].reshape(-1, n), np.repeat(P, starts, axis=0), max_iterations=100
-    )
+    pr = project(task, CQ[near].reshape(-1, n), np.repeat(P, starts, axis=0), max_iterations=100)
     opt = SearchOptions(
         trace=TraceOptions(
             step=step,

@@ -144,7 +144,9 @@ def null_vector(J: FloatArray) -> FloatArray:
     """
     _, m, n = J.shape
     if n - m != 1:
-        raise InvalidArgumentError(f"null_vector needs (N, n-1, n) Jacobians; got {J.shape}", J.shape)
+        raise InvalidArgumentError(
+            f"null_vector needs (N, n-1, n) Jacobians; got {J.shape}", J.shape
+        )
     cols = np.array([[c for c in range(n) if c != j] for j in range(n)])
     minors = np.linalg.det(J[:, :, cols].transpose(0, 2, 1, 3))  # (N, n)
     t = minors * np.where(np.arange(n) % 2 == 0, 1.0, -1.0)
@@ -185,13 +187,17 @@ def _end(st: _State, idx: NDArray[np.intp], code: int, step: float) -> None:
     st.q[back], st.t[back], st.h[back] = st.q0[back], -st.t0[back], step
 
 
-def _mark(st: _State, idx: NDArray[np.intp], Q: FloatArray, probes: FloatArray | None, r: float) -> None:
+def _mark(
+    st: _State, idx: NDArray[np.intp], Q: FloatArray, probes: FloatArray | None, r: float
+) -> None:
     if probes is not None and probes.shape[1] and idx.size:
         d = np.linalg.norm(wrap_angle(probes[idx] - Q[:, None, :]), axis=2)
         st.hit[idx] |= d <= r
 
 
-def _closes(st: _State, A: NDArray[np.intp], qn: FloatArray, tn: FloatArray, step: float) -> NDArray[np.bool_]:
+def _closes(
+    st: _State, A: NDArray[np.intp], qn: FloatArray, tn: FloatArray, step: float
+) -> NDArray[np.bool_]:
     """Whether the step ``q -> qn`` of traces ``A`` passes within ``h / 4`` of the start."""
     a = wrap_angle(st.q[A] - st.q0[A])
     b = wrap_angle(qn - st.q0[A])
@@ -280,9 +286,11 @@ def trace(
         )
     Q0 = np.array(Q0, dtype=np.float64, ndmin=2)
     M = len(Q0)
-    X = task.point(Q0) if targets is None else np.broadcast_to(
-        np.asarray(targets, dtype=np.float64), (M, task.point_dim)
-    ).copy()
+    X = (
+        task.point(Q0)
+        if targets is None
+        else np.broadcast_to(np.asarray(targets, dtype=np.float64), (M, task.point_dim)).copy()
+    )
     obj = failure_objective(task) if objective is None else objective
     thr = None if threshold is None else np.broadcast_to(np.asarray(threshold, float), (M,))
     P = None if probes is None else np.asarray(probes, dtype=np.float64).reshape(M, -1, n)
@@ -529,9 +537,13 @@ def trace_manifolds(
         upper=None if upper is None else np.asarray(upper, dtype=np.float64),
     )
     Q0 = np.array(Q0, dtype=np.float64, ndmin=2)
-    X = task.point(Q0) if targets is None else np.broadcast_to(
-        np.asarray(targets, dtype=np.float64), (len(Q0), task.point_dim)
-    ).copy()
+    X = (
+        task.point(Q0)
+        if targets is None
+        else np.broadcast_to(
+            np.asarray(targets, dtype=np.float64), (len(Q0), task.point_dim)
+        ).copy()
+    )
     obj = failure_objective(task, failures, only)
     b = trace(task, Q0, X, objective=obj, options=opt, threshold=threshold, record=True)
     K, Q = (b.K_max, b.q_max)

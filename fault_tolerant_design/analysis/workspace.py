@@ -1,68 +1,74 @@
 """Global fault tolerance by Monte Carlo: reachable volume ``V_r`` and fault-tolerant fraction ``W_K``.
 
-Section 6.4 of the reference, for positioning arms with a one-dimensional null space
-(``n = m + 1``, e.g. the 4R spatial positioning arms of Chapter 6):
+Section 6.4 of the reference, for spatial positioning arms with a one-dimensional null space
+(``n = 4``, the arms of Chapter 6):
 
-1. A *cloud* of uniformly random joint configurations (every joint in ``[-pi, pi)``) and their
-   tool positions.
+1. A *cloud* of random joint configurations (``RobotModel.random_angles``) and their tool
+   positions (:func:`~fault_tolerant_design.analysis.manifold_search.seed_cloud`).
 2. The *maximum reach* ``R_max``: the farthest cloud points are driven radially outwards by
    damped least squares until the Jacobian is singular (the workspace boundary).
 3. ``N`` points uniform in the ball of radius ``1.1 R_max`` about the base origin. A point is
-   *reachable* if iterative position IK (damped least squares with a clipped error, eqs 126-128)
-   converges from at least one of its ``n_starts`` nearest cloud configurations
-   (nearest-neighbour lookup by :class:`scipy.spatial.cKDTree`). ``V_r = (n_r / N) 4/3 pi
-   (1.1 R_max)^3`` (eq 83), with the binomial standard error.
-4. For each reachable point the self-motion manifolds through the converged starts are traced
-   (Appendix B.1: predictor along the null vector, Newton corrector, closure detection) and the
-   largest ``K`` on them kept; a start lying on a manifold already traced for that point is
-   skipped, and a point stops as soon as ``K >= gamma K_max`` (footnote 5). ``W_K = n_f / n_r``
-   with its binomial standard error.
+   *reachable* if the IK projection converges from at least one of its seeds.
+   ``V_r = (n_r / N) 4/3 pi (1.1 R_max)^3`` (eq 83), with the binomial standard error.
+4. At each reachable point the best ``K`` over all self-motion manifolds comes from the
+   converged search of :mod:`~fault_tolerant_design.analysis.manifold_search` (seeds within a
+   density-scaled radius, restarts until consecutive seeds confirm known manifolds, stop at
+   ``K >= gamma K_max``, footnote 5). ``W_K = n_f / n_r`` with its binomial standard error;
+   the run reports the mean number of manifolds per point and the fraction of points whose
+   search stopped on the effort cap.
 
-Everything runs in lockstep over arrays: the IK iterates ``(P, n)`` arrays, the tracer advances
-every active manifold of a chunk of points at once. Results are seeded and record their seed
-and sample counts. :func:`iter_workspace` yields the running estimate after every chunk so an
-interrupted run still reports a (partial) estimate.
+The Monte Carlo loop is a pure function of the chunk (:func:`evaluate_chunk`) plus a combine
+step (:func:`combine_chunks`): the points are drawn once from the seed, each chunk evaluates a
+slice of them, so results do not depend on the chunking. :func:`iter_workspace` yields the running
+estimate after every chunk (an interrupted run still reports a partial estimate);
+:func:`effort_check` repeats a run at 1x, 2x and 4x search effort on the same points.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.analysis.workspace_kernels import (
-    as_position_task,
-    max_fault_tolerance,
-    max_reach,
-    position_ik,
-    random_configurations,
+from fault_tolerant_design.analysis.manifold_search import (
+    ManifoldSearch,
+    SearchOptions,
+    SeedCloud,
+    search_manifolds,
+    seed_cloud,
+    seed_configurations,
 )
+from fault_tolerant_design.analysis.manifolds import TraceOptions
+from fault_tolerant_design.analysis.objective import failure_objective
+from fault_tolerant_design.analysis.tasks import TaskKinematics, as_task
+from fault_tolerant_design.core.nullspace import damped_least_squares
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
 
 __all__ = [
-    "Group8Search",
+    "WorkspaceChunk",
     "WorkspaceCloud",
     "WorkspaceResult",
+    "WorkspaceSetup",
+    "combine_chunks",
+    "effort_check",
     "estimate_workspace",
-    "evaluate_design",
+    "evaluate_chunk",
     "evaluate_points",
     "iter_workspace",
-    "search_group8",
+    "max_reach",
     "uniform_ball",
     "workspace_cloud",
+    "workspace_setup",
     "workspace_task",
 ]
 
 FloatArray = NDArray[np.float64]
-
-
-# --------------------------------------------------------------------------- the estimate
 
 
 @dataclass(frozen=True)
@@ -81,7 +87,10 @@ class WorkspaceResult:
         n_reachable: ``n_r``.
         n_fault_tolerant: ``n_f``.
         n_cloud: Size of the configuration cloud.
-        n_starts: Nearest cloud configurations tried per point.
+        n_starts: Seed cap per point (``effort * seeds_per_effort``).
+        effort: Search effort multiplier.
+        manifolds_per_point: Mean number of distinct manifolds found per reachable point.
+        capped_fraction: Fraction of reachable points whose search stopped on the effort cap.
         gamma: Threshold fraction.
         k_max: ``K_max`` (the threshold is ``gamma k_max``).
         seed: The seed used.
@@ -90,6 +99,8 @@ class WorkspaceResult:
         points: The evaluated points ``(n_points, 3)`` [m].
         reachable: ``(n_points,)`` bool.
         max_K: Largest ``K`` found at each point ``(n_points,)`` (``nan`` if unreachable).
+        manifolds: Distinct manifolds found per point ``(n_points,)``.
+        capped: Per point, whether its search stopped on the cap ``(n_points,)``.
     """
 
     R_max: float
@@ -104,6 +115,9 @@ class WorkspaceResult:
     n_fault_tolerant: int
     n_cloud: int
     n_starts: int
+    effort: int
+    manifolds_per_point: float
+    capped_fraction: float
     gamma: float
     k_max: float
     seed: int
@@ -112,6 +126,8 @@ class WorkspaceResult:
     points: FloatArray = field(repr=False)
     reachable: NDArray[np.bool_] = field(repr=False)
     max_K: FloatArray = field(repr=False)
+    manifolds: NDArray[np.int64] = field(repr=False)
+    capped: NDArray[np.bool_] = field(repr=False)
 
     @property
     def W_K_pct(self) -> float:
@@ -152,6 +168,9 @@ class WorkspaceResult:
             "n_fault_tolerant": self.n_fault_tolerant,
             "n_cloud": self.n_cloud,
             "n_starts": self.n_starts,
+            "effort": self.effort,
+            "manifolds_per_point": self.manifolds_per_point,
+            "capped_fraction": self.capped_fraction,
             "gamma": self.gamma,
             "k_max": self.k_max,
             "radius": self.radius,
@@ -161,7 +180,7 @@ class WorkspaceResult:
         }
 
 
-def _check_count(name: str, v: Any) -> int:
+def _check_count(name: str, v: object) -> int:
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
         raise InvalidArgumentError(f"{name} must be a positive integer; got {v!r}", v)
     return int(v)
@@ -186,33 +205,11 @@ def _uniform_ball(rng: np.random.Generator, count: int, radius: float) -> FloatA
     return np.asarray(d * r[:, None])
 
 
-@dataclass(frozen=True)
-class WorkspaceCloud:
-    """A cloud of random configurations of an arm, its positions and the maximum reach.
-
-    Attributes:
-        task: The arm's :class:`PositionTask`.
-        configurations: ``(M, n)`` [rad], uniform in ``[-pi, pi)^n``.
-        positions: ``(M, 3)`` tool positions [m].
-        R_max: Maximum reach [m] (:func:`max_reach`).
-        seed: The seed the cloud was drawn with.
-        tree: :class:`scipy.spatial.cKDTree` over ``positions``.
-    """
-
-    task: Any
-    configurations: FloatArray = field(repr=False)
-    positions: FloatArray = field(repr=False)
-    R_max: float
-    seed: int
-    tree: Any = field(repr=False)
-
-
-def workspace_task(robot: Any) -> Any:
+def workspace_task(robot: Any) -> TaskKinematics:
     """The validated positional task of ``robot`` for the workspace estimate.
 
     Args:
-        robot: Anything :func:`~fault_tolerant_design.analysis.workspace_kernels.as_position_task`
-            accepts.
+        robot: Anything :func:`~fault_tolerant_design.analysis.tasks.as_task` accepts.
 
     Returns:
         The task (``task_dim == 3``, ``dof == 4``).
@@ -220,10 +217,16 @@ def workspace_task(robot: Any) -> Any:
     Raises:
         UnknownNameError: If ``robot`` is a name that cannot be resolved.
         InputFileError: If a URDF file cannot be read.
-        ModelError: If the robot is not a serial revolute chain, or not a 3-D positioning arm
-            with 4 joints (a 1-D null space).
+        ModelError: If the robot is not a serial revolute chain, not a 3-D positioning arm
+            with 4 joints (a 1-D null space), or a 7-joint arm (a six-dimensional task).
     """
-    task = as_position_task(robot)
+    task = as_task(robot, None if isinstance(robot, TaskKinematics) else "position")
+    if task.dof == 7 and task.task_dim in (3, 6):
+        raise ModelError(
+            f"{_name(robot)} has 7 joints: its fault-tolerant workspace is six-dimensional "
+            "(position and orientation); use `ftd volumes`",
+            task.dof,
+        )
     if task.task_dim != 3 or task.dof != 4:
         raise ModelError(
             f"the workspace estimate needs a 3-D positioning arm with 4 joints (a 1-D null "
@@ -233,19 +236,86 @@ def workspace_task(robot: Any) -> Any:
     return task
 
 
-def _build_cloud(task: Any, n_cloud: int, rng: np.random.Generator, seed: int) -> WorkspaceCloud:
-    task = workspace_task(task)
-    from scipy.spatial import cKDTree
+def _name(robot: object) -> str:
+    return robot if isinstance(robot, str) else type(robot).__name__
 
-    cq_parts, cx_parts = [], []
-    for lo in range(0, n_cloud, 8192):  # small blocks: FK of large arrays is memory-bound
-        Qc = random_configurations(task.dof, min(8192, n_cloud - lo), rng)
-        cq_parts.append(Qc)
-        cx_parts.append(np.asarray(task.position(Qc)))
-    cloud_q = np.concatenate(cq_parts)
-    cloud_x = np.concatenate(cx_parts)
-    R_max, _ = max_reach(task, cloud_q, cloud_x)
-    return WorkspaceCloud(task, cloud_q, cloud_x, R_max, seed, cKDTree(cloud_x))
+
+def max_reach(
+    task: TaskKinematics,
+    cloud_q: FloatArray,
+    cloud_x: FloatArray,
+    *,
+    candidates: int = 32,
+    iterations: int = 400,
+) -> tuple[float, FloatArray]:
+    """Maximum reach: the farthest cloud points driven outwards to the workspace boundary.
+
+    Each of the ``candidates`` farthest cloud configurations is pushed radially outwards by
+    damped least squares steps of ``f |x|``; a step that increases ``|x|`` is accepted and
+    ``f`` grows (up to 5 %), otherwise ``f`` is halved. Near the boundary the Jacobian becomes
+    singular and the steps shrink; the iteration stops when every ``f`` is below ``1e-9``.
+
+    Args:
+        task: A positional task.
+        cloud_q: Cloud configurations ``(M, n)`` [rad].
+        cloud_x: Their positions ``(M, 3)`` [m].
+        candidates: How many of the farthest cloud points to drive.
+        iterations: Iteration limit.
+
+    Returns:
+        ``(R_max [m], q_at_R_max (n,) [rad])``.
+    """
+    r = np.linalg.norm(cloud_x, axis=1)
+    k = min(candidates, len(r))
+    idx = np.argpartition(-r, k - 1)[:k]
+    Q = cloud_q[idx].copy()
+    f = np.full(k, 0.02)
+    x, J = task.point(Q), task.jacobian(Q)
+    nx = np.linalg.norm(x, axis=1)
+    lam = (1e-6 * float(np.max(nx)) + 1e-12) ** 2  # eq 126 damping [m^2]
+    for _ in range(iterations):
+        act = np.flatnonzero(f > 1e-9)
+        if act.size == 0:
+            break
+        u = x[act] / np.maximum(nx[act], 1e-300)[:, None]
+        e = u * (f[act] * np.maximum(nx[act], 1e-3))[:, None]
+        Qn = Q[act] + damped_least_squares(J[act], e, lam)
+        xn, Jn = task.point(Qn), task.jacobian(Qn)
+        nn = np.linalg.norm(xn, axis=1)
+        up = nn > nx[act]
+        a_up, a_dn = act[up], act[~up]
+        Q[a_up], x[a_up], J[a_up], nx[a_up] = Qn[up], xn[up], Jn[up], nn[up]
+        f[a_up] = np.minimum(0.05, f[a_up] * 1.5)
+        f[a_dn] *= 0.5
+    i = int(np.argmax(nx))
+    return float(nx[i]), Q[i].copy()
+
+
+@dataclass(frozen=True)
+class WorkspaceCloud:
+    """A seed cloud of an arm and its maximum reach.
+
+    Attributes:
+        task: The arm's positional task.
+        seeds: The indexed cloud (configurations, positions, KD-tree).
+        R_max: Maximum reach [m] (:func:`max_reach`).
+        seed: The seed the cloud was drawn with.
+    """
+
+    task: TaskKinematics
+    seeds: SeedCloud = field(repr=False)
+    R_max: float
+    seed: int
+
+    @property
+    def configurations(self) -> FloatArray:
+        """Cloud configurations ``(M, n)`` [rad]."""
+        return self.seeds.configurations
+
+    @property
+    def positions(self) -> FloatArray:
+        """Their tool positions ``(M, 3)`` [m]."""
+        return self.seeds.points
 
 
 def workspace_cloud(
@@ -254,7 +324,7 @@ def workspace_cloud(
     """Draw a configuration cloud and find the maximum reach (steps 1-2 of Section 6.4.1).
 
     Args:
-        robot: Anything :func:`as_position_task` accepts (a 4-joint positioning arm).
+        robot: Anything :func:`workspace_task` accepts (a 4-joint positioning arm).
         n_cloud: Number of configurations.
         seed: Random seed (``None``: :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`).
 
@@ -266,8 +336,27 @@ def workspace_cloud(
         ModelError: If the robot is not a 3-D positioning arm with 4 joints.
     """
     n_cloud = _check_count("n_cloud", n_cloud)
-    seed_used = DEFAULT_SEED if seed is None else seed
-    return _build_cloud(as_position_task(robot), n_cloud, make_rng(seed_used), int(seed_used))
+    seed_used = int(DEFAULT_SEED if seed is None else seed)
+    make_rng(seed_used)  # validates the seed
+    task = workspace_task(robot)
+    sc = seed_cloud(task, max(2, n_cloud), seed=seed_used)
+    R_max, _ = max_reach(task, sc.configurations, sc.points)
+    return WorkspaceCloud(task, sc, R_max, seed_used)
+
+
+def _options(step: float, tol: float, effort: int) -> SearchOptions:
+    return SearchOptions(
+        effort=effort,
+        trace=TraceOptions(
+            step=step,
+            min_step=1e-3,
+            max_turn=0.5,
+            max_steps=3000,
+            tolerance=tol,
+            corrector_iterations=4,
+            damping=1e-18,
+        ),
+    )
 
 
 def evaluate_points(
@@ -275,93 +364,106 @@ def evaluate_points(
     points: ArrayLike,
     *,
     threshold: float | None = None,
-    n_starts: int = 5,
+    effort: int = 1,
     step: float = 0.05,
-) -> tuple[NDArray[np.bool_], FloatArray]:
-    """Reachability and the largest ``K`` over all self-motion manifolds at given points.
-
-    Position IK from the ``n_starts`` nearest cloud configurations (reachable if any
-    converges), then :func:`max_fault_tolerance` from the converged ones.
+) -> ManifoldSearch:
+    """Reachability and the best ``K`` over all self-motion manifolds at given points.
 
     Args:
         cloud: From :func:`workspace_cloud`.
         points: Task points ``(P, 3)`` [m].
-        threshold: Stop a point once ``K >= threshold`` (``None``: trace all its manifolds).
-        n_starts: Nearest cloud configurations per point.
+        threshold: Stop a point once ``K >= threshold`` (``None``: search every manifold).
+        effort: Search effort multiplier (seed cap and confirmations).
         step: Tracing step [rad].
 
     Returns:
-        ``(reachable (P,), max_K (P,))`` (``max_K`` is ``nan`` where unreachable).
+        The :class:`~fault_tolerant_design.analysis.manifold_search.ManifoldSearch`
+        (``reachable``, ``K_max``, ``manifolds``, ``capped``, ... per point).
 
     Raises:
-        InvalidArgumentError: If ``points`` is not ``(P, 3)`` or ``n_starts`` not positive.
+        InvalidArgumentError: If ``points`` is not ``(P, 3)`` or ``effort`` not positive.
     """
     X = np.array(points, dtype=np.float64, ndmin=2)
     if X.ndim != 2 or X.shape[1] != 3:
         raise InvalidArgumentError(f"points must have shape (P, 3); got {X.shape}", X.shape)
-    k = min(_check_count("n_starts", n_starts), len(cloud.configurations))
-    task = cloud.task
-    n = task.dof
     tol = 1e-9 * max(1.0, cloud.R_max)
-    _, nn = cloud.tree.query(X, k=k)
-    nn = np.asarray(nn).reshape(len(X), k)
-    Q0 = cloud.configurations[nn].reshape(-1, n)
-    Qs, err = position_ik(
-        task,
-        Q0,
-        np.repeat(X, k, axis=0),
-        iterations=40,
-        tolerance=tol,
-        max_error_step=0.1 * cloud.R_max + 0.1,  # fixed: results independent of the chunking
+    opt = _options(step, tol, _check_count("effort", effort))
+    Sq, V, _ = seed_configurations(
+        cloud.task, cloud.seeds, X, opt, tolerance=tol, max_error=0.1 * cloud.R_max + 0.1
     )
-    valid = (err <= tol).reshape(len(X), k)
-    reach = valid.any(axis=1)
-    kbest = np.full(len(X), np.nan)
-    if reach.any():
-        kb, _ = max_fault_tolerance(
-            task,
-            Qs.reshape(len(X), k, n)[reach],
-            X[reach],
-            valid[reach],
-            threshold=threshold,
-            step=step,
-            tolerance=tol,
-        )
-        kbest[reach] = kb
-    return np.asarray(reach, dtype=bool), kbest
+    res = search_manifolds(
+        cloud.task, X, Sq, V, objective=failure_objective(cloud.task), threshold=threshold,
+        options=opt,
+    )  # fmt: skip
+    return replace(res, seed=cloud.seed)
 
 
-def iter_workspace(
+@dataclass(frozen=True)
+class WorkspaceSetup:
+    """Everything a chunk of the Monte Carlo loop needs (steps 1-3), fixed by the seed.
+
+    Attributes:
+        cloud: The seed cloud and ``R_max``.
+        points: All Monte Carlo points ``(N, 3)`` [m], uniform in the ball.
+        radius: Sampling-ball radius ``1.1 R_max`` [m].
+        threshold: ``gamma k_max``.
+        gamma: Threshold fraction.
+        k_max: ``K_max``.
+        effort: Search effort multiplier.
+        step: Tracing step [rad].
+        chunk_size: Points per chunk.
+        seed: The seed.
+    """
+
+    cloud: WorkspaceCloud
+    points: FloatArray = field(repr=False)
+    radius: float
+    threshold: float
+    gamma: float
+    k_max: float
+    effort: int
+    step: float
+    chunk_size: int
+    seed: int
+
+    @property
+    def n_chunks(self) -> int:
+        """Number of chunks."""
+        return -(-len(self.points) // self.chunk_size)
+
+
+@dataclass(frozen=True)
+class WorkspaceChunk:
+    """Per-point results of one chunk (summable: :func:`combine_chunks` concatenates them).
+
+    Attributes:
+        index: Chunk index.
+        reachable: ``(P,)`` bool.
+        max_K: ``(P,)`` (``nan`` where unreachable).
+        manifolds: Distinct manifolds per point ``(P,)``.
+        capped: Search stopped on the effort cap ``(P,)``.
+    """
+
+    index: int
+    reachable: NDArray[np.bool_]
+    max_K: FloatArray
+    manifolds: NDArray[np.int64]
+    capped: NDArray[np.bool_]
+
+
+def workspace_setup(
     robot: Any,
     *,
     n_points: int = 10_000,
     n_cloud: int = 200_000,
     gamma: float = 0.9,
     k_max: float = 0.5,
-    n_starts: int = 5,
+    effort: int = 1,
     seed: int | None = None,
     chunk_size: int = 1000,
     step: float = 0.05,
-    progress: Callable[[int], None] | None = None,
-) -> Iterator[WorkspaceResult]:
-    """Run the Monte Carlo estimate chunk by chunk, yielding the running result after each.
-
-    See the module docstring for the method. The last result yielded has ``complete=True``.
-
-    Args:
-        robot: Anything :func:`as_position_task` accepts (a 4-joint positioning arm).
-        n_points: Monte Carlo points ``N``.
-        n_cloud: Cloud size ``M``.
-        gamma: Threshold fraction in ``(0, 1]``.
-        k_max: ``K_max`` (``1/2`` for the arms of Chapter 6), > 0.
-        n_starts: Nearest cloud configurations per point (the reference used 5).
-        seed: Random seed (``None``: :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`).
-        chunk_size: Points per lockstep chunk.
-        step: Manifold tracing step [rad].
-        progress: Called with the number of points finished after each chunk.
-
-    Yields:
-        :class:`WorkspaceResult` after every chunk.
+) -> WorkspaceSetup:
+    """Draw the cloud, find ``R_max`` and draw the points (the seeded part of the estimate).
 
     Raises:
         InvalidArgumentError: On non-positive counts, ``gamma`` outside ``(0, 1]``,
@@ -372,96 +474,136 @@ def iter_workspace(
     """
     n_points = _check_count("n_points", n_points)
     n_cloud = _check_count("n_cloud", n_cloud)
-    n_starts = _check_count("n_starts", n_starts)
+    effort = _check_count("effort", effort)
     chunk_size = _check_count("chunk_size", chunk_size)
     if not (isinstance(gamma, (int, float)) and 0.0 < gamma <= 1.0):
         raise InvalidArgumentError(f"gamma must be in (0, 1]; got {gamma!r}", gamma)
     if not (isinstance(k_max, (int, float)) and k_max > 0 and math.isfinite(k_max)):
         raise InvalidArgumentError(f"k_max must be a positive number; got {k_max!r}", k_max)
-    seed_used = DEFAULT_SEED if seed is None else seed
+    seed_used = int(DEFAULT_SEED if seed is None else seed)
     rng = make_rng(seed_used)
-    t_start = time.perf_counter()
-    cloud = _build_cloud(as_position_task(robot), n_cloud, rng, int(seed_used))
-    R_max = cloud.R_max
-    radius = 1.1 * R_max
+    cloud = workspace_cloud(robot, n_cloud=n_cloud, seed=seed_used)
+    radius = 1.1 * cloud.R_max
     points = _uniform_ball(rng, n_points, radius)
-    ball = 4.0 / 3.0 * math.pi * radius**3
-    threshold = gamma * k_max
-    k = min(n_starts, n_cloud)
-    reach_all = np.zeros(0, dtype=bool)
-    maxk_all = np.zeros(0)
-    for lo in range(0, n_points, chunk_size):
-        X = points[lo : lo + chunk_size]
-        reach, kbest = evaluate_points(cloud, X, threshold=threshold, n_starts=k, step=step)
-        reach_all = np.concatenate([reach_all, reach])
-        maxk_all = np.concatenate([maxk_all, kbest])
-        if progress is not None:
-            progress(len(X))
-        yield _result(
-            R_max,
-            radius,
-            ball,
-            points[: len(reach_all)],
-            reach_all,
-            maxk_all,
-            threshold,
-            n_points,
-            n_cloud,
-            k,
-            gamma,
-            k_max,
-            int(seed_used),
-            time.perf_counter() - t_start,
+    return WorkspaceSetup(
+        cloud, points, radius, gamma * k_max, gamma, k_max, effort, step, chunk_size, seed_used
+    )
+
+
+def evaluate_chunk(
+    setup: WorkspaceSetup, index: int, rng: np.random.Generator | None = None
+) -> WorkspaceChunk:
+    """Evaluate chunk ``index`` of the points (a pure function of the setup and the index).
+
+    Args:
+        setup: From :func:`workspace_setup`.
+        index: Chunk index in ``[0, setup.n_chunks)``.
+        rng: Unused (every random draw is in the setup); accepted for the execution layer.
+
+    Returns:
+        The chunk's per-point results.
+
+    Raises:
+        InvalidArgumentError: If ``index`` is out of range.
+    """
+    del rng
+    if not 0 <= index < setup.n_chunks:
+        raise InvalidArgumentError(
+            f"chunk index must be in [0, {setup.n_chunks}); got {index!r}", index
         )
+    X = setup.points[index * setup.chunk_size : (index + 1) * setup.chunk_size]
+    s = evaluate_points(
+        setup.cloud, X, threshold=setup.threshold, effort=setup.effort, step=setup.step
+    )
+    return WorkspaceChunk(index, s.reachable, s.K_max, s.manifolds, s.capped)
 
 
-def _result(
-    R_max: float,
-    radius: float,
-    ball: float,
-    points: FloatArray,
-    reach: NDArray[np.bool_],
-    maxk: FloatArray,
-    threshold: float,
-    n_req: int,
-    n_cloud: int,
-    n_starts: int,
-    gamma: float,
-    k_max: float,
-    seed: int,
-    seconds: float,
+def _concat(chunks: Sequence[WorkspaceChunk], name: str, dtype: Any) -> NDArray[Any]:
+    if not chunks:
+        return np.zeros(0, dtype=dtype)
+    return np.concatenate([getattr(c, name) for c in chunks]).astype(dtype)
+
+
+def combine_chunks(
+    setup: WorkspaceSetup, chunks: Sequence[WorkspaceChunk], seconds: float = 0.0
 ) -> WorkspaceResult:
-    N = len(reach)
-    nr = int(reach.sum())
-    ft = reach & (np.nan_to_num(maxk, nan=-np.inf) >= threshold * (1 - 1e-12))
-    nf = int(ft.sum())
+    """The estimate from the chunks evaluated so far (in index order, from chunk 0).
+
+    Raises:
+        InvalidArgumentError: If the chunks are not ``0, 1, ..., k``.
+    """
+    chunks = sorted(chunks, key=lambda c: c.index)
+    if [c.index for c in chunks] != list(range(len(chunks))):
+        raise InvalidArgumentError("chunks must be 0, 1, ..., k without gaps", len(chunks))
+    reach = _concat(chunks, "reachable", bool)
+    maxk = _concat(chunks, "max_K", np.float64)
+    mans = _concat(chunks, "manifolds", np.int64)
+    capped = _concat(chunks, "capped", bool)
+    N, nr = len(reach), int(reach.sum())
+    nf = int((reach & (np.nan_to_num(maxk, nan=-np.inf) >= setup.threshold * (1 - 1e-12))).sum())
+    ball = 4.0 / 3.0 * math.pi * setup.radius**3
     f = nr / N if N else float("nan")
-    V = f * ball
-    V_se = ball * math.sqrt(f * (1 - f) / N) if N else float("nan")
     W = nf / nr if nr else float("nan")
-    W_se = math.sqrt(W * (1 - W) / nr) if nr else float("nan")
     return WorkspaceResult(
-        R_max=R_max,
-        radius=radius,
-        V_r=V,
-        V_r_stderr=V_se,
+        R_max=setup.cloud.R_max,
+        radius=setup.radius,
+        V_r=f * ball,
+        V_r_stderr=ball * math.sqrt(f * (1 - f) / N) if N else float("nan"),
         W_K=W,
-        W_K_stderr=W_se,
+        W_K_stderr=math.sqrt(W * (1 - W) / nr) if nr else float("nan"),
         n_points=N,
-        n_points_requested=n_req,
+        n_points_requested=len(setup.points),
         n_reachable=nr,
         n_fault_tolerant=nf,
-        n_cloud=n_cloud,
-        n_starts=n_starts,
-        gamma=gamma,
-        k_max=k_max,
-        seed=seed,
+        n_cloud=len(setup.cloud.configurations),
+        n_starts=_options(setup.step, 1.0, setup.effort).max_seeds,
+        effort=setup.effort,
+        manifolds_per_point=float(mans[reach].mean()) if nr else float("nan"),
+        capped_fraction=float(capped[reach].mean()) if nr else float("nan"),
+        gamma=setup.gamma,
+        k_max=setup.k_max,
+        seed=setup.seed,
         seconds=seconds,
-        complete=N == n_req,
-        points=points.copy(),
-        reachable=reach.copy(),
-        max_K=maxk.copy(),
+        complete=N == len(setup.points),
+        points=setup.points[:N].copy(),
+        reachable=reach,
+        max_K=maxk,
+        manifolds=mans,
+        capped=capped,
     )
+
+
+def iter_workspace(
+    robot: Any,
+    *,
+    progress: Callable[[int], None] | None = None,
+    **kwargs: Any,
+) -> Iterator[WorkspaceResult]:
+    """Run the Monte Carlo estimate chunk by chunk, yielding the running result after each.
+
+    Args:
+        robot: Anything :func:`workspace_task` accepts (a 4-joint positioning arm).
+        progress: Called with the number of points finished after each chunk.
+        **kwargs: The keyword arguments of :func:`workspace_setup` (``n_points``, ``n_cloud``,
+            ``gamma``, ``k_max``, ``effort``, ``seed``, ``chunk_size``, ``step``).
+
+    Yields:
+        :class:`WorkspaceResult` after every chunk; the last has ``complete=True``.
+
+    Raises:
+        InvalidArgumentError: See :func:`workspace_setup`.
+        UnknownNameError: See :func:`workspace_setup`.
+        InputFileError: See :func:`workspace_setup`.
+        ModelError: See :func:`workspace_setup`.
+    """
+    t0 = time.perf_counter()
+    setup = workspace_setup(robot, **kwargs)
+    chunks: list[WorkspaceChunk] = []
+    for i in range(setup.n_chunks):
+        chunks.append(evaluate_chunk(setup, i))
+        if progress is not None:
+            progress(len(chunks[-1].reachable))
+        yield combine_chunks(setup, chunks, time.perf_counter() - t0)
 
 
 def estimate_workspace(robot: Any, **kwargs: Any) -> WorkspaceResult:
@@ -469,129 +611,52 @@ def estimate_workspace(robot: Any, **kwargs: Any) -> WorkspaceResult:
 
     Args:
         robot: See :func:`iter_workspace`.
-        **kwargs: The keyword arguments of :func:`iter_workspace`.
+        **kwargs: The keyword arguments of :func:`workspace_setup` and ``progress``.
 
     Returns:
         The complete :class:`WorkspaceResult`.
 
     Raises:
-        InvalidArgumentError: See :func:`iter_workspace`.
-        UnknownNameError: See :func:`iter_workspace`.
-        InputFileError: See :func:`iter_workspace`.
-        ModelError: See :func:`iter_workspace`.
+        InvalidArgumentError: See :func:`workspace_setup`.
+        UnknownNameError: See :func:`workspace_setup`.
+        InputFileError: See :func:`workspace_setup`.
+        ModelError: See :func:`workspace_setup`.
     """
     results = list(iter_workspace(robot, **kwargs))
     return results[-1]  # n_points >= 1 guarantees one chunk
 
 
-# --------------------------------------------------------------------------- the beta family
+def effort_check(
+    robot: Any, efforts: Sequence[int] = (1, 2, 4), **kwargs: Any
+) -> list[WorkspaceResult]:
+    """The same estimate (same cloud, points and seed) at several search efforts.
 
-
-def evaluate_design(beta: ArrayLike, **kwargs: Any) -> WorkspaceResult:
-    """:func:`estimate_workspace` of the Chapter 6 family member ``beta``.
-
-    Args:
-        beta: ``(beta_1, ..., beta_4)`` [rad].
-        **kwargs: The keyword arguments of :func:`iter_workspace`.
-
-    Returns:
-        The estimate for the arm of :func:`~fault_tolerant_design.design.positioning.positioning_design`.
-
-    Raises:
-        InvalidArgumentError: On a bad ``beta`` or bad keyword arguments.
-    """
-    from fault_tolerant_design.design.positioning import positioning_design
-
-    return estimate_workspace(positioning_design(beta).dh, **kwargs)
-
-
-@dataclass(frozen=True)
-class Group8Search:
-    """The search for the best group-8 arm (all twists ``+-90`` degrees) over ``beta_1``.
-
-    Attributes:
-        beta_deg: The best arm's ``(beta_1, ..., beta_4)`` [deg].
-        branch: Its ``(k_2, k_3, k_4)`` of eqs 84-86.
-        result: Its final estimate (``n_points`` points).
-        grid: Every coarse and refined evaluation: ``(beta_1 [deg], branch, W_K)``.
-        seed: The seed (common random numbers: every arm uses it).
-    """
-
-    beta_deg: tuple[float, float, float, float]
-    branch: tuple[int, int, int]
-    result: WorkspaceResult
-    grid: tuple[tuple[float, tuple[int, int, int], float], ...]
-    seed: int
-
-
-def search_group8(
-    *,
-    beta1_step_deg: float = 10.0,
-    n_points_coarse: int = 600,
-    n_points: int = 2000,
-    n_cloud: int = 50_000,
-    refine_top: int = 3,
-    seed: int | None = None,
-    progress: Callable[[int], None] | None = None,
-) -> Group8Search:
-    """Maximise ``W_K`` over group 8: ``beta_1`` in ``[0, 180)`` and the eight branches.
-
-    A coarse grid (``beta_1_step_deg``) with ``n_points_coarse`` points per arm, then the
-    ``refine_top`` best (``beta_1``, branch) pairs are re-searched along ``beta_1`` at a quarter
-    of the step within one coarse step on either side, and the winner is evaluated with ``n_points`` points. Every evaluation uses the same seed
-    (common random numbers), which makes the comparisons between arms less noisy.
+    A figure resting on a search must not move when the effort doubles: ``W_K`` at 1x, 2x and
+    4x should agree within a standard error.
 
     Args:
-        beta1_step_deg: Coarse grid step [deg], in ``(0, 180]``.
-        n_points_coarse: Points per arm in the search.
-        n_points: Points of the final estimate.
-        n_cloud: Cloud size per arm.
-        refine_top: Arms refined after the coarse grid.
-        seed: Random seed (``None``: the default seed).
-        progress: Called with 1 after every evaluated arm.
+        robot: See :func:`iter_workspace`.
+        efforts: Effort multipliers.
+        **kwargs: The keyword arguments of :func:`workspace_setup` (not ``effort``) and
+            ``progress``.
 
     Returns:
-        The search result.
+        One complete :class:`WorkspaceResult` per effort.
 
     Raises:
-        InvalidArgumentError: On a bad step, count or seed.
+        InvalidArgumentError: See :func:`workspace_setup`.
+        ModelError: See :func:`workspace_setup`.
     """
-    from fault_tolerant_design.design.positioning import group8_arms
-
-    if not (isinstance(beta1_step_deg, (int, float)) and 0 < beta1_step_deg <= 180):
-        raise InvalidArgumentError(
-            f"beta1_step_deg must be in (0, 180]; got {beta1_step_deg!r}", beta1_step_deg
-        )
-    refine_top = _check_count("refine_top", refine_top)
-    seed_used = int(DEFAULT_SEED if seed is None else seed)
-    kw = {"n_cloud": n_cloud, "seed": seed_used}
-    grid: list[tuple[float, tuple[int, int, int], float]] = []
-    cache: dict[tuple[float, tuple[int, int, int]], float] = {}
-
-    def run(b1: float, only: tuple[int, int, int] | None = None) -> None:
-        b1 = round(b1 % 180.0, 9)
-        for arm in group8_arms(math.radians(b1)):
-            assert arm.branch is not None
-            key = (b1, arm.branch)
-            if only is not None and arm.branch != only:
-                continue
-            if key in cache:
-                continue
-            r = evaluate_design(arm.beta, n_points=n_points_coarse, **kw)
-            w = -1.0 if math.isnan(r.W_K) else r.W_K
-            cache[key] = w
-            grid.append((b1, arm.branch, w))
+    progress = kwargs.pop("progress", None)
+    t0 = time.perf_counter()
+    base = workspace_setup(robot, **kwargs)
+    out = []
+    for e in efforts:
+        setup = replace(base, effort=_check_count("effort", e))
+        chunks = []
+        for i in range(setup.n_chunks):
+            chunks.append(evaluate_chunk(setup, i))
             if progress is not None:
-                progress(1)
-
-    for b1 in np.arange(0.0, 180.0, beta1_step_deg):
-        run(float(b1))
-    top = sorted(cache.items(), key=lambda kv: -kv[1])[:refine_top]
-    fine = beta1_step_deg / 4.0
-    for (b1, branch), _w in top:
-        for off in (-3, -2, -1, 1, 2, 3):
-            run(b1 + off * fine, branch)
-    (b1, branch), _ = max(cache.items(), key=lambda kv: kv[1])
-    arm = next(a for a in group8_arms(math.radians(b1)) if a.branch == branch)
-    final = evaluate_design(arm.beta, n_points=n_points, **kw)
-    return Group8Search(arm.beta_deg, branch, final, tuple(grid), seed_used)
+                progress(len(chunks[-1].reachable))
+        out.append(combine_chunks(setup, chunks, time.perf_counter() - t0))
+    return out

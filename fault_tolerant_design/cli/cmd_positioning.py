@@ -154,7 +154,7 @@ def run_groups(args: argparse.Namespace) -> int:
         figures = [str(p) for p in plot_link_parameters(args.figures)]
     out_groups: list[dict[str, Any]] = []
     if args.evaluate:
-        from fault_tolerant_design.analysis.workspace import evaluate_design, search_group8
+        from fault_tolerant_design.analysis.design_search import evaluate_design, search_group8
 
         n_arms = sum(len(g.arms) for g in groups if g.size)
         coarse = max(50, args.points // 4)

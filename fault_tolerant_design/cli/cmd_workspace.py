@@ -1,8 +1,10 @@
 """``ftd workspace ROBOT``: Monte Carlo reachable volume V_r and fault-tolerant fraction W_K.
 
-``ftd workspace ROBOT [--points N] [--cloud M] [--gamma G] [--k-max X] [--starts S] [--seed S]
-[--json] [--figure FILE]`` (Section 6.4). Ctrl-C stops after the current chunk of points is
-abandoned and prints the estimate of the points finished so far, with its sample count.
+``ftd workspace ROBOT [--points N] [--cloud M] [--gamma G] [--k-max X] [--effort E]
+[--effort-check] [--seed S] [--json] [--figure FILE]`` (Section 6.4). Ctrl-C stops after the
+current chunk of points is abandoned and prints the estimate of the points finished so far, with
+its sample count. ``--effort-check`` adds ``effort_check``: ``[{"effort", "W_K_pct", "W_K_se"}]``
+for efforts 1, 2 and 4 on the same points and seed.
 """
 
 from __future__ import annotations
@@ -68,11 +70,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "--k-max", type=_positive_float, default=0.5, metavar="X", help="K_max (default 0.5)"
     )
     p.add_argument(
-        "--starts",
+        "--effort",
         type=positive_int,
-        default=5,
-        metavar="S",
-        help="nearest cloud configurations per point (default 5)",
+        default=1,
+        metavar="E",
+        help="manifold-search effort multiplier: seed cap and confirmations per point (default 1)",
+    )
+    p.add_argument(
+        "--effort-check",
+        action="store_true",
+        help="repeat the run at 1x, 2x and 4x effort on the same points and print the three W_K",
     )
     p.add_argument(
         "--seed",
@@ -100,8 +107,10 @@ def _summary(r: WorkspaceResult, robot: str) -> str:
             f"  W_K = {r.W_K_pct:.2f} +- {r.W_K_stderr_pct:.2f} % (95 %: {lo:.2f} .. {hi:.2f}), "
             f"K >= {r.gamma} * {r.k_max}",
             f"  points {r.n_points}, reachable {r.n_reachable}, fault tolerant "
-            f"{r.n_fault_tolerant}; cloud {r.n_cloud}, starts {r.n_starts}, seed {r.seed}, "
-            f"{r.seconds:.1f} s",
+            f"{r.n_fault_tolerant}; cloud {r.n_cloud}, effort {r.effort} (<= {r.n_starts} seeds), "
+            f"seed {r.seed}, {r.seconds:.1f} s",
+            f"  manifolds per point {r.manifolds_per_point:.2f}; search capped at "
+            f"{100 * r.capped_fraction:.1f} % of the points",
         ]
     )
 
@@ -123,7 +132,7 @@ def run(args: argparse.Namespace) -> int:
             n_cloud=args.cloud,
             gamma=args.gamma,
             k_max=args.k_max,
-            n_starts=args.starts,
+            effort=args.effort,
             seed=args.seed,
             progress=advance,
         )
@@ -141,14 +150,19 @@ def run(args: argparse.Namespace) -> int:
         from fault_tolerant_design.report.figures_positioning import plot_workspace_sections
 
         plot_workspace_sections(last, args.figure, title=f"{args.robot}")
+    checks = _effort_check(task, args) if args.effort_check and not interrupted else None
     if args.json:
         d = last.to_dict()
         d["robot"] = args.robot
+        if checks is not None:
+            d["effort_check"] = checks
         if args.figure is not None and not interrupted:
             d["figure"] = args.figure
         emit_json(d)
     else:
         print(_summary(last, args.robot))
+        for c in checks or []:
+            print(f"  effort {c['effort']}x: W_K = {c['W_K_pct']:.2f} +- {c['W_K_se']:.2f} %")
     if interrupted:
         print(
             f"ftd workspace: interrupted; partial estimate from {last.n_points} of "
@@ -157,3 +171,20 @@ def run(args: argparse.Namespace) -> int:
         )
         return 130
     return 0
+
+
+def _effort_check(task: object, args: argparse.Namespace) -> list[dict[str, float]]:
+    from fault_tolerant_design.analysis.workspace import effort_check
+
+    with progress_bar(3 * args.points, "effort check (1x, 2x, 4x)") as advance:
+        runs = effort_check(
+            task,
+            (1, 2, 4),
+            n_points=args.points,
+            n_cloud=args.cloud,
+            gamma=args.gamma,
+            k_max=args.k_max,
+            seed=args.seed,
+            progress=advance,
+        )
+    return [{"effort": r.effort, "W_K_pct": r.W_K_pct, "W_K_se": r.W_K_stderr_pct} for r in runs]
