@@ -194,3 +194,50 @@ def test_module_all_sorted_and_lazy():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+def test_full_pose_manifold_of_7r_eq98_holds_the_pose_and_closes():
+    """Issue 11: the 6-D task manifold of 7r_eq98 through its design pose (pose held to 1e-9)."""
+    from fault_tolerant_design.analysis.manifolds import TraceOptions, trace
+    from fault_tolerant_design.analysis.tasks import as_task
+    from fault_tolerant_design.engine.model import load_robot
+
+    robot = load_robot("7r_eq98")
+    task = as_task(robot, "full")
+    q = np.asarray(robot.design_q)[None]
+    X = task.point(q)
+    b = trace(task, q, X, options=TraceOptions(step=0.03), record=True)
+    assert b.closed[0] and tuple(b.end_codes[0]) == (0, 0)
+    Qs, Ks = b.samples[0]
+    assert len(Qs) > 100
+    e, _ = task.residual(Qs, np.repeat(X, len(Qs), axis=0))
+    assert np.abs(e[:, :3]).max() <= 1e-9  # position [m]
+    assert np.abs(e[:, 3:]).max() <= 1e-9  # orientation [rad]
+    for q_s in Qs[::100]:  # Pinocchio's own FK agrees
+        T = robot.transform_tool_to_base(q_s)
+        np.testing.assert_allclose(T[:3, 3], X[0, :3], atol=1e-9)
+        np.testing.assert_allclose(T[:3, :3].ravel(), X[0, 3:], atol=1e-9)
+    # closure: the last sample is one accepted step (<= 1.5 h: h plus the corrector's
+    # largest stray h / 2) from the first, angles modulo 2 pi
+    assert np.linalg.norm(wrap_angle(Qs[-1] - Qs[0])) <= 1.5 * 0.03
+    # the design point is optimal (K = 0.519614 for the printed eq 98; the catalog arm is its
+    # nearest exact revolute Jacobian, residual 9.4e-5, hence 2e-5): no sample beats it
+    assert Ks[0] == pytest.approx(0.519614, abs=2e-5)
+    assert Ks.max() <= Ks[0] + 1e-9
+
+
+def test_search_dedups_by_identity_and_reports_counts():
+    """Two manifolds at d = 0.1 (see above): seeds on either are confirmations, not new ones."""
+    from fault_tolerant_design.analysis.manifold_search import SearchOptions, search_manifolds
+
+    Q, X = random_cloud(ARM3, 400, seed=7)
+    target = np.array([[0.1, 0.0]])
+    pr = project_to_task(ARM3, Q[:40], np.repeat(target, 40, 0))
+    seeds = pr.configurations[None]
+    valid = pr.converged[None]
+    res = search_manifolds(ARM3, target, seeds, valid, options=SearchOptions(confirmations=40))
+    assert res.manifolds[0] == 2 and res.traces[0] <= res.manifolds[0] + 2
+    assert res.capped[0]  # 40 confirmations cannot be met by 40 seeds: the cap is reported
+    quick = search_manifolds(ARM3, target, seeds, valid, options=SearchOptions(confirmations=3))
+    assert not quick.capped[0] and quick.confirmations[0] >= 3
+    assert quick.K_max[0] <= res.K_max[0] + 1e-12

@@ -1,4 +1,4 @@
-"""Null-space tools: projector/pseudoinverse identities, DLS (eqs 126-127), IK (eq 128), eq 115/130."""
+"""Null-space algebra: projector/pseudoinverse identities, DLS (eqs 126-127), eqs 115/130."""
 
 from __future__ import annotations
 
@@ -6,20 +6,14 @@ import numpy as np
 import pytest
 
 from fault_tolerant_design.core.nullspace import (
-    ascend_in_nullspace,
     damped_least_squares,
     gradient_projection_rate,
     nullspace_basis,
     nullspace_projector,
     project_gradient,
     pseudoinverse,
-    solve_ik,
-    solve_ik_position,
 )
-from fault_tolerant_design.engine.kinematics import Kinematics
-from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError
-from tests.test_model import MODIFIED_ARM
 
 
 @pytest.fixture(scope="module")
@@ -64,37 +58,15 @@ def test_gradient_projection(J):
     assert np.allclose((J @ r[..., None])[..., 0], x, atol=1e-10)
 
 
-def test_ik_pose_and_position():
-    kin = Kinematics("panda")
-    rob = kin.robot
-    T = rob.random_angles(20, seed=1)
-    p, R = kin.forward(T)
-    Q0 = T + np.random.default_rng(2).normal(scale=0.3, size=T.shape)
-    res = solve_ik(kin, Q0, p, R, max_iterations=300)
-    assert res.converged.all()
-    p2, R2 = kin.forward(res.q)
-    assert np.abs(p2 - p).max() < 1e-9 and np.abs(R2 - R).max() < 1e-8
-    kp = Kinematics(rob, "position")
-    res = solve_ik_position(kp, Q0, p)
-    assert res.converged.all() and np.abs(kp.tool_position(res.q) - p).max() < 1e-9
+def test_core_nullspace_imports_no_engine():
+    """core/ is pure algebra: importing it loads neither the engine nor Pinocchio."""
+    import subprocess
+    import sys
 
-
-def test_ascent_keeps_task_point_and_improves_K():
-    rob = RobotModel.from_dh(MODIFIED_ARM)
-    kin = Kinematics(rob)
-    Q = rob.random_angles(10, seed=5)
-    a = ascend_in_nullspace(kin, Q, "K", max_iterations=40)
-    assert np.all(a.best_value >= a.initial_value)
-    assert np.mean(a.best_value > a.initial_value + 1e-3) > 0.5
-    p0, R0 = kin.forward(Q)
-    p1, R1 = kin.forward(a.best_q)
-    assert np.abs(p1 - p0).max() < 1e-7 and np.abs(R1 - R0).max() < 1e-7
-
-
-def test_design_point_is_local_max_of_K_plus_I():
-    # Section 7.4.2: the design (125) was found by maximising K + I on the self-motion manifold;
-    # from the printed integer-degree angles the ascent gains almost nothing (< 1e-3).
-    rob = RobotModel.from_dh(MODIFIED_ARM)
-    kin = Kinematics(rob)
-    a = ascend_in_nullspace(kin, rob.design_q[None], "K+I", max_iterations=60)
-    assert 0 <= a.best_value[0] - a.initial_value[0] < 1e-3
+    code = (
+        "import sys, fault_tolerant_design.core.nullspace;"
+        "print(any(m.startswith('fault_tolerant_design.engine') or m == 'pinocchio'"
+        " for m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
