@@ -237,7 +237,9 @@ def test_search_dedups_by_identity_and_reports_counts():
     valid = pr.converged[None]
     res = search_manifolds(ARM3, target, seeds, valid, options=SearchOptions(confirmations=40))
     assert res.manifolds[0] == 2 and res.traces[0] <= res.manifolds[0] + 2
+    # every valid seed after the one that found the second manifold confirms a known one
+    assert 0 < res.confirmations[0] < valid.sum()
     assert res.capped[0]  # 40 confirmations cannot be met by 40 seeds: the cap is reported
-    quick = search_manifolds(ARM3, target, seeds, valid, options=SearchOptions(confirmations=3))
-    assert not quick.capped[0] and quick.confirmations[0] >= 3
-    assert quick.K_max[0] <= res.K_max[0] + 1e-12
+    ok = search_manifolds(ARM3, target, seeds, valid, options=SearchOptions(confirmations=3))
+    assert not ok.capped[0] and ok.confirmations[0] == res.confirmations[0] >= 3
+    assert ok.K_max[0] == pytest.approx(res.K_max[0], abs=1e-12)

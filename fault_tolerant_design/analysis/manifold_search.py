@@ -4,19 +4,21 @@ The best fault tolerance at a task point is the maximum of ``K`` over *every* se
 manifold through it; manifolds are easily missed (Section 7.3.4.4). The search here says how
 converged it is:
 
-1. **Seeds** (:func:`seed_configurations`): every cloud configuration whose task point lies
-   within a radius of the target (the radius is a multiple of the cloud's median
-   nearest-neighbour spacing, so it scales with the cloud density), nearest first, then further
-   cloud neighbours as restarts, up to ``effort * seeds_per_effort`` per point; each is driven
-   onto the target by :func:`~fault_tolerant_design.analysis.ik.project`.
-2. **Restarts until confirmed** (:func:`search_manifolds`): seeds are taken in order; a seed is
+1. **Seeds** (:func:`seed_configurations`): the cloud configurations whose task points are
+   nearest the target (those within a radius scaled to the cloud density -- a multiple of its
+   median nearest-neighbour spacing -- are reported as in the ball), alternating with restarts
+   drawn at random from the whole cloud, up to ``effort * seeds_per_effort`` per point; each is
+   driven onto the target by :func:`~fault_tolerant_design.analysis.ik.project`.
+2. **Every seed explained** (:func:`search_manifolds`): seeds are taken in order; a seed is
    traced (:func:`~fault_tolerant_design.analysis.manifolds.trace`) unless it already lies on a
    manifold found at that point. A traced manifold is identified by the configurations it
    passes (its samples hit a known manifold's start, or pending seeds): manifolds are
    deduplicated by identity, not by seed. A seed landing on a known manifold is a
-   *confirmation*; the point stops when ``effort * confirmations`` consecutive seeds confirm
-   (or ``K`` reached the threshold, footnote 5). A point whose seeds run out first is *capped*.
-   Open manifolds (joint limits, singular points) are traced end to end and count as found.
+   *confirmation*. The search of a point ends when every seed is explained (or ``K`` reached
+   the threshold, footnote 5); its *confirmations* are the seeds after the one that found the
+   last new manifold, and a point with fewer than ``effort * confirmations`` of them is
+   *capped*: its seeds ran out before the search had converged. Open manifolds (joint limits,
+   singular points) are traced end to end and count as found.
 3. The best sample of each manifold is polished by
    :func:`~fault_tolerant_design.analysis.manifold_max.maximize_on_manifold`.
 
@@ -65,9 +67,10 @@ class SearchOptions:
     """Effort and stopping rule of the manifold search.
 
     Attributes:
-        effort: Effort multiplier (1, 2, 4, ...): scales the seed cap and the confirmations.
+        effort: Effort multiplier (1, 2, 4, ...): scales the seeds and the confirmations.
         seeds_per_effort: Seeds per point per unit of effort.
-        confirmations: Consecutive confirming seeds per unit of effort before a point stops.
+        confirmations: Confirming seeds after the last new manifold, per unit of effort, below
+            which a point counts as capped.
         radius_factor: Seed radius in units of the cloud's median nearest-neighbour spacing.
         refine_margin: Only manifolds whose sampled ``K`` is within this fraction below the
             threshold are polished (all, without a threshold).
@@ -96,7 +99,7 @@ class SearchOptions:
 
     @property
     def needed(self) -> int:
-        """Consecutive confirmations that stop a point."""
+        """Confirmations a converged point needs."""
         return int(self.effort * self.confirmations)
 
 
@@ -111,9 +114,9 @@ class ManifoldSearch:
         q_max: A configuration attaining it ``(P, n)`` [rad] (NaN where unreachable).
         manifolds: Distinct manifolds found per point ``(P,)``.
         open_manifolds: Of those, open ones (joint limits or singular ends) ``(P,)``.
-        confirmations: Consecutive confirming seeds when the point stopped ``(P,)``.
+        confirmations: Valid seeds after the one that found the last new manifold ``(P,)``.
         traces: Traces run per point ``(P,)`` (duplicates included).
-        capped: The seeds ran out before the confirmations and the threshold ``(P,)``.
+        capped: Reachable, below the threshold, and fewer confirmations than needed ``(P,)``.
         reached_threshold: ``K_max >= threshold`` ``(P,)``.
         effort: The effort multiplier.
         seed: Seed of the cloud the seeds came from.
@@ -140,37 +143,30 @@ class _Points:
     """Mutable search state over the ``P`` points."""
 
     ptr: NDArray[np.int64]
-    streak: NDArray[np.int64]
+    last_new: NDArray[np.int64]
     n_man: NDArray[np.int64]
     n_open: NDArray[np.int64]
     n_tr: NDArray[np.int64]
     done: NDArray[np.bool_]
-    capped: NDArray[np.bool_]
     marked: NDArray[np.bool_]
     reps: FloatArray
     kbest: FloatArray
     qbest: FloatArray
 
 
-def _skip_known(s: _Points, valid: NDArray[np.bool_], needed: int) -> None:
-    """Advance every live point past invalid seeds and seeds already on a found manifold
-    (each of those is a confirmation); stop points with enough confirmations or no seeds."""
+def _skip_known(s: _Points, valid: NDArray[np.bool_]) -> None:
+    """Advance every live point past invalid seeds and seeds already on a found manifold;
+    points whose seeds are all explained are done."""
     P, S = valid.shape
     rows = np.arange(P)
-    s.done |= s.streak >= needed
     while True:
         live = ~s.done & (s.ptr < S)
         j = np.minimum(s.ptr, S - 1)
-        bad = live & ~valid[rows, j]
-        conf = live & valid[rows, j] & s.marked[rows, j]
-        if not (bad.any() or conf.any()):
+        skip = live & (~valid[rows, j] | s.marked[rows, j])
+        if not skip.any():
             break
-        s.streak[conf] += 1
-        s.ptr[bad | conf] += 1
-        s.done |= s.streak >= needed
-    out = ~s.done & (s.ptr >= S)
-    s.capped |= out
-    s.done |= out
+        s.ptr[skip] += 1
+    s.done |= s.ptr >= S
 
 
 def search_manifolds(
@@ -182,7 +178,6 @@ def search_manifolds(
     objective: KObjective | None = None,
     threshold: float | None = None,
     options: SearchOptions | None = None,
-    needed: int | None = None,
     refine: bool = True,
     record: bool = False,
     probe_radius: float | None = None,
@@ -198,8 +193,6 @@ def search_manifolds(
         objective: The K function (default: one locked joint, all sets).
         threshold: Stop a point once ``K >= threshold`` (``None``: never).
         options: Effort and step control (default :class:`SearchOptions`).
-        needed: Consecutive confirmations that stop a point (default ``options.needed``; a
-            number larger than ``S`` traces every distinct manifold).
         refine: Polish each manifold's best sample.
         record: Keep every distinct manifold's samples (``ManifoldSearch.found``).
         probe_radius: Joint-space radius identifying a seed with a manifold [rad]
@@ -226,16 +219,14 @@ def search_manifolds(
         )
     P, S, _ = Sq.shape
     obj = failure_objective(task) if objective is None else objective
-    need = opt.needed if needed is None else int(needed)
     radius = 2 * opt.trace.step if probe_radius is None else float(probe_radius)
     st = _Points(
         ptr=np.zeros(P, dtype=np.int64),
-        streak=np.zeros(P, dtype=np.int64),
+        last_new=np.zeros(P, dtype=np.int64),
         n_man=np.zeros(P, dtype=np.int64),
         n_open=np.zeros(P, dtype=np.int64),
         n_tr=np.zeros(P, dtype=np.int64),
         done=np.zeros(P, dtype=bool),
-        capped=np.zeros(P, dtype=bool),
         marked=np.zeros((P, S), dtype=bool),
         reps=np.full((P, S, n), np.nan),
         kbest=np.full(P, -np.inf),
@@ -243,15 +234,17 @@ def search_manifolds(
     )
     found: list[list[ManifoldTrace]] = [[] for _ in range(P)]
     while True:
-        _skip_known(st, V, need)
+        _skip_known(st, V)
         act = np.flatnonzero(~st.done)
         if act.size == 0:
             break
-        _round(task, obj, opt, st, act, X, Sq, threshold, refine, radius, found if record else None)
+        _round(task, obj, opt, st, act, X, Sq, V, threshold, refine, radius, found if record else None)
         if progress is not None:
             progress(int(act.size))
     reach = V.any(axis=1)
     K = np.where(reach, st.kbest, np.nan)
+    conf = V.sum(axis=1) - st.last_new
+    below = ~(np.nan_to_num(K, nan=-np.inf) >= _thr(threshold))
     return ManifoldSearch(
         targets=X,
         reachable=reach,
@@ -259,9 +252,9 @@ def search_manifolds(
         q_max=st.qbest,
         manifolds=st.n_man,
         open_manifolds=st.n_open,
-        confirmations=st.streak,
+        confirmations=conf,
         traces=st.n_tr,
-        capped=st.capped & ~(np.nan_to_num(K, nan=-np.inf) >= _thr(threshold)),
+        capped=reach & below & (conf < opt.needed),
         reached_threshold=np.nan_to_num(K, nan=-np.inf) >= _thr(threshold),
         effort=opt.effort,
         seed=None,
@@ -281,6 +274,7 @@ def _round(
     act: NDArray[np.intp],
     X: FloatArray,
     Sq: FloatArray,
+    V: NDArray[np.bool_],
     threshold: float | None,
     refine: bool,
     radius: float,
@@ -306,8 +300,7 @@ def _round(
     st.marked[act, j] = True
     dup = b.probes_hit[:, S:].any(axis=1) | ~b.start_ok
     new = act[~dup]
-    st.streak[act[dup]] += 1
-    st.streak[new] = 0
+    st.last_new[new] = np.cumsum(V[new], axis=1)[np.arange(new.size), st.ptr[new]]
     st.reps[new, st.n_man[new]] = b.start[~dup]
     st.n_man[new] += 1
     opened = ~dup & ~b.closed & np.isin(b.end_codes, (1, 2)).any(axis=1)
@@ -429,27 +422,56 @@ def seed_configurations(
     targets: ArrayLike,
     options: SearchOptions,
     *,
+    point_ids: ArrayLike | None = None,
     ik_iterations: int = 40,
     tolerance: float = 1e-9,
     max_error: float | None = None,
 ) -> tuple[FloatArray, NDArray[np.bool_], NDArray[np.int64]]:
     """Seeds of each target, driven onto it (step 1 of the module docstring).
 
+    Half of the ``options.max_seeds`` seeds are the cloud configurations nearest the target in
+    task space (those within ``radius_factor * spacing`` count as *in the ball*); the other half
+    are restarts: cloud members drawn at random for each point (from
+    ``SeedSequence([cloud.seed, point_id])``, so a point's seeds do not depend on the chunk it is
+    evaluated in). Nearest neighbours alone are biased: the cloud is densest in task space
+    where the arm is near-singular, i.e. on low-``K`` manifolds. The two kinds alternate.
+
+    Args:
+        task: Task kinematics.
+        cloud: From :func:`seed_cloud`.
+        targets: Task points ``(P, point_dim)``.
+        options: Effort (seed cap).
+        point_ids: Global index of each point ``(P,)`` (default ``0 .. P-1``).
+        ik_iterations: IK iterations per seed.
+        tolerance: Task error of a seed on its target.
+        max_error: Largest task error fed back per IK iteration (``None``: unlimited).
+
     Returns:
-        ``(seeds (P, S, n), valid (P, S), in_ball (P,))``: the projected seeds nearest first,
-        which reached their target, and how many came from within the seed radius.
+        ``(seeds (P, S, n), valid (P, S), in_ball (P,))``: the projected seeds in the order to
+        try, which reached their target, and how many nearest seeds lay within the radius.
     """
     X = np.array(targets, dtype=np.float64, ndmin=2)
-    k = min(options.max_seeds, len(cloud.configurations))
-    dist, nn = cloud.tree.query(cloud.feature(X), k=k)  # type: ignore[attr-defined]
-    dist = np.asarray(dist).reshape(len(X), k)
-    nn = np.asarray(nn).reshape(len(X), k)
+    P, C, n = len(X), len(cloud.configurations), task.dof
+    ids = np.arange(P) if point_ids is None else np.asarray(point_ids, dtype=np.int64)
+    k_near = min(-(-options.max_seeds // 2), C)
+    k_rand = options.max_seeds - k_near
+    dist, nn = cloud.tree.query(cloud.feature(X), k=k_near)  # type: ignore[attr-defined]
+    dist = np.asarray(dist).reshape(P, k_near)
+    nn = np.asarray(nn).reshape(P, k_near)
+    rnd = np.array(
+        [np.random.default_rng([cloud.seed, int(i)]).integers(0, C, k_rand) for i in ids],
+        dtype=np.int64,
+    ).reshape(P, k_rand)
+    idx = np.empty((P, k_near + k_rand), dtype=np.int64)
+    both = min(k_near, k_rand)
+    idx[:, 0 : 2 * both : 2], idx[:, 1 : 2 * both : 2] = nn[:, :both], rnd[:, :both]
+    idx[:, 2 * both :] = np.concatenate([nn[:, both:], rnd[:, both:]], axis=1)
     in_ball = np.sum(dist <= options.radius_factor * cloud.spacing, axis=1)
-    n = task.dof
+    S = idx.shape[1]
     pr = project(
         task,
-        cloud.configurations[nn].reshape(-1, n),
-        np.repeat(X, k, axis=0),
+        cloud.configurations[idx].reshape(-1, n),
+        np.repeat(X, S, axis=0),
         tolerance=tolerance,
         max_iterations=ik_iterations,
         damping=1e-6,
@@ -457,8 +479,8 @@ def seed_configurations(
         max_error=max_error,
     )
     return (
-        pr.configurations.reshape(len(X), k, n),
-        pr.converged.reshape(len(X), k),
+        pr.configurations.reshape(P, S, n),
+        pr.converged.reshape(P, S),
         in_ball.astype(np.int64),
     )
 
@@ -609,7 +631,6 @@ def find_all_manifolds(
         objective=failure_objective(task, failures, only),
         threshold=threshold,
         options=opt,
-        needed=starts + 1,
         record=True,
         progress=progress,
     )

@@ -366,6 +366,7 @@ def evaluate_points(
     threshold: float | None = None,
     effort: int = 1,
     step: float = 0.05,
+    point_ids: ArrayLike | None = None,
 ) -> ManifoldSearch:
     """Reachability and the best ``K`` over all self-motion manifolds at given points.
 
@@ -375,6 +376,7 @@ def evaluate_points(
         threshold: Stop a point once ``K >= threshold`` (``None``: search every manifold).
         effort: Search effort multiplier (seed cap and confirmations).
         step: Tracing step [rad].
+        point_ids: Global index of each point (seeds its restarts; default ``0 .. P-1``).
 
     Returns:
         The :class:`~fault_tolerant_design.analysis.manifold_search.ManifoldSearch`
@@ -389,7 +391,13 @@ def evaluate_points(
     tol = 1e-9 * max(1.0, cloud.R_max)
     opt = _options(step, tol, _check_count("effort", effort))
     Sq, V, _ = seed_configurations(
-        cloud.task, cloud.seeds, X, opt, tolerance=tol, max_error=0.1 * cloud.R_max + 0.1
+        cloud.task,
+        cloud.seeds,
+        X,
+        opt,
+        point_ids=point_ids,
+        tolerance=tol,
+        max_error=0.1 * cloud.R_max + 0.1,
     )
     res = search_manifolds(
         cloud.task, X, Sq, V, objective=failure_objective(cloud.task), threshold=threshold,
@@ -511,9 +519,15 @@ def evaluate_chunk(
         raise InvalidArgumentError(
             f"chunk index must be in [0, {setup.n_chunks}); got {index!r}", index
         )
-    X = setup.points[index * setup.chunk_size : (index + 1) * setup.chunk_size]
+    lo = index * setup.chunk_size
+    X = setup.points[lo : lo + setup.chunk_size]
     s = evaluate_points(
-        setup.cloud, X, threshold=setup.threshold, effort=setup.effort, step=setup.step
+        setup.cloud,
+        X,
+        threshold=setup.threshold,
+        effort=setup.effort,
+        step=setup.step,
+        point_ids=np.arange(lo, lo + len(X)),
     )
     return WorkspaceChunk(index, s.reachable, s.K_max, s.manifolds, s.capped)
 
