@@ -38,11 +38,11 @@ from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
 
 __all__ = [
+    "PA10",
+    "TABLE17_ALPHA_DEG",
     "AnthropomorphicStudy",
     "D7Sweep",
-    "PA10",
     "SizingSweep",
-    "TABLE17_ALPHA_DEG",
     "anthropomorphic_study",
     "d7_sweep",
     "modified_arm",
@@ -342,6 +342,7 @@ def anthropomorphic_study(
     Raises:
         InvalidArgumentError: If a count or the seed is invalid.
     """
+
     def step(stage: str) -> Callable[[int], None] | None:
         return None if progress is None else (lambda k: progress(stage, k))
 

@@ -249,7 +249,7 @@ def _swept(jac: str) -> list[ReferenceDesign]:
         des.source["R_max"] = float(sweep.R_max[i])
         des.source["sweep"] = {
             "choice": which,
-            "n_designs": int(len(sweep.R_max)),
+            "n_designs": len(sweep.R_max),
             "ties": [sweep.entry(t) for t in sweep.ties[which]],
             "printed_columns": list(printed[jac]),
             "printed_columns_R_max": float(sweep.R_max[sweep.index_of(printed[jac])]),

@@ -41,9 +41,9 @@ from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED
 
 __all__ = [
-    "ColumnOrderSweep",
     "DEFAULT_TIE_TOLERANCE",
     "MAX_UNLIMITED_JOINTS",
+    "ColumnOrderSweep",
     "column_orders",
     "order_designs",
     "sweep_chunk",
