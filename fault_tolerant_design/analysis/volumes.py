@@ -1,0 +1,699 @@
+"""Six-dimensional workspace volumes of 7R arms by Monte Carlo (Section 7.3.4, eqs 100-112).
+
+Four volumes of an arm with ``n = 7`` joints and the full 6-D task (position x orientation):
+
+* ``V_r`` [m^3] -- reachable positions (eq 107);
+* ``V_FT3d`` [m^3] -- positions where *some* configuration has ``K >= threshold`` (eq 110);
+* ``V_6d`` [m^3 rad^3] -- reachable poses (eqs 101, 108);
+* ``V_FT`` [m^3 rad^3] -- poses whose best ``K`` over all self-motion manifolds reaches the
+  threshold (eqs 109, 111-112).
+
+``K`` is the fault tolerance of the full ``6 x 7`` Jacobian for one locked joint. Percentages are
+of the maxima ``4/3 pi R_max^3`` and ``4/3 pi R_max^3 pi^2`` (Table 15), while the positions are
+drawn in the ball of radius ``1.1 R_max`` (Figure 27); ``R_max`` comes from the package's one
+implementation (:func:`fault_tolerant_design.analysis.workspace_kernels.max_reach`).
+
+Algorithms. **B** draws ``N_p`` positions and ``N_o`` orientations at each (uniform half
+3-sphere, eqs 105-106); **A** is the same estimator with one orientation per position (direct
+6-D sampling, eqs 107-110). Per position ``i`` the estimator uses the indicators ``r_i`` (reached)
+and ``t_i`` (fault tolerant position) and the fractions ``o_i = N_oi / N_o`` and ``f_i =
+N_FToi / N_o``; every volume is ``V_ball`` (times ``pi^2`` for 6-D) times the sample mean, with
+the standard error of that mean (a cluster sample for B) and a normal 95 % interval.
+
+How a point is evaluated (:func:`evaluate_positions`): the nearest cloud configurations (in
+position and orientation) seed the full-pose search :func:`_max_k_search`; a position none of
+whose poses is reached is tried by position-only IK (full pose first, then position, as the
+reference does). The four-dimensional set of configurations at a position (``7 - 3``) is
+explored for ``V_FT3d`` two ways: through the sampled orientations (each a 1-D self-motion
+manifold searched in full) and by gradient ascent of ``K`` inside the 4-D null space of the
+position Jacobian from the cloud seeds that reach the position (:func:`_fiber_max_k`); a
+position counts as fault tolerant if either finds ``K >= threshold``. Both are lower bounds of
+the same maximum, so their union is one too.
+
+Techniques (Table 12): ``"manifolds"`` (the search above), ``"gradient"`` (IK from the design
+configuration, then ascent of ``K`` in the null space, eq 115) and ``"pseudoinverse"`` (IK from
+the design configuration, ``K`` there). For ``V_FT3d`` the gradient and pseudoinverse
+techniques act on the position task (4-D null space) from the design configuration.
+
+The Monte Carlo loop is a pure function of ``(context, chunk index, numpy Generator)``
+(:func:`volume_chunk`) returning summable arrays, and :func:`combine_chunks` / :func:`result_from`
+turn partials into a :class:`VolumeResult`; :func:`iter_volumes` runs chunks in process and
+yields the running estimate (and stops at a target interval).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fault_tolerant_design.analysis.orientations import (
+    V_O_MAX,
+    quaternion_to_matrix,
+    uniform_quaternions,
+)
+from fault_tolerant_design.errors import InvalidArgumentError, ModelError
+from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
+
+__all__ = [
+    "VOLUME_KEYS",
+    "PointEvaluation",
+    "VolumeContext",
+    "VolumeResult",
+    "chunk_generator",
+    "combine_chunks",
+    "evaluate_positions",
+    "iter_volumes",
+    "prepare_volumes",
+    "result_from",
+    "volume_chunk",
+]
+
+FloatArray = NDArray[np.float64]
+Technique = Literal["manifolds", "gradient", "pseudoinverse"]
+TECHNIQUES: tuple[str, ...] = ("manifolds", "gradient", "pseudoinverse")
+#: The four volumes, in Table 15's order.
+VOLUME_KEYS: tuple[str, ...] = ("V_r", "V_FT3d", "V_6d", "V_FT")
+_Z95 = 1.959963984540054
+_IK_TOL = 1e-6  # [m] and [rad]: a pose or position counts as reached below this error
+
+
+# --------------------------------------------------------------------------- context
+
+
+@dataclass(frozen=True)
+class VolumeContext:
+    """Everything a chunk reads: the arm, its configuration cloud, ``R_max`` and the settings.
+
+    Attributes:
+        robot_name: Name of the arm.
+        kinematics: Engine ``Kinematics`` of the full 6-D task.
+        position_kinematics: Engine ``Kinematics`` of the position task.
+        cloud_q: Cloud configurations ``(M, 7)`` [rad].
+        cloud_x: Their tool positions ``(M, 3)`` [m].
+        pose_tree: ``cKDTree`` over ``[x / R_max, R.ravel() / 3]`` of the cloud (pose seeds).
+        position_tree: ``cKDTree`` over ``cloud_x`` (position seeds).
+        R_max: Maximum reach [m].
+        radius: Sampling radius ``1.1 R_max`` [m].
+        k_threshold: Threshold on ``K``; ``0`` means ``K > 0`` (Appendix F).
+        algorithm: ``"A"`` or ``"B"``.
+        n_orientations: ``N_o`` per position (1 for Algorithm A).
+        chunk_points: Positions per chunk.
+        n_starts: Cloud seeds per pose.
+        fiber_starts: Cloud seeds per position for the 4-D fiber search (drawn at random from
+            the ``8 fiber_starts`` nearest cloud configurations, for diversity).
+        technique: ``"manifolds"``, ``"gradient"`` or ``"pseudoinverse"``.
+        design_q: Design configuration ``(7,)`` [rad] (start of the local techniques).
+        seed: The run's seed.
+        search: ``search(kin, positions, rotations, seeds, threshold) -> (reached, K, q)``.
+    """
+
+    robot_name: str
+    kinematics: Any = field(repr=False)
+    position_kinematics: Any = field(repr=False)
+    cloud_q: FloatArray = field(repr=False)
+    cloud_x: FloatArray = field(repr=False)
+    pose_tree: Any = field(repr=False)
+    position_tree: Any = field(repr=False)
+    R_max: float
+    radius: float
+    k_threshold: float
+    algorithm: str
+    n_orientations: int
+    chunk_points: int
+    n_starts: int
+    fiber_starts: int
+    technique: str
+    design_q: FloatArray = field(repr=False)
+    seed: int
+    search: Callable[..., tuple[NDArray[np.bool_], FloatArray, FloatArray]] = field(repr=False)
+
+    def passes(self, K: FloatArray) -> NDArray[np.bool_]:
+        """Whether ``K`` meets the threshold (``K >= G``, or ``K > 0`` for ``G = 0``)."""
+        K = np.nan_to_num(np.asarray(K, dtype=np.float64), nan=-1.0)
+        if self.k_threshold <= 0.0:
+            return np.asarray(K > 1e-9)
+        return np.asarray(K >= self.k_threshold)
+
+
+def _pose_features(x: FloatArray, R: FloatArray, R_max: float) -> FloatArray:
+    return np.concatenate([x / R_max, R.reshape(-1, 9) / 3.0], axis=1)
+
+
+def _check_positive_int(name: str, v: object) -> int:
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
+        raise InvalidArgumentError(f"{name} must be a positive integer; got {v!r}", v)
+    return int(v)
+
+
+def _volume_robot(robot: Any) -> Any:
+    """Load ``robot`` and check it is a spatial arm with 7 joints (raises otherwise)."""
+    from fault_tolerant_design.engine.model import RobotModel, load_robot
+
+    model = robot if isinstance(robot, RobotModel) else load_robot(robot)
+    n = model.nv
+    name = getattr(model, "name", str(robot))
+    if n < 6:
+        raise ModelError(
+            f"{name} has {n} joints: 6-D volumes need a spatial arm with 7 joints; use "
+            "'ftd workspace' for 4-joint positioning arms and 'ftd planar-analysis' for planar arms",
+            n,
+        )
+    if n == 6:
+        raise ModelError(
+            f"{name} has 6 joints: K is 0 by structure for the full 6-D task (a locked joint "
+            "leaves a 6 x 5 Jacobian), so every fault-tolerant volume is 0; use 'ftd analyze' "
+            "for its local measures",
+            n,
+        )
+    if n > 7:
+        raise ModelError(f"{name} has {n} joints; 6-D volumes support 7-joint arms", n)
+    return model
+
+
+def prepare_volumes(
+    robot: Any,
+    *,
+    algorithm: str = "B",
+    n_orientations: int = 8,
+    k_threshold: float = 0.2,
+    technique: str = "manifolds",
+    n_cloud: int = 200_000,
+    n_starts: int = 8,
+    fiber_starts: int = 32,
+    chunk_points: int = 64,
+    seed: int | None = None,
+    search: Callable[..., tuple[NDArray[np.bool_], FloatArray, FloatArray]] | None = None,
+) -> VolumeContext:
+    """Build the shared context: load the arm, draw the cloud, find ``R_max``.
+
+    Args:
+        robot: Catalog name, URDF path, example-robot-data name or ``RobotModel`` (7 joints).
+        algorithm: ``"A"`` (direct 6-D sampling) or ``"B"`` (positions x orientations).
+        n_orientations: ``N_o`` per position for Algorithm B (ignored by A).
+        k_threshold: Threshold on ``K`` (``0``: ``K > 0``).
+        technique: ``"manifolds"``, ``"gradient"`` or ``"pseudoinverse"`` (Table 12).
+        n_cloud: Cloud size (seeds and ``R_max``).
+        n_starts: Seeds per pose.
+        fiber_starts: Seeds per position for the 4-D fiber search.
+        chunk_points: Positions per chunk.
+        seed: Seed (``None``: :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`); the cloud
+            uses it, chunk ``i`` uses :func:`chunk_generator` ``(seed, i)``.
+        search: Replacement for :func:`_max_k_search` (same signature).
+
+    Returns:
+        The :class:`VolumeContext`.
+
+    Raises:
+        InvalidArgumentError: If a setting is out of range.
+        ModelError: If the arm does not have 7 joints.
+        UnknownNameError: If ``robot`` cannot be resolved.
+    """
+    from scipy.spatial import cKDTree
+
+    from fault_tolerant_design.analysis.workspace_kernels import as_position_task, max_reach
+    from fault_tolerant_design.engine.kinematics import Kinematics
+
+    if algorithm not in ("A", "B"):
+        raise InvalidArgumentError(f"unknown algorithm {algorithm!r}; valid: A, B", algorithm)
+    if technique not in TECHNIQUES:
+        raise InvalidArgumentError(
+            f"unknown technique {technique!r}; valid: {', '.join(TECHNIQUES)}", technique
+        )
+    n_orientations = _check_positive_int("the number of orientations", n_orientations)
+    n_cloud = _check_positive_int("n_cloud", n_cloud)
+    n_starts = _check_positive_int("n_starts", n_starts)
+    fiber_starts = _check_positive_int("fiber_starts", fiber_starts)
+    chunk_points = _check_positive_int("chunk_points", chunk_points)
+    if not (isinstance(k_threshold, (int, float)) and 0.0 <= k_threshold < 1e3):
+        raise InvalidArgumentError(f"k_threshold must be >= 0; got {k_threshold!r}", k_threshold)
+    model = _volume_robot(robot)
+    seed_used = DEFAULT_SEED if seed is None else seed
+    rng = make_rng(seed_used)
+    kin = Kinematics(model, task="full")
+    kin_p = Kinematics(model, task="position")
+    lo, hi = np.asarray(model.lower), np.asarray(model.upper)
+    cq = lo + (hi - lo) * rng.random((n_cloud, model.nv))
+    parts = [kin.forward(cq[i : i + 8192]) for i in range(0, n_cloud, 8192)]
+    cx = np.concatenate([p[0] for p in parts])
+    cR = np.concatenate([p[1] for p in parts])
+    R_max, _ = max_reach(as_position_task(kin_p), cq, cx)
+    design = model.design_q if model.design_q is not None else np.zeros(model.nv)
+    return VolumeContext(
+        robot_name=str(getattr(model, "name", robot)),
+        kinematics=kin,
+        position_kinematics=kin_p,
+        cloud_q=cq,
+        cloud_x=cx,
+        pose_tree=cKDTree(_pose_features(cx, cR, R_max)),
+        position_tree=cKDTree(cx),
+        R_max=float(R_max),
+        radius=1.1 * float(R_max),
+        k_threshold=float(k_threshold),
+        algorithm=algorithm,
+        n_orientations=1 if algorithm == "A" else n_orientations,
+        chunk_points=chunk_points,
+        n_starts=n_starts,
+        fiber_starts=fiber_starts,
+        technique=technique,
+        design_q=np.asarray(design, dtype=np.float64),
+        seed=int(seed_used),
+        search=_max_k_search if search is None else search,
+    )
+
+
+# --------------------------------------------------------------------------- max K searches
+
+
+def _max_k_search(
+    kin: Any,
+    positions: FloatArray,
+    rotations: FloatArray,
+    seeds: FloatArray,
+    threshold: float | None,
+) -> tuple[NDArray[np.bool_], FloatArray, FloatArray]:
+    """Best ``K`` at each pose from its seeds: ``(reached (P,), K (P,), q (P, 7))``.
+
+    The single switch point to the manifold stack's search over all self-motion manifolds.
+    Until it lands: full-pose DLS IK from every seed (core.nullspace.solve_ik), then ascent of
+    ``K`` along the 1-D self-motion manifold (core.nullspace.ascend_in_nullspace) from each
+    converged seed; the best over the seeds (a lower bound of the maximum over all manifolds).
+
+    Args:
+        kin: Full-task engine kinematics.
+        positions: ``(P, 3)`` [m].
+        rotations: ``(P, 3, 3)``.
+        seeds: ``(P, S, 7)`` [rad].
+        threshold: Early-stop threshold (unused by the interim search).
+    """
+    from fault_tolerant_design.core.nullspace import ascend_in_nullspace, solve_ik
+
+    P, S, n = seeds.shape
+    X = np.repeat(positions, S, axis=0)
+    R = np.repeat(rotations, S, axis=0)
+    ik = solve_ik(kin, seeds.reshape(P * S, n), X, R, max_iterations=60, tolerance=_IK_TOL)
+    ok = ik.converged.reshape(P, S)
+    K = np.full(P * S, -1.0)
+    q = ik.q.copy()
+    idx = np.flatnonzero(ik.converged)
+    if idx.size:
+        asc = ascend_in_nullspace(kin, ik.q[idx], "K", step=0.1, max_iterations=40)
+        K[idx] = asc.best_value
+        q[idx] = asc.best_q
+    K2 = K.reshape(P, S)
+    best = np.argmax(K2, axis=1)
+    rows = np.arange(P)
+    return ok.any(axis=1), K2[rows, best], q.reshape(P, S, n)[rows, best]
+
+
+def _fiber_max_k(ctx: VolumeContext, positions: FloatArray, seeds: FloatArray) -> FloatArray:
+    """Best full-task ``K`` on the 4-D fiber ``{q : x(q) = x_i}`` by null-space ascent.
+
+    Args:
+        ctx: The context.
+        positions: ``(P, 3)`` [m].
+        seeds: ``(P, S, 7)`` configurations already at the positions [rad].
+
+    Returns:
+        ``(P,)`` the largest ``K`` found.
+    """
+    from fault_tolerant_design.core.nullspace import ascend_in_nullspace
+
+    P, S, n = seeds.shape
+    kin = ctx.kinematics
+
+    def objective(Q: FloatArray) -> tuple[FloatArray, FloatArray]:
+        r = kin.fault_tolerance_details(Q)
+        return r.K, r.gradient
+
+    asc = ascend_in_nullspace(
+        ctx.position_kinematics, seeds.reshape(P * S, n), objective, step=0.3, max_iterations=100
+    )
+    return np.asarray(asc.best_value.reshape(P, S).max(axis=1))
+
+
+def _local_technique(
+    ctx: VolumeContext, positions: FloatArray, rotations: FloatArray | None
+) -> tuple[NDArray[np.bool_], FloatArray]:
+    """IK from the design configuration (+ ascent for "gradient"): ``(reached, K)``."""
+    from fault_tolerant_design.core.nullspace import ascend_in_nullspace, solve_ik
+
+    kin = ctx.kinematics if rotations is not None else ctx.position_kinematics
+    Q0 = np.broadcast_to(ctx.design_q, (positions.shape[0], ctx.design_q.size))
+    ik = solve_ik(kin, Q0, positions, rotations, max_iterations=200, tolerance=_IK_TOL)
+    K = np.full(positions.shape[0], -1.0)
+    idx = np.flatnonzero(ik.converged)
+    if idx.size == 0:
+        return ik.converged, K
+    if ctx.technique == "pseudoinverse":
+        K[idx] = ctx.kinematics.fault_tolerance(ik.q[idx])
+    else:
+        full = ctx.kinematics
+
+        def objective(Q: FloatArray) -> tuple[FloatArray, FloatArray]:
+            r = full.fault_tolerance_details(Q)
+            return r.K, r.gradient
+
+        K[idx] = ascend_in_nullspace(kin, ik.q[idx], objective, max_iterations=60).best_value
+    return ik.converged, K
+
+
+# --------------------------------------------------------------------------- one batch
+
+
+@dataclass(frozen=True)
+class PointEvaluation:
+    """What was found at a batch of positions with ``N_o`` orientations each.
+
+    Attributes:
+        positions: ``(P, 3)`` [m].
+        quaternions: ``(P, N_o, 4)`` sampled orientations.
+        pose_reached: ``(P, N_o)`` pose reachable.
+        pose_K: ``(P, N_o)`` best ``K`` found at the pose (``-1`` unreachable).
+        position_reached: ``(P,)``.
+        position_K: ``(P,)`` best ``K`` found over the 4-D fiber and the sampled poses.
+    """
+
+    positions: FloatArray
+    quaternions: FloatArray
+    pose_reached: NDArray[np.bool_]
+    pose_K: FloatArray
+    position_reached: NDArray[np.bool_]
+    position_K: FloatArray
+
+
+def _pose_seeds(ctx: VolumeContext, X: FloatArray, R: FloatArray) -> FloatArray:
+    k = min(ctx.n_starts, ctx.cloud_q.shape[0])
+    _, idx = ctx.pose_tree.query(_pose_features(X, R, ctx.R_max), k=k)
+    return np.asarray(ctx.cloud_q[np.asarray(idx).reshape(X.shape[0], k)])
+
+
+def _position_pass(
+    ctx: VolumeContext,
+    X: FloatArray,
+    have: NDArray[np.bool_],
+    Kpose: FloatArray,
+    rng: np.random.Generator,
+) -> tuple[NDArray[np.bool_], FloatArray]:
+    """Position-only reachability and the 4-D fiber search (manifolds technique)."""
+    from fault_tolerant_design.core.nullspace import solve_ik
+
+    P = X.shape[0]
+    k = min(ctx.fiber_starts, ctx.cloud_q.shape[0])
+    pool = min(8 * k, ctx.cloud_q.shape[0])
+    _, near = ctx.position_tree.query(X, k=pool)
+    near = np.asarray(near).reshape(P, pool)
+    pick = np.argsort(rng.random((P, pool)), axis=1)[:, :k]
+    seeds = ctx.cloud_q[np.take_along_axis(near, pick, axis=1)]
+    ik = solve_ik(
+        ctx.position_kinematics,
+        seeds.reshape(P * k, -1),
+        np.repeat(X, k, axis=0),
+        max_iterations=60,
+        tolerance=_IK_TOL,
+    )
+    conv = ik.converged.reshape(P, k)
+    reached = have | conv.any(axis=1)
+    Kpos = np.where(have, Kpose, -1.0)
+    todo = np.flatnonzero(reached & ~ctx.passes(Kpos))
+    if todo.size:
+        q = ik.q.reshape(P, k, -1)[todo]
+        ok = conv[todo]
+        q = np.where(ok[:, :, None], q, q[np.arange(todo.size), np.argmax(ok, axis=1)][:, None])
+        has = ok.any(axis=1)
+        Kf = np.full(todo.size, -1.0)
+        if has.any():
+            Kf[has] = _fiber_max_k(ctx, X[todo[has]], q[has])
+        Kpos[todo] = np.maximum(Kpos[todo], Kf)
+    return reached, Kpos
+
+
+def evaluate_positions(
+    ctx: VolumeContext,
+    positions: FloatArray,
+    quaternions: FloatArray,
+    rng: np.random.Generator,
+) -> PointEvaluation:
+    """Evaluate reachability and best ``K`` at positions x orientations (one batch).
+
+    Args:
+        ctx: The context.
+        positions: ``(P, 3)`` [m].
+        quaternions: ``(P, N_o, 4)``.
+        rng: Generator for the choice of fiber seeds.
+
+    Returns:
+        The :class:`PointEvaluation`.
+    """
+    P, No = quaternions.shape[:2]
+    X = np.repeat(positions, No, axis=0)
+    R = quaternion_to_matrix(quaternions.reshape(P * No, 4))
+    if ctx.technique == "manifolds":
+        seeds = _pose_seeds(ctx, X, R)
+        thr = ctx.k_threshold if ctx.k_threshold > 0 else 1e-9
+        reached, K, _ = ctx.search(ctx.kinematics, X, R, seeds, thr)
+        K = np.where(reached, K, -1.0)
+        pr, pk = reached.reshape(P, No), K.reshape(P, No)
+        have = pr.any(axis=1)
+        best = pk.max(axis=1)
+        preach, pK = _position_pass(ctx, positions, have, best, rng)
+    else:
+        reached, K = _local_technique(ctx, X, R)
+        pr, pk = reached.reshape(P, No), np.where(reached, K, -1.0).reshape(P, No)
+        preach, pK = _local_technique(ctx, positions, None)
+        preach = preach | pr.any(axis=1)
+    return PointEvaluation(positions, quaternions, pr, pk, preach, pK)
+
+
+# --------------------------------------------------------------------------- chunks
+
+
+def chunk_generator(seed: int, index: int) -> np.random.Generator:
+    """Generator of chunk ``index``: child ``index`` of ``numpy.random.SeedSequence(seed)``."""
+    return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(index,))))
+
+
+def _ball(rng: np.random.Generator, count: int, radius: float) -> FloatArray:
+    d = rng.standard_normal((count, 3))
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    return np.asarray(d * (radius * rng.random(count) ** (1.0 / 3.0))[:, None])
+
+
+def _per_position(ctx: VolumeContext, ev: PointEvaluation) -> FloatArray:
+    """Per-position values ``(P, 4)``: ``r_i``, ``t_i``, ``o_i``, ``f_i``."""
+    ft = ctx.passes(ev.pose_K) & ev.pose_reached
+    t = ev.position_reached & (ctx.passes(ev.position_K) | ft.any(axis=1))
+    return np.column_stack(
+        [ev.position_reached, t, ev.pose_reached.mean(axis=1), ft.mean(axis=1)]
+    ).astype(np.float64)
+
+
+def volume_chunk(ctx: VolumeContext, index: int, rng: np.random.Generator) -> dict[str, Any]:
+    """One Monte Carlo chunk: ``chunk_points`` positions x ``N_o`` orientations (pure).
+
+    Args:
+        ctx: The shared context.
+        index: Chunk index (recorded; the randomness comes from ``rng``).
+        rng: This chunk's generator (:func:`chunk_generator` ``(ctx.seed, index)``).
+
+    Returns:
+        Summable arrays: ``n`` (positions), ``sum`` and ``sumsq`` of the per-position values
+        ``(r, t, o, f)`` (shape ``(4,)``), plus the raw ``positions`` ``(P, 3)`` [m], ``values``
+        ``(P, 4)`` for figures.
+    """
+    P = ctx.chunk_points
+    pos = _ball(rng, P, ctx.radius)
+    quat = uniform_quaternions(rng, P * ctx.n_orientations).reshape(P, ctx.n_orientations, 4)
+    vals = _per_position(ctx, evaluate_positions(ctx, pos, quat, rng))
+    return {
+        "index": np.array([index]),
+        "n": np.array([P]),
+        "sum": vals.sum(axis=0),
+        "sumsq": (vals**2).sum(axis=0),
+        "positions": pos,
+        "values": vals,
+    }
+
+
+def combine_chunks(partials: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """Sum the summable parts of chunk partials (any order) and stack the raw samples."""
+    if not partials:
+        return {"n": 0, "sum": np.zeros(4), "sumsq": np.zeros(4), "positions": np.zeros((0, 3)),
+                "values": np.zeros((0, 4))}
+    order = np.argsort([int(p["index"][0]) for p in partials])
+    ps = [partials[i] for i in order]
+    return {
+        "n": int(sum(int(p["n"][0]) for p in ps)),
+        "sum": np.sum([p["sum"] for p in ps], axis=0),
+        "sumsq": np.sum([p["sumsq"] for p in ps], axis=0),
+        "positions": np.concatenate([p["positions"] for p in ps]),
+        "values": np.concatenate([p["values"] for p in ps]),
+    }
+
+
+# --------------------------------------------------------------------------- the result
+
+
+@dataclass(frozen=True)
+class VolumeResult:
+    """The four volumes of one arm with their 95 % intervals.
+
+    Attributes:
+        robot: Arm name.
+        algorithm: ``"A"`` or ``"B"``.
+        technique: How ``K`` was maximised.
+        R_max: Maximum reach [m].
+        radius: Sampling radius ``1.1 R_max`` [m].
+        volumes: Absolute volumes: ``V_r``, ``V_FT3d`` [m^3], ``V_6d``, ``V_FT`` [m^3 rad^3].
+        ci95: 95 % half-widths of ``volumes`` (same units).
+        pct: Percentages of the maxima ``4/3 pi R_max^3`` (times ``pi^2`` for 6-D).
+        ci95_pct: 95 % half-widths of ``pct`` [percentage points].
+        points: Positions evaluated ``N_p``.
+        orientations: ``N_o`` per position.
+        k_threshold: Threshold (0: ``K > 0``).
+        n_starts: Seeds per pose.
+        seed: The seed.
+        seconds: Wall time [s].
+        complete: False for an interrupted (partial) run.
+        positions: ``(N_p, 3)`` sampled positions [m].
+        values: ``(N_p, 4)`` per-position ``r, t, o, f`` (see the module docstring).
+    """
+
+    robot: str
+    algorithm: str
+    technique: str
+    R_max: float
+    radius: float
+    volumes: dict[str, float]
+    ci95: dict[str, float]
+    pct: dict[str, float]
+    ci95_pct: dict[str, float]
+    points: int
+    orientations: int
+    k_threshold: float
+    n_starts: int
+    seed: int
+    seconds: float
+    complete: bool
+    positions: FloatArray = field(repr=False)
+    values: FloatArray = field(repr=False)
+
+    @property
+    def max_ci95_pct(self) -> float:
+        """Largest 95 % half-width over the four percentages."""
+        return max(self.ci95_pct.values()) if self.ci95_pct else math.inf
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON contract of ``ftd volumes --json``."""
+        d: dict[str, Any] = {"robot": self.robot, "R_max": self.R_max}
+        for k in VOLUME_KEYS:
+            d[f"{k}_pct"] = self.pct[k]
+        d.update({k: self.volumes[k] for k in VOLUME_KEYS})
+        d["ci95_pct"] = {f"{k}_pct": self.ci95_pct[k] for k in VOLUME_KEYS}
+        d["ci95"] = {k: self.ci95[k] for k in VOLUME_KEYS}
+        d.update(
+            points=self.points,
+            orientations=self.orientations,
+            algorithm=self.algorithm,
+            technique=self.technique,
+            k_threshold=self.k_threshold,
+            n_starts=self.n_starts,
+            seed=self.seed,
+            seconds=self.seconds,
+            partial=not self.complete,
+        )
+        return d
+
+
+def result_from(
+    ctx: VolumeContext, combined: dict[str, Any], *, seconds: float = 0.0, complete: bool = True
+) -> VolumeResult:
+    """Estimates, 95 % intervals and percentages from combined chunk partials.
+
+    Raises:
+        InvalidArgumentError: If no position was evaluated.
+    """
+    n = int(combined["n"])
+    if n < 1:
+        raise InvalidArgumentError("no positions evaluated", n)
+    mean = np.asarray(combined["sum"]) / n
+    var = np.maximum(np.asarray(combined["sumsq"]) / n - mean**2, 0.0) * n / max(n - 1, 1)
+    hw = _Z95 * np.sqrt(var / n)
+    ball = 4.0 / 3.0 * math.pi * ctx.radius**3
+    full = 4.0 / 3.0 * math.pi * ctx.R_max**3
+    scale = np.array([ball, ball, ball * V_O_MAX, ball * V_O_MAX])
+    vmax = np.array([full, full, full * V_O_MAX, full * V_O_MAX])
+    vol, ci = mean * scale, hw * scale
+    return VolumeResult(
+        robot=ctx.robot_name,
+        algorithm=ctx.algorithm,
+        technique=ctx.technique,
+        R_max=ctx.R_max,
+        radius=ctx.radius,
+        volumes={k: float(v) for k, v in zip(VOLUME_KEYS, vol, strict=True)},
+        ci95={k: float(v) for k, v in zip(VOLUME_KEYS, ci, strict=True)},
+        pct={k: float(v) for k, v in zip(VOLUME_KEYS, 100 * vol / vmax, strict=True)},
+        ci95_pct={k: float(v) for k, v in zip(VOLUME_KEYS, 100 * ci / vmax, strict=True)},
+        points=n,
+        orientations=ctx.n_orientations,
+        k_threshold=ctx.k_threshold,
+        n_starts=ctx.n_starts,
+        seed=ctx.seed,
+        seconds=seconds,
+        complete=complete,
+        positions=np.asarray(combined["positions"]),
+        values=np.asarray(combined["values"]),
+    )
+
+
+def iter_volumes(
+    ctx: VolumeContext,
+    *,
+    points: int | None = None,
+    target_ci: float | None = None,
+    max_points: int = 200_000,
+    min_points: int = 128,
+) -> Iterator[VolumeResult]:
+    """Run chunks in process and yield the running :class:`VolumeResult` after each.
+
+    Args:
+        ctx: The context.
+        points: Fixed number of positions (rounded up to whole chunks).
+        target_ci: Stop when every 95 % half-width (percentage points) is ``<= target_ci``
+            (after at least ``min_points`` positions).
+        max_points: Cap for the adaptive mode.
+        min_points: Smallest sample for the adaptive stop.
+
+    Raises:
+        InvalidArgumentError: If neither or both of ``points`` / ``target_ci`` are given, or
+            either is not positive.
+    """
+    if (points is None) == (target_ci is None):
+        raise InvalidArgumentError("give exactly one of points or target_ci", (points, target_ci))
+    if points is not None:
+        points = _check_positive_int("points", points)
+    if target_ci is not None and not (
+        isinstance(target_ci, (int, float)) and math.isfinite(target_ci) and target_ci > 0
+    ):
+        raise InvalidArgumentError(f"target_ci must be > 0; got {target_ci!r}", target_ci)
+    limit = points if points is not None else max_points
+    n_chunks = -(-limit // ctx.chunk_points)
+    partials: list[dict[str, Any]] = []
+    t0 = time.perf_counter()
+    for i in range(n_chunks):
+        partials.append(volume_chunk(ctx, i, chunk_generator(ctx.seed, i)))
+        last = i == n_chunks - 1
+        res = result_from(
+            ctx, combine_chunks(partials), seconds=time.perf_counter() - t0, complete=last
+        )
+        if target_ci is not None and res.points >= min_points and res.max_ci95_pct <= target_ci:
+            yield result_from(
+                ctx, combine_chunks(partials), seconds=res.seconds, complete=True
+            )
+            return
+        yield res
