@@ -61,7 +61,12 @@ def test_maximum_orientation_volume_is_pi_squared() -> None:
     # Exact: the integral of eq 103 over the full ranges of eq 102.
     val, _ = integrate.tplquad(
         lambda th, ph, ps: math.sin(ps) ** 2 * math.sin(ph),
-        0, math.pi / 2, 0, math.pi, 0, 2 * math.pi,
+        0,
+        math.pi / 2,
+        0,
+        math.pi,
+        0,
+        2 * math.pi,
     )
     assert val == pytest.approx(math.pi**2, rel=1e-10)
     assert V_O_MAX == pytest.approx(math.pi**2, rel=1e-15)

@@ -108,7 +108,12 @@ def _polar_to_quaternion(angles: FloatArray) -> FloatArray:
     psi, phi, th = angles[:, 0], angles[:, 1], angles[:, 2]
     sp = np.sin(psi)
     return np.stack(
-        [np.cos(psi), sp * np.cos(phi), sp * np.sin(phi) * np.cos(th), sp * np.sin(phi) * np.sin(th)],
+        [
+            np.cos(psi),
+            sp * np.cos(phi),
+            sp * np.sin(phi) * np.cos(th),
+            sp * np.sin(phi) * np.sin(th),
+        ],
         axis=1,
     )
 
@@ -136,9 +141,7 @@ def parameterized_quaternions(
     return ParameterizedSample(_polar_to_quaternion(ang), ang, w, box)
 
 
-def orientation_volume_parameterized(
-    sample: ParameterizedSample, achievable: ArrayLike
-) -> float:
+def orientation_volume_parameterized(sample: ParameterizedSample, achievable: ArrayLike) -> float:
     """Orientation volume by eq 104, ``vol(box) / N_o * sum_{achievable} sin^2 psi sin phi`` [rad^3].
 
     For the full box ``vol(box) = pi^3`` (eq 104 as printed).

@@ -523,8 +523,13 @@ def volume_chunk(ctx: VolumeContext, index: int, rng: np.random.Generator) -> di
 def combine_chunks(partials: Sequence[dict[str, Any]]) -> dict[str, Any]:
     """Sum the summable parts of chunk partials (any order) and stack the raw samples."""
     if not partials:
-        return {"n": 0, "sum": np.zeros(4), "sumsq": np.zeros(4), "positions": np.zeros((0, 3)),
-                "values": np.zeros((0, 4))}
+        return {
+            "n": 0,
+            "sum": np.zeros(4),
+            "sumsq": np.zeros(4),
+            "positions": np.zeros((0, 3)),
+            "values": np.zeros((0, 4)),
+        }
     order = np.argsort([int(p["index"][0]) for p in partials])
     ps = [partials[i] for i in order]
     return {
@@ -692,8 +697,6 @@ def iter_volumes(
             ctx, combine_chunks(partials), seconds=time.perf_counter() - t0, complete=last
         )
         if target_ci is not None and res.points >= min_points and res.max_ci95_pct <= target_ci:
-            yield result_from(
-                ctx, combine_chunks(partials), seconds=res.seconds, complete=True
-            )
+            yield result_from(ctx, combine_chunks(partials), seconds=res.seconds, complete=True)
             return
         yield res

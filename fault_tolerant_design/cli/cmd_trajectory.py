@@ -1,0 +1,81 @@
+"""``ftd trajectory ROBOT``: K along a straight tool path through the design point (Sec. 7.3.4.4).
+
+``ftd trajectory ROBOT [--axis x|y|z] [--span A:B] [--step DS] [--seed S] [--json]`` prints, for
+the search over all self-motion manifolds, gradient projection and the pseudoinverse (each from
+the design configuration), ``K`` and the joint displacement between adjacent path points.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from .common import emit_json
+
+
+def _span(text: str) -> tuple[float, float]:
+    parts = text.split(":")
+    try:
+        lo, hi = (float(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not A:B (two numbers)") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo <= 0 <= hi and lo < hi):
+        raise argparse.ArgumentTypeError(f"{text!r} must satisfy A <= 0 <= B and A < B")
+    return lo, hi
+
+
+def _step(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a positive number")
+    return v
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "trajectory",
+        help="K along a straight tool path through the design point (Sec. 7.3.4.4, Fig. 30)",
+        description="Maximum K and joint displacement along a straight tool path at constant "
+        "orientation through the design point, by the search over all self-motion manifolds, "
+        "gradient projection and the pseudoinverse (all from the design configuration).",
+    )
+    p.add_argument("robot", metavar="ROBOT", help="catalog name or URDF of a 7-joint arm")
+    p.add_argument("--axis", choices=("x", "y", "z"), default="y", help="base axis (default y)")
+    p.add_argument(
+        "--span",
+        type=_span,
+        default=(-6.0, 8.0),
+        metavar="A:B",
+        help="path range [m] around the design point (default -6:8)",
+    )
+    p.add_argument(
+        "--step",
+        type=_step,
+        default=0.05,
+        metavar="DS",
+        help="spacing of path points [m] (default 0.05)",
+    )
+    p.add_argument("--seed", type=int, default=None, metavar="S", help="cloud seed")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from fault_tolerant_design.analysis.trajectory import trace_trajectory
+
+    r = trace_trajectory(args.robot, axis=args.axis, span=args.span, ds=args.step, seed=args.seed)
+    if args.json:
+        emit_json(r.to_dict())
+        return 0
+    print(
+        f"K along the {r.axis} axis through the design point of {r.robot} "
+        f"(x_D = {r.design_position.round(3).tolist()} m)"
+    )
+    print(f"  {'s [m]':>7} " + " ".join(f"{t[:10]:>10} {'|dq|':>6}" for t in r.K))
+    for i, s in enumerate(r.s):
+        cells = " ".join(f"{r.K[t][i]:10.4f} {r.joint_step_rad[t][i]:6.3f}" for t in r.K)
+        print(f"  {s:7.2f} {cells}")
+    return 0

@@ -1,0 +1,207 @@
+"""``ftd volumes ROBOT``: six-dimensional workspace volumes of a 7-joint arm (Section 7.3.4).
+
+``ftd volumes ROBOT [--algorithm A|B] [--points N | --target-ci X] [--orientations N_o]
+[--k-threshold G] [--technique T] [--seed S] [--json]``. Prints V_r, V_FT3d, V_6d and V_FT as
+absolute values and as percentages of their maxima with 95 % intervals. Ctrl-C prints the
+estimate of the chunks finished so far, labelled partial.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from typing import TYPE_CHECKING
+
+from .common import emit_json, positive_int
+
+if TYPE_CHECKING:
+    from fault_tolerant_design.analysis.volumes import VolumeResult
+
+_UNITS = {"V_r": "m^3", "V_FT3d": "m^3", "V_6d": "m^3 rad^3", "V_FT": "m^3 rad^3"}
+
+
+def _positive_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a positive number")
+    return v
+
+
+def _threshold(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(v) and v >= 0):
+        raise argparse.ArgumentTypeError(f"{text!r} is not >= 0 (0 means K > 0)")
+    return v
+
+
+def _seed(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a non-negative integer")
+    return v
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "volumes",
+        help="6-D workspace volumes V_r, V_FT3d, V_6d, V_FT of a 7-joint arm (Sec. 7.3.4)",
+        description="Monte Carlo estimate of the reachable and fault-tolerant 3-D and 6-D "
+        "workspace volumes of a 7-joint spatial arm (Algorithms A and B of Section 7.3.4), as "
+        "absolute values and percentages of their maxima, with 95 %% intervals. Seeded.",
+    )
+    p.add_argument(
+        "robot", metavar="ROBOT", help="catalog name, URDF file or example-robot-data name"
+    )
+    p.add_argument(
+        "--algorithm",
+        choices=("A", "B"),
+        default="B",
+        help="A: direct 6-D sampling; B: positions x orientations (default B)",
+    )
+    size = p.add_mutually_exclusive_group()
+    size.add_argument(
+        "--points",
+        type=positive_int,
+        default=None,
+        metavar="N",
+        help="positions N_p (Algorithm A: 6-D samples); default 256",
+    )
+    size.add_argument(
+        "--target-ci",
+        type=_positive_float,
+        default=None,
+        metavar="X",
+        help="stop when every 95 %% half-width is <= X percentage points",
+    )
+    p.add_argument(
+        "--orientations",
+        type=positive_int,
+        default=8,
+        metavar="N_o",
+        help="orientations per position for Algorithm B (default 8)",
+    )
+    p.add_argument(
+        "--k-threshold",
+        type=_threshold,
+        default=0.2,
+        metavar="G",
+        help="K threshold (default 0.2 = gamma K_max of the reference; 0 means K > 0)",
+    )
+    p.add_argument(
+        "--technique",
+        choices=("manifolds", "gradient", "pseudoinverse"),
+        default="manifolds",
+        help="how K is maximised (Table 12; default manifolds)",
+    )
+    p.add_argument(
+        "--starts",
+        type=positive_int,
+        default=8,
+        metavar="S",
+        help="cloud seeds per pose (default 8)",
+    )
+    p.add_argument(
+        "--fiber-starts",
+        type=positive_int,
+        default=32,
+        metavar="S",
+        help="cloud seeds per position for the 4-D fiber search (default 32)",
+    )
+    p.add_argument(
+        "--cloud",
+        type=positive_int,
+        default=200_000,
+        metavar="M",
+        help="random configurations for seeds and R_max (default 200000)",
+    )
+    p.add_argument(
+        "--seed",
+        type=_seed,
+        default=None,
+        metavar="S",
+        help="random seed (default: the package seed)",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def summary(r: VolumeResult) -> str:
+    """Human-readable lines for a :class:`VolumeResult`."""
+    state = "" if r.complete else "  (PARTIAL: interrupted)"
+    thr = "K > 0" if r.k_threshold <= 0 else f"K >= {r.k_threshold:g}"
+    lines = [
+        f"6-D volumes of {r.robot}{state}",
+        f"  R_max = {r.R_max:.3f} m; sampling ball radius {r.radius:.3f} m; {thr}; "
+        f"algorithm {r.algorithm}, technique {r.technique}",
+    ]
+    for k, unit in _UNITS.items():
+        lines.append(
+            f"  {k:<7}= {r.volumes[k]:10.1f} +- {r.ci95[k]:8.1f} {unit:<10} "
+            f"{r.pct[k]:6.1f} +- {r.ci95_pct[k]:4.1f} %"
+        )
+    lines.append(
+        f"  points {r.points} x orientations {r.orientations}, starts {r.n_starts}, "
+        f"seed {r.seed}, {r.seconds:.1f} s (intervals: 95 %)"
+    )
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from fault_tolerant_design.analysis.volumes import iter_volumes, prepare_volumes
+
+    points = (args.points or 256) if args.target_ci is None else None
+    ctx = prepare_volumes(
+        args.robot,
+        algorithm=args.algorithm,
+        n_orientations=args.orientations,
+        k_threshold=args.k_threshold,
+        technique=args.technique,
+        n_cloud=args.cloud,
+        n_starts=args.starts,
+        fiber_starts=args.fiber_starts,
+        chunk_points=min(64, points) if points is not None else 64,
+        seed=args.seed,
+    )
+    total = points if points is not None else None
+    last = None
+    interrupted = False
+    with tqdm(
+        total=total, desc="volumes", unit="pos", file=sys.stderr, leave=False, dynamic_ncols=True
+    ) as bar:
+        try:
+            for res in iter_volumes(ctx, points=points, target_ci=args.target_ci):
+                bar.update(res.points - bar.n)
+                bar.set_postfix_str(
+                    " ".join(f"{k}={res.pct[k]:.0f}+-{res.ci95_pct[k]:.0f}" for k in res.pct)
+                )
+                last = res
+        except KeyboardInterrupt:
+            interrupted = True
+    if last is None:
+        print("ftd volumes: interrupted before any chunk finished", file=sys.stderr)
+        return 130
+    if interrupted and last.complete:  # pragma: no cover - interrupted after the last chunk
+        interrupted = False
+    if args.json:
+        emit_json(last.to_dict())
+    else:
+        print(summary(last))
+    if interrupted:
+        print(
+            f"ftd volumes: interrupted; partial estimate from {last.points} positions",
+            file=sys.stderr,
+        )
+        return 130
+    return 0
