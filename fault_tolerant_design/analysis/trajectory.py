@@ -244,7 +244,7 @@ def manifold_switch(
     q0, q1 = result.q[technique][j], result.q[technique][k]
     t = np.linspace(0.0, 1.0, samples)[:, None]
     path = q0 + t * _wrap(q1 - q0)
-    kin = Kinematics(robot if not isinstance(robot, str) else robot, task="full")
+    kin = Kinematics(robot, task="full")
     x = kin.tool_position(path)
     e = np.asarray(AXES[result.axis])
     rel = x - result.design_position

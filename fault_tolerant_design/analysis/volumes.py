@@ -308,7 +308,7 @@ def _max_k_search(
     K2 = K.reshape(P, S)
     best = np.argmax(K2, axis=1)
     rows = np.arange(P)
-    return ok.any(axis=1), K2[rows, best], q.reshape(P, S, n)[rows, best]
+    return np.asarray(ok.any(axis=1)), K2[rows, best], q.reshape(P, S, n)[rows, best]
 
 
 def _fiber_max_k(ctx: VolumeContext, positions: FloatArray, seeds: FloatArray) -> FloatArray:
@@ -459,7 +459,7 @@ def evaluate_positions(
         reached, K, _ = ctx.search(ctx.kinematics, X, R, seeds, thr)
         K = np.where(reached, K, -1.0)
         pr, pk = reached.reshape(P, No), K.reshape(P, No)
-        have = pr.any(axis=1)
+        have = np.asarray(pr.any(axis=1))
         best = pk.max(axis=1)
         preach, pK = _position_pass(ctx, positions, have, best, rng)
     else:

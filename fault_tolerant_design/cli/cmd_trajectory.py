@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 
 from .common import emit_json
 
@@ -42,6 +43,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "orientation through the design point, by the search over all self-motion manifolds, "
         "gradient projection and the pseudoinverse (all from the design configuration).",
     )
+    # "--span -6:8" must read as a value, not as an option: widen argparse's negative-number test.
+    p._negative_number_matcher = re.compile(r"^-\d*\.?\d+(:-?\d*\.?\d+)?$")
     p.add_argument("robot", metavar="ROBOT", help="catalog name or URDF of a 7-joint arm")
     p.add_argument("--axis", choices=("x", "y", "z"), default="y", help="base axis (default y)")
     p.add_argument(

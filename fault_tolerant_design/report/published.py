@@ -25,8 +25,11 @@ __all__ = [
     "TABLE_8",
     "TABLE_8_ARM_GLOBAL",
     "TABLE_11",
+    "TABLE_12",
     "TABLE_13",
+    "TABLE_15",
     "TABLE_18",
+    "TABLE_19",
 ]
 
 _r = math.sqrt
@@ -172,3 +175,26 @@ MODIFIED_ARM_K = 0.3672
 #: PA-10 (Table 16, Section 7.4.2): "very fault intolerant ... the fourth joint, i.e., the elbow,
 #: is ... critical": K = 0 for the full 6-D task, joint 4 critical.
 PA10 = {"K": 0.0, "critical_joint": 4}
+
+#: Table 19: min robot from (98) vs the modified anthropomorphic arm; R_max [m], volumes [%].
+TABLE_19 = {
+    "7r_eq98_min": {"R_max": 6.0, "V_r": 99.0, "V_FT3d": 81.0, "V_6d": 49.0, "V_FT": 27.0},
+    "modified_arm": {"R_max": 5.1, "V_r": 100.0, "V_FT3d": 78.0, "V_6d": 49.0, "V_FT": 10.0},
+}
+
+#: Table 12 (robot from (98), K >= 0.2): V_FT3d [m^3], V_FT6d [m^3 rad^3] per technique.
+TABLE_12 = {
+    "manifolds": {"V_FT3d": 2809.0, "V_FT": 8041.0},
+    "gradient": {"V_FT3d": 2146.0, "V_FT": 487.0},
+    "pseudoinverse": {"V_FT3d": 1653.0, "V_FT": 156.0},
+}
+
+#: Table 15 (percent; None = withheld): R_max [m] and volumes of the six arms.
+TABLE_15: dict[str, dict[str, float | None]] = {
+    "7r_eq98_min": {"R_max": 6.0, "V_r": 99.0, "V_FT3d": 81.0, "V_6d": 49.0, "V_FT": 27.0},
+    "7r_eq98": {"R_max": 9.4, "V_r": None, "V_FT3d": None, "V_6d": None, "V_FT": None},
+    "7r_eq98_max": {"R_max": None, "V_r": None, "V_FT3d": None, "V_6d": None, "V_FT": None},
+    "7r_eq99_min": {"R_max": None, "V_r": None, "V_FT3d": None, "V_6d": None, "V_FT": None},
+    "7r_eq99": {"R_max": 8.7, "V_r": None, "V_FT3d": None, "V_6d": None, "V_FT": None},
+    "7r_eq99_max": {"R_max": None, "V_r": None, "V_FT3d": None, "V_6d": None, "V_FT": None},
+}

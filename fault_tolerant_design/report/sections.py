@@ -112,6 +112,7 @@ def _catalog(ctx: ReportContext) -> Section:
 def _sections() -> dict[str, Callable[[ReportContext], Section]]:
     from fault_tolerant_design.report import sections_planar as planar
     from fault_tolerant_design.report import sections_spatial as spatial
+    from fault_tolerant_design.report import sections_volumes as volumes
 
     return {
         "jacobians": _named_jacobians,
@@ -129,6 +130,11 @@ def _sections() -> dict[str, Callable[[ReportContext], Section]]:
         "table13": spatial.section_table_13,
         "modified_arm": spatial.section_modified_arm,
         "pa10": spatial.section_pa10,
+        "table19": volumes.section_table_19,
+        "table15": volumes.section_table_15,
+        "table12": volumes.section_table_12,
+        "trajectories": volumes.section_trajectories,
+        "appendix_f": volumes.section_appendix_f,
         "catalog": _catalog,
     }
 

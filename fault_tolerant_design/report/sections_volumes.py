@@ -1,0 +1,304 @@
+"""Report sections of Chapter 7's global analysis: Tables 12, 15, 19, trajectories, Appendix F.
+
+Each function takes a :class:`~fault_tolerant_design.report.runner.ReportContext` and returns a
+:class:`~fault_tolerant_design.report.runner.Section`. Monte Carlo settings depend on
+``ctx.quick`` (:data:`SETTINGS`); every volume carries its 95 % interval, the points, the
+orientations per position and the seed.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from fault_tolerant_design.report import published as P
+from fault_tolerant_design.report.runner import Comparison, ReportContext, Section, compare
+
+__all__ = [
+    "SETTINGS",
+    "section_appendix_f",
+    "section_table_12",
+    "section_table_15",
+    "section_table_19",
+    "section_trajectories",
+]
+
+#: Monte Carlo settings (quick, full): Algorithm A points, B positions x orientations, cloud,
+#: fiber seeds, path step [m].
+SETTINGS: dict[bool, dict[str, Any]] = {
+    True: {
+        "points": 128,
+        "b_points": 32,
+        "b_orient": 4,
+        "cloud": 20_000,
+        "fiber": 8,
+        "ds": 0.5,
+        "table15_points": 64,
+    },
+    False: {
+        "points": None,
+        "target_ci": 2.0,
+        "b_points": 512,
+        "b_orient": 16,
+        "cloud": 200_000,
+        "fiber": 32,
+        "ds": 0.05,
+        "table15_points": None,
+    },
+}
+_KEYS = ("V_r", "V_FT3d", "V_6d", "V_FT")
+
+
+def _run(
+    ctx: ReportContext,
+    robot: str,
+    label: str,
+    *,
+    algorithm: str = "A",
+    technique: str = "manifolds",
+    k_threshold: float = 0.2,
+    points: int | None = None,
+    target_ci: float | None = None,
+) -> Any:
+    from fault_tolerant_design.analysis.volumes import iter_volumes, prepare_volumes
+
+    s = SETTINGS[ctx.quick]
+    b = algorithm == "B"
+    vc = prepare_volumes(
+        robot,
+        algorithm=algorithm,
+        n_orientations=s["b_orient"] if b else 1,
+        k_threshold=k_threshold,
+        technique=technique,
+        n_cloud=s["cloud"],
+        fiber_starts=s["fiber"],
+        chunk_points=32 if b else 64,
+        seed=ctx.derive_seed("volumes", label, robot, algorithm, technique, k_threshold),
+    )
+    if points is None and target_ci is None:
+        points = s["b_points"] if b else (s["points"] or 4096)
+    last = None
+    with ctx.steps(points or 0, f"volumes {robot} {technique}") as advance:
+        for res in iter_volumes(vc, points=points, target_ci=target_ci):
+            advance(res.points - (last.points if last else 0))
+            last = res
+    return last
+
+
+def _volume_comparisons(robot: str, r: Any, pub: Any) -> list[Comparison]:
+    out = (
+        [compare(f"{robot} R_max [m]", round(r.R_max, 2), pub["R_max"], 0.05, "printed to 0.1 m")]
+        if pub.get("R_max") is not None
+        else []
+    )
+    for k in _KEYS:
+        tol = max(r.ci95_pct[k], 3.0)
+        out.append(
+            compare(
+                f"{robot} {k} [%]",
+                round(r.pct[k], 1),
+                pub.get(k),
+                round(tol, 1),
+                f"95 % interval +-{r.ci95_pct[k]:.1f} ({r.points} pts, seed {r.seed}) or 3 points",
+            )
+        )
+    return out
+
+
+def _data(r: Any) -> dict[str, Any]:
+    d = r.to_dict()
+    d.pop("seconds", None)
+    return d
+
+
+def section_table_19(ctx: ReportContext) -> Section:
+    """Table 19 (min robot of (98) vs modified arm) and Figures 26, 34, 35."""
+    from fault_tolerant_design.report.figures_volumes import plot_convergence, plot_volume_cloud
+
+    s = SETTINGS[ctx.quick]
+    comps: list[Comparison] = []
+    data: dict[str, Any] = {}
+    for robot in ("7r_eq98_min", "modified_arm"):
+        r = _run(ctx, robot, "table19", points=s["points"], target_ci=s.get("target_ci"))
+        comps += _volume_comparisons(robot, r, P.TABLE_19[robot])
+        data[robot] = _data(r)
+        if robot == "7r_eq98_min":
+            f26 = plot_convergence(r, ctx.figure_path("fig26_convergence.png"))
+    rb = _run(ctx, "7r_eq98_min", "fig34", algorithm="B")
+    f34 = plot_volume_cloud(
+        rb,
+        ctx.figure_path("fig34_ft_volume.png"),
+        "FT",
+        "min robot of (98): K >= 0.2 orientation volume",
+    )
+    f35 = plot_volume_cloud(
+        rb,
+        ctx.figure_path("fig35_reach_volume.png"),
+        "reach",
+        "min robot of (98): reachable orientation volume",
+    )
+    data["fig34_35_algorithm_B"] = _data(rb)
+    rel = [str(p.relative_to(ctx.out_dir)) for p in (f26, f34, f35)]
+    return Section(
+        key="table19",
+        title="Table 19: min robot of (98) vs the modified anthropomorphic arm",
+        comparisons=tuple(comps),
+        figures=tuple(rel),
+        data=data,
+        text="Algorithm A (direct 6-D sampling), K of the full 6 x 7 Jacobian, threshold 0.2 "
+        "(the reference's gamma K_max, gamma ~ 0.4 of K = 0.5196). Percentages of "
+        "4/3 pi R_max^3 (x pi^2). See docs/volumes.md for the search and docs/errata.md.",
+    )
+
+
+def section_table_15(ctx: ReportContext) -> Section:
+    """Table 15: the six arms (min / mid / max R_max of (98) and (99))."""
+    s = SETTINGS[ctx.quick]
+    comps: list[Comparison] = []
+    data: dict[str, Any] = {}
+    for robot, pub in P.TABLE_15.items():
+        r = _run(ctx, robot, "table15", points=s["table15_points"], target_ci=s.get("target_ci"))
+        comps += _volume_comparisons(robot, r, pub)
+        data[robot] = _data(r)
+    return Section(
+        key="table15",
+        title="Table 15: workspace volumes of six 7R arms",
+        comparisons=tuple(comps),
+        data=data,
+        text="Algorithm A, K >= 0.2; withheld entries are reported without comparison.",
+    )
+
+
+def section_table_12(ctx: ReportContext) -> Section:
+    """Table 12: V_FT3d and V_FT6d of the robot of (98) for the three K maximisers."""
+    s = SETTINGS[ctx.quick]
+    comps: list[Comparison] = []
+    data: dict[str, Any] = {}
+    vals: dict[str, Any] = {}
+    for tech, pub in P.TABLE_12.items():
+        r = _run(
+            ctx,
+            "7r_eq98",
+            "table12",
+            technique=tech,
+            points=s["points"],
+            target_ci=s.get("target_ci"),
+        )
+        vals[tech] = r
+        data[tech] = _data(r)
+        for k in ("V_FT3d", "V_FT"):
+            comps.append(
+                compare(
+                    f"{tech} {k} [{'m^3' if k == 'V_FT3d' else 'm^3 rad^3'}]",
+                    round(r.volumes[k]),
+                    pub[k],
+                    round(max(r.ci95[k], 0.05 * pub[k])),
+                    f"95 % interval ({r.points} pts, seed {r.seed}) or 5 %",
+                )
+            )
+    for k in ("V_FT3d", "V_FT"):
+        v = [vals[t].volumes[k] for t in ("manifolds", "gradient", "pseudoinverse")]
+        order = "holds" if v[0] >= v[1] >= v[2] else "fails"
+        comps.append(
+            compare(
+                f"ordering manifolds >= gradient >= pseudoinverse, {k}",
+                order,
+                "holds",
+                None,
+                "Table 12's ordering",
+            )
+        )
+    return Section(
+        key="table12",
+        title="Table 12: K maximisation techniques (robot of (98))",
+        comparisons=tuple(comps),
+        data=data,
+        text="K >= 0.2; gradient and pseudoinverse start at the design configuration.",
+    )
+
+
+def section_trajectories(ctx: ReportContext) -> Section:
+    """Figures 30, 31 (robot of (98), y axis) and 38 (modified arm, three axes)."""
+    from fault_tolerant_design.analysis.trajectory import manifold_switch, trace_trajectory
+    from fault_tolerant_design.report import figures_volumes as F
+
+    s = SETTINGS[ctx.quick]
+    seed = ctx.derive_seed("trajectory")
+    tr = trace_trajectory(
+        "7r_eq98", axis="y", span=(-6.0, 8.0), ds=s["ds"], n_cloud=s["cloud"], seed=seed
+    )
+    sw = manifold_switch("7r_eq98", tr)
+    figs = [
+        F.plot_trajectory(tr, ctx.figure_path("fig30_trajectory_y.png")),
+        F.plot_manifold_switch(tr, sw, ctx.figure_path("fig31_manifold_switch.png")),
+    ]
+    axes = [
+        trace_trajectory(
+            "modified_arm",
+            axis=a,
+            span=(-3.0, 3.0),
+            ds=s["ds"],
+            techniques=("manifolds",),
+            n_cloud=s["cloud"],
+            seed=seed,
+        )
+        for a in ("x", "y", "z")
+    ]
+    figs.append(F.plot_trajectory_axes(axes, ctx.figure_path("fig38_modified_axes.png")))
+    kmax = max(float(np.nanmax(a.K["manifolds"])) for a in axes)
+    comps = [
+        compare(
+            "modified arm: max K along x, y, z = K at the design point (0.3672)",
+            round(kmax, 4),
+            P.MODIFIED_ARM_K,
+            0.01,
+            "Figure 38; search lower bound",
+        )
+    ]
+    return Section(
+        key="trajectories",
+        title="K along straight paths (Figures 30, 31, 38)",
+        comparisons=tuple(comps),
+        figures=tuple(str(p.relative_to(ctx.out_dir)) for p in figs),
+        data={"fig30": tr.to_dict(), "fig31": sw.__dict__, "seed": seed},
+        text=f"Largest joint jump of the manifold technique: {sw.joint_displacement_rad:.2f} rad "
+        f"between {sw.s_from:.2f} and {sw.s_to:.2f} m, tool {sw.tool_deviation_m:.2f} m off the "
+        "line (the reference: 3.7 rad, 2.7 m between 1.50 and 1.55 m).",
+    )
+
+
+def section_appendix_f(ctx: ReportContext) -> Section:
+    """Appendix F: four volume plots per arm (gradient K > 0.2, K > 0; manifolds K > 0.2, reach)."""
+    from fault_tolerant_design.report.figures_volumes import plot_volume_cloud
+
+    arms = ("7r_eq98_min",) if ctx.quick else (*P.TABLE_15, "modified_arm")
+    figs = []
+    last: Any = None
+    for robot in arms:
+        for tech, thr, which, tag in (
+            ("gradient", 0.2, "FT", "grad_k02"),
+            ("gradient", 0.0, "FT", "grad_k0"),
+            ("manifolds", 0.2, "FT", "manif_k02"),
+            ("manifolds", 0.2, "reach", "reach"),
+        ):
+            if which == "reach":
+                r = last
+            else:
+                r = _run(ctx, robot, "appF", algorithm="B", technique=tech, k_threshold=thr)
+                last = r
+            thr_s = "K > 0" if thr == 0 else f"K >= {thr:g}"
+            figs.append(
+                plot_volume_cloud(
+                    r,
+                    ctx.figure_path(f"appF_{robot}_{tag}.png"),
+                    which,
+                    f"{robot}: {tech}, {thr_s}" if which == "FT" else f"{robot}: reachable",
+                )
+            )
+    return Section(
+        key="appendix_f",
+        title="Appendix F: six-dimensional volume plots",
+        figures=tuple(str(p.relative_to(ctx.out_dir)) for p in figs),
+        text="Algorithm B positions coloured by orientation volume [% of pi^2].",
+    )

@@ -1,0 +1,166 @@
+"""Six-dimensional volumes (Section 7.3.4): estimator, chunks, A vs B, R_max of Table 19, CLI.
+
+Monte Carlo tolerances are stated per test: agreement of two independent estimates within 2.5
+combined standard errors of their difference (the 95 % intervals of both runs overlap with room),
+R_max to the printed precision of Table 19 (0.1 m).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from fault_tolerant_design.analysis import volumes as V
+from fault_tolerant_design.errors import InvalidArgumentError, ModelError
+
+
+@pytest.fixture(scope="module")
+def ctx_mod() -> V.VolumeContext:
+    return V.prepare_volumes("modified_arm", n_cloud=20_000, chunk_points=32, fiber_starts=8)
+
+
+def test_estimator_scales_means_to_volumes(ctx_mod: V.VolumeContext) -> None:
+    # Per-position values r, t, o, f of 4 positions, by hand.
+    vals = np.array([[1, 1, 0.5, 0.25], [1, 0, 1.0, 0.0], [0, 0, 0, 0], [1, 1, 0.5, 0.5]])
+    comb = {
+        "n": 4,
+        "sum": vals.sum(0),
+        "sumsq": (vals**2).sum(0),
+        "positions": np.zeros((4, 3)),
+        "values": vals,
+    }
+    r = V.result_from(ctx_mod, comb)
+    ball = 4 / 3 * math.pi * ctx_mod.radius**3
+    assert r.volumes["V_r"] == pytest.approx(0.75 * ball)
+    assert r.volumes["V_6d"] == pytest.approx(0.5 * ball * math.pi**2)  # eq 101
+    assert r.volumes["V_FT"] == pytest.approx(0.1875 * ball * math.pi**2)  # eq 112
+    # Percentages of 4/3 pi R_max^3 (Table 15), the ball is 1.1 R_max.
+    assert r.pct["V_r"] == pytest.approx(75 * 1.1**3)
+    se = np.std(vals[:, 0], ddof=1) / 2
+    assert r.ci95["V_r"] == pytest.approx(1.959963984540054 * se * ball)
+
+
+def test_r_max_matches_table_19(ctx_mod: V.VolumeContext) -> None:
+    # Table 19 prints R_max to 0.1 m: modified arm 5.1, min robot of (98) 6.0.
+    assert ctx_mod.R_max == pytest.approx(5.1, abs=0.05)
+    ctx = V.prepare_volumes("7r_eq98_min", n_cloud=50_000)
+    assert ctx.R_max == pytest.approx(6.0, abs=0.05)
+
+
+def test_chunks_are_pure_and_combine_in_any_order(ctx_mod: V.VolumeContext) -> None:
+    a = V.volume_chunk(ctx_mod, 3, V.chunk_generator(ctx_mod.seed, 3))
+    b = V.volume_chunk(ctx_mod, 3, V.chunk_generator(ctx_mod.seed, 3))
+    np.testing.assert_array_equal(a["values"], b["values"])
+    c = V.volume_chunk(ctx_mod, 4, V.chunk_generator(ctx_mod.seed, 4))
+    one, two = V.combine_chunks([a, c]), V.combine_chunks([c, a])
+    np.testing.assert_array_equal(one["values"], two["values"])
+    np.testing.assert_allclose(one["sum"], a["sum"] + c["sum"])
+    v = a["values"]
+    assert np.all(v[:, 1] <= v[:, 0]) and np.all(v[:, 3] <= v[:, 2] + 1e-12)  # FT within reach
+
+
+@pytest.mark.slow
+def test_algorithms_a_and_b_agree_on_v6d() -> None:
+    # Independent seeds; |A - B| within 2.5 standard errors of the difference.
+    kw = dict(n_cloud=30_000, fiber_starts=4, k_threshold=0.2)
+    ra = list(
+        V.iter_volumes(
+            V.prepare_volumes("modified_arm", algorithm="A", seed=11, chunk_points=64, **kw),
+            points=512,
+        )
+    )[-1]
+    rb = list(
+        V.iter_volumes(
+            V.prepare_volumes(
+                "modified_arm", algorithm="B", n_orientations=8, seed=12, chunk_points=32, **kw
+            ),
+            points=96,
+        )
+    )[-1]
+    se = math.hypot(ra.ci95_pct["V_6d"], rb.ci95_pct["V_6d"]) / 1.959963984540054
+    assert abs(ra.pct["V_6d"] - rb.pct["V_6d"]) < 2.5 * se
+    assert (
+        abs(ra.pct["V_r"] - rb.pct["V_r"])
+        < 2.5 * math.hypot(ra.ci95_pct["V_r"], rb.ci95_pct["V_r"]) / 1.96 + 1e-9
+    )
+
+
+def test_target_ci_stops_at_the_requested_half_width(ctx_mod: V.VolumeContext) -> None:
+    runs = list(V.iter_volumes(ctx_mod, target_ci=30.0, min_points=32))
+    last = runs[-1]
+    assert last.complete and last.max_ci95_pct <= 30.0
+
+
+def test_bad_input_raises() -> None:
+    with pytest.raises(ModelError, match="ftd workspace"):
+        V.prepare_volumes("planar4r_1")
+    with pytest.raises(InvalidArgumentError, match="orientations"):
+        V.prepare_volumes("modified_arm", n_orientations=0)
+    with pytest.raises(InvalidArgumentError, match="algorithm"):
+        V.prepare_volumes("modified_arm", algorithm="C")
+
+
+def _ftd(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "fault_tolerant_design", *args],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+
+
+def test_cli_json_contract() -> None:
+    p = _ftd(
+        "volumes",
+        "modified_arm",
+        "--points",
+        "16",
+        "--cloud",
+        "5000",
+        "--fiber-starts",
+        "4",
+        "--orientations",
+        "2",
+        "--json",
+    )
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    for k in (
+        "R_max",
+        "V_r_pct",
+        "V_FT3d_pct",
+        "V_6d_pct",
+        "V_FT_pct",
+        "V_r",
+        "V_FT3d",
+        "V_6d",
+        "V_FT",
+        "points",
+        "orientations",
+        "algorithm",
+        "k_threshold",
+        "seed",
+    ):
+        assert k in d
+    assert set(d["ci95_pct"]) == {"V_r_pct", "V_FT3d_pct", "V_6d_pct", "V_FT_pct"}
+    assert d["points"] == 16 and d["orientations"] == 2 and d["algorithm"] == "B"
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (("volumes", "planar4r_1"), "ftd workspace"),
+        (("volumes", "modified_arm", "--orientations", "0"), "--orientations"),
+        (("volumes", "modified_arm", "--target-ci", "0"), "--target-ci"),
+        (("trajectory", "modified_arm", "--span", "1:2"), "--span"),
+    ],
+)
+def test_cli_bad_input_is_one_line_exit_2(args: tuple[str, ...], needle: str) -> None:
+    p = _ftd(*args)
+    assert p.returncode == 2
+    assert needle in p.stderr and len(p.stderr.strip().splitlines()) == 1
