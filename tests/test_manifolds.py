@@ -9,15 +9,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fault_tolerant_design.analysis.manifolds import (
-    find_all_manifolds,
-    kept_failure_sets,
-    maximize_on_manifold,
-    project_to_task,
-    random_cloud,
-    trace_manifolds,
-    wrap_angle,
-)
+from fault_tolerant_design.analysis.ik import project as project_to_task
+from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold
+from fault_tolerant_design.analysis.manifold_search import find_all_manifolds
+from fault_tolerant_design.analysis.manifolds import trace_manifolds
+from fault_tolerant_design.analysis.objective import kept_failure_sets
+from fault_tolerant_design.analysis.tasks import wrap_angle
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.core.measures import fault_tolerance_index, sigma_after_failure
 from fault_tolerant_design.errors import InvalidArgumentError
@@ -25,6 +22,11 @@ from tests._planar_closed_form import PlanarArm, design_configuration
 
 LS, LL = np.sqrt(2 / 3), np.sqrt(2)
 ARM3 = PlanarArm([LS, LL, LS])  # planar3r_3 of Table 2: (L_s, L_l, L_s)
+
+
+def random_cloud(arm, count, seed):
+    Q = arm.random_angles(count, seed)
+    return Q, arm.point(Q)
 
 
 def _start(arm, d, seed=0):
@@ -168,18 +170,74 @@ def test_module_all_sorted_and_lazy():
     import subprocess
     import sys
 
-    from fault_tolerant_design.analysis import manifolds
+    from fault_tolerant_design.analysis import (
+        ik,
+        manifold_max,
+        manifold_search,
+        manifolds,
+        objective,
+        tasks,
+    )
     from fault_tolerant_design.analysis import planar_global as planar_analysis
     from fault_tolerant_design.report import plot_planar as plotting
 
-    for mod in (manifolds, planar_analysis, plotting):
+    mods = (manifolds, manifold_max, manifold_search, objective, tasks, ik, planar_analysis)
+    for mod in (*mods, plotting):
         assert list(mod.__all__) == sorted(mod.__all__)
         for name in mod.__all__:
             assert hasattr(mod, name)
     code = (
         "import sys, fault_tolerant_design.analysis.manifolds, fault_tolerant_design.analysis.planar_global,"
+        " fault_tolerant_design.analysis.manifold_search, fault_tolerant_design.analysis.ik,"
         " fault_tolerant_design.report.plot_planar;"
         "print(','.join(m for m in ('matplotlib', 'numba', 'pinocchio') if m in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+def test_full_pose_manifold_of_7r_eq98_holds_the_pose_and_closes():
+    """Issue 11: the 6-D task manifold of 7r_eq98 through its design pose (pose held to 1e-9)."""
+    from fault_tolerant_design.analysis.manifolds import TraceOptions, trace
+    from fault_tolerant_design.analysis.tasks import as_task
+    from fault_tolerant_design.engine.model import load_robot
+
+    robot = load_robot("7r_eq98")
+    task = as_task(robot, "full")
+    q = np.asarray(robot.design_q)[None]
+    X = task.point(q)
+    b = trace(task, q, X, options=TraceOptions(step=0.03), record=True)
+    assert b.closed[0] and tuple(b.end_codes[0]) == (0, 0)
+    Qs, Ks = b.samples[0]
+    assert len(Qs) > 100
+    e, _ = task.residual(Qs, np.repeat(X, len(Qs), axis=0))
+    assert np.abs(e[:, :3]).max() <= 1e-9  # position [m]
+    assert np.abs(e[:, 3:]).max() <= 1e-9  # orientation [rad]
+    for q_s in Qs[::100]:  # Pinocchio's own FK agrees
+        T = robot.transform_tool_to_base(q_s)
+        np.testing.assert_allclose(T[:3, 3], X[0, :3], atol=1e-9)
+        np.testing.assert_allclose(T[:3, :3].ravel(), X[0, 3:], atol=1e-9)
+    # closure: the last sample is one accepted step (<= 1.5 h: h plus the corrector's
+    # largest stray h / 2) from the first, angles modulo 2 pi
+    assert np.linalg.norm(wrap_angle(Qs[-1] - Qs[0])) <= 1.5 * 0.03
+    # the design point is optimal (K = 0.519614 for the printed eq 98; the catalog arm is its
+    # nearest exact revolute Jacobian, residual 9.4e-5, hence 2e-5): no sample beats it
+    assert Ks[0] == pytest.approx(0.519614, abs=2e-5)
+    assert Ks.max() <= Ks[0] + 1e-9
+
+
+def test_search_dedups_by_identity_and_reports_counts():
+    """Two manifolds at d = 0.1 (see above): seeds on either are confirmations, not new ones."""
+    from fault_tolerant_design.analysis.manifold_search import SearchOptions, search_manifolds
+
+    Q, X = random_cloud(ARM3, 400, seed=7)
+    target = np.array([[0.1, 0.0]])
+    pr = project_to_task(ARM3, Q[:40], np.repeat(target, 40, 0))
+    seeds = pr.configurations[None]
+    valid = pr.converged[None]
+    res = search_manifolds(ARM3, target, seeds, valid, options=SearchOptions(confirmations=40))
+    assert res.manifolds[0] == 2 and res.traces[0] <= res.manifolds[0] + 2
+    assert res.capped[0]  # 40 confirmations cannot be met by 40 seeds: the cap is reported
+    quick = search_manifolds(ARM3, target, seeds, valid, options=SearchOptions(confirmations=3))
+    assert not quick.capped[0] and quick.confirmations[0] >= 3
+    assert quick.K_max[0] <= res.K_max[0] + 1e-12
