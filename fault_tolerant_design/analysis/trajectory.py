@@ -6,8 +6,8 @@ Three ways of choosing the configuration at each point, all starting at the desi
 configuration ``q_D`` (``s = 0``) and walking outwards in both directions:
 
 * ``"manifolds"`` -- the best ``K`` over all self-motion manifolds of each pose
-  (:func:`fault_tolerant_design.analysis.volumes._max_k_search`, seeded with the nearest cloud
-  configurations and the previous point's configuration); adjacent optima may lie on different
+  (:func:`fault_tolerant_design.analysis.volumes._max_k_search`, the manifold stack's converged
+  search from its seed cloud); adjacent optima may lie on different
   manifolds, so the joint displacement can jump (Figure 31);
 * ``"gradient"`` -- gradient projection (eq 115): the DLS (pseudoinverse) step to the next pose
   followed by a bounded ascent of ``K`` in the null space (at most ``ascent_steps`` steps of
@@ -147,7 +147,7 @@ def trace_trajectory(
         ds: Spacing [m].
         techniques: Subset of ``("manifolds", "gradient", "pseudoinverse")``.
         n_cloud: Cloud size for the manifold technique's seeds.
-        n_starts: Cloud seeds per pose (manifold technique).
+        n_starts: Unused by the manifold search (kept for the local techniques' context).
         ascent_steps: Null-space ascent steps per point (gradient technique).
         ascent_step: Largest ascent step [rad] (gradient technique).
         seed: Seed of the cloud (``None``: the package seed).
@@ -159,8 +159,8 @@ def trace_trajectory(
         InvalidArgumentError: If the axis, span, spacing or a technique is invalid.
         ModelError: If the arm does not have 7 joints.
     """
-    from fault_tolerant_design.analysis.volumes import _max_k_search, _pose_seeds, prepare_volumes
-    from fault_tolerant_design.core.nullspace import ascend_in_nullspace, solve_ik
+    from fault_tolerant_design.analysis.ik import ascend_in_nullspace, solve_ik
+    from fault_tolerant_design.analysis.volumes import _max_k_search, prepare_volumes
 
     if axis not in AXES:
         raise InvalidArgumentError(f"unknown axis {axis!r}; valid: x, y, z", axis)
@@ -188,8 +188,7 @@ def trace_trajectory(
         return a.best_q[0], True
 
     def manif(q: FloatArray, x: FloatArray, R: FloatArray) -> tuple[FloatArray, bool]:
-        seeds = np.concatenate([q[None], _pose_seeds(ctx, x[None], R[None])[0]])[None]
-        ok, _, qb = _max_k_search(kin, x[None], R[None], seeds, None)
+        ok, _, qb = _max_k_search(ctx, x[None], R[None], None)
         return qb[0], bool(ok[0])
 
     fns = {"manifolds": manif, "gradient": grad, "pseudoinverse": pinv}

@@ -11,7 +11,7 @@ Four volumes of an arm with ``n = 7`` joints and the full 6-D task (position x o
 ``K`` is the fault tolerance of the full ``6 x 7`` Jacobian for one locked joint. Percentages are
 of the maxima ``4/3 pi R_max^3`` and ``4/3 pi R_max^3 pi^2`` (Table 15), while the positions are
 drawn in the ball of radius ``1.1 R_max`` (Figure 27); ``R_max`` comes from the package's one
-implementation (:func:`fault_tolerant_design.analysis.workspace_kernels.max_reach`).
+implementation (:func:`fault_tolerant_design.analysis.workspace.max_reach`).
 
 Algorithms. **B** draws ``N_p`` positions and ``N_o`` orientations at each (uniform half
 3-sphere, eqs 105-106); **A** is the same estimator with one orientation per position (direct
@@ -20,8 +20,9 @@ and ``t_i`` (fault tolerant position) and the fractions ``o_i = N_oi / N_o`` and
 N_FToi / N_o``; every volume is ``V_ball`` (times ``pi^2`` for 6-D) times the sample mean, with
 the standard error of that mean (a cluster sample for B) and a normal 95 % interval.
 
-How a point is evaluated (:func:`evaluate_positions`): the nearest cloud configurations (in
-position and orientation) seed the full-pose search :func:`_max_k_search`; a position none of
+How a point is evaluated (:func:`evaluate_positions`): every pose goes to the manifold stack's
+converged search over all self-motion manifolds (:func:`_max_k_search`, seeded from its cloud
+in position and orientation, early stop at the threshold); a position none of
 whose poses is reached is tried by position-only IK (full pose first, then position, as the
 reference does). The four-dimensional set of configurations at a position (``7 - 3``) is
 explored for ``V_FT3d`` two ways: through the sampled orientations (each a 1-D self-motion
@@ -96,8 +97,10 @@ class VolumeContext:
         position_kinematics: Engine ``Kinematics`` of the position task.
         cloud_q: Cloud configurations ``(M, 7)`` [rad].
         cloud_x: Their tool positions ``(M, 3)`` [m].
-        pose_tree: ``cKDTree`` over ``[x / R_max, R.ravel() / 3]`` of the cloud (pose seeds).
+        task: The manifold stack's full-pose task (``analysis.tasks.as_task(robot, "full")``).
+        cloud: The manifold stack's seed cloud of that task (``manifold_search.seed_cloud``).
         position_tree: ``cKDTree`` over ``cloud_x`` (position seeds).
+        effort: Effort multiplier of the manifold search (``SearchOptions.effort``).
         R_max: Maximum reach [m].
         radius: Sampling radius ``1.1 R_max`` [m].
         k_threshold: Threshold on ``K``; ``0`` means ``K > 0`` (Appendix F).
@@ -110,7 +113,7 @@ class VolumeContext:
         technique: ``"manifolds"``, ``"gradient"`` or ``"pseudoinverse"``.
         design_q: Design configuration ``(7,)`` [rad] (start of the local techniques).
         seed: The run's seed.
-        search: ``search(kin, positions, rotations, seeds, threshold) -> (reached, K, q)``.
+        search: ``search(ctx, positions, rotations, threshold) -> (reached, K, q)``.
     """
 
     robot_name: str
@@ -118,8 +121,10 @@ class VolumeContext:
     position_kinematics: Any = field(repr=False)
     cloud_q: FloatArray = field(repr=False)
     cloud_x: FloatArray = field(repr=False)
-    pose_tree: Any = field(repr=False)
+    task: Any = field(repr=False)
+    cloud: Any = field(repr=False)
     position_tree: Any = field(repr=False)
+    effort: int
     R_max: float
     radius: float
     k_threshold: float
@@ -139,10 +144,6 @@ class VolumeContext:
         if self.k_threshold <= 0.0:
             return np.asarray(K > 1e-9)
         return np.asarray(K >= self.k_threshold)
-
-
-def _pose_features(x: FloatArray, R: FloatArray, R_max: float) -> FloatArray:
-    return np.concatenate([x / R_max, R.reshape(-1, 9) / 3.0], axis=1)
 
 
 def _check_positive_int(name: str, v: object) -> int:
@@ -185,6 +186,7 @@ def prepare_volumes(
     technique: str = "manifolds",
     n_cloud: int = 200_000,
     n_starts: int = 8,
+    effort: int = 1,
     fiber_starts: int = 32,
     chunk_points: int = 64,
     seed: int | None = None,
@@ -199,7 +201,8 @@ def prepare_volumes(
         k_threshold: Threshold on ``K`` (``0``: ``K > 0``).
         technique: ``"manifolds"``, ``"gradient"`` or ``"pseudoinverse"`` (Table 12).
         n_cloud: Cloud size (seeds and ``R_max``).
-        n_starts: Seeds per pose.
+        n_starts: Seeds per pose of the local techniques' IK (unused by the manifold search).
+        effort: Effort multiplier of the manifold search (doubling it must not move a result).
         fiber_starts: Seeds per position for the 4-D fiber search.
         chunk_points: Positions per chunk.
         seed: Seed (``None``: :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`); the cloud
@@ -216,7 +219,9 @@ def prepare_volumes(
     """
     from scipy.spatial import cKDTree
 
-    from fault_tolerant_design.analysis.workspace_kernels import as_position_task, max_reach
+    from fault_tolerant_design.analysis.manifold_search import seed_cloud
+    from fault_tolerant_design.analysis.tasks import as_task
+    from fault_tolerant_design.analysis.workspace import max_reach
     from fault_tolerant_design.engine.kinematics import Kinematics
 
     if algorithm not in ("A", "B"):
@@ -228,21 +233,21 @@ def prepare_volumes(
     n_orientations = _check_positive_int("the number of orientations", n_orientations)
     n_cloud = _check_positive_int("n_cloud", n_cloud)
     n_starts = _check_positive_int("n_starts", n_starts)
+    effort = _check_positive_int("effort", effort)
     fiber_starts = _check_positive_int("fiber_starts", fiber_starts)
     chunk_points = _check_positive_int("chunk_points", chunk_points)
     if not (isinstance(k_threshold, (int, float)) and 0.0 <= k_threshold < 1e3):
         raise InvalidArgumentError(f"k_threshold must be >= 0; got {k_threshold!r}", k_threshold)
     model = _volume_robot(robot)
     seed_used = DEFAULT_SEED if seed is None else seed
-    rng = make_rng(seed_used)
+    make_rng(seed_used)  # validates the seed
     kin = Kinematics(model, task="full")
     kin_p = Kinematics(model, task="position")
-    lo, hi = np.asarray(model.lower), np.asarray(model.upper)
-    cq = lo + (hi - lo) * rng.random((n_cloud, model.nv))
-    parts = [kin.forward(cq[i : i + 8192]) for i in range(0, n_cloud, 8192)]
-    cx = np.concatenate([p[0] for p in parts])
-    cR = np.concatenate([p[1] for p in parts])
-    R_max, _ = max_reach(as_position_task(kin_p), cq, cx)
+    task = as_task(kin)
+    cloud = seed_cloud(task, max(n_cloud, 2), seed=int(seed_used))
+    cq = np.asarray(cloud.configurations)
+    cx = np.asarray(cloud.points)[:, :3]
+    R_max, _ = max_reach(as_task(kin_p), cq, cx)
     design = model.design_q if model.design_q is not None else np.zeros(model.nv)
     return VolumeContext(
         robot_name=str(getattr(model, "name", robot)),
@@ -250,8 +255,10 @@ def prepare_volumes(
         position_kinematics=kin_p,
         cloud_q=cq,
         cloud_x=cx,
-        pose_tree=cKDTree(_pose_features(cx, cR, R_max)),
+        task=task,
+        cloud=cloud,
         position_tree=cKDTree(cx),
+        effort=effort,
         R_max=float(R_max),
         radius=1.1 * float(R_max),
         k_threshold=float(k_threshold),
@@ -271,44 +278,39 @@ def prepare_volumes(
 
 
 def _max_k_search(
-    kin: Any,
+    ctx: VolumeContext,
     positions: FloatArray,
     rotations: FloatArray,
-    seeds: FloatArray,
     threshold: float | None,
 ) -> tuple[NDArray[np.bool_], FloatArray, FloatArray]:
-    """Best ``K`` at each pose from its seeds: ``(reached (P,), K (P,), q (P, 7))``.
+    """Best ``K`` over all self-motion manifolds at each pose: ``(reached, K, q)``.
 
-    The single switch point to the manifold stack's search over all self-motion manifolds.
-    Until it lands: full-pose DLS IK from every seed (core.nullspace.solve_ik), then ascent of
-    ``K`` along the 1-D self-motion manifold (core.nullspace.ascend_in_nullspace) from each
-    converged seed; the best over the seeds (a lower bound of the maximum over all manifolds).
+    The one switch point to the manifold stack:
+    :func:`fault_tolerant_design.analysis.manifold_search.max_k_on_manifolds` on the full-pose
+    task with the context's seed cloud and effort (early stop at ``threshold``, footnote 5).
 
     Args:
-        kin: Full-task engine kinematics.
+        ctx: The context.
         positions: ``(P, 3)`` [m].
-        rotations: ``(P, 3, 3)``.
-        seeds: ``(P, S, 7)`` [rad].
-        threshold: Early-stop threshold (unused by the interim search).
-    """
-    from fault_tolerant_design.core.nullspace import ascend_in_nullspace, solve_ik
+        rotations: ``(P, 3, 3)`` base-frame tool orientations.
+        threshold: Early-stop threshold (``None``: search every manifold).
 
-    P, S, n = seeds.shape
-    X = np.repeat(positions, S, axis=0)
-    R = np.repeat(rotations, S, axis=0)
-    ik = solve_ik(kin, seeds.reshape(P * S, n), X, R, max_iterations=60, tolerance=_IK_TOL)
-    ok = ik.converged.reshape(P, S)
-    K = np.full(P * S, -1.0)
-    q = ik.q.copy()
-    idx = np.flatnonzero(ik.converged)
-    if idx.size:
-        asc = ascend_in_nullspace(kin, ik.q[idx], "K", step=0.1, max_iterations=40)
-        K[idx] = asc.best_value
-        q[idx] = asc.best_q
-    K2 = K.reshape(P, S)
-    best = np.argmax(K2, axis=1)
-    rows = np.arange(P)
-    return np.asarray(ok.any(axis=1)), K2[rows, best], q.reshape(P, S, n)[rows, best]
+    Returns:
+        ``reached (P,)``, ``K (P,)`` (``-1`` where unreachable), ``q (P, 7)`` [rad].
+    """
+    from fault_tolerant_design.analysis.manifold_search import SearchOptions, max_k_on_manifolds
+
+    targets = np.concatenate([positions, rotations.reshape(-1, 9)], axis=1)
+    res = max_k_on_manifolds(
+        ctx.task,
+        targets,
+        cloud=ctx.cloud,
+        threshold=threshold,
+        options=SearchOptions(effort=ctx.effort),
+    )
+    reached = np.asarray(res.reachable, dtype=bool)
+    K = np.where(reached, np.nan_to_num(res.K_max, nan=-1.0), -1.0)
+    return reached, K, np.asarray(res.q_max)
 
 
 def _fiber_max_k(ctx: VolumeContext, positions: FloatArray, seeds: FloatArray) -> FloatArray:
@@ -322,7 +324,7 @@ def _fiber_max_k(ctx: VolumeContext, positions: FloatArray, seeds: FloatArray) -
     Returns:
         ``(P,)`` the largest ``K`` found.
     """
-    from fault_tolerant_design.core.nullspace import ascend_in_nullspace
+    from fault_tolerant_design.analysis.ik import ascend_in_nullspace
 
     P, S, n = seeds.shape
     kin = ctx.kinematics
@@ -341,7 +343,7 @@ def _local_technique(
     ctx: VolumeContext, positions: FloatArray, rotations: FloatArray | None
 ) -> tuple[NDArray[np.bool_], FloatArray]:
     """IK from the design configuration (+ ascent for "gradient"): ``(reached, K)``."""
-    from fault_tolerant_design.core.nullspace import ascend_in_nullspace, solve_ik
+    from fault_tolerant_design.analysis.ik import ascend_in_nullspace, solve_ik
 
     kin = ctx.kinematics if rotations is not None else ctx.position_kinematics
     Q0 = np.broadcast_to(ctx.design_q, (positions.shape[0], ctx.design_q.size))
@@ -387,12 +389,6 @@ class PointEvaluation:
     position_K: FloatArray
 
 
-def _pose_seeds(ctx: VolumeContext, X: FloatArray, R: FloatArray) -> FloatArray:
-    k = min(ctx.n_starts, ctx.cloud_q.shape[0])
-    _, idx = ctx.pose_tree.query(_pose_features(X, R, ctx.R_max), k=k)
-    return np.asarray(ctx.cloud_q[np.asarray(idx).reshape(X.shape[0], k)])
-
-
 def _position_pass(
     ctx: VolumeContext,
     X: FloatArray,
@@ -401,7 +397,7 @@ def _position_pass(
     rng: np.random.Generator,
 ) -> tuple[NDArray[np.bool_], FloatArray]:
     """Position-only reachability and the 4-D fiber search (manifolds technique)."""
-    from fault_tolerant_design.core.nullspace import solve_ik
+    from fault_tolerant_design.analysis.ik import solve_ik
 
     P = X.shape[0]
     k = min(ctx.fiber_starts, ctx.cloud_q.shape[0])
@@ -454,9 +450,8 @@ def evaluate_positions(
     X = np.repeat(positions, No, axis=0)
     R = quaternion_to_matrix(quaternions.reshape(P * No, 4))
     if ctx.technique == "manifolds":
-        seeds = _pose_seeds(ctx, X, R)
         thr = ctx.k_threshold if ctx.k_threshold > 0 else 1e-9
-        reached, K, _ = ctx.search(ctx.kinematics, X, R, seeds, thr)
+        reached, K, _ = ctx.search(ctx, X, R, thr)
         K = np.where(reached, K, -1.0)
         pr, pk = reached.reshape(P, No), K.reshape(P, No)
         have = np.asarray(pr.any(axis=1))
