@@ -34,6 +34,7 @@ __all__ = [
     "ManifoldSwitch",
     "TrajectoryResult",
     "manifold_switch",
+    "manifolds_along_axis",
     "trace_trajectory",
 ]
 
@@ -254,3 +255,41 @@ def manifold_switch(
         float(steps[k]),
         float(np.linalg.norm(off, axis=1).max()),
     )
+
+
+def manifolds_along_axis(
+    robot: Any,
+    *,
+    axis: str = "y",
+    distance: float = 4.0,
+    starts: int = 64,
+    cloud_size: int = 100_000,
+    seed: int | None = None,
+) -> list[FloatArray]:
+    """Every self-motion manifold found at the design pose moved ``distance`` along ``axis`` (Fig 29).
+
+    The manifold stack's :func:`~fault_tolerant_design.analysis.manifold_search.find_all_manifolds`
+    on the full-pose task from the ``starts`` nearest cloud configurations.
+
+    Returns:
+        One ``(L, 7)`` array of joint angles [rad] per distinct manifold.
+
+    Raises:
+        InvalidArgumentError: If the axis is unknown.
+        ModelError: If the arm does not have 7 joints.
+    """
+    from fault_tolerant_design.analysis.manifold_search import find_all_manifolds
+    from fault_tolerant_design.analysis.tasks import as_task
+    from fault_tolerant_design.analysis.volumes import _volume_robot
+    from fault_tolerant_design.engine.kinematics import Kinematics
+
+    if axis not in AXES:
+        raise InvalidArgumentError(f"unknown axis {axis!r}; valid: x, y, z", axis)
+    model = _volume_robot(robot)
+    kin = Kinematics(model, task="full")
+    task = as_task(kin)
+    qD = model.design_q if model.design_q is not None else np.zeros(model.nv)
+    target = np.asarray(task.point(np.asarray(qD, dtype=np.float64)[None]))[0].copy()
+    target[:3] += distance * np.asarray(AXES[axis])
+    sets = find_all_manifolds(task, target[None], starts=starts, cloud_size=cloud_size, seed=seed)
+    return [np.asarray(t.configurations) for t in sets[0].traces]

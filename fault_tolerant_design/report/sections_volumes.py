@@ -220,7 +220,11 @@ def section_table_12(ctx: ReportContext) -> Section:
 
 def section_trajectories(ctx: ReportContext) -> Section:
     """Figures 30, 31 (robot of (98), y axis) and 38 (modified arm, three axes)."""
-    from fault_tolerant_design.analysis.trajectory import manifold_switch, trace_trajectory
+    from fault_tolerant_design.analysis.trajectory import (
+        manifold_switch,
+        manifolds_along_axis,
+        trace_trajectory,
+    )
     from fault_tolerant_design.report import figures_volumes as F
 
     s = SETTINGS[ctx.quick]
@@ -246,6 +250,10 @@ def section_trajectories(ctx: ReportContext) -> Section:
         for a in ("x", "y", "z")
     ]
     figs.append(F.plot_trajectory_axes(axes, ctx.figure_path("fig38_modified_axes.png")))
+    traces = manifolds_along_axis("7r_eq98", distance=4.0, starts=s["fig29_starts"],
+                                  cloud_size=s["cloud"], seed=seed)
+    figs.append(F.plot_manifold_sizes(traces, ctx.figure_path("fig29_manifolds_y4.png"),
+                                      "robot of (98), design pose + 4 m along y"))
     kmax = max(float(np.nanmax(a.K["manifolds"])) for a in axes)
     comps = [
         compare(
@@ -261,10 +269,13 @@ def section_trajectories(ctx: ReportContext) -> Section:
         title="K along straight paths (Figures 30, 31, 38)",
         comparisons=tuple(comps),
         figures=tuple(str(p.relative_to(ctx.out_dir)) for p in figs),
-        data={"fig30": tr.to_dict(), "fig31": sw.__dict__, "seed": seed},
+        data={"fig30": tr.to_dict(), "fig31": sw.__dict__, "seed": seed,
+              "fig29_manifolds": len(traces)},
         text=f"Largest joint jump of the manifold technique: {sw.joint_displacement_rad:.2f} rad "
         f"between {sw.s_from:.2f} and {sw.s_to:.2f} m, tool {sw.tool_deviation_m:.2f} m off the "
-        "line (the reference: 3.7 rad, 2.7 m between 1.50 and 1.55 m).",
+        "line (the reference: 3.7 rad, 2.7 m between 1.50 and 1.55 m). Figure 29: "
+        f"{len(traces)} distinct manifolds at the design pose + 4 m along y (the reference "
+        "found five).",
     )
 
 
