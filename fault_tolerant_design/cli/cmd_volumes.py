@@ -171,7 +171,7 @@ def run(args: argparse.Namespace) -> int:
         n_cloud=args.cloud,
         n_starts=args.starts,
         fiber_starts=args.fiber_starts,
-        chunk_points=min(64, points) if points is not None else 64,
+        chunk_points=min(256, points) if points is not None else 256,
         seed=args.seed,
     )
     total = points if points is not None else None
