@@ -19,6 +19,7 @@ from fault_tolerant_design.design.catalog import CATALOG_DIR, catalog_names
 from fault_tolerant_design.report import published as P
 from fault_tolerant_design.report import sections_planar as planar
 from fault_tolerant_design.report import sections_spatial as spatial
+from fault_tolerant_design.report import sections_volumes as volumes
 from fault_tolerant_design.report.base import ReportContext, Section, SectionFunction, compare
 from fault_tolerant_design.viewer import scene as viewer
 
@@ -128,5 +129,10 @@ SECTIONS: dict[str, SectionFunction] = {
     "table13": spatial.section_table_13,
     "modified_arm": spatial.section_modified_arm,
     "pa10": spatial.section_pa10,
+    "table19": volumes.section_table_19,
+    "table15": volumes.section_table_15,
+    "table12": volumes.section_table_12,
+    "trajectories": volumes.section_trajectories,
+    "appendix_f": volumes.section_appendix_f,
     "catalog": _catalog,
 }
