@@ -215,7 +215,7 @@ def test_cli_workspace_json_and_figure(tmp_path):
     d = json.loads(r.stdout)
     for k in (
         "R_max", "V_r", "V_r_stderr", "W_K_pct", "W_K_stderr_pct", "n_points", "n_reachable",
-        "n_fault_tolerant", "seed", "seconds",
+        "n_fault_tolerant", "seed", "timings",
     ):  # fmt: skip
         assert k in d
     assert d["n_points"] == 150 and d["seed"] == 3

@@ -20,21 +20,33 @@ Section 6.4 of the reference, for positioning arms with a one-dimensional null s
 
 Everything runs in lockstep over arrays: the IK iterates ``(P, n)`` arrays, the tracer advances
 every active manifold of a chunk of points at once. Results are seeded and record their seed
-and sample counts. :func:`iter_workspace` yields the running estimate after every chunk so an
-interrupted run still reports a (partial) estimate.
+and sample counts. The Monte Carlo loop is a pure chunk function (``_workspace_chunk``) run by
+the shared execution layer (:mod:`fault_tolerant_design.analysis.execution`: in-process, on a
+Dask cluster, checkpointed and resumable); :func:`iter_workspace` yields the running estimate
+after every chunk so an interrupted run still reports a (partial) estimate.
 """
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import math
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fault_tolerant_design.analysis.execution import (
+    ChunkedJob,
+    ExecutionConfig,
+    Partial,
+    ProgressUpdate,
+    RunningEstimate,
+    iter_chunks,
+)
 from fault_tolerant_design.analysis.workspace_kernels import (
     as_position_task,
     max_fault_tolerance,
@@ -90,6 +102,9 @@ class WorkspaceResult:
         points: The evaluated points ``(n_points, 3)`` [m].
         reachable: ``(n_points,)`` bool.
         max_K: Largest ``K`` found at each point ``(n_points,)`` (``nan`` if unreachable).
+        timings: How the run went (backend, workers, chunks computed / loaded from a
+            checkpoint, ``seconds``); the only part of :meth:`to_dict` that varies between
+            runs of the same job.
     """
 
     R_max: float
@@ -112,6 +127,7 @@ class WorkspaceResult:
     points: FloatArray = field(repr=False)
     reachable: NDArray[np.bool_] = field(repr=False)
     max_K: FloatArray = field(repr=False)
+    timings: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
     def W_K_pct(self) -> float:
@@ -137,7 +153,8 @@ class WorkspaceResult:
         return (self.V_r - 1.96 * self.V_r_stderr, self.V_r + 1.96 * self.V_r_stderr)
 
     def to_dict(self) -> dict[str, Any]:
-        """The summary of ``ftd workspace --json`` (no per-point arrays)."""
+        """The summary of ``ftd workspace --json`` (no per-point arrays; wall time under
+        ``timings``)."""
         return {
             "R_max": self.R_max,
             "V_r": self.V_r,
@@ -156,8 +173,8 @@ class WorkspaceResult:
             "k_max": self.k_max,
             "radius": self.radius,
             "seed": self.seed,
-            "seconds": self.seconds,
             "complete": self.complete,
+            "timings": {**self.timings, "seconds": self.seconds},
         }
 
 
@@ -343,10 +360,16 @@ def iter_workspace(
     chunk_size: int = 1000,
     step: float = 0.05,
     progress: Callable[[int], None] | None = None,
+    execution: ExecutionConfig | None = None,
+    monitor: Callable[[ProgressUpdate], None] | None = None,
 ) -> Iterator[WorkspaceResult]:
     """Run the Monte Carlo estimate chunk by chunk, yielding the running result after each.
 
-    See the module docstring for the method. The last result yielded has ``complete=True``.
+    See the module docstring for the method. The cloud is drawn from ``make_rng(seed)``; the
+    points of chunk ``i`` (``chunk_size`` points) from
+    :func:`~fault_tolerant_design.analysis.execution.chunk_rng` ``(seed, i)``, so the result
+    depends on ``(seed, chunk_size)`` only, not on the backend, the worker count or the order
+    in which chunks finish. The last result yielded has ``complete=True``.
 
     Args:
         robot: Anything :func:`as_position_task` accepts (a 4-joint positioning arm).
@@ -356,18 +379,25 @@ def iter_workspace(
         k_max: ``K_max`` (``1/2`` for the arms of Chapter 6), > 0.
         n_starts: Nearest cloud configurations per point (the reference used 5).
         seed: Random seed (``None``: :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`).
-        chunk_size: Points per lockstep chunk.
+        chunk_size: Points per chunk (part of the result's identity).
         step: Manifold tracing step [rad].
         progress: Called with the number of points finished after each chunk.
+        execution: Backend and checkpointing
+            (:class:`~fault_tolerant_design.analysis.execution.ExecutionConfig`; default
+            in-process).
+        monitor: Called after each chunk with a
+            :class:`~fault_tolerant_design.analysis.execution.ProgressUpdate` (running ``W_K``
+            and its 95 % interval).
 
     Yields:
-        :class:`WorkspaceResult` after every chunk.
+        :class:`WorkspaceResult` after every chunk, over the chunks finished so far.
 
     Raises:
         InvalidArgumentError: On non-positive counts, ``gamma`` outside ``(0, 1]``,
-            ``k_max <= 0`` or a bad seed.
+            ``k_max <= 0``, a bad seed, or a checkpoint that cannot be resumed (see
+            :func:`~fault_tolerant_design.analysis.execution.iter_chunks`).
         UnknownNameError: If ``robot`` is a name that cannot be resolved.
-        InputFileError: If a URDF file cannot be read.
+        InputFileError: If a URDF file or a checkpoint cannot be read or written.
         ModelError: If the robot is not a serial revolute 3-D positioning arm with 4 joints.
     """
     n_points = _check_count("n_points", n_points)
@@ -378,41 +408,117 @@ def iter_workspace(
         raise InvalidArgumentError(f"gamma must be in (0, 1]; got {gamma!r}", gamma)
     if not (isinstance(k_max, (int, float)) and k_max > 0 and math.isfinite(k_max)):
         raise InvalidArgumentError(f"k_max must be a positive number; got {k_max!r}", k_max)
-    seed_used = DEFAULT_SEED if seed is None else seed
-    rng = make_rng(seed_used)
+    seed_used = int(DEFAULT_SEED if seed is None else seed)
     t_start = time.perf_counter()
-    cloud = _build_cloud(as_position_task(robot), n_cloud, rng, int(seed_used))
-    R_max = cloud.R_max
-    radius = 1.1 * R_max
-    points = _uniform_ball(rng, n_points, radius)
-    ball = 4.0 / 3.0 * math.pi * radius**3
-    threshold = gamma * k_max
-    k = min(n_starts, n_cloud)
-    reach_all = np.zeros(0, dtype=bool)
-    maxk_all = np.zeros(0)
-    for lo in range(0, n_points, chunk_size):
-        X = points[lo : lo + chunk_size]
-        reach, kbest = evaluate_points(cloud, X, threshold=threshold, n_starts=k, step=step)
-        reach_all = np.concatenate([reach_all, reach])
-        maxk_all = np.concatenate([maxk_all, kbest])
+    cloud = _build_cloud(as_position_task(robot), n_cloud, make_rng(seed_used), seed_used)
+    ctx = _WorkspaceChunks(
+        cloud=cloud,
+        radius=1.1 * cloud.R_max,
+        n_points=n_points,
+        chunk_size=chunk_size,
+        threshold=gamma * k_max,
+        n_starts=min(n_starts, n_cloud),
+        step=float(step),
+    )
+    job = _workspace_job(ctx, seed_used, gamma=float(gamma), k_max=float(k_max))
+    ball = 4.0 / 3.0 * math.pi * ctx.radius**3
+    done: dict[int, Partial] = {}
+    for ev in iter_chunks(job, execution, progress=monitor):
+        done[ev.index] = ev.partial
         if progress is not None:
-            progress(len(X))
+            progress(job.units[ev.index])
+        parts = [done[i] for i in sorted(done)]
         yield _result(
-            R_max,
-            radius,
+            cloud.R_max,
+            ctx.radius,
             ball,
-            points[: len(reach_all)],
-            reach_all,
-            maxk_all,
-            threshold,
+            np.concatenate([p["points"] for p in parts]),
+            np.concatenate([p["reachable"] for p in parts]),
+            np.concatenate([p["max_K"] for p in parts]),
+            ctx.threshold,
             n_points,
             n_cloud,
-            k,
+            ctx.n_starts,
             gamma,
             k_max,
-            int(seed_used),
+            seed_used,
             time.perf_counter() - t_start,
+            {**ev.timings.to_dict(), "seconds": time.perf_counter() - t_start},
         )
+
+
+@dataclass(frozen=True)
+class _WorkspaceChunks:
+    """What every chunk of a workspace estimate reads (shipped by value to Dask workers)."""
+
+    cloud: WorkspaceCloud
+    radius: float
+    n_points: int
+    chunk_size: int
+    threshold: float
+    n_starts: int
+    step: float
+
+
+def _workspace_chunk(ctx: _WorkspaceChunks, index: int, rng: np.random.Generator) -> Partial:
+    """Chunk ``index``: its points, drawn from ``rng``, evaluated (pure in its arguments)."""
+    count = min(ctx.chunk_size, ctx.n_points - index * ctx.chunk_size)
+    X = _uniform_ball(rng, count, ctx.radius)
+    reach, kbest = evaluate_points(
+        ctx.cloud, X, threshold=ctx.threshold, n_starts=ctx.n_starts, step=ctx.step
+    )
+    return {"points": X, "reachable": reach, "max_K": kbest}
+
+
+def _workspace_warmup(ctx: _WorkspaceChunks) -> None:
+    """Compile (or load) the numba kernels on a worker: evaluate two cloud positions."""
+    evaluate_points(
+        ctx.cloud, ctx.cloud.positions[:2], threshold=ctx.threshold, n_starts=1, step=ctx.step
+    )
+
+
+def _workspace_estimate(threshold: float, parts: Sequence[Partial]) -> RunningEstimate:
+    """Running ``W_K`` [%] and its 95 % interval over finished chunks."""
+    nr = sum(int(p["reachable"].sum()) for p in parts)
+    nf = sum(int(_fault_tolerant(p["reachable"], p["max_K"], threshold).sum()) for p in parts)
+    if nr == 0:
+        return RunningEstimate("W_K %", math.nan, math.nan, math.nan)
+    w = nf / nr
+    h = 1.96 * math.sqrt(w * (1 - w) / nr)
+    return RunningEstimate("W_K %", 100 * w, 100 * (w - h), 100 * (w + h))
+
+
+def _workspace_job(
+    ctx: _WorkspaceChunks, seed: int, *, gamma: float, k_max: float
+) -> ChunkedJob:
+    cloud = ctx.cloud
+    digest = hashlib.sha256(np.ascontiguousarray(cloud.positions).tobytes()).hexdigest()
+    n, size = ctx.n_points, ctx.chunk_size
+    return ChunkedJob(
+        name="workspace",
+        seed=seed,
+        units=tuple(min(size, n - lo) for lo in range(0, n, size)),
+        params={
+            "n_points": n,
+            "chunk_size": size,
+            "n_cloud": len(cloud.configurations),
+            "n_starts": ctx.n_starts,
+            "gamma": gamma,
+            "k_max": k_max,
+            "step": ctx.step,
+            "robot_cloud_sha256": digest,  # the arm's geometry, seen through its seeded cloud
+        },
+        context=ctx,
+        chunk=_workspace_chunk,
+        estimate=functools.partial(_workspace_estimate, ctx.threshold),
+        warmup=_workspace_warmup,
+    )
+
+
+def _fault_tolerant(
+    reach: NDArray[np.bool_], maxk: FloatArray, threshold: float
+) -> NDArray[np.bool_]:
+    return np.asarray(reach & (np.nan_to_num(maxk, nan=-np.inf) >= threshold * (1 - 1e-12)))
 
 
 def _result(
@@ -430,10 +536,11 @@ def _result(
     k_max: float,
     seed: int,
     seconds: float,
+    timings: dict[str, Any],
 ) -> WorkspaceResult:
     N = len(reach)
     nr = int(reach.sum())
-    ft = reach & (np.nan_to_num(maxk, nan=-np.inf) >= threshold * (1 - 1e-12))
+    ft = _fault_tolerant(reach, maxk, threshold)
     nf = int(ft.sum())
     f = nr / N if N else float("nan")
     V = f * ball
@@ -461,6 +568,7 @@ def _result(
         points=points.copy(),
         reachable=reach.copy(),
         max_K=maxk.copy(),
+        timings=timings,
     )
 
 

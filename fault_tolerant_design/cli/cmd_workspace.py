@@ -1,8 +1,10 @@
 """``ftd workspace ROBOT``: Monte Carlo reachable volume V_r and fault-tolerant fraction W_K.
 
 ``ftd workspace ROBOT [--points N] [--cloud M] [--gamma G] [--k-max X] [--starts S] [--seed S]
-[--json] [--figure FILE]`` (Section 6.4). Ctrl-C stops after the current chunk of points is
-abandoned and prints the estimate of the points finished so far, with its sample count.
+[--chunk-size C] [--json] [--figure FILE] [--workers N | --scheduler ADDRESS] [--checkpoint DIR | --resume DIR]``
+(Section 6.4; execution options: :mod:`fault_tolerant_design.cli.execution_options`). Ctrl-C
+abandons the chunks in flight and prints the estimate of the points finished so far, with its
+sample count.
 """
 
 from __future__ import annotations
@@ -14,7 +16,13 @@ from typing import TYPE_CHECKING
 
 from fault_tolerant_design.errors import InvalidArgumentError
 
-from .common import emit_json, positive_int, progress_bar, unit_interval
+from .common import emit_json, positive_int, unit_interval
+from .execution_options import (
+    add_execution_options,
+    execution_config,
+    execution_progress,
+    warn_corrupt_chunks,
+)
 
 if TYPE_CHECKING:
     from fault_tolerant_design.analysis.workspace import WorkspaceResult
@@ -82,9 +90,17 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="random seed (default: the package seed)",
     )
     p.add_argument(
+        "--chunk-size",
+        type=positive_int,
+        default=1000,
+        metavar="C",
+        help="points per chunk (default 1000); the result depends on it, not on where chunks run",
+    )
+    p.add_argument(
         "--figure", metavar="FILE", help="also write cross-sections of the estimate (PNG)"
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_execution_options(p)
     p.set_defaults(func=run)
 
 
@@ -113,10 +129,11 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidArgumentError(
             f"--seed must be a non-negative integer; got {args.seed}", args.seed
         )
+    config = execution_config(args)
     task = workspace_task(args.robot)  # bad robots fail here, before the progress bar
     last = None
     interrupted = False
-    with progress_bar(args.points, "workspace points") as advance:
+    with execution_progress(args.points, "workspace points") as monitor:
         it = iter_workspace(
             task,
             n_points=args.points,
@@ -125,7 +142,9 @@ def run(args: argparse.Namespace) -> int:
             k_max=args.k_max,
             n_starts=args.starts,
             seed=args.seed,
-            progress=advance,
+            chunk_size=args.chunk_size,
+            execution=config,
+            monitor=monitor,
         )
         try:
             for res in it:
@@ -137,6 +156,7 @@ def run(args: argparse.Namespace) -> int:
             print("ftd workspace: interrupted before any point was evaluated", file=sys.stderr)
             return 130
         raise InvalidArgumentError("no points evaluated", args.points)  # pragma: no cover
+    warn_corrupt_chunks("workspace", last.timings)
     if args.figure is not None and not interrupted:
         from fault_tolerant_design.report.figures_positioning import plot_workspace_sections
 

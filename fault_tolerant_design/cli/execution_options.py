@@ -1,0 +1,131 @@
+"""Options every Monte Carlo command shares: where it runs, checkpoints, one progress bar.
+
+Contract (scripts depend on it): ``--workers N`` (a local Dask cluster), ``--scheduler ADDRESS``
+(a running one; default ``$FTD_SCHEDULER``), ``--checkpoint DIR`` and ``--resume DIR``. The JSON
+result is the same with or without them except its ``timings`` key.
+
+A command wires them in three lines::
+
+    add_execution_options(parser)                       # in register()
+    config = execution_config(args)                     # in run()
+    with execution_progress(total, "points") as monitor: ...  # pass monitor to the library
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
+from typing import TYPE_CHECKING, Any
+
+from .common import positive_int
+
+if TYPE_CHECKING:
+    from fault_tolerant_design.analysis.execution import ExecutionConfig, ProgressUpdate
+
+__all__ = [
+    "SCHEDULER_ENV",
+    "add_execution_options",
+    "execution_config",
+    "execution_progress",
+    "warn_corrupt_chunks",
+]
+
+#: Environment variable giving the default ``--scheduler`` address.
+SCHEDULER_ENV = "FTD_SCHEDULER"
+
+
+def add_execution_options(parser: argparse.ArgumentParser) -> None:
+    """Add ``--workers``, ``--scheduler``, ``--checkpoint`` and ``--resume`` to ``parser``."""
+    g = parser.add_argument_group(
+        "execution", "where the chunks run and where finished chunks are kept"
+    )
+    where = g.add_mutually_exclusive_group()
+    where.add_argument(
+        "--workers",
+        type=positive_int,
+        default=None,
+        metavar="N",
+        help="start a local Dask cluster of N worker processes (default: run in this process)",
+    )
+    where.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help=f"run on a running Dask cluster, e.g. tcp://HOST:8786 (default: ${SCHEDULER_ENV})",
+    )
+    keep = g.add_mutually_exclusive_group()
+    keep.add_argument(
+        "--checkpoint",
+        default=None,
+        metavar="DIR",
+        help="write every finished chunk to DIR (atomic, checksummed) so a killed run can resume",
+    )
+    keep.add_argument(
+        "--resume",
+        default=None,
+        metavar="DIR",
+        help="continue the run checkpointed in DIR (refused if its parameters differ)",
+    )
+
+
+def execution_config(args: argparse.Namespace) -> ExecutionConfig:
+    """The :class:`~fault_tolerant_design.analysis.execution.ExecutionConfig` of parsed options.
+
+    ``--scheduler`` defaults to ``$FTD_SCHEDULER`` unless ``--workers`` is given.
+
+    Raises:
+        InvalidArgumentError: On an inconsistent combination (see ``ExecutionConfig``).
+    """
+    from fault_tolerant_design.analysis.execution import ExecutionConfig
+
+    scheduler = args.scheduler
+    if scheduler is None and args.workers is None:
+        scheduler = os.environ.get(SCHEDULER_ENV) or None
+    return ExecutionConfig(
+        workers=args.workers,
+        scheduler=scheduler,
+        checkpoint=args.checkpoint,
+        resume=args.resume,
+    )
+
+
+def _postfix(update: ProgressUpdate) -> str:
+    est = update.estimate
+    if est is None or not math.isfinite(est.value):
+        return ""
+    return f"{est.label} {est.value:.2f} (95 %: {est.low:.2f}..{est.high:.2f})"
+
+
+@contextmanager
+def execution_progress(total: int, desc: str) -> Iterator[Callable[[ProgressUpdate], None]]:
+    """One tqdm bar on stderr for a chunked run, whichever backend; yields the ``monitor``.
+
+    The bar counts work units (e.g. points, checkpointed ones included) and shows the running
+    estimate with its 95 % interval.
+    """
+    from tqdm import tqdm
+
+    with tqdm(total=total, desc=desc, file=sys.stderr, leave=False, dynamic_ncols=True) as bar:
+
+        def monitor(update: ProgressUpdate) -> None:
+            text = _postfix(update)
+            if text:
+                bar.set_postfix_str(text, refresh=False)
+            bar.update(update.units_new)
+
+        yield monitor
+
+
+def warn_corrupt_chunks(command: str, timings: Mapping[str, Any]) -> None:
+    """One line on stderr if checkpoint chunks failed their checksum (and were recomputed)."""
+    bad = list(timings.get("chunks_corrupt") or [])
+    if bad:
+        print(
+            f"ftd {command}: checkpoint chunks {', '.join(map(str, bad))} failed their checksum "
+            "and were recomputed",
+            file=sys.stderr,
+        )
