@@ -72,16 +72,30 @@ def _digest(index: int, payload: bytes) -> str:
 
 
 def _differences(old: dict[str, Any], new: dict[str, Any]) -> list[str]:
-    """Human-readable ``key (checkpoint X, this run Y)`` for every differing entry."""
-    out = []
-    for key in ("job", "code_version", "seed", "n_chunks", "units"):
-        if old.get(key) != new.get(key):
-            out.append(f"{key} (checkpoint {old.get(key)!r}, this run {new.get(key)!r})")
+    """Human-readable ``key (checkpoint X, this run Y)`` for every differing entry.
+
+    Derived entries (the chunking and ``*_sha256`` fingerprints) are named only when no
+    parameter a user sets explains the difference.
+    """
+
+    def entry(key: str, a: Any, b: Any) -> str:
+        return f"{key} (checkpoint {a!r}, this run {b!r})"
+
     po, pn = old.get("params", {}), new.get("params", {})
+    primary: list[str] = []
+    derived: list[str] = []
+    for key in ("job", "code_version", "seed"):
+        if old.get(key) != new.get(key):
+            primary.append(entry(key, old.get(key), new.get(key)))
     for key in sorted(set(po) | set(pn)):
         if po.get(key) != pn.get(key):
-            out.append(f"{key} (checkpoint {po.get(key)!r}, this run {pn.get(key)!r})")
-    return out
+            (derived if key.endswith("_sha256") else primary).append(
+                entry(key, po.get(key), pn.get(key))
+            )
+    for key in ("n_chunks", "units"):
+        if old.get(key) != new.get(key):
+            derived.append(entry(key, old.get(key), new.get(key)))
+    return primary or derived
 
 
 class CheckpointStore:

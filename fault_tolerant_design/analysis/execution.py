@@ -28,7 +28,6 @@ the running estimate and its 95 % interval); this module never prints.
 from __future__ import annotations
 
 import logging
-import math
 import os
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
@@ -57,8 +56,9 @@ __all__ = [
 #: A chunk's partial result: named NumPy arrays (summed or concatenated by the job's combine).
 Partial = dict[str, NDArray[Any]]
 
-#: Seconds to wait for a scheduler or its first worker before giving up.
-CONNECT_TIMEOUT_S = 60.0
+#: Seconds to wait for a running cluster's first worker before giving up (connecting to the
+#: scheduler itself uses Dask's ``distributed.comm.timeouts.connect``).
+WORKER_TIMEOUT_S = 120.0
 
 
 def chunk_rng(seed: int, index: int) -> np.random.Generator:
@@ -463,17 +463,26 @@ def _connect(cfg: ExecutionConfig) -> tuple[Any, Any]:
             cluster.close()
             raise
     try:
-        client = Client(str(cfg.scheduler), timeout=CONNECT_TIMEOUT_S)
-    except (OSError, TimeoutError) as exc:
+        client = Client(str(cfg.scheduler))
+    except (OSError, TimeoutError, ValueError) as exc:
         raise InvalidArgumentError(
-            f"cannot reach the Dask scheduler at {cfg.scheduler!r}: {exc}", cfg.scheduler
+            f"cannot reach the Dask scheduler at {cfg.scheduler!r}: {' '.join(str(exc).split())}",
+            cfg.scheduler,
+        ) from None
+    try:
+        client.wait_for_workers(1, timeout=WORKER_TIMEOUT_S)
+    except (OSError, TimeoutError):
+        client.close()
+        raise InvalidArgumentError(
+            f"the Dask scheduler at {cfg.scheduler!r} has no worker after {WORKER_TIMEOUT_S:g} s; "
+            "start one with: dask worker ADDRESS",
+            cfg.scheduler,
         ) from None
     return client, None
 
 
 def _ship(client: Any, job: ChunkedJob) -> Any:
     """Scatter the context to every worker, warm them up and check their code version."""
-    client.wait_for_workers(1, timeout=CONNECT_TIMEOUT_S)
     ctx = client.scatter(job.context, broadcast=True, hash=False)
     warmup = job.warmup if job.warmup is not None else _no_warmup
     workers = list(client.scheduler_info()["workers"])

@@ -488,9 +488,7 @@ def _workspace_estimate(threshold: float, parts: Sequence[Partial]) -> RunningEs
     return RunningEstimate("W_K %", 100 * w, 100 * (w - h), 100 * (w + h))
 
 
-def _workspace_job(
-    ctx: _WorkspaceChunks, seed: int, *, gamma: float, k_max: float
-) -> ChunkedJob:
+def _workspace_job(ctx: _WorkspaceChunks, seed: int, *, gamma: float, k_max: float) -> ChunkedJob:
     cloud = ctx.cloud
     digest = hashlib.sha256(np.ascontiguousarray(cloud.positions).tobytes()).hexdigest()
     n, size = ctx.n_points, ctx.chunk_size

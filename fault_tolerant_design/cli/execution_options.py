@@ -104,20 +104,29 @@ def _postfix(update: ProgressUpdate) -> str:
 def execution_progress(total: int, desc: str) -> Iterator[Callable[[ProgressUpdate], None]]:
     """One tqdm bar on stderr for a chunked run, whichever backend; yields the ``monitor``.
 
-    The bar counts work units (e.g. points, checkpointed ones included) and shows the running
-    estimate with its 95 % interval.
+    The bar counts work units (e.g. points, checkpointed ones included), shows the running
+    estimate with its 95 % interval, and appears with the first finished chunk (an error
+    before it, e.g. a refused resume, stays one line on stderr).
     """
     from tqdm import tqdm
 
-    with tqdm(total=total, desc=desc, file=sys.stderr, leave=False, dynamic_ncols=True) as bar:
+    bars: list[Any] = []
 
-        def monitor(update: ProgressUpdate) -> None:
-            text = _postfix(update)
-            if text:
-                bar.set_postfix_str(text, refresh=False)
-            bar.update(update.units_new)
+    def monitor(update: ProgressUpdate) -> None:
+        if not bars:
+            bars.append(
+                tqdm(total=total, desc=desc, file=sys.stderr, leave=False, dynamic_ncols=True)
+            )
+        text = _postfix(update)
+        if text:
+            bars[0].set_postfix_str(text, refresh=False)
+        bars[0].update(update.units_new)
 
+    try:
         yield monitor
+    finally:
+        for bar in bars:
+            bar.close()
 
 
 def warn_corrupt_chunks(command: str, timings: Mapping[str, Any]) -> None:
