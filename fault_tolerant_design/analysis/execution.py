@@ -218,7 +218,7 @@ class ExecutionTimings:
         chunks_loaded: Chunks taken from a checkpoint.
         chunks_corrupt: Indices of checkpoint chunks that failed their checksum (recomputed).
         seconds_startup: Cluster start, connection, context shipping and warm-up [s].
-        seconds: Wall time of the run so far [s].
+        seconds_execution: Wall time of the execution so far, start-up included [s].
     """
 
     backend: str
@@ -228,7 +228,7 @@ class ExecutionTimings:
     chunks_loaded: int
     chunks_corrupt: tuple[int, ...]
     seconds_startup: float
-    seconds: float
+    seconds_execution: float
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict."""
@@ -240,7 +240,7 @@ class ExecutionTimings:
             "chunks_loaded": self.chunks_loaded,
             "chunks_corrupt": list(self.chunks_corrupt),
             "seconds_startup": self.seconds_startup,
-            "seconds": self.seconds,
+            "seconds_execution": self.seconds_execution,
         }
 
 
@@ -326,12 +326,12 @@ def iter_chunks(
         chunks_loaded=len(done),
         chunks_corrupt=corrupt,
         seconds_startup=0.0,
-        seconds=0.0,
+        seconds_execution=0.0,
     )
     tracker = _Progress(job, progress)
     for i in sorted(done):
         tracker.add(i, done[i], from_checkpoint=True)
-        yield ChunkDone(i, done[i], replace(base, seconds=time.perf_counter() - t0))
+        yield ChunkDone(i, done[i], replace(base, seconds_execution=time.perf_counter() - t0))
     todo = [i for i in range(job.n_chunks) if i not in done]
     if not todo:
         return
@@ -347,7 +347,9 @@ def iter_chunks(
         computed += 1
         tracker.add(i, part, from_checkpoint=False)
         yield ChunkDone(
-            i, part, replace(base, chunks_computed=computed, seconds=time.perf_counter() - t0)
+            i,
+            part,
+            replace(base, chunks_computed=computed, seconds_execution=time.perf_counter() - t0),
         )
 
 

@@ -103,7 +103,8 @@ class WorkspaceResult:
         reachable: ``(n_points,)`` bool.
         max_K: Largest ``K`` found at each point ``(n_points,)`` (``nan`` if unreachable).
         timings: How the run went (backend, workers, chunks computed / loaded from a
-            checkpoint, ``seconds``); the only part of :meth:`to_dict` that varies between
+            checkpoint, ``seconds_setup`` of the cloud, start-up and execution seconds
+            [s]); with ``seconds`` the only part of :meth:`to_dict` that varies between
             runs of the same job.
     """
 
@@ -421,6 +422,7 @@ def iter_workspace(
         step=float(step),
     )
     job = _workspace_job(ctx, seed_used, gamma=float(gamma), k_max=float(k_max))
+    t_setup = time.perf_counter() - t_start
     ball = 4.0 / 3.0 * math.pi * ctx.radius**3
     done: dict[int, Partial] = {}
     for ev in iter_chunks(job, execution, progress=monitor):
@@ -443,7 +445,7 @@ def iter_workspace(
             k_max,
             seed_used,
             time.perf_counter() - t_start,
-            {**ev.timings.to_dict(), "seconds": time.perf_counter() - t_start},
+            {**ev.timings.to_dict(), "seconds_setup": t_setup},
         )
 
 
