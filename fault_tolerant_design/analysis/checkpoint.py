@@ -43,15 +43,19 @@ def code_version() -> str:
     Two installations compute the same chunk identically only if they run the same code, so a
     checkpoint records this string and a resume (or a Dask worker) with another is refused.
     """
-    import fault_tolerant_design as pkg
+    from importlib.metadata import PackageNotFoundError, version
 
-    root = Path(pkg.__file__).parent
+    try:
+        release = version("fault_tolerant_design")
+    except PackageNotFoundError:  # a source tree on sys.path, not installed
+        release = "source"
+    root = Path(__file__).resolve().parents[1]
     h = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
         h.update(str(path.relative_to(root)).encode())
         h.update(b"\0")
         h.update(path.read_bytes())
-    return f"{pkg.__version__}+{h.hexdigest()[:12]}"
+    return f"{release}+{h.hexdigest()[:12]}"
 
 
 def _normalise(obj: Any) -> Any:
