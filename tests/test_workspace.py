@@ -146,15 +146,20 @@ def test_table7_rows(group):
 
 
 def test_seeded_and_chunked_identical():
-    kw = {"n_points": 60, "n_cloud": 4_000, "seed": 21}
+    """Chunk i draws its points from chunk_rng(seed, i) (issue 16): a run is a function of
+    (seed, chunk_size); the first chunks of a longer run equal a shorter run's."""
+    kw = {"n_points": 60, "n_cloud": 4_000, "seed": 21, "chunk_size": 25}
     a = W.estimate_workspace(TABLE8_DH, **kw)
-    parts = list(W.iter_workspace(TABLE8_DH, chunk_size=25, **kw))
+    parts = list(W.iter_workspace(TABLE8_DH, **kw))
     b = parts[-1]
     assert [p.n_points for p in parts] == [25, 50, 60]
     assert [p.complete for p in parts] == [False, False, True]
     assert a.n_reachable == b.n_reachable and a.n_fault_tolerant == b.n_fault_tolerant
     np.testing.assert_array_equal(a.points, b.points)
     np.testing.assert_array_equal(a.max_K, b.max_K)
+    short = W.estimate_workspace(TABLE8_DH, **{**kw, "n_points": 25})
+    np.testing.assert_array_equal(a.points[:25], short.points)
+    np.testing.assert_array_equal(a.max_K[:25], short.max_K)
     c = W.estimate_workspace(TABLE8_DH, n_points=5, n_cloud=4_000, seed=22)
     assert not np.array_equal(a.points[:5], c.points)
 
