@@ -36,11 +36,10 @@ def _noop_chunk(ctx: None, index: int, rng: np.random.Generator) -> E.Partial:
 
 
 def _overhead(n_chunks: int, workers: int | None) -> tuple[float, float]:
-    """(seconds of the chunk phase, startup seconds) of a do-nothing job."""
+    """(seconds of the chunk phase, start-up seconds) of a do-nothing job (shutdown excluded)."""
     job = E.ChunkedJob("noop", 1, (1,) * n_chunks, {}, None, _noop_chunk)
-    t0 = time.perf_counter()
     _, tm = E.run_chunked(job, E.ExecutionConfig(workers=workers))
-    return time.perf_counter() - t0 - tm.seconds_startup, tm.seconds_startup
+    return tm.seconds_execution - tm.seconds_startup, tm.seconds_startup
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -92,7 +91,7 @@ def main(argv: list[str] | None = None) -> int:
     t_cl, s_cl = _overhead(k, 2)
     print(
         f"  overhead per chunk ({k} do-nothing chunks): in-process {1e3 * t_in / k:.3f} ms, "
-        f"2 workers {1e3 * t_cl / k:.3f} ms (start-up {s_cl:.2f} s, excluded)"
+        f"2 workers {1e3 * t_cl / k:.3f} ms (start-up {s_cl:.2f} s and shutdown excluded)"
     )
     start2, chunks2 = rows[2][3], rows[2][4]
     speedup = base_chunks / chunks2
