@@ -144,7 +144,7 @@ def test_code_version_is_recorded_and_stable():
 def test_workspace_chunks_independent_of_chunk_completion(tmp_path):
     """The workspace estimate from chunks computed out of order (a resume after chunks 0 and 3
     only) equals the straight run: the points and max K arrays bit for bit."""
-    kw = {"n_points": 100, "n_cloud": 3000, "seed": 5, "chunk_size": 25}
+    kw = {"n_points": 40, "n_cloud": 2000, "seed": 5, "chunk_size": 10}
     a = W.estimate_workspace(TABLE8_DH, **kw)
     ck = tmp_path / "ck"
     W.estimate_workspace(TABLE8_DH, execution=E.ExecutionConfig(checkpoint=ck), **kw)
@@ -158,19 +158,22 @@ def test_workspace_chunks_independent_of_chunk_completion(tmp_path):
     assert {k: v for k, v in a.to_dict().items() if k != "timings"} == {
         k: v for k, v in b.to_dict().items() if k != "timings"
     }
-    with pytest.raises(InvalidArgumentError, match=r"n_starts \(checkpoint 5, this run 3\)"):
-        W.estimate_workspace(TABLE8_DH, execution=E.ExecutionConfig(resume=ck), n_starts=3, **kw)
+    with pytest.raises(InvalidArgumentError, match=r"effort \(checkpoint 1, this run 2\)"):
+        W.estimate_workspace(TABLE8_DH, execution=E.ExecutionConfig(resume=ck), effort=2, **kw)
 
 
 def test_workspace_context_ships_by_value():
-    """The chunk context (cloud, arm model, k-d tree) survives pickling: a worker that unpickles
-    it computes the same chunk bit for bit, without reading any file."""
-    cloud = W.workspace_cloud("positioning_table8", n_cloud=2000, seed=1)
-    ctx = W._WorkspaceChunks(cloud, 1.1 * cloud.R_max, 40, 20, 0.45, 5, 0.05)
-    clone = pickle.loads(pickle.dumps(ctx))
-    a = W._workspace_chunk(ctx, 1, E.chunk_rng(9, 1))
-    b = W._workspace_chunk(clone, 1, E.chunk_rng(9, 1))
+    """The chunk context (cloud, arm model, k-d tree, points) survives pickling: a worker that
+    unpickles it computes the same chunk bit for bit, without reading any file."""
+    setup = W.workspace_setup(
+        "positioning_table8", n_points=40, n_cloud=2000, seed=1, chunk_size=20
+    )
+    job = W.workspace_job(setup)
+    clone = pickle.loads(pickle.dumps(job.context))
+    a = job.chunk(setup, 1, E.chunk_rng(9, 1))
+    b = job.chunk(clone, 1, E.chunk_rng(9, 1))
+    assert set(a) == {"index", "reachable", "max_K", "manifolds", "capped"}
     for k in a:
         np.testing.assert_array_equal(a[k], b[k])
-    robot = clone.cloud.task.kin.robot
-    assert robot.name == cloud.task.kin.robot.name and robot.tool_frame
+    robot = clone.cloud.task.kinematics.robot
+    assert robot.name == setup.cloud.task.kinematics.robot.name and robot.tool_frame

@@ -1,29 +1,29 @@
 """Global fault tolerance by Monte Carlo: reachable volume ``V_r`` and fault-tolerant fraction ``W_K``.
 
-Section 6.4 of the reference, for positioning arms with a one-dimensional null space
-(``n = m + 1``, e.g. the 4R spatial positioning arms of Chapter 6):
+Section 6.4 of the reference, for spatial positioning arms with a one-dimensional null space
+(``n = 4``, the arms of Chapter 6):
 
-1. A *cloud* of uniformly random joint configurations (every joint in ``[-pi, pi)``) and their
-   tool positions.
+1. A *cloud* of random joint configurations (``RobotModel.random_angles``) and their tool
+   positions (:func:`~fault_tolerant_design.analysis.manifold_search.seed_cloud`).
 2. The *maximum reach* ``R_max``: the farthest cloud points are driven radially outwards by
    damped least squares until the Jacobian is singular (the workspace boundary).
 3. ``N`` points uniform in the ball of radius ``1.1 R_max`` about the base origin. A point is
-   *reachable* if iterative position IK (damped least squares with a clipped error, eqs 126-128)
-   converges from at least one of its ``n_starts`` nearest cloud configurations
-   (nearest-neighbour lookup by :class:`scipy.spatial.cKDTree`). ``V_r = (n_r / N) 4/3 pi
-   (1.1 R_max)^3`` (eq 83), with the binomial standard error.
-4. For each reachable point the self-motion manifolds through the converged starts are traced
-   (Appendix B.1: predictor along the null vector, Newton corrector, closure detection) and the
-   largest ``K`` on them kept; a start lying on a manifold already traced for that point is
-   skipped, and a point stops as soon as ``K >= gamma K_max`` (footnote 5). ``W_K = n_f / n_r``
-   with its binomial standard error.
+   *reachable* if the IK projection converges from at least one of its seeds.
+   ``V_r = (n_r / N) 4/3 pi (1.1 R_max)^3`` (eq 83), with the binomial standard error.
+4. At each reachable point the best ``K`` over all self-motion manifolds comes from the
+   converged search of :mod:`~fault_tolerant_design.analysis.manifold_search` (seeds within a
+   density-scaled radius, restarts until consecutive seeds confirm known manifolds, stop at
+   ``K >= gamma K_max``, footnote 5). ``W_K = n_f / n_r`` with its binomial standard error;
+   the run reports the mean number of manifolds per point and the fraction of points whose
+   search stopped on the effort cap.
 
-Everything runs in lockstep over arrays: the IK iterates ``(P, n)`` arrays, the tracer advances
-every active manifold of a chunk of points at once. Results are seeded and record their seed
-and sample counts. The Monte Carlo loop is a pure chunk function (``_workspace_chunk``) run by
-the shared execution layer (:mod:`fault_tolerant_design.analysis.execution`: in-process, on a
-Dask cluster, checkpointed and resumable); :func:`iter_workspace` yields the running estimate
-after every chunk so an interrupted run still reports a (partial) estimate.
+The Monte Carlo loop is a pure function of the chunk (:func:`evaluate_chunk`) plus a combine
+step (:func:`combine_chunks`): the points are drawn once from the seed, each chunk evaluates a
+slice of them, so results do not depend on the chunking. :func:`workspace_job` hands the chunks
+to the execution layer (:mod:`fault_tolerant_design.analysis.execution`: in-process, on Dask,
+checkpointed and resumable, the same result everywhere). :func:`iter_workspace` yields the running
+estimate after every chunk (an interrupted run still reports a partial estimate);
+:func:`effort_check` repeats a run at 1x, 2x and 4x search effort on the same points.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ import hashlib
 import math
 import time
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -47,34 +47,41 @@ from fault_tolerant_design.analysis.execution import (
     RunningEstimate,
     iter_chunks,
 )
-from fault_tolerant_design.analysis.workspace_kernels import (
-    as_position_task,
-    max_fault_tolerance,
-    max_reach,
-    position_ik,
-    random_configurations,
+from fault_tolerant_design.analysis.manifold_search import (
+    ManifoldSearch,
+    SearchOptions,
+    SeedCloud,
+    search_manifolds,
+    seed_cloud,
+    seed_configurations,
 )
+from fault_tolerant_design.analysis.manifolds import TraceOptions
+from fault_tolerant_design.analysis.objective import failure_objective
+from fault_tolerant_design.analysis.tasks import TaskKinematics, as_task
+from fault_tolerant_design.core.nullspace import damped_least_squares
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
 
 __all__ = [
-    "Group8Search",
+    "WorkspaceChunk",
     "WorkspaceCloud",
     "WorkspaceResult",
+    "WorkspaceSetup",
+    "combine_chunks",
+    "effort_check",
     "estimate_workspace",
-    "evaluate_design",
+    "evaluate_chunk",
     "evaluate_points",
     "iter_workspace",
-    "search_group8",
+    "max_reach",
     "uniform_ball",
     "workspace_cloud",
+    "workspace_job",
+    "workspace_setup",
     "workspace_task",
 ]
 
 FloatArray = NDArray[np.float64]
-
-
-# --------------------------------------------------------------------------- the estimate
 
 
 @dataclass(frozen=True)
@@ -93,7 +100,10 @@ class WorkspaceResult:
         n_reachable: ``n_r``.
         n_fault_tolerant: ``n_f``.
         n_cloud: Size of the configuration cloud.
-        n_starts: Nearest cloud configurations tried per point.
+        n_starts: Seed cap per point (``effort * seeds_per_effort``).
+        effort: Search effort multiplier.
+        manifolds_per_point: Mean number of distinct manifolds found per reachable point.
+        capped_fraction: Fraction of reachable points whose search stopped on the effort cap.
         gamma: Threshold fraction.
         k_max: ``K_max`` (the threshold is ``gamma k_max``).
         seed: The seed used.
@@ -102,10 +112,11 @@ class WorkspaceResult:
         points: The evaluated points ``(n_points, 3)`` [m].
         reachable: ``(n_points,)`` bool.
         max_K: Largest ``K`` found at each point ``(n_points,)`` (``nan`` if unreachable).
+        manifolds: Distinct manifolds found per point ``(n_points,)``.
+        capped: Per point, whether its search stopped on the cap ``(n_points,)``.
         timings: How the run went (backend, workers, chunks computed / loaded from a
-            checkpoint, ``seconds_setup`` of the cloud, start-up and execution seconds
-            [s]); with ``seconds`` the only part of :meth:`to_dict` that varies between
-            runs of the same job.
+            checkpoint / found corrupt, set-up, start-up and execution seconds); with
+            ``seconds`` the only part of :meth:`to_dict` that varies between runs of a job.
     """
 
     R_max: float
@@ -120,6 +131,9 @@ class WorkspaceResult:
     n_fault_tolerant: int
     n_cloud: int
     n_starts: int
+    effort: int
+    manifolds_per_point: float
+    capped_fraction: float
     gamma: float
     k_max: float
     seed: int
@@ -128,6 +142,8 @@ class WorkspaceResult:
     points: FloatArray = field(repr=False)
     reachable: NDArray[np.bool_] = field(repr=False)
     max_K: FloatArray = field(repr=False)
+    manifolds: NDArray[np.int64] = field(repr=False)
+    capped: NDArray[np.bool_] = field(repr=False)
     timings: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
@@ -170,6 +186,9 @@ class WorkspaceResult:
             "n_fault_tolerant": self.n_fault_tolerant,
             "n_cloud": self.n_cloud,
             "n_starts": self.n_starts,
+            "effort": self.effort,
+            "manifolds_per_point": self.manifolds_per_point,
+            "capped_fraction": self.capped_fraction,
             "gamma": self.gamma,
             "k_max": self.k_max,
             "radius": self.radius,
@@ -179,7 +198,7 @@ class WorkspaceResult:
         }
 
 
-def _check_count(name: str, v: Any) -> int:
+def _check_count(name: str, v: object) -> int:
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
         raise InvalidArgumentError(f"{name} must be a positive integer; got {v!r}", v)
     return int(v)
@@ -204,33 +223,11 @@ def _uniform_ball(rng: np.random.Generator, count: int, radius: float) -> FloatA
     return np.asarray(d * r[:, None])
 
 
-@dataclass(frozen=True)
-class WorkspaceCloud:
-    """A cloud of random configurations of an arm, its positions and the maximum reach.
-
-    Attributes:
-        task: The arm's :class:`PositionTask`.
-        configurations: ``(M, n)`` [rad], uniform in ``[-pi, pi)^n``.
-        positions: ``(M, 3)`` tool positions [m].
-        R_max: Maximum reach [m] (:func:`max_reach`).
-        seed: The seed the cloud was drawn with.
-        tree: :class:`scipy.spatial.cKDTree` over ``positions``.
-    """
-
-    task: Any
-    configurations: FloatArray = field(repr=False)
-    positions: FloatArray = field(repr=False)
-    R_max: float
-    seed: int
-    tree: Any = field(repr=False)
-
-
-def workspace_task(robot: Any) -> Any:
+def workspace_task(robot: Any) -> TaskKinematics:
     """The validated positional task of ``robot`` for the workspace estimate.
 
     Args:
-        robot: Anything :func:`~fault_tolerant_design.analysis.workspace_kernels.as_position_task`
-            accepts.
+        robot: Anything :func:`~fault_tolerant_design.analysis.tasks.as_task` accepts.
 
     Returns:
         The task (``task_dim == 3``, ``dof == 4``).
@@ -238,10 +235,16 @@ def workspace_task(robot: Any) -> Any:
     Raises:
         UnknownNameError: If ``robot`` is a name that cannot be resolved.
         InputFileError: If a URDF file cannot be read.
-        ModelError: If the robot is not a serial revolute chain, or not a 3-D positioning arm
-            with 4 joints (a 1-D null space).
+        ModelError: If the robot is not a serial revolute chain, not a 3-D positioning arm
+            with 4 joints (a 1-D null space), or a 7-joint arm (a six-dimensional task).
     """
-    task = as_position_task(robot)
+    task = as_task(robot, None if isinstance(robot, TaskKinematics) else "position")
+    if task.dof == 7 and task.task_dim in (3, 6):
+        raise ModelError(
+            f"{_name(robot)} has 7 joints: its fault-tolerant workspace is six-dimensional "
+            "(position and orientation); use `ftd volumes`",
+            task.dof,
+        )
     if task.task_dim != 3 or task.dof != 4:
         raise ModelError(
             f"the workspace estimate needs a 3-D positioning arm with 4 joints (a 1-D null "
@@ -251,19 +254,86 @@ def workspace_task(robot: Any) -> Any:
     return task
 
 
-def _build_cloud(task: Any, n_cloud: int, rng: np.random.Generator, seed: int) -> WorkspaceCloud:
-    task = workspace_task(task)
-    from scipy.spatial import cKDTree
+def _name(robot: object) -> str:
+    return robot if isinstance(robot, str) else type(robot).__name__
 
-    cq_parts, cx_parts = [], []
-    for lo in range(0, n_cloud, 8192):  # small blocks: FK of large arrays is memory-bound
-        Qc = random_configurations(task.dof, min(8192, n_cloud - lo), rng)
-        cq_parts.append(Qc)
-        cx_parts.append(np.asarray(task.position(Qc)))
-    cloud_q = np.concatenate(cq_parts)
-    cloud_x = np.concatenate(cx_parts)
-    R_max, _ = max_reach(task, cloud_q, cloud_x)
-    return WorkspaceCloud(task, cloud_q, cloud_x, R_max, seed, cKDTree(cloud_x))
+
+def max_reach(
+    task: TaskKinematics,
+    cloud_q: FloatArray,
+    cloud_x: FloatArray,
+    *,
+    candidates: int = 32,
+    iterations: int = 400,
+) -> tuple[float, FloatArray]:
+    """Maximum reach: the farthest cloud points driven outwards to the workspace boundary.
+
+    Each of the ``candidates`` farthest cloud configurations is pushed radially outwards by
+    damped least squares steps of ``f |x|``; a step that increases ``|x|`` is accepted and
+    ``f`` grows (up to 5 %), otherwise ``f`` is halved. Near the boundary the Jacobian becomes
+    singular and the steps shrink; the iteration stops when every ``f`` is below ``1e-9``.
+
+    Args:
+        task: A positional task.
+        cloud_q: Cloud configurations ``(M, n)`` [rad].
+        cloud_x: Their positions ``(M, 3)`` [m].
+        candidates: How many of the farthest cloud points to drive.
+        iterations: Iteration limit.
+
+    Returns:
+        ``(R_max [m], q_at_R_max (n,) [rad])``.
+    """
+    r = np.linalg.norm(cloud_x, axis=1)
+    k = min(candidates, len(r))
+    idx = np.argpartition(-r, k - 1)[:k]
+    Q = cloud_q[idx].copy()
+    f = np.full(k, 0.02)
+    x, J = task.point(Q), task.jacobian(Q)
+    nx = np.linalg.norm(x, axis=1)
+    lam = (1e-6 * float(np.max(nx)) + 1e-12) ** 2  # eq 126 damping [m^2]
+    for _ in range(iterations):
+        act = np.flatnonzero(f > 1e-9)
+        if act.size == 0:
+            break
+        u = x[act] / np.maximum(nx[act], 1e-300)[:, None]
+        e = u * (f[act] * np.maximum(nx[act], 1e-3))[:, None]
+        Qn = Q[act] + damped_least_squares(J[act], e, lam)
+        xn, Jn = task.point(Qn), task.jacobian(Qn)
+        nn = np.linalg.norm(xn, axis=1)
+        up = nn > nx[act]
+        a_up, a_dn = act[up], act[~up]
+        Q[a_up], x[a_up], J[a_up], nx[a_up] = Qn[up], xn[up], Jn[up], nn[up]
+        f[a_up] = np.minimum(0.05, f[a_up] * 1.5)
+        f[a_dn] *= 0.5
+    i = int(np.argmax(nx))
+    return float(nx[i]), Q[i].copy()
+
+
+@dataclass(frozen=True)
+class WorkspaceCloud:
+    """A seed cloud of an arm and its maximum reach.
+
+    Attributes:
+        task: The arm's positional task.
+        seeds: The indexed cloud (configurations, positions, KD-tree).
+        R_max: Maximum reach [m] (:func:`max_reach`).
+        seed: The seed the cloud was drawn with.
+    """
+
+    task: TaskKinematics
+    seeds: SeedCloud = field(repr=False)
+    R_max: float
+    seed: int
+
+    @property
+    def configurations(self) -> FloatArray:
+        """Cloud configurations ``(M, n)`` [rad]."""
+        return self.seeds.configurations
+
+    @property
+    def positions(self) -> FloatArray:
+        """Their tool positions ``(M, 3)`` [m]."""
+        return self.seeds.points
 
 
 def workspace_cloud(
@@ -272,7 +342,7 @@ def workspace_cloud(
     """Draw a configuration cloud and find the maximum reach (steps 1-2 of Section 6.4.1).
 
     Args:
-        robot: Anything :func:`as_position_task` accepts (a 4-joint positioning arm).
+        robot: Anything :func:`workspace_task` accepts (a 4-joint positioning arm).
         n_cloud: Number of configurations.
         seed: Random seed (``None``: :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`).
 
@@ -284,8 +354,27 @@ def workspace_cloud(
         ModelError: If the robot is not a 3-D positioning arm with 4 joints.
     """
     n_cloud = _check_count("n_cloud", n_cloud)
-    seed_used = DEFAULT_SEED if seed is None else seed
-    return _build_cloud(as_position_task(robot), n_cloud, make_rng(seed_used), int(seed_used))
+    seed_used = int(DEFAULT_SEED if seed is None else seed)
+    make_rng(seed_used)  # validates the seed
+    task = workspace_task(robot)
+    sc = seed_cloud(task, max(2, n_cloud), seed=seed_used)
+    R_max, _ = max_reach(task, sc.configurations, sc.points)
+    return WorkspaceCloud(task, sc, R_max, seed_used)
+
+
+def _options(step: float, tol: float, effort: int) -> SearchOptions:
+    return SearchOptions(
+        effort=effort,
+        trace=TraceOptions(
+            step=step,
+            min_step=1e-3,
+            max_turn=0.5,
+            max_steps=3000,
+            tolerance=tol,
+            corrector_iterations=4,
+            damping=1e-18,
+        ),
+    )
 
 
 def evaluate_points(
@@ -293,196 +382,283 @@ def evaluate_points(
     points: ArrayLike,
     *,
     threshold: float | None = None,
-    n_starts: int = 5,
+    effort: int = 1,
     step: float = 0.05,
-) -> tuple[NDArray[np.bool_], FloatArray]:
-    """Reachability and the largest ``K`` over all self-motion manifolds at given points.
-
-    Position IK from the ``n_starts`` nearest cloud configurations (reachable if any
-    converges), then :func:`max_fault_tolerance` from the converged ones.
+) -> ManifoldSearch:
+    """Reachability and the best ``K`` over all self-motion manifolds at given points.
 
     Args:
         cloud: From :func:`workspace_cloud`.
         points: Task points ``(P, 3)`` [m].
-        threshold: Stop a point once ``K >= threshold`` (``None``: trace all its manifolds).
-        n_starts: Nearest cloud configurations per point.
+        threshold: Stop a point once ``K >= threshold`` (``None``: search every manifold).
+        effort: Search effort multiplier (seed cap and confirmations).
         step: Tracing step [rad].
 
     Returns:
-        ``(reachable (P,), max_K (P,))`` (``max_K`` is ``nan`` where unreachable).
+        The :class:`~fault_tolerant_design.analysis.manifold_search.ManifoldSearch`
+        (``reachable``, ``K_max``, ``manifolds``, ``capped``, ... per point).
 
     Raises:
-        InvalidArgumentError: If ``points`` is not ``(P, 3)`` or ``n_starts`` not positive.
+        InvalidArgumentError: If ``points`` is not ``(P, 3)`` or ``effort`` not positive.
     """
     X = np.array(points, dtype=np.float64, ndmin=2)
     if X.ndim != 2 or X.shape[1] != 3:
         raise InvalidArgumentError(f"points must have shape (P, 3); got {X.shape}", X.shape)
-    k = min(_check_count("n_starts", n_starts), len(cloud.configurations))
-    task = cloud.task
-    n = task.dof
     tol = 1e-9 * max(1.0, cloud.R_max)
-    _, nn = cloud.tree.query(X, k=k)
-    nn = np.asarray(nn).reshape(len(X), k)
-    Q0 = cloud.configurations[nn].reshape(-1, n)
-    Qs, err = position_ik(
-        task,
-        Q0,
-        np.repeat(X, k, axis=0),
-        iterations=40,
-        tolerance=tol,
-        max_error_step=0.1 * cloud.R_max + 0.1,  # fixed: results independent of the chunking
+    opt = _options(step, tol, _check_count("effort", effort))
+    Sq, V, _ = seed_configurations(
+        cloud.task, cloud.seeds, X, opt, tolerance=tol, max_error=0.1 * cloud.R_max + 0.1
     )
-    valid = (err <= tol).reshape(len(X), k)
-    reach = valid.any(axis=1)
-    kbest = np.full(len(X), np.nan)
-    if reach.any():
-        kb, _ = max_fault_tolerance(
-            task,
-            Qs.reshape(len(X), k, n)[reach],
-            X[reach],
-            valid[reach],
-            threshold=threshold,
-            step=step,
-            tolerance=tol,
-        )
-        kbest[reach] = kb
-    return np.asarray(reach, dtype=bool), kbest
+    res = search_manifolds(
+        cloud.task, X, Sq, V, objective=failure_objective(cloud.task), threshold=threshold,
+        options=opt,
+    )  # fmt: skip
+    return replace(res, seed=cloud.seed)
 
 
-def iter_workspace(
+@dataclass(frozen=True)
+class WorkspaceSetup:
+    """Everything a chunk of the Monte Carlo loop needs (steps 1-3), fixed by the seed.
+
+    Attributes:
+        cloud: The seed cloud and ``R_max``.
+        points: All Monte Carlo points ``(N, 3)`` [m], uniform in the ball.
+        radius: Sampling-ball radius ``1.1 R_max`` [m].
+        threshold: ``gamma k_max``.
+        gamma: Threshold fraction.
+        k_max: ``K_max``.
+        effort: Search effort multiplier.
+        step: Tracing step [rad].
+        chunk_size: Points per chunk.
+        seed: The seed.
+    """
+
+    cloud: WorkspaceCloud
+    points: FloatArray = field(repr=False)
+    radius: float
+    threshold: float
+    gamma: float
+    k_max: float
+    effort: int
+    step: float
+    chunk_size: int
+    seed: int
+
+    @property
+    def n_chunks(self) -> int:
+        """Number of chunks."""
+        return -(-len(self.points) // self.chunk_size)
+
+
+@dataclass(frozen=True)
+class WorkspaceChunk:
+    """Per-point results of one chunk (summable: :func:`combine_chunks` concatenates them).
+
+    Attributes:
+        index: Chunk index.
+        reachable: ``(P,)`` bool.
+        max_K: ``(P,)`` (``nan`` where unreachable).
+        manifolds: Distinct manifolds per point ``(P,)``.
+        capped: Search stopped on the effort cap ``(P,)``.
+    """
+
+    index: int
+    reachable: NDArray[np.bool_]
+    max_K: FloatArray
+    manifolds: NDArray[np.int64]
+    capped: NDArray[np.bool_]
+
+
+def workspace_setup(
     robot: Any,
     *,
     n_points: int = 10_000,
     n_cloud: int = 200_000,
     gamma: float = 0.9,
     k_max: float = 0.5,
-    n_starts: int = 5,
+    effort: int = 1,
     seed: int | None = None,
     chunk_size: int = 1000,
     step: float = 0.05,
-    progress: Callable[[int], None] | None = None,
-    execution: ExecutionConfig | None = None,
-    monitor: Callable[[ProgressUpdate], None] | None = None,
-) -> Iterator[WorkspaceResult]:
-    """Run the Monte Carlo estimate chunk by chunk, yielding the running result after each.
-
-    See the module docstring for the method. The cloud is drawn from ``make_rng(seed)``; the
-    points of chunk ``i`` (``chunk_size`` points) from
-    :func:`~fault_tolerant_design.analysis.execution.chunk_rng` ``(seed, i)``, so the result
-    depends on ``(seed, chunk_size)`` only, not on the backend, the worker count or the order
-    in which chunks finish. The last result yielded has ``complete=True``.
-
-    Args:
-        robot: Anything :func:`as_position_task` accepts (a 4-joint positioning arm).
-        n_points: Monte Carlo points ``N``.
-        n_cloud: Cloud size ``M``.
-        gamma: Threshold fraction in ``(0, 1]``.
-        k_max: ``K_max`` (``1/2`` for the arms of Chapter 6), > 0.
-        n_starts: Nearest cloud configurations per point (the reference used 5).
-        seed: Random seed (``None``: :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`).
-        chunk_size: Points per chunk (part of the result's identity).
-        step: Manifold tracing step [rad].
-        progress: Called with the number of points finished after each chunk.
-        execution: Backend and checkpointing
-            (:class:`~fault_tolerant_design.analysis.execution.ExecutionConfig`; default
-            in-process).
-        monitor: Called after each chunk with a
-            :class:`~fault_tolerant_design.analysis.execution.ProgressUpdate` (running ``W_K``
-            and its 95 % interval).
-
-    Yields:
-        :class:`WorkspaceResult` after every chunk, over the chunks finished so far.
+) -> WorkspaceSetup:
+    """Draw the cloud, find ``R_max`` and draw the points (the seeded part of the estimate).
 
     Raises:
         InvalidArgumentError: On non-positive counts, ``gamma`` outside ``(0, 1]``,
-            ``k_max <= 0``, a bad seed, or a checkpoint that cannot be resumed (see
-            :func:`~fault_tolerant_design.analysis.execution.iter_chunks`).
+            ``k_max <= 0`` or a bad seed.
         UnknownNameError: If ``robot`` is a name that cannot be resolved.
-        InputFileError: If a URDF file or a checkpoint cannot be read or written.
+        InputFileError: If a URDF file cannot be read.
         ModelError: If the robot is not a serial revolute 3-D positioning arm with 4 joints.
     """
     n_points = _check_count("n_points", n_points)
     n_cloud = _check_count("n_cloud", n_cloud)
-    n_starts = _check_count("n_starts", n_starts)
+    effort = _check_count("effort", effort)
     chunk_size = _check_count("chunk_size", chunk_size)
     if not (isinstance(gamma, (int, float)) and 0.0 < gamma <= 1.0):
         raise InvalidArgumentError(f"gamma must be in (0, 1]; got {gamma!r}", gamma)
     if not (isinstance(k_max, (int, float)) and k_max > 0 and math.isfinite(k_max)):
         raise InvalidArgumentError(f"k_max must be a positive number; got {k_max!r}", k_max)
     seed_used = int(DEFAULT_SEED if seed is None else seed)
-    t_start = time.perf_counter()
-    cloud = _build_cloud(as_position_task(robot), n_cloud, make_rng(seed_used), seed_used)
-    ctx = _WorkspaceChunks(
-        cloud=cloud,
-        radius=1.1 * cloud.R_max,
-        n_points=n_points,
-        chunk_size=chunk_size,
-        threshold=gamma * k_max,
-        n_starts=min(n_starts, n_cloud),
-        step=float(step),
+    rng = make_rng(seed_used)
+    cloud = workspace_cloud(robot, n_cloud=n_cloud, seed=seed_used)
+    radius = 1.1 * cloud.R_max
+    points = _uniform_ball(rng, n_points, radius)
+    return WorkspaceSetup(
+        cloud, points, radius, gamma * k_max, gamma, k_max, effort, step, chunk_size, seed_used
     )
-    job = _workspace_job(ctx, seed_used, gamma=float(gamma), k_max=float(k_max))
-    t_setup = time.perf_counter() - t_start
-    ball = 4.0 / 3.0 * math.pi * ctx.radius**3
-    done: dict[int, Partial] = {}
-    for ev in iter_chunks(job, execution, progress=monitor):
-        done[ev.index] = ev.partial
-        if progress is not None:
-            progress(job.units[ev.index])
-        parts = [done[i] for i in sorted(done)]
-        yield _result(
-            cloud.R_max,
-            ctx.radius,
-            ball,
-            np.concatenate([p["points"] for p in parts]),
-            np.concatenate([p["reachable"] for p in parts]),
-            np.concatenate([p["max_K"] for p in parts]),
-            ctx.threshold,
-            n_points,
-            n_cloud,
-            ctx.n_starts,
-            gamma,
-            k_max,
-            seed_used,
-            time.perf_counter() - t_start,
-            {**ev.timings.to_dict(), "seconds_setup": t_setup},
+
+
+def evaluate_chunk(
+    setup: WorkspaceSetup, index: int, rng: np.random.Generator | None = None
+) -> WorkspaceChunk:
+    """Evaluate chunk ``index`` of the points (a pure function of the setup and the index).
+
+    Args:
+        setup: From :func:`workspace_setup`.
+        index: Chunk index in ``[0, setup.n_chunks)``.
+        rng: Unused (every random draw is in the setup); accepted for the execution layer.
+
+    Returns:
+        The chunk's per-point results.
+
+    Raises:
+        InvalidArgumentError: If ``index`` is out of range.
+    """
+    del rng
+    if not 0 <= index < setup.n_chunks:
+        raise InvalidArgumentError(
+            f"chunk index must be in [0, {setup.n_chunks}); got {index!r}", index
         )
-
-
-@dataclass(frozen=True)
-class _WorkspaceChunks:
-    """What every chunk of a workspace estimate reads (shipped by value to Dask workers)."""
-
-    cloud: WorkspaceCloud
-    radius: float
-    n_points: int
-    chunk_size: int
-    threshold: float
-    n_starts: int
-    step: float
-
-
-def _workspace_chunk(ctx: _WorkspaceChunks, index: int, rng: np.random.Generator) -> Partial:
-    """Chunk ``index``: its points, drawn from ``rng``, evaluated (pure in its arguments)."""
-    count = min(ctx.chunk_size, ctx.n_points - index * ctx.chunk_size)
-    X = _uniform_ball(rng, count, ctx.radius)
-    reach, kbest = evaluate_points(
-        ctx.cloud, X, threshold=ctx.threshold, n_starts=ctx.n_starts, step=ctx.step
+    X = setup.points[index * setup.chunk_size : (index + 1) * setup.chunk_size]
+    s = evaluate_points(
+        setup.cloud, X, threshold=setup.threshold, effort=setup.effort, step=setup.step
     )
-    return {"points": X, "reachable": reach, "max_K": kbest}
+    return WorkspaceChunk(index, s.reachable, s.K_max, s.manifolds, s.capped)
 
 
-def _workspace_warmup(ctx: _WorkspaceChunks) -> None:
-    """Compile (or load) the numba kernels on a worker: evaluate two cloud positions."""
+def _concat(chunks: Sequence[WorkspaceChunk], name: str, dtype: Any) -> NDArray[Any]:
+    if not chunks:
+        return np.zeros(0, dtype=dtype)
+    return np.concatenate([getattr(c, name) for c in chunks]).astype(dtype)
+
+
+def combine_chunks(
+    setup: WorkspaceSetup, chunks: Sequence[WorkspaceChunk], seconds: float = 0.0
+) -> WorkspaceResult:
+    """The estimate from the chunks evaluated so far (in index order, from chunk 0).
+
+    Raises:
+        InvalidArgumentError: If the chunks are not ``0, 1, ..., k``.
+    """
+    chunks = sorted(chunks, key=lambda c: c.index)
+    if [c.index for c in chunks] != list(range(len(chunks))):
+        raise InvalidArgumentError("chunks must be 0, 1, ..., k without gaps", len(chunks))
+    reach = _concat(chunks, "reachable", bool)
+    maxk = _concat(chunks, "max_K", np.float64)
+    mans = _concat(chunks, "manifolds", np.int64)
+    capped = _concat(chunks, "capped", bool)
+    N, nr = len(reach), int(reach.sum())
+    nf = int((reach & (np.nan_to_num(maxk, nan=-np.inf) >= setup.threshold * (1 - 1e-12))).sum())
+    ball = 4.0 / 3.0 * math.pi * setup.radius**3
+    f = nr / N if N else float("nan")
+    W = nf / nr if nr else float("nan")
+    return WorkspaceResult(
+        R_max=setup.cloud.R_max,
+        radius=setup.radius,
+        V_r=f * ball,
+        V_r_stderr=ball * math.sqrt(f * (1 - f) / N) if N else float("nan"),
+        W_K=W,
+        W_K_stderr=math.sqrt(W * (1 - W) / nr) if nr else float("nan"),
+        n_points=N,
+        n_points_requested=len(setup.points),
+        n_reachable=nr,
+        n_fault_tolerant=nf,
+        n_cloud=len(setup.cloud.configurations),
+        n_starts=_options(setup.step, 1.0, setup.effort).max_seeds,
+        effort=setup.effort,
+        manifolds_per_point=float(mans[reach].mean()) if nr else float("nan"),
+        capped_fraction=float(capped[reach].mean()) if nr else float("nan"),
+        gamma=setup.gamma,
+        k_max=setup.k_max,
+        seed=setup.seed,
+        seconds=seconds,
+        complete=N == len(setup.points),
+        points=setup.points[:N].copy(),
+        reachable=reach,
+        max_K=maxk,
+        manifolds=mans,
+        capped=capped,
+    )
+
+
+def workspace_job(setup: WorkspaceSetup) -> ChunkedJob:
+    """The estimate as a job of the execution layer: chunk ``i`` is :func:`evaluate_chunk`.
+
+    Its parameters (recorded in checkpoints) fingerprint the setup: the counts and settings
+    plus a SHA-256 of the cloud positions and the Monte Carlo points, which fixes the arm, the
+    seed and ``n_cloud`` as well.
+
+    Args:
+        setup: From :func:`workspace_setup`.
+
+    Returns:
+        The :class:`~fault_tolerant_design.analysis.execution.ChunkedJob`.
+    """
+    h = hashlib.sha256(np.ascontiguousarray(setup.cloud.positions).tobytes())
+    h.update(np.ascontiguousarray(setup.points).tobytes())
+    n, size = len(setup.points), setup.chunk_size
+    return ChunkedJob(
+        name="workspace",
+        seed=setup.seed,
+        units=tuple(min(size, n - lo) for lo in range(0, n, size)),
+        params={
+            "n_points": n,
+            "chunk_size": size,
+            "n_cloud": len(setup.cloud.configurations),
+            "gamma": setup.gamma,
+            "k_max": setup.k_max,
+            "effort": setup.effort,
+            "step": setup.step,
+            "setup_sha256": h.hexdigest(),
+        },
+        context=setup,
+        chunk=_chunk_partial,
+        estimate=functools.partial(_running_W_K, setup.threshold),
+        warmup=_warmup,
+    )
+
+
+def _chunk_partial(setup: WorkspaceSetup, index: int, rng: np.random.Generator) -> Partial:
+    c = evaluate_chunk(setup, index, rng)
+    return {
+        "index": np.array([c.index]),
+        "reachable": np.asarray(c.reachable, dtype=bool),
+        "max_K": np.asarray(c.max_K, dtype=np.float64),
+        "manifolds": np.asarray(c.manifolds, dtype=np.int64),
+        "capped": np.asarray(c.capped, dtype=bool),
+    }
+
+
+def _from_partial(p: Partial) -> WorkspaceChunk:
+    return WorkspaceChunk(
+        int(p["index"][0]), p["reachable"], p["max_K"], p["manifolds"], p["capped"]
+    )
+
+
+def _warmup(setup: WorkspaceSetup) -> None:
+    """Compile (or load) the kernels on a worker: evaluate two points."""
     evaluate_points(
-        ctx.cloud, ctx.cloud.positions[:2], threshold=ctx.threshold, n_starts=1, step=ctx.step
+        setup.cloud, setup.points[:2], threshold=setup.threshold, effort=1, step=setup.step
     )
 
 
-def _workspace_estimate(threshold: float, parts: Sequence[Partial]) -> RunningEstimate:
-    """Running ``W_K`` [%] and its 95 % interval over finished chunks."""
-    nr = sum(int(p["reachable"].sum()) for p in parts)
-    nf = sum(int(_fault_tolerant(p["reachable"], p["max_K"], threshold).sum()) for p in parts)
+def _running_W_K(threshold: float, parts: Sequence[Partial]) -> RunningEstimate:
+    """Running ``W_K`` [%] and its 95 % interval over finished chunks (any order)."""
+    nr = nf = 0
+    for p in parts:
+        r = p["reachable"]
+        nr += int(r.sum())
+        nf += int((r & (np.nan_to_num(p["max_K"], nan=-np.inf) >= threshold * (1 - 1e-12))).sum())
     if nr == 0:
         return RunningEstimate("W_K %", math.nan, math.nan, math.nan)
     w = nf / nr
@@ -490,86 +666,58 @@ def _workspace_estimate(threshold: float, parts: Sequence[Partial]) -> RunningEs
     return RunningEstimate("W_K %", 100 * w, 100 * (w - h), 100 * (w + h))
 
 
-def _workspace_job(ctx: _WorkspaceChunks, seed: int, *, gamma: float, k_max: float) -> ChunkedJob:
-    cloud = ctx.cloud
-    digest = hashlib.sha256(np.ascontiguousarray(cloud.positions).tobytes()).hexdigest()
-    n, size = ctx.n_points, ctx.chunk_size
-    return ChunkedJob(
-        name="workspace",
-        seed=seed,
-        units=tuple(min(size, n - lo) for lo in range(0, n, size)),
-        params={
-            "n_points": n,
-            "chunk_size": size,
-            "n_cloud": len(cloud.configurations),
-            "n_starts": ctx.n_starts,
-            "gamma": gamma,
-            "k_max": k_max,
-            "step": ctx.step,
-            "robot_cloud_sha256": digest,  # the arm's geometry, seen through its seeded cloud
-        },
-        context=ctx,
-        chunk=_workspace_chunk,
-        estimate=functools.partial(_workspace_estimate, ctx.threshold),
-        warmup=_workspace_warmup,
-    )
+def iter_workspace(
+    robot: Any,
+    *,
+    progress: Callable[[int], None] | None = None,
+    execution: ExecutionConfig | None = None,
+    monitor: Callable[[ProgressUpdate], None] | None = None,
+    **kwargs: Any,
+) -> Iterator[WorkspaceResult]:
+    """Run the Monte Carlo estimate chunk by chunk, yielding the running result after each.
 
+    The chunks run through :mod:`fault_tolerant_design.analysis.execution` (in-process by
+    default; on Dask, checkpointed, resumable); the result does not depend on where or in
+    which order they run.
 
-def _fault_tolerant(
-    reach: NDArray[np.bool_], maxk: FloatArray, threshold: float
-) -> NDArray[np.bool_]:
-    return np.asarray(reach & (np.nan_to_num(maxk, nan=-np.inf) >= threshold * (1 - 1e-12)))
+    Args:
+        robot: Anything :func:`workspace_task` accepts (a 4-joint positioning arm).
+        progress: Called with the number of points finished after each chunk.
+        execution: Backend and checkpointing (default: in-process).
+        monitor: Called after each chunk with a
+            :class:`~fault_tolerant_design.analysis.execution.ProgressUpdate` (running ``W_K``
+            and its 95 % interval).
+        **kwargs: The keyword arguments of :func:`workspace_setup` (``n_points``, ``n_cloud``,
+            ``gamma``, ``k_max``, ``effort``, ``seed``, ``chunk_size``, ``step``).
 
+    Yields:
+        :class:`WorkspaceResult` over the chunks ``0 .. k`` finished so far, whenever that
+        prefix grows; the last has ``complete=True``.
 
-def _result(
-    R_max: float,
-    radius: float,
-    ball: float,
-    points: FloatArray,
-    reach: NDArray[np.bool_],
-    maxk: FloatArray,
-    threshold: float,
-    n_req: int,
-    n_cloud: int,
-    n_starts: int,
-    gamma: float,
-    k_max: float,
-    seed: int,
-    seconds: float,
-    timings: dict[str, Any],
-) -> WorkspaceResult:
-    N = len(reach)
-    nr = int(reach.sum())
-    ft = _fault_tolerant(reach, maxk, threshold)
-    nf = int(ft.sum())
-    f = nr / N if N else float("nan")
-    V = f * ball
-    V_se = ball * math.sqrt(f * (1 - f) / N) if N else float("nan")
-    W = nf / nr if nr else float("nan")
-    W_se = math.sqrt(W * (1 - W) / nr) if nr else float("nan")
-    return WorkspaceResult(
-        R_max=R_max,
-        radius=radius,
-        V_r=V,
-        V_r_stderr=V_se,
-        W_K=W,
-        W_K_stderr=W_se,
-        n_points=N,
-        n_points_requested=n_req,
-        n_reachable=nr,
-        n_fault_tolerant=nf,
-        n_cloud=n_cloud,
-        n_starts=n_starts,
-        gamma=gamma,
-        k_max=k_max,
-        seed=seed,
-        seconds=seconds,
-        complete=N == n_req,
-        points=points.copy(),
-        reachable=reach.copy(),
-        max_K=maxk.copy(),
-        timings=timings,
-    )
+    Raises:
+        InvalidArgumentError: See :func:`workspace_setup`; also a checkpoint that cannot be
+            resumed or an unreachable scheduler
+            (:func:`~fault_tolerant_design.analysis.execution.iter_chunks`).
+        UnknownNameError: See :func:`workspace_setup`.
+        InputFileError: See :func:`workspace_setup`; also an unwritable checkpoint.
+        ModelError: See :func:`workspace_setup`.
+    """
+    t0 = time.perf_counter()
+    setup = workspace_setup(robot, **kwargs)
+    job = workspace_job(setup)
+    t_setup = time.perf_counter() - t0
+    done: dict[int, WorkspaceChunk] = {}
+    for ev in iter_chunks(job, execution, progress=monitor):
+        done[ev.index] = _from_partial(ev.partial)
+        if progress is not None:
+            progress(job.units[ev.index])
+        prefix = 0
+        while prefix in done:
+            prefix += 1
+        if ev.index >= prefix:
+            continue  # beyond a gap: reported once the gap is filled
+        res = combine_chunks(setup, [done[i] for i in range(prefix)], time.perf_counter() - t0)
+        yield replace(res, timings={**ev.timings.to_dict(), "seconds_setup": t_setup})
 
 
 def estimate_workspace(robot: Any, **kwargs: Any) -> WorkspaceResult:
@@ -577,129 +725,53 @@ def estimate_workspace(robot: Any, **kwargs: Any) -> WorkspaceResult:
 
     Args:
         robot: See :func:`iter_workspace`.
-        **kwargs: The keyword arguments of :func:`iter_workspace`.
+        **kwargs: The keyword arguments of :func:`workspace_setup` and ``progress``.
 
     Returns:
         The complete :class:`WorkspaceResult`.
 
     Raises:
-        InvalidArgumentError: See :func:`iter_workspace`.
-        UnknownNameError: See :func:`iter_workspace`.
-        InputFileError: See :func:`iter_workspace`.
-        ModelError: See :func:`iter_workspace`.
+        InvalidArgumentError: See :func:`workspace_setup`.
+        UnknownNameError: See :func:`workspace_setup`.
+        InputFileError: See :func:`workspace_setup`.
+        ModelError: See :func:`workspace_setup`.
     """
     results = list(iter_workspace(robot, **kwargs))
     return results[-1]  # n_points >= 1 guarantees one chunk
 
 
-# --------------------------------------------------------------------------- the beta family
+def effort_check(
+    robot: Any, efforts: Sequence[int] = (1, 2, 4), **kwargs: Any
+) -> list[WorkspaceResult]:
+    """The same estimate (same cloud, points and seed) at several search efforts.
 
-
-def evaluate_design(beta: ArrayLike, **kwargs: Any) -> WorkspaceResult:
-    """:func:`estimate_workspace` of the Chapter 6 family member ``beta``.
-
-    Args:
-        beta: ``(beta_1, ..., beta_4)`` [rad].
-        **kwargs: The keyword arguments of :func:`iter_workspace`.
-
-    Returns:
-        The estimate for the arm of :func:`~fault_tolerant_design.design.positioning.positioning_design`.
-
-    Raises:
-        InvalidArgumentError: On a bad ``beta`` or bad keyword arguments.
-    """
-    from fault_tolerant_design.design.positioning import positioning_design
-
-    return estimate_workspace(positioning_design(beta).dh, **kwargs)
-
-
-@dataclass(frozen=True)
-class Group8Search:
-    """The search for the best group-8 arm (all twists ``+-90`` degrees) over ``beta_1``.
-
-    Attributes:
-        beta_deg: The best arm's ``(beta_1, ..., beta_4)`` [deg].
-        branch: Its ``(k_2, k_3, k_4)`` of eqs 84-86.
-        result: Its final estimate (``n_points`` points).
-        grid: Every coarse and refined evaluation: ``(beta_1 [deg], branch, W_K)``.
-        seed: The seed (common random numbers: every arm uses it).
-    """
-
-    beta_deg: tuple[float, float, float, float]
-    branch: tuple[int, int, int]
-    result: WorkspaceResult
-    grid: tuple[tuple[float, tuple[int, int, int], float], ...]
-    seed: int
-
-
-def search_group8(
-    *,
-    beta1_step_deg: float = 10.0,
-    n_points_coarse: int = 600,
-    n_points: int = 2000,
-    n_cloud: int = 50_000,
-    refine_top: int = 3,
-    seed: int | None = None,
-    progress: Callable[[int], None] | None = None,
-) -> Group8Search:
-    """Maximise ``W_K`` over group 8: ``beta_1`` in ``[0, 180)`` and the eight branches.
-
-    A coarse grid (``beta_1_step_deg``) with ``n_points_coarse`` points per arm, then the
-    ``refine_top`` best (``beta_1``, branch) pairs are re-searched along ``beta_1`` at a quarter
-    of the step within one coarse step on either side, and the winner is evaluated with ``n_points`` points. Every evaluation uses the same seed
-    (common random numbers), which makes the comparisons between arms less noisy.
+    A figure resting on a search must not move when the effort doubles: ``W_K`` at 1x, 2x and
+    4x should agree within a standard error.
 
     Args:
-        beta1_step_deg: Coarse grid step [deg], in ``(0, 180]``.
-        n_points_coarse: Points per arm in the search.
-        n_points: Points of the final estimate.
-        n_cloud: Cloud size per arm.
-        refine_top: Arms refined after the coarse grid.
-        seed: Random seed (``None``: the default seed).
-        progress: Called with 1 after every evaluated arm.
+        robot: See :func:`iter_workspace`.
+        efforts: Effort multipliers.
+        **kwargs: The keyword arguments of :func:`workspace_setup` (not ``effort``) and
+            ``progress``.
 
     Returns:
-        The search result.
+        One complete :class:`WorkspaceResult` per effort.
 
     Raises:
-        InvalidArgumentError: On a bad step, count or seed.
+        InvalidArgumentError: See :func:`workspace_setup`.
+        ModelError: See :func:`workspace_setup`.
     """
-    from fault_tolerant_design.design.positioning import group8_arms
-
-    if not (isinstance(beta1_step_deg, (int, float)) and 0 < beta1_step_deg <= 180):
-        raise InvalidArgumentError(
-            f"beta1_step_deg must be in (0, 180]; got {beta1_step_deg!r}", beta1_step_deg
-        )
-    refine_top = _check_count("refine_top", refine_top)
-    seed_used = int(DEFAULT_SEED if seed is None else seed)
-    kw = {"n_cloud": n_cloud, "seed": seed_used}
-    grid: list[tuple[float, tuple[int, int, int], float]] = []
-    cache: dict[tuple[float, tuple[int, int, int]], float] = {}
-
-    def run(b1: float, only: tuple[int, int, int] | None = None) -> None:
-        b1 = round(b1 % 180.0, 9)
-        for arm in group8_arms(math.radians(b1)):
-            assert arm.branch is not None
-            key = (b1, arm.branch)
-            if only is not None and arm.branch != only:
-                continue
-            if key in cache:
-                continue
-            r = evaluate_design(arm.beta, n_points=n_points_coarse, **kw)
-            w = -1.0 if math.isnan(r.W_K) else r.W_K
-            cache[key] = w
-            grid.append((b1, arm.branch, w))
+    progress = kwargs.pop("progress", None)
+    t0 = time.perf_counter()
+    base = workspace_setup(robot, **kwargs)
+    out = []
+    for e in efforts:
+        setup = replace(base, effort=_check_count("effort", e))
+        job = workspace_job(setup)
+        chunks = []
+        for ev in iter_chunks(job):
+            chunks.append(_from_partial(ev.partial))
             if progress is not None:
-                progress(1)
-
-    for b1 in np.arange(0.0, 180.0, beta1_step_deg):
-        run(float(b1))
-    top = sorted(cache.items(), key=lambda kv: -kv[1])[:refine_top]
-    fine = beta1_step_deg / 4.0
-    for (b1, branch), _w in top:
-        for off in (-3, -2, -1, 1, 2, 3):
-            run(b1 + off * fine, branch)
-    (b1, branch), _ = max(cache.items(), key=lambda kv: kv[1])
-    arm = next(a for a in group8_arms(math.radians(b1)) if a.branch == branch)
-    final = evaluate_design(arm.beta, n_points=n_points, **kw)
-    return Group8Search(arm.beta_deg, branch, final, tuple(grid), seed_used)
+                progress(job.units[ev.index])
+        out.append(combine_chunks(setup, chunks, time.perf_counter() - t0))
+    return out
