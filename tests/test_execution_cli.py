@@ -44,6 +44,7 @@ def _without_timings(stdout: str) -> tuple[str, dict]:
     return json.dumps(d, indent=2), timings
 
 
+@pytest.mark.slow
 def test_local_cluster_gives_byte_identical_json():
     args = [*JOB, "--points", "160", "--chunk-size", "40"]
     a = _ftd(*args)
@@ -57,6 +58,7 @@ def test_local_cluster_gives_byte_identical_json():
     assert tb["n_workers"] == 2 and tb["chunks_computed"] == 4
 
 
+@pytest.mark.slow
 def test_running_scheduler_via_env_gives_byte_identical_json():
     """``FTD_SCHEDULER`` points the run at an already running cluster (here one started by the
     test, two worker processes on 127.0.0.1, closed at the end)."""
@@ -86,7 +88,7 @@ def test_unreachable_scheduler_is_one_line():
 
 @pytest.mark.slow
 def test_sigkill_resume_corrupt_and_refusal(tmp_path):
-    args = [*JOB, "--points", "1200", "--chunk-size", "50"]  # 24 chunks
+    args = [*JOB, "--points", "600", "--chunk-size", "25"]  # 24 chunks
     n_chunks = 24
     ref = _ftd(*args)
     assert ref.returncode == 0, ref.stderr
