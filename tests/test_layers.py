@@ -35,11 +35,7 @@ NAMES: tuple[str, ...] = tuple(" / ".join(names) for names in LAYERS)
 #: Back-edges being removed by their owners' work on issue 11 (see /work/wt/NOTES-B.md); each
 #: entry is ``(importing module, imported module)`` without the package prefix. The test fails
 #: when an entry no longer occurs, so the list only shrinks.
-KNOWN_BACK_EDGES: frozenset[tuple[str, str]] = frozenset(
-    {
-        ("core.nullspace", "engine.kinematics"),  # TYPE_CHECKING import (engineer A)
-    }
-)
+KNOWN_BACK_EDGES: frozenset[tuple[str, str]] = frozenset()  # A's merged work removed the last
 
 
 @dataclass(frozen=True)
