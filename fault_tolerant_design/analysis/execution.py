@@ -23,6 +23,11 @@ resumed run loads the valid chunks and computes only the missing or corrupt ones
 
 Progress is reported through a callback receiving :class:`ProgressUpdate` (chunks and units done,
 the running estimate and its 95 % interval); this module never prints.
+
+Modules: the job model (:class:`ChunkedJob`, :class:`ExecutionConfig`, :func:`chunk_rng`, ...) is
+in :mod:`~fault_tolerant_design.analysis.chunked_job` and re-exported here; the Dask backend in
+:mod:`~fault_tolerant_design.analysis.execution_dask`; chunk files in
+:mod:`~fault_tolerant_design.analysis.checkpoint`.
 """
 
 from __future__ import annotations
