@@ -18,6 +18,7 @@ configuration and tool frame, solved for DH parameters by
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import xml.etree.ElementTree as ET
@@ -40,6 +41,7 @@ from fault_tolerant_design.design.planar import (
     planar_arm,
     planar_designs,
 )
+from fault_tolerant_design.design.positioning import catalog_entries
 from fault_tolerant_design.design.urdf import (
     DEFAULT_JOINT_LIMIT,
     TOOL_FRAME,
@@ -68,8 +70,10 @@ __all__ = [
     "catalog_path",
     "catalog_sidecar",
     "dh_from_urdf",
+    "order_design",
     "planar_dh_from_jacobian",
     "write_catalog",
+    "write_design",
 ]
 
 
@@ -86,7 +90,10 @@ def _catalog_dir() -> Path:
 #: ``fault_tolerant_design/catalog_files/``.
 CATALOG_DIR: Path = _catalog_dir()
 
-#: Section 7.4.1: column orders of the minimum and maximum reach robots from (98) and (99).
+#: Section 7.4.1's printed column orders of the minimum and maximum reach robots from (98) and
+#: (99). The catalog's ``7r_*_min``/``_max`` arms are chosen by the column-order sweep
+#: (:func:`fault_tolerant_design.design.column_orders.sweep_column_orders`); their sidecars record
+#: the sweep's order, its ``R_max`` and these printed orders beside them.
 MIN_ORDERS: dict[str, tuple[int, ...]] = {
     "eq98": (1, 2, 5, 7, 4, 3, 6),
     "eq99": (5, 1, 4, 6, 2, 3, 7),
@@ -222,6 +229,41 @@ def _solved(
     )
 
 
+@functools.lru_cache(maxsize=4)
+def _sweep(jac: str) -> Any:
+    from fault_tolerant_design.design.column_orders import sweep_column_orders
+
+    return sweep_column_orders(named_jacobian(jac))
+
+
+def _swept(jac: str) -> list[ReferenceDesign]:
+    """``7r_JAC_min`` and ``7r_JAC_max``: the extreme-reach orders of the column-order sweep."""
+    sweep = _sweep(jac)
+    out = []
+    for which, printed, table in (("min", MIN_ORDERS, "13"), ("max", MAX_ORDERS, "14")):
+        i = sweep.chosen(which)
+        order = tuple(int(c) for c in sweep.orders[i])
+        ref = f"eq {jac[2:]}, Section 7.4.1 {which} reach" + (
+            f", Table {table}" if jac == "eq98" else ""
+        )
+        des = _solved(f"7r_{jac}_{which}", jac, order, "full", ref)
+        des.source["method"] = "column-order sweep (all 7! orders, max reach) + dh_from_jacobian"
+        des.source["R_max"] = float(sweep.R_max[i])
+        des.source["sweep"] = {
+            "choice": which,
+            "n_designs": len(sweep.R_max),
+            "ties": [sweep.entry(t) for t in sweep.ties[which]],
+            "printed_columns": list(printed[jac]),
+            "printed_columns_R_max": float(sweep.R_max[sweep.index_of(printed[jac])]),
+            "seed": sweep.seed,
+            "cloud": sweep.cloud,
+            "candidates": sweep.candidates,
+            "tie_tolerance": sweep.tie_tolerance,
+        }
+        out.append(des)
+    return out
+
+
 def _table(name: str, dh: DHTable, reference: str) -> ReferenceDesign:
     return ReferenceDesign(
         name=name,
@@ -235,30 +277,12 @@ def _table(name: str, dh: DHTable, reference: str) -> ReferenceDesign:
 def _all_designs() -> list[ReferenceDesign]:
     designs = _planar_designs()
     designs.append(_solved("positioning_table8", "eq91", None, "position", "eq 91, Table 8"))
-    from fault_tolerant_design.design.positioning import catalog_entries
 
     for name, dh, source, J in catalog_entries():
         designs.append(ReferenceDesign(name, dh, "position", source, source_jacobian=J))
     for jac, ref in (("eq98", "Table 11"), ("eq99", "Section 7.4.1")):
         designs.append(_solved(f"7r_{jac}", jac, None, "full", f"eq {jac[2:]}, {ref}"))
-        designs.append(
-            _solved(
-                f"7r_{jac}_min",
-                jac,
-                MIN_ORDERS[jac],
-                "full",
-                f"eq {jac[2:]}, Section 7.4.1 min reach" + (", Table 13" if jac == "eq98" else ""),
-            )
-        )
-        designs.append(
-            _solved(
-                f"7r_{jac}_max",
-                jac,
-                MAX_ORDERS[jac],
-                "full",
-                f"eq {jac[2:]}, Section 7.4.1 max reach" + (", Table 14" if jac == "eq98" else ""),
-            )
-        )
+        designs.extend(_swept(jac))
     designs.append(_table("pa10", _PA10, "Table 16; design pose from Fig. 36's joint values"))
     designs.append(_table("modified_arm", _MODIFIED_ARM, "Table 18; design configuration eq 125"))
     return designs
@@ -412,13 +436,70 @@ def write_catalog(
     designs = catalog_designs()
     written = []
     for nm in wanted:
-        des = designs[nm]
-        text = dh_to_urdf(des.dh, nm, source=des.source)
-        written.append(atomic_write_text(out_dir / f"{nm}.urdf", text))
-        written.append(atomic_write_json(out_dir / f"{nm}.json", des.sidecar()))
+        written.extend(write_design(designs[nm], out_dir))
         if progress is not None:
             progress(1)
     return written
+
+
+def write_design(design: ReferenceDesign, directory: str | Path) -> list[Path]:
+    """Write ``NAME.urdf`` and its sidecar ``NAME.json`` for one design (atomically).
+
+    Args:
+        design: The design (its ``name`` is the file stem).
+        directory: Destination folder; must exist.
+
+    Returns:
+        The two written paths.
+
+    Raises:
+        InputFileError: If the folder does not exist or is not writable.
+    """
+    out_dir = Path(directory)
+    text = dh_to_urdf(design.dh, design.name, source=design.source)
+    return [
+        atomic_write_text(out_dir / f"{design.name}.urdf", text),
+        atomic_write_json(out_dir / f"{design.name}.json", design.sidecar()),
+    ]
+
+
+def order_design(
+    name: str, jacobian: str, J: ArrayLike, order: Sequence[int], R_max: float, note: str
+) -> ReferenceDesign:
+    """A design of one column order of ``J`` (e.g. from ``ftd permutations --urdf-dir``).
+
+    Args:
+        name: File stem.
+        jacobian: Name of the Jacobian (recorded in the sidecar).
+        J: The 6 x n Jacobian.
+        order: 1-based column order.
+        R_max: Its maximum reach [m] (recorded).
+        note: Provenance text (recorded as ``reference``).
+
+    Returns:
+        The design (``task = "full"``).
+
+    Raises:
+        NotRevoluteError: If ``J`` is not revolute within the default tolerance.
+        InvalidArgumentError: If ``order`` is not a permutation of its columns.
+    """
+    sol = dh_from_jacobian(J, columns=[int(c) for c in order])
+    return ReferenceDesign(
+        name=name,
+        dh=sol.dh,
+        task="full",
+        source={
+            "reference": note,
+            "jacobian": jacobian,
+            "columns": list(sol.columns),
+            "convention": sol.convention,
+            "residual": sol.residual,
+            "R_max": float(R_max),
+            "method": "column-order sweep + dh_from_jacobian (Chapter 3)",
+        },
+        source_jacobian=apply_signed_permutation(J, sol.columns),
+        residual=sol.residual,
+    )
 
 
 # --------------------------------------------------------------------------------------------
