@@ -14,6 +14,7 @@ import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -23,7 +24,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import fault_tolerant_design as ftd
+from fault_tolerant_design.core import jacobians, measures, nullspace
 from fault_tolerant_design.core.jacobians import named_jacobian
+from fault_tolerant_design.design import catalog, dh, planar
 from fault_tolerant_design.design.catalog import CATALOG_DIR
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.errors import (
@@ -38,6 +41,14 @@ from fault_tolerant_design.errors import (
 from fault_tolerant_design.io import atomic_write_text, remove_stale_temporaries
 
 NAN, INF = math.nan, math.inf
+
+#: The library's public functions by name, wherever they live (the top-level namespace exports
+#: only the main entry points).
+SWEPT_MODULES = (ftd, jacobians, measures, nullspace, dh, planar, catalog)
+api = SimpleNamespace(
+    **{name: getattr(mod, name) for mod in reversed(SWEPT_MODULES) for name in mod.__all__},
+    make_rng=__import__("fault_tolerant_design.seeds", fromlist=["make_rng"]).make_rng,
+)
 
 
 class _Hang(BaseException):
@@ -73,152 +84,152 @@ _CASES: list[tuple[str, Callable[[], Any], type[Exception], str]] = [
         InvalidArgumentError,
         "seed",
     ),
-    ("failure_sets(3.5, 1)", lambda: ftd.failure_sets(3.5, 1), InvalidArgumentError, "3.5"),
-    ("failure_sets(30, 15)", lambda: ftd.failure_sets(30, 15), InvalidArgumentError, "1.551e+08"),
+    ("failure_sets(3.5, 1)", lambda: api.failure_sets(3.5, 1), InvalidArgumentError, "3.5"),
+    ("failure_sets(30, 15)", lambda: api.failure_sets(30, 15), InvalidArgumentError, "1.551e+08"),
     (
         "signed_permutation_matrix({})",
-        lambda: ftd.signed_permutation_matrix({}),
+        lambda: api.signed_permutation_matrix({}),
         InvalidArgumentError,
         "non-empty",
     ),
     (
         "signed_permutation_matrix([])",
-        lambda: ftd.signed_permutation_matrix([]),
+        lambda: api.signed_permutation_matrix([]),
         InvalidArgumentError,
         "non-empty",
     ),
     (
         "signed_permutation_matrix([1.5])",
-        lambda: ftd.signed_permutation_matrix([1.5]),
+        lambda: api.signed_permutation_matrix([1.5]),
         InvalidArgumentError,
         "integers",
     ),
     (
         "signed_permutations(12)",
-        lambda: ftd.signed_permutations(12),
+        lambda: api.signed_permutations(12),
         InvalidArgumentError,
         "1,961,990,553,600",
     ),
     (
         "signed_permutations(10**30)",
-        lambda: ftd.signed_permutations(10**30),
+        lambda: api.signed_permutations(10**30),
         InvalidArgumentError,
         "at most n = 8",
     ),
     (
         "dh_jacobian(q=nan)",
-        lambda: ftd.dh_jacobian(_dh(), [NAN, 0, 0]),
+        lambda: api.dh_jacobian(_dh(), [NAN, 0, 0]),
         InvalidArgumentError,
         "non-finite",
     ),
     (
         "dh_jacobian(q=inf)",
-        lambda: ftd.dh_jacobian(_dh(), [INF, 0, 0]),
+        lambda: api.dh_jacobian(_dh(), [INF, 0, 0]),
         InvalidArgumentError,
         "non-finite",
     ),
     (
         "dh_jacobian(q=1e308)",
-        lambda: ftd.dh_jacobian(_dh(), [1e308, 0, 0]),
+        lambda: api.dh_jacobian(_dh(), [1e308, 0, 0]),
         InvalidArgumentError,
         "1e+06",
     ),
     (
         "dh_jacobian(q=complex)",
-        lambda: ftd.dh_jacobian(_dh(), [1j, 0, 0]),
+        lambda: api.dh_jacobian(_dh(), [1j, 0, 0]),
         InvalidArgumentError,
         "complex",
     ),
-    ("dh_jacobian(None)", lambda: ftd.dh_jacobian(None), DHError, "DHTable"),
+    ("dh_jacobian(None)", lambda: api.dh_jacobian(None), DHError, "DHTable"),
     (
         "dh_tool_pose(q=nan)",
-        lambda: ftd.dh_tool_pose(_dh(), [0, NAN, 0]),
+        lambda: api.dh_tool_pose(_dh(), [0, NAN, 0]),
         InvalidArgumentError,
         "non-finite",
     ),
     (
         "damped_least_squares(rate=nan)",
-        lambda: ftd.damped_least_squares(named_jacobian("eq32"), [NAN, 0], 0.1),
+        lambda: api.damped_least_squares(named_jacobian("eq32"), [NAN, 0], 0.1),
         InvalidArgumentError,
         "non-finite",
     ),
     (
         "damped_least_squares(damping=inf)",
-        lambda: ftd.damped_least_squares(named_jacobian("eq32"), [1, 0], INF),
+        lambda: api.damped_least_squares(named_jacobian("eq32"), [1, 0], INF),
         InvalidArgumentError,
         "damping",
     ),
     (
         "damped_least_squares(J=inf)",
-        lambda: ftd.damped_least_squares([[INF, 0, 0], [0, 1, 0]], [1, 0], 0.1),
+        lambda: api.damped_least_squares([[INF, 0, 0], [0, 1, 0]], [1, 0], 0.1),
         InvalidJacobianError,
         "non-finite",
     ),
     (
         "project_gradient(grad=nan)",
-        lambda: ftd.project_gradient(named_jacobian("eq32"), [NAN, 0, 0]),
+        lambda: api.project_gradient(named_jacobian("eq32"), [NAN, 0, 0]),
         InvalidArgumentError,
         "non-finite",
     ),
     (
         "project_gradient(grad=inf)",
-        lambda: ftd.project_gradient(named_jacobian("eq32"), [INF, 0, 0]),
+        lambda: api.project_gradient(named_jacobian("eq32"), [INF, 0, 0]),
         InvalidArgumentError,
         "non-finite",
     ),
     (
         "nullspace_projector(rank_tolerance=nan)",
-        lambda: ftd.nullspace_projector(named_jacobian("eq32"), rank_tolerance=NAN),
+        lambda: api.nullspace_projector(named_jacobian("eq32"), rank_tolerance=NAN),
         InvalidArgumentError,
         "rank_tolerance",
     ),
     (
         "pseudoinverse(rcond=-1)",
-        lambda: ftd.pseudoinverse(named_jacobian("eq32"), rcond=-1),
+        lambda: api.pseudoinverse(named_jacobian("eq32"), rcond=-1),
         InvalidArgumentError,
         "rcond",
     ),
     (
         "write_catalog(None)",
-        lambda: ftd.write_catalog(None, names=["planar3r_1"]),
+        lambda: api.write_catalog(None, names=["planar3r_1"]),
         InputFileError,
         "destination",
     ),
     (
         "write_catalog('')",
-        lambda: ftd.write_catalog("", names=["planar3r_1"]),
+        lambda: api.write_catalog("", names=["planar3r_1"]),
         InputFileError,
         "destination",
     ),
     (
         "write_catalog(package)",
-        lambda: ftd.write_catalog(CATALOG_DIR, names=["planar3r_1"]),
+        lambda: api.write_catalog(CATALOG_DIR, names=["planar3r_1"]),
         InputFileError,
         "package's own catalog",
     ),
     (
         "as_jacobian(complex)",
-        lambda: ftd.as_jacobian(np.ones((2, 3)) * 1j),
+        lambda: api.as_jacobian(np.ones((2, 3)) * 1j),
         InvalidJacobianError,
         "complex",
     ),
     (
         "as_jacobian(datetime)",
-        lambda: ftd.as_jacobian(np.zeros((2, 3), dtype="datetime64[s]")),
+        lambda: api.as_jacobian(np.zeros((2, 3), dtype="datetime64[s]")),
         InvalidJacobianError,
         "datetime64",
     ),
     (
         "as_jacobian(10**400)",
-        lambda: ftd.as_jacobian([[10**400, 0, 0], [0, 1, 0]]),
+        lambda: api.as_jacobian([[10**400, 0, 0], [0, 1, 0]]),
         InvalidJacobianError,
         "real numbers",
     ),
-    ("measure(2 x 2e6)", lambda: ftd.measure(np.ones((2, 2_000_000))), InvalidArgumentError, "GiB"),
-    ("named_jacobian([])", lambda: ftd.named_jacobian([]), UnknownNameError, "known names"),
+    ("measure(2 x 2e6)", lambda: api.measure(np.ones((2, 2_000_000))), InvalidArgumentError, "GiB"),
+    ("named_jacobian([])", lambda: api.named_jacobian([]), UnknownNameError, "known names"),
     (
         "parse_signed_permutation('1,2', 2.5)",
-        lambda: ftd.parse_signed_permutation("1,2", 2.5),
+        lambda: api.parse_signed_permutation("1,2", 2.5),
         InvalidArgumentError,
         "integer",
     ),
@@ -230,7 +241,7 @@ _CASES: list[tuple[str, Callable[[], Any], type[Exception], str]] = [
     ),
     (
         "dh_from_urdf(fixed only)",
-        lambda: ftd.dh_from_urdf(
+        lambda: api.dh_from_urdf(
             '<robot name="x"><link name="a"/><link name="b"/><joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint></robot>',
             [],
         ),
@@ -239,11 +250,11 @@ _CASES: list[tuple[str, Callable[[], Any], type[Exception], str]] = [
     ),
     (
         "dh_from_urdf(q=1e308)",
-        lambda: ftd.dh_from_urdf(GOOD, [1e308, 0, 0]),
+        lambda: api.dh_from_urdf(GOOD, [1e308, 0, 0]),
         InvalidArgumentError,
         "1e+06",
     ),
-    ("dh_from_urdf('')", lambda: ftd.dh_from_urdf("", [0]), InputFileError, "empty URDF path"),
+    ("dh_from_urdf('')", lambda: api.dh_from_urdf("", [0]), InputFileError, "empty URDF path"),
     (
         "reproduce(out_dir=-1)",
         lambda: ftd.reproduce(-1, only=["jacobians"]),
@@ -265,7 +276,7 @@ _CASES: list[tuple[str, Callable[[], Any], type[Exception], str]] = [
     ),
     (
         "planar_jacobian(complex)",
-        lambda: ftd.planar_jacobian([1, 1], [1j, 0]),
+        lambda: api.planar_jacobian([1, 1], [1j, 0]),
         InvalidArgumentError,
         "complex",
     ),
@@ -288,9 +299,10 @@ def test_issue_api_cases(label, call, error, word):
     assert "\n" not in str(info.value)
 
 
+@pytest.mark.slow  # builds the whole catalog (about a minute)
 def test_write_catalog_into_a_user_directory_still_works(tmp_path):
     before = sorted(p.stat().st_mtime_ns for p in CATALOG_DIR.iterdir())
-    written = ftd.write_catalog(tmp_path, names=["planar3r_1"])
+    written = api.write_catalog(tmp_path, names=["planar3r_1"])
     assert [p.name for p in written] == ["planar3r_1.urdf", "planar3r_1.json"]
     assert sorted(p.stat().st_mtime_ns for p in CATALOG_DIR.iterdir()) == before
 
@@ -311,14 +323,14 @@ def test_mimic_joint_off_the_tool_chain_is_allowed():
 
 
 def test_signed_permutations_up_to_the_limit_stream():
-    it = ftd.signed_permutations(8)
+    it = api.signed_permutations(8)
     assert next(it) == (1, 2, 3, 4, 5, 6, 7, 8)
-    assert sum(1 for _ in ftd.signed_permutations(4)) == math.factorial(4) * 2**4
+    assert sum(1 for _ in api.signed_permutations(4)) == math.factorial(4) * 2**4
 
 
 def test_planar_designs_reports_progress():
     seen: list[int] = []
-    designs = ftd.planar_designs(np.random.default_rng(1).normal(size=(2, 4)), progress=seen.append)
+    designs = api.planar_designs(np.random.default_rng(1).normal(size=(2, 4)), progress=seen.append)
     assert sum(seen) == math.factorial(4) * 2**4  # every signed permutation accounted for
     assert len(seen) == len(designs)
 
@@ -338,13 +350,18 @@ def test_stale_temporaries_of_dead_writers_are_removed(tmp_path):
 
 def test_sidecar_one_rule_for_every_reader(tmp_path):
     from fault_tolerant_design.engine.model import read_sidecar
-    from fault_tolerant_design.viewer.scene import resolve_robot
 
     (tmp_path / "arm.urdf").write_text(GOOD)
     (tmp_path / "arm.json").write_text('{"design_q_rad": [0.1, 0.2]}')  # 2 angles, 3 joints
-    for load in (ftd.load_robot, resolve_robot, lambda p: ftd.analyze(p, samples=5, starts=0)):
+    html = tmp_path / "v.html"
+    for load in (
+        ftd.load_robot,
+        lambda p: ftd.write_arms_html(p, html),
+        lambda p: ftd.analyze(p, samples=5, starts=0),
+    ):
         with pytest.raises(InputFileError, match="design_q_rad has 2 angles"):
             load(str(tmp_path / "arm.urdf"))
+    assert not html.exists()
     (tmp_path / "arm.json").write_text('{"design_q_rad": [0.1, 0.2, 0.3], "task": "planar"}')
     side = read_sidecar(tmp_path / "arm.urdf")
     assert side.design_q_rad == (0.1, 0.2, 0.3) and side.task == "planar"
@@ -375,17 +392,19 @@ _TYPE_BAD = [_BAD[i] for i in (0, 1, 4, 5, 7, 10)]  # nan, inf, {}, ragged, obje
 
 
 def _functions() -> list[str]:
+    """Exported functions of ``fault_tolerant_design.__all__`` and of the core/design modules."""
     out = []
-    for name in ftd.__all__:
-        obj = getattr(ftd, name)
-        if callable(obj) and not inspect.isclass(obj):
-            out.append(name)
-    return out
+    for mod in SWEPT_MODULES:
+        for name in mod.__all__:
+            obj = getattr(mod, name)
+            if callable(obj) and not inspect.isclass(obj) and name not in out:
+                out.append(name)
+    return sorted(out)
 
 
 @pytest.mark.parametrize("name", _functions())
 def test_exported_functions_raise_only_our_errors(name):
-    fn = getattr(ftd, name)
+    fn = getattr(api, name)
     params = inspect.signature(fn).parameters.values()
     required = [
         p
@@ -417,35 +436,35 @@ def test_exported_functions_raise_only_our_errors(name):
 # Keyword sweeps of the main entry points: one bad keyword at a time, everything else valid.
 _KW_BAD = [NAN, INF, -1, 1.5, "x", object(), 10**30, None]
 _ENTRY: dict[str, tuple[Callable[..., Any], tuple[Any, ...], dict[str, Any], list[str]]] = {
-    "measure": (ftd.measure, (named_jacobian("eq32"),), {}, ["failures", "tolerance"]),
+    "measure": (api.measure, (named_jacobian("eq32"),), {}, ["failures", "tolerance"]),
     "fault_tolerance_index": (
-        ftd.fault_tolerance_index,
+        api.fault_tolerance_index,
         (named_jacobian("eq32"),),
         {},
         ["k", "method"],
     ),
     "sigma_after_failure": (
-        ftd.sigma_after_failure,
+        api.sigma_after_failure,
         (named_jacobian("eq32"),),
         {},
         ["k", "method"],
     ),
-    "failure_sets": (ftd.failure_sets, (3,), {}, ["k"]),
+    "failure_sets": (api.failure_sets, (3,), {}, ["k"]),
     "dh_from_jacobian": (
         ftd.dh_from_jacobian,
         (named_jacobian("eq98"),),
         {},
         ["convention", "columns", "tolerance"],
     ),
-    "pseudoinverse": (ftd.pseudoinverse, (named_jacobian("eq32"),), {}, ["rcond"]),
+    "pseudoinverse": (api.pseudoinverse, (named_jacobian("eq32"),), {}, ["rcond"]),
     "nullspace_projector": (
-        ftd.nullspace_projector,
+        api.nullspace_projector,
         (named_jacobian("eq32"),),
         {},
         ["rank_tolerance"],
     ),
     "are_equivalent": (
-        ftd.are_equivalent,
+        api.are_equivalent,
         (named_jacobian("eq32"), named_jacobian("eq32")),
         {},
         ["atol"],
@@ -456,10 +475,10 @@ _ENTRY: dict[str, tuple[Callable[..., Any], tuple[Any, ...], dict[str, Any], lis
         {"samples": 20, "starts": 0},
         ["samples", "seed", "failures", "task"],
     ),
-    "planar_designs": (ftd.planar_designs, (named_jacobian("eq32"),), {}, ["atol"]),
+    "planar_designs": (api.planar_designs, (named_jacobian("eq32"),), {}, ["atol"]),
     "positioning_design": (ftd.positioning_design, (np.zeros(4),), {}, ["convention"]),
     "dh_to_urdf": (ftd.dh_to_urdf, (_dh(), "arm"), {}, ["joint_limit", "radius"]),
-    "make_rng": (ftd.make_rng, (), {}, ["seed"]),
+    "make_rng": (api.make_rng, (), {}, ["seed"]),
 }
 
 
@@ -491,9 +510,9 @@ def test_bad_keywords_raise_only_our_errors(entry):
 )
 def test_k_scales_exactly_with_a_power_of_two(e, seed):
     J = np.random.default_rng(seed).normal(size=(2, 4))
-    rep = ftd.measure(J)
+    rep = api.measure(J)
     c = 2.0**e
-    scaled = ftd.measure(J * c)
+    scaled = api.measure(J * c)
     if e >= -1020:  # J * c is exact (no subnormal entries): K, sigma scale exactly
         assert scaled.K == rep.K * c
         np.testing.assert_array_equal(scaled.sigma, rep.sigma * c)
@@ -521,7 +540,7 @@ def test_any_json_jacobian_file_gives_an_array_or_our_error(text, tmp_path_facto
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         try:
-            J = ftd.load_jacobian(p)
+            J = api.load_jacobian(p)
         except FaultTolerantDesignError:
             return
     assert J.ndim == 2 and J.dtype == np.float64 and np.isfinite(J).all()

@@ -55,7 +55,7 @@ from fault_tolerant_design.errors import (
     UnknownNameError,
     URDFError,
 )
-from fault_tolerant_design.io import atomic_write_json, atomic_write_text
+from fault_tolerant_design.io import atomic_write_json, atomic_write_text, check_output_dir
 from fault_tolerant_design.validation import MAX_JOINT_ANGLE
 
 __all__ = [
@@ -455,7 +455,11 @@ def write_design(design: ReferenceDesign, directory: str | Path) -> list[Path]:
     Raises:
         InputFileError: If the folder does not exist or is not writable.
     """
-    out_dir = Path(directory)
+    if not isinstance(design, ReferenceDesign):
+        raise InvalidArgumentError(
+            f"expected a ReferenceDesign; got {type(design).__name__}", design
+        )
+    out_dir = check_output_dir(directory, "catalog directory")
     text = dh_to_urdf(design.dh, design.name, source=design.source)
     return [
         atomic_write_text(out_dir / f"{design.name}.urdf", text),
@@ -483,7 +487,7 @@ def order_design(
         NotRevoluteError: If ``J`` is not revolute within the default tolerance.
         InvalidArgumentError: If ``order`` is not a permutation of its columns.
     """
-    sol = dh_from_jacobian(J, columns=[int(c) for c in order])
+    sol = dh_from_jacobian(J, columns=order)  # validates the order
     return ReferenceDesign(
         name=name,
         dh=sol.dh,

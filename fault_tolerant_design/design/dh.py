@@ -220,7 +220,10 @@ def dh_link_transform(
         Shape ``(..., 4, 4)`` (the broadcast shape of the inputs, then ``4 x 4``).
     """
     al, aa, dd, th = np.broadcast_arrays(
-        *(np.asarray(x, dtype=float) for x in (alpha, a, d, theta))
+        *(
+            finite_array(x, n)
+            for x, n in zip((alpha, a, d, theta), ("alpha", "a", "d", "theta"), strict=True)
+        )
     )
     ct, st = np.cos(th), np.sin(th)
     ca, sa = np.cos(al), np.sin(al)

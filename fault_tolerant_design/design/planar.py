@@ -309,7 +309,7 @@ def link_lengths_from_gram(G: ArrayLike) -> NDArray[np.float64]:
     Raises:
         InvalidArgumentError: If ``G`` is not a finite square (stack of) matrix.
     """
-    g = np.asarray(G, dtype=float)
+    g = finite_array(G, "Gram matrix G")
     if g.ndim < 2 or g.shape[-1] != g.shape[-2] or not np.all(np.isfinite(g)):
         raise InvalidArgumentError(
             f"Gram matrix must be a finite (..., n, n) array; got shape {g.shape}", g.shape
@@ -338,7 +338,7 @@ def planar_arm_from_gram(G: ArrayLike, *, atol: float = 1e-9) -> PlanarArm:
         InvalidArgumentError: If ``G`` is not a finite symmetric square matrix.
         NotPlanarError: If ``G`` has rank above 2 or a negative eigenvalue (beyond ``atol``).
     """
-    g = np.asarray(G, dtype=float)
+    g = finite_array(G, "Gram matrix G")
     if g.ndim != 2 or g.shape[0] != g.shape[1] or g.shape[0] < 2 or not np.all(np.isfinite(g)):
         raise InvalidArgumentError(
             f"Gram matrix must be a finite (n, n) array with n >= 2; got shape {g.shape}", g.shape
