@@ -38,7 +38,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.core.jacobians import named_jacobian
-from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
+from fault_tolerant_design.design.dh import DHTable
+from fault_tolerant_design.design.dh_from_jacobian import DHSolution, dh_from_jacobian
 from fault_tolerant_design.errors import InvalidArgumentError
 
 __all__ = [  # noqa: RUF022 - plain sorted() order
@@ -397,10 +398,10 @@ class PositioningDesign:
 
     beta: NDArray[np.float64]
     jacobian: NDArray[np.float64]
-    solution: Any
+    solution: DHSolution
 
     @property
-    def dh(self) -> Any:
+    def dh(self) -> DHTable:
         """The DH table (``fault_tolerant_design.design.dh.DHTable``)."""
         return self.solution.dh
 
@@ -446,7 +447,7 @@ def positioning_design(
     return PositioningDesign(beta=b.copy(), jacobian=J, solution=sol)
 
 
-def catalog_entries() -> list[tuple[str, Any, dict[str, Any], NDArray[np.float64]]]:
+def catalog_entries() -> list[tuple[str, DHTable, dict[str, Any], NDArray[np.float64]]]:
     """The catalog arms ``positioning_group4_best`` .. ``positioning_group7_best`` (Table 7).
 
     Returns:
@@ -469,7 +470,7 @@ def catalog_entries() -> list[tuple[str, Any, dict[str, Any], NDArray[np.float64
     return out
 
 
-def catalog_dh_tables() -> dict[str, Any]:
+def catalog_dh_tables() -> dict[str, DHTable]:
     """DH tables of the catalog arms ``positioning_group4_best`` .. ``positioning_group7_best``.
 
     Returns:

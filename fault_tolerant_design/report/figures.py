@@ -9,15 +9,21 @@ imported lazily inside each function; files are written atomically.
 from __future__ import annotations
 
 import io
+import os
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from types import ModuleType
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.design.dh import DHTable, dh_joint_frames
 from fault_tolerant_design.io import atomic_write_bytes
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 __all__ = [
     "draw_planar_arms",
@@ -26,26 +32,32 @@ __all__ = [
     "plot_contour",
     "plot_cross_sections",
     "plot_curves",
+    "pyplot",
+    "save_png",
 ]
 
 
-def _plt() -> Any:
+def pyplot() -> ModuleType:
+    """``matplotlib.pyplot`` on the Agg backend, imported on first use (figures are files)."""
     import matplotlib
 
-    matplotlib.use("Agg")
+    matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
 
     return plt
 
 
-def _save(fig: Any, path: str | Path) -> Path:
-    plt = _plt()
+def save_png(fig: Figure, path: str | os.PathLike[str], *, dpi: int = 110) -> Path:
+    """Write ``fig`` as a PNG atomically (no timestamp metadata: same bytes for the same figure)
+    and close it.
+
+    Raises:
+        InputFileError: If ``path`` cannot be written.
+    """
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight", metadata={"Software": None})
-    plt.close(fig)
-    p = Path(path)
-    atomic_write_bytes(p, buf.getvalue())
-    return p
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight", metadata={"Software": None})
+    pyplot().close(fig)
+    return atomic_write_bytes(path, buf.getvalue())
 
 
 def _joint_points(dh: DHTable, q: ArrayLike | None = None) -> NDArray[np.float64]:
@@ -53,7 +65,7 @@ def _joint_points(dh: DHTable, q: ArrayLike | None = None) -> NDArray[np.float64
     return dh_joint_frames(dh, q)[..., :3, 3]
 
 
-def _planar_axes(ax: Any, pts: NDArray[np.float64], color: str = "k", label: str = "") -> None:
+def _planar_axes(ax: Axes, pts: NDArray[np.float64], color: str = "k", label: str = "") -> None:
     ax.plot(pts[:, 0], pts[:, 1], "-", color=color, lw=2, label=label or None)
     ax.plot(pts[:-1, 0], pts[:-1, 1], "o", color=color, ms=6, mfc="white")
     ax.plot(pts[-1, 0], pts[-1, 1], "s", color=color, ms=5)
@@ -73,7 +85,7 @@ def draw_planar_arms(
     Returns:
         ``path``.
     """
-    plt = _plt()
+    plt = pyplot()
     n = len(arms)
     cols = min(n, 4 if n <= 8 else 5)
     rows = (n + cols - 1) // cols
@@ -94,7 +106,7 @@ def draw_planar_arms(
         ax.grid(alpha=0.3)
     if title:
         fig.suptitle(title)
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def draw_planar_configurations(
@@ -119,7 +131,7 @@ def draw_planar_configurations(
     Returns:
         ``path``.
     """
-    plt = _plt()
+    plt = pyplot()
     colors = ["tab:blue", "tab:red", "tab:green", "tab:orange", "tab:purple"]
     n = len(arms)
     fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 3.6), squeeze=False)
@@ -143,7 +155,7 @@ def draw_planar_configurations(
             ax.legend(fontsize=7, loc="lower left")
     if title:
         fig.suptitle(title)
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def draw_spatial_arms(
@@ -163,7 +175,7 @@ def draw_spatial_arms(
     Returns:
         ``path``.
     """
-    plt = _plt()
+    plt = pyplot()
     n = len(arms)
     fig = plt.figure(figsize=(4.0 * n, 4.0))
     for k, dh in enumerate(arms):
@@ -190,7 +202,7 @@ def draw_spatial_arms(
         ax.set_title(labels[k], fontsize=9)
     if title:
         fig.suptitle(title)
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def plot_curves(
@@ -223,7 +235,7 @@ def plot_curves(
     Returns:
         ``path``.
     """
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     for k, (xx, yy, lab) in enumerate(zip(x, y, labels, strict=True)):
         st = styles[k] if k < len(styles) else "-"
@@ -238,7 +250,7 @@ def plot_curves(
     ax.legend(fontsize=8)
     if title:
         ax.set_title(title)
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def plot_contour(
@@ -257,7 +269,7 @@ def plot_contour(
     Returns:
         ``path``.
     """
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(5.6, 4.4))
     Z = np.ma.masked_invalid(np.asarray(z, dtype=np.float64))
     cs = ax.contourf(np.asarray(x), np.asarray(y), Z, levels=24, cmap="viridis")
@@ -266,7 +278,7 @@ def plot_contour(
     ax.set_ylabel(ylabel)
     if title:
         ax.set_title(title)
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def plot_cross_sections(
@@ -296,7 +308,7 @@ def plot_cross_sections(
     Returns:
         ``path``.
     """
-    plt = _plt()
+    plt = pyplot()
     P = np.asarray(points, dtype=np.float64)
     R = np.asarray(reachable, dtype=bool)
     F = np.asarray(fault_tolerant, dtype=bool) & R
@@ -316,4 +328,4 @@ def plot_cross_sections(
         ax.legend(fontsize=7, loc="upper right")
     if title:
         fig.suptitle(title)
-    return _save(fig, path)
+    return save_png(fig, path)

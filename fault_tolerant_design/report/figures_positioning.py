@@ -6,17 +6,19 @@ use only.
 
 from __future__ import annotations
 
-import io
 import os
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from fault_tolerant_design.design.positioning import positioning_design
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.io import atomic_write_bytes
+from fault_tolerant_design.report.figures import pyplot, save_png
+
+if TYPE_CHECKING:  # pragma: no cover
+    from fault_tolerant_design.analysis.workspace import WorkspaceResult
 
 __all__ = [
     "link_parameter_grid",
@@ -59,15 +61,6 @@ def link_parameter_grid(
     return b, b.copy(), alpha, a1
 
 
-def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
-    return atomic_write_bytes(path, buf.getvalue())
-
-
 def plot_link_parameters(
     directory: str | os.PathLike[str], *, resolution_deg: float = 5.0
 ) -> tuple[Path, Path]:
@@ -84,10 +77,7 @@ def plot_link_parameters(
     Raises:
         InvalidArgumentError: If ``resolution_deg`` is out of range.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     b1, b2, alpha, a1 = link_parameter_grid(resolution_deg)
     out = Path(directory)
@@ -105,12 +95,12 @@ def plot_link_parameters(
         ax.set_ylabel(r"$\beta_2$ [deg]")
         ax.set_zlabel(label)
         ax.set_title(title)
-        paths.append(_save(fig, out / fname))
+        paths.append(save_png(fig, out / fname))
     return paths[0], paths[1]
 
 
 def plot_workspace_sections(
-    result: Any,
+    result: WorkspaceResult,
     path: str | os.PathLike[str],
     *,
     slab: float = 0.08,
@@ -135,10 +125,7 @@ def plot_workspace_sections(
     """
     if not (0 < slab < 1):
         raise InvalidArgumentError(f"slab must be in (0, 1); got {slab!r}", slab)
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     X = result.points
     reach = result.reachable
@@ -165,4 +152,4 @@ def plot_workspace_sections(
         f"(N = {result.n_points}, seed {result.seed})"
     )
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png(fig, path)

@@ -5,34 +5,18 @@ matplotlib is imported lazily (Agg backend) inside each function; files are writ
 
 from __future__ import annotations
 
-import io
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from fault_tolerant_design.io import atomic_write_bytes
+from fault_tolerant_design.report.figures import pyplot, save_png
 
 if TYPE_CHECKING:
     from fault_tolerant_design.analysis.planar_global import PlanarAnalysis
 
 __all__ = ["plot_planar_analysis", "plot_planar_comparison"]
-
-
-def _pyplot():  # type: ignore[no-untyped-def]
-    import matplotlib
-
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(fig, path: str | Path) -> Path:  # type: ignore[no-untyped-def]
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=120, bbox_inches="tight")
-    return atomic_write_bytes(path, buf.getvalue())
 
 
 def plot_planar_analysis(
@@ -58,7 +42,7 @@ def plot_planar_analysis(
     Raises:
         InputFileError: If the destination directory does not exist.
     """
-    plt = _pyplot()
+    plt = pyplot()
     c = analysis.curve
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for a, b in analysis.ft_intervals:
@@ -84,9 +68,7 @@ def plot_planar_analysis(
     if title:
         ax.set_title(title)
     ax.legend(fontsize=7, ncol=2, loc="upper right")
-    out = _save(fig, path)
-    plt.close(fig)
-    return out
+    return save_png(fig, path, dpi=120)
 
 
 def plot_planar_comparison(
@@ -101,7 +83,7 @@ def plot_planar_comparison(
     Raises:
         InputFileError: If the destination directory does not exist.
     """
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for a, lab in zip(analyses, labels, strict=True):
         ax.plot(a.curve.distance, a.curve.K_max, lw=1.8, label=lab)
@@ -114,6 +96,4 @@ def plot_planar_comparison(
     if title:
         ax.set_title(title)
     ax.legend(fontsize=8)
-    out = _save(fig, path)
-    plt.close(fig)
-    return out
+    return save_png(fig, path, dpi=120)
