@@ -17,7 +17,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "figures/, urdf/, viewer/).",
     )
     p.add_argument("--out", default="report", metavar="DIR", help="output directory (report/)")
-    p.add_argument("--quick", action="store_true", help="small samples (about 3 minutes)")
+    p.add_argument("--quick", action="store_true", help="small samples (what CI runs)")
     p.add_argument("--seed", type=int, default=DEFAULT_SEED, help=f"base seed ({DEFAULT_SEED})")
     p.add_argument("--only", default=None, metavar="SECTIONS", help="comma-separated section keys")
     p.set_defaults(func=run)
