@@ -137,10 +137,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(
             {
-                "alpha_deg": d["alpha_deg"],
-                "a": d["a"],
-                "d": d["d"],
-                "theta_deg": d["theta_deg"],
+                **d,  # alpha_deg, a, d, theta_deg
                 "convention": sol.convention,
                 "residual": sol.residual,
                 "columns": list(sol.columns),

@@ -103,10 +103,7 @@ def run_design(args: argparse.Namespace) -> int:
             {
                 "beta_deg": beta_deg.tolist(),
                 "J_omega": des.j_omega.tolist(),
-                "alpha_deg": d["alpha_deg"],
-                "a": d["a"],
-                "d": d["d"],
-                "theta_deg": d["theta_deg"],
+                **d,  # alpha_deg, a, d, theta_deg
                 "convention": sol.convention,
                 "residual": sol.residual,
                 **({"urdf": str(args.urdf)} if args.urdf is not None else {}),

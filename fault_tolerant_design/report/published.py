@@ -2,12 +2,15 @@
 
 ``None`` marks a value the reference withholds (printed as ``[withheld]``): the toolkit computes it
 and the report shows it as withheld. Nothing here is used to tune a computation; the values are
-only compared against.
+only compared against (Table 3's row order comes from ``design.planar``, where it numbers the
+designs).
 """
 
 from __future__ import annotations
 
 import math
+
+from fault_tolerant_design.design.planar import NUMBERING_TABLE_3
 
 __all__ = [
     "EQ_90_J_OMEGA",
@@ -54,24 +57,11 @@ TABLE_2: tuple[tuple[str, tuple[int, int, int], tuple[float, float, float]], ...
     ("J12(-3)", (60, -150, -120), (L_L, L_S, L_S)),
 )
 
-#: Table 3: the 14 planar 4R arms (robot 1..14) as link-length letters of Section 5.3:
-#: ``a = sqrt(1 - 1/sqrt 2)``, ``b = 1/sqrt 2``, ``c = 1``, ``d = sqrt(1 + 1/sqrt 2)``.
-TABLE_3_ROWS: tuple[str, ...] = (
-    "aaab",
-    "acab",
-    "daab",
-    "aadb",
-    "adab",
-    "cacb",
-    "acdb",
-    "dcab",
-    "addb",
-    "ddab",
-    "dadb",
-    "cdcb",
-    "dcdb",
-    "dddb",
-)
+#: Table 3: the 14 planar 4R arms (robot 1..14) as link-length letters of Section 5.3
+#: (``a = sqrt(1 - 1/sqrt 2)``, ``b = 1/sqrt 2``, ``c = 1``, ``d = sqrt(1 + 1/sqrt 2)``). The printed
+#: row order is design data -- ``design.planar`` numbers the designs by it -- so it is kept there
+#: once, with its provenance, and shown here as the published table.
+TABLE_3_ROWS: tuple[str, ...] = NUMBERING_TABLE_3
 
 #: Table 3: link lengths [m] of the 14 planar 4R arms (robot 1..14).
 TABLE_3_LINKS: tuple[tuple[float, float, float, float], ...] = tuple(
