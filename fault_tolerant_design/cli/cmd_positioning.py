@@ -18,7 +18,8 @@ from fault_tolerant_design.errors import InvalidArgumentError
 from .common import dh_table_lines, emit_json, positive_int, progress_bar
 
 if TYPE_CHECKING:  # pragma: no cover
-    from fault_tolerant_design.analysis.workspace import Group8Search, WorkspaceResult
+    from fault_tolerant_design.analysis.design_search import Group8Search
+    from fault_tolerant_design.analysis.workspace import WorkspaceResult
     from fault_tolerant_design.design.positioning import RobotGroup
 
 
@@ -144,7 +145,7 @@ def _evaluate_groups(
     groups: list[RobotGroup], args: argparse.Namespace
 ) -> tuple[dict[tuple[float, ...], WorkspaceResult], Group8Search]:
     """W_K of every arm of the finite groups, and the group-8 search (with a progress bar)."""
-    from fault_tolerant_design.analysis.workspace import evaluate_design, search_group8
+    from fault_tolerant_design.analysis.design_search import evaluate_design, search_group8
 
     n_arms = sum(len(g.arms) for g in groups if g.size)
     total = n_arms + 8 * 18 + 3 * 6
