@@ -6,7 +6,6 @@ use only. Every Monte Carlo figure shows its 95 % interval (a band or the sample
 
 from __future__ import annotations
 
-import io
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -15,7 +14,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from fault_tolerant_design.io import atomic_write_bytes
+from fault_tolerant_design.report.figures import pyplot, save_png
 
 __all__ = [
     "plot_convergence",
@@ -27,24 +26,6 @@ __all__ = [
 ]
 
 _Z95 = 1.959963984540054
-
-
-def _plt() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
-    _plt().close(fig)
-    out = Path(path)
-    atomic_write_bytes(out, buf.getvalue())
-    return out
 
 
 def plot_convergence(result: Any, path: str | os.PathLike[str], key: str = "V_FT") -> Path:
@@ -62,7 +43,7 @@ def plot_convergence(result: Any, path: str | os.PathLike[str], key: str = "V_FT
     mean = np.cumsum(v) / n
     var = np.maximum(np.cumsum(v**2) / n - mean**2, 0.0) * n / np.maximum(n - 1, 1)
     hw = _Z95 * np.sqrt(var / n)
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.6))
     ax.fill_between(n, scale * (mean - hw), scale * (mean + hw), alpha=0.3, label="95 % interval")
     ax.plot(n, scale * mean, lw=1.2, label=f"{key} running estimate")
@@ -71,7 +52,7 @@ def plot_convergence(result: Any, path: str | os.PathLike[str], key: str = "V_FT
     ax.set_ylabel(f"{key} [% of max]")
     ax.set_title(f"{result.robot}: {key} vs samples (alg. {result.algorithm}, seed {result.seed})")
     ax.legend(loc="best", fontsize=8)
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def plot_manifold_sizes(
@@ -84,7 +65,7 @@ def plot_manifold_sizes(
         path: PNG file.
         title: Title (the count of manifolds is appended).
     """
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.6))
     for i, q in enumerate(traces):
         d = np.linalg.norm((q[1:] - q[:-1] + np.pi) % (2 * np.pi) - np.pi, axis=1)
@@ -95,7 +76,7 @@ def plot_manifold_sizes(
     ax.set_ylabel("|q - q_start| [deg]")
     ax.set_title(f"{title} ({len(traces)} manifolds)")
     ax.legend(fontsize=7)
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def plot_trajectory(traj: Any, path: str | os.PathLike[str], manifold_scale: float = 0.1) -> Path:
@@ -104,7 +85,7 @@ def plot_trajectory(traj: Any, path: str | os.PathLike[str], manifold_scale: flo
     The manifold technique's ``||Delta q||`` is scaled by ``manifold_scale`` (the reference
     scales it by 1/10).
     """
-    plt = _plt()
+    plt = pyplot()
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
     for t in traj.K:
         a1.plot(traj.s, traj.K[t], lw=1.2, label=t)
@@ -117,7 +98,7 @@ def plot_trajectory(traj: Any, path: str | os.PathLike[str], manifold_scale: flo
     a2.set_ylabel("||Delta q|| [rad]")
     a2.set_xlabel(f"{traj.axis} - {traj.axis}_D [m]")
     a2.legend(fontsize=8)
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def plot_manifold_switch(traj: Any, switch: Any, path: str | os.PathLike[str]) -> Path:
@@ -126,7 +107,7 @@ def plot_manifold_switch(traj: Any, switch: Any, path: str | os.PathLike[str]) -
     k = int(np.argmin(np.abs(traj.s - switch.s_to)))
     q = traj.q["manifolds"]
     dq = (q[k] - q[i] + np.pi) % (2 * np.pi) - np.pi
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.4))
     ax.bar(np.arange(1, dq.size + 1), dq)
     ax.set_xlabel("joint")
@@ -135,12 +116,12 @@ def plot_manifold_switch(traj: Any, switch: Any, path: str | os.PathLike[str]) -
         f"{traj.robot}: {switch.s_from:.2f} -> {switch.s_to:.2f} m, |Dq| = "
         f"{switch.joint_displacement_rad:.2f} rad, tool off path {switch.tool_deviation_m:.2f} m"
     )
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def plot_trajectory_axes(trajs: Sequence[Any], path: str | os.PathLike[str]) -> Path:
     """Figure 38: max ``K`` (manifold search) along the x, y and z paths."""
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.6))
     for tr in trajs:
         ax.plot(tr.s, tr.K["manifolds"], lw=1.2, label=f"{tr.axis} axis")
@@ -148,7 +129,7 @@ def plot_trajectory_axes(trajs: Sequence[Any], path: str | os.PathLike[str]) -> 
     ax.set_ylabel("max K")
     ax.set_title(f"{trajs[0].robot}: max K along the three axes")
     ax.legend(fontsize=8)
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def plot_volume_cloud(
@@ -167,7 +148,7 @@ def plot_volume_cloud(
     v = 100.0 * result.values[:, col]
     keep = v > 0
     X = result.positions[keep]
-    plt = _plt()
+    plt = pyplot()
     fig = plt.figure(figsize=(6, 5))
     ax = fig.add_subplot(projection="3d")
     sc = ax.scatter(X[:, 0], X[:, 1], X[:, 2], c=v[keep], s=6, cmap="viridis", vmin=0)
@@ -176,4 +157,4 @@ def plot_volume_cloud(
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
     ax.set_title(f"{title} ({keep.sum()} of {v.size} positions)", fontsize=9)
-    return _save(fig, path)
+    return save_png(fig, path)
