@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from fault_tolerant_design.analysis.joint_space import analyze
 from fault_tolerant_design.cli import main
@@ -17,6 +18,7 @@ from tests.test_model import MODIFIED_ARM
 ROOT = Path(__file__).parents[1]
 
 
+@pytest.mark.slow  # over 20 s (10^4 samples, gradient ascent)
 def test_modified_arm_design_and_best():
     rob = RobotModel.from_dh(MODIFIED_ARM, name="modified_arm")
     res = analyze(rob, samples=2000, seed=1, starts=4, iterations=60)

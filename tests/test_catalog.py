@@ -332,6 +332,7 @@ def test_continuous_joints_are_read_as_revolute():
     np.testing.assert_allclose(b.jacobian, a.jacobian, atol=1e-12)
 
 
+@pytest.mark.slow  # over 20 s (computes every catalog design)
 def test_generate_script_writes_selected_designs(tmp_path):
     root = Path(__file__).parents[1]
     proc = subprocess.run(

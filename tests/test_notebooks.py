@@ -12,6 +12,7 @@ def test_there_are_at_least_three_notebooks():
     assert len(NOTEBOOKS) >= 3
 
 
+@pytest.mark.slow  # over 20 s for the planar and positioning notebooks
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
 def test_notebook_executes(path, monkeypatch):
     nbformat = pytest.importorskip("nbformat")

@@ -52,6 +52,7 @@ def test_r_max_matches_table_19(ctx_mod: V.VolumeContext) -> None:
     assert ctx.R_max == pytest.approx(6.0, abs=0.05)
 
 
+@pytest.mark.slow  # over 20 s (Monte Carlo chunks)
 def test_chunks_are_pure_and_combine_in_any_order(ctx_mod: V.VolumeContext) -> None:
     a = V.volume_chunk(ctx_mod, 3, V.chunk_generator(ctx_mod.seed, 3))
     b = V.volume_chunk(ctx_mod, 3, V.chunk_generator(ctx_mod.seed, 3))
@@ -90,6 +91,7 @@ def test_algorithms_a_and_b_agree_on_v6d() -> None:
     )
 
 
+@pytest.mark.slow  # over 20 s (runs to a CI target)
 def test_target_ci_stops_at_the_requested_half_width(ctx_mod: V.VolumeContext) -> None:
     runs = list(V.iter_volumes(ctx_mod, target_ci=30.0, min_points=32))
     last = runs[-1]
