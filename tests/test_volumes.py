@@ -116,6 +116,7 @@ def _ftd(*args: str) -> subprocess.CompletedProcess[str]:
     )
 
 
+@pytest.mark.slow  # over 20 s (runs ftd volumes)
 def test_cli_json_contract() -> None:
     p = _ftd(
         "volumes",
