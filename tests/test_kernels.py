@@ -245,3 +245,25 @@ def test_generated_jacobi_is_current_and_accurate():
             U @ np.swapaxes(U, 1, 2), np.broadcast_to(np.eye(m), G.shape), atol=1e-14
         )
         np.testing.assert_allclose((U * lam[:, None, :]) @ np.swapaxes(U, 1, 2), G, atol=1e-13)
+
+
+def test_lane_sincos_matches_libm():
+    # The kernels compute cos/sin of the joint angles themselves (fdlibm reduction + kernels).
+    from fault_tolerant_design.engine import _lanes
+
+    rng = np.random.default_rng(4)
+    x = np.concatenate(
+        [rng.uniform(-7, 7, 4000), rng.uniform(-1e4, 1e4, 4000), np.arange(-8, 9) * np.pi / 4]
+    )
+    Q = x.reshape(-1, 1)
+    L = _lanes.L
+    C, S = np.empty((1, L)), np.empty((1, L))
+    cs = []
+    for base in range(0, len(Q), L):
+        _lanes._load(Q, base, min(L, len(Q) - base), C, S)
+        cs.append(np.stack([C[0], S[0]])[:, : min(L, len(Q) - base)])
+    c, s = np.concatenate(cs, axis=1)
+    assert np.abs(c - np.cos(x)).max() <= 3e-16
+    assert np.abs(s - np.sin(x)).max() <= 3e-16
+    with pytest.raises(InvalidArgumentError):
+        Kinematics("panda").jacobian(np.full(7, 2e5))

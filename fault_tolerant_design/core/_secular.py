@@ -176,13 +176,17 @@ def _secular_lanes(lam, lmin, z, m, s, gv, gp, act, tau):  # pragma: no cover - 
     The secular function ``g(s) = 1 - sum_a z_a^2 s / ((lam_a - lam_min) s + 1)`` of
     ``s = 1 / tau`` is convex and decreasing, so Newton's method started left of the root
     (``tau_0 = min(lam_min, ||z||^2)``, both upper bounds of ``tau``) increases monotonically to
-    it. No sorting is needed: the pole term has ``lam_a - lam_min = 0``.
+    it. No sorting is needed: the pole term has ``lam_a - lam_min = 0``. ``lam`` and ``z`` are
+    read through flat views with the compile-time lane stride ``L`` (so LLVM vectorises the
+    lane loops).
     """
     Ln = s.shape[-1]
+    lf = lam.reshape(-1)
+    zf = z.reshape(-1)
     for l in range(Ln):
         nz2 = 0.0
         for a in range(m):
-            nz2 += z[a, l] * z[a, l]
+            nz2 += zf[a * L + l] * zf[a * L + l]
         t0 = min(lmin[l], nz2)
         ok = t0 > 0.0
         s[l] = 1.0 / t0 if ok else 0.0
@@ -193,8 +197,8 @@ def _secular_lanes(lam, lmin, z, m, s, gv, gp, act, tau):  # pragma: no cover - 
             gp[l] = 0.0
         for a in range(m):
             for l in range(Ln):
-                inv = 1.0 / ((lam[a, l] - lmin[l]) * s[l] + 1.0)
-                zi = z[a, l] * z[a, l] * inv
+                inv = 1.0 / ((lf[a * L + l] - lmin[l]) * s[l] + 1.0)
+                zi = zf[a * L + l] * zf[a * L + l] * inv
                 gv[l] -= zi * s[l]
                 gp[l] -= zi * inv
         busy = 0
@@ -410,14 +414,16 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
     for a in range(m):
         for l in range(Ln):
             lmin[l] = min(lmin[l], lam[a, l])
+    zf = z.reshape(-1)
+    Uf = U.reshape(-1)
+    Jf = J.reshape(-1)
     for f in range(n):
         for a in range(m):
             for l in range(Ln):
-                z[a, l] = 0.0
-            for r in range(m):
-                rr = rows[r]
-                for l in range(Ln):
-                    z[a, l] += U[r, a, l] * J[rr, f, l]
+                acc = 0.0
+                for r in range(m):
+                    acc += Uf[(r * m + a) * L + l] * Jf[(rows[r] * n + f) * L + l]
+                zf[a * L + l] = acc
         _secular_lanes(lam, lmin, z, m, s, w1, w2, act, tau)
         nlow = 0
         for l in range(Ln):

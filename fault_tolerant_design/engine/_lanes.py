@@ -13,6 +13,8 @@ precomputed (numpy's vectorised ``cos``/``sin``).
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
 import numpy as np
 
@@ -21,15 +23,53 @@ from fault_tolerant_design.core._secular import L, gram_u, k1_lanes, k1_scratch
 __all__ = ["L", "contract_batch", "djdq_batch", "fk_range", "k1_range"]
 
 
+# fdlibm's split of pi/2 and its sin/cos kernel polynomials on [-pi/4, pi/4] (< 1 ulp)
+_PIO2_1 = 1.57079632673412561417e00
+_PIO2_1T = 6.07710050650619224932e-11
+_TWO_OVER_PI = 6.36619772367581382433e-01
+_S1, _S2, _S3 = -1.66666666666666324348e-01, 8.33333333332248946124e-03, -1.98412698298579493134e-04
+_S4, _S5, _S6 = 2.75573137070700676789e-06, -2.50507602534068634195e-08, 1.58969099521155010221e-10
+_C1, _C2, _C3 = 4.16666666666666019037e-02, -1.38888888888741095749e-03, 2.48015872894767294178e-05
+_C4, _C5, _C6 = -2.75573143513906633035e-07, 2.08757232129817482790e-09, -1.13596475577881948265e-11
+
+
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _load(CQ, SQ, base, cnt, Cb, Sb):  # pragma: no cover - compiled
-    n = CQ.shape[1]
+def _load(Q, base, cnt, Cb, Sb):  # pragma: no cover - compiled
+    """``Cb[i, l], Sb[i, l] = cos, sin`` of joint ``i`` of configuration ``base + l``.
+
+    Vectorised across lanes (numpy's float64 ``cos``/``sin`` are scalar): ``x = k pi/2 + r``
+    with fdlibm's two-constant Cody-Waite reduction (exact to ~1e-19 absolute for
+    ``|x| < 2^19``; ``Kinematics`` rejects angles beyond 1e5 rad) and fdlibm's kernel polynomials,
+    within 1 ulp of the C library (tested).
+    """
+    n = Q.shape[1]
     Ln = Cb.shape[-1]
+    Cf = Cb.reshape(-1)
+    Sf = Sb.reshape(-1)
     for i in range(n):
         for l in range(Ln):
-            r = base + min(l, cnt - 1)
-            Cb[i, l] = CQ[r, i]
-            Sb[i, l] = SQ[r, i]
+            Cf[i * L + l] = Q[base + min(l, cnt - 1), i]
+    for i in range(n):
+        for l in range(Ln):
+            x = Cf[i * L + l]
+            k = math.floor(x * _TWO_OVER_PI + 0.5)
+            r = (x - k * _PIO2_1) - k * _PIO2_1T
+            z = r * r
+            sp = r + r * z * (_S1 + z * (_S2 + z * (_S3 + z * (_S4 + z * (_S5 + z * _S6)))))
+            hz = 0.5 * z
+            w = 1.0 - hz
+            cp = w + (
+                ((1.0 - w) - hz)
+                + z * z * (_C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * (_C5 + z * _C6)))))
+            )
+            q = k - 4.0 * math.floor(0.25 * k)  # k mod 4 in {0, 1, 2, 3}
+            odd = q == 1.0 or q == 3.0
+            c = sp if odd else cp
+            sn = cp if odd else sp
+            c = -c if q == 1.0 or q == 2.0 else c
+            sn = -sn if q >= 2.0 else sn
+            Cf[i * L + l] = c
+            Sf[i * L + l] = sn
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
@@ -157,7 +197,7 @@ def _contract_lanes(J6, u6, v, out, acc):  # pragma: no cover - compiled
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def fk_range(b0, b1, N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no cover
+def fk_range(b0, b1, N, Q, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no cover
     n = Xp.shape[0]
     Cb = np.empty((n, L))
     Sb = np.empty((n, L))
@@ -172,7 +212,7 @@ def fk_range(b0, b1, N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no co
     for blk in range(b0, b1):
         base = blk * L
         cnt = min(L, N - base)
-        _load(CQ, SQ, base, cnt, Cb, Sb)
+        _load(Q, base, cnt, Cb, Sb)
         _fk_lanes(Cb, Sb, Xr, Xp, Tr, Tp, J6, pos, rot, R, A, P, Z, O)
         for l in range(cnt):
             for a in range(3):
@@ -185,9 +225,7 @@ def fk_range(b0, b1, N, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no co
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def k1_range(
-    b0, b1, N, CQ, SQ, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD
-):  # pragma: no cover
+def k1_range(b0, b1, N, Q, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD):  # pragma: no cover
     """FK + J + single-failure ``K`` (and its gradient) for blocks ``b0 .. b1 - 1``.
 
     ``K (N,)``, ``SIG (N, n)`` (``sigma_m`` after each failure), ``LOW (N,)`` (K below the
@@ -217,7 +255,7 @@ def k1_range(
     for blk in range(b0, b1):
         base = blk * L
         cnt = min(L, N - base)
-        _load(CQ, SQ, base, cnt, Cb, Sb)
+        _load(Q, base, cnt, Cb, Sb)
         _fk_lanes(Cb, Sb, Xr, Xp, Tr, Tp, J6, pos, rot, R, A3, P, Z, O)
         k1_lanes(J6, rows, S)
         for l in range(cnt):

@@ -74,6 +74,7 @@ _TASK_ROWS: dict[Task, tuple[int, ...]] = {
 # 1024 and 4096 configurations (jacobian / fault_tolerance, planar4r_14 and
 # positioning_table8); the manifold tracer's batches (tens to hundreds) always run serially.
 _PARALLEL_MIN = 2048
+_MAX_ANGLE = 1e5  # [rad]; the kernels' argument reduction of cos/sin is exact below 2^19
 _POOL: Any = None
 
 
@@ -284,6 +285,11 @@ class Kinematics:
                 )
         if not np.all(np.isfinite(A)):
             raise InvalidArgumentError("joint angles must be finite", None)
+        if A.size and np.abs(A).max() >= _MAX_ANGLE:
+            big = float(np.abs(A).max())
+            raise InvalidArgumentError(
+                f"joint angles must be below {_MAX_ANGLE:g} rad in magnitude; got {big:g}", big
+            )
         return np.ascontiguousarray(A), single
 
     def _fk(self, A: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
@@ -294,8 +300,7 @@ class Kinematics:
         _run_blocks(
             _lanes().fk_range,
             N,
-            np.cos(A),
-            np.sin(A),
+            A,
             self._Xr,
             self._Xp,
             self._Tr,
@@ -403,8 +408,7 @@ class Kinematics:
             _run_blocks(
                 _lanes().k1_range,
                 N,
-                np.cos(A),
-                np.sin(A),
+                A,
                 self._Xr,
                 self._Xp,
                 self._Tr,
