@@ -267,3 +267,21 @@ def test_lane_sincos_matches_libm():
     assert np.abs(s - np.sin(x)).max() <= 3e-16
     with pytest.raises(InvalidArgumentError):
         Kinematics("panda").jacobian(np.full(7, 2e5))
+
+
+@pytest.mark.parametrize(("name", "task"), [("modified_arm", "full"), ("kinova", "position")])
+def test_relative_manipulability_gradient_matches_finite_differences(name, task):
+    from fault_tolerant_design.core.local_measures import relative_manipulability_after_failure
+
+    kin = Kinematics(name, task)
+    Q = kin.robot.random_angles(30, seed=8)
+    r, g = kin.local_measure_and_gradient(Q, "relative-manipulability")
+    np.testing.assert_allclose(kin.local_measure(Q, "relative-manipulability"), r, atol=1e-14)
+    FD = _fd(lambda X: kin.local_measure(X, "relative-manipulability"), Q)
+    v = np.sort(relative_manipulability_after_failure(kin.jacobian(Q)), axis=1)
+    clear = (v[:, 1] - v[:, 0] > 1e-4) & (v[:, 0] > 1e-3)  # away from ties and zero
+    assert clear.sum() >= 10
+    rel = np.abs(FD - g).max(axis=1) / np.abs(FD).max(axis=1)
+    assert rel[clear].max() <= 1e-6
+    with pytest.raises(InvalidArgumentError):
+        kin.local_measure_and_gradient(Q, "relative-manipulability", k=2)

@@ -354,3 +354,50 @@ def test_too_many_failures_reported():
     rep = measure(named_jacobian("eq32"), 2)
     assert rep.K == 0.0 and not rep.optimal
     assert any("only 1 column(s) remain" in s for s in rep.reasons)
+
+
+@pytest.mark.parametrize(("m", "n", "k"), [(6, 7, 1), (3, 4, 1), (3, 5, 2), (2, 4, 2)])
+def test_relative_manipulability_is_null_space_determinant(m, n, k):
+    # prod sigma(^F J)^2 / prod sigma(J)^2 = det(P_N[F, F]) (matrix determinant lemma), with
+    # P_N = I - J^+ J; for k = 1 that is the squared norm of row f of a null-space basis.
+    from fault_tolerant_design.core.local_measures import (
+        relative_manipulability,
+        relative_manipulability_after_failure,
+    )
+
+    rng = np.random.default_rng(m * n + k)
+    J = rng.standard_normal((50, m, n))
+    P = np.eye(n) - np.linalg.pinv(J) @ J
+    sets = failure_sets(n, k)
+    ref = np.stack([np.sqrt(np.linalg.det(P[:, F][:, :, F])) for F in sets], axis=-1)
+    np.testing.assert_allclose(relative_manipulability_after_failure(J, k), ref, atol=1e-12)
+    np.testing.assert_allclose(relative_manipulability(J, k), ref.min(-1), atol=1e-12)
+
+
+def test_relative_manipulability_of_optimal_jacobians():
+    # An optimally fault-tolerant J has equal null-space row norms sqrt((n - m) / n) (Sec 2.2),
+    # so every single failure leaves the same ratio sqrt((n - m) / n).
+    from fault_tolerant_design.core.local_measures import relative_manipulability_after_failure
+
+    # eq32 is optimal (exact); eq98 (printed to 4 digits, not optimal) gives its null-space row
+    # norms 0.345 .. 0.449 (what `ftd measure eq98` reports).
+    v = relative_manipulability_after_failure(named_jacobian("eq32"), 1)
+    np.testing.assert_allclose(v, np.sqrt(1 / 3), atol=1e-12)
+    J98 = named_jacobian("eq98")
+    rows = np.linalg.norm(np.linalg.svd(J98)[2][6:].T, axis=1)
+    np.testing.assert_allclose(relative_manipulability_after_failure(J98, 1), rows, atol=1e-12)
+    assert 0.34 < rows.min() < 0.35 and 0.44 < rows.max() < 0.45
+
+
+def test_local_measure_dispatch_and_errors():
+    from fault_tolerant_design.core.local_measures import local_measure
+
+    J = np.random.default_rng(2).standard_normal((4, 3, 4))
+    np.testing.assert_allclose(local_measure(J, "k"), fault_tolerance_index(J))
+    own = local_measure(J, lambda A: np.linalg.svd(A, compute_uv=False)[:, -1])
+    np.testing.assert_allclose(own, singular_values(J)[:, -1])
+    with pytest.raises(InvalidArgumentError) as e:
+        local_measure(J, "manipulability")  # type: ignore[arg-type]
+    assert "k, relative-manipulability" in str(e.value)
+    with pytest.raises(InvalidArgumentError):
+        local_measure(J, lambda A: np.zeros(3))  # wrong shape

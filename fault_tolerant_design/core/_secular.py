@@ -176,7 +176,10 @@ def _secular_lanes(lam, lmin, z, m, s, gv, gp, act, tau):  # pragma: no cover - 
     The secular function ``g(s) = 1 - sum_a z_a^2 s / ((lam_a - lam_min) s + 1)`` of
     ``s = 1 / tau`` is convex and decreasing, so Newton's method started left of the root
     (``tau_0 = min(lam_min, ||z||^2)``, both upper bounds of ``tau``) increases monotonically to
-    it. No sorting is needed: the pole term has ``lam_a - lam_min = 0``. ``lam`` and ``z`` are
+    it. No sorting is needed: the pole term has ``lam_a - lam_min = 0``. Since
+    ``|g'' / g'| <= 2 / s``, the error after a step is at most ``s (e / s)^2`` for an error ``e``
+    before it, so iterating stops after the first step below ``1e-8 s`` (error ``<= 1e-16 s``).
+    ``lam`` and ``z`` are
     read through flat views with the compile-time lane stride ``L`` (so LLVM vectorises the
     lane loops).
     """
@@ -206,7 +209,7 @@ def _secular_lanes(lam, lmin, z, m, s, gv, gp, act, tau):  # pragma: no cover - 
             g = gv[l]
             dg = gp[l]
             ds = -g / dg if dg < 0.0 else 0.0
-            live = act[l] and g > 0.0 and ds > 1e-14 * s[l]
+            live = act[l] and g > 0.0 and ds > 1e-8 * s[l]
             s[l] = s[l] + ds if act[l] and g > 0.0 else s[l]
             act[l] = live
             busy += 1 if live else 0

@@ -19,9 +19,11 @@ Conventions.
 
 Fault tolerance. ``K_k = min_F sigma_m(^F J)`` with the semantics of
 :func:`fault_tolerant_design.core.measures.sigma_after_failure`. For one failure the compiled kernel
-(:mod:`fault_tolerant_design.engine._lanes`) uses one symmetric eigendecomposition of ``G = J J^T``
-(Householder + implicit QL) and, per locked joint ``f``, the smallest root of the secular
-equation of the rank-one downdate ``G - j_f j_f^T`` (monotone Newton in
+(:func:`fault_tolerant_design.engine._lanes.k1_range`: FK + J, then the single-failure kernel of
+:mod:`fault_tolerant_design.core._secular`, shared with ``measures``' ``method="numba"``) uses one
+symmetric eigendecomposition of ``G = J J^T`` (cyclic Jacobi vectorised across configurations,
+:mod:`fault_tolerant_design.core._jacobi`) and, per locked joint ``f``, the smallest root of the
+secular equation of the rank-one downdate ``G - j_f j_f^T`` (monotone Newton in
 ``s = 1/(lambda_min - mu)``). A Gram route has absolute error about ``eps ||J||^2 / sigma``, so
 every value below ``1e-4 ||J||`` is recomputed without a Gram matrix: Householder QR of
 ``(^f J)^T`` and inverse iteration on ``R`` from the Gram singular vector, which has the absolute
@@ -48,6 +50,13 @@ from typing import Any, Literal, get_args
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fault_tolerant_design.core.local_measures import (
+    LocalMeasure,
+    MeasureFunction,
+    check_measure,
+    local_measure,
+    relative_manipulability_after_failure,
+)
 from fault_tolerant_design.core.measures import failure_sets, sigma_after_failure
 from fault_tolerant_design.engine.model import RobotModel, load_robot
 from fault_tolerant_design.errors import InvalidArgumentError
@@ -538,6 +547,72 @@ class Kinematics:
         single = np.ndim(Q) == 1
         r = self.fault_tolerance_details(Q, k, tie_tolerance=tie_tolerance)
         return (r.K[0], r.gradient[0]) if single else (r.K, r.gradient)
+
+    def local_measure(
+        self, Q: ArrayLike, measure: LocalMeasure | MeasureFunction = "k", k: int = 1
+    ) -> NDArray[np.float64]:
+        """A local measure of the task Jacobian for every configuration: ``(N,)``.
+
+        Args:
+            Q: Joint angles ``(N, n)`` [rad].
+            measure: ``"k"`` (:meth:`fault_tolerance`), ``"relative-manipulability"`` or a
+                callable ``(B, m, n) -> (B,)`` (see :mod:`fault_tolerant_design.core.local_measures`).
+            k: Number of simultaneously locked joints for the named measures.
+
+        Raises:
+            InvalidArgumentError: If ``Q``, ``k`` or ``measure`` is invalid.
+        """
+        fn = check_measure(measure)
+        if fn == "k":
+            return self.fault_tolerance(Q, k)
+        single = np.ndim(Q) == 1
+        A, _ = self._q(Q)
+        vals = local_measure(self._fk(A)[2][:, self.rows], fn, k)
+        return vals[0] if single else vals
+
+    def local_measure_and_gradient(
+        self, Q: ArrayLike, measure: LocalMeasure = "k", k: int = 1
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """A named local measure ``(N,)`` and its gradient ``(N, n)`` [1/rad].
+
+        ``"k"``: :meth:`fault_tolerance_and_gradient`. ``"relative-manipulability"`` (``k = 1``):
+        with ``r_f^2 = 1 - j_f^T G^{-1} j_f`` (``G = J J^T``), ``y = G^{-1} j_f`` and
+        ``v = e_f - J^T y``, ``dr_f/dq_i = -y^T (dJ/dq_i) v / r_f``, contracted with the closed
+        form of dJ/dq, for the critical joint ``f`` (at a tie, the first one; zero where
+        ``r_f = 0``).
+
+        Raises:
+            InvalidArgumentError: If ``Q`` or ``measure`` is invalid, or the measure has no
+                gradient here (a callable, or relative manipulability with ``k != 1``).
+        """
+        fn = check_measure(measure)
+        if fn == "k":
+            return self.fault_tolerance_and_gradient(Q, k)
+        if fn != "relative-manipulability" or k != 1:
+            raise InvalidArgumentError(
+                f"no gradient for measure {measure!r} with k = {k}; gradients exist for 'k' "
+                "(any k) and 'relative-manipulability' (k = 1)",
+                measure,
+            )
+        single = np.ndim(Q) == 1
+        A, _ = self._q(Q)
+        J6 = np.ascontiguousarray(self._fk(A)[2])
+        J = J6[:, self.rows]
+        vals = relative_manipulability_after_failure(J, 1)
+        f = np.argmin(vals, axis=1)
+        r = vals[np.arange(len(f)), f]
+        jf = J[np.arange(len(f)), :, f]  # (N, m)
+        with np.errstate(all="ignore"):
+            y = np.linalg.solve(J @ np.swapaxes(J, 1, 2), jf[..., None])[..., 0]
+        y = np.where(r[:, None] > 0, y, 0.0)
+        v = -np.einsum("bmn,bm->bn", J, y)
+        v[np.arange(len(f)), f] += 1.0
+        U6 = np.zeros((len(f), 6))
+        U6[:, self.rows] = y
+        out = np.empty((len(f), self.n))
+        _lanes().contract_batch(J6, U6, np.ascontiguousarray(v), out)
+        grad = np.where(r[:, None] > 0, -out / np.where(r > 0, r, 1.0)[:, None], 0.0)
+        return (r[0], grad[0]) if single else (r, grad)
 
     def isotropy(self, Q: ArrayLike) -> NDArray[np.float64]:
         """Isotropy index ``I = sigma_m / sigma_1`` of the task Jacobian (eq 114): ``(N,)``.
