@@ -401,3 +401,20 @@ def test_local_measure_dispatch_and_errors():
     assert "k, relative-manipulability" in str(e.value)
     with pytest.raises(InvalidArgumentError):
         local_measure(J, lambda A: np.zeros(3))  # wrong shape
+
+
+def test_cli_measure_relative_manipulability(capsys):
+    import json
+
+    from fault_tolerant_design.cli import main
+
+    assert main(["measure", "eq32", "--measure", "relative-manipulability", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["measure"] == "relative-manipulability"
+    assert d["value"] == pytest.approx(math.sqrt(1 / 3), abs=1e-12)  # optimal 2x3: sqrt(1/3)
+    assert d["K"] == pytest.approx(math.sqrt(1 / 3), abs=1e-12)  # the K keys stay
+    assert main(["measure", "eq32", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["measure"] == "k"
+    assert main(["measure", "eq32", "--measure", "manipulability"]) == 2
+    err = capsys.readouterr().err
+    assert "k, relative-manipulability" in err and len(err.strip().splitlines()) == 1

@@ -1,10 +1,15 @@
-"""``ftd measure JAC [--failures K] [--json]``: local fault tolerance of a Jacobian."""
+"""``ftd measure JAC [--failures K] [--measure M] [--json]``: local fault tolerance of a Jacobian."""
 
 from __future__ import annotations
 
 import argparse
 
 from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, load_jacobian
+from fault_tolerant_design.core.local_measures import (
+    LOCAL_MEASURES,
+    check_measure,
+    relative_manipulability_after_failure,
+)
 from fault_tolerant_design.core.measures import measure
 
 from .common import emit_json, positive_int
@@ -36,15 +41,34 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         default=1e-6,
         help="relative tolerance of the verdict (default 1e-6)",
     )
+    p.add_argument(
+        "--measure",
+        default="k",
+        metavar="M",
+        help=f"local measure to report: {' or '.join(LOCAL_MEASURES)} (default k); "
+        "relative-manipulability is min over failure sets of prod sigma(^F J) / prod sigma(J)",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    name = check_measure(args.measure)  # a bad name lists the valid ones
     J = load_jacobian(args.jac)
     rep = measure(J, args.failures, tolerance=args.tolerance)
+    if name == "k":
+        values = rep.sigma_after_failure
+    else:
+        values = relative_manipulability_after_failure(J, rep.failures)
     if args.json:
-        emit_json(rep.to_dict())
+        emit_json(
+            {
+                **rep.to_dict(),
+                "measure": name,
+                "value": float(values.min()),
+                "measure_after_failure": [float(v) for v in values],
+            }
+        )
         return 0
     m, n = rep.shape
     lines = [
@@ -72,5 +96,9 @@ def run(args: argparse.Namespace) -> int:
         f"norms, equal null-space row norms; relative tolerance {rep.tolerance:g})"
     )
     lines.extend(f"    - {r}" for r in rep.reasons)
+    if name != "k":
+        lines.append(f"  {name} = {values.min():.6g} (worst over failure sets):")
+        for fs, v in zip(rep.failure_sets.tolist(), values, strict=True):
+            lines.append(f"    locked {','.join(map(str, fs)):>8}: {v:.6g}")
     print("\n".join(lines))
     return 0
