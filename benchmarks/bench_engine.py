@@ -14,6 +14,11 @@ both sides alike):
 
 Also checks that the two K agree (``max_abs_diff``) and reports CPU times (``cpu_us_*``, summed
 over threads), which other jobs on a shared machine disturb far less than wall times.
+
+``--stages`` adds a single-thread CPU profile of the compiled kernels (``stage_cpu_us``): FK + J
+from joint angles (cos/sin included), the whole FK + J + K kernel, the same with grad K, and the
+single-failure kernel of ``core._secular`` on given Jacobians split into Gram + eigendecomposition
+and the secular solves.
 """
 
 from __future__ import annotations
@@ -49,6 +54,54 @@ def naive_K(robot, Q):  # type: ignore[no-untyped-def]
     return out
 
 
+def stages(kin: Kinematics, Q: np.ndarray) -> dict[str, float]:
+    """Single-thread CPU time per configuration of each compiled stage [us] (best of 3)."""
+    from fault_tolerant_design.core import _jacobi, _secular
+    from fault_tolerant_design.engine import _lanes
+
+    N, n = Q.shape
+    L = _lanes.L
+    nblk = (N + L - 1) // L
+    desc = (kin._Xr, kin._Xp, kin._Tr, kin._Tp)
+    pos, rot, J6 = np.empty((N, 3)), np.empty((N, 3, 3)), np.empty((N, 6, n))
+    K, SIG, LOW, GRAD = np.empty(N), np.empty((N, n)), np.empty(N, bool), np.empty((N, n))
+
+    def cpu(fn) -> float:  # type: ignore[no-untyped-def]
+        fn()
+        best = float("inf")
+        for _ in range(3):
+            c = time.process_time()
+            fn()
+            best = min(best, time.process_time() - c)
+        return 1e6 * best / N
+
+    out = {
+        "fk_j": cpu(lambda: _lanes.fk_range(0, nblk, N, Q, *desc, pos, rot, J6)),
+        "fk_j_k": cpu(
+            lambda: _lanes.k1_range(0, nblk, N, Q, *desc, kin.rows, False, K, SIG, LOW, GRAD)
+        ),
+        "fk_j_k_grad": cpu(
+            lambda: _lanes.k1_range(0, nblk, N, Q, *desc, kin.rows, True, K, SIG, LOW, GRAD)
+        ),
+    }
+    J = np.ascontiguousarray(J6[:, kin.rows])
+    m = J.shape[1]
+    OUT = np.empty((N, n))
+    out["k_from_J"] = cpu(lambda: _secular.secular_batch(J, OUT))
+    G = np.ascontiguousarray(np.moveaxis(J @ np.swapaxes(J, 1, 2), 0, -1))  # (m, m, N)
+    blocks = [np.ascontiguousarray(G[..., i : i + L]) for i in range(0, N - L + 1, L)]
+    U, lam, off, dia = np.empty((m, m, L)), np.empty((m, L)), np.empty(L), np.empty(L)
+
+    def eig() -> None:
+        for B in blocks:
+            _jacobi.jacobi_lanes(B.copy(), U, lam, off, dia)
+
+    copy = cpu(lambda: [B.copy() for B in blocks])
+    out["eigendecomposition"] = cpu(eig) - copy
+    out["secular_and_rest"] = out["k_from_J"] - out["eigendecomposition"]
+    return {k: round(v, 4) for k, v in out.items()}
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--robot", default="modified_arm")
@@ -56,6 +109,7 @@ def main() -> int:
     ap.add_argument("--naive", type=int, default=2000, help="configurations for the naive loop")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--stages", action="store_true", help="single-thread profile of the kernels")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
 
@@ -102,6 +156,8 @@ def main() -> int:
         "nproc": os.cpu_count(),
         "load_average": [round(x, 2) for x in os.getloadavg()],
     }
+    if args.stages:
+        res["stage_cpu_us"] = stages(kin, Q[: min(len(Q), 40_000)])
     if args.json:
         print(json.dumps(res))
     else:

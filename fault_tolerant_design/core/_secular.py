@@ -386,27 +386,34 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
     n = J.shape[1]
     m = rows.shape[0]
     Ln = sig.shape[1]  # a runtime lane count lets LLVM vectorise the lane loops
+    # Flat views with the compile-time lane stride L: LLVM vectorises these loops across lanes.
+    Jf = J.reshape(-1)
+    Gf = G.reshape(-1)
+    zf = z.reshape(-1)
+    Uf = U.reshape(-1)
     for l in range(Ln):
         scale[l] = 0.0
     for c in range(n):
         for l in range(Ln):
-            cn = 0.0
-            for r in range(m):
-                x = J[rows[r], c, l]
-                cn += x * x
-            scale[l] = max(scale[l], cn)
+            w1[l] = 0.0
+        for r in range(m):
+            o = (rows[r] * n + c) * L
+            for l in range(Ln):
+                w1[l] += Jf[o + l] * Jf[o + l]
+        for l in range(Ln):
+            scale[l] = max(scale[l], w1[l])
     for a in range(m):
         for b in range(a, m):
-            ra = rows[a]
-            rb = rows[b]
+            oa = rows[a] * n * L
+            ob = rows[b] * n * L
             for l in range(Ln):
                 w1[l] = 0.0
             for c in range(n):
                 for l in range(Ln):
-                    w1[l] += J[ra, c, l] * J[rb, c, l]
+                    w1[l] += Jf[oa + c * L + l] * Jf[ob + c * L + l]
             for l in range(Ln):
-                G[a, b, l] = w1[l]
-                G[b, a, l] = w1[l]
+                Gf[(a * m + b) * L + l] = w1[l]
+                Gf[(b * m + a) * L + l] = w1[l]
     _eig_lanes(G, U, lam, m, ea, ed, ee, off, dia)
     for l in range(Ln):
         lmin[l] = np.inf
@@ -417,16 +424,15 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
     for a in range(m):
         for l in range(Ln):
             lmin[l] = min(lmin[l], lam[a, l])
-    zf = z.reshape(-1)
-    Uf = U.reshape(-1)
-    Jf = J.reshape(-1)
     for f in range(n):
         for a in range(m):
             for l in range(Ln):
-                acc = 0.0
-                for r in range(m):
-                    acc += Uf[(r * m + a) * L + l] * Jf[(rows[r] * n + f) * L + l]
-                zf[a * L + l] = acc
+                zf[a * L + l] = 0.0
+            for r in range(m):
+                ou = (r * m + a) * L
+                oj = (rows[r] * n + f) * L
+                for l in range(Ln):
+                    zf[a * L + l] += Uf[ou + l] * Jf[oj + l]
         _secular_lanes(lam, lmin, z, m, s, w1, w2, act, tau)
         nlow = 0
         for l in range(Ln):
@@ -450,12 +456,15 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
             Fb[l] = f if better else Fb[l]
             taub[l] = tau[l] if better else taub[l]
             refb[l] = (low[l] and nlow > 0) if better else refb[l]
+        zbf = zb.reshape(-1)
         for a in range(m):
             for l in range(Ln):
-                keep = Fb[l] == f
-                zb[a, l] = z[a, l] if keep else zb[a, l]
-                if nlow > 0:
-                    ub[a, l] = wr[a, l] if keep and low[l] else ub[a, l]
+                zbf[a * L + l] = zf[a * L + l] if Fb[l] == f else zbf[a * L + l]
+        if nlow > 0:
+            for a in range(m):
+                for l in range(Ln):
+                    keep = Fb[l] == f and low[l]
+                    ub[a, l] = wr[a, l] if keep else ub[a, l]
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
