@@ -8,14 +8,9 @@ from pathlib import Path
 import pytest
 
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.report.runner import (
-    ReportContext,
-    Section,
-    _section_markdown,
-    compare,
-    reproduce,
-    section_names,
-)
+from fault_tolerant_design.report.base import ReportContext, Section, compare
+from fault_tolerant_design.report.render import section_markdown
+from fault_tolerant_design.report.runner import reproduce, section_names
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -49,7 +44,7 @@ def test_compare_decides_holds():
 
 def test_withheld_values_are_shown_as_withheld():
     s = Section("k", "T", comparisons=(compare("FT %", 12.5, None, 1.0, "b"),))
-    md = _section_markdown(s)
+    md = section_markdown(s)
     assert "[withheld]" in md and "| withheld |" in md
 
 
@@ -81,6 +76,7 @@ def test_jacobian_section_and_files(tmp_path):
     assert res.n_items == len(items)
 
 
+@pytest.mark.slow
 def test_quick_report_complete_and_results_json_identical_across_runs(tmp_path):
     """Two --quick runs with the same seed (run concurrently): identical results.json; every
     section of issue 8 present with numbers, figures, the URDF catalog and MeshCat pages."""
