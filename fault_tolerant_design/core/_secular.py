@@ -27,7 +27,7 @@ import numpy as np
 
 from fault_tolerant_design.core._jacobi import JACOBI_SIZES, L, jacobi_lanes
 
-__all__ = ["RECHECK", "k1_lanes", "k1_scratch", "secular_batch"]
+__all__ = ["RECHECK", "gram_u", "k1_lanes", "k1_scratch", "secular_batch"]
 
 #: Values below ``RECHECK * ||J||`` are recomputed without a Gram matrix (QR + inverse
 #: iteration); above it the Gram route's error ``eps ||J||^2 / sigma`` is below ``3e-12 ||J||``.
