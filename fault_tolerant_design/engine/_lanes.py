@@ -7,8 +7,13 @@ Every kernel releases the GIL; ``kinematics._run_blocks`` spreads blocks over Py
 
 The arm is described by arrays read from the Pinocchio model (see ``Kinematics._describe``):
 ``Xr (n, 3, 3)``, ``Xp (n, 3)`` joint placements re-expressed so each joint turns about its local
-z axis, and the tool placement ``Tr (3, 3)``, ``Tp (3,)``. Joint cosines and sines come in
-precomputed (numpy's vectorised ``cos``/``sin``).
+z axis, and the tool placement ``Tr (3, 3)``, ``Tp (3,)``. The kernels take joint angles; cosines and sines are
+computed in the kernel (:func:`_load`).
+
+Numba's on-disk cache of a kernel is keyed on its own file only: after editing
+``core/_secular.py`` or ``core/_jacobi.py`` (whose code is compiled into ``k1_range``), delete
+``engine/__pycache__/*.nbi`` / ``*.nbc`` or the engine keeps running the old code. A fresh
+install rewrites every file and is not affected.
 """
 
 from __future__ import annotations
