@@ -418,3 +418,29 @@ def test_cli_measure_relative_manipulability(capsys):
     assert main(["measure", "eq32", "--measure", "manipulability"]) == 2
     err = capsys.readouterr().err
     assert "k, relative-manipulability" in err and len(err.strip().splitlines()) == 1
+
+
+def test_cli_analyze_measure(capsys):
+    # `ftd analyze --measure relative-manipulability`: the K study unchanged, plus the measure on
+    # the same samples; the design value equals the engine's at the design configuration.
+    import json
+
+    from fault_tolerant_design.cli import main
+    from fault_tolerant_design.core.local_measures import relative_manipulability
+    from fault_tolerant_design.engine.kinematics import Kinematics
+
+    args = ["analyze", "planar4r_14", "--samples", "300", "--starts", "0", "--json"]
+    assert main(args) == 0
+    base = json.loads(capsys.readouterr().out)
+    assert base["measure"] == "k" and "measure_summary" not in base
+    assert main([*args, "--measure", "relative-manipulability"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["measure"] == "relative-manipulability"
+    assert d["K_quantiles"] == base["K_quantiles"]  # same samples, same K study
+    kin = Kinematics("planar4r_14", "planar")
+    ref = float(relative_manipulability(kin.jacobian(kin.robot.design_q[None]))[0])
+    assert d["measure_summary"]["design"] == pytest.approx(ref, abs=1e-12)
+    q = d["measure_summary"]["quantiles"]
+    assert 0.0 <= q["0.5"] <= q["0.9"] <= q["1"] <= 1.0
+    assert main(["analyze", "planar4r_14", "--measure", "bogus"]) == 2
+    assert "k, relative-manipulability" in capsys.readouterr().err

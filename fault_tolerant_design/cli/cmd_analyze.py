@@ -3,8 +3,15 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING, Any, cast
 
 from .common import emit_json, positive_int
+
+if TYPE_CHECKING:
+    from fault_tolerant_design.analysis.joint_space import RobotAnalysis
+    from fault_tolerant_design.core.local_measures import LocalMeasure
+    from fault_tolerant_design.engine.kinematics import Task
+    from fault_tolerant_design.engine.model import RobotModel
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -37,17 +44,46 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument(
         "--starts", type=int, default=8, metavar="M", help="gradient-ascent starts (default 8)"
     )
+    p.add_argument(
+        "--measure",
+        default="k",
+        metavar="M",
+        help="local measure: k (default; the full study) or relative-manipulability (its "
+        "distribution over the same samples and at the design configuration, next to K)",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
 
+def _measure_summary(
+    res: RobotAnalysis, robot: RobotModel, name: LocalMeasure, failures: int
+) -> dict[str, Any]:
+    """The measure over the study's own samples (same seed) and at the design configuration."""
+    import numpy as np
+
+    from fault_tolerant_design.analysis.joint_space import QUANTILES
+    from fault_tolerant_design.engine.kinematics import Kinematics
+
+    kin = Kinematics(robot, cast("Task", res.task))
+    v = kin.local_measure(robot.random_angles(res.samples, res.seed), name, failures)
+    dq = robot.design_q
+    return {
+        "design": None if dq is None else float(kin.local_measure(dq[None], name, failures)[0]),
+        "mean": float(v.mean()),
+        "mean_stderr": float(v.std(ddof=1) / np.sqrt(v.size)) if v.size > 1 else 0.0,
+        "quantiles": {f"{q:g}": float(np.quantile(v, q)) for q in QUANTILES},
+    }
+
+
 def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.analysis.joint_space import analyze
+    from fault_tolerant_design.core.local_measures import check_measure
     from fault_tolerant_design.core.measures import failure_sets
     from fault_tolerant_design.engine.model import load_robot
 
     from .common import progress_bar
 
+    name = check_measure(args.measure)  # a bad name lists the valid ones
     robot = load_robot(args.robot, args.tool_frame)  # errors before any progress bar
     failure_sets(robot.nv, args.failures)  # validates --failures
     with progress_bar(args.samples, "sampling K") as advance:
@@ -60,8 +96,15 @@ def run(args: argparse.Namespace) -> int:
             starts=max(0, args.starts),
             progress=advance,
         )
+    extra = (
+        {}
+        if name == "k"
+        else _measure_summary(res, robot, cast("LocalMeasure", name), args.failures)
+    )
     if args.json:
-        emit_json(res.to_dict())
+        emit_json(
+            {**res.to_dict(), "measure": name, **({"measure_summary": extra} if extra else {})}
+        )
         return 0
     q = res.K_quantiles
     lines = [
@@ -80,5 +123,13 @@ def run(args: argparse.Namespace) -> int:
     ]
     if res.zero_everywhere:
         lines.append(f"  K = 0 at every sample: {res.reason}")
+    if extra:
+        eq = extra["quantiles"]
+        lines.append(
+            f"  {name} at the design configuration: "
+            + ("unknown" if extra["design"] is None else f"{extra['design']:.6g}")
+            + f"; over the same samples: mean {extra['mean']:.4g} +- {extra['mean_stderr']:.2g}, "
+            f"median {eq['0.5']:.4g}, 90% {eq['0.9']:.4g}, max {eq['1']:.4g}"
+        )
     print("\n".join(lines))
     return 0
