@@ -78,16 +78,20 @@ def stages(kin: Kinematics, Q: np.ndarray) -> dict[str, float]:
     out = {
         "fk_j": cpu(lambda: _lanes.fk_range(0, nblk, N, Q, *desc, pos, rot, J6)),
         "fk_j_k": cpu(
-            lambda: _lanes.k1_range(0, nblk, N, Q, *desc, kin.rows, False, K, SIG, LOW, GRAD)
+            lambda: _lanes.k1_range(
+                0, nblk, N, Q, *desc, tuple(kin.rows.tolist()), False, K, SIG, LOW, GRAD
+            )
         ),
         "fk_j_k_grad": cpu(
-            lambda: _lanes.k1_range(0, nblk, N, Q, *desc, kin.rows, True, K, SIG, LOW, GRAD)
+            lambda: _lanes.k1_range(
+                0, nblk, N, Q, *desc, tuple(kin.rows.tolist()), True, K, SIG, LOW, GRAD
+            )
         ),
     }
     J = np.ascontiguousarray(J6[:, kin.rows])
     m = J.shape[1]
     OUT = np.empty((N, n))
-    out["k_from_J"] = cpu(lambda: _secular.secular_batch(J, OUT))
+    out["k_from_J"] = cpu(lambda: _secular.secular_batch(J, tuple(range(m)), OUT))
     G = np.ascontiguousarray(np.moveaxis(J @ np.swapaxes(J, 1, 2), 0, -1))  # (m, m, N)
     blocks = [np.ascontiguousarray(G[..., i : i + L]) for i in range(0, N - L + 1, L)]
     U, lam, off, dia = np.empty((m, m, L)), np.empty((m, L)), np.empty(L), np.empty(L)

@@ -170,7 +170,7 @@ def _eig_lanes(G, U, lam, m, a, d, e, off, dia):  # pragma: no cover - compiled
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _secular_lanes(lam, lmin, z, m, s, gv, gp, act, tau):  # pragma: no cover - compiled
+def _secular_lanes(lam, lmin, z, rows, s, act, tau):  # pragma: no cover - compiled
     """``tau = lam_min - mu`` for the smallest eigenvalue ``mu`` of ``diag(lam) - z z^T`` per lane.
 
     The secular function ``g(s) = 1 - sum_a z_a^2 s / ((lam_a - lam_min) s + 1)`` of
@@ -179,10 +179,11 @@ def _secular_lanes(lam, lmin, z, m, s, gv, gp, act, tau):  # pragma: no cover - 
     it. No sorting is needed: the pole term has ``lam_a - lam_min = 0``. Since
     ``|g'' / g'| <= 2 / s``, the error after a step is at most ``s (e / s)^2`` for an error ``e``
     before it, so iterating stops after the first step below ``1e-8 s`` (error ``<= 1e-16 s``).
-    ``lam`` and ``z`` are
-    read through flat views with the compile-time lane stride ``L`` (so LLVM vectorises the
-    lane loops).
+    ``m = len(rows)`` is a compile-time constant (``rows`` is a tuple), so the sum over ``a``
+    unrolls and each Newton step is one loop over the lanes, which LLVM vectorises (``lam`` and
+    ``z`` are read through flat views with the compile-time lane stride ``L``).
     """
+    m = len(rows)
     Ln = s.shape[-1]
     lf = lam.reshape(-1)
     zf = z.reshape(-1)
@@ -195,22 +196,21 @@ def _secular_lanes(lam, lmin, z, m, s, gv, gp, act, tau):  # pragma: no cover - 
         s[l] = 1.0 / t0 if ok else 0.0
         act[l] = ok
     for _it in range(60):
-        for l in range(Ln):
-            gv[l] = 1.0
-            gp[l] = 0.0
-        for a in range(m):
-            for l in range(Ln):
-                inv = 1.0 / ((lf[a * L + l] - lmin[l]) * s[l] + 1.0)
-                zi = zf[a * L + l] * zf[a * L + l] * inv
-                gv[l] -= zi * s[l]
-                gp[l] -= zi * inv
         busy = 0
         for l in range(Ln):
-            g = gv[l]
-            dg = gp[l]
-            ds = -g / dg if dg < 0.0 else 0.0
-            live = act[l] and g > 0.0 and ds > 1e-8 * s[l]
-            s[l] = s[l] + ds if act[l] and g > 0.0 else s[l]
+            sl = s[l]
+            lm = lmin[l]
+            gv = 1.0
+            gp = 0.0
+            for a in range(m):
+                inv = 1.0 / ((lf[a * L + l] - lm) * sl + 1.0)
+                zi = zf[a * L + l] * zf[a * L + l] * inv
+                gv -= zi * sl
+                gp -= zi * inv
+            ds = -gv / gp if gp < 0.0 else 0.0
+            step = act[l] and gv > 0.0
+            live = step and ds > 1e-8 * sl
+            s[l] = sl + ds if step else sl
             act[l] = live
             busy += 1 if live else 0
         if busy == 0:
@@ -258,7 +258,7 @@ def _refine_lanes(J6, rows, f, B, w, x, nv, sg):  # pragma: no cover - compiled
     """
     Ln = w.shape[-1]
     n = J6.shape[1]
-    m = rows.shape[0]
+    m = len(rows)
     p = 0
     for c in range(n):
         if c == f:
@@ -373,7 +373,8 @@ def k1_scratch(m, n):  # pragma: no cover - compiled
 def k1_lanes(J, rows, S):  # pragma: no cover - compiled
     """``sigma_m`` after each single failure for one block of lanes of Jacobians.
 
-    ``J (R, n, L)`` holds the lanes' Jacobians, of which the rows ``rows (m,)`` are the task
+    ``J (R, n, L)`` holds the lanes' Jacobians, of which the rows ``rows`` (a tuple of ``m``
+    ints) are the task
     (``m x n`` post-selection); ``S`` is :func:`k1_scratch`. On return ``S[24] (n, L)`` holds
     ``sigma_m(^f J)``, ``S[22]`` the minimum ``K`` and ``S[28]`` the critical joint; ``S[1]``,
     ``S[2]``, ``S[3]`` the eigendecomposition, ``S[8]``/``S[9]`` the critical failure's ``z``
@@ -384,7 +385,7 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
     wr, xq, nq, sref, Bq, ea, ed, ee, w1, w2 = S[10:20]
     s, tau, best, scale, sig, low, refb, act, Fb, off, dia = S[20:31]
     n = J.shape[1]
-    m = rows.shape[0]
+    m = len(rows)  # rows is a tuple: m is a compile-time constant
     Ln = sig.shape[1]  # a runtime lane count lets LLVM vectorise the lane loops
     # Flat views with the compile-time lane stride L: LLVM vectorises these loops across lanes.
     Jf = J.reshape(-1)
@@ -433,7 +434,7 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
                 oj = (rows[r] * n + f) * L
                 for l in range(Ln):
                     zf[a * L + l] += Uf[ou + l] * Jf[oj + l]
-        _secular_lanes(lam, lmin, z, m, s, w1, w2, act, tau)
+        _secular_lanes(lam, lmin, z, rows, s, act, tau)
         nlow = 0
         for l in range(Ln):
             mu = lmin[l] - tau[l]
@@ -468,8 +469,9 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def secular_batch(A, OUT):  # pragma: no cover - compiled
-    """``OUT[b, f] = sigma_m`` of ``A[b]`` without column ``f``, for Jacobians ``A (B, m, n)``.
+def secular_batch(A, rows, OUT):  # pragma: no cover - compiled
+    """``OUT[b, f] = sigma_m`` of ``A[b]`` without column ``f``, for Jacobians ``A (B, m, n)``;
+    ``rows = tuple(range(m))``.
 
     :func:`k1_lanes` on blocks of ``L`` Jacobians (the last block padded with copies of its last
     Jacobian), small values refined as documented there.
@@ -477,7 +479,6 @@ def secular_batch(A, OUT):  # pragma: no cover - compiled
     B, m, n = A.shape
     S = k1_scratch(m, n)
     J = np.empty((m, n, L))
-    rows = np.arange(m)
     sig = S[24]
     for base in range(0, B, L):
         cnt = min(L, B - base)

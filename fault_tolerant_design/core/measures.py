@@ -217,7 +217,7 @@ def _sigma_min_compiled(A: NDArray[np.float64]) -> NDArray[np.float64]:
     A = np.ascontiguousarray(A, dtype=np.float64)
     out = np.empty((A.shape[0], A.shape[2]))
     if out.size:
-        _secular.secular_batch(A, out)
+        _secular.secular_batch(A, tuple(range(A.shape[1])), out)
     return out
 
 

@@ -238,7 +238,7 @@ def k1_range(b0, b1, N, Q, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD): 
     (d ^f J / dq_i) v`` (eq 118) with the critical failure's singular vectors.
     """
     n = Xp.shape[0]
-    m = rows.shape[0]
+    m = len(rows)
     Cb = np.empty((n, L))
     Sb = np.empty((n, L))
     J6 = np.empty((6, n, L))

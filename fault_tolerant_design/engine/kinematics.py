@@ -422,7 +422,7 @@ class Kinematics:
                 self._Xp,
                 self._Tr,
                 self._Tp,
-                self.rows,
+                tuple(self.rows.tolist()),  # a tuple: the kernel specialises on the row count
                 want_grad,
                 K,
                 SIG,
