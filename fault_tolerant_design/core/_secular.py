@@ -27,7 +27,7 @@ import numpy as np
 
 from fault_tolerant_design.core._jacobi import JACOBI_SIZES, L, jacobi_lanes
 
-__all__ = ["RECHECK", "k1_lanes", "k1_scratch", "secular_batch"]
+__all__ = ["RECHECK", "gram_u", "k1_lanes", "k1_scratch", "secular_batch"]
 
 #: Values below ``RECHECK * ||J||`` are recomputed without a Gram matrix (QR + inverse
 #: iteration); above it the Gram route's error ``eps ||J||^2 / sigma`` is below ``3e-12 ||J||``.
@@ -170,40 +170,47 @@ def _eig_lanes(G, U, lam, m, a, d, e, off, dia):  # pragma: no cover - compiled
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _secular_lanes(lam, lmin, z, m, s, gv, gp, act, tau):  # pragma: no cover - compiled
+def _secular_lanes(lam, lmin, z, rows, s, act, tau):  # pragma: no cover - compiled
     """``tau = lam_min - mu`` for the smallest eigenvalue ``mu`` of ``diag(lam) - z z^T`` per lane.
 
     The secular function ``g(s) = 1 - sum_a z_a^2 s / ((lam_a - lam_min) s + 1)`` of
     ``s = 1 / tau`` is convex and decreasing, so Newton's method started left of the root
     (``tau_0 = min(lam_min, ||z||^2)``, both upper bounds of ``tau``) increases monotonically to
-    it. No sorting is needed: the pole term has ``lam_a - lam_min = 0``.
+    it. No sorting is needed: the pole term has ``lam_a - lam_min = 0``. Since
+    ``|g'' / g'| <= 2 / s``, the error after a step is at most ``s (e / s)^2`` for an error ``e``
+    before it, so iterating stops after the first step below ``1e-8 s`` (error ``<= 1e-16 s``).
+    ``m = len(rows)`` is a compile-time constant (``rows`` is a tuple), so the sum over ``a``
+    unrolls and each Newton step is one loop over the lanes, which LLVM vectorises (``lam`` and
+    ``z`` are read through flat views with the compile-time lane stride ``L``).
     """
+    m = len(rows)
     Ln = s.shape[-1]
+    lf = lam.reshape(-1)
+    zf = z.reshape(-1)
     for l in range(Ln):
         nz2 = 0.0
         for a in range(m):
-            nz2 += z[a, l] * z[a, l]
+            nz2 += zf[a * L + l] * zf[a * L + l]
         t0 = min(lmin[l], nz2)
         ok = t0 > 0.0
         s[l] = 1.0 / t0 if ok else 0.0
         act[l] = ok
     for _it in range(60):
-        for l in range(Ln):
-            gv[l] = 1.0
-            gp[l] = 0.0
-        for a in range(m):
-            for l in range(Ln):
-                inv = 1.0 / ((lam[a, l] - lmin[l]) * s[l] + 1.0)
-                zi = z[a, l] * z[a, l] * inv
-                gv[l] -= zi * s[l]
-                gp[l] -= zi * inv
         busy = 0
         for l in range(Ln):
-            g = gv[l]
-            dg = gp[l]
-            ds = -g / dg if dg < 0.0 else 0.0
-            live = act[l] and g > 0.0 and ds > 1e-14 * s[l]
-            s[l] = s[l] + ds if act[l] and g > 0.0 else s[l]
+            sl = s[l]
+            lm = lmin[l]
+            gv = 1.0
+            gp = 0.0
+            for a in range(m):
+                inv = 1.0 / ((lf[a * L + l] - lm) * sl + 1.0)
+                zi = zf[a * L + l] * zf[a * L + l] * inv
+                gv -= zi * sl
+                gp -= zi * inv
+            ds = -gv / gp if gp < 0.0 else 0.0
+            step = act[l] and gv > 0.0
+            live = step and ds > 1e-8 * sl
+            s[l] = sl + ds if step else sl
             act[l] = live
             busy += 1 if live else 0
         if busy == 0:
@@ -251,7 +258,7 @@ def _refine_lanes(J6, rows, f, B, w, x, nv, sg):  # pragma: no cover - compiled
     """
     Ln = w.shape[-1]
     n = J6.shape[1]
-    m = rows.shape[0]
+    m = len(rows)
     p = 0
     for c in range(n):
         if c == f:
@@ -366,7 +373,8 @@ def k1_scratch(m, n):  # pragma: no cover - compiled
 def k1_lanes(J, rows, S):  # pragma: no cover - compiled
     """``sigma_m`` after each single failure for one block of lanes of Jacobians.
 
-    ``J (R, n, L)`` holds the lanes' Jacobians, of which the rows ``rows (m,)`` are the task
+    ``J (R, n, L)`` holds the lanes' Jacobians, of which the rows ``rows`` (a tuple of ``m``
+    ints) are the task
     (``m x n`` post-selection); ``S`` is :func:`k1_scratch`. On return ``S[24] (n, L)`` holds
     ``sigma_m(^f J)``, ``S[22]`` the minimum ``K`` and ``S[28]`` the critical joint; ``S[1]``,
     ``S[2]``, ``S[3]`` the eigendecomposition, ``S[8]``/``S[9]`` the critical failure's ``z``
@@ -377,29 +385,36 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
     wr, xq, nq, sref, Bq, ea, ed, ee, w1, w2 = S[10:20]
     s, tau, best, scale, sig, low, refb, act, Fb, off, dia = S[20:31]
     n = J.shape[1]
-    m = rows.shape[0]
+    m = len(rows)  # rows is a tuple: m is a compile-time constant
     Ln = sig.shape[1]  # a runtime lane count lets LLVM vectorise the lane loops
+    # Flat views with the compile-time lane stride L: LLVM vectorises these loops across lanes.
+    Jf = J.reshape(-1)
+    Gf = G.reshape(-1)
+    zf = z.reshape(-1)
+    Uf = U.reshape(-1)
     for l in range(Ln):
         scale[l] = 0.0
     for c in range(n):
         for l in range(Ln):
-            cn = 0.0
-            for r in range(m):
-                x = J[rows[r], c, l]
-                cn += x * x
-            scale[l] = max(scale[l], cn)
+            w1[l] = 0.0
+        for r in range(m):
+            o = (rows[r] * n + c) * L
+            for l in range(Ln):
+                w1[l] += Jf[o + l] * Jf[o + l]
+        for l in range(Ln):
+            scale[l] = max(scale[l], w1[l])
     for a in range(m):
         for b in range(a, m):
-            ra = rows[a]
-            rb = rows[b]
+            oa = rows[a] * n * L
+            ob = rows[b] * n * L
             for l in range(Ln):
                 w1[l] = 0.0
             for c in range(n):
                 for l in range(Ln):
-                    w1[l] += J[ra, c, l] * J[rb, c, l]
+                    w1[l] += Jf[oa + c * L + l] * Jf[ob + c * L + l]
             for l in range(Ln):
-                G[a, b, l] = w1[l]
-                G[b, a, l] = w1[l]
+                Gf[(a * m + b) * L + l] = w1[l]
+                Gf[(b * m + a) * L + l] = w1[l]
     _eig_lanes(G, U, lam, m, ea, ed, ee, off, dia)
     for l in range(Ln):
         lmin[l] = np.inf
@@ -413,12 +428,13 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
     for f in range(n):
         for a in range(m):
             for l in range(Ln):
-                z[a, l] = 0.0
+                zf[a * L + l] = 0.0
             for r in range(m):
-                rr = rows[r]
+                ou = (r * m + a) * L
+                oj = (rows[r] * n + f) * L
                 for l in range(Ln):
-                    z[a, l] += U[r, a, l] * J[rr, f, l]
-        _secular_lanes(lam, lmin, z, m, s, w1, w2, act, tau)
+                    zf[a * L + l] += Uf[ou + l] * Jf[oj + l]
+        _secular_lanes(lam, lmin, z, rows, s, act, tau)
         nlow = 0
         for l in range(Ln):
             mu = lmin[l] - tau[l]
@@ -441,17 +457,21 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
             Fb[l] = f if better else Fb[l]
             taub[l] = tau[l] if better else taub[l]
             refb[l] = (low[l] and nlow > 0) if better else refb[l]
+        zbf = zb.reshape(-1)
         for a in range(m):
             for l in range(Ln):
-                keep = Fb[l] == f
-                zb[a, l] = z[a, l] if keep else zb[a, l]
-                if nlow > 0:
-                    ub[a, l] = wr[a, l] if keep and low[l] else ub[a, l]
+                zbf[a * L + l] = zf[a * L + l] if Fb[l] == f else zbf[a * L + l]
+        if nlow > 0:
+            for a in range(m):
+                for l in range(Ln):
+                    keep = Fb[l] == f and low[l]
+                    ub[a, l] = wr[a, l] if keep else ub[a, l]
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def secular_batch(A, OUT):  # pragma: no cover - compiled
-    """``OUT[b, f] = sigma_m`` of ``A[b]`` without column ``f``, for Jacobians ``A (B, m, n)``.
+def secular_batch(A, rows, OUT):  # pragma: no cover - compiled
+    """``OUT[b, f] = sigma_m`` of ``A[b]`` without column ``f``, for Jacobians ``A (B, m, n)``;
+    ``rows = tuple(range(m))``.
 
     :func:`k1_lanes` on blocks of ``L`` Jacobians (the last block padded with copies of its last
     Jacobian), small values refined as documented there.
@@ -459,7 +479,6 @@ def secular_batch(A, OUT):  # pragma: no cover - compiled
     B, m, n = A.shape
     S = k1_scratch(m, n)
     J = np.empty((m, n, L))
-    rows = np.arange(m)
     sig = S[24]
     for base in range(0, B, L):
         cnt = min(L, B - base)
