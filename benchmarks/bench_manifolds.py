@@ -1,15 +1,20 @@
-"""Benchmark: max-K curve of a 4R planar arm at 200 distances (issue 5: <= 30 s on this machine).
+"""Benchmark the manifold stack: a 7R full-pose self-motion manifold, and a planar max-K curve.
 
-Prints the lockstep time against a naive baseline measured in the same run (the same algorithm
-run one distance at a time, on a subset of distances, scaled to 200), for the engine kinematics
-(catalog arm) and, for reference, the closed-form planar adapter of the tests.
+1. ``7r_eq98``, full 6-D task: ``M`` manifolds (through the poses of ``M`` random
+   configurations) traced in lockstep by :func:`fault_tolerant_design.analysis.manifolds.trace`
+   with ``K`` at every step; the figure is wall time per manifold. Baseline in the same run:
+   one manifold stepped from Python one configuration at a time (Pinocchio FK and frame
+   Jacobian, SVD null vector, pseudoinverse corrector with ``pin.log3``, seven SVDs for ``K``),
+   timed on its first steps and scaled to the mean step count of the lockstep manifolds.
+2. A planar 4R max-K curve at 200 distances, against one distance at a time.
 
-    /work/main/.venv/bin/python benchmarks/bench_manifolds.py [ARM] [--distances N]
+    .venv/bin/python benchmarks/bench_manifolds.py [--arm7 7r_eq98] [--manifolds M] [--step H]
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -19,37 +24,109 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from fault_tolerant_design.analysis.manifolds import EngineTask  # noqa: E402
+from fault_tolerant_design.analysis.manifolds import TraceOptions, trace  # noqa: E402
 from fault_tolerant_design.analysis.planar_global import max_k_curve, reach_limits  # noqa: E402
-from fault_tolerant_design.engine.kinematics import Kinematics  # noqa: E402
+from fault_tolerant_design.analysis.tasks import as_task  # noqa: E402
 from fault_tolerant_design.engine.model import load_robot  # noqa: E402
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("arm", nargs="?", default="planar4r_14")
-    ap.add_argument("--distances", type=int, default=200)
-    ap.add_argument("--naive", type=int, default=8, help="distances timed one at a time")
-    args = ap.parse_args()
-    robot = load_robot(args.arm)
-    task = EngineTask(Kinematics(robot, task="planar"))
+def _naive_steps(robot, q0: np.ndarray, steps: int, h: float) -> float:
+    """Seconds per step of a plain Python predictor-corrector on one manifold."""
+    import pinocchio as pin
+
+    model, data, fid = robot.model, robot.model.createData(), robot.tool_frame_id
+    frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+    def fk_j(q):
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        return data.oMf[fid].copy(), pin.getFrameJacobian(model, data, fid, frame)
+
+    M0, J = fk_j(q0)
+    q, t = q0.copy(), np.linalg.svd(J)[2][-1]
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        q = q + h * t
+        for _ in range(3):
+            M, J = fk_j(q)
+            e = np.concatenate(
+                [M0.translation - M.translation, pin.log3(M0.rotation @ M.rotation.T)]
+            )
+            q = q + np.linalg.pinv(J) @ e
+        M, J = fk_j(q)
+        tn = np.linalg.svd(J)[2][-1]
+        t = tn if tn @ t >= 0 else -tn
+        min(np.linalg.svd(np.delete(J, j, axis=1), compute_uv=False)[-1] for j in range(7))
+    return (time.perf_counter() - t0) / steps
+
+
+def bench_7r(arm: str, M: int, step: float) -> dict[str, float]:
+    robot = load_robot(arm)
+    task = as_task(robot, "full")
+    opt = TraceOptions(step=step, min_step=1e-3, max_steps=20_000, tolerance=1e-9,
+                       corrector_iterations=4)  # fmt: skip
+    Q0 = robot.random_angles(M, seed=1)
+    trace(task, Q0[:2], options=opt)  # warm up / compile
+    t0 = time.perf_counter()
+    b = trace(task, Q0, options=opt)
+    wall = time.perf_counter() - t0
+    ok = b.start_ok
+    mean_steps = float(b.steps[ok].mean())
+    per_step_naive = _naive_steps(robot, Q0[0], 150, step)
+    per_manifold = wall / ok.sum()
+    naive = per_step_naive * mean_steps
+    return {
+        "manifolds": int(ok.sum()),
+        "closed_fraction": float(b.closed[ok].mean()),
+        "mean_steps": mean_steps,
+        "ms_per_manifold_lockstep": 1e3 * per_manifold,
+        "us_per_step_lockstep": 1e6 * per_manifold / mean_steps,
+        "ms_per_manifold_python_steps": 1e3 * naive,
+        "ratio": naive / per_manifold,
+    }
+
+
+def bench_planar(arm: str, n: int, n_naive: int) -> dict[str, float]:
+    task = as_task(arm, "planar")
     _, reach = reach_limits(task)
-    d = np.linspace(0.0, reach, args.distances + 2)[1:-1]
+    d = np.linspace(0.0, reach, n + 2)[1:-1]
     k = task.dof - 2
-    max_k_curve(task, d[:2], failures=k, sweeps=0)  # compile / warm up
-    t0, c0 = time.perf_counter(), time.process_time()
-    curve = max_k_curve(task, d, failures=k, seed=1)
-    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-    sub = d[:: max(1, len(d) // args.naive)][: args.naive]
+    max_k_curve(task, d[:2], failures=k, sweeps=0)  # warm up
+    t0 = time.perf_counter()
+    max_k_curve(task, d, failures=k, seed=1)
+    wall = time.perf_counter() - t0
+    sub = d[:: max(1, len(d) // n_naive)][:n_naive]
     t1 = time.perf_counter()
     for x in sub:
         max_k_curve(task, [x], failures=k, seed=1)
     naive = (time.perf_counter() - t1) / len(sub) * len(d)
+    return {"s_curve": wall, "s_one_at_a_time": naive, "ratio": naive / wall}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--arm7", default="7r_eq98")
+    ap.add_argument("--manifolds", type=int, default=64)
+    ap.add_argument("--step", type=float, default=0.05, help="tracing step [rad]")
+    ap.add_argument("--planar", default="planar4r_14")
+    ap.add_argument("--distances", type=int, default=200)
+    ap.add_argument("--skip-planar", action="store_true")
+    args = ap.parse_args()
+    r = bench_7r(args.arm7, args.manifolds, args.step)
     print(
-        f"{args.arm}: max-K curve at {len(d)} distances: {wall:.2f} s wall ({cpu:.2f} s CPU), "
-        f"one distance at a time (scaled from {len(sub)}): {naive:.2f} s, "
-        f"ratio {naive / wall:.1f}x; max K = {curve.K_max.max():.4f}"
+        f"{args.arm7} full pose, step {args.step} rad: {r['manifolds']} manifolds in lockstep, "
+        f"{100 * r['closed_fraction']:.0f} % closed, {r['mean_steps']:.0f} steps each: "
+        f"{r['ms_per_manifold_lockstep']:.2f} ms per manifold ({r['us_per_step_lockstep']:.1f} "
+        f"us per step); stepping from Python: {r['ms_per_manifold_python_steps']:.1f} ms; "
+        f"ratio {r['ratio']:.1f}x"
     )
+    if not args.skip_planar:
+        p = bench_planar(args.planar, args.distances, 8)
+        print(
+            f"{args.planar}: max-K curve at {args.distances} distances {p['s_curve']:.2f} s, "
+            f"one distance at a time {p['s_one_at_a_time']:.2f} s, ratio {p['ratio']:.1f}x"
+        )
+    print(f"load average {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":

@@ -35,8 +35,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.ik import project
 from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold
-from fault_tolerant_design.analysis.objective import KObjective, failure_objective, objective_value
-from fault_tolerant_design.analysis.tasks import TaskKinematics, wrap_angle
+from fault_tolerant_design.analysis.objective import (
+    FailureObjective,
+    KObjective,
+    failure_objective,
+    objective_value,
+)
+from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics, wrap_angle
 from fault_tolerant_design.errors import InvalidArgumentError
 
 __all__ = [
@@ -295,6 +300,9 @@ def trace(
     thr = None if threshold is None else np.broadcast_to(np.asarray(threshold, float), (M,))
     P = None if probes is None else np.asarray(probes, dtype=np.float64).reshape(M, -1, n)
     radius = opt.step if probe_radius is None else float(probe_radius)
+    if not record and _compiled_route(task, obj):
+        assert isinstance(task, EngineTask)
+        return _trace_compiled(task, Q0, X, opt, thr, P, radius)
     st, k0, ok0 = _init(task, Q0, X, obj, opt, 0 if P is None else P.shape[1])
     _mark(st, np.flatnonzero(ok0), st.q0[ok0], P, radius)
     log: list[tuple[NDArray[np.intp], NDArray[np.int8], FloatArray, FloatArray]] = []
@@ -325,6 +333,73 @@ def trace(
         max_error=st.max_err,
         probes_hit=st.hit,
         samples=samples,
+    )
+
+
+def _compiled_route(task: TaskKinematics, obj: KObjective) -> bool:
+    """Whether :func:`trace` can run as the compiled loop (engine task, one-failure K)."""
+    return (
+        isinstance(task, EngineTask)
+        and isinstance(obj, FailureObjective)
+        and obj.failures == 1
+        and obj.kinematics is task.kinematics
+        and len(obj.keep) == task.dof
+    )
+
+
+def _trace_compiled(
+    task: EngineTask,
+    Q0: FloatArray,
+    X: FloatArray,
+    opt: TraceOptions,
+    thr: FloatArray | None,
+    P: FloatArray | None,
+    radius: float,
+) -> TraceBatch:
+    """:func:`trace` as one compiled loop per manifold (``analysis._trace_kernel``)."""
+    from fault_tolerant_design.analysis._trace_kernel import trace_batch
+
+    M, n = Q0.shape
+    kin = task.kinematics
+    d = kin.describe()
+    full = task.task == "full"
+    TP = np.ascontiguousarray(X[:, :3] if full else np.pad(X, ((0, 0), (0, 3 - X.shape[1]))))
+    TR = np.ascontiguousarray(X[:, 3:].reshape(M, 3, 3) if full else np.zeros((M, 3, 3)))
+    probes = np.zeros((M, 0, n)) if P is None else np.ascontiguousarray(P)
+    lims = opt.lower is not None or opt.upper is not None
+    lo = np.full(n, -np.inf) if opt.lower is None else np.asarray(opt.lower, dtype=np.float64)
+    hi = np.full(n, np.inf) if opt.upper is None else np.asarray(opt.upper, dtype=np.float64)
+    out = {
+        "start": np.empty((M, n)),
+        "ok": np.zeros(M, dtype=bool),
+        "K": np.empty(M),
+        "Q": np.empty((M, n)),
+        "closed": np.zeros(M, dtype=bool),
+        "ends": np.zeros((M, 2), dtype=np.int8),
+        "len": np.zeros(M),
+        "steps": np.zeros(M, dtype=np.int64),
+        "err": np.zeros(M),
+        "hit": np.zeros((M, probes.shape[1]), dtype=bool),
+    }
+    options = (float(opt.step), float(opt.min_step), float(opt.max_turn), int(opt.max_steps),
+               float(opt.tolerance), int(opt.corrector_iterations), float(opt.damping))  # fmt: skip
+    trace_batch(
+        np.ascontiguousarray(Q0), TP, TR, full, kin.rows, d["joint_rotations"],
+        d["joint_translations"], d["tool_rotation"], d["tool_translation"], options, lo, hi,
+        lims, np.full(M, np.inf) if thr is None else np.ascontiguousarray(thr, dtype=np.float64),
+        probes, float(radius), *out.values(),
+    )  # fmt: skip
+    return TraceBatch(
+        start=out["start"],
+        start_ok=out["ok"],
+        K_max=out["K"],
+        q_max=out["Q"],
+        closed=out["closed"],
+        end_codes=np.where(out["closed"][:, None], 0, out["ends"]).astype(np.int8),
+        length=out["len"],
+        steps=out["steps"],
+        max_error=out["err"],
+        probes_hit=out["hit"],
     )
 
 

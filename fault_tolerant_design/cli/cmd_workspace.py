@@ -150,7 +150,7 @@ def run(args: argparse.Namespace) -> int:
         from fault_tolerant_design.report.figures_positioning import plot_workspace_sections
 
         plot_workspace_sections(last, args.figure, title=f"{args.robot}")
-    checks = _effort_check(task, args) if args.effort_check and not interrupted else None
+    checks = _effort_check(task, args, last) if args.effort_check and not interrupted else None
     if args.json:
         d = last.to_dict()
         d["robot"] = args.robot
@@ -173,13 +173,17 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _effort_check(task: object, args: argparse.Namespace) -> list[dict[str, float]]:
+def _effort_check(
+    task: object, args: argparse.Namespace, main: WorkspaceResult
+) -> list[dict[str, float]]:
+    """W_K at 1x, 2x and 4x effort on the same points (the main run counts for its effort)."""
     from fault_tolerant_design.analysis.workspace import effort_check
 
-    with progress_bar(3 * args.points, "effort check (1x, 2x, 4x)") as advance:
+    todo = [e for e in (1, 2, 4) if e != main.effort]
+    with progress_bar(len(todo) * args.points, "effort check") as advance:
         runs = effort_check(
             task,
-            (1, 2, 4),
+            todo,
             n_points=args.points,
             n_cloud=args.cloud,
             gamma=args.gamma,
@@ -187,4 +191,5 @@ def _effort_check(task: object, args: argparse.Namespace) -> list[dict[str, floa
             seed=args.seed,
             progress=advance,
         )
+    runs = sorted([*runs, main] if main.effort in (1, 2, 4) else runs, key=lambda r: r.effort)
     return [{"effort": r.effort, "W_K_pct": r.W_K_pct, "W_K_se": r.W_K_stderr_pct} for r in runs]
