@@ -1,8 +1,8 @@
 """Benchmark the manifold stack: a 7R full-pose self-motion manifold, and a planar max-K curve.
 
 1. ``7r_eq98``, full 6-D task: ``M`` manifolds (through the poses of ``M`` random
-   configurations) traced in lockstep by :func:`fault_tolerant_design.analysis.manifolds.trace`
-   with ``K`` at every step; the figure is wall time per manifold. Baseline in the same run:
+   configurations) traced by :func:`fault_tolerant_design.analysis.manifolds.trace` (its
+   compiled loop) with ``K`` at every step; the figure is wall and CPU time per manifold. Baseline in the same run:
    one manifold stepped from Python one configuration at a time (Pinocchio FK and frame
    Jacobian, SVD null vector, pseudoinverse corrector with ``pin.log3``, seven SVDs for ``K``),
    timed on its first steps and scaled to the mean step count of the lockstep manifolds.
@@ -44,7 +44,7 @@ def _naive_steps(robot, q0: np.ndarray, steps: int, h: float) -> float:
 
     M0, J = fk_j(q0)
     q, t = q0.copy(), np.linalg.svd(J)[2][-1]
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     for _ in range(steps):
         q = q + h * t
         for _ in range(3):
@@ -57,7 +57,7 @@ def _naive_steps(robot, q0: np.ndarray, steps: int, h: float) -> float:
         tn = np.linalg.svd(J)[2][-1]
         t = tn if tn @ t >= 0 else -tn
         min(np.linalg.svd(np.delete(J, j, axis=1), compute_uv=False)[-1] for j in range(7))
-    return (time.perf_counter() - t0) / steps
+    return (time.process_time() - t0) / steps
 
 
 def bench_7r(arm: str, M: int, step: float) -> dict[str, float]:
@@ -67,22 +67,24 @@ def bench_7r(arm: str, M: int, step: float) -> dict[str, float]:
                        corrector_iterations=4)  # fmt: skip
     Q0 = robot.random_angles(M, seed=1)
     trace(task, Q0[:2], options=opt)  # warm up / compile
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     b = trace(task, Q0, options=opt)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     ok = b.start_ok
     mean_steps = float(b.steps[ok].mean())
     per_step_naive = _naive_steps(robot, Q0[0], 150, step)
     per_manifold = wall / ok.sum()
+    cpu_manifold = cpu / ok.sum()
     naive = per_step_naive * mean_steps
     return {
         "manifolds": int(ok.sum()),
         "closed_fraction": float(b.closed[ok].mean()),
         "mean_steps": mean_steps,
-        "ms_per_manifold_lockstep": 1e3 * per_manifold,
-        "us_per_step_lockstep": 1e6 * per_manifold / mean_steps,
-        "ms_per_manifold_python_steps": 1e3 * naive,
-        "ratio": naive / per_manifold,
+        "ms_per_manifold": 1e3 * per_manifold,
+        "cpu_ms_per_manifold": 1e3 * cpu_manifold,
+        "cpu_us_per_step": 1e6 * cpu_manifold / mean_steps,
+        "cpu_ms_per_manifold_python_steps": 1e3 * naive,
+        "ratio_cpu": naive / cpu_manifold,
     }
 
 
@@ -114,11 +116,11 @@ def main() -> None:
     args = ap.parse_args()
     r = bench_7r(args.arm7, args.manifolds, args.step)
     print(
-        f"{args.arm7} full pose, step {args.step} rad: {r['manifolds']} manifolds in lockstep, "
+        f"{args.arm7} full pose, step {args.step} rad: {r['manifolds']} manifolds, "
         f"{100 * r['closed_fraction']:.0f} % closed, {r['mean_steps']:.0f} steps each: "
-        f"{r['ms_per_manifold_lockstep']:.2f} ms per manifold ({r['us_per_step_lockstep']:.1f} "
-        f"us per step); stepping from Python: {r['ms_per_manifold_python_steps']:.1f} ms; "
-        f"ratio {r['ratio']:.1f}x"
+        f"{r['ms_per_manifold']:.1f} ms wall, {r['cpu_ms_per_manifold']:.1f} ms CPU per manifold "
+        f"({r['cpu_us_per_step']:.1f} us CPU per step); stepping from Python: "
+        f"{r['cpu_ms_per_manifold_python_steps']:.1f} ms CPU; ratio {r['ratio_cpu']:.1f}x"
     )
     if not args.skip_planar:
         p = bench_planar(args.planar, args.distances, 8)
