@@ -17,6 +17,7 @@ from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError
 from tests.test_model import MODIFIED_ARM
 
+
 def test_ik_pose_and_position():
     kin = Kinematics("panda")
     rob = kin.robot

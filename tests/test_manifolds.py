@@ -230,7 +230,7 @@ def test_search_dedups_by_identity_and_reports_counts():
     """Two manifolds at d = 0.1 (see above): seeds on either are confirmations, not new ones."""
     from fault_tolerant_design.analysis.manifold_search import SearchOptions, search_manifolds
 
-    Q, X = random_cloud(ARM3, 400, seed=7)
+    Q, _ = random_cloud(ARM3, 400, seed=7)
     target = np.array([[0.1, 0.0]])
     pr = project_to_task(ARM3, Q[:40], np.repeat(target, 40, 0))
     seeds = pr.configurations[None]

@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics
 from fault_tolerant_design.core.nullspace import damped_least_squares, project_gradient
-from fault_tolerant_design.engine.kinematics import Kinematics
+from fault_tolerant_design.engine.kinematics import Kinematics, Task
 from fault_tolerant_design.errors import InvalidArgumentError
 
 __all__ = [
@@ -243,6 +243,7 @@ def solve_ik(
             f"target_position must have last dimension {p}; got {X.shape}", X.shape
         )
     X = np.broadcast_to(X.reshape(-1, p), (N, p))
+    kind: Task
     if target_rotation is None:
         kind = "planar" if planar else "position"
         T = X

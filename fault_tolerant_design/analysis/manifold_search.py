@@ -218,7 +218,7 @@ def search_manifolds(
             Sq.shape,
         )
     P, S, _ = Sq.shape
-    obj = failure_objective(task) if objective is None else objective
+    obj: KObjective = failure_objective(task) if objective is None else objective
     radius = 2 * opt.trace.step if probe_radius is None else float(probe_radius)
     st = _Points(
         ptr=np.zeros(P, dtype=np.int64),
@@ -241,7 +241,7 @@ def search_manifolds(
         _round(task, obj, opt, st, act, X, Sq, V, threshold, refine, radius, found if record else None)
         if progress is not None:
             progress(int(act.size))
-    reach = V.any(axis=1)
+    reach = np.asarray(V.any(axis=1), dtype=bool)
     K = np.where(reach, st.kbest, np.nan)
     conf = V.sum(axis=1) - st.last_new
     below = ~(np.nan_to_num(K, nan=-np.inf) >= _thr(threshold))

@@ -221,7 +221,7 @@ def _init(
     objective: KObjective,
     opt: TraceOptions,
     n_probes: int,
-) -> tuple[_State, FloatArray, FloatArray]:
+) -> tuple[_State, FloatArray, NDArray[np.bool_]]:
     pr = project(task, Q0, X, tolerance=opt.tolerance, damping=opt.damping)
     q0 = pr.configurations
     J0 = pr.jacobian
@@ -296,7 +296,7 @@ def trace(
         if targets is None
         else np.broadcast_to(np.asarray(targets, dtype=np.float64), (M, task.point_dim)).copy()
     )
-    obj = failure_objective(task) if objective is None else objective
+    obj: KObjective = failure_objective(task) if objective is None else objective
     thr = None if threshold is None else np.broadcast_to(np.asarray(threshold, float), (M,))
     P = None if probes is None else np.asarray(probes, dtype=np.float64).reshape(M, -1, n)
     radius = opt.step if probe_radius is None else float(probe_radius)

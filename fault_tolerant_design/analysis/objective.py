@@ -36,13 +36,12 @@ FloatArray = NDArray[np.float64]
 
 @runtime_checkable
 class KObjective(Protocol):
-    """A pluggable K: per-set values and the sets that count.
+    """A pluggable K: per-set values and the sets that count."""
 
-    Attributes:
-        keep: Indices ``(C',)`` of the sets whose minimum is ``K``.
-    """
-
-    keep: NDArray[np.intp]
+    @property
+    def keep(self) -> NDArray[np.intp]:
+        """Indices ``(C',)`` of the sets whose minimum is ``K``."""
+        ...
 
     def sigma(self, Q: FloatArray, J: FloatArray) -> FloatArray:
         """``sigma_m`` of every set ``(N, C)`` at configurations ``(N, n)`` with Jacobians ``J``."""
