@@ -238,7 +238,9 @@ def search_manifolds(
         act = np.flatnonzero(~st.done)
         if act.size == 0:
             break
-        _round(task, obj, opt, st, act, X, Sq, V, threshold, refine, radius, found if record else None)
+        _round(
+            task, obj, opt, st, act, X, Sq, V, threshold, refine, radius, found if record else None
+        )
         if progress is not None:
             progress(int(act.size))
     reach = np.asarray(V.any(axis=1), dtype=bool)
