@@ -28,9 +28,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from fault_tolerant_design.analysis.ik import ascend_in_nullspace
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.core.measures import singular_values
-from fault_tolerant_design.core.nullspace import ascend_in_nullspace
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.model import RobotModel
