@@ -286,3 +286,41 @@ def test_cli_workspace_interrupt_prints_partial(monkeypatch, capsys):
     d = json.loads(out.out)
     assert d["n_points"] == 1000 and d["n_points_requested"] == 1500 and not d["complete"]
     assert "partial estimate from 1000 of 1500 points" in out.err
+
+
+def test_cli_workspace_six_dimensional_arm_points_to_volumes():
+    r = _ftd("workspace", "7r_eq98", "--points", "5", "--cloud", "10")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    assert "six-dimensional" in r.stderr and "ftd volumes" in r.stderr
+
+
+def test_cli_workspace_effort_check_contract():
+    """Issue 14's JSON contract: effort_check = [{effort, W_K_pct, W_K_se}] for 1, 2, 4 on the
+    same points; the plain keys stay, plus manifolds_per_point and capped_fraction."""
+    r = _ftd(
+        "workspace", "positioning_table8", "--points", "40", "--cloud", "3000", "--seed", "4",
+        "--effort-check", "--json",
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    d = json.loads(r.stdout)
+    assert [c["effort"] for c in d["effort_check"]] == [1, 2, 4]
+    for c in d["effort_check"]:
+        assert set(c) == {"effort", "W_K_pct", "W_K_se"}
+        assert 0 <= c["W_K_pct"] <= 100 and c["W_K_se"] >= 0
+    assert d["effort_check"][0]["W_K_pct"] == pytest.approx(d["W_K_pct"])  # the main run is 1x
+    assert d["manifolds_per_point"] >= 1 and 0 <= d["capped_fraction"] <= 1
+    plain = json.loads(
+        _ftd(
+            "workspace",
+            "positioning_table8",
+            "--points",
+            "40",
+            "--cloud",
+            "3000",
+            "--seed",
+            "4",
+            "--json",
+        ).stdout  # fmt: skip
+    )
+    assert "effort_check" not in plain and plain["W_K_pct"] == pytest.approx(d["W_K_pct"])
