@@ -243,3 +243,28 @@ def test_search_dedups_by_identity_and_reports_counts():
     ok = search_manifolds(ARM3, target, seeds, valid, options=SearchOptions(confirmations=3))
     assert not ok.capped[0] and ok.confirmations[0] == res.confirmations[0] >= 3
     assert ok.K_max[0] == pytest.approx(res.K_max[0], abs=1e-12)
+
+
+def test_compiled_tracer_equals_numpy_lockstep_on_full_pose():
+    """The compiled loop behind trace() (full pose, one-failure K) and the numpy path agree."""
+    from fault_tolerant_design.analysis import manifolds as M
+    from fault_tolerant_design.analysis.tasks import as_task
+    from fault_tolerant_design.engine.model import load_robot
+
+    robot = load_robot("7r_eq98")
+    task = as_task(robot, "full")
+    Q0 = robot.random_angles(3, seed=4)
+    opt = M.TraceOptions(step=0.05, min_step=1e-3, tolerance=1e-9, corrector_iterations=4)
+    probes = robot.random_angles(3 * 5, seed=5).reshape(3, 5, 7)
+    probes[:, 0] = Q0  # each start is a probe of its own trace
+    assert M._compiled_route(task, M.failure_objective(task))
+    c = M.trace(task, Q0, options=opt, probes=probes, threshold=0.5)
+    p = M.trace(task, Q0, options=opt, probes=probes, threshold=0.5, record=True)  # numpy path
+    np.testing.assert_array_equal(c.steps, p.steps)
+    np.testing.assert_array_equal(c.closed, p.closed)
+    np.testing.assert_array_equal(c.end_codes, p.end_codes)
+    np.testing.assert_array_equal(c.probes_hit, p.probes_hit)
+    assert c.probes_hit[:, 0].all()
+    np.testing.assert_allclose(c.K_max, p.K_max, atol=1e-12)
+    np.testing.assert_allclose(c.length, p.length, rtol=1e-9)
+    np.testing.assert_allclose(c.start, p.start, atol=1e-12)

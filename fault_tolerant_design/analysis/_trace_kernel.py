@@ -203,7 +203,9 @@ def trace_batch(
             steps += 1
             qp = q + h * t
             qn = qp.copy()
-            err = _newton(qn, TP, TR, full, rows, Xr, Xp, Tr, Tp, S, e, J, dq, iters, tol, damping, 0.5)
+            err = _newton(
+                qn, TP, TR, full, rows, Xr, Xp, Tr, Tp, S, e, J, dq, iters, tol, damping, 0.5
+            )
             nrm = _null(J, tn)
             dot = np.sum(tn * t)
             if dot < 0:

@@ -337,9 +337,13 @@ def trace(
 
 
 def _compiled_route(task: TaskKinematics, obj: KObjective) -> bool:
-    """Whether :func:`trace` can run as the compiled loop (engine task, one-failure K)."""
+    """Whether :func:`trace` runs as the compiled loop: full-pose engine tasks with the
+    one-failure K. Their manifolds are long (hundreds to thousands of steps) and ragged, so the
+    numpy lockstep spends its time in a Python loop over a shrinking batch; positional tasks
+    over many points are as fast in the numpy lockstep (``benchmarks/bench_manifolds.py``)."""
     return (
         isinstance(task, EngineTask)
+        and task.task == "full"
         and isinstance(obj, FailureObjective)
         and obj.failures == 1
         and obj.kinematics is task.kinematics
