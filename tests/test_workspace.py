@@ -321,6 +321,6 @@ def test_cli_workspace_effort_check_contract():
             "--seed",
             "4",
             "--json",
-        ).stdout  # fmt: skip
+        ).stdout
     )
     assert "effort_check" not in plain and plain["W_K_pct"] == pytest.approx(d["W_K_pct"])
