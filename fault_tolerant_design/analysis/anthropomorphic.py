@@ -13,7 +13,7 @@ The PA-10 (Table 16) moves its third joint to the frame of the fourth (Table 17)
    ``starts`` configurations of a seeded cloud with the largest ``K``; the arm and configuration
    with the largest ``K`` at the ascent end points are chosen (eq 125). The reference ascends from
    all 10^6 configurations; pruning by ``K`` keeps the cost bounded, and the result is reported
-   at two search efforts (:attr:`D7Sweep.K_half`) so its convergence can be judged.
+   at two independent search efforts (:attr:`D7Sweep.K_half`) so its convergence can be judged.
 
 Both sweeps are chunked over configurations as pure functions of (chunk index, generator from
 ``SeedSequence(seed).spawn``) with a summing combine step, as the execution layer expects.
@@ -38,11 +38,11 @@ from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
 
 __all__ = [
+    "PA10",
+    "TABLE17_ALPHA_DEG",
     "AnthropomorphicStudy",
     "D7Sweep",
-    "PA10",
     "SizingSweep",
-    "TABLE17_ALPHA_DEG",
     "anthropomorphic_study",
     "d7_sweep",
     "modified_arm",
@@ -59,6 +59,30 @@ PA10 = DHTable.from_degrees(
     list(TABLE17_ALPHA_DEG), [0] * 7, [0, 0, 0.450, 0, 0.5, 0, 0.08], [0, 0, 0, -90, 0, 0, 0]
 )
 _CHUNK = 1 << 15
+#: Section 7.4.2's d7 values for a = 2: 0 to 2 in steps of 0.1 [m].
+_D7_VALUES = (
+    0.0,
+    0.1,
+    0.2,
+    0.3,
+    0.4,
+    0.5,
+    0.6,
+    0.7,
+    0.8,
+    0.9,
+    1.0,
+    1.1,
+    1.2,
+    1.3,
+    1.4,
+    1.5,
+    1.6,
+    1.7,
+    1.8,
+    1.9,
+    2.0,
+)
 
 
 def modified_arm(a: float, d7: float, theta_deg: Sequence[float] | None = None) -> DHTable:
@@ -138,7 +162,7 @@ class SizingSweep:
 def sizing_sweep(
     *,
     a_values: Sequence[float] = (1.0, 2.0, 3.0),
-    fractions: Sequence[float] = tuple(k / 10 for k in range(11)),
+    fractions: Sequence[float] = (0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0),
     configurations: int = 1_000_000,
     seed: int | None = None,
     chunk: int = _CHUNK,
@@ -201,7 +225,8 @@ class D7Sweep:
         a: The link length [m].
         d7: ``(D,)`` tool offsets [m].
         K: ``(D,)`` largest ``K`` at the ``K + I`` ascent end points.
-        K_half: ``(D,)`` the same from half the cloud and half the starts (convergence check).
+        K_half: ``(D,)`` the same from an independent cloud of half the size and half the
+            starts (convergence check: the two agree only where the search has converged).
         q: ``(D, 7)`` the configuration of ``K`` [rad].
         chosen: Index of the largest ``K``.
         cloud: Cloud configurations per arm (shared).
@@ -228,7 +253,7 @@ class D7Sweep:
 def d7_sweep(
     *,
     a: float = 2.0,
-    d7_values: Sequence[float] = tuple(round(0.1 * k, 10) for k in range(21)),
+    d7_values: Sequence[float] = _D7_VALUES,
     cloud: int = 200_000,
     starts: int = 256,
     iterations: int = 200,
@@ -242,16 +267,18 @@ def d7_sweep(
     """
     cloud = _check_count("cloud", cloud)
     starts = _check_count("starts", starts)
-    Q = make_rng(seed).uniform(-np.pi, np.pi, size=(cloud, 7))
     seed = DEFAULT_SEED if seed is None else seed
+    full_ss, half_ss = np.random.SeedSequence(int(seed)).spawn(2)
+    Q = np.random.default_rng(full_ss).uniform(-np.pi, np.pi, size=(cloud, 7))
+    Qh = np.random.default_rng(half_ss).uniform(-np.pi, np.pi, size=(max(1, cloud // 2), 7))
     d7 = np.array([float(x) for x in d7_values])
     Ks, Kh, qs = [], [], []
     for dv in d7:
         kin = _kin(modified_arm(a, float(dv)))
         K = np.asarray(kin.fault_tolerance(Q))
         k_full, q_full = _ascend_best(kin, Q, K, starts, iterations)
-        half = cloud // 2
-        k_half, _ = _ascend_best(kin, Q[:half], K[:half], max(1, starts // 2), iterations)
+        Kq = np.asarray(kin.fault_tolerance(Qh))
+        k_half, _ = _ascend_best(kin, Qh, Kq, max(1, starts // 2), iterations)
         Ks.append(k_full)
         Kh.append(k_half)
         qs.append(q_full)
@@ -342,6 +369,7 @@ def anthropomorphic_study(
     Raises:
         InvalidArgumentError: If a count or the seed is invalid.
     """
+
     def step(stage: str) -> Callable[[int], None] | None:
         return None if progress is None else (lambda k: progress(stage, k))
 
@@ -353,7 +381,9 @@ def anthropomorphic_study(
     pk = _kin(PA10)
     rng = np.random.default_rng(np.random.SeedSequence(sz.seed).spawn(1)[0])
     s1, _, nn = sigma_mean_chunk([pk], rng, min(configurations, _CHUNK))
-    Qc = make_rng(seed).uniform(-np.pi, np.pi, size=(cloud, 7))
+    Qc = np.random.default_rng(np.random.SeedSequence(sz.seed).spawn(1)[0]).uniform(
+        -np.pi, np.pi, size=(cloud, 7)
+    )
     Kp = np.asarray(pk.fault_tolerance(Qc))
     pbest, _ = _ascend_best(pk, Qc, Kp, starts, 200)
     return AnthropomorphicStudy(

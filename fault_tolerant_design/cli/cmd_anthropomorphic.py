@@ -30,9 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument(
         "--cloud", type=positive_int, default=200_000, help="cloud of the d7 sweep (default 200000)"
     )
-    p.add_argument(
-        "--starts", type=positive_int, default=256, help="ascents per arm (default 256)"
-    )
+    p.add_argument("--starts", type=positive_int, default=256, help="ascents per arm (default 256)")
     p.add_argument("--seed", type=int, default=None, help="seed")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)

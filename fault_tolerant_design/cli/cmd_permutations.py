@@ -92,7 +92,9 @@ def run(args: argparse.Namespace) -> int:
     tokens = _selection(args.write) if args.urdf_dir else []
     out_dir = Path(args.urdf_dir) if args.urdf_dir else None
     if out_dir is not None and not out_dir.is_dir():
-        raise InputFileError(f"--urdf-dir {str(out_dir)!r} is not an existing directory", str(out_dir))
+        raise InputFileError(
+            f"--urdf-dir {str(out_dir)!r} is not an existing directory", str(out_dir)
+        )
     if args.limit is None and n > MAX_UNLIMITED_JOINTS:
         raise InvalidArgumentError(
             f"{n} columns have {math.factorial(n)} orders; pass --limit N for n > "
@@ -103,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
     with progress_bar(total, "column orders") as advance:
         sweep = sweep_column_orders(J, limit=args.limit, seed=args.seed, progress=advance)
     stem = Path(args.jac).stem if args.jac not in JACOBIAN_NAMES else args.jac
-    written = []
+    written: list[str] = []
     if out_dir is not None:
         for label, i in _picked(tokens, sweep):
             order = [int(c) for c in sweep.orders[i]]

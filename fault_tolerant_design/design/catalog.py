@@ -18,7 +18,6 @@ configuration and tool frame, solved for DH parameters by
 
 from __future__ import annotations
 
-import functools
 import json
 import math
 import xml.etree.ElementTree as ET
@@ -226,16 +225,11 @@ def _solved(
     )
 
 
-@functools.lru_cache(maxsize=4)
-def _sweep(jac: str) -> Any:
-    from fault_tolerant_design.design.column_orders import sweep_column_orders
-
-    return sweep_column_orders(named_jacobian(jac))
-
-
 def _swept(jac: str) -> list[ReferenceDesign]:
     """``7r_JAC_min`` and ``7r_JAC_max``: the extreme-reach orders of the column-order sweep."""
-    sweep = _sweep(jac)
+    from fault_tolerant_design.design.column_orders import reference_sweep
+
+    sweep = reference_sweep(jac)
     out = []
     for which, printed, table in (("min", MIN_ORDERS, "13"), ("max", MAX_ORDERS, "14")):
         i = sweep.chosen(which)
@@ -248,7 +242,7 @@ def _swept(jac: str) -> list[ReferenceDesign]:
         des.source["R_max"] = float(sweep.R_max[i])
         des.source["sweep"] = {
             "choice": which,
-            "n_designs": int(len(sweep.R_max)),
+            "n_designs": len(sweep.R_max),
             "ties": [sweep.entry(t) for t in sweep.ties[which]],
             "printed_columns": list(printed[jac]),
             "printed_columns_R_max": float(sweep.R_max[sweep.index_of(printed[jac])]),

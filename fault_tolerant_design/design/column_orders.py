@@ -15,6 +15,7 @@ permuting); every order is then solved from the projected matrix.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from collections.abc import Callable, Iterator
@@ -24,7 +25,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import as_jacobian
+from fault_tolerant_design.core.jacobians import as_jacobian, named_jacobian
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.design.dh_from_jacobian import (
     DEFAULT_REVOLUTE_TOLERANCE,
@@ -41,11 +42,12 @@ from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED
 
 __all__ = [
-    "ColumnOrderSweep",
     "DEFAULT_TIE_TOLERANCE",
     "MAX_UNLIMITED_JOINTS",
+    "ColumnOrderSweep",
     "column_orders",
     "order_designs",
+    "reference_sweep",
     "sweep_chunk",
     "sweep_column_orders",
 ]
@@ -287,3 +289,14 @@ def sweep_column_orders(
         candidates=int(candidates),
         complete=len(orders) == math.factorial(n),
     )
+
+
+@functools.lru_cache(maxsize=8)
+def reference_sweep(name: str) -> ColumnOrderSweep:
+    """The default-settings sweep of a built-in Jacobian (e.g. ``"eq98"``), cached per process.
+
+    Raises:
+        UnknownNameError: If ``name`` is not a built-in Jacobian.
+        NotRevoluteError: If it is not revolute.
+    """
+    return sweep_column_orders(named_jacobian(name))

@@ -42,8 +42,8 @@ from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
 __all__ = [
     "APPROACHES",
     "METHODS",
-    "Optimum",
     "TASK_ROWS",
+    "Optimum",
     "approach_objective",
     "best_optimum",
     "column_constraints",
@@ -143,7 +143,7 @@ def _null_row_norms(J: FloatArray) -> tuple[FloatArray, FloatArray]:
     ``P_ii = 1 - j_i^T M j_i`` with ``M = (J J^T)^-1``; ``dP_ii/dJ = 2 y (z - e_i)^T`` with
     ``y = M j_i`` and ``z = J^T y``.
     """
-    m, n = J.shape
+    n = J.shape[1]
     M = np.linalg.inv(J @ J.T)
     Y = M @ J  # column i is y_i
     Z = J.T @ Y  # column i is z_i
@@ -169,7 +169,9 @@ def equality_constraints(
     return np.concatenate([c, c2, c3]), np.vstack([D, D2, D3])
 
 
-def approach_objective(x: FloatArray, m: int, n: int, approach: Approach) -> tuple[float, FloatArray]:
+def approach_objective(
+    x: FloatArray, m: int, n: int, approach: Approach
+) -> tuple[float, FloatArray]:
     """Objective to minimise and its gradient w.r.t. ``x``.
 
     ``"isotropy"``: ``sum_{i <= j} E_ij^2`` with ``E = J J^T - sigma^2 I``; gradient
