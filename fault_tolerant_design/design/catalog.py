@@ -37,11 +37,10 @@ from fault_tolerant_design.design.dh_from_jacobian import (
     dh_from_jacobian,
 )
 from fault_tolerant_design.design.planar import (
-    NUMBERING_TABLE_2,
-    NUMBERING_TABLE_3,
     planar_arm,
     planar_designs,
 )
+from fault_tolerant_design.design.positioning import catalog_entries
 from fault_tolerant_design.design.urdf import (
     DEFAULT_JOINT_LIMIT,
     TOOL_FRAME,
@@ -60,8 +59,6 @@ __all__ = [
     "CATALOG_DIR",
     "MAX_ORDERS",
     "MIN_ORDERS",
-    "PLANAR3R_COLUMNS",
-    "PLANAR4R_LINKS",
     "ReferenceDesign",
     "URDFArmDH",
     "catalog_designs",
@@ -76,15 +73,19 @@ __all__ = [
     "write_design",
 ]
 
-#: The top-level ``urdf/`` folder of the repository.
-CATALOG_DIR = Path(__file__).resolve().parents[2] / "urdf"
 
-#: Table 2's column orders of eq (32): J_123, J_1(-2)3, J_1(-2)(-3), J_12(-3) (from ``planar``).
-PLANAR3R_COLUMNS: tuple[tuple[int, ...], ...] = NUMBERING_TABLE_2
+def _catalog_dir() -> Path:
+    """The folder of the catalog files: the wheel's ``fault_tolerant_design/catalog_files/`` (the
+    top-level ``urdf/`` packaged, see ``pyproject.toml``) when installed, else the top-level
+    ``urdf/`` of the source tree (checkouts and editable installs)."""
+    package = Path(__file__).resolve().parents[1]
+    installed = package / "catalog_files"
+    return installed if installed.is_dir() else package.parent / "urdf"
 
-#: Table 3: link lengths (a_1, a_2, a_3, a_4) of the 14 planar 4R designs as L_a..L_d letters
-#: (Section 5.3: L_a = sqrt(1 - 1/sqrt 2), L_b = 1/sqrt 2, L_c = 1, L_d = sqrt(1 + 1/sqrt 2)).
-PLANAR4R_LINKS: tuple[str, ...] = NUMBERING_TABLE_3
+
+#: The catalog folder: the top-level ``urdf/`` of the repository, shipped in the wheel as
+#: ``fault_tolerant_design/catalog_files/``.
+CATALOG_DIR: Path = _catalog_dir()
 
 #: Section 7.4.1's printed column orders of the minimum and maximum reach robots from (98) and
 #: (99). The catalog's ``7r_*_min``/``_max`` arms are chosen by the column-order sweep
@@ -268,7 +269,6 @@ def _table(name: str, dh: DHTable, reference: str) -> ReferenceDesign:
 def _all_designs() -> list[ReferenceDesign]:
     designs = _planar_designs()
     designs.append(_solved("positioning_table8", "eq91", None, "position", "eq 91, Table 8"))
-    from fault_tolerant_design.design.positioning import catalog_entries
 
     for name, dh, source, J in catalog_entries():
         designs.append(ReferenceDesign(name, dh, "position", source, source_jacobian=J))
