@@ -9,7 +9,7 @@ The PA-10 (Table 16) moves its third joint to the frame of the fourth (Table 17)
    same configurations (common random numbers), uniform in ``[-pi, pi)^7``; each mean carries its
    standard error.
 2. *d7 sweep* (eq 115): for ``a = 2`` and ``d_7 = 0, 0.1, ..., 2`` (21 arms), the ``K + I``
-   null-space ascent (:func:`~fault_tolerant_design.core.nullspace.ascend_in_nullspace`) from the
+   null-space ascent (:func:`~fault_tolerant_design.analysis.ik.ascend_in_nullspace`) from the
    ``starts`` configurations of a seeded cloud with the largest ``K``; the arm and configuration
    with the largest ``K`` at the ascent end points are chosen (eq 125). The reference ascends from
    all 10^6 configurations; pruning by ``K`` keeps the cost bounded, and the result is reported
@@ -28,9 +28,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from fault_tolerant_design.analysis.ik import ascend_in_nullspace
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.core.measures import singular_values
-from fault_tolerant_design.core.nullspace import ascend_in_nullspace
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.model import RobotModel

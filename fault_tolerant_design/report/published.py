@@ -8,13 +8,17 @@ only compared against.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 __all__ = [
+    "ANTHROPOMORPHIC",
+    "COLUMN_ORDERS_7R",
     "EQ_90_J_OMEGA",
     "MODIFIED_ARM_K",
     "NAMED_JACOBIAN_K",
     "PA10",
     "SECTION_4_5_FLAT",
+    "SYNTHESIS_7R",
     "TABLE_2",
     "TABLE_3_LINKS",
     "TABLE_3_ROWS",
@@ -197,4 +201,40 @@ TABLE_15: dict[str, dict[str, float | None]] = {
     "7r_eq99_min": {"R_max": None, "V_r": None, "V_FT3d": None, "V_6d": None, "V_FT": None},
     "7r_eq99": {"R_max": 8.7, "V_r": None, "V_FT3d": None, "V_6d": None, "V_FT": None},
     "7r_eq99_max": {"R_max": None, "V_r": None, "V_FT3d": None, "V_6d": None, "V_FT": None},
+}
+
+
+#: Section 7.2: the two synthesis approaches (4 printed decimals).
+SYNTHESIS_7R: dict[str, Any] = {
+    "isotropy": {"K": 0.5196, "sigma_1": 1.5829, "sigma_6": 1.4726, "jacobian": "eq98"},
+    "max-k": {"f_sigma_6": 0.5714, "sigma_1": 1.6455, "sigma_6": 1.4169, "jacobian": "eq99"},
+    "bound": 0.5774,
+    "isotropic_sigma": 1.5275,
+}
+
+#: Section 7.4.1: 7! = 5040 column orders; R_max [m] (one decimal) and the extreme orders.
+COLUMN_ORDERS_7R: dict[str, Any] = {
+    "designs": 5040,
+    "eq98": {
+        "min": (1, 2, 5, 7, 4, 3, 6),
+        "max": (2, 7, 3, 5, 4, 1, 6),
+        "R_min": 6.0,
+        "R_mid": 9.4,
+    },
+    "eq99": {
+        "min": (5, 1, 4, 6, 2, 3, 7),
+        "max": (3, 5, 2, 4, 7, 1, 6),
+        "R_min": None,
+        "R_mid": 8.7,
+    },
+}
+
+#: Section 7.4.2: the sizing (eq 113) and d7 sweep (eq 115) choices.
+ANTHROPOMORPHIC: dict[str, Any] = {
+    "a": 2.0,
+    "sizing_d7": 1.0,
+    "d7": 1.1,
+    "K": 0.3672,
+    "arms_sizing": 33,
+    "arms_d7": 21,
 }

@@ -17,6 +17,7 @@ from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, named_jacobian
 from fault_tolerant_design.core.measures import measure
 from fault_tolerant_design.design.catalog import CATALOG_DIR, catalog_names
 from fault_tolerant_design.report import published as P
+from fault_tolerant_design.report import sections_design7r as design7r
 from fault_tolerant_design.report import sections_planar as planar
 from fault_tolerant_design.report import sections_spatial as spatial
 from fault_tolerant_design.report import sections_volumes as volumes
@@ -127,6 +128,9 @@ SECTIONS: dict[str, SectionFunction] = {
     "table8": spatial.section_table_8,
     "table11": spatial.section_table_11,
     "table13": spatial.section_table_13,
+    "synthesis": design7r.section_synthesis,
+    "column_orders": design7r.section_column_orders,
+    "anthropomorphic": design7r.section_anthropomorphic,
     "modified_arm": spatial.section_modified_arm,
     "pa10": spatial.section_pa10,
     "table19": volumes.section_table_19,
