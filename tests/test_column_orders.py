@@ -131,8 +131,13 @@ def test_catalog_regeneration_is_byte_identical(tmp_path):
     for out in ("a", "b"):
         (tmp_path / out).mkdir()
         subprocess.run(
-            [sys.executable, str(ROOT / "scripts/generate_urdfs.py"), "--out", str(tmp_path / out)]
-            + names,
+            [
+                sys.executable,
+                str(ROOT / "scripts/generate_urdfs.py"),
+                "--out",
+                str(tmp_path / out),
+                *names,
+            ],
             check=True,
             capture_output=True,
         )
@@ -144,7 +149,9 @@ def test_catalog_regeneration_is_byte_identical(tmp_path):
 
 
 def test_cli_contract_and_urdf_dir(tmp_path, capsys):
-    assert main(["permutations", "eq98", "--limit", "30", "--json", "--urdf-dir", str(tmp_path)]) == 0
+    assert (
+        main(["permutations", "eq98", "--limit", "30", "--json", "--urdf-dir", str(tmp_path)]) == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert len(out["designs"]) == 30
     assert set(out["designs"][0]) >= {"order", "R_max"}
@@ -154,7 +161,9 @@ def test_cli_contract_and_urdf_dir(tmp_path, capsys):
     assert out["min"]["R_max"] == Rs[0] and out["max"]["R_max"] == Rs[-1]
     files = sorted(p.name for p in tmp_path.iterdir())
     assert len(files) == 6 and all(f.endswith((".urdf", ".json")) for f in files)
-    side = json.loads((tmp_path / f"eq98_{'-'.join(map(str, out['min']['order']))}.json").read_text())
+    side = json.loads(
+        (tmp_path / f"eq98_{'-'.join(map(str, out['min']['order']))}.json").read_text()
+    )
     assert side["source"]["columns"] == out["min"]["order"]
     RobotModel.from_urdf(tmp_path / f"eq98_{'-'.join(map(str, out['min']['order']))}.urdf")
 

@@ -181,8 +181,12 @@ def _table13(dh: Any) -> list[Comparison]:
         compare(
             "Table 13 from the sweep: max abs(theta - printed) [deg]", round(dt, 3), 0.0, 1.0, basis
         ),
-        compare("Table 13 from the sweep: max abs(a - printed) [m]", round(dl, 4), 0.0, 0.01, basis),
-        compare("Table 13 from the sweep: max abs(d - printed) [m]", round(dd, 4), 0.0, 0.01, basis),
+        compare(
+            "Table 13 from the sweep: max abs(a - printed) [m]", round(dl, 4), 0.0, 0.01, basis
+        ),
+        compare(
+            "Table 13 from the sweep: max abs(d - printed) [m]", round(dd, 4), 0.0, 0.01, basis
+        ),
     ]
 
 
