@@ -186,3 +186,13 @@ def test_cli_bad_input_exits_2_and_writes_nothing(tmp_path, capsys):
     assert list(out_dir.iterdir()) == []
     with pytest.raises(InvalidArgumentError, match="explicit limit"):
         list(column_orders(10))
+
+
+@pytest.mark.slow
+def test_cli_lists_all_5040_orders_of_eq98(capsys):
+    assert main(["permutations", "eq98", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["designs"]) == 5040 and out["complete"]
+    # Table 13's order is at the minimum (tie group within 1e-6 m).
+    assert list(MIN_ORDERS["eq98"]) in [e["order"] for e in out["min_ties"]]
+    assert out["max"]["order"] == list(MAX_ORDERS["eq98"])

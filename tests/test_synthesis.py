@@ -119,3 +119,20 @@ def test_bad_input():
         synthesize(rows=4, joints=7)
     with pytest.raises(UnknownNameError, match="approach"):
         synthesize(approach="bogus")  # type: ignore[arg-type]
+
+
+def test_8r_design_through_dh_urdf_and_analyze(tmp_path, capsys):
+    import json
+
+    from fault_tolerant_design.cli import main
+    from fault_tolerant_design.design.catalog import order_design, write_design
+
+    opt, _ = synthesize(rows=6, joints=8, approach="isotropy", starts=1, seed=1)
+    J = opt[0].jacobian
+    des = order_design("8r_test", "synth", J, tuple(range(1, 9)), 0.0, "test")
+    urdf, _side = write_design(des, tmp_path)
+    assert main(["analyze", str(urdf), "--samples", "200", "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["dof"] == 8
+    # At its design pose the arm has the synthesised Jacobian: K = the eq 6 bound sqrt(2/3).
+    assert res["K_design"] == pytest.approx(np.sqrt(2 / 3), abs=1e-6)

@@ -190,6 +190,66 @@ def _table13(dh: Any) -> list[Comparison]:
     ]
 
 
+def _order_comparisons(jac: str, s: Any) -> tuple[list[Comparison], str]:
+    """Comparisons and one text line for the sweep of one Jacobian."""
+    comps: list[Comparison] = []
+    pub = P.COLUMN_ORDERS_7R[jac]
+    ident = s.index_of(tuple(range(1, 8)))
+    comps.append(
+        compare(f"{jac}: designs", len(s.R_max), P.COLUMN_ORDERS_7R["designs"], 0, "exact")
+    )
+    tied_min = [tuple(int(c) for c in s.orders[i]) for i in s.ties["min"]]
+    ours_min = (
+        pub["min"] if pub["min"] in tied_min else tuple(int(c) for c in s.orders[s.min_index])
+    )
+    comps.append(
+        compare(
+            f"{jac}: min-R_max order (ties within 1e-6 m count)",
+            ",".join(map(str, ours_min)),
+            ",".join(map(str, pub["min"])),
+            None,
+            "exact",
+            "" if jac == "eq98" else "eq (99) min order (docs/errata.md)",
+        )
+    )
+    comps.append(
+        compare(
+            f"{jac}: max-R_max order",
+            ",".join(str(int(c)) for c in s.orders[s.max_index]),
+            ",".join(map(str, pub["max"])),
+            None,
+            "exact",
+        )
+    )
+    for label, idx, printed in (
+        ("min", s.min_index, pub["R_min"]),
+        ("mid (the printed order 1..7)", ident, pub["R_mid"]),
+        ("max", s.max_index, None),
+    ):
+        comps.append(
+            compare(
+                f"{jac}: R_max of the {label} arm [m]",
+                round(float(s.R_max[idx]), 4),
+                printed,
+                0.05,
+                "one printed decimal: half a unit",
+            )
+        )
+    line = (
+        f"* ({jac[2:]}): min {s.R_max[s.min_index]:.6f} m at "
+        f"{','.join(str(int(c)) for c in s.orders[s.min_index])} ({len(s.ties['min'])} tied), "
+        f"median {s.R_max[s.median_index]:.6f} m at "
+        f"{','.join(str(int(c)) for c in s.orders[s.median_index])}, max "
+        f"{s.R_max[s.max_index]:.6f} m at {','.join(str(int(c)) for c in s.orders[s.max_index])}; "
+        f"the printed order 1..7: {s.R_max[ident]:.4f} m. "
+        + (
+            f"Printed min order {','.join(map(str, pub['min']))}: "
+            f"{s.R_max[s.index_of(pub['min'])]:.6f} m."
+        )
+    )
+    return comps, line
+
+
 def section_column_orders(ctx: ReportContext) -> Section:
     """Section 7.4.1: all 7! orders of (98) and (99), Figure 32, the min/mid/max arms."""
     from fault_tolerant_design.core.jacobians import named_jacobian
@@ -214,60 +274,9 @@ def section_column_orders(ctx: ReportContext) -> Section:
         "1e-9). Ties: R_max within 1e-6 m."
     ]
     for jac, s in sweeps.items():
-        pub = P.COLUMN_ORDERS_7R[jac]
-        ident = s.index_of(tuple(range(1, 8)))
-        comps.append(
-            compare(f"{jac}: designs", len(s.R_max), P.COLUMN_ORDERS_7R["designs"], 0, "exact")
-        )
-        tied_min = [tuple(int(c) for c in s.orders[i]) for i in s.ties["min"]]
-        ours_min = (
-            pub["min"] if pub["min"] in tied_min else tuple(int(c) for c in s.orders[s.min_index])
-        )
-        comps.append(
-            compare(
-                f"{jac}: min-R_max order (ties within 1e-6 m count)",
-                ",".join(map(str, ours_min)),
-                ",".join(map(str, pub["min"])),
-                None,
-                "exact",
-                "" if jac == "eq98" else "eq (99) min order (docs/errata.md)",
-            )
-        )
-        comps.append(
-            compare(
-                f"{jac}: max-R_max order",
-                ",".join(str(int(c)) for c in s.orders[s.max_index]),
-                ",".join(map(str, pub["max"])),
-                None,
-                "exact",
-            )
-        )
-        for label, idx, printed in (
-            ("min", s.min_index, pub["R_min"]),
-            ("mid (the printed order 1..7)", ident, pub["R_mid"]),
-            ("max", s.max_index, None),
-        ):
-            comps.append(
-                compare(
-                    f"{jac}: R_max of the {label} arm [m]",
-                    round(float(s.R_max[idx]), 4),
-                    printed,
-                    0.05,
-                    "one printed decimal: half a unit",
-                )
-            )
-        text.append(
-            f"* ({jac[2:]}): min {s.R_max[s.min_index]:.6f} m at "
-            f"{','.join(str(int(c)) for c in s.orders[s.min_index])} ({len(s.ties['min'])} tied), "
-            f"median {s.R_max[s.median_index]:.6f} m at "
-            f"{','.join(str(int(c)) for c in s.orders[s.median_index])}, max "
-            f"{s.R_max[s.max_index]:.6f} m at {','.join(str(int(c)) for c in s.orders[s.max_index])}; "
-            f"the printed order 1..7: {s.R_max[ident]:.4f} m. "
-            + (
-                f"Printed min order {','.join(map(str, pub['min']))}: "
-                f"{s.R_max[s.index_of(pub['min'])]:.6f} m."
-            )
-        )
+        c, line = _order_comparisons(jac, s)
+        comps += c
+        text.append(line)
         data[jac] = {k: v for k, v in s.to_dict().items() if k != "designs"}
         data[jac]["R_max_sorted"] = np.sort(s.R_max).tolist()
     J98 = named_jacobian("eq98")
