@@ -75,3 +75,9 @@ def test_cli_contract(capsys):
         main(["anthropomorphic", "--starts", "0"])
     assert exc.value.code == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_design7r_report_sections_are_registered():
+    from fault_tolerant_design.report.runner import section_names
+
+    assert {"synthesis", "column_orders", "anthropomorphic"} <= set(section_names())
