@@ -18,7 +18,6 @@ configuration and tool frame, solved for DH parameters by
 
 from __future__ import annotations
 
-import functools
 import json
 import math
 import xml.etree.ElementTree as ET
@@ -229,16 +228,11 @@ def _solved(
     )
 
 
-@functools.lru_cache(maxsize=4)
-def _sweep(jac: str) -> Any:
-    from fault_tolerant_design.design.column_orders import sweep_column_orders
-
-    return sweep_column_orders(named_jacobian(jac))
-
-
 def _swept(jac: str) -> list[ReferenceDesign]:
     """``7r_JAC_min`` and ``7r_JAC_max``: the extreme-reach orders of the column-order sweep."""
-    sweep = _sweep(jac)
+    from fault_tolerant_design.design.column_orders import reference_sweep
+
+    sweep = reference_sweep(jac)
     out = []
     for which, printed, table in (("min", MIN_ORDERS, "13"), ("max", MAX_ORDERS, "14")):
         i = sweep.chosen(which)

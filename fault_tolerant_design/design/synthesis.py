@@ -143,7 +143,7 @@ def _null_row_norms(J: FloatArray) -> tuple[FloatArray, FloatArray]:
     ``P_ii = 1 - j_i^T M j_i`` with ``M = (J J^T)^-1``; ``dP_ii/dJ = 2 y (z - e_i)^T`` with
     ``y = M j_i`` and ``z = J^T y``.
     """
-    m, n = J.shape
+    n = J.shape[1]
     M = np.linalg.inv(J @ J.T)
     Y = M @ J  # column i is y_i
     Z = J.T @ Y  # column i is z_i
