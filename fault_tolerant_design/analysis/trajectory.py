@@ -126,6 +126,32 @@ def _walk(
     return Q, K, dq
 
 
+def _manifold_path(
+    ctx: Any, X: FloatArray, R: FloatArray, i0: int
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Best configuration at every path point by the manifold search, and the joint steps."""
+    from fault_tolerant_design.analysis.volumes import _max_k_search
+
+    T = X.shape[0]
+    ok, K, Q = _max_k_search(ctx, X, np.broadcast_to(R, (T, 3, 3)), None)
+    Q = np.where(ok[:, None], Q, np.nan)
+    K = np.where(ok, K, np.nan)
+    K[i0] = max(
+        float(np.nan_to_num(K[i0], nan=-1.0)),
+        float(ctx.kinematics.fault_tolerance(ctx.design_q[None])[0]),
+    )
+    steps = np.full(T, np.nan)
+    steps[i0] = 0.0
+    for rng_ in (range(i0 + 1, T), range(i0 - 1, -1, -1)):
+        prev = Q[i0]
+        for k in rng_:
+            if ok[k]:
+                if np.all(np.isfinite(prev)):
+                    steps[k] = float(np.linalg.norm(_wrap(Q[k] - prev)))
+                prev = Q[k]
+    return Q, K, steps
+
+
 def trace_trajectory(
     robot: Any,
     *,
@@ -161,7 +187,7 @@ def trace_trajectory(
         ModelError: If the arm does not have 7 joints.
     """
     from fault_tolerant_design.analysis.ik import ascend_in_nullspace, solve_ik
-    from fault_tolerant_design.analysis.volumes import _max_k_search, prepare_volumes
+    from fault_tolerant_design.analysis.volumes import prepare_volumes
 
     if axis not in AXES:
         raise InvalidArgumentError(f"unknown axis {axis!r}; valid: x, y, z", axis)
@@ -188,13 +214,12 @@ def trace_trajectory(
         a = ascend_in_nullspace(kin, q1[None], "K", step=ascent_step, max_iterations=ascent_steps)
         return a.best_q[0], True
 
-    def manif(q: FloatArray, x: FloatArray, R: FloatArray) -> tuple[FloatArray, bool]:
-        ok, _, qb = _max_k_search(ctx, x[None], R[None], None)
-        return qb[0], bool(ok[0])
-
-    fns = {"manifolds": manif, "gradient": grad, "pseudoinverse": pinv}
+    fns = {"gradient": grad, "pseudoinverse": pinv}
     Ks, steps, Qs = {}, {}, {}
     for t in techniques:
+        if t == "manifolds":  # independent per point: one lockstep search over the whole path
+            Qs[t], Ks[t], steps[t] = _manifold_path(ctx, X, RD, i0)
+            continue
         up = _walk(kin, qD, X[i0:], RD, fns[t])
         dn = _walk(kin, qD, X[i0::-1], RD, fns[t])
         Qs[t] = np.concatenate([dn[0][::-1], up[0][1:]])
