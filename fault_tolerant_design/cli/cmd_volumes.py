@@ -111,6 +111,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="cloud seeds per pose (default 8)",
     )
     p.add_argument(
+        "--effort",
+        type=positive_int,
+        default=1,
+        metavar="E",
+        help="effort multiplier of the manifold search (default 1; 2 must not move a result)",
+    )
+    p.add_argument(
         "--fiber-starts",
         type=positive_int,
         default=32,
@@ -170,6 +177,7 @@ def run(args: argparse.Namespace) -> int:
         technique=args.technique,
         n_cloud=args.cloud,
         n_starts=args.starts,
+        effort=args.effort,
         fiber_starts=args.fiber_starts,
         chunk_points=min(256, points) if points is not None else 256,
         seed=args.seed,
