@@ -24,17 +24,23 @@ __all__ = [
     "section_trajectories",
 ]
 
-#: Monte Carlo settings (quick, full): Algorithm A points, B positions x orientations, cloud,
-#: fiber seeds, path step [m].
+#: Monte Carlo settings (quick, full). ``points``: Algorithm A samples (``None``: adaptive to
+#: ``target_ci``); ``b_points`` x ``b_orient``: Algorithm B; ``t15_points``: Table 15 (``0``: R_max
+#: only); ``t12_*``: Table 12 (Algorithm B); ``ds`` path step [m]; ``fig29_starts`` seeds.
 SETTINGS: dict[bool, dict[str, Any]] = {
     True: {
-        "points": 128,
-        "b_points": 32,
+        "points": 64,
+        "b_points": 16,
         "b_orient": 4,
         "cloud": 20_000,
         "fiber": 8,
-        "ds": 0.5,
-        "table15_points": 64,
+        "ds": 1.0,
+        "t15_points": 0,
+        "t12_points": 16,
+        "t12_orient": 4,
+        "fig29_starts": 16,
+        "axes_span": 2.0,
+        "chunk": 64,
     },
     False: {
         "points": None,
@@ -44,7 +50,12 @@ SETTINGS: dict[bool, dict[str, Any]] = {
         "cloud": 200_000,
         "fiber": 32,
         "ds": 0.05,
-        "table15_points": None,
+        "t15_points": None,
+        "t12_points": 256,
+        "t12_orient": 64,
+        "fig29_starts": 200,
+        "axes_span": 3.0,
+        "chunk": 256,
     },
 }
 _KEYS = ("V_r", "V_FT3d", "V_6d", "V_FT")
@@ -60,6 +71,7 @@ def _run(
     k_threshold: float = 0.2,
     points: int | None = None,
     target_ci: float | None = None,
+    orientations: int | None = None,
 ) -> Any:
     from fault_tolerant_design.analysis.volumes import iter_volumes, prepare_volumes
 
@@ -68,12 +80,12 @@ def _run(
     vc = prepare_volumes(
         robot,
         algorithm=algorithm,
-        n_orientations=s["b_orient"] if b else 1,
+        n_orientations=(orientations or s["b_orient"]) if b else 1,
         k_threshold=k_threshold,
         technique=technique,
         n_cloud=s["cloud"],
         fiber_starts=s["fiber"],
-        chunk_points=32 if b else 64,
+        chunk_points=max(1, s["chunk"] // (orientations or s["b_orient"])) if b else s["chunk"],
         seed=ctx.derive_seed("volumes", label, robot, algorithm, technique, k_threshold),
     )
     if points is None and target_ci is None:
@@ -158,7 +170,23 @@ def section_table_15(ctx: ReportContext) -> Section:
     comps: list[Comparison] = []
     data: dict[str, Any] = {}
     for robot, pub in P.TABLE_15.items():
-        r = _run(ctx, robot, "table15", points=s["table15_points"], target_ci=s.get("target_ci"))
+        if s["t15_points"] == 0:  # quick: R_max only (the volumes need the full run)
+            from fault_tolerant_design.analysis.volumes import prepare_volumes
+
+            vc = prepare_volumes(robot, n_cloud=s["cloud"], seed=ctx.derive_seed("t15", robot))
+            if pub.get("R_max") is not None:
+                comps.append(
+                    compare(
+                        f"{robot} R_max [m]",
+                        round(vc.R_max, 2),
+                        pub["R_max"],
+                        0.05,
+                        "printed to 0.1 m",
+                    )
+                )
+            data[robot] = {"R_max": vc.R_max, "seed": vc.seed}
+            continue
+        r = _run(ctx, robot, "table15", points=s["t15_points"], target_ci=s.get("target_ci"))
         comps += _volume_comparisons(robot, r, pub)
         data[robot] = _data(r)
     return Section(
@@ -181,9 +209,10 @@ def section_table_12(ctx: ReportContext) -> Section:
             ctx,
             "7r_eq98",
             "table12",
+            algorithm="B",
             technique=tech,
-            points=s["points"],
-            target_ci=s.get("target_ci"),
+            points=s["t12_points"],
+            orientations=s["t12_orient"],
         )
         vals[tech] = r
         data[tech] = _data(r)
@@ -214,7 +243,10 @@ def section_table_12(ctx: ReportContext) -> Section:
         title="Table 12: K maximisation techniques (robot of (98))",
         comparisons=tuple(comps),
         data=data,
-        text="K >= 0.2; gradient and pseudoinverse start at the design configuration.",
+        text="Algorithm B, K >= 0.2; gradient and pseudoinverse start at the design "
+        "configuration. V_FT3d counts a position when the technique finds K >= 0.2 at one of its "
+        "N_o sampled orientations or on its position-only task, so for the local techniques it "
+        "grows with N_o (the reference used N_o = 1000; see docs/volumes.md).",
     )
 
 
@@ -241,7 +273,7 @@ def section_trajectories(ctx: ReportContext) -> Section:
         trace_trajectory(
             "modified_arm",
             axis=a,
-            span=(-3.0, 3.0),
+            span=(-s["axes_span"], s["axes_span"]),
             ds=s["ds"],
             techniques=("manifolds",),
             n_cloud=s["cloud"],
@@ -250,10 +282,16 @@ def section_trajectories(ctx: ReportContext) -> Section:
         for a in ("x", "y", "z")
     ]
     figs.append(F.plot_trajectory_axes(axes, ctx.figure_path("fig38_modified_axes.png")))
-    traces = manifolds_along_axis("7r_eq98", distance=4.0, starts=s["fig29_starts"],
-                                  cloud_size=s["cloud"], seed=seed)
-    figs.append(F.plot_manifold_sizes(traces, ctx.figure_path("fig29_manifolds_y4.png"),
-                                      "robot of (98), design pose + 4 m along y"))
+    traces = manifolds_along_axis(
+        "7r_eq98", distance=4.0, starts=s["fig29_starts"], cloud_size=s["cloud"], seed=seed
+    )
+    figs.append(
+        F.plot_manifold_sizes(
+            traces,
+            ctx.figure_path("fig29_manifolds_y4.png"),
+            "robot of (98), design pose + 4 m along y",
+        )
+    )
     kmax = max(float(np.nanmax(a.K["manifolds"])) for a in axes)
     comps = [
         compare(
@@ -269,8 +307,12 @@ def section_trajectories(ctx: ReportContext) -> Section:
         title="K along straight paths (Figures 30, 31, 38)",
         comparisons=tuple(comps),
         figures=tuple(str(p.relative_to(ctx.out_dir)) for p in figs),
-        data={"fig30": tr.to_dict(), "fig31": sw.__dict__, "seed": seed,
-              "fig29_manifolds": len(traces)},
+        data={
+            "fig30": tr.to_dict(),
+            "fig31": sw.__dict__,
+            "seed": seed,
+            "fig29_manifolds": len(traces),
+        },
         text=f"Largest joint jump of the manifold technique: {sw.joint_displacement_rad:.2f} rad "
         f"between {sw.s_from:.2f} and {sw.s_to:.2f} m, tool {sw.tool_deviation_m:.2f} m off the "
         "line (the reference: 3.7 rad, 2.7 m between 1.50 and 1.55 m). Figure 29: "
