@@ -78,3 +78,26 @@ def test_cli_contract_and_negative_span() -> None:
     assert d["s"] == pytest.approx([-0.2, 0.0, 0.2])
     for t in ("manifolds", "gradient", "pseudoinverse"):
         assert len(d[t]["K"]) == 3 and len(d[t]["joint_step_rad"]) == 3
+
+
+@pytest.mark.slow
+def test_figure_29_pose_has_one_manifold_by_independent_ik() -> None:
+    # Figure 29 shows five manifolds at the design pose + 4 m along y; for our robot of (98) the
+    # manifold stack finds one, and 1000 random-start full-pose IK solutions (an independent
+    # check sharing no code with the tracer) all lie on it (docs/errata.md).
+    from fault_tolerant_design.analysis.ik import solve_ik
+    from fault_tolerant_design.analysis.trajectory import manifolds_along_axis
+    from fault_tolerant_design.engine.kinematics import Kinematics
+    from fault_tolerant_design.engine.model import load_robot
+
+    traces = manifolds_along_axis("7r_eq98", starts=32, cloud_size=50_000, seed=1)
+    assert len(traces) == 1
+    m = load_robot("7r_eq98")
+    kin = Kinematics(m, "full")
+    x, R = kin.forward(m.design_q)
+    Q0 = np.random.default_rng(0).uniform(-np.pi, np.pi, (1000, 7))
+    ik = solve_ik(kin, Q0, x + np.array([0.0, 4.0, 0.0]), R, max_iterations=300, tolerance=1e-8)
+    q = ik.q[ik.converged]
+    assert len(q) > 500
+    d = np.abs(((q[:, None, :] - traces[0][None]) + np.pi) % (2 * np.pi) - np.pi)
+    assert np.linalg.norm(d, axis=2).min(axis=1).max() < 0.05  # the trace's step is 0.02-0.05 rad

@@ -170,7 +170,8 @@ def plot_volume_cloud(
     plt = _plt()
     fig = plt.figure(figsize=(6, 5))
     ax = fig.add_subplot(projection="3d")
-    sc = ax.scatter(X[:, 0], X[:, 1], X[:, 2], c=v[keep], s=6, cmap="viridis", vmin=0)
+    top = float(v[keep].max()) if keep.any() else 1.0
+    sc = ax.scatter(X[:, 0], X[:, 1], X[:, 2], c=v[keep], s=6, cmap="viridis", vmin=0, vmax=top)
     fig.colorbar(sc, ax=ax, shrink=0.7, label="orientation volume [% of pi^2]")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")

@@ -29,16 +29,16 @@ __all__ = [
 #: only); ``t12_*``: Table 12 (Algorithm B); ``ds`` path step [m]; ``fig29_starts`` seeds.
 SETTINGS: dict[bool, dict[str, Any]] = {
     True: {
-        "points": 64,
-        "b_points": 16,
+        "points": 32,
+        "b_points": 8,
         "b_orient": 4,
         "cloud": 20_000,
         "fiber": 8,
-        "ds": 1.0,
+        "ds": 2.0,
         "t15_points": 0,
-        "t12_points": 16,
+        "t12_points": 8,
         "t12_orient": 4,
-        "fig29_starts": 16,
+        "fig29_starts": 8,
         "axes_span": 2.0,
         "chunk": 64,
     },
