@@ -32,7 +32,7 @@ SETTINGS: dict[bool, dict[str, Any]] = {
         "points": 32,
         "b_points": 8,
         "b_orient": 4,
-        "cloud": 20_000,
+        "cloud": 10_000,
         "fiber": 8,
         "ds": 2.0,
         "t15_points": 0,
