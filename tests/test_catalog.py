@@ -19,7 +19,6 @@ import yourdfpy
 from fault_tolerant_design.core.jacobians import gram
 from fault_tolerant_design.design.catalog import (
     CATALOG_DIR,
-    PLANAR4R_LINKS,
     catalog_designs,
     catalog_dh,
     catalog_names,
@@ -34,6 +33,7 @@ from fault_tolerant_design.errors import (
     UnknownNameError,
     URDFError,
 )
+from fault_tolerant_design.report import published as P
 
 CHECK_URDF = shutil.which("check_urdf") or str(Path(sys.executable).parent / "check_urdf")
 NAMES = catalog_names()
@@ -93,7 +93,7 @@ def test_catalog_entry(name):
     # The Pinocchio model has the DH kinematics at random q (1e-10).
     rng = np.random.default_rng(zlib.crc32(name.encode()))
     for q in rng.uniform(-np.pi, np.pi, (2, dh.n)):
-        T, Jq = _pin_jacobian(model, dh.theta + q)
+        T, Jq = _pin_jacobian(model, q)
         np.testing.assert_allclose(T, dh_tool_pose(dh, q), atol=1e-10)
         np.testing.assert_allclose(Jq, dh_jacobian(dh, q), atol=1e-10)
 
@@ -154,7 +154,7 @@ def test_table_3_planar_4r_and_exact_planar_jacobians():
         "c": 1.0,
         "d": math.sqrt(1 + 1 / math.sqrt(2)),
     }
-    for k, letters in enumerate(PLANAR4R_LINKS, start=1):
+    for k, letters in enumerate(P.TABLE_3_ROWS, start=1):  # Table 3 as printed
         dh = catalog_dh(f"planar4r_{k}")
         np.testing.assert_allclose(dh.a, [L[c] for c in letters], atol=1e-12)
     for name in NAMES[:18]:
@@ -312,7 +312,7 @@ def test_modified_arm_K_at_eq125():
     K0 = float(fault_tolerance_index(dh_jacobian(dh), 1))
     assert abs(K0 - 0.3672) < 1e-3
     Q = np.deg2rad(np.random.default_rng(0).uniform(-0.5, 0.5, (4000, 7)))
-    K = fault_tolerance_index(dh_jacobian(dh, Q), 1)
+    K = fault_tolerance_index(dh_jacobian(dh, dh.theta + Q), 1)
     assert K.min() <= 0.3672 <= K.max()
 
 

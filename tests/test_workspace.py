@@ -54,8 +54,8 @@ def test_engine_task_matches_dh_model():
     A = Q + TABLE8_DH.theta  # engine angles are absolute DH joint variables
     e, J = task.residual(A, np.zeros((len(A), 3)))
     x = -e
-    np.testing.assert_allclose(x, dh_tool_pose(TABLE8_DH, Q)[:, :3, 3], atol=1e-12)
-    F = dh_joint_frames(TABLE8_DH, Q)
+    np.testing.assert_allclose(x, dh_tool_pose(TABLE8_DH, A)[:, :3, 3], atol=1e-12)
+    F = dh_joint_frames(TABLE8_DH, A)
     z, o = F[:, :-1, :3, 2], F[:, :-1, :3, 3]
     J_dh = np.swapaxes(np.cross(z, x[:, None, :] - o), -1, -2)  # z_i x (p - o_i)
     np.testing.assert_allclose(J, J_dh, atol=1e-12)
@@ -227,7 +227,7 @@ def test_cli_workspace_json_and_figure(tmp_path):
     d = json.loads(r.stdout)
     for k in (
         "R_max", "V_r", "V_r_stderr", "W_K_pct", "W_K_stderr_pct", "n_points", "n_reachable",
-        "n_fault_tolerant", "seed", "seconds",
+        "n_fault_tolerant", "seed", "timings",
     ):  # fmt: skip
         assert k in d
     assert d["n_points"] == 150 and d["seed"] == 3

@@ -19,13 +19,17 @@ Section 6.4 of the reference, for spatial positioning arms with a one-dimensiona
 
 The Monte Carlo loop is a pure function of the chunk (:func:`evaluate_chunk`) plus a combine
 step (:func:`combine_chunks`): the points are drawn once from the seed, each chunk evaluates a
-slice of them, so results do not depend on the chunking. :func:`iter_workspace` yields the running
+slice of them, so results do not depend on the chunking. :func:`workspace_job` hands the chunks
+to the execution layer (:mod:`fault_tolerant_design.analysis.execution`: in-process, on Dask,
+checkpointed and resumable, the same result everywhere). :func:`iter_workspace` yields the running
 estimate after every chunk (an interrupted run still reports a partial estimate);
 :func:`effort_check` repeats a run at 1x, 2x and 4x search effort on the same points.
 """
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import math
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -35,6 +39,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fault_tolerant_design.analysis.execution import (
+    ChunkedJob,
+    ExecutionConfig,
+    Partial,
+    ProgressUpdate,
+    RunningEstimate,
+    iter_chunks,
+)
 from fault_tolerant_design.analysis.manifold_search import (
     ManifoldSearch,
     SearchOptions,
@@ -64,6 +76,7 @@ __all__ = [
     "max_reach",
     "uniform_ball",
     "workspace_cloud",
+    "workspace_job",
     "workspace_setup",
     "workspace_task",
 ]
@@ -101,6 +114,9 @@ class WorkspaceResult:
         max_K: Largest ``K`` found at each point ``(n_points,)`` (``nan`` if unreachable).
         manifolds: Distinct manifolds found per point ``(n_points,)``.
         capped: Per point, whether its search stopped on the cap ``(n_points,)``.
+        timings: How the run went (backend, workers, chunks computed / loaded from a
+            checkpoint / found corrupt, set-up, start-up and execution seconds); with
+            ``seconds`` the only part of :meth:`to_dict` that varies between runs of a job.
     """
 
     R_max: float
@@ -128,6 +144,7 @@ class WorkspaceResult:
     max_K: FloatArray = field(repr=False)
     manifolds: NDArray[np.int64] = field(repr=False)
     capped: NDArray[np.bool_] = field(repr=False)
+    timings: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
     def W_K_pct(self) -> float:
@@ -153,7 +170,8 @@ class WorkspaceResult:
         return (self.V_r - 1.96 * self.V_r_stderr, self.V_r + 1.96 * self.V_r_stderr)
 
     def to_dict(self) -> dict[str, Any]:
-        """The summary of ``ftd workspace --json`` (no per-point arrays)."""
+        """The summary of ``ftd workspace --json`` (no per-point arrays; wall time under
+        ``timings``)."""
         return {
             "R_max": self.R_max,
             "V_r": self.V_r,
@@ -175,8 +193,8 @@ class WorkspaceResult:
             "k_max": self.k_max,
             "radius": self.radius,
             "seed": self.seed,
-            "seconds": self.seconds,
             "complete": self.complete,
+            "timings": {**self.timings, "seconds": self.seconds},
         }
 
 
@@ -366,6 +384,7 @@ def evaluate_points(
     threshold: float | None = None,
     effort: int = 1,
     step: float = 0.05,
+    point_ids: ArrayLike | None = None,
 ) -> ManifoldSearch:
     """Reachability and the best ``K`` over all self-motion manifolds at given points.
 
@@ -375,6 +394,7 @@ def evaluate_points(
         threshold: Stop a point once ``K >= threshold`` (``None``: search every manifold).
         effort: Search effort multiplier (seed cap and confirmations).
         step: Tracing step [rad].
+        point_ids: Global index of each point (seeds its restarts; default ``0 .. P-1``).
 
     Returns:
         The :class:`~fault_tolerant_design.analysis.manifold_search.ManifoldSearch`
@@ -389,7 +409,13 @@ def evaluate_points(
     tol = 1e-9 * max(1.0, cloud.R_max)
     opt = _options(step, tol, _check_count("effort", effort))
     Sq, V, _ = seed_configurations(
-        cloud.task, cloud.seeds, X, opt, tolerance=tol, max_error=0.1 * cloud.R_max + 0.1
+        cloud.task,
+        cloud.seeds,
+        X,
+        opt,
+        point_ids=point_ids,
+        tolerance=tol,
+        max_error=0.1 * cloud.R_max + 0.1,
     )
     res = search_manifolds(
         cloud.task, X, Sq, V, objective=failure_objective(cloud.task), threshold=threshold,
@@ -511,9 +537,15 @@ def evaluate_chunk(
         raise InvalidArgumentError(
             f"chunk index must be in [0, {setup.n_chunks}); got {index!r}", index
         )
-    X = setup.points[index * setup.chunk_size : (index + 1) * setup.chunk_size]
+    lo = index * setup.chunk_size
+    X = setup.points[lo : lo + setup.chunk_size]
     s = evaluate_points(
-        setup.cloud, X, threshold=setup.threshold, effort=setup.effort, step=setup.step
+        setup.cloud,
+        X,
+        threshold=setup.threshold,
+        effort=setup.effort,
+        step=setup.step,
+        point_ids=np.arange(lo, lo + len(X)),
     )
     return WorkspaceChunk(index, s.reachable, s.K_max, s.manifolds, s.capped)
 
@@ -573,37 +605,133 @@ def combine_chunks(
     )
 
 
+def workspace_job(setup: WorkspaceSetup) -> ChunkedJob:
+    """The estimate as a job of the execution layer: chunk ``i`` is :func:`evaluate_chunk`.
+
+    Its parameters (recorded in checkpoints) fingerprint the setup: the counts and settings
+    plus a SHA-256 of the cloud positions and the Monte Carlo points, which fixes the arm, the
+    seed and ``n_cloud`` as well.
+
+    Args:
+        setup: From :func:`workspace_setup`.
+
+    Returns:
+        The :class:`~fault_tolerant_design.analysis.execution.ChunkedJob`.
+    """
+    h = hashlib.sha256(np.ascontiguousarray(setup.cloud.positions).tobytes())
+    h.update(np.ascontiguousarray(setup.points).tobytes())
+    n, size = len(setup.points), setup.chunk_size
+    return ChunkedJob(
+        name="workspace",
+        seed=setup.seed,
+        units=tuple(min(size, n - lo) for lo in range(0, n, size)),
+        params={
+            "n_points": n,
+            "chunk_size": size,
+            "n_cloud": len(setup.cloud.configurations),
+            "gamma": setup.gamma,
+            "k_max": setup.k_max,
+            "effort": setup.effort,
+            "step": setup.step,
+            "setup_sha256": h.hexdigest(),
+        },
+        context=setup,
+        chunk=_chunk_partial,
+        estimate=functools.partial(_running_W_K, setup.threshold),
+        warmup=_warmup,
+    )
+
+
+def _chunk_partial(setup: WorkspaceSetup, index: int, rng: np.random.Generator) -> Partial:
+    c = evaluate_chunk(setup, index, rng)
+    return {
+        "index": np.array([c.index]),
+        "reachable": np.asarray(c.reachable, dtype=bool),
+        "max_K": np.asarray(c.max_K, dtype=np.float64),
+        "manifolds": np.asarray(c.manifolds, dtype=np.int64),
+        "capped": np.asarray(c.capped, dtype=bool),
+    }
+
+
+def _from_partial(p: Partial) -> WorkspaceChunk:
+    return WorkspaceChunk(
+        int(p["index"][0]), p["reachable"], p["max_K"], p["manifolds"], p["capped"]
+    )
+
+
+def _warmup(setup: WorkspaceSetup) -> None:
+    """Compile (or load) the kernels on a worker: evaluate two points."""
+    evaluate_points(
+        setup.cloud, setup.points[:2], threshold=setup.threshold, effort=1, step=setup.step
+    )
+
+
+def _running_W_K(threshold: float, parts: Sequence[Partial]) -> RunningEstimate:
+    """Running ``W_K`` [%] and its 95 % interval over finished chunks (any order)."""
+    nr = nf = 0
+    for p in parts:
+        r = p["reachable"]
+        nr += int(r.sum())
+        nf += int((r & (np.nan_to_num(p["max_K"], nan=-np.inf) >= threshold * (1 - 1e-12))).sum())
+    if nr == 0:
+        return RunningEstimate("W_K %", math.nan, math.nan, math.nan)
+    w = nf / nr
+    h = 1.96 * math.sqrt(w * (1 - w) / nr)
+    return RunningEstimate("W_K %", 100 * w, 100 * (w - h), 100 * (w + h))
+
+
 def iter_workspace(
     robot: Any,
     *,
     progress: Callable[[int], None] | None = None,
+    execution: ExecutionConfig | None = None,
+    monitor: Callable[[ProgressUpdate], None] | None = None,
     **kwargs: Any,
 ) -> Iterator[WorkspaceResult]:
     """Run the Monte Carlo estimate chunk by chunk, yielding the running result after each.
 
+    The chunks run through :mod:`fault_tolerant_design.analysis.execution` (in-process by
+    default; on Dask, checkpointed, resumable); the result does not depend on where or in
+    which order they run.
+
     Args:
         robot: Anything :func:`workspace_task` accepts (a 4-joint positioning arm).
         progress: Called with the number of points finished after each chunk.
+        execution: Backend and checkpointing (default: in-process).
+        monitor: Called after each chunk with a
+            :class:`~fault_tolerant_design.analysis.execution.ProgressUpdate` (running ``W_K``
+            and its 95 % interval).
         **kwargs: The keyword arguments of :func:`workspace_setup` (``n_points``, ``n_cloud``,
             ``gamma``, ``k_max``, ``effort``, ``seed``, ``chunk_size``, ``step``).
 
     Yields:
-        :class:`WorkspaceResult` after every chunk; the last has ``complete=True``.
+        :class:`WorkspaceResult` over the chunks ``0 .. k`` finished so far, whenever that
+        prefix grows; the last has ``complete=True``.
 
     Raises:
-        InvalidArgumentError: See :func:`workspace_setup`.
+        InvalidArgumentError: See :func:`workspace_setup`; also a checkpoint that cannot be
+            resumed or an unreachable scheduler
+            (:func:`~fault_tolerant_design.analysis.execution.iter_chunks`).
         UnknownNameError: See :func:`workspace_setup`.
-        InputFileError: See :func:`workspace_setup`.
+        InputFileError: See :func:`workspace_setup`; also an unwritable checkpoint.
         ModelError: See :func:`workspace_setup`.
     """
     t0 = time.perf_counter()
     setup = workspace_setup(robot, **kwargs)
-    chunks: list[WorkspaceChunk] = []
-    for i in range(setup.n_chunks):
-        chunks.append(evaluate_chunk(setup, i))
+    job = workspace_job(setup)
+    t_setup = time.perf_counter() - t0
+    done: dict[int, WorkspaceChunk] = {}
+    for ev in iter_chunks(job, execution, progress=monitor):
+        done[ev.index] = _from_partial(ev.partial)
         if progress is not None:
-            progress(len(chunks[-1].reachable))
-        yield combine_chunks(setup, chunks, time.perf_counter() - t0)
+            progress(job.units[ev.index])
+        prefix = 0
+        while prefix in done:
+            prefix += 1
+        if ev.index >= prefix:
+            continue  # beyond a gap: reported once the gap is filled
+        res = combine_chunks(setup, [done[i] for i in range(prefix)], time.perf_counter() - t0)
+        yield replace(res, timings={**ev.timings.to_dict(), "seconds_setup": t_setup})
 
 
 def estimate_workspace(robot: Any, **kwargs: Any) -> WorkspaceResult:
@@ -653,10 +781,11 @@ def effort_check(
     out = []
     for e in efforts:
         setup = replace(base, effort=_check_count("effort", e))
+        job = workspace_job(setup)
         chunks = []
-        for i in range(setup.n_chunks):
-            chunks.append(evaluate_chunk(setup, i))
+        for ev in iter_chunks(job):
+            chunks.append(_from_partial(ev.partial))
             if progress is not None:
-                progress(len(chunks[-1].reachable))
+                progress(job.units[ev.index])
         out.append(combine_chunks(setup, chunks, time.perf_counter() - t0))
     return out

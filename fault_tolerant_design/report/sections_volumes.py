@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from fault_tolerant_design.report import published as P
-from fault_tolerant_design.report.runner import Comparison, ReportContext, Section, compare
+from fault_tolerant_design.report.base import Comparison, ReportContext, Section, compare
 
 __all__ = [
     "SETTINGS",
