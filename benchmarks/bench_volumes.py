@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     one = V.VolumeContext(**{**ctx.__dict__, "chunk_points": 1})
     t0 = time.perf_counter()
     for i in range(args.naive):
-        V.volume_chunk(one, i, V.chunk_generator(one.seed, i))
+        V.volume_chunk(one, i, V.chunk_rng(one.seed, i))
     t_naive = (time.perf_counter() - t0) / args.naive * res.points
 
     pct = ", ".join(f"{k} {res.pct[k]:.1f} +- {res.ci95_pct[k]:.1f}" for k in V.VOLUME_KEYS)

@@ -53,10 +53,10 @@ def test_r_max_matches_table_19(ctx_mod: V.VolumeContext) -> None:
 
 
 def test_chunks_are_pure_and_combine_in_any_order(ctx_mod: V.VolumeContext) -> None:
-    a = V.volume_chunk(ctx_mod, 3, V.chunk_generator(ctx_mod.seed, 3))
-    b = V.volume_chunk(ctx_mod, 3, V.chunk_generator(ctx_mod.seed, 3))
+    a = V.volume_chunk(ctx_mod, 3, V.chunk_rng(ctx_mod.seed, 3))
+    b = V.volume_chunk(ctx_mod, 3, V.chunk_rng(ctx_mod.seed, 3))
     np.testing.assert_array_equal(a["values"], b["values"])
-    c = V.volume_chunk(ctx_mod, 4, V.chunk_generator(ctx_mod.seed, 4))
+    c = V.volume_chunk(ctx_mod, 4, V.chunk_rng(ctx_mod.seed, 4))
     one, two = V.combine_chunks([a, c]), V.combine_chunks([c, a])
     np.testing.assert_array_equal(one["values"], two["values"])
     np.testing.assert_allclose(one["sum"], a["sum"] + c["sum"])

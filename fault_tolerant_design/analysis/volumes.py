@@ -37,8 +37,8 @@ the design configuration, ``K`` there). For ``V_FT3d`` the gradient and pseudoin
 techniques act on the position task (4-D null space) from the design configuration.
 
 The Monte Carlo loop is a pure function of ``(context, chunk index, numpy Generator)``
-(:func:`volume_chunk`) returning summable arrays, and :func:`combine_chunks` / :func:`result_from`
-turn partials into a :class:`VolumeResult`; :func:`iter_volumes` runs chunks in process and
+(:func:`volume_chunk`) returning summable arrays; :mod:`.volume_estimate` turns partials into a
+:class:`VolumeResult` (re-exported here); :func:`iter_volumes` runs chunks in process and
 yields the running estimate (and stops at a target interval).
 """
 
@@ -46,17 +46,23 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
+from fault_tolerant_design.analysis.chunked_job import chunk_rng
 from fault_tolerant_design.analysis.orientations import (
-    V_O_MAX,
     quaternion_to_matrix,
     uniform_quaternions,
+)
+from fault_tolerant_design.analysis.volume_estimate import (
+    VOLUME_KEYS,
+    VolumeResult,
+    combine_chunks,
+    result_from,
 )
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
@@ -66,7 +72,7 @@ __all__ = [
     "PointEvaluation",
     "VolumeContext",
     "VolumeResult",
-    "chunk_generator",
+    "chunk_rng",
     "combine_chunks",
     "evaluate_positions",
     "iter_volumes",
@@ -78,9 +84,6 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 Technique = Literal["manifolds", "gradient", "pseudoinverse"]
 TECHNIQUES: tuple[str, ...] = ("manifolds", "gradient", "pseudoinverse")
-#: The four volumes, in Table 15's order.
-VOLUME_KEYS: tuple[str, ...] = ("V_r", "V_FT3d", "V_6d", "V_FT")
-_Z95 = 1.959963984540054
 _IK_TOL = 1e-6  # [m] and [rad]: a pose or position counts as reached below this error
 
 
@@ -206,7 +209,7 @@ def prepare_volumes(
         fiber_starts: Seeds per position for the 4-D fiber search.
         chunk_points: Positions per chunk.
         seed: Seed (``None``: :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`); the cloud
-            uses it, chunk ``i`` uses :func:`chunk_generator` ``(seed, i)``.
+            uses it, chunk ``i`` uses ``analysis.chunked_job.chunk_rng(seed, i)``.
         search: Replacement for :func:`_max_k_search` (same signature).
 
     Returns:
@@ -468,11 +471,6 @@ def evaluate_positions(
 # --------------------------------------------------------------------------- chunks
 
 
-def chunk_generator(seed: int, index: int) -> np.random.Generator:
-    """Generator of chunk ``index``: child ``index`` of ``numpy.random.SeedSequence(seed)``."""
-    return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(index,))))
-
-
 def _ball(rng: np.random.Generator, count: int, radius: float) -> FloatArray:
     d = rng.standard_normal((count, 3))
     d /= np.linalg.norm(d, axis=1, keepdims=True)
@@ -494,7 +492,7 @@ def volume_chunk(ctx: VolumeContext, index: int, rng: np.random.Generator) -> di
     Args:
         ctx: The shared context.
         index: Chunk index (recorded; the randomness comes from ``rng``).
-        rng: This chunk's generator (:func:`chunk_generator` ``(ctx.seed, index)``).
+        rng: This chunk's generator (``analysis.chunked_job.chunk_rng(ctx.seed, index)``).
 
     Returns:
         Summable arrays: ``n`` (positions), ``sum`` and ``sumsq`` of the per-position values
@@ -513,142 +511,6 @@ def volume_chunk(ctx: VolumeContext, index: int, rng: np.random.Generator) -> di
         "positions": pos,
         "values": vals,
     }
-
-
-def combine_chunks(partials: Sequence[dict[str, Any]]) -> dict[str, Any]:
-    """Sum the summable parts of chunk partials (any order) and stack the raw samples."""
-    if not partials:
-        return {
-            "n": 0,
-            "sum": np.zeros(4),
-            "sumsq": np.zeros(4),
-            "positions": np.zeros((0, 3)),
-            "values": np.zeros((0, 4)),
-        }
-    order = np.argsort([int(p["index"][0]) for p in partials])
-    ps = [partials[i] for i in order]
-    return {
-        "n": int(sum(int(p["n"][0]) for p in ps)),
-        "sum": np.sum([p["sum"] for p in ps], axis=0),
-        "sumsq": np.sum([p["sumsq"] for p in ps], axis=0),
-        "positions": np.concatenate([p["positions"] for p in ps]),
-        "values": np.concatenate([p["values"] for p in ps]),
-    }
-
-
-# --------------------------------------------------------------------------- the result
-
-
-@dataclass(frozen=True)
-class VolumeResult:
-    """The four volumes of one arm with their 95 % intervals.
-
-    Attributes:
-        robot: Arm name.
-        algorithm: ``"A"`` or ``"B"``.
-        technique: How ``K`` was maximised.
-        R_max: Maximum reach [m].
-        radius: Sampling radius ``1.1 R_max`` [m].
-        volumes: Absolute volumes: ``V_r``, ``V_FT3d`` [m^3], ``V_6d``, ``V_FT`` [m^3 rad^3].
-        ci95: 95 % half-widths of ``volumes`` (same units).
-        pct: Percentages of the maxima ``4/3 pi R_max^3`` (times ``pi^2`` for 6-D).
-        ci95_pct: 95 % half-widths of ``pct`` [percentage points].
-        points: Positions evaluated ``N_p``.
-        orientations: ``N_o`` per position.
-        k_threshold: Threshold (0: ``K > 0``).
-        n_starts: Seeds per pose.
-        seed: The seed.
-        seconds: Wall time [s].
-        complete: False for an interrupted (partial) run.
-        positions: ``(N_p, 3)`` sampled positions [m].
-        values: ``(N_p, 4)`` per-position ``r, t, o, f`` (see the module docstring).
-    """
-
-    robot: str
-    algorithm: str
-    technique: str
-    R_max: float
-    radius: float
-    volumes: dict[str, float]
-    ci95: dict[str, float]
-    pct: dict[str, float]
-    ci95_pct: dict[str, float]
-    points: int
-    orientations: int
-    k_threshold: float
-    n_starts: int
-    seed: int
-    seconds: float
-    complete: bool
-    positions: FloatArray = field(repr=False)
-    values: FloatArray = field(repr=False)
-
-    @property
-    def max_ci95_pct(self) -> float:
-        """Largest 95 % half-width over the four percentages."""
-        return max(self.ci95_pct.values()) if self.ci95_pct else math.inf
-
-    def to_dict(self) -> dict[str, Any]:
-        """The JSON contract of ``ftd volumes --json``."""
-        d: dict[str, Any] = {"robot": self.robot, "R_max": self.R_max}
-        for k in VOLUME_KEYS:
-            d[f"{k}_pct"] = self.pct[k]
-        d.update({k: self.volumes[k] for k in VOLUME_KEYS})
-        d["ci95_pct"] = {f"{k}_pct": self.ci95_pct[k] for k in VOLUME_KEYS}
-        d["ci95"] = {k: self.ci95[k] for k in VOLUME_KEYS}
-        d.update(
-            points=self.points,
-            orientations=self.orientations,
-            algorithm=self.algorithm,
-            technique=self.technique,
-            k_threshold=self.k_threshold,
-            n_starts=self.n_starts,
-            seed=self.seed,
-            seconds=self.seconds,
-            partial=not self.complete,
-        )
-        return d
-
-
-def result_from(
-    ctx: VolumeContext, combined: dict[str, Any], *, seconds: float = 0.0, complete: bool = True
-) -> VolumeResult:
-    """Estimates, 95 % intervals and percentages from combined chunk partials.
-
-    Raises:
-        InvalidArgumentError: If no position was evaluated.
-    """
-    n = int(combined["n"])
-    if n < 1:
-        raise InvalidArgumentError("no positions evaluated", n)
-    mean = np.asarray(combined["sum"]) / n
-    var = np.maximum(np.asarray(combined["sumsq"]) / n - mean**2, 0.0) * n / max(n - 1, 1)
-    hw = _Z95 * np.sqrt(var / n)
-    ball = 4.0 / 3.0 * math.pi * ctx.radius**3
-    full = 4.0 / 3.0 * math.pi * ctx.R_max**3
-    scale = np.array([ball, ball, ball * V_O_MAX, ball * V_O_MAX])
-    vmax = np.array([full, full, full * V_O_MAX, full * V_O_MAX])
-    vol, ci = mean * scale, hw * scale
-    return VolumeResult(
-        robot=ctx.robot_name,
-        algorithm=ctx.algorithm,
-        technique=ctx.technique,
-        R_max=ctx.R_max,
-        radius=ctx.radius,
-        volumes={k: float(v) for k, v in zip(VOLUME_KEYS, vol, strict=True)},
-        ci95={k: float(v) for k, v in zip(VOLUME_KEYS, ci, strict=True)},
-        pct={k: float(v) for k, v in zip(VOLUME_KEYS, 100 * vol / vmax, strict=True)},
-        ci95_pct={k: float(v) for k, v in zip(VOLUME_KEYS, 100 * ci / vmax, strict=True)},
-        points=n,
-        orientations=ctx.n_orientations,
-        k_threshold=ctx.k_threshold,
-        n_starts=ctx.n_starts,
-        seed=ctx.seed,
-        seconds=seconds,
-        complete=complete,
-        positions=np.asarray(combined["positions"]),
-        values=np.asarray(combined["values"]),
-    )
 
 
 def iter_volumes(
@@ -686,7 +548,7 @@ def iter_volumes(
     partials: list[dict[str, Any]] = []
     t0 = time.perf_counter()
     for i in range(n_chunks):
-        partials.append(volume_chunk(ctx, i, chunk_generator(ctx.seed, i)))
+        partials.append(volume_chunk(ctx, i, chunk_rng(ctx.seed, i)))
         last = i == n_chunks - 1
         res = result_from(
             ctx, combine_chunks(partials), seconds=time.perf_counter() - t0, complete=last
