@@ -48,7 +48,7 @@ SETTINGS: dict[bool, dict[str, Any]] = {
         "b_points": 512,
         "b_orient": 16,
         "cloud": 200_000,
-        "fiber": 32,
+        "fiber": 128,
         "ds": 0.05,
         "t15_points": None,
         "t12_points": 256,
