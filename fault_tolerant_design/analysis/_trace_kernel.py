@@ -56,12 +56,11 @@ def _log3(R, w):  # pragma: no cover - compiled
 def _residual(q, TP, TR, full, rows, Xr, Xp, Tr, Tp, S, e, J):  # pragma: no cover
     """Task error ``e (m,)`` and Jacobian ``J (m, n)`` at ``q``; returns ``||e||``."""
     n = q.shape[0]
-    CQ, SQ, POS, ROT, J6, RR, w = S
+    CQ, _unused, POS, ROT, J6, RR, w = S
     for j in range(n):
-        CQ[0, j] = math.cos(q[j])
-        SQ[0, j] = math.sin(q[j])
-    fk_range(0, 1, 1, CQ, SQ, Xr, Xp, Tr, Tp, POS, ROT, J6)
-    m = rows.shape[0]
+        CQ[0, j] = q[j]  # the engine kernels take angles (cos/sin computed inside)
+    fk_range(0, 1, 1, CQ, Xr, Xp, Tr, Tp, POS, ROT, J6)
+    m = len(rows)  # rows: a tuple (the engine kernels specialise on it)
     for r in range(m):
         for c in range(n):
             J[r, c] = J6[0, rows[r], c]
@@ -133,11 +132,10 @@ def _null(J, t):  # pragma: no cover - compiled
 
 @nb.njit(cache=True, nogil=True)
 def _kval(q, rows, Xr, Xp, Tr, Tp, KS):  # pragma: no cover - compiled
-    CQ, SQ, K, SIG, LOW, GRAD = KS
+    CQ, _unused, K, SIG, LOW, GRAD = KS
     for j in range(q.shape[0]):
-        CQ[0, j] = math.cos(q[j])
-        SQ[0, j] = math.sin(q[j])
-    k1_range(0, 1, 1, CQ, SQ, Xr, Xp, Tr, Tp, rows, False, K, SIG, LOW, GRAD)
+        CQ[0, j] = q[j]
+    k1_range(0, 1, 1, CQ, Xr, Xp, Tr, Tp, rows, False, K, SIG, LOW, GRAD)
     return K[0]
 
 
@@ -157,7 +155,7 @@ def trace_batch(
 ):  # fmt: skip  # pragma: no cover - compiled
     """Trace every manifold of the batch, one after the other (outputs ``o_*`` by row)."""
     M, n = Q0.shape
-    m = rows.shape[0]
+    m = len(rows)  # rows: a tuple (the engine kernels specialise on it)
     step, min_step, max_turn, max_steps, tol, iters, damping = opts
     S = (np.empty((1, n)), np.empty((1, n)), np.empty((1, 3)), np.empty((1, 3, 3)),
          np.empty((1, 6, n)), np.empty((3, 3)), np.empty(3))  # fmt: skip
