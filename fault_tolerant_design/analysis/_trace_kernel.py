@@ -151,7 +151,7 @@ def _wrapped_dist(a, b):  # pragma: no cover - compiled
 @nb.njit(cache=True, nogil=True)
 def trace_batch(
     Q0, TPs, TRs, full, rows, Xr, Xp, Tr, Tp, opts, lo, hi, use_limits, thr, P, radius,
-    o_start, o_ok, o_K, o_Q, o_closed, o_ends, o_len, o_steps, o_err, o_hit,
+    o_start, o_ok, o_K, o_Q, o_closed, o_ends, o_len, o_steps, o_err, o_hit, o_qend,
 ):  # fmt: skip  # pragma: no cover - compiled
     """Trace every manifold of the batch, one after the other (outputs ``o_*`` by row)."""
     M, n = Q0.shape
@@ -172,7 +172,7 @@ def trace_batch(
         err = _newton(q0, TP, TR, full, rows, Xr, Xp, Tr, Tp, S, e, J, dq, 50, tol, damping, 0.5)
         o_start[i] = q0
         o_err[i] = err
-        if err > tol:
+        if err > tol or (use_limits and (np.any(q0 < lo) or np.any(q0 > hi))):
             o_ok[i] = False
             o_K[i] = -np.inf
             o_Q[i] = q0
@@ -188,6 +188,7 @@ def trace_batch(
         phase = 0
         if kbest >= thr[i]:
             o_ends[i, 0] = _THRESH
+            o_qend[i, 0] = q0
             phase = 2
         q = q0.copy()
         h = step
@@ -197,6 +198,7 @@ def trace_batch(
         while phase < 2:
             if steps >= max_steps:
                 o_ends[i, phase] = _MAXSTEPS
+                o_qend[i, phase] = q
                 break
             steps += 1
             qp = q + h * t
@@ -211,21 +213,17 @@ def trace_batch(
                 dot = -dot
             turn = math.acos(min(1.0, dot))
             stray = math.sqrt(np.sum((qn - qp) ** 2))
-            if not (err <= tol and turn <= max_turn and stray <= 0.5 * h and nrm > 0):
+            good = err <= tol and turn <= max_turn and stray <= 0.5 * h and nrm > 0
+            out = good and use_limits and (np.any(qn < lo) or np.any(qn > hi))
+            if not good or out:  # a failed step, or a limit crossed: bisect towards it
                 h *= 0.5
                 if h < min_step:
-                    o_ends[i, phase] = _SING
+                    o_ends[i, phase] = _LIMIT if out else _SING
+                    o_qend[i, phase] = q
                     if phase == 0:
                         phase, q, t, h = 1, q0.copy(), -t0, step
                     else:
                         phase = 2
-                continue
-            if use_limits and (np.any(qn < lo) or np.any(qn > hi)):
-                o_ends[i, phase] = _LIMIT
-                if phase == 0:
-                    phase, q, t, h = 1, q0.copy(), -t0, step
-                else:
-                    phase = 2
                 continue
             if phase == 0 and length >= 3 * step:  # closure: does the step pass the start?
                 a = (q - q0 + math.pi) % (2 * math.pi) - math.pi
@@ -250,6 +248,7 @@ def trace_batch(
                     o_hit[i, s] = True
             if k >= thr[i]:
                 o_ends[i, phase] = _THRESH
+                o_qend[i, phase] = q
                 break
         o_K[i] = kbest
         o_Q[i] = qbest

@@ -91,11 +91,17 @@ def project(
     max_iterations: int = 50,
     max_step: float | None = 0.5,
     max_error: float | None = None,
+    limits: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> Projection:
     """Drive configurations onto task targets by damped least squares (eqs 126-128), batched.
 
     With ``K_p = 1`` and a small ``lambda`` this is a Newton iteration (quadratic convergence);
     the reference used ``K_p = 0.5``. Rows whose error is within ``tolerance`` stop moving.
+
+    Joint limits (``limits``) are enforced by *clamping*: the start and every iterate are
+    clipped into the box (a projected Newton iteration), so every returned configuration is
+    within the limits. A row whose solution lies outside the box stalls on its boundary and is
+    reported not converged (rejected), never moved outside.
 
     Args:
         task: Task kinematics.
@@ -108,6 +114,8 @@ def project(
         max_step: Largest joint step norm per iteration [rad] (``None``: unlimited).
         max_error: Largest task-error norm fed back per iteration (``None``: unlimited); a
             longer error is shortened, as a clipped feedback.
+        limits: Joint-limit box ``(lower (n,), upper (n,))`` [rad] (``+-inf`` entries: free;
+            ``None``: no limits), see above; e.g. :func:`~fault_tolerant_design.analysis.tasks.task_limits`.
 
     Returns:
         A :class:`Projection`.
@@ -127,6 +135,9 @@ def project(
             f"{np.shape(targets)}",
             np.shape(targets),
         ) from None
+    box = None if limits is None else (np.asarray(limits[0], float), np.asarray(limits[1], float))
+    if box is not None:
+        Q = np.clip(Q, box[0], box[1])
     N, m = len(Q), task.task_dim
     err = np.full(N, np.inf)
     J = np.zeros((N, m, task.dof))
@@ -152,6 +163,8 @@ def project(
             norm = np.linalg.norm(dq, axis=1)
             dq *= np.minimum(1.0, max_step / np.maximum(norm, 1e-300))[:, None]
         Q[idx] += dq
+        if box is not None:
+            Q[idx] = np.clip(Q[idx], box[0], box[1])
     else:
         idx = np.flatnonzero(active)
         if idx.size:

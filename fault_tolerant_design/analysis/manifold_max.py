@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.ik import project
 from fault_tolerant_design.analysis.objective import KObjective, failure_objective
-from fault_tolerant_design.analysis.tasks import TaskKinematics
+from fault_tolerant_design.analysis.tasks import TaskKinematics, task_limits
 from fault_tolerant_design.errors import InvalidArgumentError
 
 __all__ = ["MaximizeResult", "maximize_on_manifold", "null_basis"]
@@ -147,7 +147,10 @@ def maximize_on_manifold(
         the task point (:func:`~fault_tolerant_design.analysis.ik.project`); it is accepted if ``K`` increases (then ``h`` may
         double), otherwise ``h`` is halved. An entry stops when ``h < min_radius`` or when even the
     linear model promises no increase. Gradients are central
-        differences of the batched ``sigma`` along the null directions.
+        differences of the batched ``sigma`` along the null directions. Joint limits (the
+        task's box, :func:`~fault_tolerant_design.analysis.tasks.task_limits`): the start is
+        clamped into the box and a trial point outside it is rejected (``h`` halved), so the
+        maximum is the one within the limits.
 
         Args:
             task: Task kinematics with a null space of dimension 1 or 2.
@@ -188,7 +191,8 @@ def maximize_on_manifold(
     )
     obj = failure_objective(task, failures, only) if objective is None else objective
     keep = obj.keep
-    pr = project(task, Q, X, tolerance=tolerance)
+    box = task_limits(task)
+    pr = project(task, Q, X, tolerance=tolerance, limits=box)
     Q = pr.configurations
     J = pr.jacobian
     S = obj.sigma(Q, J)
@@ -228,6 +232,9 @@ def maximize_on_manifold(
         St = obj.sigma(trial.configurations, Jt)
         Kt = St[:, keep].min(axis=1)
         acc = trial.converged & (Kt > K[A])
+        if box is not None:
+            Qt = trial.configurations
+            acc &= np.all((Qt >= box[0]) & (Qt <= box[1]), axis=1)
         ia = A[acc]
         Q[ia] = trial.configurations[acc]
         J[ia], S[ia], K[ia] = Jt[acc], St[acc], Kt[acc]

@@ -43,7 +43,7 @@ from fault_tolerant_design.analysis.manifolds import (
     trace,
 )
 from fault_tolerant_design.analysis.objective import KObjective, failure_objective
-from fault_tolerant_design.analysis.tasks import TaskKinematics
+from fault_tolerant_design.analysis.tasks import TaskKinematics, task_limits
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED
 
@@ -429,7 +429,8 @@ def seed_configurations(
     tolerance: float = 1e-9,
     max_error: float | None = None,
 ) -> tuple[FloatArray, NDArray[np.bool_], NDArray[np.int64]]:
-    """Seeds of each target, driven onto it (step 1 of the module docstring).
+    """Seeds of each target, driven onto it (step 1 of the module docstring), within the task's
+    joint limits (:func:`~fault_tolerant_design.analysis.tasks.task_limits`; the IK clamps).
 
     Half of the ``options.max_seeds`` seeds are the cloud configurations nearest the target in
     task space (those within ``radius_factor * spacing`` count as *in the ball*); the other half
@@ -479,6 +480,7 @@ def seed_configurations(
         damping=1e-6,
         max_step=None,
         max_error=max_error,
+        limits=task_limits(task),
     )
     return (
         pr.configurations.reshape(P, S, n),

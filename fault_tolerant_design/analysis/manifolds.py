@@ -15,6 +15,11 @@ configurations at once, every array operation over all active traces:
   ``2 pi``) after at least ``3 step``; when ``h < min_step`` (a singular point: the manifold is
   not smooth there) or a joint limit is reached the end is *open* and the trace restarts from
   its start in the opposite direction, so open manifolds are traced end to end, not dropped;
+* joint limits: the box of the task's robot (:func:`~fault_tolerant_design.analysis.tasks.task_limits`,
+  full-turn joints free) unless ``TraceOptions.lower`` / ``upper`` are given. A start outside it
+  fails; a step that leaves it is rejected like a failed corrector (``h`` halved), so the trace
+  ends within ``min_step`` of the limit, as an open end with code ``joint_limit``. Both ends of
+  an open trace are recorded (``TraceBatch.end_configurations``);
 * ``K`` (any :class:`~fault_tolerant_design.analysis.objective.KObjective`) is evaluated at
   every accepted sample and the best kept; ``threshold`` stops a trace early (footnote 5);
 * optional *probes* ``(M, S, n)`` per trace (other seeds, known manifolds' points) are marked
@@ -41,7 +46,12 @@ from fault_tolerant_design.analysis.objective import (
     failure_objective,
     objective_value,
 )
-from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics, wrap_angle
+from fault_tolerant_design.analysis.tasks import (
+    EngineTask,
+    TaskKinematics,
+    task_limits,
+    wrap_angle,
+)
 from fault_tolerant_design.errors import InvalidArgumentError
 
 __all__ = [
@@ -74,8 +84,9 @@ class TraceOptions:
         corrector_iterations: Newton iterations per corrector.
         damping: DLS ``lambda`` of the corrector (units of ``J J^T``, see
             :mod:`fault_tolerant_design.analysis.ik`).
-        lower: Lower joint limits ``(n,)`` [rad] (``None``: none).
-        upper: Upper joint limits ``(n,)`` [rad] (``None``: none).
+        lower: Lower joint limits ``(n,)`` [rad] overriding the robot's (``None`` with
+            ``upper`` ``None``: the task's limits, :func:`~fault_tolerant_design.analysis.tasks.task_limits`).
+        upper: Upper joint limits ``(n,)`` [rad] (see ``lower``).
     """
 
     step: float = 0.03
@@ -121,6 +132,8 @@ class TraceBatch:
             without probes).
         samples: Per trace, the samples in path order ``(S_i, n)`` and their ``K`` ``(S_i,)``
             (empty unless ``record=True``).
+        end_configurations: The last sample of each end ``(M, 2, n)`` [rad] (forward,
+            backward), ``nan`` where the end is not open (closed traces, failed starts).
     """
 
     start: FloatArray
@@ -134,6 +147,7 @@ class TraceBatch:
     max_error: FloatArray
     probes_hit: NDArray[np.bool_]
     samples: tuple[tuple[FloatArray, FloatArray], ...] = field(repr=False, default=())
+    end_configurations: FloatArray = field(repr=False, default_factory=lambda: np.zeros((0, 2, 0)))
 
     @property
     def capped(self) -> NDArray[np.bool_]:
@@ -177,6 +191,7 @@ class _State:
     ends: NDArray[np.int8]
     max_err: FloatArray
     hit: NDArray[np.bool_]
+    qend: FloatArray
 
 
 def _end(st: _State, idx: NDArray[np.intp], code: int, step: float) -> None:
@@ -185,7 +200,9 @@ def _end(st: _State, idx: NDArray[np.intp], code: int, step: float) -> None:
     if idx.size == 0:
         return
     fwd = st.phase[idx] == 0
-    st.ends[idx, np.where(fwd, 0, 1)] = code
+    side = np.where(fwd, 0, 1)
+    st.ends[idx, side] = code
+    st.qend[idx, side] = st.q[idx]
     back = idx[fwd & (code in (_SING, _LIMIT))]
     st.phase[idx] = 2
     st.phase[back] = 1
@@ -221,6 +238,7 @@ def _init(
     objective: KObjective,
     opt: TraceOptions,
     n_probes: int,
+    box: tuple[FloatArray, FloatArray] | None,
 ) -> tuple[_State, FloatArray, NDArray[np.bool_]]:
     pr = project(task, Q0, X, tolerance=opt.tolerance, damping=opt.damping)
     q0 = pr.configurations
@@ -228,23 +246,41 @@ def _init(
     t0 = null_vector(J0)
     k0 = objective_value(objective, q0, J0)
     M = len(q0)
+    ok = pr.converged & _inside(q0, box)
     st = _State(
         q0=q0,
         t0=t0,
         q=q0.copy(),
         t=t0.copy(),
         h=np.full(M, opt.step),
-        phase=np.where(pr.converged, 0, 2).astype(np.int8),
+        phase=np.where(ok, 0, 2).astype(np.int8),
         length=np.zeros(M),
         steps=np.zeros(M, dtype=np.int64),
-        kbest=np.where(pr.converged, k0, -np.inf),
+        kbest=np.where(ok, k0, -np.inf),
         qbest=q0.copy(),
         closed=np.zeros(M, dtype=bool),
         ends=np.zeros((M, 2), dtype=np.int8),
         max_err=pr.error.copy(),
         hit=np.zeros((M, n_probes), dtype=bool),
+        qend=np.full((M, 2, q0.shape[1]), np.nan),
     )
-    return st, k0, pr.converged
+    return st, k0, ok
+
+
+def _inside(Q: FloatArray, box: tuple[FloatArray, FloatArray] | None) -> NDArray[np.bool_]:
+    if box is None:
+        return np.ones(len(Q), dtype=bool)
+    return np.asarray(np.all((Q >= box[0]) & (Q <= box[1]), axis=1))
+
+
+def _box(task: TaskKinematics, opt: TraceOptions) -> tuple[FloatArray, FloatArray] | None:
+    """The enforced joint-limit box: the options' explicit limits, else the task's."""
+    if opt.lower is None and opt.upper is None:
+        return task_limits(task)
+    n = task.dof
+    lo = np.full(n, -np.inf) if opt.lower is None else np.asarray(opt.lower, dtype=np.float64)
+    hi = np.full(n, np.inf) if opt.upper is None else np.asarray(opt.upper, dtype=np.float64)
+    return lo, hi
 
 
 def trace(
@@ -300,10 +336,11 @@ def trace(
     thr = None if threshold is None else np.broadcast_to(np.asarray(threshold, float), (M,))
     P = None if probes is None else np.asarray(probes, dtype=np.float64).reshape(M, -1, n)
     radius = opt.step if probe_radius is None else float(probe_radius)
+    box = _box(task, opt)
     if not record and _compiled_route(task, obj):
         assert isinstance(task, EngineTask)
-        return _trace_compiled(task, Q0, X, opt, thr, P, radius)
-    st, k0, ok0 = _init(task, Q0, X, obj, opt, 0 if P is None else P.shape[1])
+        return _trace_compiled(task, Q0, X, opt, thr, P, radius, box)
+    st, k0, ok0 = _init(task, Q0, X, obj, opt, 0 if P is None else P.shape[1], box)
     _mark(st, np.flatnonzero(ok0), st.q0[ok0], P, radius)
     log: list[tuple[NDArray[np.intp], NDArray[np.int8], FloatArray, FloatArray]] = []
     if thr is not None:
@@ -317,7 +354,7 @@ def trace(
         A = np.flatnonzero(st.phase < 2)
         if A.size == 0:
             break
-        _advance(task, obj, opt, st, A, X, thr, P, radius, log if record else None)
+        _advance(task, obj, opt, box, st, A, X, thr, P, radius, log if record else None)
     samples: tuple[tuple[FloatArray, FloatArray], ...] = ()
     if record:
         samples = _assemble(log, st.q0, np.where(ok0, k0, -np.inf), ok0)
@@ -333,6 +370,7 @@ def trace(
         max_error=st.max_err,
         probes_hit=st.hit,
         samples=samples,
+        end_configurations=np.where(st.closed[:, None, None], np.nan, st.qend),
     )
 
 
@@ -359,6 +397,7 @@ def _trace_compiled(
     thr: FloatArray | None,
     P: FloatArray | None,
     radius: float,
+    box: tuple[FloatArray, FloatArray] | None,
 ) -> TraceBatch:
     """:func:`trace` as one compiled loop per manifold (``analysis._trace_kernel``)."""
     from fault_tolerant_design.analysis._trace_kernel import trace_batch
@@ -370,9 +409,8 @@ def _trace_compiled(
     TP = np.ascontiguousarray(X[:, :3] if full else np.pad(X, ((0, 0), (0, 3 - X.shape[1]))))
     TR = np.ascontiguousarray(X[:, 3:].reshape(M, 3, 3) if full else np.zeros((M, 3, 3)))
     probes = np.zeros((M, 0, n)) if P is None else np.ascontiguousarray(P)
-    lims = opt.lower is not None or opt.upper is not None
-    lo = np.full(n, -np.inf) if opt.lower is None else np.asarray(opt.lower, dtype=np.float64)
-    hi = np.full(n, np.inf) if opt.upper is None else np.asarray(opt.upper, dtype=np.float64)
+    lims = box is not None
+    lo, hi = (np.full(n, -np.inf), np.full(n, np.inf)) if box is None else box
     out = {
         "start": np.empty((M, n)),
         "ok": np.zeros(M, dtype=bool),
@@ -384,6 +422,7 @@ def _trace_compiled(
         "steps": np.zeros(M, dtype=np.int64),
         "err": np.zeros(M),
         "hit": np.zeros((M, probes.shape[1]), dtype=bool),
+        "qend": np.full((M, 2, n), np.nan),
     }
     options = (float(opt.step), float(opt.min_step), float(opt.max_turn), int(opt.max_steps),
                float(opt.tolerance), int(opt.corrector_iterations), float(opt.damping))  # fmt: skip
@@ -404,6 +443,7 @@ def _trace_compiled(
         steps=out["steps"],
         max_error=out["err"],
         probes_hit=out["hit"],
+        end_configurations=np.where(out["closed"][:, None, None], np.nan, out["qend"]),
     )
 
 
@@ -411,6 +451,7 @@ def _advance(
     task: TaskKinematics,
     obj: KObjective,
     opt: TraceOptions,
+    box: tuple[FloatArray, FloatArray] | None,
     st: _State,
     A: NDArray[np.intp],
     X: FloatArray,
@@ -438,16 +479,13 @@ def _advance(
     good = pr.converged & (turn <= opt.max_turn) & (stray <= 0.5 * st.h[A])
     good &= np.linalg.norm(tn, axis=1) > 0
     st.steps[A] += 1
-    bad = A[~good]
+    out = good & ~_inside(qn, box)  # a limit crossed: bisect towards it, then end there
+    bad = A[~good | out]
     st.h[bad] *= 0.5
-    _end(st, bad[st.h[bad] < opt.min_step], _SING, opt.step)
-    inside = np.ones(A.size, dtype=bool)
-    if opt.lower is not None:
-        inside &= np.all(qn >= opt.lower, axis=1)
-    if opt.upper is not None:
-        inside &= np.all(qn <= opt.upper, axis=1)
-    _end(st, A[good & ~inside], _LIMIT, opt.step)
-    go = good & inside
+    small = st.h[A] < opt.min_step
+    _end(st, A[~good & small], _SING, opt.step)
+    _end(st, A[out & small], _LIMIT, opt.step)
+    go = good & ~out
     shut = go & _closes(st, A, qn, tn, opt.step)
     sa = A[shut]
     st.closed[sa] = True
@@ -522,6 +560,8 @@ class ManifoldTrace:
         end_reasons: For open traces, why each end stopped ("singularity", "joint_limit",
             "max_steps", "threshold"); empty when closed.
         max_position_error: Largest task error over all samples [m].
+        end_configurations: The last sample of each open end ``(E, n)`` [rad], in the order
+            of ``end_reasons`` (forward end first); ``(0, n)`` when closed.
     """
 
     task_point: FloatArray
@@ -533,6 +573,7 @@ class ManifoldTrace:
     closed: bool
     end_reasons: tuple[str, ...]
     max_position_error: float
+    end_configurations: FloatArray = field(default_factory=lambda: np.zeros((0, 0)))
 
 
 def refine_maxima(
@@ -639,6 +680,7 @@ def trace_manifolds(
             closed=bool(b.closed[i]),
             end_reasons=tuple(END_REASONS[c] for c in b.end_codes[i] if c),
             max_position_error=float(b.max_error[i]),
+            end_configurations=b.end_configurations[i][b.end_codes[i] > 0].copy(),
         )
         for i in range(len(Q0))
     ]

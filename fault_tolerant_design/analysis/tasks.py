@@ -35,6 +35,7 @@ __all__ = [
     "TaskKinematics",
     "as_task",
     "rotation_log",
+    "task_limits",
     "wrap_angle",
 ]
 
@@ -158,6 +159,23 @@ class EngineTask:
     def random_angles(self, count: int, seed: int | None = None) -> FloatArray:
         """Uniform random configurations within the robot's limits (``RobotModel.random_angles``)."""
         return self.kinematics.robot.random_angles(count, seed)
+
+
+def task_limits(task: object) -> tuple[FloatArray, FloatArray] | None:
+    """The joint-limit box ``(lower (n,), upper (n,))`` [rad] a task's analyses enforce.
+
+    Read from the task's ``lower`` / ``upper`` (an :class:`EngineTask`: the robot's limits);
+    full-turn joints are unbounded (:func:`~fault_tolerant_design.engine.limits.bounded_limits`).
+
+    Returns:
+        The box, or ``None`` when no joint is bounded (or the task has no limits).
+    """
+    from fault_tolerant_design.engine.limits import bounded_limits, has_active_limits
+
+    lo, hi = getattr(task, "lower", None), getattr(task, "upper", None)
+    if lo is None or hi is None or not has_active_limits(lo, hi):
+        return None
+    return bounded_limits(lo, hi)
 
 
 def as_task(
