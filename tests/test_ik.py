@@ -19,13 +19,21 @@ from tests.test_model import MODIFIED_ARM
 
 
 def test_ik_pose_and_position():
-    kin = Kinematics("panda")
+    # free joints: the perturbed starts leave the Panda's limits and the nearest solution of
+    # some rows lies outside them (the IK clamps to the robot's limits, tested below)
+    from fault_tolerant_design.engine.limits import within_limits, without_limits
+
+    limited = Kinematics("panda")
+    kin = Kinematics(without_limits(limited.robot))
     rob = kin.robot
-    T = rob.random_angles(20, seed=1)
+    T = limited.robot.random_angles(20, seed=1)
     p, R = kin.forward(T)
     Q0 = T + np.random.default_rng(2).normal(scale=0.3, size=T.shape)
     res = solve_ik(kin, Q0, p, R, max_iterations=300)
     assert res.converged.all()
+    lim = solve_ik(limited, Q0, p, R, max_iterations=300)
+    assert within_limits(lim.q, limited.robot.lower, limited.robot.upper).all()
+    assert lim.converged.sum() >= 15  # a solution inside exists for all; most are found
     p2, R2 = kin.forward(res.q)
     assert np.abs(p2 - p).max() < 1e-9 and np.abs(R2 - R).max() < 1e-8
     kp = Kinematics(rob, "position")

@@ -25,7 +25,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics
+from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics, task_limits
 from fault_tolerant_design.core.nullspace import damped_least_squares, project_gradient
 from fault_tolerant_design.engine.kinematics import Kinematics, Task
 from fault_tolerant_design.errors import InvalidArgumentError
@@ -99,9 +99,10 @@ def project(
     the reference used ``K_p = 0.5``. Rows whose error is within ``tolerance`` stop moving.
 
     Joint limits (``limits``) are enforced by *clamping*: the start and every iterate are
-    clipped into the box (a projected Newton iteration), so every returned configuration is
-    within the limits. A row whose solution lies outside the box stalls on its boundary and is
-    reported not converged (rejected), never moved outside.
+    clipped into the box (a projected Newton iteration with an active set: a joint on a bound
+    whose step points outwards is held, and the step is solved again with the other joints), so
+    every returned configuration is within the limits. A row whose solution lies outside the
+    box stalls on its boundary and is reported not converged (rejected), never moved outside.
 
     Args:
         task: Task kinematics.
@@ -159,6 +160,8 @@ def project(
         if max_error is not None:
             e = e * np.minimum(1.0, max_error / np.maximum(err[idx], 1e-300))[:, None]
         dq = damped_least_squares(Ja, gain * e, damping)
+        if box is not None:
+            dq = _free_joint_step(Q[idx], Ja, gain * e, dq, box, damping)
         if max_step is not None:
             norm = np.linalg.norm(dq, axis=1)
             dq *= np.minimum(1.0, max_step / np.maximum(norm, 1e-300))[:, None]
@@ -171,6 +174,25 @@ def project(
             e, J[idx] = task.residual(Q[idx], X[idx])
             err[idx] = np.linalg.norm(e, axis=1)
     return Projection(Q, err, err <= tolerance, J, it)
+
+
+def _free_joint_step(
+    Q: FloatArray,
+    J: FloatArray,
+    e: FloatArray,
+    dq: FloatArray,
+    box: tuple[FloatArray, FloatArray],
+    damping: float,
+) -> FloatArray:
+    """The DLS step with the joints that sit on a bound and would leave it held (their
+    Jacobian columns zeroed), for the rows that have such joints."""
+    held = ((Q <= box[0]) & (dq < 0)) | ((Q >= box[1]) & (dq > 0))
+    rows = np.flatnonzero(held.any(axis=1))
+    if rows.size:
+        Jf = J[rows] * ~held[rows][:, None, :]
+        dq = dq.copy()
+        dq[rows] = damped_least_squares(Jf, e[rows], damping) * ~held[rows]
+    return dq
 
 
 # --------------------------------------------------------------------------- engine-facing IK
@@ -231,7 +253,8 @@ def solve_ik(
     """DLS inverse kinematics with position (and orientation) feedback (eqs 126-128).
 
     :func:`project` on the task of ``kin`` (x, y for ``"planar"``, x, y, z otherwise) or, with
-    a target rotation, on the full pose (rotation error ``log(R_D R_A^T)`` in the base frame).
+    a target rotation, on the full pose (rotation error ``log(R_D R_A^T)`` in the base frame),
+    clamped to the robot's joint limits (:func:`~fault_tolerant_design.analysis.tasks.task_limits`).
 
     Args:
         kin: The batched kinematics.
@@ -278,6 +301,7 @@ def solve_ik(
         tolerance=tolerance,
         max_iterations=max_iterations,
         max_step=None,
+        limits=task_limits(task),
     )
     e, _ = task.residual(pr.configurations, T)
     perr = np.linalg.norm(e[:, :p], axis=1)
@@ -373,7 +397,8 @@ def ascend_in_nullspace(
     Each iteration moves ``q += alpha P grad / ||P grad||`` (``alpha <= step`` [rad]) with the
     null-space projector ``P`` of the task Jacobian, then pulls the task point back to the
     start by a few :func:`project` corrections (gain 1, no damping). A step is kept only if the
-    objective improves; otherwise ``alpha`` is halved for that row. For ``"K"`` ties between
+    objective improves and the corrected point is within the robot's joint limits (the
+    corrections clamp, see :func:`project`); otherwise ``alpha`` is halved for that row. For ``"K"`` ties between
     failure sets within ``tie_tolerance * ||J||`` use the min-norm subgradient (the steepest
     ascent direction of the minimum), which replaces Appendix B.2's ``alpha = K' - K`` step rule.
 
@@ -407,6 +432,7 @@ def ascend_in_nullspace(
         else _named_objective(kin, objective, failures, tie_tolerance)
     )
     task = EngineTask(kin)
+    box = task_limits(task)
     Q = _angles(kin, Q0)
     N = Q.shape[0]
     target = task.point(Q)
@@ -435,6 +461,7 @@ def ascend_in_nullspace(
             max_iterations=correction_iterations,
             tolerance=tolerance,
             max_step=None,
+            limits=box,
         )
         v_new, g_new = f(res.configurations)
         ok = (v_new > val[live]) & res.converged

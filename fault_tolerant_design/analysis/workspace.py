@@ -255,7 +255,7 @@ def workspace_task(robot: Any) -> TaskKinematics:
 
 
 def _name(robot: object) -> str:
-    return robot if isinstance(robot, str) else type(robot).__name__
+    return robot if isinstance(robot, str) else str(getattr(robot, "name", type(robot).__name__))
 
 
 def max_reach(

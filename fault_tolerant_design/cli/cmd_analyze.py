@@ -6,6 +6,7 @@ import argparse
 from typing import TYPE_CHECKING, Any, cast
 
 from .common import emit_json, positive_int
+from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
 if TYPE_CHECKING:
     from fault_tolerant_design.analysis.joint_space import RobotAnalysis
@@ -52,6 +53,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "distribution over the same samples and at the design configuration, next to K)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_limit_options(p)
     p.set_defaults(func=run)
 
 
@@ -84,7 +86,7 @@ def run(args: argparse.Namespace) -> int:
     from .common import progress_bar
 
     name = check_measure(args.measure)  # a bad name lists the valid ones
-    robot = load_robot(args.robot, args.tool_frame)  # errors before any progress bar
+    robot = apply_limit_options(load_robot(args.robot, args.tool_frame), args)  # errors first
     failure_sets(robot.nv, args.failures)  # validates --failures
     with progress_bar(args.samples, "sampling K") as advance:
         res = analyze(
@@ -103,7 +105,12 @@ def run(args: argparse.Namespace) -> int:
     )
     if args.json:
         emit_json(
-            {**res.to_dict(), "measure": name, **({"measure_summary": extra} if extra else {})}
+            {
+                **res.to_dict(),
+                "measure": name,
+                "joint_limits": limits_summary(robot),
+                **({"measure_summary": extra} if extra else {}),
+            }
         )
         return 0
     q = res.K_quantiles

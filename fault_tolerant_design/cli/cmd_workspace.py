@@ -2,7 +2,8 @@
 
 ``ftd workspace ROBOT [--points N] [--cloud M] [--gamma G] [--k-max X] [--effort E]
 [--effort-check] [--seed S] [--chunk-size C] [--json] [--figure FILE] [--workers N | --scheduler
-ADDRESS] [--checkpoint DIR | --resume DIR]`` (Section 6.4; execution options:
+ADDRESS] [--checkpoint DIR | --resume DIR] [--limits FILE | --ignore-limits]`` (Section 6.4;
+execution options:
 :mod:`fault_tolerant_design.cli.execution_options`). Ctrl-C abandons the chunks in flight and
 prints the estimate of the points finished so far, with its sample count. ``--effort-check`` adds ``effort_check``: ``[{"effort", "W_K_pct", "W_K_se"}]``
 for efforts 1, 2 and 4 on the same points and seed.
@@ -25,6 +26,7 @@ from .execution_options import (
     execution_progress,
     warn_corrupt_chunks,
 )
+from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
 if TYPE_CHECKING:
     from fault_tolerant_design.analysis.workspace import WorkspaceResult
@@ -108,6 +110,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="points per chunk (default 1000): the unit of work, checkpoint and progress",
     )
     add_execution_options(p)
+    add_limit_options(p)
     p.set_defaults(func=run)
 
 
@@ -133,6 +136,7 @@ def _summary(r: WorkspaceResult, robot: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.analysis.workspace import iter_workspace, workspace_task
+    from fault_tolerant_design.engine.model import load_robot
 
     if args.seed is not None and args.seed < 0:
         raise InvalidArgumentError(
@@ -141,7 +145,8 @@ def run(args: argparse.Namespace) -> int:
     if args.figure is not None:
         check_output_file(args.figure, "--figure")
     config = execution_config(args)
-    task = workspace_task(args.robot)  # bad robots fail here, before the progress bar
+    robot = apply_limit_options(load_robot(args.robot), args)  # bad robots fail here, first
+    task = workspace_task(robot)
     last = None
     interrupted = False
     with execution_progress(args.points, "workspace points") as monitor:
@@ -176,6 +181,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         d = last.to_dict()
         d["robot"] = args.robot
+        d["joint_limits"] = limits_summary(robot)
         if checks is not None:
             d["effort_check"] = checks
         if args.figure is not None and not interrupted:
