@@ -113,3 +113,15 @@ def test_cli_limits_options(capsys, tmp_path):
     assert main([*base, "--limits", str(f)]) == 2
     err = capsys.readouterr().err.strip()
     assert "elbow" in err and "joint_1, joint_2, joint_3" in err
+
+
+def test_no_catalog_arm_has_an_active_limit():
+    """Why the figures are unchanged: every catalog arm's joints span a full turn, so the
+    enforced box is empty (``task_limits`` is ``None``) and the stack runs the code path of
+    the reference (no clamping, no limit ends); ``--ignore-limits`` leaves them as they are."""
+    from fault_tolerant_design.design.catalog import catalog_names
+
+    for name in catalog_names():
+        arm = load_robot(name)
+        assert not has_active_limits(arm.lower, arm.upper), name
+        np.testing.assert_array_equal(without_limits(arm).upper, arm.upper)

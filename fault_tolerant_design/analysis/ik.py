@@ -138,7 +138,7 @@ def project(
         ) from None
     box = None if limits is None else (np.asarray(limits[0], float), np.asarray(limits[1], float))
     if box is not None:
-        Q = np.clip(Q, box[0], box[1])
+        np.clip(Q, box[0], box[1], out=Q)
     N, m = len(Q), task.task_dim
     err = np.full(N, np.inf)
     J = np.zeros((N, m, task.dof))

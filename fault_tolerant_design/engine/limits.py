@@ -100,7 +100,7 @@ def _checked(limits: Mapping[str, object]) -> dict[str, tuple[float, float]]:
     out: dict[str, tuple[float, float]] = {}
     for name, pair in limits.items():
         ok = isinstance(pair, Sequence) and not isinstance(pair, str) and len(pair) == 2
-        vals = list(pair) if ok else []  # type: ignore[arg-type]
+        vals = list(pair) if ok else []  # type: ignore[call-overload]
         if not ok or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals):
             raise InvalidArgumentError(
                 f"joint {name!r}: limits must be [lower, upper] in rad; got {pair!r}", pair
