@@ -125,3 +125,22 @@ def test_no_catalog_arm_has_an_active_limit():
         arm = load_robot(name)
         assert not has_active_limits(arm.lower, arm.upper), name
         np.testing.assert_array_equal(without_limits(arm).upper, arm.upper)
+
+
+def test_report_section_joint_limits_quick(tmp_path):
+    from fault_tolerant_design.report.base import ReportContext
+    from fault_tolerant_design.report.sections import SECTIONS
+
+    s = SECTIONS["joint_limits"](ReportContext(tmp_path, True, 0))
+    rows = [r for r in s.text.splitlines() if r.startswith("| panda") or r.startswith("| xarm7")]
+    assert len(rows) == 12  # 2 arms x (2 tasks x 2 limit modes + 2 manifold rows)
+    d = s.data
+    for arm in ("panda", "xarm7"):
+        for task in ("position", "full"):
+            a, b = d[f"{arm}/{task}/URDF limits"], d[f"{arm}/{task}/ignored"]
+            assert a["seed"] != b["seed"] and np.isfinite([a["K_mean"], b["K_mean"]]).all()
+            assert a["K_mean"] != b["K_mean"]  # both arms have active limits
+        # poses of in-limit configurations are reachable within the limits; effort 2 finds
+        # them all here (effort 1 misses a short arc of a Panda pose near two limits)
+        m = d[f"{arm}/manifolds/URDF limits/effort2"]
+        assert m["reachable"] == d["poses"]

@@ -57,7 +57,7 @@ from fault_tolerant_design.analysis.manifold_search import (
 )
 from fault_tolerant_design.analysis.manifolds import TraceOptions
 from fault_tolerant_design.analysis.objective import failure_objective
-from fault_tolerant_design.analysis.tasks import TaskKinematics, as_task
+from fault_tolerant_design.analysis.tasks import TaskKinematics, as_task, task_limits
 from fault_tolerant_design.core.nullspace import damped_least_squares
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
@@ -271,7 +271,9 @@ def max_reach(
     Each of the ``candidates`` farthest cloud configurations is pushed radially outwards by
     damped least squares steps of ``f |x|``; a step that increases ``|x|`` is accepted and
     ``f`` grows (up to 5 %), otherwise ``f`` is halved. Near the boundary the Jacobian becomes
-    singular and the steps shrink; the iteration stops when every ``f`` is below ``1e-9``.
+    singular and the steps shrink; the iteration stops when every ``f`` is below ``1e-9``. A step
+    leaving the task's joint limits (:func:`~fault_tolerant_design.analysis.tasks.task_limits`)
+    is rejected like one that does not increase ``|x|``.
 
     Args:
         task: A positional task.
@@ -291,6 +293,7 @@ def max_reach(
     x, J = task.point(Q), task.jacobian(Q)
     nx = np.linalg.norm(x, axis=1)
     lam = (1e-6 * float(np.max(nx)) + 1e-12) ** 2  # eq 126 damping [m^2]
+    box = task_limits(task)
     for _ in range(iterations):
         act = np.flatnonzero(f > 1e-9)
         if act.size == 0:
@@ -301,6 +304,8 @@ def max_reach(
         xn, Jn = task.point(Qn), task.jacobian(Qn)
         nn = np.linalg.norm(xn, axis=1)
         up = nn > nx[act]
+        if box is not None:
+            up &= np.all((Qn >= box[0]) & (Qn <= box[1]), axis=1)
         a_up, a_dn = act[up], act[~up]
         Q[a_up], x[a_up], J[a_up], nx[a_up] = Qn[up], xn[up], Jn[up], nn[up]
         f[a_up] = np.minimum(0.05, f[a_up] * 1.5)

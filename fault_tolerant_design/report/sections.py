@@ -18,6 +18,7 @@ from fault_tolerant_design.core.measures import measure
 from fault_tolerant_design.design.catalog import CATALOG_DIR, catalog_names
 from fault_tolerant_design.report import published as P
 from fault_tolerant_design.report import sections_design7r as design7r
+from fault_tolerant_design.report import sections_limits as limits
 from fault_tolerant_design.report import sections_planar as planar
 from fault_tolerant_design.report import sections_spatial as spatial
 from fault_tolerant_design.report import sections_volumes as volumes
@@ -138,5 +139,6 @@ SECTIONS: dict[str, SectionFunction] = {
     "table12": volumes.section_table_12,
     "trajectories": volumes.section_trajectories,
     "appendix_f": volumes.section_appendix_f,
+    "joint_limits": limits.section_joint_limits,
     "catalog": _catalog,
 }
