@@ -7,6 +7,7 @@ SIGKILL tests of the CLI are in tests/test_execution_cli.py.
 from __future__ import annotations
 
 import pickle
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -177,3 +178,35 @@ def test_workspace_context_ships_by_value():
         np.testing.assert_array_equal(a[k], b[k])
     robot = clone.cloud.task.kinematics.robot
     assert robot.name == setup.cloud.task.kinematics.robot.name and robot.tool_frame
+
+
+@pytest.mark.slow
+def test_volumes_run_on_the_execution_layer(tmp_path):
+    """ftd volumes' chunks through a checkpoint, one chunk lost and one corrupt, resumed: the
+    same result as the straight run (timings aside); a changed parameter is refused."""
+    from fault_tolerant_design.analysis import volumes as V
+
+    ctx = V.prepare_volumes(
+        "modified_arm", algorithm="A", n_cloud=3000, fiber_starts=2, chunk_points=4, seed=3
+    )
+
+    def strip(r):
+        d = r.to_dict()
+        d.pop("timings")
+        return d
+
+    a = list(V.iter_volumes(ctx, points=12))[-1]
+    ck = tmp_path / "ck"
+    list(V.iter_volumes(ctx, points=12, execution=E.ExecutionConfig(checkpoint=ck)))
+    (ck / "chunk-000000.bin").unlink()
+    (ck / "chunk-000002.bin").write_bytes(b"FTDCHUNK1 0\n")
+    b = list(V.iter_volumes(ctx, points=12, execution=E.ExecutionConfig(resume=ck)))[-1]
+    assert strip(a) == strip(b) and b.complete
+    assert b.timings["chunks_loaded"] == 1 and b.timings["chunks_corrupt"] == [2]
+    np.testing.assert_array_equal(a.values, b.values)
+    with pytest.raises(InvalidArgumentError, match=r"k_threshold \(checkpoint 0.2, this run 0.3\)"):
+        list(
+            V.iter_volumes(
+                replace(ctx, k_threshold=0.3), points=12, execution=E.ExecutionConfig(resume=ck)
+            )
+        )

@@ -38,21 +38,32 @@ techniques act on the position task (4-D null space) from the design configurati
 
 The Monte Carlo loop is a pure function of ``(context, chunk index, numpy Generator)``
 (:func:`volume_chunk`) returning summable arrays, and :func:`combine_chunks` / :func:`result_from`
-turn partials into a :class:`VolumeResult`; :func:`iter_volumes` runs chunks in process and
-yields the running estimate (and stops at a target interval).
+turn partials into a :class:`VolumeResult`; :func:`volumes_job` hands the chunks to the
+execution layer (:mod:`fault_tolerant_design.analysis.execution`: in-process, on Dask,
+checkpointed, the same result everywhere) and :func:`iter_volumes` yields the running estimate
+(and stops at a target interval, checked on the chunks ``0 .. k`` in order wherever they ran).
 """
 
 from __future__ import annotations
 
+import hashlib
 import math
 import time
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
+from fault_tolerant_design.analysis.execution import (
+    ChunkedJob,
+    ExecutionConfig,
+    ProgressUpdate,
+    RunningEstimate,
+    chunk_rng,
+    iter_chunks,
+)
 from fault_tolerant_design.analysis.orientations import (
     V_O_MAX,
     quaternion_to_matrix,
@@ -73,6 +84,7 @@ __all__ = [
     "prepare_volumes",
     "result_from",
     "volume_chunk",
+    "volumes_job",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -469,8 +481,9 @@ def evaluate_positions(
 
 
 def chunk_generator(seed: int, index: int) -> np.random.Generator:
-    """Generator of chunk ``index``: child ``index`` of ``numpy.random.SeedSequence(seed)``."""
-    return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(index,))))
+    """Generator of chunk ``index``: child ``index`` of ``numpy.random.SeedSequence(seed)``
+    (:func:`~fault_tolerant_design.analysis.execution.chunk_rng`)."""
+    return chunk_rng(seed, index)
 
 
 def _ball(rng: np.random.Generator, count: int, radius: float) -> FloatArray:
@@ -562,6 +575,9 @@ class VolumeResult:
         complete: False for an interrupted (partial) run.
         positions: ``(N_p, 3)`` sampled positions [m].
         values: ``(N_p, 4)`` per-position ``r, t, o, f`` (see the module docstring).
+        timings: How the run went (backend, workers, chunks computed / loaded / corrupt,
+            start-up and execution seconds); with ``seconds`` the only part of
+            :meth:`to_dict` that varies between runs of the same job.
     """
 
     robot: str
@@ -582,6 +598,7 @@ class VolumeResult:
     complete: bool
     positions: FloatArray = field(repr=False)
     values: FloatArray = field(repr=False)
+    timings: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
     def max_ci95_pct(self) -> float:
@@ -604,8 +621,8 @@ class VolumeResult:
             k_threshold=self.k_threshold,
             n_starts=self.n_starts,
             seed=self.seed,
-            seconds=self.seconds,
             partial=not self.complete,
+            timings={**self.timings, "seconds": self.seconds},
         )
         return d
 
@@ -651,6 +668,57 @@ def result_from(
     )
 
 
+def volumes_job(ctx: VolumeContext, n_chunks: int) -> ChunkedJob:
+    """The estimate as a job of the execution layer: chunk ``i`` is :func:`volume_chunk`.
+
+    Its parameters (recorded in checkpoints) are the settings plus a SHA-256 of the cloud
+    configurations and positions (which fixes the arm, the seed and the cloud size).
+
+    Args:
+        ctx: From :func:`prepare_volumes`.
+        n_chunks: Number of chunks of ``ctx.chunk_points`` positions.
+
+    Returns:
+        The :class:`~fault_tolerant_design.analysis.execution.ChunkedJob`.
+    """
+    h = hashlib.sha256(np.ascontiguousarray(ctx.cloud_q).tobytes())
+    h.update(np.ascontiguousarray(ctx.cloud_x).tobytes())
+    return ChunkedJob(
+        name="volumes",
+        seed=ctx.seed,
+        units=(ctx.chunk_points,) * n_chunks,
+        params={
+            "robot": ctx.robot_name,
+            "algorithm": ctx.algorithm,
+            "technique": ctx.technique,
+            "k_threshold": ctx.k_threshold,
+            "n_orientations": ctx.n_orientations,
+            "chunk_points": ctx.chunk_points,
+            "n_starts": ctx.n_starts,
+            "fiber_starts": ctx.fiber_starts,
+            "effort": ctx.effort,
+            "search": f"{ctx.search.__module__}.{ctx.search.__qualname__}",
+            "cloud_sha256": h.hexdigest(),
+        },
+        context=ctx,
+        chunk=volume_chunk,
+        estimate=lambda parts: _running_v_ft(ctx, parts),
+        warmup=_warmup,
+    )
+
+
+def _running_v_ft(ctx: VolumeContext, parts: Sequence[dict[str, Any]]) -> RunningEstimate:
+    """Running ``V_FT`` [%] and its 95 % interval over finished chunks (any order)."""
+    r = result_from(ctx, combine_chunks(parts))
+    v, h = r.pct["V_FT"], r.ci95_pct["V_FT"]
+    return RunningEstimate("V_FT %", v, v - h, v + h)
+
+
+def _warmup(ctx: VolumeContext) -> None:
+    """Compile (or load) the kernels on a worker: one position, one orientation."""
+    volume_chunk(replace(ctx, chunk_points=1, n_orientations=1), 0, chunk_rng(0, 0))
+
+
 def iter_volumes(
     ctx: VolumeContext,
     *,
@@ -658,8 +726,15 @@ def iter_volumes(
     target_ci: float | None = None,
     max_points: int = 200_000,
     min_points: int = 128,
+    execution: ExecutionConfig | None = None,
+    monitor: Callable[[ProgressUpdate], None] | None = None,
 ) -> Iterator[VolumeResult]:
-    """Run chunks in process and yield the running :class:`VolumeResult` after each.
+    """Run the chunks and yield the running :class:`VolumeResult` over chunks ``0 .. k``.
+
+    The chunks run through :func:`~fault_tolerant_design.analysis.execution.iter_chunks`
+    (in-process by default; on Dask, checkpointed, resumable); results and the adaptive stop
+    are evaluated on the chunks ``0 .. k`` in index order, so they do not depend on where or in
+    which order the chunks ran.
 
     Args:
         ctx: The context.
@@ -668,10 +743,16 @@ def iter_volumes(
             (after at least ``min_points`` positions).
         max_points: Cap for the adaptive mode.
         min_points: Smallest sample for the adaptive stop.
+        execution: Backend and checkpointing (default: in-process).
+        monitor: Called after each chunk with a
+            :class:`~fault_tolerant_design.analysis.execution.ProgressUpdate` (running
+            ``V_FT`` and its 95 % interval).
 
     Raises:
         InvalidArgumentError: If neither or both of ``points`` / ``target_ci`` are given, or
-            either is not positive.
+            either is not positive; a checkpoint that cannot be resumed; an unreachable
+            scheduler.
+        InputFileError: If a checkpoint cannot be written or read.
     """
     if (points is None) == (target_ci is None):
         raise InvalidArgumentError("give exactly one of points or target_ci", (points, target_ci))
@@ -683,15 +764,22 @@ def iter_volumes(
         raise InvalidArgumentError(f"target_ci must be > 0; got {target_ci!r}", target_ci)
     limit = points if points is not None else max_points
     n_chunks = -(-limit // ctx.chunk_points)
-    partials: list[dict[str, Any]] = []
+    job = volumes_job(ctx, n_chunks)
+    done: dict[int, dict[str, Any]] = {}
+    prefix = 0
     t0 = time.perf_counter()
-    for i in range(n_chunks):
-        partials.append(volume_chunk(ctx, i, chunk_generator(ctx.seed, i)))
-        last = i == n_chunks - 1
-        res = result_from(
-            ctx, combine_chunks(partials), seconds=time.perf_counter() - t0, complete=last
-        )
-        if target_ci is not None and res.points >= min_points and res.max_ci95_pct <= target_ci:
-            yield result_from(ctx, combine_chunks(partials), seconds=res.seconds, complete=True)
-            return
-        yield res
+    for ev in iter_chunks(job, execution, progress=monitor):
+        done[ev.index] = ev.partial
+        while prefix in done:  # every prefix in order: the adaptive stop is where in-process's is
+            prefix += 1
+            res = result_from(
+                ctx,
+                combine_chunks([done[i] for i in range(prefix)]),
+                seconds=time.perf_counter() - t0,
+                complete=prefix == n_chunks,
+            )
+            res = replace(res, timings=ev.timings.to_dict())
+            if target_ci is not None and res.points >= min_points and res.max_ci95_pct <= target_ci:
+                yield replace(res, complete=True)
+                return  # closing iter_chunks cancels the chunks still running
+            yield res

@@ -1,7 +1,9 @@
 """``ftd volumes ROBOT``: six-dimensional workspace volumes of a 7-joint arm (Section 7.3.4).
 
 ``ftd volumes ROBOT [--algorithm A|B] [--points N | --target-ci X] [--orientations N_o]
-[--k-threshold G] [--technique T] [--seed S] [--json]``. Prints V_r, V_FT3d, V_6d and V_FT as
+[--k-threshold G] [--technique T] [--seed S] [--json] [--workers N | --scheduler ADDRESS]
+[--checkpoint DIR | --resume DIR]`` (execution options:
+:mod:`fault_tolerant_design.cli.execution_options`). Prints V_r, V_FT3d, V_6d and V_FT as
 absolute values and as percentages of their maxima with 95 % intervals. Ctrl-C prints the
 estimate of the chunks finished so far, labelled partial.
 """
@@ -14,6 +16,12 @@ import sys
 from typing import TYPE_CHECKING
 
 from .common import emit_json, positive_int
+from .execution_options import (
+    add_execution_options,
+    execution_config,
+    execution_progress,
+    warn_corrupt_chunks,
+)
 
 if TYPE_CHECKING:
     from fault_tolerant_design.analysis.volumes import VolumeResult
@@ -132,6 +140,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="random seed (default: the package seed)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_execution_options(p)
     p.set_defaults(func=run)
 
 
@@ -157,10 +166,9 @@ def summary(r: VolumeResult) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
     from fault_tolerant_design.analysis.volumes import iter_volumes, prepare_volumes
 
+    config = execution_config(args)
     points = (args.points or 256) if args.target_ci is None else None
     ctx = prepare_volumes(
         args.robot,
@@ -174,24 +182,21 @@ def run(args: argparse.Namespace) -> int:
         chunk_points=min(256, points) if points is not None else 256,
         seed=args.seed,
     )
-    total = points if points is not None else None
     last = None
     interrupted = False
-    with tqdm(
-        total=total, desc="volumes", unit="pos", file=sys.stderr, leave=False, dynamic_ncols=True
-    ) as bar:
+    total = None if points is None else -(-points // ctx.chunk_points) * ctx.chunk_points
+    with execution_progress(total, "volumes") as monitor:
         try:
-            for res in iter_volumes(ctx, points=points, target_ci=args.target_ci):
-                bar.update(res.points - bar.n)
-                bar.set_postfix_str(
-                    " ".join(f"{k}={res.pct[k]:.0f}+-{res.ci95_pct[k]:.0f}" for k in res.pct)
-                )
+            for res in iter_volumes(
+                ctx, points=points, target_ci=args.target_ci, execution=config, monitor=monitor
+            ):
                 last = res
         except KeyboardInterrupt:
             interrupted = True
     if last is None:
         print("ftd volumes: interrupted before any chunk finished", file=sys.stderr)
         return 130
+    warn_corrupt_chunks("volumes", last.timings)
     if interrupted and last.complete:  # pragma: no cover - interrupted after the last chunk
         interrupted = False
     if args.json:

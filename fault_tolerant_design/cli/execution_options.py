@@ -101,10 +101,11 @@ def _postfix(update: ProgressUpdate) -> str:
 
 
 @contextmanager
-def execution_progress(total: int, desc: str) -> Iterator[Callable[[ProgressUpdate], None]]:
+def execution_progress(total: int | None, desc: str) -> Iterator[Callable[[ProgressUpdate], None]]:
     """One tqdm bar on stderr for a chunked run, whichever backend; yields the ``monitor``.
 
-    The bar counts work units (e.g. points, checkpointed ones included), shows the running
+    The bar counts work units (e.g. points, checkpointed ones included; ``total=None`` for an
+    adaptive run of unknown length), shows the running
     estimate with its 95 % interval, and appears with the first finished chunk (an error
     before it, e.g. a refused resume, stays one line on stderr).
     """

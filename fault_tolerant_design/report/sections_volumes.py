@@ -108,7 +108,7 @@ def _volume_comparisons(robot: str, r: Any, pub: Any) -> list[Comparison]:
 
 def _data(r: Any) -> dict[str, Any]:
     d = r.to_dict()
-    d.pop("seconds", None)
+    d.pop("timings", None)  # wall time and backend: not part of the result
     return d
 
 
