@@ -1,4 +1,5 @@
-"""``ftd permutations JAC [--limit N] [--urdf-dir DIR] [--write SPEC] [--seed S] [--json]``.
+"""``ftd permutations JAC [--limit N] [--urdf-dir DIR] [--write SPEC] [--seed S] [--json]
+[--workers N | --scheduler ADDRESS] [--checkpoint DIR | --resume DIR]``.
 
 Every column order of a 6 x n revolute Jacobian through the DH solver and the maximum-reach search
 (Section 7.4.1, Figure 32); the min / median / max designs chosen by the data, ties as ties.
@@ -10,17 +11,23 @@ import argparse
 import math
 from pathlib import Path
 
+from fault_tolerant_design.analysis.column_order_runs import run_column_order_sweep
 from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, load_jacobian
 from fault_tolerant_design.design.catalog import order_design, write_design
 from fault_tolerant_design.design.column_orders import (
     MAX_UNLIMITED_JOINTS,
     ColumnOrderSweep,
-    sweep_column_orders,
 )
 from fault_tolerant_design.design.dh_from_jacobian import nearest_revolute_jacobian
 from fault_tolerant_design.errors import InputFileError, InvalidArgumentError
 
-from .common import emit_json, positive_int, progress_bar
+from .common import emit_json, positive_int
+from .execution_options import (
+    add_execution_options,
+    execution_config,
+    execution_progress,
+    warn_corrupt_chunks,
+)
 
 _CHOICES = ("min", "median", "max", "ties", "all")
 
@@ -57,6 +64,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "tied with them), all (default min,median,max)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_execution_options(p)
     p.set_defaults(func=run)
 
 
@@ -101,11 +109,15 @@ def run(args: argparse.Namespace) -> int:
             f"{MAX_UNLIMITED_JOINTS}",
             n,
         )
+    config = execution_config(args)
     total = min(math.factorial(n), args.limit or math.factorial(n))
-    with progress_bar(total, "column orders") as advance:
-        sweep = sweep_column_orders(J, limit=args.limit, seed=args.seed, progress=advance)
+    with execution_progress(total, "column orders") as monitor:
+        sweep, timings = run_column_order_sweep(
+            J, limit=args.limit, seed=args.seed, execution=config, monitor=monitor
+        )
+    warn_corrupt_chunks("permutations", timings.to_dict())
     stem = Path(args.jac).stem if args.jac not in JACOBIAN_NAMES else args.jac
-    written = []
+    written: list[str] = []
     if out_dir is not None:
         for label, i in _picked(tokens, sweep):
             order = [int(c) for c in sweep.orders[i]]
@@ -116,6 +128,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         out = sweep.to_dict()
         out["written"] = written
+        out["timings"] = timings.to_dict()
         emit_json(out)
         return 0
     lines = [f"{len(sweep.R_max)} column orders of {args.jac} (seed {sweep.seed}):"]

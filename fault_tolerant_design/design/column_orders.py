@@ -43,9 +43,13 @@ from fault_tolerant_design.seeds import DEFAULT_SEED
 __all__ = [
     "DEFAULT_TIE_TOLERANCE",
     "MAX_UNLIMITED_JOINTS",
+    "ColumnOrderPlan",
     "ColumnOrderSweep",
     "column_orders",
+    "finish_sweep",
     "order_designs",
+    "plan_chunk",
+    "plan_column_orders",
     "sweep_chunk",
     "sweep_column_orders",
 ]
@@ -218,6 +222,115 @@ def _choose(R: NDArray[np.float64], tol: float) -> tuple[dict[str, int], dict[st
     return chosen, ties
 
 
+@dataclass(frozen=True)
+class ColumnOrderPlan:
+    """A column-order sweep before it runs: what every chunk reads (the execution layer's
+    context; :func:`plan_chunk` is its chunk function).
+
+    Attributes:
+        Jrev: Exact revolute Jacobian ``(6, n)`` every order is solved from.
+        residual: Distance of the input to ``Jrev``.
+        orders: ``(N, n)`` 1-based column orders, lexicographic.
+        cloud_q: Shared reach cloud ``(M, n)`` [rad].
+        chunk: Designs per chunk.
+        candidates: Refined candidates per design.
+        seed: Seed of the cloud.
+        cloud: Cloud size.
+    """
+
+    Jrev: NDArray[np.float64] = field(repr=False)
+    residual: float
+    orders: NDArray[np.int64] = field(repr=False)
+    cloud_q: NDArray[np.float64] = field(repr=False)
+    chunk: int
+    candidates: int
+    seed: int
+    cloud: int
+
+    @property
+    def chunk_sizes(self) -> tuple[int, ...]:
+        """Designs in each chunk."""
+        N, c = len(self.orders), self.chunk
+        return tuple(min(c, N - lo) for lo in range(0, N, c))
+
+
+def plan_column_orders(
+    J: ArrayLike,
+    *,
+    limit: int | None = None,
+    cloud: int = DEFAULT_CLOUD,
+    candidates: int = DEFAULT_CANDIDATES,
+    seed: int | None = None,
+    tolerance: float = DEFAULT_REVOLUTE_TOLERANCE,
+    chunk: int = _CHUNK,
+) -> ColumnOrderPlan:
+    """Project ``J``, list the orders and draw the reach cloud (see :func:`sweep_column_orders`).
+
+    Raises:
+        InvalidJacobianError: If ``J`` is not a finite 6 x n array.
+        NotRevoluteError: If a column is not revolute within ``tolerance``.
+        InvalidArgumentError: If ``limit``, ``cloud``, ``candidates``, ``chunk`` or the seed is
+            invalid, or ``n > 9`` without ``limit``.
+    """
+    Jrev, residual = _projected(J, tolerance)
+    n = Jrev.shape[1]
+    if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
+        raise InvalidArgumentError(f"chunk must be a positive integer; got {chunk!r}", chunk)
+    orders = np.array(list(column_orders(n, limit)), dtype=np.int64)
+    seed = DEFAULT_SEED if seed is None else seed
+    Q = reach_cloud(n, cloud, seed)
+    return ColumnOrderPlan(
+        Jrev, residual, orders, Q, int(chunk), int(candidates), int(seed), int(cloud)
+    )
+
+
+def plan_chunk(
+    plan: ColumnOrderPlan, index: int, rng: np.random.Generator | None = None
+) -> dict[str, NDArray[np.float64]]:
+    """Chunk ``index`` of a sweep: ``{"R_max": (C,), "q": (C, n)}`` (pure; ``rng`` unused, the
+    only randomness is the plan's cloud)."""
+    del rng
+    lo = index * plan.chunk
+    R, q = sweep_chunk(
+        plan.Jrev, plan.orders[lo : lo + plan.chunk], plan.cloud_q, candidates=plan.candidates
+    )
+    return {"R_max": np.asarray(R), "q": np.asarray(q)}
+
+
+def finish_sweep(
+    plan: ColumnOrderPlan,
+    parts: list[dict[str, NDArray[np.float64]]],
+    *,
+    tie_tolerance: float = DEFAULT_TIE_TOLERANCE,
+) -> ColumnOrderSweep:
+    """The :class:`ColumnOrderSweep` from every chunk's part, in chunk order.
+
+    Raises:
+        InvalidArgumentError: If ``tie_tolerance`` is not a number >= 0.
+    """
+    if not (isinstance(tie_tolerance, (int, float)) and tie_tolerance >= 0):
+        raise InvalidArgumentError(
+            f"tie_tolerance must be a number >= 0; got {tie_tolerance!r}", tie_tolerance
+        )
+    R_all = np.concatenate([p["R_max"] for p in parts])
+    chosen, ties = _choose(R_all, float(tie_tolerance))
+    return ColumnOrderSweep(
+        orders=plan.orders,
+        R_max=R_all,
+        q_at_R_max=np.concatenate([p["q"] for p in parts]),
+        residual=plan.residual,
+        min_index=chosen["min"],
+        median_index=chosen["median"],
+        max_index=chosen["max"],
+        ties=ties,
+        tie_tolerance=float(tie_tolerance),
+        seed=plan.seed,
+        cloud=plan.cloud,
+        candidates=plan.candidates,
+        complete=len(plan.orders) == math.factorial(plan.Jrev.shape[1]),
+    )
+
+
 def sweep_column_orders(
     J: ArrayLike,
     *,
@@ -231,6 +344,9 @@ def sweep_column_orders(
     progress: Callable[[int], None] | None = None,
 ) -> ColumnOrderSweep:
     """Every column order of ``J`` through the DH solver and the maximum-reach search (Figure 32).
+
+    In this process, chunk after chunk; ``analysis.column_order_runs`` runs the same chunks on
+    the execution layer (Dask, checkpoints) with the same result.
 
     Args:
         J: Revolute Jacobian, shape ``(6, n)``.
@@ -252,38 +368,17 @@ def sweep_column_orders(
         InvalidArgumentError: If ``limit``, ``cloud``, ``candidates``, ``chunk``, the seed or
             ``tie_tolerance`` is invalid, or ``n > 9`` without ``limit``.
     """
-    Jrev, residual = _projected(J, tolerance)
-    n = Jrev.shape[1]
     if not (isinstance(tie_tolerance, (int, float)) and tie_tolerance >= 0):
         raise InvalidArgumentError(
             f"tie_tolerance must be a number >= 0; got {tie_tolerance!r}", tie_tolerance
         )
-    if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
-        raise InvalidArgumentError(f"chunk must be a positive integer; got {chunk!r}", chunk)
-    orders = np.array(list(column_orders(n, limit)), dtype=np.int64)
-    seed = DEFAULT_SEED if seed is None else seed
-    Q = reach_cloud(n, cloud, seed)
-    R_parts, q_parts = [], []
-    for lo in range(0, len(orders), chunk):
-        R, q = sweep_chunk(Jrev, orders[lo : lo + chunk], Q, candidates=candidates)
-        R_parts.append(R)
-        q_parts.append(q)
+    plan = plan_column_orders(
+        J, limit=limit, cloud=cloud, candidates=candidates, seed=seed, tolerance=tolerance,
+        chunk=chunk,
+    )  # fmt: skip
+    parts = []
+    for i, size in enumerate(plan.chunk_sizes):
+        parts.append(plan_chunk(plan, i))
         if progress is not None:
-            progress(len(R))
-    R_all = np.concatenate(R_parts)
-    chosen, ties = _choose(R_all, float(tie_tolerance))
-    return ColumnOrderSweep(
-        orders=orders,
-        R_max=R_all,
-        q_at_R_max=np.concatenate(q_parts),
-        residual=residual,
-        min_index=chosen["min"],
-        median_index=chosen["median"],
-        max_index=chosen["max"],
-        ties=ties,
-        tie_tolerance=float(tie_tolerance),
-        seed=int(seed),
-        cloud=int(cloud),
-        candidates=int(candidates),
-        complete=len(orders) == math.factorial(n),
-    )
+            progress(size)
+    return finish_sweep(plan, parts, tie_tolerance=tie_tolerance)
