@@ -140,3 +140,44 @@ def test_sigkill_resume_corrupt_and_refusal(tmp_path):
     assert bad.returncode == 2 and bad.stdout == ""
     assert bad.stderr.strip().count("\n") == 0
     assert "seed (checkpoint 13, this run 14)" in bad.stderr
+
+
+@pytest.mark.slow
+def test_permutations_and_volumes_same_json_on_a_local_cluster(tmp_path):
+    """``ftd permutations`` and ``ftd volumes`` through the execution options: the in-process
+    JSON equals the 2-worker one and the resumed one (timings aside), and equals the library's
+    in-process sweep."""
+    import numpy as np
+
+    from fault_tolerant_design.core.jacobians import load_jacobian
+    from fault_tolerant_design.design.column_orders import sweep_column_orders
+
+    perm = ["permutations", "eq98", "--limit", "600", "--seed", "4", "--json"]
+    a = _ftd(*perm)
+    assert a.returncode == 0, a.stderr
+    b = _ftd(*perm, "--workers", "2")
+    assert b.returncode == 0, b.stderr
+    ja, _ = _without_timings(a.stdout)
+    jb, tb = _without_timings(b.stdout)
+    assert ja == jb and tb["n_workers"] == 2 and tb["n_chunks"] == 3
+    ref = sweep_column_orders(load_jacobian("eq98"), limit=600, seed=4).to_dict()
+    got = json.loads(ja)
+    assert got["max"] == json.loads(json.dumps(ref["max"]))
+    assert np.allclose(
+        [d["R_max"] for d in got["designs"]], [d["R_max"] for d in ref["designs"]], rtol=0, atol=0
+    )
+
+    vol = ["volumes", "modified_arm", "--algorithm", "A", "--points", "8", "--cloud", "3000",
+           "--fiber-starts", "2", "--seed", "5", "--json"]  # fmt: skip
+    ck = tmp_path / "vol"
+    c = _ftd(*vol, "--checkpoint", str(ck))
+    assert c.returncode == 0, c.stderr
+    d = _ftd(*vol, "--workers", "2")
+    assert d.returncode == 0, d.stderr
+    e = _ftd(*vol, "--resume", str(ck))
+    assert e.returncode == 0, e.stderr
+    jc, _ = _without_timings(c.stdout)
+    jd, td = _without_timings(d.stdout)
+    je, te = _without_timings(e.stdout)
+    assert jc == jd == je and td["backend"] == "local-cluster"
+    assert te["chunks_loaded"] == te["n_chunks"] and te["chunks_computed"] == 0
