@@ -354,3 +354,93 @@ def test_too_many_failures_reported():
     rep = measure(named_jacobian("eq32"), 2)
     assert rep.K == 0.0 and not rep.optimal
     assert any("only 1 column(s) remain" in s for s in rep.reasons)
+
+
+@pytest.mark.parametrize(("m", "n", "k"), [(6, 7, 1), (3, 4, 1), (3, 5, 2), (2, 4, 2)])
+def test_relative_manipulability_is_null_space_determinant(m, n, k):
+    # prod sigma(^F J)^2 / prod sigma(J)^2 = det(P_N[F, F]) (matrix determinant lemma), with
+    # P_N = I - J^+ J; for k = 1 that is the squared norm of row f of a null-space basis.
+    from fault_tolerant_design.core.local_measures import (
+        relative_manipulability,
+        relative_manipulability_after_failure,
+    )
+
+    rng = np.random.default_rng(m * n + k)
+    J = rng.standard_normal((50, m, n))
+    P = np.eye(n) - np.linalg.pinv(J) @ J
+    sets = failure_sets(n, k)
+    ref = np.stack([np.sqrt(np.linalg.det(P[:, F][:, :, F])) for F in sets], axis=-1)
+    np.testing.assert_allclose(relative_manipulability_after_failure(J, k), ref, atol=1e-12)
+    np.testing.assert_allclose(relative_manipulability(J, k), ref.min(-1), atol=1e-12)
+
+
+def test_relative_manipulability_of_optimal_jacobians():
+    # An optimally fault-tolerant J has equal null-space row norms sqrt((n - m) / n) (Sec 2.2),
+    # so every single failure leaves the same ratio sqrt((n - m) / n).
+    from fault_tolerant_design.core.local_measures import relative_manipulability_after_failure
+
+    # eq32 is optimal (exact); eq98 (printed to 4 digits, not optimal) gives its null-space row
+    # norms 0.345 .. 0.449 (what `ftd measure eq98` reports).
+    v = relative_manipulability_after_failure(named_jacobian("eq32"), 1)
+    np.testing.assert_allclose(v, np.sqrt(1 / 3), atol=1e-12)
+    J98 = named_jacobian("eq98")
+    rows = np.linalg.norm(np.linalg.svd(J98)[2][6:].T, axis=1)
+    np.testing.assert_allclose(relative_manipulability_after_failure(J98, 1), rows, atol=1e-12)
+    assert 0.34 < rows.min() < 0.35 and 0.44 < rows.max() < 0.45
+
+
+def test_local_measure_dispatch_and_errors():
+    from fault_tolerant_design.core.local_measures import local_measure
+
+    J = np.random.default_rng(2).standard_normal((4, 3, 4))
+    np.testing.assert_allclose(local_measure(J, "k"), fault_tolerance_index(J))
+    own = local_measure(J, lambda A: np.linalg.svd(A, compute_uv=False)[:, -1])
+    np.testing.assert_allclose(own, singular_values(J)[:, -1])
+    with pytest.raises(InvalidArgumentError) as e:
+        local_measure(J, "manipulability")  # type: ignore[arg-type]
+    assert "k, relative-manipulability" in str(e.value)
+    with pytest.raises(InvalidArgumentError):
+        local_measure(J, lambda A: np.zeros(3))  # wrong shape
+
+
+def test_cli_measure_relative_manipulability(capsys):
+    import json
+
+    from fault_tolerant_design.cli import main
+
+    assert main(["measure", "eq32", "--measure", "relative-manipulability", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["measure"] == "relative-manipulability"
+    assert d["value"] == pytest.approx(math.sqrt(1 / 3), abs=1e-12)  # optimal 2x3: sqrt(1/3)
+    assert d["K"] == pytest.approx(math.sqrt(1 / 3), abs=1e-12)  # the K keys stay
+    assert main(["measure", "eq32", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["measure"] == "k"
+    assert main(["measure", "eq32", "--measure", "manipulability"]) == 2
+    err = capsys.readouterr().err
+    assert "k, relative-manipulability" in err and len(err.strip().splitlines()) == 1
+
+
+def test_cli_analyze_measure(capsys):
+    # `ftd analyze --measure relative-manipulability`: the K study unchanged, plus the measure on
+    # the same samples; the design value equals the engine's at the design configuration.
+    import json
+
+    from fault_tolerant_design.cli import main
+    from fault_tolerant_design.core.local_measures import relative_manipulability
+    from fault_tolerant_design.engine.kinematics import Kinematics
+
+    args = ["analyze", "planar4r_14", "--samples", "300", "--starts", "0", "--json"]
+    assert main(args) == 0
+    base = json.loads(capsys.readouterr().out)
+    assert base["measure"] == "k" and "measure_summary" not in base
+    assert main([*args, "--measure", "relative-manipulability"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["measure"] == "relative-manipulability"
+    assert d["K_quantiles"] == base["K_quantiles"]  # same samples, same K study
+    kin = Kinematics("planar4r_14", "planar")
+    ref = float(relative_manipulability(kin.jacobian(kin.robot.design_q[None]))[0])
+    assert d["measure_summary"]["design"] == pytest.approx(ref, abs=1e-12)
+    q = d["measure_summary"]["quantiles"]
+    assert 0.0 <= q["0.5"] <= q["0.9"] <= q["1"] <= 1.0
+    assert main(["analyze", "planar4r_14", "--measure", "bogus"]) == 2
+    assert "k, relative-manipulability" in capsys.readouterr().err

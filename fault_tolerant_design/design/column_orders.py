@@ -15,6 +15,7 @@ permuting); every order is then solved from the projected matrix.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from collections.abc import Callable, Iterator
@@ -24,7 +25,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import as_jacobian
+from fault_tolerant_design.core.jacobians import as_jacobian, named_jacobian
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.design.dh_from_jacobian import (
     DEFAULT_REVOLUTE_TOLERANCE,
@@ -50,6 +51,7 @@ __all__ = [
     "order_designs",
     "plan_chunk",
     "plan_column_orders",
+    "reference_sweep",
     "sweep_chunk",
     "sweep_column_orders",
 ]
@@ -382,3 +384,14 @@ def sweep_column_orders(
         if progress is not None:
             progress(size)
     return finish_sweep(plan, parts, tie_tolerance=tie_tolerance)
+
+
+@functools.lru_cache(maxsize=8)
+def reference_sweep(name: str) -> ColumnOrderSweep:
+    """The default-settings sweep of a built-in Jacobian (e.g. ``"eq98"``), cached per process.
+
+    Raises:
+        UnknownNameError: If ``name`` is not a built-in Jacobian.
+        NotRevoluteError: If it is not revolute.
+    """
+    return sweep_column_orders(named_jacobian(name))

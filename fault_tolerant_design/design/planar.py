@@ -43,7 +43,7 @@ computed from ``J S``, never taken from a table.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,8 +54,10 @@ from fault_tolerant_design.core.jacobians import (
     gram,
     named_jacobian,
     signed_permutations,
+    unit_scale,
 )
 from fault_tolerant_design.errors import InvalidArgumentError, NotPlanarError
+from fault_tolerant_design.validation import finite_array, finite_float
 
 __all__ = [
     "MAX_PLANAR_JOINTS",
@@ -275,8 +277,8 @@ def planar_jacobian(link_lengths: ArrayLike, theta: ArrayLike) -> NDArray[np.flo
     Raises:
         InvalidArgumentError: If the shapes do not match or entries are not finite.
     """
-    a = np.asarray(link_lengths, dtype=float)
-    q = np.asarray(theta, dtype=float)
+    a = finite_array(link_lengths, "link_lengths")
+    q = finite_array(theta, "theta")
     if a.ndim != 1 or q.ndim < 1 or q.shape[-1] != a.shape[0]:
         raise InvalidArgumentError(
             f"link_lengths must have shape (n,) and theta (..., n); got {a.shape} and {q.shape}",
@@ -307,7 +309,7 @@ def link_lengths_from_gram(G: ArrayLike) -> NDArray[np.float64]:
     Raises:
         InvalidArgumentError: If ``G`` is not a finite square (stack of) matrix.
     """
-    g = np.asarray(G, dtype=float)
+    g = finite_array(G, "Gram matrix G")
     if g.ndim < 2 or g.shape[-1] != g.shape[-2] or not np.all(np.isfinite(g)):
         raise InvalidArgumentError(
             f"Gram matrix must be a finite (..., n, n) array; got shape {g.shape}", g.shape
@@ -336,7 +338,7 @@ def planar_arm_from_gram(G: ArrayLike, *, atol: float = 1e-9) -> PlanarArm:
         InvalidArgumentError: If ``G`` is not a finite symmetric square matrix.
         NotPlanarError: If ``G`` has rank above 2 or a negative eigenvalue (beyond ``atol``).
     """
-    g = np.asarray(G, dtype=float)
+    g = finite_array(G, "Gram matrix G")
     if g.ndim != 2 or g.shape[0] != g.shape[1] or g.shape[0] < 2 or not np.all(np.isfinite(g)):
         raise InvalidArgumentError(
             f"Gram matrix must be a finite (n, n) array with n >= 2; got shape {g.shape}", g.shape
@@ -455,8 +457,11 @@ def _numbering(
     return order, rep_of_arm
 
 
-def _design(e: _Enumeration, number: int, rep: int, members: NDArray[np.intp]) -> PlanarDesign:
-    """One design: its representative permutation and its Gram classes (configurations)."""
+def _design(
+    e: _Enumeration, number: int, rep: int, members: NDArray[np.intp], unit: float = 1.0
+) -> PlanarDesign:
+    """One design: its representative permutation and its Gram classes (configurations);
+    lengths multiplied by ``unit`` (the exact scaling of :func:`planar_designs`)."""
     cm = e.conf_of[members]
     rep_conf = int(e.conf_of[rep])
     conf_ids = sorted({int(c) for c in cm}, key=lambda c: (c != rep_conf, int(e.conf_first[c])))
@@ -469,14 +474,14 @@ def _design(e: _Enumeration, number: int, rep: int, members: NDArray[np.intp]) -
                 theta=e.theta[r].copy(),
                 representative=e.perms[r],
                 permutations=tuple(e.perms[j] for j in ix),
-                gram=e.gram[r].copy(),
+                gram=_scaled(_scaled(e.gram[r], unit), unit),
             )
         )
     return PlanarDesign(
         number=number,
-        link_lengths=e.link_lengths[rep].copy(),
+        link_lengths=_scaled(e.link_lengths[rep], unit),
         theta=e.theta[rep].copy(),
-        reach=float(np.sum(e.link_lengths[rep])),
+        reach=float(np.sum(e.link_lengths[rep])) * unit,
         representative=e.perms[rep],
         permutations=tuple(e.perms[j] for j in members),
         configurations=tuple(confs),
@@ -484,7 +489,12 @@ def _design(e: _Enumeration, number: int, rep: int, members: NDArray[np.intp]) -
     )
 
 
-def planar_designs(J: ArrayLike, *, atol: float = 1e-9) -> tuple[PlanarDesign, ...]:
+def planar_designs(
+    J: ArrayLike,
+    *,
+    atol: float = 1e-9,
+    progress: Callable[[int], None] | None = None,
+) -> tuple[PlanarDesign, ...]:
     """Every physically distinct planar arm obtainable from ``J`` by signed column permutations.
 
     All ``n! 2^n`` signed permutations ``S`` are applied; each ``J S`` gives an arm (eqs 12-15).
@@ -495,6 +505,8 @@ def planar_designs(J: ArrayLike, *, atol: float = 1e-9) -> tuple[PlanarDesign, .
         J: Planar positional Jacobian, shape ``(2, n)`` with ``2 <= n <= 7``.
         atol: Absolute tolerance for recognising ``J`` as equivalent to eq (32) or eq (41)
             (Gram matrices equal), which selects the Table 2 / Table 3 numbering.
+        progress: Called with the number of signed permutations assigned as each design is
+            built (they sum to ``n! 2^n``); the library never prints.
 
     Returns:
         The designs, numbered 1.. in the stable order.
@@ -504,7 +516,10 @@ def planar_designs(J: ArrayLike, *, atol: float = 1e-9) -> tuple[PlanarDesign, .
         NotPlanarError: If ``J`` does not have 2 rows and at least 2 columns.
         InvalidArgumentError: If ``J`` has more than :data:`MAX_PLANAR_JOINTS` columns.
     """
-    A = _planar(J)
+    # Exact power-of-two scaling: entries near 1e308 / 1e-308 neither overflow nor underflow;
+    # lengths are scaled back at the end (Gram matrices by unit**2).
+    atol = finite_float(atol, "atol", minimum=0.0)
+    A, unit = unit_scale(_planar(J))
     n = A.shape[1]
     if n > MAX_PLANAR_JOINTS:
         raise InvalidArgumentError(
@@ -516,10 +531,17 @@ def planar_designs(J: ArrayLike, *, atol: float = 1e-9) -> tuple[PlanarDesign, .
     order, rep_of_arm = _numbering(e, A, atol)
     by_arm = np.argsort(e.arm_of, kind="stable")  # members of each arm, in enumeration order
     arm_members = np.split(by_arm, np.flatnonzero(np.diff(e.arm_of[by_arm])) + 1)
-    return tuple(
-        _design(e, number, int(rep_of_arm[g]), arm_members[g])
-        for number, g in enumerate(order, start=1)
-    )
+    designs = []
+    for number, g in enumerate(order, start=1):
+        designs.append(_design(e, number, int(rep_of_arm[g]), arm_members[g], unit))
+        if progress is not None:
+            progress(len(arm_members[g]))
+    return tuple(designs)
+
+
+def _scaled(x: NDArray[np.float64], factor: float) -> NDArray[np.float64]:
+    with np.errstate(over="ignore"):  # a Gram matrix of lengths near 1e308 is out of range
+        return np.asarray(x * factor, dtype=np.float64)
 
 
 def reference_planar_designs() -> dict[str, PlanarDesign]:

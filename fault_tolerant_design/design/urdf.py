@@ -35,7 +35,8 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from fault_tolerant_design.design.dh import DHTable
-from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.errors import DHError, InvalidArgumentError
+from fault_tolerant_design.validation import finite_float
 
 __all__ = [
     "DEFAULT_JOINT_LIMIT",
@@ -126,13 +127,12 @@ def _size_scale(dh: DHTable) -> float:
 
 def _check_options(name: str, joint_limit: float, radius: float | None, dh: DHTable) -> float:
     """Validate the options of :func:`dh_to_urdf`; returns the joint-cylinder radius [m]."""
-    if not name or not isinstance(name, str):
+    if not isinstance(dh, DHTable):
+        raise DHError(f"expected a DHTable; got {type(dh).__name__}", dh)
+    if not isinstance(name, str) or not name:
         raise InvalidArgumentError(f"robot name must be a non-empty string; got {name!r}", name)
-    if not (math.isfinite(joint_limit) and joint_limit > 0):
-        raise InvalidArgumentError(
-            f"joint_limit must be a positive number of radians; got {joint_limit!r}", joint_limit
-        )
-    r = 0.06 * _size_scale(dh) if radius is None else float(radius)
+    finite_float(joint_limit, "joint_limit [rad]", minimum=0.0, open_minimum=True)
+    r = 0.06 * _size_scale(dh) if radius is None else finite_float(radius, "radius [m]")
     if not (math.isfinite(r) and r > 0):
         raise InvalidArgumentError(f"radius must be a positive length; got {radius!r}", radius)
     return r

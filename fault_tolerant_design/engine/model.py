@@ -35,23 +35,34 @@ from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.design import catalog
 from fault_tolerant_design.design.dh import DHTable
+from fault_tolerant_design.design.urdf_input import (
+    build_model,
+    check_urdf,
+    mimic_joints,
+    read_urdf_text,
+)
 from fault_tolerant_design.errors import (
     InputFileError,
     InvalidArgumentError,
     ModelError,
     UnknownNameError,
+    URDFError,
 )
 from fault_tolerant_design.seeds import make_rng
+from fault_tolerant_design.validation import MAX_JOINT_ANGLE, check_work, finite_array, integer
 
 if TYPE_CHECKING:  # pragma: no cover
     import pinocchio as pin
 
 __all__ = [
     "EXAMPLE_ROBOTS",
+    "SIDECAR_TASKS",
     "Configuration",
     "ReferenceFrame",
     "RobotModel",
+    "Sidecar",
     "load_robot",
+    "read_sidecar",
 ]
 
 ReferenceFrame = Literal["local_world_aligned", "world", "local"]
@@ -78,6 +89,9 @@ _REVOLUTE = {
     "JointModelRUBZ",
     "JointModelRevoluteUnboundedUnaligned",
 }
+#: Peak memory of an analysis per sampled joint angle, in units of the angle's 8 bytes (the
+#: angles, their Jacobians and the post-failure singular values of a sample).
+_BYTES_PER_ANGLE_FACTOR = 16
 _HAND_WORDS = ("finger", "gripper", "hand_joint", "thumb", "knuckle")
 _TOOL_WORDS = ("tcp", "tool0", "eef", "end_effector", "tool", "ee_link", "hand")
 
@@ -225,7 +239,13 @@ def _angle_limits(model: pin.Model) -> tuple[NDArray[np.float64], NDArray[np.flo
             continue
         a = float(model.lowerPositionLimit[jm.idx_q])
         b = float(model.upperPositionLimit[jm.idx_q])
-        if math.isfinite(a) and math.isfinite(b) and b > a and b - a < 1e3:
+        if math.isfinite(a) and math.isfinite(b) and b <= a:
+            raise ModelError(
+                f"joint {model.names[j]!r} has limits lower {a:g} >= upper {b:g}; give "
+                "lower < upper",
+                model.names[j],
+            )
+        if math.isfinite(a) and math.isfinite(b) and b - a < 1e3:
             lo[jm.idx_v], hi[jm.idx_v] = a, b
     return lo, hi
 
@@ -343,26 +363,29 @@ class RobotModel:
             The robot model.
 
         Raises:
-            InputFileError: If the file does not exist or the URDF cannot be parsed.
+            InputFileError: If the file does not exist or cannot be read.
+            URDFError: If the URDF fails the checks of
+                :func:`fault_tolerant_design.design.urdf_input.check_urdf` (not UTF-8, not
+                well-formed, entities, no movable joint, zero axis, huge origins, mimic joints,
+                lower >= upper limits, ...) or Pinocchio rejects it.
             ModelError: If the arm is not a serial revolute chain.
             UnknownNameError: If ``tool_frame`` is not a frame of the URDF.
         """
-        pin = _pin()
-        text = str(path_or_string)
-        path: Path | None = None
-        try:
-            if text.lstrip().startswith("<"):
-                model = pin.buildModelFromXML(text)
-            else:
-                path = Path(text)
-                if not path.is_file():
-                    raise InputFileError(f"URDF file {text!r} does not exist", text)
-                model = pin.buildModelFromUrdf(str(path))
-        except (RuntimeError, ValueError) as exc:
-            raise InputFileError(f"cannot parse URDF {text[:60]!r}: {exc}", text[:200]) from None
+        text, where = read_urdf_text(path_or_string)
+        root = check_urdf(text, where)
+        model = build_model(text, where)
         robot = cls.from_pinocchio(model, tool_frame, name=name, design_q=design_q, source="urdf")
-        if path is None:
+        mimic = [j for j in robot.joint_names if j in mimic_joints(root)]
+        if mimic:
+            raise URDFError(
+                f"URDF {where}: joint {mimic[0]!r} moves the tool frame {robot.tool_frame!r} but "
+                f"is a mimic joint (of {mimic_joints(root)[mimic[0]]!r}); only independent joints "
+                "are supported",
+                mimic[0],
+            )
+        if where == "<string>":
             return robot
+        path = Path(where)
         return replace(robot, urdf=path.resolve(), package_dirs=(str(path.resolve().parent),))
 
     @classmethod
@@ -609,10 +632,16 @@ class RobotModel:
             Shape ``(n, nv)`` [rad].
 
         Raises:
-            InvalidArgumentError: If ``n`` is negative or ``seed`` invalid.
+            InvalidArgumentError: If ``n`` is not a non-negative integer, the request cannot fit in
+                memory (see :func:`fault_tolerant_design.validation.check_work`), or ``seed``
+                is invalid.
         """
-        if not isinstance(n, (int, np.integer)) or n < 0:
-            raise InvalidArgumentError(f"n must be a non-negative integer; got {n!r}", n)
+        n = integer(n, "number of configurations", minimum=0)
+        check_work(
+            f"{n} random configurations of a {self.nv}-joint arm",
+            n,
+            n * self.nv * 8 * _BYTES_PER_ANGLE_FACTOR,
+        )
         rng = make_rng(seed)
         return self.lower + (self.upper - self.lower) * rng.random((int(n), self.nv))
 
@@ -722,26 +751,31 @@ def _dh_link(alpha: float, a: float, d: float) -> pin.SE3:
 
 
 def _vector(x: ArrayLike, n: int, what: str) -> NDArray[np.float64]:
-    try:
-        v = np.asarray(x, dtype=np.float64).reshape(-1)
-    except (TypeError, ValueError):
-        raise InvalidArgumentError(f"{what} must be numeric; got {x!r}", x) from None
+    v = finite_array(x, what).reshape(-1)
     if v.shape != (n,) or not np.all(np.isfinite(v)):
         raise InvalidArgumentError(f"{what} must be {n} finite numbers; got shape {v.shape}", x)
     return v
 
 
 def _angles(x: ArrayLike, n: int) -> NDArray[np.float64]:
-    try:
-        A = np.asarray(x, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InvalidArgumentError(f"joint angles must be numeric; got {x!r}", x) from None
+    if isinstance(x, np.ndarray) and x.dtype == np.float64:
+        A = x
+    else:
+        A = finite_array(x, "joint angles")
     if A.ndim == 0 or A.shape[-1] != n:
         raise InvalidArgumentError(
             f"expected joint arrays with last dimension {n}; got shape {A.shape}", A.shape
         )
-    if not np.all(np.isfinite(A)):
-        raise InvalidArgumentError("joint arrays must be finite", None)
+    if A.size and not np.isfinite(A).all():
+        bad = tuple(int(i) for i in np.argwhere(~np.isfinite(A))[0])
+        raise InvalidArgumentError(
+            f"joint angles must be finite; entry {bad} is {A[bad]!r}", A[bad]
+        )
+    if A.size and float(np.max(np.abs(A))) > MAX_JOINT_ANGLE:
+        raise InvalidArgumentError(
+            f"joint angles must lie within +-{MAX_JOINT_ANGLE:g} rad; got {float(np.max(np.abs(A))):g}",
+            float(np.max(np.abs(A))),
+        )
     return A
 
 
@@ -769,41 +803,105 @@ def _catalog_names() -> list[str]:
 
 
 def _catalog_urdf(name: str) -> Path | None:
-    if name not in catalog.catalog_names():
+    if not isinstance(name, str) or name not in catalog.catalog_names():
         return None
     return Path(catalog.catalog_path(name))
 
 
-def _read_sidecar(path: Path) -> dict[str, Any]:
-    """The sidecar ``NAME.json`` beside a URDF file (catalog format), ``{}`` when there is none.
+@dataclass(frozen=True)
+class Sidecar:
+    """The sidecar ``NAME.json`` beside a URDF ``NAME.urdf`` (catalog format), validated.
 
-    The one reader of sidecars: ``tool_frame``, ``design_q_rad`` and ``task`` come from here.
+    Attributes:
+        path: The sidecar file, or ``None`` when there is none.
+        tool_frame: ``"tool_frame"``: the tool frame name, or ``None``.
+        design_q_rad: ``"design_q_rad"``: design joint angles [rad], or ``None``.
+        task: ``"task"``: ``"full"``, ``"position"`` or ``"planar"``, or ``None``.
+    """
+
+    path: Path | None = None
+    tool_frame: str | None = None
+    design_q_rad: tuple[float, ...] | None = None
+    task: str | None = None
+
+
+SIDECAR_TASKS = ("full", "position", "planar")
+
+
+def read_sidecar(urdf_path: str | os.PathLike[str]) -> Sidecar:
+    """Read and validate the sidecar ``NAME.json`` beside ``NAME.urdf`` (the only sidecar reader).
+
+    One rule for every command: a sidecar that exists must be a JSON object whose
+    ``tool_frame`` (if present and not null) is a non-empty string, ``design_q_rad`` a list of
+    finite numbers and ``task`` one of :data:`SIDECAR_TASKS`; anything else is an error, never
+    silently ignored. Other keys (``dh``, ``source``, ...) are free.
+
+    Args:
+        urdf_path: The URDF file.
+
+    Returns:
+        The sidecar (all fields ``None`` when there is no sidecar file).
 
     Raises:
-        InputFileError: If the sidecar exists but cannot be read or is not a JSON object.
+        InputFileError: If the sidecar cannot be read, is not a JSON object, or has a malformed
+            ``tool_frame``, ``design_q_rad`` or ``task``.
     """
-    side = path.with_suffix(".json")
-    if not side.is_file():
-        return {}
+    side = Path(urdf_path).with_suffix(".json")
     try:
-        meta = json.loads(side.read_text())
-    except (OSError, ValueError) as exc:
-        raise InputFileError(f"cannot read sidecar {str(side)!r}: {exc}", str(side)) from None
+        if not side.is_file():
+            return Sidecar()
+        meta = json.loads(side.read_text(encoding="utf-8"))
+    except (OSError, ValueError, RecursionError) as exc:
+        msg = " ".join(str(exc).split())[:200]
+        raise InputFileError(f"cannot read sidecar {str(side)!r}: {msg}", str(side)) from None
+    where = f"sidecar {str(side)!r}"
     if not isinstance(meta, dict):
-        raise InputFileError(f"sidecar {str(side)!r} is not a JSON object", str(side))
-    return meta
+        raise InputFileError(
+            f"{where} must hold a JSON object; got a {type(meta).__name__}", str(side)
+        )
+    frame = meta.get("tool_frame")
+    if frame is not None and not (isinstance(frame, str) and frame):
+        raise InputFileError(
+            f"{where}: tool_frame must be a frame name (string); got {frame!r}", str(side)
+        )
+    dq = meta.get("design_q_rad")
+    design = None
+    if dq is not None:
+        ok = isinstance(dq, list) and all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in dq
+        )
+        if not ok or not dq:
+            raise InputFileError(
+                f"{where}: design_q_rad must be a list of finite joint angles [rad]; got "
+                f"{str(dq)[:80]}",
+                str(side),
+            )
+        design = tuple(float(x) for x in dq)
+    task = meta.get("task")
+    if task is not None and task not in SIDECAR_TASKS:
+        raise InputFileError(
+            f"{where}: task must be one of {', '.join(SIDECAR_TASKS)}; got {task!r}", str(side)
+        )
+    return Sidecar(path=side, tool_frame=frame, design_q_rad=design, task=task)
 
 
 def _from_urdf_file(
     path: Path, tool_frame: str | None, *, name: str | None, source: str
 ) -> RobotModel:
-    """A URDF file with its sidecar's tool frame, design angles and task (when present)."""
-    meta = _read_sidecar(path)
-    robot = RobotModel.from_urdf(path, tool_frame or meta.get("tool_frame") or None, name=name)
-    dq = meta.get("design_q_rad")
-    task = str(meta.get("task", "full"))
-    design = None if dq is None else _vector(dq, robot.nv, "design_q_rad")
-    return replace(robot, design_q=design, source=source, task=task)
+    """A URDF file with its sidecar's tool frame, design angles and task (when present; the
+    design angles must match the joints)."""
+    meta = read_sidecar(path) if path.is_file() else Sidecar()
+    robot = RobotModel.from_urdf(path, tool_frame or meta.tool_frame, name=name)
+    design = robot.design_q
+    if meta.design_q_rad is not None:
+        if len(meta.design_q_rad) != robot.nv:
+            raise InputFileError(
+                f"sidecar {str(meta.path)!r}: design_q_rad has {len(meta.design_q_rad)} angles; "
+                f"the arm has {robot.nv} joints ({', '.join(robot.joint_names)})",
+                str(meta.path),
+            )
+        design = np.array(meta.design_q_rad)
+    return replace(robot, design_q=design, source=source, task=meta.task or "full")
 
 
 def load_robot(

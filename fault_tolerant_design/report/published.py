@@ -2,19 +2,26 @@
 
 ``None`` marks a value the reference withholds (printed as ``[withheld]``): the toolkit computes it
 and the report shows it as withheld. Nothing here is used to tune a computation; the values are
-only compared against.
+only compared against (Table 3's row order comes from ``design.planar``, where it numbers the
+designs).
 """
 
 from __future__ import annotations
 
 import math
+from typing import Any
+
+from fault_tolerant_design.design.planar import NUMBERING_TABLE_3
 
 __all__ = [
+    "ANTHROPOMORPHIC",
+    "COLUMN_ORDERS_7R",
     "EQ_90_J_OMEGA",
     "MODIFIED_ARM_K",
     "NAMED_JACOBIAN_K",
     "PA10",
     "SECTION_4_5_FLAT",
+    "SYNTHESIS_7R",
     "TABLE_2",
     "TABLE_3_LINKS",
     "TABLE_3_ROWS",
@@ -57,24 +64,11 @@ TABLE_2: tuple[tuple[str, tuple[int, int, int], tuple[float, float, float]], ...
     ("J12(-3)", (60, -150, -120), (L_L, L_S, L_S)),
 )
 
-#: Table 3: the 14 planar 4R arms (robot 1..14) as link-length letters of Section 5.3:
-#: ``a = sqrt(1 - 1/sqrt 2)``, ``b = 1/sqrt 2``, ``c = 1``, ``d = sqrt(1 + 1/sqrt 2)``.
-TABLE_3_ROWS: tuple[str, ...] = (
-    "aaab",
-    "acab",
-    "daab",
-    "aadb",
-    "adab",
-    "cacb",
-    "acdb",
-    "dcab",
-    "addb",
-    "ddab",
-    "dadb",
-    "cdcb",
-    "dcdb",
-    "dddb",
-)
+#: Table 3: the 14 planar 4R arms (robot 1..14) as link-length letters of Section 5.3
+#: (``a = sqrt(1 - 1/sqrt 2)``, ``b = 1/sqrt 2``, ``c = 1``, ``d = sqrt(1 + 1/sqrt 2)``). The printed
+#: row order is design data -- ``design.planar`` numbers the designs by it -- so it is kept there
+#: once, with its provenance, and shown here as the published table.
+TABLE_3_ROWS: tuple[str, ...] = NUMBERING_TABLE_3
 
 #: Table 3: link lengths [m] of the 14 planar 4R arms (robot 1..14).
 TABLE_3_LINKS: tuple[tuple[float, float, float, float], ...] = tuple(
@@ -197,4 +191,40 @@ TABLE_15: dict[str, dict[str, float | None]] = {
     "7r_eq99_min": {"R_max": None, "V_r": None, "V_FT3d": None, "V_6d": None, "V_FT": None},
     "7r_eq99": {"R_max": 8.7, "V_r": None, "V_FT3d": None, "V_6d": None, "V_FT": None},
     "7r_eq99_max": {"R_max": None, "V_r": None, "V_FT3d": None, "V_6d": None, "V_FT": None},
+}
+
+
+#: Section 7.2: the two synthesis approaches (4 printed decimals).
+SYNTHESIS_7R: dict[str, Any] = {
+    "isotropy": {"K": 0.5196, "sigma_1": 1.5829, "sigma_6": 1.4726, "jacobian": "eq98"},
+    "max-k": {"f_sigma_6": 0.5714, "sigma_1": 1.6455, "sigma_6": 1.4169, "jacobian": "eq99"},
+    "bound": 0.5774,
+    "isotropic_sigma": 1.5275,
+}
+
+#: Section 7.4.1: 7! = 5040 column orders; R_max [m] (one decimal) and the extreme orders.
+COLUMN_ORDERS_7R: dict[str, Any] = {
+    "designs": 5040,
+    "eq98": {
+        "min": (1, 2, 5, 7, 4, 3, 6),
+        "max": (2, 7, 3, 5, 4, 1, 6),
+        "R_min": 6.0,
+        "R_mid": 9.4,
+    },
+    "eq99": {
+        "min": (5, 1, 4, 6, 2, 3, 7),
+        "max": (3, 5, 2, 4, 7, 1, 6),
+        "R_min": None,
+        "R_mid": 8.7,
+    },
+}
+
+#: Section 7.4.2: the sizing (eq 113) and d7 sweep (eq 115) choices.
+ANTHROPOMORPHIC: dict[str, Any] = {
+    "a": 2.0,
+    "sizing_d7": 1.0,
+    "d7": 1.1,
+    "K": 0.3672,
+    "arms_sizing": 33,
+    "arms_d7": 21,
 }
