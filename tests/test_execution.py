@@ -142,6 +142,7 @@ def test_code_version_is_recorded_and_stable():
     assert v.startswith("0.") and "+" in v and v == code_version()
 
 
+@pytest.mark.slow
 def test_workspace_chunks_independent_of_chunk_completion(tmp_path):
     """The workspace estimate from chunks computed out of order (a resume after chunks 0 and 3
     only) equals the straight run: the points and max K arrays bit for bit."""
