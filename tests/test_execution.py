@@ -181,14 +181,19 @@ def test_workspace_context_ships_by_value():
     assert robot.name == setup.cloud.task.kinematics.robot.name and robot.tool_frame
 
 
-@pytest.mark.slow
 def test_volumes_run_on_the_execution_layer(tmp_path):
     """ftd volumes' chunks through a checkpoint, one chunk lost and one corrupt, resumed: the
     same result as the straight run (timings aside); a changed parameter is refused."""
     from fault_tolerant_design.analysis import volumes as V
 
-    ctx = V.prepare_volumes(
-        "modified_arm", algorithm="A", n_cloud=3000, fiber_starts=2, chunk_points=4, seed=3
+    ctx = V.prepare_volumes(  # pseudoinverse: the cheap technique; the wiring is under test
+        "modified_arm",
+        algorithm="A",
+        technique="pseudoinverse",
+        n_cloud=3000,
+        fiber_starts=2,
+        chunk_points=4,
+        seed=3,
     )
 
     def strip(r):
