@@ -59,6 +59,10 @@ SETTINGS: dict[bool, dict[str, Any]] = {
     },
 }
 _KEYS = ("V_r", "V_FT3d", "V_6d", "V_FT")
+_ERRATA = {
+    "V_FT3d": "Table 19, V_FT3d: lower bounds of a maximum over a 4-D set (docs/errata.md)",
+    "V_6d": "Table 19, V_6d of the min robot of (98) (docs/errata.md)",
+}
 
 
 def _run(
@@ -113,6 +117,7 @@ def _volume_comparisons(robot: str, r: Any, pub: Any) -> list[Comparison]:
                 pub.get(k),
                 round(tol, 1),
                 f"95 % interval +-{r.ci95_pct[k]:.1f} ({r.points} pts, seed {r.seed}) or 3 points",
+                errata=_ERRATA.get(k, ""),
             )
         )
     return out
@@ -224,6 +229,11 @@ def section_table_12(ctx: ReportContext) -> Section:
                     pub[k],
                     round(max(r.ci95[k], 0.05 * pub[k])),
                     f"95 % interval ({r.points} pts, seed {r.seed}) or 5 %",
+                    errata=(
+                        "Table 12: V_FT3d of the local techniques depends on N_o (docs/errata.md)"
+                        if tech != "manifolds"
+                        else ""
+                    ),
                 )
             )
     for k in ("V_FT3d", "V_FT"):
