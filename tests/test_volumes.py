@@ -164,3 +164,17 @@ def test_cli_bad_input_is_one_line_exit_2(args: tuple[str, ...], needle: str) ->
     p = _ftd(*args)
     assert p.returncode == 2
     assert needle in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.slow
+def test_table_19_min_robot_of_98_small_sample() -> None:
+    # Table 19 (min robot of (98)): V_r 99, V_6d 49, V_FT 27 %. Tolerance: the criterion,
+    # the run's 95 % interval (256 samples: about +-7 points) or 3 points, plus half a printed unit.
+    # V_FT3d is not tested: the 4-D search is a lower bound not converged at this effort
+    # (docs/errata.md).
+    ctx = V.prepare_volumes(
+        "7r_eq98_min", algorithm="A", n_cloud=50_000, fiber_starts=4, chunk_points=256, seed=5
+    )
+    r = list(V.iter_volumes(ctx, points=256))[-1]
+    for key, printed in (("V_r", 99.0), ("V_6d", 49.0), ("V_FT", 27.0)):
+        assert abs(r.pct[key] - printed) <= max(r.ci95_pct[key], 3.0) + 0.5, (key, r.pct[key])
