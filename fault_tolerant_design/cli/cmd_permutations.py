@@ -105,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
     with progress_bar(total, "column orders") as advance:
         sweep = sweep_column_orders(J, limit=args.limit, seed=args.seed, progress=advance)
     stem = Path(args.jac).stem if args.jac not in JACOBIAN_NAMES else args.jac
-    written = []
+    written: list[str] = []
     if out_dir is not None:
         for label, i in _picked(tokens, sweep):
             order = [int(c) for c in sweep.orders[i]]

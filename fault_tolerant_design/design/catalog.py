@@ -18,7 +18,6 @@ configuration and tool frame, solved for DH parameters by
 
 from __future__ import annotations
 
-import functools
 import json
 import math
 import xml.etree.ElementTree as ET
@@ -48,13 +47,15 @@ from fault_tolerant_design.design.urdf import (
     dh_to_urdf,
     joint_names,
 )
+from fault_tolerant_design.design.urdf_input import build_model, check_urdf, read_urdf_text
 from fault_tolerant_design.errors import (
     InputFileError,
     InvalidArgumentError,
     UnknownNameError,
     URDFError,
 )
-from fault_tolerant_design.io import atomic_write_json, atomic_write_text
+from fault_tolerant_design.io import atomic_write_json, atomic_write_text, check_output_dir
+from fault_tolerant_design.validation import MAX_JOINT_ANGLE
 
 __all__ = [
     "CATALOG_DIR",
@@ -227,16 +228,11 @@ def _solved(
     )
 
 
-@functools.lru_cache(maxsize=4)
-def _sweep(jac: str) -> Any:
-    from fault_tolerant_design.design.column_orders import sweep_column_orders
-
-    return sweep_column_orders(named_jacobian(jac))
-
-
 def _swept(jac: str) -> list[ReferenceDesign]:
     """``7r_JAC_min`` and ``7r_JAC_max``: the extreme-reach orders of the column-order sweep."""
-    sweep = _sweep(jac)
+    from fault_tolerant_design.design.column_orders import reference_sweep
+
+    sweep = reference_sweep(jac)
     out = []
     for which, printed, table in (("min", MIN_ORDERS, "13"), ("max", MAX_ORDERS, "14")):
         i = sweep.chosen(which)
@@ -317,7 +313,7 @@ def catalog_names() -> list[str]:
 
 
 def _check_name(name: str) -> None:
-    if name not in _NAMES:
+    if not isinstance(name, str) or name not in _NAMES:
         raise UnknownNameError(
             f"unknown catalog design {name!r}; known designs: {', '.join(_NAMES)}", name
         )
@@ -391,26 +387,43 @@ def catalog_dh(name: str, directory: str | Path | None = None) -> DHTable:
 
 
 def write_catalog(
-    directory: str | Path | None = None,
+    directory: str | Path,
     *,
     names: Sequence[str] | None = None,
     progress: Callable[[int], None] | None = None,
+    overwrite_package_catalog: bool = False,
 ) -> list[Path]:
     """Write ``NAME.urdf`` and ``NAME.json`` for catalog designs (atomically).
 
     Args:
-        directory: Destination folder (default :data:`CATALOG_DIR`); must exist.
+        directory: Destination folder; must exist. The package's own catalog
+            (:data:`CATALOG_DIR`) is refused unless ``overwrite_package_catalog`` is set.
         names: Designs to write (default all).
         progress: Called with 1 after each design.
+        overwrite_package_catalog: Allow ``directory`` to be :data:`CATALOG_DIR` (only
+            ``scripts/generate_urdfs.py`` regenerates the shipped catalog).
 
     Returns:
         The written paths (URDF and JSON per design).
 
     Raises:
         UnknownNameError: If a name is not a catalog design.
-        InputFileError: If the folder does not exist or is not writable.
+        InputFileError: If ``directory`` is missing or empty, does not exist, is not writable,
+            or is the package's catalog without ``overwrite_package_catalog``.
     """
-    out_dir = Path(directory or CATALOG_DIR)
+    if not isinstance(directory, (str, Path)) or not str(directory).strip():
+        raise InputFileError(
+            f"write_catalog needs a destination directory; got {directory!r}", directory
+        )
+    out_dir = Path(directory)
+    if not out_dir.is_dir():
+        raise InputFileError(f"catalog directory {str(out_dir)!r} does not exist", str(out_dir))
+    if out_dir.resolve() == CATALOG_DIR.resolve() and not overwrite_package_catalog:
+        raise InputFileError(
+            f"{str(out_dir)!r} is the package's own catalog; write into another directory "
+            "(scripts/generate_urdfs.py regenerates the shipped one)",
+            str(out_dir),
+        )
     wanted = list(names) if names is not None else catalog_names()
     for nm in wanted:
         _check_name(nm)
@@ -436,7 +449,11 @@ def write_design(design: ReferenceDesign, directory: str | Path) -> list[Path]:
     Raises:
         InputFileError: If the folder does not exist or is not writable.
     """
-    out_dir = Path(directory)
+    if not isinstance(design, ReferenceDesign):
+        raise InvalidArgumentError(
+            f"expected a ReferenceDesign; got {type(design).__name__}", design
+        )
+    out_dir = check_output_dir(directory, "catalog directory")
     text = dh_to_urdf(design.dh, design.name, source=design.source)
     return [
         atomic_write_text(out_dir / f"{design.name}.urdf", text),
@@ -464,7 +481,7 @@ def order_design(
         NotRevoluteError: If ``J`` is not revolute within the default tolerance.
         InvalidArgumentError: If ``order`` is not a permutation of its columns.
     """
-    sol = dh_from_jacobian(J, columns=[int(c) for c in order])
+    sol = dh_from_jacobian(J, columns=order)  # validates the order
     return ReferenceDesign(
         name=name,
         dh=sol.dh,
@@ -505,17 +522,6 @@ class URDFArmDH:
     joint_names: tuple[str, ...]
     tool_frame: str
     q: NDArray[np.float64]
-
-
-def _read_urdf_text(urdf: str | Path) -> tuple[str, str]:
-    s = str(urdf)
-    if s.lstrip().startswith("<"):
-        return s, "<string>"
-    path = Path(s)
-    try:
-        return path.read_text(), s
-    except OSError as exc:
-        raise InputFileError(f"cannot read URDF {s!r}: {exc.strerror}", s) from None
 
 
 def _check_serial_revolute(text: str, where: str) -> None:
@@ -574,12 +580,10 @@ def dh_from_urdf(
     """
     import pinocchio as pin
 
-    text, where = _read_urdf_text(urdf)
+    text, where = read_urdf_text(urdf)
+    check_urdf(text, where)  # safe XML, a movable joint, axes, origins, limits, no mimic
     _check_serial_revolute(text, where)
-    try:
-        model = pin.buildModelFromXML(text)
-    except (RuntimeError, ValueError) as exc:
-        raise URDFError(f"Pinocchio cannot build URDF {where}: {exc}", where) from None
+    model = build_model(text, where)
     frames = [f.name for f in model.frames]
     if tool_frame is None:
         # The last body frame in the model's order (the leaf of a serial chain).
@@ -606,6 +610,14 @@ def dh_from_urdf(
     except (TypeError, ValueError):
         raise InvalidArgumentError(f"joint values are not numeric: {q!r}", q) from None
     names = tuple(model.names[j] for j in range(1, model.njoints))
+    if (
+        qv.shape[0] == n
+        and np.all(np.isfinite(qv))
+        and np.max(np.abs(qv), initial=0) > MAX_JOINT_ANGLE
+    ):
+        raise InvalidArgumentError(
+            f"joint values must lie within +-{MAX_JOINT_ANGLE:g} rad; got {qv.tolist()}", q
+        )
     if qv.shape[0] != n or not np.all(np.isfinite(qv)):
         raise InvalidArgumentError(
             f"URDF {where} has {n} revolute joint(s) ({', '.join(names)}); got {qv.shape[0]} "

@@ -27,6 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.errors import DHError, InvalidArgumentError
+from fault_tolerant_design.validation import MAX_JOINT_ANGLE, finite_array
 
 __all__ = [
     "DHTable",
@@ -187,12 +188,16 @@ class DHTable:
 
 
 def _joint_angles(dh: DHTable, q: ArrayLike | None) -> NDArray[np.float64]:
+    if not isinstance(dh, DHTable):
+        raise DHError(f"expected a DHTable; got {type(dh).__name__}", dh)
     if q is None:
         return dh.theta
-    try:
-        Q = np.asarray(q, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidArgumentError(f"joint values are not numeric: {q!r}", q) from None
+    Q = finite_array(q, "joint values")
+    if Q.size and float(np.max(np.abs(Q))) > MAX_JOINT_ANGLE:
+        raise InvalidArgumentError(
+            f"joint values must lie within +-{MAX_JOINT_ANGLE:g} rad; got {float(np.max(np.abs(Q))):g}",
+            q,
+        )
     if Q.ndim < 1 or Q.shape[-1] != dh.n:
         raise InvalidArgumentError(
             f"joint values must have shape (..., {dh.n}); got {Q.shape}", Q.shape
@@ -215,7 +220,10 @@ def dh_link_transform(
         Shape ``(..., 4, 4)`` (the broadcast shape of the inputs, then ``4 x 4``).
     """
     al, aa, dd, th = np.broadcast_arrays(
-        *(np.asarray(x, dtype=float) for x in (alpha, a, d, theta))
+        *(
+            finite_array(x, n)
+            for x, n in zip((alpha, a, d, theta), ("alpha", "a", "d", "theta"), strict=True)
+        )
     )
     ct, st = np.cos(th), np.sin(th)
     ca, sa = np.cos(al), np.sin(al)

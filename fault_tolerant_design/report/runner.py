@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.io import atomic_write_json, atomic_write_text
+from fault_tolerant_design.io import atomic_write_json, atomic_write_text, check_output_dir
 from fault_tolerant_design.report.base import ProgressFactory, ReportContext, Section
 from fault_tolerant_design.report.render import (
     count_comparisons,
@@ -71,7 +71,13 @@ def section_names() -> tuple[str, ...]:
 def _checked_keys(seed: int, only: Sequence[str] | None) -> list[str]:
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise InvalidArgumentError(f"seed must be a non-negative integer; got {seed!r}", seed)
-    keys = list(SECTIONS) if not only else list(only)
+    if only is not None and (isinstance(only, str) or not list(only)):
+        raise InvalidArgumentError(
+            f"only must be a non-empty list of section keys; got {only!r}; valid: "
+            f"{', '.join(SECTIONS)}",
+            only,
+        )
+    keys = list(SECTIONS) if only is None else list(only)
     unknown = [k for k in keys if k not in SECTIONS]
     if unknown:
         raise InvalidArgumentError(
@@ -83,15 +89,19 @@ def _checked_keys(seed: int, only: Sequence[str] | None) -> list[str]:
 def _run_sections(
     ctx: ReportContext, keys: Sequence[str], progress: Callable[[str], None] | None
 ) -> tuple[list[Section], dict[str, float]]:
-    """Run the sections in order; their wall times [s] go beside them (never into results)."""
+    """Run the sections in order; their wall times [s] go beside them (never into results).
+    Ctrl-C stops the run: the sections finished so far are returned."""
     sections: list[Section] = []
     seconds: dict[str, float] = {}
-    for key in keys:
-        if progress is not None:
-            progress(key)
-        t0 = time.perf_counter()
-        sections.append(SECTIONS[key](ctx))
-        seconds[key] = round(time.perf_counter() - t0, 3)
+    try:
+        for key in keys:
+            if progress is not None:
+                progress(key)
+            t0 = time.perf_counter()
+            sections.append(SECTIONS[key](ctx))
+            seconds[key] = round(time.perf_counter() - t0, 3)
+    except KeyboardInterrupt:
+        pass
     return sections, seconds
 
 
@@ -119,19 +129,33 @@ def reproduce(
         The result, with counts of items reproduced, within tolerance and differing.
 
     Raises:
-        InvalidArgumentError: If ``only`` names an unknown section or ``seed`` is invalid.
+        InvalidArgumentError: If ``only`` is empty, names an unknown section, or ``seed`` is
+            invalid.
+        InputFileError: If ``out_dir`` is not a path that can be created and written.
+        KeyboardInterrupt: Re-raised after an interruption, once report.md, report.html and
+            results.json of the finished sections are written, marked partial.
     """
     seed = DEFAULT_SEED if seed is None else seed
     keys = _checked_keys(seed, only)
-    out = Path(out_dir)
+    out = check_output_dir(out_dir, "report directory")
     out.mkdir(parents=True, exist_ok=True)
     ctx = ReportContext(out_dir=out, quick=quick, seed=seed, progress_factory=progress_factory)
     sections, seconds = _run_sections(ctx, keys, progress)
+    not_run = list(keys[len(sections) :])  # left out by an interruption
     md_text = report_markdown(sections, seed=seed, quick=quick)
+    if not_run:
+        note = f"**PARTIAL REPORT** (interrupted): sections not run: {', '.join(not_run)}."
+        md_text = md_text.replace("\n\n", f"\n\n{note}\n\n", 1)
+    results = results_json(sections, seed=seed, quick=quick)
+    results["partial"], results["sections_not_run"] = bool(not_run), not_run
     atomic_write_text(out / "report.md", md_text)
     atomic_write_text(out / "report.html", report_html(md_text))
-    atomic_write_json(out / "results.json", results_json(sections, seed=seed, quick=quick))
+    atomic_write_json(out / "results.json", results)
     atomic_write_json(out / "timings.json", seconds)
+    if not_run:
+        raise KeyboardInterrupt(
+            f"partial report of {len(sections)} of {len(keys)} section(s) written to {out}/report.md"
+        )
     counts = count_comparisons(sections)
     return ReproduceResult(
         out_dir=out,
