@@ -179,7 +179,7 @@ def run(args: argparse.Namespace) -> int:
         n_starts=args.starts,
         effort=args.effort,
         fiber_starts=args.fiber_starts,
-        chunk_points=min(256, points) if points is not None else 256,
+        chunk_points=-(-points // -(-points // 256)) if points is not None else 256,
         seed=args.seed,
     )
     total = points if points is not None else None
