@@ -61,7 +61,6 @@ SETTINGS: dict[bool, dict[str, Any]] = {
 _KEYS = ("V_r", "V_FT3d", "V_6d", "V_FT")
 _ERRATA = {
     "V_FT3d": "Table 19, V_FT3d: lower bounds of a maximum over a 4-D set (docs/errata.md)",
-    "V_6d": "Table 19, V_6d of the min robot of (98) (docs/errata.md)",
 }
 
 
