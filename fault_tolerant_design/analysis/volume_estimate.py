@@ -74,6 +74,9 @@ class VolumeResult:
         complete: False for an interrupted (partial) run.
         positions: ``(N_p, 3)`` sampled positions [m].
         values: ``(N_p, 4)`` per-position ``r, t, o, f`` (see the module docstring).
+        timings: How the run went (backend, workers, chunks computed / loaded / corrupt,
+            start-up and execution seconds); with ``seconds`` the only part of
+            :meth:`to_dict` that varies between runs of the same job.
     """
 
     robot: str
@@ -94,6 +97,7 @@ class VolumeResult:
     complete: bool
     positions: FloatArray = field(repr=False)
     values: FloatArray = field(repr=False)
+    timings: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
     def max_ci95_pct(self) -> float:
@@ -116,8 +120,8 @@ class VolumeResult:
             k_threshold=self.k_threshold,
             n_starts=self.n_starts,
             seed=self.seed,
-            seconds=self.seconds,
             partial=not self.complete,
+            timings={**self.timings, "seconds": self.seconds},
         )
         return d
 
