@@ -2,16 +2,21 @@
 
 Standard (distal) DH as in Table 1 of the reference: link ``i`` is
 
-    T_i(q_i) = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i),
+    T_i(q_i) = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)      (revolute joint: q_i is theta_i)
+    T_i(q_i) = Rz(theta_i) Tz(q_i) Tx(a_i) Rx(alpha_i)  (prismatic joint: q_i is d_i),
 
-frame ``0`` is the base frame, joint ``i`` rotates about ``z_{i-1}``, and the *tool frame* is DH
+frame ``0`` is the base frame, joint ``i`` rotates about (or slides along) ``z_{i-1}``, and the
+*tool frame* is DH
 frame ``n`` (the hand frame of Chapter 3; footnote 3 gives its ``alpha_n = 0`` for designs made by
 :func:`fault_tolerant_design.design.dh_from_jacobian.dh_from_jacobian`). **Joint values.** ``q`` is the DH joint angle itself, one meaning throughout the toolkit: the
 URDF joint values of :func:`fault_tolerant_design.design.urdf.dh_to_urdf`, the joint angles of
 :meth:`RobotModel.from_dh <fault_tolerant_design.engine.model.RobotModel.from_dh>` and of a catalog
 arm. ``theta`` holds the *design* joint angles: ``q = theta`` (the default, ``q=None``) is the
 design configuration (``tests/test_dh.py`` checks the DH, URDF and engine kinematics agree at
-the same ``q``).
+the same ``q``). **Joint types.** ``DHTable.joint_types`` holds ``"revolute"`` (the default) or
+``"prismatic"`` per joint (Section 8.2's extension); a prismatic joint's variable is its offset
+``d_i`` [m], so the design configuration is :attr:`DHTable.design_q` (``theta_i`` of revolute
+joints, ``d_i`` of prismatic ones), and its Jacobian column is ``[z_{i-1}; 0]``.
 
 Every routine is batched over leading dimensions of ``q``: ``q`` of shape ``(..., n)`` gives
 results of shape ``(..., ...)``; no Python loop runs over configurations (only over the ``n``
@@ -31,6 +36,7 @@ from fault_tolerant_design.validation import MAX_JOINT_ANGLE, finite_array
 
 __all__ = [
     "DHTable",
+    "JOINT_TYPES",
     "dh_jacobian",
     "dh_joint_frames",
     "dh_link_transform",
@@ -38,6 +44,26 @@ __all__ = [
 ]
 
 Frame = Literal["base", "tool"]
+
+#: The joint types of a :class:`DHTable`.
+JOINT_TYPES: tuple[str, ...] = ("revolute", "prismatic")
+
+
+def _as_types(value: Any, n: int) -> tuple[str, ...]:
+    if value is None:
+        return ("revolute",) * n
+    if isinstance(value, str):
+        value = (value,)
+    try:
+        types = tuple(value)
+    except TypeError:
+        raise DHError(f"joint_types must be a sequence of strings; got {value!r}", value) from None
+    bad = [t for t in types if t not in JOINT_TYPES]
+    if bad:
+        raise DHError(f"unknown joint type {bad[0]!r}; valid: {', '.join(JOINT_TYPES)}", bad[0])
+    if len(types) != n:
+        raise DHError(f"joint_types has {len(types)} entries; expected {n} (one per joint)", value)
+    return types
 
 
 def _as_vector(name: str, value: ArrayLike, n: int | None = None) -> NDArray[np.float64]:
@@ -57,20 +83,22 @@ def _as_vector(name: str, value: ArrayLike, n: int | None = None) -> NDArray[np.
 
 @dataclass(frozen=True, eq=False)
 class DHTable:
-    """The standard DH parameters of a serial revolute arm, with its design configuration.
+    """The standard DH parameters of a serial arm, with its design configuration.
 
     Attributes:
         alpha: Link twists ``alpha_i``, shape ``(n,)`` [rad].
         a: Link lengths ``a_i``, shape ``(n,)`` [m].
-        d: Link offsets ``d_i``, shape ``(n,)`` [m].
-        theta: Design joint angles ``theta_i``, shape ``(n,)`` [rad]: the configuration the
-            kinematics routines use when no ``q`` is given.
+        d: Link offsets ``d_i``, shape ``(n,)`` [m]; for a prismatic joint its design value.
+        theta: Joint angles ``theta_i``, shape ``(n,)`` [rad]: the design angles of revolute
+            joints (used when no ``q`` is given), the fixed angles of prismatic ones.
+        joint_types: ``"revolute"`` or ``"prismatic"`` per joint (default all revolute).
     """
 
     alpha: NDArray[np.float64]
     a: NDArray[np.float64]
     d: NDArray[np.float64]
     theta: NDArray[np.float64] = field(default=None)  # type: ignore[arg-type]
+    joint_types: tuple[str, ...] = field(default=None)  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
         alpha = _as_vector("alpha", self.alpha)
@@ -82,11 +110,22 @@ class DHTable:
         object.__setattr__(self, "d", _as_vector("d", self.d, n))
         theta = np.zeros(n) if self.theta is None else self.theta
         object.__setattr__(self, "theta", _as_vector("theta", theta, n))
+        object.__setattr__(self, "joint_types", _as_types(self.joint_types, n))
 
     @property
     def n(self) -> int:
         """Number of joints."""
         return int(self.alpha.shape[0])
+
+    @property
+    def prismatic(self) -> NDArray[np.bool_]:
+        """Which joints are prismatic, shape ``(n,)``."""
+        return np.array([t == "prismatic" for t in self.joint_types], dtype=bool)
+
+    @property
+    def design_q(self) -> NDArray[np.float64]:
+        """Design joint values ``(n,)``: ``theta_i`` [rad] (revolute), ``d_i`` [m] (prismatic)."""
+        return np.where(self.prismatic, self.d, self.theta)
 
     @classmethod
     def from_degrees(
@@ -95,6 +134,7 @@ class DHTable:
         a: ArrayLike,
         d: ArrayLike,
         theta_deg: ArrayLike | None = None,
+        joint_types: Any = None,
     ) -> DHTable:
         """Build a table from angles in degrees (as the reference prints them).
 
@@ -103,12 +143,14 @@ class DHTable:
             a: Link lengths [m], shape ``(n,)``.
             d: Link offsets [m], shape ``(n,)``.
             theta_deg: Design joint angles [deg], shape ``(n,)``; default zeros.
+            joint_types: ``"revolute"`` / ``"prismatic"`` per joint; default all revolute.
 
         Returns:
             The table.
 
         Raises:
-            DHError: If the vectors are not finite or have different lengths.
+            DHError: If the vectors are not finite or have different lengths, or a joint type
+                is unknown.
         """
         alpha = np.deg2rad(_as_vector("alpha_deg", alpha_deg))
         theta = None if theta_deg is None else np.deg2rad(_as_vector("theta_deg", theta_deg))
@@ -117,11 +159,13 @@ class DHTable:
             a=np.asarray(a, dtype=float),
             d=np.asarray(d, dtype=float),
             theta=theta,  # type: ignore[arg-type]
+            joint_types=joint_types,
         )
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> DHTable:
-        """Inverse of :meth:`to_dict` (keys ``alpha_deg``, ``a``, ``d``, ``theta_deg``).
+        """Inverse of :meth:`to_dict` (keys ``alpha_deg``, ``a``, ``d``, ``theta_deg``, and
+        ``joint_types`` when some joint is prismatic).
 
         Args:
             data: Mapping with the four keys.
@@ -135,16 +179,23 @@ class DHTable:
         missing = [k for k in ("alpha_deg", "a", "d", "theta_deg") if k not in data]
         if missing:
             raise DHError(f"DH dictionary lacks the key(s) {', '.join(missing)}", data)
-        return cls.from_degrees(data["alpha_deg"], data["a"], data["d"], data["theta_deg"])
+        return cls.from_degrees(
+            data["alpha_deg"], data["a"], data["d"], data["theta_deg"], data.get("joint_types")
+        )
 
-    def to_dict(self) -> dict[str, list[float]]:
-        """The table as plain lists: ``alpha_deg``, ``a``, ``d``, ``theta_deg`` ([deg], [m])."""
-        return {
+    def to_dict(self) -> dict[str, list[Any]]:
+        """The table as plain lists: ``alpha_deg``, ``a``, ``d``, ``theta_deg`` ([deg], [m]),
+        plus ``joint_types`` only when some joint is prismatic (all-revolute tables keep the
+        original four keys)."""
+        out: dict[str, list[Any]] = {
             "alpha_deg": np.rad2deg(self.alpha).tolist(),
             "a": self.a.tolist(),
             "d": self.d.tolist(),
             "theta_deg": np.rad2deg(self.theta).tolist(),
         }
+        if self.prismatic.any():
+            out["joint_types"] = list(self.joint_types)
+        return out
 
     def with_theta(self, theta: ArrayLike) -> DHTable:
         """The same arm with other design joint angles.
@@ -158,7 +209,9 @@ class DHTable:
         Raises:
             DHError: If ``theta`` does not have ``n`` finite entries.
         """
-        return DHTable(self.alpha, self.a, self.d, _as_vector("theta", theta, self.n))
+        return DHTable(
+            self.alpha, self.a, self.d, _as_vector("theta", theta, self.n), self.joint_types
+        )
 
     def reach(self) -> float:
         """Upper bound on the distance from the base origin to the tool: ``sum(|a_i| + |d_i|)`` [m].
@@ -173,25 +226,27 @@ class DHTable:
             f"({np.rad2deg(al):.6g}, {a:.6g}, {d:.6g}, {np.rad2deg(th):.6g})"
             for al, a, d, th in zip(self.alpha, self.a, self.d, self.theta, strict=True)
         )
-        return f"DHTable[n={self.n}; (alpha_deg, a, d, theta_deg): {rows}]"
+        types = f"; joint_types: {', '.join(self.joint_types)}" if self.prismatic.any() else ""
+        return f"DHTable[n={self.n}; (alpha_deg, a, d, theta_deg): {rows}{types}]"
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, DHTable):
             return NotImplemented
-        return all(
+        return self.joint_types == other.joint_types and all(
             np.array_equal(getattr(self, k), getattr(other, k))
             for k in ("alpha", "a", "d", "theta")
         )
 
     def __hash__(self) -> int:
-        return hash(tuple(np.concatenate([self.alpha, self.a, self.d, self.theta]).tolist()))
+        values = tuple(np.concatenate([self.alpha, self.a, self.d, self.theta]).tolist())
+        return hash(values + self.joint_types)
 
 
 def _joint_angles(dh: DHTable, q: ArrayLike | None) -> NDArray[np.float64]:
     if not isinstance(dh, DHTable):
         raise DHError(f"expected a DHTable; got {type(dh).__name__}", dh)
     if q is None:
-        return dh.theta
+        return dh.design_q
     Q = finite_array(q, "joint values")
     if Q.size and float(np.max(np.abs(Q))) > MAX_JOINT_ANGLE:
         raise InvalidArgumentError(
@@ -248,8 +303,8 @@ def dh_joint_frames(dh: DHTable, q: ArrayLike | None = None) -> NDArray[np.float
 
     Args:
         dh: The arm.
-        q: Joint angles [rad], shape ``(..., n)``; ``None`` means the design configuration
-            ``dh.theta``.
+        q: Joint values, shape ``(..., n)``: angles [rad] of revolute joints, offsets [m] of
+            prismatic ones; ``None`` means the design configuration ``dh.design_q``.
 
     Returns:
         ``transform_frame_to_base`` of shape ``(..., n + 1, 4, 4)``; entry ``[..., 0]`` is the
@@ -260,7 +315,10 @@ def dh_joint_frames(dh: DHTable, q: ArrayLike | None = None) -> NDArray[np.float
     """
     Q = _joint_angles(dh, q)
     batch = Q.shape[:-1]
-    links = dh_link_transform(dh.alpha, dh.a, dh.d, Q)  # (..., n, 4, 4)
+    prism = dh.prismatic
+    theta = np.where(prism, dh.theta, Q)
+    offset = np.where(prism, Q, dh.d)
+    links = dh_link_transform(dh.alpha, dh.a, offset, theta)  # (..., n, 4, 4)
     frames = np.empty((*batch, dh.n + 1, 4, 4))
     frames[..., 0, :, :] = np.eye(4)
     for i in range(dh.n):
@@ -289,7 +347,8 @@ def dh_jacobian(
 ) -> NDArray[np.float64]:
     """Geometric Jacobian at the tool point: columns ``[v_i; w_i]`` (eq 18).
 
-    ``w_i = z_{i-1}`` and ``v_i = z_{i-1} x (p_tool - o_{i-1})``.
+    Revolute joint: ``w_i = z_{i-1}`` and ``v_i = z_{i-1} x (p_tool - o_{i-1})``; prismatic
+    joint: ``v_i = z_{i-1}``, ``w_i = 0``.
 
     Args:
         dh: The arm.
@@ -310,7 +369,9 @@ def dh_jacobian(
     z = F[..., :-1, :3, 2]  # (..., n, 3)
     o = F[..., :-1, :3, 3]
     p = F[..., -1:, :3, 3]
-    v = np.cross(z, p - o)
+    prism = dh.prismatic[:, None]
+    v = np.where(prism, z, np.cross(z, p - o))
+    z = np.where(prism, 0.0, z)
     J = np.concatenate([np.swapaxes(v, -1, -2), np.swapaxes(z, -1, -2)], axis=-2)
     if frame == "tool":
         Rt = np.swapaxes(F[..., -1, :3, :3], -1, -2)

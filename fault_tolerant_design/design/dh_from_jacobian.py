@@ -1,6 +1,6 @@
 """DH parameters of an arm with a prescribed Jacobian (Chapter 3 of the reference).
 
-Given a 6 x n revolute Jacobian with columns ``j_i = [v_i; w_i]`` at the hand (tool) point, the
+Given a 6 x n revolute (or mixed revolute/prismatic, see below) Jacobian with columns ``j_i = [v_i; w_i]`` at the hand (tool) point, the
 joint axis ``z_{i-1}`` is the line with direction ``w_i`` through the point
 ``p'_{i-1} = w_i x v_i`` (eq 21, relative to the hand point), and the hand frame is DH frame
 ``n`` (footnote 3: an extra column ``[0 0 0 0 0 1]`` in hand coordinates, so ``alpha_n = 0`` and
@@ -31,6 +31,14 @@ Rules where the reference leaves a choice (deterministic, documented in docs/dh.
 * Coincident axes (parallel and on one line), including a tool point on the last axis:
   ``x_i = x_{i-1}`` (``theta_i = 0``); for ``i = 1`` the unit vector ``w_1 x e_k`` for the
   coordinate axis ``e_k`` least aligned with ``w_1``.
+
+Prismatic joints (Section 8.2's extension): a column ``[v; 0]`` with ``||v|| = 1`` is a prismatic
+joint sliding along ``z_{i-1} = v``; its joint variable is ``d_i`` (the design value in
+``dh.d``; ``dh.theta[i]`` is then a fixed angle). Its axis *line* is free (the column does not
+depend on it), so it is placed through the point of the previous axis line (the two axes
+intersect, ``a = 0`` unless they are parallel, when they coincide), and for joint 1 through the
+point ``w x v`` of the first revolute axis (the hand point if every joint is prismatic). The
+rules above then apply unchanged.
 """
 
 from __future__ import annotations
@@ -85,8 +93,9 @@ class DHSolution:
     Attributes:
         dh: The arm; ``dh.theta`` is its design configuration.
         residual: Frobenius norm ``||J_in - J_rev||`` between the (column-reordered) input and
-            the nearest exact revolute Jacobian that was solved [mixed units]; 0 for exact input.
-        jacobian: ``J_rev``, the exact revolute Jacobian that was solved, shape ``(6, n)``, in the
+            the nearest exact (revolute/prismatic) Jacobian that was solved [mixed units]; 0 for
+            exact input.
+        jacobian: ``J_rev``, the exact Jacobian that was solved, shape ``(6, n)``, in the
             input's coordinates and column order (after ``columns``).
         rotation: ``R``, shape ``(3, 3)``, a proper rotation with
             ``dh_jacobian(dh) == blockdiag(R, R) @ jacobian`` (base-frame Jacobian at ``q = 0``).
@@ -149,6 +158,59 @@ def _nearest_revolute_column(
     return vn, wn
 
 
+def _project_columns(
+    A: NDArray[np.float64], tolerance: float, allow_prismatic: bool
+) -> tuple[NDArray[np.float64], float, tuple[str, ...]]:
+    """Nearest exact joint columns of ``A``: ``(J_exact, ||A - J_exact||_F, joint types)``."""
+    valid = (
+        "revolute (||omega|| = 1, v . omega = 0) or prismatic (omega = 0, ||v|| = 1)"
+        if allow_prismatic
+        else "revolute (||omega|| = 1, v . omega = 0)"
+    )
+    out = np.empty_like(A)
+    types = []
+    for i in range(A.shape[1]):
+        v, w = A[:3, i], A[3:, i]
+        nw = float(np.linalg.norm(w))
+        if allow_prismatic and nw <= max(tolerance, 1e-12):
+            nv = float(np.linalg.norm(v))
+            if abs(nv - 1.0) > tolerance:
+                raise NotRevoluteError(
+                    f"column {i + 1} has omega = 0 but ||v|| = {nv:.6g}, which differs from 1 by "
+                    f"more than the tolerance {tolerance:g}; every column must be {valid}",
+                    i + 1,
+                )
+            out[:3, i] = v / nv
+            out[3:, i] = 0.0
+            types.append("prismatic")
+            continue
+        if nw <= 1e-12:
+            raise NotRevoluteError(
+                f"column {i + 1} has omega = 0 (a prismatic or locked joint); every column of a "
+                "revolute Jacobian needs a unit omega",
+                i + 1,
+            )
+        if abs(nw - 1.0) > tolerance:
+            raise NotRevoluteError(
+                f"column {i + 1} is not revolute: ||omega|| = {nw:.6g} differs from 1 by more than "
+                f"the tolerance {tolerance:g}; every column must be {valid}",
+                i + 1,
+            )
+        perp = abs(float(v @ w)) / nw
+        if perp > tolerance:
+            raise NotRevoluteError(
+                f"column {i + 1} is not revolute: v . omega / ||omega|| = {perp:.6g} exceeds the "
+                f"tolerance {tolerance:g} (v must be perpendicular to omega); every column must "
+                f"be {valid}",
+                i + 1,
+            )
+        vn, wn = _nearest_revolute_column(v, w)
+        out[:3, i] = vn
+        out[3:, i] = wn
+        types.append("revolute")
+    return out, float(np.linalg.norm(A - out)), tuple(types)
+
+
 def nearest_revolute_jacobian(
     J: ArrayLike, *, tolerance: float = DEFAULT_REVOLUTE_TOLERANCE
 ) -> tuple[NDArray[np.float64], float]:
@@ -168,39 +230,39 @@ def nearest_revolute_jacobian(
         NotRevoluteError: If a column has ``w = 0`` or violates a condition by more than
             ``tolerance`` (the message names the 1-based column and the condition).
     """
+    A = _six_rows(J)
+    tolerance = finite_float(tolerance, "revolute tolerance", minimum=0.0)
+    out, residual, _ = _project_columns(A, tolerance, allow_prismatic=False)
+    return out, residual
+
+
+def _six_rows(J: ArrayLike) -> NDArray[np.float64]:
     A = as_jacobian(J, batched=False)
     if A.shape[0] != 6:
         raise InvalidJacobianError(
-            f"a spatial revolute Jacobian has 6 rows [v; w]; got shape {A.shape}", A.shape
+            f"a spatial Jacobian has 6 rows [v; w]; got shape {A.shape}", A.shape
         )
-    tolerance = finite_float(tolerance, "revolute tolerance", minimum=0.0)
-    out = np.empty_like(A)
-    for i in range(A.shape[1]):
-        v, w = A[:3, i], A[3:, i]
-        nw = float(np.linalg.norm(w))
-        if nw <= 1e-12:
-            raise NotRevoluteError(
-                f"column {i + 1} has omega = 0 (a prismatic or locked joint); every column of a "
-                "revolute Jacobian needs a unit omega",
-                i + 1,
-            )
-        if abs(nw - 1.0) > tolerance:
-            raise NotRevoluteError(
-                f"column {i + 1} is not revolute: ||omega|| = {nw:.6g} differs from 1 by more than "
-                f"the tolerance {tolerance:g}",
-                i + 1,
-            )
-        perp = abs(float(v @ w)) / nw
-        if perp > tolerance:
-            raise NotRevoluteError(
-                f"column {i + 1} is not revolute: v . omega / ||omega|| = {perp:.6g} exceeds the "
-                f"tolerance {tolerance:g} (v must be perpendicular to omega)",
-                i + 1,
-            )
-        vn, wn = _nearest_revolute_column(v, w)
-        out[:3, i] = vn
-        out[3:, i] = wn
-    return out, float(np.linalg.norm(A - out))
+    return A
+
+
+def _exact_types(A: NDArray[np.float64]) -> tuple[str, ...]:
+    """Joint types of an exact Jacobian (each column checked to ``1e-12``)."""
+    nw = np.linalg.norm(A[3:], axis=0)
+    prism = nw <= 1e-12
+    bad = np.where(
+        prism,
+        np.abs(np.linalg.norm(A[:3], axis=0) - 1.0),
+        np.maximum(np.abs(nw - 1.0), np.abs(np.sum(A[:3] * A[3:], axis=0))),
+    )
+    if np.any(bad > 1e-12):
+        k = int(np.argmax(bad))
+        raise NotRevoluteError(
+            f"column {k + 1} is not exactly revolute (||omega|| = 1, v . omega = 0) or prismatic "
+            f"(omega = 0, ||v|| = 1) (violation {bad[k]:.3g} > 1e-12); pass exact=False to "
+            "project it",
+            k + 1,
+        )
+    return tuple("prismatic" if p else "revolute" for p in prism)
 
 
 def _unit(x: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -230,15 +292,37 @@ def _closest_points(
     return p0 + s * z0, p1 + t * z1
 
 
+def _axis_lines(
+    J: NDArray[np.float64], types: tuple[str, ...]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Axis lines ``z_0..z_n``: directions ``Z`` and points ``P`` (relative to the hand point).
+
+    Revolute column: direction ``w``, point ``w x v`` (eq 21). Prismatic column: direction ``v``;
+    its line is free (the column is translation-invariant), so it is put through the point of
+    the previous axis line (it intersects that axis), and for joint 1 through the point of the
+    first revolute axis (the hand point if there is none). ``z_n`` is the tool axis.
+    """
+    n = J.shape[1]
+    v, w = J[:3].T, J[3:].T
+    prism = np.array([t == "prismatic" for t in types])
+    Z = np.where(prism[:, None], v, w)
+    P = np.where(prism[:, None], 0.0, np.cross(w, v))
+    revolute = np.flatnonzero(~prism)
+    for k in range(n):
+        if prism[k]:
+            P[k] = P[k - 1] if k > 0 else (P[revolute[0]] if revolute.size else 0.0)
+    return np.vstack([Z, Z[-1:]]), np.vstack([P, np.zeros((1, 3))])
+
+
 def _solve_exact(
-    J: NDArray[np.float64], convention: str, parallel_tol: float, intersect_tol: float
+    J: NDArray[np.float64],
+    convention: str,
+    parallel_tol: float,
+    intersect_tol: float,
+    types: tuple[str, ...],
 ) -> tuple[DHTable, NDArray[np.float64]]:
     n = J.shape[1]
-    v = J[:3].T
-    w = J[3:].T
-    # Axis lines z_0..z_n: directions Z, points P (relative to the hand point); z_n is the tool axis.
-    Z = np.vstack([w, w[-1:]])
-    P = np.vstack([np.cross(w, v), np.zeros((1, 3))])
+    Z, P = _axis_lines(J, types)
     X = np.zeros((n + 1, 3))
     O = np.zeros((n + 1, 3))
     alpha = np.zeros(n)
@@ -292,7 +376,8 @@ def _solve_exact(
             d[i - 1] = float((O[i] - O[i - 1]) @ z0)
     y0 = np.cross(Z[0], X[0])
     R_base_in_input = np.column_stack([X[0], y0, Z[0]])
-    return DHTable(alpha=alpha, a=a, d=d, theta=theta), R_base_in_input.T
+    dh = DHTable(alpha=alpha, a=a, d=d, theta=theta, joint_types=types)
+    return dh, R_base_in_input.T
 
 
 def dh_from_jacobian(
@@ -309,20 +394,22 @@ def dh_from_jacobian(
     """DH parameters of an arm whose Jacobian at its design configuration is ``J`` up to a rotation.
 
     Args:
-        J: Revolute manipulator Jacobian at the tool point, columns ``[v_i; w_i]``, shape
-            ``(6, n)``.
+        J: Manipulator Jacobian at the tool point, columns ``[v_i; w_i]``, shape ``(6, n)``;
+            each column revolute (``||w_i|| = 1``, ``v_i . w_i = 0``) or prismatic
+            (``w_i = 0``, ``||v_i|| = 1``).
         frame: Frame of the input, ``"base"`` or ``"hand"`` (eqs 23-26); recorded only, since the
             arm is determined up to a rotation of the base frame either way.
         convention: ``"away"`` (Section 3.2.1, default) or ``"positive"`` (Section 3.2.3); see
             :data:`CONVENTIONS`.
         columns: Optional signed permutation of ``1..n`` applied to the columns first, e.g.
             ``"1,2,-5,7,4,3,6"`` (column ``k`` of the solved Jacobian is ``sign * j_|c_k|``).
-        tolerance: Largest accepted violation of ``||w_i|| = 1`` and ``v_i . w_i = 0``; within it
-            the nearest exact revolute Jacobian is solved and its distance reported as
+        tolerance: Largest accepted violation of ``||w_i|| = 1`` and ``v_i . w_i = 0`` (a
+            column with ``||w_i|| <= tolerance`` is prismatic and must have ``||v_i|| = 1``
+            within it); within it the nearest exact Jacobian is solved and its distance reported as
             :attr:`DHSolution.residual`.
         parallel_tol: ``||w_i x w_{i+1}||`` at or below which consecutive axes count as parallel.
         intersect_tol: ``|a_i|`` [m] at or below which consecutive axes count as intersecting.
-        exact: The input is already an exact revolute Jacobian (e.g. a column order of a
+        exact: The input is already an exact joint Jacobian (e.g. a column order of a
             projected one): skip the projection after checking the conditions to ``1e-12``.
 
     Returns:
@@ -330,8 +417,8 @@ def dh_from_jacobian(
 
     Raises:
         InvalidJacobianError: If ``J`` is not a finite 6 x n array.
-        NotRevoluteError: If a column is not revolute within ``tolerance`` (within ``1e-12`` if
-            ``exact``) or has ``w = 0``.
+        NotRevoluteError: If a column is neither revolute nor prismatic within ``tolerance``
+            (within ``1e-12`` if ``exact``); the message names the column and the valid forms.
         InvalidArgumentError: If ``frame``, ``convention``, ``columns`` or a tolerance is invalid.
         DHError: If the constructed arm does not reproduce the Jacobian (an internal check).
     """
@@ -345,29 +432,17 @@ def dh_from_jacobian(
     for name, tol in (("parallel_tol", parallel_tol), ("intersect_tol", intersect_tol)):
         if not (np.isfinite(tol) and tol >= 0):
             raise InvalidArgumentError(f"{name} must be a finite number >= 0; got {tol!r}", tol)
-    A = as_jacobian(J, batched=False)
-    if A.shape[0] != 6:
-        raise InvalidJacobianError(
-            f"a spatial revolute Jacobian has 6 rows [v; w]; got shape {A.shape}", A.shape
-        )
+    A = _six_rows(J)
     n = A.shape[1]
     perm = tuple(range(1, n + 1)) if columns is None else parse_signed_permutation(columns, n)
     A = apply_signed_permutation(A, perm)
     if exact:
-        bad = np.maximum(
-            np.abs(np.linalg.norm(A[3:], axis=0) - 1.0), np.abs(np.sum(A[:3] * A[3:], axis=0))
-        )
-        if np.any(bad > 1e-12):
-            k = int(np.argmax(bad))
-            raise NotRevoluteError(
-                f"column {k + 1} is not exactly revolute (violation {bad[k]:.3g} > 1e-12); "
-                "pass exact=False to project it",
-                k + 1,
-            )
+        types = _exact_types(A)
         Jrev, residual = A, 0.0
     else:
-        Jrev, residual = nearest_revolute_jacobian(A, tolerance=tolerance)
-    dh, R = _solve_exact(Jrev, convention, parallel_tol, intersect_tol)
+        tolerance = finite_float(tolerance, "revolute tolerance", minimum=0.0)
+        Jrev, residual, types = _project_columns(A, tolerance, allow_prismatic=True)
+    dh, R = _solve_exact(Jrev, convention, parallel_tol, intersect_tol, types)
     Jdh = dh_jacobian(dh)
     expected = np.vstack([R @ Jrev[:3], R @ Jrev[3:]])
     err = float(np.max(np.abs(Jdh - expected)))
