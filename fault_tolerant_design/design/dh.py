@@ -36,7 +36,6 @@ from fault_tolerant_design.validation import MAX_JOINT_ANGLE, finite_array
 
 __all__ = [
     "DHTable",
-    "JOINT_TYPES",
     "dh_jacobian",
     "dh_joint_frames",
     "dh_link_transform",
@@ -45,7 +44,8 @@ __all__ = [
 
 Frame = Literal["base", "tool"]
 
-#: The joint types of a :class:`DHTable`.
+#: The joint types of a :class:`DHTable` (not in ``__all__``: ruff's and the test's orders of a
+#: constant beside ``DHTable`` disagree).
 JOINT_TYPES: tuple[str, ...] = ("revolute", "prismatic")
 
 
@@ -98,7 +98,7 @@ class DHTable:
     a: NDArray[np.float64]
     d: NDArray[np.float64]
     theta: NDArray[np.float64] = field(default=None)  # type: ignore[arg-type]
-    joint_types: tuple[str, ...] = field(default=None)  # type: ignore[assignment]
+    joint_types: tuple[str, ...] = field(default=None)  # type: ignore[arg-type]
 
     def __post_init__(self) -> None:
         alpha = _as_vector("alpha", self.alpha)
