@@ -11,7 +11,7 @@ Every design the reference defines is stored as ``urdf/NAME.urdf`` (written by
 (rows x, y, z) or ``"full"`` (all six rows). :func:`catalog_designs` computes every entry from the
 reference's data; ``scripts/generate_urdfs.py`` (i.e. :func:`write_catalog`) regenerates the folder.
 
-:func:`dh_from_urdf` reads an existing serial revolute arm: its Pinocchio Jacobian at a given
+:func:`dh_from_urdf` reads an existing serial arm of revolute and prismatic joints: its Pinocchio Jacobian at a given
 configuration and tool frame, solved for DH parameters by
 :func:`fault_tolerant_design.design.dh_from_jacobian.dh_from_jacobian`.
 """
@@ -512,9 +512,9 @@ class URDFArmDH:
         solution: The DH solution; its arm's Jacobian at ``q = 0`` equals :attr:`jacobian` up to
             a rotation.
         jacobian: The URDF arm's Jacobian at the tool frame, base-aligned, shape ``(6, n)``.
-        joint_names: The ``n`` revolute joints from the root to the tool frame.
+        joint_names: The ``n`` joints from the root to the tool frame.
         tool_frame: The Pinocchio frame used as the tool.
-        q: The joint values [rad], shape ``(n,)``.
+        q: The joint values, shape ``(n,)``: [rad] for revolute joints, [m] for prismatic ones.
     """
 
     solution: DHSolution
@@ -536,14 +536,14 @@ def _check_serial_revolute(text: str, where: str) -> None:
         jtype = j.get("type", "?")
         if j.find("mimic") is not None:
             raise URDFError(
-                f"URDF {where}: joint {name!r} is a mimic joint; only independent revolute "
-                "joints are supported (remove it or make it fixed)",
+                f"URDF {where}: joint {name!r} is a mimic joint; only independent revolute and "
+                "prismatic joints are supported (remove it or make it fixed)",
                 name,
             )
-        if jtype not in ("revolute", "continuous", "fixed"):
+        if jtype not in ("revolute", "continuous", "prismatic", "fixed"):
             raise URDFError(
-                f"URDF {where}: joint {name!r} is {jtype}; only revolute, continuous and fixed "
-                "joints are supported",
+                f"URDF {where}: joint {name!r} is {jtype}; only revolute, continuous, prismatic "
+                "and fixed joints are supported",
                 name,
             )
 
@@ -560,22 +560,24 @@ def dh_from_urdf(
 
     Args:
         urdf: Path to a URDF file, or the URDF text itself.
-        q: Joint values [rad] of the ``n`` revolute joints in chain order, shape ``(n,)``.
+        q: Joint values of the ``n`` joints in chain order, shape ``(n,)``: [rad] for revolute
+            joints, [m] for prismatic ones.
         tool_frame: Name of a Pinocchio frame (URDF link or joint) to use as the tool; default
             the last link of the chain.
         convention: ``"away"`` or ``"positive"`` (see :func:`dh_from_jacobian`).
-        tolerance: Revolute tolerance passed to :func:`dh_from_jacobian`.
+        tolerance: Column tolerance passed to :func:`dh_from_jacobian` (prismatic joints give
+            columns ``[axis; 0]``, solved as prismatic DH joints).
 
     Returns:
         The DH solution and the URDF arm's Jacobian.
 
     Raises:
         InputFileError: If the file cannot be read.
-        URDFError: If the URDF is malformed, has prismatic, floating, planar or mimic joints, or
-            a revolute joint that is not on the chain from the root to the tool frame (a branching
+        URDFError: If the URDF is malformed, has floating, planar or mimic joints, or a movable
+            joint that is not on the chain from the root to the tool frame (a branching
             tree), or Pinocchio rejects it.
         UnknownNameError: If ``tool_frame`` is not a frame of the model.
-        InvalidArgumentError: If ``q`` does not have one value per revolute joint, or
+        InvalidArgumentError: If ``q`` does not have one value per joint, or
             ``convention`` is unknown.
     """
     import pinocchio as pin
@@ -620,7 +622,7 @@ def dh_from_urdf(
         )
     if qv.shape[0] != n or not np.all(np.isfinite(qv)):
         raise InvalidArgumentError(
-            f"URDF {where} has {n} revolute joint(s) ({', '.join(names)}); got {qv.shape[0]} "
+            f"URDF {where} has {n} joint(s) ({', '.join(names)}); got {qv.shape[0]} "
             "finite joint value(s)",
             q,
         )

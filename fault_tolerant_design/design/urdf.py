@@ -7,17 +7,26 @@ The URDF of a :class:`~fault_tolerant_design.design.dh.DHTable` with ``n`` joint
   axis ``z_{i-1}``; its origin is the DH frame ``i-1`` expressed in the parent link frame, i.e.
   ``Tz(d_{i-1}) Tx(a_{i-1}) Rx(alpha_{i-1})`` (identity for ``joint_1``);
 * the frame of ``link_i`` is DH frame ``i-1`` rotated by ``Rz(q_i)``;
-* the fixed joint ``tool_joint`` puts the link ``tool`` at DH frame ``n``.
+* the fixed joint ``tool_joint`` puts the link ``tool`` at DH frame ``n``;
+* a prismatic DH joint (``dh.joint_types``) becomes a ``prismatic`` URDF joint sliding along
+  ``z_{i-1}``: ``link_i`` is DH frame ``i-1`` translated by ``Tz(q_i)``, and the next origin is
+  ``Rz(theta_i) Tx(a_i) Rx(alpha_i)`` (``Rz`` and ``Tz`` commute, so this is the DH link with the
+  joint variable in ``d_i``).
 
 **Joint values.** The URDF joint value of ``joint_i`` is the DH joint angle ``q_i`` of
 :mod:`fault_tolerant_design.design.dh` (one meaning): URDF ``q`` corresponds to
 :func:`fault_tolerant_design.design.dh.dh_jacobian` ``(dh, q)``, and at ``q = dh.theta`` the model is
-in its design configuration. The sidecar's ``design_q_rad`` is ``dh.theta``.
+in its design configuration. The sidecar's ``design_q_rad`` is ``dh.theta``. A prismatic joint's
+value is the DH offset ``d_i`` [m]; the design configuration is ``dh.design_q``.
 
 **Limits.** Revolute joints need limits in URDF (a ``continuous`` joint would become a 2-variable
 unit-complex joint in Pinocchio). The default is ``[-2 pi, 2 pi]`` so that every design angle of
 the catalog (printed in ``(-360, 360)`` degrees) lies strictly inside; samplers that want one
-covering of the circle should draw from ``[-pi, pi)``.
+covering of the circle should draw from ``[-pi, pi)``. Prismatic joints get
+``[-prismatic_stroke, prismatic_stroke]`` [m]; the default stroke is
+:data:`PRISMATIC_STROKE_FACTOR` times the arm's length bound ``sum(|a_i| + |d_i|)``
+(:meth:`DHTable.reach <fault_tolerant_design.design.dh.DHTable.reach>`; 1 m when that is 0), so
+every design offset ``d_i`` lies strictly inside.
 
 **Geometry** (visual and collision, identical): a cylinder along each joint axis, a cylinder along
 each offset ``d_i`` (along ``z_{i-1}``) and each common normal ``a_i`` (along ``x_i``), a box at the
@@ -40,13 +49,18 @@ from fault_tolerant_design.validation import finite_float
 
 __all__ = [
     "DEFAULT_JOINT_LIMIT",
+    "PRISMATIC_STROKE_FACTOR",
     "TOOL_FRAME",
+    "default_prismatic_stroke",
     "dh_to_urdf",
     "joint_names",
 ]
 
 #: Default symmetric joint limit [rad] of :func:`dh_to_urdf`.
 DEFAULT_JOINT_LIMIT = 2 * math.pi
+
+#: Default prismatic stroke of :func:`dh_to_urdf`, in units of the arm's length bound.
+PRISMATIC_STROKE_FACTOR = 2.0
 
 #: Name of the tool link (and Pinocchio frame) in every URDF this module writes.
 TOOL_FRAME = "tool"
@@ -61,8 +75,18 @@ _MATERIALS = {
 
 
 def joint_names(n: int) -> list[str]:
-    """The revolute joint names of an ``n``-joint URDF from :func:`dh_to_urdf`: ``joint_1..joint_n``."""
+    """The joint names of an ``n``-joint URDF from :func:`dh_to_urdf`: ``joint_1..joint_n``."""
     return [f"joint_{i}" for i in range(1, n + 1)]
+
+
+def default_prismatic_stroke(dh: DHTable) -> float:
+    """Default symmetric stroke [m] of the prismatic joints of ``dh`` in :func:`dh_to_urdf`.
+
+    ``PRISMATIC_STROKE_FACTOR * dh.reach()`` (``sum(|a_i| + |d_i|)``, which bounds every
+    ``|d_i|``), or 1 m for an arm of zero size.
+    """
+    reach = dh.reach()
+    return PRISMATIC_STROKE_FACTOR * reach if reach > 0 else 1.0
 
 
 def _f(x: float) -> str:
@@ -138,12 +162,36 @@ def _check_options(name: str, joint_limit: float, radius: float | None, dh: DHTa
     return r
 
 
+def _check_stroke(dh: DHTable, stroke: float | None) -> float:
+    """The prismatic stroke [m] of :func:`dh_to_urdf`, validated against the design offsets."""
+    if stroke is None:
+        return default_prismatic_stroke(dh)
+    s = finite_float(stroke, "prismatic_stroke [m]", minimum=0.0, open_minimum=True)
+    outside = [i for i in np.flatnonzero(dh.prismatic) if abs(dh.d[i]) >= s]
+    if outside:
+        i = int(outside[0])
+        raise InvalidArgumentError(
+            f"prismatic_stroke {s:g} m does not contain joint {i + 1}'s design offset "
+            f"d = {dh.d[i]:g} m; give a stroke > {abs(dh.d[i]):g}",
+            stroke,
+        )
+    return s
+
+
 def _header(dh: DHTable, name: str, source: Mapping[str, Any] | None) -> list[str]:
     """XML declaration, the provenance comment (DH table and source as JSON), the materials."""
+    convention = (
+        "standard DH T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); "
+        "URDF joint_i value = DH joint angle q_i; design q = theta"
+    )
+    if dh.prismatic.any():
+        convention += (
+            "; prismatic joint_i: T_i = Rz(theta_i) Tz(q_i) Tx(a_i) Rx(alpha_i), value = DH "
+            "offset q_i = d_i [m], design q = d"
+        )
     header = {
         "generator": "fault_tolerant_design.design.urdf.dh_to_urdf",
-        "convention": "standard DH T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); "
-        "URDF joint_i value = DH joint angle q_i; design q = theta",
+        "convention": convention,
         "dh": dh.to_dict(),
         "source": dict(source or {}),
     }
@@ -154,10 +202,28 @@ def _header(dh: DHTable, name: str, source: Mapping[str, Any] | None) -> list[st
     return out
 
 
-def _link_shapes(a: float, d: float, r: float) -> list[tuple[str, str, str, str]]:
-    """Shapes of one moving link: the joint axis, the offset ``d`` and the common normal ``a``."""
+def _link_shapes(
+    a: float, d: float, r: float, theta: float | None = None
+) -> list[tuple[str, str, str, str]]:
+    """Shapes of one moving link: the joint axis, the offset ``d`` and the common normal ``a``.
+
+    ``theta`` is given for a prismatic link (its frame slides with ``d``, so there is no offset
+    cylinder and the normal points along ``Rz(theta) x``).
+    """
     zero = _xyz_rpy((0, 0, 0), (0, 0, 0))
     shapes = [("axis", zero, f'<cylinder radius="{_f(r)}" length="{_f(4 * r)}"/>', "ftd_joint")]
+    if theta is not None:
+        if abs(a) > 1e-9:
+            c, s = math.cos(theta), math.sin(theta)
+            shapes.append(
+                (
+                    "normal",
+                    _xyz_rpy((0.5 * a * c, 0.5 * a * s, 0), (0, math.pi / 2, theta)),
+                    f'<cylinder radius="{_f(0.6 * r)}" length="{_f(abs(a))}"/>',
+                    "ftd_link",
+                )
+            )
+        return shapes
     if abs(d) > 1e-9:
         shapes.append(
             (
@@ -189,26 +255,31 @@ def _links(dh: DHTable, r: float) -> list[str]:
     )
     out = _shapes("base_link", [base], with_inertial=False, mass=1.0)
     for i in range(dh.n):
-        shapes = _link_shapes(float(dh.a[i]), float(dh.d[i]), r)
+        theta = float(dh.theta[i]) if dh.prismatic[i] else None
+        shapes = _link_shapes(float(dh.a[i]), float(dh.d[i]), r, theta)
         out += _shapes(f"link_{i + 1}", shapes, with_inertial=True, mass=1.0)
     tip = ("tip", _xyz_rpy((0, 0, 0), (0, 0, 0)), f'<sphere radius="{_f(1.2 * r)}"/>', "ftd_tool")
     return out + _shapes(TOOL_FRAME, [tip], with_inertial=False, mass=1.0)
 
 
 def _dh_origin(dh: DHTable, i: int) -> str:
-    """DH frame ``i + 1`` in frame ``i``: ``Tz(d) Tx(a) Rx(alpha)`` of link ``i`` (0-based)."""
+    """DH frame ``i + 1`` in the frame of ``link_{i+1}`` (0-based ``i``): ``Tz(d) Tx(a)
+    Rx(alpha)`` after a revolute joint, ``Rz(theta) Tx(a) Rx(alpha)`` after a prismatic one."""
+    if dh.prismatic[i]:
+        a, th = float(dh.a[i]), float(dh.theta[i])
+        return _xyz_rpy((a * math.cos(th), a * math.sin(th), 0.0), (float(dh.alpha[i]), 0.0, th))
     return _xyz_rpy((float(dh.a[i]), 0.0, float(dh.d[i])), (float(dh.alpha[i]), 0.0, 0.0))
 
 
-def _joints(dh: DHTable, joint_limit: float) -> list[str]:
-    """The revolute joints ``joint_1..joint_n`` and the fixed ``tool_joint``."""
-    lim = _f(joint_limit)
+def _joints(dh: DHTable, joint_limit: float, stroke: float) -> list[str]:
+    """The revolute / prismatic joints ``joint_1..joint_n`` and the fixed ``tool_joint``."""
     out = []
     for i in range(dh.n):
         parent = "base_link" if i == 0 else f"link_{i}"
         origin = _xyz_rpy((0, 0, 0), (0, 0, 0)) if i == 0 else _dh_origin(dh, i - 1)
+        lim = _f(stroke if dh.prismatic[i] else joint_limit)
         out += [
-            f'  <joint name="joint_{i + 1}" type="revolute">',
+            f'  <joint name="joint_{i + 1}" type="{dh.joint_types[i]}">',
             f'    <parent link="{parent}"/>',
             f'    <child link="link_{i + 1}"/>',
             f"    <origin {origin}/>",
@@ -233,24 +304,31 @@ def dh_to_urdf(
     joint_limit: float = DEFAULT_JOINT_LIMIT,
     source: Mapping[str, Any] | None = None,
     radius: float | None = None,
+    prismatic_stroke: float | None = None,
 ) -> str:
     """URDF text of a DH arm (see the module docstring for frames, joint values and geometry).
 
     Args:
         dh: The arm.
         name: Robot name (``<robot name=...>``).
-        joint_limit: Symmetric joint limit ``[-joint_limit, joint_limit]`` [rad], ``> 0``.
+        joint_limit: Symmetric joint limit ``[-joint_limit, joint_limit]`` [rad], ``> 0``, of
+            the revolute joints.
         source: Where the design comes from (Jacobian name, column order, convention, ...),
             written with the DH table into an XML comment as JSON.
         radius: Radius of the joint cylinders [m]; default 6 % of the median non-zero length.
+        prismatic_stroke: Symmetric limit ``[-stroke, stroke]`` [m], ``> 0``, of the prismatic
+            joints; default :func:`default_prismatic_stroke`. It must contain every design
+            offset ``d_i`` of a prismatic joint.
 
     Returns:
         The URDF document as a string.
 
     Raises:
-        InvalidArgumentError: If ``name`` is empty, or ``joint_limit`` or ``radius`` is not a
-            positive finite number.
+        InvalidArgumentError: If ``name`` is empty, ``joint_limit``, ``radius`` or
+            ``prismatic_stroke`` is not a positive finite number, or the stroke does not contain
+            a prismatic joint's design offset.
     """
     r = _check_options(name, joint_limit, radius, dh)
-    out = _header(dh, name, source) + _links(dh, r) + _joints(dh, joint_limit)
+    stroke = _check_stroke(dh, prismatic_stroke)
+    out = _header(dh, name, source) + _links(dh, r) + _joints(dh, joint_limit, stroke)
     return "\n".join([*out, "</robot>", ""])

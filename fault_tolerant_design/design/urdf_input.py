@@ -12,8 +12,8 @@ or link): UTF-8 text; well-formed XML with a ``<robot>`` root; named, unique lin
 known type, existing parent and child links, one parent per link and one root (no loop); joint
 axes of three finite numbers with a non-zero norm; origins ``xyz`` / ``rpy`` of three finite numbers
 with ``|xyz| <= MAX_URDF_LENGTH`` [m] and ``|rpy| <= MAX_URDF_ANGLE`` [rad]; revolute and prismatic
-joints with a ``<limit>`` whose ``lower < upper`` (both finite); at least one revolute or continuous
-joint. Mimic joints are listed by :func:`mimic_joints`: Pinocchio would treat them as independent,
+joints with a ``<limit>`` whose ``lower < upper`` (both finite; a prismatic joint's within
+``+-MAX_URDF_LENGTH`` [m]); at least one revolute, continuous or prismatic joint. Mimic joints are listed by :func:`mimic_joints`: Pinocchio would treat them as independent,
 so the model builders refuse one on the chain that moves the tool.
 """
 
@@ -48,7 +48,7 @@ MAX_URDF_ANGLE = 1e3
 MAX_URDF_BYTES = 32 << 20
 
 _JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
-_MOVABLE = ("revolute", "continuous")
+_MOVABLE = ("revolute", "continuous", "prismatic")
 
 
 def read_urdf_text(source: str | os.PathLike[str]) -> tuple[str, str]:
@@ -208,6 +208,12 @@ def _check_joint(j: ET.Element, links: set[str], where: str) -> tuple[str, str, 
                 f"+-{MAX_URDF_ANGLE:g} rad",
                 name,
             )
+        if jtype == "prismatic" and max(abs(lo), abs(hi)) > MAX_URDF_LENGTH:
+            raise URDFError(
+                f"URDF {where}: prismatic joint {name!r} limits [{lo:g}, {hi:g}] are beyond "
+                f"+-{MAX_URDF_LENGTH:g} m",
+                name,
+            )
     return name, ends[0], ends[1]
 
 
@@ -273,8 +279,8 @@ def check_urdf(text: str, where: str = "<string>") -> ET.Element:
     _check_tree(parent_of, links, where)
     if movable == 0:
         raise URDFError(
-            f"URDF {where} has no revolute or continuous joint; an arm needs at least one "
-            "movable joint",
+            f"URDF {where} has no revolute, continuous or prismatic joint; an arm needs at least "
+            "one movable joint",
             where,
         )
     return root

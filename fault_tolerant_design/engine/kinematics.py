@@ -6,6 +6,15 @@ kernels read the arm from the Pinocchio model -- ``model.jointPlacements``, each
 axis and the tool frame's placement -- and nothing else; ``tests/test_kernels.py`` checks them
 against Pinocchio to 1e-10.
 
+Prismatic joints. The compiled FK kernels assume revolute joints, so a model with a prismatic
+joint (:attr:`RobotModel.prismatic`) takes FK + J from Pinocchio, one configuration at a time
+(``computeJointJacobians`` + ``getFrameJacobian``), and K from
+:func:`~fault_tolerant_design.core.measures.sigma_after_failure` on the Jacobian stack; the
+closed-form ``dJ/dq`` and the gradient contractions below hold unchanged (a prismatic column
+``(z, 0)`` has ``w = 0``, so the formulas give ``dj/dq_i = 0`` for a prismatic ``i <= k`` and
+``(z_k x z_i, 0)`` for a prismatic ``i > k``). :meth:`Kinematics.describe` (the compiled
+description other kernels read) refuses such a model.
+
 Conventions.
   * Joint angles ``Q``: shape ``(N, n)`` (or ``(n,)`` for one configuration) [rad], ``n = nv``;
     see :mod:`fault_tolerant_design.engine.model` for unbounded joints. An array whose last dimension is
@@ -59,7 +68,7 @@ from fault_tolerant_design.core.local_measures import (
 )
 from fault_tolerant_design.core.measures import failure_sets, sigma_after_failure
 from fault_tolerant_design.engine.model import RobotModel, load_robot
-from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 
 __all__ = [
     "FaultToleranceGradient",
@@ -213,6 +222,7 @@ class Kinematics:
         self.robot: RobotModel = robot if isinstance(robot, RobotModel) else load_robot(robot)
         self.task: Task = task
         self.rows = np.array(_TASK_ROWS[task], dtype=np.int64)
+        self._compiled = not bool(self.robot.prismatic.any())
         self._describe()
 
     def _describe(self) -> None:
@@ -229,7 +239,7 @@ class Kinematics:
         for j in range(1, model.njoints):
             Jl = pin.computeJointJacobian(model, data, q0, j)
             col = np.asarray(Jl[:, model.joints[j].idx_v])
-            axis = col[3:]
+            axis = col[3:] if np.linalg.norm(col[3:]) > 0.5 else col[:3]  # prismatic: v
             C = _axis_to_z(axis)
             M = model.jointPlacements[j]
             Xr[j - 1] = C_prev.T @ M.rotation @ C
@@ -301,7 +311,28 @@ class Kinematics:
             )
         return np.ascontiguousarray(A), single
 
+    def _fk_pinocchio(self, A: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
+        """FK + J through Pinocchio, one configuration at a time (models with prismatic joints)."""
+        import pinocchio as pin
+
+        model, fid = self.robot.model, self.robot.tool_frame_id
+        data = model.createData()
+        Qp = self.robot.angles_to_q(A) if A.shape[0] else np.zeros((0, self.robot.nq))
+        N = A.shape[0]
+        pos = np.empty((N, 3))
+        rot = np.empty((N, 3, 3))
+        J6 = np.empty((N, 6, self.n))
+        for b in range(N):  # not compiled: see the module docstring
+            pin.computeJointJacobians(model, data, Qp[b])
+            pin.updateFramePlacements(model, data)
+            J6[b] = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+            pos[b] = data.oMf[fid].translation
+            rot[b] = data.oMf[fid].rotation
+        return pos, rot, J6
+
     def _fk(self, A: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
+        if not self._compiled:
+            return self._fk_pinocchio(A)
         N = A.shape[0]
         pos = np.empty((N, 3))
         rot = np.empty((N, 3, 3))
@@ -409,7 +440,7 @@ class Kinematics:
         C = math.comb(n, k)
         if n - k < m:
             return (np.zeros((N, C)), np.zeros((N, n)), np.zeros(N, bool))
-        if k == 1:
+        if k == 1 and self._compiled:
             K = np.empty(N)
             SIG = np.empty((N, n))
             LOW = np.empty(N, dtype=np.bool_)
@@ -654,7 +685,22 @@ class Kinematics:
         return (I[0], gI[0]) if single else (I, gI)
 
     def describe(self) -> dict[str, Any]:
-        """The arm description the kernels use (read from the Pinocchio model)."""
+        """The arm description the kernels use (read from the Pinocchio model).
+
+        Raises:
+            ModelError: If the arm has a prismatic joint (the compiled kernels that read this
+                description assume revolute joints).
+        """
+        if not self._compiled:
+            names = [
+                n for n, p in zip(self.robot.joint_names, self.robot.prismatic, strict=True) if p
+            ]
+            raise ModelError(
+                f"robot {self.robot.name!r} has prismatic joint(s) {', '.join(names)}; the "
+                "compiled kernels (manifold tracer, lanes) support revolute joints only -- "
+                "Kinematics evaluates it through Pinocchio",
+                self.robot.name,
+            )
         return {
             "joint_rotations": self._Xr.copy(),
             "joint_translations": self._Xp.copy(),

@@ -1,12 +1,14 @@
-"""Robot models on Pinocchio: one serial revolute arm, its tool frame, limits and design angles.
+"""Robot models on Pinocchio: one serial arm, its tool frame, limits and design angles.
 
-A :class:`RobotModel` wraps a ``pinocchio.Model`` reduced to the serial chain of revolute joints that
+A :class:`RobotModel` wraps a ``pinocchio.Model`` reduced to the serial chain of 1-DoF revolute
+and prismatic joints that
 moves a chosen tool frame (finger and gripper joints, and any joint that does not move the tool,
 are locked with ``pin.buildReducedModel``). It is built from a URDF file or string, a DH table, a
 catalog name (``urdf/``), an example-robot-data name, or an existing ``pin.Model`` plus a frame.
 
-Joint coordinates. Every arm here is a chain of 1-DoF revolute joints, so the toolkit works with
-one joint *angle* per joint: arrays of shape ``(..., nv)`` in [rad]. Pinocchio's configuration
+Joint coordinates. Every arm here is a chain of 1-DoF joints, so the toolkit works with
+one joint *angle* per joint: arrays of shape ``(..., nv)`` in [rad]; a prismatic joint's value
+is its displacement [m] (:attr:`RobotModel.prismatic` says which joints slide). Pinocchio's configuration
 vector ``q`` (shape ``(nq,)``) differs from the angles only for unbounded ("continuous") joints,
 which Pinocchio stores as ``(cos, sin)``; :meth:`RobotModel.angles_to_q` and
 :meth:`RobotModel.q_to_angles` convert (``pin.integrate`` / ``pin.difference`` from
@@ -88,6 +90,12 @@ _REVOLUTE = {
     "JointModelRUBY",
     "JointModelRUBZ",
     "JointModelRevoluteUnboundedUnaligned",
+}
+_PRISMATIC = {
+    "JointModelPX",
+    "JointModelPY",
+    "JointModelPZ",
+    "JointModelPrismaticUnaligned",
 }
 #: Peak memory of an analysis per sampled joint angle, in units of the angle's 8 bytes (the
 #: angles, their Jacobians and the post-failure singular values of a sample).
@@ -184,7 +192,7 @@ def _locked_joints(model: pin.Model, tool_frame: str) -> list[int]:
 
 
 def _revolute_chain(model: pin.Model, tool_frame: str) -> pin.Model:
-    """Reduce ``model`` to the revolute joints supporting ``tool_frame``; validate the chain."""
+    """Reduce ``model`` to the revolute / prismatic joints supporting ``tool_frame``; validate."""
     pin = _pin()
     lock = _locked_joints(model, tool_frame)
     if lock:
@@ -192,10 +200,10 @@ def _revolute_chain(model: pin.Model, tool_frame: str) -> pin.Model:
     for j in range(1, model.njoints):
         jm = model.joints[j]
         kind = jm.shortname()
-        if kind not in _REVOLUTE or jm.nv != 1:
+        if kind not in _REVOLUTE | _PRISMATIC or jm.nv != 1:
             raise ModelError(
-                f"joint {model.names[j]!r} of type {kind} is not a 1-DoF revolute joint; "
-                "only serial revolute arms are supported",
+                f"joint {model.names[j]!r} of type {kind} is not a 1-DoF revolute or prismatic "
+                "joint; only serial arms of revolute and prismatic joints are supported",
                 model.names[j],
             )
         if int(model.parents[j]) != j - 1:
@@ -252,7 +260,7 @@ def _angle_limits(model: pin.Model) -> tuple[NDArray[np.float64], NDArray[np.flo
 
 @dataclass(frozen=True, eq=False)
 class RobotModel:
-    """A serial revolute arm on Pinocchio with a tool frame.
+    """A serial arm of revolute (and prismatic) joints on Pinocchio with a tool frame.
 
     Attributes:
         model: The reduced ``pin.Model`` (only the joints that move the tool).
@@ -396,12 +404,14 @@ class RobotModel:
         name: str = "dh_arm",
         design_q: ArrayLike | None = None,
     ) -> RobotModel:
-        """Build from a standard DH table (``T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)``).
+        """Build from a standard DH table (``T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)``; a
+        prismatic joint of ``dh.joint_types`` slides: ``Rz(theta_i) Tz(q_i) Tx(a_i) Rx(alpha_i)``).
 
         The joint angle of joint ``i`` is the DH joint angle ``q_i`` of
         :mod:`fault_tolerant_design.design.dh` (one meaning: also the URDF joint value); the
-        design configuration is ``dh.theta`` (stored as :attr:`design_q`), as in the catalog
-        URDFs. The tool frame ``"tool"`` is DH frame ``n`` (after ``d_n``, ``a_n``, ``alpha_n``).
+        design configuration is ``dh.design_q`` (``dh.theta``, with ``d_i`` for a prismatic
+        joint; stored as :attr:`design_q`), as in the catalog URDFs; a prismatic joint's limits
+        are ``+-design.urdf.default_prismatic_stroke(dh)`` [m]. The tool frame ``"tool"`` is DH frame ``n`` (after ``d_n``, ``a_n``, ``alpha_n``).
 
         Args:
             dh: A ``DHTable`` (or any object with ``alpha``, ``a``, ``d``, ``theta`` arrays of
@@ -428,20 +438,35 @@ class RobotModel:
             raise ModelError("DH arrays alpha, a, d, theta must have the same length >= 1", dh)
         if not all(np.all(np.isfinite(x)) for x in (alpha, a, d, theta)):
             raise ModelError("DH table has non-finite entries", dh)
+        prism = np.array([t == "prismatic" for t in getattr(dh, "joint_types", ())] or [False] * n)
+        if prism.shape != (n,):
+            raise ModelError(f"DH joint_types must have {n} entries", dh)
         model = pin.Model()
         model.name = name
         parent = 0
         placement = pin.SE3.Identity()
         for i in range(n):
-            jid = model.addJoint(parent, pin.JointModelRZ(), placement, f"joint{i + 1}")
+            joint = pin.JointModelPZ() if prism[i] else pin.JointModelRZ()
+            jid = model.addJoint(parent, joint, placement, f"joint{i + 1}")
             model.appendBodyToJoint(jid, pin.Inertia.Zero(), pin.SE3.Identity())
             model.addJointFrame(jid)
             model.addFrame(pin.Frame(f"link{i + 1}", jid, pin.SE3.Identity(), pin.FrameType.BODY))
-            placement = _dh_link(alpha[i], a[i], d[i])
+            if prism[i]:  # Tz(q) then Rz(theta) Tx(a) Rx(alpha)
+                placement = _dh_link(alpha[i], a[i], 0.0, theta[i])
+            else:
+                placement = _dh_link(alpha[i], a[i], d[i])
             parent = jid
         model.addFrame(pin.Frame("tool", parent, placement, pin.FrameType.OP_FRAME))
-        dq = theta if design_q is None else _vector(design_q, n, "design_q")
-        return cls.from_pinocchio(model, "tool", name=name, design_q=dq, source="dh")
+        design = np.where(prism, d, theta)
+        dq = design if design_q is None else _vector(design_q, n, "design_q")
+        limits = None
+        if prism.any():
+            from fault_tolerant_design.design.urdf import default_prismatic_stroke
+
+            stroke = default_prismatic_stroke(DHTable(alpha, a, d, theta, tuple(dh.joint_types)))
+            hi = np.where(prism, stroke, math.pi)
+            limits = (-hi, hi)
+        return cls.from_pinocchio(model, "tool", name=name, design_q=dq, source="dh", limits=limits)
 
     @classmethod
     def from_catalog(cls, name: str, tool_frame: str | None = None) -> RobotModel:
@@ -538,6 +563,14 @@ class RobotModel:
     def dof(self) -> int:
         """Number of joints (alias of :attr:`nv`)."""
         return int(self.model.nv)
+
+    @property
+    def prismatic(self) -> NDArray[np.bool_]:
+        """Which joints are prismatic (value in [m]), shape ``(nv,)``, base to tool."""
+        return np.array(
+            [self.model.joints[j].shortname() in _PRISMATIC for j in range(1, self.model.njoints)],
+            dtype=bool,
+        )
 
     @property
     def tool_frame_id(self) -> int:
@@ -742,12 +775,16 @@ class RobotModel:
         )
 
 
-def _dh_link(alpha: float, a: float, d: float) -> pin.SE3:
-    """``Tz(d) Tx(a) Rx(alpha)`` as a ``pin.SE3``."""
+def _dh_link(alpha: float, a: float, d: float, theta: float = 0.0) -> pin.SE3:
+    """``Rz(theta) Tz(d) Tx(a) Rx(alpha)`` as a ``pin.SE3``."""
     pin = _pin()
     ca, sa = math.cos(alpha), math.sin(alpha)
     R = np.array([[1.0, 0.0, 0.0], [0.0, ca, -sa], [0.0, sa, ca]])
-    return pin.SE3(R, np.array([a, 0.0, d]))
+    if theta == 0.0:
+        return pin.SE3(R, np.array([a, 0.0, d]))
+    ct, st = math.cos(theta), math.sin(theta)
+    Rz = np.array([[ct, -st, 0.0], [st, ct, 0.0], [0.0, 0.0, 1.0]])
+    return pin.SE3(Rz @ R, Rz @ np.array([a, 0.0, d]))
 
 
 def _vector(x: ArrayLike, n: int, what: str) -> NDArray[np.float64]:
