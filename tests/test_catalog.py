@@ -57,7 +57,7 @@ def test_names():
         + ["positioning_table8"]
         + [f"positioning_group{g}_best" for g in (4, 5, 6, 7)]
         + [f"7r_{j}{s}" for j in ("eq98", "eq99") for s in ("", "_min", "_max")]
-        + ["pa10", "modified_arm"]
+        + ["pa10", "modified_arm", "mixed_positioning_rprp"]
     )
     assert NAMES == expected
     assert list(DESIGNS) == expected
@@ -72,7 +72,7 @@ def test_catalog_entry(name):
     assert side["name"] == name and side["tool_frame"] == "tool"
     assert side["dof"] == len(side["design_q_rad"])
     dh = catalog_dh(name)
-    np.testing.assert_allclose(side["design_q_rad"], dh.theta, atol=0)
+    np.testing.assert_allclose(side["design_q_rad"], dh.design_q, atol=0)
     model, collision, visual = pin.buildModelsFromUrdf(str(path))
     assert model.nq == dh.n
     assert len(collision.geometryObjects) >= dh.n and len(visual.geometryObjects) >= dh.n
@@ -220,12 +220,13 @@ def test_dh_from_existing_urdf(which, tmp_path):
 
 
 def test_bad_urdfs(tmp_path):
-    with pytest.raises(URDFError, match=r"panda_finger_joint1.*prismatic"):
+    # Prismatic joints are read, but Panda's second finger mimics the first.
+    with pytest.raises(URDFError, match=r"panda_finger_joint2.*mimic"):
         dh_from_urdf(PANDA, np.zeros(9))
     text = _without_fingers(PANDA.read_text())
     with pytest.raises(UnknownNameError, match="unknown tool frame 'nope'"):
         dh_from_urdf(text, np.zeros(7), tool_frame="nope")
-    with pytest.raises(InvalidArgumentError, match="7 revolute joint"):
+    with pytest.raises(InvalidArgumentError, match="7 joint"):
         dh_from_urdf(text, np.zeros(3))
     mimic = text.replace(
         '<joint name="panda_joint7" type="revolute">',
@@ -298,8 +299,26 @@ def test_fault_tolerance_of_catalog_arms_at_design():
     assert abs(K("7r_eq99") - 0.5714) <= 5e-5
     # Table 8's arm is optimal for positioning: K = sigma sqrt((n - m)/n) = 1/2.
     assert K("positioning_table8", slice(0, 3)) == pytest.approx(0.5, abs=1e-12)
+    # Its RPRP variant (unit positional columns, sigma = 2/sqrt(3)): K = 1/sqrt(3).
+    assert K("mixed_positioning_rprp", slice(0, 3)) == pytest.approx(3**-0.5, abs=1e-12)
     # Fig. 36's PA-10 pose (theta_6 = 0 aligns joints 5 and 7) is singular: K = 0.
     assert K("pa10") < 1e-12
+
+
+def test_mixed_catalog_arm_has_prismatic_joints():
+    from fault_tolerant_design.design.catalog import mixed_positioning_jacobian
+
+    dh = catalog_dh("mixed_positioning_rprp")
+    assert dh.joint_types == ("revolute", "prismatic", "revolute", "prismatic")
+    text = catalog_path("mixed_positioning_rprp").read_text()
+    assert text.count('type="prismatic"') == 2 and text.count('type="revolute"') == 2
+    J = mixed_positioning_jacobian()
+    np.testing.assert_allclose(gram(dh_jacobian(dh)), gram(J), atol=1e-12)
+    # dh_from_urdf reads the prismatic joints back as prismatic DH joints.
+    side = catalog_sidecar("mixed_positioning_rprp")
+    back = dh_from_urdf(catalog_path("mixed_positioning_rprp"), side["design_q_rad"])
+    assert back.solution.dh.joint_types == dh.joint_types
+    np.testing.assert_allclose(gram(back.jacobian), gram(J), atol=1e-12)
 
 
 def test_modified_arm_K_at_eq125():

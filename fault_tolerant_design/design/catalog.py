@@ -7,7 +7,7 @@ Every design the reference defines is stored as ``urdf/NAME.urdf`` (written by
      "joint_limit_rad", "dh": {"alpha_deg", "a", "d", "theta_deg"}, "source": {...}}
 
 ``design_q_rad`` are the URDF joint values of the design configuration (equal to the DH
-``theta``); ``task`` is ``"planar"`` (rows x, y of the base-frame Jacobian), ``"position"``
+``theta``; for a prismatic joint its offset ``d`` [m], and the DH entry carries ``joint_types``); ``task`` is ``"planar"`` (rows x, y of the base-frame Jacobian), ``"position"``
 (rows x, y, z) or ``"full"`` (all six rows). :func:`catalog_designs` computes every entry from the
 reference's data; ``scripts/generate_urdfs.py`` (i.e. :func:`write_catalog`) regenerates the folder.
 
@@ -69,6 +69,7 @@ __all__ = [
     "catalog_path",
     "catalog_sidecar",
     "dh_from_urdf",
+    "mixed_positioning_jacobian",
     "order_design",
     "planar_dh_from_jacobian",
     "write_catalog",
@@ -148,7 +149,7 @@ class ReferenceDesign:
         return {
             "name": self.name,
             "dof": self.dh.n,
-            "design_q_rad": self.dh.theta.tolist(),
+            "design_q_rad": self.dh.design_q.tolist(),
             "tool_frame": TOOL_FRAME,
             "task": self.task,
             "joint_names": joint_names(self.dh.n),
@@ -258,6 +259,41 @@ def _swept(jac: str) -> list[ReferenceDesign]:
     return out
 
 
+def mixed_positioning_jacobian() -> NDArray[np.float64]:
+    """A 6 x 4 RPRP Jacobian: eq (91) with unit positional columns, joints 2 and 4 prismatic.
+
+    The positional rows are (91)'s scaled by ``2 / sqrt(3)`` (every column of (91) has
+    ``||v|| = sqrt(3) / 2``), so ``J_v`` is still optimally fault tolerant for positioning
+    (``K`` scales with ``J_v``); columns 2 and 4 become prismatic (``w = 0``, unit ``v``),
+    columns 1 and 3 keep (91)'s unit ``w`` (``v . w = 0`` is unaffected by the scaling).
+    """
+    J = named_jacobian("eq91").copy()
+    J[:3] *= 2.0 / math.sqrt(3.0)
+    J[3:, [1, 3]] = 0.0
+    return J
+
+
+def _mixed() -> ReferenceDesign:
+    J = mixed_positioning_jacobian()
+    sol = dh_from_jacobian(J)
+    return ReferenceDesign(
+        name="mixed_positioning_rprp",
+        dh=sol.dh,
+        task="position",
+        source={
+            "reference": "beyond the reference (Section 8.2): eq 91 with unit positional "
+            "columns, joints 2 and 4 prismatic",
+            "jacobian": "mixed_positioning_jacobian",
+            "columns": list(sol.columns),
+            "convention": sol.convention,
+            "residual": sol.residual,
+            "method": "dh_from_jacobian (Chapter 3, prismatic columns)",
+        },
+        source_jacobian=J,
+        residual=sol.residual,
+    )
+
+
 def _table(name: str, dh: DHTable, reference: str) -> ReferenceDesign:
     return ReferenceDesign(
         name=name,
@@ -279,6 +315,7 @@ def _all_designs() -> list[ReferenceDesign]:
         designs.extend(_swept(jac))
     designs.append(_table("pa10", _PA10, "Table 16; design pose from Fig. 36's joint values"))
     designs.append(_table("modified_arm", _MODIFIED_ARM, "Table 18; design configuration eq 125"))
+    designs.append(_mixed())
     return designs
 
 
@@ -304,11 +341,13 @@ _NAMES: tuple[str, ...] = (
     "7r_eq99_max",
     "pa10",
     "modified_arm",
+    "mixed_positioning_rprp",
 )
 
 
 def catalog_names() -> list[str]:
-    """The catalog's design names, in catalog order (planar 3R, planar 4R, positioning, 7R, ...)."""
+    """The catalog's design names, in catalog order (planar 3R, planar 4R, positioning, 7R, ...,
+    and the mixed revolute/prismatic example ``mixed_positioning_rprp``)."""
     return list(_NAMES)
 
 
