@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.design.dh import DHTable, dh_jacobian
@@ -101,3 +103,73 @@ def test_neither_column_names_column_and_forms():
     J[:3, 3] *= 1 + 1e-9
     with pytest.raises(NotRevoluteError, match="column 4 is not exactly"):
         dh_from_jacobian(J, exact=True)
+
+
+# ---------------------------------------------------------------------------------------------
+# The round trip Jacobian -> DH -> URDF -> Pinocchio Jacobian, on random mixed chains.
+
+
+def _random_mixed_jacobian(seed: int, n: int, prismatic: list[bool]) -> np.ndarray:
+    """Revolute columns: unit w, v perpendicular to w (|v| up to 2); prismatic: unit v, w = 0."""
+    rng = np.random.default_rng(seed)
+    J = np.zeros((6, n))
+    for i in range(n):
+        u = rng.normal(size=3)
+        u /= np.linalg.norm(u)
+        if prismatic[i]:
+            J[:3, i] = u
+        else:
+            p = rng.uniform(-1.0, 1.0, 3)
+            J[3:, i] = u
+            J[:3, i] = np.cross(u, p)  # = w x (p' relative position): v . w = 0
+    return J
+
+
+def _pinocchio_jacobian_of(dh: DHTable) -> np.ndarray:
+    from fault_tolerant_design.design.urdf import dh_to_urdf
+    from fault_tolerant_design.engine.model import RobotModel
+
+    robot = RobotModel.from_urdf(dh_to_urdf(dh, "roundtrip"), "tool")
+    assert robot.prismatic.tolist() == dh.prismatic.tolist()
+    return np.reshape(robot.jacobian(dh.design_q), (6, dh.n))  # (6,) for one joint
+
+
+def _check_round_trip(J: np.ndarray, convention: str) -> None:
+    sol = dh_from_jacobian(J, convention=convention, exact=True)
+    Jp = _pinocchio_jacobian_of(sol.dh)
+    # Gram matrices are invariant under a rotation of the base (1e-10: double-precision FK).
+    np.testing.assert_allclose(Jp.T @ Jp, J.T @ J, atol=1e-10)
+    prism = np.linalg.norm(J[3:], axis=0) == 0
+    # Prismatic columns are translation-invariant: check their form directly.
+    np.testing.assert_allclose(Jp[3:, prism], 0.0, atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(Jp[:3, prism], axis=0), 1.0, atol=1e-12)
+    # ... and the arm's Jacobian is the input rotated (not only up to Gram).
+    R = sol.rotation
+    np.testing.assert_allclose(Jp, np.vstack([R @ J[:3], R @ J[3:]]), atol=1e-10)
+
+
+@settings(max_examples=200, derandomize=True, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    types=st.lists(st.booleans(), min_size=1, max_size=8),
+    convention=st.sampled_from(["away", "positive"]),
+)
+def test_round_trip_random_mixed_chains(seed, types, convention):
+    _check_round_trip(_random_mixed_jacobian(seed, len(types), types), convention)
+
+
+@pytest.mark.parametrize(
+    "columns",
+    [
+        # parallel and coincident prismatic axes, a prismatic axis parallel to a revolute one,
+        # a prismatic first and last joint, a revolute axis through the hand point
+        [(1, 0, 0, 0, 0, 0), (1, 0, 0, 0, 0, 0), (0, 1, 0, 0, 0, 1)],
+        [(0, 0, 1, 0, 0, 0), (0, 1, 0, 0, 0, 1), (0, 0, 1, 0, 0, 0)],
+        [(0, 0, 0, 0, 0, 1), (0, 0, 1, 0, 0, 0), (1, 0, 0, 0, 1, 0), (0, 1, 0, 0, 0, 0)],
+        [(0, 1, 0, 0, 0, 1), (0, 0, 1, 0, 0, 0), (0, 0, 1, 0, 0, 0), (1, 0, 0, 0, 0, 0)],
+    ],
+)
+def test_round_trip_degenerate_mixed_chains(columns):
+    J = np.array(columns, dtype=float).T
+    for convention in ("away", "positive"):
+        _check_round_trip(J, convention)

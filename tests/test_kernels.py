@@ -9,8 +9,18 @@ from fault_tolerant_design.core.measures import fault_tolerance_index, sigma_aft
 from fault_tolerant_design.design.catalog import catalog_names
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.model import RobotModel, load_robot
-from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.design.dh import DHTable
+from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from tests.test_model import MODIFIED_ARM, TWO_LINK_URDF
+
+#: A 7-joint arm with three prismatic joints (Kinematics' Pinocchio route).
+MIXED_ARM = DHTable.from_degrees(
+    [-90, 90, 30, 90, -60, 90, 0],
+    [0.1, 0.5, 0.3, 0.2, 0.4, 0.1, 0.2],
+    [0.3, 0.4, -0.2, 0.5, 0.1, 0.6, 0.2],
+    [0, 20, 40, 60, 80, 100, 120],
+    ["revolute", "prismatic", "revolute", "prismatic", "revolute", "prismatic", "revolute"],
+)
 
 ERD_ARMS = ["panda", "xarm7", "kinova", "ur5", "talos_arm"]
 
@@ -20,10 +30,12 @@ def _robot(name):
         return RobotModel.from_dh(MODIFIED_ARM, name="modified_arm")
     if name == "two_link":
         return RobotModel.from_urdf(TWO_LINK_URDF, "tool")
+    if name == "mixed_dh":
+        return RobotModel.from_dh(MIXED_ARM, name="mixed")
     return load_robot(name)
 
 
-@pytest.mark.parametrize("name", [*ERD_ARMS, "modified_arm_dh", "two_link"])
+@pytest.mark.parametrize("name", [*ERD_ARMS, "modified_arm_dh", "two_link", "mixed_dh"])
 def test_matches_pinocchio(name):
     _check_against_pinocchio(_robot(name), 40)
 
@@ -49,7 +61,8 @@ def _check_against_pinocchio(robot, count):
 
 
 @pytest.mark.parametrize(
-    ("name", "task"), [("panda", "full"), ("kinova", "position"), ("xarm7", "position")]
+    ("name", "task"),
+    [("panda", "full"), ("kinova", "position"), ("xarm7", "position"), ("mixed_dh", "full")],
 )
 def test_K_agrees_with_measures(name, task):
     robot = _robot(name)
@@ -61,6 +74,28 @@ def test_K_agrees_with_measures(name, task):
             continue
         assert np.abs(kin.fault_tolerance(Q, k) - fault_tolerance_index(J, k)).max() <= 1e-10
         assert np.abs(kin.sigma_after_failure(Q, k) - sigma_after_failure(J, k)).max() <= 1e-10
+
+
+def test_prismatic_models_take_the_pinocchio_route():
+    """The DH, URDF and Pinocchio kinematics of a mixed arm agree (1e-10); the compiled
+    description is refused with a message naming the prismatic joints."""
+    from fault_tolerant_design.design.dh import dh_jacobian, dh_tool_pose
+    from fault_tolerant_design.design.urdf import dh_to_urdf
+
+    from_dh = _robot("mixed_dh")
+    from_urdf = RobotModel.from_urdf(dh_to_urdf(MIXED_ARM, "mixed"), "tool")
+    assert from_dh.prismatic.tolist() == list(MIXED_ARM.prismatic)
+    Q = from_dh.random_angles(8, seed=3)
+    for robot in (from_dh, from_urdf):
+        kin = Kinematics(robot, "full")
+        J = kin.jacobian(Q)
+        T = kin.transform_tool_to_base(Q)
+        for i, q in enumerate(Q):
+            assert np.abs(J[i] - dh_jacobian(MIXED_ARM, q)).max() <= 1e-10
+            assert np.abs(T[i] - dh_tool_pose(MIXED_ARM, q)).max() <= 1e-10
+        with pytest.raises(ModelError, match="prismatic joint.*revolute joints only"):
+            kin.describe()
+    np.testing.assert_allclose(from_dh.design_q, MIXED_ARM.design_q)
 
 
 def test_full_task_six_dof_has_zero_K():
@@ -88,6 +123,9 @@ def _fd(f, Q, h=1e-6):
         ("xarm7", "full", 1),
         ("panda", "position", 2),
         ("kinova", "position", 1),
+        ("mixed_dh", "full", 1),
+        ("mixed_dh", "position", 2),
+        ("mixed_positioning_rprp", "position", 1),
     ],
 )
 def test_gradients_match_finite_differences(name, task, k):

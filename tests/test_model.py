@@ -99,9 +99,13 @@ def test_unknown_names_raise():
         RobotModel.from_urdf(TWO_LINK_URDF, "no_such_frame")
 
 
-def test_prismatic_in_tool_chain_rejected():
-    with pytest.raises(ModelError):
-        RobotModel.from_urdf(TWO_LINK_URDF, "finger_link")
+def test_prismatic_in_tool_chain_is_a_joint():
+    robot = RobotModel.from_urdf(TWO_LINK_URDF, "finger_link")
+    assert robot.prismatic.tolist() == [False, False, True]
+    J = robot.jacobian(np.array([0.3, -0.2, 0.05]))
+    np.testing.assert_allclose(J[3:, 2], 0.0)
+    np.testing.assert_allclose(np.linalg.norm(J[:3, 2]), 1.0)
+    assert (robot.lower[2], robot.upper[2]) == (0.0, 0.1)
 
 
 @pytest.mark.parametrize(
