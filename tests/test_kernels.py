@@ -7,9 +7,9 @@ import pytest
 
 from fault_tolerant_design.core.measures import fault_tolerance_index, sigma_after_failure
 from fault_tolerant_design.design.catalog import catalog_names
+from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.model import RobotModel, load_robot
-from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from tests.test_model import MODIFIED_ARM, TWO_LINK_URDF
 
@@ -93,7 +93,7 @@ def test_prismatic_models_take_the_pinocchio_route():
         for i, q in enumerate(Q):
             assert np.abs(J[i] - dh_jacobian(MIXED_ARM, q)).max() <= 1e-10
             assert np.abs(T[i] - dh_tool_pose(MIXED_ARM, q)).max() <= 1e-10
-        with pytest.raises(ModelError, match="prismatic joint.*revolute joints only"):
+        with pytest.raises(ModelError, match=r"prismatic joint.*revolute joints only"):
             kin.describe()
     np.testing.assert_allclose(from_dh.design_q, MIXED_ARM.design_q)
 

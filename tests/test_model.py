@@ -10,7 +10,7 @@ import pytest
 
 from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.engine.model import RobotModel, load_robot
-from fault_tolerant_design.errors import InputFileError, ModelError, UnknownNameError
+from fault_tolerant_design.errors import InputFileError, UnknownNameError
 
 DEG = np.pi / 180
 
