@@ -153,6 +153,8 @@ def run(args: argparse.Namespace) -> int:
         f"  residual to the nearest exact revolute Jacobian: {sol.residual:.3g}",
         *dh_table_lines(d),
     ]
+    if "joint_types" in d:  # a mixed arm: prismatic joints' variable is d
+        lines.append(f"  joint types: {', '.join(d['joint_types'])}")
     if args.urdf is not None:
         lines.append(f"  URDF written to {args.urdf} (design q = theta)")
     print("\n".join(lines))
