@@ -323,3 +323,17 @@ def test_relative_manipulability_gradient_matches_finite_differences(name, task)
     assert rel[clear].max() <= 1e-6
     with pytest.raises(InvalidArgumentError):
         kin.local_measure_and_gradient(Q, "relative-manipulability", k=2)
+
+
+def test_one_joint_prismatic_arm():
+    """A single prismatic joint (Pinocchio returns (6,) Jacobians for nv = 1)."""
+    urdf = (
+        '<robot name="p"><link name="a"/><link name="b"/>'
+        '<joint name="j" type="prismatic"><parent link="a"/><child link="b"/>'
+        '<axis xyz="0 0 1"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint></robot>'
+    )
+    robot = RobotModel.from_urdf(urdf, "b")
+    kin = Kinematics(robot, "full")
+    Q = np.array([[0.0], [0.25], [0.75]])
+    np.testing.assert_allclose(kin.jacobian(Q), np.tile([[0, 0, 1, 0, 0, 0]], (3, 1))[..., None])
+    np.testing.assert_allclose(kin.tool_position(Q)[:, 2], Q[:, 0], atol=1e-15)

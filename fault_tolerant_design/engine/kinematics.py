@@ -238,7 +238,7 @@ class Kinematics:
         C_prev = np.eye(3)
         for j in range(1, model.njoints):
             Jl = pin.computeJointJacobian(model, data, q0, j)
-            col = np.asarray(Jl[:, model.joints[j].idx_v])
+            col = np.reshape(Jl, (6, n))[:, model.joints[j].idx_v]  # (6,) when nv = 1
             axis = col[3:] if np.linalg.norm(col[3:]) > 0.5 else col[:3]  # prismatic: v
             C = _axis_to_z(axis)
             M = model.jointPlacements[j]
@@ -325,7 +325,8 @@ class Kinematics:
         for b in range(N):  # not compiled: see the module docstring
             pin.computeJointJacobians(model, data, Qp[b])
             pin.updateFramePlacements(model, data)
-            J6[b] = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+            J = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+            J6[b] = np.reshape(J, (6, self.n))  # (6,) when nv = 1
             pos[b] = data.oMf[fid].translation
             rot[b] = data.oMf[fid].rotation
         return pos, rot, J6
