@@ -106,6 +106,8 @@ def test_prismatic_in_tool_chain_is_a_joint():
     np.testing.assert_allclose(J[3:, 2], 0.0)
     np.testing.assert_allclose(np.linalg.norm(J[:3, 2]), 1.0)
     assert (robot.lower[2], robot.upper[2]) == (0.0, 0.1)
+    _, axes = robot.configuration(np.array([0.3, -0.2, 0.05])).joint_frames()
+    np.testing.assert_allclose(axes[2], J[:3, 2], atol=1e-12)  # the sliding direction
 
 
 @pytest.mark.parametrize(

@@ -141,17 +141,22 @@ class Configuration:
     angles: NDArray[np.float64]
 
     def joint_frames(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """World positions ``(n, 3)`` [m] and unit world axes ``(n, 3)`` of the ``n`` joints."""
+        """World positions ``(n, 3)`` [m] and unit world axes ``(n, 3)`` of the ``n`` joints
+        (a prismatic joint's axis is its sliding direction)."""
         pin = _pin()
         model, data = self.model, self.data
         joints = range(1, model.njoints)
         origins = np.array([data.oMi[j].translation for j in joints], dtype=float)
+        rows = [
+            slice(0, 3) if model.joints[j].shortname() in _PRISMATIC else slice(3, 6)
+            for j in joints
+        ]
         axes = np.array(
             [
-                pin.getJointJacobian(model, data, j, pin.ReferenceFrame.WORLD)[
-                    3:, model.joints[j].idx_v
+                np.reshape(pin.getJointJacobian(model, data, j, pin.ReferenceFrame.WORLD), (6, -1))[
+                    r, model.joints[j].idx_v
                 ]
-                for j in joints
+                for j, r in zip(joints, rows, strict=True)
             ],
             dtype=float,
         )
