@@ -57,8 +57,9 @@ from fault_tolerant_design.analysis.manifold_search import (
 )
 from fault_tolerant_design.analysis.manifolds import TraceOptions
 from fault_tolerant_design.analysis.objective import failure_objective
-from fault_tolerant_design.analysis.tasks import TaskKinematics, as_task
-from fault_tolerant_design.core.nullspace import damped_least_squares
+from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics, as_task
+from fault_tolerant_design.design.reach import maximize_distance
+from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
 
@@ -266,47 +267,43 @@ def max_reach(
     candidates: int = 32,
     iterations: int = 400,
 ) -> tuple[float, FloatArray]:
-    """Maximum reach: the farthest cloud points driven outwards to the workspace boundary.
+    """Maximum reach: the farthest cloud points driven to a local maximum of ``|p|``.
 
-    Each of the ``candidates`` farthest cloud configurations is pushed radially outwards by
-    damped least squares steps of ``f |x|``; a step that increases ``|x|`` is accepted and
-    ``f`` grows (up to 5 %), otherwise ``f`` is halved. Near the boundary the Jacobian becomes
-    singular and the steps shrink; the iteration stops when every ``f`` is below ``1e-9``.
+    The ``candidates`` farthest cloud configurations are refined by the package's one local
+    maximiser of the tool distance (:func:`~fault_tolerant_design.design.reach.maximize_distance`,
+    a saddle-free Newton iteration on ``|p|^2 / 2`` with the analytic Hessian), fed by the
+    engine's full geometric Jacobian at the tool point.
 
     Args:
-        task: A positional task.
+        task: A positional engine task (:class:`~fault_tolerant_design.analysis.tasks.EngineTask`).
         cloud_q: Cloud configurations ``(M, n)`` [rad].
         cloud_x: Their positions ``(M, 3)`` [m].
-        candidates: How many of the farthest cloud points to drive.
-        iterations: Iteration limit.
+        candidates: How many of the farthest cloud points to refine.
+        iterations: Iteration limit of the refinement.
 
     Returns:
         ``(R_max [m], q_at_R_max (n,) [rad])``.
+
+    Raises:
+        InvalidArgumentError: If ``task`` is not an engine task.
     """
+    if not isinstance(task, EngineTask):
+        raise InvalidArgumentError(
+            f"max_reach needs an engine task (analysis.tasks.as_task); got {type(task).__name__}",
+            task,
+        )
+    full = Kinematics(task.kinematics.robot, task="full")
+
+    def arm(Q: FloatArray, _rows: NDArray[np.intp]) -> tuple[FloatArray, FloatArray]:
+        pos, J = full.position_and_jacobian(Q)
+        return np.asarray(pos, dtype=np.float64), np.asarray(J, dtype=np.float64)
+
     r = np.linalg.norm(cloud_x, axis=1)
     k = min(candidates, len(r))
     idx = np.argpartition(-r, k - 1)[:k]
-    Q = cloud_q[idx].copy()
-    f = np.full(k, 0.02)
-    x, J = task.point(Q), task.jacobian(Q)
-    nx = np.linalg.norm(x, axis=1)
-    lam = (1e-6 * float(np.max(nx)) + 1e-12) ** 2  # eq 126 damping [m^2]
-    for _ in range(iterations):
-        act = np.flatnonzero(f > 1e-9)
-        if act.size == 0:
-            break
-        u = x[act] / np.maximum(nx[act], 1e-300)[:, None]
-        e = u * (f[act] * np.maximum(nx[act], 1e-3))[:, None]
-        Qn = Q[act] + damped_least_squares(J[act], e, lam)
-        xn, Jn = task.point(Qn), task.jacobian(Qn)
-        nn = np.linalg.norm(xn, axis=1)
-        up = nn > nx[act]
-        a_up, a_dn = act[up], act[~up]
-        Q[a_up], x[a_up], J[a_up], nx[a_up] = Qn[up], xn[up], Jn[up], nn[up]
-        f[a_up] = np.minimum(0.05, f[a_up] * 1.5)
-        f[a_dn] *= 0.5
-    i = int(np.argmax(nx))
-    return float(nx[i]), Q[i].copy()
+    R, Q = maximize_distance(arm, cloud_q[idx], iterations=iterations)
+    i = int(np.argmax(R))
+    return float(R[i]), Q[i].copy()
 
 
 @dataclass(frozen=True)
