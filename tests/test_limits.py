@@ -15,6 +15,7 @@ from fault_tolerant_design.engine.limits import (
     bounded_limits,
     has_active_limits,
     read_limits,
+    robot_limits,
     with_limits,
     within_limits,
     without_limits,
@@ -123,8 +124,12 @@ def test_no_catalog_arm_has_an_active_limit():
 
     for name in catalog_names():
         arm = load_robot(name)
-        assert not has_active_limits(arm.lower, arm.upper), name
+        lo, hi = robot_limits(arm)
+        # only a prismatic joint's stroke bounds a catalog arm (a slide cannot turn)
+        np.testing.assert_array_equal(np.isfinite(lo) | np.isfinite(hi), arm.prismatic, name)
         np.testing.assert_array_equal(without_limits(arm).upper, arm.upper)
+        if not arm.prismatic.any():
+            assert task_limits(as_task(arm, "position")) is None
 
 
 def test_report_section_joint_limits_quick(tmp_path):

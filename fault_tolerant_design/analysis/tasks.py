@@ -170,12 +170,18 @@ def task_limits(task: object) -> tuple[FloatArray, FloatArray] | None:
     Returns:
         The box, or ``None`` when no joint is bounded (or the task has no limits).
     """
-    from fault_tolerant_design.engine.limits import bounded_limits, has_active_limits
+    from fault_tolerant_design.engine.limits import bounded_limits
 
     lo, hi = getattr(task, "lower", None), getattr(task, "upper", None)
-    if lo is None or hi is None or not has_active_limits(lo, hi):
+    if lo is None or hi is None:
         return None
-    return bounded_limits(lo, hi)
+    prismatic = None
+    if isinstance(task, EngineTask):
+        prismatic = getattr(task.kinematics.robot, "prismatic", None)
+    blo, bhi = bounded_limits(lo, hi, prismatic)
+    if not (np.any(np.isfinite(blo)) or np.any(np.isfinite(bhi))):
+        return None
+    return blo, bhi
 
 
 def as_task(

@@ -57,9 +57,9 @@ def apply_limit_options(robot: RobotModel, args: argparse.Namespace) -> RobotMod
 
 def limits_summary(robot: RobotModel) -> dict[str, list[float] | None]:
     """Joint name -> enforced ``[lower, upper]`` [rad], ``None`` for a free (full-turn) joint."""
-    from fault_tolerant_design.engine.limits import bounded_limits
+    from fault_tolerant_design.engine.limits import robot_limits
 
-    lo, hi = bounded_limits(robot.lower, robot.upper)
+    lo, hi = robot_limits(robot)
     return {
         name: None if not (abs(a) < float("inf")) else [float(a), float(b)]
         for name, a, b in zip(robot.joint_names, lo, hi, strict=True)

@@ -37,6 +37,7 @@ __all__ = [
     "bounded_limits",
     "has_active_limits",
     "read_limits",
+    "robot_limits",
     "with_limits",
     "within_limits",
     "without_limits",
@@ -49,24 +50,43 @@ FloatArray = NDArray[np.float64]
 FULL_TURN = 2 * math.pi - 1e-9
 
 
-def bounded_limits(lower: FloatArray, upper: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """The enforced box ``(lower (n,), upper (n,))`` [rad]: ``+-inf`` for full-turn joints."""
+def bounded_limits(
+    lower: FloatArray, upper: FloatArray, prismatic: NDArray[np.bool_] | None = None
+) -> tuple[FloatArray, FloatArray]:
+    """The enforced box ``(lower (n,), upper (n,))`` [rad] ([m] for prismatic joints):
+    ``+-inf`` for revolute joints spanning a full turn; a prismatic joint's stroke always
+    holds (``prismatic``: which joints slide, ``(n,)``; ``None``: all revolute)."""
     lo = np.asarray(lower, dtype=np.float64).copy()
     hi = np.asarray(upper, dtype=np.float64).copy()
     free = (hi - lo) >= FULL_TURN
+    if prismatic is not None:
+        free &= ~np.asarray(prismatic, dtype=bool)
     lo[free], hi[free] = -np.inf, np.inf
     return lo, hi
 
 
-def has_active_limits(lower: FloatArray, upper: FloatArray) -> bool:
-    """Whether any joint of the box is bounded (range below a full turn)."""
-    lo, hi = bounded_limits(lower, upper)
+def robot_limits(robot: RobotModel) -> tuple[FloatArray, FloatArray]:
+    """The enforced box of a robot (:func:`bounded_limits` of its limits and joint types)."""
+    return bounded_limits(robot.lower, robot.upper, getattr(robot, "prismatic", None))
+
+
+def has_active_limits(
+    lower: FloatArray, upper: FloatArray, prismatic: NDArray[np.bool_] | None = None
+) -> bool:
+    """Whether any joint of the box is bounded (a revolute range below a full turn, or a
+    prismatic joint)."""
+    lo, hi = bounded_limits(lower, upper, prismatic)
     return bool(np.any(np.isfinite(lo)) or np.any(np.isfinite(hi)))
 
 
-def within_limits(Q: FloatArray, lower: FloatArray, upper: FloatArray) -> NDArray[np.bool_]:
-    """Whether each configuration ``(N, n)`` [rad] lies in the enforced box, ``(N,)``."""
-    lo, hi = bounded_limits(lower, upper)
+def within_limits(
+    Q: FloatArray,
+    lower: FloatArray,
+    upper: FloatArray,
+    prismatic: NDArray[np.bool_] | None = None,
+) -> NDArray[np.bool_]:
+    """Whether each configuration ``(N, n)`` lies in the enforced box, ``(N,)``."""
+    lo, hi = bounded_limits(lower, upper, prismatic)
     Q = np.atleast_2d(Q)
     return np.asarray(np.all((Q >= lo) & (Q <= hi), axis=1))
 
@@ -147,10 +167,14 @@ def with_limits(robot: RobotModel, limits: Mapping[str, Sequence[float]]) -> Rob
 def without_limits(robot: RobotModel) -> RobotModel:
     """The robot with every bounded joint turning freely (``--ignore-limits``).
 
-    Joints whose range is below a full turn get ``[-pi, pi]``; full-turn joints keep their
-    range (so the joint-space cloud of an arm without active limits is unchanged).
+    Revolute joints whose range is below a full turn get ``[-pi, pi]``; full-turn joints keep
+    their range (so the joint-space cloud of an arm without active limits is unchanged), and
+    prismatic joints keep their stroke (a slide cannot turn).
     """
     lo, hi = np.array(robot.lower, dtype=np.float64), np.array(robot.upper, dtype=np.float64)
     bounded = (hi - lo) < FULL_TURN
+    prismatic = getattr(robot, "prismatic", None)
+    if prismatic is not None:
+        bounded &= ~np.asarray(prismatic, dtype=bool)
     lo[bounded], hi[bounded] = -math.pi, math.pi
     return replace(robot, lower=lo, upper=hi)
