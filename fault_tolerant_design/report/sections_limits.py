@@ -71,7 +71,7 @@ def section_joint_limits(ctx: ReportContext) -> Section:
                     seed = ctx.derive_seed("limits", name, task, label)
                     r = analyze(arm, samples=n, seed=seed, task=task, starts=4)
                     rows.append(
-                        f"| {name} | {task} | {label} | {r.K_mean:.4f} +- {r.K_mean_stderr:.4f} "
+                        f"| {name} | {task} | {label} | {r.K_mean:.4f} +- {r.K_mean_stderr:.2g} "
                         f"| {r.K_quantiles['0.99']:.4f} | {r.K_best:.4f} |"
                     )
                     data[f"{name}/{task}/{label}"] = {
@@ -91,7 +91,7 @@ def section_joint_limits(ctx: ReportContext) -> Section:
                     m, se = _mean_se(res.K_max)
                     rows.append(
                         f"| {name} | full, max K over manifolds at {P} poses (effort {e}) "
-                        f"| {label} | {m:.4f} +- {se:.4f} | - | {np.nanmax(res.K_max):.4f} |"
+                        f"| {label} | {m:.4f} +- {se:.2g} | - | {np.nanmax(res.K_max):.4f} |"
                     )
                     data[f"{name}/manifolds/{label}/effort{e}"] = {
                         "pose_seed": pose_seed,
