@@ -11,7 +11,7 @@ import argparse
 import math
 import re
 
-from .common import emit_json
+from .common import emit_json, positive_float
 
 
 def _span(text: str) -> tuple[float, float]:
@@ -23,16 +23,6 @@ def _span(text: str) -> tuple[float, float]:
     if not (math.isfinite(lo) and math.isfinite(hi) and lo <= 0 <= hi and lo < hi):
         raise argparse.ArgumentTypeError(f"{text!r} must satisfy A <= 0 <= B and A < B")
     return lo, hi
-
-
-def _step(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (math.isfinite(v) and v > 0):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a positive number")
-    return v
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -56,7 +46,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     )
     p.add_argument(
         "--step",
-        type=_step,
+        type=positive_float,
         default=0.05,
         metavar="DS",
         help="spacing of path points [m] (default 0.05)",

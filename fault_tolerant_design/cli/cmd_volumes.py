@@ -15,7 +15,7 @@ import math
 import sys
 from typing import TYPE_CHECKING
 
-from .common import emit_json, positive_int
+from .common import emit_json, positive_float, positive_int, seed_int
 from .execution_options import (
     add_execution_options,
     execution_config,
@@ -29,16 +29,6 @@ if TYPE_CHECKING:
 _UNITS = {"V_r": "m^3", "V_FT3d": "m^3", "V_6d": "m^3 rad^3", "V_FT": "m^3 rad^3"}
 
 
-def _positive_float(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (math.isfinite(v) and v > 0):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a positive number")
-    return v
-
-
 def _threshold(text: str) -> float:
     try:
         v = float(text)
@@ -46,16 +36,6 @@ def _threshold(text: str) -> float:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
     if not (math.isfinite(v) and v >= 0):
         raise argparse.ArgumentTypeError(f"{text!r} is not >= 0 (0 means K > 0)")
-    return v
-
-
-def _seed(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if v < 0:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a non-negative integer")
     return v
 
 
@@ -86,7 +66,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     )
     size.add_argument(
         "--target-ci",
-        type=_positive_float,
+        type=positive_float,
         default=None,
         metavar="X",
         help="stop when every 95 %% half-width is <= X percentage points",
@@ -141,7 +121,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     )
     p.add_argument(
         "--seed",
-        type=_seed,
+        type=seed_int,
         default=None,
         metavar="S",
         help="random seed (default: the package seed)",

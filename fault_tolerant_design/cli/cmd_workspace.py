@@ -11,14 +11,13 @@ for efforts 1, 2 and 4 on the same points and seed.
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from typing import TYPE_CHECKING
 
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.io import check_output_file
 
-from .common import emit_json, positive_int, progress_bar, unit_interval
+from .common import emit_json, positive_float, positive_int, progress_bar, unit_interval
 from .execution_options import (
     add_execution_options,
     execution_config,
@@ -28,16 +27,6 @@ from .execution_options import (
 
 if TYPE_CHECKING:
     from fault_tolerant_design.analysis.workspace import WorkspaceResult
-
-
-def _positive_float(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (math.isfinite(v) and v > 0):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a positive number")
-    return v
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -75,7 +64,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="threshold fraction in (0, 1] (default 0.9)",
     )
     p.add_argument(
-        "--k-max", type=_positive_float, default=0.5, metavar="X", help="K_max (default 0.5)"
+        "--k-max", type=positive_float, default=0.5, metavar="X", help="K_max (default 0.5)"
     )
     p.add_argument(
         "--effort",
