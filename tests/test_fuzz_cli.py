@@ -55,8 +55,8 @@ def assert_one_line_error(rc: int, out: str, err: str, match: str | None = None)
 # ---------------------------------------------------------------------------------------------
 # URDFs: urdfdom's own "Error: ... model.cpp" lines never reach stderr; one line each.
 _URDF_MESSAGES = {
-    "no_movable_joint": "no revolute or continuous joint",
-    "fixed_joints_only": "no revolute or continuous joint",
+    "no_movable_joint": "no revolute, continuous or prismatic joint",
+    "fixed_joints_only": "no revolute, continuous or prismatic joint",
     "zero_axis": "zero axis",
     "origin_1e308": "beyond",
     "mimic_joint": "mimic",
@@ -102,7 +102,9 @@ def test_no_movable_joint_is_no_segfault(name, inputs):
         text=True,
         timeout=120,
     )
-    assert_one_line_error(p.returncode, p.stdout, p.stderr, "no revolute or continuous joint")
+    assert_one_line_error(
+        p.returncode, p.stdout, p.stderr, "no revolute, continuous or prismatic joint"
+    )
 
 
 def test_entities_are_never_expanded(inputs, capfd):

@@ -95,7 +95,10 @@ def test_wheel_contains_the_catalog_and_loads_every_name(
     assert out["file"].startswith(venv_dir) and out["dir"].startswith(venv_dir), out
     assert out["dir"].endswith("catalog_files")
     shipped = sorted(p.stem for p in (ROOT / "urdf").glob("*.urdf"))
-    assert sorted(out["dofs"]) == shipped and len(shipped) == 31
+    # every catalog design of the source tree is in the wheel and loads (32 with the mixed arm)
+    from fault_tolerant_design.design.catalog import catalog_names
+
+    assert sorted(out["dofs"]) == shipped == sorted(catalog_names())
     assert out["dofs"]["planar3r_1"] == 3 and out["dofs"]["7r_eq98"] == 7
 
 
