@@ -116,6 +116,26 @@ def test_cli_limits_options(capsys, tmp_path):
     assert "elbow" in err and "joint_1, joint_2, joint_3" in err
 
 
+def test_cli_volumes_limits_options(capsys, tmp_path):
+    # ftd volumes takes the same limit options (issue 17 contract); a catalog arm has no active
+    # limit, so --ignore-limits changes nothing, and a --limits file narrows the named joint.
+    base = ["volumes", "modified_arm", "--technique", "pseudoinverse", "--points", "8"]
+    base += ["--orientations", "2", "--cloud", "2000", "--json"]
+    a = _cli_json(capsys, base)
+    b = _cli_json(capsys, [*base, "--ignore-limits"])
+    assert {k: v for k, v in a.items() if k != "timings"} == {
+        k: v for k, v in b.items() if k != "timings"
+    }
+    assert all(v is None for v in a["joint_limits"].values())
+    f = tmp_path / "lim.json"
+    f.write_text(json.dumps({"joint_4": [-2.0, 2.0]}))
+    c = _cli_json(capsys, [*base, "--limits", str(f)])
+    assert c["joint_limits"]["joint_4"] == [-2.0, 2.0]
+    assert main([*base, "--limits", str(f), "--ignore-limits"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "not both" in err[0]
+
+
 def test_no_catalog_arm_has_an_active_limit():
     """Why the figures are unchanged: every catalog arm's joints span a full turn, so the
     enforced box is empty (``task_limits`` is ``None``) and the stack runs the code path of

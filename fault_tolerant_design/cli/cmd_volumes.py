@@ -22,6 +22,7 @@ from .execution_options import (
     execution_progress,
     warn_corrupt_chunks,
 )
+from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
 if TYPE_CHECKING:
     from fault_tolerant_design.analysis.volumes import VolumeResult
@@ -127,6 +128,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="random seed (default: the package seed)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_limit_options(p)
     add_execution_options(p)
     p.set_defaults(func=run)
 
@@ -154,11 +156,13 @@ def summary(r: VolumeResult) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.analysis.volumes import iter_volumes, prepare_volumes
+    from fault_tolerant_design.engine.model import load_robot
 
     config = execution_config(args)
     points = (args.points or 256) if args.target_ci is None else None
+    robot = apply_limit_options(load_robot(args.robot), args)  # bad robots fail here, first
     ctx = prepare_volumes(
-        args.robot,
+        robot,
         algorithm=args.algorithm,
         n_orientations=args.orientations,
         k_threshold=args.k_threshold,
@@ -188,7 +192,7 @@ def run(args: argparse.Namespace) -> int:
     if interrupted and last.complete:  # pragma: no cover - interrupted after the last chunk
         interrupted = False
     if args.json:
-        emit_json(last.to_dict())
+        emit_json({**last.to_dict(), "joint_limits": limits_summary(robot)})
     else:
         print(summary(last))
     if interrupted:
