@@ -4,44 +4,43 @@ sizing and d7 sweeps (PNG via matplotlib's Agg backend)."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+from fault_tolerant_design.report.figures import pyplot, save_png
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 __all__ = ["plot_d7_sweep", "plot_figure_32", "plot_sizing"]
 
 
-def _plt() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+def _finish(fig: Figure, ax: Axes, path: Path) -> Path:
+    """Legend, grid, then the package's one PNG writer (atomic, deterministic bytes)."""
+    ax.legend()
+    ax.grid(alpha=0.3)
+    return save_png(fig, path)
 
 
 def plot_figure_32(curves: dict[str, np.ndarray], path: Path) -> Path:
     """Figure 32: sorted R_max against the permutation index, one curve per Jacobian."""
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     for label, R in curves.items():
         ax.plot(np.arange(1, len(R) + 1), np.sort(R), label=label)
     ax.set_xlabel("permutation index (sorted by R_max)")
     ax.set_ylabel("R_max [m]")
     ax.set_title("Figure 32: maximum reach of all 7! column orders")
-    ax.legend()
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _finish(fig, ax, path)
 
 
 def plot_sizing(
     a: np.ndarray, d7: np.ndarray, mean: np.ndarray, err: np.ndarray, target: float, path: Path
 ) -> Path:
     """Eq 113: mean sigma_ave (with 2 standard errors) against d7 / a for a = 1, 2, 3."""
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     for av in np.unique(a):
         k = a == av
@@ -52,26 +51,16 @@ def plot_sizing(
     ax.set_xlabel("d7 [% of a]")
     ax.set_ylabel("mean sigma_ave (eq 113)")
     ax.set_title("Section 7.4.2 sizing (error bars: 2 standard errors)")
-    ax.legend()
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _finish(fig, ax, path)
 
 
 def plot_d7_sweep(d7: np.ndarray, K: np.ndarray, K_half: np.ndarray, path: Path) -> Path:
     """Eq 115: best K at the K + I ascent end points against d7, at two search efforts."""
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     ax.plot(d7, K, "o-", label="full effort")
     ax.plot(d7, K_half, "x--", label="half effort, independent cloud")
     ax.set_xlabel("d7 [m] (a = 2)")
     ax.set_ylabel("best K")
     ax.set_title("Section 7.4.2 d7 sweep (eq 115)")
-    ax.legend()
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _finish(fig, ax, path)
