@@ -20,6 +20,7 @@ from .execution_options import (
     add_execution_options,
     execution_config,
     execution_progress,
+    last_until_interrupt,
     warn_corrupt_chunks,
 )
 from .limit_options import add_limit_options, apply_limit_options, limits_summary
@@ -174,17 +175,13 @@ def run(args: argparse.Namespace) -> int:
         chunk_points=-(-points // -(-points // 256)) if points is not None else 256,
         seed=args.seed,
     )
-    last = None
-    interrupted = False
     total = None if points is None else -(-points // ctx.chunk_points) * ctx.chunk_points
     with execution_progress(total, "volumes") as monitor:
-        try:
-            for res in iter_volumes(
+        last, interrupted = last_until_interrupt(
+            iter_volumes(
                 ctx, points=points, target_ci=args.target_ci, execution=config, monitor=monitor
-            ):
-                last = res
-        except KeyboardInterrupt:
-            interrupted = True
+            )
+        )
     if last is None:
         print("ftd volumes: interrupted before any chunk finished", file=sys.stderr)
         return 130

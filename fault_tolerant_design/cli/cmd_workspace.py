@@ -23,6 +23,7 @@ from .execution_options import (
     add_execution_options,
     execution_config,
     execution_progress,
+    last_until_interrupt,
     warn_corrupt_chunks,
 )
 from .limit_options import add_limit_options, apply_limit_options, limits_summary
@@ -136,8 +137,6 @@ def run(args: argparse.Namespace) -> int:
     config = execution_config(args)
     robot = apply_limit_options(load_robot(args.robot), args)  # bad robots fail here, first
     task = workspace_task(robot)
-    last = None
-    interrupted = False
     with execution_progress(args.points, "workspace points") as monitor:
         it = iter_workspace(
             task,
@@ -151,11 +150,7 @@ def run(args: argparse.Namespace) -> int:
             execution=config,
             monitor=monitor,
         )
-        try:
-            for res in it:
-                last = res
-        except KeyboardInterrupt:
-            interrupted = True
+        last, interrupted = last_until_interrupt(it)
     if last is None:
         if interrupted:
             print("ftd workspace: interrupted before any point was evaluated", file=sys.stderr)

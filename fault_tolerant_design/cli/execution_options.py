@@ -17,20 +17,23 @@ import argparse
 import math
 import os
 import sys
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from contextlib import contextmanager
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from .common import positive_int
 
 if TYPE_CHECKING:
     from fault_tolerant_design.analysis.execution import ExecutionConfig, ProgressUpdate
 
+T = TypeVar("T")
+
 __all__ = [
     "SCHEDULER_ENV",
     "add_execution_options",
     "execution_config",
     "execution_progress",
+    "last_until_interrupt",
     "warn_corrupt_chunks",
 ]
 
@@ -139,3 +142,18 @@ def warn_corrupt_chunks(command: str, timings: Mapping[str, Any]) -> None:
             "and were recomputed",
             file=sys.stderr,
         )
+
+
+def last_until_interrupt(results: Iterable[T]) -> tuple[T | None, bool]:
+    """Drain a running-estimate iterator: ``(last result or None, interrupted by Ctrl-C)``.
+
+    The CLI's partial-result rule: on ``KeyboardInterrupt`` the last finished estimate is kept and
+    reported as partial by the caller.
+    """
+    last: T | None = None
+    try:
+        for res in results:
+            last = res
+    except KeyboardInterrupt:
+        return last, True
+    return last, False
