@@ -21,7 +21,9 @@ from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 
 @pytest.fixture(scope="module")
 def ctx_mod() -> V.VolumeContext:
-    return V.prepare_volumes("modified_arm", n_cloud=20_000, chunk_points=32, fiber_starts=8)
+    return V.prepare_volumes(
+        "modified_arm", n_cloud=20_000, chunk_points=32, fiber_starts=8, fiber_cloud=20_000
+    )
 
 
 def test_estimator_scales_means_to_volumes(ctx_mod: V.VolumeContext) -> None:
@@ -68,7 +70,7 @@ def test_chunks_are_pure_and_combine_in_any_order(ctx_mod: V.VolumeContext) -> N
 @pytest.mark.slow
 def test_algorithms_a_and_b_agree_on_v6d() -> None:
     # Independent seeds; |A - B| within 2.5 standard errors of the difference.
-    kw = dict(n_cloud=30_000, fiber_starts=4, k_threshold=0.2)
+    kw = dict(n_cloud=30_000, fiber_starts=4, fiber_cloud=20_000, k_threshold=0.2)
     ra = list(
         V.iter_volumes(
             V.prepare_volumes("modified_arm", algorithm="A", seed=11, chunk_points=64, **kw),
@@ -127,6 +129,8 @@ def test_cli_json_contract() -> None:
         "5000",
         "--fiber-starts",
         "4",
+        "--fiber-cloud",
+        "5000",
         "--orientations",
         "2",
         "--json",
@@ -160,6 +164,7 @@ def test_cli_json_contract() -> None:
         (("volumes", "planar4r_1"), "ftd workspace"),
         (("volumes", "modified_arm", "--orientations", "0"), "--orientations"),
         (("volumes", "modified_arm", "--target-ci", "0"), "--target-ci"),
+        (("volumes", "modified_arm", "--fiber-starts", "-1"), "--fiber-starts"),
         (("trajectory", "modified_arm", "--span", "1:2"), "--span"),
     ],
 )
@@ -170,14 +175,21 @@ def test_cli_bad_input_is_one_line_exit_2(args: tuple[str, ...], needle: str) ->
 
 
 @pytest.mark.slow
-def test_table_19_min_robot_of_98_small_sample() -> None:
-    # Table 19 (min robot of (98)): V_r 99, V_6d 49, V_FT 27 %. Tolerance: the criterion,
-    # the run's 95 % interval (256 samples: about +-7 points) or 3 points, plus half a printed unit.
-    # V_FT3d is not tested: the 4-D search is a lower bound not converged at this effort
-    # (docs/errata.md).
-    ctx = V.prepare_volumes(
-        "7r_eq98_min", algorithm="A", n_cloud=50_000, fiber_starts=4, chunk_points=256, seed=5
-    )
-    r = list(V.iter_volumes(ctx, points=256))[-1]
-    for key, printed in (("V_r", 99.0), ("V_6d", 49.0), ("V_FT", 27.0)):
-        assert abs(r.pct[key] - printed) <= max(r.ci95_pct[key], 3.0) + 0.5, (key, r.pct[key])
+@pytest.mark.parametrize(
+    ("robot", "printed"),
+    [
+        ("7r_eq98_min", {"V_r": 99.0, "V_6d": 49.0, "V_FT": 27.0}),
+        ("modified_arm", {"V_r": 100.0, "V_FT3d": 78.0, "V_6d": 49.0, "V_FT": 10.0}),
+    ],
+)
+def test_table_19_small_sample(robot: str, printed: dict[str, float]) -> None:
+    # Table 19. Tolerance: the criterion, the run's 95 % interval (384 samples: about
+    # +-6 points) or 3 points, plus half a printed unit. The min robot's V_FT3d (printed 81) is
+    # an erratum: the printed value is a lower bound from 1000 sampled orientations and the
+    # converged 4-D search gives more (docs/errata.md); it is checked not to fall below it.
+    ctx = V.prepare_volumes(robot, algorithm="A", n_cloud=50_000, chunk_points=128, seed=5)
+    r = list(V.iter_volumes(ctx, points=384))[-1]
+    for key, value in printed.items():
+        assert abs(r.pct[key] - value) <= max(r.ci95_pct[key], 3.0) + 0.5, (key, r.pct[key])
+    if robot == "7r_eq98_min":
+        assert r.pct["V_FT3d"] + r.ci95_pct["V_FT3d"] >= 81.0 - 0.5, r.pct["V_FT3d"]

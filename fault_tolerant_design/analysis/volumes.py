@@ -26,10 +26,15 @@ in position and orientation, early stop at the threshold); a position none of
 whose poses is reached is tried by position-only IK (full pose first, then position, as the
 reference does). The four-dimensional set of configurations at a position (``7 - 3``) is
 explored for ``V_FT3d`` two ways: through the sampled orientations (each a 1-D self-motion
-manifold searched in full) and by gradient ascent of ``K`` inside the 4-D null space of the
-position Jacobian from the cloud seeds that reach the position (:func:`_fiber_max_k`); a
-position counts as fault tolerant if either finds ``K >= threshold``. Both are lower bounds of
-the same maximum, so their union is one too.
+manifold searched in full) and by a staged multi-start ascent of ``K`` inside the 4-D null space
+of the position Jacobian (:func:`fiber_search`); a position counts as fault tolerant if either
+finds ``K >= threshold``. Both are lower bounds of the same maximum, so their union is one too.
+The fiber search draws its seeds from a separate, larger *fiber cloud* whose ``K`` is computed
+once: of the cloud configurations nearest the position, those with the largest ``K`` are
+projected onto it and ascended first, in rounds, and a position leaves the search as soon as it
+passes. Seeding by ``K`` rather than at random among the neighbours is what makes the estimate
+converge (the reference explores the 4-D set only through its ``N_o = 1000`` sampled
+orientations, eq 110 and Figure 28, a lower bound that rises with ``N_o``).
 
 Techniques (Table 12): ``"manifolds"`` (the search above), ``"gradient"`` (IK from the design
 configuration, then ascent of ``K`` in the null space, eq 115) and ``"pseudoinverse"`` (IK from
@@ -85,6 +90,7 @@ __all__ = [
     "chunk_rng",
     "combine_chunks",
     "evaluate_positions",
+    "fiber_search",
     "iter_volumes",
     "prepare_volumes",
     "result_from",
@@ -114,6 +120,9 @@ class VolumeContext:
         task: The manifold stack's full-pose task (``analysis.tasks.as_task(robot, "full")``).
         cloud: The manifold stack's seed cloud of that task (``manifold_search.seed_cloud``).
         position_tree: ``cKDTree`` over ``cloud_x`` (position seeds).
+        fiber_q: Fiber-cloud configurations ``(F, 7)`` [rad] (``F = fiber_cloud x effort``).
+        fiber_K: Their full-task ``K`` ``(F,)``.
+        fiber_tree: ``cKDTree`` over their tool positions [m].
         effort: Effort multiplier of the manifold search (``SearchOptions.effort``).
         R_max: Maximum reach [m].
         radius: Sampling radius ``1.1 R_max`` [m].
@@ -122,8 +131,8 @@ class VolumeContext:
         n_orientations: ``N_o`` per position (1 for Algorithm A).
         chunk_points: Positions per chunk.
         n_starts: Cloud seeds per pose.
-        fiber_starts: Cloud seeds per position for the 4-D fiber search (drawn at random from
-            the ``8 fiber_starts`` nearest cloud configurations, for diversity).
+        fiber_starts: Seeds per position of the 4-D fiber search (times ``effort``): the
+            largest-``K`` members of the ``64 fiber_starts`` nearest fiber-cloud configurations.
         technique: ``"manifolds"``, ``"gradient"`` or ``"pseudoinverse"``.
         design_q: Design configuration ``(7,)`` [rad] (start of the local techniques).
         seed: The run's seed.
@@ -138,6 +147,9 @@ class VolumeContext:
     task: Any = field(repr=False)
     cloud: Any = field(repr=False)
     position_tree: Any = field(repr=False)
+    fiber_q: FloatArray = field(repr=False)
+    fiber_K: FloatArray = field(repr=False)
+    fiber_tree: Any = field(repr=False)
     effort: int
     R_max: float
     radius: float
@@ -201,7 +213,8 @@ def prepare_volumes(
     n_cloud: int = 200_000,
     n_starts: int = 8,
     effort: int = 1,
-    fiber_starts: int = 32,
+    fiber_starts: int = 128,
+    fiber_cloud: int = 1_000_000,
     chunk_points: int = 64,
     seed: int | None = None,
     search: Callable[..., tuple[NDArray[np.bool_], FloatArray, FloatArray]] | None = None,
@@ -216,8 +229,13 @@ def prepare_volumes(
         technique: ``"manifolds"``, ``"gradient"`` or ``"pseudoinverse"`` (Table 12).
         n_cloud: Cloud size (seeds and ``R_max``).
         n_starts: Seeds per pose of the local techniques' IK (unused by the manifold search).
-        effort: Effort multiplier of the manifold search (doubling it must not move a result).
-        fiber_starts: Seeds per position for the 4-D fiber search.
+        effort: Effort multiplier of the manifold search, the fiber seeds and the fiber cloud
+            (doubling it must not move a result).
+        fiber_starts: Seeds per position for the 4-D fiber search (times ``effort``); ``0``
+            counts a position in ``V_FT3d`` only through its sampled orientations, as the
+            reference's Algorithm B does (eq 111; a lower bound that rises with ``N_o``).
+        fiber_cloud: Size of the fiber cloud (times ``effort``), drawn with ``seed``; only the
+            manifolds technique uses it.
         chunk_points: Positions per chunk.
         seed: Seed (``None``: :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`); the cloud
             uses it, chunk ``i`` uses ``analysis.chunked_job.chunk_rng(seed, i)``.
@@ -248,7 +266,16 @@ def prepare_volumes(
     n_cloud = _check_positive_int("n_cloud", n_cloud)
     n_starts = _check_positive_int("n_starts", n_starts)
     effort = _check_positive_int("effort", effort)
-    fiber_starts = _check_positive_int("fiber_starts", fiber_starts)
+    if isinstance(fiber_starts, bool) or not isinstance(fiber_starts, (int, np.integer)):
+        raise InvalidArgumentError(
+            f"fiber_starts must be an integer >= 0; got {fiber_starts!r}", fiber_starts
+        )
+    if fiber_starts < 0:
+        raise InvalidArgumentError(
+            f"fiber_starts must be an integer >= 0; got {fiber_starts!r}", fiber_starts
+        )
+    fiber_starts = int(fiber_starts)
+    fiber_cloud = _check_positive_int("fiber_cloud", fiber_cloud)
     chunk_points = _check_positive_int("chunk_points", chunk_points)
     if not (isinstance(k_threshold, (int, float)) and 0.0 <= k_threshold < 1e3):
         raise InvalidArgumentError(f"k_threshold must be >= 0; got {k_threshold!r}", k_threshold)
@@ -262,6 +289,8 @@ def prepare_volumes(
     cq = np.asarray(cloud.configurations)
     cx = np.asarray(cloud.points)[:, :3]
     R_max, _ = max_reach(as_task(kin_p), cq, cx)
+    n_fiber = fiber_cloud * effort if technique == "manifolds" else 2  # only the search uses it
+    fq, fx, fK = _fiber_cloud(kin, n_fiber, int(seed_used))
     design = model.design_q if model.design_q is not None else np.zeros(model.nv)
     return VolumeContext(
         robot_name=str(getattr(model, "name", robot)),
@@ -272,6 +301,9 @@ def prepare_volumes(
         task=task,
         cloud=cloud,
         position_tree=cKDTree(cx),
+        fiber_q=fq,
+        fiber_K=fK,
+        fiber_tree=cKDTree(fx),
         effort=effort,
         R_max=float(R_max),
         radius=1.1 * float(R_max),
@@ -327,30 +359,96 @@ def _max_k_search(
     return reached, K, np.asarray(res.q_max)
 
 
-def _fiber_max_k(ctx: VolumeContext, positions: FloatArray, seeds: FloatArray) -> FloatArray:
-    """Best full-task ``K`` on the 4-D fiber ``{q : x(q) = x_i}`` by null-space ascent.
+def _fiber_cloud(kin: Any, count: int, seed: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Random configurations, their tool positions and full-task ``K``: ``(q, x, K)``."""
+    Q = kin.robot.random_angles(count, seed)
+    X = np.empty((count, 3))
+    K = np.empty(count)
+    for i in range(0, count, 65536):
+        X[i : i + 65536] = kin.tool_position(Q[i : i + 65536])
+        K[i : i + 65536] = kin.fault_tolerance(Q[i : i + 65536])
+    return Q, X, K
+
+
+def _ascend_fiber(
+    ctx: VolumeContext, seeds: FloatArray, targets: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Project ``seeds`` onto their ``targets`` and ascend ``K`` on the 4-D fiber.
 
     Args:
         ctx: The context.
-        positions: ``(P, 3)`` [m].
-        seeds: ``(P, S, 7)`` configurations already at the positions [rad].
+        seeds: ``(N, 7)`` configurations [rad].
+        targets: ``(N, 3)`` tool positions [m].
 
     Returns:
-        ``(P,)`` the largest ``K`` found.
+        ``K (N,)``, the largest full-task ``K`` met (``-1`` where the projection failed), and
+        ``q (N, 7)`` [rad] where it was met (the seed where the projection failed).
     """
-    from fault_tolerant_design.analysis.ik import ascend_in_nullspace
+    from fault_tolerant_design.analysis.ik import ascend_in_nullspace, solve_ik
 
-    P, S, n = seeds.shape
     kin = ctx.kinematics
 
     def objective(Q: FloatArray) -> tuple[FloatArray, FloatArray]:
         r = kin.fault_tolerance_details(Q)
         return r.K, r.gradient
 
-    asc = ascend_in_nullspace(
-        ctx.position_kinematics, seeds.reshape(P * S, n), objective, step=0.3, max_iterations=100
-    )
-    return np.asarray(asc.best_value.reshape(P, S).max(axis=1))
+    ik = solve_ik(ctx.position_kinematics, seeds, targets, max_iterations=60, tolerance=_IK_TOL)
+    best = np.full(seeds.shape[0], -1.0)
+    q = np.array(seeds, dtype=np.float64)
+    ok = np.flatnonzero(ik.converged)
+    if ok.size:
+        asc = ascend_in_nullspace(
+            ctx.position_kinematics, ik.q[ok], objective, step=0.3, max_iterations=60
+        )
+        best[ok], q[ok] = asc.best_value, asc.best_q
+    return best, q
+
+
+def fiber_search(
+    ctx: VolumeContext, positions: FloatArray, rounds: int = 16
+) -> tuple[FloatArray, FloatArray]:
+    """Best full-task ``K`` found on the 4-D fiber ``{q : x(q) = x_i}`` (eq 110).
+
+    Multi-start null-space ascent, staged: the ``64 S`` fiber-cloud configurations nearest each
+    position (``S = fiber_starts x effort``) are ranked by their own ``K``; round ``j`` projects
+    the next ``rounds`` of them onto the position and ascends ``K`` in the null space of the
+    position Jacobian; a position leaves once it passes the threshold, so the cost goes to the
+    positions near the boundary of the fault-tolerant volume. Every value is witnessed by a
+    configuration at the position (to the IK tolerance, 1e-6 m).
+
+    Args:
+        ctx: The context.
+        positions: ``(P, 3)`` reachable tool positions [m].
+        rounds: Seeds per position and round.
+
+    Returns:
+        ``K (P,)``, the largest ``K`` found (``-1`` where no seed reached the position), and
+        ``q (P, 7)`` [rad], the configuration that has it.
+    """
+    P = positions.shape[0]
+    total = min(ctx.fiber_starts * ctx.effort, ctx.fiber_q.shape[0])
+    best = np.full(P, -1.0)
+    best_q = np.zeros((P, ctx.fiber_q.shape[1]))
+    if P == 0 or total == 0:
+        return best, best_q
+    pool = min(64 * total, ctx.fiber_q.shape[0])
+    _, near = ctx.fiber_tree.query(positions, k=pool)
+    near = np.asarray(near).reshape(P, pool)
+    ranked = np.take_along_axis(near, np.argsort(-ctx.fiber_K[near], axis=1, kind="stable"), 1)
+    live = np.arange(P)
+    for start in range(0, total, rounds):
+        r = min(rounds, total - start)
+        seeds = ctx.fiber_q[ranked[live, start : start + r]].reshape(live.size * r, -1)
+        K, Q = _ascend_fiber(ctx, seeds, np.repeat(positions[live], r, axis=0))
+        K, Q = K.reshape(live.size, r), Q.reshape(live.size, r, -1)
+        j = np.argmax(K, axis=1)
+        Kj = K[np.arange(live.size), j]
+        up = Kj > best[live]
+        best[live[up]], best_q[live[up]] = Kj[up], Q[np.flatnonzero(up), j[up]]
+        live = live[~ctx.passes(best[live])]
+        if live.size == 0:
+            break
+    return best, best_q
 
 
 def _local_technique(
@@ -408,38 +506,33 @@ def _position_pass(
     X: FloatArray,
     have: NDArray[np.bool_],
     Kpose: FloatArray,
-    rng: np.random.Generator,
 ) -> tuple[NDArray[np.bool_], FloatArray]:
-    """Position-only reachability and the 4-D fiber search (manifolds technique)."""
+    """Position-only reachability and the 4-D fiber search (manifolds technique).
+
+    A position none of whose sampled poses was reached is tried by position IK from its
+    ``16`` nearest fiber-cloud configurations; a reached position that has not yet passed the
+    threshold goes to :func:`fiber_search`.
+    """
     from fault_tolerant_design.analysis.ik import solve_ik
 
-    P = X.shape[0]
-    k = min(ctx.fiber_starts, ctx.cloud_q.shape[0])
-    pool = min(8 * k, ctx.cloud_q.shape[0])
-    _, near = ctx.position_tree.query(X, k=pool)
-    near = np.asarray(near).reshape(P, pool)
-    pick = np.argsort(rng.random((P, pool)), axis=1)[:, :k]
-    seeds = ctx.cloud_q[np.take_along_axis(near, pick, axis=1)]
-    ik = solve_ik(
-        ctx.position_kinematics,
-        seeds.reshape(P * k, -1),
-        np.repeat(X, k, axis=0),
-        max_iterations=60,
-        tolerance=_IK_TOL,
-    )
-    conv = ik.converged.reshape(P, k)
-    reached = have | conv.any(axis=1)
+    reached = have.copy()
+    miss = np.flatnonzero(~have)
+    if miss.size:
+        k = min(16, ctx.fiber_q.shape[0])
+        _, near = ctx.fiber_tree.query(X[miss], k=k)
+        seeds = ctx.fiber_q[np.asarray(near).reshape(miss.size * k)]
+        ik = solve_ik(
+            ctx.position_kinematics,
+            seeds,
+            np.repeat(X[miss], k, axis=0),
+            max_iterations=60,
+            tolerance=_IK_TOL,
+        )
+        reached[miss] = ik.converged.reshape(miss.size, k).any(axis=1)
     Kpos = np.where(have, Kpose, -1.0)
     todo = np.flatnonzero(reached & ~ctx.passes(Kpos))
     if todo.size:
-        q = ik.q.reshape(P, k, -1)[todo]
-        ok = conv[todo]
-        q = np.where(ok[:, :, None], q, q[np.arange(todo.size), np.argmax(ok, axis=1)][:, None])
-        has = ok.any(axis=1)
-        Kf = np.full(todo.size, -1.0)
-        if has.any():
-            Kf[has] = _fiber_max_k(ctx, X[todo[has]], q[has])
-        Kpos[todo] = np.maximum(Kpos[todo], Kf)
+        Kpos[todo] = np.maximum(Kpos[todo], fiber_search(ctx, X[todo])[0])
     return reached, Kpos
 
 
@@ -447,7 +540,6 @@ def evaluate_positions(
     ctx: VolumeContext,
     positions: FloatArray,
     quaternions: FloatArray,
-    rng: np.random.Generator,
 ) -> PointEvaluation:
     """Evaluate reachability and best ``K`` at positions x orientations (one batch).
 
@@ -455,7 +547,6 @@ def evaluate_positions(
         ctx: The context.
         positions: ``(P, 3)`` [m].
         quaternions: ``(P, N_o, 4)``.
-        rng: Generator for the choice of fiber seeds.
 
     Returns:
         The :class:`PointEvaluation`.
@@ -470,7 +561,7 @@ def evaluate_positions(
         pr, pk = reached.reshape(P, No), K.reshape(P, No)
         have = np.asarray(pr.any(axis=1))
         best = pk.max(axis=1)
-        preach, pK = _position_pass(ctx, positions, have, best, rng)
+        preach, pK = _position_pass(ctx, positions, have, best)
     else:
         reached, K = _local_technique(ctx, X, R)
         pr, pk = reached.reshape(P, No), np.where(reached, K, -1.0).reshape(P, No)
@@ -513,7 +604,7 @@ def volume_chunk(ctx: VolumeContext, index: int, rng: np.random.Generator) -> di
     P = ctx.chunk_points
     pos = _ball(rng, P, ctx.radius)
     quat = uniform_quaternions(rng, P * ctx.n_orientations).reshape(P, ctx.n_orientations, 4)
-    vals = _per_position(ctx, evaluate_positions(ctx, pos, quat, rng))
+    vals = _per_position(ctx, evaluate_positions(ctx, pos, quat))
     return {
         "index": np.array([index]),
         "n": np.array([P]),
@@ -552,6 +643,7 @@ def volumes_job(ctx: VolumeContext, n_chunks: int) -> ChunkedJob:
             "chunk_points": ctx.chunk_points,
             "n_starts": ctx.n_starts,
             "fiber_starts": ctx.fiber_starts,
+            "fiber_cloud": int(ctx.fiber_q.shape[0]),
             "effort": ctx.effort,
             "search": f"{ctx.search.__module__}.{ctx.search.__qualname__}",
             "cloud_sha256": h.hexdigest(),

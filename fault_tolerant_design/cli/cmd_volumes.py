@@ -41,6 +41,16 @@ def _threshold(text: str) -> float:
     return v
 
 
+def _fiber_starts(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not >= 0 (0 disables the fiber search)")
+    return v
+
+
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser(
         "volumes",
@@ -109,10 +119,18 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     )
     p.add_argument(
         "--fiber-starts",
-        type=positive_int,
-        default=32,
+        type=_fiber_starts,
+        default=128,
         metavar="S",
-        help="cloud seeds per position for the 4-D fiber search (default 32)",
+        help="seeds per position for the 4-D fiber search of V_FT3d (default 128; 0: only the "
+        "sampled orientations, as the reference)",
+    )
+    p.add_argument(
+        "--fiber-cloud",
+        type=positive_int,
+        default=1_000_000,
+        metavar="F",
+        help="random configurations the fiber search ranks by K (default 1000000)",
     )
     p.add_argument(
         "--cloud",
@@ -172,6 +190,7 @@ def run(args: argparse.Namespace) -> int:
         n_starts=args.starts,
         effort=args.effort,
         fiber_starts=args.fiber_starts,
+        fiber_cloud=args.fiber_cloud,
         chunk_points=-(-points // -(-points // 256)) if points is not None else 256,
         seed=args.seed,
     )

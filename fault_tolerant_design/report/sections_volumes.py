@@ -34,6 +34,7 @@ SETTINGS: dict[bool, dict[str, Any]] = {
         "b_orient": 4,
         "cloud": 10_000,
         "fiber": 8,
+        "fiber_cloud": 20_000,
         "ds": 2.0,
         "t15_points": 0,
         "t12_points": 8,
@@ -49,6 +50,7 @@ SETTINGS: dict[bool, dict[str, Any]] = {
         "b_orient": 16,
         "cloud": 200_000,
         "fiber": 128,
+        "fiber_cloud": 1_000_000,
         "ds": 0.05,
         "t15_points": None,
         "t12_points": 256,
@@ -88,6 +90,7 @@ def _run(
         technique=technique,
         n_cloud=s["cloud"],
         fiber_starts=s["fiber"],
+        fiber_cloud=s["fiber_cloud"],
         chunk_points=max(1, s["chunk"] // (orientations or s["b_orient"])) if b else s["chunk"],
         seed=ctx.derive_seed("volumes", label, robot, algorithm, technique, k_threshold),
     )
