@@ -62,7 +62,8 @@ SETTINGS: dict[bool, dict[str, Any]] = {
 }
 _KEYS = ("V_r", "V_FT3d", "V_6d", "V_FT")
 _ERRATA = {
-    "V_FT3d": "Table 19, V_FT3d: lower bounds of a maximum over a 4-D set (docs/errata.md)",
+    ("7r_eq98_min", "V_FT3d"): "Table 19, V_FT3d of the min robot of (98): the printed value "
+    "counts only sampled orientations, a lower bound (docs/errata.md)",
 }
 
 
@@ -119,7 +120,7 @@ def _volume_comparisons(robot: str, r: Any, pub: Any) -> list[Comparison]:
                 pub.get(k),
                 round(tol, 1),
                 f"95 % interval +-{r.ci95_pct[k]:.1f} ({r.points} pts, seed {r.seed}) or 3 points",
-                errata=_ERRATA.get(k, ""),
+                errata=_ERRATA.get((robot, k), ""),
             )
         )
     return out
