@@ -35,7 +35,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import numpy as np
 
 from fault_tolerant_design.engine.kinematics import Kinematics
-from fault_tolerant_design.engine.model import load_robot
+from fault_tolerant_design.engine.loading import load_robot
 
 
 def naive_K(robot, Q):  # type: ignore[no-untyped-def]

@@ -27,7 +27,7 @@ sys.path.insert(0, str(ROOT))
 from fault_tolerant_design.analysis.manifolds import TraceOptions, trace  # noqa: E402
 from fault_tolerant_design.analysis.planar_global import max_k_curve, reach_limits  # noqa: E402
 from fault_tolerant_design.analysis.tasks import as_task  # noqa: E402
-from fault_tolerant_design.engine.model import load_robot  # noqa: E402
+from fault_tolerant_design.engine.loading import load_robot  # noqa: E402
 
 
 def _naive_steps(robot, q0: np.ndarray, steps: int, h: float) -> float:

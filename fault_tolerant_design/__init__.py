@@ -37,15 +37,17 @@ if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.design.planar import planar_designs
     from fault_tolerant_design.design.positioning import positioning_design
     from fault_tolerant_design.design.urdf import dh_to_urdf
+    from fault_tolerant_design.engine.configuration import Configuration
     from fault_tolerant_design.engine.kinematics import Kinematics
-    from fault_tolerant_design.engine.model import Configuration, RobotModel, load_robot
+    from fault_tolerant_design.engine.loading import load_robot
+    from fault_tolerant_design.engine.model import RobotModel
     from fault_tolerant_design.report.runner import reproduce
     from fault_tolerant_design.seeds import DEFAULT_SEED
     from fault_tolerant_design.viewer.scene import show_arms, write_arms_html
 
 #: name -> module that defines it (``errors`` is the module itself).
 _EXPORTS: dict[str, str] = {
-    "Configuration": "engine.model",
+    "Configuration": "engine.configuration",
     "DEFAULT_SEED": "seeds",
     "DHTable": "design.dh",
     "Kinematics": "engine.kinematics",
@@ -57,7 +59,7 @@ _EXPORTS: dict[str, str] = {
     "dh_to_urdf": "design.urdf",
     "errors": "errors",
     "estimate_workspace": "analysis.workspace",
-    "load_robot": "engine.model",
+    "load_robot": "engine.loading",
     "measure": "core.measures",
     "named_jacobian": "core.jacobians",
     "planar_designs": "design.planar",

@@ -24,10 +24,10 @@ from fault_tolerant_design.design.catalog import (
     catalog_names,
     catalog_path,
     catalog_sidecar,
-    dh_from_urdf,
     write_catalog,
 )
 from fault_tolerant_design.design.dh import dh_jacobian, dh_tool_pose
+from fault_tolerant_design.design.urdf_dh import dh_from_urdf
 from fault_tolerant_design.errors import (
     InvalidArgumentError,
     UnknownNameError,

@@ -26,7 +26,7 @@ from hypothesis import strategies as st
 import fault_tolerant_design as ftd
 from fault_tolerant_design.core import jacobians, measures, nullspace
 from fault_tolerant_design.core.jacobians import named_jacobian
-from fault_tolerant_design.design import catalog, dh, planar
+from fault_tolerant_design.design import catalog, dh, planar, urdf_dh
 from fault_tolerant_design.design.catalog import CATALOG_DIR
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.errors import (
@@ -44,7 +44,7 @@ NAN, INF = math.nan, math.inf
 
 #: The library's public functions by name, wherever they live (the top-level namespace exports
 #: only the main entry points).
-SWEPT_MODULES = (ftd, jacobians, measures, nullspace, dh, planar, catalog)
+SWEPT_MODULES = (ftd, jacobians, measures, nullspace, dh, planar, catalog, urdf_dh)
 api = SimpleNamespace(
     **{name: getattr(mod, name) for mod in reversed(SWEPT_MODULES) for name in mod.__all__},
     make_rng=__import__("fault_tolerant_design.seeds", fromlist=["make_rng"]).make_rng,
@@ -349,7 +349,7 @@ def test_stale_temporaries_of_dead_writers_are_removed(tmp_path):
 
 
 def test_sidecar_one_rule_for_every_reader(tmp_path):
-    from fault_tolerant_design.engine.model import read_sidecar
+    from fault_tolerant_design.design.sidecar import read_sidecar
 
     (tmp_path / "arm.urdf").write_text(GOOD)
     (tmp_path / "arm.json").write_text('{"design_q_rad": [0.1, 0.2]}')  # 2 angles, 3 joints

@@ -9,7 +9,8 @@ from fault_tolerant_design.core.measures import fault_tolerance_index, sigma_aft
 from fault_tolerant_design.design.catalog import catalog_names
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.engine.kinematics import Kinematics
-from fault_tolerant_design.engine.model import RobotModel, load_robot
+from fault_tolerant_design.engine.loading import load_robot
+from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from tests.test_model import MODIFIED_ARM, TWO_LINK_URDF
 

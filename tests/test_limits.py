@@ -20,7 +20,7 @@ from fault_tolerant_design.engine.limits import (
     within_limits,
     without_limits,
 )
-from fault_tolerant_design.engine.model import load_robot
+from fault_tolerant_design.engine.loading import load_robot
 from fault_tolerant_design.errors import InputFileError, InvalidArgumentError, UnknownNameError
 
 

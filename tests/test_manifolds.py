@@ -200,7 +200,7 @@ def test_full_pose_manifold_of_7r_eq98_holds_the_pose_and_closes():
     """Issue 11: the 6-D task manifold of 7r_eq98 through its design pose (pose held to 1e-9)."""
     from fault_tolerant_design.analysis.manifolds import TraceOptions, trace
     from fault_tolerant_design.analysis.tasks import as_task
-    from fault_tolerant_design.engine.model import load_robot
+    from fault_tolerant_design.engine.loading import load_robot
 
     robot = load_robot("7r_eq98")
     task = as_task(robot, "full")
@@ -249,7 +249,7 @@ def test_compiled_tracer_equals_numpy_lockstep_on_full_pose():
     """The compiled loop behind trace() (full pose, one-failure K) and the numpy path agree."""
     from fault_tolerant_design.analysis import manifolds as M
     from fault_tolerant_design.analysis.tasks import as_task
-    from fault_tolerant_design.engine.model import load_robot
+    from fault_tolerant_design.engine.loading import load_robot
 
     robot = load_robot("7r_eq98")
     task = as_task(robot, "full")

@@ -9,7 +9,8 @@ import pinocchio as pin
 import pytest
 
 from fault_tolerant_design.core.measures import fault_tolerance_index
-from fault_tolerant_design.engine.model import RobotModel, load_robot
+from fault_tolerant_design.engine.loading import load_robot
+from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InputFileError, UnknownNameError
 
 DEG = np.pi / 180

@@ -23,7 +23,7 @@ from fault_tolerant_design.core.jacobians import (
 from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.design.catalog import catalog_path
 from fault_tolerant_design.engine.kinematics import Kinematics
-from fault_tolerant_design.engine.model import load_robot
+from fault_tolerant_design.engine.loading import load_robot
 from fault_tolerant_design.errors import InvalidArgumentError
 from tests._planar_closed_form import PlanarArm, design_configuration
 

@@ -88,7 +88,7 @@ def test_figure_29_pose_has_one_manifold_by_independent_ik() -> None:
     from fault_tolerant_design.analysis.ik import solve_ik
     from fault_tolerant_design.analysis.trajectory import manifolds_along_axis
     from fault_tolerant_design.engine.kinematics import Kinematics
-    from fault_tolerant_design.engine.model import load_robot
+    from fault_tolerant_design.engine.loading import load_robot
 
     traces = manifolds_along_axis("7r_eq98", starts=32, cloud_size=50_000, seed=1)
     assert len(traces) == 1

@@ -17,7 +17,8 @@ import pytest
 
 from fault_tolerant_design.cli import main
 from fault_tolerant_design.core.measures import measure
-from fault_tolerant_design.engine.model import RobotModel, load_robot
+from fault_tolerant_design.engine.loading import load_robot
+from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import (
     InputFileError,
     InvalidArgumentError,
@@ -301,7 +302,7 @@ def test_cli_html_summary(tmp_path, capsys):
 def test_catalog_pose_agrees_with_kernels(name):
     """The viewer's K, tool point and task agree with the engine's batched kernels."""
     from fault_tolerant_design.engine.kinematics import Kinematics
-    from fault_tolerant_design.engine.model import load_robot
+    from fault_tolerant_design.engine.loading import load_robot
 
     robot = load_robot(name)
     pose = vp.pose_arm(name, highlight="critical")

@@ -24,7 +24,8 @@ import numpy as np
 import pytest
 
 from fault_tolerant_design.cli import main
-from fault_tolerant_design.engine.model import RobotModel, load_robot
+from fault_tolerant_design.engine.loading import load_robot
+from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.viewer import pose as vp
 from fault_tolerant_design.viewer import scene as v
 from tests.viewer_helpers import (

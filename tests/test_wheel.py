@@ -85,7 +85,7 @@ def test_wheel_contains_the_catalog_and_loads_every_name(
     code = (
         "import json, fault_tolerant_design as f\n"
         "from fault_tolerant_design.design.catalog import CATALOG_DIR, catalog_names\n"
-        "from fault_tolerant_design.engine.model import load_robot\n"
+        "from fault_tolerant_design.engine.loading import load_robot\n"
         "names = catalog_names()\n"
         "dofs = {n: load_robot(n).dof for n in names}\n"
         "print(json.dumps({'file': f.__file__, 'dir': str(CATALOG_DIR), 'dofs': dofs}))\n"

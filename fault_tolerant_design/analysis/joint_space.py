@@ -18,7 +18,8 @@ from numpy.typing import NDArray
 
 from fault_tolerant_design.core.measures import failure_sets
 from fault_tolerant_design.engine.kinematics import Kinematics
-from fault_tolerant_design.engine.model import RobotModel, load_robot
+from fault_tolerant_design.engine.loading import load_robot
+from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED
 from fault_tolerant_design.validation import integer

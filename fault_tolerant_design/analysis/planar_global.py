@@ -33,7 +33,7 @@ from fault_tolerant_design.analysis.objective import kept_failure_sets
 from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics, as_task, wrap_angle
 from fault_tolerant_design.core.measures import failure_sets, sigma_after_failure
 from fault_tolerant_design.engine.kinematics import Kinematics
-from fault_tolerant_design.engine.model import load_robot
+from fault_tolerant_design.engine.loading import load_robot
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.validation import check_work
 

@@ -217,7 +217,8 @@ def as_task(
                 f"task {task!r} requested for kinematics of task {robot.task!r}", task
             )
         return robot
-    from fault_tolerant_design.engine.model import RobotModel, load_robot
+    from fault_tolerant_design.engine.loading import load_robot
+    from fault_tolerant_design.engine.model import RobotModel
 
     kind: Task = "position" if task is None else task
     if isinstance(robot, RobotModel):

@@ -168,7 +168,8 @@ def _check_positive_int(name: str, v: object) -> int:
 
 def _volume_robot(robot: Any) -> Any:
     """Load ``robot`` and check it is a spatial arm with 7 joints (raises otherwise)."""
-    from fault_tolerant_design.engine.model import RobotModel, load_robot
+    from fault_tolerant_design.engine.loading import load_robot
+    from fault_tolerant_design.engine.model import RobotModel
 
     model = robot if isinstance(robot, RobotModel) else load_robot(robot)
     n = model.nv

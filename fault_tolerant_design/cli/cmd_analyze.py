@@ -81,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.analysis.joint_space import analyze
     from fault_tolerant_design.core.local_measures import check_measure
     from fault_tolerant_design.core.measures import failure_sets
-    from fault_tolerant_design.engine.model import load_robot
+    from fault_tolerant_design.engine.loading import load_robot
 
     from .common import progress_bar
 

@@ -157,7 +157,7 @@ def summary(r: VolumeResult) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.analysis.volumes import iter_volumes, prepare_volumes
-    from fault_tolerant_design.engine.model import load_robot
+    from fault_tolerant_design.engine.loading import load_robot
 
     config = execution_config(args)
     points = (args.points or 256) if args.target_ci is None else None

@@ -126,7 +126,7 @@ def _summary(r: WorkspaceResult, robot: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.analysis.workspace import iter_workspace, workspace_task
-    from fault_tolerant_design.engine.model import load_robot
+    from fault_tolerant_design.engine.loading import load_robot
 
     if args.seed is not None and args.seed < 0:
         raise InvalidArgumentError(

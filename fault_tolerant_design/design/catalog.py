@@ -1,4 +1,4 @@
-"""The design catalog in the top-level ``urdf/`` folder, and DH parameters of existing URDF arms.
+"""The design catalog in the top-level ``urdf/`` folder.
 
 Every design the reference defines is stored as ``urdf/NAME.urdf`` (written by
 :func:`fault_tolerant_design.design.urdf.dh_to_urdf`) plus a sidecar ``urdf/NAME.json``::
@@ -11,16 +11,13 @@ Every design the reference defines is stored as ``urdf/NAME.urdf`` (written by
 (rows x, y, z) or ``"full"`` (all six rows). :func:`catalog_designs` computes every entry from the
 reference's data; ``scripts/generate_urdfs.py`` (i.e. :func:`write_catalog`) regenerates the folder.
 
-:func:`dh_from_urdf` reads an existing serial arm of revolute and prismatic joints: its Pinocchio Jacobian at a given
-configuration and tool frame, solved for DH parameters by
-:func:`fault_tolerant_design.design.dh_from_jacobian.dh_from_jacobian`.
+Sidecars are read by :func:`fault_tolerant_design.design.sidecar.read_sidecar_json`, the one
+sidecar reader.
 """
 
 from __future__ import annotations
 
-import json
 import math
-import xml.etree.ElementTree as ET
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,8 +29,6 @@ from numpy.typing import ArrayLike, NDArray
 from fault_tolerant_design.core.jacobians import apply_signed_permutation, named_jacobian
 from fault_tolerant_design.design.dh import DHTable, dh_jacobian
 from fault_tolerant_design.design.dh_from_jacobian import (
-    DEFAULT_REVOLUTE_TOLERANCE,
-    DHSolution,
     dh_from_jacobian,
 )
 from fault_tolerant_design.design.planar import (
@@ -41,34 +36,30 @@ from fault_tolerant_design.design.planar import (
     planar_designs,
 )
 from fault_tolerant_design.design.positioning import catalog_entries
+from fault_tolerant_design.design.sidecar import read_sidecar_json
 from fault_tolerant_design.design.urdf import (
     DEFAULT_JOINT_LIMIT,
     TOOL_FRAME,
     dh_to_urdf,
     joint_names,
 )
-from fault_tolerant_design.design.urdf_input import build_model, check_urdf, read_urdf_text
 from fault_tolerant_design.errors import (
     InputFileError,
     InvalidArgumentError,
     UnknownNameError,
-    URDFError,
 )
 from fault_tolerant_design.io import atomic_write_json, atomic_write_text, check_output_dir
-from fault_tolerant_design.validation import MAX_JOINT_ANGLE
 
 __all__ = [
     "CATALOG_DIR",
     "MAX_ORDERS",
     "MIN_ORDERS",
     "ReferenceDesign",
-    "URDFArmDH",
     "catalog_designs",
     "catalog_dh",
     "catalog_names",
     "catalog_path",
     "catalog_sidecar",
-    "dh_from_urdf",
     "mixed_positioning_jacobian",
     "order_design",
     "planar_dh_from_jacobian",
@@ -390,21 +381,7 @@ def catalog_sidecar(name: str, directory: str | Path | None = None) -> dict[str,
         InputFileError: If the sidecar is missing or not valid JSON.
     """
     path = catalog_path(name, directory).with_suffix(".json")
-    try:
-        data = json.loads(path.read_text())
-    except OSError as exc:
-        raise InputFileError(
-            f"cannot read catalog sidecar {str(path)!r}: {exc.strerror}; run "
-            "scripts/generate_urdfs.py",
-            str(path),
-        ) from None
-    except json.JSONDecodeError as exc:
-        raise InputFileError(
-            f"catalog sidecar {str(path)!r} is not valid JSON: {exc}", str(path)
-        ) from None
-    if not isinstance(data, dict):
-        raise InputFileError(f"catalog sidecar {str(path)!r} is not a JSON object", str(path))
-    return data
+    return read_sidecar_json(path, hint="; run scripts/generate_urdfs.py")
 
 
 def catalog_dh(name: str, directory: str | Path | None = None) -> DHTable:
@@ -536,148 +513,4 @@ def order_design(
         },
         source_jacobian=apply_signed_permutation(J, sol.columns),
         residual=sol.residual,
-    )
-
-
-# --------------------------------------------------------------------------------------------
-# Reading an existing arm.
-
-
-@dataclass(frozen=True)
-class URDFArmDH:
-    """DH parameters of an existing URDF arm at one configuration.
-
-    Attributes:
-        solution: The DH solution; its arm's Jacobian at ``q = 0`` equals :attr:`jacobian` up to
-            a rotation.
-        jacobian: The URDF arm's Jacobian at the tool frame, base-aligned, shape ``(6, n)``.
-        joint_names: The ``n`` joints from the root to the tool frame.
-        tool_frame: The Pinocchio frame used as the tool.
-        q: The joint values, shape ``(n,)``: [rad] for revolute joints, [m] for prismatic ones.
-    """
-
-    solution: DHSolution
-    jacobian: NDArray[np.float64]
-    joint_names: tuple[str, ...]
-    tool_frame: str
-    q: NDArray[np.float64]
-
-
-def _check_serial_revolute(text: str, where: str) -> None:
-    try:
-        root = ET.fromstring(text)
-    except ET.ParseError as exc:
-        raise URDFError(f"URDF {where} is not well-formed XML: {exc}", where) from None
-    if root.tag != "robot":
-        raise URDFError(f"URDF {where} has root <{root.tag}>, not <robot>", where)
-    for j in root.findall("joint"):
-        name = j.get("name", "?")
-        jtype = j.get("type", "?")
-        if j.find("mimic") is not None:
-            raise URDFError(
-                f"URDF {where}: joint {name!r} is a mimic joint; only independent revolute and "
-                "prismatic joints are supported (remove it or make it fixed)",
-                name,
-            )
-        if jtype not in ("revolute", "continuous", "prismatic", "fixed"):
-            raise URDFError(
-                f"URDF {where}: joint {name!r} is {jtype}; only revolute, continuous, prismatic "
-                "and fixed joints are supported",
-                name,
-            )
-
-
-def dh_from_urdf(
-    urdf: str | Path,
-    q: ArrayLike,
-    *,
-    tool_frame: str | None = None,
-    convention: str = "away",
-    tolerance: float = DEFAULT_REVOLUTE_TOLERANCE,
-) -> URDFArmDH:
-    """DH parameters of an arm with the same Jacobian as a URDF arm at configuration ``q``.
-
-    Args:
-        urdf: Path to a URDF file, or the URDF text itself.
-        q: Joint values of the ``n`` joints in chain order, shape ``(n,)``: [rad] for revolute
-            joints, [m] for prismatic ones.
-        tool_frame: Name of a Pinocchio frame (URDF link or joint) to use as the tool; default
-            the last link of the chain.
-        convention: ``"away"`` or ``"positive"`` (see :func:`dh_from_jacobian`).
-        tolerance: Column tolerance passed to :func:`dh_from_jacobian` (prismatic joints give
-            columns ``[axis; 0]``, solved as prismatic DH joints).
-
-    Returns:
-        The DH solution and the URDF arm's Jacobian.
-
-    Raises:
-        InputFileError: If the file cannot be read.
-        URDFError: If the URDF is malformed, has floating, planar or mimic joints, or a movable
-            joint that is not on the chain from the root to the tool frame (a branching
-            tree), or Pinocchio rejects it.
-        UnknownNameError: If ``tool_frame`` is not a frame of the model.
-        InvalidArgumentError: If ``q`` does not have one value per joint, or
-            ``convention`` is unknown.
-    """
-    import pinocchio as pin
-
-    text, where = read_urdf_text(urdf)
-    check_urdf(text, where)  # safe XML, a movable joint, axes, origins, limits, no mimic
-    _check_serial_revolute(text, where)
-    model = build_model(text, where)
-    frames = [f.name for f in model.frames]
-    if tool_frame is None:
-        # The last body frame in the model's order (the leaf of a serial chain).
-        bodies = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
-        tool_frame = bodies[-1]
-    if tool_frame not in frames or not model.existFrame(tool_frame):
-        raise UnknownNameError(
-            f"unknown tool frame {tool_frame!r} in URDF {where}; frames: {', '.join(frames)}",
-            tool_frame,
-        )
-    fid = model.getFrameId(tool_frame)
-    parent = model.frames[fid].parentJoint
-    chain = set(model.supports[parent])
-    for jid in range(1, model.njoints):
-        if jid not in chain:
-            raise URDFError(
-                f"URDF {where}: joint {model.names[jid]!r} is not on the chain from the root to "
-                f"the tool frame {tool_frame!r} (branching tree); remove it or lock it as fixed",
-                model.names[jid],
-            )
-    n = model.nv
-    try:
-        qv = np.asarray(q, dtype=float).reshape(-1)
-    except (TypeError, ValueError):
-        raise InvalidArgumentError(f"joint values are not numeric: {q!r}", q) from None
-    names = tuple(model.names[j] for j in range(1, model.njoints))
-    if (
-        qv.shape[0] == n
-        and np.all(np.isfinite(qv))
-        and np.max(np.abs(qv), initial=0) > MAX_JOINT_ANGLE
-    ):
-        raise InvalidArgumentError(
-            f"joint values must lie within +-{MAX_JOINT_ANGLE:g} rad; got {qv.tolist()}", q
-        )
-    if qv.shape[0] != n or not np.all(np.isfinite(qv)):
-        raise InvalidArgumentError(
-            f"URDF {where} has {n} joint(s) ({', '.join(names)}); got {qv.shape[0]} "
-            "finite joint value(s)",
-            q,
-        )
-    qpin = pin.neutral(model)
-    for k, jid in enumerate(range(1, model.njoints)):
-        jm = model.joints[jid]
-        if jm.nq == 1:
-            qpin[jm.idx_q] = qv[k]
-        else:  # continuous joint: (cos, sin)
-            qpin[jm.idx_q] = math.cos(qv[k])
-            qpin[jm.idx_q + 1] = math.sin(qv[k])
-    data = model.createData()
-    pin.computeJointJacobians(model, data, qpin)
-    pin.updateFramePlacements(model, data)
-    J = np.reshape(pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED), (6, n))
-    sol = dh_from_jacobian(J, convention=convention, tolerance=tolerance)  # type: ignore[arg-type]
-    return URDFArmDH(
-        solution=sol, jacobian=J, joint_names=names, tool_frame=tool_frame, q=qv.copy()
     )

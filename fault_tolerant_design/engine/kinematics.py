@@ -67,7 +67,8 @@ from fault_tolerant_design.core.local_measures import (
     relative_manipulability_after_failure,
 )
 from fault_tolerant_design.core.measures import failure_sets, sigma_after_failure
-from fault_tolerant_design.engine.model import RobotModel, load_robot
+from fault_tolerant_design.engine.loading import load_robot
+from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 
 __all__ = [

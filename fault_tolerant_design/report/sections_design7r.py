@@ -67,7 +67,7 @@ def _eight_r(ctx: ReportContext, s8: Any) -> dict[str, Any]:
     from fault_tolerant_design.analysis.joint_space import analyze
     from fault_tolerant_design.design.catalog import order_design, write_design
     from fault_tolerant_design.design.reach import max_reach
-    from fault_tolerant_design.engine.model import load_robot
+    from fault_tolerant_design.engine.loading import load_robot
 
     J = s8.best.jacobian
     des = order_design("8r_isotropy", "synthesized 6x8", J, tuple(range(1, 9)), 0.0, "issue 13")

@@ -27,7 +27,8 @@ from fault_tolerant_design.analysis.manifold_search import (
 from fault_tolerant_design.analysis.manifolds import TraceOptions
 from fault_tolerant_design.analysis.tasks import as_task
 from fault_tolerant_design.engine.limits import without_limits
-from fault_tolerant_design.engine.model import RobotModel, load_robot
+from fault_tolerant_design.engine.loading import load_robot
+from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.report.base import ReportContext, Section
 
 __all__ = ["section_joint_limits"]

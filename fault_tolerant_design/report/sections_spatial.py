@@ -31,7 +31,8 @@ from fault_tolerant_design.design.positioning import (
     robot_groups,
 )
 from fault_tolerant_design.engine.kinematics import Kinematics
-from fault_tolerant_design.engine.model import RobotModel, load_robot
+from fault_tolerant_design.engine.loading import load_robot
+from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.report import published as P
 from fault_tolerant_design.report.base import Comparison, ReportContext, Section, compare
 from fault_tolerant_design.report.figures import draw_spatial_arms, plot_contour
