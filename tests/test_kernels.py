@@ -197,7 +197,7 @@ def test_kinova_accepts_pinocchio_q():
 def test_one_task_type():
     from typing import get_args
 
-    from fault_tolerant_design.engine.kinematics import Task
+    from fault_tolerant_design.engine.forward import Task
 
     assert get_args(Task) == ("planar", "position", "full")
     assert [Kinematics("panda", t).m for t in get_args(Task)] == [2, 3, 6]

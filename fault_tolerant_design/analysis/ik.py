@@ -27,7 +27,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics, task_limits
 from fault_tolerant_design.core.nullspace import damped_least_squares, project_gradient
-from fault_tolerant_design.engine.kinematics import Kinematics, Task
+from fault_tolerant_design.engine.forward import Task
+from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError
 
 __all__ = [

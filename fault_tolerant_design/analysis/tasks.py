@@ -3,7 +3,7 @@
 Every manifold, IK and workspace routine of :mod:`fault_tolerant_design.analysis` works on an
 object following :class:`TaskKinematics`; :class:`EngineTask` is the adapter over the engine's
 :class:`~fault_tolerant_design.engine.kinematics.Kinematics`, and :func:`as_task` builds it from
-anything the engine loads. The task kind is the engine's :data:`~fault_tolerant_design.engine.kinematics.Task`:
+anything the engine loads. The task kind is the engine's :data:`~fault_tolerant_design.engine.forward.Task`:
 
 * ``"planar"``: task point ``(x, y)`` [m], 2 rows;
 * ``"position"``: task point ``(x, y, z)`` [m], 3 rows;
@@ -22,7 +22,8 @@ from typing import TYPE_CHECKING, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.engine.kinematics import Kinematics, Task
+from fault_tolerant_design.engine.forward import Task
+from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError
 
 if TYPE_CHECKING:  # pragma: no cover

@@ -11,7 +11,7 @@ from .limit_options import add_limit_options, apply_limit_options, limits_summar
 if TYPE_CHECKING:
     from fault_tolerant_design.analysis.joint_space import RobotAnalysis
     from fault_tolerant_design.core.local_measures import LocalMeasure
-    from fault_tolerant_design.engine.kinematics import Task
+    from fault_tolerant_design.engine.forward import Task
     from fault_tolerant_design.engine.model import RobotModel
 
 

@@ -3,7 +3,7 @@
 Kernels work on *lanes* (blocks of ``L = 8`` configurations along the last, contiguous axis; see
 :mod:`fault_tolerant_design.core._secular`, which holds the single-failure ``K`` kernel
 :func:`~fault_tolerant_design.core._secular.k1_lanes` that :func:`k1_range` calls after FK + J).
-Every kernel releases the GIL; ``kinematics._run_blocks`` spreads blocks over Python threads.
+Every kernel releases the GIL; ``forward.run_blocks`` spreads blocks over Python threads.
 
 The arm is described by arrays read from the Pinocchio model (see ``Kinematics._describe``):
 ``Xr (n, 3, 3)``, ``Xp (n, 3)`` joint placements re-expressed so each joint turns about its local

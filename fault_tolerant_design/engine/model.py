@@ -92,7 +92,7 @@ class RobotModel:
         reference_q: A named reference posture ``(nv,)`` [rad] from the source (e.g. an SRDF
             posture), or ``None``.
         task: The task space the arm was designed for (``"full"``, ``"position"`` or
-            ``"planar"``, the :data:`~fault_tolerant_design.engine.kinematics.Task` of its
+            ``"planar"``, the :data:`~fault_tolerant_design.engine.forward.Task` of its
             Jacobian rows; sidecar ``task``, else ``"full"``).
         urdf: The URDF file the model was built from, or ``None`` (then no visual geometry).
         package_dirs: Where the URDF's ``package://`` mesh paths are looked up.

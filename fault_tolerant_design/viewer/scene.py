@@ -41,7 +41,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.engine.kinematics import Task
+from fault_tolerant_design.engine.forward import Task
 from fault_tolerant_design.errors import InvalidArgumentError, ViewerError
 from fault_tolerant_design.io import atomic_write_text, check_output_file
 from fault_tolerant_design.viewer.meshcat_backend import (
