@@ -12,6 +12,9 @@ from hypothesis import strategies as st
 
 from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.design import positioning as P
+from fault_tolerant_design.design import robot_groups as RG
+from fault_tolerant_design.design import tetrahedral as TS
+from fault_tolerant_design.design import twist_constraints as TC
 from fault_tolerant_design.errors import InvalidArgumentError
 
 s = math.sqrt
@@ -77,8 +80,8 @@ def test_eq90_table8_j_omega_exact():
 @given(angles)
 def test_perpendicular_relations_solve_dot_zero_and_match_printed(x):
     for i in (1, 2, 3):
-        nxt = P.perpendicular_beta(i, x)
-        prev = P.perpendicular_beta_previous(i, x)
+        nxt = TC.perpendicular_beta(i, x)
+        prev = TC.perpendicular_beta_previous(i, x)
         for k in (0, 1):
             b = np.zeros(4)
             b[i - 1], b[i] = x, nxt[k]
@@ -88,37 +91,37 @@ def test_perpendicular_relations_solve_dot_zero_and_match_printed(x):
             assert abs(P.twist_cosines(b)[i - 1]) < 1e-12
     # The printed closed forms (eqs 84-88) give the same angles modulo pi.
     pairs = [
-        (84, P.perpendicular_beta(1, x)),
-        (85, P.perpendicular_beta(2, x)),
-        (86, P.perpendicular_beta(3, x)),
-        (87, P.perpendicular_beta_previous(1, x)),
-        (88, P.perpendicular_beta_previous(2, x)),
+        (84, TC.perpendicular_beta(1, x)),
+        (85, TC.perpendicular_beta(2, x)),
+        (86, TC.perpendicular_beta(3, x)),
+        (87, TC.perpendicular_beta_previous(1, x)),
+        (88, TC.perpendicular_beta_previous(2, x)),
     ]
     if min(abs(math.sin(x)), abs(math.cos(x))) < 1e-6:
         return  # tan singular
     for eq, exact in pairs:
-        printed = P.perpendicular_beta_printed(eq, x)  # type: ignore[arg-type]
+        printed = TC.perpendicular_beta_printed(eq, x)  # type: ignore[arg-type]
         d = (float(printed) - exact[0]) % math.pi
         assert min(d, math.pi - d) < 1e-9, eq
 
 
 def test_table5_parallel_pairs():
     """Table 5 (degrees); for i = 1 the reference lists one of the two mirror-image pairs."""
-    assert P.parallel_beta_pairs(1, 0) == [(90.0, 90.0), (270.0, 270.0)]
-    assert P.parallel_beta_pairs(1, 180) == [(90.0, 270.0), (270.0, 90.0)]
-    assert P.parallel_beta_pairs(2, 0) == [(30.0, 120.0), (210.0, 300.0)]
-    assert P.parallel_beta_pairs(2, 180) == [(30.0, 300.0), (210.0, 120.0)]
-    assert P.parallel_beta_pairs(3, 0) == [(60.0, 60.0), (240.0, 240.0)]
-    assert P.parallel_beta_pairs(3, 180) == [(60.0, 240.0), (240.0, 60.0)]
+    assert TC.parallel_beta_pairs(1, 0) == [(90.0, 90.0), (270.0, 270.0)]
+    assert TC.parallel_beta_pairs(1, 180) == [(90.0, 270.0), (270.0, 90.0)]
+    assert TC.parallel_beta_pairs(2, 0) == [(30.0, 120.0), (210.0, 300.0)]
+    assert TC.parallel_beta_pairs(2, 180) == [(30.0, 300.0), (210.0, 120.0)]
+    assert TC.parallel_beta_pairs(3, 0) == [(60.0, 60.0), (240.0, 240.0)]
+    assert TC.parallel_beta_pairs(3, 180) == [(60.0, 240.0), (240.0, 60.0)]
     for i, alpha in itertools.product((1, 2, 3), (0, 180)):
-        for pair in P.parallel_beta_pairs(i, alpha):
+        for pair in TC.parallel_beta_pairs(i, alpha):
             b = np.zeros(4)
             b[i - 1 : i + 1] = np.deg2rad(pair)
             assert P.twist_cosines(b)[i - 1] == pytest.approx(1 if alpha == 0 else -1, abs=1e-12)
 
 
 def test_table6_group_sizes_and_eq89():
-    groups = P.robot_groups()
+    groups = RG.robot_groups()
     assert [g.size for g in groups] == [0, 0, 0, 8, 8, 8, 8, None]  # None = infinitely many
     expect = {"||": (1.0,), "⊥": (0.0,)}
     for g in groups:
@@ -135,7 +138,7 @@ def test_table6_group_sizes_and_eq89():
 
 
 def test_groups_mirror_identified_and_distinct():
-    for g in P.robot_groups()[3:7]:
+    for g in RG.robot_groups()[3:7]:
         betas = [np.deg2rad(a.beta_deg) for a in g.arms]
         for i, j in itertools.combinations(range(len(betas)), 2):
             for other in (betas[j], P.mirror_beta(betas[j])):
@@ -143,7 +146,7 @@ def test_groups_mirror_identified_and_distinct():
 
 
 def test_group8_branches_contain_table8_arm():
-    arms = P.group8_arms(math.radians(30.0))
+    arms = RG.group8_arms(math.radians(30.0))
     assert len(arms) == 8
     assert P.TABLE8_BETA_DEG in {a.beta_deg for a in arms}
     for a in arms:
@@ -200,7 +203,7 @@ TABLE10_PRINTED_ROWS_4_5 = {(1, 3, 2, 4): [0, -s(2 / 3), r3], (1, 4, 3, 2): [0, 
 
 
 def test_tetrahedral_symmetry_tables_9_and_10():
-    ops = P.tetrahedral_symmetries()
+    ops = TS.tetrahedral_symmetries()
     assert len(ops) == 24
     Jv = P.j_v()
     kinds = [o.kind for o in ops]
@@ -232,7 +235,7 @@ def test_eq96_permuted_family_is_transformed_copy(b):
     b = np.array(b)
     J = P.family_jacobian(b)
     for perm in itertools.permutations((1, 2, 3, 4)):
-        bp, Q = P.permuted_family_beta(b, perm)
+        bp, Q = TS.permuted_family_beta(b, perm)
         Jp = J[:, [c - 1 for c in perm]]
         R6 = np.zeros((6, 6))
         R6[:3, :3] = R6[3:, 3:] = Q
@@ -245,13 +248,13 @@ def test_bad_input():
     with pytest.raises(InvalidArgumentError):
         P.j_omega(["a", "b", "c", "d"])
     with pytest.raises(InvalidArgumentError):
-        P.perpendicular_beta(4, 0.0)
+        TC.perpendicular_beta(4, 0.0)
     with pytest.raises(InvalidArgumentError):
-        P.parallel_beta_pairs(1, 90)
+        TC.parallel_beta_pairs(1, 90)
     with pytest.raises(InvalidArgumentError):
-        P.permuted_family_beta(np.zeros(4), (1, 2, 2, 4))
+        TS.permuted_family_beta(np.zeros(4), (1, 2, 2, 4))
     with pytest.raises(InvalidArgumentError):
-        P.group8_arms(float("nan"))
+        RG.group8_arms(float("nan"))
 
 
 # --------------------------------------------------------------------------- DH of the family
@@ -316,7 +319,7 @@ def test_catalog_tables_and_combinations():
 
     for dh in tables.values():
         assert fault_tolerance_index(dh_jacobian(dh)[:3]) == pytest.approx(0.5, abs=1e-12)
-    combos = P.twist_combinations(beta1_grid_deg=[10.0, 30.0, 100.0])
+    combos = RG.twist_combinations(beta1_grid_deg=[10.0, 30.0, 100.0])
     assert len(combos) == 64
     assert sum(c["feasible"] for c in combos) == 64 - 3 * 8  # groups 1-3 infeasible
     for c in combos:

@@ -27,6 +27,7 @@ from fault_tolerant_design.analysis.objective import failure_objective
 from fault_tolerant_design.analysis.tasks import as_task
 from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.design import positioning as P
+from fault_tolerant_design.design import robot_groups as RG
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -198,7 +199,7 @@ def test_group8_search_logic(monkeypatch):
     s = DS.search_group8(beta1_step_deg=30.0, n_points_coarse=10, n_points=99, refine_top=2, seed=2)
     assert len(calls) == 6 * 8 + 2 * 6 + 1 and calls[-1][1] == 99
     assert s.beta_deg[0] == pytest.approx(37.5) and s.beta_deg[3] > 200
-    assert s.beta_deg in {a.beta_deg for a in P.group8_arms(math.radians(37.5))}
+    assert s.beta_deg in {a.beta_deg for a in RG.group8_arms(math.radians(37.5))}
     assert s.seed == 2 and s.result.n_points == 99
     with pytest.raises(InvalidArgumentError):
         DS.search_group8(beta1_step_deg=0.0)

@@ -17,7 +17,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from fault_tolerant_design.analysis.workspace import WorkspaceResult, estimate_workspace
-from fault_tolerant_design.design.positioning import group8_arms, positioning_design
+from fault_tolerant_design.design.positioning import positioning_design
+from fault_tolerant_design.design.robot_groups import group8_arms
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED
 

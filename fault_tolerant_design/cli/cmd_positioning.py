@@ -21,7 +21,7 @@ from .common import dh_table_lines, emit_json, positive_int, progress_bar
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.analysis.design_search import Group8Search
     from fault_tolerant_design.analysis.workspace import WorkspaceResult
-    from fault_tolerant_design.design.positioning import RobotGroup
+    from fault_tolerant_design.design.robot_groups import RobotGroup
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -225,7 +225,7 @@ def _group_lines(out_groups: list[dict[str, Any]], evaluated: bool) -> list[str]
 
 
 def run_groups(args: argparse.Namespace) -> int:
-    from fault_tolerant_design.design.positioning import robot_groups, twist_combinations
+    from fault_tolerant_design.design.robot_groups import robot_groups, twist_combinations
     from fault_tolerant_design.report.figures_positioning import plot_link_parameters
 
     if args.seed is not None and args.seed < 0:

@@ -22,14 +22,9 @@ from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.design.catalog import catalog_dh
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
-from fault_tolerant_design.design.positioning import (
-    GroupArm,
-    family_jacobian,
-    j_omega,
-    parallel_beta_pairs,
-    positioning_design,
-    robot_groups,
-)
+from fault_tolerant_design.design.positioning import family_jacobian, j_omega, positioning_design
+from fault_tolerant_design.design.robot_groups import GroupArm, robot_groups
+from fault_tolerant_design.design.twist_constraints import parallel_beta_pairs
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.loading import load_robot
 from fault_tolerant_design.engine.model import RobotModel
@@ -145,7 +140,7 @@ def section_table_5(ctx: ReportContext) -> Section:
         key="table5",
         title="Table 5: beta pairs for parallel consecutive axes",
         comparisons=tuple(comps),
-        text="`positioning.parallel_beta_pairs`: both unit normals of the plane of v_i, v_{i+1}.",
+        text="`twist_constraints.parallel_beta_pairs`: both unit normals of the plane of v_i, v_{i+1}.",
         data=data,
     )
 
