@@ -5,7 +5,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fault_tolerant_design.core.jacobians import apply_signed_permutation, gram, named_jacobian
+from fault_tolerant_design.core.jacobians import gram, named_jacobian
+from fault_tolerant_design.core.signed_permutations import apply_signed_permutation
 from fault_tolerant_design.design.catalog import planar_dh_from_jacobian
 from fault_tolerant_design.design.dh import DHTable, dh_jacobian
 from fault_tolerant_design.design.dh_from_jacobian import (

@@ -24,7 +24,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import fault_tolerant_design as ftd
-from fault_tolerant_design.core import jacobians, measures, nullspace
+from fault_tolerant_design.core import jacobians, measures, nullspace, signed_permutations
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.design import catalog, dh, planar, urdf_dh
 from fault_tolerant_design.design.catalog import CATALOG_DIR
@@ -44,7 +44,17 @@ NAN, INF = math.nan, math.inf
 
 #: The library's public functions by name, wherever they live (the top-level namespace exports
 #: only the main entry points).
-SWEPT_MODULES = (ftd, jacobians, measures, nullspace, dh, planar, catalog, urdf_dh)
+SWEPT_MODULES = (
+    ftd,
+    jacobians,
+    signed_permutations,
+    measures,
+    nullspace,
+    dh,
+    planar,
+    catalog,
+    urdf_dh,
+)
 api = SimpleNamespace(
     **{name: getattr(mod, name) for mod in reversed(SWEPT_MODULES) for name in mod.__all__},
     make_rng=__import__("fault_tolerant_design.seeds", fromlist=["make_rng"]).make_rng,

@@ -11,13 +11,15 @@ from hypothesis import strategies as st
 
 from fault_tolerant_design.core.jacobians import (
     JACOBIAN_NAMES,
-    apply_signed_permutation,
     are_equivalent,
     as_jacobian,
-    find_similarity,
     gram,
     load_jacobian,
     named_jacobian,
+)
+from fault_tolerant_design.core.signed_permutations import (
+    apply_signed_permutation,
+    find_similarity,
     parse_signed_permutation,
     signed_permutation_matrix,
     signed_permutations,

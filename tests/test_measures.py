@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fault_tolerant_design.core.jacobians import apply_signed_permutation, named_jacobian
+from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.core.measures import (
     failure_sets,
     fault_tolerance_index,
@@ -16,6 +16,7 @@ from fault_tolerant_design.core.measures import (
     sigma_after_failure,
     singular_values,
 )
+from fault_tolerant_design.core.signed_permutations import apply_signed_permutation
 from fault_tolerant_design.errors import InvalidArgumentError, InvalidJacobianError
 
 r = math.sqrt

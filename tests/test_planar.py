@@ -7,13 +7,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fault_tolerant_design.core.jacobians import (
+from fault_tolerant_design.core.jacobians import gram, named_jacobian
+from fault_tolerant_design.core.measures import fault_tolerance_index
+from fault_tolerant_design.core.signed_permutations import (
     apply_signed_permutation,
-    gram,
-    named_jacobian,
     signed_permutations,
 )
-from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.design.planar import (
     NUMBERING_TABLE_2,
     link_lengths_from_gram,

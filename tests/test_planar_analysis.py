@@ -15,12 +15,12 @@ import pytest
 from fault_tolerant_design.analysis.planar_global import analyze_planar, max_k_curve, reach_limits
 from fault_tolerant_design.analysis.tasks import EngineTask
 from fault_tolerant_design.cli import main
-from fault_tolerant_design.core.jacobians import (
+from fault_tolerant_design.core.jacobians import named_jacobian
+from fault_tolerant_design.core.measures import fault_tolerance_index
+from fault_tolerant_design.core.signed_permutations import (
     apply_signed_permutation,
-    named_jacobian,
     signed_permutations,
 )
-from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.design.catalog import catalog_path
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.loading import load_robot

@@ -4,11 +4,8 @@ equivalence study (clusters J2 = Q J1 S, alignment with the printed matrices).""
 import numpy as np
 import pytest
 
-from fault_tolerant_design.core.jacobians import (
-    align_jacobians,
-    apply_signed_permutation,
-    named_jacobian,
-)
+from fault_tolerant_design.core.jacobians import named_jacobian
+from fault_tolerant_design.core.signed_permutations import align_jacobians, apply_signed_permutation
 from fault_tolerant_design.design.equivalence import synthesis_study
 from fault_tolerant_design.design.synthesis import (
     approach_objective,

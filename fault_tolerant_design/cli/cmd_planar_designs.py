@@ -4,11 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from fault_tolerant_design.core.jacobians import (
-    JACOBIAN_NAMES,
-    load_jacobian,
-    signed_permutation_count,
-)
+from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, load_jacobian
+from fault_tolerant_design.core.signed_permutations import signed_permutation_count
 from fault_tolerant_design.design.planar import MAX_PLANAR_JOINTS, planar_designs
 
 from .common import emit_json, progress_bar

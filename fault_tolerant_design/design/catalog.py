@@ -26,7 +26,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import apply_signed_permutation, named_jacobian
+from fault_tolerant_design.core.jacobians import named_jacobian
+from fault_tolerant_design.core.signed_permutations import apply_signed_permutation
 from fault_tolerant_design.design.dh import DHTable, dh_jacobian
 from fault_tolerant_design.design.dh_from_jacobian import (
     dh_from_jacobian,

@@ -50,9 +50,9 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import (
+from fault_tolerant_design.core.jacobians import as_jacobian
+from fault_tolerant_design.core.signed_permutations import (
     apply_signed_permutation,
-    as_jacobian,
     parse_signed_permutation,
 )
 from fault_tolerant_design.design.dh import DHTable, dh_jacobian

@@ -3,7 +3,7 @@
 Are all optima of one synthesis approach the same arm family? Two Jacobians belong to one family
 when ``J2 = Q J1 S`` for an orthogonal ``Q`` and a signed permutation ``S`` (Chapter 2: equal Gram
 matrices up to a signed permutation), decided by
-:func:`~fault_tolerant_design.core.jacobians.align_jacobians`. :func:`synthesis_study` runs the
+:func:`~fault_tolerant_design.core.signed_permutations.align_jacobians`. :func:`synthesis_study` runs the
 starts of :func:`~fault_tolerant_design.design.synthesis.synthesize`, clusters the optima greedily
 (each optimum joins the first cluster whose representative it aligns with) and, for 6 x 7, compares
 the best optimum with the printed (98) or (99) after the best alignment.
@@ -18,8 +18,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from fault_tolerant_design.core.jacobians import align_jacobians, named_jacobian
+from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.core.measures import fault_tolerance_index, singular_values
+from fault_tolerant_design.core.signed_permutations import align_jacobians
 from fault_tolerant_design.design.dh_from_jacobian import nearest_revolute_jacobian
 from fault_tolerant_design.design.synthesis import (
     Approach,

@@ -36,7 +36,7 @@ of Table 3, by an explicit mapping of Table 3's symbolic rows (``L_a..L_d`` of S
 the enumerated link-length lists (:data:`NUMBERING_TABLE_3`); the reference gives no rule. Otherwise
 designs are ordered by reach, then by link lengths (lexicographic). Every design's
 representative permutation, unless fixed by Table 2, is the first one in the order of
-:func:`~fault_tolerant_design.core.jacobians.signed_permutations` that yields it; its angles are
+:func:`~fault_tolerant_design.core.signed_permutations.signed_permutations` that yields it; its angles are
 computed from ``J S``, never taken from a table.
 """
 
@@ -49,13 +49,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import (
-    as_jacobian,
-    gram,
-    named_jacobian,
-    signed_permutations,
-    unit_scale,
-)
+from fault_tolerant_design.core.jacobians import as_jacobian, gram, named_jacobian, unit_scale
+from fault_tolerant_design.core.signed_permutations import signed_permutations
 from fault_tolerant_design.errors import InvalidArgumentError, NotPlanarError
 from fault_tolerant_design.validation import finite_array, finite_float
 
@@ -144,7 +139,7 @@ class PlanarConfiguration:
         theta: Design joint angles of ``representative``, shape ``(n,)`` [rad].
         representative: The signed permutation (signed 1-based columns) ``theta`` comes from.
         permutations: Every signed permutation with this Gram matrix (always in ``+-S`` pairs),
-            in :func:`~fault_tolerant_design.core.jacobians.signed_permutations` order.
+            in :func:`~fault_tolerant_design.core.signed_permutations.signed_permutations` order.
         gram: The Gram matrix ``(J S)^T (J S)``, shape ``(n, n)`` [m^2].
     """
 
@@ -165,7 +160,7 @@ class PlanarDesign:
         reach: Sum of the link lengths [m].
         representative: The signed permutation ``theta`` comes from.
         permutations: Every signed permutation yielding this arm (all its configurations),
-            in :func:`~fault_tolerant_design.core.jacobians.signed_permutations` order.
+            in :func:`~fault_tolerant_design.core.signed_permutations.signed_permutations` order.
         configurations: The arm's distinct design configurations (Gram classes); the first
             contains ``representative``.
         label: ``"J1(-2)3"`` style name of ``representative`` (the reference's notation).
