@@ -174,12 +174,15 @@ def test_report_section_joint_limits_quick(tmp_path):
 def test_compiled_tracer_equals_numpy_lockstep_with_limits():
     """The compiled full-pose loop and the numpy path agree on limit ends and end points."""
     from fault_tolerant_design.analysis import manifolds as M
+    from fault_tolerant_design.analysis.objective import failure_objective
+    from fault_tolerant_design.analysis.trace_compiled import compiled_route
+    from fault_tolerant_design.analysis.trace_types import TraceOptions
 
     arm = with_limits(load_robot("7r_eq98"), {"joint_2": [-0.6, 0.6], "joint_5": [-1.0, 1.0]})
     task = as_task(arm, "full")
     Q0 = arm.random_angles(4, seed=8)
-    opt = M.TraceOptions(step=0.05, min_step=1e-3, tolerance=1e-9, corrector_iterations=4)
-    assert M._compiled_route(task, M.failure_objective(task))
+    opt = TraceOptions(step=0.05, min_step=1e-3, tolerance=1e-9, corrector_iterations=4)
+    assert compiled_route(task, failure_objective(task))
     c = M.trace(task, Q0, options=opt)
     p = M.trace(task, Q0, options=opt, record=True)  # numpy path
     np.testing.assert_array_equal(c.end_codes, p.end_codes)

@@ -22,8 +22,9 @@ import numpy as np
 import pytest
 
 from fault_tolerant_design.analysis.manifold_search import SearchOptions, max_k_on_manifolds
-from fault_tolerant_design.analysis.manifolds import TraceOptions, trace
+from fault_tolerant_design.analysis.manifolds import trace
 from fault_tolerant_design.analysis.tasks import as_task, task_limits
+from fault_tolerant_design.analysis.trace_types import TraceOptions
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.engine.limits import with_limits, without_limits
 from fault_tolerant_design.engine.model import RobotModel

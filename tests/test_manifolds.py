@@ -12,7 +12,7 @@ import pytest
 from fault_tolerant_design.analysis.ik import project as project_to_task
 from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold
 from fault_tolerant_design.analysis.manifold_search import find_all_manifolds
-from fault_tolerant_design.analysis.manifolds import trace_manifolds
+from fault_tolerant_design.analysis.manifold_traces import trace_manifolds
 from fault_tolerant_design.analysis.objective import kept_failure_sets
 from fault_tolerant_design.analysis.tasks import wrap_angle
 from fault_tolerant_design.core.jacobians import named_jacobian
@@ -198,8 +198,9 @@ def test_module_all_sorted_and_lazy():
 
 def test_full_pose_manifold_of_7r_eq98_holds_the_pose_and_closes():
     """Issue 11: the 6-D task manifold of 7r_eq98 through its design pose (pose held to 1e-9)."""
-    from fault_tolerant_design.analysis.manifolds import TraceOptions, trace
+    from fault_tolerant_design.analysis.manifolds import trace
     from fault_tolerant_design.analysis.tasks import as_task
+    from fault_tolerant_design.analysis.trace_types import TraceOptions
     from fault_tolerant_design.engine.loading import load_robot
 
     robot = load_robot("7r_eq98")
@@ -248,16 +249,19 @@ def test_search_dedups_by_identity_and_reports_counts():
 def test_compiled_tracer_equals_numpy_lockstep_on_full_pose():
     """The compiled loop behind trace() (full pose, one-failure K) and the numpy path agree."""
     from fault_tolerant_design.analysis import manifolds as M
+    from fault_tolerant_design.analysis.objective import failure_objective
     from fault_tolerant_design.analysis.tasks import as_task
+    from fault_tolerant_design.analysis.trace_compiled import compiled_route
+    from fault_tolerant_design.analysis.trace_types import TraceOptions
     from fault_tolerant_design.engine.loading import load_robot
 
     robot = load_robot("7r_eq98")
     task = as_task(robot, "full")
     Q0 = robot.random_angles(3, seed=4)
-    opt = M.TraceOptions(step=0.05, min_step=1e-3, tolerance=1e-9, corrector_iterations=4)
+    opt = TraceOptions(step=0.05, min_step=1e-3, tolerance=1e-9, corrector_iterations=4)
     probes = robot.random_angles(3 * 5, seed=5).reshape(3, 5, 7)
     probes[:, 0] = Q0  # each start is a probe of its own trace
-    assert M._compiled_route(task, M.failure_objective(task))
+    assert compiled_route(task, failure_objective(task))
     c = M.trace(task, Q0, options=opt, probes=probes, threshold=0.5)
     p = M.trace(task, Q0, options=opt, probes=probes, threshold=0.5, record=True)  # numpy path
     np.testing.assert_array_equal(c.steps, p.steps)

@@ -34,16 +34,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.ik import project
-from fault_tolerant_design.analysis.manifolds import (
-    END_REASONS,
-    ManifoldTrace,
-    TraceBatch,
-    TraceOptions,
-    refine_maxima,
-    trace,
-)
+from fault_tolerant_design.analysis.manifold_traces import ManifoldTrace, refine_maxima
+from fault_tolerant_design.analysis.manifolds import trace
 from fault_tolerant_design.analysis.objective import KObjective, failure_objective
 from fault_tolerant_design.analysis.tasks import TaskKinematics, task_limits
+from fault_tolerant_design.analysis.trace_types import END_REASONS, TraceBatch, TraceOptions
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED
 

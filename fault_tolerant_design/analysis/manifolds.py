@@ -25,134 +25,36 @@ configurations at once, every array operation over all active traces:
 * optional *probes* ``(M, S, n)`` per trace (other seeds, known manifolds' points) are marked
   when a sample passes within ``probe_radius``: this is how seeds and manifolds are identified.
 
-:func:`trace_manifolds` returns one :class:`ManifoldTrace` (all samples) per start, its best
-sample polished by :func:`~fault_tolerant_design.analysis.manifold_max.maximize_on_manifold`.
+Full-pose engine tasks with the one-failure K run as one compiled loop per manifold
+(:mod:`~fault_tolerant_design.analysis.trace_compiled`); the options and results are in
+:mod:`~fault_tolerant_design.analysis.trace_types`;
+:func:`~fault_tolerant_design.analysis.manifold_traces.trace_manifolds` keeps every sample.
 Angles in [rad]; positions in the task's unit ([m]).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.ik import project
-from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold
-from fault_tolerant_design.analysis.objective import (
-    FailureObjective,
-    KObjective,
-    failure_objective,
-    objective_value,
-)
-from fault_tolerant_design.analysis.tasks import (
-    EngineTask,
-    TaskKinematics,
-    task_limits,
-    wrap_angle,
+from fault_tolerant_design.analysis.objective import KObjective, failure_objective, objective_value
+from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics, task_limits, wrap_angle
+from fault_tolerant_design.analysis.trace_compiled import compiled_route, trace_compiled
+from fault_tolerant_design.analysis.trace_types import (
+    END_JOINT_LIMIT,
+    END_MAX_STEPS,
+    END_SINGULARITY,
+    END_THRESHOLD,
+    FloatArray,
+    TraceBatch,
+    TraceOptions,
 )
 from fault_tolerant_design.errors import InvalidArgumentError
 
-__all__ = [
-    "END_REASONS",
-    "ManifoldTrace",
-    "TraceBatch",
-    "TraceOptions",
-    "null_vector",
-    "trace",
-    "trace_manifolds",
-]
-
-FloatArray = NDArray[np.float64]
-
-#: Why an open end stopped (``TraceBatch.end_codes``): 0 none (closed / still running).
-END_REASONS = ("", "singularity", "joint_limit", "max_steps", "threshold")
-_SING, _LIMIT, _MAXSTEPS, _THRESH = 1, 2, 3, 4
-
-
-@dataclass(frozen=True)
-class TraceOptions:
-    """Step control of :func:`trace`.
-
-    Attributes:
-        step: Largest predictor step [rad].
-        min_step: Smallest step before an end is declared open (singular) [rad].
-        max_turn: Largest null-vector turn per step [rad].
-        max_steps: Step attempts per trace (both directions together).
-        tolerance: Task-error norm of every sample ([m]; [m] and [rad] for the full pose).
-        corrector_iterations: Newton iterations per corrector.
-        damping: DLS ``lambda`` of the corrector (units of ``J J^T``, see
-            :mod:`fault_tolerant_design.analysis.ik`).
-        lower: Lower joint limits ``(n,)`` [rad] overriding the robot's (``None`` with
-            ``upper`` ``None``: the task's limits, :func:`~fault_tolerant_design.analysis.tasks.task_limits`).
-        upper: Upper joint limits ``(n,)`` [rad] (see ``lower``).
-    """
-
-    step: float = 0.03
-    min_step: float = 1e-5
-    max_turn: float = 0.2
-    max_steps: int = 5000
-    tolerance: float = 1e-11
-    corrector_iterations: int = 8
-    damping: float = 1e-10
-    lower: FloatArray | None = field(default=None, repr=False)
-    upper: FloatArray | None = field(default=None, repr=False)
-
-    def check(self) -> None:
-        """Raise :class:`InvalidArgumentError` on inconsistent options."""
-        if not (0 < self.min_step < self.step):
-            raise InvalidArgumentError(
-                f"need 0 < min_step < step; got {self.min_step}, {self.step}", self.step
-            )
-        if self.max_steps < 1 or self.corrector_iterations < 1:
-            raise InvalidArgumentError(
-                f"max_steps and corrector_iterations must be >= 1; got {self.max_steps}, "
-                f"{self.corrector_iterations}",
-                self.max_steps,
-            )
-
-
-@dataclass(frozen=True)
-class TraceBatch:
-    """Result of :func:`trace` for ``M`` starts.
-
-    Attributes:
-        start: Start configurations on their task points ``(M, n)`` [rad].
-        start_ok: Whether the start could be driven onto its point ``(M,)``.
-        K_max: Best sampled ``K`` per trace ``(M,)`` (``-inf`` if the start failed).
-        q_max: A configuration attaining it ``(M, n)`` [rad].
-        closed: Whether the trace returned to its start ``(M,)``.
-        end_codes: Why each end stopped ``(M, 2)`` (forward, backward), indices into
-            :data:`END_REASONS` (0 for a closed trace).
-        length: Arc length in joint space ``(M,)`` [rad].
-        steps: Step attempts ``(M,)``.
-        max_error: Largest task error over the samples ``(M,)``.
-        probes_hit: Which probes a sample passed within ``probe_radius`` ``(M, S)`` (``S = 0``
-            without probes).
-        samples: Per trace, the samples in path order ``(S_i, n)`` and their ``K`` ``(S_i,)``
-            (empty unless ``record=True``).
-        end_configurations: The last sample of each end ``(M, 2, n)`` [rad] (forward,
-            backward), ``nan`` where the end is not open (closed traces, failed starts).
-    """
-
-    start: FloatArray
-    start_ok: NDArray[np.bool_]
-    K_max: FloatArray
-    q_max: FloatArray
-    closed: NDArray[np.bool_]
-    end_codes: NDArray[np.int8]
-    length: FloatArray
-    steps: NDArray[np.int64]
-    max_error: FloatArray
-    probes_hit: NDArray[np.bool_]
-    samples: tuple[tuple[FloatArray, FloatArray], ...] = field(repr=False, default=())
-    end_configurations: FloatArray = field(repr=False, default_factory=lambda: np.zeros((0, 2, 0)))
-
-    @property
-    def capped(self) -> NDArray[np.bool_]:
-        """Traces stopped by the step limit ``(M,)``."""
-        return np.asarray(np.any(self.end_codes == _MAXSTEPS, axis=1))
+__all__ = ["null_vector", "task_points", "trace"]
 
 
 def null_vector(J: FloatArray) -> FloatArray:
@@ -203,7 +105,7 @@ def _end(st: _State, idx: NDArray[np.intp], code: int, step: float) -> None:
     side = np.where(fwd, 0, 1)
     st.ends[idx, side] = code
     st.qend[idx, side] = st.q[idx]
-    back = idx[fwd & (code in (_SING, _LIMIT))]
+    back = idx[fwd & (code in (END_SINGULARITY, END_JOINT_LIMIT))]
     st.phase[idx] = 2
     st.phase[back] = 1
     st.q[back], st.t[back], st.h[back] = st.q0[back], -st.t0[back], step
@@ -327,37 +229,44 @@ def trace(
         )
     Q0 = np.array(Q0, dtype=np.float64, ndmin=2)
     M = len(Q0)
-    X = (
-        task.point(Q0)
-        if targets is None
-        else np.broadcast_to(np.asarray(targets, dtype=np.float64), (M, task.point_dim)).copy()
-    )
+    X = task_points(task, Q0, targets)
     obj: KObjective = failure_objective(task) if objective is None else objective
     thr = None if threshold is None else np.broadcast_to(np.asarray(threshold, float), (M,))
     P = None if probes is None else np.asarray(probes, dtype=np.float64).reshape(M, -1, n)
     radius = opt.step if probe_radius is None else float(probe_radius)
     box = _box(task, opt)
-    if not record and _compiled_route(task, obj):
+    if not record and compiled_route(task, obj):
         assert isinstance(task, EngineTask)
-        return _trace_compiled(task, Q0, X, opt, thr, P, radius, box)
+        return trace_compiled(task, Q0, X, opt, thr, P, radius, box)
     st, k0, ok0 = _init(task, Q0, X, obj, opt, 0 if P is None else P.shape[1], box)
     _mark(st, np.flatnonzero(ok0), st.q0[ok0], P, radius)
     log: list[tuple[NDArray[np.intp], NDArray[np.int8], FloatArray, FloatArray]] = []
     if thr is not None:
-        _end(st, np.flatnonzero((st.phase == 0) & (k0 >= thr)), _THRESH, opt.step)
+        _end(st, np.flatnonzero((st.phase == 0) & (k0 >= thr)), END_THRESHOLD, opt.step)
     while True:
         A = np.flatnonzero(st.phase < 2)
-        if A.size == 0:
-            break
-        over = A[st.steps[A] >= opt.max_steps]
-        _end(st, over, _MAXSTEPS, opt.step)
+        _end(st, A[st.steps[A] >= opt.max_steps], END_MAX_STEPS, opt.step)
         A = np.flatnonzero(st.phase < 2)
         if A.size == 0:
             break
         _advance(task, obj, opt, box, st, A, X, thr, P, radius, log if record else None)
-    samples: tuple[tuple[FloatArray, FloatArray], ...] = ()
-    if record:
-        samples = _assemble(log, st.q0, np.where(ok0, k0, -np.inf), ok0)
+    samples = _assemble(log, st.q0, np.where(ok0, k0, -np.inf), ok0) if record else ()
+    return _result(st, ok0, samples)
+
+
+def task_points(task: TaskKinematics, Q0: FloatArray, targets: ArrayLike | None) -> FloatArray:
+    """The task points ``(M, point_dim)`` of a trace: ``targets`` broadcast to the ``M`` starts
+    ``Q0``, or the task points of ``Q0`` when ``targets`` is ``None``."""
+    if targets is None:
+        return task.point(Q0)
+    shape = (len(Q0), task.point_dim)
+    return np.broadcast_to(np.asarray(targets, dtype=np.float64), shape).copy()
+
+
+def _result(
+    st: _State, ok0: NDArray[np.bool_], samples: tuple[tuple[FloatArray, FloatArray], ...]
+) -> TraceBatch:
+    """The :class:`TraceBatch` of a finished numpy trace."""
     return TraceBatch(
         start=st.q0,
         start_ok=ok0,
@@ -371,79 +280,6 @@ def trace(
         probes_hit=st.hit,
         samples=samples,
         end_configurations=np.where(st.closed[:, None, None], np.nan, st.qend),
-    )
-
-
-def _compiled_route(task: TaskKinematics, obj: KObjective) -> bool:
-    """Whether :func:`trace` runs as the compiled loop: full-pose engine tasks with the
-    one-failure K. Their manifolds are long (hundreds to thousands of steps) and ragged, so the
-    numpy lockstep spends its time in a Python loop over a shrinking batch; positional tasks
-    over many points are as fast in the numpy lockstep (``benchmarks/bench_manifolds.py``)."""
-    return (
-        isinstance(task, EngineTask)
-        and task.task == "full"
-        and isinstance(obj, FailureObjective)
-        and obj.failures == 1
-        and obj.kinematics is task.kinematics
-        and len(obj.keep) == task.dof
-    )
-
-
-def _trace_compiled(
-    task: EngineTask,
-    Q0: FloatArray,
-    X: FloatArray,
-    opt: TraceOptions,
-    thr: FloatArray | None,
-    P: FloatArray | None,
-    radius: float,
-    box: tuple[FloatArray, FloatArray] | None,
-) -> TraceBatch:
-    """:func:`trace` as one compiled loop per manifold (``analysis._trace_kernel``)."""
-    from fault_tolerant_design.analysis._trace_kernel import trace_batch
-
-    M, n = Q0.shape
-    kin = task.kinematics
-    d = kin.describe()
-    full = task.task == "full"
-    TP = np.ascontiguousarray(X[:, :3] if full else np.pad(X, ((0, 0), (0, 3 - X.shape[1]))))
-    TR = np.ascontiguousarray(X[:, 3:].reshape(M, 3, 3) if full else np.zeros((M, 3, 3)))
-    probes = np.zeros((M, 0, n)) if P is None else np.ascontiguousarray(P)
-    lims = box is not None
-    lo, hi = (np.full(n, -np.inf), np.full(n, np.inf)) if box is None else box
-    out = {
-        "start": np.empty((M, n)),
-        "ok": np.zeros(M, dtype=bool),
-        "K": np.empty(M),
-        "Q": np.empty((M, n)),
-        "closed": np.zeros(M, dtype=bool),
-        "ends": np.zeros((M, 2), dtype=np.int8),
-        "len": np.zeros(M),
-        "steps": np.zeros(M, dtype=np.int64),
-        "err": np.zeros(M),
-        "hit": np.zeros((M, probes.shape[1]), dtype=bool),
-        "qend": np.full((M, 2, n), np.nan),
-    }
-    options = (float(opt.step), float(opt.min_step), float(opt.max_turn), int(opt.max_steps),
-               float(opt.tolerance), int(opt.corrector_iterations), float(opt.damping))  # fmt: skip
-    trace_batch(
-        np.ascontiguousarray(Q0), TP, TR, full, tuple(kin.rows.tolist()), d["joint_rotations"],
-        d["joint_translations"], d["tool_rotation"], d["tool_translation"], options, lo, hi,
-        lims, np.full(M, np.inf) if thr is None else np.ascontiguousarray(thr, dtype=np.float64),
-        probes, float(radius), *out.values(),
-    )  # fmt: skip
-    return TraceBatch(
-        start=out["start"],
-        start_ok=out["ok"],
-        K_max=out["K"],
-        q_max=out["Q"],
-        closed=out["closed"],
-        end_codes=np.where(out["closed"][:, None], 0, out["ends"]).astype(np.int8),
-        length=out["len"],
-        steps=out["steps"],
-        max_error=out["err"],
-        probes_hit=out["hit"],
-        end_configurations=np.where(out["closed"][:, None, None], np.nan, out["qend"]),
     )
 
 
@@ -483,8 +319,8 @@ def _advance(
     bad = A[~good | out]
     st.h[bad] *= 0.5
     small = st.h[A] < opt.min_step
-    _end(st, A[~good & small], _SING, opt.step)
-    _end(st, A[out & small], _LIMIT, opt.step)
+    _end(st, A[~good & small], END_SINGULARITY, opt.step)
+    _end(st, A[out & small], END_JOINT_LIMIT, opt.step)
     go = good & ~out
     shut = go & _closes(st, A, qn, tn, opt.step)
     sa = A[shut]
@@ -506,7 +342,7 @@ def _advance(
     st.kbest[G[up]], st.qbest[G[up]] = kg[up], qg[up]
     _mark(st, G, qg, P, radius)
     if thr is not None:
-        _end(st, G[kg >= thr[G]], _THRESH, opt.step)
+        _end(st, G[kg >= thr[G]], END_THRESHOLD, opt.step)
 
 
 def _assemble(
@@ -542,145 +378,3 @@ def _assemble(
         Ki = np.concatenate([Ks[a : a + nb], k0[i : i + 1], Ks[a + nb : b]])
         out.append((Qi, Ki))
     return tuple(out)
-
-
-@dataclass(frozen=True)
-class ManifoldTrace:
-    """One traced self-motion manifold (1-D null space).
-
-    Attributes:
-        task_point: The fixed task point ``(point_dim,)``.
-        configurations: Samples along the manifold in path order ``(S, n)`` [rad] (unwrapped:
-            consecutive samples differ by one step).
-        K: ``K`` (restricted to the chosen failure sets) at each sample, ``(S,)``.
-        K_max: Largest ``K`` found (samples and the local refinement).
-        q_max: A configuration attaining ``K_max`` ``(n,)`` [rad].
-        length: Arc length of the trace in joint space [rad].
-        closed: Whether the trace returned to its start.
-        end_reasons: For open traces, why each end stopped ("singularity", "joint_limit",
-            "max_steps", "threshold"); empty when closed.
-        max_position_error: Largest task error over all samples [m].
-        end_configurations: The last sample of each open end ``(E, n)`` [rad], in the order
-            of ``end_reasons`` (forward end first); ``(0, n)`` when closed.
-    """
-
-    task_point: FloatArray
-    configurations: FloatArray
-    K: FloatArray
-    K_max: float
-    q_max: FloatArray
-    length: float
-    closed: bool
-    end_reasons: tuple[str, ...]
-    max_position_error: float
-    end_configurations: FloatArray = field(default_factory=lambda: np.zeros((0, 0)))
-
-
-def refine_maxima(
-    task: TaskKinematics,
-    batch: TraceBatch,
-    targets: FloatArray,
-    *,
-    failures: int,
-    only: Sequence[Sequence[int]] | None,
-    objective: KObjective | None,
-    step: float,
-) -> tuple[FloatArray, FloatArray]:
-    """Polish each trace's best sample by null-space maximisation; ``(K_max (M,), q_max (M, n))``."""
-    K, Q = batch.K_max.copy(), batch.q_max.copy()
-    ok = np.flatnonzero(batch.start_ok)
-    if ok.size:
-        res = maximize_on_manifold(
-            task,
-            Q[ok],
-            targets[ok],
-            failures=failures,
-            only=only,
-            initial_radius=0.5 * step,
-            objective=objective,
-        )
-        better = res.K > K[ok]
-        K[ok[better]] = res.K[better]
-        Q[ok[better]] = res.configurations[better]
-    return K, Q
-
-
-def trace_manifolds(
-    task: TaskKinematics,
-    Q0: ArrayLike,
-    targets: ArrayLike | None = None,
-    *,
-    failures: int = 1,
-    only: Sequence[Sequence[int]] | None = None,
-    step: float = 0.03,
-    min_step: float = 1e-5,
-    max_turn: float = 0.2,
-    max_steps: int = 5000,
-    tolerance: float = 1e-11,
-    lower: ArrayLike | None = None,
-    upper: ArrayLike | None = None,
-    threshold: float | None = None,
-    refine: bool = True,
-) -> list[ManifoldTrace]:
-    """Trace the manifold through each start (:func:`trace` with every sample kept).
-
-    Args:
-        task: Task kinematics with ``n - m = 1``.
-        Q0: Start configurations ``(M, n)`` [rad], on (or near) their task points.
-        targets: Task points ``(M, point_dim)``; default: the task points of ``Q0``.
-        failures: Number ``k`` of simultaneously locked joints for ``K``.
-        only: Restrict ``K`` to these failure sets (1-based joints).
-        step: Largest predictor step [rad].
-        min_step: Smallest step before an end is declared open [rad].
-        max_turn: Largest null-vector turn per step [rad].
-        max_steps: Step limit per trace (both directions together).
-        tolerance: Task error of every sample.
-        lower: Lower joint limits ``(n,)`` [rad] (``None``: none).
-        upper: Upper joint limits ``(n,)`` [rad].
-        threshold: Stop a trace as soon as ``K >= threshold`` (footnote 5).
-        refine: Polish the best sample with
-            :func:`~fault_tolerant_design.analysis.manifold_max.maximize_on_manifold`.
-
-    Returns:
-        One :class:`ManifoldTrace` per start configuration.
-
-    Raises:
-        InvalidArgumentError: If the null space is not 1-D or a parameter is out of range.
-    """
-    opt = TraceOptions(
-        step=step,
-        min_step=min_step,
-        max_turn=max_turn,
-        max_steps=max_steps,
-        tolerance=tolerance,
-        lower=None if lower is None else np.asarray(lower, dtype=np.float64),
-        upper=None if upper is None else np.asarray(upper, dtype=np.float64),
-    )
-    Q0 = np.array(Q0, dtype=np.float64, ndmin=2)
-    X = (
-        task.point(Q0)
-        if targets is None
-        else np.broadcast_to(
-            np.asarray(targets, dtype=np.float64), (len(Q0), task.point_dim)
-        ).copy()
-    )
-    obj = failure_objective(task, failures, only)
-    b = trace(task, Q0, X, objective=obj, options=opt, threshold=threshold, record=True)
-    K, Q = (b.K_max, b.q_max)
-    if refine:
-        K, Q = refine_maxima(task, b, X, failures=failures, only=only, objective=obj, step=step)
-    return [
-        ManifoldTrace(
-            task_point=X[i].copy(),
-            configurations=b.samples[i][0],
-            K=b.samples[i][1],
-            K_max=float(K[i]),
-            q_max=Q[i].copy(),
-            length=float(b.length[i]),
-            closed=bool(b.closed[i]),
-            end_reasons=tuple(END_REASONS[c] for c in b.end_codes[i] if c),
-            max_position_error=float(b.max_error[i]),
-            end_configurations=b.end_configurations[i][b.end_codes[i] > 0].copy(),
-        )
-        for i in range(len(Q0))
-    ]

@@ -55,9 +55,9 @@ from fault_tolerant_design.analysis.manifold_search import (
     seed_cloud,
     seed_configurations,
 )
-from fault_tolerant_design.analysis.manifolds import TraceOptions
 from fault_tolerant_design.analysis.objective import failure_objective
 from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics, as_task, task_limits
+from fault_tolerant_design.analysis.trace_types import TraceOptions
 from fault_tolerant_design.design.reach import maximize_distance
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError

@@ -24,8 +24,8 @@ from fault_tolerant_design.analysis.manifold_search import (
     max_k_on_manifolds,
     seed_cloud,
 )
-from fault_tolerant_design.analysis.manifolds import TraceOptions
 from fault_tolerant_design.analysis.tasks import as_task
+from fault_tolerant_design.analysis.trace_types import TraceOptions
 from fault_tolerant_design.engine.limits import without_limits
 from fault_tolerant_design.engine.loading import load_robot
 from fault_tolerant_design.engine.model import RobotModel
