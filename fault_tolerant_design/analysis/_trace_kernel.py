@@ -17,11 +17,15 @@ import math
 import numba as nb
 import numpy as np
 
+from fault_tolerant_design.analysis.trace_types import (
+    END_JOINT_LIMIT,
+    END_MAX_STEPS,
+    END_SINGULARITY,
+    END_THRESHOLD,
+)
 from fault_tolerant_design.engine._lanes import fk_range, k1_range
 
 __all__: list[str] = []
-
-_SING, _LIMIT, _MAXSTEPS, _THRESH = 1, 2, 3, 4
 
 
 @nb.njit(cache=True, nogil=True)
@@ -149,6 +153,107 @@ def _wrapped_dist(a, b):  # pragma: no cover - compiled
 
 
 @nb.njit(cache=True, nogil=True)
+def _passes_start(q, qn, q0, tn, t0, h):  # pragma: no cover - compiled
+    """Closure: the step ``q -> qn`` passes within ``h / 4`` of ``q0`` (angles wrapped), heading
+    the start's way."""
+    a = (q - q0 + math.pi) % (2 * math.pi) - math.pi
+    b = (qn - q0 + math.pi) % (2 * math.pi) - math.pi
+    seg = b - a
+    ss = np.sum(seg * seg)
+    u = min(1.0, max(0.0, -np.sum(a * seg) / max(ss, 1e-300)))
+    return math.sqrt(np.sum((a + u * seg) ** 2)) <= 0.25 * h and np.sum(tn * t0) > 0
+
+
+@nb.njit(cache=True, nogil=True)
+def _mark_probes(probes, q, radius, hit):  # pragma: no cover - compiled
+    """Mark the probes ``(S, n)`` within ``radius`` of ``q`` in ``hit (S,)``."""
+    for s in range(probes.shape[0]):
+        if not hit[s] and _wrapped_dist(probes[s], q) <= radius:
+            hit[s] = True
+
+
+@nb.njit(cache=True, nogil=True)
+def _step(q, t, h, qn, tn, TP, TR, full, rows, arm, S, e, J, dq, opts, lo, hi, use_limits):
+    """Predictor ``q + h t`` corrected into ``qn``, null vector ``tn`` (sign kept); returns the
+    corrector's error, whether the step is good, and whether it left the limits."""
+    max_turn, tol, iters, damping = opts[2], opts[4], opts[5], opts[6]
+    Xr, Xp, Tr, Tp = arm
+    qp = q + h * t
+    qn[:] = qp
+    err = _newton(qn, TP, TR, full, rows, Xr, Xp, Tr, Tp, S, e, J, dq, iters, tol, damping, 0.5)
+    nrm = _null(J, tn)
+    dot = np.sum(tn * t)
+    if dot < 0:
+        tn *= -1.0
+        dot = -dot
+    turn = math.acos(min(1.0, dot))
+    stray = math.sqrt(np.sum((qn - qp) ** 2))
+    good = err <= tol and turn <= max_turn and stray <= 0.5 * h and nrm > 0
+    out = good and use_limits and (np.any(qn < lo) or np.any(qn > hi))
+    return err, good, out
+
+
+@nb.njit(cache=True, nogil=True)
+def _trace_one(q0, TP, TR, full, rows, arm, S, KS, e, J, dq, opts, lo, hi, use_limits, thr,
+               probes, radius, hit, ends, qend, err0):  # fmt: skip  # pragma: no cover
+    """Trace one manifold from the corrected start ``q0`` (null vector in ``S``'s ``J``);
+    returns ``(K_max, q_max, closed, length, steps, max_error)``."""
+    step, min_step, max_steps = opts[0], opts[1], opts[3]
+    Xr, Xp, Tr, Tp = arm
+    n = q0.shape[0]
+    t = np.empty(n)
+    tn = np.empty(n)
+    qn = np.empty(n)
+    _null(J, t)
+    t0 = t.copy()
+    kbest = _kval(q0, rows, Xr, Xp, Tr, Tp, KS)
+    qbest = q0.copy()
+    _mark_probes(probes, q0, radius, hit)
+    phase, q, h, length, steps, closed, max_err = 0, q0.copy(), step, 0.0, 0, False, err0
+    if kbest >= thr:
+        ends[0] = END_THRESHOLD
+        qend[0] = q0
+        phase = 2
+    while phase < 2:
+        if steps >= max_steps:
+            ends[phase] = END_MAX_STEPS
+            qend[phase] = q
+            break
+        steps += 1
+        err, good, out = _step(
+            q, t, h, qn, tn, TP, TR, full, rows, arm, S, e, J, dq, opts, lo, hi, use_limits
+        )
+        if not good or out:  # a failed step, or a limit crossed: bisect towards it
+            h *= 0.5
+            if h < min_step:
+                ends[phase] = END_JOINT_LIMIT if out else END_SINGULARITY
+                qend[phase] = q
+                if phase == 0:
+                    phase, q, t, h = 1, q0.copy(), -t0, step
+                else:
+                    phase = 2
+            continue
+        if phase == 0 and length >= 3 * step and _passes_start(q, qn, q0, tn, t0, h):
+            closed = True
+            break
+        k = _kval(qn, rows, Xr, Xp, Tr, Tp, KS)
+        length += math.sqrt(np.sum((qn - q) ** 2))
+        q = qn.copy()
+        t = tn.copy()
+        max_err = max(max_err, err)
+        h = min(step, 1.5 * h)
+        if k > kbest:
+            kbest = k
+            qbest = q.copy()
+        _mark_probes(probes, q, radius, hit)
+        if k >= thr:
+            ends[phase] = END_THRESHOLD
+            qend[phase] = q
+            break
+    return kbest, qbest, closed, length, steps, max_err
+
+
+@nb.njit(cache=True, nogil=True)
 def trace_batch(
     Q0, TPs, TRs, full, rows, Xr, Xp, Tr, Tp, opts, lo, hi, use_limits, thr, P, radius,
     o_start, o_ok, o_K, o_Q, o_closed, o_ends, o_len, o_steps, o_err, o_hit, o_qend,
@@ -156,7 +261,8 @@ def trace_batch(
     """Trace every manifold of the batch, one after the other (outputs ``o_*`` by row)."""
     M, n = Q0.shape
     m = len(rows)  # rows: a tuple (the engine kernels specialise on it)
-    step, min_step, max_turn, max_steps, tol, iters, damping = opts
+    tol, damping = opts[4], opts[6]
+    arm = (Xr, Xp, Tr, Tp)
     S = (np.empty((1, n)), np.empty((1, n)), np.empty((1, 3)), np.empty((1, 3, 3)),
          np.empty((1, 6, n)), np.empty((3, 3)), np.empty(3))  # fmt: skip
     KS = (np.empty((1, n)), np.empty((1, n)), np.empty(1), np.empty((1, n)),
@@ -164,8 +270,6 @@ def trace_batch(
     e = np.empty(m)
     J = np.empty((m, n))
     dq = np.empty(n)
-    t = np.empty(n)
-    tn = np.empty(n)
     for i in range(M):
         TP, TR = TPs[i], TRs[i]
         q0 = Q0[i].copy()
@@ -178,80 +282,7 @@ def trace_batch(
             o_Q[i] = q0
             continue
         o_ok[i] = True
-        _null(J, t)
-        t0 = t.copy()
-        kbest = _kval(q0, rows, Xr, Xp, Tr, Tp, KS)
-        qbest = q0.copy()
-        for s in range(P.shape[1]):
-            if _wrapped_dist(P[i, s], q0) <= radius:
-                o_hit[i, s] = True
-        phase = 0
-        if kbest >= thr[i]:
-            o_ends[i, 0] = _THRESH
-            o_qend[i, 0] = q0
-            phase = 2
-        q = q0.copy()
-        h = step
-        length = 0.0
-        steps = 0
-        closed = False
-        while phase < 2:
-            if steps >= max_steps:
-                o_ends[i, phase] = _MAXSTEPS
-                o_qend[i, phase] = q
-                break
-            steps += 1
-            qp = q + h * t
-            qn = qp.copy()
-            err = _newton(
-                qn, TP, TR, full, rows, Xr, Xp, Tr, Tp, S, e, J, dq, iters, tol, damping, 0.5
-            )
-            nrm = _null(J, tn)
-            dot = np.sum(tn * t)
-            if dot < 0:
-                tn *= -1.0
-                dot = -dot
-            turn = math.acos(min(1.0, dot))
-            stray = math.sqrt(np.sum((qn - qp) ** 2))
-            good = err <= tol and turn <= max_turn and stray <= 0.5 * h and nrm > 0
-            out = good and use_limits and (np.any(qn < lo) or np.any(qn > hi))
-            if not good or out:  # a failed step, or a limit crossed: bisect towards it
-                h *= 0.5
-                if h < min_step:
-                    o_ends[i, phase] = _LIMIT if out else _SING
-                    o_qend[i, phase] = q
-                    if phase == 0:
-                        phase, q, t, h = 1, q0.copy(), -t0, step
-                    else:
-                        phase = 2
-                continue
-            if phase == 0 and length >= 3 * step:  # closure: does the step pass the start?
-                a = (q - q0 + math.pi) % (2 * math.pi) - math.pi
-                b = (qn - q0 + math.pi) % (2 * math.pi) - math.pi
-                seg = b - a
-                ss = np.sum(seg * seg)
-                u = min(1.0, max(0.0, -np.sum(a * seg) / max(ss, 1e-300)))
-                if math.sqrt(np.sum((a + u * seg) ** 2)) <= 0.25 * h and np.sum(tn * t0) > 0:
-                    closed = True
-                    break
-            k = _kval(qn, rows, Xr, Xp, Tr, Tp, KS)
-            length += math.sqrt(np.sum((qn - q) ** 2))
-            q = qn
-            t = tn.copy()
-            o_err[i] = max(o_err[i], err)
-            h = min(step, 1.5 * h)
-            if k > kbest:
-                kbest = k
-                qbest = qn.copy()
-            for s in range(P.shape[1]):
-                if not o_hit[i, s] and _wrapped_dist(P[i, s], qn) <= radius:
-                    o_hit[i, s] = True
-            if k >= thr[i]:
-                o_ends[i, phase] = _THRESH
-                o_qend[i, phase] = q
-                break
-        o_K[i] = kbest
-        o_Q[i] = qbest
-        o_closed[i] = closed
-        o_len[i] = length
-        o_steps[i] = steps
+        o_K[i], o_Q[i], o_closed[i], o_len[i], o_steps[i], o_err[i] = _trace_one(
+            q0, TP, TR, full, rows, arm, S, KS, e, J, dq, opts, lo, hi, use_limits, thr[i],
+            P[i], radius, o_hit[i], o_ends[i], o_qend[i], err,
+        )  # fmt: skip
