@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from fault_tolerant_design.analysis.ik import ascend_in_nullspace
+from fault_tolerant_design.analysis.nullspace_ascent import ascend_in_nullspace
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.core.measures import singular_values
 from fault_tolerant_design.design.dh import DHTable

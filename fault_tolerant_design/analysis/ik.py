@@ -12,40 +12,33 @@ positional rows (and [rad^2] for the angular rows of a full-pose task, which sha
 scalar). Eq 127 prints ``lambda^2`` -- see ``docs/errata.md``.
 
 :func:`solve_ik` / :func:`solve_ik_position` (targets as positions and rotation matrices) and
-:func:`ascend_in_nullspace` (maximise an objective on the self-motion manifold, Section 7.4.2)
-are built on it.
+:func:`~fault_tolerant_design.analysis.nullspace_ascent.ascend_in_nullspace` (maximise an
+objective on the self-motion manifold, Section 7.4.2) are built on it.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics, task_limits
-from fault_tolerant_design.core.nullspace import damped_least_squares, project_gradient
+from fault_tolerant_design.core.nullspace import damped_least_squares
 from fault_tolerant_design.engine.forward import Task
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError
 
 __all__ = [
-    "AscentResult",
     "IKResult",
-    "Objective",
     "Projection",
-    "ascend_in_nullspace",
+    "kinematics_angles",
     "project",
     "solve_ik",
     "solve_ik_position",
 ]
 
 FloatArray = NDArray[np.float64]
-
-#: An objective over joint angles: ``f(Q (N, n)) -> (values (N,), gradients (N, n))``.
-Objective = Callable[[FloatArray], tuple[FloatArray, FloatArray]]
 
 
 @dataclass(frozen=True)
@@ -126,17 +119,7 @@ def project(
         InvalidArgumentError: On a bad shape or parameter.
     """
     _check(gain, damping, max_iterations, tolerance)
-    Q = np.array(Q, dtype=np.float64, ndmin=2)
-    if Q.ndim != 2 or Q.shape[1] != task.dof:
-        raise InvalidArgumentError(f"Q must have shape (N, {task.dof}); got {Q.shape}", Q.shape)
-    try:
-        X = np.broadcast_to(np.asarray(targets, dtype=np.float64), (len(Q), task.point_dim))
-    except ValueError:
-        raise InvalidArgumentError(
-            f"targets must have shape (N, {task.point_dim}) or ({task.point_dim},); got "
-            f"{np.shape(targets)}",
-            np.shape(targets),
-        ) from None
+    Q, X = _start(task, Q, targets)
     box = None if limits is None else (np.asarray(limits[0], float), np.asarray(limits[1], float))
     if box is not None:
         np.clip(Q, box[0], box[1], out=Q)
@@ -160,13 +143,7 @@ def project(
             break
         if max_error is not None:
             e = e * np.minimum(1.0, max_error / np.maximum(err[idx], 1e-300))[:, None]
-        dq = damped_least_squares(Ja, gain * e, damping)
-        if box is not None:
-            dq = _free_joint_step(Q[idx], Ja, gain * e, dq, box, damping)
-        if max_step is not None:
-            norm = np.linalg.norm(dq, axis=1)
-            dq *= np.minimum(1.0, max_step / np.maximum(norm, 1e-300))[:, None]
-        Q[idx] += dq
+        Q[idx] += _step(Q[idx], Ja, gain * e, damping, max_step, box)
         if box is not None:
             Q[idx] = np.clip(Q[idx], box[0], box[1])
     else:
@@ -175,6 +152,41 @@ def project(
             e, J[idx] = task.residual(Q[idx], X[idx])
             err[idx] = np.linalg.norm(e, axis=1)
     return Projection(Q, err, err <= tolerance, J, it)
+
+
+def _start(task: TaskKinematics, Q: ArrayLike, targets: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """Start configurations ``(N, n)`` (a copy) and targets broadcast to ``(N, point_dim)``."""
+    Q = np.array(Q, dtype=np.float64, ndmin=2)
+    if Q.ndim != 2 or Q.shape[1] != task.dof:
+        raise InvalidArgumentError(f"Q must have shape (N, {task.dof}); got {Q.shape}", Q.shape)
+    try:
+        X = np.broadcast_to(np.asarray(targets, dtype=np.float64), (len(Q), task.point_dim))
+    except ValueError:
+        raise InvalidArgumentError(
+            f"targets must have shape (N, {task.point_dim}) or ({task.point_dim},); got "
+            f"{np.shape(targets)}",
+            np.shape(targets),
+        ) from None
+    return Q, X
+
+
+def _step(
+    Q: FloatArray,
+    J: FloatArray,
+    e: FloatArray,
+    damping: float,
+    max_step: float | None,
+    box: tuple[FloatArray, FloatArray] | None,
+) -> FloatArray:
+    """The DLS step of eq 126 for the fed-back error ``e``, joints held on their bounds
+    (:func:`_free_joint_step`), shortened to ``max_step``."""
+    dq = damped_least_squares(J, e, damping)
+    if box is not None:
+        dq = _free_joint_step(Q, J, e, dq, box, damping)
+    if max_step is not None:
+        norm = np.linalg.norm(dq, axis=1)
+        dq *= np.minimum(1.0, max_step / np.maximum(norm, 1e-300))[:, None]
+    return dq
 
 
 def _free_joint_step(
@@ -218,8 +230,13 @@ class IKResult:
     iterations: int
 
 
-def _angles(kin: Kinematics, Q0: ArrayLike) -> FloatArray:
-    """``(N, n)`` joint angles from ``(N, n)``, ``(n,)`` or Pinocchio ``(N, nq)`` input."""
+def kinematics_angles(kin: Kinematics, Q0: ArrayLike) -> FloatArray:
+    """``(N, n)`` joint angles of ``kin`` from ``(N, n)``, ``(n,)`` or Pinocchio ``(N, nq)`` input.
+
+    Raises:
+        InvalidArgumentError: If ``kin`` is not a :class:`Kinematics` or the angles are not
+            finite with one per joint.
+    """
     if not isinstance(kin, Kinematics):
         raise InvalidArgumentError(
             f"kin must be a fault_tolerant_design.Kinematics; got {type(kin).__name__}", kin
@@ -274,7 +291,7 @@ def solve_ik(
         InvalidArgumentError: If shapes or parameters are invalid.
     """
     _check(gain, damping, max_iterations, tolerance)
-    Q = _angles(kin, Q0)
+    Q = kinematics_angles(kin, Q0)
     N = len(Q)
     planar = kin.task == "planar"
     X = np.asarray(target_position, dtype=np.float64)
@@ -335,142 +352,4 @@ def solve_ik_position(
         damping=damping,
         max_iterations=max_iterations,
         tolerance=tolerance,
-    )
-
-
-@dataclass(frozen=True)
-class AscentResult:
-    """Result of :func:`ascend_in_nullspace`.
-
-    Attributes:
-        q: Final joint angles ``(N, n)`` [rad] (same task point as the start, to ``tolerance``).
-        value: Objective at ``q``, ``(N,)``.
-        initial_value: Objective at the start, ``(N,)``.
-        best_q: Best joint angles seen ``(N, n)`` [rad].
-        best_value: Best objective seen ``(N,)``.
-        iterations: Iterations run.
-    """
-
-    q: FloatArray
-    value: FloatArray
-    initial_value: FloatArray
-    best_q: FloatArray
-    best_value: FloatArray
-    iterations: int
-
-
-def _named_objective(kin: Kinematics, name: str, failures: int, tie_tolerance: float) -> Objective:
-    def fK(Q: FloatArray) -> tuple[FloatArray, FloatArray]:
-        r = kin.fault_tolerance_details(Q, failures, tie_tolerance=tie_tolerance)
-        return r.K, r.gradient
-
-    def fI(Q: FloatArray) -> tuple[FloatArray, FloatArray]:
-        I, gI = kin.isotropy_and_gradient(Q)
-        return np.atleast_1d(I), np.atleast_2d(gI)
-
-    def fKI(Q: FloatArray) -> tuple[FloatArray, FloatArray]:
-        a, ga = fK(Q)
-        b, gb = fI(Q)
-        return a + b, ga + gb
-
-    table: dict[str, Objective] = {"K": fK, "I": fI, "K+I": fKI}
-    if name not in table:
-        raise InvalidArgumentError(
-            f"unknown objective {name!r}; valid: {', '.join(table)} or a callable", name
-        )
-    return table[name]
-
-
-def ascend_in_nullspace(
-    kin: Kinematics,
-    Q0: ArrayLike,
-    objective: Literal["K", "I", "K+I"] | Objective = "K",
-    *,
-    failures: int = 1,
-    step: float = 0.05,
-    max_iterations: int = 200,
-    tie_tolerance: float = 1e-3,
-    correction_iterations: int = 5,
-    tolerance: float = 1e-9,
-) -> AscentResult:
-    """Maximise an objective along the self-motion manifold (eqs 115/130, Appendix B.2).
-
-    Each iteration moves ``q += alpha P grad / ||P grad||`` (``alpha <= step`` [rad]) with the
-    null-space projector ``P`` of the task Jacobian, then pulls the task point back to the
-    start by a few :func:`project` corrections (gain 1, no damping). A step is kept only if the
-    objective improves and the corrected point is within the robot's joint limits (the
-    corrections clamp, see :func:`project`); otherwise ``alpha`` is halved for that row. For ``"K"`` ties between
-    failure sets within ``tie_tolerance * ||J||`` use the min-norm subgradient (the steepest
-    ascent direction of the minimum), which replaces Appendix B.2's ``alpha = K' - K`` step rule.
-
-    Args:
-        kin: Batched kinematics (its task defines the task point held fixed).
-        Q0: Starting joint angles ``(N, n)`` [rad].
-        objective: ``"K"``, ``"I"``, ``"K+I"`` (Section 7.4.2) or a callable
-            ``Q -> (values (N,), gradients (N, n))``.
-        failures: ``k`` for the ``K`` objectives.
-        step: Largest step [rad].
-        max_iterations: Iterations.
-        tie_tolerance: See :meth:`~fault_tolerant_design.engine.kinematics.Kinematics.fault_tolerance_details`.
-        correction_iterations: DLS corrections per step.
-        tolerance: Task-point tolerance of the corrections.
-
-    Returns:
-        The :class:`AscentResult`.
-
-    Raises:
-        InvalidArgumentError: If an argument is invalid.
-    """
-    if not (isinstance(step, (int, float)) and step > 0):
-        raise InvalidArgumentError(f"step must be > 0; got {step!r}", step)
-    if not (isinstance(max_iterations, (int, np.integer)) and max_iterations >= 0):
-        raise InvalidArgumentError(
-            f"max_iterations must be >= 0; got {max_iterations!r}", max_iterations
-        )
-    f = (
-        objective
-        if callable(objective)
-        else _named_objective(kin, objective, failures, tie_tolerance)
-    )
-    task = EngineTask(kin)
-    box = task_limits(task)
-    Q = _angles(kin, Q0)
-    N = Q.shape[0]
-    target = task.point(Q)
-    val, grad = f(Q)
-    val0 = val.copy()
-    best_q, best_v = Q.copy(), val.copy()
-    alpha = np.full(N, float(step))
-    it = 0
-    for it in range(1, max_iterations + 1):  # noqa: B007
-        live = np.flatnonzero(alpha > 1e-6 * step)
-        if live.size == 0:
-            break
-        d = project_gradient(task.jacobian(Q[live]), grad[live])
-        nrm = np.linalg.norm(d, axis=1)
-        moving = nrm > 1e-14
-        alpha[live[~moving]] = 0.0
-        live, d, nrm = live[moving], d[moving], nrm[moving]
-        if live.size == 0:
-            break
-        trial = Q[live] + (alpha[live] / nrm)[:, None] * d
-        res = project(
-            task,
-            trial,
-            target[live],
-            damping=0.0,
-            max_iterations=correction_iterations,
-            tolerance=tolerance,
-            max_step=None,
-            limits=box,
-        )
-        v_new, g_new = f(res.configurations)
-        ok = (v_new > val[live]) & res.converged
-        acc = live[ok]
-        Q[acc], val[acc], grad[acc] = res.configurations[ok], v_new[ok], g_new[ok]
-        alpha[live[~ok]] *= 0.5
-        better = val > best_v
-        best_q[better], best_v[better] = Q[better], val[better]
-    return AscentResult(
-        q=Q, value=val, initial_value=val0, best_q=best_q, best_value=best_v, iterations=it
     )

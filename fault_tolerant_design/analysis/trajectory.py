@@ -186,7 +186,8 @@ def trace_trajectory(
         InvalidArgumentError: If the axis, span, spacing or a technique is invalid.
         ModelError: If the arm does not have 7 joints.
     """
-    from fault_tolerant_design.analysis.ik import ascend_in_nullspace, solve_ik
+    from fault_tolerant_design.analysis.ik import solve_ik
+    from fault_tolerant_design.analysis.nullspace_ascent import ascend_in_nullspace
     from fault_tolerant_design.analysis.volumes import prepare_volumes
 
     if axis not in AXES:

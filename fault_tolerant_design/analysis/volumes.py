@@ -339,7 +339,7 @@ def _fiber_max_k(ctx: VolumeContext, positions: FloatArray, seeds: FloatArray) -
     Returns:
         ``(P,)`` the largest ``K`` found.
     """
-    from fault_tolerant_design.analysis.ik import ascend_in_nullspace
+    from fault_tolerant_design.analysis.nullspace_ascent import ascend_in_nullspace
 
     P, S, n = seeds.shape
     kin = ctx.kinematics
@@ -358,7 +358,8 @@ def _local_technique(
     ctx: VolumeContext, positions: FloatArray, rotations: FloatArray | None
 ) -> tuple[NDArray[np.bool_], FloatArray]:
     """IK from the design configuration (+ ascent for "gradient"): ``(reached, K)``."""
-    from fault_tolerant_design.analysis.ik import ascend_in_nullspace, solve_ik
+    from fault_tolerant_design.analysis.ik import solve_ik
+    from fault_tolerant_design.analysis.nullspace_ascent import ascend_in_nullspace
 
     kin = ctx.kinematics if rotations is not None else ctx.position_kinematics
     Q0 = np.broadcast_to(ctx.design_q, (positions.shape[0], ctx.design_q.size))
