@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from fault_tolerant_design.analysis.manifolds import trace  # noqa: E402
-from fault_tolerant_design.analysis.planar_global import max_k_curve, reach_limits  # noqa: E402
+from fault_tolerant_design.analysis.max_k_curve import max_k_curve, reach_limits  # noqa: E402
 from fault_tolerant_design.analysis.tasks import as_task  # noqa: E402
 from fault_tolerant_design.analysis.trace_types import TraceOptions  # noqa: E402
 from fault_tolerant_design.engine.loading import load_robot  # noqa: E402

@@ -8,7 +8,8 @@ import pytest
 
 from fault_tolerant_design.analysis import workspace as W
 from fault_tolerant_design.analysis.crosscheck import compare_with_search, dense_lower_bound
-from fault_tolerant_design.analysis.planar_global import load_planar_task, max_k_curve
+from fault_tolerant_design.analysis.max_k_curve import max_k_curve
+from fault_tolerant_design.analysis.planar_global import load_planar_task
 from fault_tolerant_design.errors import InvalidArgumentError
 
 # Tolerance of the comparison: the search polishes each manifold's best sample, the dense bound

@@ -1,26 +1,14 @@
-"""Global fault tolerance of planar arms: max K versus distance and Table 4 (Sections 4.4, 5.4).
+"""Global fault tolerance of planar arms: the Table 4 figures (Sections 4.4, 5.4).
 
-For a planar arm ``K`` does not depend on ``theta_1``: rotating joint 1 rotates the whole arm
-about the base, so the best ``K`` over every configuration whose tool is at distance ``d`` from
-the base is a function of ``d`` alone. It is computed at the task points ``(d, 0)``:
-
-* 1-D null spaces (3R arm, position task): every self-motion manifold is traced
-  (:func:`~fault_tolerant_design.analysis.manifold_search.find_all_manifolds`) and its best sample polished;
-* 2-D null spaces (4R arm): ``K`` is maximised by null-space gradient projection
-  (:func:`~fault_tolerant_design.analysis.manifold_max.maximize_on_manifold`) from several starts.
-
-Starts come from one random cloud whose configurations are rotated by ``theta_1`` onto the
-``x`` axis, so the cloud member nearest to ``(d, 0)`` is the one whose reach is nearest ``d``.
-Neighbouring distances then seed each other (App. B.2) until nothing improves.
-
-:func:`analyze_planar` adds the Table 4 figures: reach, fault-tolerant workspace, the piece
-containing the design point, joint motion per metre along the max-K configurations and the
-algorithmic singularities (distances where staying at max ``K`` forces a jump).
+:func:`analyze_planar` takes the max-K curve of :func:`~fault_tolerant_design.analysis.max_k_curve.max_k_curve`
+and adds the Table 4 figures: reach, fault-tolerant workspace, the piece containing the design
+point, joint motion per metre along the max-K configurations
+(:mod:`~fault_tolerant_design.analysis.planar_paths`) and the algorithmic singularities
+(distances where staying at max ``K`` forces a jump).
 """
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -28,244 +16,24 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold
-from fault_tolerant_design.analysis.manifold_search import find_all_manifolds
+from fault_tolerant_design.analysis.max_k_curve import (
+    MaxKCurve,
+    check_planar,
+    max_k_curve,
+    on_axis,
+    reach_limits,
+)
 from fault_tolerant_design.analysis.objective import kept_failure_sets
+from fault_tolerant_design.analysis.planar_paths import least_motion_path, local_K
 from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics, as_task, wrap_angle
-from fault_tolerant_design.core.measures import failure_sets, sigma_after_failure
+from fault_tolerant_design.core.measures import sigma_after_failure
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.loading import load_robot
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.validation import check_work
 
-__all__ = [
-    "MaxKCurve",
-    "PlanarAnalysis",
-    "analyze_planar",
-    "max_k_curve",
-    "reach_limits",
-]
+__all__ = ["PlanarAnalysis", "analyze_planar", "load_planar_task"]
 
 FloatArray = NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class MaxKCurve:
-    """Maximum of ``K`` over all configurations at each distance from the base.
-
-    Attributes:
-        distance: Distances from the base ``(D,)`` [m] (task points ``(d, 0)``).
-        K_max: Best ``K`` (over the chosen failure sets) at each distance ``(D,)``.
-        configurations: A maximising configuration per distance ``(D, n)`` [rad].
-        sigma_after_failure: ``sigma_2`` of every failure set at that configuration ``(D, C)``.
-        failure_sets: Locked joints of each failure set, 1-based ``(C, k)``.
-        used_sets: Indices of the failure sets that define ``K`` ``(C',)``.
-        candidates: Local maxima found per distance ``(D, S, n)`` [rad] (NaN-padded).
-        candidate_K: Their ``K`` ``(D, S)`` (``-inf`` padded).
-        failures: Number ``k`` of simultaneously locked joints.
-        seed: Seed of the random cloud.
-    """
-
-    distance: FloatArray
-    K_max: FloatArray
-    configurations: FloatArray
-    sigma_after_failure: FloatArray
-    failure_sets: NDArray[np.intp]
-    used_sets: NDArray[np.intp]
-    candidates: FloatArray
-    candidate_K: FloatArray
-    failures: int
-    seed: int | None
-
-
-def _on_axis(task: TaskKinematics, Q: FloatArray) -> FloatArray:
-    """Rotate joint 1 so that each tool point lies on the positive ``x`` axis."""
-    X = task.point(Q)
-    R = Q.copy()
-    R[:, 0] -= np.arctan2(X[:, 1], X[:, 0])
-    R[:, 0] = wrap_angle(R[:, 0])
-    return R
-
-
-def _check_planar(task: TaskKinematics) -> None:
-    if task.task_dim != 2:
-        raise InvalidArgumentError(
-            f"planar analysis needs a planar positional task (2 rows); got {task.task_dim}",
-            task.task_dim,
-        )
-    if task.dof - task.task_dim not in (1, 2):
-        raise InvalidArgumentError(
-            f"planar analysis supports 3R and 4R arms (1-D or 2-D null space); got {task.dof} "
-            "joints",
-            task.dof,
-        )
-    q = np.zeros((1, task.dof))
-    J = task.jacobian(q)[0]
-    base = task.point(q)[0] - np.array([J[1, 0], -J[0, 0]])
-    if np.linalg.norm(base) > 1e-9:
-        raise InvalidArgumentError(
-            f"planar analysis measures distance from joint 1, whose axis must pass through the "
-            f"base origin; it is at {base.tolist()}",
-            base.tolist(),
-        )
-
-
-def reach_limits(task: TaskKinematics) -> tuple[float, float]:
-    """Inner and outer radius of the workspace annulus of a planar revolute arm [m].
-
-    Column ``i`` of a planar positional Jacobian is the tool offset from joint ``i`` turned by
-    90 degrees, so link ``i`` is ``|j_i - j_(i+1)|`` (the last link ``|j_n|``) at any
-    configuration; the reach is their sum and the inner radius ``max(0, 2 max_i a_i - sum a)``.
-
-    Raises:
-        InvalidArgumentError: If the task is not planar.
-    """
-    task = as_task(task, "planar")
-    _check_planar(task)
-    J = task.jacobian(np.zeros((1, task.dof)))[0]
-    cols = np.concatenate([J.T, np.zeros((1, 2))])
-    a = np.linalg.norm(np.diff(cols, axis=0), axis=1)
-    return float(max(0.0, 2 * a.max() - a.sum())), float(a.sum())
-
-
-def max_k_curve(
-    task: TaskKinematics,
-    distances: ArrayLike,
-    *,
-    failures: int = 1,
-    only: Sequence[Sequence[int]] | None = None,
-    starts: int = 12,
-    cloud_size: int = 20000,
-    sweeps: int = 3,
-    extra_starts: ArrayLike | None = None,
-    seed: int | None = None,
-    progress: Callable[[int], None] | None = None,
-) -> MaxKCurve:
-    """Maximum ``K`` versus distance from the base for a planar 3R or 4R arm.
-
-    Args:
-        task: Planar task kinematics (``m = 2``, ``n`` = 3 or 4).
-        distances: Distances ``(D,)`` [m], each inside the workspace.
-        failures: Number ``k`` of simultaneously locked joints (1 for 3R, 2 for 4R in the
-            reference).
-        only: Optimise only these failure sets (1-based joints), e.g. ``[[3]]`` (Section 4.5).
-        starts: Cloud configurations started per distance.
-        cloud_size: Size of the random cloud.
-        sweeps: Neighbour-seeding sweeps after the first pass.
-        extra_starts: Additional start configurations ``(E, n)`` [rad] (e.g. the design
-            configuration), each started at every distance.
-        seed: Seed of the random cloud.
-        progress: Called with the number of newly finished passes (``1 + sweeps`` in all).
-
-    Returns:
-        A :class:`MaxKCurve`.
-
-    Raises:
-        InvalidArgumentError: If the task is not planar 3R/4R or distances are not positive.
-    """
-    task = as_task(task, "planar")
-    _check_planar(task)
-    n = task.dof
-    d = np.asarray(distances, dtype=np.float64).reshape(-1)
-    if d.size == 0 or np.any(~np.isfinite(d)) or np.any(d <= 0):
-        raise InvalidArgumentError("distances must be finite and positive", distances)
-    check_work(f"{d.size} distances", d.size, d.size * 8.0 * 64 * n)
-    r_in, r_out = reach_limits(task)
-    outside = d[(d > r_out * (1 + 1e-9)) | (d < r_in * (1 - 1e-9))]
-    if outside.size:
-        raise InvalidArgumentError(
-            f"distance {float(outside[0]):g} m is outside the workspace of the arm (distances "
-            f"{r_in:.6g} .. {r_out:.6g} m from the base are reachable)",
-            float(outside[0]),
-        )
-    keep = kept_failure_sets(n, failures, only)
-    D = d.size
-    targets = np.stack([d, np.zeros(D)], axis=1)
-    CQ = task.random_angles(cloud_size, seed)
-    CQ = _on_axis(task, CQ)
-    CX = task.point(CQ)
-    cr = CX[:, 0]
-    order = np.argsort(cr)
-    cr_sorted = cr[order]
-    pos = np.searchsorted(cr_sorted, d)
-    lo = np.clip(pos - starts // 2, 0, len(cr) - starts)
-    idx = order[lo[:, None] + np.arange(starts)[None, :]]  # (D, starts)
-    extra = (
-        np.empty((0, n))
-        if extra_starts is None
-        else _on_axis(task, np.array(extra_starts, dtype=np.float64, ndmin=2))
-    )
-    S0 = np.concatenate([CQ[idx], np.broadcast_to(extra, (D, *extra.shape))], axis=1)
-    if task.dof - task.task_dim == 1:
-        sets = find_all_manifolds(
-            task,
-            targets,
-            failures=failures,
-            only=only,
-            starts=S0.shape[1],
-            cloud=(S0.reshape(-1, n), np.repeat(targets, S0.shape[1], axis=0)),
-            seed=seed,
-        )
-        ns = max(1, max(len(s.traces) for s in sets))
-        cand = np.full((D, ns, n), np.nan)
-        candK = np.full((D, ns), -np.inf)
-        for i, s in enumerate(sets):
-            for j, tr in enumerate(s.traces):
-                cand[i, j], candK[i, j] = tr.q_max, tr.K_max
-    else:
-        res = maximize_on_manifold(
-            task,
-            S0.reshape(-1, n),
-            np.repeat(targets, S0.shape[1], axis=0),
-            failures=failures,
-            only=only,
-        )
-        cand = res.configurations.reshape(D, -1, n)
-        candK = np.where(res.position_error < 1e-9, res.K, -np.inf).reshape(D, -1)
-    if progress is not None:
-        progress(1)
-    best = np.argmax(candK, axis=1)
-    Kb = candK[np.arange(D), best]
-    Qb = cand[np.arange(D), best]
-    for _ in range(sweeps):
-        if D < 2:
-            break
-        seeds_q = np.concatenate([Qb[:-1], Qb[1:]])
-        seeds_i = np.concatenate([np.arange(1, D), np.arange(D - 1)])
-        res = maximize_on_manifold(
-            task, seeds_q, targets[seeds_i], failures=failures, only=only, initial_radius=0.05
-        )
-        ok = res.position_error < 1e-9
-        improved = False
-        newK = np.full((D, 2), -np.inf)
-        newQ = np.full((D, 2, n), np.nan)
-        half = D - 1
-        for col, sl in ((0, slice(0, half)), (1, slice(half, 2 * half))):
-            ii = seeds_i[sl]
-            newK[ii, col] = np.where(ok[sl], res.K[sl], -np.inf)
-            newQ[ii, col] = res.configurations[sl]
-        cand = np.concatenate([cand, newQ], axis=1)
-        candK = np.concatenate([candK, newK], axis=1)
-        nb = np.argmax(candK, axis=1)
-        nK = candK[np.arange(D), nb]
-        improved = bool(np.any(nK > Kb + 1e-12))
-        Kb, Qb = nK, cand[np.arange(D), nb]
-        if progress is not None:
-            progress(1)
-        if not improved:
-            break
-    sig = sigma_after_failure(task.jacobian(Qb), failures)
-    return MaxKCurve(
-        distance=d,
-        K_max=Kb,
-        configurations=Qb,
-        sigma_after_failure=sig,
-        failure_sets=failure_sets(n, failures) + 1,
-        used_sets=keep,
-        candidates=cand,
-        candidate_K=candK,
-        failures=failures,
-        seed=seed,
-    )
 
 
 @dataclass(frozen=True)
@@ -435,134 +203,6 @@ def _motion(
     return float(dq.sum() / length), float(np.linalg.norm(dq, axis=1).sum() / length)
 
 
-def _follow(
-    task: TaskKinematics,
-    curve: MaxKCurve,
-    i0: int,
-    q_start: FloatArray,
-    *,
-    failures: int,
-    only: Sequence[Sequence[int]] | None,
-    jump: bool,
-    jump_tol: float,
-) -> tuple[FloatArray, FloatArray, list[int]]:
-    """Follow the max-K configuration outward from index ``i0`` in both directions, in lockstep."""
-    d = curve.distance
-    D, n = curve.configurations.shape
-    path = np.full((D, n), np.nan)
-    K = np.full(D, np.nan)
-    path[i0] = q_start
-    K[i0] = sigma_after_failure(task.jacobian(q_start[None]), failures)[0, curve.used_sets].min()
-    jumps: list[int] = []
-    state = {+1: q_start.copy(), -1: q_start.copy()}
-    for s in range(1, D):
-        chains = [c for c in (+1, -1) if 0 <= i0 + c * s < D]
-        if not chains:
-            break
-        idx = [i0 + c * s for c in chains]
-        Q = np.array([state[c] for c in chains])
-        T = np.stack([d[idx], np.zeros(len(idx))], axis=1)
-        res = maximize_on_manifold(
-            task,
-            Q,
-            T,
-            failures=failures,
-            only=only,
-            initial_radius=0.02,
-            min_radius=1e-6,
-            max_iterations=120,
-            threshold=curve.K_max[idx] - 0.1 * jump_tol,
-        )
-        for j, (c, i) in enumerate(zip(chains, idx, strict=True)):
-            q, k = res.configurations[j], res.K[j]
-            if jump and k < curve.K_max[i] - jump_tol:
-                ok = curve.candidate_K[i] >= curve.K_max[i] - jump_tol
-                cq = curve.candidates[i][ok]
-                dist = np.abs(wrap_angle(cq - state[c])).sum(axis=1)
-                q = cq[int(np.argmin(dist))]
-                k = curve.candidate_K[i][ok][int(np.argmin(dist))]
-                jumps.append(i)
-            path[i], K[i] = q, k
-            state[c] = q.copy()
-    return path, K, jumps
-
-
-def _dedup(Q: FloatArray, radius: float) -> NDArray[np.intp]:
-    """Indices of a subset of ``Q`` with pairwise wrapped distances above ``radius``."""
-    keep: list[int] = []
-    for i in range(len(Q)):
-        if all(np.linalg.norm(wrap_angle(Q[i] - Q[j])) > radius for j in keep):
-            keep.append(i)
-    return np.array(keep, dtype=np.intp)
-
-
-def _least_motion_path(
-    task: TaskKinematics,
-    curve: MaxKCurve,
-    ia: int,
-    ib: int,
-    *,
-    failures: int,
-    only: Sequence[Sequence[int]] | None,
-    tol: float,
-    max_nodes: int = 12,
-) -> tuple[FloatArray, list[float]]:
-    """Least joint motion sequence of maximisers over grid indices ``ia..ib`` (inclusive).
-
-    Nodes at each distance are the maximisers found by :func:`max_k_curve` plus the
-    continuations (local maximisation from the previous distance's nodes, all in lockstep);
-    dynamic programming picks the chain with the least total Euclidean joint motion.
-
-    Returns:
-        ``(path (ib - ia + 1, n), edge motions [rad])``.
-    """
-    d = curve.distance
-
-    def maximisers(i: int) -> FloatArray:
-        ok = curve.candidate_K[i] >= curve.K_max[i] - tol
-        Q = curve.candidates[i][ok]
-        Q = Q[np.argsort(-curve.candidate_K[i][ok])]
-        return Q[_dedup(Q, 1e-3)][:max_nodes]
-
-    nodes = [maximisers(ia)]
-    for i in range(ia, ib):
-        prev = nodes[-1]
-        T = np.tile([d[i + 1], 0.0], (len(prev), 1))
-        res = maximize_on_manifold(
-            task,
-            prev,
-            T,
-            failures=failures,
-            only=only,
-            initial_radius=0.02,
-            min_radius=1e-6,
-            max_iterations=60,
-            threshold=curve.K_max[i + 1] - 0.1 * tol,
-        )
-        good = (res.K >= curve.K_max[i + 1] - tol) & (res.position_error < 1e-9)
-        Q = np.concatenate([res.configurations[good], maximisers(i + 1)])
-        if len(Q) == 0:
-            Q = curve.configurations[i + 1][None]
-        nodes.append(Q[_dedup(Q, 1e-3)][:max_nodes])
-    cost = np.zeros(len(nodes[0]))
-    back: list[NDArray[np.intp]] = []
-    for a, b in itertools.pairwise(nodes):
-        dist = np.linalg.norm(wrap_angle(b[None, :, :] - a[:, None, :]), axis=-1)  # (A, B)
-        tot = cost[:, None] + dist
-        arg = np.argmin(tot, axis=0)
-        back.append(arg)
-        cost = tot[arg, np.arange(len(b))]
-    j = int(np.argmin(cost))
-    idx = [j]
-    for arg in reversed(back):
-        j = int(arg[j])
-        idx.append(j)
-    idx.reverse()
-    path = np.array([nodes[t][idx[t]] for t in range(len(nodes))])
-    steps = np.linalg.norm(wrap_angle(np.diff(path, axis=0)), axis=1).tolist()
-    return path, steps
-
-
 def analyze_planar(
     task: TaskKinematics,
     design_q: ArrayLike,
@@ -617,7 +257,7 @@ def analyze_planar(
         InvalidArgumentError: If the task is not planar 3R/4R or an argument is out of range.
     """
     task = as_task(task, "planar")
-    _check_planar(task)
+    check_planar(task)
     n = task.dof
     k = n - 2 if failures is None else int(failures)
     q_d = np.asarray(design_q, dtype=np.float64).reshape(-1)
@@ -627,15 +267,7 @@ def analyze_planar(
         raise InvalidArgumentError(f"rtol must be in [0, 1); got {rtol}", rtol)
     r0, r1 = reach_limits(task)
     d0 = float(np.linalg.norm(task.point(q_d[None])[0]))
-    if isinstance(distances, (int, np.integer)):
-        if distances < 3:
-            raise InvalidArgumentError(f"need at least 3 distances; got {distances}", distances)
-        h = (r1 - r0) / distances
-        grid = r0 + h * (0.5 + np.arange(distances))
-        grid = grid[grid > 1e-9]
-    else:
-        grid = np.asarray(distances, dtype=np.float64).reshape(-1)
-    grid = np.unique(np.append(grid, d0))
+    grid = _grid(distances, r0, r1, d0)
     i0 = int(np.argmin(np.abs(grid - d0)))
     keep = kept_failure_sets(n, k, only)
     K_design = float(sigma_after_failure(task.jacobian(q_d[None]), k)[0, keep].min())
@@ -651,17 +283,8 @@ def analyze_planar(
         progress=progress,
     )
     tol = rtol * K_design
-    # start of the followed path: local maximum from the design configuration
-    q_axis = _on_axis(task, q_d[None])
-    start = maximize_on_manifold(task, q_axis, [[grid[i0], 0.0]], failures=k, only=only)
-    q_start = start.configurations[0]
-    if start.K[0] < curve.K_max[i0] - tol:
-        ok = curve.candidate_K[i0] >= curve.K_max[i0] - tol
-        cq = curve.candidates[i0][ok]
-        q_start = cq[int(np.argmin(np.abs(wrap_angle(cq - q_start)).sum(axis=1)))]
-    _, K_loc, _ = _follow(
-        task, curve, i0, q_start, failures=k, only=only, jump=False, jump_tol=max(tol, 1e-9)
-    )
+    q_start = _path_start(task, curve, q_d, i0, failures=k, only=only, tol=tol)
+    K_loc = local_K(task, curve, i0, q_start, failures=k, only=only, tol=max(tol, 1e-9))
     f = curve.K_max - (K_design - tol)
     d = curve.distance
     cross = _bisect_crossings(
@@ -679,34 +302,14 @@ def analyze_planar(
     pct_d = float(100 * sum(b - a for a, b in ivs) / (r1 - r0))
     piece = next((iv for iv in ivs if iv[0] - 1e-12 <= d0 <= iv[1] + 1e-12), None)
     smaller = _area_pct([piece], r0, r1) if (len(ivs) > 1 and piece is not None) else None
-    inside = f >= 0
-    path = np.full_like(curve.configurations, np.nan)
-    pairs = np.zeros(len(d) - 1, dtype=bool)
-    jump_pairs: list[int] = []
-    runs = np.flatnonzero(np.diff(np.concatenate([[0], inside.astype(np.int8), [0]])))
-    for ia, ib in zip(runs[::2], runs[1::2] - 1, strict=True):
-        if ib <= ia:
-            continue
-        pth, steps = _least_motion_path(task, curve, ia, ib, failures=k, only=only, tol=tol)
-        path[ia : ib + 1] = pth
-        pairs[ia:ib] = True
-        rate = np.array(steps) / np.diff(d[ia : ib + 1])
-        limit = max(np.radians(jump_deg_per_m), jump_factor * float(np.median(rate)))
-        jump_pairs.extend(int(ia + t) for t in np.flatnonzero(rate > limit))
+    path, pairs, jump_pairs = _ft_paths(
+        task, curve, f >= 0, k, only, tol, np.radians(jump_deg_per_m), jump_factor
+    )
     if progress is not None:
         progress(1)
     mot = _motion(path, d, pairs)
     sing = tuple(float(0.5 * (d[i] + d[i + 1])) for i in jump_pairs)
-    pct_b = mot_b = None
-    if sing:
-        below = [x for x in sing if x < d0]
-        above = [x for x in sing if x > d0]
-        lo = max(below) if below else r0
-        hi = min(above) if above else r1
-        cut_ivs = [(max(a, lo), min(b, hi)) for a, b in ivs if min(b, hi) > max(a, lo)]
-        pct_b = _area_pct(cut_ivs, r0, r1)
-        mb = _motion(path, d, pairs & (d[:-1] >= lo) & (d[1:] <= hi))
-        mot_b = None if mb is None else mb[1]
+    pct_b, mot_b = _before_singularity(sing, d0, ivs, path, d, pairs, (r0, r1))
     if pct_d < min_motion_pct:
         mot = None
     return PlanarAnalysis(
@@ -728,6 +331,96 @@ def analyze_planar(
         ft_workspace_pct_before_singularity=pct_b,
         joint_motion_before_singularity=mot_b,
     )
+
+
+def _grid(distances: ArrayLike | int, r0: float, r1: float, d0: float) -> FloatArray:
+    """The distance grid: ``distances`` evenly spaced interior points of ``[r0, r1]`` (or the
+    given distances), with the design distance ``d0`` added."""
+    if isinstance(distances, (int, np.integer)):
+        if distances < 3:
+            raise InvalidArgumentError(f"need at least 3 distances; got {distances}", distances)
+        h = (r1 - r0) / distances
+        grid = r0 + h * (0.5 + np.arange(distances))
+        grid = grid[grid > 1e-9]
+    else:
+        grid = np.asarray(distances, dtype=np.float64).reshape(-1)
+    return np.unique(np.append(grid, d0))
+
+
+def _path_start(
+    task: TaskKinematics,
+    curve: MaxKCurve,
+    q_d: FloatArray,
+    i0: int,
+    *,
+    failures: int,
+    only: Sequence[Sequence[int]] | None,
+    tol: float,
+) -> FloatArray:
+    """Start of the followed path: the local maximum from the design configuration ``q_d`` at
+    the design distance ``curve.distance[i0]``, else the nearest global maximiser there."""
+    q_axis = on_axis(task, q_d[None])
+    target = [[curve.distance[i0], 0.0]]
+    start = maximize_on_manifold(task, q_axis, target, failures=failures, only=only)
+    q_start = start.configurations[0]
+    if start.K[0] < curve.K_max[i0] - tol:
+        ok = curve.candidate_K[i0] >= curve.K_max[i0] - tol
+        cq = curve.candidates[i0][ok]
+        q_start = cq[int(np.argmin(np.abs(wrap_angle(cq - q_start)).sum(axis=1)))]
+    return q_start
+
+
+def _ft_paths(
+    task: TaskKinematics,
+    curve: MaxKCurve,
+    inside: NDArray[np.bool_],
+    failures: int,
+    only: Sequence[Sequence[int]] | None,
+    tol: float,
+    jump_rate: float,
+    jump_factor: float,
+) -> tuple[FloatArray, NDArray[np.bool_], list[int]]:
+    """The least-motion path through each fault-tolerant run of the grid ``(D, n)`` (NaN
+    outside), which grid pairs it covers ``(D - 1,)``, and the pairs where it jumps (faster
+    than ``jump_rate`` [rad/m] and ``jump_factor`` times the run's median rate)."""
+    d = curve.distance
+    path = np.full_like(curve.configurations, np.nan)
+    pairs = np.zeros(len(d) - 1, dtype=bool)
+    jump_pairs: list[int] = []
+    runs = np.flatnonzero(np.diff(np.concatenate([[0], inside.astype(np.int8), [0]])))
+    for ia, ib in zip(runs[::2], runs[1::2] - 1, strict=True):
+        if ib <= ia:
+            continue
+        pth, steps = least_motion_path(task, curve, ia, ib, failures=failures, only=only, tol=tol)
+        path[ia : ib + 1] = pth
+        pairs[ia:ib] = True
+        rate = np.array(steps) / np.diff(d[ia : ib + 1])
+        limit = max(jump_rate, jump_factor * float(np.median(rate)))
+        jump_pairs.extend(int(ia + t) for t in np.flatnonzero(rate > limit))
+    return path, pairs, jump_pairs
+
+
+def _before_singularity(
+    sing: tuple[float, ...],
+    d0: float,
+    ivs: Sequence[tuple[float, float]],
+    path: FloatArray,
+    d: FloatArray,
+    pairs: NDArray[np.bool_],
+    radii: tuple[float, float],
+) -> tuple[float | None, float | None]:
+    """Area share [%] and joint motion [deg/m] of the fault-tolerant region between the
+    algorithmic singularities nearest below and above the design distance ``d0``."""
+    if not sing:
+        return None, None
+    r0, r1 = radii
+    below = [x for x in sing if x < d0]
+    above = [x for x in sing if x > d0]
+    lo = max(below) if below else r0
+    hi = min(above) if above else r1
+    cut_ivs = [(max(a, lo), min(b, hi)) for a, b in ivs if min(b, hi) > max(a, lo)]
+    mb = _motion(path, d, pairs & (d[:-1] >= lo) & (d[1:] <= hi))
+    return _area_pct(cut_ivs, r0, r1), None if mb is None else mb[1]
 
 
 def load_planar_task(spec: str) -> tuple[EngineTask, NDArray[np.float64], str]:

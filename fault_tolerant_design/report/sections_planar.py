@@ -16,11 +16,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fault_tolerant_design.analysis.max_k_curve import max_k_curve
 from fault_tolerant_design.analysis.planar_global import (
     PlanarAnalysis,
     analyze_planar,
     load_planar_task,
-    max_k_curve,
 )
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.design.catalog import catalog_dh
