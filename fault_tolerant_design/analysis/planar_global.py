@@ -258,18 +258,12 @@ def analyze_planar(
     """
     task = as_task(task, "planar")
     check_planar(task)
-    n = task.dof
-    k = n - 2 if failures is None else int(failures)
-    q_d = np.asarray(design_q, dtype=np.float64).reshape(-1)
-    if q_d.shape != (n,):
-        raise InvalidArgumentError(f"design_q must have {n} angles; got {q_d.shape}", q_d.shape)
-    if not (0 <= rtol < 1):
-        raise InvalidArgumentError(f"rtol must be in [0, 1); got {rtol}", rtol)
+    k, q_d = _design(task, design_q, failures, rtol)
     r0, r1 = reach_limits(task)
     d0 = float(np.linalg.norm(task.point(q_d[None])[0]))
     grid = _grid(distances, r0, r1, d0)
     i0 = int(np.argmin(np.abs(grid - d0)))
-    keep = kept_failure_sets(n, k, only)
+    keep = kept_failure_sets(task.dof, k, only)
     K_design = float(sigma_after_failure(task.jacobian(q_d[None]), k)[0, keep].min())
     curve = max_k_curve(
         task,
@@ -288,17 +282,10 @@ def analyze_planar(
     f = curve.K_max - (K_design - tol)
     d = curve.distance
     cross = _bisect_crossings(
-        task,
-        curve,
-        K_design - tol,
-        failures=k,
-        only=only,
-        rounds=bisection_rounds,
-        starts=starts,
-        seed=seed,
-    )
+        task, curve, K_design - tol, failures=k, only=only, rounds=bisection_rounds,
+        starts=starts, seed=seed,
+    )  # fmt: skip
     ivs = [iv for iv in _intervals(d, f, cross) if iv[1] > iv[0]]
-    pct = _area_pct(ivs, r0, r1)
     pct_d = float(100 * sum(b - a for a, b in ivs) / (r1 - r0))
     piece = next((iv for iv in ivs if iv[0] - 1e-12 <= d0 <= iv[1] + 1e-12), None)
     smaller = _area_pct([piece], r0, r1) if (len(ivs) > 1 and piece is not None) else None
@@ -307,11 +294,9 @@ def analyze_planar(
     )
     if progress is not None:
         progress(1)
-    mot = _motion(path, d, pairs)
+    mot = _motion(path, d, pairs) if pct_d >= min_motion_pct else None
     sing = tuple(float(0.5 * (d[i] + d[i + 1])) for i in jump_pairs)
     pct_b, mot_b = _before_singularity(sing, d0, ivs, path, d, pairs, (r0, r1))
-    if pct_d < min_motion_pct:
-        mot = None
     return PlanarAnalysis(
         curve=curve,
         reach=r1,
@@ -320,7 +305,7 @@ def analyze_planar(
         K_design=K_design,
         tolerance=tol,
         ft_intervals=tuple(ivs),
-        ft_workspace_pct=pct,
+        ft_workspace_pct=_area_pct(ivs, r0, r1),
         ft_workspace_pct_by_distance=pct_d,
         ft_smaller_piece_pct=smaller,
         path=path,
@@ -331,6 +316,20 @@ def analyze_planar(
         ft_workspace_pct_before_singularity=pct_b,
         joint_motion_before_singularity=mot_b,
     )
+
+
+def _design(
+    task: TaskKinematics, design_q: ArrayLike, failures: int | None, rtol: float
+) -> tuple[int, FloatArray]:
+    """The number of locked joints (default ``n - 2``) and the design configuration ``(n,)``."""
+    n = task.dof
+    k = n - 2 if failures is None else int(failures)
+    q_d = np.asarray(design_q, dtype=np.float64).reshape(-1)
+    if q_d.shape != (n,):
+        raise InvalidArgumentError(f"design_q must have {n} angles; got {q_d.shape}", q_d.shape)
+    if not (0 <= rtol < 1):
+        raise InvalidArgumentError(f"rtol must be in [0, 1); got {rtol}", rtol)
+    return k, q_d
 
 
 def _grid(distances: ArrayLike | int, r0: float, r1: float, d0: float) -> FloatArray:
