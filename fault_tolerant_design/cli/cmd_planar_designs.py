@@ -34,10 +34,6 @@ def _length(x: float, width: int = 7) -> str:
     return f"{x:{width}.4f}" if x == 0 or 1e-3 <= abs(x) < 1e4 else f"{x:{width}.4g}"
 
 
-def _perm(p: tuple[int, ...]) -> str:
-    return ",".join(str(i) for i in p)
-
-
 def run(args: argparse.Namespace) -> int:
     J = load_jacobian(args.jac)
     n_cols = J.shape[1]

@@ -99,14 +99,6 @@ def positive_float(text: str) -> float:
     return v
 
 
-def nonnegative_float(text: str) -> float:
-    """argparse type: a finite float >= 0."""
-    v = _float(text)
-    if v < 0:
-        raise argparse.ArgumentTypeError(f"{text!r} is not >= 0")
-    return v
-
-
 def seed_int(text: str) -> int:
     """argparse type: a non-negative integer seed."""
     try:
