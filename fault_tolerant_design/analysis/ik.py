@@ -231,7 +231,8 @@ class IKResult:
 
 
 def kinematics_angles(kin: Kinematics, Q0: ArrayLike) -> FloatArray:
-    """``(N, n)`` joint angles of ``kin`` from ``(N, n)``, ``(n,)`` or Pinocchio ``(N, nq)`` input.
+    """``(N, n)`` joint angles of ``kin`` (a new array) from ``(N, n)``, ``(n,)`` or Pinocchio
+    ``(N, nq)`` input (:meth:`~fault_tolerant_design.engine.forward.ForwardKinematics.joint_angles`).
 
     Raises:
         InvalidArgumentError: If ``kin`` is not a :class:`Kinematics` or the angles are not
@@ -241,20 +242,7 @@ def kinematics_angles(kin: Kinematics, Q0: ArrayLike) -> FloatArray:
         raise InvalidArgumentError(
             f"kin must be a fault_tolerant_design.Kinematics; got {type(kin).__name__}", kin
         )
-    try:
-        A = np.array(Q0, dtype=np.float64, ndmin=2)
-    except (TypeError, ValueError):
-        raise InvalidArgumentError(f"joint angles must be numeric; got {Q0!r}", Q0) from None
-    if A.ndim != 2:
-        raise InvalidArgumentError(f"joint angles must be (N, {kin.n}); got {A.shape}", A.shape)
-    if A.shape[1] != kin.n and A.shape[1] == kin.robot.nq:
-        A = kin.robot.q_to_angles(A)
-    if A.shape[1] != kin.n or not np.all(np.isfinite(A)):
-        raise InvalidArgumentError(
-            f"joint angles must be finite with last dimension {kin.n}; got shape {A.shape}",
-            A.shape,
-        )
-    return A
+    return kin.joint_angles(Q0)
 
 
 def solve_ik(

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold
+from fault_tolerant_design.analysis.manifold_max import MaximizeResult, maximize_on_manifold
 from fault_tolerant_design.analysis.max_k_curve import MaxKCurve
 from fault_tolerant_design.analysis.tasks import TaskKinematics, wrap_angle
 from fault_tolerant_design.core.measures import sigma_after_failure
@@ -49,17 +49,7 @@ def local_K(
         idx = [i0 + c * s for c in chains]
         Q = np.array([state[c] for c in chains])
         T = np.stack([d[idx], np.zeros(len(idx))], axis=1)
-        res = maximize_on_manifold(
-            task,
-            Q,
-            T,
-            failures=failures,
-            only=only,
-            initial_radius=0.02,
-            min_radius=1e-6,
-            max_iterations=120,
-            threshold=curve.K_max[idx] - 0.1 * tol,
-        )
+        res = _continue(task, Q, T, curve.K_max[idx] - 0.1 * tol, failures, only, 120)
         for j, (c, i) in enumerate(zip(chains, idx, strict=True)):
             K[i] = res.K[j]
             state[c] = res.configurations[j].copy()
@@ -107,17 +97,7 @@ def least_motion_path(
     for i in range(ia, ib):
         prev = nodes[-1]
         T = np.tile([d[i + 1], 0.0], (len(prev), 1))
-        res = maximize_on_manifold(
-            task,
-            prev,
-            T,
-            failures=failures,
-            only=only,
-            initial_radius=0.02,
-            min_radius=1e-6,
-            max_iterations=60,
-            threshold=curve.K_max[i + 1] - 0.1 * tol,
-        )
+        res = _continue(task, prev, T, curve.K_max[i + 1] - 0.1 * tol, failures, only, 60)
         good = (res.K >= curve.K_max[i + 1] - tol) & (res.position_error < 1e-9)
         Q = np.concatenate([res.configurations[good], maximisers(i + 1)])
         if len(Q) == 0:
@@ -140,3 +120,27 @@ def least_motion_path(
     path = np.array([nodes[t][idx[t]] for t in range(len(nodes))])
     steps = np.linalg.norm(wrap_angle(np.diff(path, axis=0)), axis=1).tolist()
     return path, steps
+
+
+def _continue(
+    task: TaskKinematics,
+    Q: FloatArray,
+    T: FloatArray,
+    threshold: FloatArray | float,
+    failures: int,
+    only: Sequence[Sequence[int]] | None,
+    max_iterations: int,
+) -> MaximizeResult:
+    """Local maximisation at the task points ``T`` from the neighbouring configurations ``Q``,
+    stopped at ``threshold`` (a continuation step of a path)."""
+    return maximize_on_manifold(
+        task,
+        Q,
+        T,
+        failures=failures,
+        only=only,
+        initial_radius=0.02,
+        min_radius=1e-6,
+        max_iterations=max_iterations,
+        threshold=threshold,
+    )

@@ -194,7 +194,7 @@ class ForwardKinematics:
                 entries.
         """
         A, _ = self._q(Q)
-        return A.copy() if A is Q else A
+        return A.copy() if isinstance(Q, np.ndarray) and np.shares_memory(A, Q) else A
 
     def _q(self, Q: ArrayLike) -> tuple[NDArray[np.float64], bool]:
         try:
