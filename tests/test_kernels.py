@@ -190,6 +190,7 @@ def test_kinova_accepts_pinocchio_q():
     A = kin.joint_angles(q)  # the public accessor: (N, n) angles, converted from (N, nq)
     assert A.shape == (6, kin.n) and np.allclose(A, a, atol=1e-12)
     assert kin.joint_angles(a[0]).shape == (1, kin.n)
+    assert not np.shares_memory(kin.joint_angles(a), a)  # a new array, never a view
     with pytest.raises(InvalidArgumentError):
         kin.joint_angles(np.full((2, kin.n), np.nan))
 
