@@ -202,7 +202,21 @@ def _planar_designs() -> list[ReferenceDesign]:
 def _solved(
     name: str, jac: str, cols: tuple[int, ...] | None, task: str, reference: str
 ) -> ReferenceDesign:
-    J = named_jacobian(jac)
+    return _from_jacobian(name, named_jacobian(jac), jac, cols, task, reference)
+
+
+def _from_jacobian(
+    name: str,
+    J: ArrayLike,
+    jacobian: str,
+    cols: Sequence[int] | None,
+    task: str,
+    reference: str,
+    method: str = "dh_from_jacobian (Chapter 3)",
+    extra: dict[str, Any] | None = None,
+) -> ReferenceDesign:
+    """The design of ``J`` in column order ``cols`` by the DH-from-Jacobian solver, with its
+    provenance (``extra`` numbers recorded before ``method``)."""
     sol = dh_from_jacobian(J, columns=cols)
     return ReferenceDesign(
         name=name,
@@ -210,11 +224,12 @@ def _solved(
         task=task,
         source={
             "reference": reference,
-            "jacobian": jac,
+            "jacobian": jacobian,
             "columns": list(sol.columns),
             "convention": sol.convention,
             "residual": sol.residual,
-            "method": "dh_from_jacobian (Chapter 3)",
+            **{k: float(v) for k, v in (extra or {}).items()},
+            "method": method,
         },
         source_jacobian=apply_signed_permutation(J, sol.columns),
         residual=sol.residual,
@@ -266,23 +281,15 @@ def mixed_positioning_jacobian() -> NDArray[np.float64]:
 
 
 def _mixed() -> ReferenceDesign:
-    J = mixed_positioning_jacobian()
-    sol = dh_from_jacobian(J)
-    return ReferenceDesign(
-        name="mixed_positioning_rprp",
-        dh=sol.dh,
-        task="position",
-        source={
-            "reference": "beyond the reference (Section 8.2): eq 91 with unit positional "
-            "columns, joints 2 and 4 prismatic",
-            "jacobian": "mixed_positioning_jacobian",
-            "columns": list(sol.columns),
-            "convention": sol.convention,
-            "residual": sol.residual,
-            "method": "dh_from_jacobian (Chapter 3, prismatic columns)",
-        },
-        source_jacobian=J,
-        residual=sol.residual,
+    return _from_jacobian(
+        "mixed_positioning_rprp",
+        mixed_positioning_jacobian(),
+        "mixed_positioning_jacobian",
+        None,
+        "position",
+        "beyond the reference (Section 8.2): eq 91 with unit positional columns, joints 2 and 4 "
+        "prismatic",
+        "dh_from_jacobian (Chapter 3, prismatic columns)",
     )
 
 
@@ -498,20 +505,13 @@ def order_design(
         NotRevoluteError: If ``J`` is not revolute within the default tolerance.
         InvalidArgumentError: If ``order`` is not a permutation of its columns.
     """
-    sol = dh_from_jacobian(J, columns=order)  # validates the order
-    return ReferenceDesign(
-        name=name,
-        dh=sol.dh,
-        task="full",
-        source={
-            "reference": note,
-            "jacobian": jacobian,
-            "columns": list(sol.columns),
-            "convention": sol.convention,
-            "residual": sol.residual,
-            "R_max": float(R_max),
-            "method": "column-order sweep + dh_from_jacobian (Chapter 3)",
-        },
-        source_jacobian=apply_signed_permutation(J, sol.columns),
-        residual=sol.residual,
+    return _from_jacobian(  # dh_from_jacobian validates the order
+        name,
+        J,
+        jacobian,
+        order,
+        "full",
+        note,
+        "column-order sweep + dh_from_jacobian (Chapter 3)",
+        {"R_max": R_max},
     )
