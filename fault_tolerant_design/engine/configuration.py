@@ -15,15 +15,15 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.engine.chain import PRISMATIC_JOINTS, frame_id
+from fault_tolerant_design.engine.chain import PRISMATIC_JOINTS, angle_array, frame_id
 from fault_tolerant_design.errors import InvalidArgumentError
 
 if TYPE_CHECKING:  # pragma: no cover
     import pinocchio as pin
 
-__all__ = ["Configuration", "ReferenceFrame", "pinocchio_reference_frame"]
+__all__ = ["Configuration", "PinocchioReference", "ReferenceFrame", "pinocchio_reference_frame"]
 
 ReferenceFrame = Literal["local_world_aligned", "world", "local"]
 
@@ -133,3 +133,94 @@ class Configuration:
         raw = np.ascontiguousarray(np.asarray(H)).ravel(order="C")
         nv = self.model.nv
         return np.array(raw.reshape((6, nv, nv), order="F"))
+
+
+class PinocchioReference:
+    """The per-configuration Pinocchio methods of :class:`~fault_tolerant_design.engine.model.RobotModel`
+    (one configuration at a time: the reference of every batched kernel).
+
+    Attributes:
+        model: The Pinocchio model (provided by the robot).
+        tool_frame: The tool frame's name (provided by the robot).
+    """
+
+    model: pin.Model
+    tool_frame: str
+
+    def angles_to_q(self, angles: ArrayLike) -> NDArray[np.float64]:  # pragma: no cover
+        """Pinocchio configurations of joint angles (implemented by the robot)."""
+        raise NotImplementedError
+
+    def configuration(self, angles: ArrayLike) -> Configuration:
+        """Pinocchio data for one configuration (joint Jacobians and frame placements computed).
+
+        Args:
+            angles: Shape ``(nv,)`` [rad].
+
+        Returns:
+            The configuration.
+
+        Raises:
+            InvalidArgumentError: If ``angles`` is not of shape ``(nv,)``.
+        """
+        a = angle_array(angles, self.model.nv)
+        if a.ndim != 1:
+            raise InvalidArgumentError(
+                f"expected one configuration ({self.model.nv},); got {a.shape}", a.shape
+            )
+        return Configuration.at(self.model, self.angles_to_q(a), a)
+
+    def transform_tool_to_base(self, angles: ArrayLike) -> NDArray[np.float64]:
+        """Homogeneous transform ``(4, 4)`` of the tool frame in the base frame (Pinocchio)."""
+        return np.array(self.configuration(angles).frame_placement(self.tool_frame).homogeneous)
+
+    def jacobian(
+        self,
+        angles: ArrayLike,
+        reference_frame: ReferenceFrame = "local_world_aligned",
+        frame: str | None = None,
+    ) -> NDArray[np.float64]:
+        """Geometric Jacobian ``(6, nv)`` (linear rows first) through Pinocchio.
+
+        Args:
+            angles: Shape ``(nv,)`` [rad].
+            reference_frame: ``"local_world_aligned"`` (at the frame origin, base-aligned axes;
+                the default and the toolkit's convention), ``"world"`` or ``"local"``.
+            frame: Frame name (default: the tool frame).
+
+        Returns:
+            Shape ``(6, nv)``.
+
+        Raises:
+            InvalidArgumentError: If ``angles`` or ``reference_frame`` is invalid.
+            UnknownNameError: If ``frame`` is unknown.
+        """
+        cfg = self.configuration(angles)
+        return cfg.frame_jacobian(frame or self.tool_frame, reference_frame)
+
+    def jacobian_derivative(
+        self,
+        angles: ArrayLike,
+        reference_frame: ReferenceFrame = "local_world_aligned",
+        frame: str | None = None,
+    ) -> NDArray[np.float64]:
+        """``dJ/dq`` through Pinocchio's kinematic Hessian: ``H[r, c, i] = dJ[r, c] / dq_i``.
+
+        Pinocchio 4.1's ``getFrameKinematicHessian`` returns the tensor with a memory order that
+        numpy misreads; its buffer is reinterpreted in Fortran order (verified against finite
+        differences in ``tests/test_model.py``).
+
+        Args:
+            angles: Shape ``(nv,)`` [rad].
+            reference_frame: As in :meth:`jacobian`.
+            frame: Frame name (default: the tool frame).
+
+        Returns:
+            Shape ``(6, nv, nv)``.
+
+        Raises:
+            InvalidArgumentError: If ``angles`` or ``reference_frame`` is invalid.
+            UnknownNameError: If ``frame`` is unknown.
+        """
+        cfg = self.configuration(angles)
+        return cfg.frame_jacobian_derivative(frame or self.tool_frame, reference_frame)

@@ -50,15 +50,11 @@ from fault_tolerant_design.engine.chain import (
     serial_chain,
     vector,
 )
-from fault_tolerant_design.engine.configuration import (
-    Configuration,
-    ReferenceFrame,
-)
+from fault_tolerant_design.engine.configuration import PinocchioReference
 from fault_tolerant_design.engine.dh_model import dh_model
 from fault_tolerant_design.engine.example_robots import example_robot
 from fault_tolerant_design.errors import (
     InputFileError,
-    InvalidArgumentError,
     ModelError,
     UnknownNameError,
     URDFError,
@@ -77,7 +73,7 @@ _BYTES_PER_ANGLE_FACTOR = 16
 
 
 @dataclass(frozen=True, eq=False)
-class RobotModel:
+class RobotModel(PinocchioReference):
     """A serial arm of revolute (and prismatic) joints on Pinocchio with a tool frame.
 
     Attributes:
@@ -443,81 +439,6 @@ class RobotModel:
         )
         rng = make_rng(seed)
         return self.lower + (self.upper - self.lower) * rng.random((int(n), self.nv))
-
-    # ------------------------------------------------------------------ Pinocchio reference
-    def configuration(self, angles: ArrayLike) -> Configuration:
-        """Pinocchio data for one configuration (joint Jacobians and frame placements computed).
-
-        Args:
-            angles: Shape ``(nv,)`` [rad].
-
-        Returns:
-            The configuration.
-
-        Raises:
-            InvalidArgumentError: If ``angles`` is not of shape ``(nv,)``.
-        """
-        a = angle_array(angles, self.nv)
-        if a.ndim != 1:
-            raise InvalidArgumentError(
-                f"expected one configuration ({self.nv},); got {a.shape}", a.shape
-            )
-        return Configuration.at(self.model, self.angles_to_q(a), a)
-
-    def transform_tool_to_base(self, angles: ArrayLike) -> NDArray[np.float64]:
-        """Homogeneous transform ``(4, 4)`` of the tool frame in the base frame (Pinocchio)."""
-        return np.array(self.configuration(angles).frame_placement(self.tool_frame).homogeneous)
-
-    def jacobian(
-        self,
-        angles: ArrayLike,
-        reference_frame: ReferenceFrame = "local_world_aligned",
-        frame: str | None = None,
-    ) -> NDArray[np.float64]:
-        """Geometric Jacobian ``(6, nv)`` (linear rows first) through Pinocchio.
-
-        Args:
-            angles: Shape ``(nv,)`` [rad].
-            reference_frame: ``"local_world_aligned"`` (at the frame origin, base-aligned axes;
-                the default and the toolkit's convention), ``"world"`` or ``"local"``.
-            frame: Frame name (default: the tool frame).
-
-        Returns:
-            Shape ``(6, nv)``.
-
-        Raises:
-            InvalidArgumentError: If ``angles`` or ``reference_frame`` is invalid.
-            UnknownNameError: If ``frame`` is unknown.
-        """
-        cfg = self.configuration(angles)
-        return cfg.frame_jacobian(frame or self.tool_frame, reference_frame)
-
-    def jacobian_derivative(
-        self,
-        angles: ArrayLike,
-        reference_frame: ReferenceFrame = "local_world_aligned",
-        frame: str | None = None,
-    ) -> NDArray[np.float64]:
-        """``dJ/dq`` through Pinocchio's kinematic Hessian: ``H[r, c, i] = dJ[r, c] / dq_i``.
-
-        Pinocchio 4.1's ``getFrameKinematicHessian`` returns the tensor with a memory order that
-        numpy misreads; its buffer is reinterpreted in Fortran order (verified against finite
-        differences in ``tests/test_model.py``).
-
-        Args:
-            angles: Shape ``(nv,)`` [rad].
-            reference_frame: As in :meth:`jacobian`.
-            frame: Frame name (default: the tool frame).
-
-        Returns:
-            Shape ``(6, nv, nv)``.
-
-        Raises:
-            InvalidArgumentError: If ``angles`` or ``reference_frame`` is invalid.
-            UnknownNameError: If ``frame`` is unknown.
-        """
-        cfg = self.configuration(angles)
-        return cfg.frame_jacobian_derivative(frame or self.tool_frame, reference_frame)
 
     def __repr__(self) -> str:
         return (
