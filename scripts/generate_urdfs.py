@@ -3,7 +3,7 @@
 
 Usage: python scripts/generate_urdfs.py [--out DIR] [NAME ...]
 
-The designs are computed by fault_tolerant_design.design.catalog.catalog_designs() from the reference's
+The designs are computed by fault_tolerant_design.design.reference_designs.catalog_designs() from the reference's
 data (Tables 2, 3, 8, 11, 13, 16, 18 and eqs 32, 41, 91, 98, 99, 125); the 7R min/max-reach arms
 are the extremes of the column-order sweep over all 7! orders of (98) and (99) (seeded, so a second
 run writes byte-identical files). tests/test_catalog.py fails if a committed file differs from what

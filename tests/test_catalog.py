@@ -19,7 +19,6 @@ import yourdfpy
 from fault_tolerant_design.core.jacobians import gram
 from fault_tolerant_design.design.catalog import (
     CATALOG_DIR,
-    catalog_designs,
     catalog_dh,
     catalog_names,
     catalog_path,
@@ -27,6 +26,7 @@ from fault_tolerant_design.design.catalog import (
     write_catalog,
 )
 from fault_tolerant_design.design.dh import dh_jacobian, dh_tool_pose
+from fault_tolerant_design.design.reference_designs import catalog_designs
 from fault_tolerant_design.design.urdf_dh import dh_from_urdf
 from fault_tolerant_design.errors import (
     InvalidArgumentError,
@@ -306,7 +306,7 @@ def test_fault_tolerance_of_catalog_arms_at_design():
 
 
 def test_mixed_catalog_arm_has_prismatic_joints():
-    from fault_tolerant_design.design.catalog import mixed_positioning_jacobian
+    from fault_tolerant_design.design.reference_designs import mixed_positioning_jacobian
 
     dh = catalog_dh("mixed_positioning_rprp")
     assert dh.joint_types == ("revolute", "prismatic", "revolute", "prismatic")

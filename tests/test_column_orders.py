@@ -13,7 +13,7 @@ import pytest
 
 from fault_tolerant_design.cli import main
 from fault_tolerant_design.core.jacobians import named_jacobian
-from fault_tolerant_design.design.catalog import MAX_ORDERS, MIN_ORDERS, catalog_sidecar
+from fault_tolerant_design.design.catalog import catalog_sidecar
 from fault_tolerant_design.design.column_orders import (
     column_orders,
     order_designs,
@@ -25,6 +25,7 @@ from fault_tolerant_design.design.reach import (
     dh_positions_and_jacobians,
     max_reach,
 )
+from fault_tolerant_design.design.reference_designs import MAX_ORDERS, MIN_ORDERS
 from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError
 

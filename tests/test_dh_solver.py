@@ -7,12 +7,12 @@ from hypothesis import strategies as st
 
 from fault_tolerant_design.core.jacobians import gram, named_jacobian
 from fault_tolerant_design.core.signed_permutations import apply_signed_permutation
-from fault_tolerant_design.design.catalog import planar_dh_from_jacobian
 from fault_tolerant_design.design.dh import DHTable, dh_jacobian
 from fault_tolerant_design.design.dh_from_jacobian import (
     dh_from_jacobian,
     nearest_revolute_jacobian,
 )
+from fault_tolerant_design.design.reference_designs import planar_dh_from_jacobian
 from fault_tolerant_design.errors import (
     InvalidArgumentError,
     InvalidJacobianError,

@@ -26,7 +26,7 @@ from hypothesis import strategies as st
 import fault_tolerant_design as ftd
 from fault_tolerant_design.core import jacobians, measures, nullspace, signed_permutations
 from fault_tolerant_design.core.jacobians import named_jacobian
-from fault_tolerant_design.design import catalog, dh, planar, urdf_dh
+from fault_tolerant_design.design import catalog, dh, planar, reference_designs, urdf_dh
 from fault_tolerant_design.design.catalog import CATALOG_DIR
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.errors import (
@@ -53,6 +53,7 @@ SWEPT_MODULES = (
     dh,
     planar,
     catalog,
+    reference_designs,
     urdf_dh,
 )
 api = SimpleNamespace(

@@ -122,7 +122,8 @@ def test_8r_design_through_dh_urdf_and_analyze(tmp_path, capsys):
     import json
 
     from fault_tolerant_design.cli import main
-    from fault_tolerant_design.design.catalog import order_design, write_design
+    from fault_tolerant_design.design.catalog import write_design
+    from fault_tolerant_design.design.reference_designs import order_design
 
     opt, _ = synthesize(rows=6, joints=8, approach="isotropy", starts=1, seed=1)
     J = opt[0].jacobian

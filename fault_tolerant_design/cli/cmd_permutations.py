@@ -13,12 +13,13 @@ from pathlib import Path
 
 from fault_tolerant_design.analysis.column_order_runs import run_column_order_sweep
 from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, load_jacobian
-from fault_tolerant_design.design.catalog import order_design, write_design
+from fault_tolerant_design.design.catalog import write_design
 from fault_tolerant_design.design.column_orders import (
     MAX_UNLIMITED_JOINTS,
     ColumnOrderSweep,
 )
 from fault_tolerant_design.design.dh_from_jacobian import nearest_revolute_jacobian
+from fault_tolerant_design.design.reference_designs import order_design
 from fault_tolerant_design.errors import InputFileError, InvalidArgumentError
 
 from .common import emit_json, positive_int

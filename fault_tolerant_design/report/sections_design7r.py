@@ -65,8 +65,9 @@ def _synthesis_comparisons(s1: Any, s2: Any) -> list[Comparison]:
 def _eight_r(ctx: ReportContext, s8: Any) -> dict[str, Any]:
     """The best 6 x 8 optimum through DH, URDF and the joint-space analysis, beside 7r_eq98_min."""
     from fault_tolerant_design.analysis.joint_space import analyze
-    from fault_tolerant_design.design.catalog import order_design, write_design
+    from fault_tolerant_design.design.catalog import write_design
     from fault_tolerant_design.design.reach import max_reach
+    from fault_tolerant_design.design.reference_designs import order_design
     from fault_tolerant_design.engine.loading import load_robot
 
     J = s8.best.jacobian
