@@ -62,7 +62,7 @@ def stages(kin: Kinematics, Q: np.ndarray) -> dict[str, float]:
     N, n = Q.shape
     L = _lanes.L
     nblk = (N + L - 1) // L
-    desc = (kin._Xr, kin._Xp, kin._Tr, kin._Tp)
+    desc = kin._arm
     pos, rot, J6 = np.empty((N, 3)), np.empty((N, 3, 3)), np.empty((N, 6, n))
     K, SIG, LOW, GRAD = np.empty(N), np.empty((N, n)), np.empty(N, bool), np.empty((N, n))
 

@@ -160,10 +160,17 @@ class ForwardKinematics:
             Xp[j - 1] = C_prev.T @ M.translation
             C_prev = C
         frame = model.frames[self.robot.tool_frame_id]
-        self._Xr = np.ascontiguousarray(Xr)
-        self._Xp = np.ascontiguousarray(Xp)
-        self._Tr = np.ascontiguousarray(C_prev.T @ frame.placement.rotation)
-        self._Tp = np.ascontiguousarray(C_prev.T @ frame.placement.translation)
+        #: The arm as the lane kernels read it: joint rotations ``(n, 3, 3)``, joint translations
+        #: ``(n, 3)``, tool rotation ``(3, 3)`` and tool translation ``(3,)``.
+        self._arm = tuple(
+            np.ascontiguousarray(x)
+            for x in (
+                Xr,
+                Xp,
+                C_prev.T @ frame.placement.rotation,
+                C_prev.T @ frame.placement.translation,
+            )
+        )
 
     # ------------------------------------------------------------------ basics
     @property
@@ -252,18 +259,7 @@ class ForwardKinematics:
         pos = np.empty((N, 3))
         rot = np.empty((N, 3, 3))
         J6 = np.empty((N, 6, self.n))
-        run_blocks(
-            lanes().fk_range,
-            N,
-            A,
-            self._Xr,
-            self._Xp,
-            self._Tr,
-            self._Tp,
-            pos,
-            rot,
-            J6,
-        )
+        run_blocks(lanes().fk_range, N, A, *self._arm, pos, rot, J6)
         return pos, rot, J6
 
     # ------------------------------------------------------------------ kinematics
@@ -362,9 +358,5 @@ class ForwardKinematics:
                 "Kinematics evaluates it through Pinocchio",
                 self.robot.name,
             )
-        return {
-            "joint_rotations": self._Xr.copy(),
-            "joint_translations": self._Xp.copy(),
-            "tool_rotation": self._Tr.copy(),
-            "tool_translation": self._Tp.copy(),
-        }
+        keys = ("joint_rotations", "joint_translations", "tool_rotation", "tool_translation")
+        return {k: x.copy() for k, x in zip(keys, self._arm, strict=True)}

@@ -134,10 +134,7 @@ class Kinematics(ForwardKinematics):
                 lanes().k1_range,
                 N,
                 A,
-                self._Xr,
-                self._Xp,
-                self._Tr,
-                self._Tp,
+                *self._arm,
                 tuple(self.rows.tolist()),  # a tuple: the kernel specialises on the row count
                 want_grad,
                 K,
