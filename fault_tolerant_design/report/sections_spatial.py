@@ -140,7 +140,7 @@ def section_table_5(ctx: ReportContext) -> Section:
         key="table5",
         title="Table 5: beta pairs for parallel consecutive axes",
         comparisons=tuple(comps),
-        text="`twist_constraints.parallel_beta_pairs`: both unit normals of the plane of v_i, v_{i+1}.",
+        text="`positioning.parallel_beta_pairs`: both unit normals of the plane of v_i, v_{i+1}.",
         data=data,
     )
 
