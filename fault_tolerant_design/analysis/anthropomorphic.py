@@ -9,7 +9,7 @@ The PA-10 (Table 16) moves its third joint to the frame of the fourth (Table 17)
    same configurations (common random numbers), uniform in ``[-pi, pi)^7``; each mean carries its
    standard error.
 2. *d7 sweep* (eq 115): for ``a = 2`` and ``d_7 = 0, 0.1, ..., 2`` (21 arms), the ``K + I``
-   null-space ascent (:func:`~fault_tolerant_design.analysis.ik.ascend_in_nullspace`) from the
+   null-space ascent (:func:`~fault_tolerant_design.analysis.nullspace_ascent.ascend_in_nullspace`) from the
    ``starts`` configurations of a seeded cloud with the largest ``K``; the arm and configuration
    with the largest ``K`` at the ascent end points are chosen (eq 125). The reference ascends from
    all 10^6 configurations; pruning by ``K`` keeps the cost bounded, and the result is reported

@@ -183,7 +183,7 @@ def analyze(
 
     Args:
         robot: A :class:`~fault_tolerant_design.engine.model.RobotModel` or a name/path for
-            :func:`~fault_tolerant_design.engine.model.load_robot`.
+            :func:`~fault_tolerant_design.engine.loading.load_robot`.
         samples: Number of uniform random configurations within the joint limits.
         seed: Random seed (``None`` -> :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`).
         failures: Number ``k`` of simultaneously locked joints.

@@ -195,7 +195,7 @@ def as_task(
         robot: A :class:`TaskKinematics` (returned as is); an engine ``Kinematics`` (its task is
             used); a ``RobotModel``; a ``DHTable`` (its joint values are the full DH joint
             variables ``theta + q``, see ``RobotModel.from_dh``); or anything
-            :func:`~fault_tolerant_design.engine.model.load_robot` accepts.
+            :func:`~fault_tolerant_design.engine.loading.load_robot` accepts.
         task: The task kind for a robot that is not yet kinematics (default ``"position"``);
             must match ``robot.task`` when ``robot`` already has one.
 

@@ -120,7 +120,7 @@ class ForwardKinematics:
 
     Args:
         robot: A :class:`~fault_tolerant_design.engine.model.RobotModel` or anything
-            :func:`~fault_tolerant_design.engine.model.load_robot` accepts.
+            :func:`~fault_tolerant_design.engine.loading.load_robot` accepts.
         task: ``"full"`` (6 rows), ``"position"`` (3 rows) or ``"planar"`` (rows x, y).
 
     Raises:

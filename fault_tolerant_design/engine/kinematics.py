@@ -105,14 +105,8 @@ def _min_norm_hull(Gs: NDArray[np.float64], mask: NDArray[np.bool_]) -> NDArray[
 class Kinematics(ForwardKinematics):
     """Batched kinematics and fault-tolerance measures of a robot for one task space.
 
-    Args:
-        robot: A :class:`~fault_tolerant_design.engine.model.RobotModel` or anything
-            :func:`~fault_tolerant_design.engine.loading.load_robot` accepts.
-        task: ``"full"`` (6 rows), ``"position"`` (3 rows) or ``"planar"`` (rows x, y).
-
-    Raises:
-        InvalidArgumentError: If ``task`` is unknown.
-        UnknownNameError: If ``robot`` is a name that cannot be resolved.
+    Built like :class:`~fault_tolerant_design.engine.forward.ForwardKinematics` (the same
+    ``robot`` and ``task`` arguments, the same errors).
     """
 
     # ------------------------------------------------------------------ fault tolerance

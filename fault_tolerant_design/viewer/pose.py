@@ -1,7 +1,7 @@
 """What the viewer draws of an arm: its joints, tool frame and critical joints at one configuration.
 
 Robots are :class:`~fault_tolerant_design.engine.model.RobotModel` objects (names and URDF paths go
-through :func:`~fault_tolerant_design.engine.model.load_robot`, the one reader of sidecars); frame
+through :func:`~fault_tolerant_design.engine.loading.load_robot`, the one reader of sidecars); frame
 placements come from :meth:`RobotModel.configuration
 <fault_tolerant_design.engine.model.RobotModel.configuration>` and the task rows of the Jacobian
 from :class:`~fault_tolerant_design.engine.kinematics.Kinematics`, so "task" means here what it
@@ -36,7 +36,7 @@ __all__ = [
     "pose_arm",
 ]
 
-#: A robot model, or a name / URDF path that :func:`~fault_tolerant_design.engine.model.load_robot`
+#: A robot model, or a name / URDF path that :func:`~fault_tolerant_design.engine.loading.load_robot`
 #: accepts.
 RobotLike = Union[RobotModel, str, "os.PathLike[str]"]
 
