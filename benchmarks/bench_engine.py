@@ -35,7 +35,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import numpy as np
 
 from fault_tolerant_design.engine.kinematics import Kinematics
-from fault_tolerant_design.engine.model import load_robot
+from fault_tolerant_design.engine.loading import load_robot
 
 
 def naive_K(robot, Q):  # type: ignore[no-untyped-def]
@@ -62,7 +62,7 @@ def stages(kin: Kinematics, Q: np.ndarray) -> dict[str, float]:
     N, n = Q.shape
     L = _lanes.L
     nblk = (N + L - 1) // L
-    desc = (kin._Xr, kin._Xp, kin._Tr, kin._Tp)
+    desc = kin._arm
     pos, rot, J6 = np.empty((N, 3)), np.empty((N, 3, 3)), np.empty((N, 6, n))
     K, SIG, LOW, GRAD = np.empty(N), np.empty((N, n)), np.empty(N, bool), np.empty((N, n))
 

@@ -9,7 +9,8 @@ from fault_tolerant_design.core.measures import fault_tolerance_index, sigma_aft
 from fault_tolerant_design.design.catalog import catalog_names
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.engine.kinematics import Kinematics
-from fault_tolerant_design.engine.model import RobotModel, load_robot
+from fault_tolerant_design.engine.loading import load_robot
+from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from tests.test_model import MODIFIED_ARM, TWO_LINK_URDF
 
@@ -189,6 +190,7 @@ def test_kinova_accepts_pinocchio_q():
     A = kin.joint_angles(q)  # the public accessor: (N, n) angles, converted from (N, nq)
     assert A.shape == (6, kin.n) and np.allclose(A, a, atol=1e-12)
     assert kin.joint_angles(a[0]).shape == (1, kin.n)
+    assert not np.shares_memory(kin.joint_angles(a), a)  # a new array, never a view
     with pytest.raises(InvalidArgumentError):
         kin.joint_angles(np.full((2, kin.n), np.nan))
 
@@ -196,7 +198,7 @@ def test_kinova_accepts_pinocchio_q():
 def test_one_task_type():
     from typing import get_args
 
-    from fault_tolerant_design.engine.kinematics import Task
+    from fault_tolerant_design.engine.forward import Task
 
     assert get_args(Task) == ("planar", "position", "full")
     assert [Kinematics("panda", t).m for t in get_args(Task)] == [2, 3, 6]

@@ -4,11 +4,8 @@ equivalence study (clusters J2 = Q J1 S, alignment with the printed matrices).""
 import numpy as np
 import pytest
 
-from fault_tolerant_design.core.jacobians import (
-    align_jacobians,
-    apply_signed_permutation,
-    named_jacobian,
-)
+from fault_tolerant_design.core.jacobians import named_jacobian
+from fault_tolerant_design.core.signed_permutations import align_jacobians, apply_signed_permutation
 from fault_tolerant_design.design.equivalence import synthesis_study
 from fault_tolerant_design.design.synthesis import (
     approach_objective,
@@ -125,7 +122,8 @@ def test_8r_design_through_dh_urdf_and_analyze(tmp_path, capsys):
     import json
 
     from fault_tolerant_design.cli import main
-    from fault_tolerant_design.design.catalog import order_design, write_design
+    from fault_tolerant_design.design.catalog import write_design
+    from fault_tolerant_design.design.reference_designs import order_design
 
     opt, _ = synthesize(rows=6, joints=8, approach="isotropy", starts=1, seed=1)
     J = opt[0].jacobian

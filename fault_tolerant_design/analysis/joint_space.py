@@ -18,7 +18,8 @@ from numpy.typing import NDArray
 
 from fault_tolerant_design.core.measures import failure_sets
 from fault_tolerant_design.engine.kinematics import Kinematics
-from fault_tolerant_design.engine.model import RobotModel, load_robot
+from fault_tolerant_design.engine.loading import load_robot
+from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED
 from fault_tolerant_design.validation import integer
@@ -182,7 +183,7 @@ def analyze(
 
     Args:
         robot: A :class:`~fault_tolerant_design.engine.model.RobotModel` or a name/path for
-            :func:`~fault_tolerant_design.engine.model.load_robot`.
+            :func:`~fault_tolerant_design.engine.loading.load_robot`.
         samples: Number of uniform random configurations within the joint limits.
         seed: Random seed (``None`` -> :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`).
         failures: Number ``k`` of simultaneously locked joints.

@@ -3,7 +3,7 @@
 Every manifold, IK and workspace routine of :mod:`fault_tolerant_design.analysis` works on an
 object following :class:`TaskKinematics`; :class:`EngineTask` is the adapter over the engine's
 :class:`~fault_tolerant_design.engine.kinematics.Kinematics`, and :func:`as_task` builds it from
-anything the engine loads. The task kind is the engine's :data:`~fault_tolerant_design.engine.kinematics.Task`:
+anything the engine loads. The task kind is the engine's :data:`~fault_tolerant_design.engine.forward.Task`:
 
 * ``"planar"``: task point ``(x, y)`` [m], 2 rows;
 * ``"position"``: task point ``(x, y, z)`` [m], 3 rows;
@@ -22,7 +22,8 @@ from typing import TYPE_CHECKING, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.engine.kinematics import Kinematics, Task
+from fault_tolerant_design.engine.forward import Task
+from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -194,7 +195,7 @@ def as_task(
         robot: A :class:`TaskKinematics` (returned as is); an engine ``Kinematics`` (its task is
             used); a ``RobotModel``; a ``DHTable`` (its joint values are the full DH joint
             variables ``theta + q``, see ``RobotModel.from_dh``); or anything
-            :func:`~fault_tolerant_design.engine.model.load_robot` accepts.
+            :func:`~fault_tolerant_design.engine.loading.load_robot` accepts.
         task: The task kind for a robot that is not yet kinematics (default ``"position"``);
             must match ``robot.task`` when ``robot`` already has one.
 
@@ -217,7 +218,8 @@ def as_task(
                 f"task {task!r} requested for kinematics of task {robot.task!r}", task
             )
         return robot
-    from fault_tolerant_design.engine.model import RobotModel, load_robot
+    from fault_tolerant_design.engine.loading import load_robot
+    from fault_tolerant_design.engine.model import RobotModel
 
     kind: Task = "position" if task is None else task
     if isinstance(robot, RobotModel):

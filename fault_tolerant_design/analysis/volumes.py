@@ -180,7 +180,8 @@ def _check_positive_int(name: str, v: object) -> int:
 
 def _volume_robot(robot: Any) -> Any:
     """Load ``robot`` and check it is a spatial arm with 7 joints (raises otherwise)."""
-    from fault_tolerant_design.engine.model import RobotModel, load_robot
+    from fault_tolerant_design.engine.loading import load_robot
+    from fault_tolerant_design.engine.model import RobotModel
 
     model = robot if isinstance(robot, RobotModel) else load_robot(robot)
     n = model.nv
@@ -384,7 +385,8 @@ def _ascend_fiber(
         ``K (N,)``, the largest full-task ``K`` met (``-1`` where the projection failed), and
         ``q (N, 7)`` [rad] where it was met (the seed where the projection failed).
     """
-    from fault_tolerant_design.analysis.ik import ascend_in_nullspace, solve_ik
+    from fault_tolerant_design.analysis.ik import solve_ik
+    from fault_tolerant_design.analysis.nullspace_ascent import ascend_in_nullspace
 
     kin = ctx.kinematics
 
@@ -455,7 +457,8 @@ def _local_technique(
     ctx: VolumeContext, positions: FloatArray, rotations: FloatArray | None
 ) -> tuple[NDArray[np.bool_], FloatArray]:
     """IK from the design configuration (+ ascent for "gradient"): ``(reached, K)``."""
-    from fault_tolerant_design.analysis.ik import ascend_in_nullspace, solve_ik
+    from fault_tolerant_design.analysis.ik import solve_ik
+    from fault_tolerant_design.analysis.nullspace_ascent import ascend_in_nullspace
 
     kin = ctx.kinematics if rotations is not None else ctx.position_kinematics
     Q0 = np.broadcast_to(ctx.design_q, (positions.shape[0], ctx.design_q.size))

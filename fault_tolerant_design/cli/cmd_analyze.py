@@ -11,7 +11,7 @@ from .limit_options import add_limit_options, apply_limit_options, limits_summar
 if TYPE_CHECKING:
     from fault_tolerant_design.analysis.joint_space import RobotAnalysis
     from fault_tolerant_design.core.local_measures import LocalMeasure
-    from fault_tolerant_design.engine.kinematics import Task
+    from fault_tolerant_design.engine.forward import Task
     from fault_tolerant_design.engine.model import RobotModel
 
 
@@ -81,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.analysis.joint_space import analyze
     from fault_tolerant_design.core.local_measures import check_measure
     from fault_tolerant_design.core.measures import failure_sets
-    from fault_tolerant_design.engine.model import load_robot
+    from fault_tolerant_design.engine.loading import load_robot
 
     from .common import progress_bar
 

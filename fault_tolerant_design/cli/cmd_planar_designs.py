@@ -4,11 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from fault_tolerant_design.core.jacobians import (
-    JACOBIAN_NAMES,
-    load_jacobian,
-    signed_permutation_count,
-)
+from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, load_jacobian
+from fault_tolerant_design.core.signed_permutations import signed_permutation_count
 from fault_tolerant_design.design.planar import MAX_PLANAR_JOINTS, planar_designs
 
 from .common import emit_json, progress_bar
@@ -35,10 +32,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 def _length(x: float, width: int = 7) -> str:
     """A length [m]: 4 decimals, or 4 significant digits far from 1 (1e308, 1e-308 scalings)."""
     return f"{x:{width}.4f}" if x == 0 or 1e-3 <= abs(x) < 1e4 else f"{x:{width}.4g}"
-
-
-def _perm(p: tuple[int, ...]) -> str:
-    return ",".join(str(i) for i in p)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -22,16 +22,12 @@ from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.design.catalog import catalog_dh
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
-from fault_tolerant_design.design.positioning import (
-    GroupArm,
-    family_jacobian,
-    j_omega,
-    parallel_beta_pairs,
-    positioning_design,
-    robot_groups,
-)
+from fault_tolerant_design.design.positioning import family_jacobian, j_omega, positioning_design
+from fault_tolerant_design.design.robot_groups import GroupArm, robot_groups
+from fault_tolerant_design.design.twist_constraints import parallel_beta_pairs
 from fault_tolerant_design.engine.kinematics import Kinematics
-from fault_tolerant_design.engine.model import RobotModel, load_robot
+from fault_tolerant_design.engine.loading import load_robot
+from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.report import published as P
 from fault_tolerant_design.report.base import Comparison, ReportContext, Section, compare
 from fault_tolerant_design.report.figures import draw_spatial_arms, plot_contour

@@ -1,7 +1,7 @@
 """What the viewer draws of an arm: its joints, tool frame and critical joints at one configuration.
 
 Robots are :class:`~fault_tolerant_design.engine.model.RobotModel` objects (names and URDF paths go
-through :func:`~fault_tolerant_design.engine.model.load_robot`, the one reader of sidecars); frame
+through :func:`~fault_tolerant_design.engine.loading.load_robot`, the one reader of sidecars); frame
 placements come from :meth:`RobotModel.configuration
 <fault_tolerant_design.engine.model.RobotModel.configuration>` and the task rows of the Jacobian
 from :class:`~fault_tolerant_design.engine.kinematics.Kinematics`, so "task" means here what it
@@ -20,8 +20,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.core.measures import measure
-from fault_tolerant_design.engine.kinematics import Kinematics, Task
-from fault_tolerant_design.engine.model import RobotModel, load_robot
+from fault_tolerant_design.engine.forward import Task
+from fault_tolerant_design.engine.kinematics import Kinematics
+from fault_tolerant_design.engine.loading import load_robot
+from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 
 __all__ = [
@@ -34,7 +36,7 @@ __all__ = [
     "pose_arm",
 ]
 
-#: A robot model, or a name / URDF path that :func:`~fault_tolerant_design.engine.model.load_robot`
+#: A robot model, or a name / URDF path that :func:`~fault_tolerant_design.engine.loading.load_robot`
 #: accepts.
 RobotLike = Union[RobotModel, str, "os.PathLike[str]"]
 
