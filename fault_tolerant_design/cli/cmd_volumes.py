@@ -15,7 +15,7 @@ import math
 import sys
 from typing import TYPE_CHECKING
 
-from .common import emit_json, positive_float, positive_int, seed_int
+from .common import emit_json, nonnegative_int, positive_float, positive_int, seed_int
 from .execution_options import (
     add_execution_options,
     execution_config,
@@ -38,16 +38,6 @@ def _threshold(text: str) -> float:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
     if not (math.isfinite(v) and v >= 0):
         raise argparse.ArgumentTypeError(f"{text!r} is not >= 0 (0 means K > 0)")
-    return v
-
-
-def _fiber_starts(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if v < 0:
-        raise argparse.ArgumentTypeError(f"{text!r} is not >= 0 (0 disables the fiber search)")
     return v
 
 
@@ -119,7 +109,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     )
     p.add_argument(
         "--fiber-starts",
-        type=_fiber_starts,
+        type=nonnegative_int,
         default=128,
         metavar="S",
         help="seeds per position for the 4-D fiber search of V_FT3d (default 128; 0: only the "

@@ -99,8 +99,8 @@ def positive_float(text: str) -> float:
     return v
 
 
-def seed_int(text: str) -> int:
-    """argparse type: a non-negative integer seed."""
+def nonnegative_int(text: str) -> int:
+    """argparse type: an integer >= 0."""
     try:
         v = int(text)
     except ValueError:
@@ -108,6 +108,11 @@ def seed_int(text: str) -> int:
     if v < 0:
         raise argparse.ArgumentTypeError(f"{text!r} is not a non-negative integer")
     return v
+
+
+def seed_int(text: str) -> int:
+    """argparse type: a non-negative integer seed."""
+    return nonnegative_int(text)
 
 
 @contextmanager
