@@ -12,6 +12,7 @@ import pinocchio as pin
 import pytest
 
 from fault_tolerant_design.analysis import volumes as V
+from fault_tolerant_design.analysis.fiber_search import fiber_search
 from fault_tolerant_design.errors import InvalidArgumentError
 
 
@@ -21,6 +22,11 @@ def _positions(ctx: V.VolumeContext, count: int, seed: int, scale: float = 0.8) 
     d = rng.standard_normal((count, 3))
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     return d * (scale * ctx.R_max * rng.random(count) ** (1 / 3))[:, None]
+
+
+def _search(ctx: V.VolumeContext, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The search exactly as ``ftd volumes`` runs it for this context."""
+    return fiber_search(ctx.fiber, X, starts=ctx.fiber_starts * ctx.effort, passes=ctx.passes)
 
 
 def _k_pinocchio(ctx: V.VolumeContext, q: np.ndarray) -> tuple[np.ndarray, float]:
@@ -39,7 +45,7 @@ def test_fiber_search_values_are_witnessed_by_pinocchio() -> None:
     # routes to the same singular values).
     ctx = V.prepare_volumes("7r_eq98_min", n_cloud=20_000, fiber_cloud=100_000, fiber_starts=16)
     X = _positions(ctx, 16, seed=3)
-    K, Q = V.fiber_search(ctx, X)
+    K, Q = _search(ctx, X)
     found = np.flatnonzero(K >= 0)
     assert found.size >= 12, K  # 0.8 R_max: nearly every position is reachable
     for i in found:
@@ -55,12 +61,15 @@ def test_fiber_search_does_not_move_when_the_effort_doubles(robot: str, least: i
     # (measured: 79 / 80 and 78 / 78 pass at effort 1 / 2) at most one verdict may flip, and only
     # for a position whose best K lies within 0.005 of the threshold (a boundary point: no
     # finite search settles it; it moves V_FT3d by 1/96 of the sample).
-    kw = dict(n_cloud=20_000, fiber_cloud=250_000, fiber_starts=64, seed=4)
-    c1 = V.prepare_volumes(robot, effort=1, **kw)
-    c2 = V.prepare_volumes(robot, effort=2, **kw)
+    c1, c2 = (
+        V.prepare_volumes(
+            robot, effort=e, n_cloud=20_000, fiber_cloud=250_000, fiber_starts=64, seed=4
+        )
+        for e in (1, 2)
+    )
     X = _positions(c1, 96, seed=5, scale=1.0)
-    K1, _ = V.fiber_search(c1, X)
-    K2, _ = V.fiber_search(c2, X)
+    K1, _ = _search(c1, X)
+    K2, _ = _search(c2, X)
     flips = np.flatnonzero(c1.passes(K1) != c2.passes(K2))
     assert flips.size <= 1, (flips, K1[flips], K2[flips])
     assert np.all(np.abs(np.maximum(K1[flips], K2[flips]) - 0.2) <= 0.005), (K1[flips], K2[flips])
@@ -69,7 +78,7 @@ def test_fiber_search_does_not_move_when_the_effort_doubles(robot: str, least: i
 
 def test_fiber_starts_zero_is_the_reference_mode_and_negative_is_refused() -> None:
     ctx = V.prepare_volumes("7r_eq98_min", n_cloud=2_000, fiber_cloud=2_000, fiber_starts=0)
-    K, _ = V.fiber_search(ctx, _positions(ctx, 4, seed=1))
+    K, _ = _search(ctx, _positions(ctx, 4, seed=1))
     assert np.all(K == -1.0)  # no seeds: only the sampled orientations count (eq 111)
     with pytest.raises(InvalidArgumentError, match="fiber_starts"):
         V.prepare_volumes("7r_eq98_min", n_cloud=2_000, fiber_starts=-1)

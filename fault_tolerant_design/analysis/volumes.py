@@ -27,7 +27,7 @@ whose poses is reached is tried by position-only IK (full pose first, then posit
 reference does). The four-dimensional set of configurations at a position (``7 - 3``) is
 explored for ``V_FT3d`` two ways: through the sampled orientations (each a 1-D self-motion
 manifold searched in full) and by a staged multi-start ascent of ``K`` inside the 4-D null space
-of the position Jacobian (:func:`fiber_search`); a position counts as fault tolerant if either
+of the position Jacobian (:mod:`.fiber_search`); a position counts as fault tolerant if either
 finds ``K >= threshold``. Both are lower bounds of the same maximum, so their union is one too.
 The fiber search draws its seeds from a separate, larger *fiber cloud* whose ``K`` is computed
 once: of the cloud configurations nearest the position, those with the largest ``K`` are
@@ -69,6 +69,7 @@ from fault_tolerant_design.analysis.execution import (
     RunningEstimate,
     iter_chunks,
 )
+from fault_tolerant_design.analysis.fiber_search import FiberCloud, fiber_search, reach_position
 from fault_tolerant_design.analysis.orientations import (
     quaternion_to_matrix,
     uniform_quaternions,
@@ -81,6 +82,7 @@ from fault_tolerant_design.analysis.volume_estimate import (
 )
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
+from fault_tolerant_design.validation import integer
 
 __all__ = [
     "VOLUME_KEYS",
@@ -90,7 +92,6 @@ __all__ = [
     "chunk_rng",
     "combine_chunks",
     "evaluate_positions",
-    "fiber_search",
     "iter_volumes",
     "prepare_volumes",
     "result_from",
@@ -115,14 +116,10 @@ class VolumeContext:
         robot_name: Name of the arm.
         kinematics: Engine ``Kinematics`` of the full 6-D task.
         position_kinematics: Engine ``Kinematics`` of the position task.
-        cloud_q: Cloud configurations ``(M, 7)`` [rad].
-        cloud_x: Their tool positions ``(M, 3)`` [m].
         task: The manifold stack's full-pose task (``analysis.tasks.as_task(robot, "full")``).
         cloud: The manifold stack's seed cloud of that task (``manifold_search.seed_cloud``).
-        position_tree: ``cKDTree`` over ``cloud_x`` (position seeds).
-        fiber_q: Fiber-cloud configurations ``(F, 7)`` [rad] (``F = fiber_cloud x effort``).
-        fiber_K: Their full-task ``K`` ``(F,)``.
-        fiber_tree: ``cKDTree`` over their tool positions [m].
+        fiber: The :class:`~fault_tolerant_design.analysis.fiber_search.FiberCloud` of the 4-D
+            search (``fiber_cloud x effort`` configurations).
         effort: Effort multiplier of the manifold search (``SearchOptions.effort``).
         R_max: Maximum reach [m].
         radius: Sampling radius ``1.1 R_max`` [m].
@@ -142,14 +139,9 @@ class VolumeContext:
     robot_name: str
     kinematics: Any = field(repr=False)
     position_kinematics: Any = field(repr=False)
-    cloud_q: FloatArray = field(repr=False)
-    cloud_x: FloatArray = field(repr=False)
     task: Any = field(repr=False)
     cloud: Any = field(repr=False)
-    position_tree: Any = field(repr=False)
-    fiber_q: FloatArray = field(repr=False)
-    fiber_K: FloatArray = field(repr=False)
-    fiber_tree: Any = field(repr=False)
+    fiber: FiberCloud = field(repr=False)
     effort: int
     R_max: float
     radius: float
@@ -170,12 +162,6 @@ class VolumeContext:
         if self.k_threshold <= 0.0:
             return np.asarray(K > 1e-9)
         return np.asarray(K >= self.k_threshold)
-
-
-def _check_positive_int(name: str, v: object) -> int:
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-        raise InvalidArgumentError(f"{name} must be a positive integer; got {v!r}", v)
-    return int(v)
 
 
 def _volume_robot(robot: Any) -> Any:
@@ -250,8 +236,6 @@ def prepare_volumes(
         ModelError: If the arm does not have 7 joints.
         UnknownNameError: If ``robot`` cannot be resolved.
     """
-    from scipy.spatial import cKDTree
-
     from fault_tolerant_design.analysis.manifold_search import seed_cloud
     from fault_tolerant_design.analysis.tasks import as_task
     from fault_tolerant_design.analysis.workspace import max_reach
@@ -263,21 +247,13 @@ def prepare_volumes(
         raise InvalidArgumentError(
             f"unknown technique {technique!r}; valid: {', '.join(TECHNIQUES)}", technique
         )
-    n_orientations = _check_positive_int("the number of orientations", n_orientations)
-    n_cloud = _check_positive_int("n_cloud", n_cloud)
-    n_starts = _check_positive_int("n_starts", n_starts)
-    effort = _check_positive_int("effort", effort)
-    if isinstance(fiber_starts, bool) or not isinstance(fiber_starts, (int, np.integer)):
-        raise InvalidArgumentError(
-            f"fiber_starts must be an integer >= 0; got {fiber_starts!r}", fiber_starts
-        )
-    if fiber_starts < 0:
-        raise InvalidArgumentError(
-            f"fiber_starts must be an integer >= 0; got {fiber_starts!r}", fiber_starts
-        )
-    fiber_starts = int(fiber_starts)
-    fiber_cloud = _check_positive_int("fiber_cloud", fiber_cloud)
-    chunk_points = _check_positive_int("chunk_points", chunk_points)
+    n_orientations = integer(n_orientations, "the number of orientations", minimum=1)
+    n_cloud = integer(n_cloud, "n_cloud", minimum=1)
+    n_starts = integer(n_starts, "n_starts", minimum=1)
+    effort = integer(effort, "effort", minimum=1)
+    fiber_starts = integer(fiber_starts, "fiber_starts", minimum=0)
+    fiber_cloud = integer(fiber_cloud, "fiber_cloud", minimum=1)
+    chunk_points = integer(chunk_points, "chunk_points", minimum=1)
     if not (isinstance(k_threshold, (int, float)) and 0.0 <= k_threshold < 1e3):
         raise InvalidArgumentError(f"k_threshold must be >= 0; got {k_threshold!r}", k_threshold)
     model = _volume_robot(robot)
@@ -291,20 +267,14 @@ def prepare_volumes(
     cx = np.asarray(cloud.points)[:, :3]
     R_max, _ = max_reach(as_task(kin_p), cq, cx)
     n_fiber = fiber_cloud * effort if technique == "manifolds" else 2  # only the search uses it
-    fq, fx, fK = _fiber_cloud(kin, n_fiber, int(seed_used))
     design = model.design_q if model.design_q is not None else np.zeros(model.nv)
     return VolumeContext(
         robot_name=str(getattr(model, "name", robot)),
         kinematics=kin,
         position_kinematics=kin_p,
-        cloud_q=cq,
-        cloud_x=cx,
         task=task,
         cloud=cloud,
-        position_tree=cKDTree(cx),
-        fiber_q=fq,
-        fiber_K=fK,
-        fiber_tree=cKDTree(fx),
+        fiber=FiberCloud.draw(kin, kin_p, n_fiber, int(seed_used)),
         effort=effort,
         R_max=float(R_max),
         radius=1.1 * float(R_max),
@@ -358,99 +328,6 @@ def _max_k_search(
     reached = np.asarray(res.reachable, dtype=bool)
     K = np.where(reached, np.nan_to_num(res.K_max, nan=-1.0), -1.0)
     return reached, K, np.asarray(res.q_max)
-
-
-def _fiber_cloud(kin: Any, count: int, seed: int) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Random configurations, their tool positions and full-task ``K``: ``(q, x, K)``."""
-    Q = kin.robot.random_angles(count, seed)
-    X = np.empty((count, 3))
-    K = np.empty(count)
-    for i in range(0, count, 65536):
-        X[i : i + 65536] = kin.tool_position(Q[i : i + 65536])
-        K[i : i + 65536] = kin.fault_tolerance(Q[i : i + 65536])
-    return Q, X, K
-
-
-def _ascend_fiber(
-    ctx: VolumeContext, seeds: FloatArray, targets: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Project ``seeds`` onto their ``targets`` and ascend ``K`` on the 4-D fiber.
-
-    Args:
-        ctx: The context.
-        seeds: ``(N, 7)`` configurations [rad].
-        targets: ``(N, 3)`` tool positions [m].
-
-    Returns:
-        ``K (N,)``, the largest full-task ``K`` met (``-1`` where the projection failed), and
-        ``q (N, 7)`` [rad] where it was met (the seed where the projection failed).
-    """
-    from fault_tolerant_design.analysis.ik import solve_ik
-    from fault_tolerant_design.analysis.nullspace_ascent import ascend_in_nullspace
-
-    kin = ctx.kinematics
-
-    def objective(Q: FloatArray) -> tuple[FloatArray, FloatArray]:
-        r = kin.fault_tolerance_details(Q)
-        return r.K, r.gradient
-
-    ik = solve_ik(ctx.position_kinematics, seeds, targets, max_iterations=60, tolerance=_IK_TOL)
-    best = np.full(seeds.shape[0], -1.0)
-    q = np.array(seeds, dtype=np.float64)
-    ok = np.flatnonzero(ik.converged)
-    if ok.size:
-        asc = ascend_in_nullspace(
-            ctx.position_kinematics, ik.q[ok], objective, step=0.3, max_iterations=60
-        )
-        best[ok], q[ok] = asc.best_value, asc.best_q
-    return best, q
-
-
-def fiber_search(
-    ctx: VolumeContext, positions: FloatArray, rounds: int = 16
-) -> tuple[FloatArray, FloatArray]:
-    """Best full-task ``K`` found on the 4-D fiber ``{q : x(q) = x_i}`` (eq 110).
-
-    Multi-start null-space ascent, staged: the ``64 S`` fiber-cloud configurations nearest each
-    position (``S = fiber_starts x effort``) are ranked by their own ``K``; round ``j`` projects
-    the next ``rounds`` of them onto the position and ascends ``K`` in the null space of the
-    position Jacobian; a position leaves once it passes the threshold, so the cost goes to the
-    positions near the boundary of the fault-tolerant volume. Every value is witnessed by a
-    configuration at the position (to the IK tolerance, 1e-6 m).
-
-    Args:
-        ctx: The context.
-        positions: ``(P, 3)`` reachable tool positions [m].
-        rounds: Seeds per position and round.
-
-    Returns:
-        ``K (P,)``, the largest ``K`` found (``-1`` where no seed reached the position), and
-        ``q (P, 7)`` [rad], the configuration that has it.
-    """
-    P = positions.shape[0]
-    total = min(ctx.fiber_starts * ctx.effort, ctx.fiber_q.shape[0])
-    best = np.full(P, -1.0)
-    best_q = np.zeros((P, ctx.fiber_q.shape[1]))
-    if P == 0 or total == 0:
-        return best, best_q
-    pool = min(64 * total, ctx.fiber_q.shape[0])
-    _, near = ctx.fiber_tree.query(positions, k=pool)
-    near = np.asarray(near).reshape(P, pool)
-    ranked = np.take_along_axis(near, np.argsort(-ctx.fiber_K[near], axis=1, kind="stable"), 1)
-    live = np.arange(P)
-    for start in range(0, total, rounds):
-        r = min(rounds, total - start)
-        seeds = ctx.fiber_q[ranked[live, start : start + r]].reshape(live.size * r, -1)
-        K, Q = _ascend_fiber(ctx, seeds, np.repeat(positions[live], r, axis=0))
-        K, Q = K.reshape(live.size, r), Q.reshape(live.size, r, -1)
-        j = np.argmax(K, axis=1)
-        Kj = K[np.arange(live.size), j]
-        up = Kj > best[live]
-        best[live[up]], best_q[live[up]] = Kj[up], Q[np.flatnonzero(up), j[up]]
-        live = live[~ctx.passes(best[live])]
-        if live.size == 0:
-            break
-    return best, best_q
 
 
 def _local_technique(
@@ -512,30 +389,21 @@ def _position_pass(
 ) -> tuple[NDArray[np.bool_], FloatArray]:
     """Position-only reachability and the 4-D fiber search (manifolds technique).
 
-    A position none of whose sampled poses was reached is tried by position IK from its
-    ``16`` nearest fiber-cloud configurations; a reached position that has not yet passed the
-    threshold goes to :func:`fiber_search`.
+    A position none of whose sampled poses was reached is tried by position IK from its nearest
+    fiber-cloud configurations; a reached position that has not yet passed the threshold goes to
+    :func:`~fault_tolerant_design.analysis.fiber_search.fiber_search`.
     """
-    from fault_tolerant_design.analysis.ik import solve_ik
-
     reached = have.copy()
     miss = np.flatnonzero(~have)
     if miss.size:
-        k = min(16, ctx.fiber_q.shape[0])
-        _, near = ctx.fiber_tree.query(X[miss], k=k)
-        seeds = ctx.fiber_q[np.asarray(near).reshape(miss.size * k)]
-        ik = solve_ik(
-            ctx.position_kinematics,
-            seeds,
-            np.repeat(X[miss], k, axis=0),
-            max_iterations=60,
-            tolerance=_IK_TOL,
-        )
-        reached[miss] = ik.converged.reshape(miss.size, k).any(axis=1)
+        reached[miss] = reach_position(ctx.fiber, X[miss])
     Kpos = np.where(have, Kpose, -1.0)
     todo = np.flatnonzero(reached & ~ctx.passes(Kpos))
     if todo.size:
-        Kpos[todo] = np.maximum(Kpos[todo], fiber_search(ctx, X[todo])[0])
+        K, _ = fiber_search(
+            ctx.fiber, X[todo], starts=ctx.fiber_starts * ctx.effort, passes=ctx.passes
+        )
+        Kpos[todo] = np.maximum(Kpos[todo], K)
     return reached, Kpos
 
 
@@ -631,8 +499,8 @@ def volumes_job(ctx: VolumeContext, n_chunks: int) -> ChunkedJob:
     Returns:
         The :class:`~fault_tolerant_design.analysis.execution.ChunkedJob`.
     """
-    h = hashlib.sha256(np.ascontiguousarray(ctx.cloud_q).tobytes())
-    h.update(np.ascontiguousarray(ctx.cloud_x).tobytes())
+    h = hashlib.sha256(np.ascontiguousarray(ctx.cloud.configurations).tobytes())
+    h.update(np.ascontiguousarray(ctx.cloud.points).tobytes())
     return ChunkedJob(
         name="volumes",
         seed=ctx.seed,
@@ -646,7 +514,7 @@ def volumes_job(ctx: VolumeContext, n_chunks: int) -> ChunkedJob:
             "chunk_points": ctx.chunk_points,
             "n_starts": ctx.n_starts,
             "fiber_starts": ctx.fiber_starts,
-            "fiber_cloud": int(ctx.fiber_q.shape[0]),
+            "fiber_cloud": ctx.fiber.size,
             "effort": ctx.effort,
             "search": f"{ctx.search.__module__}.{ctx.search.__qualname__}",
             "cloud_sha256": h.hexdigest(),
@@ -708,7 +576,7 @@ def iter_volumes(
     if (points is None) == (target_ci is None):
         raise InvalidArgumentError("give exactly one of points or target_ci", (points, target_ci))
     if points is not None:
-        points = _check_positive_int("points", points)
+        points = integer(points, "points", minimum=1)
     if target_ci is not None and not (
         isinstance(target_ci, (int, float)) and math.isfinite(target_ci) and target_ci > 0
     ):
