@@ -29,6 +29,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
+
 if TYPE_CHECKING:
     from fault_tolerant_design.engine.kinematics import Kinematics
 
@@ -47,9 +49,12 @@ class FiberCloud:
         kinematics: Engine ``Kinematics`` of the full 6-D task (``K`` is of its ``6 x n`` Jacobian).
         position_kinematics: Engine ``Kinematics`` of the position task (the fiber's constraint).
         q: ``(F, n)`` configurations [rad].
-        K: ``(F,)`` their ``K``.
+        K: ``(F,)`` their value of ``measure`` (``K`` by default).
         tree: ``cKDTree`` over their tool positions [m].
         seed: The seed the cloud was drawn with.
+        measure: The local measure searched for: ``"k"`` (default), ``"relative-manipulability"``
+            or a callable on Jacobian stacks (no gradient: projected seeds are evaluated, not
+            ascended).
     """
 
     kinematics: Kinematics = field(repr=False)
@@ -58,21 +63,43 @@ class FiberCloud:
     K: FloatArray = field(repr=False)
     tree: object = field(repr=False)
     seed: int
+    measure: LocalMeasure | MeasureFunction = "k"
 
     @classmethod
     def draw(
-        cls, kinematics: Kinematics, position_kinematics: Kinematics, count: int, seed: int
+        cls,
+        kinematics: Kinematics,
+        position_kinematics: Kinematics,
+        count: int,
+        seed: int,
+        measure: LocalMeasure | MeasureFunction = "k",
     ) -> FiberCloud:
-        """Draw ``count`` configurations uniformly within the joint limits (``seed``)."""
+        """Draw ``count`` configurations uniformly within the joint limits (``seed``).
+
+        Raises:
+            InvalidArgumentError: If ``measure`` is not a known measure or a callable.
+        """
         from scipy.spatial import cKDTree
 
+        measure = check_measure(measure)
         Q = kinematics.robot.random_angles(count, seed)
         X = np.empty((count, 3))
         K = np.empty(count)
         for i in range(0, count, _BLOCK):
             X[i : i + _BLOCK] = kinematics.tool_position(Q[i : i + _BLOCK])
-            K[i : i + _BLOCK] = kinematics.fault_tolerance(Q[i : i + _BLOCK])
-        return cls(kinematics, position_kinematics, Q, K, cKDTree(X), int(seed))
+            K[i : i + _BLOCK] = kinematics.local_measure(Q[i : i + _BLOCK], measure)
+        return cls(kinematics, position_kinematics, Q, K, cKDTree(X), int(seed), measure)
+
+    def value_and_gradient(self, Q: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The measure and its gradient ``(N,), (N, n)`` [1/rad] (``K``: min-norm subgradient).
+
+        Raises:
+            InvalidArgumentError: If the measure has no gradient (a callable).
+        """
+        if self.measure == "k":
+            r = self.kinematics.fault_tolerance_details(Q)
+            return r.K, r.gradient
+        return self.kinematics.local_measure_and_gradient(Q, self.measure)  # type: ignore[arg-type]
 
     @property
     def size(self) -> int:
@@ -115,27 +142,29 @@ def reach_position(cloud: FiberCloud, positions: FloatArray, starts: int = 16) -
 def _ascend(
     cloud: FiberCloud, seeds: FloatArray, targets: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
-    """Project ``seeds`` onto their ``targets``, then ascend ``K`` on the fiber: ``(K, q)``.
+    """Project ``seeds`` onto their ``targets``, then ascend the measure on the fiber: ``(K, q)``.
 
-    ``K`` is ``-1`` (and ``q`` the seed) where the projection failed.
+    ``K`` is ``-1`` (and ``q`` the seed) where the projection failed. A measure without a
+    gradient is evaluated at the projected seeds.
     """
     from fault_tolerant_design.analysis.ik import solve_ik
     from fault_tolerant_design.analysis.nullspace_ascent import ascend_in_nullspace
-
-    kin = cloud.kinematics
-
-    def objective(Q: FloatArray) -> tuple[FloatArray, FloatArray]:
-        r = kin.fault_tolerance_details(Q)
-        return r.K, r.gradient
 
     kin_p = cloud.position_kinematics
     ik = solve_ik(kin_p, seeds, targets, max_iterations=60, tolerance=_IK_TOL)
     best = np.full(seeds.shape[0], -1.0)
     q = np.array(seeds, dtype=np.float64)
     ok = np.flatnonzero(ik.converged)
-    if ok.size:
-        asc = ascend_in_nullspace(kin_p, ik.q[ok], objective, step=0.3, max_iterations=60)
-        best[ok], q[ok] = asc.best_value, asc.best_q
+    if ok.size == 0:
+        return best, q
+    if callable(cloud.measure):
+        best[ok], q[ok] = cloud.kinematics.local_measure(ik.q[ok], cloud.measure), ik.q[ok]
+        return best, q
+
+    asc = ascend_in_nullspace(
+        kin_p, ik.q[ok], cloud.value_and_gradient, step=0.3, max_iterations=60
+    )
+    best[ok], q[ok] = asc.best_value, asc.best_q
     return best, q
 
 
@@ -147,7 +176,7 @@ def fiber_search(
     passes: Callable[[FloatArray], NDArray[np.bool_]],
     rounds: int = 16,
 ) -> tuple[FloatArray, FloatArray]:
-    """Best full-task ``K`` found on the fiber ``{q : x(q) = x_i}`` of each position (eq 110).
+    """Best full-task ``K`` (or the cloud's measure) on the fiber ``{q : x(q) = x_i}`` (eq 110).
 
     Args:
         cloud: The fiber cloud.

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from fault_tolerant_design.analysis.orientations import V_O_MAX
 from fault_tolerant_design.errors import InvalidArgumentError
 
-__all__ = ["VOLUME_KEYS", "VolumeResult", "combine_chunks", "result_from"]
+__all__ = ["VOLUME_KEYS", "VolumeResult", "combine_chunks", "measure_name", "result_from"]
 
 FloatArray = NDArray[np.float64]
 #: The four volumes, in Table 15's order.
@@ -77,6 +77,7 @@ class VolumeResult:
         timings: How the run went (backend, workers, chunks computed / loaded / corrupt,
             start-up and execution seconds); with ``seconds`` the only part of
             :meth:`to_dict` that varies between runs of the same job.
+        measure: Name of the local measure thresholded (``"k"``: ``K``).
     """
 
     robot: str
@@ -98,6 +99,7 @@ class VolumeResult:
     positions: FloatArray = field(repr=False)
     values: FloatArray = field(repr=False)
     timings: dict[str, Any] = field(default_factory=dict, repr=False)
+    measure: str = "k"
 
     @property
     def max_ci95_pct(self) -> float:
@@ -118,6 +120,7 @@ class VolumeResult:
             algorithm=self.algorithm,
             technique=self.technique,
             k_threshold=self.k_threshold,
+            measure=self.measure,
             n_starts=self.n_starts,
             seed=self.seed,
             partial=not self.complete,
@@ -170,4 +173,10 @@ def result_from(
         complete=complete,
         positions=np.asarray(combined["positions"]),
         values=np.asarray(combined["values"]),
+        measure=measure_name(getattr(ctx, "measure", "k")),
     )
+
+
+def measure_name(measure: object) -> str:
+    """A measure's name for results and checkpoints: the named one, or the callable's name."""
+    return measure if isinstance(measure, str) else getattr(measure, "__name__", "callable")

@@ -78,8 +78,10 @@ from fault_tolerant_design.analysis.volume_estimate import (
     VOLUME_KEYS,
     VolumeResult,
     combine_chunks,
+    measure_name,
     result_from,
 )
+from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
 from fault_tolerant_design.validation import integer
@@ -120,6 +122,8 @@ class VolumeContext:
         cloud: The manifold stack's seed cloud of that task (``manifold_search.seed_cloud``).
         fiber: The :class:`~fault_tolerant_design.analysis.fiber_search.FiberCloud` of the 4-D
             search (``fiber_cloud x effort`` configurations).
+        measure: The local measure thresholded (``"k"`` by default; Section 8.2's pluggable
+            measure: ``"relative-manipulability"`` or a callable on Jacobian stacks).
         effort: Effort multiplier of the manifold search (``SearchOptions.effort``).
         R_max: Maximum reach [m].
         radius: Sampling radius ``1.1 R_max`` [m].
@@ -142,6 +146,7 @@ class VolumeContext:
     task: Any = field(repr=False)
     cloud: Any = field(repr=False)
     fiber: FiberCloud = field(repr=False)
+    measure: LocalMeasure | MeasureFunction
     effort: int
     R_max: float
     radius: float
@@ -203,6 +208,7 @@ def prepare_volumes(
     fiber_starts: int = 128,
     fiber_cloud: int = 1_000_000,
     chunk_points: int = 64,
+    measure: LocalMeasure | MeasureFunction = "k",
     seed: int | None = None,
     search: Callable[..., tuple[NDArray[np.bool_], FloatArray, FloatArray]] | None = None,
 ) -> VolumeContext:
@@ -224,6 +230,9 @@ def prepare_volumes(
         fiber_cloud: Size of the fiber cloud (times ``effort``), drawn with ``seed``; only the
             manifolds technique uses it.
         chunk_points: Positions per chunk.
+        measure: The local measure in place of ``K`` (``k_threshold`` then thresholds it): ``"k"``,
+            ``"relative-manipulability"`` or a callable ``(B, 6, 7) -> (B,)`` (no gradient: the
+            fiber search and the gradient technique evaluate it without ascent).
         seed: Seed (``None``: :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`); the cloud
             uses it, chunk ``i`` uses ``analysis.chunked_job.chunk_rng(seed, i)``.
         search: Replacement for :func:`_max_k_search` (same signature).
@@ -254,6 +263,7 @@ def prepare_volumes(
     fiber_starts = integer(fiber_starts, "fiber_starts", minimum=0)
     fiber_cloud = integer(fiber_cloud, "fiber_cloud", minimum=1)
     chunk_points = integer(chunk_points, "chunk_points", minimum=1)
+    measure = check_measure(measure)
     if not (isinstance(k_threshold, (int, float)) and 0.0 <= k_threshold < 1e3):
         raise InvalidArgumentError(f"k_threshold must be >= 0; got {k_threshold!r}", k_threshold)
     model = _volume_robot(robot)
@@ -274,7 +284,8 @@ def prepare_volumes(
         position_kinematics=kin_p,
         task=task,
         cloud=cloud,
-        fiber=FiberCloud.draw(kin, kin_p, n_fiber, int(seed_used)),
+        fiber=FiberCloud.draw(kin, kin_p, n_fiber, int(seed_used), measure),
+        measure=measure,
         effort=effort,
         R_max=float(R_max),
         radius=1.1 * float(R_max),
@@ -344,16 +355,12 @@ def _local_technique(
     idx = np.flatnonzero(ik.converged)
     if idx.size == 0:
         return ik.converged, K
-    if ctx.technique == "pseudoinverse":
-        K[idx] = ctx.kinematics.fault_tolerance(ik.q[idx])
+    if ctx.technique == "pseudoinverse" or callable(ctx.measure):
+        K[idx] = ctx.kinematics.local_measure(ik.q[idx], ctx.measure)
     else:
-        full = ctx.kinematics
-
-        def objective(Q: FloatArray) -> tuple[FloatArray, FloatArray]:
-            r = full.fault_tolerance_details(Q)
-            return r.K, r.gradient
-
-        K[idx] = ascend_in_nullspace(kin, ik.q[idx], objective, max_iterations=60).best_value
+        K[idx] = ascend_in_nullspace(
+            kin, ik.q[idx], ctx.fiber.value_and_gradient, max_iterations=60
+        ).best_value
     return ik.converged, K
 
 
@@ -515,6 +522,7 @@ def volumes_job(ctx: VolumeContext, n_chunks: int) -> ChunkedJob:
             "n_starts": ctx.n_starts,
             "fiber_starts": ctx.fiber_starts,
             "fiber_cloud": ctx.fiber.size,
+            "measure": measure_name(ctx.measure),
             "effort": ctx.effort,
             "search": f"{ctx.search.__module__}.{ctx.search.__qualname__}",
             "cloud_sha256": h.hexdigest(),

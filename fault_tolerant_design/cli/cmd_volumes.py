@@ -15,6 +15,8 @@ import math
 import sys
 from typing import TYPE_CHECKING
 
+from fault_tolerant_design.core.local_measures import LOCAL_MEASURES, check_measure
+
 from .common import emit_json, nonnegative_int, positive_float, positive_int, seed_int
 from .execution_options import (
     add_execution_options,
@@ -86,6 +88,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         default=0.2,
         metavar="G",
         help="K threshold (default 0.2 = gamma K_max of the reference; 0 means K > 0)",
+    )
+    p.add_argument(
+        "--measure",
+        default="k",
+        metavar="M",
+        help=f"local measure thresholded in place of K: {' or '.join(LOCAL_MEASURES)} "
+        "(default k; --k-threshold then applies to it)",
     )
     p.add_argument(
         "--technique",
@@ -181,6 +190,7 @@ def run(args: argparse.Namespace) -> int:
         effort=args.effort,
         fiber_starts=args.fiber_starts,
         fiber_cloud=args.fiber_cloud,
+        measure=check_measure(args.measure),  # a bad name lists the valid ones
         chunk_points=-(-points // -(-points // 256)) if points is not None else 256,
         seed=args.seed,
     )

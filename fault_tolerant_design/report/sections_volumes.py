@@ -235,6 +235,8 @@ def section_table_12(ctx: ReportContext) -> Section:
                     errata=(
                         "Table 12: V_FT3d of the local techniques depends on N_o (docs/errata.md)"
                         if tech != "manifolds"
+                        else _ERRATA[("7r_eq98_min", "V_FT3d")]
+                        if k == "V_FT3d"
                         else ""
                     ),
                 )
