@@ -4,7 +4,11 @@
 spaces of dimension 1 or 2, many configurations at once, holding each task point with
 :func:`~fault_tolerant_design.analysis.ik.project`. ``K`` is any
 :class:`~fault_tolerant_design.analysis.objective.KObjective` (default: the failure sets of
-``failures`` / ``only``).
+``failures`` / ``only``; another local measure with ``measure``, issue 17). Null-space
+gradients are the objective's closed-form ``null_derivative`` where it offers one (relative
+manipulability on engine tasks), central differences of its per-set values otherwise (``K``,
+user callables: the step is accepted only if the value increases, so a measure without a
+gradient still climbs, or stays at its traced best sample).
 """
 
 from __future__ import annotations
@@ -17,8 +21,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.ik import project
-from fault_tolerant_design.analysis.objective import KObjective, failure_objective
+from fault_tolerant_design.analysis.objective import KObjective, resolve_objective
 from fault_tolerant_design.analysis.tasks import TaskKinematics, task_limits
+from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction
 from fault_tolerant_design.errors import InvalidArgumentError
 
 __all__ = ["MaximizeResult", "maximize_on_manifold", "null_basis"]
@@ -118,6 +123,33 @@ def _lp_candidates(c: FloatArray, G: FloatArray, h: FloatArray) -> tuple[FloatAr
     return np.asarray(U[rows, best], dtype=np.float64), model.min(axis=-1)[rows, best]
 
 
+def _null_gradients(
+    task: TaskKinematics,
+    obj: KObjective,
+    Q: FloatArray,
+    J: FloatArray,
+    Na: FloatArray,
+    keep: NDArray[np.intp],
+    order: NDArray[np.intp],
+    fd_step: float,
+) -> FloatArray:
+    """Null-space gradients ``(a, L, r)`` of the ``order``-selected kept sets: the objective's
+    closed-form ``null_derivative`` where it has one, central differences otherwise."""
+    deriv = getattr(obj, "null_derivative", None)
+    D = None if deriv is None else deriv(Q, J, Na)
+    if D is not None:
+        return np.take_along_axis(np.asarray(D)[:, keep, :], order[..., None], axis=1)
+    r = Na.shape[1]
+    G = np.empty((len(Q), order.shape[1], r))
+    for j in range(r):
+        d = fd_step * Na[:, j, :]
+        Qp, Qm = Q + d, Q - d
+        sp = obj.sigma(Qp, task.jacobian(Qp))[:, keep]
+        sm = obj.sigma(Qm, task.jacobian(Qm))[:, keep]
+        G[:, :, j] = np.take_along_axis((sp - sm) / (2 * fd_step), order, axis=1)
+    return G
+
+
 def maximize_on_manifold(
     task: TaskKinematics,
     Q0: ArrayLike,
@@ -134,6 +166,7 @@ def maximize_on_manifold(
     tolerance: float = 1e-11,
     threshold: ArrayLike | None = None,
     objective: KObjective | None = None,
+    measure: LocalMeasure | MeasureFunction = "k",
 ) -> MaximizeResult:
     """Maximise ``K`` locally on the self-motion manifold of each start (B.2, eq 130), batched.
 
@@ -167,14 +200,18 @@ def maximize_on_manifold(
             tolerance: Task-position error of the results [m].
             threshold: Stop an entry once its ``K`` reaches this value (scalar or ``(N,)``;
                 footnote 5 of the reference).
-            objective: The K function (default: :func:`failure_objective` of ``failures`` and
-                ``only``).
+            objective: The K function (default: :func:`failure_objective` of ``failures``,
+                ``only`` and ``measure``).
+            measure: The local measure of the default objective: ``"k"``,
+                ``"relative-manipulability"`` or a callable ``(B, m, n) -> (B,)``.
 
         Returns:
             A :class:`MaximizeResult`.
 
         Raises:
-            InvalidArgumentError: If the null space is not of dimension 1 or 2.
+            InvalidArgumentError: If the null space is not of dimension 1 or 2, ``measure``
+                is unknown, or both ``objective`` and a ``measure`` other than ``"k"`` are
+                given.
     """
     n, m = task.dof, task.task_dim
     r = n - m
@@ -189,7 +226,7 @@ def maximize_on_manifold(
         if targets is None
         else np.broadcast_to(np.asarray(targets, dtype=np.float64), (N, task.point_dim)).copy()
     )
-    obj = failure_objective(task, failures, only) if objective is None else objective
+    obj = resolve_objective(task, objective, measure, failures, only)
     keep = obj.keep
     box = task_limits(task)
     pr = project(task, Q, X, tolerance=tolerance, limits=box)
@@ -211,13 +248,7 @@ def maximize_on_manifold(
         Sa = S[A][:, keep]
         order = np.argsort(Sa, axis=1)[:, :L]
         c = np.take_along_axis(Sa, order, axis=1)
-        G = np.empty((A.size, L, r))
-        for j in range(r):
-            d = fd_step * Na[:, j, :]
-            Qp, Qm = Q[A] + d, Q[A] - d
-            sp = obj.sigma(Qp, task.jacobian(Qp))[:, keep]
-            sm = obj.sigma(Qm, task.jacobian(Qm))[:, keep]
-            G[:, :, j] = np.take_along_axis((sp - sm) / (2 * fd_step), order, axis=1)
+        G = _null_gradients(task, obj, Q[A], J[A], Na, keep, order, fd_step)
         u, predicted = _lp_candidates(c, G, h[A])
         stalled = predicted <= K[A] + 1e-15 * (1.0 + np.abs(K[A]))
         if np.any(stalled):  # no ascent direction even in the linear model: a (kinked) maximum

@@ -23,6 +23,12 @@ converged it is:
    :func:`~fault_tolerant_design.analysis.manifold_max.maximize_on_manifold`.
 
 :func:`max_k_on_manifolds` is the whole pipeline for many targets (positions or full poses).
+
+The maximised function is ``K`` by default; ``measure="relative-manipulability"`` or a callable
+on a Jacobian stack (issue 17, :mod:`~fault_tolerant_design.core.local_measures`) swaps in
+another local measure everywhere -- the traced samples, the threshold, the polish (closed-form
+null-space gradients where the measure has them, finite differences otherwise) -- and the
+fields named ``K`` then hold that measure.
 """
 
 from __future__ import annotations
@@ -42,8 +48,14 @@ from fault_tolerant_design.analysis.manifolds import (
     refine_maxima,
     trace,
 )
-from fault_tolerant_design.analysis.objective import KObjective, failure_objective
+from fault_tolerant_design.analysis.objective import (
+    KObjective,
+    failure_objective,
+    measure_name,
+    resolve_objective,
+)
 from fault_tolerant_design.analysis.tasks import TaskKinematics, task_limits
+from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED
 
@@ -121,6 +133,8 @@ class ManifoldSearch:
         effort: The effort multiplier.
         seed: Seed of the cloud the seeds came from.
         found: Per point, the distinct manifolds with all samples (only with ``record=True``).
+        measure: The maximised local measure (:func:`~fault_tolerant_design.analysis.objective.measure_name`;
+            ``"k"``, or the caller's objective); ``K_max`` holds its values.
     """
 
     targets: FloatArray
@@ -136,6 +150,7 @@ class ManifoldSearch:
     effort: int
     seed: int | None
     found: tuple[tuple[ManifoldTrace, ...], ...] = field(repr=False, default=())
+    measure: str = "k"
 
 
 @dataclass
@@ -176,6 +191,7 @@ def search_manifolds(
     valid: ArrayLike,
     *,
     objective: KObjective | None = None,
+    measure: LocalMeasure | MeasureFunction = "k",
     threshold: float | None = None,
     options: SearchOptions | None = None,
     refine: bool = True,
@@ -190,7 +206,9 @@ def search_manifolds(
         targets: Task points ``(P, point_dim)``.
         seeds: Seed configurations on their points ``(P, S, n)`` [rad], in the order to try.
         valid: Which seeds reached their point ``(P, S)``.
-        objective: The K function (default: one locked joint, all sets).
+        objective: The K function (default: one locked joint, all sets, of ``measure``).
+        measure: The local measure maximised by the default objective: ``"k"`` (default),
+            ``"relative-manipulability"`` or a callable ``(B, m, n) -> (B,)``.
         threshold: Stop a point once ``K >= threshold`` (``None``: never).
         options: Effort and step control (default :class:`SearchOptions`).
         refine: Polish each manifold's best sample.
@@ -203,8 +221,11 @@ def search_manifolds(
         A :class:`ManifoldSearch` (``seed`` is ``None``: the caller's cloud seed applies).
 
     Raises:
-        InvalidArgumentError: On inconsistent shapes or options.
+        InvalidArgumentError: On inconsistent shapes or options, an unknown ``measure`` (the
+            message lists the valid names), or both ``objective`` and a ``measure`` other
+            than ``"k"``.
     """
+    obj = resolve_objective(task, objective, measure)
     opt = SearchOptions() if options is None else options
     opt.check()
     X = np.array(targets, dtype=np.float64, ndmin=2)
@@ -218,7 +239,6 @@ def search_manifolds(
             Sq.shape,
         )
     P, S, _ = Sq.shape
-    obj: KObjective = failure_objective(task) if objective is None else objective
     radius = 2 * opt.trace.step if probe_radius is None else float(probe_radius)
     st = _Points(
         ptr=np.zeros(P, dtype=np.int64),
@@ -261,6 +281,7 @@ def search_manifolds(
         effort=opt.effort,
         seed=None,
         found=tuple(tuple(f) for f in found) if record else (),
+        measure=measure_name(measure),
     )
 
 
@@ -496,6 +517,7 @@ def max_k_on_manifolds(
     cloud: SeedCloud | None = None,
     cloud_size: int = 50_000,
     objective: KObjective | None = None,
+    measure: LocalMeasure | MeasureFunction = "k",
     threshold: float | None = None,
     options: SearchOptions | None = None,
     seed: int | None = None,
@@ -508,7 +530,10 @@ def max_k_on_manifolds(
         targets: Task points ``(P, point_dim)`` (full pose: position then row-major rotation).
         cloud: Seed cloud (default: a new one of ``cloud_size`` drawn with ``seed``).
         cloud_size: Size of the new cloud.
-        objective: The K function (default: one locked joint, all sets).
+        objective: The K function (default: one locked joint, all sets, of ``measure``).
+        measure: The local measure maximised by the default objective: ``"k"`` (default),
+            ``"relative-manipulability"`` or a callable ``(B, m, n) -> (B,)``; ``K_max`` and
+            ``threshold`` are then in its units.
         threshold: Stop a point once ``K >= threshold`` (``None``: search every manifold).
         options: Effort and step control.
         seed: Seed of the new cloud (``None``: the default seed).
@@ -518,8 +543,11 @@ def max_k_on_manifolds(
         A :class:`ManifoldSearch` recording the cloud's seed.
 
     Raises:
-        InvalidArgumentError: On bad shapes, counts or options.
+        InvalidArgumentError: On bad shapes, counts or options, an unknown ``measure`` (the
+            message lists the valid names), or both ``objective`` and a ``measure`` other
+            than ``"k"``.
     """
+    obj = resolve_objective(task, objective, measure)
     opt = SearchOptions() if options is None else options
     opt.check()
     X = np.array(targets, dtype=np.float64, ndmin=2)
@@ -529,8 +557,8 @@ def max_k_on_manifolds(
         )
     c = seed_cloud(task, cloud_size, seed=seed) if cloud is None else cloud
     Sq, V, _ = seed_configurations(task, c, X, opt, tolerance=tolerance)
-    res = search_manifolds(task, X, Sq, V, objective=objective, threshold=threshold, options=opt)
-    return replace(res, seed=c.seed)
+    res = search_manifolds(task, X, Sq, V, objective=obj, threshold=threshold, options=opt)
+    return replace(res, seed=c.seed, measure=measure_name(measure))
 
 
 # --------------------------------------------------------------------------- every manifold

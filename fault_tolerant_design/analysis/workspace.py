@@ -17,6 +17,17 @@ Section 6.4 of the reference, for spatial positioning arms with a one-dimensiona
    the run reports the mean number of manifolds per point and the fraction of points whose
    search stopped on the effort cap.
 
+**Other local measures** (issue 17): with ``measure="relative-manipulability"`` (or a callable
+on a Jacobian stack, :mod:`~fault_tolerant_design.core.local_measures`) the search maximises
+that measure over the manifolds instead of ``K`` and the same rule counts a point as fault
+tolerant: its best value over all manifolds is ``>= gamma k_max``. ``k_max`` is the reference
+value of the measure: for ``K`` it stays the reference's ``K_max = 1/2`` (the ``K`` of the
+optimal positioning Jacobians of Chapter 6, e.g. the Table 8 arm at its design point) unless
+given; for another measure it defaults to that measure's value at the robot's design
+configuration (so ``W`` is the share of the reachable workspace where some manifold is at
+least ``gamma`` times as good as the design point, by that measure). ``max_K`` then holds the
+measure's values; ``WorkspaceResult.measure`` names it.
+
 The Monte Carlo loop is a pure function of the chunk (:func:`evaluate_chunk`) plus a combine
 step (:func:`combine_chunks`): the points are drawn once from the seed, each chunk evaluates a
 slice of them, so results do not depend on the chunking. :func:`workspace_job` hands the chunks
@@ -56,8 +67,9 @@ from fault_tolerant_design.analysis.manifold_search import (
     seed_configurations,
 )
 from fault_tolerant_design.analysis.manifolds import TraceOptions
-from fault_tolerant_design.analysis.objective import failure_objective
+from fault_tolerant_design.analysis.objective import design_value, failure_objective, measure_name
 from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics, as_task, task_limits
+from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
 from fault_tolerant_design.design.reach import maximize_distance
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
@@ -118,6 +130,8 @@ class WorkspaceResult:
         timings: How the run went (backend, workers, chunks computed / loaded from a
             checkpoint / found corrupt, set-up, start-up and execution seconds); with
             ``seconds`` the only part of :meth:`to_dict` that varies between runs of a job.
+        measure: The local measure (``"k"``, ``"relative-manipulability"`` or
+            ``callable:<name>``); ``W_K``, ``k_max`` and ``max_K`` are in its terms.
     """
 
     R_max: float
@@ -146,6 +160,7 @@ class WorkspaceResult:
     manifolds: NDArray[np.int64] = field(repr=False)
     capped: NDArray[np.bool_] = field(repr=False)
     timings: dict[str, Any] = field(default_factory=dict, repr=False)
+    measure: str = "k"
 
     @property
     def W_K_pct(self) -> float:
@@ -192,6 +207,7 @@ class WorkspaceResult:
             "capped_fraction": self.capped_fraction,
             "gamma": self.gamma,
             "k_max": self.k_max,
+            "measure": self.measure,
             "radius": self.radius,
             "seed": self.seed,
             "complete": self.complete,
@@ -388,6 +404,7 @@ def evaluate_points(
     effort: int = 1,
     step: float = 0.05,
     point_ids: ArrayLike | None = None,
+    measure: LocalMeasure | MeasureFunction = "k",
 ) -> ManifoldSearch:
     """Reachability and the best ``K`` over all self-motion manifolds at given points.
 
@@ -398,13 +415,16 @@ def evaluate_points(
         effort: Search effort multiplier (seed cap and confirmations).
         step: Tracing step [rad].
         point_ids: Global index of each point (seeds its restarts; default ``0 .. P-1``).
+        measure: The local measure maximised instead of ``K`` (``"k"``,
+            ``"relative-manipulability"`` or a callable ``(B, m, n) -> (B,)``).
 
     Returns:
         The :class:`~fault_tolerant_design.analysis.manifold_search.ManifoldSearch`
         (``reachable``, ``K_max``, ``manifolds``, ``capped``, ... per point).
 
     Raises:
-        InvalidArgumentError: If ``points`` is not ``(P, 3)`` or ``effort`` not positive.
+        InvalidArgumentError: If ``points`` is not ``(P, 3)``, ``effort`` not positive or
+            ``measure`` unknown.
     """
     X = np.array(points, dtype=np.float64, ndmin=2)
     if X.ndim != 2 or X.shape[1] != 3:
@@ -421,10 +441,10 @@ def evaluate_points(
         max_error=0.1 * cloud.R_max + 0.1,
     )
     res = search_manifolds(
-        cloud.task, X, Sq, V, objective=failure_objective(cloud.task), threshold=threshold,
-        options=opt,
+        cloud.task, X, Sq, V, objective=failure_objective(cloud.task, measure=measure),
+        threshold=threshold, options=opt,
     )  # fmt: skip
-    return replace(res, seed=cloud.seed)
+    return replace(res, seed=cloud.seed, measure=measure_name(measure))
 
 
 @dataclass(frozen=True)
@@ -437,11 +457,12 @@ class WorkspaceSetup:
         radius: Sampling-ball radius ``1.1 R_max`` [m].
         threshold: ``gamma k_max``.
         gamma: Threshold fraction.
-        k_max: ``K_max``.
+        k_max: ``K_max``, the reference value of the measure.
         effort: Search effort multiplier.
         step: Tracing step [rad].
         chunk_size: Points per chunk.
         seed: The seed.
+        measure: The local measure maximised over the manifolds (default ``"k"``).
     """
 
     cloud: WorkspaceCloud
@@ -454,6 +475,7 @@ class WorkspaceSetup:
     step: float
     chunk_size: int
     seed: int
+    measure: LocalMeasure | MeasureFunction = "k"
 
     @property
     def n_chunks(self) -> int:
@@ -486,17 +508,37 @@ def workspace_setup(
     n_points: int = 10_000,
     n_cloud: int = 200_000,
     gamma: float = 0.9,
-    k_max: float = 0.5,
+    k_max: float | None = None,
     effort: int = 1,
     seed: int | None = None,
     chunk_size: int = 1000,
     step: float = 0.05,
+    measure: LocalMeasure | MeasureFunction = "k",
 ) -> WorkspaceSetup:
     """Draw the cloud, find ``R_max`` and draw the points (the seeded part of the estimate).
 
+    A point counts as fault tolerant when the best value of ``measure`` over its manifolds is
+    ``>= gamma * k_max`` (see the module docstring).
+
+    Args:
+        robot: Anything :func:`workspace_task` accepts (a 4-joint positioning arm).
+        n_points: Monte Carlo points.
+        n_cloud: Configurations of the seed cloud.
+        gamma: Threshold fraction in ``(0, 1]``.
+        k_max: Reference value of the measure; ``None``: ``1/2`` for ``K`` (the reference's
+            ``K_max``), the measure's value at the robot's design configuration otherwise.
+        effort: Search effort multiplier.
+        seed: Random seed (``None``: the package seed).
+        chunk_size: Points per chunk.
+        step: Tracing step [rad].
+        measure: ``"k"`` (default), ``"relative-manipulability"`` or a callable
+            ``(B, m, n) -> (B,)`` (:mod:`~fault_tolerant_design.core.local_measures`).
+
     Raises:
         InvalidArgumentError: On non-positive counts, ``gamma`` outside ``(0, 1]``,
-            ``k_max <= 0`` or a bad seed.
+            ``k_max <= 0``, a bad seed, an unknown ``measure`` (the message lists the valid
+            names), or ``k_max=None`` for a measure other than ``K`` on a robot without a
+            design configuration (or whose design value is not positive).
         UnknownNameError: If ``robot`` is a name that cannot be resolved.
         InputFileError: If a URDF file cannot be read.
         ModelError: If the robot is not a serial revolute 3-D positioning arm with 4 joints.
@@ -507,15 +549,21 @@ def workspace_setup(
     chunk_size = _check_count("chunk_size", chunk_size)
     if not (isinstance(gamma, (int, float)) and 0.0 < gamma <= 1.0):
         raise InvalidArgumentError(f"gamma must be in (0, 1]; got {gamma!r}", gamma)
-    if not (isinstance(k_max, (int, float)) and k_max > 0 and math.isfinite(k_max)):
+    fn = check_measure(measure)
+    if k_max is not None and not (
+        isinstance(k_max, (int, float)) and k_max > 0 and math.isfinite(k_max)
+    ):
         raise InvalidArgumentError(f"k_max must be a positive number; got {k_max!r}", k_max)
     seed_used = int(DEFAULT_SEED if seed is None else seed)
     rng = make_rng(seed_used)
+    if k_max is None and fn != "k":
+        k_max = design_value(workspace_task(robot), fn)  # before the (slow) cloud
+    ref = 0.5 if k_max is None else float(k_max)
     cloud = workspace_cloud(robot, n_cloud=n_cloud, seed=seed_used)
     radius = 1.1 * cloud.R_max
     points = _uniform_ball(rng, n_points, radius)
     return WorkspaceSetup(
-        cloud, points, radius, gamma * k_max, gamma, k_max, effort, step, chunk_size, seed_used
+        cloud, points, radius, gamma * ref, gamma, ref, effort, step, chunk_size, seed_used, fn
     )
 
 
@@ -549,6 +597,7 @@ def evaluate_chunk(
         effort=setup.effort,
         step=setup.step,
         point_ids=np.arange(lo, lo + len(X)),
+        measure=setup.measure,
     )
     return WorkspaceChunk(index, s.reachable, s.K_max, s.manifolds, s.capped)
 
@@ -605,6 +654,7 @@ def combine_chunks(
         max_K=maxk,
         manifolds=mans,
         capped=capped,
+        measure=measure_name(setup.measure),
     )
 
 
@@ -624,6 +674,7 @@ def workspace_job(setup: WorkspaceSetup) -> ChunkedJob:
     h = hashlib.sha256(np.ascontiguousarray(setup.cloud.positions).tobytes())
     h.update(np.ascontiguousarray(setup.points).tobytes())
     n, size = len(setup.points), setup.chunk_size
+    extra = {} if setup.measure == "k" else {"measure": measure_name(setup.measure)}
     return ChunkedJob(
         name="workspace",
         seed=setup.seed,
@@ -637,6 +688,7 @@ def workspace_job(setup: WorkspaceSetup) -> ChunkedJob:
             "effort": setup.effort,
             "step": setup.step,
             "setup_sha256": h.hexdigest(),
+            **extra,
         },
         context=setup,
         chunk=_chunk_partial,
@@ -665,8 +717,9 @@ def _from_partial(p: Partial) -> WorkspaceChunk:
 def _warmup(setup: WorkspaceSetup) -> None:
     """Compile (or load) the kernels on a worker: evaluate two points."""
     evaluate_points(
-        setup.cloud, setup.points[:2], threshold=setup.threshold, effort=1, step=setup.step
-    )
+        setup.cloud, setup.points[:2], threshold=setup.threshold, effort=1, step=setup.step,
+        measure=setup.measure,
+    )  # fmt: skip
 
 
 def _running_W_K(threshold: float, parts: Sequence[Partial]) -> RunningEstimate:
@@ -705,7 +758,7 @@ def iter_workspace(
             :class:`~fault_tolerant_design.analysis.execution.ProgressUpdate` (running ``W_K``
             and its 95 % interval).
         **kwargs: The keyword arguments of :func:`workspace_setup` (``n_points``, ``n_cloud``,
-            ``gamma``, ``k_max``, ``effort``, ``seed``, ``chunk_size``, ``step``).
+            ``gamma``, ``k_max``, ``effort``, ``seed``, ``chunk_size``, ``step``, ``measure``).
 
     Yields:
         :class:`WorkspaceResult` over the chunks ``0 .. k`` finished so far, whenever that

@@ -1,8 +1,11 @@
 """``ftd workspace ROBOT``: Monte Carlo reachable volume V_r and fault-tolerant fraction W_K.
 
-``ftd workspace ROBOT [--points N] [--cloud M] [--gamma G] [--k-max X] [--effort E]
-[--effort-check] [--seed S] [--chunk-size C] [--json] [--figure FILE] [--workers N | --scheduler
-ADDRESS] [--checkpoint DIR | --resume DIR] [--limits FILE | --ignore-limits]`` (Section 6.4;
+``ftd workspace ROBOT [--points N] [--cloud M] [--gamma G] [--k-max X] [--measure M]
+[--effort E] [--effort-check] [--seed S] [--chunk-size C] [--json] [--figure FILE] [--workers N |
+--scheduler ADDRESS] [--checkpoint DIR | --resume DIR] [--limits FILE | --ignore-limits]``
+(Section 6.4; ``--measure relative-manipulability`` maximises that measure over the manifolds
+instead of K, the threshold ``gamma X`` with ``X`` its value at the design configuration unless
+``--k-max`` is given; JSON ``measure``;
 execution options:
 :mod:`fault_tolerant_design.cli.execution_options`). Ctrl-C abandons the chunks in flight and
 prints the estimate of the points finished so far, with its sample count. ``--effort-check`` adds ``effort_check``: ``[{"effort", "W_K_pct", "W_K_se"}]``
@@ -15,6 +18,7 @@ import argparse
 import sys
 from typing import TYPE_CHECKING
 
+from fault_tolerant_design.core.local_measures import LOCAL_MEASURES, check_measure
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.io import check_output_file
 
@@ -38,7 +42,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="Monte Carlo reachable volume and fault-tolerant workspace fraction W_K (Sec. 6.4)",
         description="Estimate the reachable volume V_r and the fraction W_K of it where the best "
         "K over all self-motion manifolds is >= gamma * K_max, for a 4-joint spatial positioning "
-        "arm (Section 6.4). Seeded; prints standard errors and 95 %% intervals.",
+        "arm (Section 6.4). With --measure relative-manipulability the same rule applies to that "
+        "measure, its reference value taken at the design configuration unless --k-max is given. "
+        "Seeded; prints standard errors and 95 %% intervals.",
     )
     p.add_argument(
         "robot",
@@ -67,7 +73,19 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="threshold fraction in (0, 1] (default 0.9)",
     )
     p.add_argument(
-        "--k-max", type=positive_float, default=0.5, metavar="X", help="K_max (default 0.5)"
+        "--k-max",
+        type=positive_float,
+        default=None,
+        metavar="X",
+        help="reference value of the measure: K_max for k (default 0.5, the reference's); for "
+        "another measure default its value at the design configuration",
+    )
+    p.add_argument(
+        "--measure",
+        default="k",
+        metavar="M",
+        help=f"local measure maximised over the manifolds: {' or '.join(LOCAL_MEASURES)} "
+        "(default k)",
     )
     p.add_argument(
         "--effort",
@@ -114,7 +132,7 @@ def _summary(r: WorkspaceResult, robot: str) -> str:
             f"  max reach R_max = {r.R_max:.4f} m; sampling ball radius {r.radius:.4f} m",
             f"  V_r = {r.V_r:.2f} +- {r.V_r_stderr:.2f} m^3 (95 %: {vlo:.2f} .. {vhi:.2f})",
             f"  W_K = {r.W_K_pct:.2f} +- {r.W_K_stderr_pct:.2f} % (95 %: {lo:.2f} .. {hi:.2f}), "
-            f"K >= {r.gamma} * {r.k_max}",
+            f"{'K' if r.measure == 'k' else r.measure} >= {r.gamma} * {r.k_max:.6g}",
             f"  points {r.n_points}, reachable {r.n_reachable}, fault tolerant "
             f"{r.n_fault_tolerant}; cloud {r.n_cloud}, effort {r.effort} (<= {r.n_starts} seeds), "
             f"seed {r.seed}, {r.seconds:.1f} s",
@@ -125,9 +143,11 @@ def _summary(r: WorkspaceResult, robot: str) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from fault_tolerant_design.analysis.objective import design_value
     from fault_tolerant_design.analysis.workspace import iter_workspace, workspace_task
     from fault_tolerant_design.engine.model import load_robot
 
+    measure = check_measure(args.measure)  # a bad name lists the valid ones
     if args.seed is not None and args.seed < 0:
         raise InvalidArgumentError(
             f"--seed must be a non-negative integer; got {args.seed}", args.seed
@@ -137,16 +157,23 @@ def run(args: argparse.Namespace) -> int:
     config = execution_config(args)
     robot = apply_limit_options(load_robot(args.robot), args)  # bad robots fail here, first
     task = workspace_task(robot)
+    k_max = args.k_max
+    if k_max is None and measure != "k":
+        try:
+            k_max = design_value(task, measure)
+        except InvalidArgumentError as exc:
+            raise InvalidArgumentError(f"{exc}; e.g. --k-max X", exc.value) from exc
     with execution_progress(args.points, "workspace points") as monitor:
         it = iter_workspace(
             task,
             n_points=args.points,
             n_cloud=args.cloud,
             gamma=args.gamma,
-            k_max=args.k_max,
+            k_max=k_max,
             effort=args.effort,
             seed=args.seed,
             chunk_size=args.chunk_size,
+            measure=measure,
             execution=config,
             monitor=monitor,
         )
@@ -199,8 +226,9 @@ def _effort_check(
             n_points=args.points,
             n_cloud=args.cloud,
             gamma=args.gamma,
-            k_max=args.k_max,
+            k_max=main.k_max,
             seed=args.seed,
+            measure=main.measure,
             progress=advance,
         )
     runs = sorted([*runs, main] if main.effort in (1, 2, 4) else runs, key=lambda r: r.effort)

@@ -19,6 +19,7 @@ from fault_tolerant_design.design.catalog import CATALOG_DIR, catalog_names
 from fault_tolerant_design.report import published as P
 from fault_tolerant_design.report import sections_design7r as design7r
 from fault_tolerant_design.report import sections_limits as limits
+from fault_tolerant_design.report import sections_measures as measures
 from fault_tolerant_design.report import sections_planar as planar
 from fault_tolerant_design.report import sections_spatial as spatial
 from fault_tolerant_design.report import sections_volumes as volumes
@@ -140,5 +141,6 @@ SECTIONS: dict[str, SectionFunction] = {
     "trajectories": volumes.section_trajectories,
     "appendix_f": volumes.section_appendix_f,
     "joint_limits": limits.section_joint_limits,
+    "measures": measures.section_measures,
     "catalog": _catalog,
 }
