@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from fault_tolerant_design.analysis import workspace as W
+from fault_tolerant_design.analysis.ik import project
 from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold, null_basis
 from fault_tolerant_design.analysis.manifold_search import (
     SearchOptions,
@@ -20,7 +21,6 @@ from fault_tolerant_design.analysis.manifold_search import (
     seed_cloud,
     seed_configurations,
 )
-from fault_tolerant_design.analysis.ik import project
 from fault_tolerant_design.analysis.manifolds import TraceOptions, null_vector, trace
 from fault_tolerant_design.analysis.objective import (
     FailureObjective,
@@ -190,13 +190,10 @@ def test_workspace_with_relative_manipulability(tmp_path):
     # no design configuration: the reference value must be given
     urdf = tmp_path / "arm.urdf"
     shutil.copyfile(CATALOG_DIR / f"{ARM}.urdf", urdf)  # without its JSON sidecar
-
     robot = load_robot(str(urdf))
-    if robot.design_q is None:
-        with pytest.raises(InvalidArgumentError, match="k_max"):
-            W.workspace_setup(robot, measure=RM, n_points=5, n_cloud=100)
-    else:  # pragma: no cover - a sidecar-less URDF has no design configuration
-        pytest.fail("expected no design configuration without the sidecar")
+    assert robot.design_q is None
+    with pytest.raises(InvalidArgumentError, match="k_max"):
+        W.workspace_setup(robot, measure=RM, n_points=5, n_cloud=100)
     s = W.workspace_setup(robot, measure=RM, k_max=0.4, n_points=5, n_cloud=100)
     assert s.threshold == pytest.approx(0.36)
 

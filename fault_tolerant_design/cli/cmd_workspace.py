@@ -3,13 +3,13 @@
 ``ftd workspace ROBOT [--points N] [--cloud M] [--gamma G] [--k-max X] [--measure M]
 [--effort E] [--effort-check] [--seed S] [--chunk-size C] [--json] [--figure FILE] [--workers N |
 --scheduler ADDRESS] [--checkpoint DIR | --resume DIR] [--limits FILE | --ignore-limits]``
-(Section 6.4; ``--measure relative-manipulability`` maximises that measure over the manifolds
-instead of K, the threshold ``gamma X`` with ``X`` its value at the design configuration unless
-``--k-max`` is given; JSON ``measure``;
-execution options:
-:mod:`fault_tolerant_design.cli.execution_options`). Ctrl-C abandons the chunks in flight and
-prints the estimate of the points finished so far, with its sample count. ``--effort-check`` adds ``effort_check``: ``[{"effort", "W_K_pct", "W_K_se"}]``
-for efforts 1, 2 and 4 on the same points and seed.
+(Section 6.4; execution options: :mod:`fault_tolerant_design.cli.execution_options`). Ctrl-C
+abandons the chunks in flight and prints the estimate of the points finished so far, with its
+sample count. ``--effort-check`` adds ``effort_check``: ``[{"effort", "W_K_pct", "W_K_se"}]``
+for efforts 1, 2 and 4 on the same points and seed. ``--measure relative-manipulability``
+maximises that measure over the manifolds instead of K; the threshold is ``gamma X`` with ``X``
+its value at the design configuration unless ``--k-max X`` is given (JSON ``measure``,
+``k_max``).
 """
 
 from __future__ import annotations
