@@ -22,7 +22,6 @@ from fault_tolerant_design.analysis.manifold_search import (
     seed_configurations,
 )
 from fault_tolerant_design.analysis.manifolds import null_vector, trace
-from fault_tolerant_design.analysis.trace_types import TraceOptions
 from fault_tolerant_design.analysis.objective import (
     FailureObjective,
     MeasureObjective,
@@ -32,9 +31,10 @@ from fault_tolerant_design.analysis.objective import (
     resolve_objective,
 )
 from fault_tolerant_design.analysis.tasks import as_task
+from fault_tolerant_design.analysis.trace_types import TraceOptions
 from fault_tolerant_design.core.local_measures import relative_manipulability
 from fault_tolerant_design.design.catalog import CATALOG_DIR
-from fault_tolerant_design.engine.model import load_robot
+from fault_tolerant_design.engine.loading import load_robot
 from fault_tolerant_design.errors import InvalidArgumentError
 
 ARM = "positioning_table8"
