@@ -82,3 +82,31 @@ def test_fiber_starts_zero_is_the_reference_mode_and_negative_is_refused() -> No
     assert np.all(K == -1.0)  # no seeds: only the sampled orientations count (eq 111)
     with pytest.raises(InvalidArgumentError, match="fiber_starts"):
         V.prepare_volumes("7r_eq98_min", n_cloud=2_000, fiber_starts=-1)
+
+
+def test_measure_k_is_the_default_and_another_measure_is_thresholded_everywhere() -> None:
+    # measure="k" is bit-identical to the default; with relative manipulability every part of
+    # the estimate (pose search, fiber search, result) uses it, and the fiber search's values are
+    # the engine's relative manipulability at the returned configurations (to 1e-12).
+    kw = dict(algorithm="B", n_orientations=2, n_cloud=3_000, fiber_cloud=5_000, fiber_starts=4)
+    kw.update(chunk_points=8, seed=2)
+    base = V.prepare_volumes("modified_arm", **kw)  # type: ignore[arg-type]
+    same = V.prepare_volumes("modified_arm", measure="k", **kw)  # type: ignore[arg-type]
+    a, b = (list(V.iter_volumes(c, points=8))[-1] for c in (base, same))
+    assert a.pct == b.pct and np.array_equal(a.values, b.values) and a.measure == "k"
+    rm = V.prepare_volumes(
+        "modified_arm",
+        measure="relative-manipulability",
+        k_threshold=0.3,
+        **kw,  # type: ignore[arg-type]
+    )
+    r = list(V.iter_volumes(rm, points=8))[-1]
+    assert r.measure == "relative-manipulability" and r.to_dict()["measure"] == r.measure
+    X = _positions(rm, 6, seed=9)
+    K, Q = _search(rm, X)
+    ok = K >= 0
+    assert ok.any()
+    direct = rm.kinematics.local_measure(Q[ok], "relative-manipulability")
+    assert np.allclose(direct, K[ok], atol=1e-12, rtol=0)
+    with pytest.raises(InvalidArgumentError, match="relative-manipulability"):
+        V.prepare_volumes("modified_arm", measure="bogus", **kw)  # type: ignore[arg-type]

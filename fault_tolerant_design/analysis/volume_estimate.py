@@ -16,10 +16,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from fault_tolerant_design.analysis.objective import measure_name
 from fault_tolerant_design.analysis.orientations import V_O_MAX
 from fault_tolerant_design.errors import InvalidArgumentError
 
-__all__ = ["VOLUME_KEYS", "VolumeResult", "combine_chunks", "measure_name", "result_from"]
+__all__ = ["VOLUME_KEYS", "VolumeResult", "combine_chunks", "result_from"]
 
 FloatArray = NDArray[np.float64]
 #: The four volumes, in Table 15's order.
@@ -173,10 +174,5 @@ def result_from(
         complete=complete,
         positions=np.asarray(combined["positions"]),
         values=np.asarray(combined["values"]),
-        measure=measure_name(getattr(ctx, "measure", "k")),
+        measure=measure_name(ctx.measure),
     )
-
-
-def measure_name(measure: object) -> str:
-    """A measure's name for results and checkpoints: the named one, or the callable's name."""
-    return measure if isinstance(measure, str) else getattr(measure, "__name__", "callable")

@@ -335,6 +335,7 @@ def _max_k_search(
         cloud=ctx.cloud,
         threshold=threshold,
         options=SearchOptions(effort=ctx.effort),
+        measure=ctx.measure,
     )
     reached = np.asarray(res.reachable, dtype=bool)
     K = np.where(reached, np.nan_to_num(res.K_max, nan=-1.0), -1.0)
