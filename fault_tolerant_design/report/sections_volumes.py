@@ -181,7 +181,12 @@ def section_table_15(ctx: ReportContext) -> Section:
         if s["t15_points"] == 0:  # quick: R_max only (the volumes need the full run)
             from fault_tolerant_design.analysis.volumes import prepare_volumes
 
-            vc = prepare_volumes(robot, n_cloud=s["cloud"], seed=ctx.derive_seed("t15", robot))
+            vc = prepare_volumes(
+                robot,
+                n_cloud=s["cloud"],
+                fiber_cloud=s["fiber_cloud"],
+                seed=ctx.derive_seed("t15", robot),
+            )
             if pub.get("R_max") is not None:
                 comps.append(
                     compare(
