@@ -20,6 +20,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 
 from fault_tolerant_design.analysis import workspace as W
+from fault_tolerant_design.analysis import workspace_chunks as WCh
+from fault_tolerant_design.analysis import workspace_cloud as WC
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -35,11 +37,11 @@ def main(argv: list[str] | None = None) -> int:
     res = W.estimate_workspace(args.robot, n_points=args.points, n_cloud=args.cloud, seed=args.seed)
     t_lock = time.perf_counter() - t0
 
-    cloud = W.workspace_cloud(args.robot, n_cloud=args.cloud, seed=args.seed)
+    cloud = WC.workspace_cloud(args.robot, n_cloud=args.cloud, seed=args.seed)
     pts = res.points[: args.naive]
     t0 = time.perf_counter()
     for x in pts:
-        W.evaluate_points(cloud, x[None], threshold=res.gamma * res.k_max)
+        WCh.evaluate_points(cloud, x[None], threshold=res.gamma * res.k_max)
     t_naive = (time.perf_counter() - t0) / len(pts) * args.points
 
     lo, hi = res.W_K_ci95_pct

@@ -7,6 +7,8 @@ import numpy as np
 import pytest
 
 from fault_tolerant_design.analysis import workspace as W
+from fault_tolerant_design.analysis import workspace_chunks as WCh
+from fault_tolerant_design.analysis import workspace_cloud as WC
 from fault_tolerant_design.analysis.crosscheck import compare_with_search, dense_lower_bound
 from fault_tolerant_design.analysis.max_k_curve import max_k_curve
 from fault_tolerant_design.analysis.planar_global import load_planar_task
@@ -20,9 +22,9 @@ TOL = 2e-3
 @pytest.mark.slow
 @pytest.mark.parametrize("arm", ["positioning_group7_best", "positioning_table8"])
 def test_search_is_never_beaten_by_dense_sampling(arm):
-    cloud = W.workspace_cloud(arm, n_cloud=50_000, seed=3)
-    pts = W.uniform_ball(250, 1.1 * cloud.R_max, seed=5)
-    s = W.evaluate_points(cloud, pts, threshold=None)
+    cloud = WC.workspace_cloud(arm, n_cloud=50_000, seed=3)
+    pts = WC.uniform_ball(250, 1.1 * cloud.R_max, seed=5)
+    s = WCh.evaluate_points(cloud, pts, threshold=None)
     r = np.flatnonzero(s.reachable)
     assert r.size > 80
     bound = dense_lower_bound(cloud.task.kinematics, pts[r], samples=400, seed=1)

@@ -14,6 +14,7 @@ import pytest
 
 from fault_tolerant_design.analysis import execution as E
 from fault_tolerant_design.analysis import workspace as W
+from fault_tolerant_design.analysis import workspace_chunks as WCh
 from fault_tolerant_design.analysis.checkpoint import CheckpointStore, code_version
 from fault_tolerant_design.design import positioning as P
 from fault_tolerant_design.errors import InputFileError, InvalidArgumentError
@@ -167,7 +168,7 @@ def test_workspace_chunks_independent_of_chunk_completion(tmp_path):
 def test_workspace_context_ships_by_value():
     """The chunk context (cloud, arm model, k-d tree, points) survives pickling: a worker that
     unpickles it computes the same chunk bit for bit, without reading any file."""
-    setup = W.workspace_setup(
+    setup = WCh.workspace_setup(
         "positioning_table8", n_points=40, n_cloud=2000, seed=1, chunk_size=20
     )
     job = W.workspace_job(setup)

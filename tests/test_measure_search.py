@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from fault_tolerant_design.analysis import workspace as W
+from fault_tolerant_design.analysis import workspace_chunks as WCh
 from fault_tolerant_design.analysis.ik import project
 from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold, null_basis
 from fault_tolerant_design.analysis.manifold_search import (
@@ -76,7 +77,9 @@ def test_measure_k_is_the_k_objective_bit_for_bit(case):
     np.testing.assert_array_equal(r0.max_K, r1.max_K)
     assert {**r0.to_dict(), "timings": 0} == {**r1.to_dict(), "timings": 0}
     assert r0.measure == "k" and r0.k_max == 0.5
-    assert "measure" not in W.workspace_job(W.workspace_setup(ARM, **kw)).params  # old checkpoints
+    assert (
+        "measure" not in W.workspace_job(WCh.workspace_setup(ARM, **kw)).params
+    )  # old checkpoints
 
 
 def test_relative_manipulability_matches_dense_sampling_of_the_manifolds(case):
@@ -187,15 +190,15 @@ def test_workspace_with_relative_manipulability(tmp_path):
     ok = r.reachable & (np.nan_to_num(r.max_K, nan=-1) >= 0.9 * r.k_max * (1 - 1e-12))
     assert r.n_fault_tolerant == int(ok.sum())
     assert np.all(r.max_K[r.reachable] <= 0.5 + 1e-12)
-    assert W.workspace_job(W.workspace_setup(ARM, measure=RM, **kw)).params["measure"] == RM
+    assert W.workspace_job(WCh.workspace_setup(ARM, measure=RM, **kw)).params["measure"] == RM
     # no design configuration: the reference value must be given
     urdf = tmp_path / "arm.urdf"
     shutil.copyfile(CATALOG_DIR / f"{ARM}.urdf", urdf)  # without its JSON sidecar
     robot = load_robot(str(urdf))
     assert robot.design_q is None
     with pytest.raises(InvalidArgumentError, match="k_max"):
-        W.workspace_setup(robot, measure=RM, n_points=5, n_cloud=100)
-    s = W.workspace_setup(robot, measure=RM, k_max=0.4, n_points=5, n_cloud=100)
+        WCh.workspace_setup(robot, measure=RM, n_points=5, n_cloud=100)
+    s = WCh.workspace_setup(robot, measure=RM, k_max=0.4, n_points=5, n_cloud=100)
     assert s.threshold == pytest.approx(0.36)
 
 

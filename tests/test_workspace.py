@@ -21,6 +21,8 @@ from hypothesis.extra.numpy import arrays
 
 from fault_tolerant_design.analysis import design_search as DS
 from fault_tolerant_design.analysis import workspace as W
+from fault_tolerant_design.analysis import workspace_chunks as WCh
+from fault_tolerant_design.analysis import workspace_cloud as WC
 from fault_tolerant_design.analysis.ik import project
 from fault_tolerant_design.analysis.manifolds import null_vector
 from fault_tolerant_design.analysis.objective import failure_objective
@@ -90,10 +92,10 @@ def test_position_ik_converges_to_reachable_targets():
 
 def test_max_reach_table8():
     """Max reach 5.5 m (printed to 0.1 m)."""
-    cloud = W.workspace_cloud(TABLE8_DH, n_cloud=20_000, seed=3)
+    cloud = WC.workspace_cloud(TABLE8_DH, n_cloud=20_000, seed=3)
     assert cloud.R_max == pytest.approx(5.5, abs=0.05)
     # the boundary: the Jacobian is singular there (sigma_3 small relative to ||J||)
-    R, q = W.max_reach(cloud.task, cloud.configurations, cloud.positions)
+    R, q = WC.max_reach(cloud.task, cloud.configurations, cloud.positions)
     J = cloud.task.jacobian(q[None])[0]
     s = np.linalg.svd(J, compute_uv=False)
     assert s[-1] / s[0] < 1e-3
@@ -103,10 +105,10 @@ def test_max_reach_table8():
 def test_tracer_finds_the_manifold_maximum():
     """Max K on the traced manifolds >= the best of 1500 random configurations IK'd onto the
     point (minus the refinement's sampling error)."""
-    cloud = W.workspace_cloud(TABLE8_DH, n_cloud=30_000, seed=4)
+    cloud = WC.workspace_cloud(TABLE8_DH, n_cloud=30_000, seed=4)
     rng = np.random.default_rng(9)
-    pts = W.uniform_ball(12, 0.9 * cloud.R_max, seed=9)
-    s = W.evaluate_points(cloud, pts, threshold=None, effort=2)
+    pts = WC.uniform_ball(12, 0.9 * cloud.R_max, seed=9)
+    s = WCh.evaluate_points(cloud, pts, threshold=None, effort=2)
     reach, kmax = s.reachable, s.K_max
     assert reach.sum() >= 4
     task = cloud.task
@@ -121,9 +123,9 @@ def test_tracer_finds_the_manifold_maximum():
 
 def test_design_point_is_fault_tolerant():
     """The tool point at the design configuration has K = K_max = 1/2 on its manifold."""
-    cloud = W.workspace_cloud(TABLE8_DH, n_cloud=5_000, seed=1)
+    cloud = WC.workspace_cloud(TABLE8_DH, n_cloud=5_000, seed=1)
     x = cloud.task.point(TABLE8_DH.theta[None])  # engine angles: the design is theta
-    s = W.evaluate_points(cloud, x, threshold=None)
+    s = WCh.evaluate_points(cloud, x, threshold=None)
     reach, k = s.reachable, s.K_max
     # K has a kink at its maximum; the refined sampling (step 0.005 rad) resolves it to ~1e-3
     assert reach[0] and k[0] >= 0.5 - 1e-3
@@ -269,7 +271,7 @@ def test_cli_workspace_interrupt_prints_partial(monkeypatch, capsys):
     """Ctrl-C after the first chunk: the partial estimate with its sample count, exit 130."""
     from fault_tolerant_design import cli
 
-    real = W.evaluate_points
+    real = WCh.evaluate_points
     calls = {"n": 0}
 
     def flaky(*a, **k):
@@ -278,7 +280,7 @@ def test_cli_workspace_interrupt_prints_partial(monkeypatch, capsys):
             raise KeyboardInterrupt
         return real(*a, **k)
 
-    monkeypatch.setattr(W, "evaluate_points", flaky)
+    monkeypatch.setattr(WCh, "evaluate_points", flaky)
     rc = cli.main(
         ["workspace", "positioning_table8", "--points", "1500", "--cloud", "4000", "--json"]
     )

@@ -11,7 +11,7 @@ Four volumes of an arm with ``n = 7`` joints and the full 6-D task (position x o
 ``K`` is the fault tolerance of the full ``6 x 7`` Jacobian for one locked joint. Percentages are
 of the maxima ``4/3 pi R_max^3`` and ``4/3 pi R_max^3 pi^2`` (Table 15), while the positions are
 drawn in the ball of radius ``1.1 R_max`` (Figure 27); ``R_max`` comes from the package's one
-implementation (:func:`fault_tolerant_design.analysis.workspace.max_reach`).
+implementation (:func:`fault_tolerant_design.analysis.workspace_cloud.max_reach`).
 
 Algorithms. **B** draws ``N_p`` positions and ``N_o`` orientations at each (uniform half
 3-sphere, eqs 105-106); **A** is the same estimator with one orientation per position (direct
@@ -247,7 +247,7 @@ def prepare_volumes(
     """
     from fault_tolerant_design.analysis.manifold_search import seed_cloud
     from fault_tolerant_design.analysis.tasks import as_task
-    from fault_tolerant_design.analysis.workspace import max_reach
+    from fault_tolerant_design.analysis.workspace_cloud import max_reach
     from fault_tolerant_design.engine.kinematics import Kinematics
 
     if algorithm not in ("A", "B"):

@@ -33,7 +33,7 @@ from .execution_options import (
 from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
 if TYPE_CHECKING:
-    from fault_tolerant_design.analysis.workspace import WorkspaceResult
+    from fault_tolerant_design.analysis.workspace_result import WorkspaceResult
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -144,7 +144,8 @@ def _summary(r: WorkspaceResult, robot: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.analysis.objective import design_value
-    from fault_tolerant_design.analysis.workspace import iter_workspace, workspace_task
+    from fault_tolerant_design.analysis.workspace import iter_workspace
+    from fault_tolerant_design.analysis.workspace_cloud import workspace_task
     from fault_tolerant_design.engine.loading import load_robot
 
     measure = check_measure(args.measure)  # a bad name lists the valid ones

@@ -23,7 +23,8 @@ from typing import Any
 import numpy as np
 
 from fault_tolerant_design.analysis.tasks import as_task
-from fault_tolerant_design.analysis.workspace import WorkspaceResult, estimate_workspace
+from fault_tolerant_design.analysis.workspace import estimate_workspace
+from fault_tolerant_design.analysis.workspace_result import WorkspaceResult
 from fault_tolerant_design.core.local_measures import LOCAL_MEASURES, local_measure
 from fault_tolerant_design.report.base import ReportContext, Section
 

@@ -16,7 +16,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.joint_space import analyze
-from fault_tolerant_design.analysis.workspace import WorkspaceResult, estimate_workspace
+from fault_tolerant_design.analysis.workspace import estimate_workspace
+from fault_tolerant_design.analysis.workspace_result import WorkspaceResult
 from fault_tolerant_design.core.jacobians import are_equivalent, named_jacobian
 from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.design.catalog import catalog_dh
