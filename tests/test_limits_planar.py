@@ -21,8 +21,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fault_tolerant_design.analysis.manifold_search import SearchOptions, max_k_on_manifolds
+from fault_tolerant_design.analysis.manifold_search import max_k_on_manifolds
 from fault_tolerant_design.analysis.manifolds import trace
+from fault_tolerant_design.analysis.search_options import SearchOptions
 from fault_tolerant_design.analysis.tasks import as_task, task_limits
 from fault_tolerant_design.analysis.trace_types import TraceOptions
 from fault_tolerant_design.design.dh import DHTable

@@ -9,9 +9,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from fault_tolerant_design.analysis.all_manifolds import find_all_manifolds
 from fault_tolerant_design.analysis.ik import project as project_to_task
 from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold
-from fault_tolerant_design.analysis.manifold_search import find_all_manifolds
 from fault_tolerant_design.analysis.manifold_traces import trace_manifolds
 from fault_tolerant_design.analysis.objective import kept_failure_sets
 from fault_tolerant_design.analysis.tasks import wrap_angle
@@ -229,7 +229,8 @@ def test_full_pose_manifold_of_7r_eq98_holds_the_pose_and_closes():
 
 def test_search_dedups_by_identity_and_reports_counts():
     """Two manifolds at d = 0.1 (see above): seeds on either are confirmations, not new ones."""
-    from fault_tolerant_design.analysis.manifold_search import SearchOptions, search_manifolds
+    from fault_tolerant_design.analysis.manifold_search import search_manifolds
+    from fault_tolerant_design.analysis.search_options import SearchOptions
 
     Q, _ = random_cloud(ARM3, 400, seed=7)
     target = np.array([[0.1, 0.0]])

@@ -15,13 +15,8 @@ from fault_tolerant_design.analysis import workspace as W
 from fault_tolerant_design.analysis import workspace_chunks as WCh
 from fault_tolerant_design.analysis.ik import project
 from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold, null_basis
-from fault_tolerant_design.analysis.manifold_search import (
-    SearchOptions,
-    max_k_on_manifolds,
-    search_manifolds,
-    seed_cloud,
-    seed_configurations,
-)
+from fault_tolerant_design.analysis.manifold_search import max_k_on_manifolds, search_manifolds
+from fault_tolerant_design.analysis.manifold_seeds import seed_cloud, seed_configurations
 from fault_tolerant_design.analysis.manifolds import null_vector, trace
 from fault_tolerant_design.analysis.objective import (
     FailureObjective,
@@ -31,6 +26,7 @@ from fault_tolerant_design.analysis.objective import (
     measure_name,
     resolve_objective,
 )
+from fault_tolerant_design.analysis.search_options import SearchOptions
 from fault_tolerant_design.analysis.tasks import as_task
 from fault_tolerant_design.analysis.trace_types import TraceOptions
 from fault_tolerant_design.core.local_measures import relative_manipulability

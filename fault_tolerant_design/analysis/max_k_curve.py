@@ -6,7 +6,7 @@ the base is a function of ``d`` alone. :func:`max_k_curve` computes it at the ta
 ``(d, 0)``:
 
 * 1-D null spaces (3R arm, position task): every self-motion manifold is traced
-  (:func:`~fault_tolerant_design.analysis.manifold_search.find_all_manifolds`) and its best sample polished;
+  (:func:`~fault_tolerant_design.analysis.all_manifolds.find_all_manifolds`) and its best sample polished;
 * 2-D null spaces (4R arm): ``K`` is maximised by null-space gradient projection
   (:func:`~fault_tolerant_design.analysis.manifold_max.maximize_on_manifold`) from several starts.
 
@@ -23,8 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fault_tolerant_design.analysis.all_manifolds import find_all_manifolds
 from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold
-from fault_tolerant_design.analysis.manifold_search import find_all_manifolds
 from fault_tolerant_design.analysis.objective import kept_failure_sets
 from fault_tolerant_design.analysis.tasks import TaskKinematics, as_task, wrap_angle
 from fault_tolerant_design.core.measures import failure_sets, sigma_after_failure

@@ -294,7 +294,7 @@ def manifolds_along_axis(
 ) -> list[FloatArray]:
     """Every self-motion manifold found at the design pose moved ``distance`` along ``axis`` (Fig 29).
 
-    The manifold stack's :func:`~fault_tolerant_design.analysis.manifold_search.find_all_manifolds`
+    The manifold stack's :func:`~fault_tolerant_design.analysis.all_manifolds.find_all_manifolds`
     on the full-pose task from the ``starts`` nearest cloud configurations.
 
     Returns:
@@ -304,7 +304,7 @@ def manifolds_along_axis(
         InvalidArgumentError: If the axis is unknown.
         ModelError: If the arm does not have 7 joints.
     """
-    from fault_tolerant_design.analysis.manifold_search import find_all_manifolds
+    from fault_tolerant_design.analysis.all_manifolds import find_all_manifolds
     from fault_tolerant_design.analysis.tasks import as_task
     from fault_tolerant_design.analysis.volumes import _volume_robot
     from fault_tolerant_design.engine.kinematics import Kinematics

@@ -245,7 +245,7 @@ def prepare_volumes(
         ModelError: If the arm does not have 7 joints.
         UnknownNameError: If ``robot`` cannot be resolved.
     """
-    from fault_tolerant_design.analysis.manifold_search import seed_cloud
+    from fault_tolerant_design.analysis.manifold_seeds import seed_cloud
     from fault_tolerant_design.analysis.tasks import as_task
     from fault_tolerant_design.analysis.workspace_cloud import max_reach
     from fault_tolerant_design.engine.kinematics import Kinematics
@@ -326,7 +326,8 @@ def _max_k_search(
     Returns:
         ``reached (P,)``, ``K (P,)`` (``-1`` where unreachable), ``q (P, 7)`` [rad].
     """
-    from fault_tolerant_design.analysis.manifold_search import SearchOptions, max_k_on_manifolds
+    from fault_tolerant_design.analysis.manifold_search import max_k_on_manifolds
+    from fault_tolerant_design.analysis.search_options import SearchOptions
 
     targets = np.concatenate([positions, rotations.reshape(-1, 9)], axis=1)
     res = max_k_on_manifolds(

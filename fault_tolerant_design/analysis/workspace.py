@@ -4,7 +4,7 @@ Section 6.4 of the reference, for spatial positioning arms with a one-dimensiona
 (``n = 4``, the arms of Chapter 6):
 
 1. A *cloud* of random joint configurations (``RobotModel.random_angles``) and their tool
-   positions (:func:`~fault_tolerant_design.analysis.manifold_search.seed_cloud`).
+   positions (:func:`~fault_tolerant_design.analysis.manifold_seeds.seed_cloud`).
 2. The *maximum reach* ``R_max``: the farthest cloud points are driven radially outwards by
    damped least squares until the Jacobian is singular (the workspace boundary).
 3. ``N`` points uniform in the ball of radius ``1.1 R_max`` about the base origin. A point is

@@ -18,13 +18,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.analysis.manifold_search import (
-    ManifoldSearch,
-    SearchOptions,
-    search_manifolds,
-    seed_configurations,
-)
+from fault_tolerant_design.analysis.manifold_search import search_manifolds
+from fault_tolerant_design.analysis.manifold_seeds import seed_configurations
 from fault_tolerant_design.analysis.objective import design_value, failure_objective, measure_name
+from fault_tolerant_design.analysis.search_options import ManifoldSearch, SearchOptions
 from fault_tolerant_design.analysis.trace_types import TraceOptions
 from fault_tolerant_design.analysis.workspace_cloud import (
     WorkspaceCloud,
@@ -89,7 +86,7 @@ def evaluate_points(
             ``"relative-manipulability"`` or a callable ``(B, m, n) -> (B,)``).
 
     Returns:
-        The :class:`~fault_tolerant_design.analysis.manifold_search.ManifoldSearch`
+        The :class:`~fault_tolerant_design.analysis.search_options.ManifoldSearch`
         (``reachable``, ``K_max``, ``manifolds``, ``capped``, ... per point).
 
     Raises:

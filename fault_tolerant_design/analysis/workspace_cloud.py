@@ -14,10 +14,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from fault_tolerant_design.analysis.manifold_search import (
-    SeedCloud,
-    seed_cloud,
-)
+from fault_tolerant_design.analysis.manifold_seeds import SeedCloud, seed_cloud
 from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics, as_task, task_limits
 from fault_tolerant_design.design.reach import maximize_distance
 from fault_tolerant_design.engine.kinematics import Kinematics

@@ -19,11 +19,9 @@ from typing import Any
 import numpy as np
 
 from fault_tolerant_design.analysis.joint_space import analyze
-from fault_tolerant_design.analysis.manifold_search import (
-    SearchOptions,
-    max_k_on_manifolds,
-    seed_cloud,
-)
+from fault_tolerant_design.analysis.manifold_search import max_k_on_manifolds
+from fault_tolerant_design.analysis.manifold_seeds import seed_cloud
+from fault_tolerant_design.analysis.search_options import SearchOptions
 from fault_tolerant_design.analysis.tasks import as_task
 from fault_tolerant_design.analysis.trace_types import TraceOptions
 from fault_tolerant_design.engine.limits import without_limits
