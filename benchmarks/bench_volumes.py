@@ -19,6 +19,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from fault_tolerant_design.analysis import chunked_job as CJ
+from fault_tolerant_design.analysis import volume_context as VC
+from fault_tolerant_design.analysis import volume_estimate as VE
+from fault_tolerant_design.analysis import volume_setup as VS
 from fault_tolerant_design.analysis import volumes as V
 
 
@@ -40,19 +44,19 @@ def main(argv: list[str] | None = None) -> int:
 
     print(f"bench_volumes: {args.robot}, load average at start {_load()}, {os.cpu_count()} cores")
     t0 = time.perf_counter()
-    ctx = V.prepare_volumes(args.robot, algorithm="A", n_cloud=args.cloud, seed=args.seed)
+    ctx = VS.prepare_volumes(args.robot, algorithm="A", n_cloud=args.cloud, seed=args.seed)
     t_setup = time.perf_counter() - t0
     t0 = time.perf_counter()
     res = list(V.iter_volumes(ctx, target_ci=args.target_ci))[-1]
     t_batch = time.perf_counter() - t0
 
-    one = V.VolumeContext(**{**ctx.__dict__, "chunk_points": 1})
+    one = VC.VolumeContext(**{**ctx.__dict__, "chunk_points": 1})
     t0 = time.perf_counter()
     for i in range(args.naive):
-        V.volume_chunk(one, i, V.chunk_rng(one.seed, i))
+        V.volume_chunk(one, i, CJ.chunk_rng(one.seed, i))
     t_naive = (time.perf_counter() - t0) / args.naive * res.points
 
-    pct = ", ".join(f"{k} {res.pct[k]:.1f} +- {res.ci95_pct[k]:.1f}" for k in V.VOLUME_KEYS)
+    pct = ", ".join(f"{k} {res.pct[k]:.1f} +- {res.ci95_pct[k]:.1f}" for k in VE.VOLUME_KEYS)
     print(f"  setup (cloud {args.cloud}, R_max {res.R_max:.3f} m): {t_setup:.1f} s")
     print(f"  batched: {res.points} samples in {t_batch:.1f} s  ({pct} %; seed {res.seed})")
     print(

@@ -185,9 +185,10 @@ def test_workspace_context_ships_by_value():
 def test_volumes_run_on_the_execution_layer(tmp_path):
     """ftd volumes' chunks through a checkpoint, one chunk lost and one corrupt, resumed: the
     same result as the straight run (timings aside); a changed parameter is refused."""
+    from fault_tolerant_design.analysis import volume_setup as VS
     from fault_tolerant_design.analysis import volumes as V
 
-    ctx = V.prepare_volumes(  # pseudoinverse: the cheap technique; the wiring is under test
+    ctx = VS.prepare_volumes(  # pseudoinverse: the cheap technique; the wiring is under test
         "modified_arm",
         algorithm="A",
         technique="pseudoinverse",

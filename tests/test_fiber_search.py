@@ -11,12 +11,14 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from fault_tolerant_design.analysis import volume_context as VC
+from fault_tolerant_design.analysis import volume_setup as VS
 from fault_tolerant_design.analysis import volumes as V
 from fault_tolerant_design.analysis.fiber_search import fiber_search
 from fault_tolerant_design.errors import InvalidArgumentError
 
 
-def _positions(ctx: V.VolumeContext, count: int, seed: int, scale: float = 0.8) -> np.ndarray:
+def _positions(ctx: VC.VolumeContext, count: int, seed: int, scale: float = 0.8) -> np.ndarray:
     """``count`` positions uniformly in the ball of radius ``scale R_max``."""
     rng = np.random.default_rng(seed)
     d = rng.standard_normal((count, 3))
@@ -24,12 +26,12 @@ def _positions(ctx: V.VolumeContext, count: int, seed: int, scale: float = 0.8) 
     return d * (scale * ctx.R_max * rng.random(count) ** (1 / 3))[:, None]
 
 
-def _search(ctx: V.VolumeContext, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _search(ctx: VC.VolumeContext, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The search exactly as ``ftd volumes`` runs it for this context."""
     return fiber_search(ctx.fiber, X, starts=ctx.fiber_starts * ctx.effort, passes=ctx.passes)
 
 
-def _k_pinocchio(ctx: V.VolumeContext, q: np.ndarray) -> tuple[np.ndarray, float]:
+def _k_pinocchio(ctx: VC.VolumeContext, q: np.ndarray) -> tuple[np.ndarray, float]:
     """Tool position and K from Pinocchio alone: min over locked joints of sigma_min."""
     robot = ctx.kinematics.robot
     model, data = robot.model, robot.model.createData()
@@ -43,7 +45,7 @@ def _k_pinocchio(ctx: V.VolumeContext, q: np.ndarray) -> tuple[np.ndarray, float
 def test_fiber_search_values_are_witnessed_by_pinocchio() -> None:
     # Tolerances: the IK tolerance of the search (1e-6 m) for the position; 1e-9 for K (two
     # routes to the same singular values).
-    ctx = V.prepare_volumes("7r_eq98_min", n_cloud=20_000, fiber_cloud=100_000, fiber_starts=16)
+    ctx = VS.prepare_volumes("7r_eq98_min", n_cloud=20_000, fiber_cloud=100_000, fiber_starts=16)
     X = _positions(ctx, 16, seed=3)
     K, Q = _search(ctx, X)
     found = np.flatnonzero(K >= 0)
@@ -62,7 +64,7 @@ def test_fiber_search_does_not_move_when_the_effort_doubles(robot: str, least: i
     # for a position whose best K lies within 0.005 of the threshold (a boundary point: no
     # finite search settles it; it moves V_FT3d by 1/96 of the sample).
     c1, c2 = (
-        V.prepare_volumes(
+        VS.prepare_volumes(
             robot, effort=e, n_cloud=20_000, fiber_cloud=250_000, fiber_starts=64, seed=4
         )
         for e in (1, 2)
@@ -77,11 +79,11 @@ def test_fiber_search_does_not_move_when_the_effort_doubles(robot: str, least: i
 
 
 def test_fiber_starts_zero_is_the_reference_mode_and_negative_is_refused() -> None:
-    ctx = V.prepare_volumes("7r_eq98_min", n_cloud=2_000, fiber_cloud=2_000, fiber_starts=0)
+    ctx = VS.prepare_volumes("7r_eq98_min", n_cloud=2_000, fiber_cloud=2_000, fiber_starts=0)
     K, _ = _search(ctx, _positions(ctx, 4, seed=1))
     assert np.all(K == -1.0)  # no seeds: only the sampled orientations count (eq 111)
     with pytest.raises(InvalidArgumentError, match="fiber_starts"):
-        V.prepare_volumes("7r_eq98_min", n_cloud=2_000, fiber_starts=-1)
+        VS.prepare_volumes("7r_eq98_min", n_cloud=2_000, fiber_starts=-1)
 
 
 def test_measure_k_is_the_default_and_another_measure_is_thresholded_everywhere() -> None:
@@ -90,11 +92,11 @@ def test_measure_k_is_the_default_and_another_measure_is_thresholded_everywhere(
     # the engine's relative manipulability at the returned configurations (to 1e-12).
     kw = dict(algorithm="B", n_orientations=2, n_cloud=3_000, fiber_cloud=5_000, fiber_starts=4)
     kw.update(chunk_points=8, seed=2)
-    base = V.prepare_volumes("modified_arm", **kw)  # type: ignore[arg-type]
-    same = V.prepare_volumes("modified_arm", measure="k", **kw)  # type: ignore[arg-type]
+    base = VS.prepare_volumes("modified_arm", **kw)  # type: ignore[arg-type]
+    same = VS.prepare_volumes("modified_arm", measure="k", **kw)  # type: ignore[arg-type]
     a, b = (list(V.iter_volumes(c, points=8))[-1] for c in (base, same))
     assert a.pct == b.pct and np.array_equal(a.values, b.values) and a.measure == "k"
-    rm = V.prepare_volumes(
+    rm = VS.prepare_volumes(
         "modified_arm",
         measure="relative-manipulability",
         k_threshold=0.3,
@@ -109,4 +111,4 @@ def test_measure_k_is_the_default_and_another_measure_is_thresholded_everywhere(
     direct = rm.kinematics.local_measure(Q[ok], "relative-manipulability")
     assert np.allclose(direct, K[ok], atol=1e-12, rtol=0)
     with pytest.raises(InvalidArgumentError, match="relative-manipulability"):
-        V.prepare_volumes("modified_arm", measure="bogus", **kw)  # type: ignore[arg-type]
+        VS.prepare_volumes("modified_arm", measure="bogus", **kw)  # type: ignore[arg-type]

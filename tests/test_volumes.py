@@ -15,18 +15,22 @@ import sys
 import numpy as np
 import pytest
 
+from fault_tolerant_design.analysis import chunked_job as CJ
+from fault_tolerant_design.analysis import volume_context as VC
+from fault_tolerant_design.analysis import volume_estimate as VE
+from fault_tolerant_design.analysis import volume_setup as VS
 from fault_tolerant_design.analysis import volumes as V
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 
 
 @pytest.fixture(scope="module")
-def ctx_mod() -> V.VolumeContext:
-    return V.prepare_volumes(
+def ctx_mod() -> VC.VolumeContext:
+    return VS.prepare_volumes(
         "modified_arm", n_cloud=20_000, chunk_points=32, fiber_starts=8, fiber_cloud=20_000
     )
 
 
-def test_estimator_scales_means_to_volumes(ctx_mod: V.VolumeContext) -> None:
+def test_estimator_scales_means_to_volumes(ctx_mod: VC.VolumeContext) -> None:
     # Per-position values r, t, o, f of 4 positions, by hand.
     vals = np.array([[1, 1, 0.5, 0.25], [1, 0, 1.0, 0.0], [0, 0, 0, 0], [1, 1, 0.5, 0.5]])
     comb = {
@@ -36,7 +40,7 @@ def test_estimator_scales_means_to_volumes(ctx_mod: V.VolumeContext) -> None:
         "positions": np.zeros((4, 3)),
         "values": vals,
     }
-    r = V.result_from(ctx_mod, comb)
+    r = VE.result_from(ctx_mod, comb)
     ball = 4 / 3 * math.pi * ctx_mod.radius**3
     assert r.volumes["V_r"] == pytest.approx(0.75 * ball)
     assert r.volumes["V_6d"] == pytest.approx(0.5 * ball * math.pi**2)  # eq 101
@@ -47,20 +51,20 @@ def test_estimator_scales_means_to_volumes(ctx_mod: V.VolumeContext) -> None:
     assert r.ci95["V_r"] == pytest.approx(1.959963984540054 * se * ball)
 
 
-def test_r_max_matches_table_19(ctx_mod: V.VolumeContext) -> None:
+def test_r_max_matches_table_19(ctx_mod: VC.VolumeContext) -> None:
     # Table 19 prints R_max to 0.1 m: modified arm 5.1, min robot of (98) 6.0.
     assert ctx_mod.R_max == pytest.approx(5.1, abs=0.05)
-    ctx = V.prepare_volumes("7r_eq98_min", n_cloud=50_000)
+    ctx = VS.prepare_volumes("7r_eq98_min", n_cloud=50_000)
     assert ctx.R_max == pytest.approx(6.0, abs=0.05)
 
 
 @pytest.mark.slow  # over 20 s (Monte Carlo chunks)
-def test_chunks_are_pure_and_combine_in_any_order(ctx_mod: V.VolumeContext) -> None:
-    a = V.volume_chunk(ctx_mod, 3, V.chunk_rng(ctx_mod.seed, 3))
-    b = V.volume_chunk(ctx_mod, 3, V.chunk_rng(ctx_mod.seed, 3))
+def test_chunks_are_pure_and_combine_in_any_order(ctx_mod: VC.VolumeContext) -> None:
+    a = V.volume_chunk(ctx_mod, 3, CJ.chunk_rng(ctx_mod.seed, 3))
+    b = V.volume_chunk(ctx_mod, 3, CJ.chunk_rng(ctx_mod.seed, 3))
     np.testing.assert_array_equal(a["values"], b["values"])
-    c = V.volume_chunk(ctx_mod, 4, V.chunk_rng(ctx_mod.seed, 4))
-    one, two = V.combine_chunks([a, c]), V.combine_chunks([c, a])
+    c = V.volume_chunk(ctx_mod, 4, CJ.chunk_rng(ctx_mod.seed, 4))
+    one, two = VE.combine_chunks([a, c]), VE.combine_chunks([c, a])
     np.testing.assert_array_equal(one["values"], two["values"])
     np.testing.assert_allclose(one["sum"], a["sum"] + c["sum"])
     v = a["values"]
@@ -73,13 +77,13 @@ def test_algorithms_a_and_b_agree_on_v6d() -> None:
     kw = dict(n_cloud=30_000, fiber_starts=4, fiber_cloud=20_000, k_threshold=0.2)
     ra = list(
         V.iter_volumes(
-            V.prepare_volumes("modified_arm", algorithm="A", seed=11, chunk_points=64, **kw),
+            VS.prepare_volumes("modified_arm", algorithm="A", seed=11, chunk_points=64, **kw),
             points=512,
         )
     )[-1]
     rb = list(
         V.iter_volumes(
-            V.prepare_volumes(
+            VS.prepare_volumes(
                 "modified_arm", algorithm="B", n_orientations=8, seed=12, chunk_points=32, **kw
             ),
             points=96,
@@ -94,7 +98,7 @@ def test_algorithms_a_and_b_agree_on_v6d() -> None:
 
 
 @pytest.mark.slow  # over 20 s (runs to a CI target)
-def test_target_ci_stops_at_the_requested_half_width(ctx_mod: V.VolumeContext) -> None:
+def test_target_ci_stops_at_the_requested_half_width(ctx_mod: VC.VolumeContext) -> None:
     runs = list(V.iter_volumes(ctx_mod, target_ci=30.0, min_points=32))
     last = runs[-1]
     assert last.complete and last.max_ci95_pct <= 30.0
@@ -102,11 +106,11 @@ def test_target_ci_stops_at_the_requested_half_width(ctx_mod: V.VolumeContext) -
 
 def test_bad_input_raises() -> None:
     with pytest.raises(ModelError, match="ftd workspace"):
-        V.prepare_volumes("planar4r_1")
+        VS.prepare_volumes("planar4r_1")
     with pytest.raises(InvalidArgumentError, match="orientations"):
-        V.prepare_volumes("modified_arm", n_orientations=0)
+        VS.prepare_volumes("modified_arm", n_orientations=0)
     with pytest.raises(InvalidArgumentError, match="algorithm"):
-        V.prepare_volumes("modified_arm", algorithm="C")
+        VS.prepare_volumes("modified_arm", algorithm="C")
 
 
 def _ftd(*args: str) -> subprocess.CompletedProcess[str]:
@@ -187,7 +191,7 @@ def test_table_19_small_sample(robot: str, printed: dict[str, float]) -> None:
     # +-6 points) or 3 points, plus half a printed unit. The min robot's V_FT3d (printed 81) is
     # an erratum: the printed value is a lower bound from 1000 sampled orientations and the
     # converged 4-D search gives more (docs/errata.md); it is checked not to fall below it.
-    ctx = V.prepare_volumes(robot, algorithm="A", n_cloud=50_000, chunk_points=128, seed=5)
+    ctx = VS.prepare_volumes(robot, algorithm="A", n_cloud=50_000, chunk_points=128, seed=5)
     r = list(V.iter_volumes(ctx, points=384))[-1]
     for key, value in printed.items():
         assert abs(r.pct[key] - value) <= max(r.ci95_pct[key], 3.0) + 0.5, (key, r.pct[key])

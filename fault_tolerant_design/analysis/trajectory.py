@@ -6,7 +6,7 @@ Three ways of choosing the configuration at each point, all starting at the desi
 configuration ``q_D`` (``s = 0``) and walking outwards in both directions:
 
 * ``"manifolds"`` -- the best ``K`` over all self-motion manifolds of each pose
-  (:func:`fault_tolerant_design.analysis.volumes._max_k_search`, the manifold stack's converged
+  (:func:`fault_tolerant_design.analysis.volume_points.max_k_search`, the manifold stack's converged
   search from its seed cloud); adjacent optima may lie on different
   manifolds, so the joint displacement can jump (Figure 31);
 * ``"gradient"`` -- gradient projection (eq 115): the DLS (pseudoinverse) step to the next pose
@@ -130,10 +130,10 @@ def _manifold_path(
     ctx: Any, X: FloatArray, R: FloatArray, i0: int
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Best configuration at every path point by the manifold search, and the joint steps."""
-    from fault_tolerant_design.analysis.volumes import _max_k_search
+    from fault_tolerant_design.analysis.volume_points import max_k_search
 
     T = X.shape[0]
-    ok, K, Q = _max_k_search(ctx, X, np.broadcast_to(R, (T, 3, 3)), None)
+    ok, K, Q = max_k_search(ctx, X, np.broadcast_to(R, (T, 3, 3)), None)
     Q = np.where(ok[:, None], Q, np.nan)
     K = np.where(ok, K, np.nan)
     K[i0] = max(
@@ -188,7 +188,7 @@ def trace_trajectory(
     """
     from fault_tolerant_design.analysis.ik import solve_ik
     from fault_tolerant_design.analysis.nullspace_ascent import ascend_in_nullspace
-    from fault_tolerant_design.analysis.volumes import prepare_volumes
+    from fault_tolerant_design.analysis.volume_setup import prepare_volumes
 
     if axis not in AXES:
         raise InvalidArgumentError(f"unknown axis {axis!r}; valid: x, y, z", axis)
@@ -306,12 +306,12 @@ def manifolds_along_axis(
     """
     from fault_tolerant_design.analysis.all_manifolds import find_all_manifolds
     from fault_tolerant_design.analysis.tasks import as_task
-    from fault_tolerant_design.analysis.volumes import _volume_robot
+    from fault_tolerant_design.analysis.volume_setup import volume_robot
     from fault_tolerant_design.engine.kinematics import Kinematics
 
     if axis not in AXES:
         raise InvalidArgumentError(f"unknown axis {axis!r}; valid: x, y, z", axis)
-    model = _volume_robot(robot)
+    model = volume_robot(robot)
     kin = Kinematics(model, task="full")
     task = as_task(kin)
     qD = model.design_q if model.design_q is not None else np.zeros(model.nv)

@@ -136,7 +136,7 @@ def result_from(
     """Estimates, 95 % intervals and percentages from combined chunk partials.
 
     Args:
-        ctx: The :class:`~fault_tolerant_design.analysis.volumes.VolumeContext` of the run.
+        ctx: The :class:`~fault_tolerant_design.analysis.volume_context.VolumeContext` of the run.
         combined: The output of :func:`combine_chunks`.
         seconds: Wall time to record [s].
         complete: False for a partial (interrupted) run.

@@ -20,8 +20,8 @@ and ``t_i`` (fault tolerant position) and the fractions ``o_i = N_oi / N_o`` and
 N_FToi / N_o``; every volume is ``V_ball`` (times ``pi^2`` for 6-D) times the sample mean, with
 the standard error of that mean (a cluster sample for B) and a normal 95 % interval.
 
-How a point is evaluated (:func:`evaluate_positions`): every pose goes to the manifold stack's
-converged search over all self-motion manifolds (:func:`_max_k_search`, seeded from its cloud
+How a point is evaluated (:func:`~.volume_points.evaluate_positions`): every pose goes to the manifold stack's
+converged search over all self-motion manifolds (:func:`~.volume_points.max_k_search`, seeded from its cloud
 in position and orientation, early stop at the threshold); a position none of
 whose poses is reached is tried by position-only IK (full pose first, then position, as the
 reference does). The four-dimensional set of configurations at a position (``7 - 3``) is
@@ -43,7 +43,8 @@ techniques act on the position task (4-D null space) from the design configurati
 
 The Monte Carlo loop is a pure function of ``(context, chunk index, numpy Generator)``
 (:func:`volume_chunk`) returning summable arrays; :mod:`.volume_estimate` turns partials into a
-:class:`VolumeResult` (re-exported here); :func:`volumes_job` hands the chunks to the execution
+:class:`~.volume_estimate.VolumeResult`; the context (:mod:`.volume_context`) is built by
+:func:`~.volume_setup.prepare_volumes`; :func:`volumes_job` hands the chunks to the execution
 layer (:mod:`fault_tolerant_design.analysis.execution`: in-process, on Dask, checkpointed, the
 same result everywhere) and :func:`iter_volumes` yields the running estimate (and stops at a
 target interval, checked on the chunks ``0 .. k`` in order wherever they ran).
@@ -55,8 +56,8 @@ import hashlib
 import math
 import time
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass, field, replace
-from typing import Any, Literal
+from dataclasses import replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -69,388 +70,28 @@ from fault_tolerant_design.analysis.execution import (
     RunningEstimate,
     iter_chunks,
 )
-from fault_tolerant_design.analysis.fiber_search import FiberCloud, fiber_search, reach_position
 from fault_tolerant_design.analysis.orientations import (
-    quaternion_to_matrix,
     uniform_quaternions,
 )
+from fault_tolerant_design.analysis.volume_context import VolumeContext
 from fault_tolerant_design.analysis.volume_estimate import (
-    VOLUME_KEYS,
     VolumeResult,
     combine_chunks,
     measure_name,
     result_from,
 )
-from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
-from fault_tolerant_design.errors import InvalidArgumentError, ModelError
-from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
+from fault_tolerant_design.analysis.volume_points import PointEvaluation, evaluate_positions
+from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.validation import integer
 
 __all__ = [
-    "VOLUME_KEYS",
-    "PointEvaluation",
-    "VolumeContext",
-    "VolumeResult",
-    "chunk_rng",
-    "combine_chunks",
-    "evaluate_positions",
     "iter_volumes",
-    "prepare_volumes",
-    "result_from",
     "volume_chunk",
     "volumes_job",
 ]
 
+
 FloatArray = NDArray[np.float64]
-Technique = Literal["manifolds", "gradient", "pseudoinverse"]
-TECHNIQUES: tuple[str, ...] = ("manifolds", "gradient", "pseudoinverse")
-_IK_TOL = 1e-6  # [m] and [rad]: a pose or position counts as reached below this error
-
-
-# --------------------------------------------------------------------------- context
-
-
-@dataclass(frozen=True)
-class VolumeContext:
-    """Everything a chunk reads: the arm, its configuration cloud, ``R_max`` and the settings.
-
-    Attributes:
-        robot_name: Name of the arm.
-        kinematics: Engine ``Kinematics`` of the full 6-D task.
-        position_kinematics: Engine ``Kinematics`` of the position task.
-        task: The manifold stack's full-pose task (``analysis.tasks.as_task(robot, "full")``).
-        cloud: The manifold stack's seed cloud of that task (``manifold_search.seed_cloud``).
-        fiber: The :class:`~fault_tolerant_design.analysis.fiber_search.FiberCloud` of the 4-D
-            search (``fiber_cloud x effort`` configurations).
-        measure: The local measure thresholded (``"k"`` by default; Section 8.2's pluggable
-            measure: ``"relative-manipulability"`` or a callable on Jacobian stacks).
-        effort: Effort multiplier of the manifold search (``SearchOptions.effort``).
-        R_max: Maximum reach [m].
-        radius: Sampling radius ``1.1 R_max`` [m].
-        k_threshold: Threshold on ``K``; ``0`` means ``K > 0`` (Appendix F).
-        algorithm: ``"A"`` or ``"B"``.
-        n_orientations: ``N_o`` per position (1 for Algorithm A).
-        chunk_points: Positions per chunk.
-        n_starts: Cloud seeds per pose.
-        fiber_starts: Seeds per position of the 4-D fiber search (times ``effort``): the
-            largest-``K`` members of the ``64 fiber_starts`` nearest fiber-cloud configurations.
-        technique: ``"manifolds"``, ``"gradient"`` or ``"pseudoinverse"``.
-        design_q: Design configuration ``(7,)`` [rad] (start of the local techniques).
-        seed: The run's seed.
-        search: ``search(ctx, positions, rotations, threshold) -> (reached, K, q)``.
-    """
-
-    robot_name: str
-    kinematics: Any = field(repr=False)
-    position_kinematics: Any = field(repr=False)
-    task: Any = field(repr=False)
-    cloud: Any = field(repr=False)
-    fiber: FiberCloud = field(repr=False)
-    measure: LocalMeasure | MeasureFunction
-    effort: int
-    R_max: float
-    radius: float
-    k_threshold: float
-    algorithm: str
-    n_orientations: int
-    chunk_points: int
-    n_starts: int
-    fiber_starts: int
-    technique: str
-    design_q: FloatArray = field(repr=False)
-    seed: int
-    search: Callable[..., tuple[NDArray[np.bool_], FloatArray, FloatArray]] = field(repr=False)
-
-    def passes(self, K: FloatArray) -> NDArray[np.bool_]:
-        """Whether ``K`` meets the threshold (``K >= G``, or ``K > 0`` for ``G = 0``)."""
-        K = np.nan_to_num(np.asarray(K, dtype=np.float64), nan=-1.0)
-        if self.k_threshold <= 0.0:
-            return np.asarray(K > 1e-9)
-        return np.asarray(K >= self.k_threshold)
-
-
-def _volume_robot(robot: Any) -> Any:
-    """Load ``robot`` and check it is a spatial arm with 7 joints (raises otherwise)."""
-    from fault_tolerant_design.engine.loading import load_robot
-    from fault_tolerant_design.engine.model import RobotModel
-
-    model = robot if isinstance(robot, RobotModel) else load_robot(robot)
-    n = model.nv
-    name = getattr(model, "name", str(robot))
-    if n < 6:
-        raise ModelError(
-            f"{name} has {n} joints: 6-D volumes need a spatial arm with 7 joints; use "
-            "'ftd workspace' for 4-joint positioning arms and 'ftd planar-analysis' for planar arms",
-            n,
-        )
-    if n == 6:
-        raise ModelError(
-            f"{name} has 6 joints: K is 0 by structure for the full 6-D task (a locked joint "
-            "leaves a 6 x 5 Jacobian), so every fault-tolerant volume is 0; use 'ftd analyze' "
-            "for its local measures",
-            n,
-        )
-    if n > 7:
-        raise ModelError(f"{name} has {n} joints; 6-D volumes support 7-joint arms", n)
-    return model
-
-
-def prepare_volumes(
-    robot: Any,
-    *,
-    algorithm: str = "B",
-    n_orientations: int = 8,
-    k_threshold: float = 0.2,
-    technique: str = "manifolds",
-    n_cloud: int = 200_000,
-    n_starts: int = 8,
-    effort: int = 1,
-    fiber_starts: int = 128,
-    fiber_cloud: int = 1_000_000,
-    chunk_points: int = 64,
-    measure: LocalMeasure | MeasureFunction = "k",
-    seed: int | None = None,
-    search: Callable[..., tuple[NDArray[np.bool_], FloatArray, FloatArray]] | None = None,
-) -> VolumeContext:
-    """Build the shared context: load the arm, draw the cloud, find ``R_max``.
-
-    Args:
-        robot: Catalog name, URDF path, example-robot-data name or ``RobotModel`` (7 joints).
-        algorithm: ``"A"`` (direct 6-D sampling) or ``"B"`` (positions x orientations).
-        n_orientations: ``N_o`` per position for Algorithm B (ignored by A).
-        k_threshold: Threshold on ``K`` (``0``: ``K > 0``).
-        technique: ``"manifolds"``, ``"gradient"`` or ``"pseudoinverse"`` (Table 12).
-        n_cloud: Cloud size (seeds and ``R_max``).
-        n_starts: Seeds per pose of the local techniques' IK (unused by the manifold search).
-        effort: Effort multiplier of the manifold search, the fiber seeds and the fiber cloud
-            (doubling it must not move a result).
-        fiber_starts: Seeds per position for the 4-D fiber search (times ``effort``); ``0``
-            counts a position in ``V_FT3d`` only through its sampled orientations, as the
-            reference's Algorithm B does (eq 111; a lower bound that rises with ``N_o``).
-        fiber_cloud: Size of the fiber cloud (times ``effort``), drawn with ``seed``; only the
-            manifolds technique uses it.
-        chunk_points: Positions per chunk.
-        measure: The local measure in place of ``K`` (``k_threshold`` then thresholds it): ``"k"``,
-            ``"relative-manipulability"`` or a callable ``(B, 6, 7) -> (B,)`` (no gradient: the
-            fiber search and the gradient technique evaluate it without ascent).
-        seed: Seed (``None``: :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`); the cloud
-            uses it, chunk ``i`` uses ``analysis.chunked_job.chunk_rng(seed, i)``.
-        search: Replacement for :func:`_max_k_search` (same signature).
-
-    Returns:
-        The :class:`VolumeContext`.
-
-    Raises:
-        InvalidArgumentError: If a setting is out of range.
-        ModelError: If the arm does not have 7 joints.
-        UnknownNameError: If ``robot`` cannot be resolved.
-    """
-    from fault_tolerant_design.analysis.manifold_seeds import seed_cloud
-    from fault_tolerant_design.analysis.tasks import as_task
-    from fault_tolerant_design.analysis.workspace_cloud import max_reach
-    from fault_tolerant_design.engine.kinematics import Kinematics
-
-    if algorithm not in ("A", "B"):
-        raise InvalidArgumentError(f"unknown algorithm {algorithm!r}; valid: A, B", algorithm)
-    if technique not in TECHNIQUES:
-        raise InvalidArgumentError(
-            f"unknown technique {technique!r}; valid: {', '.join(TECHNIQUES)}", technique
-        )
-    n_orientations = integer(n_orientations, "the number of orientations", minimum=1)
-    n_cloud = integer(n_cloud, "n_cloud", minimum=1)
-    n_starts = integer(n_starts, "n_starts", minimum=1)
-    effort = integer(effort, "effort", minimum=1)
-    fiber_starts = integer(fiber_starts, "fiber_starts", minimum=0)
-    fiber_cloud = integer(fiber_cloud, "fiber_cloud", minimum=1)
-    chunk_points = integer(chunk_points, "chunk_points", minimum=1)
-    measure = check_measure(measure)
-    if not (isinstance(k_threshold, (int, float)) and 0.0 <= k_threshold < 1e3):
-        raise InvalidArgumentError(f"k_threshold must be >= 0; got {k_threshold!r}", k_threshold)
-    model = _volume_robot(robot)
-    seed_used = DEFAULT_SEED if seed is None else seed
-    make_rng(seed_used)  # validates the seed
-    kin = Kinematics(model, task="full")
-    kin_p = Kinematics(model, task="position")
-    task = as_task(kin)
-    cloud = seed_cloud(task, max(n_cloud, 2), seed=int(seed_used))
-    cq = np.asarray(cloud.configurations)
-    cx = np.asarray(cloud.points)[:, :3]
-    R_max, _ = max_reach(as_task(kin_p), cq, cx)
-    n_fiber = fiber_cloud * effort if technique == "manifolds" else 2  # only the search uses it
-    design = model.design_q if model.design_q is not None else np.zeros(model.nv)
-    return VolumeContext(
-        robot_name=str(getattr(model, "name", robot)),
-        kinematics=kin,
-        position_kinematics=kin_p,
-        task=task,
-        cloud=cloud,
-        fiber=FiberCloud.draw(kin, kin_p, n_fiber, int(seed_used), measure),
-        measure=measure,
-        effort=effort,
-        R_max=float(R_max),
-        radius=1.1 * float(R_max),
-        k_threshold=float(k_threshold),
-        algorithm=algorithm,
-        n_orientations=1 if algorithm == "A" else n_orientations,
-        chunk_points=chunk_points,
-        n_starts=n_starts,
-        fiber_starts=fiber_starts,
-        technique=technique,
-        design_q=np.asarray(design, dtype=np.float64),
-        seed=int(seed_used),
-        search=_max_k_search if search is None else search,
-    )
-
-
-# --------------------------------------------------------------------------- max K searches
-
-
-def _max_k_search(
-    ctx: VolumeContext,
-    positions: FloatArray,
-    rotations: FloatArray,
-    threshold: float | None,
-) -> tuple[NDArray[np.bool_], FloatArray, FloatArray]:
-    """Best ``K`` over all self-motion manifolds at each pose: ``(reached, K, q)``.
-
-    The one switch point to the manifold stack:
-    :func:`fault_tolerant_design.analysis.manifold_search.max_k_on_manifolds` on the full-pose
-    task with the context's seed cloud and effort (early stop at ``threshold``, footnote 5).
-
-    Args:
-        ctx: The context.
-        positions: ``(P, 3)`` [m].
-        rotations: ``(P, 3, 3)`` base-frame tool orientations.
-        threshold: Early-stop threshold (``None``: search every manifold).
-
-    Returns:
-        ``reached (P,)``, ``K (P,)`` (``-1`` where unreachable), ``q (P, 7)`` [rad].
-    """
-    from fault_tolerant_design.analysis.manifold_search import max_k_on_manifolds
-    from fault_tolerant_design.analysis.search_options import SearchOptions
-
-    targets = np.concatenate([positions, rotations.reshape(-1, 9)], axis=1)
-    res = max_k_on_manifolds(
-        ctx.task,
-        targets,
-        cloud=ctx.cloud,
-        threshold=threshold,
-        options=SearchOptions(effort=ctx.effort),
-        measure=ctx.measure,
-    )
-    reached = np.asarray(res.reachable, dtype=bool)
-    K = np.where(reached, np.nan_to_num(res.K_max, nan=-1.0), -1.0)
-    return reached, K, np.asarray(res.q_max)
-
-
-def _local_technique(
-    ctx: VolumeContext, positions: FloatArray, rotations: FloatArray | None
-) -> tuple[NDArray[np.bool_], FloatArray]:
-    """IK from the design configuration (+ ascent for "gradient"): ``(reached, K)``."""
-    from fault_tolerant_design.analysis.ik import solve_ik
-    from fault_tolerant_design.analysis.nullspace_ascent import ascend_in_nullspace
-
-    kin = ctx.kinematics if rotations is not None else ctx.position_kinematics
-    Q0 = np.broadcast_to(ctx.design_q, (positions.shape[0], ctx.design_q.size))
-    ik = solve_ik(kin, Q0, positions, rotations, max_iterations=200, tolerance=_IK_TOL)
-    K = np.full(positions.shape[0], -1.0)
-    idx = np.flatnonzero(ik.converged)
-    if idx.size == 0:
-        return ik.converged, K
-    if ctx.technique == "pseudoinverse" or callable(ctx.measure):
-        K[idx] = ctx.kinematics.local_measure(ik.q[idx], ctx.measure)
-    else:
-        K[idx] = ascend_in_nullspace(
-            kin, ik.q[idx], ctx.fiber.value_and_gradient, max_iterations=60
-        ).best_value
-    return ik.converged, K
-
-
-# --------------------------------------------------------------------------- one batch
-
-
-@dataclass(frozen=True)
-class PointEvaluation:
-    """What was found at a batch of positions with ``N_o`` orientations each.
-
-    Attributes:
-        positions: ``(P, 3)`` [m].
-        quaternions: ``(P, N_o, 4)`` sampled orientations.
-        pose_reached: ``(P, N_o)`` pose reachable.
-        pose_K: ``(P, N_o)`` best ``K`` found at the pose (``-1`` unreachable).
-        position_reached: ``(P,)``.
-        position_K: ``(P,)`` best ``K`` found over the 4-D fiber and the sampled poses.
-    """
-
-    positions: FloatArray
-    quaternions: FloatArray
-    pose_reached: NDArray[np.bool_]
-    pose_K: FloatArray
-    position_reached: NDArray[np.bool_]
-    position_K: FloatArray
-
-
-def _position_pass(
-    ctx: VolumeContext,
-    X: FloatArray,
-    have: NDArray[np.bool_],
-    Kpose: FloatArray,
-) -> tuple[NDArray[np.bool_], FloatArray]:
-    """Position-only reachability and the 4-D fiber search (manifolds technique).
-
-    A position none of whose sampled poses was reached is tried by position IK from its nearest
-    fiber-cloud configurations; a reached position that has not yet passed the threshold goes to
-    :func:`~fault_tolerant_design.analysis.fiber_search.fiber_search`.
-    """
-    reached = have.copy()
-    miss = np.flatnonzero(~have)
-    if miss.size:
-        reached[miss] = reach_position(ctx.fiber, X[miss])
-    Kpos = np.where(have, Kpose, -1.0)
-    todo = np.flatnonzero(reached & ~ctx.passes(Kpos))
-    if todo.size:
-        K, _ = fiber_search(
-            ctx.fiber, X[todo], starts=ctx.fiber_starts * ctx.effort, passes=ctx.passes
-        )
-        Kpos[todo] = np.maximum(Kpos[todo], K)
-    return reached, Kpos
-
-
-def evaluate_positions(
-    ctx: VolumeContext,
-    positions: FloatArray,
-    quaternions: FloatArray,
-) -> PointEvaluation:
-    """Evaluate reachability and best ``K`` at positions x orientations (one batch).
-
-    Args:
-        ctx: The context.
-        positions: ``(P, 3)`` [m].
-        quaternions: ``(P, N_o, 4)``.
-
-    Returns:
-        The :class:`PointEvaluation`.
-    """
-    P, No = quaternions.shape[:2]
-    X = np.repeat(positions, No, axis=0)
-    R = quaternion_to_matrix(quaternions.reshape(P * No, 4))
-    if ctx.technique == "manifolds":
-        thr = ctx.k_threshold if ctx.k_threshold > 0 else 1e-9
-        reached, K, _ = ctx.search(ctx, X, R, thr)
-        K = np.where(reached, K, -1.0)
-        pr, pk = reached.reshape(P, No), K.reshape(P, No)
-        have = np.asarray(pr.any(axis=1))
-        best = pk.max(axis=1)
-        preach, pK = _position_pass(ctx, positions, have, best)
-    else:
-        reached, K = _local_technique(ctx, X, R)
-        pr, pk = reached.reshape(P, No), np.where(reached, K, -1.0).reshape(P, No)
-        preach, pK = _local_technique(ctx, positions, None)
-        preach = preach | pr.any(axis=1)
-    return PointEvaluation(positions, quaternions, pr, pk, preach, pK)
-
-
-# --------------------------------------------------------------------------- chunks
 
 
 def _ball(rng: np.random.Generator, count: int, radius: float) -> FloatArray:

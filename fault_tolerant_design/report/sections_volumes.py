@@ -79,7 +79,8 @@ def _run(
     target_ci: float | None = None,
     orientations: int | None = None,
 ) -> Any:
-    from fault_tolerant_design.analysis.volumes import iter_volumes, prepare_volumes
+    from fault_tolerant_design.analysis.volume_setup import prepare_volumes
+    from fault_tolerant_design.analysis.volumes import iter_volumes
 
     s = SETTINGS[ctx.quick]
     b = algorithm == "B"
@@ -179,7 +180,7 @@ def section_table_15(ctx: ReportContext) -> Section:
     data: dict[str, Any] = {}
     for robot, pub in P.TABLE_15.items():
         if s["t15_points"] == 0:  # quick: R_max only (the volumes need the full run)
-            from fault_tolerant_design.analysis.volumes import prepare_volumes
+            from fault_tolerant_design.analysis.volume_setup import prepare_volumes
 
             vc = prepare_volumes(robot, n_cloud=s["cloud"], seed=ctx.derive_seed("t15", robot))
             if pub.get("R_max") is not None:
