@@ -220,7 +220,7 @@ def test_report_section_measures(tmp_path, monkeypatch):
     """The k row is the Table 8 section's computation (same seed and settings); the relative
     manipulability row comes from the measure."""
     from fault_tolerant_design.report import sections_measures as SM
-    from fault_tolerant_design.report import sections_spatial as SS
+    from fault_tolerant_design.report import sections_workspace as SS
     from fault_tolerant_design.report.base import ReportContext
     from fault_tolerant_design.report.sections import SECTIONS
 

@@ -15,7 +15,12 @@ from collections.abc import Callable, Iterator
 from contextlib import AbstractContextManager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from fault_tolerant_design.design.dh import DHTable
 
 __all__ = [
     "Comparison",
@@ -24,6 +29,8 @@ __all__ = [
     "Section",
     "SectionFunction",
     "compare",
+    "dh_comparisons",
+    "wrap_degrees",
 ]
 
 
@@ -147,6 +154,10 @@ class ReportContext:
         text = "/".join(str(x) for x in labels)
         return (self.seed * 1_000_003 + zlib.crc32(text.encode())) % (2**31 - 1)
 
+    def relative(self, path: Path) -> str:
+        """``path`` relative to ``out_dir`` (how sections name their figures)."""
+        return str(path.relative_to(self.out_dir))
+
     def figure_path(self, name: str) -> Path:
         """``out_dir/figures/name`` (directory created)."""
         d = self.out_dir / "figures"
@@ -156,3 +167,71 @@ class ReportContext:
 
 #: A section function: the context in, one section out.
 SectionFunction = Callable[[ReportContext], Section]
+
+
+def wrap_degrees(x: float) -> float:
+    """Angle in (-180, 180] degrees."""
+    y = (float(x) + 180.0) % 360.0 - 180.0
+    return 180.0 if y == -180.0 else y
+
+
+def _decimals(v: float) -> int:
+    text = repr(float(v))
+    return len(text.split(".")[1]) if "." in text and not text.endswith(".0") else 0
+
+
+def dh_comparisons(
+    label: str,
+    dh: DHTable,
+    table: dict[str, Any],
+    errata: dict[str, str] | None = None,
+    *,
+    exact_lengths: bool = False,
+) -> list[Comparison]:
+    """Entry-by-entry comparison of a DH table with a printed one (angles mod 360).
+
+    Args:
+        label: Prefix of each row's item (e.g. ``"Table 11"``).
+        dh: The computed table.
+        table: The printed one (``alpha_deg``, ``a``, ``d``, ``theta_deg`` lists).
+        errata: Per entry name (``"a_4"``), the errata reference of a known discrepancy.
+        exact_lengths: See below.
+
+    ``exact_lengths``: the printed lengths are exact symbolic values (Table 8), compared to 1e-9.
+    """
+    errata = errata or {}
+    out = []
+    alpha = np.degrees(dh.alpha)
+    theta = np.degrees(dh.theta)
+    for i in range(dh.n):
+        for key, ours_all, unit in (
+            ("alpha", alpha, "deg"),
+            ("a", dh.a, "m"),
+            ("d", dh.d, "m"),
+            ("theta", theta, "deg"),
+        ):
+            pub = float(table[key if unit == "m" else key + "_deg"][i])
+            ours = float(ours_all[i])
+            if unit == "deg":
+                ours = pub + wrap_degrees(ours - pub)  # the representative nearest the printed one
+                dec = 0
+                basis = "angles: half a unit of the printed integer degree (mod 360)"
+            elif exact_lengths:
+                dec = 9
+                basis = "lengths: exact symbolic values (sqrt 2, sqrt(3)/2, ...) to 1e-9"
+            else:
+                dec = max(2, _decimals(pub))
+                basis = "lengths: half a unit of the last printed decimal"
+            tol = 0.5 * 10.0**-dec if dec < 9 else 1e-9
+            name = f"{key}_{i + 1}"
+            out.append(
+                compare(
+                    f"{label}: {name} [{unit}]",
+                    round(ours, 10),
+                    pub,
+                    tol,
+                    basis,
+                    errata.get(name, ""),
+                )
+            )
+    return out

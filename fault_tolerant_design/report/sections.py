@@ -17,12 +17,14 @@ from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, named_jacobian
 from fault_tolerant_design.core.measures import measure
 from fault_tolerant_design.design.catalog import CATALOG_DIR, catalog_names
 from fault_tolerant_design.report import published as P
+from fault_tolerant_design.report import sections_7r_arms as arms7r
 from fault_tolerant_design.report import sections_design7r as design7r
 from fault_tolerant_design.report import sections_limits as limits
 from fault_tolerant_design.report import sections_measures as measures
 from fault_tolerant_design.report import sections_planar as planar
-from fault_tolerant_design.report import sections_spatial as spatial
+from fault_tolerant_design.report import sections_positioning as positioning
 from fault_tolerant_design.report import sections_volumes as volumes
+from fault_tolerant_design.report import sections_workspace as workspace
 from fault_tolerant_design.report.base import ReportContext, Section, SectionFunction, compare
 from fault_tolerant_design.viewer import scene as viewer
 
@@ -123,18 +125,18 @@ SECTIONS: dict[str, SectionFunction] = {
     "planar3r": planar.section_planar3r_global,
     "section4_5": planar.section_section_4_5,
     "table4": planar.section_table_4,
-    "table5": spatial.section_table_5,
-    "table6": spatial.section_table_6,
-    "figs16_17": spatial.section_figs_16_17,
-    "table7": spatial.section_table_7,
-    "table8": spatial.section_table_8,
-    "table11": spatial.section_table_11,
-    "table13": spatial.section_table_13,
+    "table5": positioning.section_table_5,
+    "table6": positioning.section_table_6,
+    "figs16_17": positioning.section_figs_16_17,
+    "table7": workspace.section_table_7,
+    "table8": workspace.section_table_8,
+    "table11": arms7r.section_table_11,
+    "table13": arms7r.section_table_13,
     "synthesis": design7r.section_synthesis,
     "column_orders": design7r.section_column_orders,
     "anthropomorphic": design7r.section_anthropomorphic,
-    "modified_arm": spatial.section_modified_arm,
-    "pa10": spatial.section_pa10,
+    "modified_arm": arms7r.section_modified_arm,
+    "pa10": arms7r.section_pa10,
     "table19": volumes.section_table_19,
     "table15": volumes.section_table_15,
     "table12": volumes.section_table_12,

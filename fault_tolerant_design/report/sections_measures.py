@@ -33,7 +33,7 @@ __all__ = ["ARM", "SETTINGS", "section_measures"]
 #: The Table 8 arm's catalog name.
 ARM = "positioning_table8"
 #: Monte Carlo settings (quick, full): the Table 8 section's sample sizes
-#: (``sections_spatial._ws_settings(main=True)``), and the efforts run.
+#: (``sections_workspace._ws_settings(main=True)``), and the efforts run.
 SETTINGS: dict[bool, dict[str, Any]] = {
     True: {"n_points": 400, "n_cloud": 5000, "efforts": (1, 2)},
     False: {"n_points": 10000, "n_cloud": 100000, "efforts": (1, 2)},
