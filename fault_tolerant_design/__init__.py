@@ -30,7 +30,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.analysis.planar_global import analyze_planar
     from fault_tolerant_design.analysis.workspace import estimate_workspace
     from fault_tolerant_design.core.jacobians import named_jacobian
-    from fault_tolerant_design.core.measures import measure
+    from fault_tolerant_design.core.measure_report import measure
     from fault_tolerant_design.design.catalog import catalog_names
     from fault_tolerant_design.design.dh import DHTable
     from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
@@ -60,7 +60,7 @@ _EXPORTS: dict[str, str] = {
     "errors": "errors",
     "estimate_workspace": "analysis.workspace",
     "load_robot": "engine.loading",
-    "measure": "core.measures",
+    "measure": "core.measure_report",
     "named_jacobian": "core.jacobians",
     "planar_designs": "design.planar",
     "positioning_design": "design.positioning",

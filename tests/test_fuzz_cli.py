@@ -21,7 +21,7 @@ from fuzz_inputs import BAD_SIDECARS, BAD_URDFS, write_inputs
 
 from fault_tolerant_design.cli import main
 from fault_tolerant_design.core.jacobians import named_jacobian
-from fault_tolerant_design.core.measures import measure
+from fault_tolerant_design.core.measure_report import measure
 from fault_tolerant_design.errors import InvalidJacobianError
 
 REPO = Path(__file__).resolve().parents[1]

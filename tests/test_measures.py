@@ -8,11 +8,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fault_tolerant_design.core.jacobians import named_jacobian
+from fault_tolerant_design.core.measure_report import measure
 from fault_tolerant_design.core.measures import (
     failure_sets,
     fault_tolerance_index,
     isotropy_index,
-    measure,
     sigma_after_failure,
     singular_values,
 )

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from fault_tolerant_design.cli import main
-from fault_tolerant_design.core.measures import measure
+from fault_tolerant_design.core.measure_report import measure
 from fault_tolerant_design.engine.loading import load_robot
 from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import (

@@ -10,7 +10,7 @@ from fault_tolerant_design.core.local_measures import (
     check_measure,
     relative_manipulability_after_failure,
 )
-from fault_tolerant_design.core.measures import measure
+from fault_tolerant_design.core.measure_report import measure
 
 from .common import emit_json, positive_int
 

@@ -41,41 +41,53 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass, field
 from functools import cache
 from typing import Literal, get_args
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import as_jacobian, unit_scale
+from fault_tolerant_design.core.jacobians import as_jacobian
 from fault_tolerant_design.errors import InvalidArgumentError, InvalidJacobianError
 from fault_tolerant_design.validation import check_work, integer
 
 __all__ = [
     "AUTO_NUMBA_MIN_STACK",
-    "FaultToleranceReport",
     "Method",
     "failure_sets",
     "fault_tolerance_index",
     "isotropy_index",
-    "measure",
     "sigma_after_failure",
     "singular_values",
 ]
+
 
 #: ``method="auto"`` switches to the compiled route for single-failure stacks at least this large
 #: (below it the one-off compilation and call overhead outweigh the gain; values agree to 1e-12).
 AUTO_NUMBA_MIN_STACK = 4096
 
+
 Method = Literal["auto", "secular", "numba", "closed-form", "gram", "svd"]
 
+
 _METHODS: tuple[Method, ...] = get_args(Method)
+
+
 _RECHECKED = ("auto", "numba", "closed-form")  # routes whose small values are redone by SVD
+
+
 _RECHECK = 1e-3  # relative threshold below which the Gram route is redone by SVD
+
+
 _EPS = float(np.finfo(float).eps)
+
+
 _SECULAR_MAXIT = 40
+
+
 _SECULAR_FULL_STEPS = 3
+
+
 _CHUNK_ENTRIES = 1 << 22  # reduced-matrix entries per chunk (bounds memory to ~100 MB)
 
 
@@ -412,186 +424,3 @@ def isotropy_index(J: ArrayLike) -> NDArray[np.float64]:
     with np.errstate(invalid="ignore", divide="ignore"):
         out = np.where(s[..., 0] > 0, s[..., -1] / np.where(s[..., 0] > 0, s[..., 0], 1.0), 0.0)
     return out
-
-
-@dataclass(frozen=True)
-class FaultToleranceReport:
-    """Local fault tolerance of one Jacobian.
-
-    Attributes:
-        K: Worst-case ``sigma_m`` after ``failures`` locked joints (eq 5).
-        failures: Number ``k`` of simultaneously locked joints.
-        shape: ``(m, n)`` of the Jacobian.
-        sigma: Singular values of ``J``, largest first, shape ``(m,)``.
-        failure_sets: Locked joints of each failure set, 1-based, shape ``(C, k)``.
-        sigma_after_failure: ``sigma_m`` of each post-failure Jacobian, shape ``(C,)``.
-        critical: The failure sets (1-based) attaining ``K`` within ``tolerance``.
-        isotropy: ``sigma_m / sigma_1``.
-        bound: Single-failure bound ``sigma sqrt((n - m) / n)`` (eq 6) when ``J`` is isotropic and
-            ``failures == 1``; ``None`` otherwise.
-        rank_deficient: Whether ``sigma_m <= tolerance * sigma_1`` (then ``K = 0``).
-        isotropic: All singular values equal within ``tolerance`` (relative to ``sigma_1``).
-        equal_column_norms: All column norms equal within ``tolerance``.
-        equal_null_row_norms: All rows of an orthonormal null-space basis have equal norms.
-        optimal: Isotropic, equal column norms and equal null-space row norms (and at least ``m``
-            columns left after the failures) -- the criteria of
-            Section 2.2, which make ``K`` attain the bound of eq (6) for one failure. For
-            ``failures > 1`` they are necessary, not sufficient (Section 5.2 adds a spreading
-            condition on the null-space rows that is not checked).
-        reasons: One sentence for each condition that fails (empty when optimal).
-        tolerance: The relative tolerance used for every comparison.
-    """
-
-    K: float
-    failures: int
-    shape: tuple[int, int]
-    sigma: NDArray[np.float64]
-    failure_sets: NDArray[np.intp]
-    sigma_after_failure: NDArray[np.float64]
-    critical: tuple[tuple[int, ...], ...]
-    isotropy: float
-    bound: float | None
-    rank_deficient: bool
-    isotropic: bool
-    equal_column_norms: bool
-    equal_null_row_norms: bool
-    optimal: bool
-    reasons: tuple[str, ...] = field(default=())
-    tolerance: float = 1e-6
-
-    def to_dict(self) -> dict[str, object]:
-        """JSON-ready dictionary (1-based joint numbers)."""
-        return {
-            "K": self.K,
-            "failures": self.failures,
-            "shape": list(self.shape),
-            "sigma": self.sigma.tolist(),
-            "sigma_after_failure": [
-                {"locked": [int(j) for j in fs], "sigma_min": float(v)}
-                for fs, v in zip(self.failure_sets.tolist(), self.sigma_after_failure, strict=True)
-            ],
-            "critical": [list(c) for c in self.critical],
-            "isotropy": self.isotropy,
-            "bound": self.bound,
-            "rank_deficient": self.rank_deficient,
-            "isotropic": self.isotropic,
-            "equal_column_norms": self.equal_column_norms,
-            "equal_null_row_norms": self.equal_null_row_norms,
-            "optimal": self.optimal,
-            "reasons": list(self.reasons),
-            "tolerance": self.tolerance,
-        }
-
-
-def _work_bytes(m: int, n: int, k: int) -> float:
-    """Peak memory of :func:`measure` [bytes]: the failure sets and a chunk of reduced matrices."""
-    sets = math.comb(n, k)
-    return 8.0 * (sets * (k + 2) + min(sets * m * (n - k), 4 * _CHUNK_ENTRIES) + n * n)
-
-
-def measure(J: ArrayLike, failures: int = 1, *, tolerance: float = 1e-6) -> FaultToleranceReport:
-    """Full local fault-tolerance report of one Jacobian, with an optimality verdict.
-
-    Args:
-        J: Jacobian, shape ``(m, n)`` with ``n > m``.
-        failures: Number of simultaneously locked joints, ``1 <= failures < n``.
-        tolerance: Relative tolerance for equalities (singular values, norms, critical sets).
-
-    Returns:
-        The report.
-
-    Raises:
-        InvalidJacobianError: If ``J`` is not a finite 2-D array or ``n <= m``.
-        InvalidArgumentError: If ``failures`` or ``tolerance`` is out of range.
-    """
-    A = as_jacobian(J, batched=False)
-    m, n = A.shape
-    if n <= m:
-        raise InvalidJacobianError(
-            f"Jacobian must be redundant (more columns than rows); got shape {m}x{n}", A.shape
-        )
-    if (
-        isinstance(failures, bool)
-        or not isinstance(failures, (int, np.integer))
-        or not 1 <= failures < n
-    ):
-        raise InvalidArgumentError(
-            f"failures must be an integer in 1..{n - 1} for {n} joints; got {failures!r}", failures
-        )
-    if isinstance(tolerance, bool) or not (
-        isinstance(tolerance, (int, float, np.floating)) and 0 < tolerance < 1
-    ):
-        raise InvalidArgumentError(f"tolerance must be in (0, 1); got {tolerance!r}", tolerance)
-    k = int(failures)
-    check_work(
-        f"{m} x {n} Jacobian with {k} locked joint(s)", math.comb(n, k), _work_bytes(m, n, k)
-    )
-    # Exact power-of-two scaling (no overflow near 1e308, no underflow near 1e-308); every
-    # length-like quantity is multiplied back by `unit`, the verdict is scale-free.
-    A, unit = unit_scale(A)
-    _U, s, Vt = np.linalg.svd(A)
-    sig = s[:m] * unit
-    s1 = float(sig[0])
-    scale = s1 if s1 > 0 else 1.0
-    sets = failure_sets(n, k)
-    saf = sigma_after_failure(A, k) * unit
-    K = float(np.min(saf))
-    crit = tuple(
-        tuple(int(j) + 1 for j in sets[i]) for i in np.flatnonzero(saf <= K + tolerance * scale)
-    )
-    rank_def = bool(sig[-1] <= tolerance * scale)
-    isotropic = bool(not rank_def and sig[0] - sig[-1] <= tolerance * scale)
-    norms = np.linalg.norm(A, axis=0) * unit
-    eq_cols = bool(norms.max() - norms.min() <= tolerance * max(norms.max(), 1e-300))
-    N = Vt[m:].T  # (n, n - m) orthonormal null-space basis (when rank m)
-    rn = np.linalg.norm(N, axis=1)
-    eq_null = bool(not rank_def and rn.max() - rn.min() <= tolerance * max(rn.max(), 1e-300))
-    reasons: list[str] = []
-    if rank_def:
-        reasons.append(
-            f"J is rank deficient (sigma_{m} = {sig[-1]:.3g} <= {tolerance:g} * sigma_1), so K = 0 "
-            "and J is not isotropic"
-        )
-    if not isotropic and not rank_def:
-        reasons.append(
-            f"not isotropic: singular values range from {sig[-1]:.6g} to {sig[0]:.6g} "
-            f"(relative spread {(sig[0] - sig[-1]) / scale:.3g} > tolerance {tolerance:g})"
-        )
-    if not eq_cols:
-        reasons.append(
-            f"column norms differ: {norms.min():.6g} to {norms.max():.6g} (tolerance {tolerance:g})"
-        )
-    if not eq_null:
-        if rank_def:
-            reasons.append("null-space row norms undefined for a rank-deficient J")
-        else:
-            reasons.append(
-                f"null-space row norms differ: {rn.min():.6g} to {rn.max():.6g} "
-                f"(should all be sqrt((n-m)/n) = {math.sqrt((n - m) / n):.6g} when optimal)"
-            )
-    too_many = n - k < m
-    if too_many:
-        reasons.append(
-            f"after {k} locked joints only {n - k} column(s) remain for a {m}-dimensional task, "
-            "so K = 0 for every J"
-        )
-    bound = s1 * math.sqrt((n - m) / n) if (isotropic and k == 1) else None
-    optimal = isotropic and eq_cols and eq_null and not rank_def and not too_many
-    return FaultToleranceReport(
-        K=K,
-        failures=k,
-        shape=(m, n),
-        sigma=sig.copy(),
-        failure_sets=sets + 1,
-        sigma_after_failure=saf,
-        critical=crit,
-        isotropy=float(sig[-1] / s1) if s1 > 0 else 0.0,
-        bound=bound,
-        rank_deficient=rank_def,
-        isotropic=isotropic,
-        equal_column_norms=eq_cols,
-        equal_null_row_norms=eq_null,
-        optimal=optimal,
-        reasons=tuple(reasons),
-        tolerance=float(tolerance),
-    )

@@ -14,7 +14,7 @@ from __future__ import annotations
 import shutil
 
 from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, named_jacobian
-from fault_tolerant_design.core.measures import measure
+from fault_tolerant_design.core.measure_report import measure
 from fault_tolerant_design.design.catalog import CATALOG_DIR, catalog_names
 from fault_tolerant_design.report import published as P
 from fault_tolerant_design.report import sections_7r_arms as arms7r

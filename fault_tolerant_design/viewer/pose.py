@@ -19,7 +19,7 @@ from typing import Union
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.measures import measure
+from fault_tolerant_design.core.measure_report import measure
 from fault_tolerant_design.engine.forward import Task
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.loading import load_robot
@@ -207,7 +207,7 @@ def pose_arm(
     The task Jacobian (base-aligned, at the tool point) has the rows of ``task`` (see
     :class:`~fault_tolerant_design.engine.kinematics.Kinematics`: ``"full"`` all six,
     ``"position"`` x, y, z, ``"planar"`` x, y). ``K`` and the critical sets come from
-    :func:`fault_tolerant_design.core.measures.measure` with one locked joint.
+    :func:`fault_tolerant_design.core.measure_report.measure` with one locked joint.
 
     Args:
         robot: A ``RobotModel``, a robot name or a URDF path.
