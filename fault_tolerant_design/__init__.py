@@ -34,7 +34,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.design.catalog import catalog_names
     from fault_tolerant_design.design.dh import DHTable
     from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
-    from fault_tolerant_design.design.planar import planar_designs
+    from fault_tolerant_design.design.planar_designs import planar_designs
     from fault_tolerant_design.design.positioning import positioning_design
     from fault_tolerant_design.design.urdf import dh_to_urdf
     from fault_tolerant_design.engine.configuration import Configuration
@@ -62,7 +62,7 @@ _EXPORTS: dict[str, str] = {
     "load_robot": "engine.loading",
     "measure": "core.measure_report",
     "named_jacobian": "core.jacobians",
-    "planar_designs": "design.planar",
+    "planar_designs": "design.planar_designs",
     "positioning_design": "design.positioning",
     "reproduce": "report.runner",
     "show_arms": "viewer.scene",

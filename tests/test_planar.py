@@ -14,12 +14,14 @@ from fault_tolerant_design.core.signed_permutations import (
     signed_permutations,
 )
 from fault_tolerant_design.design.planar import (
-    NUMBERING_TABLE_2,
     link_lengths_from_gram,
     planar_arm,
     planar_arm_from_gram,
-    planar_designs,
     planar_jacobian,
+)
+from fault_tolerant_design.design.planar_designs import (
+    NUMBERING_TABLE_2,
+    planar_designs,
     reference_planar_designs,
 )
 from fault_tolerant_design.errors import InvalidArgumentError, NotPlanarError
@@ -238,8 +240,9 @@ def test_bad_planar_input():
 def test_module_all_sorted():
     import fault_tolerant_design.core._secular as nbmod
     import fault_tolerant_design.design.planar as planar
+    import fault_tolerant_design.design.planar_designs as planar_designs_mod
 
-    for mod in (planar, nbmod):
+    for mod in (planar, planar_designs_mod, nbmod):
         assert list(mod.__all__) == sorted(mod.__all__)
         for name in mod.__all__:
             assert hasattr(mod, name)

@@ -6,7 +6,7 @@ import argparse
 
 from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, load_jacobian
 from fault_tolerant_design.core.signed_permutations import signed_permutation_count
-from fault_tolerant_design.design.planar import MAX_PLANAR_JOINTS, planar_designs
+from fault_tolerant_design.design.planar_designs import MAX_PLANAR_JOINTS, planar_designs
 
 from .common import emit_json, progress_bar
 

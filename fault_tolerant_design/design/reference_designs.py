@@ -21,7 +21,8 @@ from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.core.signed_permutations import apply_signed_permutation
 from fault_tolerant_design.design.dh import DHTable, dh_jacobian
 from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
-from fault_tolerant_design.design.planar import planar_arm, planar_designs
+from fault_tolerant_design.design.planar import planar_arm
+from fault_tolerant_design.design.planar_designs import planar_designs
 from fault_tolerant_design.design.positioning import catalog_entries
 from fault_tolerant_design.design.urdf import DEFAULT_JOINT_LIMIT, TOOL_FRAME, joint_names
 

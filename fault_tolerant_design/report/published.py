@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from fault_tolerant_design.design.planar import NUMBERING_TABLE_3
+from fault_tolerant_design.design.planar_designs import NUMBERING_TABLE_3
 
 __all__ = [
     "ANTHROPOMORPHIC",

@@ -24,7 +24,7 @@ from fault_tolerant_design.analysis.planar_global import (
 )
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.design.catalog import catalog_dh
-from fault_tolerant_design.design.planar import planar_designs
+from fault_tolerant_design.design.planar_designs import planar_designs
 from fault_tolerant_design.report import published as P
 from fault_tolerant_design.report.base import Comparison, ReportContext, Section, compare
 from fault_tolerant_design.report.figures import (
