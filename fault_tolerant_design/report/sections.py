@@ -22,6 +22,7 @@ from fault_tolerant_design.report import sections_design7r as design7r
 from fault_tolerant_design.report import sections_limits as limits
 from fault_tolerant_design.report import sections_measures as measures
 from fault_tolerant_design.report import sections_planar as planar
+from fault_tolerant_design.report import sections_planar_designs as planar_designs
 from fault_tolerant_design.report import sections_positioning as positioning
 from fault_tolerant_design.report import sections_volumes as volumes
 from fault_tolerant_design.report import sections_workspace as workspace
@@ -120,8 +121,8 @@ def _catalog(ctx: ReportContext) -> Section:
 #: Section key -> function, in report order.
 SECTIONS: dict[str, SectionFunction] = {
     "jacobians": _named_jacobians,
-    "table2": planar.section_table_2,
-    "table3": planar.section_table_3,
+    "table2": planar_designs.section_table_2,
+    "table3": planar_designs.section_table_3,
     "planar3r": planar.section_planar3r_global,
     "section4_5": planar.section_section_4_5,
     "table4": planar.section_table_4,
