@@ -170,48 +170,48 @@ def maximize_on_manifold(
 ) -> MaximizeResult:
     """Maximise ``K`` locally on the self-motion manifold of each start (B.2, eq 130), batched.
 
-        Eq 130 moves along the null-space projection of ``grad K``; because ``K`` is the minimum over
-        failure sets it is not differentiable where two sets tie (B.2 step 6). Here every step uses
-        the null-space projections of the gradients of the ``active`` smallest ``sigma_f`` and
-        solves the linearised problem ``max_u min_f sigma_f + (grad sigma_f)^T N u`` exactly over a
-        trust region ``|u|_inf <= h`` (``N``: orthonormal null basis, ``u`` of dimension 1 or 2), so
-        ties are followed along their ridge instead of stalling (ties between equally good steps go
-    to the shortest). The trial point is driven back onto
-        the task point (:func:`~fault_tolerant_design.analysis.ik.project`); it is accepted if ``K`` increases (then ``h`` may
-        double), otherwise ``h`` is halved. An entry stops when ``h < min_radius`` or when even the
-    linear model promises no increase. Gradients are central
-        differences of the batched ``sigma`` along the null directions. Joint limits (the
-        task's box, :func:`~fault_tolerant_design.analysis.tasks.task_limits`): the start is
-        clamped into the box and a trial point outside it is rejected (``h`` halved), so the
-        maximum is the one within the limits.
+    Eq 130 moves along the null-space projection of ``grad K``; because ``K`` is the minimum over
+    failure sets it is not differentiable where two sets tie (B.2 step 6). Here every step uses
+    the null-space projections of the gradients of the ``active`` smallest ``sigma_f`` and
+    solves the linearised problem ``max_u min_f sigma_f + (grad sigma_f)^T N u`` exactly over a
+    trust region ``|u|_inf <= h`` (``N``: orthonormal null basis, ``u`` of dimension 1 or 2), so
+    ties are followed along their ridge instead of stalling (ties between equally good steps go
+    to the shortest). The trial point is driven back onto the task point
+    (:func:`~fault_tolerant_design.analysis.ik.project`); it is accepted if ``K`` increases (then
+    ``h`` may double), otherwise ``h`` is halved. An entry stops when ``h < min_radius`` or when
+    even the linear model promises no increase. Gradients are central differences of the batched
+    ``sigma`` along the null directions. Joint limits (the task's box,
+    :func:`~fault_tolerant_design.analysis.tasks.task_limits`): the start is clamped into the box
+    and a trial point outside it is rejected (``h`` halved), so the maximum is the one within the
+    limits.
 
-        Args:
-            task: Task kinematics with a null space of dimension 1 or 2.
-            Q0: Start configurations ``(N, n)`` [rad].
-            targets: Task points ``(N, m)`` [m]; default: the positions of ``Q0``.
-            failures: Number ``k`` of simultaneously locked joints.
-            only: Restrict ``K`` to these failure sets (1-based), see :func:`kept_failure_sets`.
-            initial_radius: Initial trust radius ``h`` [rad].
-            max_radius: Largest trust radius [rad].
-            min_radius: Stop radius [rad].
-            max_iterations: Iteration limit.
-            active: Number of smallest ``sigma_f`` linearised per step.
-            fd_step: Central-difference step [rad].
-            tolerance: Task-position error of the results [m].
-            threshold: Stop an entry once its ``K`` reaches this value (scalar or ``(N,)``;
-                footnote 5 of the reference).
-            objective: The K function (default: :func:`failure_objective` of ``failures``,
-                ``only`` and ``measure``).
-            measure: The local measure of the default objective: ``"k"``,
-                ``"relative-manipulability"`` or a callable ``(B, m, n) -> (B,)``.
+    Args:
+        task: Task kinematics with a null space of dimension 1 or 2.
+        Q0: Start configurations ``(N, n)`` [rad].
+        targets: Task points ``(N, m)`` [m]; default: the positions of ``Q0``.
+        failures: Number ``k`` of simultaneously locked joints.
+        only: Restrict ``K`` to these failure sets (1-based), see :func:`kept_failure_sets`.
+        initial_radius: Initial trust radius ``h`` [rad].
+        max_radius: Largest trust radius [rad].
+        min_radius: Stop radius [rad].
+        max_iterations: Iteration limit.
+        active: Number of smallest ``sigma_f`` linearised per step.
+        fd_step: Central-difference step [rad].
+        tolerance: Task-position error of the results [m].
+        threshold: Stop an entry once its ``K`` reaches this value (scalar or ``(N,)``;
+            footnote 5 of the reference).
+        objective: The K function (default: :func:`failure_objective` of ``failures``,
+            ``only`` and ``measure``).
+        measure: The local measure of the default objective: ``"k"``,
+            ``"relative-manipulability"`` or a callable ``(B, m, n) -> (B,)``.
 
-        Returns:
-            A :class:`MaximizeResult`.
+    Returns:
+        A :class:`MaximizeResult`.
 
-        Raises:
-            InvalidArgumentError: If the null space is not of dimension 1 or 2, ``measure``
-                is unknown, or both ``objective`` and a ``measure`` other than ``"k"`` are
-                given.
+    Raises:
+        InvalidArgumentError: If the null space is not of dimension 1 or 2, ``measure``
+            is unknown, or both ``objective`` and a ``measure`` other than ``"k"`` are
+            given.
     """
     n, m = task.dof, task.task_dim
     r = n - m
@@ -219,36 +219,102 @@ def maximize_on_manifold(
         raise InvalidArgumentError(
             f"null-space maximisation supports null spaces of dimension 1 or 2; got {r}", r
         )
-    Q = np.array(Q0, dtype=np.float64, ndmin=2)
-    N = len(Q)
-    X = (
-        task.point(Q)
-        if targets is None
-        else np.broadcast_to(np.asarray(targets, dtype=np.float64), (N, task.point_dim)).copy()
-    )
     obj = resolve_objective(task, objective, measure, failures, only)
-    keep = obj.keep
-    box = task_limits(task)
-    pr = project(task, Q, X, tolerance=tolerance, limits=box)
-    Q = pr.configurations
-    J = pr.jacobian
-    S = obj.sigma(Q, J)
-    K = S[:, keep].min(axis=1)
-    h = np.full(N, float(initial_radius))
+    c = _Climb.start(
+        task, obj, Q0, targets, tolerance=tolerance, initial_radius=initial_radius,
+        active=active, fd_step=fd_step, max_radius=max_radius,
+    )  # fmt: skip
+    N = len(c.Q)
     thr = None if threshold is None else np.broadcast_to(np.asarray(threshold, float), (N,))
-    L = min(active, len(keep))
     it = 0
     for it in range(1, max_iterations + 1):  # noqa: B007
         if thr is not None:
-            h[K >= thr] = 0.0
-        A = np.flatnonzero(h >= min_radius)
-        if A.size == 0:
+            c.h[c.K >= thr] = 0.0
+        A = np.flatnonzero(c.h >= min_radius)
+        if A.size == 0 or not c.step(A):
             break
-        Na = null_basis(J[A])  # (a, r, n)
-        Sa = S[A][:, keep]
-        order = np.argsort(Sa, axis=1)[:, :L]
+    err = np.linalg.norm(task.residual(c.Q, c.X)[0], axis=1)
+    return MaximizeResult(c.Q, c.K, c.S, err, it)
+
+
+@dataclass
+class _Climb:
+    """State of the batched trust-region ascent of :func:`maximize_on_manifold` (updated in place).
+
+    Attributes:
+        task: The task kinematics.
+        obj: The K function.
+        keep: Columns of ``obj.sigma`` that make up ``K``.
+        box: Joint-limit box ``(lower, upper)`` [rad] or ``None``.
+        X: Task points ``(N, point_dim)``.
+        Q: Current configurations ``(N, n)`` [rad].
+        J: Their task Jacobians ``(N, m, n)``.
+        S: Their per-failure-set values ``(N, C)``.
+        K: Their ``K`` ``(N,)``.
+        h: Trust radii ``(N,)`` [rad] (``0``: stopped).
+        active: Number of smallest ``sigma_f`` linearised per step.
+        fd_step: Central-difference step [rad].
+        tolerance: Task-position error of the trial points [m].
+        max_radius: Largest trust radius [rad].
+    """
+
+    task: TaskKinematics
+    obj: KObjective
+    keep: NDArray[np.intp]
+    box: tuple[FloatArray, FloatArray] | None
+    X: FloatArray
+    Q: FloatArray
+    J: FloatArray
+    S: FloatArray
+    K: FloatArray
+    h: FloatArray
+    active: int
+    fd_step: float
+    tolerance: float
+    max_radius: float
+
+    @classmethod
+    def start(
+        cls,
+        task: TaskKinematics,
+        obj: KObjective,
+        Q0: ArrayLike,
+        targets: ArrayLike | None,
+        *,
+        tolerance: float,
+        initial_radius: float,
+        active: int,
+        fd_step: float,
+        max_radius: float,
+    ) -> _Climb:
+        """The starts projected onto their task points (clamped into the joint limits)."""
+        Q = np.array(Q0, dtype=np.float64, ndmin=2)
+        N = len(Q)
+        X = (
+            task.point(Q)
+            if targets is None
+            else np.broadcast_to(np.asarray(targets, dtype=np.float64), (N, task.point_dim)).copy()
+        )
+        keep = obj.keep
+        box = task_limits(task)
+        pr = project(task, Q, X, tolerance=tolerance, limits=box)
+        Q = pr.configurations
+        J = pr.jacobian
+        S = obj.sigma(Q, J)
+        return cls(
+            task, obj, keep, box, X, Q, J, S, K=S[:, keep].min(axis=1),
+            h=np.full(N, float(initial_radius)), active=min(active, len(keep)), fd_step=fd_step,
+            tolerance=tolerance, max_radius=max_radius,
+        )  # fmt: skip
+
+    def step(self, A: NDArray[np.intp]) -> bool:
+        """One trust-region step of the entries ``A``; ``False`` if none of them can move."""
+        task, obj, keep, h, K = self.task, self.obj, self.keep, self.h, self.K
+        Na = null_basis(self.J[A])  # (a, r, n)
+        Sa = self.S[A][:, keep]
+        order = np.argsort(Sa, axis=1)[:, : self.active]
         c = np.take_along_axis(Sa, order, axis=1)
-        G = _null_gradients(task, obj, Q[A], J[A], Na, keep, order, fd_step)
+        G = _null_gradients(task, obj, self.Q[A], self.J[A], Na, keep, order, self.fd_step)
         u, predicted = _lp_candidates(c, G, h[A])
         stalled = predicted <= K[A] + 1e-15 * (1.0 + np.abs(K[A]))
         if np.any(stalled):  # no ascent direction even in the linear model: a (kinked) maximum
@@ -256,22 +322,23 @@ def maximize_on_manifold(
             keep_a = ~stalled
             A, Na, u = A[keep_a], Na[keep_a], u[keep_a]
             if A.size == 0:
-                break
+                return False
         step_q = np.einsum("ar,arn->an", u, Na)
-        trial = project(task, Q[A] + step_q, X[A], tolerance=tolerance, max_iterations=10)
+        trial = project(
+            task, self.Q[A] + step_q, self.X[A], tolerance=self.tolerance, max_iterations=10
+        )
         Jt = trial.jacobian
         St = obj.sigma(trial.configurations, Jt)
         Kt = St[:, keep].min(axis=1)
         acc = trial.converged & (Kt > K[A])
-        if box is not None:
+        if self.box is not None:
             Qt = trial.configurations
-            acc &= np.all((Qt >= box[0]) & (Qt <= box[1]), axis=1)
+            acc &= np.all((Qt >= self.box[0]) & (Qt <= self.box[1]), axis=1)
         ia = A[acc]
-        Q[ia] = trial.configurations[acc]
-        J[ia], S[ia], K[ia] = Jt[acc], St[acc], Kt[acc]
+        self.Q[ia] = trial.configurations[acc]
+        self.J[ia], self.S[ia], K[ia] = Jt[acc], St[acc], Kt[acc]
         at_edge = np.max(np.abs(u), axis=1) >= 0.99 * h[A]
         grow = acc & at_edge
-        h[A[grow]] = np.minimum(2 * h[A[grow]], max_radius)
+        h[A[grow]] = np.minimum(2 * h[A[grow]], self.max_radius)
         h[A[~acc]] *= 0.5
-    err = np.linalg.norm(task.residual(Q, X)[0], axis=1)
-    return MaximizeResult(Q, K, S, err, it)
+        return True

@@ -54,6 +54,24 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument(
         "robot", metavar="ROBOT", help="catalog name, URDF file or example-robot-data name"
     )
+    _add_sample_options(p)
+    _add_k_options(p)
+    _add_search_options(p)
+    p.add_argument(
+        "--seed",
+        type=seed_int,
+        default=None,
+        metavar="S",
+        help="random seed (default: the package seed)",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_limit_options(p)
+    add_execution_options(p)
+    p.set_defaults(func=run)
+
+
+def _add_sample_options(p: argparse.ArgumentParser) -> None:
+    """The algorithm and the sample sizes."""
     p.add_argument(
         "--algorithm",
         choices=("A", "B"),
@@ -82,6 +100,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="N_o",
         help="orientations per position for Algorithm B (default 8)",
     )
+
+
+def _add_k_options(p: argparse.ArgumentParser) -> None:
+    """The threshold, the measure and the technique maximising it."""
     p.add_argument(
         "--k-threshold",
         type=_threshold,
@@ -102,6 +124,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         default="manifolds",
         help="how K is maximised (Table 12; default manifolds)",
     )
+
+
+def _add_search_options(p: argparse.ArgumentParser) -> None:
+    """The effort of the searches and the sizes of their clouds."""
     p.add_argument(
         "--starts",
         type=positive_int,
@@ -138,17 +164,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="M",
         help="random configurations for seeds and R_max (default 200000)",
     )
-    p.add_argument(
-        "--seed",
-        type=seed_int,
-        default=None,
-        metavar="S",
-        help="random seed (default: the package seed)",
-    )
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    add_limit_options(p)
-    add_execution_options(p)
-    p.set_defaults(func=run)
 
 
 def summary(r: VolumeResult) -> str:

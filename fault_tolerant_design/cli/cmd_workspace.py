@@ -65,28 +65,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="M",
         help="random configurations (default 200000)",
     )
-    p.add_argument(
-        "--gamma",
-        type=unit_interval,
-        default=0.9,
-        metavar="G",
-        help="threshold fraction in (0, 1] (default 0.9)",
-    )
-    p.add_argument(
-        "--k-max",
-        type=positive_float,
-        default=None,
-        metavar="X",
-        help="reference value of the measure: K_max for k (default 0.5, the reference's); for "
-        "another measure default its value at the design configuration",
-    )
-    p.add_argument(
-        "--measure",
-        default="k",
-        metavar="M",
-        help=f"local measure maximised over the manifolds: {' or '.join(LOCAL_MEASURES)} "
-        "(default k)",
-    )
+    _add_threshold_options(p)
     p.add_argument(
         "--effort",
         type=positive_int,
@@ -120,6 +99,32 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     add_execution_options(p)
     add_limit_options(p)
     p.set_defaults(func=run)
+
+
+def _add_threshold_options(p: argparse.ArgumentParser) -> None:
+    """``gamma``, the reference value ``k_max`` and the measure they threshold."""
+    p.add_argument(
+        "--gamma",
+        type=unit_interval,
+        default=0.9,
+        metavar="G",
+        help="threshold fraction in (0, 1] (default 0.9)",
+    )
+    p.add_argument(
+        "--k-max",
+        type=positive_float,
+        default=None,
+        metavar="X",
+        help="reference value of the measure: K_max for k (default 0.5, the reference's); for "
+        "another measure default its value at the design configuration",
+    )
+    p.add_argument(
+        "--measure",
+        default="k",
+        metavar="M",
+        help=f"local measure maximised over the manifolds: {' or '.join(LOCAL_MEASURES)} "
+        "(default k)",
+    )
 
 
 def _summary(r: WorkspaceResult, robot: str) -> str:
