@@ -105,25 +105,16 @@ def find_all_manifolds(
     if starts < 1:
         raise InvalidArgumentError(f"starts must be >= 1; got {starts}", starts)
     Sq, V = _nearest_starts(task, P, starts, cloud, cloud_size, seed)
-    opt = SearchOptions(
-        trace=TraceOptions(
-            step=step,
-            lower=None if lower is None else np.asarray(lower, dtype=np.float64),
-            upper=None if upper is None else np.asarray(upper, dtype=np.float64),
-        ),
-        refine_margin=1.0,
+    trace_options = TraceOptions(
+        step=step,
+        lower=None if lower is None else np.asarray(lower, dtype=np.float64),
+        upper=None if upper is None else np.asarray(upper, dtype=np.float64),
     )
     res = search_manifolds(
-        task,
-        P,
-        Sq,
-        V,
-        objective=failure_objective(task, failures, only),
-        threshold=threshold,
-        options=opt,
-        record=True,
+        task, P, Sq, V, objective=failure_objective(task, failures, only), threshold=threshold,
+        options=SearchOptions(trace=trace_options, refine_margin=1.0), record=True,
         progress=progress,
-    )
+    )  # fmt: skip
     return [
         ManifoldSet(
             task_point=P[p].copy(),

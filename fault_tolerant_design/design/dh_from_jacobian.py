@@ -422,16 +422,7 @@ def dh_from_jacobian(
         InvalidArgumentError: If ``frame``, ``convention``, ``columns`` or a tolerance is invalid.
         DHError: If the constructed arm does not reproduce the Jacobian (an internal check).
     """
-    if frame not in ("base", "hand"):
-        raise InvalidArgumentError(f"frame must be 'base' or 'hand'; got {frame!r}", frame)
-    if convention not in CONVENTIONS:
-        raise InvalidArgumentError(
-            f"unknown DH sign convention {convention!r}; use one of {', '.join(CONVENTIONS)}",
-            convention,
-        )
-    for name, tol in (("parallel_tol", parallel_tol), ("intersect_tol", intersect_tol)):
-        if not (np.isfinite(tol) and tol >= 0):
-            raise InvalidArgumentError(f"{name} must be a finite number >= 0; got {tol!r}", tol)
+    _check_options(frame, convention, parallel_tol, intersect_tol)
     A = _six_rows(J)
     n = A.shape[1]
     perm = tuple(range(1, n + 1)) if columns is None else parse_signed_permutation(columns, n)
@@ -443,14 +434,7 @@ def dh_from_jacobian(
         tolerance = finite_float(tolerance, "revolute tolerance", minimum=0.0)
         Jrev, residual, types = _project_columns(A, tolerance, allow_prismatic=True)
     dh, R = _solve_exact(Jrev, convention, parallel_tol, intersect_tol, types)
-    Jdh = dh_jacobian(dh)
-    expected = np.vstack([R @ Jrev[:3], R @ Jrev[3:]])
-    err = float(np.max(np.abs(Jdh - expected)))
-    scale = max(1.0, float(np.max(np.abs(Jrev))))
-    if err > 1e-7 * scale:  # pragma: no cover - guards the construction itself
-        raise DHError(
-            f"internal check failed: the DH arm reproduces the Jacobian only to {err:.3g}", err
-        )
+    err = _reconstruction_error(dh, R, Jrev)
     return DHSolution(
         dh=dh,
         residual=residual,
@@ -461,3 +445,34 @@ def dh_from_jacobian(
         convention=convention,
         frame=frame,
     )
+
+
+def _check_options(frame: str, convention: str, parallel_tol: float, intersect_tol: float) -> None:
+    """Raise :class:`InvalidArgumentError` on a bad frame, convention or tolerance."""
+    if frame not in ("base", "hand"):
+        raise InvalidArgumentError(f"frame must be 'base' or 'hand'; got {frame!r}", frame)
+    if convention not in CONVENTIONS:
+        raise InvalidArgumentError(
+            f"unknown DH sign convention {convention!r}; use one of {', '.join(CONVENTIONS)}",
+            convention,
+        )
+    for name, tol in (("parallel_tol", parallel_tol), ("intersect_tol", intersect_tol)):
+        if not (np.isfinite(tol) and tol >= 0):
+            raise InvalidArgumentError(f"{name} must be a finite number >= 0; got {tol!r}", tol)
+
+
+def _reconstruction_error(dh: DHTable, R: NDArray[np.float64], Jrev: NDArray[np.float64]) -> float:
+    """Largest entry of ``J_DH - R J`` (the internal check of the construction).
+
+    Raises:
+        DHError: If it exceeds ``1e-7`` (relative to the largest entry of ``J``).
+    """
+    Jdh = dh_jacobian(dh)
+    expected = np.vstack([R @ Jrev[:3], R @ Jrev[3:]])
+    err = float(np.max(np.abs(Jdh - expected)))
+    scale = max(1.0, float(np.max(np.abs(Jrev))))
+    if err > 1e-7 * scale:  # pragma: no cover - guards the construction itself
+        raise DHError(
+            f"internal check failed: the DH arm reproduces the Jacobian only to {err:.3g}", err
+        )
+    return err
