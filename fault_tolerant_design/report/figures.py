@@ -30,7 +30,6 @@ __all__ = [
     "draw_planar_configurations",
     "draw_spatial_arms",
     "plot_contour",
-    "plot_cross_sections",
     "plot_curves",
     "pyplot",
     "save_png",
@@ -278,54 +277,4 @@ def plot_contour(
     ax.set_ylabel(ylabel)
     if title:
         ax.set_title(title)
-    return save_png(fig, path)
-
-
-def plot_cross_sections(
-    points: ArrayLike,
-    reachable: ArrayLike,
-    fault_tolerant: ArrayLike,
-    radius: float,
-    path: str | Path,
-    *,
-    slab: float,
-    title: str = "",
-) -> Path:
-    """Cross-sections of a Monte Carlo workspace through the base (Fig 23).
-
-    Points within ``slab`` of the planes ``z = 0``, ``y = 0`` and ``x = 0`` are drawn: reachable
-    in blue, fault tolerant in yellow, unreachable omitted.
-
-    Args:
-        points: Monte Carlo points ``(N, 3)`` [m].
-        reachable: ``(N,)`` bool.
-        fault_tolerant: ``(N,)`` bool.
-        radius: Sampling radius [m].
-        path: PNG file.
-        slab: Half thickness of each section [m].
-        title: Title.
-
-    Returns:
-        ``path``.
-    """
-    plt = pyplot()
-    P = np.asarray(points, dtype=np.float64)
-    R = np.asarray(reachable, dtype=bool)
-    F = np.asarray(fault_tolerant, dtype=bool) & R
-    fig, axes = plt.subplots(1, 3, figsize=(12.0, 4.2))
-    for ax, (k, (i, j)) in zip(axes, [(2, (0, 1)), (1, (0, 2)), (0, (1, 2))], strict=True):
-        near = np.abs(P[:, k]) <= slab
-        names = "xyz"
-        for mask, color, lab in ((R & ~F, "tab:blue", "reachable"), (F, "gold", "fault tolerant")):
-            m = near & mask
-            ax.plot(P[m, i], P[m, j], ".", color=color, ms=3, label=lab)
-        ax.set_xlim(-radius, radius)
-        ax.set_ylim(-radius, radius)
-        ax.set_aspect("equal")
-        ax.set_xlabel(f"{names[i]} [m]")
-        ax.set_ylabel(f"{names[j]} [m]")
-        ax.set_title(f"|{names[k]}| <= {slab:.2g} m", fontsize=9)
-        ax.legend(fontsize=7, loc="upper right")
-    if title:
-        fig.suptitle(title)
     return save_png(fig, path)
