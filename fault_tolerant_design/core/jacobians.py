@@ -159,13 +159,17 @@ def named_jacobian(name: str) -> NDArray[np.float64]:
     return factory()
 
 
-def as_jacobian(J: ArrayLike, *, batched: bool = True, min_rows: int = 1) -> NDArray[np.float64]:
+def as_jacobian(
+    J: ArrayLike, *, batched: bool = True, min_rows: int = 1, redundant: bool = False
+) -> NDArray[np.float64]:
     """Validate and convert a Jacobian (or a stack of them) to a float array.
 
     Args:
         J: Array of shape ``(m, n)`` or, if ``batched``, ``(..., m, n)``.
         batched: Accept leading batch dimensions.
         min_rows: Smallest acceptable ``m``.
+        redundant: Require more columns than rows (``n > m``, what every fault-tolerance
+            measure needs).
 
     Returns:
         A float64 array of the same shape.
@@ -173,7 +177,7 @@ def as_jacobian(J: ArrayLike, *, batched: bool = True, min_rows: int = 1) -> NDA
     Raises:
         InvalidJacobianError: If the array is not real numeric (complex, text, dates, objects),
             has the wrong number of dimensions, fewer than ``min_rows`` rows, no columns, or
-            non-finite entries.
+            non-finite entries, or (``redundant``) ``n <= m``.
     """
     if isinstance(J, np.ndarray) and J.dtype == np.float64:
         A = J
@@ -205,6 +209,11 @@ def as_jacobian(J: ArrayLike, *, batched: bool = True, min_rows: int = 1) -> NDA
         bad = np.argwhere(~np.isfinite(A))[0]
         raise InvalidJacobianError(
             f"Jacobian has a non-finite entry at index {tuple(int(i) for i in bad)}", A.shape
+        )
+    if redundant and n <= m:
+        raise InvalidJacobianError(
+            f"Jacobian must be redundant (more columns than rows, n > m); got shape {m}x{n}",
+            A.shape,
         )
     return A
 

@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.core.jacobians import as_jacobian
 from fault_tolerant_design.core.measures import failure_sets, fault_tolerance_index
-from fault_tolerant_design.errors import InvalidArgumentError, InvalidJacobianError
+from fault_tolerant_design.errors import InvalidArgumentError
 
 __all__ = [
     "LOCAL_MEASURES",
@@ -79,13 +79,8 @@ def relative_manipulability_after_failure(J: ArrayLike, k: int = 1) -> NDArray[n
         InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array or ``n <= m``.
         InvalidArgumentError: If ``k`` is out of range.
     """
-    A = as_jacobian(J)
+    A = as_jacobian(J, redundant=True)
     m, n = A.shape[-2:]
-    if n <= m:
-        raise InvalidJacobianError(
-            f"Jacobian must be redundant (more columns than rows, n > m); got shape {m}x{n}",
-            A.shape,
-        )
     sets = failure_sets(n, k)
     out = np.zeros((*A.shape[:-2], sets.shape[0]))
     if n - k < m or out.size == 0:

@@ -48,7 +48,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.core.jacobians import as_jacobian
-from fault_tolerant_design.errors import InvalidArgumentError, InvalidJacobianError
+from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.validation import check_work, integer
 
 __all__ = [
@@ -144,13 +144,8 @@ def singular_values(J: ArrayLike) -> NDArray[np.float64]:
 
 
 def _validate(J: ArrayLike, k: int, method: str) -> NDArray[np.float64]:
-    A = as_jacobian(J)
+    A = as_jacobian(J, redundant=True)
     m, n = A.shape[-2:]
-    if n <= m:
-        raise InvalidJacobianError(
-            f"Jacobian must be redundant (more columns than rows, n > m); got shape {m}x{n}",
-            A.shape,
-        )
     failure_sets(n, k)  # validates k
     if method not in _METHODS:
         raise InvalidArgumentError(
