@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -280,23 +281,16 @@ def analyze_planar(
     q_start = _path_start(task, curve, q_d, i0, failures=k, only=only, tol=tol)
     K_loc = local_K(task, curve, i0, q_start, failures=k, only=only, tol=max(tol, 1e-9))
     f = curve.K_max - (K_design - tol)
-    d = curve.distance
-    cross = _bisect_crossings(
-        task, curve, K_design - tol, failures=k, only=only, rounds=bisection_rounds,
-        starts=starts, seed=seed,
+    ivs, pct_d, smaller = _ft_region(
+        task, curve, K_design - tol, (r0, r1), d0, failures=k, only=only,
+        rounds=bisection_rounds, starts=starts, seed=seed,
     )  # fmt: skip
-    ivs = [iv for iv in _intervals(d, f, cross) if iv[1] > iv[0]]
-    pct_d = float(100 * sum(b - a for a, b in ivs) / (r1 - r0))
-    piece = next((iv for iv in ivs if iv[0] - 1e-12 <= d0 <= iv[1] + 1e-12), None)
-    smaller = _area_pct([piece], r0, r1) if (len(ivs) > 1 and piece is not None) else None
-    path, pairs, jump_pairs = _ft_paths(
-        task, curve, f >= 0, k, only, tol, np.radians(jump_deg_per_m), jump_factor
-    )
+    paths = _path_fields(
+        task, curve, f >= 0, k, only, tol, np.radians(jump_deg_per_m), jump_factor,
+        motion=pct_d >= min_motion_pct, d0=d0, intervals=ivs, radii=(r0, r1),
+    )  # fmt: skip
     if progress is not None:
         progress(1)
-    mot = _motion(path, d, pairs) if pct_d >= min_motion_pct else None
-    sing = tuple(float(0.5 * (d[i] + d[i + 1])) for i in jump_pairs)
-    pct_b, mot_b = _before_singularity(sing, d0, ivs, path, d, pairs, (r0, r1))
     return PlanarAnalysis(
         curve=curve,
         reach=r1,
@@ -308,14 +302,72 @@ def analyze_planar(
         ft_workspace_pct=_area_pct(ivs, r0, r1),
         ft_workspace_pct_by_distance=pct_d,
         ft_smaller_piece_pct=smaller,
-        path=path,
         K_local=K_loc,
-        joint_motion_deg_per_m=None if mot is None else mot[1],
-        joint_motion_l1_deg_per_m=None if mot is None else mot[0],
-        algorithmic_singularities=sing,
-        ft_workspace_pct_before_singularity=pct_b,
-        joint_motion_before_singularity=mot_b,
+        **paths,
     )
+
+
+def _ft_region(
+    task: TaskKinematics,
+    curve: MaxKCurve,
+    level: float,
+    radii: tuple[float, float],
+    d0: float,
+    *,
+    failures: int,
+    only: Sequence[Sequence[int]] | None,
+    rounds: int,
+    starts: int,
+    seed: int | None,
+) -> tuple[list[tuple[float, float]], float, float | None]:
+    """The fault-tolerant distance intervals (``K_max >= level``, boundaries bisected).
+
+    Returns:
+        ``(intervals [m], share of the distance range [%], area [%] of the piece holding the
+        design distance d0 when there are several pieces, else None)``.
+    """
+    r0, r1 = radii
+    cross = _bisect_crossings(
+        task, curve, level, failures=failures, only=only, rounds=rounds, starts=starts, seed=seed
+    )
+    ivs = [iv for iv in _intervals(curve.distance, curve.K_max - level, cross) if iv[1] > iv[0]]
+    pct_d = float(100 * sum(b - a for a, b in ivs) / (r1 - r0))
+    piece = next((iv for iv in ivs if iv[0] - 1e-12 <= d0 <= iv[1] + 1e-12), None)
+    smaller = _area_pct([piece], r0, r1) if (len(ivs) > 1 and piece is not None) else None
+    return ivs, pct_d, smaller
+
+
+def _path_fields(
+    task: TaskKinematics,
+    curve: MaxKCurve,
+    ft: NDArray[np.bool_],
+    k: int,
+    only: Sequence[Sequence[int]] | None,
+    tol: float,
+    jump_rad_per_m: float,
+    jump_factor: float,
+    *,
+    motion: bool,
+    d0: float,
+    intervals: list[tuple[float, float]],
+    radii: tuple[float, float],
+) -> dict[str, Any]:
+    """The path fields of :class:`PlanarAnalysis`: the least-motion path through the fault-tolerant
+    grid points, its joint motion (if ``motion``), the algorithmic singularities and what lies
+    before the first of them."""
+    d = curve.distance
+    path, pairs, jump_pairs = _ft_paths(task, curve, ft, k, only, tol, jump_rad_per_m, jump_factor)
+    mot = _motion(path, d, pairs) if motion else None
+    sing = tuple(float(0.5 * (d[i] + d[i + 1])) for i in jump_pairs)
+    pct_b, mot_b = _before_singularity(sing, d0, intervals, path, d, pairs, radii)
+    return {
+        "path": path,
+        "joint_motion_deg_per_m": None if mot is None else mot[1],
+        "joint_motion_l1_deg_per_m": None if mot is None else mot[0],
+        "algorithmic_singularities": sing,
+        "ft_workspace_pct_before_singularity": pct_b,
+        "joint_motion_before_singularity": mot_b,
+    }
 
 
 def _design(
