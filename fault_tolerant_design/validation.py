@@ -29,6 +29,7 @@ __all__ = [
     "finite_array",
     "finite_float",
     "integer",
+    "positive_count",
 ]
 
 #: Largest number of elementary work items (samples, failure sets, permutations, grid points) one
@@ -40,6 +41,18 @@ MAX_ITEMS = 100_000_000
 MAX_JOINT_ANGLE = 1e6
 
 _FALLBACK_MEMORY = 8 << 30
+
+
+def positive_count(value: object, name: str) -> int:
+    """``value`` as a Python int ``>= 1`` (a count: samples, points, iterations).
+
+    Raises:
+        InvalidArgumentError: If ``value`` is a bool, not an integer, or ``< 1``; the message
+            reads "NAME must be a positive integer; got VALUE".
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise InvalidArgumentError(f"{name} must be a positive integer; got {value!r}", value)
+    return int(value)
 
 
 def integer(

@@ -36,6 +36,7 @@ from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
+from fault_tolerant_design.validation import positive_count
 
 __all__ = [
     "PA10",
@@ -103,12 +104,6 @@ def _kin(dh: DHTable) -> Kinematics:
     return Kinematics(RobotModel.from_dh(dh), task="full")
 
 
-def _check_count(name: str, v: Any) -> int:
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-        raise InvalidArgumentError(f"{name} must be a positive integer; got {v!r}", v)
-    return int(v)
-
-
 # --------------------------------------------------------------------------- eq 113
 
 
@@ -173,8 +168,8 @@ def sizing_sweep(
     Raises:
         InvalidArgumentError: If a count, length or the seed is invalid.
     """
-    configurations = _check_count("configurations", configurations)
-    chunk = _check_count("chunk", chunk)
+    configurations = positive_count(configurations, "configurations")
+    chunk = positive_count(chunk, "chunk")
     seed = DEFAULT_SEED if seed is None else seed
     make_rng(seed)
     a = np.array([float(x) for x in a_values for _ in fractions])
@@ -265,8 +260,8 @@ def d7_sweep(
     Raises:
         InvalidArgumentError: If a count, length or the seed is invalid.
     """
-    cloud = _check_count("cloud", cloud)
-    starts = _check_count("starts", starts)
+    cloud = positive_count(cloud, "cloud")
+    starts = positive_count(starts, "starts")
     seed = DEFAULT_SEED if seed is None else seed
     full_ss, half_ss = np.random.SeedSequence(int(seed)).spawn(2)
     Q = np.random.default_rng(full_ss).uniform(-np.pi, np.pi, size=(cloud, 7))

@@ -22,14 +22,9 @@ from fault_tolerant_design.design.positioning import positioning_design
 from fault_tolerant_design.design.robot_groups import group8_arms
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED
+from fault_tolerant_design.validation import positive_count
 
 __all__ = ["Group8Search", "evaluate_design", "search_group8"]
-
-
-def _check_count(name: str, v: object) -> int:
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-        raise InvalidArgumentError(f"{name} must be a positive integer; got {v!r}", v)
-    return int(v)
 
 
 def evaluate_design(beta: ArrayLike, **kwargs: Any) -> WorkspaceResult:
@@ -104,7 +99,7 @@ def search_group8(
         raise InvalidArgumentError(
             f"beta1_step_deg must be in (0, 180]; got {beta1_step_deg!r}", beta1_step_deg
         )
-    refine_top = _check_count("refine_top", refine_top)
+    refine_top = positive_count(refine_top, "refine_top")
     seed_used = int(DEFAULT_SEED if seed is None else seed)
     kw = {"n_cloud": n_cloud, "seed": seed_used}
     grid: list[tuple[float, tuple[int, int, int], float]] = []

@@ -33,6 +33,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.validation import positive_count
 
 __all__ = [
     "V_O_MAX",
@@ -54,14 +55,6 @@ FloatArray = NDArray[np.float64]
 V_O_MAX = math.pi**2
 
 _REFINE_MARGIN = math.radians(5.0)  # footnote 2 of Section 7.3.3.1
-
-
-def _check_count(count: object) -> int:
-    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
-        raise InvalidArgumentError(
-            f"the number of orientations must be a positive integer; got {count!r}", count
-        )
-    return int(count)
 
 
 @dataclass(frozen=True)
@@ -134,7 +127,7 @@ def parameterized_quaternions(
     Raises:
         InvalidArgumentError: If ``count`` is not a positive integer.
     """
-    count = _check_count(count)
+    count = positive_count(count, "the number of orientations")
     box = AngleBox.full() if box is None else box
     ang = box.lower + (box.upper - box.lower) * rng.random((count, 3))
     w = np.sin(ang[:, 0]) ** 2 * np.sin(ang[:, 1])
@@ -205,7 +198,7 @@ def uniform_quaternions(rng: np.random.Generator, count: int) -> FloatArray:
     Raises:
         InvalidArgumentError: If ``count`` is not a positive integer.
     """
-    count = _check_count(count)
+    count = positive_count(count, "the number of orientations")
     a = _disc(rng, count, half=True)  # (s, v_x), S_1 = s^2 + v_x^2 < 1
     b = _disc(rng, count, half=False)  # (v_y', v_z'), S_2 < 1
     s1 = np.einsum("ij,ij->i", a, a)

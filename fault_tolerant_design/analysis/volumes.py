@@ -81,6 +81,7 @@ from fault_tolerant_design.analysis.volume_estimate import (
     result_from,
 )
 from fault_tolerant_design.analysis.volume_points import PointEvaluation, evaluate_positions
+from fault_tolerant_design.analysis.workspace_cloud import ball_points
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.validation import integer
 
@@ -92,12 +93,6 @@ __all__ = [
 
 
 FloatArray = NDArray[np.float64]
-
-
-def _ball(rng: np.random.Generator, count: int, radius: float) -> FloatArray:
-    d = rng.standard_normal((count, 3))
-    d /= np.linalg.norm(d, axis=1, keepdims=True)
-    return np.asarray(d * (radius * rng.random(count) ** (1.0 / 3.0))[:, None])
 
 
 def _per_position(ctx: VolumeContext, ev: PointEvaluation) -> FloatArray:
@@ -123,7 +118,7 @@ def volume_chunk(ctx: VolumeContext, index: int, rng: np.random.Generator) -> di
         ``(P, 4)`` for figures.
     """
     P = ctx.chunk_points
-    pos = _ball(rng, P, ctx.radius)
+    pos = ball_points(rng, P, ctx.radius)
     quat = uniform_quaternions(rng, P * ctx.n_orientations).reshape(P, ctx.n_orientations, 4)
     vals = _per_position(ctx, evaluate_positions(ctx, pos, quat))
     return {

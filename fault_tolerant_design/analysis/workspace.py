@@ -66,8 +66,8 @@ from fault_tolerant_design.analysis.workspace_chunks import (
     evaluate_points,
     workspace_setup,
 )
-from fault_tolerant_design.analysis.workspace_cloud import _check_count
 from fault_tolerant_design.analysis.workspace_result import WorkspaceResult
+from fault_tolerant_design.validation import positive_count
 
 __all__ = [
     "effort_check",
@@ -255,7 +255,7 @@ def effort_check(
     base = workspace_setup(robot, **kwargs)
     out = []
     for e in efforts:
-        setup = replace(base, effort=_check_count("effort", e))
+        setup = replace(base, effort=positive_count(e, "effort"))
         job = workspace_job(setup)
         chunks = []
         for ev in iter_chunks(job):

@@ -25,8 +25,7 @@ from fault_tolerant_design.analysis.search_options import ManifoldSearch, Search
 from fault_tolerant_design.analysis.trace_types import TraceOptions
 from fault_tolerant_design.analysis.workspace_cloud import (
     WorkspaceCloud,
-    _check_count,
-    _uniform_ball,
+    ball_points,
     workspace_cloud,
     workspace_task,
 )
@@ -34,6 +33,7 @@ from fault_tolerant_design.analysis.workspace_result import WorkspaceResult
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
+from fault_tolerant_design.validation import positive_count
 
 __all__ = [
     "WorkspaceChunk",
@@ -97,7 +97,7 @@ def evaluate_points(
     if X.ndim != 2 or X.shape[1] != 3:
         raise InvalidArgumentError(f"points must have shape (P, 3); got {X.shape}", X.shape)
     tol = 1e-9 * max(1.0, cloud.R_max)
-    opt = _options(step, tol, _check_count("effort", effort))
+    opt = _options(step, tol, positive_count(effort, "effort"))
     Sq, V, _ = seed_configurations(
         cloud.task,
         cloud.seeds,
@@ -210,10 +210,10 @@ def workspace_setup(
         InputFileError: If a URDF file cannot be read.
         ModelError: If the robot is not a serial revolute 3-D positioning arm with 4 joints.
     """
-    n_points = _check_count("n_points", n_points)
-    n_cloud = _check_count("n_cloud", n_cloud)
-    effort = _check_count("effort", effort)
-    chunk_size = _check_count("chunk_size", chunk_size)
+    n_points = positive_count(n_points, "n_points")
+    n_cloud = positive_count(n_cloud, "n_cloud")
+    effort = positive_count(effort, "effort")
+    chunk_size = positive_count(chunk_size, "chunk_size")
     if not (isinstance(gamma, (int, float)) and 0.0 < gamma <= 1.0):
         raise InvalidArgumentError(f"gamma must be in (0, 1]; got {gamma!r}", gamma)
     fn = check_measure(measure)
@@ -228,7 +228,7 @@ def workspace_setup(
     ref = 0.5 if k_max is None else float(k_max)
     cloud = workspace_cloud(robot, n_cloud=n_cloud, seed=seed_used)
     radius = 1.1 * cloud.R_max
-    points = _uniform_ball(rng, n_points, radius)
+    points = ball_points(rng, n_points, radius)
     return WorkspaceSetup(
         cloud, points, radius, gamma * ref, gamma, ref, effort, step, chunk_size, seed_used, fn
     )

@@ -20,9 +20,11 @@ from fault_tolerant_design.design.reach import maximize_distance
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
+from fault_tolerant_design.validation import positive_count
 
 __all__ = [
     "WorkspaceCloud",
+    "ball_points",
     "max_reach",
     "uniform_ball",
     "workspace_cloud",
@@ -33,25 +35,21 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 
-def _check_count(name: str, v: object) -> int:
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-        raise InvalidArgumentError(f"{name} must be a positive integer; got {v!r}", v)
-    return int(v)
-
-
 def uniform_ball(count: int, radius: float, *, seed: int | None = None) -> FloatArray:
     """``count`` points uniform in the ball of ``radius`` [m] about the origin, ``(count, 3)``.
 
     Raises:
         InvalidArgumentError: If ``count`` is not a positive integer or ``radius <= 0``.
     """
-    count = _check_count("count", count)
+    count = positive_count(count, "count")
     if not (isinstance(radius, (int, float)) and radius > 0 and math.isfinite(radius)):
         raise InvalidArgumentError(f"radius must be a positive number; got {radius!r}", radius)
-    return _uniform_ball(make_rng(seed), count, float(radius))
+    return ball_points(make_rng(seed), count, float(radius))
 
 
-def _uniform_ball(rng: np.random.Generator, count: int, radius: float) -> FloatArray:
+def ball_points(rng: np.random.Generator, count: int, radius: float) -> FloatArray:
+    """``count`` points uniform in the ball of ``radius`` [m] about the origin, drawn from ``rng``
+    (unchecked: :func:`uniform_ball` is the checked, seeded form), ``(count, 3)``."""
     d = rng.standard_normal((count, 3))
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     r = radius * rng.random(count) ** (1.0 / 3.0)
@@ -190,7 +188,7 @@ def workspace_cloud(
         InvalidArgumentError: If ``n_cloud`` is not a positive integer or the seed is bad.
         ModelError: If the robot is not a 3-D positioning arm with 4 joints.
     """
-    n_cloud = _check_count("n_cloud", n_cloud)
+    n_cloud = positive_count(n_cloud, "n_cloud")
     seed_used = int(DEFAULT_SEED if seed is None else seed)
     make_rng(seed_used)  # validates the seed
     task = workspace_task(robot)

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -32,6 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 from fault_tolerant_design.design.dh import DHTable, dh_link_transform
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
+from fault_tolerant_design.validation import positive_count
 
 __all__ = [
     "DEFAULT_CANDIDATES",
@@ -80,12 +80,6 @@ class ReachResult:
     seed: int
 
 
-def _check_count(name: str, v: Any) -> int:
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-        raise InvalidArgumentError(f"{name} must be a positive integer; got {v!r}", v)
-    return int(v)
-
-
 def _params(designs: Sequence[DHTable] | tuple[ArrayLike, ArrayLike, ArrayLike]) -> FloatArray:
     """``(D, 3, n)`` array of ``alpha, a, d`` from DH tables or an ``(alpha, a, d)`` triple."""
     if isinstance(designs, tuple) and len(designs) == 3 and not isinstance(designs[0], DHTable):
@@ -115,8 +109,8 @@ def reach_cloud(n: int, cloud: int = DEFAULT_CLOUD, seed: int | None = None) -> 
     Raises:
         InvalidArgumentError: If ``n`` or ``cloud`` is not a positive integer, or the seed is bad.
     """
-    n = _check_count("n", n)
-    cloud = _check_count("cloud", cloud)
+    n = positive_count(n, "n")
+    cloud = positive_count(cloud, "cloud")
     Q = make_rng(seed).uniform(-np.pi, np.pi, size=(cloud, n))
     Q[:, 0] = 0.0
     return Q
@@ -215,7 +209,7 @@ def maximize_distance(
     Q = np.array(Q0, dtype=float, copy=True)
     if Q.ndim != 2 or not np.all(np.isfinite(Q)):
         raise InvalidArgumentError(f"Q0 must be a finite (P, n) array; got shape {Q.shape}", None)
-    iterations = _check_count("iterations", iterations)
+    iterations = positive_count(iterations, "iterations")
     x, J6 = arm(Q, np.arange(Q.shape[0]))
     fval = 0.5 * np.einsum("pi,pi->p", x, x)
     radius = np.full(Q.shape[0], 0.5)
@@ -332,8 +326,8 @@ def max_reach(
             invalid.
     """
     params = _params(designs)
-    candidates = _check_count("candidates", candidates)
-    chunk = _check_count("chunk", chunk)
+    candidates = positive_count(candidates, "candidates")
+    chunk = positive_count(chunk, "chunk")
     seed = DEFAULT_SEED if seed is None else seed
     Q = reach_cloud(params.shape[2], cloud, seed)
     parts = []
