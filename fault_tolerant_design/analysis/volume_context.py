@@ -24,11 +24,7 @@ __all__ = [
 
 
 FloatArray = NDArray[np.float64]
-
-
 Technique = Literal["manifolds", "gradient", "pseudoinverse"]
-
-
 TECHNIQUES: tuple[str, ...] = ("manifolds", "gradient", "pseudoinverse")
 
 

@@ -29,8 +29,6 @@ __all__ = [
 
 
 FloatArray = NDArray[np.float64]
-
-
 _IK_TOL = 1e-6  # [m] and [rad]: a pose or position counts as reached below this error
 
 

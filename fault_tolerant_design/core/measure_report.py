@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.core.jacobians import as_jacobian, unit_scale
-from fault_tolerant_design.core.measures import _CHUNK_ENTRIES, failure_sets, sigma_after_failure
+from fault_tolerant_design.core.measures import CHUNK_ENTRIES, failure_sets, sigma_after_failure
 from fault_tolerant_design.errors import InvalidArgumentError, InvalidJacobianError
 from fault_tolerant_design.validation import check_work
 
@@ -98,7 +98,7 @@ class FaultToleranceReport:
 def _work_bytes(m: int, n: int, k: int) -> float:
     """Peak memory of :func:`measure` [bytes]: the failure sets and a chunk of reduced matrices."""
     sets = math.comb(n, k)
-    return 8.0 * (sets * (k + 2) + min(sets * m * (n - k), 4 * _CHUNK_ENTRIES) + n * n)
+    return 8.0 * (sets * (k + 2) + min(sets * m * (n - k), 4 * CHUNK_ENTRIES) + n * n)
 
 
 def measure(J: ArrayLike, failures: int = 1, *, tolerance: float = 1e-6) -> FaultToleranceReport:

@@ -53,6 +53,7 @@ from fault_tolerant_design.validation import check_work, integer
 
 __all__ = [
     "AUTO_NUMBA_MIN_STACK",
+    "CHUNK_ENTRIES",
     "Method",
     "failure_sets",
     "fault_tolerance_index",
@@ -65,30 +66,16 @@ __all__ = [
 #: ``method="auto"`` switches to the compiled route for single-failure stacks at least this large
 #: (below it the one-off compilation and call overhead outweigh the gain; values agree to 1e-12).
 AUTO_NUMBA_MIN_STACK = 4096
-
-
 Method = Literal["auto", "secular", "numba", "closed-form", "gram", "svd"]
-
-
 _METHODS: tuple[Method, ...] = get_args(Method)
-
-
 _RECHECKED = ("auto", "numba", "closed-form")  # routes whose small values are redone by SVD
-
-
 _RECHECK = 1e-3  # relative threshold below which the Gram route is redone by SVD
-
-
 _EPS = float(np.finfo(float).eps)
-
-
 _SECULAR_MAXIT = 40
-
-
 _SECULAR_FULL_STEPS = 3
 
-
-_CHUNK_ENTRIES = 1 << 22  # reduced-matrix entries per chunk (bounds memory to ~100 MB)
+#: Reduced-matrix entries per chunk of :func:`sigma_after_failure` (bounds its memory to ~100 MB).
+CHUNK_ENTRIES = 1 << 22
 
 
 @cache
@@ -376,7 +363,7 @@ def sigma_after_failure(
         per = 24 * n * m  # about 24 arrays of n m numbers per Jacobian; ~4000 per chunk at 6x7
     else:
         per = C * m * (n - k)  # the reduced matrices of every failure set
-    step = max(1, _CHUNK_ENTRIES // max(1, per))
+    step = max(1, CHUNK_ENTRIES // max(1, per))
     for lo in range(0, flat.shape[0], step):
         out[lo : lo + step] = _sigma_after_failure_chunk(flat[lo : lo + step], k, method)
     return out.reshape(*batch, C)

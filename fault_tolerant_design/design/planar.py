@@ -30,8 +30,10 @@ from fault_tolerant_design.validation import finite_array
 
 __all__ = [
     "PlanarArm",
+    "as_planar_jacobian",
     "link_lengths_from_gram",
     "planar_arm",
+    "planar_arm_arrays",
     "planar_arm_from_gram",
     "planar_jacobian",
 ]
@@ -61,7 +63,13 @@ class PlanarArm:
         return float(np.sum(self.link_lengths))
 
 
-def _planar(J: ArrayLike, *, batched: bool = False) -> NDArray[np.float64]:
+def as_planar_jacobian(J: ArrayLike, *, batched: bool = False) -> NDArray[np.float64]:
+    """A validated planar positional Jacobian ``(2, n)`` (``(..., 2, n)`` if ``batched``), ``n >= 2``.
+
+    Raises:
+        InvalidJacobianError: If ``J`` is not a finite array of that rank.
+        NotPlanarError: If it does not have 2 rows and at least 2 columns.
+    """
     A = as_jacobian(J, batched=batched)
     if A.shape[-2] != 2:
         raise NotPlanarError(
@@ -80,7 +88,7 @@ def _wrap(x: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.where(y <= -math.pi + 1e-15, math.pi, y)
 
 
-def _arm_arrays(A: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def planar_arm_arrays(A: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Link lengths and relative joint angles of planar Jacobians ``(..., 2, n)``."""
     star = A.copy()
     star[..., :, :-1] -= A[..., :, 1:]  # j*_i = j_i - j_{i+1}, j*_n = j_n (eq 12)
@@ -114,8 +122,8 @@ def planar_arm(J: ArrayLike) -> PlanarArm:
         InvalidJacobianError: If ``J`` is not a finite 2-D array.
         NotPlanarError: If ``J`` does not have 2 rows and at least 2 columns.
     """
-    A = _planar(J)
-    a, theta = _arm_arrays(A)
+    A = as_planar_jacobian(J)
+    a, theta = planar_arm_arrays(A)
     return PlanarArm(link_lengths=a, theta=theta)
 
 

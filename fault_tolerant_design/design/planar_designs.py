@@ -39,7 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.core.jacobians import gram, named_jacobian, unit_scale
 from fault_tolerant_design.core.signed_permutations import signed_permutations
-from fault_tolerant_design.design.planar import _arm_arrays, _planar
+from fault_tolerant_design.design.planar import as_planar_jacobian, planar_arm_arrays
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.validation import finite_float
 
@@ -57,10 +57,8 @@ __all__ = [
 #: Largest ``n`` for :func:`planar_designs` (``7! 2^7 = 645120`` signed permutations).
 MAX_PLANAR_JOINTS = 7
 
-
 #: Table 2's column order for eq (32): the printed signed permutations, designs 1..4.
 NUMBERING_TABLE_2: tuple[tuple[int, ...], ...] = ((1, 2, 3), (1, -2, 3), (1, -2, -3), (1, 2, -3))
-
 
 #: Table 3's rows for eq (41), designs 1..14, in the link lengths of Section 5.3:
 #: ``a = sqrt(1 - 1/sqrt 2)``, ``b = 1/sqrt 2``, ``c = 1``, ``d = sqrt(1 + 1/sqrt 2)``.
@@ -84,16 +82,12 @@ NUMBERING_TABLE_3: tuple[str, ...] = (
     "dcdb",
     "dddb",
 )
-
-
 _SECTION_5_3_LENGTHS = {
     "a": math.sqrt(1 - 1 / math.sqrt(2)),
     "b": 1 / math.sqrt(2),
     "c": 1.0,
     "d": math.sqrt(1 + 1 / math.sqrt(2)),
 }
-
-
 _KEY_DECIMALS = 8
 
 
@@ -216,7 +210,7 @@ def _enumerate(A: NDArray[np.float64]) -> _Enumeration:
     perms = list(signed_permutations(A.shape[1]))
     P = np.array(perms, dtype=np.intp)  # (N, n), signed 1-based
     Js = np.moveaxis(A[:, np.abs(P) - 1] * np.sign(P), 1, 0)  # (N, 2, n): J S for every S
-    a_all, theta_all = _arm_arrays(Js)
+    a_all, theta_all = planar_arm_arrays(Js)
     G_all = np.swapaxes(Js, -1, -2) @ Js
     norms = np.linalg.norm(A, axis=0)
     scale = float(norms.max()) if norms.max() > 0 else 1.0
@@ -323,7 +317,7 @@ def planar_designs(
     # Exact power-of-two scaling: entries near 1e308 / 1e-308 neither overflow nor underflow;
     # lengths are scaled back at the end (Gram matrices by unit**2).
     atol = finite_float(atol, "atol", minimum=0.0)
-    A, unit = unit_scale(_planar(J))
+    A, unit = unit_scale(as_planar_jacobian(J))
     n = A.shape[1]
     if n > MAX_PLANAR_JOINTS:
         raise InvalidArgumentError(

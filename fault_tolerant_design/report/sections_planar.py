@@ -133,8 +133,6 @@ def section_planar3r_global(ctx: ReportContext) -> Section:
 
 # --------------------------------------------------------------------------- Section 4.5
 _FLAT = float(np.sqrt(1 / 3))
-
-
 _FLAT_LEVEL = _FLAT - 1e-7  # a distance is in the flat region if max sigma_2 >= sqrt(1/3) - 1e-7
 
 

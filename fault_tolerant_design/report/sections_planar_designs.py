@@ -26,8 +26,6 @@ __all__ = [
 
 
 _SYMBOLS_3R = {"Ls": P.L_S, "Ll": P.L_L}
-
-
 _SYMBOLS_4R = {"La": P.L_A, "Lb": P.L_B, "Lc": P.L_C, "Ld": P.L_D}
 
 
