@@ -37,7 +37,7 @@ class VolumeContext:
         kinematics: Engine ``Kinematics`` of the full 6-D task.
         position_kinematics: Engine ``Kinematics`` of the position task.
         task: The manifold stack's full-pose task (``analysis.tasks.as_task(robot, "full")``).
-        cloud: The manifold stack's seed cloud of that task (``manifold_search.seed_cloud``).
+        cloud: The manifold stack's seed cloud of that task (``manifold_seeds.seed_cloud``).
         fiber: The :class:`~fault_tolerant_design.analysis.fiber_search.FiberCloud` of the 4-D
             search (``fiber_cloud x effort`` configurations).
         measure: The local measure thresholded (``"k"`` by default; Section 8.2's pluggable
