@@ -24,9 +24,22 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import fault_tolerant_design as ftd
-from fault_tolerant_design.core import jacobians, measures, nullspace, signed_permutations
+from fault_tolerant_design.core import (
+    jacobians,
+    measure_report,
+    measures,
+    nullspace,
+    signed_permutations,
+)
 from fault_tolerant_design.core.jacobians import named_jacobian
-from fault_tolerant_design.design import catalog, dh, planar, reference_designs, urdf_dh
+from fault_tolerant_design.design import (
+    catalog,
+    dh,
+    planar,
+    planar_designs,
+    reference_designs,
+    urdf_dh,
+)
 from fault_tolerant_design.design.catalog import CATALOG_DIR
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.errors import (
@@ -49,9 +62,11 @@ SWEPT_MODULES = (
     jacobians,
     signed_permutations,
     measures,
+    measure_report,
     nullspace,
     dh,
     planar,
+    planar_designs,
     catalog,
     reference_designs,
     urdf_dh,

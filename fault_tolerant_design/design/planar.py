@@ -88,8 +88,15 @@ def _wrap(x: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.where(y <= -math.pi + 1e-15, math.pi, y)
 
 
-def planar_arm_arrays(A: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Link lengths and relative joint angles of planar Jacobians ``(..., 2, n)``."""
+def planar_arm_arrays(J: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Link lengths [m] and relative joint angles [rad] of planar Jacobians ``(..., 2, n)``
+    (eqs 12-15), each of shape ``(..., n)``.
+
+    Raises:
+        InvalidJacobianError: If ``J`` is not a finite array of that rank.
+        NotPlanarError: If it does not have 2 rows and at least 2 columns.
+    """
+    A = as_planar_jacobian(J, batched=True)
     star = A.copy()
     star[..., :, :-1] -= A[..., :, 1:]  # j*_i = j_i - j_{i+1}, j*_n = j_n (eq 12)
     a = np.hypot(star[..., 0, :], star[..., 1, :])  # eq 13
