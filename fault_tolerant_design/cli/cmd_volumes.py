@@ -28,7 +28,7 @@ from .execution_options import (
 from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
 if TYPE_CHECKING:
-    from fault_tolerant_design.analysis.volumes import VolumeResult
+    from fault_tolerant_design.analysis.volume_estimate import VolumeResult
 
 _UNITS = {"V_r": "m^3", "V_FT3d": "m^3", "V_6d": "m^3 rad^3", "V_FT": "m^3 rad^3"}
 
@@ -54,6 +54,24 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument(
         "robot", metavar="ROBOT", help="catalog name, URDF file or example-robot-data name"
     )
+    _add_sample_options(p)
+    _add_k_options(p)
+    _add_search_options(p)
+    p.add_argument(
+        "--seed",
+        type=seed_int,
+        default=None,
+        metavar="S",
+        help="random seed (default: the package seed)",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_limit_options(p)
+    add_execution_options(p)
+    p.set_defaults(func=run)
+
+
+def _add_sample_options(p: argparse.ArgumentParser) -> None:
+    """The algorithm and the sample sizes."""
     p.add_argument(
         "--algorithm",
         choices=("A", "B"),
@@ -82,6 +100,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="N_o",
         help="orientations per position for Algorithm B (default 8)",
     )
+
+
+def _add_k_options(p: argparse.ArgumentParser) -> None:
+    """The threshold, the measure and the technique maximising it."""
     p.add_argument(
         "--k-threshold",
         type=_threshold,
@@ -102,6 +124,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         default="manifolds",
         help="how K is maximised (Table 12; default manifolds)",
     )
+
+
+def _add_search_options(p: argparse.ArgumentParser) -> None:
+    """The effort of the searches and the sizes of their clouds."""
     p.add_argument(
         "--starts",
         type=positive_int,
@@ -138,17 +164,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="M",
         help="random configurations for seeds and R_max (default 200000)",
     )
-    p.add_argument(
-        "--seed",
-        type=seed_int,
-        default=None,
-        metavar="S",
-        help="random seed (default: the package seed)",
-    )
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    add_limit_options(p)
-    add_execution_options(p)
-    p.set_defaults(func=run)
 
 
 def summary(r: VolumeResult) -> str:
@@ -173,7 +188,8 @@ def summary(r: VolumeResult) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fault_tolerant_design.analysis.volumes import iter_volumes, prepare_volumes
+    from fault_tolerant_design.analysis.volume_setup import prepare_volumes
+    from fault_tolerant_design.analysis.volumes import iter_volumes
     from fault_tolerant_design.engine.loading import load_robot
 
     config = execution_config(args)

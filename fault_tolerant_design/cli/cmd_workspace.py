@@ -33,7 +33,7 @@ from .execution_options import (
 from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
 if TYPE_CHECKING:
-    from fault_tolerant_design.analysis.workspace import WorkspaceResult
+    from fault_tolerant_design.analysis.workspace_result import WorkspaceResult
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -65,28 +65,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="M",
         help="random configurations (default 200000)",
     )
-    p.add_argument(
-        "--gamma",
-        type=unit_interval,
-        default=0.9,
-        metavar="G",
-        help="threshold fraction in (0, 1] (default 0.9)",
-    )
-    p.add_argument(
-        "--k-max",
-        type=positive_float,
-        default=None,
-        metavar="X",
-        help="reference value of the measure: K_max for k (default 0.5, the reference's); for "
-        "another measure default its value at the design configuration",
-    )
-    p.add_argument(
-        "--measure",
-        default="k",
-        metavar="M",
-        help=f"local measure maximised over the manifolds: {' or '.join(LOCAL_MEASURES)} "
-        "(default k)",
-    )
+    _add_threshold_options(p)
     p.add_argument(
         "--effort",
         type=positive_int,
@@ -122,6 +101,32 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.set_defaults(func=run)
 
 
+def _add_threshold_options(p: argparse.ArgumentParser) -> None:
+    """``gamma``, the reference value ``k_max`` and the measure they threshold."""
+    p.add_argument(
+        "--gamma",
+        type=unit_interval,
+        default=0.9,
+        metavar="G",
+        help="threshold fraction in (0, 1] (default 0.9)",
+    )
+    p.add_argument(
+        "--k-max",
+        type=positive_float,
+        default=None,
+        metavar="X",
+        help="reference value of the measure: K_max for k (default 0.5, the reference's); for "
+        "another measure default its value at the design configuration",
+    )
+    p.add_argument(
+        "--measure",
+        default="k",
+        metavar="M",
+        help=f"local measure maximised over the manifolds: {' or '.join(LOCAL_MEASURES)} "
+        "(default k)",
+    )
+
+
 def _summary(r: WorkspaceResult, robot: str) -> str:
     lo, hi = r.W_K_ci95_pct
     vlo, vhi = r.V_r_ci95
@@ -144,7 +149,8 @@ def _summary(r: WorkspaceResult, robot: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.analysis.objective import design_value
-    from fault_tolerant_design.analysis.workspace import iter_workspace, workspace_task
+    from fault_tolerant_design.analysis.workspace import iter_workspace
+    from fault_tolerant_design.analysis.workspace_cloud import workspace_task
     from fault_tolerant_design.engine.loading import load_robot
 
     measure = check_measure(args.measure)  # a bad name lists the valid ones

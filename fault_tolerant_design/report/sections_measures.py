@@ -23,7 +23,8 @@ from typing import Any
 import numpy as np
 
 from fault_tolerant_design.analysis.tasks import as_task
-from fault_tolerant_design.analysis.workspace import WorkspaceResult, estimate_workspace
+from fault_tolerant_design.analysis.workspace import estimate_workspace
+from fault_tolerant_design.analysis.workspace_result import WorkspaceResult
 from fault_tolerant_design.core.local_measures import LOCAL_MEASURES, local_measure
 from fault_tolerant_design.report.base import ReportContext, Section
 
@@ -32,7 +33,7 @@ __all__ = ["ARM", "SETTINGS", "section_measures"]
 #: The Table 8 arm's catalog name.
 ARM = "positioning_table8"
 #: Monte Carlo settings (quick, full): the Table 8 section's sample sizes
-#: (``sections_spatial._ws_settings(main=True)``), and the efforts run.
+#: (``sections_workspace._ws_settings(main=True)``), and the efforts run.
 SETTINGS: dict[bool, dict[str, Any]] = {
     True: {"n_points": 400, "n_cloud": 5000, "efforts": (1, 2)},
     False: {"n_points": 10000, "n_cloud": 100000, "efforts": (1, 2)},
