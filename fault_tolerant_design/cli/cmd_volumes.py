@@ -140,7 +140,8 @@ def _add_search_options(p: argparse.ArgumentParser) -> None:
         type=positive_int,
         default=1,
         metavar="E",
-        help="effort multiplier of the manifold search (default 1; 2 must not move a result)",
+        help="effort multiplier of every search: the manifold search, the 4-D fiber seeds and "
+        "the fiber cloud (default 1; 2 must not move a result)",
     )
     p.add_argument(
         "--fiber-starts",
