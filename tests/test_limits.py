@@ -136,6 +136,19 @@ def test_cli_volumes_limits_options(capsys, tmp_path):
     assert len(err) == 1 and "not both" in err[0]
 
 
+def test_cli_trajectory_limits_options(capsys, tmp_path):
+    # ftd trajectory takes the same limit options (issue 17: "and the trajectory tools"); a
+    # catalog arm has no active limit, so --ignore-limits changes nothing.
+    base = ["trajectory", "modified_arm", "--span", "-0.5:0.5", "--step", "0.5", "--json"]
+    a = _cli_json(capsys, base)
+    b = _cli_json(capsys, [*base, "--ignore-limits"])
+    assert a == b and all(v is None for v in a["joint_limits"].values())
+    f = tmp_path / "lim.json"
+    f.write_text(json.dumps({"joint_4": [-2.0, 2.0]}))
+    c = _cli_json(capsys, [*base, "--limits", str(f)])
+    assert c["joint_limits"]["joint_4"] == [-2.0, 2.0]
+
+
 def test_no_catalog_arm_has_an_active_limit():
     """Why the figures are unchanged: every catalog arm's joints span a full turn, so the
     enforced box is empty (``task_limits`` is ``None``) and the stack runs the code path of

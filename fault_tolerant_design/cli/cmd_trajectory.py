@@ -1,8 +1,9 @@
 """``ftd trajectory ROBOT``: K along a straight tool path through the design point (Sec. 7.3.4.4).
 
-``ftd trajectory ROBOT [--axis x|y|z] [--span A:B] [--step DS] [--seed S] [--json]`` prints, for
-the search over all self-motion manifolds, gradient projection and the pseudoinverse (each from
-the design configuration), ``K`` and the joint displacement between adjacent path points.
+``ftd trajectory ROBOT [--axis x|y|z] [--span A:B] [--step DS] [--seed S] [--limits FILE |
+--ignore-limits] [--json]`` prints, for the search over all self-motion manifolds, gradient
+projection and the pseudoinverse (each from the design configuration), ``K`` and the joint
+displacement between adjacent path points, within the URDF joint limits (issue 17).
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ import math
 import re
 
 from .common import emit_json, positive_float
+from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
 
 def _span(text: str) -> tuple[float, float]:
@@ -53,15 +55,18 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     )
     p.add_argument("--seed", type=int, default=None, metavar="S", help="cloud seed")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_limit_options(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.analysis.trajectory import trace_trajectory
+    from fault_tolerant_design.engine.loading import load_robot
 
-    r = trace_trajectory(args.robot, axis=args.axis, span=args.span, ds=args.step, seed=args.seed)
+    robot = apply_limit_options(load_robot(args.robot), args)  # bad robots fail here, first
+    r = trace_trajectory(robot, axis=args.axis, span=args.span, ds=args.step, seed=args.seed)
     if args.json:
-        emit_json(r.to_dict())
+        emit_json({**r.to_dict(), "joint_limits": limits_summary(robot)})
         return 0
     print(
         f"K along the {r.axis} axis through the design point of {r.robot} "
