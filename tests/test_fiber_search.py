@@ -28,7 +28,7 @@ def _positions(ctx: VC.VolumeContext, count: int, seed: int, scale: float = 0.8)
 
 def _search(ctx: VC.VolumeContext, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The search exactly as ``ftd volumes`` runs it for this context."""
-    return fiber_search(ctx.fiber, X, starts=ctx.fiber_starts * ctx.effort, passes=ctx.passes)
+    return fiber_search(ctx.fiber, X, starts=ctx.fiber_seeds, passes=ctx.passes)
 
 
 def _k_pinocchio(ctx: VC.VolumeContext, q: np.ndarray) -> tuple[np.ndarray, float]:

@@ -40,8 +40,6 @@ class VolumeContext:
         cloud: The manifold stack's seed cloud of that task (``manifold_seeds.seed_cloud``).
         fiber: The :class:`~fault_tolerant_design.analysis.fiber_search.FiberCloud` of the 4-D
             search (``fiber_cloud x effort`` configurations).
-        measure: The local measure thresholded (``"k"`` by default; Section 8.2's pluggable
-            measure: ``"relative-manipulability"`` or a callable on Jacobian stacks).
         effort: Effort multiplier of the manifold search (``SearchOptions.effort``).
         R_max: Maximum reach [m].
         radius: Sampling radius ``1.1 R_max`` [m].
@@ -64,7 +62,6 @@ class VolumeContext:
     task: Any = field(repr=False)
     cloud: Any = field(repr=False)
     fiber: FiberCloud = field(repr=False)
-    measure: LocalMeasure | MeasureFunction
     effort: int
     R_max: float
     radius: float
@@ -78,6 +75,17 @@ class VolumeContext:
     design_q: FloatArray = field(repr=False)
     seed: int
     search: Callable[..., tuple[NDArray[np.bool_], FloatArray, FloatArray]] = field(repr=False)
+
+    @property
+    def measure(self) -> LocalMeasure | MeasureFunction:
+        """The local measure thresholded (``"k"`` by default; Section 8.2's pluggable measure:
+        ``"relative-manipulability"`` or a callable on Jacobian stacks); the fiber cloud's."""
+        return self.fiber.measure
+
+    @property
+    def fiber_seeds(self) -> int:
+        """Seeds per position of the 4-D fiber search: ``fiber_starts x effort``."""
+        return self.fiber_starts * self.effort
 
     def passes(self, K: FloatArray) -> NDArray[np.bool_]:
         """Whether ``K`` meets the threshold (``K >= G``, or ``K > 0`` for ``G = 0``)."""

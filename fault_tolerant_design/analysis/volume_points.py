@@ -133,9 +133,7 @@ def _position_pass(
     Kpos = np.where(have, Kpose, -1.0)
     todo = np.flatnonzero(reached & ~ctx.passes(Kpos))
     if todo.size:
-        K, _ = fiber_search(
-            ctx.fiber, X[todo], starts=ctx.fiber_starts * ctx.effort, passes=ctx.passes
-        )
+        K, _ = fiber_search(ctx.fiber, X[todo], starts=ctx.fiber_seeds, passes=ctx.passes)
         Kpos[todo] = np.maximum(Kpos[todo], K)
     return reached, Kpos
 

@@ -185,7 +185,6 @@ def _build_context(
         task=task,
         cloud=cloud,
         fiber=FiberCloud.draw(kin, kin_p, n_fiber, seed, measure),
-        measure=measure,
         effort=c["effort"],
         R_max=float(R_max),
         radius=1.1 * float(R_max),

@@ -15,7 +15,7 @@ import math
 import sys
 from typing import TYPE_CHECKING
 
-from fault_tolerant_design.core.local_measures import LOCAL_MEASURES, check_measure
+from fault_tolerant_design.core.local_measures import LOCAL_MEASURES
 
 from .common import emit_json, nonnegative_int, positive_float, positive_int, seed_int
 from .execution_options import (
@@ -207,7 +207,7 @@ def run(args: argparse.Namespace) -> int:
         effort=args.effort,
         fiber_starts=args.fiber_starts,
         fiber_cloud=args.fiber_cloud,
-        measure=check_measure(args.measure),  # a bad name lists the valid ones
+        measure=args.measure,  # prepare_volumes refuses a bad name, listing the valid ones
         chunk_points=-(-points // -(-points // 256)) if points is not None else 256,
         seed=args.seed,
     )
