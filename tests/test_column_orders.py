@@ -3,6 +3,7 @@
 
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -122,12 +123,40 @@ def test_catalog_min_max_arms_are_sweep_outputs(sweep98, sweep99):
             src = catalog_sidecar(f"7r_{jac}_{which}")["source"]
             i = sw.chosen(which)
             assert src["columns"] == [int(c) for c in sw.orders[i]]
-            assert src["R_max"] == float(sw.R_max[i])
+            # Last-digit noise only: BLAS/LAPACK kernels round differently per CPU (see
+            # _same_up_to_rounding below); 1e-12 relative is thousands of ulp, 1e-11 m here.
+            assert src["R_max"] == pytest.approx(float(sw.R_max[i]), rel=1e-12)
             assert src["sweep"]["choice"] == which and src["sweep"]["n_designs"] == 5040
 
 
+_NUMBER = re.compile(r"-?\d+\.?\d*(?:[eE][-+]?\d+)?")
+
+
+def _same_up_to_rounding(a: str, b: str) -> bool:
+    """Whether two generated files are the same text with numbers equal to ``1e-12 max(1, |x|)``.
+
+    The 7R min/max arms come from an SVD-based nearest-Jacobian fit and an optimiser whose
+    BLAS/LAPACK kernels are chosen per CPU (OpenBLAS dispatch), so the last digits depend on the
+    machine: regenerated on an AMD EPYC host, the shipped catalog differed by at most 2.8e-14
+    absolute (3.9e-12 relative, on a 4e-5 m link offset). Everything else must match exactly.
+    """
+    if _NUMBER.split(a) != _NUMBER.split(b):
+        return False
+    x = np.array([float(v) for v in _NUMBER.findall(a)])
+    y = np.array([float(v) for v in _NUMBER.findall(b)])
+    return bool(np.all(np.abs(x - y) <= 1e-12 * np.maximum(1.0, np.abs(y))))
+
+
+def test_same_up_to_rounding_rejects_real_differences():
+    ref = '<joint type="revolute"><origin xyz="0.16333013381504863 0 -1.5e-05"/>'
+    assert _same_up_to_rounding(ref.replace("0.16333013381504863", "0.16333013381504866"), ref)
+    assert not _same_up_to_rounding(ref.replace("0.16333013381504863", "0.1633301338"), ref)
+    assert not _same_up_to_rounding(ref.replace("-1.5e-05", "-1.6e-05"), ref)
+    assert not _same_up_to_rounding(ref.replace("revolute", "prismatic"), ref)
+
+
 @pytest.mark.slow
-def test_catalog_regeneration_is_byte_identical(tmp_path):
+def test_catalog_regeneration_reproduces_the_shipped_arms(tmp_path):
     names = [f"7r_{j}_{w}" for j in ("eq98", "eq99") for w in ("min", "max")]
     for out in ("a", "b"):
         (tmp_path / out).mkdir()
@@ -145,8 +174,9 @@ def test_catalog_regeneration_is_byte_identical(tmp_path):
     for nm in names:
         for suf in (".urdf", ".json"):
             a = (tmp_path / "a" / f"{nm}{suf}").read_bytes()
-            assert a == (tmp_path / "b" / f"{nm}{suf}").read_bytes()
-            assert a == (ROOT / "urdf" / f"{nm}{suf}").read_bytes()
+            assert a == (tmp_path / "b" / f"{nm}{suf}").read_bytes()  # deterministic: bytes
+            shipped = (ROOT / "urdf" / f"{nm}{suf}").read_text()
+            assert _same_up_to_rounding(a.decode(), shipped), f"{nm}{suf}"
 
 
 def test_cli_contract_and_urdf_dir(tmp_path, capsys):

@@ -224,15 +224,7 @@ def maximize_on_manifold(
         task, obj, Q0, targets, tolerance=tolerance, initial_radius=initial_radius,
         active=active, fd_step=fd_step, max_radius=max_radius,
     )  # fmt: skip
-    N = len(c.Q)
-    thr = None if threshold is None else np.broadcast_to(np.asarray(threshold, float), (N,))
-    it = 0
-    for it in range(1, max_iterations + 1):  # noqa: B007
-        if thr is not None:
-            c.h[c.K >= thr] = 0.0
-        A = np.flatnonzero(c.h >= min_radius)
-        if A.size == 0 or not c.step(A):
-            break
+    it = c.run(max_iterations, min_radius, threshold)
     err = np.linalg.norm(task.residual(c.Q, c.X)[0], axis=1)
     return MaximizeResult(c.Q, c.K, c.S, err, it)
 
@@ -306,6 +298,20 @@ class _Climb:
             h=np.full(N, float(initial_radius)), active=min(active, len(keep)), fd_step=fd_step,
             tolerance=tolerance, max_radius=max_radius,
         )  # fmt: skip
+
+    def run(self, max_iterations: int, min_radius: float, threshold: ArrayLike | None) -> int:
+        """Step every entry until its radius falls below ``min_radius``, its ``K`` reaches
+        ``threshold`` (scalar or ``(N,)``) or ``max_iterations`` pass; returns the iterations."""
+        N = len(self.Q)
+        thr = None if threshold is None else np.broadcast_to(np.asarray(threshold, float), (N,))
+        it = 0
+        for it in range(1, max_iterations + 1):  # noqa: B007
+            if thr is not None:
+                self.h[self.K >= thr] = 0.0
+            A = np.flatnonzero(self.h >= min_radius)
+            if A.size == 0 or not self.step(A):
+                break
+        return it
 
     def step(self, A: NDArray[np.intp]) -> bool:
         """One trust-region step of the entries ``A``; ``False`` if none of them can move."""

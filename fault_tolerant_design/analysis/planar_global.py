@@ -259,52 +259,29 @@ def analyze_planar(
     """
     task = as_task(task, "planar")
     check_planar(task)
-    k, q_d = _design(task, design_q, failures, rtol)
-    r0, r1 = reach_limits(task)
-    d0 = float(np.linalg.norm(task.point(q_d[None])[0]))
-    grid = _grid(distances, r0, r1, d0)
-    i0 = int(np.argmin(np.abs(grid - d0)))
-    keep = kept_failure_sets(task.dof, k, only)
-    K_design = float(sigma_after_failure(task.jacobian(q_d[None]), k)[0, keep].min())
+    dp = _design_point(task, design_q, failures, only, rtol, distances)
+    k, q_d, (r0, r1), d0, tol = dp.failures, dp.q, dp.radii, dp.distance, rtol * dp.K
     curve = max_k_curve(
-        task,
-        grid,
-        failures=k,
-        only=only,
-        starts=starts,
-        cloud_size=cloud_size,
-        extra_starts=q_d[None],
-        seed=seed,
-        progress=progress,
-    )
-    tol = rtol * K_design
-    q_start = _path_start(task, curve, q_d, i0, failures=k, only=only, tol=tol)
-    K_loc = local_K(task, curve, i0, q_start, failures=k, only=only, tol=max(tol, 1e-9))
-    f = curve.K_max - (K_design - tol)
+        task, dp.grid, failures=k, only=only, starts=starts, cloud_size=cloud_size,
+        extra_starts=q_d[None], seed=seed, progress=progress,
+    )  # fmt: skip
+    q_start = _path_start(task, curve, q_d, dp.index, failures=k, only=only, tol=tol)
+    K_loc = local_K(task, curve, dp.index, q_start, failures=k, only=only, tol=max(tol, 1e-9))
     ivs, pct_d, smaller = _ft_region(
-        task, curve, K_design - tol, (r0, r1), d0, failures=k, only=only,
+        task, curve, dp.K - tol, dp.radii, d0, failures=k, only=only,
         rounds=bisection_rounds, starts=starts, seed=seed,
     )  # fmt: skip
     paths = _path_fields(
-        task, curve, f >= 0, k, only, tol, np.radians(jump_deg_per_m), jump_factor,
-        motion=pct_d >= min_motion_pct, d0=d0, intervals=ivs, radii=(r0, r1),
+        task, curve, curve.K_max >= dp.K - tol, k, only, tol, np.radians(jump_deg_per_m),
+        jump_factor, motion=pct_d >= min_motion_pct, d0=d0, intervals=ivs, radii=dp.radii,
     )  # fmt: skip
     if progress is not None:
         progress(1)
     return PlanarAnalysis(
-        curve=curve,
-        reach=r1,
-        inner_radius=r0,
-        design_distance=d0,
-        K_design=K_design,
-        tolerance=tol,
-        ft_intervals=tuple(ivs),
-        ft_workspace_pct=_area_pct(ivs, r0, r1),
-        ft_workspace_pct_by_distance=pct_d,
-        ft_smaller_piece_pct=smaller,
-        K_local=K_loc,
-        **paths,
-    )
+        curve=curve, reach=r1, inner_radius=r0, design_distance=d0, K_design=dp.K, tolerance=tol,
+        ft_intervals=tuple(ivs), ft_workspace_pct=_area_pct(ivs, r0, r1),
+        ft_workspace_pct_by_distance=pct_d, ft_smaller_piece_pct=smaller, K_local=K_loc, **paths,
+    )  # fmt: skip
 
 
 def _ft_region(
@@ -370,10 +347,29 @@ def _path_fields(
     }
 
 
-def _design(
-    task: TaskKinematics, design_q: ArrayLike, failures: int | None, rtol: float
-) -> tuple[int, FloatArray]:
-    """The number of locked joints (default ``n - 2``) and the design configuration ``(n,)``."""
+@dataclass(frozen=True)
+class _DesignPoint:
+    """Where :func:`analyze_planar` starts: the design configuration and the distance grid."""
+
+    failures: int  # locked joints k
+    q: FloatArray  # design configuration (n,) [rad]
+    radii: tuple[float, float]  # inner and outer radius of the workspace [m]
+    distance: float  # distance of the design tool position from the base [m]
+    grid: FloatArray  # distance grid (D,) [m], the design distance included
+    index: int  # index of the design distance in the grid
+    K: float  # K at the design configuration (the kept failure sets only)
+
+
+def _design_point(
+    task: TaskKinematics,
+    design_q: ArrayLike,
+    failures: int | None,
+    only: Sequence[Sequence[int]] | None,
+    rtol: float,
+    distances: ArrayLike | int,
+) -> _DesignPoint:
+    """Validate the design configuration and ``rtol``; locked joints (default ``n - 2``), reach
+    limits, the distance grid and ``K`` at the design configuration."""
     n = task.dof
     k = n - 2 if failures is None else int(failures)
     q_d = np.asarray(design_q, dtype=np.float64).reshape(-1)
@@ -381,7 +377,12 @@ def _design(
         raise InvalidArgumentError(f"design_q must have {n} angles; got {q_d.shape}", q_d.shape)
     if not (0 <= rtol < 1):
         raise InvalidArgumentError(f"rtol must be in [0, 1); got {rtol}", rtol)
-    return k, q_d
+    r0, r1 = reach_limits(task)
+    d0 = float(np.linalg.norm(task.point(q_d[None])[0]))
+    grid = _grid(distances, r0, r1, d0)
+    keep = kept_failure_sets(n, k, only)
+    K_d = float(sigma_after_failure(task.jacobian(q_d[None]), k)[0, keep].min())
+    return _DesignPoint(k, q_d, (r0, r1), d0, grid, int(np.argmin(np.abs(grid - d0))), K_d)
 
 
 def _grid(distances: ArrayLike | int, r0: float, r1: float, d0: float) -> FloatArray:
