@@ -2,13 +2,14 @@
 
 1. ``7r_eq98``, full 6-D task: ``M`` manifolds (through the poses of ``M`` random
    configurations) traced by :func:`fault_tolerant_design.analysis.manifolds.trace` (its
-   compiled loop) with ``K`` at every step; the figure is wall and CPU time per manifold. Baseline in the same run:
+   compiled loop) with ``K`` (or ``--measure relative-manipulability``) at every step; the figure is wall and CPU time per manifold. Baseline in the same run:
    one manifold stepped from Python one configuration at a time (Pinocchio FK and frame
    Jacobian, SVD null vector, pseudoinverse corrector with ``pin.log3``, seven SVDs for ``K``),
    timed on its first steps and scaled to the mean step count of the lockstep manifolds.
 2. A planar 4R max-K curve at 200 distances, against one distance at a time.
 
     .venv/bin/python benchmarks/bench_manifolds.py [--arm7 7r_eq98] [--manifolds M] [--step H]
+        [--measure k|relative-manipulability] [--skip-planar]
 """
 
 from __future__ import annotations
@@ -26,12 +27,13 @@ sys.path.insert(0, str(ROOT))
 
 from fault_tolerant_design.analysis.manifolds import trace  # noqa: E402
 from fault_tolerant_design.analysis.max_k_curve import max_k_curve, reach_limits  # noqa: E402
+from fault_tolerant_design.analysis.objective import failure_objective  # noqa: E402
 from fault_tolerant_design.analysis.tasks import as_task  # noqa: E402
 from fault_tolerant_design.analysis.trace_types import TraceOptions  # noqa: E402
 from fault_tolerant_design.engine.loading import load_robot  # noqa: E402
 
 
-def _naive_steps(robot, q0: np.ndarray, steps: int, h: float) -> float:
+def _naive_steps(robot, q0: np.ndarray, steps: int, h: float, measure: str = "k") -> float:
     """Seconds per step of a plain Python predictor-corrector on one manifold."""
     import pinocchio as pin
 
@@ -57,23 +59,28 @@ def _naive_steps(robot, q0: np.ndarray, steps: int, h: float) -> float:
         M, J = fk_j(q)
         tn = np.linalg.svd(J)[2][-1]
         t = tn if tn @ t >= 0 else -tn
-        min(np.linalg.svd(np.delete(J, j, axis=1), compute_uv=False)[-1] for j in range(7))
+        sv = [np.linalg.svd(np.delete(J, j, axis=1), compute_uv=False) for j in range(7)]
+        if measure == "k":
+            min(s[-1] for s in sv)
+        else:  # relative manipulability: prod sigma(^f J) / prod sigma(J)
+            min(np.prod(s) for s in sv) / np.prod(np.linalg.svd(J, compute_uv=False))
     return (time.process_time() - t0) / steps
 
 
-def bench_7r(arm: str, M: int, step: float) -> dict[str, float]:
+def bench_7r(arm: str, M: int, step: float, measure: str = "k") -> dict[str, float]:
     robot = load_robot(arm)
     task = as_task(robot, "full")
+    obj = failure_objective(task, measure=measure)  # type: ignore[arg-type]
     opt = TraceOptions(step=step, min_step=1e-3, max_steps=20_000, tolerance=1e-9,
                        corrector_iterations=4)  # fmt: skip
     Q0 = robot.random_angles(M, seed=1)
-    trace(task, Q0[:2], options=opt)  # warm up / compile
+    trace(task, Q0[:2], options=opt, objective=obj)  # warm up / compile
     t0, c0 = time.perf_counter(), time.process_time()
-    b = trace(task, Q0, options=opt)
+    b = trace(task, Q0, options=opt, objective=obj)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     ok = b.start_ok
     mean_steps = float(b.steps[ok].mean())
-    per_step_naive = _naive_steps(robot, Q0[0], 150, step)
+    per_step_naive = _naive_steps(robot, Q0[0], 150, step, measure)
     per_manifold = wall / ok.sum()
     cpu_manifold = cpu / ok.sum()
     naive = per_step_naive * mean_steps
@@ -114,10 +121,11 @@ def main() -> None:
     ap.add_argument("--planar", default="planar4r_14")
     ap.add_argument("--distances", type=int, default=200)
     ap.add_argument("--skip-planar", action="store_true")
+    ap.add_argument("--measure", default="k", choices=["k", "relative-manipulability"])
     args = ap.parse_args()
-    r = bench_7r(args.arm7, args.manifolds, args.step)
+    r = bench_7r(args.arm7, args.manifolds, args.step, args.measure)
     print(
-        f"{args.arm7} full pose, step {args.step} rad: {r['manifolds']} manifolds, "
+        f"{args.arm7} full pose, {args.measure}, step {args.step} rad: {r['manifolds']} manifolds, "
         f"{100 * r['closed_fraction']:.0f} % closed, {r['mean_steps']:.0f} steps each: "
         f"{r['ms_per_manifold']:.1f} ms wall, {r['cpu_ms_per_manifold']:.1f} ms CPU per manifold "
         f"({r['cpu_us_per_step']:.1f} us CPU per step); stepping from Python: "

@@ -15,6 +15,7 @@ from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold
 from fault_tolerant_design.analysis.manifold_traces import trace_manifolds
 from fault_tolerant_design.analysis.objective import kept_failure_sets
 from fault_tolerant_design.analysis.tasks import wrap_angle
+from fault_tolerant_design.analysis.trace_types import END_THRESHOLD
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.core.measures import fault_tolerance_index, sigma_after_failure
 from fault_tolerant_design.errors import InvalidArgumentError
@@ -247,8 +248,10 @@ def test_search_dedups_by_identity_and_reports_counts():
     assert ok.K_max[0] == pytest.approx(res.K_max[0], abs=1e-12)
 
 
-def test_compiled_tracer_equals_numpy_lockstep_on_full_pose():
-    """The compiled loop behind trace() (full pose, one-failure K) and the numpy path agree."""
+@pytest.mark.parametrize("measure", ["k", "relative-manipulability"])
+def test_compiled_tracer_equals_numpy_lockstep_on_full_pose(measure):
+    """The compiled loop behind trace() (full pose, one-failure K or relative manipulability,
+    the latter as min_f |t_f| of the null vector) and the numpy path agree."""
     from fault_tolerant_design.analysis import manifolds as M
     from fault_tolerant_design.analysis.objective import failure_objective
     from fault_tolerant_design.analysis.tasks import as_task
@@ -262,9 +265,12 @@ def test_compiled_tracer_equals_numpy_lockstep_on_full_pose():
     opt = TraceOptions(step=0.05, min_step=1e-3, tolerance=1e-9, corrector_iterations=4)
     probes = robot.random_angles(3 * 5, seed=5).reshape(3, 5, 7)
     probes[:, 0] = Q0  # each start is a probe of its own trace
-    assert compiled_route(task, failure_objective(task))
-    c = M.trace(task, Q0, options=opt, probes=probes, threshold=0.5)
-    p = M.trace(task, Q0, options=opt, probes=probes, threshold=0.5, record=True)  # numpy path
+    obj = failure_objective(task, measure=measure)
+    assert compiled_route(task, obj)
+    thr = 0.25  # stops one or two of the three traces early, for either measure
+    c = M.trace(task, Q0, options=opt, probes=probes, threshold=thr, objective=obj)
+    p = M.trace(task, Q0, options=opt, probes=probes, threshold=thr, objective=obj, record=True)
+    assert 0 < np.sum(c.end_codes == END_THRESHOLD) < 6
     np.testing.assert_array_equal(c.steps, p.steps)
     np.testing.assert_array_equal(c.closed, p.closed)
     np.testing.assert_array_equal(c.end_codes, p.end_codes)

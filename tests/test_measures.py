@@ -373,6 +373,15 @@ def test_relative_manipulability_is_null_space_determinant(m, n, k):
     ref = np.stack([np.sqrt(np.linalg.det(P[:, F][:, :, F])) for F in sets], axis=-1)
     np.testing.assert_allclose(relative_manipulability_after_failure(J, k), ref, atol=1e-12)
     np.testing.assert_allclose(relative_manipulability(J, k), ref.min(-1), atol=1e-12)
+    # ... and the definition itself, the ratio of singular-value products (an SVD per set)
+    s = np.prod(np.linalg.svd(J, compute_uv=False), axis=-1)
+    keep = [[c for c in range(n) if c not in F] for F in sets.tolist()]
+    sF = np.stack([np.prod(np.linalg.svd(J[:, :, c], compute_uv=False), -1) for c in keep], -1)
+    np.testing.assert_allclose(
+        relative_manipulability_after_failure(J, k), sF / s[:, None], atol=1e-12
+    )
+    if k >= 2:  # n - k < m: no failure set leaves full rank
+        assert np.all(relative_manipulability_after_failure(J[:, :, : m + 1], k) == 0)
 
 
 def test_relative_manipulability_of_optimal_jacobians():

@@ -1,7 +1,8 @@
 """Compiled single-manifold tracer: the algorithm of :func:`~fault_tolerant_design.analysis.manifolds.trace`
 as one numba loop per manifold (numba, ``cache=True``, compiled on first use).
 
-Used by ``trace`` for engine tasks with the default one-failure K when no samples are recorded.
+Used by ``trace`` for full-pose engine tasks with the one-failure K or relative manipulability
+when no samples are recorded.
 Kinematics and K come from the engine's compiled lanes (``fk_range``, ``k1_range``: the arm as
 read from the Pinocchio model); the corrector is the DLS of eq 126 with the task error of
 :class:`~fault_tolerant_design.analysis.tasks.EngineTask` (position error, and the SO(3)
@@ -144,6 +145,16 @@ def _kval(q, rows, Xr, Xp, Tr, Tp, KS):  # pragma: no cover - compiled
 
 
 @nb.njit(cache=True, nogil=True)
+def _value(q, t, rm, rows, Xr, Xp, Tr, Tp, KS):  # pragma: no cover - compiled
+    """The traced measure at ``q``: the one-failure ``K``, or (``rm``) the worst-case relative
+    manipulability ``min_f |t_f|`` of the unit null vector ``t`` at ``q`` (for a 1-D null space
+    ``prod sigma(^f J) / prod sigma(J) = |t_f|``, :mod:`~fault_tolerant_design.core.local_measures`)."""
+    if rm:
+        return np.min(np.abs(t))
+    return _kval(q, rows, Xr, Xp, Tr, Tp, KS)
+
+
+@nb.njit(cache=True, nogil=True)
 def _wrapped_dist(a, b):  # pragma: no cover - compiled
     s = 0.0
     for j in range(a.shape[0]):
@@ -194,7 +205,7 @@ def _step(q, t, h, qn, tn, TP, TR, full, rows, arm, S, e, J, dq, opts, lo, hi, u
 
 
 @nb.njit(cache=True, nogil=True)
-def _trace_one(q0, TP, TR, full, rows, arm, S, KS, e, J, dq, opts, lo, hi, use_limits, thr,
+def _trace_one(q0, TP, TR, full, rows, arm, S, KS, e, J, dq, opts, lo, hi, use_limits, rm, thr,
                probes, radius, hit, ends, qend, err0):  # fmt: skip  # pragma: no cover
     """Trace one manifold from the corrected start ``q0`` (null vector in ``S``'s ``J``);
     returns ``(K_max, q_max, closed, length, steps, max_error)``."""
@@ -206,7 +217,7 @@ def _trace_one(q0, TP, TR, full, rows, arm, S, KS, e, J, dq, opts, lo, hi, use_l
     qn = np.empty(n)
     _null(J, t)
     t0 = t.copy()
-    kbest = _kval(q0, rows, Xr, Xp, Tr, Tp, KS)
+    kbest = _value(q0, t, rm, rows, Xr, Xp, Tr, Tp, KS)
     qbest = q0.copy()
     _mark_probes(probes, q0, radius, hit)
     phase, q, h, length, steps, closed, max_err = 0, q0.copy(), step, 0.0, 0, False, err0
@@ -236,7 +247,7 @@ def _trace_one(q0, TP, TR, full, rows, arm, S, KS, e, J, dq, opts, lo, hi, use_l
         if phase == 0 and length >= 3 * step and _passes_start(q, qn, q0, tn, t0, h):
             closed = True
             break
-        k = _kval(qn, rows, Xr, Xp, Tr, Tp, KS)
+        k = _value(qn, tn, rm, rows, Xr, Xp, Tr, Tp, KS)
         length += math.sqrt(np.sum((qn - q) ** 2))
         q = qn.copy()
         t = tn.copy()
@@ -255,10 +266,11 @@ def _trace_one(q0, TP, TR, full, rows, arm, S, KS, e, J, dq, opts, lo, hi, use_l
 
 @nb.njit(cache=True, nogil=True)
 def trace_batch(
-    Q0, TPs, TRs, full, rows, Xr, Xp, Tr, Tp, opts, lo, hi, use_limits, thr, P, radius,
+    Q0, TPs, TRs, full, rows, Xr, Xp, Tr, Tp, opts, lo, hi, use_limits, rm, thr, P, radius,
     o_start, o_ok, o_K, o_Q, o_closed, o_ends, o_len, o_steps, o_err, o_hit, o_qend,
 ):  # fmt: skip  # pragma: no cover - compiled
-    """Trace every manifold of the batch, one after the other (outputs ``o_*`` by row)."""
+    """Trace every manifold of the batch, one after the other (outputs ``o_*`` by row); the
+    traced measure is ``K`` or (``rm``) relative manipulability, one failure."""
     M, n = Q0.shape
     m = len(rows)  # rows: a tuple (the engine kernels specialise on it)
     tol, damping = opts[4], opts[6]
@@ -283,6 +295,6 @@ def trace_batch(
             continue
         o_ok[i] = True
         o_K[i], o_Q[i], o_closed[i], o_len[i], o_steps[i], o_err[i] = _trace_one(
-            q0, TP, TR, full, rows, arm, S, KS, e, J, dq, opts, lo, hi, use_limits, thr[i],
+            q0, TP, TR, full, rows, arm, S, KS, e, J, dq, opts, lo, hi, use_limits, rm, thr[i],
             P[i], radius, o_hit[i], o_ends[i], o_qend[i], err,
         )  # fmt: skip

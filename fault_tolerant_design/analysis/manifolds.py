@@ -237,7 +237,7 @@ def trace(
     box = _box(task, opt)
     if not record and compiled_route(task, obj):
         assert isinstance(task, EngineTask)
-        return trace_compiled(task, Q0, X, opt, thr, P, radius, box)
+        return trace_compiled(task, Q0, X, opt, thr, P, radius, box, obj)
     st, k0, ok0 = _init(task, Q0, X, obj, opt, 0 if P is None else P.shape[1], box)
     _mark(st, np.flatnonzero(ok0), st.q0[ok0], P, radius)
     log: list[tuple[NDArray[np.intp], NDArray[np.int8], FloatArray, FloatArray]] = []

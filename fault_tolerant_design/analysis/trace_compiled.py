@@ -1,7 +1,7 @@
 """The compiled route of the self-motion tracer: one numba loop per manifold.
 
 :func:`~fault_tolerant_design.analysis.manifolds.trace` hands full-pose engine tasks with the
-one-failure K to :func:`trace_compiled`, which runs
+one-failure K or relative manipulability to :func:`trace_compiled`, which runs
 :func:`fault_tolerant_design.analysis._trace_kernel.trace_batch` (the same algorithm, compiled)
 and returns the same :class:`~fault_tolerant_design.analysis.trace_types.TraceBatch`.
 """
@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from fault_tolerant_design.analysis.objective import FailureObjective, KObjective
+from fault_tolerant_design.analysis.objective import FailureObjective, KObjective, MeasureObjective
 from fault_tolerant_design.analysis.tasks import EngineTask, TaskKinematics
 from fault_tolerant_design.analysis.trace_types import FloatArray, TraceBatch, TraceOptions
 
@@ -18,17 +18,19 @@ __all__ = ["compiled_route", "trace_compiled"]
 
 
 def compiled_route(task: TaskKinematics, obj: KObjective) -> bool:
-    """Whether :func:`~fault_tolerant_design.analysis.manifolds.trace` runs as the compiled loop: full-pose engine tasks with the
-    one-failure K. Their manifolds are long (hundreds to thousands of steps) and ragged, so the
-    numpy lockstep spends its time in a Python loop over a shrinking batch; positional tasks
-    over many points are as fast in the numpy lockstep (``benchmarks/bench_manifolds.py``)."""
+    """Whether :func:`~fault_tolerant_design.analysis.manifolds.trace` runs as the compiled loop:
+    full-pose engine tasks with every one-failure set of ``K`` or of relative manipulability.
+    Their manifolds are long (hundreds to thousands of steps) and ragged, so the numpy lockstep
+    spends its time in a Python loop over a shrinking batch; positional tasks over many points
+    are as fast in the numpy lockstep (``benchmarks/bench_manifolds.py``)."""
+    if not (isinstance(task, EngineTask) and task.task == "full" and len(obj.keep) == task.dof):
+        return False
+    if isinstance(obj, FailureObjective):
+        return obj.failures == 1 and obj.kinematics is task.kinematics
     return (
-        isinstance(task, EngineTask)
-        and task.task == "full"
-        and isinstance(obj, FailureObjective)
+        isinstance(obj, MeasureObjective)
+        and obj.measure == "relative-manipulability"
         and obj.failures == 1
-        and obj.kinematics is task.kinematics
-        and len(obj.keep) == task.dof
     )
 
 
@@ -41,6 +43,7 @@ def trace_compiled(
     P: FloatArray | None,
     radius: float,
     box: tuple[FloatArray, FloatArray] | None,
+    obj: KObjective,
 ) -> TraceBatch:
     """:func:`~fault_tolerant_design.analysis.manifolds.trace` as one compiled loop per manifold (``analysis._trace_kernel``)."""
     from fault_tolerant_design.analysis._trace_kernel import trace_batch
@@ -72,7 +75,7 @@ def trace_compiled(
     trace_batch(
         np.ascontiguousarray(Q0), TP, TR, full, tuple(kin.rows.tolist()), d["joint_rotations"],
         d["joint_translations"], d["tool_rotation"], d["tool_translation"], options, lo, hi,
-        lims, np.full(M, np.inf) if thr is None else np.ascontiguousarray(thr, dtype=np.float64),
+        lims, isinstance(obj, MeasureObjective), np.full(M, np.inf) if thr is None else np.ascontiguousarray(thr, dtype=np.float64),
         probes, float(radius), *out.values(),
     )  # fmt: skip
     return TraceBatch(

@@ -13,7 +13,8 @@ By the matrix determinant lemma, ``prod sigma(^F J)^2 / prod sigma(J)^2 = det(P_
 ``P_N = I - J^+ J`` the null-space projector, so for one failure the ratio is the norm of row
 ``f`` of an orthonormal null-space basis, ``sqrt(1 - j_f^T (J J^T)^{-1} j_f)``: the
 equal-null-row-norm condition of Section 2.2 reappears as the optimum of this measure too.
-Values are computed from singular values (absolute accuracy ``eps``); every function is batched.
+Values are computed that way, from one SVD per Jacobian (absolute accuracy ``eps``, as the
+ratio of singular-value products it equals); every function is batched.
 """
 
 from __future__ import annotations
@@ -85,13 +86,15 @@ def relative_manipulability_after_failure(J: ArrayLike, k: int = 1) -> NDArray[n
     out = np.zeros((*A.shape[:-2], sets.shape[0]))
     if n - k < m or out.size == 0:
         return out
-    keep = np.array([[c for c in range(n) if c not in set(F)] for F in sets.tolist()])
-    s = np.linalg.svd(A, compute_uv=False)  # (..., m)
-    R = np.moveaxis(A[..., :, keep], -2, -3)  # (..., C, m, n - k)
-    sF = np.linalg.svd(R, compute_uv=False)  # (..., C, m)
+    _, s, Vt = np.linalg.svd(A)  # s (..., m), Vt (..., n, n)
+    N = Vt[..., m:, :]  # orthonormal null-space basis, as rows (..., n - m, n)
+    if k == 1:
+        val = np.sqrt(np.einsum("...rf,...rf->...f", N, N))  # row norms of the basis
+    else:
+        NF = np.moveaxis(N[..., :, sets], -2, -3)  # (..., C, n - m, k)
+        val = np.sqrt(np.clip(np.linalg.det(np.swapaxes(NF, -1, -2) @ NF), 0.0, None))
     ok = s[..., -1] > _RANK_TOL * s[..., 0]
-    den = np.where(ok, np.prod(s, axis=-1), 1.0)
-    out[...] = np.where(ok[..., None], np.prod(sF, axis=-1) / den[..., None], 0.0)
+    out[...] = np.where(ok[..., None], val, 0.0)
     return np.clip(out, 0.0, 1.0)
 
 
