@@ -118,6 +118,7 @@ def test_quick_report_complete_and_results_json_identical_across_runs(tmp_path):
     # Monte Carlo sections record seeds, sample counts and standard errors.
     row = sections["table7"]["data"]["rows"]["6"]
     assert {"seed", "n_points", "n_reachable", "W_K_stderr_pct"} <= set(row)
+    assert row["reference_search"]["n_starts"] == 5  # the reference's own search beside it
     assert (a / "urdf" / "planar3r_1.urdf").exists()
     assert list((a / "viewer").glob("*.html"))
     md = (a / "report.md").read_text()

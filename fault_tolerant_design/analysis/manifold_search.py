@@ -268,7 +268,7 @@ def _round(
     st.n_open[act[opened]] += 1
     st.ptr[act] += 1
     K, Q = b.K_max, b.q_max
-    if refine:
+    if refine and opt.polish:
         K, Q = _refine(task, obj, opt, b, X[act], threshold, ~dup)
     up = K > st.kbest[act]
     st.kbest[act[up]], st.qbest[act[up]] = K[up], Q[up]

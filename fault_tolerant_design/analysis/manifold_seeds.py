@@ -104,6 +104,7 @@ def seed_configurations(
     ``SeedSequence([cloud.seed, point_id])``, so a point's seeds do not depend on the chunk it is
     evaluated in). Nearest neighbours alone are biased: the cloud is densest in task space
     where the arm is near-singular, i.e. on low-``K`` manifolds. The two kinds alternate.
+    With ``options.restarts`` off every seed is a nearest one (the reference's seeding).
 
     Args:
         task: Task kinematics.
@@ -122,7 +123,7 @@ def seed_configurations(
     X = np.array(targets, dtype=np.float64, ndmin=2)
     P, C, n = len(X), len(cloud.configurations), task.dof
     ids = np.arange(P) if point_ids is None else np.asarray(point_ids, dtype=np.int64)
-    k_near = min(-(-options.max_seeds // 2), C)
+    k_near = min(-(-options.max_seeds // 2) if options.restarts else options.max_seeds, C)
     k_rand = options.max_seeds - k_near
     dist, nn = cloud.tree.query(cloud.feature(X), k=k_near)  # type: ignore[attr-defined]
     dist = np.asarray(dist).reshape(P, k_near)

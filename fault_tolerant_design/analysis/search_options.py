@@ -7,7 +7,7 @@ The search itself is :func:`~fault_tolerant_design.analysis.manifold_search.sear
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -19,8 +19,8 @@ from fault_tolerant_design.errors import InvalidArgumentError
 __all__ = [
     "ManifoldSearch",
     "SearchOptions",
+    "reference_search",
 ]
-
 
 FloatArray = NDArray[np.float64]
 
@@ -38,6 +38,11 @@ class SearchOptions:
         refine_margin: Only manifolds whose sampled ``K`` is within this fraction below the
             threshold are polished (all, without a threshold).
         trace: Step control of the tracer.
+        restarts: Alternate the nearest cloud seeds with random whole-cloud restarts (default);
+            ``False`` seeds from the nearest cloud configurations only, as the reference did
+            (:func:`reference_search`).
+        polish: Polish manifold maxima by local maximisation (default); ``False`` keeps the
+            best traced sample, as the reference did.
     """
 
     effort: int = 1
@@ -46,6 +51,8 @@ class SearchOptions:
     radius_factor: float = 2.0
     refine_margin: float = 0.25
     trace: TraceOptions = field(default_factory=TraceOptions)
+    restarts: bool = True
+    polish: bool = True
 
     def check(self) -> None:
         """Raise :class:`InvalidArgumentError` on a non-positive count."""
@@ -64,6 +71,18 @@ class SearchOptions:
     def needed(self) -> int:
         """Confirmations a converged point needs."""
         return int(self.effort * self.confirmations)
+
+
+def reference_search(options: SearchOptions) -> SearchOptions:
+    """The reference's search (Sections 6.4.2, 7.3.4.4): the ``5 x effort`` cloud
+    configurations nearest each point, no restarts, each manifold through them traced and its
+    best sample kept (no polish).
+
+    It misses manifolds whose configurations lie far from the nearest cloud points and the
+    maxima between samples, so its ``W_K`` is biased low (docs/errata.md); it exists to
+    reproduce the printed figures.
+    """
+    return replace(options, seeds_per_effort=5, confirmations=1, restarts=False, polish=False)
 
 
 @dataclass(frozen=True)

@@ -28,6 +28,11 @@ configuration (so ``W`` is the share of the reachable workspace where some manif
 least ``gamma`` times as good as the design point, by that measure). ``max_K`` then holds the
 measure's values; ``WorkspaceResult.measure`` names it.
 
+**The reference's search** (``search="reference"``): each point seeded from only the five cloud
+configurations nearest it, as Section 6.4.2 did. It misses manifolds and biases ``W_K`` low
+(docs/errata.md, Table 7); the report runs it beside the converged search to show that the
+printed figures are what that procedure gives.
+
 The Monte Carlo loop is a pure function of the chunk (:func:`~fault_tolerant_design.analysis.workspace_chunks.evaluate_chunk`) plus a combine
 step (:func:`~fault_tolerant_design.analysis.workspace_chunks.combine_chunks`): the points are drawn once from the seed, each chunk evaluates a
 slice of them, so results do not depend on the chunking. :func:`workspace_job` hands the chunks
@@ -93,7 +98,11 @@ def workspace_job(setup: WorkspaceSetup) -> ChunkedJob:
     h = hashlib.sha256(np.ascontiguousarray(setup.cloud.positions).tobytes())
     h.update(np.ascontiguousarray(setup.points).tobytes())
     n, size = len(setup.points), setup.chunk_size
-    extra = {} if setup.measure == "k" else {"measure": measure_name(setup.measure)}
+    extra: dict[str, object] = (
+        {} if setup.measure == "k" else {"measure": measure_name(setup.measure)}
+    )
+    if setup.search != "converged":
+        extra["search"] = setup.search
     return ChunkedJob(
         name="workspace",
         seed=setup.seed,
@@ -137,7 +146,7 @@ def _warmup(setup: WorkspaceSetup) -> None:
     """Compile (or load) the kernels on a worker: evaluate two points."""
     evaluate_points(
         setup.cloud, setup.points[:2], threshold=setup.threshold, effort=1, step=setup.step,
-        measure=setup.measure,
+        measure=setup.measure, search=setup.search,
     )  # fmt: skip
 
 
@@ -177,7 +186,8 @@ def iter_workspace(
             :class:`~fault_tolerant_design.analysis.execution.ProgressUpdate` (running ``W_K``
             and its 95 % interval).
         **kwargs: The keyword arguments of :func:`workspace_setup` (``n_points``, ``n_cloud``,
-            ``gamma``, ``k_max``, ``effort``, ``seed``, ``chunk_size``, ``step``, ``measure``).
+            ``gamma``, ``k_max``, ``effort``, ``seed``, ``chunk_size``, ``step``, ``measure``,
+            ``search``).
 
     Yields:
         :class:`WorkspaceResult` over the chunks ``0 .. k`` finished so far, whenever that

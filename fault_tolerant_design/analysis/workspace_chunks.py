@@ -21,7 +21,12 @@ from numpy.typing import ArrayLike, NDArray
 from fault_tolerant_design.analysis.manifold_search import search_manifolds
 from fault_tolerant_design.analysis.manifold_seeds import seed_configurations
 from fault_tolerant_design.analysis.objective import design_value, failure_objective, measure_name
-from fault_tolerant_design.analysis.search_options import ManifoldSearch, SearchOptions
+from fault_tolerant_design.analysis.search_mode import SearchMode, check_search_mode
+from fault_tolerant_design.analysis.search_options import (
+    ManifoldSearch,
+    SearchOptions,
+    reference_search,
+)
 from fault_tolerant_design.analysis.trace_types import TraceOptions
 from fault_tolerant_design.analysis.workspace_cloud import (
     WorkspaceCloud,
@@ -48,8 +53,8 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 
-def _options(step: float, tol: float, effort: int) -> SearchOptions:
-    return SearchOptions(
+def _options(step: float, tol: float, effort: int, search: SearchMode) -> SearchOptions:
+    opt = SearchOptions(
         effort=effort,
         trace=TraceOptions(
             step=step,
@@ -61,6 +66,7 @@ def _options(step: float, tol: float, effort: int) -> SearchOptions:
             damping=1e-18,
         ),
     )
+    return reference_search(opt) if search == "reference" else opt
 
 
 def evaluate_points(
@@ -72,6 +78,7 @@ def evaluate_points(
     step: float = 0.05,
     point_ids: ArrayLike | None = None,
     measure: LocalMeasure | MeasureFunction = "k",
+    search: SearchMode = "converged",
 ) -> ManifoldSearch:
     """Reachability and the best ``K`` over all self-motion manifolds at given points.
 
@@ -84,20 +91,22 @@ def evaluate_points(
         point_ids: Global index of each point (seeds its restarts; default ``0 .. P-1``).
         measure: The local measure maximised instead of ``K`` (``"k"``,
             ``"relative-manipulability"`` or a callable ``(B, m, n) -> (B,)``).
+        search: ``"converged"`` (default) or ``"reference"``: the reference's five nearest
+            cloud seeds per point (:func:`~fault_tolerant_design.analysis.search_options.reference_search`).
 
     Returns:
         The :class:`~fault_tolerant_design.analysis.search_options.ManifoldSearch`
         (``reachable``, ``K_max``, ``manifolds``, ``capped``, ... per point).
 
     Raises:
-        InvalidArgumentError: If ``points`` is not ``(P, 3)``, ``effort`` not positive or
-            ``measure`` unknown.
+        InvalidArgumentError: If ``points`` is not ``(P, 3)``, ``effort`` not positive, or
+            ``measure`` or ``search`` unknown.
     """
     X = np.array(points, dtype=np.float64, ndmin=2)
     if X.ndim != 2 or X.shape[1] != 3:
         raise InvalidArgumentError(f"points must have shape (P, 3); got {X.shape}", X.shape)
     tol = 1e-9 * max(1.0, cloud.R_max)
-    opt = _options(step, tol, positive_count(effort, "effort"))
+    opt = _options(step, tol, positive_count(effort, "effort"), check_search_mode(search))
     Sq, V, _ = seed_configurations(
         cloud.task,
         cloud.seeds,
@@ -130,6 +139,7 @@ class WorkspaceSetup:
         chunk_size: Points per chunk.
         seed: The seed.
         measure: The local measure maximised over the manifolds (default ``"k"``).
+        search: The manifold search, ``"converged"`` or ``"reference"``.
     """
 
     cloud: WorkspaceCloud
@@ -143,6 +153,7 @@ class WorkspaceSetup:
     chunk_size: int
     seed: int
     measure: LocalMeasure | MeasureFunction = "k"
+    search: SearchMode = "converged"
 
     @property
     def n_chunks(self) -> int:
@@ -181,6 +192,7 @@ def workspace_setup(
     chunk_size: int = 1000,
     step: float = 0.05,
     measure: LocalMeasure | MeasureFunction = "k",
+    search: SearchMode = "converged",
 ) -> WorkspaceSetup:
     """Draw the cloud, find ``R_max`` and draw the points (the seeded part of the estimate).
 
@@ -200,9 +212,11 @@ def workspace_setup(
         step: Tracing step [rad].
         measure: ``"k"`` (default), ``"relative-manipulability"`` or a callable
             ``(B, m, n) -> (B,)`` (:mod:`~fault_tolerant_design.core.local_measures`).
+        search: ``"converged"`` (default) or ``"reference"`` (Section 6.4.2's five nearest
+            cloud seeds per point, to reproduce the printed figures; biased low).
 
     Raises:
-        InvalidArgumentError: On non-positive counts, ``gamma`` outside ``(0, 1]``,
+        InvalidArgumentError: On non-positive counts, an unknown ``search``, ``gamma`` outside ``(0, 1]``,
             ``k_max <= 0``, a bad seed, an unknown ``measure`` (the message lists the valid
             names), or ``k_max=None`` for a measure other than ``K`` on a robot without a
             design configuration (or whose design value is not positive).
@@ -217,6 +231,7 @@ def workspace_setup(
     if not (isinstance(gamma, (int, float)) and 0.0 < gamma <= 1.0):
         raise InvalidArgumentError(f"gamma must be in (0, 1]; got {gamma!r}", gamma)
     fn = check_measure(measure)
+    mode = check_search_mode(search)
     if k_max is not None and not (
         isinstance(k_max, (int, float)) and k_max > 0 and math.isfinite(k_max)
     ):
@@ -230,7 +245,18 @@ def workspace_setup(
     radius = 1.1 * cloud.R_max
     points = ball_points(rng, n_points, radius)
     return WorkspaceSetup(
-        cloud, points, radius, gamma * ref, gamma, ref, effort, step, chunk_size, seed_used, fn
+        cloud,
+        points,
+        radius,
+        gamma * ref,
+        gamma,
+        ref,
+        effort,
+        step,
+        chunk_size,
+        seed_used,
+        fn,
+        mode,
     )
 
 
@@ -265,6 +291,7 @@ def evaluate_chunk(
         step=setup.step,
         point_ids=np.arange(lo, lo + len(X)),
         measure=setup.measure,
+        search=setup.search,
     )
     return WorkspaceChunk(index, s.reachable, s.K_max, s.manifolds, s.capped)
 
@@ -307,7 +334,7 @@ def combine_chunks(
         n_reachable=nr,
         n_fault_tolerant=nf,
         n_cloud=len(setup.cloud.configurations),
-        n_starts=_options(setup.step, 1.0, setup.effort).max_seeds,
+        n_starts=_options(setup.step, 1.0, setup.effort, setup.search).max_seeds,
         effort=setup.effort,
         manifolds_per_point=float(mans[reach].mean()) if nr else float("nan"),
         capped_fraction=float(capped[reach].mean()) if nr else float("nan"),
@@ -322,4 +349,5 @@ def combine_chunks(
         manifolds=mans,
         capped=capped,
         measure=measure_name(setup.measure),
+        search=setup.search,
     )

@@ -55,6 +55,8 @@ class WorkspaceResult:
             ``seconds`` the only part of :meth:`to_dict` that varies between runs of a job.
         measure: The local measure (``"k"``, ``"relative-manipulability"`` or
             ``callable:<name>``); ``W_K``, ``k_max`` and ``max_K`` are in its terms.
+        search: The manifold search, ``"converged"`` or ``"reference"`` (Section 6.4.2's five
+            nearest cloud seeds per point).
     """
 
     R_max: float
@@ -84,6 +86,7 @@ class WorkspaceResult:
     capped: NDArray[np.bool_] = field(repr=False)
     timings: dict[str, Any] = field(default_factory=dict, repr=False)
     measure: str = "k"
+    search: str = "converged"
 
     @property
     def W_K_pct(self) -> float:
@@ -131,6 +134,7 @@ class WorkspaceResult:
             "gamma": self.gamma,
             "k_max": self.k_max,
             "measure": self.measure,
+            "search": self.search,
             "radius": self.radius,
             "seed": self.seed,
             "complete": self.complete,

@@ -1,7 +1,7 @@
 """``ftd workspace ROBOT``: Monte Carlo reachable volume V_r and fault-tolerant fraction W_K.
 
 ``ftd workspace ROBOT [--points N] [--cloud M] [--gamma G] [--k-max X] [--measure M]
-[--effort E] [--effort-check] [--seed S] [--chunk-size C] [--json] [--figure FILE] [--workers N |
+[--effort E] [--effort-check] [--search converged|reference] [--seed S] [--chunk-size C] [--json] [--figure FILE] [--workers N |
 --scheduler ADDRESS] [--checkpoint DIR | --resume DIR] [--limits FILE | --ignore-limits]``
 (Section 6.4; execution options: :mod:`fault_tolerant_design.cli.execution_options`). Ctrl-C
 abandons the chunks in flight and prints the estimate of the points finished so far, with its
@@ -9,7 +9,8 @@ sample count. ``--effort-check`` adds ``effort_check``: ``[{"effort", "W_K_pct",
 for efforts 1, 2 and 4 on the same points and seed. ``--measure relative-manipulability``
 maximises that measure over the manifolds instead of K; the threshold is ``gamma X`` with ``X``
 its value at the design configuration unless ``--k-max X`` is given (JSON ``measure``,
-``k_max``).
+``k_max``). ``--search reference`` seeds each point from its five nearest cloud configurations
+only, as Section 6.4.2 did, to reproduce the printed figures (biased low; JSON ``search``).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import argparse
 import sys
 from typing import TYPE_CHECKING
 
+from fault_tolerant_design.analysis.search_mode import SEARCH_MODES
 from fault_tolerant_design.core.local_measures import LOCAL_MEASURES, check_measure
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.io import check_output_file
@@ -77,6 +79,14 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "--effort-check",
         action="store_true",
         help="repeat the run at 1x, 2x and 4x effort on the same points and print the three W_K",
+    )
+    p.add_argument(
+        "--search",
+        choices=SEARCH_MODES,
+        default="converged",
+        help="manifold search: converged (default: nearest seeds and restarts until every seed "
+        "is explained) or reference (Section 6.4.2's 5 nearest cloud seeds per point, to "
+        "reproduce the printed figures; biased low)",
     )
     p.add_argument(
         "--seed",
@@ -139,7 +149,8 @@ def _summary(r: WorkspaceResult, robot: str) -> str:
             f"  W_K = {r.W_K_pct:.2f} +- {r.W_K_stderr_pct:.2f} % (95 %: {lo:.2f} .. {hi:.2f}), "
             f"{'K' if r.measure == 'k' else r.measure} >= {r.gamma} * {r.k_max:.6g}",
             f"  points {r.n_points}, reachable {r.n_reachable}, fault tolerant "
-            f"{r.n_fault_tolerant}; cloud {r.n_cloud}, effort {r.effort} (<= {r.n_starts} seeds), "
+            f"{r.n_fault_tolerant}; cloud {r.n_cloud}, {r.search} search, effort {r.effort} "
+            f"(<= {r.n_starts} seeds), "
             f"seed {r.seed}, {r.seconds:.1f} s",
             f"  manifolds per point {r.manifolds_per_point:.2f}; search capped at "
             f"{100 * r.capped_fraction:.1f} % of the points",
@@ -180,6 +191,7 @@ def run(args: argparse.Namespace) -> int:
             seed=args.seed,
             chunk_size=args.chunk_size,
             measure=measure,
+            search=args.search,
             execution=config,
             monitor=monitor,
         )
@@ -235,6 +247,7 @@ def _effort_check(
             k_max=main.k_max,
             seed=args.seed,
             measure=main.measure,
+            search=args.search,
             progress=advance,
         )
     runs = sorted([*runs, main] if main.effort in (1, 2, 4) else runs, key=lambda r: r.effort)

@@ -8,11 +8,13 @@ from the report's seed and record the seed, the sample counts and the standard e
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fault_tolerant_design.analysis.search_mode import SearchMode
 from fault_tolerant_design.analysis.workspace import estimate_workspace
 from fault_tolerant_design.analysis.workspace_result import WorkspaceResult
 from fault_tolerant_design.core.jacobians import are_equivalent, named_jacobian
@@ -55,8 +57,9 @@ def _workspace(
     seed: int,
     st: dict[str, int],
     advance: Callable[[int], None] | None = None,
+    search: SearchMode = "converged",
 ) -> WorkspaceResult:
-    return estimate_workspace(robot, seed=seed, progress=advance, **st)
+    return estimate_workspace(robot, seed=seed, progress=advance, search=search, **st)
 
 
 def _ws_data(r: WorkspaceResult) -> dict[str, Any]:
@@ -77,15 +80,29 @@ def _ws_data(r: WorkspaceResult) -> dict[str, Any]:
     }
 
 
+_WK_ERRATA = "W_K with a converged manifold search (docs/errata.md, Table 7)"
+
+
 def _wk_compare(item: str, r: WorkspaceResult, pub: float) -> Comparison:
     se = 100 * r.W_K_stderr
-    return compare(
+    c = compare(
         item,
         round(100 * r.W_K, 4),
         pub,
         round(0.5 + 3 * se, 4),
         "W_K: half a unit of the printed integer % plus 3 Monte Carlo standard errors of ours",
     )
+    return replace(c, errata=_WK_ERRATA) if c.holds is False and r.search == "converged" else c
+
+
+def _reference_wk(
+    item: str, robot: RobotModel | DHTable | str, seed: int, st: dict[str, int], pub: float
+) -> tuple[Comparison, dict[str, Any]]:
+    """W_K by the reference's own search (five nearest cloud seeds per point, no polish) on
+    the same points as the converged run: the procedure behind the printed value."""
+    r = _workspace(robot, seed, st, search="reference")
+    data = {"W_K_pct": 100 * r.W_K, "W_K_stderr_pct": 100 * r.W_K_stderr, "n_starts": r.n_starts}
+    return _wk_compare(f"{item}, the reference's search", r, pub), data
 
 
 def _family_dh(beta_deg: ArrayLike) -> DHTable:
@@ -98,7 +115,9 @@ def _table_7_row(
     """One row of Table 7: the printed beta's arm, its twists, W_K and max reach."""
     alpha_pub, beta_pub, wk_pub, reach_pub = P.TABLE_7[group]
     dh = _family_dh(beta_pub)
-    r = _workspace(dh, ctx.derive_seed("table7", group), settings)
+    seed = ctx.derive_seed("table7", group)
+    r = _workspace(dh, seed, settings)
+    ref_comp, ref_data = _reference_wk(f"group {group}: W_K [%]", dh, seed, settings, wk_pub)
     alpha = tuple(round(wrap_degrees(x)) for x in np.degrees(dh.alpha))
     same_twists = tuple(abs(x) for x in alpha) == tuple(abs(x) for x in alpha_pub)
     comps = [
@@ -111,6 +130,7 @@ def _table_7_row(
             "twist magnitudes exact (signs: see the text)",
         ),
         _wk_compare(f"group {group}: W_K [%]", r, wk_pub),
+        ref_comp,
         compare(
             f"group {group}: max reach [m]",
             round(r.R_max, 4),
@@ -120,6 +140,7 @@ def _table_7_row(
         ),
     ]
     data = {"beta_deg": beta_pub, "alpha_deg": alpha, "dh": dh.to_dict(), **_ws_data(r)}
+    data["reference_search"] = ref_data
     return comps, data, dh
 
 
@@ -161,7 +182,11 @@ def _table_7_text(
         "W_K = share of the reachable workspace where the best K over all self-motion "
         "manifolds is >= 0.9 K_max (K_max = 1/2), by `ftd workspace` (Section 6.4): "
         f"{main['n_points']} Monte Carlo points and a cloud of {main['n_cloud']} configurations "
-        "per Table 7 arm; seeds, counts and standard errors are in results.json. The DH solver's "
+        "per Table 7 arm; seeds, counts and standard errors are in results.json. Each arm is "
+        "also run with the reference's own search on the same points (`ftd workspace "
+        "--search reference`: the five nearest cloud seeds per point, each manifold's best "
+        "traced sample, no polish): that procedure gives the printed values, while the "
+        "converged search finds manifolds it misses (docs/errata.md). The DH solver's "
         "default ('away') convention gives alpha_1 = +90 for group 6 where Table 7 prints -90 "
         "(the sign of x_1; docs/errata.md), so twist magnitudes are compared.\n\n"
         + (
@@ -277,6 +302,9 @@ def section_table_8(ctx: ReportContext) -> Section:
     with ctx.steps(st["n_points"], "Table 8 arm: V_r and W_K") as advance:
         r = _workspace("positioning_table8", seed, st, advance)
     comps += _table_8_global(r)
+    wk = P.TABLE_8_ARM_GLOBAL["W_K_pct"]
+    ref_comp, ref_data = _reference_wk("W_K [%]", "positioning_table8", seed, st, wk)
+    comps.insert(len(comps) - 2, ref_comp)  # beside the converged W_K
     fig22 = draw_spatial_arms(
         [catalog_dh("positioning_table8")],
         ["Table 8 arm at its design pose"],
@@ -302,5 +330,10 @@ def section_table_8(ctx: ReportContext) -> Section:
             "180 - atan(1/sqrt 2) = 144.74 degrees, printed as 145 (docs/errata.md)."
         ),
         figures=(ctx.relative(fig22), ctx.relative(fig23)),
-        data={"dh_from_beta": dh.to_dict(), "dh_from_eq91": dh91.to_dict(), **_ws_data(r)},
+        data={
+            "dh_from_beta": dh.to_dict(),
+            "dh_from_eq91": dh91.to_dict(),
+            **_ws_data(r),
+            "reference_search": ref_data,
+        },
     )
