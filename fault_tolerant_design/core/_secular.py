@@ -25,6 +25,7 @@ import math
 import numba as nb
 import numpy as np
 
+from fault_tolerant_design.core._eigh import eigh_small
 from fault_tolerant_design.core._jacobi import JACOBI_SIZES, L, jacobi_lanes
 
 __all__ = ["RECHECK", "gram_u", "k1_lanes", "k1_scratch", "secular_batch"]
@@ -35,125 +36,10 @@ RECHECK = 1e-4
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _eigh_small(a, d, e, m):  # pragma: no cover - compiled
-    """Symmetric eigen-decomposition of ``a[1:m+1, 1:m+1]`` (1-based, destroyed).
-
-    Householder tridiagonalisation (``tred2``) then the implicit QL method (``tqli``), as in
-    EISPACK / Numerical Recipes: about ``9 m^3`` flops with eigenvectors, a third of a cyclic
-    Jacobi. On return ``d[1:m+1]`` holds the eigenvalues (unsorted) and the columns of
-    ``a[1:m+1, 1:m+1]`` the orthonormal eigenvectors.
-    """
-    n = m
-    for i in range(n, 1, -1):
-        l = i - 1
-        h = 0.0
-        scale = 0.0
-        if l > 1:
-            for k in range(1, l + 1):
-                scale += abs(a[i, k])
-            if scale == 0.0:
-                e[i] = a[i, l]
-            else:
-                for k in range(1, l + 1):
-                    a[i, k] /= scale
-                    h += a[i, k] * a[i, k]
-                f = a[i, l]
-                g = -math.sqrt(h) if f >= 0.0 else math.sqrt(h)
-                e[i] = scale * g
-                h -= f * g
-                a[i, l] = f - g
-                f = 0.0
-                for j in range(1, l + 1):
-                    a[j, i] = a[i, j] / h
-                    g = 0.0
-                    for k in range(1, j + 1):
-                        g += a[j, k] * a[i, k]
-                    for k in range(j + 1, l + 1):
-                        g += a[k, j] * a[i, k]
-                    e[j] = g / h
-                    f += e[j] * a[i, j]
-                hh = f / (h + h)
-                for j in range(1, l + 1):
-                    f = a[i, j]
-                    g = e[j] - hh * f
-                    e[j] = g
-                    for k in range(1, j + 1):
-                        a[j, k] -= f * e[k] + g * a[i, k]
-        else:
-            e[i] = a[i, l]
-        d[i] = h
-    d[1] = 0.0
-    e[1] = 0.0
-    for i in range(1, n + 1):
-        l = i - 1
-        if d[i] != 0.0:
-            for j in range(1, l + 1):
-                g = 0.0
-                for k in range(1, l + 1):
-                    g += a[i, k] * a[k, j]
-                for k in range(1, l + 1):
-                    a[k, j] -= g * a[k, i]
-        d[i] = a[i, i]
-        a[i, i] = 1.0
-        for j in range(1, l + 1):
-            a[j, i] = 0.0
-            a[i, j] = 0.0
-    # implicit QL on the tridiagonal (d, e), accumulating into a
-    for i in range(2, n + 1):
-        e[i - 1] = e[i]
-    e[n] = 0.0
-    for l in range(1, n + 1):
-        for _iter in range(60):
-            mm = l
-            while mm < n:
-                dd = abs(d[mm]) + abs(d[mm + 1])
-                if abs(e[mm]) + dd == dd:
-                    break
-                mm += 1
-            if mm == l:
-                break
-            g = (d[l + 1] - d[l]) / (2.0 * e[l])
-            r = math.sqrt(g * g + 1.0)
-            g = d[mm] - d[l] + e[l] / (g + math.copysign(r, g))
-            s = 1.0
-            c = 1.0
-            p = 0.0
-            i = mm - 1
-            early = False
-            while i >= l:
-                f = s * e[i]
-                b = c * e[i]
-                r = math.sqrt(f * f + g * g)
-                e[i + 1] = r
-                if r == 0.0:
-                    d[i + 1] -= p
-                    e[mm] = 0.0
-                    early = True
-                    break
-                s = f / r
-                c = g / r
-                g = d[i + 1] - p
-                r = (d[i] - g) * s + 2.0 * c * b
-                p = s * r
-                d[i + 1] = g + p
-                g = c * r - b
-                for k in range(1, n + 1):
-                    f = a[k, i + 1]
-                    a[k, i + 1] = s * a[k, i] + c * f
-                    a[k, i] = c * a[k, i] - s * f
-                i -= 1
-            if early:
-                continue
-            d[l] -= p
-            e[l] = g
-            e[mm] = 0.0
-
-
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
 def _eig_lanes(G, U, lam, m, a, d, e, off, dia):  # pragma: no cover - compiled
     """Eigen-decomposition of every lane of ``G (m, m, L)`` (destroyed): ``lam (m, L)``,
     ``U (m, m, L)``. Sizes with a generated SIMD Jacobi (:mod:`._jacobi`) use it; others run
-    :func:`_eigh_small` lane by lane."""
+    :func:`~._eigh.eigh_small` lane by lane."""
     if m in JACOBI_SIZES:
         jacobi_lanes(G, U, lam, off, dia)
         return
@@ -162,7 +48,7 @@ def _eig_lanes(G, U, lam, m, a, d, e, off, dia):  # pragma: no cover - compiled
         for i in range(m):
             for j in range(m):
                 a[i + 1, j + 1] = G[i, j, l]
-        _eigh_small(a, d, e, m)
+        eigh_small(a, d, e, m)
         for i in range(m):
             lam[i, l] = d[i + 1]
             for j in range(m):
@@ -256,7 +142,18 @@ def _refine_lanes(J6, rows, f, B, w, x, nv, sg):  # pragma: no cover - compiled
     ``eps ||J||^2 / sigma``. On return ``w`` is the refined left singular vector and ``sg`` the
     value. Scratch: ``B (p, m, L)``, ``x (m, L)``, ``nv (L,)``.
     """
-    Ln = w.shape[-1]
+    _qr_lanes(J6, rows, f, B, x, nv, sg)
+    _inverse_iteration(B, rows, w, x, nv, sg)
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def _qr_lanes(J6, rows, f, B, x, nv, sg):  # pragma: no cover - compiled
+    """Householder QR of ``B = (^f J)^T`` (``p x m``, ``p = n - 1``) per lane.
+
+    On return the upper triangle of ``B[:m, :m]`` is ``R`` (the reflectors below it are not
+    kept). Scratch: ``x[0] (L,)`` (the Householder factor), ``nv (L,)``, ``sg (L,)``.
+    """
+    Ln = x.shape[-1]
     n = J6.shape[1]
     m = len(rows)
     p = 0
@@ -293,7 +190,18 @@ def _refine_lanes(J6, rows, f, B, w, x, nv, sg):  # pragma: no cover - compiled
                     B[r, k, l] -= x[0, l] * sg[l] * B[r, j, l]
         for l in range(Ln):
             B[j, j, l] = nv[l]  # R[j, j]
-    # B[:m, :m] upper triangle = R. Inverse iteration on (R^T R)^{-1} = (^f J ^f J^T)^{-1}.
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def _inverse_iteration(B, rows, w, x, nv, sg):  # pragma: no cover - compiled
+    """Four steps of ``w <- R^{-1} R^{-T} w`` (``R`` the upper triangle of ``B[:m, :m]``), then
+    ``sg = 1 / ||R^{-T} w||`` per lane (``0`` where it is not finite).
+
+    ``(R^T R)^{-1} = (^f J ^f J^T)^{-1}``, so ``w`` converges to the left singular vector of the
+    smallest singular value, which ``sg`` then is. Scratch: ``x (m, L)``, ``nv (L,)``.
+    """
+    Ln = w.shape[-1]
+    m = len(rows)
     for _it in range(4):
         for i in range(m):  # x = R^{-T} w (forward substitution)
             for l in range(Ln):
@@ -381,17 +289,33 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
     and ``tau``, ``S[26]`` whether it was refined and then ``S[7]`` its left singular vector
     (what the gradient needs).
     """
-    G, U, lam, lmin, z, thr, uf, ub, zb, taub = S[0:10]
-    wr, xq, nq, sref, Bq, ea, ed, ee, w1, w2 = S[10:20]
-    s, tau, best, scale, sig, low, refb, act, Fb, off, dia = S[20:31]
+    G, U, lam, lmin, z, thr, uf = S[0:7]
+    ea, ed, ee, w1, w2, s, tau, best, scale, sig, low, refb, act, Fb, off, dia = S[15:31]
     n = J.shape[1]
     m = len(rows)  # rows is a tuple: m is a compile-time constant
-    Ln = sig.shape[1]  # a runtime lane count lets LLVM vectorise the lane loops
-    # Flat views with the compile-time lane stride L: LLVM vectorises these loops across lanes.
+    _gram_lanes(J, rows, G, scale, w1)
+    _eig_lanes(G, U, lam, m, ea, ed, ee, off, dia)
+    _start_lanes(lam, rows, scale, n, lmin, best, Fb, refb, thr)
+    for f in range(n):
+        _downdate_vector(U, J, rows, f, z)
+        _secular_lanes(lam, lmin, z, rows, s, act, tau)
+        nlow = _sigma_lanes(lmin, tau, thr, f, sig, low)
+        if nlow > 0:
+            gram_u(U, lam, lmin, z, tau, m, uf, w1, w2)
+            _refine_low(J, rows, f, uf, low, S)
+        _keep_best(rows, f, nlow, S)
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def _gram_lanes(J, rows, G, scale, w1):  # pragma: no cover - compiled
+    """``G = J_rows J_rows^T`` per lane and ``scale`` the largest squared column norm of
+    ``J_rows`` (flat views with the compile-time lane stride ``L``, so LLVM vectorises the
+    lane loops). Scratch: ``w1 (L,)``."""
+    n = J.shape[1]
+    m = len(rows)
+    Ln = scale.shape[0]  # a runtime lane count lets LLVM vectorise the lane loops
     Jf = J.reshape(-1)
     Gf = G.reshape(-1)
-    zf = z.reshape(-1)
-    Uf = U.reshape(-1)
     for l in range(Ln):
         scale[l] = 0.0
     for c in range(n):
@@ -415,57 +339,100 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
             for l in range(Ln):
                 Gf[(a * m + b) * L + l] = w1[l]
                 Gf[(b * m + a) * L + l] = w1[l]
-    _eig_lanes(G, U, lam, m, ea, ed, ee, off, dia)
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def _start_lanes(lam, rows, scale, n, lmin, best, Fb, refb, thr):  # pragma: no cover - compiled
+    """Per lane: ``lmin`` the smallest eigenvalue, ``thr`` the refinement threshold (``RECHECK``
+    times ``sqrt(n scale)``, a bound of ``||J||``), and the running minimum (``best``, ``Fb``,
+    ``refb``) reset."""
+    Ln = lmin.shape[0]
     for l in range(Ln):
         lmin[l] = np.inf
         best[l] = np.inf
         Fb[l] = 0
         refb[l] = False
         thr[l] = RECHECK * math.sqrt(scale[l] * n)
-    for a in range(m):
+    for a in range(len(rows)):
         for l in range(Ln):
             lmin[l] = min(lmin[l], lam[a, l])
-    for f in range(n):
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def _downdate_vector(U, J, rows, f, z):  # pragma: no cover - compiled
+    """``z = U^T j_f`` per lane: the rank-one downdate of removing column ``f``."""
+    n = J.shape[1]
+    m = len(rows)
+    Ln = z.shape[-1]
+    Jf = J.reshape(-1)
+    zf = z.reshape(-1)
+    Uf = U.reshape(-1)
+    for a in range(m):
+        for l in range(Ln):
+            zf[a * L + l] = 0.0
+        for r in range(m):
+            ou = (r * m + a) * L
+            oj = (rows[r] * n + f) * L
+            for l in range(Ln):
+                zf[a * L + l] += Uf[ou + l] * Jf[oj + l]
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def _sigma_lanes(lmin, tau, thr, f, sig, low):  # pragma: no cover - compiled
+    """``sig[f] = sqrt(lmin - tau)`` per lane and ``low`` where it is below ``thr``; returns the
+    number of low lanes (those :func:`_refine_low` recomputes)."""
+    Ln = lmin.shape[0]
+    nlow = 0
+    for l in range(Ln):
+        mu = lmin[l] - tau[l]
+        sg = math.sqrt(mu) if mu > 0.0 else 0.0
+        sig[f, l] = sg
+        lw = sg < thr[l]
+        low[l] = lw
+        nlow += 1 if lw else 0
+    return nlow
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def _refine_low(J, rows, f, uf, low, S):  # pragma: no cover - compiled
+    """Recompute ``sig[f]`` of the ``low`` lanes by :func:`_refine_lanes`, started from the
+    Gram-route singular vector ``uf``; the refined vector is left in ``S[10]`` (``wr``)."""
+    wr, xq, nq, sref, Bq = S[10:15]
+    sig = S[24]
+    m = len(rows)
+    Ln = low.shape[0]
+    for r in range(m):
+        for l in range(Ln):
+            wr[r, l] = uf[r, l]
+    _refine_lanes(J, rows, f, Bq, wr, xq, nq, sref)
+    for l in range(Ln):
+        sig[f, l] = sref[l] if low[l] else sig[f, l]
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+def _keep_best(rows, f, nlow, S):  # pragma: no cover - compiled
+    """Update the running minimum over failures with failure ``f``: ``K`` (``S[22]``), the
+    critical joint (``S[28]``) and its ``tau``, ``z``, refinement flag and refined vector."""
+    z, ub, zb, taub, wr = S[4], S[7], S[8], S[9], S[10]
+    tau, best, sig, low, refb, Fb = S[21], S[22], S[24], S[25], S[26], S[28]
+    m = len(rows)
+    Ln = best.shape[0]
+    for l in range(Ln):
+        better = sig[f, l] < best[l]
+        best[l] = sig[f, l] if better else best[l]
+        Fb[l] = f if better else Fb[l]
+        taub[l] = tau[l] if better else taub[l]
+        refb[l] = (low[l] and nlow > 0) if better else refb[l]
+    zf = z.reshape(-1)
+    zbf = zb.reshape(-1)
+    for a in range(m):
+        for l in range(Ln):
+            zbf[a * L + l] = zf[a * L + l] if Fb[l] == f else zbf[a * L + l]
+    if nlow > 0:
         for a in range(m):
             for l in range(Ln):
-                zf[a * L + l] = 0.0
-            for r in range(m):
-                ou = (r * m + a) * L
-                oj = (rows[r] * n + f) * L
-                for l in range(Ln):
-                    zf[a * L + l] += Uf[ou + l] * Jf[oj + l]
-        _secular_lanes(lam, lmin, z, rows, s, act, tau)
-        nlow = 0
-        for l in range(Ln):
-            mu = lmin[l] - tau[l]
-            sg = math.sqrt(mu) if mu > 0.0 else 0.0
-            sig[f, l] = sg
-            lw = sg < thr[l]
-            low[l] = lw
-            nlow += 1 if lw else 0
-        if nlow > 0:
-            gram_u(U, lam, lmin, z, tau, m, uf, w1, w2)
-            for r in range(m):
-                for l in range(Ln):
-                    wr[r, l] = uf[r, l]
-            _refine_lanes(J, rows, f, Bq, wr, xq, nq, sref)
-            for l in range(Ln):
-                sig[f, l] = sref[l] if low[l] else sig[f, l]
-        for l in range(Ln):
-            better = sig[f, l] < best[l]
-            best[l] = sig[f, l] if better else best[l]
-            Fb[l] = f if better else Fb[l]
-            taub[l] = tau[l] if better else taub[l]
-            refb[l] = (low[l] and nlow > 0) if better else refb[l]
-        zbf = zb.reshape(-1)
-        for a in range(m):
-            for l in range(Ln):
-                zbf[a * L + l] = zf[a * L + l] if Fb[l] == f else zbf[a * L + l]
-        if nlow > 0:
-            for a in range(m):
-                for l in range(Ln):
-                    keep = Fb[l] == f and low[l]
-                    ub[a, l] = wr[a, l] if keep else ub[a, l]
+                keep = Fb[l] == f and low[l]
+                ub[a, l] = wr[a, l] if keep else ub[a, l]
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
