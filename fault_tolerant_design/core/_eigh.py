@@ -4,7 +4,7 @@ The per-lane fallback of :mod:`fault_tolerant_design.core._secular` for Gram mat
 without a lane-wise Jacobi (:data:`~fault_tolerant_design.core._jacobi.JACOBI_SIZES`). Arrays
 are 1-based, as in EISPACK / Numerical Recipes (``tred2``, ``tqli``): ``a (m + 1, m + 1)``,
 ``d``, ``e`` of length ``m + 1``, row and column 0 unused. Compiled by numba on first use
-(``cache=True``).
+(``cache=True``); :func:`tred2` and :func:`tqli` are inlined into :func:`eigh_small`.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ def eigh_small(a, d, e, m):  # pragma: no cover - compiled
     tqli(a, d, e, m)
 
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
 def tred2(a, d, e, n):  # pragma: no cover - compiled
     """Householder reduction of ``a[1:n+1, 1:n+1]`` (1-based) to tridiagonal form (``tred2``).
 
@@ -92,7 +92,7 @@ def tred2(a, d, e, n):  # pragma: no cover - compiled
             a[i, j] = 0.0
 
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
 def tqli(a, d, e, n):  # pragma: no cover - compiled
     """Implicit QL on the tridiagonal ``(d, e)`` of :func:`tred2`, accumulating into ``a``.
 

@@ -12,7 +12,10 @@ without a Gram matrix (Householder QR + inverse iteration), with the absolute ac
 Kernels work on *lanes*: blocks of ``L = 8`` Jacobians stored along the last (contiguous) axis of
 their arrays, so the innermost ``for l in range(Ln)`` loops are SIMD-friendly (lane-dependent
 choices are selects; the lane count is a runtime value: a constant 8 is unrolled into scalar
-code). Every kernel releases the GIL.
+code). Every kernel releases the GIL. The named steps of :func:`k1_lanes` and
+:func:`_refine_lanes` are inlined into them at numba's IR level (``inline="always"``): LLVM does
+not inline calls between numba functions, and a call per failure and block is measurable for
+small Jacobians.
 
 This module imports numba; :mod:`~fault_tolerant_design.core.measures` imports it only when the
 compiled route is asked for.
@@ -146,7 +149,7 @@ def _refine_lanes(J6, rows, f, B, w, x, nv, sg):  # pragma: no cover - compiled
     _inverse_iteration(B, rows, w, x, nv, sg)
 
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
 def _qr_lanes(J6, rows, f, B, x, nv, sg):  # pragma: no cover - compiled
     """Householder QR of ``B = (^f J)^T`` (``p x m``, ``p = n - 1``) per lane.
 
@@ -192,7 +195,7 @@ def _qr_lanes(J6, rows, f, B, x, nv, sg):  # pragma: no cover - compiled
             B[j, j, l] = nv[l]  # R[j, j]
 
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
 def _inverse_iteration(B, rows, w, x, nv, sg):  # pragma: no cover - compiled
     """Four steps of ``w <- R^{-1} R^{-T} w`` (``R`` the upper triangle of ``B[:m, :m]``), then
     ``sg = 1 / ||R^{-T} w||`` per lane (``0`` where it is not finite).
@@ -289,33 +292,37 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
     and ``tau``, ``S[26]`` whether it was refined and then ``S[7]`` its left singular vector
     (what the gradient needs).
     """
-    G, U, lam, lmin, z, thr, uf = S[0:7]
-    ea, ed, ee, w1, w2, s, tau, best, scale, sig, low, refb, act, Fb, off, dia = S[15:31]
+    G, U, lam, lmin, z, thr, uf, ub, zb, taub = S[0:10]
+    wr, xq, nq, sref, Bq, ea, ed, ee, w1, w2 = S[10:20]
+    s, tau, best, scale, sig, low, refb, act, Fb, off, dia = S[20:31]
     n = J.shape[1]
     m = len(rows)  # rows is a tuple: m is a compile-time constant
-    _gram_lanes(J, rows, G, scale, w1)
+    Ln = sig.shape[1]  # a runtime lane count lets LLVM vectorise the lane loops
+    # Flat views with the compile-time lane stride L: LLVM vectorises these loops across lanes.
+    Jf = J.reshape(-1)
+    Gf = G.reshape(-1)
+    Uf = U.reshape(-1)
+    zf = z.reshape(-1)
+    zbf = zb.reshape(-1)
+    _gram_lanes(Jf, rows, n, Ln, Gf, scale, w1)
     _eig_lanes(G, U, lam, m, ea, ed, ee, off, dia)
     _start_lanes(lam, rows, scale, n, lmin, best, Fb, refb, thr)
     for f in range(n):
-        _downdate_vector(U, J, rows, f, z)
+        _downdate_vector(Uf, Jf, rows, n, f, Ln, zf)
         _secular_lanes(lam, lmin, z, rows, s, act, tau)
         nlow = _sigma_lanes(lmin, tau, thr, f, sig, low)
         if nlow > 0:
             gram_u(U, lam, lmin, z, tau, m, uf, w1, w2)
-            _refine_low(J, rows, f, uf, low, S)
-        _keep_best(rows, f, nlow, S)
+            _refine_low(J, rows, f, uf, low, wr, xq, nq, sref, Bq, sig)
+        _keep_best(rows, f, nlow, sig, low, zf, tau, wr, best, Fb, taub, refb, zbf, ub)
 
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _gram_lanes(J, rows, G, scale, w1):  # pragma: no cover - compiled
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
+def _gram_lanes(Jf, rows, n, Ln, Gf, scale, w1):  # pragma: no cover - compiled
     """``G = J_rows J_rows^T`` per lane and ``scale`` the largest squared column norm of
-    ``J_rows`` (flat views with the compile-time lane stride ``L``, so LLVM vectorises the
-    lane loops). Scratch: ``w1 (L,)``."""
-    n = J.shape[1]
+    ``J_rows``; ``Jf``, ``Gf`` are the flat views of ``J (R, n, L)``, ``G (m, m, L)``, ``Ln`` the
+    lane count. Scratch: ``w1 (L,)``."""
     m = len(rows)
-    Ln = scale.shape[0]  # a runtime lane count lets LLVM vectorise the lane loops
-    Jf = J.reshape(-1)
-    Gf = G.reshape(-1)
     for l in range(Ln):
         scale[l] = 0.0
     for c in range(n):
@@ -341,7 +348,7 @@ def _gram_lanes(J, rows, G, scale, w1):  # pragma: no cover - compiled
                 Gf[(b * m + a) * L + l] = w1[l]
 
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
 def _start_lanes(lam, rows, scale, n, lmin, best, Fb, refb, thr):  # pragma: no cover - compiled
     """Per lane: ``lmin`` the smallest eigenvalue, ``thr`` the refinement threshold (``RECHECK``
     times ``sqrt(n scale)``, a bound of ``||J||``), and the running minimum (``best``, ``Fb``,
@@ -358,15 +365,14 @@ def _start_lanes(lam, rows, scale, n, lmin, best, Fb, refb, thr):  # pragma: no 
             lmin[l] = min(lmin[l], lam[a, l])
 
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _downdate_vector(U, J, rows, f, z):  # pragma: no cover - compiled
-    """``z = U^T j_f`` per lane: the rank-one downdate of removing column ``f``."""
-    n = J.shape[1]
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
+def _downdate_vector(Uf, Jf, rows, n, f, Ln, zf):  # pragma: no cover - compiled
+    """``z = U^T j_f`` per lane: the rank-one downdate of removing column ``f``.
+
+    ``Uf``, ``Jf``, ``zf`` are the flat views of ``U (m, m, L)``, ``J (R, n, L)``, ``z (m, L)``;
+    ``Ln`` the lane count.
+    """
     m = len(rows)
-    Ln = z.shape[-1]
-    Jf = J.reshape(-1)
-    zf = z.reshape(-1)
-    Uf = U.reshape(-1)
     for a in range(m):
         for l in range(Ln):
             zf[a * L + l] = 0.0
@@ -377,7 +383,7 @@ def _downdate_vector(U, J, rows, f, z):  # pragma: no cover - compiled
                 zf[a * L + l] += Uf[ou + l] * Jf[oj + l]
 
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
 def _sigma_lanes(lmin, tau, thr, f, sig, low):  # pragma: no cover - compiled
     """``sig[f] = sqrt(lmin - tau)`` per lane and ``low`` where it is below ``thr``; returns the
     number of low lanes (those :func:`_refine_low` recomputes)."""
@@ -393,12 +399,11 @@ def _sigma_lanes(lmin, tau, thr, f, sig, low):  # pragma: no cover - compiled
     return nlow
 
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _refine_low(J, rows, f, uf, low, S):  # pragma: no cover - compiled
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
+def _refine_low(J, rows, f, uf, low, wr, xq, nq, sref, Bq, sig):  # pragma: no cover - compiled
     """Recompute ``sig[f]`` of the ``low`` lanes by :func:`_refine_lanes`, started from the
-    Gram-route singular vector ``uf``; the refined vector is left in ``S[10]`` (``wr``)."""
-    wr, xq, nq, sref, Bq = S[10:15]
-    sig = S[24]
+    Gram-route singular vector ``uf``; the refined vector is left in ``wr``. Scratch: ``xq``,
+    ``nq``, ``sref``, ``Bq``."""
     m = len(rows)
     Ln = low.shape[0]
     for r in range(m):
@@ -409,12 +414,13 @@ def _refine_low(J, rows, f, uf, low, S):  # pragma: no cover - compiled
         sig[f, l] = sref[l] if low[l] else sig[f, l]
 
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _keep_best(rows, f, nlow, S):  # pragma: no cover - compiled
-    """Update the running minimum over failures with failure ``f``: ``K`` (``S[22]``), the
-    critical joint (``S[28]``) and its ``tau``, ``z``, refinement flag and refined vector."""
-    z, ub, zb, taub, wr = S[4], S[7], S[8], S[9], S[10]
-    tau, best, sig, low, refb, Fb = S[21], S[22], S[24], S[25], S[26], S[28]
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
+def _keep_best(
+    rows, f, nlow, sig, low, zf, tau, wr, best, Fb, taub, refb, zbf, ub
+):  # pragma: no cover - compiled
+    """Fold failure ``f`` (``sig[f]``, ``low``, ``z``, ``tau``, refined vector ``wr``) into the
+    running minimum over failures: ``best`` (``K``), ``Fb`` (the critical joint) and its
+    ``taub``, ``refb``, ``zb``, ``ub``. ``zf``, ``zbf`` are the flat views of ``z``, ``zb``."""
     m = len(rows)
     Ln = best.shape[0]
     for l in range(Ln):
@@ -423,8 +429,6 @@ def _keep_best(rows, f, nlow, S):  # pragma: no cover - compiled
         Fb[l] = f if better else Fb[l]
         taub[l] = tau[l] if better else taub[l]
         refb[l] = (low[l] and nlow > 0) if better else refb[l]
-    zf = z.reshape(-1)
-    zbf = zb.reshape(-1)
     for a in range(m):
         for l in range(Ln):
             zbf[a * L + l] = zf[a * L + l] if Fb[l] == f else zbf[a * L + l]
