@@ -72,11 +72,12 @@ def trace_compiled(
     }
     options = (float(opt.step), float(opt.min_step), float(opt.max_turn), int(opt.max_steps),
                float(opt.tolerance), int(opt.corrector_iterations), float(opt.damping))  # fmt: skip
+    rm = isinstance(obj, MeasureObjective)  # compiled_route admits only relative manipulability
+    thresholds = np.full(M, np.inf) if thr is None else np.ascontiguousarray(thr, dtype=np.float64)
     trace_batch(
         np.ascontiguousarray(Q0), TP, TR, full, tuple(kin.rows.tolist()), d["joint_rotations"],
         d["joint_translations"], d["tool_rotation"], d["tool_translation"], options, lo, hi,
-        lims, isinstance(obj, MeasureObjective), np.full(M, np.inf) if thr is None else np.ascontiguousarray(thr, dtype=np.float64),
-        probes, float(radius), *out.values(),
+        lims, rm, thresholds, probes, float(radius), *out.values(),
     )  # fmt: skip
     return TraceBatch(
         start=out["start"],

@@ -92,7 +92,8 @@ def evaluate_points(
         measure: The local measure maximised instead of ``K`` (``"k"``,
             ``"relative-manipulability"`` or a callable ``(B, m, n) -> (B,)``).
         search: ``"converged"`` (default) or ``"reference"``: the reference's five nearest
-            cloud seeds per point (:func:`~fault_tolerant_design.analysis.search_options.reference_search`).
+            cloud seeds per point, no polish
+            (:func:`~fault_tolerant_design.analysis.search_options.reference_search`).
 
     Returns:
         The :class:`~fault_tolerant_design.analysis.search_options.ManifoldSearch`
@@ -216,9 +217,9 @@ def workspace_setup(
             cloud seeds per point, to reproduce the printed figures; biased low).
 
     Raises:
-        InvalidArgumentError: On non-positive counts, an unknown ``search``, ``gamma`` outside ``(0, 1]``,
-            ``k_max <= 0``, a bad seed, an unknown ``measure`` (the message lists the valid
-            names), or ``k_max=None`` for a measure other than ``K`` on a robot without a
+        InvalidArgumentError: On non-positive counts, an unknown ``search``, ``gamma``
+            outside ``(0, 1]``, ``k_max <= 0``, a bad seed, an unknown ``measure`` (the message
+            lists the valid names), or ``k_max=None`` for a measure other than ``K`` on a robot without a
             design configuration (or whose design value is not positive).
         UnknownNameError: If ``robot`` is a name that cannot be resolved.
         InputFileError: If a URDF file cannot be read.
@@ -245,19 +246,10 @@ def workspace_setup(
     radius = 1.1 * cloud.R_max
     points = ball_points(rng, n_points, radius)
     return WorkspaceSetup(
-        cloud,
-        points,
-        radius,
-        gamma * ref,
-        gamma,
-        ref,
-        effort,
-        step,
-        chunk_size,
-        seed_used,
-        fn,
-        mode,
-    )
+        cloud=cloud, points=points, radius=radius, threshold=gamma * ref, gamma=gamma,
+        k_max=ref, effort=effort, step=step, chunk_size=chunk_size, seed=seed_used, measure=fn,
+        search=mode,
+    )  # fmt: skip
 
 
 def evaluate_chunk(

@@ -13,8 +13,7 @@ computed in the kernel (:func:`_load`).
 Numba's on-disk cache of a kernel is keyed on its own file only: after editing
 ``core/_secular.py``, ``core/_jacobi.py`` or ``core/_eigh.py`` (whose code is compiled into
 ``k1_range``), delete ``engine/__pycache__/*.nbi`` / ``*.nbc`` or the engine keeps running the
-old code. A fresh
-install rewrites every file and is not affected.
+old code. A fresh install rewrites every file and is not affected.
 """
 
 from __future__ import annotations
