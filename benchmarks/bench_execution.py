@@ -27,8 +27,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import numpy as np
 
-from fault_tolerant_design.analysis import execution as E
-from fault_tolerant_design.analysis import workspace as W
+import fault_tolerant_design.execution as E
+from fault_tolerant_design.analysis.workspace import estimate as W
 
 
 def _noop_chunk(ctx: None, index: int, rng: np.random.Generator) -> E.Partial:

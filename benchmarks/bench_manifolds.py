@@ -1,7 +1,7 @@
 """Benchmark the manifold stack: a 7R full-pose self-motion manifold, and a planar max-K curve.
 
 1. ``7r_eq98``, full 6-D task: ``M`` manifolds (through the poses of ``M`` random
-   configurations) traced by :func:`fault_tolerant_design.analysis.manifolds.trace` (its
+   configurations) traced by :func:`fault_tolerant_design.analysis.selfmotion.tracer.trace` (its
    compiled loop) with ``K`` (or ``--measure relative-manipulability``) at every step; the figure is wall and CPU time per manifold. Baseline in the same run:
    one manifold stepped from Python one configuration at a time (Pinocchio FK and frame
    Jacobian, SVD null vector, pseudoinverse corrector with ``pin.log3``, seven SVDs for ``K``),
@@ -25,11 +25,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from fault_tolerant_design.analysis.manifolds import trace  # noqa: E402
-from fault_tolerant_design.analysis.max_k_curve import max_k_curve, reach_limits  # noqa: E402
-from fault_tolerant_design.analysis.objective import failure_objective  # noqa: E402
-from fault_tolerant_design.analysis.tasks import as_task  # noqa: E402
-from fault_tolerant_design.analysis.trace_types import TraceOptions  # noqa: E402
+from fault_tolerant_design.analysis.planar.max_k_curve import max_k_curve, reach_limits  # noqa: E402
+from fault_tolerant_design.analysis.selfmotion.objective import failure_objective  # noqa: E402
+from fault_tolerant_design.analysis.selfmotion.task import as_task  # noqa: E402
+from fault_tolerant_design.analysis.selfmotion.trace_options import TraceOptions  # noqa: E402
+from fault_tolerant_design.analysis.selfmotion.tracer import trace  # noqa: E402
 from fault_tolerant_design.engine.loading import load_robot  # noqa: E402
 
 

@@ -19,11 +19,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from fault_tolerant_design.analysis import chunked_job as CJ
-from fault_tolerant_design.analysis import volume_context as VC
-from fault_tolerant_design.analysis import volume_estimate as VE
-from fault_tolerant_design.analysis import volume_setup as VS
-from fault_tolerant_design.analysis import volumes as V
+from fault_tolerant_design.analysis.volumes import chunks as VC
+from fault_tolerant_design.analysis.volumes import estimate as V
+from fault_tolerant_design.analysis.volumes import result as VE
+from fault_tolerant_design.analysis.volumes import setup as VS
+from fault_tolerant_design.execution import job as CJ
 
 
 def _load() -> str:

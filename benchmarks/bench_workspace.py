@@ -19,9 +19,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 
-from fault_tolerant_design.analysis import workspace as W
-from fault_tolerant_design.analysis import workspace_chunks as WCh
-from fault_tolerant_design.analysis import workspace_cloud as WC
+from fault_tolerant_design.analysis.workspace import chunks as WCh
+from fault_tolerant_design.analysis.workspace import estimate as W
+from fault_tolerant_design.analysis.workspace import setup as WC
 
 
 def main(argv: list[str] | None = None) -> int:

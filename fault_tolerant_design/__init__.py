@@ -27,8 +27,8 @@ __version__ = "0.1.0"
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design import errors
     from fault_tolerant_design.analysis.joint_space import analyze
-    from fault_tolerant_design.analysis.planar_global import analyze_planar
-    from fault_tolerant_design.analysis.workspace import estimate_workspace
+    from fault_tolerant_design.analysis.planar.global_analysis import analyze_planar
+    from fault_tolerant_design.analysis.workspace.estimate import estimate_workspace
     from fault_tolerant_design.core.jacobians import named_jacobian
     from fault_tolerant_design.core.measure_report import measure
     from fault_tolerant_design.design.catalog import catalog_names
@@ -53,12 +53,12 @@ _EXPORTS: dict[str, str] = {
     "Kinematics": "engine.kinematics",
     "RobotModel": "engine.model",
     "analyze": "analysis.joint_space",
-    "analyze_planar": "analysis.planar_global",
+    "analyze_planar": "analysis.planar.global_analysis",
     "catalog_names": "design.catalog",
     "dh_from_jacobian": "design.dh_from_jacobian",
     "dh_to_urdf": "design.urdf",
     "errors": "errors",
-    "estimate_workspace": "analysis.workspace",
+    "estimate_workspace": "analysis.workspace.estimate",
     "load_robot": "engine.loading",
     "measure": "core.measure_report",
     "named_jacobian": "core.jacobians",

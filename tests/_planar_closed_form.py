@@ -2,7 +2,7 @@
 
 Joint i rotates about z at the tip of link i-1; link lengths ``a``; joint 1 at the origin; the
 absolute angle of link i is ``q_1 + ... + q_i`` (design angles are part of ``q``). Follows
-``fault_tolerant_design.analysis.tasks.TaskKinematics`` (task "planar").
+``fault_tolerant_design.analysis.selfmotion.task.TaskKinematics`` (task "planar").
 """
 
 from __future__ import annotations

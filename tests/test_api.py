@@ -83,6 +83,7 @@ def test_subpackages_say_what_their_layer_owns_and_import_nothing():
     assert {p.parent.name for p in inits} >= {
         "analysis",
         "cli",
+        "execution",
         "core",
         "design",
         "engine",
@@ -90,6 +91,8 @@ def test_subpackages_say_what_their_layer_owns_and_import_nothing():
         "viewer",
     }
     for init in inits:
+        if init.parent.name in CONCEPT_PACKAGES:
+            continue  # a concept package exports its names (test below)
         if init.parent.name == "cli":
             continue  # the CLI's __init__ is its entry point (build_parser, main)
         tree = ast.parse(init.read_text())
@@ -98,11 +101,33 @@ def test_subpackages_say_what_their_layer_owns_and_import_nothing():
         assert all(isinstance(n, ast.Expr) for n in tree.body), f"{init} does more than document"
 
 
+#: Sub-packages of one concept each: their ``__init__`` exports the public names of their modules.
+CONCEPT_PACKAGES = ("execution", "selfmotion", "planar", "workspace", "volumes")
+
+
+def test_concept_packages_export_every_public_name_of_their_modules():
+    inits = [p for p in PACKAGE.rglob("__init__.py") if p.parent.name in CONCEPT_PACKAGES]
+    assert len(inits) == len(CONCEPT_PACKAGES), inits
+    for init in inits:
+        dotted = ".".join(init.parent.relative_to(PACKAGE.parent).parts)
+        package = importlib.import_module(dotted)
+        doc = package.__doc__ or ""
+        assert doc.startswith(f"{init.parent.name}:"), init
+        expected: set[str] = set()
+        for module_file in init.parent.glob("[!_]*.py"):
+            module = importlib.import_module(f"{dotted}.{module_file.stem}")
+            expected |= set(module.__all__)
+        assert expected, init
+        assert set(package.__all__) == expected, (init, expected ^ set(package.__all__))
+        for name in package.__all__:
+            assert getattr(package, name) is not None
+
+
 def test_wheel_package_list_matches_the_tree():
     config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
     listed = set(config["packages"])
     on_disk = {"fault_tolerant_design"} | {
-        f"fault_tolerant_design.{p.parent.name}" for p in PACKAGE.glob("*/__init__.py")
+        ".".join(p.parent.relative_to(PACKAGE.parent).parts) for p in PACKAGE.rglob("*/__init__.py")
     }
     data = {name for name, path in config["package-dir"].items() if path == "urdf"}
     assert data == {"fault_tolerant_design.catalog_files"}

@@ -27,7 +27,7 @@ from fault_tolerant_design.design.catalog import (
 )
 from fault_tolerant_design.design.dh import dh_jacobian, dh_tool_pose
 from fault_tolerant_design.design.reference_designs import catalog_designs
-from fault_tolerant_design.design.urdf_dh import dh_from_urdf
+from fault_tolerant_design.engine.urdf_dh import dh_from_urdf
 from fault_tolerant_design.errors import (
     InvalidArgumentError,
     UnknownNameError,

@@ -6,12 +6,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fault_tolerant_design.analysis import workspace as W
-from fault_tolerant_design.analysis import workspace_chunks as WCh
-from fault_tolerant_design.analysis import workspace_cloud as WC
-from fault_tolerant_design.analysis.crosscheck import compare_with_search, dense_lower_bound
-from fault_tolerant_design.analysis.max_k_curve import max_k_curve
-from fault_tolerant_design.analysis.planar_global import load_planar_task
+from fault_tolerant_design.analysis.planar.global_analysis import load_planar_task
+from fault_tolerant_design.analysis.planar.max_k_curve import max_k_curve
+from fault_tolerant_design.analysis.selfmotion.crosscheck import (
+    compare_with_search,
+    dense_lower_bound,
+)
+from fault_tolerant_design.analysis.workspace import chunks as WCh
+from fault_tolerant_design.analysis.workspace import estimate as W
+from fault_tolerant_design.analysis.workspace import setup as WC
 from fault_tolerant_design.errors import InvalidArgumentError
 
 # Tolerance of the comparison: the search polishes each manifold's best sample, the dense bound

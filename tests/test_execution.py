@@ -12,12 +12,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from fault_tolerant_design.analysis import execution as E
-from fault_tolerant_design.analysis import workspace as W
-from fault_tolerant_design.analysis import workspace_chunks as WCh
-from fault_tolerant_design.analysis.checkpoint import CheckpointStore, code_version
+import fault_tolerant_design.execution as E
+from fault_tolerant_design.analysis.workspace import chunks as WCh
+from fault_tolerant_design.analysis.workspace import estimate as W
 from fault_tolerant_design.design import positioning as P
 from fault_tolerant_design.errors import InputFileError, InvalidArgumentError
+from fault_tolerant_design.execution.checkpoint import CheckpointStore, code_version
 
 TABLE8_DH = P.positioning_design(np.deg2rad(P.TABLE8_BETA_DEG)).dh
 
@@ -185,8 +185,8 @@ def test_workspace_context_ships_by_value():
 def test_volumes_run_on_the_execution_layer(tmp_path):
     """ftd volumes' chunks through a checkpoint, one chunk lost and one corrupt, resumed: the
     same result as the straight run (timings aside); a changed parameter is refused."""
-    from fault_tolerant_design.analysis import volume_setup as VS
-    from fault_tolerant_design.analysis import volumes as V
+    from fault_tolerant_design.analysis.volumes import estimate as V
+    from fault_tolerant_design.analysis.volumes import setup as VS
 
     ctx = VS.prepare_volumes(  # pseudoinverse: the cheap technique; the wiring is under test
         "modified_arm",

@@ -11,10 +11,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from fault_tolerant_design.analysis import volume_context as VC
-from fault_tolerant_design.analysis import volume_setup as VS
-from fault_tolerant_design.analysis import volumes as V
-from fault_tolerant_design.analysis.fiber_search import fiber_search
+from fault_tolerant_design.analysis.volumes import chunks as VC
+from fault_tolerant_design.analysis.volumes import estimate as V
+from fault_tolerant_design.analysis.volumes import setup as VS
+from fault_tolerant_design.analysis.volumes.fiber import fiber_search
 from fault_tolerant_design.errors import InvalidArgumentError
 
 

@@ -1,6 +1,7 @@
 """The package's layering, read from the source (no import): imports point down the layer order only.
 
-Layer order (docs/architecture.md): the leaf utilities (``errors``, ``seeds``, ``io``, ``validation``), then ``core``,
+Layer order (docs/architecture.md): the leaf utilities (``errors``, ``seeds``, ``io``, ``validation``), then
+``execution``, ``core``,
 ``design``, ``engine``, ``analysis``, ``viewer``, ``report``, ``cli``. A module may import its own
 layer or a layer before it, never ``cli`` from library code, and no two modules may import each
 other, directly or through a chain. Every import counts: module level, inside functions, under
@@ -20,7 +21,8 @@ ROOT = Path(__file__).resolve().parents[1] / PACKAGE
 
 #: Layer of each top-level name of the package, in import order.
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("errors", "seeds", "io", "validation"),
+    ("errors", "seeds", "io", "validation", "arrays"),
+    ("execution",),
     ("core",),
     ("design",),
     ("engine",),
@@ -36,6 +38,26 @@ NAMES: tuple[str, ...] = tuple(" / ".join(names) for names in LAYERS)
 #: entry is ``(importing module, imported module)`` without the package prefix. The test fails
 #: when an entry no longer occurs, so the list only shrinks.
 KNOWN_BACK_EDGES: frozenset[tuple[str, str]] = frozenset()  # A's merged work removed the last
+
+
+#: Third-party packages and the first layer that may import each (docs/architecture.md): core/ and
+#: design/ are numpy and scipy (and numba for core's compiled kernels); Pinocchio from engine/ on.
+THIRD_PARTY: dict[str, str] = {
+    "numpy": "errors",
+    "scipy": "errors",
+    "distributed": "execution",
+    "dask": "execution",
+    "numba": "core",
+    "pinocchio": "engine",
+    "example_robot_data": "engine",
+    "yourdfpy": "engine",
+    "meshcat": "viewer",
+    "zmq": "viewer",  # meshcat's transport
+    "umsgpack": "viewer",  # meshcat's wire format
+    "matplotlib": "report",
+    "markdown": "report",
+    "tqdm": "cli",
+}
 
 
 @dataclass(frozen=True)
@@ -112,6 +134,43 @@ def imports_of(path: Path, root: Path, modules: set[str]) -> list[Edge]:
         if target != source:
             edges.append(Edge(source, target, line))
     return edges
+
+
+def third_party_imports(path: Path, root: Path) -> list[Edge]:
+    """Every import of a non-stdlib, non-package top-level module written in ``path``."""
+    import sys
+
+    source = module_name(path, root)
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    found: list[Edge] = []
+    for node in ast.walk(tree):
+        names: list[str] = []
+        if isinstance(node, ast.Import):
+            names = [alias.name for alias in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names = [node.module]
+        for name in names:
+            top = name.split(".")[0]
+            if top != PACKAGE and top not in sys.stdlib_module_names and top != "__future__":
+                found.append(Edge(source, top, node.lineno))
+    return found
+
+
+def third_party_violations(root: Path) -> list[str]:
+    """Imports of a third-party package below the first layer allowed to use it."""
+    out = []
+    for path in sorted(root.rglob("*.py")):
+        for edge in third_party_imports(path, root):
+            layer = layer_of(edge.source) or "errors"
+            first = THIRD_PARTY.get(edge.target)
+            if first is None:
+                out.append(f"{edge.source}:{edge.line} imports {edge.target!r}, in no THIRD_PARTY row")
+            elif RANK.get(layer, 0) < RANK[first]:
+                out.append(
+                    f"{edge.source}:{edge.line} imports {edge.target}: layer {NAMES[RANK[layer]]!r} "
+                    f"may not import it (first allowed in {NAMES[RANK[first]]!r})"
+                )
+    return out
 
 
 def package_edges(root: Path) -> list[Edge]:
@@ -244,3 +303,21 @@ def test_imports_point_down_the_layers(edges: list[Edge]) -> None:
 def test_no_import_cycles(edges: list[Edge]) -> None:
     found = cycles(edges)
     assert not found, "import cycles:\n" + "\n".join(" <-> ".join(c) for c in found)
+
+
+def test_third_party_imports_respect_the_layers() -> None:
+    bad = third_party_violations(ROOT)
+    assert not bad, "third-party imports against the layer order:\n" + "\n".join(bad)
+
+
+def test_third_party_scanner_sees_pinocchio_below_engine(tmp_path: Path) -> None:
+    pkg = tmp_path / PACKAGE
+    (pkg / "design").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "design" / "__init__.py").write_text("")
+    (pkg / "design" / "x.py").write_text("import numpy\ndef f():\n    import pinocchio as pin\n")
+    bad = third_party_violations(pkg)
+    assert bad == [
+        f"{PACKAGE}.design.x:3 imports pinocchio: layer 'design' may not import it "
+        "(first allowed in 'engine')"
+    ]

@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from fault_tolerant_design.analysis.ik import project
-from fault_tolerant_design.analysis.tasks import as_task, task_limits
+from fault_tolerant_design.analysis.selfmotion.ik import project
+from fault_tolerant_design.analysis.selfmotion.task import as_task, task_limits
 from fault_tolerant_design.cli import main
 from fault_tolerant_design.engine.limits import (
     bounded_limits,
@@ -186,10 +186,10 @@ def test_report_section_joint_limits_quick(tmp_path):
 
 def test_compiled_tracer_equals_numpy_lockstep_with_limits():
     """The compiled full-pose loop and the numpy path agree on limit ends and end points."""
-    from fault_tolerant_design.analysis import manifolds as M
-    from fault_tolerant_design.analysis.objective import failure_objective
-    from fault_tolerant_design.analysis.trace_compiled import compiled_route
-    from fault_tolerant_design.analysis.trace_types import TraceOptions
+    from fault_tolerant_design.analysis.selfmotion import tracer as M
+    from fault_tolerant_design.analysis.selfmotion.objective import failure_objective
+    from fault_tolerant_design.analysis.selfmotion.trace_options import TraceOptions
+    from fault_tolerant_design.analysis.selfmotion.tracer import compiled_route
 
     arm = with_limits(load_robot("7r_eq98"), {"joint_2": [-0.6, 0.6], "joint_5": [-1.0, 1.0]})
     task = as_task(arm, "full")

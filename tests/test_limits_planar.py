@@ -3,7 +3,7 @@
 A planar 3R arm with tight limits on joints 2 and 3 (joint 1 free): the fault-tolerant
 workspace -- the best ``K`` over all self-motion manifolds within the limits, as a function of
 the distance of the task point from the base -- from the production search
-(:func:`~fault_tolerant_design.analysis.manifold_search.max_k_on_manifolds`) against a brute
+(:func:`~fault_tolerant_design.analysis.selfmotion.search.max_k_on_manifolds`) against a brute
 force that shares no code with it: closed-form kinematics, an exact parametrisation of each
 self-motion manifold, and ``numpy.linalg.svd``.
 
@@ -21,11 +21,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fault_tolerant_design.analysis.manifold_search import max_k_on_manifolds
-from fault_tolerant_design.analysis.manifolds import trace
-from fault_tolerant_design.analysis.search_options import SearchOptions
-from fault_tolerant_design.analysis.tasks import as_task, task_limits
-from fault_tolerant_design.analysis.trace_types import TraceOptions
+from fault_tolerant_design.analysis.selfmotion.search import max_k_on_manifolds
+from fault_tolerant_design.analysis.selfmotion.search_options import SearchOptions
+from fault_tolerant_design.analysis.selfmotion.task import as_task, task_limits
+from fault_tolerant_design.analysis.selfmotion.trace_options import TraceOptions
+from fault_tolerant_design.analysis.selfmotion.tracer import trace
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.engine.limits import with_limits, without_limits
 from fault_tolerant_design.engine.model import RobotModel

@@ -9,13 +9,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fault_tolerant_design.analysis.all_manifolds import find_all_manifolds
-from fault_tolerant_design.analysis.ik import project as project_to_task
-from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold
-from fault_tolerant_design.analysis.manifold_traces import trace_manifolds
-from fault_tolerant_design.analysis.objective import kept_failure_sets
-from fault_tolerant_design.analysis.tasks import wrap_angle
-from fault_tolerant_design.analysis.trace_types import END_THRESHOLD
+from fault_tolerant_design.analysis.selfmotion.all_manifolds import find_all_manifolds
+from fault_tolerant_design.analysis.selfmotion.ik import project as project_to_task
+from fault_tolerant_design.analysis.selfmotion.maximize import maximize_on_manifold
+from fault_tolerant_design.analysis.selfmotion.objective import kept_failure_sets
+from fault_tolerant_design.analysis.selfmotion.task import wrap_angle
+from fault_tolerant_design.analysis.selfmotion.trace_options import END_THRESHOLD
+from fault_tolerant_design.analysis.selfmotion.traces import trace_manifolds
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.core.measures import fault_tolerance_index, sigma_after_failure
 from fault_tolerant_design.errors import InvalidArgumentError
@@ -179,7 +179,7 @@ def test_module_all_sorted_and_lazy():
         objective,
         tasks,
     )
-    from fault_tolerant_design.analysis import planar_global as planar_analysis
+    from fault_tolerant_design.analysis.planar import global_analysis as planar_analysis
     from fault_tolerant_design.report import plot_planar as plotting
 
     mods = (manifolds, manifold_max, manifold_search, objective, tasks, ik, planar_analysis)
@@ -188,8 +188,8 @@ def test_module_all_sorted_and_lazy():
         for name in mod.__all__:
             assert hasattr(mod, name)
     code = (
-        "import sys, fault_tolerant_design.analysis.manifolds, fault_tolerant_design.analysis.planar_global,"
-        " fault_tolerant_design.analysis.manifold_search, fault_tolerant_design.analysis.ik,"
+        "import sys, fault_tolerant_design.analysis.selfmotion.tracer, fault_tolerant_design.analysis.planar.global_analysis,"
+        " fault_tolerant_design.analysis.selfmotion.search, fault_tolerant_design.analysis.selfmotion.ik,"
         " fault_tolerant_design.report.plot_planar;"
         "print(','.join(m for m in ('matplotlib', 'numba', 'pinocchio') if m in sys.modules))"
     )
@@ -199,9 +199,9 @@ def test_module_all_sorted_and_lazy():
 
 def test_full_pose_manifold_of_7r_eq98_holds_the_pose_and_closes():
     """Issue 11: the 6-D task manifold of 7r_eq98 through its design pose (pose held to 1e-9)."""
-    from fault_tolerant_design.analysis.manifolds import trace
-    from fault_tolerant_design.analysis.tasks import as_task
-    from fault_tolerant_design.analysis.trace_types import TraceOptions
+    from fault_tolerant_design.analysis.selfmotion.task import as_task
+    from fault_tolerant_design.analysis.selfmotion.trace_options import TraceOptions
+    from fault_tolerant_design.analysis.selfmotion.tracer import trace
     from fault_tolerant_design.engine.loading import load_robot
 
     robot = load_robot("7r_eq98")
@@ -230,8 +230,8 @@ def test_full_pose_manifold_of_7r_eq98_holds_the_pose_and_closes():
 
 def test_search_dedups_by_identity_and_reports_counts():
     """Two manifolds at d = 0.1 (see above): seeds on either are confirmations, not new ones."""
-    from fault_tolerant_design.analysis.manifold_search import search_manifolds
-    from fault_tolerant_design.analysis.search_options import SearchOptions
+    from fault_tolerant_design.analysis.selfmotion.search import search_manifolds
+    from fault_tolerant_design.analysis.selfmotion.search_options import SearchOptions
 
     Q, _ = random_cloud(ARM3, 400, seed=7)
     target = np.array([[0.1, 0.0]])
@@ -252,11 +252,11 @@ def test_search_dedups_by_identity_and_reports_counts():
 def test_compiled_tracer_equals_numpy_lockstep_on_full_pose(measure):
     """The compiled loop behind trace() (full pose, one-failure K or relative manipulability,
     the latter as min_f |t_f| of the null vector) and the numpy path agree."""
-    from fault_tolerant_design.analysis import manifolds as M
-    from fault_tolerant_design.analysis.objective import failure_objective
-    from fault_tolerant_design.analysis.tasks import as_task
-    from fault_tolerant_design.analysis.trace_compiled import compiled_route
-    from fault_tolerant_design.analysis.trace_types import TraceOptions
+    from fault_tolerant_design.analysis.selfmotion import tracer as M
+    from fault_tolerant_design.analysis.selfmotion.objective import failure_objective
+    from fault_tolerant_design.analysis.selfmotion.task import as_task
+    from fault_tolerant_design.analysis.selfmotion.trace_options import TraceOptions
+    from fault_tolerant_design.analysis.selfmotion.tracer import compiled_route
     from fault_tolerant_design.engine.loading import load_robot
 
     robot = load_robot("7r_eq98")

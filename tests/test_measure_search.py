@@ -11,14 +11,9 @@ import shutil
 import numpy as np
 import pytest
 
-from fault_tolerant_design.analysis import workspace as W
-from fault_tolerant_design.analysis import workspace_chunks as WCh
-from fault_tolerant_design.analysis.ik import project
-from fault_tolerant_design.analysis.manifold_max import maximize_on_manifold, null_basis
-from fault_tolerant_design.analysis.manifold_search import max_k_on_manifolds, search_manifolds
-from fault_tolerant_design.analysis.manifold_seeds import seed_cloud, seed_configurations
-from fault_tolerant_design.analysis.manifolds import null_vector, trace
-from fault_tolerant_design.analysis.objective import (
+from fault_tolerant_design.analysis.selfmotion.ik import project
+from fault_tolerant_design.analysis.selfmotion.maximize import maximize_on_manifold, null_basis
+from fault_tolerant_design.analysis.selfmotion.objective import (
     FailureObjective,
     MeasureObjective,
     design_value,
@@ -26,9 +21,14 @@ from fault_tolerant_design.analysis.objective import (
     measure_name,
     resolve_objective,
 )
-from fault_tolerant_design.analysis.search_options import SearchOptions
-from fault_tolerant_design.analysis.tasks import as_task
-from fault_tolerant_design.analysis.trace_types import TraceOptions
+from fault_tolerant_design.analysis.selfmotion.search import max_k_on_manifolds, search_manifolds
+from fault_tolerant_design.analysis.selfmotion.search_options import SearchOptions
+from fault_tolerant_design.analysis.selfmotion.search_seeds import seed_cloud, seed_configurations
+from fault_tolerant_design.analysis.selfmotion.task import as_task
+from fault_tolerant_design.analysis.selfmotion.trace_options import TraceOptions
+from fault_tolerant_design.analysis.selfmotion.tracer import null_vector, trace
+from fault_tolerant_design.analysis.workspace import chunks as WCh
+from fault_tolerant_design.analysis.workspace import estimate as W
 from fault_tolerant_design.core.local_measures import relative_manipulability
 from fault_tolerant_design.design.catalog import CATALOG_DIR
 from fault_tolerant_design.engine.loading import load_robot

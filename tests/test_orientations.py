@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy import integrate, stats
 
-from fault_tolerant_design.analysis.orientations import (
+from fault_tolerant_design.analysis.volumes.orientations import (
     V_O_MAX,
     AngleBox,
     haar_angle_cdf,

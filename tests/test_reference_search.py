@@ -12,12 +12,16 @@ import json
 import numpy as np
 import pytest
 
-from fault_tolerant_design.analysis import workspace as W
-from fault_tolerant_design.analysis import workspace_chunks as WCh
-from fault_tolerant_design.analysis import workspace_cloud as WC
-from fault_tolerant_design.analysis.manifold_seeds import seed_configurations
-from fault_tolerant_design.analysis.search_mode import SEARCH_MODES, check_search_mode
-from fault_tolerant_design.analysis.search_options import SearchOptions, reference_search
+from fault_tolerant_design.analysis.selfmotion.search_options import (
+    SEARCH_MODES,
+    SearchOptions,
+    check_search_mode,
+    reference_search_options,
+)
+from fault_tolerant_design.analysis.selfmotion.search_seeds import seed_configurations
+from fault_tolerant_design.analysis.workspace import chunks as WCh
+from fault_tolerant_design.analysis.workspace import estimate as W
+from fault_tolerant_design.analysis.workspace import setup as WC
 from fault_tolerant_design.cli import main
 from fault_tolerant_design.design import positioning as P
 from fault_tolerant_design.errors import InvalidArgumentError
@@ -26,7 +30,7 @@ TABLE8_DH = P.positioning_design(np.deg2rad(P.TABLE8_BETA_DEG)).dh
 
 
 def test_reference_options():
-    ref = reference_search(SearchOptions(effort=2))
+    ref = reference_search_options(SearchOptions(effort=2))
     assert (ref.max_seeds, ref.restarts, ref.polish, ref.effort) == (10, False, False, 2)
     assert SearchOptions().restarts and SearchOptions().polish
     assert SEARCH_MODES == ("converged", "reference")
@@ -40,7 +44,7 @@ def test_reference_seeds_are_the_nearest_and_the_converged_ones_interleave_them(
     X = cloud.positions[:6] * 0.9  # reachable targets near cloud points
     kw = {"tolerance": 1e-9, "point_ids": np.arange(6)}
     ref, vr, _ = seed_configurations(
-        cloud.task, cloud.seeds, X, reference_search(SearchOptions()), **kw
+        cloud.task, cloud.seeds, X, reference_search_options(SearchOptions()), **kw
     )
     near10, _, _ = seed_configurations(
         cloud.task, cloud.seeds, X, SearchOptions(seeds_per_effort=10, restarts=False), **kw

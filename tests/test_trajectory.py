@@ -9,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 
-from fault_tolerant_design.analysis.trajectory import manifold_switch, trace_trajectory
+from fault_tolerant_design.analysis.volumes.trajectory import manifold_switch, trace_trajectory
 from fault_tolerant_design.errors import InvalidArgumentError
 
 
@@ -85,8 +85,8 @@ def test_figure_29_pose_has_one_manifold_by_independent_ik() -> None:
     # Figure 29 shows five manifolds at the design pose + 4 m along y; for our robot of (98) the
     # manifold stack finds one, and 1000 random-start full-pose IK solutions (an independent
     # check sharing no code with the tracer) all lie on it (docs/errata.md).
-    from fault_tolerant_design.analysis.ik import solve_ik
-    from fault_tolerant_design.analysis.trajectory import manifolds_along_axis
+    from fault_tolerant_design.analysis.selfmotion.ik import solve_ik
+    from fault_tolerant_design.analysis.volumes.trajectory import manifolds_along_axis
     from fault_tolerant_design.engine.kinematics import Kinematics
     from fault_tolerant_design.engine.loading import load_robot
 

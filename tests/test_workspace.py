@@ -20,13 +20,13 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from fault_tolerant_design.analysis import design_search as DS
-from fault_tolerant_design.analysis import workspace as W
-from fault_tolerant_design.analysis import workspace_chunks as WCh
-from fault_tolerant_design.analysis import workspace_cloud as WC
-from fault_tolerant_design.analysis.ik import project
-from fault_tolerant_design.analysis.manifolds import null_vector
-from fault_tolerant_design.analysis.objective import failure_objective
-from fault_tolerant_design.analysis.tasks import as_task
+from fault_tolerant_design.analysis.selfmotion.ik import project
+from fault_tolerant_design.analysis.selfmotion.objective import failure_objective
+from fault_tolerant_design.analysis.selfmotion.task import as_task
+from fault_tolerant_design.analysis.selfmotion.tracer import null_vector
+from fault_tolerant_design.analysis.workspace import chunks as WCh
+from fault_tolerant_design.analysis.workspace import estimate as W
+from fault_tolerant_design.analysis.workspace import setup as WC
 from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.design import positioning as P
 from fault_tolerant_design.design import robot_groups as RG

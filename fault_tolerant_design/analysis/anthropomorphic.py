@@ -9,7 +9,7 @@ The PA-10 (Table 16) moves its third joint to the frame of the fourth (Table 17)
    same configurations (common random numbers), uniform in ``[-pi, pi)^7``; each mean carries its
    standard error.
 2. *d7 sweep* (eq 115): for ``a = 2`` and ``d_7 = 0, 0.1, ..., 2`` (21 arms), the ``K + I``
-   null-space ascent (:func:`~fault_tolerant_design.analysis.nullspace_ascent.ascend_in_nullspace`) from the
+   null-space ascent (:func:`~fault_tolerant_design.analysis.selfmotion.ascent.ascend_in_nullspace`) from the
    ``starts`` configurations of a seeded cloud with the largest ``K``; the arm and configuration
    with the largest ``K`` at the ascent end points are chosen (eq 125). The reference ascends from
    all 10^6 configurations; pruning by ``K`` keeps the cost bounded, and the result is reported
@@ -26,9 +26,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
-from fault_tolerant_design.analysis.nullspace_ascent import ascend_in_nullspace
+from fault_tolerant_design.analysis.selfmotion.ascent import ascend_in_nullspace
+from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.core.measures import singular_values
 from fault_tolerant_design.design.dh import DHTable
@@ -51,7 +51,6 @@ __all__ = [
     "sizing_sweep",
 ]
 
-FloatArray = NDArray[np.float64]
 
 #: Table 17's link twists [deg].
 TABLE17_ALPHA_DEG = (-90.0, 90.0, -90.0, 90.0, -90.0, 90.0, 0.0)

@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fault_tolerant_design.analysis.workspace import estimate_workspace
-from fault_tolerant_design.analysis.workspace_result import WorkspaceResult
+from fault_tolerant_design.analysis.workspace.estimate import estimate_workspace
+from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
 from fault_tolerant_design.design.positioning import positioning_design
 from fault_tolerant_design.design.robot_groups import group8_arms
 from fault_tolerant_design.errors import InvalidArgumentError
@@ -33,7 +33,7 @@ def evaluate_design(beta: ArrayLike, **kwargs: Any) -> WorkspaceResult:
     Args:
         beta: ``(beta_1, ..., beta_4)`` [rad].
         **kwargs: The keyword arguments of
-            :func:`~fault_tolerant_design.analysis.workspace_chunks.workspace_setup`.
+            :func:`~fault_tolerant_design.analysis.workspace.chunks.workspace_setup`.
 
     Returns:
         The estimate for the arm of :func:`~fault_tolerant_design.design.positioning.positioning_design`.

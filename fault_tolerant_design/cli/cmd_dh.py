@@ -93,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
             raise InvalidArgumentError(
                 "give either JAC (with --columns) or --from-urdf FILE --q LIST, not both", args.jac
             )
-        from fault_tolerant_design.design.urdf_dh import dh_from_urdf
+        from fault_tolerant_design.engine.urdf_dh import dh_from_urdf
 
         reading = dh_from_urdf(
             args.from_urdf,

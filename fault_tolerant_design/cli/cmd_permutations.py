@@ -11,9 +11,9 @@ import argparse
 import math
 from pathlib import Path
 
-from fault_tolerant_design.analysis.column_order_runs import run_column_order_sweep
 from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, load_jacobian
 from fault_tolerant_design.design.catalog import write_design
+from fault_tolerant_design.design.column_order_runs import run_column_order_sweep
 from fault_tolerant_design.design.column_orders import (
     MAX_UNLIMITED_JOINTS,
     ColumnOrderSweep,

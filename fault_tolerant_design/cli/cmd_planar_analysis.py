@@ -83,7 +83,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
-    from fault_tolerant_design.analysis.planar_global import analyze_planar, load_planar_task
+    from fault_tolerant_design.analysis.planar.global_analysis import (
+        analyze_planar,
+        load_planar_task,
+    )
     from fault_tolerant_design.io import check_output_file
 
     if args.plot is not None:

@@ -20,7 +20,7 @@ from .common import dh_table_lines, emit_json, positive_int, progress_bar
 
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.analysis.design_search import Group8Search
-    from fault_tolerant_design.analysis.workspace_result import WorkspaceResult
+    from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
     from fault_tolerant_design.design.robot_groups import RobotGroup
 
 

@@ -60,7 +60,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
-    from fault_tolerant_design.analysis.trajectory import trace_trajectory
+    from fault_tolerant_design.analysis.volumes.trajectory import trace_trajectory
     from fault_tolerant_design.engine.loading import load_robot
 
     robot = apply_limit_options(load_robot(args.robot), args)  # bad robots fail here, first

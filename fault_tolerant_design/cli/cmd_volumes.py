@@ -28,7 +28,7 @@ from .execution_options import (
 from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
 if TYPE_CHECKING:
-    from fault_tolerant_design.analysis.volume_estimate import VolumeResult
+    from fault_tolerant_design.analysis.volumes.result import VolumeResult
 
 _UNITS = {"V_r": "m^3", "V_FT3d": "m^3", "V_6d": "m^3 rad^3", "V_FT": "m^3 rad^3"}
 
@@ -189,8 +189,8 @@ def summary(r: VolumeResult) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fault_tolerant_design.analysis.volume_setup import prepare_volumes
-    from fault_tolerant_design.analysis.volumes import iter_volumes
+    from fault_tolerant_design.analysis.volumes.estimate import iter_volumes
+    from fault_tolerant_design.analysis.volumes.setup import prepare_volumes
     from fault_tolerant_design.engine.loading import load_robot
 
     config = execution_config(args)

@@ -19,7 +19,7 @@ import argparse
 import sys
 from typing import TYPE_CHECKING
 
-from fault_tolerant_design.analysis.search_mode import SEARCH_MODES
+from fault_tolerant_design.analysis.selfmotion.search_options import SEARCH_MODES
 from fault_tolerant_design.core.local_measures import LOCAL_MEASURES, check_measure
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.io import check_output_file
@@ -35,7 +35,7 @@ from .execution_options import (
 from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
 if TYPE_CHECKING:
-    from fault_tolerant_design.analysis.workspace_result import WorkspaceResult
+    from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -159,9 +159,9 @@ def _summary(r: WorkspaceResult, robot: str) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fault_tolerant_design.analysis.objective import design_value
-    from fault_tolerant_design.analysis.workspace import iter_workspace
-    from fault_tolerant_design.analysis.workspace_cloud import workspace_task
+    from fault_tolerant_design.analysis.selfmotion.objective import design_value
+    from fault_tolerant_design.analysis.workspace.estimate import iter_workspace
+    from fault_tolerant_design.analysis.workspace.setup import workspace_task
     from fault_tolerant_design.engine.loading import load_robot
 
     measure = check_measure(args.measure)  # a bad name lists the valid ones
@@ -234,7 +234,7 @@ def _effort_check(
     task: object, args: argparse.Namespace, main: WorkspaceResult
 ) -> list[dict[str, float]]:
     """W_K at 1x, 2x and 4x effort on the same points (the main run counts for its effort)."""
-    from fault_tolerant_design.analysis.workspace import effort_check
+    from fault_tolerant_design.analysis.workspace.estimate import effort_check
 
     todo = [e for e in (1, 2, 4) if e != main.effort]
     with progress_bar(len(todo) * args.points, "effort check") as advance:

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 from .common import positive_int
 
 if TYPE_CHECKING:
-    from fault_tolerant_design.analysis.execution import ExecutionConfig, ProgressUpdate
+    from fault_tolerant_design.execution import ExecutionConfig, ProgressUpdate
 
 T = TypeVar("T")
 
@@ -76,14 +76,14 @@ def add_execution_options(parser: argparse.ArgumentParser) -> None:
 
 
 def execution_config(args: argparse.Namespace) -> ExecutionConfig:
-    """The :class:`~fault_tolerant_design.analysis.execution.ExecutionConfig` of parsed options.
+    """The :class:`~fault_tolerant_design.execution.ExecutionConfig` of parsed options.
 
     ``--scheduler`` defaults to ``$FTD_SCHEDULER`` unless ``--workers`` is given.
 
     Raises:
         InvalidArgumentError: On an inconsistent combination (see ``ExecutionConfig``).
     """
-    from fault_tolerant_design.analysis.execution import ExecutionConfig
+    from fault_tolerant_design.execution import ExecutionConfig
 
     scheduler = args.scheduler
     if scheduler is None and args.workers is None:

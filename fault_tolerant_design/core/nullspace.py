@@ -2,7 +2,7 @@
 
 Everything takes Jacobians of shape ``(..., m, n)`` and works on the whole batch at once. This is
 pure linear algebra (no kinematics): the IK built on it lives in
-:mod:`fault_tolerant_design.analysis.ik`.
+:mod:`fault_tolerant_design.analysis.selfmotion.ik`.
 
 * :func:`pseudoinverse`, :func:`nullspace_basis`, :func:`nullspace_projector` -- from the SVD
   ``J = U D V^T``: ``P = sum_{i > r} v_i v_i^T = I - J^+ J`` (eq 130).
@@ -170,7 +170,7 @@ def damped_least_squares(J: ArrayLike, task_rate: ArrayLike, damping: float) -> 
         J: Shape ``(..., m, n)``.
         task_rate: ``x'``, shape ``(..., m)``.
         damping: ``lambda >= 0``, added to ``J J^T`` as printed in eq 126 (so in the units of
-            ``J J^T``; see :mod:`fault_tolerant_design.analysis.ik`); ``0`` gives ``J^+ x'``.
+            ``J J^T``; see :mod:`fault_tolerant_design.analysis.selfmotion.ik`); ``0`` gives ``J^+ x'``.
 
     Returns:
         Shape ``(..., n)``: the minimiser of ``||x' - J q'||^2 + lambda ||q'||^2``.

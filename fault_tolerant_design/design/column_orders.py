@@ -347,7 +347,7 @@ def sweep_column_orders(
 ) -> ColumnOrderSweep:
     """Every column order of ``J`` through the DH solver and the maximum-reach search (Figure 32).
 
-    In this process, chunk after chunk; ``analysis.column_order_runs`` runs the same chunks on
+    In this process, chunk after chunk; ``design.column_order_runs`` runs the same chunks on
     the execution layer (Dask, checkpoints) with the same result.
 
     Args:

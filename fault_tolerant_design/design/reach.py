@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.design.dh import DHTable, dh_link_transform
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
@@ -47,7 +48,6 @@ __all__ = [
     "reach_cloud",
 ]
 
-FloatArray = NDArray[np.float64]
 
 #: A batched arm: ``f(Q (P, n), rows (P,)) -> (positions (P, 3) [m], Jacobians (P, 6, n))`` (the
 #: geometric Jacobian at the tool point, base-aligned, linear rows first);

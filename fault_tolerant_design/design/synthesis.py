@@ -33,8 +33,8 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
-from numpy.typing import NDArray
 
+from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.measures import sigma_after_failure, singular_values
 from fault_tolerant_design.errors import InvalidArgumentError, UnknownNameError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
@@ -56,7 +56,6 @@ __all__ = [
 ]
 
 Approach = Literal["isotropy", "max-k"]
-FloatArray = NDArray[np.float64]
 
 #: The objectives: approach 1 (eq 98) and approach 2 (eq 99).
 APPROACHES: dict[str, str] = {

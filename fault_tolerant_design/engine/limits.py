@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.errors import InputFileError, InvalidArgumentError, UnknownNameError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -43,7 +44,6 @@ __all__ = [
     "without_limits",
 ]
 
-FloatArray = NDArray[np.float64]
 
 #: A joint range at least this wide [rad] is no constraint modulo a turn (1e-9 slack for text
 #: round trips of ``2 pi``).

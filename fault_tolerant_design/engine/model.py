@@ -32,12 +32,6 @@ from numpy.typing import ArrayLike, NDArray
 from fault_tolerant_design.design import catalog
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.design.sidecar import Sidecar, read_sidecar
-from fault_tolerant_design.design.urdf_input import (
-    build_model,
-    check_urdf,
-    mimic_joints,
-    read_urdf_text,
-)
 from fault_tolerant_design.engine.chain import (
     PRISMATIC_JOINTS,
     angle_array,
@@ -53,6 +47,12 @@ from fault_tolerant_design.engine.chain import (
 from fault_tolerant_design.engine.configuration import PinocchioReference
 from fault_tolerant_design.engine.dh_model import dh_model
 from fault_tolerant_design.engine.example_robots import example_robot
+from fault_tolerant_design.engine.urdf_input import (
+    build_model,
+    check_urdf,
+    mimic_joints,
+    read_urdf_text,
+)
 from fault_tolerant_design.errors import (
     InputFileError,
     ModelError,
@@ -188,7 +188,7 @@ class RobotModel(PinocchioReference):
         Raises:
             InputFileError: If the file does not exist or cannot be read.
             URDFError: If the URDF fails the checks of
-                :func:`fault_tolerant_design.design.urdf_input.check_urdf` (not UTF-8, not
+                :func:`fault_tolerant_design.engine.urdf_input.check_urdf` (not UTF-8, not
                 well-formed, entities, no movable joint, zero axis, huge origins, mimic joints,
                 lower >= upper limits, ...) or Pinocchio rejects it.
             ModelError: If the arm is not a serial revolute chain.

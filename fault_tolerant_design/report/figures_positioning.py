@@ -18,7 +18,7 @@ from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.report.figures import pyplot, save_png
 
 if TYPE_CHECKING:  # pragma: no cover
-    from fault_tolerant_design.analysis.workspace_result import WorkspaceResult
+    from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
 
 __all__ = [
     "link_parameter_grid",
@@ -112,7 +112,7 @@ def plot_workspace_sections(
     within ``slab * radius`` of the plane: reachable (blue) and fault tolerant (yellow).
 
     Args:
-        result: A :class:`~fault_tolerant_design.analysis.workspace_result.WorkspaceResult`.
+        result: A :class:`~fault_tolerant_design.analysis.workspace.result.WorkspaceResult`.
         path: Output file.
         slab: Half-thickness of each section as a fraction of the sampling radius, in (0, 1).
         title: Figure title prefix.

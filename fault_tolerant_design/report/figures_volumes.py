@@ -32,7 +32,7 @@ def plot_convergence(result: Any, path: str | os.PathLike[str], key: str = "V_FT
     """Figure 26: a volume's running estimate [% of max] vs samples, with its 95 % band.
 
     Args:
-        result: A :class:`~fault_tolerant_design.analysis.volume_estimate.VolumeResult`.
+        result: A :class:`~fault_tolerant_design.analysis.volumes.result.VolumeResult`.
         path: PNG file.
         key: ``"V_r"``, ``"V_FT3d"``, ``"V_6d"`` or ``"V_FT"``.
     """
@@ -138,7 +138,7 @@ def plot_volume_cloud(
     """Figures 34/35 and Appendix F: sampled positions coloured by orientation volume [% pi^2].
 
     Args:
-        result: A :class:`~fault_tolerant_design.analysis.volume_estimate.VolumeResult` (Algorithm B
+        result: A :class:`~fault_tolerant_design.analysis.volumes.result.VolumeResult` (Algorithm B
             gives the per-position orientation fractions).
         path: PNG file.
         which: ``"FT"`` (fault-tolerant orientation volume) or ``"reach"`` (reachable).

@@ -14,7 +14,7 @@ import numpy as np
 from fault_tolerant_design.report.figures import pyplot, save_png
 
 if TYPE_CHECKING:
-    from fault_tolerant_design.analysis.planar_global import PlanarAnalysis
+    from fault_tolerant_design.analysis.planar.global_analysis import PlanarAnalysis
 
 __all__ = ["plot_planar_analysis", "plot_planar_comparison"]
 
@@ -30,7 +30,7 @@ def plot_planar_analysis(
     """Max ``K`` versus distance with each failure set's ``sigma`` at the maximiser (Figs 7-11).
 
     Args:
-        analysis: Result of :func:`~fault_tolerant_design.analysis.planar_global.analyze_planar`.
+        analysis: Result of :func:`~fault_tolerant_design.analysis.planar.global_analysis.analyze_planar`.
         path: Destination PNG file.
         title: Plot title.
         show_sigma: Also plot ``sigma_2`` of every failure set at the maximising configuration.

@@ -8,7 +8,7 @@ arms, each with its URDF limits and with ``--ignore-limits``
   the limits (mean +- standard error, 99 % quantile) and the best ``K`` by gradient ascent;
 * full task only (a 1-D null space): the best ``K`` over all self-motion manifolds at poses of
   random in-limit configurations, the same poses with and without limits (the manifold stack of
-  :mod:`~fault_tolerant_design.analysis.manifold_search`; with limits the manifolds are cut into
+  :mod:`~fault_tolerant_design.analysis.selfmotion.search`; with limits the manifolds are cut into
   open arcs at the limits).
 """
 
@@ -19,11 +19,11 @@ from typing import Any
 import numpy as np
 
 from fault_tolerant_design.analysis.joint_space import analyze
-from fault_tolerant_design.analysis.manifold_search import max_k_on_manifolds
-from fault_tolerant_design.analysis.manifold_seeds import seed_cloud
-from fault_tolerant_design.analysis.search_options import SearchOptions
-from fault_tolerant_design.analysis.tasks import as_task
-from fault_tolerant_design.analysis.trace_types import TraceOptions
+from fault_tolerant_design.analysis.selfmotion.search import max_k_on_manifolds
+from fault_tolerant_design.analysis.selfmotion.search_options import SearchOptions
+from fault_tolerant_design.analysis.selfmotion.search_seeds import seed_cloud
+from fault_tolerant_design.analysis.selfmotion.task import as_task
+from fault_tolerant_design.analysis.selfmotion.trace_options import TraceOptions
 from fault_tolerant_design.engine.limits import without_limits
 from fault_tolerant_design.engine.loading import load_robot
 from fault_tolerant_design.engine.model import RobotModel

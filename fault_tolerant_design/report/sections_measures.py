@@ -4,7 +4,7 @@ relative manipulability.
 The reference optimises ``K``; its Chapter 2 notes that any local measure defines an optimal
 Jacobian the same way. For the globally optimal positioning arm of Section 6
 (``positioning_table8``, beta = (30, 330, 0, 300) degrees) this section runs the workspace
-estimate of Section 6.4 (:func:`~fault_tolerant_design.analysis.workspace.estimate_workspace`)
+estimate of Section 6.4 (:func:`~fault_tolerant_design.analysis.workspace.estimate.estimate_workspace`)
 once per measure, on the same cloud and Monte Carlo points (the Table 8 section's seed and
 sample sizes, so the ``K`` row is that section's estimate):
 
@@ -22,9 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from fault_tolerant_design.analysis.tasks import as_task
-from fault_tolerant_design.analysis.workspace import estimate_workspace
-from fault_tolerant_design.analysis.workspace_result import WorkspaceResult
+from fault_tolerant_design.analysis.selfmotion.task import as_task
+from fault_tolerant_design.analysis.workspace.estimate import estimate_workspace
+from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
 from fault_tolerant_design.core.local_measures import LOCAL_MEASURES, local_measure
 from fault_tolerant_design.report.base import ReportContext, Section
 

@@ -4,7 +4,7 @@ region) and Table 4 with Figs 13-15 (the 4R arms).
 Each function takes a :class:`~fault_tolerant_design.report.base.ReportContext` and returns a
 :class:`~fault_tolerant_design.report.base.Section`; the published numbers come from
 :mod:`fault_tolerant_design.report.published`. The global analyses use
-:func:`fault_tolerant_design.analysis.planar_global.analyze_planar` on the catalog arms
+:func:`fault_tolerant_design.analysis.planar.global_analysis.analyze_planar` on the catalog arms
 (``planar3r_1..4``, ``planar4r_1..14``) through the kinematics engine. Tables 2 and 3 (the
 designs themselves) are in :mod:`~fault_tolerant_design.report.sections_planar_designs`.
 """
@@ -18,12 +18,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from fault_tolerant_design.analysis.max_k_curve import max_k_curve
-from fault_tolerant_design.analysis.planar_global import (
+from fault_tolerant_design.analysis.planar.global_analysis import (
     PlanarAnalysis,
     analyze_planar,
     load_planar_task,
 )
+from fault_tolerant_design.analysis.planar.max_k_curve import max_k_curve
 from fault_tolerant_design.design.catalog import catalog_dh
 from fault_tolerant_design.report import published as P
 from fault_tolerant_design.report.base import Comparison, ReportContext, Section, compare

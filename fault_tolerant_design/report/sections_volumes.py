@@ -79,8 +79,8 @@ def _run(
     target_ci: float | None = None,
     orientations: int | None = None,
 ) -> Any:
-    from fault_tolerant_design.analysis.volume_setup import prepare_volumes
-    from fault_tolerant_design.analysis.volumes import iter_volumes
+    from fault_tolerant_design.analysis.volumes.estimate import iter_volumes
+    from fault_tolerant_design.analysis.volumes.setup import prepare_volumes
 
     s = SETTINGS[ctx.quick]
     b = algorithm == "B"
@@ -180,7 +180,7 @@ def section_table_15(ctx: ReportContext) -> Section:
     data: dict[str, Any] = {}
     for robot, pub in P.TABLE_15.items():
         if s["t15_points"] == 0:  # quick: R_max only (the volumes need the full run)
-            from fault_tolerant_design.analysis.volume_setup import prepare_volumes
+            from fault_tolerant_design.analysis.volumes.setup import prepare_volumes
 
             vc = prepare_volumes(
                 robot,
@@ -273,7 +273,7 @@ def section_table_12(ctx: ReportContext) -> Section:
 
 def section_trajectories(ctx: ReportContext) -> Section:
     """Figures 30, 31 (robot of (98), y axis) and 38 (modified arm, three axes)."""
-    from fault_tolerant_design.analysis.trajectory import (
+    from fault_tolerant_design.analysis.volumes.trajectory import (
         manifold_switch,
         manifolds_along_axis,
         trace_trajectory,

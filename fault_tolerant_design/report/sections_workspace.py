@@ -1,7 +1,7 @@
 """Report sections of the Monte Carlo fault-tolerant workspace: Table 7 (the beta family ranked by
 ``W_K``) and Table 8 with eqs 90-91 (the optimal positioning arm, its Jacobians, ``V_r`` and ``W_K``).
 
-They use :func:`fault_tolerant_design.analysis.workspace.estimate_workspace` with seeds derived
+They use :func:`fault_tolerant_design.analysis.workspace.estimate.estimate_workspace` with seeds derived
 from the report's seed and record the seed, the sample counts and the standard errors.
 """
 
@@ -14,9 +14,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.analysis.search_mode import SearchMode
-from fault_tolerant_design.analysis.workspace import estimate_workspace
-from fault_tolerant_design.analysis.workspace_result import WorkspaceResult
+from fault_tolerant_design.analysis.selfmotion.search_options import SearchMode
+from fault_tolerant_design.analysis.workspace.estimate import estimate_workspace
+from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
 from fault_tolerant_design.core.jacobians import are_equivalent, named_jacobian
 from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.design.catalog import catalog_dh

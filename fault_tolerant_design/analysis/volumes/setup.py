@@ -1,0 +1,198 @@
+"""The seeded set-up of the 6-D volume estimate: :func:`prepare_volumes` (Section 7.3.4).
+
+Checks the settings and the arm (7 joints, :func:`volume_robot`), draws the seed cloud and the
+fiber cloud and finds ``R_max``
+(:func:`~fault_tolerant_design.analysis.workspace.setup.max_reach`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fault_tolerant_design.analysis.volumes.chunks import TECHNIQUES, VolumeContext, max_k_search
+from fault_tolerant_design.analysis.volumes.fiber import FiberCloud
+from fault_tolerant_design.arrays import FloatArray
+from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
+from fault_tolerant_design.errors import InvalidArgumentError, ModelError
+from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
+from fault_tolerant_design.validation import integer
+
+__all__ = [
+    "prepare_volumes",
+    "volume_robot",
+]
+
+
+def volume_robot(robot: Any) -> Any:
+    """Load ``robot`` and check it is a spatial arm with 7 joints (raises otherwise)."""
+    from fault_tolerant_design.engine.loading import load_robot
+    from fault_tolerant_design.engine.model import RobotModel
+
+    model = robot if isinstance(robot, RobotModel) else load_robot(robot)
+    n = model.nv
+    name = getattr(model, "name", str(robot))
+    if n < 6:
+        raise ModelError(
+            f"{name} has {n} joints: 6-D volumes need a spatial arm with 7 joints; use "
+            "'ftd workspace' for 4-joint positioning arms and 'ftd planar-analysis' for planar arms",
+            n,
+        )
+    if n == 6:
+        raise ModelError(
+            f"{name} has 6 joints: K is 0 by structure for the full 6-D task (a locked joint "
+            "leaves a 6 x 5 Jacobian), so every fault-tolerant volume is 0; use 'ftd analyze' "
+            "for its local measures",
+            n,
+        )
+    if n > 7:
+        raise ModelError(f"{name} has {n} joints; 6-D volumes support 7-joint arms", n)
+    return model
+
+
+def prepare_volumes(
+    robot: Any,
+    *,
+    algorithm: str = "B",
+    n_orientations: int = 8,
+    k_threshold: float = 0.2,
+    technique: str = "manifolds",
+    n_cloud: int = 200_000,
+    n_starts: int = 8,
+    effort: int = 1,
+    fiber_starts: int = 128,
+    fiber_cloud: int = 1_000_000,
+    chunk_points: int = 64,
+    measure: LocalMeasure | MeasureFunction = "k",
+    seed: int | None = None,
+    search: Callable[..., tuple[NDArray[np.bool_], FloatArray, FloatArray]] | None = None,
+) -> VolumeContext:
+    """Build the shared context: load the arm, draw the cloud, find ``R_max``.
+
+    Args:
+        robot: Catalog name, URDF path, example-robot-data name or ``RobotModel`` (7 joints).
+        algorithm: ``"A"`` (direct 6-D sampling) or ``"B"`` (positions x orientations).
+        n_orientations: ``N_o`` per position for Algorithm B (ignored by A).
+        k_threshold: Threshold on ``K`` (``0``: ``K > 0``).
+        technique: ``"manifolds"``, ``"gradient"`` or ``"pseudoinverse"`` (Table 12).
+        n_cloud: Cloud size (seeds and ``R_max``).
+        n_starts: Seeds per pose of the local techniques' IK (unused by the manifold search).
+        effort: Effort multiplier of the manifold search, the fiber seeds and the fiber cloud
+            (doubling it must not move a result).
+        fiber_starts: Seeds per position for the 4-D fiber search (times ``effort``); ``0``
+            counts a position in ``V_FT3d`` only through its sampled orientations, as the
+            reference's Algorithm B does (eq 111; a lower bound that rises with ``N_o``).
+        fiber_cloud: Size of the fiber cloud (times ``effort``), drawn with ``seed``; only the
+            manifolds technique uses it.
+        chunk_points: Positions per chunk.
+        measure: The local measure in place of ``K`` (``k_threshold`` then thresholds it): ``"k"``,
+            ``"relative-manipulability"`` or a callable ``(B, 6, 7) -> (B,)`` (no gradient: the
+            fiber search and the gradient technique evaluate it without ascent).
+        seed: Seed (``None``: :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`); the cloud
+            uses it, chunk ``i`` uses ``execution.job.chunk_rng(seed, i)``.
+        search: Replacement for :func:`max_k_search` (same signature).
+
+    Returns:
+        The :class:`VolumeContext`.
+
+    Raises:
+        InvalidArgumentError: If a setting is out of range.
+        ModelError: If the arm does not have 7 joints.
+        UnknownNameError: If ``robot`` cannot be resolved.
+    """
+    _check_choices(algorithm, technique)
+    c = _checked_counts(
+        n_orientations=n_orientations,
+        n_cloud=n_cloud,
+        n_starts=n_starts,
+        effort=effort,
+        fiber_starts=fiber_starts,
+        fiber_cloud=fiber_cloud,
+        chunk_points=chunk_points,
+    )
+    measure = check_measure(measure)
+    if not (isinstance(k_threshold, (int, float)) and 0.0 <= k_threshold < 1e3):
+        raise InvalidArgumentError(f"k_threshold must be >= 0; got {k_threshold!r}", k_threshold)
+    model = volume_robot(robot)
+    seed_used = DEFAULT_SEED if seed is None else seed
+    make_rng(seed_used)  # validates the seed
+    return _build_context(
+        model, str(getattr(model, "name", robot)), algorithm, technique, float(k_threshold),
+        measure, c, int(seed_used), max_k_search if search is None else search,
+    )  # fmt: skip
+
+
+def _check_choices(algorithm: str, technique: str) -> None:
+    """Raise :class:`InvalidArgumentError` on an unknown algorithm or technique."""
+    if algorithm not in ("A", "B"):
+        raise InvalidArgumentError(f"unknown algorithm {algorithm!r}; valid: A, B", algorithm)
+    if technique not in TECHNIQUES:
+        raise InvalidArgumentError(
+            f"unknown technique {technique!r}; valid: {', '.join(TECHNIQUES)}", technique
+        )
+
+
+def _checked_counts(**counts: int) -> dict[str, int]:
+    """The integer settings checked in order (``fiber_starts >= 0``, the others ``>= 1``).
+
+    Raises:
+        InvalidArgumentError: On the first count that is not an integer in range.
+    """
+    label = {"n_orientations": "the number of orientations"}
+    return {
+        k: integer(v, label.get(k, k), minimum=0 if k == "fiber_starts" else 1)
+        for k, v in counts.items()
+    }
+
+
+def _build_context(
+    model: Any,
+    robot_name: str,
+    algorithm: str,
+    technique: str,
+    k_threshold: float,
+    measure: LocalMeasure | MeasureFunction,
+    c: dict[str, int],
+    seed: int,
+    search: Callable[..., tuple[NDArray[np.bool_], FloatArray, FloatArray]],
+) -> VolumeContext:
+    """Draw the seed cloud and the fiber cloud, find ``R_max`` and assemble the context."""
+    from fault_tolerant_design.analysis.selfmotion.search_seeds import seed_cloud
+    from fault_tolerant_design.analysis.selfmotion.task import as_task
+    from fault_tolerant_design.analysis.workspace.setup import max_reach
+    from fault_tolerant_design.engine.kinematics import Kinematics
+
+    kin = Kinematics(model, task="full")
+    kin_p = Kinematics(model, task="position")
+    task = as_task(kin)
+    cloud = seed_cloud(task, max(c["n_cloud"], 2), seed=seed)
+    cq = np.asarray(cloud.configurations)
+    cx = np.asarray(cloud.points)[:, :3]
+    R_max, _ = max_reach(as_task(kin_p), cq, cx)
+    # only the manifolds technique's search uses the fiber cloud
+    n_fiber = c["fiber_cloud"] * c["effort"] if technique == "manifolds" else 2
+    design = model.design_q if model.design_q is not None else np.zeros(model.nv)
+    return VolumeContext(
+        robot_name=robot_name,
+        kinematics=kin,
+        position_kinematics=kin_p,
+        task=task,
+        cloud=cloud,
+        fiber=FiberCloud.draw(kin, kin_p, n_fiber, seed, measure),
+        effort=c["effort"],
+        R_max=float(R_max),
+        radius=1.1 * float(R_max),
+        k_threshold=k_threshold,
+        algorithm=algorithm,
+        n_orientations=1 if algorithm == "A" else c["n_orientations"],
+        chunk_points=c["chunk_points"],
+        n_starts=c["n_starts"],
+        fiber_starts=c["fiber_starts"],
+        technique=technique,
+        design_q=np.asarray(design, dtype=np.float64),
+        seed=seed,
+        search=search,
+    )

@@ -1,0 +1,276 @@
+"""Global fault tolerance by Monte Carlo: reachable volume ``V_r`` and fault-tolerant fraction ``W_K``.
+
+Section 6.4 of the reference, for spatial positioning arms with a one-dimensional null space
+(``n = 4``, the arms of Chapter 6):
+
+1. A *cloud* of random joint configurations (``RobotModel.random_angles``) and their tool
+   positions (:func:`~fault_tolerant_design.analysis.selfmotion.search_seeds.seed_cloud`).
+2. The *maximum reach* ``R_max``: the farthest cloud points are driven radially outwards by
+   damped least squares until the Jacobian is singular (the workspace boundary).
+3. ``N`` points uniform in the ball of radius ``1.1 R_max`` about the base origin. A point is
+   *reachable* if the IK projection converges from at least one of its seeds.
+   ``V_r = (n_r / N) 4/3 pi (1.1 R_max)^3`` (eq 83), with the binomial standard error.
+4. At each reachable point the best ``K`` over all self-motion manifolds comes from the
+   converged search of :mod:`~fault_tolerant_design.analysis.selfmotion.search` (seeds within a
+   density-scaled radius, restarts until consecutive seeds confirm known manifolds, stop at
+   ``K >= gamma K_max``, footnote 5). ``W_K = n_f / n_r`` with its binomial standard error;
+   the run reports the mean number of manifolds per point and the fraction of points whose
+   search stopped on the effort cap.
+
+**Other local measures** (issue 17): with ``measure="relative-manipulability"`` (or a callable
+on a Jacobian stack, :mod:`~fault_tolerant_design.core.local_measures`) the search maximises
+that measure over the manifolds instead of ``K`` and the same rule counts a point as fault
+tolerant: its best value over all manifolds is ``>= gamma k_max``. ``k_max`` is the reference
+value of the measure: for ``K`` it stays the reference's ``K_max = 1/2`` (the ``K`` of the
+optimal positioning Jacobians of Chapter 6, e.g. the Table 8 arm at its design point) unless
+given; for another measure it defaults to that measure's value at the robot's design
+configuration (so ``W`` is the share of the reachable workspace where some manifold is at
+least ``gamma`` times as good as the design point, by that measure). ``max_K`` then holds the
+measure's values; ``WorkspaceResult.measure`` names it.
+
+**The reference's search** (``search="reference"``): each point seeded from only the five cloud
+configurations nearest it, as Section 6.4.2 did. It misses manifolds and biases ``W_K`` low
+(docs/errata.md, Table 7); the report runs it beside the converged search to show that the
+printed figures are what that procedure gives.
+
+The Monte Carlo loop is a pure function of the chunk (:func:`~fault_tolerant_design.analysis.workspace.chunks.evaluate_chunk`) plus a combine
+step (:func:`~fault_tolerant_design.analysis.workspace.chunks.combine_chunks`): the points are drawn once from the seed, each chunk evaluates a
+slice of them, so results do not depend on the chunking. :func:`workspace_job` hands the chunks
+to the execution layer (:mod:`fault_tolerant_design.execution`: in-process, on Dask,
+checkpointed and resumable, the same result everywhere). :func:`iter_workspace` yields the running
+estimate after every chunk (an interrupted run still reports a partial estimate);
+:func:`effort_check` repeats a run at 1x, 2x and 4x search effort on the same points.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import math
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from fault_tolerant_design.analysis.selfmotion.objective import measure_name
+from fault_tolerant_design.analysis.workspace.chunks import (
+    WorkspaceChunk,
+    WorkspaceSetup,
+    combine_chunks,
+    evaluate_chunk,
+    evaluate_points,
+    workspace_setup,
+)
+from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
+from fault_tolerant_design.execution import (
+    ChunkedJob,
+    ExecutionConfig,
+    Partial,
+    ProgressUpdate,
+    RunningEstimate,
+    iter_chunks,
+)
+from fault_tolerant_design.validation import positive_count
+
+__all__ = [
+    "effort_check",
+    "estimate_workspace",
+    "iter_workspace",
+    "workspace_job",
+]
+
+
+def workspace_job(setup: WorkspaceSetup) -> ChunkedJob:
+    """The estimate as a job of the execution layer: chunk ``i`` is :func:`evaluate_chunk`.
+
+    Its parameters (recorded in checkpoints) fingerprint the setup: the counts and settings
+    plus a SHA-256 of the cloud positions and the Monte Carlo points, which fixes the arm, the
+    seed and ``n_cloud`` as well.
+
+    Args:
+        setup: From :func:`workspace_setup`.
+
+    Returns:
+        The :class:`~fault_tolerant_design.execution.ChunkedJob`.
+    """
+    h = hashlib.sha256(np.ascontiguousarray(setup.cloud.positions).tobytes())
+    h.update(np.ascontiguousarray(setup.points).tobytes())
+    n, size = len(setup.points), setup.chunk_size
+    extra: dict[str, object] = (
+        {} if setup.measure == "k" else {"measure": measure_name(setup.measure)}
+    )
+    if setup.search != "converged":
+        extra["search"] = setup.search
+    return ChunkedJob(
+        name="workspace",
+        seed=setup.seed,
+        units=tuple(min(size, n - lo) for lo in range(0, n, size)),
+        params={
+            "n_points": n,
+            "chunk_size": size,
+            "n_cloud": len(setup.cloud.configurations),
+            "gamma": setup.gamma,
+            "k_max": setup.k_max,
+            "effort": setup.effort,
+            "step": setup.step,
+            "setup_sha256": h.hexdigest(),
+            **extra,
+        },
+        context=setup,
+        chunk=_chunk_partial,
+        estimate=functools.partial(_running_W_K, setup.threshold),
+        warmup=_warmup,
+    )
+
+
+def _chunk_partial(setup: WorkspaceSetup, index: int, rng: np.random.Generator) -> Partial:
+    c = evaluate_chunk(setup, index, rng)
+    return {
+        "index": np.array([c.index]),
+        "reachable": np.asarray(c.reachable, dtype=bool),
+        "max_K": np.asarray(c.max_K, dtype=np.float64),
+        "manifolds": np.asarray(c.manifolds, dtype=np.int64),
+        "capped": np.asarray(c.capped, dtype=bool),
+    }
+
+
+def _from_partial(p: Partial) -> WorkspaceChunk:
+    return WorkspaceChunk(
+        int(p["index"][0]), p["reachable"], p["max_K"], p["manifolds"], p["capped"]
+    )
+
+
+def _warmup(setup: WorkspaceSetup) -> None:
+    """Compile (or load) the kernels on a worker: evaluate two points."""
+    evaluate_points(
+        setup.cloud, setup.points[:2], threshold=setup.threshold, effort=1, step=setup.step,
+        measure=setup.measure, search=setup.search,
+    )  # fmt: skip
+
+
+def _running_W_K(threshold: float, parts: Sequence[Partial]) -> RunningEstimate:
+    """Running ``W_K`` [%] and its 95 % interval over finished chunks (any order)."""
+    nr = nf = 0
+    for p in parts:
+        r = p["reachable"]
+        nr += int(r.sum())
+        nf += int((r & (np.nan_to_num(p["max_K"], nan=-np.inf) >= threshold * (1 - 1e-12))).sum())
+    if nr == 0:
+        return RunningEstimate("W_K %", math.nan, math.nan, math.nan)
+    w = nf / nr
+    h = 1.96 * math.sqrt(w * (1 - w) / nr)
+    return RunningEstimate("W_K %", 100 * w, 100 * (w - h), 100 * (w + h))
+
+
+def iter_workspace(
+    robot: Any,
+    *,
+    progress: Callable[[int], None] | None = None,
+    execution: ExecutionConfig | None = None,
+    monitor: Callable[[ProgressUpdate], None] | None = None,
+    **kwargs: Any,
+) -> Iterator[WorkspaceResult]:
+    """Run the Monte Carlo estimate chunk by chunk, yielding the running result after each.
+
+    The chunks run through :mod:`fault_tolerant_design.execution` (in-process by
+    default; on Dask, checkpointed, resumable); the result does not depend on where or in
+    which order they run.
+
+    Args:
+        robot: Anything :func:`workspace_task` accepts (a 4-joint positioning arm).
+        progress: Called with the number of points finished after each chunk.
+        execution: Backend and checkpointing (default: in-process).
+        monitor: Called after each chunk with a
+            :class:`~fault_tolerant_design.execution.ProgressUpdate` (running ``W_K``
+            and its 95 % interval).
+        **kwargs: The keyword arguments of :func:`workspace_setup` (``n_points``, ``n_cloud``,
+            ``gamma``, ``k_max``, ``effort``, ``seed``, ``chunk_size``, ``step``, ``measure``,
+            ``search``).
+
+    Yields:
+        :class:`WorkspaceResult` over the chunks ``0 .. k`` finished so far, whenever that
+        prefix grows; the last has ``complete=True``.
+
+    Raises:
+        InvalidArgumentError: See :func:`workspace_setup`; also a checkpoint that cannot be
+            resumed or an unreachable scheduler
+            (:func:`~fault_tolerant_design.execution.iter_chunks`).
+        UnknownNameError: See :func:`workspace_setup`.
+        InputFileError: See :func:`workspace_setup`; also an unwritable checkpoint.
+        ModelError: See :func:`workspace_setup`.
+    """
+    t0 = time.perf_counter()
+    setup = workspace_setup(robot, **kwargs)
+    job = workspace_job(setup)
+    t_setup = time.perf_counter() - t0
+    done: dict[int, WorkspaceChunk] = {}
+    for ev in iter_chunks(job, execution, progress=monitor):
+        done[ev.index] = _from_partial(ev.partial)
+        if progress is not None:
+            progress(job.units[ev.index])
+        prefix = 0
+        while prefix in done:
+            prefix += 1
+        if ev.index >= prefix:
+            continue  # beyond a gap: reported once the gap is filled
+        res = combine_chunks(setup, [done[i] for i in range(prefix)], time.perf_counter() - t0)
+        yield replace(res, timings={**ev.timings.to_dict(), "seconds_setup": t_setup})
+
+
+def estimate_workspace(robot: Any, **kwargs: Any) -> WorkspaceResult:
+    """Run :func:`iter_workspace` to completion and return the final estimate.
+
+    Args:
+        robot: See :func:`iter_workspace`.
+        **kwargs: The keyword arguments of :func:`workspace_setup` and ``progress``.
+
+    Returns:
+        The complete :class:`WorkspaceResult`.
+
+    Raises:
+        InvalidArgumentError: See :func:`workspace_setup`.
+        UnknownNameError: See :func:`workspace_setup`.
+        InputFileError: See :func:`workspace_setup`.
+        ModelError: See :func:`workspace_setup`.
+    """
+    results = list(iter_workspace(robot, **kwargs))
+    return results[-1]  # n_points >= 1 guarantees one chunk
+
+
+def effort_check(
+    robot: Any, efforts: Sequence[int] = (1, 2, 4), **kwargs: Any
+) -> list[WorkspaceResult]:
+    """The same estimate (same cloud, points and seed) at several search efforts.
+
+    A figure resting on a search must not move when the effort doubles: ``W_K`` at 1x, 2x and
+    4x should agree within a standard error.
+
+    Args:
+        robot: See :func:`iter_workspace`.
+        efforts: Effort multipliers.
+        **kwargs: The keyword arguments of :func:`workspace_setup` (not ``effort``) and
+            ``progress``.
+
+    Returns:
+        One complete :class:`WorkspaceResult` per effort.
+
+    Raises:
+        InvalidArgumentError: See :func:`workspace_setup`.
+        ModelError: See :func:`workspace_setup`.
+    """
+    progress = kwargs.pop("progress", None)
+    t0 = time.perf_counter()
+    base = workspace_setup(robot, **kwargs)
+    out = []
+    for e in efforts:
+        setup = replace(base, effort=positive_count(e, "effort"))
+        job = workspace_job(setup)
+        chunks = []
+        for ev in iter_chunks(job):
+            chunks.append(_from_partial(ev.partial))
+            if progress is not None:
+                progress(job.units[ev.index])
+        out.append(combine_chunks(setup, chunks, time.perf_counter() - t0))
+    return out
