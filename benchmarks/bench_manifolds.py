@@ -25,7 +25,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from fault_tolerant_design.analysis.planar.max_k_curve import max_k_curve, reach_limits  # noqa: E402
+from fault_tolerant_design.analysis.planar.curve import max_k_curve, reach_limits  # noqa: E402
 from fault_tolerant_design.analysis.selfmotion.objective import failure_objective  # noqa: E402
 from fault_tolerant_design.analysis.selfmotion.task import as_task  # noqa: E402
 from fault_tolerant_design.analysis.selfmotion.trace_options import TraceOptions  # noqa: E402

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from fault_tolerant_design.analysis.planar.curve import max_k_curve
 from fault_tolerant_design.analysis.planar.global_analysis import load_planar_task
-from fault_tolerant_design.analysis.planar.max_k_curve import max_k_curve
 from fault_tolerant_design.analysis.selfmotion.crosscheck import (
     compare_with_search,
     dense_lower_bound,

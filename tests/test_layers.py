@@ -164,7 +164,9 @@ def third_party_violations(root: Path) -> list[str]:
             layer = layer_of(edge.source) or "errors"
             first = THIRD_PARTY.get(edge.target)
             if first is None:
-                out.append(f"{edge.source}:{edge.line} imports {edge.target!r}, in no THIRD_PARTY row")
+                out.append(
+                    f"{edge.source}:{edge.line} imports {edge.target!r}, in no THIRD_PARTY row"
+                )
             elif RANK.get(layer, 0) < RANK[first]:
                 out.append(
                     f"{edge.source}:{edge.line} imports {edge.target}: layer {NAMES[RANK[layer]]!r} "

@@ -12,8 +12,8 @@ import json
 import numpy as np
 import pytest
 
+from fault_tolerant_design.analysis.planar.curve import max_k_curve, reach_limits
 from fault_tolerant_design.analysis.planar.global_analysis import analyze_planar
-from fault_tolerant_design.analysis.planar.max_k_curve import max_k_curve, reach_limits
 from fault_tolerant_design.analysis.selfmotion.task import EngineTask
 from fault_tolerant_design.cli import main
 from fault_tolerant_design.core.jacobians import named_jacobian

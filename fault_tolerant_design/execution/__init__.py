@@ -9,46 +9,10 @@ bit-identical for any number of workers, completion order or interruption. The j
 
 from __future__ import annotations
 
-from fault_tolerant_design.execution.checkpoint import (
-    CheckpointStore,
-    code_version,
-)
-from fault_tolerant_design.execution.dask_backend import (
-    WORKER_TIMEOUT_S,
-    dask_chunks,
-)
-from fault_tolerant_design.execution.job import (
-    ChunkDone,
-    ChunkedJob,
-    ExecutionConfig,
-    ExecutionTimings,
-    Partial,
-    ProgressUpdate,
-    RunningEstimate,
-    Started,
-    chunk_rng,
-    compute_chunk,
-)
-from fault_tolerant_design.execution.run import (
-    iter_chunks,
-    run_chunked,
-)
+from fault_tolerant_design.execution import checkpoint, dask_backend, job, run
+from fault_tolerant_design.execution.checkpoint import *  # noqa: F403
+from fault_tolerant_design.execution.dask_backend import *  # noqa: F403
+from fault_tolerant_design.execution.job import *  # noqa: F403
+from fault_tolerant_design.execution.run import *  # noqa: F403
 
-__all__ = [
-    "WORKER_TIMEOUT_S",
-    "CheckpointStore",
-    "ChunkDone",
-    "ChunkedJob",
-    "ExecutionConfig",
-    "ExecutionTimings",
-    "Partial",
-    "ProgressUpdate",
-    "RunningEstimate",
-    "Started",
-    "chunk_rng",
-    "code_version",
-    "compute_chunk",
-    "dask_chunks",
-    "iter_chunks",
-    "run_chunked",
-]
+__all__ = [*checkpoint.__all__, *dask_backend.__all__, *job.__all__, *run.__all__]

@@ -18,12 +18,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from fault_tolerant_design.analysis.planar.curve import max_k_curve
 from fault_tolerant_design.analysis.planar.global_analysis import (
     PlanarAnalysis,
     analyze_planar,
     load_planar_task,
 )
-from fault_tolerant_design.analysis.planar.max_k_curve import max_k_curve
 from fault_tolerant_design.design.catalog import catalog_dh
 from fault_tolerant_design.report import published as P
 from fault_tolerant_design.report.base import Comparison, ReportContext, Section, compare

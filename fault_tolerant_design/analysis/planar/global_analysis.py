@@ -1,6 +1,6 @@
 """Global fault tolerance of planar arms: the Table 4 figures (Sections 4.4, 5.4).
 
-:func:`analyze_planar` takes the max-K curve of :func:`~fault_tolerant_design.analysis.planar.max_k_curve.max_k_curve`
+:func:`analyze_planar` takes the max-K curve of :func:`~fault_tolerant_design.analysis.planar.curve.max_k_curve`
 and adds the Table 4 figures: reach, fault-tolerant workspace, the piece containing the design
 point, joint motion per metre along the max-K configurations
 (:mod:`~fault_tolerant_design.analysis.planar.paths`) and the algorithmic singularities
@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.analysis.planar.max_k_curve import (
+from fault_tolerant_design.analysis.planar.curve import (
     MaxKCurve,
     check_planar,
     max_k_curve,

@@ -1,6 +1,6 @@
 """Paths through the max-K configurations of a planar arm (Table 4's joint motion, Section 5.4).
 
-:func:`least_motion_path` chains maximisers of a :class:`~fault_tolerant_design.analysis.planar.max_k_curve.MaxKCurve`
+:func:`least_motion_path` chains maximisers of a :class:`~fault_tolerant_design.analysis.planar.curve.MaxKCurve`
 over a run of distances with the least total joint motion (dynamic programming);
 :func:`local_K` follows the locally optimal configuration from a start without jumps.
 Angles in [rad].
@@ -14,7 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from fault_tolerant_design.analysis.planar.max_k_curve import MaxKCurve
+from fault_tolerant_design.analysis.planar.curve import MaxKCurve
 from fault_tolerant_design.analysis.selfmotion.maximize import MaximizeResult, maximize_on_manifold
 from fault_tolerant_design.analysis.selfmotion.task import TaskKinematics, wrap_angle
 from fault_tolerant_design.arrays import FloatArray

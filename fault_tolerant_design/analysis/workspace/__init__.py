@@ -7,48 +7,10 @@ layer (:mod:`.estimate`).
 
 from __future__ import annotations
 
-from fault_tolerant_design.analysis.workspace.chunks import (
-    WorkspaceChunk,
-    WorkspaceSetup,
-    combine_chunks,
-    evaluate_chunk,
-    evaluate_points,
-    workspace_setup,
-)
-from fault_tolerant_design.analysis.workspace.estimate import (
-    effort_check,
-    estimate_workspace,
-    iter_workspace,
-    workspace_job,
-)
-from fault_tolerant_design.analysis.workspace.result import (
-    WorkspaceResult,
-)
-from fault_tolerant_design.analysis.workspace.setup import (
-    WorkspaceCloud,
-    ball_points,
-    max_reach,
-    uniform_ball,
-    workspace_cloud,
-    workspace_task,
-)
+from fault_tolerant_design.analysis.workspace import chunks, estimate, result, setup
+from fault_tolerant_design.analysis.workspace.chunks import *  # noqa: F403
+from fault_tolerant_design.analysis.workspace.estimate import *  # noqa: F403
+from fault_tolerant_design.analysis.workspace.result import *  # noqa: F403
+from fault_tolerant_design.analysis.workspace.setup import *  # noqa: F403
 
-__all__ = [
-    "WorkspaceChunk",
-    "WorkspaceCloud",
-    "WorkspaceResult",
-    "WorkspaceSetup",
-    "ball_points",
-    "combine_chunks",
-    "effort_check",
-    "estimate_workspace",
-    "evaluate_chunk",
-    "evaluate_points",
-    "iter_workspace",
-    "max_reach",
-    "uniform_ball",
-    "workspace_cloud",
-    "workspace_job",
-    "workspace_setup",
-    "workspace_task",
-]
+__all__ = [*chunks.__all__, *estimate.__all__, *result.__all__, *setup.__all__]
