@@ -38,10 +38,10 @@ from fault_tolerant_design.design import (
     planar,
     planar_designs,
     reference_designs,
-    urdf_dh,
 )
 from fault_tolerant_design.design.catalog import CATALOG_DIR
 from fault_tolerant_design.design.dh import DHTable
+from fault_tolerant_design.engine import urdf_dh
 from fault_tolerant_design.errors import (
     DHError,
     FaultTolerantDesignError,
@@ -69,7 +69,6 @@ SWEPT_MODULES = (
     planar_designs,
     catalog,
     reference_designs,
-    urdf_dh,
 )
 api = SimpleNamespace(
     **{name: getattr(mod, name) for mod in reversed(SWEPT_MODULES) for name in mod.__all__},
