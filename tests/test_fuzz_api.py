@@ -69,6 +69,7 @@ SWEPT_MODULES = (
     planar_designs,
     catalog,
     reference_designs,
+    urdf_dh,
 )
 api = SimpleNamespace(
     **{name: getattr(mod, name) for mod in reversed(SWEPT_MODULES) for name in mod.__all__},

@@ -171,18 +171,18 @@ def test_module_all_sorted_and_lazy():
     import subprocess
     import sys
 
-    from fault_tolerant_design.analysis import (
-        ik,
-        manifold_max,
-        manifold_search,
-        manifolds,
-        objective,
-        tasks,
-    )
     from fault_tolerant_design.analysis.planar import global_analysis as planar_analysis
+    from fault_tolerant_design.analysis.selfmotion import (
+        ik,
+        maximize,
+        objective,
+        search,
+        task,
+        tracer,
+    )
     from fault_tolerant_design.report import plot_planar as plotting
 
-    mods = (manifolds, manifold_max, manifold_search, objective, tasks, ik, planar_analysis)
+    mods = (tracer, maximize, search, objective, task, ik, planar_analysis)
     for mod in (*mods, plotting):
         assert list(mod.__all__) == sorted(mod.__all__)
         for name in mod.__all__:
