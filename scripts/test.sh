@@ -23,5 +23,9 @@ fi
 .venv/bin/ruff check .
 .venv/bin/ruff format --check .
 .venv/bin/mypy
+# the API reference and guides (mkdocs.yml), warnings as errors, into a throwaway directory
+site_tmp=$(mktemp -d)
+NO_MKDOCS_2_WARNING=1 .venv/bin/mkdocs build --strict --quiet --site-dir "$site_tmp"
+rm -rf "$site_tmp"
 # every test, the slow ones too (the bare `pytest` default skips them)
 .venv/bin/python -m pytest -n 2 -q -m "slow or not slow" "$@"
