@@ -69,7 +69,14 @@ class DHError(FaultTolerantDesignError, ValueError):
 
 
 class URDFError(FaultTolerantDesignError, ValueError):
-    """A URDF is not a serial revolute arm (prismatic, floating or mimic joints, a branching tree)."""
+    """A URDF fails the input gate (:mod:`fault_tolerant_design.engine.urdf_input`).
+
+    Raised for text that is not UTF-8 or well-formed XML, declared entities, unknown joint types,
+    missing or duplicate links and joints, loops, zero or non-finite axes, origins beyond
+    ``MAX_URDF_LENGTH`` / ``MAX_URDF_ANGLE``, revolute or prismatic limits without
+    ``lower < upper``, no movable (revolute, continuous or prismatic) joint, a mimic joint on the
+    chain that moves the tool, or a model Pinocchio cannot build. Prismatic joints are accepted.
+    """
 
 
 class ModelError(FaultTolerantDesignError, ValueError):

@@ -3,7 +3,7 @@
 ``ftd trajectory ROBOT [--axis x|y|z] [--span A:B] [--step DS] [--seed S] [--limits FILE |
 --ignore-limits] [--json]`` prints, for the search over all self-motion manifolds, gradient
 projection and the pseudoinverse (each from the design configuration), ``K`` and the joint
-displacement between adjacent path points, within the URDF joint limits (issue 17).
+displacement between adjacent path points, within the URDF joint limits (docs/engine.md).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """``--limits FILE`` and ``--ignore-limits``: the joint-limit options of the analysis commands.
 
-Shared by ``ftd analyze``, ``ftd workspace`` and ``ftd volumes`` (issue 17 contract). Limits are
+Shared by ``ftd analyze``, ``ftd workspace`` and ``ftd volumes`` (one contract, docs/engine.md). Limits are
 read from the URDF by default (:mod:`fault_tolerant_design.engine.limits`); ``--limits`` replaces
 named joints' ranges (JSON ``{"joint": [lower, upper]}`` [rad]); ``--ignore-limits`` lets every
 bounded joint turn freely, which reproduces the figures computed before limits were enforced.

@@ -2,7 +2,7 @@
 
 The reference optimises ``K`` (eq 5), the worst-case ``sigma_m`` after locked joints; its Chapter
 2 notes that any local measure defines an optimal Jacobian the same way. This module makes the
-measure a parameter (issue 17):
+measure a parameter (docs/core.md, Other local measures):
 
 * ``"k"`` -- :func:`~fault_tolerant_design.core.measures.fault_tolerance_index`;
 * ``"relative-manipulability"`` -- the worst-case ratio of Yoshikawa manipulabilities

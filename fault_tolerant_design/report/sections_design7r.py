@@ -1,4 +1,4 @@
-"""Report sections of the 7R design route (issue 13): synthesis and the equivalence study
+"""Report sections of the 7R design route (docs/design7r.md): synthesis and the equivalence study
 (Section 7.2, 8.2, 6 x 8), all column orders (Section 7.4.1, Figure 32, Tables 13-15's R_max) and the
 anthropomorphic sizing (Section 7.4.2)."""
 

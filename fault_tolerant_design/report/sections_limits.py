@@ -1,4 +1,4 @@
-"""Beyond the reference: joint limits (issue 17). Panda and xArm7 with and without their limits.
+"""Beyond the reference: joint limits (docs/engine.md). Panda and xArm7 with and without their limits.
 
 The reference lets every joint turn freely; a real arm cannot. For the two example-robot-data
 arms, each with its URDF limits and with ``--ignore-limits``

@@ -1,4 +1,4 @@
-"""Beyond the reference: pluggable local measures (issue 17). The Table 8 arm under K and under
+"""Beyond the reference: pluggable local measures (docs/core.md). The Table 8 arm under K and under
 relative manipulability.
 
 The reference optimises ``K``; its Chapter 2 notes that any local measure defines an optimal

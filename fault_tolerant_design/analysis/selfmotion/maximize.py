@@ -4,7 +4,7 @@
 spaces of dimension 1 or 2, many configurations at once, holding each task point with
 :func:`~fault_tolerant_design.analysis.selfmotion.ik.project`. ``K`` is any
 :class:`~fault_tolerant_design.analysis.selfmotion.objective.KObjective` (default: the failure sets of
-``failures`` / ``only``; another local measure with ``measure``, issue 17). Null-space
+``failures`` / ``only``; another local measure with ``measure``, docs/core.md). Null-space
 gradients are the objective's closed-form ``null_derivative`` where it offers one (relative
 manipulability on engine tasks), central differences of its per-set values otherwise (``K``,
 user callables: the step is accepted only if the value increases, so a measure without a

@@ -8,7 +8,7 @@ picks the engine's compiled route for an :class:`~fault_tolerant_design.analysis
 and :func:`~fault_tolerant_design.core.measures.sigma_after_failure` on the Jacobian otherwise;
 any object with the same two members plugs in.
 
-Other local measures (issue 17, :mod:`~fault_tolerant_design.core.local_measures`) plug in the
+Other local measures (Chapter 2's remark, :mod:`~fault_tolerant_design.core.local_measures`) plug in the
 same way through ``failure_objective(..., measure=...)``, which returns a
 :class:`MeasureObjective`: relative manipulability has one value per failure set
 (``prod sigma(^F J) / prod sigma(J)``, minimum over the sets), a user callable one value per
@@ -126,7 +126,7 @@ class FailureObjective:
 
 @dataclass(frozen=True)
 class MeasureObjective:
-    """A local measure other than ``K`` as a :class:`KObjective` (issue 17).
+    """A local measure other than ``K`` as a :class:`KObjective` (docs/core.md).
 
     Attributes:
         measure: ``"relative-manipulability"`` or a callable ``(B, m, n) -> (B,)``.

@@ -25,7 +25,7 @@ converged it is:
 :func:`max_k_on_manifolds` is the whole pipeline for many targets (positions or full poses).
 
 The maximised function is ``K`` by default; ``measure="relative-manipulability"`` or a callable
-on a Jacobian stack (issue 17, :mod:`~fault_tolerant_design.core.local_measures`) swaps in
+on a Jacobian stack (Chapter 2's remark, :mod:`~fault_tolerant_design.core.local_measures`) swaps in
 another local measure everywhere -- the traced samples, the threshold, the polish (closed-form
 null-space gradients where the measure has them, finite differences otherwise) -- and the
 fields named ``K`` then hold that measure.

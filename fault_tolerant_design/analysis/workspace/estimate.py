@@ -17,7 +17,7 @@ Section 6.4 of the reference, for spatial positioning arms with a one-dimensiona
    the run reports the mean number of manifolds per point and the fraction of points whose
    search stopped on the effort cap.
 
-**Other local measures** (issue 17): with ``measure="relative-manipulability"`` (or a callable
+**Other local measures** (docs/core.md): with ``measure="relative-manipulability"`` (or a callable
 on a Jacobian stack, :mod:`~fault_tolerant_design.core.local_measures`) the search maximises
 that measure over the manifolds instead of ``K`` and the same rule counts a point as fault
 tolerant: its best value over all manifolds is ``>= gamma k_max``. ``k_max`` is the reference
