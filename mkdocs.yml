@@ -66,6 +66,7 @@ nav:
       - Architecture: architecture.md
       - Errata: errata.md
   - API reference:
+      - Facade: api/facade.md
       - Leaf utilities: api/utilities.md
       - execution: api/execution.md
       - core: api/core.md
