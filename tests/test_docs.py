@@ -206,11 +206,35 @@ _SHORT_DOTTED = re.compile(rf"`((?:{_LAYERS})(?:\.[A-Za-z_]\w*)+)")
 _SHORT_FILE = re.compile(rf"`((?:{_LAYERS})(?:/[A-Za-z_]\w*)+)/?`")
 
 
+def _modules_by_stem() -> dict[str, list[str]]:
+    """Module or sub-package name -> the dotted modules of that name (``search`` -> ``...selfmotion.search``)."""
+    out: dict[str, list[str]] = {}
+    for f in PACKAGE.rglob("*.py"):
+        rel = f.relative_to(PACKAGE).with_suffix("")
+        parts = rel.parts[:-1] if rel.name == "__init__" else rel.parts
+        if parts and not parts[-1].startswith("_"):
+            out.setdefault(parts[-1], []).append("fault_tolerant_design." + ".".join(parts))
+    return out
+
+
+# names that are also variables in the guides' prose (`dh.design_q`, `model.jointPlacements`)
+_NOT_MODULES = {"dh", "model", "report", "ftd", "kin", "robot", "sol", "des", "rep"}
+_MEMBER = re.compile(r"`([A-Za-z_]\w*)((?:\.[A-Za-z_]\w*)+)")
+
+
 def test_short_module_paths_resolve():
-    """`design.positioning` and `core/measures` in backticks name modules (or their members)."""
+    """`design.positioning`, `search.max_k_on_manifolds`, `core/measures` name what exists."""
+    stems = _modules_by_stem()
     missing = []
     for p in PAGES:
         text = p.read_text()
+        for head, rest in sorted(set(_MEMBER.findall(text))):
+            if rest == ".py":  # a bare file name: a module of the package or a file of the repo
+                if head not in stems and not any(ROOT.glob(f"[!.]*/**/{head}.py")):
+                    missing.append(f"{p.relative_to(ROOT)}: {head}{rest}")
+            elif head in stems and head not in _NOT_MODULES and not rest.endswith((".md", ".html")):
+                if not any(_resolves(mod + rest) for mod in stems[head]):
+                    missing.append(f"{p.relative_to(ROOT)}: {head}{rest}")
         for m in sorted(set(_SHORT_DOTTED.findall(text))):
             if m.endswith((".md", ".html", ".json")):  # the report's output files
                 continue
