@@ -3,7 +3,8 @@
 mkdocstrings renders Markdown, so a role arrives as ``:func:<code>name</code>``. This hook drops
 the role; a full dotted path (``fault_tolerant_design.x.y``, ``~`` shows its last part only)
 becomes an optional cross-reference, which autorefs turns into a link when the object has a page
-and leaves as code otherwise (never a warning).
+and leaves as code otherwise (never a warning). A paragraph ending in reST's literal-block marker
+``::`` ends in one colon.
 """
 
 from __future__ import annotations
@@ -24,4 +25,4 @@ def _replace(match: re.Match[str]) -> str:
 
 def on_page_content(html: str, **kwargs: Any) -> str:
     """Rewrite every Sphinx role of a rendered page (see the module docstring)."""
-    return _ROLE.sub(_replace, html)
+    return _ROLE.sub(_replace, html).replace("::</p>", ":</p>")
