@@ -4,6 +4,7 @@
   one namespace, in a temporary working directory; a failure names the page and the block. A
   block that cannot run here (a Dask cluster, a live MeshCat server) is preceded by
   ``<!-- no-run: reason -->``; every other block runs.
+- No docstring or page cites a tracker number ("issue N").
 - Every dotted path ``fault_tolerant_design.x.y`` and every file path ``x/y.py`` in the pages
   (the API pages' ``:::`` directives included) resolves to a real module, object or file.
 - docs/architecture.md's module table lists every public module of the package, and the API
@@ -12,6 +13,7 @@
 
 from __future__ import annotations
 
+import ast
 import importlib
 import re
 from dataclasses import dataclass
@@ -246,3 +248,18 @@ def test_short_module_paths_resolve():
             if not ((PACKAGE / (m + ".py")).exists() or (PACKAGE / m).is_dir()):
                 missing.append(f"{p.relative_to(ROOT)}: {m}")
     assert not missing, "stale module paths in the docs:\n" + "\n".join(missing)
+
+
+_ISSUE = re.compile(r"\bissues? #?\d+", re.I)
+
+
+def test_no_tracker_numbers():
+    """Docstrings and guides cite the reference's sections and the docs, never "issue N"."""
+    found = [f"{p.relative_to(ROOT)}" for p in PAGES if _ISSUE.search(p.read_text())]
+    for f in sorted(PACKAGE.rglob("*.py")):
+        for node in ast.walk(ast.parse(f.read_text())):
+            if isinstance(node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef):
+                doc = ast.get_docstring(node) or ""
+                if _ISSUE.search(doc):
+                    found.append(f"{f.relative_to(ROOT)}: {getattr(node, 'name', '<module>')}")
+    assert not found, "tracker numbers in docstrings or docs:\n" + "\n".join(found)
