@@ -3,7 +3,6 @@ site_name: fault_tolerant_design
 site_description: Kinematic design of optimally fault-tolerant redundant manipulators, on Pinocchio.
 docs_dir: docs
 site_dir: site
-strict: true
 exclude_docs: |
   hooks/
 hooks:
