@@ -10,6 +10,7 @@ from __future__ import annotations
 import inspect
 import math
 import signal
+import typing
 import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -69,6 +70,7 @@ SWEPT_MODULES = (
     planar_designs,
     catalog,
     reference_designs,
+    urdf_dh,
 )
 api = SimpleNamespace(
     **{name: getattr(mod, name) for mod in reversed(SWEPT_MODULES) for name in mod.__all__},
@@ -417,19 +419,22 @@ _TYPE_BAD = [_BAD[i] for i in (0, 1, 4, 5, 7, 10)]  # nan, inf, {}, ragged, obje
 
 
 def _functions() -> list[str]:
-    """Exported functions of ``fault_tolerant_design.__all__`` and of the core/design modules."""
+    """Exported functions of ``fault_tolerant_design.__all__`` and of the core/design modules
+    (type aliases such as ``Literal[...]`` are callable but are not functions)."""
     out = []
     for mod in SWEPT_MODULES:
         for name in mod.__all__:
             obj = getattr(mod, name)
-            if callable(obj) and not inspect.isclass(obj) and name not in out:
+            alias = typing.get_origin(obj) is not None
+            if callable(obj) and not inspect.isclass(obj) and not alias and name not in out:
                 out.append(name)
     return sorted(out)
 
 
-@pytest.mark.parametrize("name", _functions())
-def test_exported_functions_raise_only_our_errors(name):
-    fn = getattr(api, name)
+def _sweep_calls(fn: Callable[..., Any]) -> list[tuple[tuple[Any, ...], dict[str, Any]]]:
+    """The calls the sweep makes of ``fn``: every required argument bad at once; with no
+    required argument, the first optional one set to a value no parameter accepts; with no
+    argument at all, one plain call."""
     params = inspect.signature(fn).parameters.values()
     required = [
         p
@@ -437,25 +442,55 @@ def test_exported_functions_raise_only_our_errors(name):
         if p.default is p.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)
     ]
     optional = [p for p in params if p.default is not p.empty and p.kind is not p.VAR_KEYWORD]
+    calls: list[tuple[tuple[Any, ...], dict[str, Any]]] = []
     for bad in _BAD:
-        calls: list[tuple[tuple[Any, ...], dict[str, Any]]] = []
         if required:
             calls.append(((bad,) * len(required), {}))
         elif optional and any(bad is t for t in _TYPE_BAD):  # a value no parameter accepts
             calls.append(((), {optional[0].name: bad}))
-        for args, kwargs in calls:
-            try:
-                with warnings.catch_warnings(), time_limit(30):
-                    warnings.simplefilter("ignore")
-                    r = fn(*args, **kwargs)
-                    if hasattr(r, "__next__"):
-                        next(r)
-            except FaultTolerantDesignError:
-                pass
-            except _Hang:  # pragma: no cover - the failure being tested for
-                pytest.fail(f"{name}(*{args!r:.60}, **{kwargs!r:.60}) did not return within 30 s")
-            except Exception as exc:
-                pytest.fail(f"{name}({bad!r:.40}) raised {type(exc).__name__}: {exc}")
+    if not calls and not required and not optional:
+        calls.append(((), {}))  # a zero-argument function: it must run or raise our error
+    return calls
+
+
+#: Fewest functions, and fewest calls in all, the sweep must make (58 functions and 646 calls
+#: when written): an export list or signature change that empties the sweep fails here.
+_MIN_SWEPT_FUNCTIONS = 50
+_MIN_SWEPT_CALLS = 500
+
+
+def test_the_sweep_calls_every_function():
+    names = _functions()
+    assert len(names) >= _MIN_SWEPT_FUNCTIONS, names
+    counts = {name: len(_sweep_calls(getattr(api, name))) for name in names}
+    assert not [n for n, c in counts.items() if c == 0], "functions the sweep would not call"
+    assert sum(counts.values()) >= _MIN_SWEPT_CALLS, counts
+
+
+@pytest.mark.parametrize("name", _functions())
+def test_exported_functions_raise_only_our_errors(name):
+    fn = getattr(api, name)
+    made = 0
+    for args, kwargs in _sweep_calls(fn):
+        # A plain call may do the function's whole work (catalog_designs builds every design,
+        # about 15 s of CPU, cached for the session); a bad argument must be refused at once.
+        limit = 120 if not args and not kwargs else 30
+        try:
+            with warnings.catch_warnings(), time_limit(limit):
+                warnings.simplefilter("ignore")
+                made += 1
+                r = fn(*args, **kwargs)
+                if hasattr(r, "__next__"):
+                    next(r)
+        except FaultTolerantDesignError:
+            pass
+        except _Hang:  # pragma: no cover - the failure being tested for
+            pytest.fail(f"{name}(*{args!r:.60}, **{kwargs!r:.60}) did not return in {limit} s")
+        except Exception as exc:
+            pytest.fail(
+                f"{name}(*{args!r:.40}, **{kwargs!r:.40}) raised {type(exc).__name__}: {exc}"
+            )
+    assert made >= 1, f"the sweep called {name} not once"
 
 
 # Keyword sweeps of the main entry points: one bad keyword at a time, everything else valid.
