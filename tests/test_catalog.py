@@ -38,6 +38,8 @@ from fault_tolerant_design.report import published as P
 CHECK_URDF = shutil.which("check_urdf") or str(Path(sys.executable).parent / "check_urdf")
 NAMES = catalog_names()
 DESIGNS = catalog_designs()
+# The parametrized tests below run once per name: an empty catalog must fail, not skip them.
+assert len(NAMES) >= 32, f"the catalog lists {len(NAMES)} designs, expected 32"
 TASK_ROWS = {"planar": [0, 1], "position": [0, 1, 2], "full": list(range(6))}
 
 

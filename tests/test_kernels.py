@@ -43,7 +43,7 @@ def test_matches_pinocchio(name):
 
 def test_matches_pinocchio_on_every_catalog_arm():
     names = catalog_names()
-    assert {"modified_arm", "pa10", "7r_eq98"} <= set(names)
+    assert len(names) >= 32 and {"modified_arm", "pa10", "7r_eq98"} <= set(names)
     for name in names:
         _check_against_pinocchio(load_robot(name), 6)
 

@@ -155,7 +155,9 @@ def test_no_catalog_arm_has_an_active_limit():
     the reference (no clamping, no limit ends); ``--ignore-limits`` leaves them as they are."""
     from fault_tolerant_design.design.catalog import catalog_names
 
-    for name in catalog_names():
+    names = catalog_names()
+    assert len(names) >= 32, names  # an empty catalog must fail, not pass vacuously
+    for name in names:
         arm = load_robot(name)
         lo, hi = robot_limits(arm)
         # only a prismatic joint's stroke bounds a catalog arm (a slide cannot turn)

@@ -165,7 +165,9 @@ def test_routes_agree(shape):
 
 def test_numba_route_agrees():
     # The compiled route (compiled on first use) against SVD, including singular inputs.
-    pytest.importorskip("numba")
+    import numba  # a hard dependency: a broken install fails here, it is not skipped
+
+    assert numba.__version__
     rng = np.random.default_rng(21)
     cases = [rng.standard_normal(s) for s in ((200, 6, 7), (50, 2, 3), (20, 1, 3), (30, 3, 5))]
     iso = np.linalg.qr(rng.standard_normal((20, 7, 7)))[0][:, :6, :]

@@ -15,8 +15,9 @@ def test_there_are_at_least_three_notebooks():
 @pytest.mark.slow  # over 20 s for the planar and positioning notebooks
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
 def test_notebook_executes(path, monkeypatch):
-    nbformat = pytest.importorskip("nbformat")
-    nbclient = pytest.importorskip("nbclient")
+    import nbclient  # the dev extra: a missing one fails, it is not skipped
+    import nbformat
+
     monkeypatch.setenv("FTD_QUICK", "1")
     monkeypatch.setenv("PYTHONPATH", str(ROOT))
     nb = nbformat.read(path, as_version=4)

@@ -191,7 +191,8 @@ def test_planar_roundtrip(seed, n):
 
 def test_planar_jacobian_against_pinocchio():
     # Pinocchio checks the home-grown planar kinematics (eq 8).
-    pin = pytest.importorskip("pinocchio")
+    import pinocchio as pin
+
     rng = np.random.default_rng(11)
     a = rng.uniform(0.2, 1.5, 4)
     model = pin.Model()
