@@ -43,7 +43,7 @@ def _largest_reach(parts: Sequence[Partial]) -> RunningEstimate:
     return RunningEstimate("max R_max [m]", r, r, r)
 
 
-def column_order_job(plan: ColumnOrderPlan) -> ChunkedJob:
+def column_order_job(plan: ColumnOrderPlan) -> ChunkedJob[ColumnOrderPlan]:
     """The sweep as a :class:`~fault_tolerant_design.execution.ChunkedJob`.
 
     Its parameters fingerprint the plan: the solved Jacobian, the orders and the reach cloud

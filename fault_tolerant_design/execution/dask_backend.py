@@ -17,6 +17,7 @@ from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.execution.checkpoint import code_version
 from fault_tolerant_design.execution.job import (
     ChunkedJob,
+    ContextT,
     ExecutionConfig,
     Partial,
     Started,
@@ -30,7 +31,7 @@ __all__ = ["WORKER_TIMEOUT_S", "dask_chunks"]
 WORKER_TIMEOUT_S = 120.0
 
 
-def _warm(warmup: Callable[[Any], None], context: Any) -> str:
+def _warm(warmup: Callable[[ContextT], None], context: ContextT) -> str:
     """Warm a worker up; returns its code version (checked against the client's)."""
     warmup(context)
     return code_version()
@@ -73,7 +74,7 @@ def _connect(cfg: ExecutionConfig) -> tuple[Any, Any]:
     return client, None
 
 
-def _ship(client: Any, job: ChunkedJob) -> Any:
+def _ship(client: Any, job: ChunkedJob[ContextT]) -> Any:
     """Scatter the context to every worker, warm them up and check their code version."""
     ctx = client.scatter(job.context, broadcast=True, hash=False)
     warmup = job.warmup if job.warmup is not None else _no_warmup
@@ -93,12 +94,12 @@ def _ship(client: Any, job: ChunkedJob) -> Any:
     return ctx
 
 
-def _no_warmup(context: Any) -> None:
+def _no_warmup(context: object) -> None:
     """Default warm-up: nothing."""
 
 
 def dask_chunks(
-    job: ChunkedJob, cfg: ExecutionConfig, todo: list[int]
+    job: ChunkedJob[ContextT], cfg: ExecutionConfig, todo: list[int]
 ) -> Iterator[Started | tuple[int, Partial]]:
     from distributed import as_completed
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Generic, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,6 +18,7 @@ from fault_tolerant_design.errors import InvalidArgumentError
 __all__ = [
     "ChunkDone",
     "ChunkedJob",
+    "ContextT",
     "ExecutionConfig",
     "ExecutionTimings",
     "Partial",
@@ -30,6 +31,8 @@ __all__ = [
 
 #: A chunk's partial result: named NumPy arrays (summed or concatenated by the job's combine).
 Partial = dict[str, NDArray[Any]]
+#: The type of a job's shared context (what its chunks read).
+ContextT = TypeVar("ContextT")
 
 
 def chunk_rng(seed: int, index: int) -> np.random.Generator:
@@ -96,8 +99,8 @@ class ProgressUpdate:
 
 
 @dataclass(frozen=True)
-class ChunkedJob:
-    """A Monte Carlo job as pure chunks plus the data they share.
+class ChunkedJob(Generic[ContextT]):
+    """A Monte Carlo job as pure chunks plus the data they share (``ContextT``: their type).
 
     Attributes:
         name: Job name (e.g. ``"workspace"``); checkpoints of another job are refused.
@@ -117,12 +120,12 @@ class ChunkedJob:
     seed: int
     units: tuple[int, ...]
     params: Mapping[str, Any]
-    context: Any = field(repr=False)
-    chunk: Callable[[Any, int, np.random.Generator], Partial] = field(repr=False)
+    context: ContextT = field(repr=False)
+    chunk: Callable[[ContextT, int, np.random.Generator], Partial] = field(repr=False)
     estimate: Callable[[Sequence[Partial]], RunningEstimate] | None = field(
         default=None, repr=False
     )
-    warmup: Callable[[Any], None] | None = field(default=None, repr=False)
+    warmup: Callable[[ContextT], None] | None = field(default=None, repr=False)
 
     @property
     def n_chunks(self) -> int:
@@ -231,8 +234,8 @@ class ChunkDone:
 
 
 def compute_chunk(
-    chunk: Callable[[Any, int, np.random.Generator], Partial],
-    context: Any,
+    chunk: Callable[[ContextT, int, np.random.Generator], Partial],
+    context: ContextT,
     seed: int,
     index: int,
 ) -> Partial:

@@ -41,6 +41,7 @@ from fault_tolerant_design.execution.dask_backend import dask_chunks
 from fault_tolerant_design.execution.job import (
     ChunkDone,
     ChunkedJob,
+    ContextT,
     ExecutionConfig,
     ExecutionTimings,
     Partial,
@@ -52,7 +53,7 @@ from fault_tolerant_design.execution.job import (
 __all__ = ["iter_chunks", "run_chunked"]
 
 
-def _validate_job(job: ChunkedJob) -> None:
+def _validate_job(job: ChunkedJob[ContextT]) -> None:
     if job.n_chunks < 1 or any(int(u) < 1 for u in job.units):
         raise InvalidArgumentError(
             f"a job needs at least one chunk of at least one unit; got units {job.units!r}",
@@ -61,7 +62,7 @@ def _validate_job(job: ChunkedJob) -> None:
 
 
 def iter_chunks(
-    job: ChunkedJob,
+    job: ChunkedJob[ContextT],
     config: ExecutionConfig | None = None,
     *,
     progress: Callable[[ProgressUpdate], None] | None = None,
@@ -130,7 +131,7 @@ def iter_chunks(
 
 
 def run_chunked(
-    job: ChunkedJob,
+    job: ChunkedJob[ContextT],
     config: ExecutionConfig | None = None,
     *,
     progress: Callable[[ProgressUpdate], None] | None = None,
@@ -164,7 +165,9 @@ def run_chunked(
 class _Progress:
     """Accumulates finished chunks for :class:`~fault_tolerant_design.execution.job.ProgressUpdate` events."""
 
-    def __init__(self, job: ChunkedJob, callback: Callable[[ProgressUpdate], None] | None):
+    def __init__(
+        self, job: ChunkedJob[ContextT], callback: Callable[[ProgressUpdate], None] | None
+    ):
         self.job = job
         self.callback = callback
         self.parts: list[Partial] = []
@@ -190,7 +193,7 @@ class _Progress:
         )
 
 
-def _open_store(job: ChunkedJob, cfg: ExecutionConfig) -> CheckpointStore | None:
+def _open_store(job: ChunkedJob[ContextT], cfg: ExecutionConfig) -> CheckpointStore | None:
     manifest = {
         "job": job.name,
         "seed": int(job.seed),
@@ -207,7 +210,7 @@ def _open_store(job: ChunkedJob, cfg: ExecutionConfig) -> CheckpointStore | None
 
 
 def _local_chunks(
-    job: ChunkedJob, cfg: ExecutionConfig, todo: list[int]
+    job: ChunkedJob[ContextT], cfg: ExecutionConfig, todo: list[int]
 ) -> Iterator[Started | tuple[int, Partial]]:
     yield Started(1, 0.0)
     for i in todo:

@@ -131,7 +131,7 @@ def volume_chunk(ctx: VolumeContext, index: int, rng: np.random.Generator) -> di
     }
 
 
-def volumes_job(ctx: VolumeContext, n_chunks: int) -> ChunkedJob:
+def volumes_job(ctx: VolumeContext, n_chunks: int) -> ChunkedJob[VolumeContext]:
     """The estimate as a job of the execution layer: chunk ``i`` is :func:`volume_chunk`.
 
     Its parameters (recorded in checkpoints) are the settings plus a SHA-256 of the cloud

@@ -82,7 +82,7 @@ __all__ = [
 ]
 
 
-def workspace_job(setup: WorkspaceSetup) -> ChunkedJob:
+def workspace_job(setup: WorkspaceSetup) -> ChunkedJob[WorkspaceSetup]:
     """The estimate as a job of the execution layer: chunk ``i`` is :func:`evaluate_chunk`.
 
     Its parameters (recorded in checkpoints) fingerprint the setup: the counts and settings
