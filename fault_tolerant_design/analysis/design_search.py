@@ -11,12 +11,12 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Unpack
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fault_tolerant_design.analysis.workspace.estimate import estimate_workspace
+from fault_tolerant_design.analysis.workspace.estimate import WorkspaceOptions, estimate_workspace
 from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
 from fault_tolerant_design.design.positioning import positioning_design
 from fault_tolerant_design.design.robot_groups import group8_arms
@@ -27,7 +27,7 @@ from fault_tolerant_design.validation import positive_count
 __all__ = ["Group8Search", "evaluate_design", "search_group8"]
 
 
-def evaluate_design(beta: ArrayLike, **kwargs: Any) -> WorkspaceResult:
+def evaluate_design(beta: ArrayLike, **kwargs: Unpack[WorkspaceOptions]) -> WorkspaceResult:
     """:func:`estimate_workspace` of the Chapter 6 family member ``beta``.
 
     Args:
@@ -101,7 +101,6 @@ def search_group8(
         )
     refine_top = positive_count(refine_top, "refine_top")
     seed_used = int(DEFAULT_SEED if seed is None else seed)
-    kw = {"n_cloud": n_cloud, "seed": seed_used}
     grid: list[tuple[float, tuple[int, int, int], float]] = []
     cache: dict[tuple[float, tuple[int, int, int]], float] = {}
 
@@ -114,7 +113,7 @@ def search_group8(
                 continue
             if key in cache:
                 continue
-            r = evaluate_design(arm.beta, n_points=n_points_coarse, **kw)
+            r = evaluate_design(arm.beta, n_points=n_points_coarse, n_cloud=n_cloud, seed=seed_used)
             w = -1.0 if math.isnan(r.W_K) else r.W_K
             cache[key] = w
             grid.append((b1, arm.branch, w))
@@ -130,5 +129,5 @@ def search_group8(
             run(b1 + off * fine, branch)
     (b1, branch), _ = max(cache.items(), key=lambda kv: kv[1])
     arm = next(a for a in group8_arms(math.radians(b1)) if a.branch == branch)
-    final = evaluate_design(arm.beta, n_points=n_points, **kw)
+    final = evaluate_design(arm.beta, n_points=n_points, n_cloud=n_cloud, seed=seed_used)
     return Group8Search(arm.beta_deg, branch, final, tuple(grid), seed_used)

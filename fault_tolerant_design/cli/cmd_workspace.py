@@ -35,6 +35,7 @@ from .execution_options import (
 from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
 if TYPE_CHECKING:
+    from fault_tolerant_design.analysis.selfmotion.task import TaskKinematics
     from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
 
 
@@ -231,7 +232,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _effort_check(
-    task: object, args: argparse.Namespace, main: WorkspaceResult
+    task: TaskKinematics, args: argparse.Namespace, main: WorkspaceResult
 ) -> list[dict[str, float]]:
     """W_K at 1x, 2x and 4x effort on the same points (the main run counts for its effort)."""
     from fault_tolerant_design.analysis.workspace.estimate import effort_check
@@ -246,7 +247,7 @@ def _effort_check(
             gamma=args.gamma,
             k_max=main.k_max,
             seed=args.seed,
-            measure=main.measure,
+            measure=check_measure(main.measure),
             search=args.search,
             progress=advance,
         )

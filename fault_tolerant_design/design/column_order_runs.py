@@ -12,9 +12,10 @@ from __future__ import annotations
 
 import hashlib
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TypedDict, Unpack
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from fault_tolerant_design.design.column_orders import (
     DEFAULT_TIE_TOLERANCE,
@@ -35,7 +36,18 @@ from fault_tolerant_design.execution import (
     run_chunked,
 )
 
-__all__ = ["column_order_job", "run_column_order_sweep"]
+__all__ = ["ColumnOrderOptions", "column_order_job", "run_column_order_sweep"]
+
+
+class ColumnOrderOptions(TypedDict, total=False):
+    """The keyword arguments of :func:`~fault_tolerant_design.design.column_orders.plan_column_orders`."""
+
+    limit: int | None
+    cloud: int
+    candidates: int
+    seed: int | None
+    tolerance: float
+    chunk: int
 
 
 def _largest_reach(parts: Sequence[Partial]) -> RunningEstimate:
@@ -76,12 +88,12 @@ def column_order_job(plan: ColumnOrderPlan) -> ChunkedJob[ColumnOrderPlan]:
 
 
 def run_column_order_sweep(
-    J: Any,
+    J: ArrayLike,
     *,
     tie_tolerance: float = DEFAULT_TIE_TOLERANCE,
     execution: ExecutionConfig | None = None,
     monitor: Callable[[ProgressUpdate], None] | None = None,
-    **plan_kwargs: Any,
+    **plan_kwargs: Unpack[ColumnOrderOptions],
 ) -> tuple[ColumnOrderSweep, ExecutionTimings]:
     """:func:`~fault_tolerant_design.design.column_orders.sweep_column_orders` on the execution
     layer: the same sweep, with its timings.

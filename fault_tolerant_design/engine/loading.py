@@ -11,12 +11,13 @@ from fault_tolerant_design.engine.example_robots import EXAMPLE_ROBOTS
 from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import UnknownNameError
 
-__all__ = ["load_robot"]
+__all__ = ["RobotLike", "load_robot"]
+
+#: A robot model, or a name / URDF path (or XML text) that :func:`load_robot` accepts.
+RobotLike = str | os.PathLike[str] | RobotModel
 
 
-def load_robot(
-    spec: str | os.PathLike[str] | RobotModel, tool_frame: str | None = None
-) -> RobotModel:
+def load_robot(spec: RobotLike, tool_frame: str | None = None) -> RobotModel:
     """A robot from a catalog name, a URDF path (or XML string) or an example-robot-data name.
 
     Args:

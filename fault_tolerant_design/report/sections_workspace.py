@@ -59,7 +59,10 @@ def _workspace(
     advance: Callable[[int], None] | None = None,
     search: SearchMode = "converged",
 ) -> WorkspaceResult:
-    return estimate_workspace(robot, seed=seed, progress=advance, search=search, **st)
+    n_points, n_cloud = st["n_points"], st["n_cloud"]
+    return estimate_workspace(
+        robot, n_points=n_points, n_cloud=n_cloud, seed=seed, progress=advance, search=search
+    )
 
 
 def _ws_data(r: WorkspaceResult) -> dict[str, Any]:

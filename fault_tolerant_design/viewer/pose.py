@@ -14,7 +14,6 @@ import math
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Union
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -22,23 +21,18 @@ from numpy.typing import ArrayLike, NDArray
 from fault_tolerant_design.core.measure_report import measure
 from fault_tolerant_design.engine.forward import Task
 from fault_tolerant_design.engine.kinematics import Kinematics
-from fault_tolerant_design.engine.loading import load_robot
+from fault_tolerant_design.engine.loading import RobotLike, load_robot
 from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 
 __all__ = [
     "ArmPose",
-    "RobotLike",
     "as_robot",
     "grid_offsets",
     "joint_configuration",
     "parse_highlight",
     "pose_arm",
 ]
-
-#: A robot model, or a name / URDF path that :func:`~fault_tolerant_design.engine.loading.load_robot`
-#: accepts.
-RobotLike = Union[RobotModel, str, "os.PathLike[str]"]
 
 
 def as_robot(robot: RobotLike) -> RobotModel:

@@ -42,6 +42,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.engine.forward import Task
+from fault_tolerant_design.engine.loading import RobotLike
 from fault_tolerant_design.errors import InvalidArgumentError, ViewerError
 from fault_tolerant_design.io import atomic_write_text, check_output_file
 from fault_tolerant_design.viewer.meshcat_backend import (
@@ -52,7 +53,7 @@ from fault_tolerant_design.viewer.meshcat_backend import (
     start_server,
     stop_process,
 )
-from fault_tolerant_design.viewer.pose import ArmPose, RobotLike, grid_offsets, pose_arm
+from fault_tolerant_design.viewer.pose import ArmPose, grid_offsets, pose_arm
 
 if TYPE_CHECKING:  # pragma: no cover
     import meshcat

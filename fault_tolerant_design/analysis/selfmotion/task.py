@@ -17,7 +17,7 @@ Angles in [rad], positions in [m]; Jacobians are base-aligned at the tool point,
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, TypeAlias, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -35,6 +35,7 @@ __all__ = [
     "EngineTask",
     "Task",
     "TaskKinematics",
+    "TaskSource",
     "as_task",
     "rotation_log",
     "task_limits",
@@ -185,10 +186,11 @@ def task_limits(task: object) -> tuple[FloatArray, FloatArray] | None:
     return blo, bhi
 
 
-def as_task(
-    robot: TaskKinematics | Kinematics | RobotModel | DHTable | str,
-    task: Task | None = None,
-) -> TaskKinematics:
+#: What :func:`as_task` builds a task from: kinematics, a robot, a DH table or a robot name.
+TaskSource: TypeAlias = "TaskKinematics | Kinematics | RobotModel | DHTable | str"
+
+
+def as_task(robot: TaskSource, task: Task | None = None) -> TaskKinematics:
     """The :class:`TaskKinematics` of ``robot``.
 
     Args:

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Literal, TypeAlias
 
 import numpy as np
 from numpy.typing import NDArray
@@ -28,11 +28,17 @@ from fault_tolerant_design.analysis.volumes.orientations import (
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction
 
+if TYPE_CHECKING:  # pragma: no cover
+    from fault_tolerant_design.analysis.selfmotion.search_seeds import SeedCloud
+    from fault_tolerant_design.analysis.selfmotion.task import TaskKinematics
+    from fault_tolerant_design.engine.kinematics import Kinematics
+
 __all__ = [
     "TECHNIQUES",
     "PointEvaluation",
     "Technique",
     "VolumeContext",
+    "VolumeSearch",
     "evaluate_positions",
     "max_k_search",
 ]
@@ -41,6 +47,11 @@ __all__ = [
 _IK_TOL = 1e-6  # [m] and [rad]: a pose or position counts as reached below this error
 Technique = Literal["manifolds", "gradient", "pseudoinverse"]
 TECHNIQUES: tuple[str, ...] = ("manifolds", "gradient", "pseudoinverse")
+#: ``search(ctx, positions, rotations, threshold) -> (reached, K, q)``, as :func:`max_k_search`.
+VolumeSearch: TypeAlias = Callable[
+    ["VolumeContext", FloatArray, FloatArray, float | None],
+    tuple[NDArray[np.bool_], FloatArray, FloatArray],
+]
 
 
 @dataclass(frozen=True)
@@ -68,14 +79,14 @@ class VolumeContext:
         technique: ``"manifolds"``, ``"gradient"`` or ``"pseudoinverse"``.
         design_q: Design configuration ``(7,)`` [rad] (start of the local techniques).
         seed: The run's seed.
-        search: ``search(ctx, positions, rotations, threshold) -> (reached, K, q)``.
+        search: The :data:`VolumeSearch` of every pose (:func:`max_k_search` by default).
     """
 
     robot_name: str
-    kinematics: Any = field(repr=False)
-    position_kinematics: Any = field(repr=False)
-    task: Any = field(repr=False)
-    cloud: Any = field(repr=False)
+    kinematics: Kinematics = field(repr=False)
+    position_kinematics: Kinematics = field(repr=False)
+    task: TaskKinematics = field(repr=False)
+    cloud: SeedCloud = field(repr=False)
     fiber: FiberCloud = field(repr=False)
     effort: int
     R_max: float
@@ -89,7 +100,7 @@ class VolumeContext:
     technique: str
     design_q: FloatArray = field(repr=False)
     seed: int
-    search: Callable[..., tuple[NDArray[np.bool_], FloatArray, FloatArray]] = field(repr=False)
+    search: VolumeSearch = field(repr=False)
 
     @property
     def measure(self) -> LocalMeasure | MeasureFunction:

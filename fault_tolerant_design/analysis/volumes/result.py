@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -19,6 +19,9 @@ from fault_tolerant_design.analysis.selfmotion.objective import measure_name
 from fault_tolerant_design.analysis.volumes.orientations import V_O_MAX
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.errors import InvalidArgumentError
+
+if TYPE_CHECKING:  # pragma: no cover
+    from fault_tolerant_design.analysis.volumes.chunks import VolumeContext
 
 __all__ = ["VOLUME_KEYS", "VolumeResult", "combine_chunks", "result_from"]
 
@@ -130,7 +133,7 @@ class VolumeResult:
 
 
 def result_from(
-    ctx: Any, combined: dict[str, Any], *, seconds: float = 0.0, complete: bool = True
+    ctx: VolumeContext, combined: dict[str, Any], *, seconds: float = 0.0, complete: bool = True
 ) -> VolumeResult:
     """Estimates, 95 % intervals and percentages from combined chunk partials.
 

@@ -7,19 +7,25 @@ fiber cloud and finds ``R_max``
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import NDArray
 
-from fault_tolerant_design.analysis.volumes.chunks import TECHNIQUES, VolumeContext, max_k_search
+from fault_tolerant_design.analysis.volumes.chunks import (
+    TECHNIQUES,
+    VolumeContext,
+    VolumeSearch,
+    max_k_search,
+)
 from fault_tolerant_design.analysis.volumes.fiber import FiberCloud
-from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
 from fault_tolerant_design.validation import integer
+
+if TYPE_CHECKING:  # pragma: no cover
+    from fault_tolerant_design.engine.loading import RobotLike
+    from fault_tolerant_design.engine.model import RobotModel
 
 __all__ = [
     "prepare_volumes",
@@ -27,7 +33,7 @@ __all__ = [
 ]
 
 
-def volume_robot(robot: Any) -> Any:
+def volume_robot(robot: RobotLike) -> RobotModel:
     """Load ``robot`` and check it is a spatial arm with 7 joints (raises otherwise)."""
     from fault_tolerant_design.engine.loading import load_robot
     from fault_tolerant_design.engine.model import RobotModel
@@ -54,7 +60,7 @@ def volume_robot(robot: Any) -> Any:
 
 
 def prepare_volumes(
-    robot: Any,
+    robot: RobotLike,
     *,
     algorithm: str = "B",
     n_orientations: int = 8,
@@ -68,7 +74,7 @@ def prepare_volumes(
     chunk_points: int = 64,
     measure: LocalMeasure | MeasureFunction = "k",
     seed: int | None = None,
-    search: Callable[..., tuple[NDArray[np.bool_], FloatArray, FloatArray]] | None = None,
+    search: VolumeSearch | None = None,
 ) -> VolumeContext:
     """Build the shared context: load the arm, draw the cloud, find ``R_max``.
 
@@ -149,7 +155,7 @@ def _checked_counts(**counts: int) -> dict[str, int]:
 
 
 def _build_context(
-    model: Any,
+    model: RobotModel,
     robot_name: str,
     algorithm: str,
     technique: str,
@@ -157,7 +163,7 @@ def _build_context(
     measure: LocalMeasure | MeasureFunction,
     c: dict[str, int],
     seed: int,
-    search: Callable[..., tuple[NDArray[np.bool_], FloatArray, FloatArray]],
+    search: VolumeSearch,
 ) -> VolumeContext:
     """Draw the seed cloud and the fiber cloud, find ``R_max`` and assemble the context."""
     from fault_tolerant_design.analysis.selfmotion.search_seeds import seed_cloud

@@ -22,12 +22,16 @@ and how far the tool leaves the line if the joints move linearly across it (Figu
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.errors import InvalidArgumentError
+
+if TYPE_CHECKING:  # pragma: no cover
+    from fault_tolerant_design.engine.loading import RobotLike
+    from fault_tolerant_design.engine.model import RobotModel
 
 __all__ = [
     "AXES",
@@ -152,7 +156,7 @@ def _manifold_path(
 
 
 def trace_trajectory(
-    robot: Any,
+    robot: RobotLike,
     *,
     axis: str = "y",
     span: tuple[float, float] = (-6.0, 8.0),
@@ -247,7 +251,10 @@ class ManifoldSwitch:
 
 
 def manifold_switch(
-    robot: Any, result: TrajectoryResult, technique: str = "manifolds", samples: int = 101
+    robot: RobotModel | str,
+    result: TrajectoryResult,
+    technique: str = "manifolds",
+    samples: int = 101,
 ) -> ManifoldSwitch:
     """The largest jump of ``technique`` along ``result`` and the tool's excursion across it.
 
@@ -283,7 +290,7 @@ def manifold_switch(
 
 
 def manifolds_along_axis(
-    robot: Any,
+    robot: RobotLike,
     *,
     axis: str = "y",
     distance: float = 4.0,

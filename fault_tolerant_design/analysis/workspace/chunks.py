@@ -31,6 +31,7 @@ from fault_tolerant_design.analysis.selfmotion.search_options import (
     reference_search_options,
 )
 from fault_tolerant_design.analysis.selfmotion.search_seeds import seed_configurations
+from fault_tolerant_design.analysis.selfmotion.task import TaskSource
 from fault_tolerant_design.analysis.selfmotion.trace_options import TraceOptions
 from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
 from fault_tolerant_design.analysis.workspace.setup import (
@@ -184,7 +185,7 @@ class WorkspaceChunk:
 
 
 def workspace_setup(
-    robot: Any,
+    robot: TaskSource,
     *,
     n_points: int = 10_000,
     n_cloud: int = 200_000,

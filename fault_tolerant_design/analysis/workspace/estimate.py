@@ -50,7 +50,7 @@ import math
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import replace
-from typing import Any
+from typing import TYPE_CHECKING, TypedDict, Unpack
 
 import numpy as np
 
@@ -74,12 +74,33 @@ from fault_tolerant_design.execution import (
 )
 from fault_tolerant_design.validation import positive_count
 
+if TYPE_CHECKING:  # pragma: no cover
+    from fault_tolerant_design.analysis.selfmotion.search_options import SearchMode
+    from fault_tolerant_design.analysis.selfmotion.task import TaskSource
+    from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction
+
 __all__ = [
+    "WorkspaceOptions",
     "effort_check",
     "estimate_workspace",
     "iter_workspace",
     "workspace_job",
 ]
+
+
+class WorkspaceOptions(TypedDict, total=False):
+    """The keyword arguments of :func:`workspace_setup` (its docstring gives their meaning)."""
+
+    n_points: int
+    n_cloud: int
+    gamma: float
+    k_max: float | None
+    effort: int
+    seed: int | None
+    chunk_size: int
+    step: float
+    measure: LocalMeasure | MeasureFunction
+    search: SearchMode
 
 
 def workspace_job(setup: WorkspaceSetup) -> ChunkedJob[WorkspaceSetup]:
@@ -165,12 +186,12 @@ def _running_W_K(threshold: float, parts: Sequence[Partial]) -> RunningEstimate:
 
 
 def iter_workspace(
-    robot: Any,
+    robot: TaskSource,
     *,
     progress: Callable[[int], None] | None = None,
     execution: ExecutionConfig | None = None,
     monitor: Callable[[ProgressUpdate], None] | None = None,
-    **kwargs: Any,
+    **kwargs: Unpack[WorkspaceOptions],
 ) -> Iterator[WorkspaceResult]:
     """Run the Monte Carlo estimate chunk by chunk, yielding the running result after each.
 
@@ -185,9 +206,7 @@ def iter_workspace(
         monitor: Called after each chunk with a
             :class:`~fault_tolerant_design.execution.ProgressUpdate` (running ``W_K``
             and its 95 % interval).
-        **kwargs: The keyword arguments of :func:`workspace_setup` (``n_points``, ``n_cloud``,
-            ``gamma``, ``k_max``, ``effort``, ``seed``, ``chunk_size``, ``step``, ``measure``,
-            ``search``).
+        **kwargs: The keyword arguments of :func:`workspace_setup` (:class:`WorkspaceOptions`).
 
     Yields:
         :class:`WorkspaceResult` over the chunks ``0 .. k`` finished so far, whenever that
@@ -219,12 +238,30 @@ def iter_workspace(
         yield replace(res, timings={**ev.timings.to_dict(), "seconds_setup": t_setup})
 
 
-def estimate_workspace(robot: Any, **kwargs: Any) -> WorkspaceResult:
+def estimate_workspace(
+    robot: TaskSource,
+    *,
+    n_points: int = 10_000,
+    n_cloud: int = 200_000,
+    gamma: float = 0.9,
+    k_max: float | None = None,
+    effort: int = 1,
+    seed: int | None = None,
+    chunk_size: int = 1000,
+    step: float = 0.05,
+    measure: LocalMeasure | MeasureFunction = "k",
+    search: SearchMode = "converged",
+    progress: Callable[[int], None] | None = None,
+    execution: ExecutionConfig | None = None,
+    monitor: Callable[[ProgressUpdate], None] | None = None,
+) -> WorkspaceResult:
     """Run :func:`iter_workspace` to completion and return the final estimate.
 
     Args:
         robot: See :func:`iter_workspace`.
-        **kwargs: The keyword arguments of :func:`workspace_setup` and ``progress``.
+        n_points, n_cloud, gamma, k_max, effort, seed, chunk_size, step, measure, search: See
+            :func:`workspace_setup` (the same defaults).
+        progress, execution, monitor: See :func:`iter_workspace`.
 
     Returns:
         The complete :class:`WorkspaceResult`.
@@ -235,12 +272,20 @@ def estimate_workspace(robot: Any, **kwargs: Any) -> WorkspaceResult:
         InputFileError: See :func:`workspace_setup`.
         ModelError: See :func:`workspace_setup`.
     """
-    results = list(iter_workspace(robot, **kwargs))
+    results = list(iter_workspace(
+        robot, progress=progress, execution=execution, monitor=monitor, n_points=n_points,
+        n_cloud=n_cloud, gamma=gamma, k_max=k_max, effort=effort, seed=seed,
+        chunk_size=chunk_size, step=step, measure=measure, search=search,
+    ))  # fmt: skip
     return results[-1]  # n_points >= 1 guarantees one chunk
 
 
 def effort_check(
-    robot: Any, efforts: Sequence[int] = (1, 2, 4), **kwargs: Any
+    robot: TaskSource,
+    efforts: Sequence[int] = (1, 2, 4),
+    *,
+    progress: Callable[[int], None] | None = None,
+    **kwargs: Unpack[WorkspaceOptions],
 ) -> list[WorkspaceResult]:
     """The same estimate (same cloud, points and seed) at several search efforts.
 
@@ -250,8 +295,8 @@ def effort_check(
     Args:
         robot: See :func:`iter_workspace`.
         efforts: Effort multipliers.
-        **kwargs: The keyword arguments of :func:`workspace_setup` (not ``effort``) and
-            ``progress``.
+        progress: Called with the number of points finished after each chunk.
+        **kwargs: The keyword arguments of :func:`workspace_setup` (not ``effort``).
 
     Returns:
         One complete :class:`WorkspaceResult` per effort.
@@ -260,7 +305,6 @@ def effort_check(
         InvalidArgumentError: See :func:`workspace_setup`.
         ModelError: See :func:`workspace_setup`.
     """
-    progress = kwargs.pop("progress", None)
     t0 = time.perf_counter()
     base = workspace_setup(robot, **kwargs)
     out = []

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,6 +17,7 @@ from fault_tolerant_design.analysis.selfmotion.search_seeds import SeedCloud, se
 from fault_tolerant_design.analysis.selfmotion.task import (
     EngineTask,
     TaskKinematics,
+    TaskSource,
     as_task,
     task_limits,
 )
@@ -59,7 +59,7 @@ def ball_points(rng: np.random.Generator, count: int, radius: float) -> FloatArr
     return np.asarray(d * r[:, None])
 
 
-def workspace_task(robot: Any) -> TaskKinematics:
+def workspace_task(robot: TaskSource) -> TaskKinematics:
     """The validated positional task of ``robot`` for the workspace estimate.
 
     Args:
@@ -175,7 +175,7 @@ class WorkspaceCloud:
 
 
 def workspace_cloud(
-    robot: Any, *, n_cloud: int = 200_000, seed: int | None = None
+    robot: TaskSource, *, n_cloud: int = 200_000, seed: int | None = None
 ) -> WorkspaceCloud:
     """Draw a configuration cloud and find the maximum reach (steps 1-2 of Section 6.4.1).
 
