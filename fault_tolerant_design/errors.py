@@ -8,8 +8,6 @@ choices, the alternatives.
 
 from __future__ import annotations
 
-from typing import Any
-
 __all__ = [
     "DHError",
     "FaultTolerantDesignError",
@@ -32,7 +30,7 @@ class FaultTolerantDesignError(Exception):
         value: The offending value, or ``None``.
     """
 
-    def __init__(self, message: str, value: Any = None) -> None:
+    def __init__(self, message: str, value: object = None) -> None:
         super().__init__(message)
         self.value = value
 

@@ -14,7 +14,6 @@ of elementary items with :data:`MAX_ITEMS`.
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -56,7 +55,7 @@ def positive_count(value: object, name: str) -> int:
 
 
 def integer(
-    value: Any, name: str, *, minimum: int | None = None, maximum: int | None = None
+    value: object, name: str, *, minimum: int | None = None, maximum: int | None = None
 ) -> int:
     """``value`` as a Python int, refusing floats, bools, strings and out-of-range values.
 
@@ -86,7 +85,7 @@ def integer(
 
 
 def finite_float(
-    value: Any,
+    value: object,
     name: str,
     *,
     minimum: float | None = None,

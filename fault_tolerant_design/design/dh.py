@@ -25,6 +25,7 @@ links).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -134,7 +135,7 @@ class DHTable:
         a: ArrayLike,
         d: ArrayLike,
         theta_deg: ArrayLike | None = None,
-        joint_types: Any = None,
+        joint_types: str | Sequence[str] | None = None,
     ) -> DHTable:
         """Build a table from angles in degrees (as the reference prints them).
 
@@ -159,7 +160,7 @@ class DHTable:
             a=np.asarray(a, dtype=float),
             d=np.asarray(d, dtype=float),
             theta=theta,  # type: ignore[arg-type]
-            joint_types=joint_types,
+            joint_types=joint_types,  # type: ignore[arg-type]  # __post_init__ makes it a tuple
         )
 
     @classmethod

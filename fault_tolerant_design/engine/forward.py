@@ -32,6 +32,8 @@ Conventions.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
+from types import ModuleType
 from typing import Any, Literal, get_args
 
 import numpy as np
@@ -63,7 +65,7 @@ _MAX_ANGLE = 1e5  # [rad]; the kernels' argument reduction of cos/sin is exact b
 _POOL: Any = None
 
 
-def lanes() -> Any:
+def lanes() -> ModuleType:
     """The compiled-kernel module (imports numba on first use; kernels compile lazily)."""
     from fault_tolerant_design.engine import _lanes as mod
 
@@ -77,7 +79,7 @@ def _threads() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def run_blocks(fn: Any, N: int, *args: Any) -> None:
+def run_blocks(fn: Callable[..., None], N: int, *args: object) -> None:
     """Run a lane kernel ``fn(b0, b1, N, *args)`` over all blocks, split across threads.
 
     The kernels release the GIL (``nogil=True``), so plain Python threads use every core; this

@@ -25,10 +25,13 @@ import sys
 import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 from xml.parsers import expat
 
 from fault_tolerant_design.errors import InputFileError, URDFError
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pinocchio as pin
 
 __all__ = [
     "MAX_URDF_ANGLE",
@@ -300,7 +303,7 @@ def mimic_joints(root: ET.Element) -> dict[str, str]:
     return out
 
 
-def build_model(text: str, where: str = "<string>") -> Any:
+def build_model(text: str, where: str = "<string>") -> pin.Model:
     """``pin.buildModelFromXML`` on text that passed :func:`check_urdf`, with urdfdom's C++
     stderr captured.
 

@@ -9,12 +9,16 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from fault_tolerant_design.report.figures import pyplot, save_png
+
+if TYPE_CHECKING:  # pragma: no cover
+    from fault_tolerant_design.analysis.volumes.result import VolumeResult
+    from fault_tolerant_design.analysis.volumes.trajectory import ManifoldSwitch, TrajectoryResult
 
 __all__ = [
     "plot_convergence",
@@ -28,7 +32,7 @@ __all__ = [
 _Z95 = 1.959963984540054
 
 
-def plot_convergence(result: Any, path: str | os.PathLike[str], key: str = "V_FT") -> Path:
+def plot_convergence(result: VolumeResult, path: str | os.PathLike[str], key: str = "V_FT") -> Path:
     """Figure 26: a volume's running estimate [% of max] vs samples, with its 95 % band.
 
     Args:
@@ -79,7 +83,9 @@ def plot_manifold_sizes(
     return save_png(fig, path)
 
 
-def plot_trajectory(traj: Any, path: str | os.PathLike[str], manifold_scale: float = 0.1) -> Path:
+def plot_trajectory(
+    traj: TrajectoryResult, path: str | os.PathLike[str], manifold_scale: float = 0.1
+) -> Path:
     """Figure 30: max ``K`` and ``||Delta q||`` along the path for each technique.
 
     The manifold technique's ``||Delta q||`` is scaled by ``manifold_scale`` (the reference
@@ -101,7 +107,9 @@ def plot_trajectory(traj: Any, path: str | os.PathLike[str], manifold_scale: flo
     return save_png(fig, path)
 
 
-def plot_manifold_switch(traj: Any, switch: Any, path: str | os.PathLike[str]) -> Path:
+def plot_manifold_switch(
+    traj: TrajectoryResult, switch: ManifoldSwitch, path: str | os.PathLike[str]
+) -> Path:
     """Figure 31: per-joint displacement of the largest jump of the manifold technique."""
     i = int(np.argmin(np.abs(traj.s - switch.s_from)))
     k = int(np.argmin(np.abs(traj.s - switch.s_to)))
@@ -119,7 +127,7 @@ def plot_manifold_switch(traj: Any, switch: Any, path: str | os.PathLike[str]) -
     return save_png(fig, path)
 
 
-def plot_trajectory_axes(trajs: Sequence[Any], path: str | os.PathLike[str]) -> Path:
+def plot_trajectory_axes(trajs: Sequence[TrajectoryResult], path: str | os.PathLike[str]) -> Path:
     """Figure 38: max ``K`` (manifold search) along the x, y and z paths."""
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.6))
@@ -133,7 +141,7 @@ def plot_trajectory_axes(trajs: Sequence[Any], path: str | os.PathLike[str]) -> 
 
 
 def plot_volume_cloud(
-    result: Any, path: str | os.PathLike[str], which: str = "FT", title: str = ""
+    result: VolumeResult, path: str | os.PathLike[str], which: str = "FT", title: str = ""
 ) -> Path:
     """Figures 34/35 and Appendix F: sampled positions coloured by orientation volume [% pi^2].
 

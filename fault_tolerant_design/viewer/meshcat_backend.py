@@ -218,7 +218,9 @@ def stop_process(proc: subprocess.Popen[bytes] | None) -> None:
         proc.wait()
 
 
-def shutdown(proc: subprocess.Popen[bytes] | None, window: Any) -> None:
+def shutdown(
+    proc: subprocess.Popen[bytes] | None, window: RecordingWindow | meshcat.visualizer.ViewerWindow
+) -> None:
     sock = getattr(window, "zmq_socket", None)
     if sock is not None:
         with contextlib.suppress(Exception):
