@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Literal, TypeAlias
+from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
 from numpy.typing import NDArray
@@ -36,7 +36,6 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = [
     "TECHNIQUES",
     "PointEvaluation",
-    "Technique",
     "VolumeContext",
     "VolumeSearch",
     "evaluate_positions",
@@ -45,7 +44,6 @@ __all__ = [
 
 
 _IK_TOL = 1e-6  # [m] and [rad]: a pose or position counts as reached below this error
-Technique = Literal["manifolds", "gradient", "pseudoinverse"]
 TECHNIQUES: tuple[str, ...] = ("manifolds", "gradient", "pseudoinverse")
 #: ``search(ctx, positions, rotations, threshold) -> (reached, K, q)``, as :func:`max_k_search`.
 VolumeSearch: TypeAlias = Callable[

@@ -50,11 +50,13 @@ import math
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import replace
-from typing import TYPE_CHECKING, TypedDict, Unpack
+from typing import TypedDict, Unpack
 
 import numpy as np
 
 from fault_tolerant_design.analysis.selfmotion.objective import measure_name
+from fault_tolerant_design.analysis.selfmotion.search_options import SearchMode
+from fault_tolerant_design.analysis.selfmotion.task import TaskSource
 from fault_tolerant_design.analysis.workspace.chunks import (
     WorkspaceChunk,
     WorkspaceSetup,
@@ -64,6 +66,7 @@ from fault_tolerant_design.analysis.workspace.chunks import (
     workspace_setup,
 )
 from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
+from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction
 from fault_tolerant_design.execution import (
     ChunkedJob,
     ExecutionConfig,
@@ -73,11 +76,6 @@ from fault_tolerant_design.execution import (
     iter_chunks,
 )
 from fault_tolerant_design.validation import positive_count
-
-if TYPE_CHECKING:  # pragma: no cover
-    from fault_tolerant_design.analysis.selfmotion.search_options import SearchMode
-    from fault_tolerant_design.analysis.selfmotion.task import TaskSource
-    from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction
 
 __all__ = [
     "WorkspaceOptions",
