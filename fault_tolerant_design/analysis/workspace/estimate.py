@@ -256,18 +256,32 @@ def estimate_workspace(
     """Run :func:`iter_workspace` to completion and return the final estimate.
 
     Args:
-        robot: See :func:`iter_workspace`.
-        n_points, n_cloud, gamma, k_max, effort, seed, chunk_size, step, measure, search: See
-            :func:`workspace_setup` (the same defaults).
-        progress, execution, monitor: See :func:`iter_workspace`.
+        robot: Anything :func:`workspace_task` accepts (a 4-joint positioning arm).
+        n_points: Monte Carlo points.
+        n_cloud: Configurations of the seed cloud.
+        gamma: Threshold fraction in ``(0, 1]``.
+        k_max: Reference value of the measure; ``None``: ``1/2`` for ``K`` (the reference's
+            ``K_max``), the measure's value at the robot's design configuration otherwise.
+        effort: Search effort multiplier.
+        seed: Random seed (``None``: the package seed).
+        chunk_size: Points per chunk.
+        step: Tracing step [rad].
+        measure: ``"k"`` (default), ``"relative-manipulability"`` or a callable
+            ``(B, m, n) -> (B,)`` (:mod:`~fault_tolerant_design.core.local_measures`).
+        search: ``"converged"`` (default) or ``"reference"`` (Section 6.4.2's five nearest
+            cloud seeds per point; biased low).
+        progress: Called with the number of points finished after each chunk.
+        execution: Backend and checkpointing (default: in-process).
+        monitor: Called after each chunk with a
+            :class:`~fault_tolerant_design.execution.ProgressUpdate`.
 
     Returns:
         The complete :class:`WorkspaceResult`.
 
     Raises:
-        InvalidArgumentError: See :func:`workspace_setup`.
+        InvalidArgumentError: See :func:`iter_workspace`.
         UnknownNameError: See :func:`workspace_setup`.
-        InputFileError: See :func:`workspace_setup`.
+        InputFileError: See :func:`iter_workspace`.
         ModelError: See :func:`workspace_setup`.
     """
     results = list(iter_workspace(
