@@ -24,9 +24,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from fault_tolerant_design.errors import InputFileError, InvalidArgumentError
+from fault_tolerant_design.execution.job import Partial
 from fault_tolerant_design.io import atomic_write_bytes, atomic_write_json
 
 __all__ = ["CheckpointStore", "code_version"]
@@ -181,7 +181,7 @@ class CheckpointStore:
         """File of chunk ``index``."""
         return self.directory / f"chunk-{index:06d}.bin"
 
-    def save(self, index: int, partial: dict[str, NDArray[Any]]) -> None:
+    def save(self, index: int, partial: Partial) -> None:
         """Write chunk ``index`` atomically with its checksum.
 
         Raises:
@@ -193,7 +193,7 @@ class CheckpointStore:
         header = _MAGIC + _digest(index, payload).encode() + b"\n"
         atomic_write_bytes(self.path(index), header + payload)
 
-    def load(self, index: int) -> dict[str, NDArray[Any]] | None:
+    def load(self, index: int) -> Partial | None:
         """Chunk ``index`` if its file exists and passes its checksum, else ``None``.
 
         Raises:
@@ -201,13 +201,13 @@ class CheckpointStore:
         """
         return self._read(index, self.path(index))[0]
 
-    def load_all(self, n_chunks: int) -> tuple[dict[int, dict[str, NDArray[Any]]], tuple[int, ...]]:
+    def load_all(self, n_chunks: int) -> tuple[dict[int, Partial], tuple[int, ...]]:
         """Every valid chunk below ``n_chunks`` and the indices of corrupt chunk files.
 
         Raises:
             InputFileError: If a chunk file exists but cannot be read.
         """
-        good: dict[int, dict[str, NDArray[Any]]] = {}
+        good: dict[int, Partial] = {}
         bad: list[int] = []
         for p in sorted(self.directory.iterdir()):
             m = _CHUNK_RE.match(p.name)
@@ -221,7 +221,7 @@ class CheckpointStore:
                 bad.append(i)
         return good, tuple(bad)
 
-    def _read(self, index: int, path: Path) -> tuple[dict[str, NDArray[Any]] | None, bool]:
+    def _read(self, index: int, path: Path) -> tuple[Partial | None, bool]:
         try:
             data = path.read_bytes()
         except FileNotFoundError:
