@@ -40,7 +40,8 @@ __all__ = ["ColumnOrderOptions", "column_order_job", "run_column_order_sweep"]
 
 
 class ColumnOrderOptions(TypedDict, total=False):
-    """The keyword arguments of :func:`~fault_tolerant_design.design.column_orders.plan_column_orders`."""
+    """The keyword arguments of
+    :func:`~fault_tolerant_design.design.column_orders.plan_column_orders`."""
 
     limit: int | None
     cloud: int

@@ -165,9 +165,7 @@ def run_chunked(
 class _Progress:
     """Accumulates finished chunks for :class:`~fault_tolerant_design.execution.job.ProgressUpdate` events."""
 
-    def __init__(
-        self, job: ChunkedJob[ContextT], callback: Callable[[ProgressUpdate], None] | None
-    ):
+    def __init__(self, job: ChunkedJob, callback: Callable[[ProgressUpdate], None] | None):
         self.job = job
         self.callback = callback
         self.parts: list[Partial] = []
