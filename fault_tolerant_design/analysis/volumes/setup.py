@@ -11,12 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from fault_tolerant_design.analysis.volumes.chunks import (
-    TECHNIQUES,
-    VolumeContext,
-    VolumeSearch,
-    max_k_search,
-)
+from fault_tolerant_design.analysis.volumes.chunks import TECHNIQUES, VolumeContext, max_k_search
 from fault_tolerant_design.analysis.volumes.fiber import FiberCloud
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
@@ -24,6 +19,7 @@ from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
 from fault_tolerant_design.validation import integer
 
 if TYPE_CHECKING:  # pragma: no cover
+    from fault_tolerant_design.analysis.volumes.chunks import VolumeSearch
     from fault_tolerant_design.engine.loading import RobotLike
     from fault_tolerant_design.engine.model import RobotModel
 
