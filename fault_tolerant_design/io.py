@@ -4,15 +4,22 @@ The temporary file is ``.NAME.PID.XXXXXXXX.tmp`` in the target's directory. A pr
 mid-write (SIGKILL, power loss) leaves it behind; the next write of the same target removes the
 temporary files of that pattern whose process is gone. :func:`check_output_file` and
 :func:`check_output_dir` tell before any work whether an output can be written at all.
+
+JSON. :func:`to_jsonable` is the one JSON policy of every output (``--json``, ``results.json``,
+checkpoint manifests): plain Python values, non-finite floats as ``null``, so the text is strict
+JSON (RFC 8259) that any parser reads.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
-from pathlib import Path
+from pathlib import Path, PurePath
 from typing import Any
+
+import numpy as np
 
 from fault_tolerant_design.errors import InputFileError
 
@@ -23,7 +30,50 @@ __all__ = [
     "check_output_dir",
     "check_output_file",
     "remove_stale_temporaries",
+    "to_jsonable",
 ]
+
+
+def to_jsonable(obj: Any) -> Any:
+    """``obj`` as plain JSON values, the same for every output of the toolkit.
+
+    Dicts keep their order with keys as text (``True``/``False``/``None`` spelt ``true``,
+    ``false``, ``null`` as :func:`json.dumps` spells them; other keys by ``str``); lists, tuples
+    and numpy arrays become lists; numpy scalars the Python scalar; paths their text; NaN and
+    +-inf become ``None`` (``null``: strict JSON has no non-finite numbers).
+
+    Args:
+        obj: Nested dicts, lists, tuples, arrays, scalars, strings, paths and ``None``.
+
+    Returns:
+        The converted object; ``json.loads(json.dumps(result)) == result``.
+
+    Raises:
+        TypeError: For any other object (e.g. a dataclass: convert it with its ``to_dict``).
+    """
+    if isinstance(obj, dict):
+        return {_json_key(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, np.generic):
+        obj = obj.item()
+    if isinstance(obj, float):
+        return float(obj) if math.isfinite(obj) else None
+    if obj is None or isinstance(obj, (str, int)):
+        return obj
+    if isinstance(obj, PurePath):
+        return str(obj)
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def _json_key(key: object) -> str:
+    if isinstance(key, np.generic):
+        key = key.item()
+    if key is None or isinstance(key, bool):
+        return json.dumps(key)
+    return str(key)
 
 
 def _nonempty(path: str | os.PathLike[str] | None, what: str) -> Path:

@@ -35,7 +35,7 @@ from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
+from fault_tolerant_design.seeds import resolve_seed
 from fault_tolerant_design.validation import positive_count
 
 __all__ = [
@@ -169,13 +169,12 @@ def sizing_sweep(
     """
     configurations = positive_count(configurations, "configurations")
     chunk = positive_count(chunk, "chunk")
-    seed = DEFAULT_SEED if seed is None else seed
-    make_rng(seed)
+    seed = resolve_seed(seed)
     a = np.array([float(x) for x in a_values for _ in fractions])
     d7 = np.array([float(x) * float(f) for x in a_values for f in fractions])
     kins = [_kin(modified_arm(ai, di)) for ai, di in zip(a, d7, strict=True)]
     n_chunks = -(-configurations // chunk)
-    children = np.random.SeedSequence(int(seed)).spawn(n_chunks)
+    children = np.random.SeedSequence(seed).spawn(n_chunks)
     S1, S2, N = np.zeros(len(a)), np.zeros(len(a)), 0
     for c, ss in enumerate(children):
         size = min(chunk, configurations - c * chunk)
@@ -261,8 +260,8 @@ def d7_sweep(
     """
     cloud = positive_count(cloud, "cloud")
     starts = positive_count(starts, "starts")
-    seed = DEFAULT_SEED if seed is None else seed
-    full_ss, half_ss = np.random.SeedSequence(int(seed)).spawn(2)
+    seed = resolve_seed(seed)
+    full_ss, half_ss = np.random.SeedSequence(seed).spawn(2)
     Q = np.random.default_rng(full_ss).uniform(-np.pi, np.pi, size=(cloud, 7))
     Qh = np.random.default_rng(half_ss).uniform(-np.pi, np.pi, size=(max(1, cloud // 2), 7))
     d7 = np.array([float(x) for x in d7_values])

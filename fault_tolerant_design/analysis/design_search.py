@@ -21,7 +21,7 @@ from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
 from fault_tolerant_design.design.positioning import positioning_design
 from fault_tolerant_design.design.robot_groups import group8_arms
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.seeds import DEFAULT_SEED
+from fault_tolerant_design.seeds import resolve_seed
 from fault_tolerant_design.validation import positive_count
 
 __all__ = ["Group8Search", "evaluate_design", "search_group8"]
@@ -100,7 +100,7 @@ def search_group8(
             f"beta1_step_deg must be in (0, 180]; got {beta1_step_deg!r}", beta1_step_deg
         )
     refine_top = positive_count(refine_top, "refine_top")
-    seed_used = int(DEFAULT_SEED if seed is None else seed)
+    seed_used = resolve_seed(seed)
     kw = {"n_cloud": n_cloud, "seed": seed_used}
     grid: list[tuple[float, tuple[int, int, int], float]] = []
     cache: dict[tuple[float, tuple[int, int, int]], float] = {}

@@ -21,8 +21,7 @@ from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.loading import load_robot
 from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.seeds import DEFAULT_SEED
-from fault_tolerant_design.validation import integer
+from fault_tolerant_design.seeds import resolve_seed
 
 __all__ = ["QUANTILES", "RobotAnalysis", "analyze", "gradient_ascent"]
 
@@ -208,7 +207,7 @@ def analyze(
     rob = load_robot(robot, tool_frame)
     task = rob.task if task is None else task
     kin = Kinematics(rob, task)  # type: ignore[arg-type]
-    seed_used = DEFAULT_SEED if seed is None else integer(seed, "seed", minimum=0)
+    seed_used = resolve_seed(seed)
     smp = _sample(kin, rob.random_angles(int(samples), seed_used), failures, progress)
     zero_everywhere = bool(np.all(smp.K <= smp.tol))
     rank_def = [

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING, Any, cast
 
-from .common import emit_json, positive_int
+from .common import add_seed_option, emit_json, positive_int
 from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
 if TYPE_CHECKING:
@@ -30,7 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="catalog name, URDF file, or example-robot-data name (panda, xarm7, kinova, ur5, ...)",
     )
     p.add_argument("--samples", type=positive_int, default=10_000, metavar="N")
-    p.add_argument("--seed", type=int, default=None, metavar="S", help="random seed")
+    add_seed_option(p)
     p.add_argument(
         "--failures", type=positive_int, default=1, metavar="K", help="locked joints (default 1)"
     )

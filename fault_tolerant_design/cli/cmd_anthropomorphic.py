@@ -10,7 +10,7 @@ import argparse
 
 from fault_tolerant_design.analysis.anthropomorphic import anthropomorphic_study
 
-from .common import emit_json, positive_int, progress_bar
+from .common import add_seed_option, emit_json, positive_int, progress_bar
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -31,7 +31,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "--cloud", type=positive_int, default=200_000, help="cloud of the d7 sweep (default 200000)"
     )
     p.add_argument("--starts", type=positive_int, default=256, help="ascents per arm (default 256)")
-    p.add_argument("--seed", type=int, default=None, help="seed")
+    add_seed_option(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 

@@ -22,7 +22,7 @@ from fault_tolerant_design.design.dh_from_jacobian import nearest_revolute_jacob
 from fault_tolerant_design.design.reference_designs import order_design
 from fault_tolerant_design.errors import InputFileError, InvalidArgumentError
 
-from .common import emit_json, positive_int
+from .common import add_seed_option, emit_json, positive_int
 from .execution_options import (
     add_execution_options,
     execution_config,
@@ -53,7 +53,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="N",
         help=f"sweep only the first N orders (required for n > {MAX_UNLIMITED_JOINTS})",
     )
-    p.add_argument("--seed", type=int, default=None, help="seed of the configuration cloud")
+    add_seed_option(p, "seed of the configuration cloud")
     p.add_argument(
         "--urdf-dir", metavar="DIR", help="write the selected designs as URDF + sidecar to DIR"
     )

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from .common import emit_json, positive_int, progress_bar
+from .common import add_seed_option, emit_json, positive_int, progress_bar
 
 #: Largest --distances COUNT (each distance costs a local optimisation from several starts).
 MAX_DISTANCES = 100_000
@@ -76,7 +76,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="START:STOP:COUNT",
         help="distance grid [m] (default: 200 points across the workspace)",
     )
-    p.add_argument("--seed", type=int, default=None, help="seed of the random start cloud")
+    add_seed_option(p, "seed of the random start cloud")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE.png", default=None, help="write the curve as PNG")
     p.set_defaults(func=run)

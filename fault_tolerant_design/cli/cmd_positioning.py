@@ -16,7 +16,7 @@ import numpy as np
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.io import check_output_dir, check_output_file
 
-from .common import dh_table_lines, emit_json, positive_int, progress_bar
+from .common import add_seed_option, dh_table_lines, emit_json, positive_int, progress_bar
 
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.analysis.design_search import Group8Search
@@ -61,7 +61,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     g.add_argument(
         "--cloud", type=positive_int, default=100_000, metavar="M", help="cloud size per arm"
     )
-    g.add_argument("--seed", type=int, default=None, metavar="S", help="random seed")
+    add_seed_option(g)
     g.add_argument("--figures", metavar="DIR", help="write Figs 16-17 (alpha_1, a_1) as PNG")
     g.add_argument("--json", action="store_true", help="print one JSON object")
     g.set_defaults(func=run_groups)
@@ -228,10 +228,6 @@ def run_groups(args: argparse.Namespace) -> int:
     from fault_tolerant_design.design.robot_groups import robot_groups, twist_combinations
     from fault_tolerant_design.report.figures_positioning import plot_link_parameters
 
-    if args.seed is not None and args.seed < 0:
-        raise InvalidArgumentError(
-            f"--seed must be a non-negative integer; got {args.seed}", args.seed
-        )
     if args.figures is not None:
         check_output_dir(args.figures, "--figures")
     groups = list(robot_groups())

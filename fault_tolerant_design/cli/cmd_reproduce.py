@@ -6,7 +6,8 @@ import argparse
 import sys
 
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.seeds import DEFAULT_SEED
+
+from .common import add_seed_option, progress_bar
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -19,7 +20,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     )
     p.add_argument("--out", default="report", metavar="DIR", help="output directory (report/)")
     p.add_argument("--quick", action="store_true", help="small samples (what CI runs)")
-    p.add_argument("--seed", type=int, default=DEFAULT_SEED, help=f"base seed ({DEFAULT_SEED})")
+    add_seed_option(p, "base seed")
     p.add_argument("--only", default=None, metavar="SECTIONS", help="comma-separated section keys")
     p.set_defaults(func=run)
 
@@ -29,8 +30,6 @@ def run(args: argparse.Namespace) -> int:
 
     from fault_tolerant_design.io import check_output_dir
     from fault_tolerant_design.report.runner import reproduce, section_names
-
-    from .common import progress_bar
 
     only = None
     if args.only is not None:

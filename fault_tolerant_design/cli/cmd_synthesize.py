@@ -12,7 +12,7 @@ from fault_tolerant_design.design.equivalence import synthesis_study
 from fault_tolerant_design.design.synthesis import APPROACHES, METHODS, TASK_ROWS
 from fault_tolerant_design.errors import UnknownNameError
 
-from .common import emit_json, progress_bar
+from .common import add_seed_option, emit_json, progress_bar
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -33,7 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "--approach", default="isotropy", help=f"{' | '.join(APPROACHES)} (default isotropy)"
     )
     p.add_argument("--starts", type=int, default=8, help="random starts (default 8)")
-    p.add_argument("--seed", type=int, default=None, help="seed of the starts")
+    add_seed_option(p, "seed of the starts")
     p.add_argument("--method", default="auto", help=f"{' | '.join(METHODS)} (default auto)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)

@@ -12,7 +12,7 @@ import argparse
 import math
 import re
 
-from .common import emit_json, positive_float
+from .common import add_seed_option, emit_json, positive_float
 from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
 
@@ -53,7 +53,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="DS",
         help="spacing of path points [m] (default 0.05)",
     )
-    p.add_argument("--seed", type=int, default=None, metavar="S", help="cloud seed")
+    add_seed_option(p, "cloud seed")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_limit_options(p)
     p.set_defaults(func=run)

@@ -11,19 +11,23 @@ estimate of the chunks finished so far, labelled partial.
 from __future__ import annotations
 
 import argparse
-import math
-import sys
 from typing import TYPE_CHECKING
 
 from fault_tolerant_design.core.local_measures import LOCAL_MEASURES
 
-from .common import emit_json, nonnegative_int, positive_float, positive_int, seed_int
+from .common import (
+    add_seed_option,
+    nonnegative_float,
+    nonnegative_int,
+    positive_float,
+    positive_int,
+)
 from .execution_options import (
     add_execution_options,
     execution_config,
     execution_progress,
+    finish_estimate,
     last_until_interrupt,
-    warn_corrupt_chunks,
 )
 from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
@@ -31,16 +35,6 @@ if TYPE_CHECKING:
     from fault_tolerant_design.analysis.volumes.result import VolumeResult
 
 _UNITS = {"V_r": "m^3", "V_FT3d": "m^3", "V_6d": "m^3 rad^3", "V_FT": "m^3 rad^3"}
-
-
-def _threshold(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (math.isfinite(v) and v >= 0):
-        raise argparse.ArgumentTypeError(f"{text!r} is not >= 0 (0 means K > 0)")
-    return v
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -57,13 +51,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     _add_sample_options(p)
     _add_k_options(p)
     _add_search_options(p)
-    p.add_argument(
-        "--seed",
-        type=seed_int,
-        default=None,
-        metavar="S",
-        help="random seed (default: the package seed)",
-    )
+    add_seed_option(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_limit_options(p)
     add_execution_options(p)
@@ -106,7 +94,7 @@ def _add_k_options(p: argparse.ArgumentParser) -> None:
     """The threshold, the measure and the technique maximising it."""
     p.add_argument(
         "--k-threshold",
-        type=_threshold,
+        type=nonnegative_float,
         default=0.2,
         metavar="G",
         help="K threshold (default 0.2 = gamma K_max of the reference; 0 means K > 0)",
@@ -213,25 +201,13 @@ def run(args: argparse.Namespace) -> int:
     )
     total = None if points is None else -(-points // ctx.chunk_points) * ctx.chunk_points
     with execution_progress(total, "volumes") as monitor:
-        last, interrupted = last_until_interrupt(
+        drained = last_until_interrupt(
             iter_volumes(
                 ctx, points=points, target_ci=args.target_ci, execution=config, monitor=monitor
             )
         )
-    if last is None:
-        print("ftd volumes: interrupted before any chunk finished", file=sys.stderr)
-        return 130
-    warn_corrupt_chunks("volumes", last.timings)
-    if interrupted and last.complete:  # pragma: no cover - interrupted after the last chunk
-        interrupted = False
-    if args.json:
-        emit_json({**last.to_dict(), "joint_limits": limits_summary(robot)})
-    else:
-        print(summary(last))
-    if interrupted:
-        print(
-            f"ftd volumes: interrupted; partial estimate from {last.points} positions",
-            file=sys.stderr,
-        )
-        return 130
-    return 0
+
+    def show(r: VolumeResult) -> dict[str, object] | str:
+        return {**r.to_dict(), "joint_limits": limits_summary(robot)} if args.json else summary(r)
+
+    return finish_estimate("volumes", drained, show, done=lambda r: f"{r.points} positions")

@@ -16,7 +16,6 @@ only, as Section 6.4.2 did, to reproduce the printed figures (biased low; JSON `
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import TYPE_CHECKING
 
 from fault_tolerant_design.analysis.selfmotion.search_options import SEARCH_MODES
@@ -24,13 +23,13 @@ from fault_tolerant_design.core.local_measures import LOCAL_MEASURES, check_meas
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.io import check_output_file
 
-from .common import emit_json, positive_float, positive_int, progress_bar, unit_interval
+from .common import add_seed_option, positive_float, positive_int, progress_bar, unit_interval
 from .execution_options import (
     add_execution_options,
     execution_config,
     execution_progress,
+    finish_estimate,
     last_until_interrupt,
-    warn_corrupt_chunks,
 )
 from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
@@ -88,13 +87,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "is explained) or reference (Section 6.4.2's 5 nearest cloud seeds per point, to "
         "reproduce the printed figures; biased low)",
     )
-    p.add_argument(
-        "--seed",
-        type=int,
-        default=None,
-        metavar="S",
-        help="random seed (default: the package seed)",
-    )
+    add_seed_option(p)
     p.add_argument(
         "--figure", metavar="FILE", help="also write cross-sections of the estimate (PNG)"
     )
@@ -165,10 +158,6 @@ def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.engine.loading import load_robot
 
     measure = check_measure(args.measure)  # a bad name lists the valid ones
-    if args.seed is not None and args.seed < 0:
-        raise InvalidArgumentError(
-            f"--seed must be a non-negative integer; got {args.seed}", args.seed
-        )
     if args.figure is not None:
         check_output_file(args.figure, "--figure")
     config = execution_config(args)
@@ -195,39 +184,32 @@ def run(args: argparse.Namespace) -> int:
             execution=config,
             monitor=monitor,
         )
-        last, interrupted = last_until_interrupt(it)
-    if last is None:
-        if interrupted:
-            print("ftd workspace: interrupted before any point was evaluated", file=sys.stderr)
-            return 130
-        raise InvalidArgumentError("no points evaluated", args.points)  # pragma: no cover
-    warn_corrupt_chunks("workspace", last.timings)
-    if args.figure is not None and not interrupted:
-        from fault_tolerant_design.report.figures_positioning import plot_workspace_sections
+        drained = last_until_interrupt(it)
 
-        plot_workspace_sections(last, args.figure, title=f"{args.robot}")
-    checks = _effort_check(task, args, last) if args.effort_check and not interrupted else None
-    if args.json:
-        d = last.to_dict()
-        d["robot"] = args.robot
-        d["joint_limits"] = limits_summary(robot)
-        if checks is not None:
+    def show(r: WorkspaceResult) -> dict[str, object] | str:
+        if args.figure is not None and r.complete:
+            from fault_tolerant_design.report.figures_positioning import plot_workspace_sections
+
+            plot_workspace_sections(r, args.figure, title=f"{args.robot}")
+        checks = _effort_check(task, args, r) if args.effort_check and r.complete else []
+        if not args.json:
+            return "\n".join(
+                [_summary(r, args.robot)]
+                + [
+                    f"  effort {c['effort']}x: W_K = {c['W_K_pct']:.2f} +- {c['W_K_se']:.2f} %"
+                    for c in checks
+                ]
+            )
+        d = {**r.to_dict(), "robot": args.robot, "joint_limits": limits_summary(robot)}
+        if checks:
             d["effort_check"] = checks
-        if args.figure is not None and not interrupted:
+        if args.figure is not None and r.complete:
             d["figure"] = args.figure
-        emit_json(d)
-    else:
-        print(_summary(last, args.robot))
-        for c in checks or []:
-            print(f"  effort {c['effort']}x: W_K = {c['W_K_pct']:.2f} +- {c['W_K_se']:.2f} %")
-    if interrupted:
-        print(
-            f"ftd workspace: interrupted; partial estimate from {last.n_points} of "
-            f"{last.n_points_requested} points",
-            file=sys.stderr,
-        )
-        return 130
-    return 0
+        return d
+
+    return finish_estimate(
+        "workspace", drained, show, done=lambda r: f"{r.n_points} of {r.n_points_requested} points"
+    )
 
 
 def _effort_check(

@@ -1,4 +1,4 @@
-"""Helpers shared by the CLI subcommands: JSON output, argument types, progress bars."""
+"""Helpers shared by the CLI subcommands: JSON output, argument types, ``--seed``, progress bars."""
 
 from __future__ import annotations
 
@@ -10,40 +10,26 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
-import numpy as np
-
+from fault_tolerant_design.io import to_jsonable
+from fault_tolerant_design.seeds import DEFAULT_SEED
 from fault_tolerant_design.validation import MAX_ITEMS
 
 __all__ = [
+    "add_seed_option",
     "dh_table_lines",
     "emit_json",
+    "nonnegative_float",
+    "nonnegative_int",
+    "positive_float",
     "positive_int",
     "progress_bar",
-    "to_jsonable",
     "unit_interval",
 ]
 
 
-def to_jsonable(obj: Any) -> Any:
-    """Convert numpy scalars/arrays (nested) to plain Python; non-finite floats become None."""
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, (np.bool_, bool)):
-        return bool(obj)
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    if isinstance(obj, (np.floating, float)):
-        f = float(obj)
-        return f if math.isfinite(f) else None
-    return obj
-
-
 def emit_json(obj: Any) -> None:
-    """Print exactly one JSON object on stdout."""
+    """Print exactly one JSON object on stdout (strict JSON: NaN and inf as ``null``, see
+    :func:`~fault_tolerant_design.io.to_jsonable`)."""
     sys.stdout.write(json.dumps(to_jsonable(obj), indent=2) + "\n")
 
 
@@ -70,33 +56,30 @@ def positive_int(text: str) -> int:
     return v
 
 
+def _number(text: str, ok: Callable[[float], bool], what: str) -> float:
+    """``text`` as a finite float satisfying ``ok``; else an argparse error naming ``what``."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(v) and ok(v)):
+        raise argparse.ArgumentTypeError(f"{text!r} is not {what}")
+    return v
+
+
 def unit_interval(text: str) -> float:
     """argparse type: a float in (0, 1]."""
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (0 < v <= 1):
-        raise argparse.ArgumentTypeError(f"{text!r} is not in (0, 1]")
-    return v
-
-
-def _float(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not math.isfinite(v):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
-    return v
+    return _number(text, lambda v: 0 < v <= 1, "in (0, 1]")
 
 
 def positive_float(text: str) -> float:
     """argparse type: a finite float > 0."""
-    v = _float(text)
-    if v <= 0:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a positive number")
-    return v
+    return _number(text, lambda v: v > 0, "a finite positive number")
+
+
+def nonnegative_float(text: str) -> float:
+    """argparse type: a finite float >= 0."""
+    return _number(text, lambda v: v >= 0, "a finite number >= 0")
 
 
 def nonnegative_int(text: str) -> int:
@@ -110,9 +93,22 @@ def nonnegative_int(text: str) -> int:
     return v
 
 
-def seed_int(text: str) -> int:
-    """argparse type: a non-negative integer seed."""
-    return nonnegative_int(text)
+def add_seed_option(parser: argparse.ArgumentParser, what: str = "random seed") -> None:
+    """Add ``--seed S`` to a command: a non-negative integer, refused as a usage error (exit 2)
+    otherwise; absent, ``None`` reaches the library, which runs with
+    :data:`~fault_tolerant_design.seeds.DEFAULT_SEED` and records it.
+
+    Args:
+        parser: The command's parser (or argument group).
+        what: What the seed seeds, the start of the help text.
+    """
+    parser.add_argument(
+        "--seed",
+        type=nonnegative_int,
+        default=None,
+        metavar="S",
+        help=f"{what} (default {DEFAULT_SEED})",
+    )
 
 
 @contextmanager

@@ -4,11 +4,12 @@ Contract (scripts depend on it): ``--workers N`` (a local Dask cluster), ``--sch
 (a running one; default ``$FTD_SCHEDULER``), ``--checkpoint DIR`` and ``--resume DIR``. The JSON
 result is the same with or without them except its ``timings`` key.
 
-A command wires them in three lines::
+A command wires them in four lines::
 
     add_execution_options(parser)                       # in register()
     config = execution_config(args)                     # in run()
     with execution_progress(total, "points") as monitor: ...  # pass monitor to the library
+    return finish_estimate("cmd", last_until_interrupt(it), show, done=...)  # output, status
 """
 
 from __future__ import annotations
@@ -19,20 +20,34 @@ import os
 import sys
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from contextlib import contextmanager
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, Any, Protocol, TypeVar
 
-from .common import positive_int
+from .common import emit_json, positive_int
 
 if TYPE_CHECKING:
     from fault_tolerant_design.execution import ExecutionConfig, ProgressUpdate
 
 T = TypeVar("T")
 
+
+class _Estimate(Protocol):
+    """A chunked run's result as the CLI reports it."""
+
+    @property
+    def complete(self) -> bool: ...
+
+    @property
+    def timings(self) -> Mapping[str, Any]: ...
+
+
+E = TypeVar("E", bound=_Estimate)
+
 __all__ = [
     "SCHEDULER_ENV",
     "add_execution_options",
     "execution_config",
     "execution_progress",
+    "finish_estimate",
     "last_until_interrupt",
     "warn_corrupt_chunks",
 ]
@@ -157,3 +172,42 @@ def last_until_interrupt(results: Iterable[T]) -> tuple[T | None, bool]:
     except KeyboardInterrupt:
         return last, True
     return last, False
+
+
+def finish_estimate(
+    command: str,
+    drained: tuple[E | None, bool],
+    show: Callable[[E], Mapping[str, Any] | str],
+    *,
+    done: Callable[[E], str],
+) -> int:
+    """The end of an interruptible ``ftd COMMAND``: its output and exit status.
+
+    Warns of corrupt checkpoint chunks, prints ``show(last)`` (a mapping as one JSON object, a
+    string as text) and returns 0. Interrupted (:func:`last_until_interrupt`) before its last
+    chunk, it adds ``interrupted; partial estimate from done(last)`` on stderr and returns 130;
+    before its first chunk it prints only that on stderr and returns 130.
+
+    Args:
+        command: The subcommand's name, for the stderr lines.
+        drained: What :func:`last_until_interrupt` returned.
+        show: The output of a finished or partial result.
+        done: How much a partial result covers, e.g. ``"40 of 100 points"``.
+
+    Returns:
+        The exit status, 0 or 130.
+    """
+    last, interrupted = drained
+    if last is None:
+        print(f"ftd {command}: interrupted before any chunk finished", file=sys.stderr)
+        return 130
+    warn_corrupt_chunks(command, last.timings)
+    out = show(last)
+    if isinstance(out, str):
+        print(out)
+    else:
+        emit_json(out)
+    if interrupted and not last.complete:
+        print(f"ftd {command}: interrupted; partial estimate from {done(last)}", file=sys.stderr)
+        return 130
+    return 0

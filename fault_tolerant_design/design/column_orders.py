@@ -39,7 +39,7 @@ from fault_tolerant_design.design.reach import (
     reach_cloud,
 )
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.seeds import DEFAULT_SEED
+from fault_tolerant_design.seeds import resolve_seed
 
 __all__ = [
     "DEFAULT_TIE_TOLERANCE",
@@ -279,11 +279,9 @@ def plan_column_orders(
     if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
         raise InvalidArgumentError(f"chunk must be a positive integer; got {chunk!r}", chunk)
     orders = np.array(list(column_orders(n, limit)), dtype=np.int64)
-    seed = DEFAULT_SEED if seed is None else seed
+    seed = resolve_seed(seed)
     Q = reach_cloud(n, cloud, seed)
-    return ColumnOrderPlan(
-        Jrev, residual, orders, Q, int(chunk), int(candidates), int(seed), int(cloud)
-    )
+    return ColumnOrderPlan(Jrev, residual, orders, Q, int(chunk), int(candidates), seed, int(cloud))
 
 
 def plan_chunk(

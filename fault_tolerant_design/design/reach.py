@@ -31,7 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.design.dh import DHTable, dh_link_transform
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
+from fault_tolerant_design.seeds import make_rng, resolve_seed
 from fault_tolerant_design.validation import positive_count
 
 __all__ = [
@@ -328,11 +328,11 @@ def max_reach(
     params = _params(designs)
     candidates = positive_count(candidates, "candidates")
     chunk = positive_count(chunk, "chunk")
-    seed = DEFAULT_SEED if seed is None else seed
+    seed = resolve_seed(seed)
     Q = reach_cloud(params.shape[2], cloud, seed)
     parts = []
     for sl in _chunks(params.shape[0], chunk):
         parts.append(max_reach_chunk(params[sl], Q, candidates=candidates))
         if progress is not None:
             progress(sl.stop - sl.start)
-    return combine_reach(parts, cloud=int(cloud), candidates=candidates, seed=int(seed))
+    return combine_reach(parts, cloud=int(cloud), candidates=candidates, seed=seed)

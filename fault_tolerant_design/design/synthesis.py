@@ -37,7 +37,7 @@ import numpy as np
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.measures import sigma_after_failure, singular_values
 from fault_tolerant_design.errors import InvalidArgumentError, UnknownNameError
-from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
+from fault_tolerant_design.seeds import resolve_seed
 
 __all__ = [
     "APPROACHES",
@@ -388,9 +388,8 @@ def synthesize(
     _check_shape(rows, joints)
     if isinstance(starts, bool) or not isinstance(starts, (int, np.integer)) or starts < 1:
         raise InvalidArgumentError(f"starts must be a positive integer; got {starts!r}", starts)
-    seed = DEFAULT_SEED if seed is None else seed
-    make_rng(seed)  # validates
-    children = np.random.SeedSequence(int(seed)).spawn(int(starts))
+    seed = resolve_seed(seed)
+    children = np.random.SeedSequence(seed).spawn(int(starts))
     out = []
     for i, ss in enumerate(children):
         out.append(
@@ -406,7 +405,7 @@ def synthesize(
         )
         if progress is not None:
             progress(1)
-    return out, int(seed)
+    return out, seed
 
 
 def best_optimum(optima: Sequence[Optimum], *, residual_tol: float = 1e-8) -> Optimum:

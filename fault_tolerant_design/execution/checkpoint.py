@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fault_tolerant_design.errors import InputFileError, InvalidArgumentError
-from fault_tolerant_design.io import atomic_write_bytes, atomic_write_json
+from fault_tolerant_design.io import atomic_write_bytes, atomic_write_json, to_jsonable
 
 __all__ = ["CheckpointStore", "code_version"]
 
@@ -56,19 +56,6 @@ def code_version() -> str:
         h.update(b"\0")
         h.update(path.read_bytes())
     return f"{release}+{h.hexdigest()[:12]}"
-
-
-def _normalise(obj: Any) -> Any:
-    """``obj`` as it reads back from JSON (tuples -> lists, numpy scalars -> Python)."""
-    return json.loads(json.dumps(obj, sort_keys=True, default=_json_default))
-
-
-def _json_default(obj: Any) -> Any:
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    raise TypeError(f"not JSON-serialisable: {type(obj).__name__}")
 
 
 def _digest(index: int, payload: bytes) -> str:
@@ -138,7 +125,7 @@ class CheckpointStore:
             d.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise InputFileError(f"cannot create {str(d)!r}: {exc.strerror}", str(d)) from None
-        m = _normalise(manifest)
+        m = to_jsonable(manifest)
         atomic_write_json(d / _MANIFEST, m)
         return cls(d, m)
 
@@ -161,14 +148,14 @@ class CheckpointStore:
         d = Path(directory)
         path = d / _MANIFEST
         try:
-            old = json.loads(path.read_text(encoding="utf-8"))
+            old = to_jsonable(json.loads(path.read_text(encoding="utf-8")))  # NaN, inf: null
         except FileNotFoundError:
             raise InputFileError(
                 f"no checkpoint to resume in {str(d)!r} ({_MANIFEST} missing)", str(d)
             ) from None
         except (OSError, ValueError) as exc:
             raise InputFileError(f"cannot read {str(path)!r}: {exc}", str(path)) from None
-        new = _normalise(manifest)
+        new = to_jsonable(manifest)
         diff = _differences(old, new)
         if diff:
             raise InvalidArgumentError(

@@ -14,6 +14,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.seeds import resolve_seed
+from fault_tolerant_design.validation import integer
 
 __all__ = [
     "ChunkDone",
@@ -48,10 +50,8 @@ def chunk_rng(seed: int, index: int) -> np.random.Generator:
     Raises:
         InvalidArgumentError: If ``seed`` or ``index`` is not a non-negative integer.
     """
-    for name, v in (("seed", seed), ("chunk index", index)):
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
-            raise InvalidArgumentError(f"{name} must be a non-negative integer; got {v!r}", v)
-    ss = np.random.SeedSequence(int(seed), spawn_key=(int(index),))
+    index = integer(index, "chunk index", minimum=0)
+    ss = np.random.SeedSequence(resolve_seed(seed), spawn_key=(index,))
     return np.random.Generator(np.random.PCG64(ss))
 
 

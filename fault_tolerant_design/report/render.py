@@ -6,13 +6,12 @@ what they return.
 
 from __future__ import annotations
 
-import json
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from fault_tolerant_design.io import to_jsonable
 from fault_tolerant_design.report.base import Comparison, Section
 
 __all__ = [
@@ -149,28 +148,6 @@ def report_html(markdown_text: str) -> str:
     )
 
 
-def _json_default(o: object) -> object:
-    import numpy as np
-
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, Path):
-        return str(o)
-    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
-
-
-def _finite_or_none(x: Any) -> Any:
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    if isinstance(x, dict):
-        return {k: _finite_or_none(v) for k, v in x.items()}
-    if isinstance(x, list):
-        return [_finite_or_none(v) for v in x]
-    return x
-
-
 def _comparison_json(c: Comparison) -> dict[str, Any]:
     return {
         "item": c.item,
@@ -185,7 +162,8 @@ def _comparison_json(c: Comparison) -> dict[str, Any]:
 
 
 def results_json(sections: Sequence[Section], *, seed: int, quick: bool) -> dict[str, Any]:
-    """Every number of the report, JSON-plain (NaN -> null): ``results.json``."""
+    """Every number of the report as :func:`~fault_tolerant_design.io.to_jsonable` makes it
+    (NaN -> null): ``results.json``."""
     counts = count_comparisons(sections)
     results = {
         "seed": seed,
@@ -207,5 +185,4 @@ def results_json(sections: Sequence[Section], *, seed: int, quick: bool) -> dict
             for s in sections
         },
     }
-    text = json.dumps(results, default=_json_default, sort_keys=True)
-    return dict(_finite_or_none(json.loads(text)))
+    return dict(to_jsonable(results))

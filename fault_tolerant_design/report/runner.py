@@ -29,7 +29,7 @@ from fault_tolerant_design.report.render import (
     results_json,
 )
 from fault_tolerant_design.report.sections import SECTIONS
-from fault_tolerant_design.seeds import DEFAULT_SEED
+from fault_tolerant_design.seeds import resolve_seed
 
 __all__ = [
     "ReproduceResult",
@@ -68,9 +68,7 @@ def section_names() -> tuple[str, ...]:
     return tuple(SECTIONS)
 
 
-def _checked_keys(seed: int, only: Sequence[str] | None) -> list[str]:
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise InvalidArgumentError(f"seed must be a non-negative integer; got {seed!r}", seed)
+def _checked_keys(only: Sequence[str] | None) -> list[str]:
     if only is not None and (isinstance(only, str) or not list(only)):
         raise InvalidArgumentError(
             f"only must be a non-empty list of section keys; got {only!r}; valid: "
@@ -135,8 +133,8 @@ def reproduce(
         KeyboardInterrupt: Re-raised after an interruption, once report.md, report.html and
             results.json of the finished sections are written, marked partial.
     """
-    seed = DEFAULT_SEED if seed is None else seed
-    keys = _checked_keys(seed, only)
+    seed = resolve_seed(seed)
+    keys = _checked_keys(only)
     out = check_output_dir(out_dir, "report directory")
     out.mkdir(parents=True, exist_ok=True)
     ctx = ReportContext(out_dir=out, quick=quick, seed=seed, progress_factory=progress_factory)

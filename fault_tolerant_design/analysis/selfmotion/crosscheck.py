@@ -22,7 +22,7 @@ from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.seeds import DEFAULT_SEED
+from fault_tolerant_design.seeds import make_rng, resolve_seed
 
 __all__ = ["DenseBound", "Disagreement", "compare_with_search", "dense_lower_bound"]
 
@@ -83,8 +83,8 @@ def dense_lower_bound(
         raise InvalidArgumentError(f"targets must have shape (P, {m}); got {X.shape}", X.shape)
     if samples < 1:
         raise InvalidArgumentError(f"samples must be >= 1; got {samples}", samples)
-    seed_used = int(DEFAULT_SEED if seed is None else seed)
-    rng = np.random.default_rng(seed_used)
+    seed_used = resolve_seed(seed)
+    rng = make_rng(seed_used)
     P = len(X)
     K = np.full(P, -np.inf)
     Qb = np.full((P, n), np.nan)

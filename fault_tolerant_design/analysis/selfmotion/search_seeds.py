@@ -19,7 +19,7 @@ from fault_tolerant_design.analysis.selfmotion.search_options import SearchOptio
 from fault_tolerant_design.analysis.selfmotion.task import TaskKinematics, task_limits
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.seeds import DEFAULT_SEED
+from fault_tolerant_design.seeds import resolve_seed
 
 __all__ = [
     "SeedCloud",
@@ -69,7 +69,7 @@ def seed_cloud(task: TaskKinematics, count: int, *, seed: int | None = None) -> 
 
     if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 2:
         raise InvalidArgumentError(f"cloud size must be an integer >= 2; got {count!r}", count)
-    seed_used = int(DEFAULT_SEED if seed is None else seed)
+    seed_used = resolve_seed(seed)
     Q = task.random_angles(int(count), seed_used)
     X = np.concatenate([task.point(Q[i : i + 8192]) for i in range(0, len(Q), 8192)])
     scale = float(np.sqrt(np.mean(np.sum(X[:, :3] ** 2, axis=1)))) if X.shape[1] == 12 else 1.0

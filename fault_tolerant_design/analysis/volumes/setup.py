@@ -18,7 +18,7 @@ from fault_tolerant_design.analysis.volumes.fiber import FiberCloud
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
-from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
+from fault_tolerant_design.seeds import resolve_seed
 from fault_tolerant_design.validation import integer
 
 __all__ = [
@@ -117,11 +117,10 @@ def prepare_volumes(
     if not (isinstance(k_threshold, (int, float)) and 0.0 <= k_threshold < 1e3):
         raise InvalidArgumentError(f"k_threshold must be >= 0; got {k_threshold!r}", k_threshold)
     model = volume_robot(robot)
-    seed_used = DEFAULT_SEED if seed is None else seed
-    make_rng(seed_used)  # validates the seed
+    seed_used = resolve_seed(seed)
     return _build_context(
         model, str(getattr(model, "name", robot)), algorithm, technique, float(k_threshold),
-        measure, c, int(seed_used), max_k_search if search is None else search,
+        measure, c, seed_used, max_k_search if search is None else search,
     )  # fmt: skip
 
 

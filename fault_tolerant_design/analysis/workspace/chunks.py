@@ -42,7 +42,7 @@ from fault_tolerant_design.analysis.workspace.setup import (
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
+from fault_tolerant_design.seeds import make_rng, resolve_seed
 from fault_tolerant_design.validation import positive_count
 
 __all__ = [
@@ -239,7 +239,7 @@ def workspace_setup(
         isinstance(k_max, (int, float)) and k_max > 0 and math.isfinite(k_max)
     ):
         raise InvalidArgumentError(f"k_max must be a positive number; got {k_max!r}", k_max)
-    seed_used = int(DEFAULT_SEED if seed is None else seed)
+    seed_used = resolve_seed(seed)
     rng = make_rng(seed_used)
     if k_max is None and fn != "k":
         k_max = design_value(workspace_task(robot), fn)  # before the (slow) cloud

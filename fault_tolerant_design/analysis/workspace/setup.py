@@ -25,7 +25,7 @@ from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.design.reach import maximize_distance
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
-from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
+from fault_tolerant_design.seeds import make_rng, resolve_seed
 from fault_tolerant_design.validation import positive_count
 
 __all__ = [
@@ -192,8 +192,7 @@ def workspace_cloud(
         ModelError: If the robot is not a 3-D positioning arm with 4 joints.
     """
     n_cloud = positive_count(n_cloud, "n_cloud")
-    seed_used = int(DEFAULT_SEED if seed is None else seed)
-    make_rng(seed_used)  # validates the seed
+    seed_used = resolve_seed(seed)
     task = workspace_task(robot)
     sc = seed_cloud(task, max(2, n_cloud), seed=seed_used)
     R_max, _ = max_reach(task, sc.configurations, sc.points)
