@@ -33,20 +33,19 @@ def emit_json(obj: Any) -> None:
     sys.stdout.write(json.dumps(to_jsonable(obj), indent=2) + "\n")
 
 
+def _integer(text: str) -> int:
+    """``text`` as an integer; whole numbers spelt ``1e6`` or ``10_000`` are accepted."""
+    t = text.strip().replace("_", "")
+    try:
+        return int(t)
+    except ValueError:
+        return int(_number(t, lambda f: f == int(f), "an integer"))
+
+
 def positive_int(text: str) -> int:
     """argparse type: an integer in ``1..MAX_ITEMS`` (``1e6`` and ``10_000`` spellings accepted
     when they are whole numbers); larger counts cannot finish and are refused, naming the size."""
-    t = text.strip().replace("_", "")
-    try:
-        v = int(t)
-    except ValueError:
-        try:
-            f = float(t)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-        if not (math.isfinite(f) and f == int(f)):
-            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-        v = int(f)
+    v = _integer(text)
     if v < 1:
         raise argparse.ArgumentTypeError(f"{text!r} is not a positive integer")
     if v > MAX_ITEMS:
@@ -61,7 +60,7 @@ def _number(text: str, ok: Callable[[float], bool], what: str) -> float:
     try:
         v = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        v = math.nan
     if not (math.isfinite(v) and ok(v)):
         raise argparse.ArgumentTypeError(f"{text!r} is not {what}")
     return v
@@ -69,7 +68,7 @@ def _number(text: str, ok: Callable[[float], bool], what: str) -> float:
 
 def unit_interval(text: str) -> float:
     """argparse type: a float in (0, 1]."""
-    return _number(text, lambda v: 0 < v <= 1, "in (0, 1]")
+    return _number(text, lambda v: 0 < v <= 1, "a number in (0, 1]")
 
 
 def positive_float(text: str) -> float:
@@ -83,11 +82,8 @@ def nonnegative_float(text: str) -> float:
 
 
 def nonnegative_int(text: str) -> int:
-    """argparse type: an integer >= 0."""
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    """argparse type: an integer >= 0 (spelt as for :func:`positive_int`)."""
+    v = _integer(text)
     if v < 0:
         raise argparse.ArgumentTypeError(f"{text!r} is not a non-negative integer")
     return v
