@@ -14,7 +14,7 @@ from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, load_jacobian
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.io import check_output_file
 
-from .common import dh_table_lines, emit_json
+from .common import dh_table_lines, emit_json, finite_numbers
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -70,12 +70,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 def _parse_q(text: str | None, degrees: bool) -> np.ndarray:
     if text is None:
         raise InvalidArgumentError("--from-urdf needs --q LIST (the joint values)", None)
-    try:
-        q = np.array([float(t) for t in text.replace(" ", "").split(",") if t != ""])
-    except ValueError:
-        raise InvalidArgumentError(
-            f"--q {text!r} is not a comma-separated list of numbers", text
-        ) from None
+    items = [t for t in text.replace(" ", "").split(",") if t != ""]
+    q = np.array(finite_numbers(items, f"--q {text!r}", " (give comma-separated joint values)"))
     return np.deg2rad(q) if degrees else q
 
 

@@ -7,16 +7,21 @@
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.io import check_output_dir, check_output_file
 
-from .common import add_seed_option, dh_table_lines, emit_json, positive_int, progress_bar
+from .common import (
+    add_seed_option,
+    dh_table_lines,
+    emit_json,
+    finite_numbers,
+    positive_int,
+    progress_bar,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.analysis.design_search import Group8Search
@@ -67,27 +72,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     g.set_defaults(func=run_groups)
 
 
-def _betas(texts: list[str]) -> np.ndarray:
-    vals = []
-    for t in texts:
-        try:
-            v = float(t)
-        except ValueError:
-            raise InvalidArgumentError(
-                f"beta {t!r} is not a number (give beta_1 .. beta_4 in degrees)", t
-            ) from None
-        if not math.isfinite(v):
-            raise InvalidArgumentError(f"beta {t!r} is not a finite number of degrees", t)
-        vals.append(v)
-    return np.array(vals)
-
-
 def run_design(args: argparse.Namespace) -> int:
     from fault_tolerant_design.design.positioning import positioning_design
 
     if args.urdf is not None:
         check_output_file(args.urdf, "--urdf")
-    beta_deg = _betas(args.beta)
+    beta_deg = np.array(finite_numbers(args.beta, "beta", " (give beta_1 .. beta_4 in degrees)"))
     des = positioning_design(np.deg2rad(beta_deg), convention=args.convention)
     sol = des.solution
     if args.urdf is not None:

@@ -8,7 +8,6 @@ HTML file is written atomically (no server).
 from __future__ import annotations
 
 import argparse
-import math
 import signal
 import sys
 import time
@@ -17,6 +16,8 @@ from typing import TYPE_CHECKING, Any
 
 from fault_tolerant_design.errors import InvalidArgumentError, ViewerError
 from fault_tolerant_design.validation import MAX_JOINT_ANGLE
+
+from .common import finite_numbers
 
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.viewer.scene import ArmViewer
@@ -77,22 +78,12 @@ def _parse_q(text: str) -> Any:
     t = text.strip()
     if t in ("design", "zero"):
         return t
-    vals = []
-    for item in t.split(","):
-        try:
-            vals.append(float(item))
-        except ValueError:
-            raise InvalidArgumentError(
-                f"--q {text!r}: {item.strip()!r} is not a number; give design, zero or "
-                "comma-separated joint angles [rad]",
-                text,
-            ) from None
-    bad = [v for v in vals if not (math.isfinite(v) and abs(v) <= MAX_JOINT_ANGLE)]
+    hint = "; give design, zero or comma-separated joint angles [rad]"
+    vals = finite_numbers(t.split(","), f"--q {text!r}", hint)
+    bad = [v for v in vals if abs(v) > MAX_JOINT_ANGLE]
     if bad:
         raise InvalidArgumentError(
-            f"--q {text!r}: {bad[0]!r} is not a finite joint angle within "
-            f"+-{MAX_JOINT_ANGLE:g} rad",
-            text,
+            f"--q {text!r}: {bad[0]!r} is not a joint angle within +-{MAX_JOINT_ANGLE:g} rad", text
         )
     return vals
 

@@ -6,10 +6,11 @@ import argparse
 import json
 import math
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
+from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.io import to_jsonable
 from fault_tolerant_design.seeds import DEFAULT_SEED
 from fault_tolerant_design.validation import MAX_ITEMS
@@ -18,6 +19,7 @@ __all__ = [
     "add_seed_option",
     "dh_table_lines",
     "emit_json",
+    "finite_numbers",
     "nonnegative_float",
     "nonnegative_int",
     "positive_float",
@@ -64,6 +66,26 @@ def _number(text: str, ok: Callable[[float], bool], what: str) -> float:
     if not (math.isfinite(v) and ok(v)):
         raise argparse.ArgumentTypeError(f"{text!r} is not {what}")
     return v
+
+
+def finite_numbers(items: Iterable[str], what: str, hint: str = "") -> list[float]:
+    """Each of ``items`` (one option's list) as a finite float.
+
+    Raises:
+        InvalidArgumentError: Naming ``what``, the first item that is not a finite number, and
+            ``hint`` (how to spell the option).
+    """
+    vals = []
+    for item in items:
+        try:
+            vals.append(float(item))
+        except ValueError:
+            raise InvalidArgumentError(
+                f"{what}: {item.strip()!r} is not a number{hint}", item
+            ) from None
+        if not math.isfinite(vals[-1]):
+            raise InvalidArgumentError(f"{what}: {item.strip()!r} is not finite{hint}", item)
+    return vals
 
 
 def unit_interval(text: str) -> float:
