@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.validation import is_integer
 
 __all__ = ["DEFAULT_SEED", "make_rng", "resolve_seed"]
 
@@ -28,7 +29,7 @@ def resolve_seed(seed: object = None) -> int:
     """
     if seed is None:
         return DEFAULT_SEED
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+    if not is_integer(seed) or seed < 0:
         raise InvalidArgumentError(
             f"seed must be a non-negative integer or None (the default, {DEFAULT_SEED}); "
             f"got {seed!r} ({type(seed).__name__})",

@@ -14,7 +14,7 @@ of elementary items with :data:`MAX_ITEMS`.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, TypeGuard
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -29,6 +29,7 @@ __all__ = [
     "finite_array",
     "finite_float",
     "integer",
+    "is_integer",
     "positive_count",
 ]
 
@@ -43,6 +44,11 @@ MAX_JOINT_ANGLE = 1e6
 _FALLBACK_MEMORY = 8 << 30
 
 
+def is_integer(value: object) -> TypeGuard[int | np.integer[Any]]:
+    """Whether ``value`` is an integer argument: a Python or numpy integer, never a bool."""
+    return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+
+
 def positive_count(value: object, name: str) -> int:
     """``value`` as a Python int ``>= 1`` (a count: samples, points, iterations).
 
@@ -50,7 +56,7 @@ def positive_count(value: object, name: str) -> int:
         InvalidArgumentError: If ``value`` is a bool, not an integer, or ``< 1``; the message
             reads "NAME must be a positive integer; got VALUE".
     """
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+    if not is_integer(value) or value < 1:
         raise InvalidArgumentError(f"{name} must be a positive integer; got {value!r}", value)
     return int(value)
 
@@ -74,7 +80,7 @@ def integer(
     """
     lo = "-inf" if minimum is None else str(minimum)
     hi = "inf" if maximum is None else str(maximum)
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+    if not is_integer(value):
         raise InvalidArgumentError(
             f"{name} must be an integer in {lo}..{hi}; got {value!r} ({type(value).__name__})",
             value,
