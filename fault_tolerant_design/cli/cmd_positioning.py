@@ -7,16 +7,21 @@
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.io import check_output_dir, check_output_file
 
-from .common import dh_table_lines, emit_json, positive_int, progress_bar
+from .common import (
+    add_seed_option,
+    dh_table_lines,
+    emit_json,
+    finite_numbers,
+    positive_int,
+    progress_bar,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.analysis.design_search import Group8Search
@@ -61,25 +66,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     g.add_argument(
         "--cloud", type=positive_int, default=100_000, metavar="M", help="cloud size per arm"
     )
-    g.add_argument("--seed", type=int, default=None, metavar="S", help="random seed")
+    add_seed_option(g)
     g.add_argument("--figures", metavar="DIR", help="write Figs 16-17 (alpha_1, a_1) as PNG")
     g.add_argument("--json", action="store_true", help="print one JSON object")
     g.set_defaults(func=run_groups)
-
-
-def _betas(texts: list[str]) -> np.ndarray:
-    vals = []
-    for t in texts:
-        try:
-            v = float(t)
-        except ValueError:
-            raise InvalidArgumentError(
-                f"beta {t!r} is not a number (give beta_1 .. beta_4 in degrees)", t
-            ) from None
-        if not math.isfinite(v):
-            raise InvalidArgumentError(f"beta {t!r} is not a finite number of degrees", t)
-        vals.append(v)
-    return np.array(vals)
 
 
 def run_design(args: argparse.Namespace) -> int:
@@ -87,7 +77,7 @@ def run_design(args: argparse.Namespace) -> int:
 
     if args.urdf is not None:
         check_output_file(args.urdf, "--urdf")
-    beta_deg = _betas(args.beta)
+    beta_deg = np.array(finite_numbers(args.beta, "beta", " (give beta_1 .. beta_4 in degrees)"))
     des = positioning_design(np.deg2rad(beta_deg), convention=args.convention)
     sol = des.solution
     if args.urdf is not None:
@@ -228,10 +218,6 @@ def run_groups(args: argparse.Namespace) -> int:
     from fault_tolerant_design.design.robot_groups import robot_groups, twist_combinations
     from fault_tolerant_design.report.figures_positioning import plot_link_parameters
 
-    if args.seed is not None and args.seed < 0:
-        raise InvalidArgumentError(
-            f"--seed must be a non-negative integer; got {args.seed}", args.seed
-        )
     if args.figures is not None:
         check_output_dir(args.figures, "--figures")
     groups = list(robot_groups())
