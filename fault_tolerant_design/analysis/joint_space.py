@@ -22,6 +22,7 @@ from fault_tolerant_design.engine.loading import load_robot
 from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import resolve_seed
+from fault_tolerant_design.validation import positive_count
 
 __all__ = ["QUANTILES", "RobotAnalysis", "analyze", "gradient_ascent"]
 
@@ -200,8 +201,7 @@ def analyze(
         InvalidArgumentError: If ``samples``, ``failures``, ``starts`` or ``task`` is invalid.
         UnknownNameError: If ``robot`` cannot be resolved.
     """
-    if not isinstance(samples, (int, np.integer)) or samples < 1:
-        raise InvalidArgumentError(f"samples must be a positive integer; got {samples!r}", samples)
+    samples = positive_count(samples, "samples")
     if not isinstance(starts, (int, np.integer)) or starts < 0:
         raise InvalidArgumentError(f"starts must be a non-negative integer; got {starts!r}", starts)
     rob = load_robot(robot, tool_frame)

@@ -40,6 +40,7 @@ from fault_tolerant_design.design.reach import (
 )
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import resolve_seed
+from fault_tolerant_design.validation import positive_count
 
 __all__ = [
     "DEFAULT_TIE_TOLERANCE",
@@ -69,12 +70,9 @@ def column_orders(n: int, limit: int | None = None) -> Iterator[tuple[int, ...]]
     Raises:
         InvalidArgumentError: If ``n < 1``, ``limit < 1``, or ``n > 9`` without a ``limit``.
     """
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise InvalidArgumentError(f"n must be a positive integer; got {n!r}", n)
-    if limit is not None and (
-        isinstance(limit, bool) or not isinstance(limit, (int, np.integer)) or limit < 1
-    ):
-        raise InvalidArgumentError(f"limit must be a positive integer; got {limit!r}", limit)
+    n = positive_count(n, "n")
+    if limit is not None:
+        limit = positive_count(limit, "limit")
     if limit is None and n > MAX_UNLIMITED_JOINTS:
         raise InvalidArgumentError(
             f"{n} columns have {math.factorial(n)} orders; pass an explicit limit for n > "
@@ -276,8 +274,7 @@ def plan_column_orders(
     """
     Jrev, residual = _projected(J, tolerance)
     n = Jrev.shape[1]
-    if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
-        raise InvalidArgumentError(f"chunk must be a positive integer; got {chunk!r}", chunk)
+    chunk = positive_count(chunk, "chunk")
     orders = np.array(list(column_orders(n, limit)), dtype=np.int64)
     seed = resolve_seed(seed)
     Q = reach_cloud(n, cloud, seed)

@@ -38,6 +38,7 @@ from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.measures import sigma_after_failure, singular_values
 from fault_tolerant_design.errors import InvalidArgumentError, UnknownNameError
 from fault_tolerant_design.seeds import resolve_seed
+from fault_tolerant_design.validation import positive_count
 
 __all__ = [
     "APPROACHES",
@@ -386,8 +387,7 @@ def synthesize(
         InvalidArgumentError: If ``joints <= rows``, ``starts < 1`` or the seed is invalid.
     """
     _check_shape(rows, joints)
-    if isinstance(starts, bool) or not isinstance(starts, (int, np.integer)) or starts < 1:
-        raise InvalidArgumentError(f"starts must be a positive integer; got {starts!r}", starts)
+    starts = positive_count(starts, "starts")
     seed = resolve_seed(seed)
     children = np.random.SeedSequence(seed).spawn(int(starts))
     out = []
