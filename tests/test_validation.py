@@ -171,5 +171,6 @@ def test_max_joint_angle_is_the_documented_bound():
         "finite_array",
         "finite_float",
         "integer",
+        "is_integer",
         "positive_count",
     }
