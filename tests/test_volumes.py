@@ -64,7 +64,7 @@ def test_chunks_are_pure_and_combine_in_any_order(ctx_mod: VC.VolumeContext) -> 
     b = V.volume_chunk(ctx_mod, 3, CJ.chunk_rng(ctx_mod.seed, 3))
     np.testing.assert_array_equal(a["values"], b["values"])
     c = V.volume_chunk(ctx_mod, 4, CJ.chunk_rng(ctx_mod.seed, 4))
-    one, two = VE.combine_chunks([a, c]), VE.combine_chunks([c, a])
+    one, two = VE.sum_partials([a, c]), VE.sum_partials([c, a])
     np.testing.assert_array_equal(one["values"], two["values"])
     np.testing.assert_allclose(one["sum"], a["sum"] + c["sum"])
     v = a["values"]

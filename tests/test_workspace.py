@@ -90,12 +90,12 @@ def test_position_ik_converges_to_reachable_targets():
     assert e2[0] > 1.0
 
 
-def test_max_reach_table8():
+def test_task_max_reach_table8():
     """Max reach 5.5 m (printed to 0.1 m)."""
     cloud = WC.workspace_cloud(TABLE8_DH, n_cloud=20_000, seed=3)
     assert cloud.R_max == pytest.approx(5.5, abs=0.05)
     # the boundary: the Jacobian is singular there (sigma_3 small relative to ||J||)
-    R, q = WC.max_reach(cloud.task, cloud.configurations, cloud.positions)
+    R, q = WC.task_max_reach(cloud.task, cloud.configurations, cloud.positions)
     J = cloud.task.jacobian(q[None])[0]
     s = np.linalg.svd(J, compute_uv=False)
     assert s[-1] / s[0] < 1e-3

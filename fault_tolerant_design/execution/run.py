@@ -49,7 +49,7 @@ from fault_tolerant_design.execution.job import (
     compute_chunk,
 )
 
-__all__ = ["iter_chunks", "run_chunked"]
+__all__ = ["iter_chunks", "iter_prefixes", "run_chunked"]
 
 
 def _validate_job(job: ChunkedJob) -> None:
@@ -156,6 +156,40 @@ def run_chunked(
         last = ev.timings
     assert last is not None  # _validate_job guarantees a chunk
     return [parts[i] for i in range(job.n_chunks)], last
+
+
+def iter_prefixes(
+    job: ChunkedJob,
+    config: ExecutionConfig | None = None,
+    *,
+    progress: Callable[[ProgressUpdate], None] | None = None,
+) -> Iterator[tuple[list[Partial], ChunkDone]]:
+    """Run ``job`` and yield the partials of chunks ``0 .. k`` in chunk order, for every ``k``.
+
+    The ordered-prefix combine of every running estimate: a chunk that finishes beyond a gap is
+    held back until the gap is filled, so whatever the caller computes from a prefix (and any
+    stop it decides on) is the same on every backend and completion order.
+
+    Args:
+        job: The job.
+        config: See :func:`iter_chunks`.
+        progress: See :func:`iter_chunks`.
+
+    Yields:
+        ``(partials, event)`` each time the prefix grows by one chunk: ``partials[i]`` is the
+        result of chunk ``i`` (a new list each time), ``event`` the chunk that completed it.
+
+    Raises:
+        InvalidArgumentError: See :func:`iter_chunks`.
+        InputFileError: See :func:`iter_chunks`.
+    """
+    done: dict[int, Partial] = {}
+    prefix: list[Partial] = []
+    for ev in iter_chunks(job, config, progress=progress):
+        done[ev.index] = ev.partial
+        while len(prefix) in done:
+            prefix.append(done[len(prefix)])
+            yield list(prefix), ev
 
 
 # --------------------------------------------------------------------------- internals

@@ -124,7 +124,7 @@ SECTIONS: dict[str, SectionFunction] = {
     "table2": planar_designs.section_table_2,
     "table3": planar_designs.section_table_3,
     "planar3r": planar.section_planar3r_global,
-    "section4_5": planar.section_section_4_5,
+    "section4_5": planar.section_4_5,
     "table4": planar.section_table_4,
     "table5": positioning.section_table_5,
     "table6": positioning.section_table_6,

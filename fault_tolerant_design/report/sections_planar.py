@@ -35,7 +35,7 @@ from fault_tolerant_design.report.plot_planar import plot_planar_analysis, plot_
 
 __all__ = [
     "section_planar3r_global",
-    "section_section_4_5",
+    "section_4_5",
     "section_table_4",
 ]
 
@@ -227,7 +227,7 @@ def _flat_region_comparisons(scan: _FlatScan) -> tuple[list[Comparison], bool]:
     return comps, bool(np.all(outside < _FLAT_LEVEL))
 
 
-def section_section_4_5(ctx: ReportContext) -> Section:
+def section_4_5(ctx: ReportContext) -> Section:
     """Section 4.5: flat region of max sigma_2 with joint 3 locked on (L_s, L_l, L_s)."""
     n_coarse, n_fine = (24, 9) if ctx.quick else (80, 21)
     starts, cloud = (4, 2000) if ctx.quick else (8, 10000)

@@ -11,7 +11,7 @@ Four volumes of an arm with ``n = 7`` joints and the full 6-D task (position x o
 ``K`` is the fault tolerance of the full ``6 x 7`` Jacobian for one locked joint. Percentages are
 of the maxima ``4/3 pi R_max^3`` and ``4/3 pi R_max^3 pi^2`` (Table 15), while the positions are
 drawn in the ball of radius ``1.1 R_max`` (Figure 27); ``R_max`` comes from the package's one
-implementation (:func:`fault_tolerant_design.analysis.workspace.setup.max_reach`).
+implementation (:func:`fault_tolerant_design.analysis.workspace.setup.task_max_reach`).
 
 Algorithms. **B** draws ``N_p`` positions and ``N_o`` orientations at each (uniform half
 3-sphere, eqs 105-106); **A** is the same estimator with one orientation per position (direct
@@ -71,7 +71,7 @@ from fault_tolerant_design.analysis.volumes.orientations import (
 )
 from fault_tolerant_design.analysis.volumes.result import (
     VolumeResult,
-    combine_chunks,
+    sum_partials,
     measure_name,
     result_from,
 )
@@ -83,7 +83,7 @@ from fault_tolerant_design.execution import (
     ExecutionConfig,
     ProgressUpdate,
     RunningEstimate,
-    iter_chunks,
+    iter_prefixes,
 )
 from fault_tolerant_design.execution.job import chunk_rng
 from fault_tolerant_design.validation import integer
@@ -174,7 +174,7 @@ def volumes_job(ctx: VolumeContext, n_chunks: int) -> ChunkedJob:
 
 def _running_v_ft(ctx: VolumeContext, parts: Sequence[dict[str, Any]]) -> RunningEstimate:
     """Running ``V_FT`` [%] and its 95 % interval over finished chunks (any order)."""
-    r = result_from(ctx, combine_chunks(parts))
+    r = result_from(ctx, sum_partials(parts))
     v, h = r.pct["V_FT"], r.ci95_pct["V_FT"]
     return RunningEstimate("V_FT %", v, v - h, v + h)
 
@@ -196,7 +196,7 @@ def iter_volumes(
 ) -> Iterator[VolumeResult]:
     """Run the chunks and yield the running :class:`VolumeResult` over chunks ``0 .. k``.
 
-    The chunks run through :func:`~fault_tolerant_design.execution.iter_chunks`
+    The chunks run through :func:`~fault_tolerant_design.execution.iter_prefixes`
     (in-process by default; on Dask, checkpointed, resumable); results and the adaptive stop
     are evaluated on the chunks ``0 .. k`` in index order, so they do not depend on where or in
     which order the chunks ran.
@@ -230,21 +230,17 @@ def iter_volumes(
     limit = points if points is not None else max_points
     n_chunks = -(-limit // ctx.chunk_points)
     job = volumes_job(ctx, n_chunks)
-    done: dict[int, dict[str, Any]] = {}
-    prefix = 0
     t0 = time.perf_counter()
-    for ev in iter_chunks(job, execution, progress=monitor):
-        done[ev.index] = ev.partial
-        while prefix in done:  # every prefix in order: the adaptive stop is where in-process's is
-            prefix += 1
-            res = result_from(
-                ctx,
-                combine_chunks([done[i] for i in range(prefix)]),
-                seconds=time.perf_counter() - t0,
-                complete=prefix == n_chunks,
-            )
-            res = replace(res, timings=ev.timings.to_dict())
-            if target_ci is not None and res.points >= min_points and res.max_ci95_pct <= target_ci:
-                yield replace(res, complete=True)
-                return  # closing iter_chunks cancels the chunks still running
-            yield res
+    # every prefix in order: the adaptive stop is where in-process's is
+    for parts, ev in iter_prefixes(job, execution, progress=monitor):
+        res = result_from(
+            ctx,
+            sum_partials(parts),
+            seconds=time.perf_counter() - t0,
+            complete=len(parts) == n_chunks,
+        )
+        res = replace(res, timings=ev.timings.to_dict())
+        if target_ci is not None and res.points >= min_points and res.max_ci95_pct <= target_ci:
+            yield replace(res, complete=True)
+            return  # closing iter_prefixes cancels the chunks still running
+        yield res

@@ -1,6 +1,6 @@
 """Monte Carlo estimates of the four 6-D volumes from chunk partials (eqs 101, 107-112).
 
-:func:`combine_chunks` adds the summable parts of the partials of
+:func:`sum_partials` adds the summable parts of the partials of
 :func:`~fault_tolerant_design.analysis.volumes.estimate.volume_chunk` (any order); :func:`result_from`
 turns them into a :class:`VolumeResult`: volumes, percentages of their maxima and 95 %
 half-widths (normal interval of the mean over positions).
@@ -20,14 +20,14 @@ from fault_tolerant_design.analysis.volumes.orientations import V_O_MAX
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.errors import InvalidArgumentError
 
-__all__ = ["VOLUME_KEYS", "VolumeResult", "combine_chunks", "result_from"]
+__all__ = ["VOLUME_KEYS", "VolumeResult", "result_from", "sum_partials"]
 
 #: The four volumes, in Table 15's order.
 VOLUME_KEYS: tuple[str, ...] = ("V_r", "V_FT3d", "V_6d", "V_FT")
 _Z95 = 1.959963984540054
 
 
-def combine_chunks(partials: Sequence[dict[str, Any]]) -> dict[str, Any]:
+def sum_partials(partials: Sequence[dict[str, Any]]) -> dict[str, Any]:
     """Sum the summable parts of chunk partials (any order) and stack the raw samples."""
     if not partials:
         return {
@@ -136,7 +136,7 @@ def result_from(
 
     Args:
         ctx: The :class:`~fault_tolerant_design.analysis.volumes.chunks.VolumeContext` of the run.
-        combined: The output of :func:`combine_chunks`.
+        combined: The output of :func:`sum_partials`.
         seconds: Wall time to record [s].
         complete: False for a partial (interrupted) run.
 

@@ -2,7 +2,7 @@
 
 Checks the settings and the arm (7 joints, :func:`volume_robot`), draws the seed cloud and the
 fiber cloud and finds ``R_max``
-(:func:`~fault_tolerant_design.analysis.workspace.setup.max_reach`).
+(:func:`~fault_tolerant_design.analysis.workspace.setup.task_max_reach`).
 """
 
 from __future__ import annotations
@@ -162,7 +162,7 @@ def _build_context(
     """Draw the seed cloud and the fiber cloud, find ``R_max`` and assemble the context."""
     from fault_tolerant_design.analysis.selfmotion.search_seeds import seed_cloud
     from fault_tolerant_design.analysis.selfmotion.task import as_task
-    from fault_tolerant_design.analysis.workspace.setup import max_reach
+    from fault_tolerant_design.analysis.workspace.setup import task_max_reach
     from fault_tolerant_design.engine.kinematics import Kinematics
 
     kin = Kinematics(model, task="full")
@@ -171,7 +171,7 @@ def _build_context(
     cloud = seed_cloud(task, max(c["n_cloud"], 2), seed=seed)
     cq = np.asarray(cloud.configurations)
     cx = np.asarray(cloud.points)[:, :3]
-    R_max, _ = max_reach(as_task(kin_p), cq, cx)
+    R_max, _ = task_max_reach(as_task(kin_p), cq, cx)
     # only the manifolds technique's search uses the fiber cloud
     n_fiber = c["fiber_cloud"] * c["effort"] if technique == "manifolds" else 2
     design = model.design_q if model.design_q is not None else np.zeros(model.nv)

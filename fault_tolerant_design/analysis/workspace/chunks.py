@@ -3,7 +3,7 @@
 :func:`workspace_setup` fixes everything random (cloud, ``R_max``, points) from the seed;
 :func:`evaluate_chunk` evaluates a slice of the points with :func:`evaluate_points` (the
 converged manifold search of :mod:`~fault_tolerant_design.analysis.selfmotion.search`);
-:func:`combine_chunks` turns the chunks evaluated so far into a
+:func:`workspace_result` turns the chunks evaluated so far into a
 :class:`~fault_tolerant_design.analysis.workspace.result.WorkspaceResult` (eq 83 and the
 binomial standard errors). The results do not depend on the chunking.
 """
@@ -32,7 +32,10 @@ from fault_tolerant_design.analysis.selfmotion.search_options import (
 )
 from fault_tolerant_design.analysis.selfmotion.search_seeds import seed_configurations
 from fault_tolerant_design.analysis.selfmotion.trace_options import TraceOptions
-from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
+from fault_tolerant_design.analysis.workspace.result import (
+    WorkspaceResult,
+    fault_tolerant_fraction,
+)
 from fault_tolerant_design.analysis.workspace.setup import (
     WorkspaceCloud,
     ball_points,
@@ -48,9 +51,9 @@ from fault_tolerant_design.validation import positive_count
 __all__ = [
     "WorkspaceChunk",
     "WorkspaceSetup",
-    "combine_chunks",
     "evaluate_chunk",
     "evaluate_points",
+    "workspace_result",
     "workspace_setup",
 ]
 
@@ -166,7 +169,7 @@ class WorkspaceSetup:
 
 @dataclass(frozen=True)
 class WorkspaceChunk:
-    """Per-point results of one chunk (summable: :func:`combine_chunks` concatenates them).
+    """Per-point results of one chunk (summable: :func:`workspace_result` concatenates them).
 
     Attributes:
         index: Chunk index.
@@ -296,7 +299,7 @@ def _concat(chunks: Sequence[WorkspaceChunk], name: str, dtype: Any) -> NDArray[
     return np.concatenate([getattr(c, name) for c in chunks]).astype(dtype)
 
 
-def combine_chunks(
+def workspace_result(
     setup: WorkspaceSetup, chunks: Sequence[WorkspaceChunk], seconds: float = 0.0
 ) -> WorkspaceResult:
     """The estimate from the chunks evaluated so far (in index order, from chunk 0).
@@ -311,18 +314,17 @@ def combine_chunks(
     maxk = _concat(chunks, "max_K", np.float64)
     mans = _concat(chunks, "manifolds", np.int64)
     capped = _concat(chunks, "capped", bool)
-    N, nr = len(reach), int(reach.sum())
-    nf = int((reach & (np.nan_to_num(maxk, nan=-np.inf) >= setup.threshold * (1 - 1e-12))).sum())
+    N = len(reach)
+    nr, nf, W, W_se = fault_tolerant_fraction(reach, maxk, setup.threshold)
     ball = 4.0 / 3.0 * math.pi * setup.radius**3
     f = nr / N if N else float("nan")
-    W = nf / nr if nr else float("nan")
     return WorkspaceResult(
         R_max=setup.cloud.R_max,
         radius=setup.radius,
         V_r=f * ball,
         V_r_stderr=ball * math.sqrt(f * (1 - f) / N) if N else float("nan"),
         W_K=W,
-        W_K_stderr=math.sqrt(W * (1 - W) / nr) if nr else float("nan"),
+        W_K_stderr=W_se,
         n_points=N,
         n_points_requested=len(setup.points),
         n_reachable=nr,

@@ -34,7 +34,7 @@ configurations nearest it, as Section 6.4.2 did. It misses manifolds and biases 
 printed figures are what that procedure gives.
 
 The Monte Carlo loop is a pure function of the chunk (:func:`~fault_tolerant_design.analysis.workspace.chunks.evaluate_chunk`) plus a combine
-step (:func:`~fault_tolerant_design.analysis.workspace.chunks.combine_chunks`): the points are drawn once from the seed, each chunk evaluates a
+step (:func:`~fault_tolerant_design.analysis.workspace.chunks.workspace_result`): the points are drawn once from the seed, each chunk evaluates a
 slice of them, so results do not depend on the chunking. :func:`workspace_job` hands the chunks
 to the execution layer (:mod:`fault_tolerant_design.execution`: in-process, on Dask,
 checkpointed and resumable, the same result everywhere). :func:`iter_workspace` yields the running
@@ -46,7 +46,6 @@ from __future__ import annotations
 
 import functools
 import hashlib
-import math
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import replace
@@ -58,19 +57,23 @@ from fault_tolerant_design.analysis.selfmotion.objective import measure_name
 from fault_tolerant_design.analysis.workspace.chunks import (
     WorkspaceChunk,
     WorkspaceSetup,
-    combine_chunks,
     evaluate_chunk,
     evaluate_points,
+    workspace_result,
     workspace_setup,
 )
-from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
+from fault_tolerant_design.analysis.workspace.result import (
+    WorkspaceResult,
+    fault_tolerant_fraction,
+)
 from fault_tolerant_design.execution import (
     ChunkedJob,
     ExecutionConfig,
     Partial,
     ProgressUpdate,
     RunningEstimate,
-    iter_chunks,
+    iter_prefixes,
+    run_chunked,
 )
 from fault_tolerant_design.validation import positive_count
 
@@ -152,15 +155,12 @@ def _warmup(setup: WorkspaceSetup) -> None:
 
 def _running_W_K(threshold: float, parts: Sequence[Partial]) -> RunningEstimate:
     """Running ``W_K`` [%] and its 95 % interval over finished chunks (any order)."""
-    nr = nf = 0
-    for p in parts:
-        r = p["reachable"]
-        nr += int(r.sum())
-        nf += int((r & (np.nan_to_num(p["max_K"], nan=-np.inf) >= threshold * (1 - 1e-12))).sum())
-    if nr == 0:
-        return RunningEstimate("W_K %", math.nan, math.nan, math.nan)
-    w = nf / nr
-    h = 1.96 * math.sqrt(w * (1 - w) / nr)
+    _, _, w, se = fault_tolerant_fraction(
+        np.concatenate([p["reachable"] for p in parts]),
+        np.concatenate([p["max_K"] for p in parts]),
+        threshold,
+    )
+    h = 1.96 * se
     return RunningEstimate("W_K %", 100 * w, 100 * (w - h), 100 * (w + h))
 
 
@@ -205,18 +205,25 @@ def iter_workspace(
     setup = workspace_setup(robot, **kwargs)
     job = workspace_job(setup)
     t_setup = time.perf_counter() - t0
-    done: dict[int, WorkspaceChunk] = {}
-    for ev in iter_chunks(job, execution, progress=monitor):
-        done[ev.index] = _from_partial(ev.partial)
-        if progress is not None:
-            progress(job.units[ev.index])
-        prefix = 0
-        while prefix in done:
-            prefix += 1
-        if ev.index >= prefix:
-            continue  # beyond a gap: reported once the gap is filled
-        res = combine_chunks(setup, [done[i] for i in range(prefix)], time.perf_counter() - t0)
+    for parts, ev in iter_prefixes(job, execution, progress=_progress(progress, monitor)):
+        chunks = [_from_partial(p) for p in parts]
+        res = workspace_result(setup, chunks, time.perf_counter() - t0)
         yield replace(res, timings={**ev.timings.to_dict(), "seconds_setup": t_setup})
+
+
+def _progress(
+    progress: Callable[[int], None] | None, monitor: Callable[[ProgressUpdate], None] | None
+) -> Callable[[ProgressUpdate], None] | None:
+    """One progress callback of the execution layer feeding both the point count and the monitor."""
+    if progress is None:
+        return monitor
+
+    def update(u: ProgressUpdate) -> None:
+        progress(u.units_new)
+        if monitor is not None:
+            monitor(u)
+
+    return update
 
 
 def estimate_workspace(robot: Any, **kwargs: Any) -> WorkspaceResult:
@@ -266,11 +273,6 @@ def effort_check(
     out = []
     for e in efforts:
         setup = replace(base, effort=positive_count(e, "effort"))
-        job = workspace_job(setup)
-        chunks = []
-        for ev in iter_chunks(job):
-            chunks.append(_from_partial(ev.partial))
-            if progress is not None:
-                progress(job.units[ev.index])
-        out.append(combine_chunks(setup, chunks, time.perf_counter() - t0))
+        parts, _ = run_chunked(workspace_job(setup), progress=_progress(progress, None))
+        out.append(workspace_result(setup, [_from_partial(p) for p in parts], time.perf_counter() - t0))
     return out

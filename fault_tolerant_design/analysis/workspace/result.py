@@ -6,6 +6,7 @@ returns (Section 6.4 of the reference, eq 83).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -16,7 +17,34 @@ from fault_tolerant_design.arrays import FloatArray
 
 __all__ = [
     "WorkspaceResult",
+    "fault_tolerant_fraction",
 ]
+
+
+def fault_tolerant_fraction(
+    reachable: NDArray[np.bool_], max_K: FloatArray, threshold: float
+) -> tuple[int, int, float, float]:
+    """The ``W_K`` rule: counts, ``W_K = n_f / n_r`` and its binomial standard error (Section 6.4).
+
+    A reachable point is fault tolerant when its best value over all manifolds is
+    ``>= threshold`` (``gamma K_max``, with a relative slack of ``1e-12``). The one rule of both
+    the running progress estimate and the final :class:`WorkspaceResult`.
+
+    Args:
+        reachable: Per point, whether it is reachable ``(P,)``.
+        max_K: Per point, the best value found ``(P,)`` (``nan`` where unreachable).
+        threshold: ``gamma k_max``.
+
+    Returns:
+        ``(n_r, n_f, W_K, W_K_stderr)``; ``W_K`` and its error are ``nan`` if ``n_r = 0``.
+    """
+    nr = int(reachable.sum())
+    passes = np.nan_to_num(max_K, nan=-np.inf) >= threshold * (1 - 1e-12)
+    nf = int((reachable & passes).sum())
+    if nr == 0:
+        return nr, nf, math.nan, math.nan
+    w = nf / nr
+    return nr, nf, w, math.sqrt(w * (1 - w) / nr)
 
 
 @dataclass(frozen=True)

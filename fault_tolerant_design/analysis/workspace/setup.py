@@ -1,7 +1,7 @@
 """Steps 1-2 of the workspace estimate (Section 6.4.1): the task, the seed cloud and the maximum reach.
 
 :func:`workspace_task` validates a 4-joint positioning arm, :func:`workspace_cloud` draws the
-configuration cloud and finds ``R_max`` with :func:`max_reach`; :func:`uniform_ball` draws the
+configuration cloud and finds ``R_max`` with :func:`task_max_reach`; :func:`uniform_ball` draws the
 Monte Carlo points of step 3.
 """
 
@@ -31,7 +31,7 @@ from fault_tolerant_design.validation import positive_count
 __all__ = [
     "WorkspaceCloud",
     "ball_points",
-    "max_reach",
+    "task_max_reach",
     "uniform_ball",
     "workspace_cloud",
     "workspace_task",
@@ -94,7 +94,7 @@ def _name(robot: object) -> str:
     return robot if isinstance(robot, str) else str(getattr(robot, "name", type(robot).__name__))
 
 
-def max_reach(
+def task_max_reach(
     task: TaskKinematics,
     cloud_q: FloatArray,
     cloud_x: FloatArray,
@@ -102,7 +102,9 @@ def max_reach(
     candidates: int = 32,
     iterations: int = 400,
 ) -> tuple[float, FloatArray]:
-    """Maximum reach: the farthest cloud points driven to a local maximum of ``|p|``.
+    """Maximum reach of one engine task: its farthest cloud points driven to a maximum of ``|p|``.
+
+    (:func:`~fault_tolerant_design.design.reach.max_reach` is the same for many DH tables at once.)
 
     The ``candidates`` farthest cloud configurations are refined by the package's one local
     maximiser of the tool distance (:func:`~fault_tolerant_design.design.reach.maximize_distance`,
@@ -126,7 +128,7 @@ def max_reach(
     """
     if not isinstance(task, EngineTask):
         raise InvalidArgumentError(
-            f"max_reach needs an engine task (analysis.selfmotion.task.as_task); got {type(task).__name__}",
+            f"task_max_reach needs an engine task (analysis.selfmotion.task.as_task); got {type(task).__name__}",
             task,
         )
     full = Kinematics(task.kinematics.robot, task="full")
@@ -154,7 +156,7 @@ class WorkspaceCloud:
     Attributes:
         task: The arm's positional task.
         seeds: The indexed cloud (configurations, positions, KD-tree).
-        R_max: Maximum reach [m] (:func:`max_reach`).
+        R_max: Maximum reach [m] (:func:`task_max_reach`).
         seed: The seed the cloud was drawn with.
     """
 
@@ -196,5 +198,5 @@ def workspace_cloud(
     make_rng(seed_used)  # validates the seed
     task = workspace_task(robot)
     sc = seed_cloud(task, max(2, n_cloud), seed=seed_used)
-    R_max, _ = max_reach(task, sc.configurations, sc.points)
+    R_max, _ = task_max_reach(task, sc.configurations, sc.points)
     return WorkspaceCloud(task, sc, R_max, seed_used)
