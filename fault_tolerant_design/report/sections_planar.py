@@ -34,8 +34,8 @@ from fault_tolerant_design.report.figures import (
 from fault_tolerant_design.report.plot_planar import plot_planar_analysis, plot_planar_comparison
 
 __all__ = [
-    "section_planar3r_global",
     "section_4_5",
+    "section_planar3r_global",
     "section_table_4",
 ]
 

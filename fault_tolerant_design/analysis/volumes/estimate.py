@@ -71,9 +71,9 @@ from fault_tolerant_design.analysis.volumes.orientations import (
 )
 from fault_tolerant_design.analysis.volumes.result import (
     VolumeResult,
-    sum_partials,
     measure_name,
     result_from,
+    sum_partials,
 )
 from fault_tolerant_design.analysis.workspace.setup import ball_points
 from fault_tolerant_design.arrays import FloatArray

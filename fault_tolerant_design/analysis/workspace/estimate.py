@@ -274,5 +274,7 @@ def effort_check(
     for e in efforts:
         setup = replace(base, effort=positive_count(e, "effort"))
         parts, _ = run_chunked(workspace_job(setup), progress=_progress(progress, None))
-        out.append(workspace_result(setup, [_from_partial(p) for p in parts], time.perf_counter() - t0))
+        out.append(
+            workspace_result(setup, [_from_partial(p) for p in parts], time.perf_counter() - t0)
+        )
     return out
