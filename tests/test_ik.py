@@ -7,7 +7,8 @@ import pytest
 
 from fault_tolerant_design.analysis.selfmotion.ascent import ascend_in_nullspace
 from fault_tolerant_design.analysis.selfmotion.ik import project, solve_ik, solve_ik_position
-from fault_tolerant_design.analysis.selfmotion.task import as_task, rotation_log, wrap_angle
+from fault_tolerant_design.analysis.selfmotion.task import as_task, rotation_log
+from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError

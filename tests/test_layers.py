@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parents[1] / PACKAGE
 
 #: Layer of each top-level name of the package, in import order.
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("errors", "seeds", "io", "validation", "arrays"),
+    ("errors", "seeds", "io", "validation", "arrays", "angles"),
     ("execution",),
     ("core",),
     ("design",),

@@ -13,9 +13,9 @@ from fault_tolerant_design.analysis.selfmotion.all_manifolds import find_all_man
 from fault_tolerant_design.analysis.selfmotion.ik import project as project_to_task
 from fault_tolerant_design.analysis.selfmotion.maximize import maximize_on_manifold
 from fault_tolerant_design.analysis.selfmotion.objective import kept_failure_sets
-from fault_tolerant_design.analysis.selfmotion.task import wrap_angle
 from fault_tolerant_design.analysis.selfmotion.trace_options import END_THRESHOLD
 from fault_tolerant_design.analysis.selfmotion.traces import trace_manifolds
+from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.core.measures import fault_tolerance_index, sigma_after_failure
 from fault_tolerant_design.errors import InvalidArgumentError

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fault_tolerant_design.angles import rotation_angle
 from fault_tolerant_design.core.jacobians import as_jacobian
 from fault_tolerant_design.errors import InvalidArgumentError, NotPlanarError
 from fault_tolerant_design.validation import finite_array
@@ -82,12 +83,6 @@ def as_planar_jacobian(J: ArrayLike, *, batched: bool = False) -> NDArray[np.flo
     return A
 
 
-def _wrap(x: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Wrap angles to ``(-pi, pi]``."""
-    y = np.arctan2(np.sin(x), np.cos(x))
-    return np.where(y <= -math.pi + 1e-15, math.pi, y)
-
-
 def planar_arm_arrays(J: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Link lengths [m] and relative joint angles [rad] of planar Jacobians ``(..., 2, n)``
     (eqs 12-15), each of shape ``(..., n)``.
@@ -110,7 +105,7 @@ def planar_arm_arrays(J: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.flo
             phi[..., i] = np.where(zero[..., i], phi[..., i - 1], phi[..., i])
     rel = phi.copy()
     rel[..., 1:] -= phi[..., :-1]
-    return a, _wrap(rel)
+    return a, rotation_angle(rel)
 
 
 def planar_arm(J: ArrayLike) -> PlanarArm:

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.design.dh import DHTable, dh_link_transform
 from fault_tolerant_design.errors import InvalidArgumentError
@@ -277,7 +278,7 @@ def max_reach_chunk(
     dist = dist.reshape(D, k)
     best = np.argmax(dist, axis=1)
     q_best = Qr.reshape(D, k, n)[np.arange(D), best]
-    return dist[np.arange(D), best], (q_best + np.pi) % (2 * np.pi) - np.pi
+    return dist[np.arange(D), best], wrap_angle(q_best)
 
 
 def combine_reach(

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.design.positioning import (
     TABLE8_BETA_DEG,
     positioning_design,
@@ -133,7 +134,7 @@ def _solve_group(axes: Sequence[str], beta1_deg: float | None) -> list[GroupArm]
         ok = True
         for d in combo:
             for j, v in d.items():
-                if j in merged and abs(((merged[j] - v + 180.0) % 360.0) - 180.0) > _TOL_DEG:
+                if j in merged and abs(wrap_angle(merged[j] - v, period=360.0)) > _TOL_DEG:
                     ok = False
                 merged.setdefault(j, v)
         if ok:

@@ -19,6 +19,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from fault_tolerant_design.angles import wrap_angle
+
 if TYPE_CHECKING:
     from fault_tolerant_design.design.dh import DHTable
 
@@ -30,7 +32,6 @@ __all__ = [
     "SectionFunction",
     "compare",
     "dh_comparisons",
-    "wrap_degrees",
 ]
 
 
@@ -169,12 +170,6 @@ class ReportContext:
 SectionFunction = Callable[[ReportContext], Section]
 
 
-def wrap_degrees(x: float) -> float:
-    """Angle in (-180, 180] degrees."""
-    y = (float(x) + 180.0) % 360.0 - 180.0
-    return 180.0 if y == -180.0 else y
-
-
 def _decimals(v: float) -> int:
     text = repr(float(v))
     return len(text.split(".")[1]) if "." in text and not text.endswith(".0") else 0
@@ -213,7 +208,9 @@ def dh_comparisons(
             pub = float(table[key if unit == "m" else key + "_deg"][i])
             ours = float(ours_all[i])
             if unit == "deg":
-                ours = pub + wrap_degrees(ours - pub)  # the representative nearest the printed one
+                ours = pub + float(
+                    wrap_angle(ours - pub, period=360.0, upper=True)
+                )  # the representative nearest the printed one
                 dec = 0
                 basis = "angles: half a unit of the printed integer degree (mod 360)"
             elif exact_lengths:

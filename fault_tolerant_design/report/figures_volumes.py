@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.report.figures import pyplot, save_png
 
 __all__ = [
@@ -68,9 +69,9 @@ def plot_manifold_sizes(
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.6))
     for i, q in enumerate(traces):
-        d = np.linalg.norm((q[1:] - q[:-1] + np.pi) % (2 * np.pi) - np.pi, axis=1)
+        d = np.linalg.norm(wrap_angle(q[1:] - q[:-1]), axis=1)
         arc = np.degrees(np.concatenate([[0.0], np.cumsum(d)]))
-        dist = np.degrees(np.linalg.norm((q - q[0] + np.pi) % (2 * np.pi) - np.pi, axis=1))
+        dist = np.degrees(np.linalg.norm(wrap_angle(q - q[0]), axis=1))
         ax.plot(arc, dist, lw=1.0, label=f"manifold {i + 1}")
     ax.set_xlabel("arc length along the manifold [deg]")
     ax.set_ylabel("|q - q_start| [deg]")
@@ -106,7 +107,7 @@ def plot_manifold_switch(traj: Any, switch: Any, path: str | os.PathLike[str]) -
     i = int(np.argmin(np.abs(traj.s - switch.s_from)))
     k = int(np.argmin(np.abs(traj.s - switch.s_to)))
     q = traj.q["manifolds"]
-    dq = (q[k] - q[i] + np.pi) % (2 * np.pi) - np.pi
+    dq = wrap_angle(q[k] - q[i])
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.4))
     ax.bar(np.arange(1, dq.size + 1), dq)

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.report import published as P
 from fault_tolerant_design.report.base import Comparison, ReportContext, Section, compare
 
@@ -164,15 +165,13 @@ def _dh_markdown(dh: Any) -> str:
     return "\n".join(rows)
 
 
-def _wrap(x: np.ndarray) -> np.ndarray:
-    return (x + 180.0) % 360.0 - 180.0
-
-
 def _table13(dh: Any) -> list[Comparison]:
     t = P.TABLE_13
     basis = "one unit of the last printed digit (four entries differ by one unit; docs/errata.md)"
-    da = float(np.max(np.abs(_wrap(np.degrees(dh.alpha) - np.array(t["alpha_deg"])))))
-    dt = float(np.max(np.abs(_wrap(np.degrees(dh.theta) - np.array(t["theta_deg"])))))
+    da, dt = (
+        float(np.max(np.abs(wrap_angle(np.degrees(x) - np.array(t[key]), period=360.0))))
+        for x, key in ((dh.alpha, "alpha_deg"), (dh.theta, "theta_deg"))
+    )
     dl = float(np.max(np.abs(dh.a - np.array(t["a"]))))
     dd = float(np.max(np.abs(dh.d - np.array(t["d"]))))
     return [

@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 from fault_tolerant_design.analysis.selfmotion.search_options import SearchMode
 from fault_tolerant_design.analysis.workspace.estimate import estimate_workspace
 from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
+from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.core.jacobians import are_equivalent, named_jacobian
 from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.design.catalog import catalog_dh
@@ -32,7 +33,6 @@ from fault_tolerant_design.report.base import (
     Section,
     compare,
     dh_comparisons,
-    wrap_degrees,
 )
 from fault_tolerant_design.report.figures import draw_spatial_arms
 from fault_tolerant_design.report.figures_positioning import (
@@ -118,7 +118,9 @@ def _table_7_row(
     seed = ctx.derive_seed("table7", group)
     r = _workspace(dh, seed, settings)
     ref_comp, ref_data = _reference_wk(f"group {group}: W_K [%]", dh, seed, settings, wk_pub)
-    alpha = tuple(round(wrap_degrees(x)) for x in np.degrees(dh.alpha))
+    alpha = tuple(
+        round(float(x)) for x in wrap_angle(np.degrees(dh.alpha), period=360.0, upper=True)
+    )
     same_twists = tuple(abs(x) for x in alpha) == tuple(abs(x) for x in alpha_pub)
     comps = [
         Comparison(

@@ -26,7 +26,8 @@ from numpy.typing import ArrayLike, NDArray
 from fault_tolerant_design.analysis.selfmotion.all_manifolds import find_all_manifolds
 from fault_tolerant_design.analysis.selfmotion.maximize import maximize_on_manifold
 from fault_tolerant_design.analysis.selfmotion.objective import kept_failure_sets
-from fault_tolerant_design.analysis.selfmotion.task import TaskKinematics, as_task, wrap_angle
+from fault_tolerant_design.analysis.selfmotion.task import TaskKinematics, as_task
+from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.measures import failure_sets, sigma_after_failure
 from fault_tolerant_design.errors import InvalidArgumentError

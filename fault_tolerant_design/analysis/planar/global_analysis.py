@@ -30,8 +30,8 @@ from fault_tolerant_design.analysis.selfmotion.task import (
     EngineTask,
     TaskKinematics,
     as_task,
-    wrap_angle,
 )
+from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.measures import sigma_after_failure
 from fault_tolerant_design.engine.kinematics import Kinematics

@@ -16,7 +16,8 @@ from numpy.typing import NDArray
 
 from fault_tolerant_design.analysis.planar.curve import MaxKCurve
 from fault_tolerant_design.analysis.selfmotion.maximize import MaximizeResult, maximize_on_manifold
-from fault_tolerant_design.analysis.selfmotion.task import TaskKinematics, wrap_angle
+from fault_tolerant_design.analysis.selfmotion.task import TaskKinematics
+from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.measures import sigma_after_failure
 

@@ -38,18 +38,11 @@ __all__ = [
     "as_task",
     "rotation_log",
     "task_limits",
-    "wrap_angle",
 ]
 
 
 #: Task-point coordinates per task kind.
 _POINT_DIM: dict[str, int] = {"planar": 2, "position": 3, "full": 12}
-
-
-def wrap_angle(a: ArrayLike) -> FloatArray:
-    """Wrap angles [rad] to ``[-pi, pi)`` (the one wrap of the analysis layer)."""
-    x = np.asarray(a, dtype=np.float64)
-    return np.asarray((x + np.pi) % (2 * np.pi) - np.pi, dtype=np.float64)
 
 
 def rotation_log(R: ArrayLike) -> FloatArray:

@@ -54,7 +54,6 @@ from fault_tolerant_design.analysis.selfmotion.task import (
     EngineTask,
     TaskKinematics,
     task_limits,
-    wrap_angle,
 )
 from fault_tolerant_design.analysis.selfmotion.trace_options import (
     END_JOINT_LIMIT,
@@ -64,6 +63,7 @@ from fault_tolerant_design.analysis.selfmotion.trace_options import (
     TraceBatch,
     TraceOptions,
 )
+from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.errors import InvalidArgumentError
 

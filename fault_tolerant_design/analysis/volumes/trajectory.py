@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.errors import InvalidArgumentError
 
@@ -80,10 +81,6 @@ class TrajectoryResult:
         return d
 
 
-def _wrap(a: FloatArray) -> FloatArray:
-    return np.asarray((a + np.pi) % (2 * np.pi) - np.pi)
-
-
 def _grid(span: tuple[float, float], ds: float) -> tuple[FloatArray, int]:
     lo, hi = float(span[0]), float(span[1])
     if not (np.isfinite(lo) and np.isfinite(hi) and lo <= 0.0 <= hi and lo < hi):
@@ -120,7 +117,7 @@ def _walk(
             continue  # lost: the next point starts from the last reached configuration
         Q[k] = q
         K[k] = float(kin.fault_tolerance(q[None])[0])
-        dq[k] = float(np.linalg.norm(_wrap(q - prev)))
+        dq[k] = float(np.linalg.norm(wrap_angle(q - prev)))
         prev = q
     return Q, K, dq
 
@@ -146,7 +143,7 @@ def _manifold_path(
         for k in rng_:
             if ok[k]:
                 if np.all(np.isfinite(prev)):
-                    steps[k] = float(np.linalg.norm(_wrap(Q[k] - prev)))
+                    steps[k] = float(np.linalg.norm(wrap_angle(Q[k] - prev)))
                 prev = Q[k]
     return Q, K, steps
 
@@ -268,7 +265,7 @@ def manifold_switch(
     j = k - 1 if k > i0 else k + 1  # the neighbour nearer the design point
     q0, q1 = result.q[technique][j], result.q[technique][k]
     t = np.linspace(0.0, 1.0, samples)[:, None]
-    path = q0 + t * _wrap(q1 - q0)
+    path = q0 + t * wrap_angle(q1 - q0)
     kin = Kinematics(robot, task="full")
     x = kin.tool_position(path)
     e = np.asarray(AXES[result.axis])
