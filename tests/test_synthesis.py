@@ -8,7 +8,7 @@ from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.core.signed_permutations import align_jacobians, apply_signed_permutation
 from fault_tolerant_design.design.equivalence import synthesis_study
 from fault_tolerant_design.design.synthesis import (
-    approach_objective,
+    approach_cost,
     eq6_bound,
     equality_constraints,
     random_revolute_jacobian,
@@ -26,8 +26,8 @@ def _fd(f, x, h=1e-6):
 def test_analytic_gradients_match_finite_differences(m, n, approach):
     x = random_revolute_jacobian(m, n, np.random.default_rng(3)).reshape(-1)
     x = x + 0.05 * np.random.default_rng(4).standard_normal(x.size)  # off the constraint set
-    g = approach_objective(x, m, n, approach)[1]
-    g_fd = _fd(lambda y: np.array([approach_objective(y, m, n, approach)[0]]), x)[0]
+    g = approach_cost(x, m, n, approach)[1]
+    g_fd = _fd(lambda y: np.array([approach_cost(y, m, n, approach)[0]]), x)[0]
     np.testing.assert_allclose(g, g_fd, atol=1e-6)
     D = equality_constraints(x, m, n, approach)[1]
     D_fd = _fd(lambda y: equality_constraints(y, m, n, approach)[0], x)

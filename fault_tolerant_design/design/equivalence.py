@@ -25,7 +25,7 @@ from fault_tolerant_design.design.dh_from_jacobian import nearest_revolute_jacob
 from fault_tolerant_design.design.synthesis import (
     Approach,
     Optimum,
-    approach_objective,
+    approach_cost,
     best_optimum,
     eq6_bound,
     synthesize,
@@ -163,7 +163,7 @@ def compare_with_printed(
         name=name,
         K_printed=K_p,
         sigma_printed=np.asarray(singular_values(P), dtype=float),
-        objective_printed=float(approach_objective(Pr.reshape(-1), 6, 7, approach)[0]),
+        objective_printed=float(approach_cost(Pr.reshape(-1), 6, 7, approach)[0]),
         K_best=best.K,
         distance=float("nan") if a is None else a.distance,
         max_entry_error=float("nan") if a is None else a.max_entry_error,

@@ -44,7 +44,7 @@ __all__ = [
     "METHODS",
     "TASK_ROWS",
     "Optimum",
-    "approach_objective",
+    "approach_cost",
     "best_optimum",
     "column_constraints",
     "eq6_bound",
@@ -168,10 +168,8 @@ def equality_constraints(
     return np.concatenate([c, c2, c3]), np.vstack([D, D2, D3])
 
 
-def approach_objective(
-    x: FloatArray, m: int, n: int, approach: Approach
-) -> tuple[float, FloatArray]:
-    """Objective to minimise and its gradient w.r.t. ``x``.
+def approach_cost(x: FloatArray, m: int, n: int, approach: Approach) -> tuple[float, FloatArray]:
+    """The cost the synthesis minimises for ``approach`` and its gradient w.r.t. ``x``.
 
     ``"isotropy"``: ``sum_{i <= j} E_ij^2`` with ``E = J J^T - sigma^2 I``; gradient
     ``2 (E + diag(E)) J``. ``"max-k"``: ``-mean_f ^f sigma_m`` (all equal at a feasible point,
@@ -256,7 +254,7 @@ def _solve(
     from scipy.optimize import NonlinearConstraint, minimize
 
     def fun(x: FloatArray) -> tuple[float, FloatArray]:
-        return approach_objective(x, m, n, approach)
+        return approach_cost(x, m, n, approach)
 
     def cfun(x: FloatArray) -> FloatArray:
         return equality_constraints(x, m, n, approach)[0]
@@ -297,7 +295,7 @@ def _optimum(x: FloatArray, res: Any, m: int, n: int, approach: Approach, start:
         K=float(np.min(sfa)),
         sigma=np.asarray(singular_values(J), dtype=float),
         sigma_after_failure=np.asarray(sfa, dtype=float),
-        objective=float(approach_objective(x, m, n, approach)[0]),
+        objective=float(approach_cost(x, m, n, approach)[0]),
         residual=float(np.max(np.abs(c))),
         approach=approach,
         start=start,

@@ -21,11 +21,11 @@ from fault_tolerant_design.core.nullspace import project_gradient
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError
 
-__all__ = ["AscentResult", "Objective", "ascend_in_nullspace"]
+__all__ = ["AscentResult", "ValueAndGradient", "ascend_in_nullspace"]
 
 
-#: An objective over joint angles: ``f(Q (N, n)) -> (values (N,), gradients (N, n))``.
-Objective = Callable[[FloatArray], tuple[FloatArray, FloatArray]]
+#: A function to maximise over joint angles, with its gradient: ``f(Q (N, n)) -> (values (N,), gradients (N, n))``.
+ValueAndGradient = Callable[[FloatArray], tuple[FloatArray, FloatArray]]
 
 
 @dataclass(frozen=True)
@@ -49,7 +49,9 @@ class AscentResult:
     iterations: int
 
 
-def _named_objective(kin: Kinematics, name: str, failures: int, tie_tolerance: float) -> Objective:
+def _named_objective(
+    kin: Kinematics, name: str, failures: int, tie_tolerance: float
+) -> ValueAndGradient:
     def fK(Q: FloatArray) -> tuple[FloatArray, FloatArray]:
         r = kin.fault_tolerance_details(Q, failures, tie_tolerance=tie_tolerance)
         return r.K, r.gradient
@@ -63,7 +65,7 @@ def _named_objective(kin: Kinematics, name: str, failures: int, tie_tolerance: f
         b, gb = fI(Q)
         return a + b, ga + gb
 
-    table: dict[str, Objective] = {"K": fK, "I": fI, "K+I": fKI}
+    table: dict[str, ValueAndGradient] = {"K": fK, "I": fI, "K+I": fKI}
     if name not in table:
         raise InvalidArgumentError(
             f"unknown objective {name!r}; valid: {', '.join(table)} or a callable", name
@@ -74,7 +76,7 @@ def _named_objective(kin: Kinematics, name: str, failures: int, tie_tolerance: f
 def ascend_in_nullspace(
     kin: Kinematics,
     Q0: ArrayLike,
-    objective: Literal["K", "I", "K+I"] | Objective = "K",
+    objective: Literal["K", "I", "K+I"] | ValueAndGradient = "K",
     *,
     failures: int = 1,
     step: float = 0.05,
@@ -156,7 +158,7 @@ class _Ascent:
 
 def _ascent_step(
     task: EngineTask,
-    f: Objective,
+    f: ValueAndGradient,
     st: _Ascent,
     target: FloatArray,
     box: tuple[FloatArray, FloatArray] | None,

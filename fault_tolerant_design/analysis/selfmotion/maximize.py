@@ -3,7 +3,7 @@
 :func:`maximize_on_manifold` climbs ``K`` inside the null space of the task Jacobian for null
 spaces of dimension 1 or 2, many configurations at once, holding each task point with
 :func:`~fault_tolerant_design.analysis.selfmotion.ik.project`. ``K`` is any
-:class:`~fault_tolerant_design.analysis.selfmotion.objective.KObjective` (default: the failure sets of
+:class:`~fault_tolerant_design.analysis.selfmotion.objective.FailureSetMeasure` (default: the failure sets of
 ``failures`` / ``only``; another local measure with ``measure``, issue 17). Null-space
 gradients are the objective's closed-form ``null_derivative`` where it offers one (relative
 manipulability on engine tasks), central differences of its per-set values otherwise (``K``,
@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.selfmotion.ik import project
-from fault_tolerant_design.analysis.selfmotion.objective import KObjective, resolve_objective
+from fault_tolerant_design.analysis.selfmotion.objective import FailureSetMeasure, resolve_objective
 from fault_tolerant_design.analysis.selfmotion.task import TaskKinematics, task_limits
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction
@@ -124,7 +124,7 @@ def _lp_candidates(c: FloatArray, G: FloatArray, h: FloatArray) -> tuple[FloatAr
 
 def _null_gradients(
     task: TaskKinematics,
-    obj: KObjective,
+    obj: FailureSetMeasure,
     Q: FloatArray,
     J: FloatArray,
     Na: FloatArray,
@@ -164,7 +164,7 @@ def maximize_on_manifold(
     fd_step: float = 1e-6,
     tolerance: float = 1e-11,
     threshold: ArrayLike | None = None,
-    objective: KObjective | None = None,
+    objective: FailureSetMeasure | None = None,
     measure: LocalMeasure | MeasureFunction = "k",
 ) -> MaximizeResult:
     """Maximise ``K`` locally on the self-motion manifold of each start (B.2, eq 130), batched.
@@ -250,7 +250,7 @@ class _Climb:
     """
 
     task: TaskKinematics
-    obj: KObjective
+    obj: FailureSetMeasure
     keep: NDArray[np.intp]
     box: tuple[FloatArray, FloatArray] | None
     X: FloatArray
@@ -268,7 +268,7 @@ class _Climb:
     def start(
         cls,
         task: TaskKinematics,
-        obj: KObjective,
+        obj: FailureSetMeasure,
         Q0: ArrayLike,
         targets: ArrayLike | None,
         *,

@@ -1,6 +1,6 @@
 """The function the manifold stack maximises: ``K = min over kept failure sets of sigma_m``.
 
-A :class:`KObjective` maps configurations and their task Jacobians to the ``sigma_m`` of every
+A :class:`FailureSetMeasure` maps configurations and their task Jacobians to the ``sigma_m`` of every
 failure set (``(N, C)``, the order of :func:`~fault_tolerant_design.core.measures.failure_sets`)
 and names the sets that count (``keep``); ``K`` is their minimum (eq 5, for ``k`` locked joints).
 It is the pluggable K of the tracer and the null-space maximiser: :func:`failure_objective`
@@ -43,7 +43,7 @@ from fault_tolerant_design.errors import InvalidArgumentError
 
 __all__ = [
     "FailureObjective",
-    "KObjective",
+    "FailureSetMeasure",
     "MeasureObjective",
     "design_value",
     "failure_objective",
@@ -55,8 +55,12 @@ __all__ = [
 
 
 @runtime_checkable
-class KObjective(Protocol):
-    """A pluggable K: per-set values and the sets that count."""
+class FailureSetMeasure(Protocol):
+    """A local measure per failure set: per-set values and the sets that count.
+
+    The value maximised over the manifolds is the minimum over the kept sets (``K`` for
+    ``sigma_m``, eq 5; relative manipulability or a user measure likewise).
+    """
 
     @property
     def keep(self) -> NDArray[np.intp]:
@@ -126,7 +130,7 @@ class FailureObjective:
 
 @dataclass(frozen=True)
 class MeasureObjective:
-    """A local measure other than ``K`` as a :class:`KObjective` (issue 17).
+    """A local measure other than ``K`` as a :class:`FailureSetMeasure` (issue 17).
 
     Attributes:
         measure: ``"relative-manipulability"`` or a callable ``(B, m, n) -> (B,)``.
@@ -231,11 +235,11 @@ def failure_objective(
 
 def resolve_objective(
     task: TaskKinematics,
-    objective: KObjective | None,
+    objective: FailureSetMeasure | None,
     measure: LocalMeasure | MeasureFunction = "k",
     failures: int = 1,
     only: Sequence[Sequence[int]] | None = None,
-) -> KObjective:
+) -> FailureSetMeasure:
     """``objective`` if given, else :func:`failure_objective` of ``measure`` (the one rule the
     tracer, the maximiser and the search share for their ``objective`` / ``measure`` keywords).
 
@@ -253,8 +257,8 @@ def resolve_objective(
     return objective
 
 
-def objective_value(objective: KObjective, Q: FloatArray, J: FloatArray) -> FloatArray:
-    """``K`` ``(N,)`` of any :class:`KObjective`."""
+def objective_value(objective: FailureSetMeasure, Q: FloatArray, J: FloatArray) -> FloatArray:
+    """``K`` ``(N,)`` of any :class:`FailureSetMeasure`."""
     return np.asarray(objective.sigma(Q, J)[:, objective.keep].min(axis=1), dtype=np.float64)
 
 

@@ -40,7 +40,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.selfmotion.objective import (
-    KObjective,
+    FailureSetMeasure,
     measure_name,
     resolve_objective,
 )
@@ -156,7 +156,7 @@ def search_manifolds(
     seeds: ArrayLike,
     valid: ArrayLike,
     *,
-    objective: KObjective | None = None,
+    objective: FailureSetMeasure | None = None,
     measure: LocalMeasure | MeasureFunction = "k",
     threshold: float | None = None,
     options: SearchOptions | None = None,
@@ -270,7 +270,7 @@ def _thr(threshold: float | None) -> float:
 
 def _round(
     task: TaskKinematics,
-    obj: KObjective,
+    obj: FailureSetMeasure,
     opt: SearchOptions,
     st: _Points,
     act: NDArray[np.intp],
@@ -323,7 +323,7 @@ def _round(
 
 def _refine(
     task: TaskKinematics,
-    obj: KObjective,
+    obj: FailureSetMeasure,
     opt: SearchOptions,
     b: TraceBatch,
     X: FloatArray,
@@ -367,7 +367,7 @@ def max_k_on_manifolds(
     *,
     cloud: SeedCloud | None = None,
     cloud_size: int = 50_000,
-    objective: KObjective | None = None,
+    objective: FailureSetMeasure | None = None,
     measure: LocalMeasure | MeasureFunction = "k",
     threshold: float | None = None,
     options: SearchOptions | None = None,

@@ -20,7 +20,7 @@ configurations at once, every array operation over all active traces:
   fails; a step that leaves it is rejected like a failed corrector (``h`` halved), so the trace
   ends within ``min_step`` of the limit, as an open end with code ``joint_limit``. Both ends of
   an open trace are recorded (``TraceBatch.end_configurations``);
-* ``K`` (any :class:`~fault_tolerant_design.analysis.selfmotion.objective.KObjective`) is evaluated at
+* ``K`` (any :class:`~fault_tolerant_design.analysis.selfmotion.objective.FailureSetMeasure`) is evaluated at
   every accepted sample and the best kept; ``threshold`` stops a trace early (footnote 5);
 * optional *probes* ``(M, S, n)`` per trace (other seeds, known manifolds' points) are marked
   when a sample passes within ``probe_radius``: this is how seeds and manifolds are identified.
@@ -45,7 +45,7 @@ from numpy.typing import ArrayLike, NDArray
 from fault_tolerant_design.analysis.selfmotion.ik import project
 from fault_tolerant_design.analysis.selfmotion.objective import (
     FailureObjective,
-    KObjective,
+    FailureSetMeasure,
     MeasureObjective,
     failure_objective,
     objective_value,
@@ -156,7 +156,7 @@ def _init(
     task: TaskKinematics,
     Q0: FloatArray,
     X: FloatArray,
-    objective: KObjective,
+    objective: FailureSetMeasure,
     opt: TraceOptions,
     n_probes: int,
     box: tuple[FloatArray, FloatArray] | None,
@@ -209,7 +209,7 @@ def trace(
     Q0: ArrayLike,
     targets: ArrayLike | None = None,
     *,
-    objective: KObjective | None = None,
+    objective: FailureSetMeasure | None = None,
     options: TraceOptions | None = None,
     threshold: ArrayLike | None = None,
     probes: ArrayLike | None = None,
@@ -249,7 +249,7 @@ def trace(
     Q0 = np.array(Q0, dtype=np.float64, ndmin=2)
     M = len(Q0)
     X = task_points(task, Q0, targets)
-    obj: KObjective = failure_objective(task) if objective is None else objective
+    obj: FailureSetMeasure = failure_objective(task) if objective is None else objective
     thr = None if threshold is None else np.broadcast_to(np.asarray(threshold, float), (M,))
     P = None if probes is None else np.asarray(probes, dtype=np.float64).reshape(M, -1, n)
     radius = opt.step if probe_radius is None else float(probe_radius)
@@ -304,7 +304,7 @@ def _result(
 
 def _advance(
     task: TaskKinematics,
-    obj: KObjective,
+    obj: FailureSetMeasure,
     opt: TraceOptions,
     box: tuple[FloatArray, FloatArray] | None,
     st: _State,
@@ -399,7 +399,7 @@ def _assemble(
     return tuple(out)
 
 
-def compiled_route(task: TaskKinematics, obj: KObjective) -> bool:
+def compiled_route(task: TaskKinematics, obj: FailureSetMeasure) -> bool:
     """Whether :func:`~fault_tolerant_design.analysis.selfmotion.tracer.trace` runs as the compiled loop:
     full-pose engine tasks with every one-failure set of ``K`` or of relative manipulability.
     Their manifolds are long (hundreds to thousands of steps) and ragged, so the numpy lockstep
@@ -425,7 +425,7 @@ def trace_compiled(
     P: FloatArray | None,
     radius: float,
     box: tuple[FloatArray, FloatArray] | None,
-    obj: KObjective,
+    obj: FailureSetMeasure,
 ) -> TraceBatch:
     """:func:`~fault_tolerant_design.analysis.selfmotion.tracer.trace` as one compiled loop per manifold (``analysis.selfmotion._tracer_kernel``)."""
     from fault_tolerant_design.analysis.selfmotion._tracer_kernel import trace_batch

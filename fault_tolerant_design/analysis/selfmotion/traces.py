@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from fault_tolerant_design.analysis.selfmotion.maximize import maximize_on_manifold
-from fault_tolerant_design.analysis.selfmotion.objective import KObjective, failure_objective
+from fault_tolerant_design.analysis.selfmotion.objective import FailureSetMeasure, failure_objective
 from fault_tolerant_design.analysis.selfmotion.task import TaskKinematics
 from fault_tolerant_design.analysis.selfmotion.trace_options import (
     END_REASONS,
@@ -67,7 +67,7 @@ def refine_maxima(
     *,
     failures: int,
     only: Sequence[Sequence[int]] | None,
-    objective: KObjective | None,
+    objective: FailureSetMeasure | None,
     step: float,
 ) -> tuple[FloatArray, FloatArray]:
     """Polish each trace's best sample by null-space maximisation; ``(K_max (M,), q_max (M, n))``."""
