@@ -17,7 +17,7 @@ over threads), which other jobs on a shared machine disturb far less than wall t
 
 ``--stages`` adds a single-thread CPU profile of the compiled kernels (``stage_cpu_us``): FK + J
 from joint angles (cos/sin included), the whole FK + J + K kernel, the same with grad K, and the
-single-failure kernel of ``core._secular`` on given Jacobians split into Gram + eigendecomposition
+single-failure kernel of ``core._single_failure_k`` on given Jacobians split into Gram + eigendecomposition
 and the secular solves.
 """
 
@@ -56,11 +56,11 @@ def naive_K(robot, Q):  # type: ignore[no-untyped-def]
 
 def stages(kin: Kinematics, Q: np.ndarray) -> dict[str, float]:
     """Single-thread CPU time per configuration of each compiled stage [us] (best of 3)."""
-    from fault_tolerant_design.core import _jacobi, _secular
-    from fault_tolerant_design.engine import _lanes
+    from fault_tolerant_design.core import _jacobi, _single_failure_k
+    from fault_tolerant_design.engine import _batched_kinematics
 
     N, n = Q.shape
-    L = _lanes.L
+    L = _batched_kinematics.L
     nblk = (N + L - 1) // L
     desc = kin._arm
     pos, rot, J6 = np.empty((N, 3)), np.empty((N, 3, 3)), np.empty((N, 6, n))
@@ -76,14 +76,14 @@ def stages(kin: Kinematics, Q: np.ndarray) -> dict[str, float]:
         return 1e6 * best / N
 
     out = {
-        "fk_j": cpu(lambda: _lanes.fk_range(0, nblk, N, Q, *desc, pos, rot, J6)),
+        "fk_j": cpu(lambda: _batched_kinematics.fk_range(0, nblk, N, Q, *desc, pos, rot, J6)),
         "fk_j_k": cpu(
-            lambda: _lanes.k1_range(
+            lambda: _batched_kinematics.k1_range(
                 0, nblk, N, Q, *desc, tuple(kin.rows.tolist()), False, K, SIG, LOW, GRAD
             )
         ),
         "fk_j_k_grad": cpu(
-            lambda: _lanes.k1_range(
+            lambda: _batched_kinematics.k1_range(
                 0, nblk, N, Q, *desc, tuple(kin.rows.tolist()), True, K, SIG, LOW, GRAD
             )
         ),
@@ -91,7 +91,7 @@ def stages(kin: Kinematics, Q: np.ndarray) -> dict[str, float]:
     J = np.ascontiguousarray(J6[:, kin.rows])
     m = J.shape[1]
     OUT = np.empty((N, n))
-    out["k_from_J"] = cpu(lambda: _secular.secular_batch(J, tuple(range(m)), OUT))
+    out["k_from_J"] = cpu(lambda: _single_failure_k.secular_batch(J, tuple(range(m)), OUT))
     G = np.ascontiguousarray(np.moveaxis(J @ np.swapaxes(J, 1, 2), 0, -1))  # (m, m, N)
     blocks = [np.ascontiguousarray(G[..., i : i + L]) for i in range(0, N - L + 1, L)]
     U, lam, off, dia = np.empty((m, m, L)), np.empty((m, L)), np.empty(L), np.empty(L)

@@ -289,18 +289,18 @@ def test_generated_jacobi_is_current_and_accurate():
 
 def test_lane_sincos_matches_libm():
     # The kernels compute cos/sin of the joint angles themselves (fdlibm reduction + kernels).
-    from fault_tolerant_design.engine import _lanes
+    from fault_tolerant_design.engine import _batched_kinematics
 
     rng = np.random.default_rng(4)
     x = np.concatenate(
         [rng.uniform(-7, 7, 4000), rng.uniform(-1e4, 1e4, 4000), np.arange(-8, 9) * np.pi / 4]
     )
     Q = x.reshape(-1, 1)
-    L = _lanes.L
+    L = _batched_kinematics.L
     C, S = np.empty((1, L)), np.empty((1, L))
     cs = []
     for base in range(0, len(Q), L):
-        _lanes._load(Q, base, min(L, len(Q) - base), C, S)
+        _batched_kinematics._load(Q, base, min(L, len(Q) - base), C, S)
         cs.append(np.stack([C[0], S[0]])[:, : min(L, len(Q) - base)])
     c, s = np.concatenate(cs, axis=1)
     assert np.abs(c - np.cos(x)).max() <= 3e-16

@@ -238,7 +238,7 @@ def test_bad_planar_input():
 
 
 def test_module_all_sorted():
-    import fault_tolerant_design.core._secular as nbmod
+    import fault_tolerant_design.core._single_failure_k as nbmod
     import fault_tolerant_design.design.planar as planar
     import fault_tolerant_design.design.planar_designs as planar_designs_mod
 

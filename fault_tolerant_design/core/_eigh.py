@@ -1,6 +1,6 @@
 """Symmetric eigendecomposition of one small matrix: Householder tridiagonalisation + implicit QL.
 
-The per-lane fallback of :mod:`fault_tolerant_design.core._secular` for Gram matrices of sizes
+The per-lane fallback of :mod:`fault_tolerant_design.core._single_failure_k` for Gram matrices of sizes
 without a lane-wise Jacobi (:data:`~fault_tolerant_design.core._jacobi.JACOBI_SIZES`). Arrays
 are 1-based, as in EISPACK / Numerical Recipes (``tred2``, ``tqli``): ``a (m + 1, m + 1)``,
 ``d``, ``e`` of length ``m + 1``, row and column 0 unused. Compiled by numba on first use

@@ -19,7 +19,7 @@ Routes (``method=``), one per case:
   post-failure ``sigma_m`` from a rank-one downdate, solved as a secular equation (vectorised
   over the batch).
 * ``"numba"`` (compiled, ``k = 1``): the same algorithm as one compiled kernel
-  (:func:`fault_tolerant_design.core._secular.secular_batch`, also the engine's kernel; compiled
+  (:func:`fault_tolerant_design.core._single_failure_k.secular_batch`, also the engine's kernel; compiled
   on first use and cached), with small values refined inside the kernel.
 * ``"closed-form"`` (``m = 3``, any ``k``): the smallest eigenvalue of each reduced ``3 x 3``
   Gram matrix by the trigonometric solution of its characteristic cubic (the positioning arms).
@@ -210,12 +210,14 @@ def _sigma_min_closed3(A: NDArray[np.float64], k: int) -> NDArray[np.float64]:
 
 def _sigma_min_compiled(A: NDArray[np.float64]) -> NDArray[np.float64]:
     """The compiled single-failure route, ``(B, m, n) -> (B, n)`` (imports numba on first use)."""
-    from fault_tolerant_design.core import _secular  # numba only when this route is asked for
+    from fault_tolerant_design.core import (
+        _single_failure_k,
+    )  # numba only when this route is asked for
 
     A = np.ascontiguousarray(A, dtype=np.float64)
     out = np.empty((A.shape[0], A.shape[2]))
     if out.size:
-        _secular.secular_batch(A, tuple(range(A.shape[1])), out)
+        _single_failure_k.secular_batch(A, tuple(range(A.shape[1])), out)
     return out
 
 

@@ -65,7 +65,7 @@ _POOL: Any = None
 
 def lanes() -> Any:
     """The compiled-kernel module (imports numba on first use; kernels compile lazily)."""
-    from fault_tolerant_design.engine import _lanes as mod
+    from fault_tolerant_design.engine import _batched_kinematics as mod
 
     return mod
 

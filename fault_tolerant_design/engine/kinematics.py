@@ -6,8 +6,8 @@ once.
 
 Fault tolerance. ``K_k = min_F sigma_m(^F J)`` with the semantics of
 :func:`fault_tolerant_design.core.measures.sigma_after_failure`. For one failure the compiled kernel
-(:func:`fault_tolerant_design.engine._lanes.k1_range`: FK + J, then the single-failure kernel of
-:mod:`fault_tolerant_design.core._secular`, shared with ``measures``' ``method="numba"``) uses one
+(:func:`fault_tolerant_design.engine._batched_kinematics.k1_range`: FK + J, then the single-failure kernel of
+:mod:`fault_tolerant_design.core._single_failure_k`, shared with ``measures``' ``method="numba"``) uses one
 symmetric eigendecomposition of ``G = J J^T`` (cyclic Jacobi vectorised across configurations,
 :mod:`fault_tolerant_design.core._jacobi`) and, per locked joint ``f``, the smallest root of the
 secular equation of the rank-one downdate ``G - j_f j_f^T`` (monotone Newton in

@@ -24,7 +24,7 @@ from fault_tolerant_design.analysis.selfmotion.trace_options import (
     END_SINGULARITY,
     END_THRESHOLD,
 )
-from fault_tolerant_design.engine._lanes import fk_range, k1_range
+from fault_tolerant_design.engine._batched_kinematics import fk_range, k1_range
 
 __all__: list[str] = []
 

@@ -2,7 +2,7 @@
 
 The one implementation of the single-failure secular route, shared by
 :mod:`fault_tolerant_design.core.measures` (``method="numba"``, Jacobians given) and the engine
-(:mod:`fault_tolerant_design.engine._lanes`, Jacobians computed from joint angles in the same
+(:mod:`fault_tolerant_design.engine._batched_kinematics`, Jacobians computed from joint angles in the same
 kernel). Per Jacobian ``J`` (``m x n``): one symmetric eigendecomposition ``J J^T = U diag(lam)
 U^T``; removing column ``f`` is the rank-one downdate ``diag(lam) - z z^T`` (``z = U^T j_f``),
 whose smallest eigenvalue is the root of a secular equation; values below ``RECHECK * ||J||``
@@ -242,6 +242,12 @@ def _inverse_iteration(B, rows, w, x, nv, sg):  # pragma: no cover - compiled
         sg[l] = val if val == val and val < np.inf else 0.0
 
 
+#: Indices of the scratch arrays of :func:`k1_scratch` that callers read after :func:`k1_lanes`
+#: (module-level ints, so numba compiles ``S[S_SIG]`` as a constant index into the tuple).
+S_U, S_LAM, S_LMIN, S_THR, S_UF, S_UB, S_ZB, S_TAUB = 1, 2, 3, 5, 6, 7, 8, 9
+S_W1, S_W2, S_BEST, S_SIG, S_REFB, S_FB = 18, 19, 22, 24, 26, 28
+
+
 @nb.njit(cache=True, nogil=True)
 def k1_scratch(m, n):  # pragma: no cover - compiled
     """Scratch arrays of :func:`k1_lanes` for ``m x n`` Jacobians (allocate once per thread)."""
@@ -286,11 +292,11 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
 
     ``J (R, n, L)`` holds the lanes' Jacobians, of which the rows ``rows`` (a tuple of ``m``
     ints) are the task
-    (``m x n`` post-selection); ``S`` is :func:`k1_scratch`. On return ``S[24] (n, L)`` holds
-    ``sigma_m(^f J)``, ``S[22]`` the minimum ``K`` and ``S[28]`` the critical joint; ``S[1]``,
-    ``S[2]``, ``S[3]`` the eigendecomposition, ``S[8]``/``S[9]`` the critical failure's ``z``
-    and ``tau``, ``S[26]`` whether it was refined and then ``S[7]`` its left singular vector
-    (what the gradient needs).
+    (``m x n`` post-selection); ``S`` is :func:`k1_scratch`. On return ``S[S_SIG] (n, L)`` holds
+    ``sigma_m(^f J)``, ``S[S_BEST]`` the minimum ``K`` and ``S[S_FB]`` the critical joint;
+    ``S[S_U]``, ``S[S_LAM]``, ``S[S_LMIN]`` the eigendecomposition, ``S[S_ZB]``/``S[S_TAUB]``
+    the critical failure's ``z`` and ``tau``, ``S[S_REFB]`` whether it was refined and then
+    ``S[S_UB]`` its left singular vector (what the gradient needs).
     """
     G, U, lam, lmin, z, thr, uf, ub, zb, taub = S[0:10]
     wr, xq, nq, sref, Bq, ea, ed, ee, w1, w2 = S[10:20]
@@ -450,7 +456,7 @@ def secular_batch(A, rows, OUT):  # pragma: no cover - compiled
     B, m, n = A.shape
     S = k1_scratch(m, n)
     J = np.empty((m, n, L))
-    sig = S[24]
+    sig = S[S_SIG]
     for base in range(0, B, L):
         cnt = min(L, B - base)
         for l in range(L):

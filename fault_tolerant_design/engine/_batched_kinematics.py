@@ -1,8 +1,8 @@
 """Compiled kernels of :mod:`fault_tolerant_design.engine.kinematics` (numba, ``cache=True``, lazy).
 
 Kernels work on *lanes* (blocks of ``L = 8`` configurations along the last, contiguous axis; see
-:mod:`fault_tolerant_design.core._secular`, which holds the single-failure ``K`` kernel
-:func:`~fault_tolerant_design.core._secular.k1_lanes` that :func:`k1_range` calls after FK + J).
+:mod:`fault_tolerant_design.core._single_failure_k`, which holds the single-failure ``K`` kernel
+:func:`~fault_tolerant_design.core._single_failure_k.k1_lanes` that :func:`k1_range` calls after FK + J).
 Every kernel releases the GIL; ``forward.run_blocks`` spreads blocks over Python threads.
 
 The arm is described by arrays read from the Pinocchio model (see ``Kinematics._describe``):
@@ -11,7 +11,7 @@ z axis, and the tool placement ``Tr (3, 3)``, ``Tp (3,)``. The kernels take join
 computed in the kernel (:func:`_load`).
 
 Numba's on-disk cache of a kernel is keyed on its own file only: after editing
-``core/_secular.py``, ``core/_jacobi.py`` or ``core/_eigh.py`` (whose code is compiled into
+``core/_single_failure_k.py``, ``core/_jacobi.py`` or ``core/_eigh.py`` (whose code is compiled into
 ``k1_range``), delete ``engine/__pycache__/*.nbi`` / ``*.nbc`` or the engine keeps running the
 old code. A fresh install rewrites every file and is not affected.
 """
@@ -23,7 +23,8 @@ import math
 import numba as nb
 import numpy as np
 
-from fault_tolerant_design.core._secular import L, gram_u, k1_lanes, k1_scratch
+from fault_tolerant_design.core import _single_failure_k as k1
+from fault_tolerant_design.core._single_failure_k import L, gram_u, k1_lanes, k1_scratch
 
 __all__ = ["L", "contract_batch", "djdq_batch", "fk_range", "k1_range"]
 
@@ -250,8 +251,10 @@ def k1_range(b0, b1, N, Q, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD): 
     Z = np.empty((n, 3, L))
     O = np.empty((n, 3, L))
     S = k1_scratch(m, n)
-    U, lam, lmin, thr, uf, ub, zb, taub = S[1], S[2], S[3], S[5], S[6], S[7], S[8], S[9]
-    w1, w2, best, sig, refb, Fb = S[18], S[19], S[22], S[24], S[26], S[28]
+    U, lam, lmin, thr = S[k1.S_U], S[k1.S_LAM], S[k1.S_LMIN], S[k1.S_THR]
+    uf, ub, zb, taub = S[k1.S_UF], S[k1.S_UB], S[k1.S_ZB], S[k1.S_TAUB]
+    w1, w2, best = S[k1.S_W1], S[k1.S_W2], S[k1.S_BEST]
+    sig, refb, Fb = S[k1.S_SIG], S[k1.S_REFB], S[k1.S_FB]
     u6 = np.empty((6, L))
     v = np.empty((n, L))
     g = np.empty((n, L))
