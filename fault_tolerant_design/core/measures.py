@@ -210,9 +210,7 @@ def _sigma_min_closed3(A: NDArray[np.float64], k: int) -> NDArray[np.float64]:
 
 def _sigma_min_compiled(A: NDArray[np.float64]) -> NDArray[np.float64]:
     """The compiled single-failure route, ``(B, m, n) -> (B, n)`` (imports numba on first use)."""
-    from fault_tolerant_design.core import (
-        _single_failure_k,
-    )  # numba only when this route is asked for
+    from fault_tolerant_design.core import _single_failure_k  # numba only on this route
 
     A = np.ascontiguousarray(A, dtype=np.float64)
     out = np.empty((A.shape[0], A.shape[2]))

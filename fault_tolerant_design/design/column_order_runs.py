@@ -10,7 +10,6 @@ resumable, with the result of
 
 from __future__ import annotations
 
-import hashlib
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -32,6 +31,7 @@ from fault_tolerant_design.execution import (
     Partial,
     ProgressUpdate,
     RunningEstimate,
+    arrays_sha256,
     run_chunked,
 )
 
@@ -55,9 +55,6 @@ def column_order_job(plan: ColumnOrderPlan) -> ChunkedJob:
     Returns:
         The job (units: designs per chunk).
     """
-    h = hashlib.sha256(np.ascontiguousarray(plan.Jrev).tobytes())
-    h.update(np.ascontiguousarray(plan.orders).tobytes())
-    h.update(np.ascontiguousarray(plan.cloud_q).tobytes())
     return ChunkedJob(
         name="permutations",
         seed=plan.seed,
@@ -67,7 +64,7 @@ def column_order_job(plan: ColumnOrderPlan) -> ChunkedJob:
             "chunk": plan.chunk,
             "candidates": plan.candidates,
             "cloud": plan.cloud,
-            "plan_sha256": h.hexdigest(),
+            "plan_sha256": arrays_sha256(plan.Jrev, plan.orders, plan.cloud_q),
         },
         context=plan,
         chunk=plan_chunk,

@@ -5,6 +5,7 @@ See :mod:`fault_tolerant_design.execution` for how jobs run.
 
 from __future__ import annotations
 
+import hashlib
 import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -24,12 +25,22 @@ __all__ = [
     "ProgressUpdate",
     "RunningEstimate",
     "Started",
+    "arrays_sha256",
     "chunk_rng",
     "compute_chunk",
 ]
 
 #: A chunk's partial result: named NumPy arrays (summed or concatenated by the job's combine).
 Partial = dict[str, NDArray[Any]]
+
+
+def arrays_sha256(*arrays: NDArray[Any]) -> str:
+    """SHA-256 (hex) of the arrays' bytes in C order, one after the other: the fingerprint of a
+    job's data that its parameters record (a resume with other data is refused)."""
+    h = hashlib.sha256()
+    for a in arrays:
+        h.update(np.ascontiguousarray(a).tobytes())
+    return h.hexdigest()
 
 
 def chunk_rng(seed: int, index: int) -> np.random.Generator:

@@ -149,13 +149,8 @@ def run_chunked(
         InvalidArgumentError: See :func:`iter_chunks`.
         InputFileError: See :func:`iter_chunks`.
     """
-    parts: dict[int, Partial] = {}
-    last = None
-    for ev in iter_chunks(job, config, progress=progress):
-        parts[ev.index] = ev.partial
-        last = ev.timings
-    assert last is not None  # _validate_job guarantees a chunk
-    return [parts[i] for i in range(job.n_chunks)], last
+    *_, (parts, last) = iter_prefixes(job, config, progress=progress)
+    return parts, last.timings
 
 
 def iter_prefixes(

@@ -24,7 +24,8 @@ from fault_tolerant_design.errors import InvalidArgumentError
 __all__ = ["AscentResult", "ValueAndGradient", "ascend_in_nullspace"]
 
 
-#: A function to maximise over joint angles, with its gradient: ``f(Q (N, n)) -> (values (N,), gradients (N, n))``.
+#: A function of joint angles to maximise, with its gradient:
+#: ``f(Q (N, n)) -> (values (N,), gradients (N, n))``.
 ValueAndGradient = Callable[[FloatArray], tuple[FloatArray, FloatArray]]
 
 

@@ -52,7 +52,6 @@ target interval, checked on the chunks ``0 .. k`` in order wherever they ran).
 
 from __future__ import annotations
 
-import hashlib
 import math
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -83,6 +82,7 @@ from fault_tolerant_design.execution import (
     ExecutionConfig,
     ProgressUpdate,
     RunningEstimate,
+    arrays_sha256,
     iter_prefixes,
 )
 from fault_tolerant_design.execution.job import chunk_rng
@@ -144,8 +144,6 @@ def volumes_job(ctx: VolumeContext, n_chunks: int) -> ChunkedJob:
     Returns:
         The :class:`~fault_tolerant_design.execution.ChunkedJob`.
     """
-    h = hashlib.sha256(np.ascontiguousarray(ctx.cloud.configurations).tobytes())
-    h.update(np.ascontiguousarray(ctx.cloud.points).tobytes())
     return ChunkedJob(
         name="volumes",
         seed=ctx.seed,
@@ -163,7 +161,7 @@ def volumes_job(ctx: VolumeContext, n_chunks: int) -> ChunkedJob:
             "measure": measure_name(ctx.measure),
             "effort": ctx.effort,
             "search": f"{ctx.search.__module__}.{ctx.search.__qualname__}",
-            "cloud_sha256": h.hexdigest(),
+            "cloud_sha256": arrays_sha256(ctx.cloud.configurations, ctx.cloud.points),
         },
         context=ctx,
         chunk=volume_chunk,

@@ -3,7 +3,7 @@
 :func:`workspace_setup` fixes everything random (cloud, ``R_max``, points) from the seed;
 :func:`evaluate_chunk` evaluates a slice of the points with :func:`evaluate_points` (the
 converged manifold search of :mod:`~fault_tolerant_design.analysis.selfmotion.search`);
-:func:`workspace_result` turns the chunks evaluated so far into a
+:func:`result_from_chunks` turns the chunks evaluated so far into a
 :class:`~fault_tolerant_design.analysis.workspace.result.WorkspaceResult` (eq 83 and the
 binomial standard errors). The results do not depend on the chunking.
 """
@@ -32,10 +32,7 @@ from fault_tolerant_design.analysis.selfmotion.search_options import (
 )
 from fault_tolerant_design.analysis.selfmotion.search_seeds import seed_configurations
 from fault_tolerant_design.analysis.selfmotion.trace_options import TraceOptions
-from fault_tolerant_design.analysis.workspace.result import (
-    WorkspaceResult,
-    fault_tolerant_fraction,
-)
+from fault_tolerant_design.analysis.workspace.result import WorkspaceResult, fault_tolerant_fraction
 from fault_tolerant_design.analysis.workspace.setup import (
     WorkspaceCloud,
     ball_points,
@@ -53,7 +50,7 @@ __all__ = [
     "WorkspaceSetup",
     "evaluate_chunk",
     "evaluate_points",
-    "workspace_result",
+    "result_from_chunks",
     "workspace_setup",
 ]
 
@@ -169,7 +166,7 @@ class WorkspaceSetup:
 
 @dataclass(frozen=True)
 class WorkspaceChunk:
-    """Per-point results of one chunk (summable: :func:`workspace_result` concatenates them).
+    """Per-point results of one chunk (summable: :func:`result_from_chunks` concatenates them).
 
     Attributes:
         index: Chunk index.
@@ -299,7 +296,7 @@ def _concat(chunks: Sequence[WorkspaceChunk], name: str, dtype: Any) -> NDArray[
     return np.concatenate([getattr(c, name) for c in chunks]).astype(dtype)
 
 
-def workspace_result(
+def result_from_chunks(
     setup: WorkspaceSetup, chunks: Sequence[WorkspaceChunk], seconds: float = 0.0
 ) -> WorkspaceResult:
     """The estimate from the chunks evaluated so far (in index order, from chunk 0).

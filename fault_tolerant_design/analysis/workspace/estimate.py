@@ -34,7 +34,7 @@ configurations nearest it, as Section 6.4.2 did. It misses manifolds and biases 
 printed figures are what that procedure gives.
 
 The Monte Carlo loop is a pure function of the chunk (:func:`~fault_tolerant_design.analysis.workspace.chunks.evaluate_chunk`) plus a combine
-step (:func:`~fault_tolerant_design.analysis.workspace.chunks.workspace_result`): the points are drawn once from the seed, each chunk evaluates a
+step (:func:`~fault_tolerant_design.analysis.workspace.chunks.result_from_chunks`): the points are drawn once from the seed, each chunk evaluates a
 slice of them, so results do not depend on the chunking. :func:`workspace_job` hands the chunks
 to the execution layer (:mod:`fault_tolerant_design.execution`: in-process, on Dask,
 checkpointed and resumable, the same result everywhere). :func:`iter_workspace` yields the running
@@ -45,7 +45,6 @@ estimate after every chunk (an interrupted run still reports a partial estimate)
 from __future__ import annotations
 
 import functools
-import hashlib
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import replace
@@ -59,21 +58,18 @@ from fault_tolerant_design.analysis.workspace.chunks import (
     WorkspaceSetup,
     evaluate_chunk,
     evaluate_points,
-    workspace_result,
+    result_from_chunks,
     workspace_setup,
 )
-from fault_tolerant_design.analysis.workspace.result import (
-    WorkspaceResult,
-    fault_tolerant_fraction,
-)
+from fault_tolerant_design.analysis.workspace.result import WorkspaceResult, fault_tolerant_fraction
 from fault_tolerant_design.execution import (
     ChunkedJob,
     ExecutionConfig,
     Partial,
     ProgressUpdate,
     RunningEstimate,
+    arrays_sha256,
     iter_prefixes,
-    run_chunked,
 )
 from fault_tolerant_design.validation import positive_count
 
@@ -98,8 +94,6 @@ def workspace_job(setup: WorkspaceSetup) -> ChunkedJob:
     Returns:
         The :class:`~fault_tolerant_design.execution.ChunkedJob`.
     """
-    h = hashlib.sha256(np.ascontiguousarray(setup.cloud.positions).tobytes())
-    h.update(np.ascontiguousarray(setup.points).tobytes())
     n, size = len(setup.points), setup.chunk_size
     extra: dict[str, object] = (
         {} if setup.measure == "k" else {"measure": measure_name(setup.measure)}
@@ -118,7 +112,7 @@ def workspace_job(setup: WorkspaceSetup) -> ChunkedJob:
             "k_max": setup.k_max,
             "effort": setup.effort,
             "step": setup.step,
-            "setup_sha256": h.hexdigest(),
+            "setup_sha256": arrays_sha256(setup.cloud.positions, setup.points),
             **extra,
         },
         context=setup,
@@ -155,11 +149,8 @@ def _warmup(setup: WorkspaceSetup) -> None:
 
 def _running_W_K(threshold: float, parts: Sequence[Partial]) -> RunningEstimate:
     """Running ``W_K`` [%] and its 95 % interval over finished chunks (any order)."""
-    _, _, w, se = fault_tolerant_fraction(
-        np.concatenate([p["reachable"] for p in parts]),
-        np.concatenate([p["max_K"] for p in parts]),
-        threshold,
-    )
+    cat = {k: np.concatenate([p[k] for p in parts]) for k in ("reachable", "max_K")}
+    _, _, w, se = fault_tolerant_fraction(cat["reachable"], cat["max_K"], threshold)
     h = 1.96 * se
     return RunningEstimate("W_K %", 100 * w, 100 * (w - h), 100 * (w + h))
 
@@ -203,27 +194,29 @@ def iter_workspace(
     """
     t0 = time.perf_counter()
     setup = workspace_setup(robot, **kwargs)
-    job = workspace_job(setup)
-    t_setup = time.perf_counter() - t0
-    for parts, ev in iter_prefixes(job, execution, progress=_progress(progress, monitor)):
-        chunks = [_from_partial(p) for p in parts]
-        res = workspace_result(setup, chunks, time.perf_counter() - t0)
-        yield replace(res, timings={**ev.timings.to_dict(), "seconds_setup": t_setup})
+    yield from _results(setup, t0, time.perf_counter() - t0, progress, execution, monitor)
 
 
-def _progress(
-    progress: Callable[[int], None] | None, monitor: Callable[[ProgressUpdate], None] | None
-) -> Callable[[ProgressUpdate], None] | None:
-    """One progress callback of the execution layer feeding both the point count and the monitor."""
-    if progress is None:
-        return monitor
+def _results(
+    setup: WorkspaceSetup,
+    t0: float,
+    t_setup: float,
+    progress: Callable[[int], None] | None,
+    execution: ExecutionConfig | None = None,
+    monitor: Callable[[ProgressUpdate], None] | None = None,
+) -> Iterator[WorkspaceResult]:
+    """The results over the chunks ``0 .. k`` of ``setup``'s job, for every ``k``."""
 
     def update(u: ProgressUpdate) -> None:
-        progress(u.units_new)
+        if progress is not None:
+            progress(u.units_new)
         if monitor is not None:
             monitor(u)
 
-    return update
+    for parts, ev in iter_prefixes(workspace_job(setup), execution, progress=update):
+        chunks = [_from_partial(p) for p in parts]
+        res = result_from_chunks(setup, chunks, time.perf_counter() - t0)
+        yield replace(res, timings={**ev.timings.to_dict(), "seconds_setup": t_setup})
 
 
 def estimate_workspace(robot: Any, **kwargs: Any) -> WorkspaceResult:
@@ -272,9 +265,6 @@ def effort_check(
     base = workspace_setup(robot, **kwargs)
     out = []
     for e in efforts:
-        setup = replace(base, effort=positive_count(e, "effort"))
-        parts, _ = run_chunked(workspace_job(setup), progress=_progress(progress, None))
-        out.append(
-            workspace_result(setup, [_from_partial(p) for p in parts], time.perf_counter() - t0)
-        )
+        *_, last = _results(replace(base, effort=positive_count(e, "effort")), t0, 0.0, progress)
+        out.append(last)
     return out

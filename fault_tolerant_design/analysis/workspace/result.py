@@ -39,12 +39,9 @@ def fault_tolerant_fraction(
         ``(n_r, n_f, W_K, W_K_stderr)``; ``W_K`` and its error are ``nan`` if ``n_r = 0``.
     """
     nr = int(reachable.sum())
-    passes = np.nan_to_num(max_K, nan=-np.inf) >= threshold * (1 - 1e-12)
-    nf = int((reachable & passes).sum())
-    if nr == 0:
-        return nr, nf, math.nan, math.nan
-    w = nf / nr
-    return nr, nf, w, math.sqrt(w * (1 - w) / nr)
+    nf = int((reachable & (np.nan_to_num(max_K, nan=-np.inf) >= threshold * (1 - 1e-12))).sum())
+    w = nf / nr if nr else math.nan
+    return nr, nf, w, math.sqrt(w * (1 - w) / nr) if nr else math.nan
 
 
 @dataclass(frozen=True)
