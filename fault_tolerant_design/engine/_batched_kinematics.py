@@ -251,10 +251,9 @@ def k1_range(b0, b1, N, Q, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD): 
     Z = np.empty((n, 3, L))
     O = np.empty((n, 3, L))
     S = k1_scratch(m, n)
-    U, lam, lmin, thr = S[k1.S_U], S[k1.S_LAM], S[k1.S_LMIN], S[k1.S_THR]
-    uf, ub, zb, taub = S[k1.S_UF], S[k1.S_UB], S[k1.S_ZB], S[k1.S_TAUB]
-    w1, w2, best = S[k1.S_W1], S[k1.S_W2], S[k1.S_BEST]
-    sig, refb, Fb = S[k1.S_SIG], S[k1.S_REFB], S[k1.S_FB]
+    U, lam, lmin, thr, uf = S[k1.S_U], S[k1.S_LAM], S[k1.S_LMIN], S[k1.S_THR], S[k1.S_UF]
+    ub, zb, taub, w1, w2 = S[k1.S_UB], S[k1.S_ZB], S[k1.S_TAUB], S[k1.S_W1], S[k1.S_W2]
+    best, sig, refb, Fb = S[k1.S_BEST], S[k1.S_SIG], S[k1.S_REFB], S[k1.S_FB]
     u6 = np.empty((6, L))
     v = np.empty((n, L))
     g = np.empty((n, L))

@@ -118,9 +118,8 @@ def _table_7_row(
     seed = ctx.derive_seed("table7", group)
     r = _workspace(dh, seed, settings)
     ref_comp, ref_data = _reference_wk(f"group {group}: W_K [%]", dh, seed, settings, wk_pub)
-    alpha = tuple(
-        round(float(x)) for x in wrap_angle(np.degrees(dh.alpha), period=360.0, upper=True)
-    )
+    alpha_deg = wrap_angle(np.degrees(dh.alpha), period=360.0, upper=True)
+    alpha = tuple(round(float(x)) for x in alpha_deg)
     same_twists = tuple(abs(x) for x in alpha) == tuple(abs(x) for x in alpha_pub)
     comps = [
         Comparison(

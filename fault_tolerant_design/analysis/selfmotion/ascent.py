@@ -50,9 +50,7 @@ class AscentResult:
     iterations: int
 
 
-def _named_objective(
-    kin: Kinematics, name: str, failures: int, tie_tolerance: float
-) -> ValueAndGradient:
+def _by_name(kin: Kinematics, name: str, failures: int, tie_tolerance: float) -> ValueAndGradient:
     def fK(Q: FloatArray) -> tuple[FloatArray, FloatArray]:
         r = kin.fault_tolerance_details(Q, failures, tie_tolerance=tie_tolerance)
         return r.K, r.gradient
@@ -120,11 +118,7 @@ def ascend_in_nullspace(
         raise InvalidArgumentError(
             f"max_iterations must be >= 0; got {max_iterations!r}", max_iterations
         )
-    f = (
-        objective
-        if callable(objective)
-        else _named_objective(kin, objective, failures, tie_tolerance)
-    )
+    f = objective if callable(objective) else _by_name(kin, objective, failures, tie_tolerance)
     task = EngineTask(kin)
     Q = kinematics_angles(kin, Q0)
     val, grad = f(Q)

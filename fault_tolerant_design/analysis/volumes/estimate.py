@@ -52,7 +52,6 @@ target interval, checked on the chunks ``0 .. k`` in order wherever they ran).
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import replace
@@ -86,7 +85,7 @@ from fault_tolerant_design.execution import (
     iter_prefixes,
 )
 from fault_tolerant_design.execution.job import chunk_rng
-from fault_tolerant_design.validation import integer
+from fault_tolerant_design.validation import finite_float, integer
 
 __all__ = [
     "iter_volumes",
@@ -221,10 +220,8 @@ def iter_volumes(
         raise InvalidArgumentError("give exactly one of points or target_ci", (points, target_ci))
     if points is not None:
         points = integer(points, "points", minimum=1)
-    if target_ci is not None and not (
-        isinstance(target_ci, (int, float)) and math.isfinite(target_ci) and target_ci > 0
-    ):
-        raise InvalidArgumentError(f"target_ci must be > 0; got {target_ci!r}", target_ci)
+    if target_ci is not None:
+        target_ci = finite_float(target_ci, "target_ci", minimum=0.0, open_minimum=True)
     limit = points if points is not None else max_points
     n_chunks = -(-limit // ctx.chunk_points)
     job = volumes_job(ctx, n_chunks)

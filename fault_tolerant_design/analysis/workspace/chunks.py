@@ -43,7 +43,7 @@ from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
-from fault_tolerant_design.validation import positive_count
+from fault_tolerant_design.validation import finite_float, positive_count
 
 __all__ = [
     "WorkspaceChunk",
@@ -235,10 +235,8 @@ def workspace_setup(
         raise InvalidArgumentError(f"gamma must be in (0, 1]; got {gamma!r}", gamma)
     fn = check_measure(measure)
     mode = check_search_mode(search)
-    if k_max is not None and not (
-        isinstance(k_max, (int, float)) and k_max > 0 and math.isfinite(k_max)
-    ):
-        raise InvalidArgumentError(f"k_max must be a positive number; got {k_max!r}", k_max)
+    if k_max is not None:
+        k_max = finite_float(k_max, "k_max", minimum=0.0, open_minimum=True)
     seed_used = int(DEFAULT_SEED if seed is None else seed)
     rng = make_rng(seed_used)
     if k_max is None and fn != "k":

@@ -122,21 +122,17 @@ def workspace_job(setup: WorkspaceSetup) -> ChunkedJob:
     )
 
 
+#: The per-point fields of a :class:`WorkspaceChunk`, as stored in a partial.
+_FIELDS = ("reachable", "max_K", "manifolds", "capped")
+
+
 def _chunk_partial(setup: WorkspaceSetup, index: int, rng: np.random.Generator) -> Partial:
     c = evaluate_chunk(setup, index, rng)
-    return {
-        "index": np.array([c.index]),
-        "reachable": np.asarray(c.reachable, dtype=bool),
-        "max_K": np.asarray(c.max_K, dtype=np.float64),
-        "manifolds": np.asarray(c.manifolds, dtype=np.int64),
-        "capped": np.asarray(c.capped, dtype=bool),
-    }
+    return {"index": np.array([c.index]), **{k: np.asarray(getattr(c, k)) for k in _FIELDS}}
 
 
 def _from_partial(p: Partial) -> WorkspaceChunk:
-    return WorkspaceChunk(
-        int(p["index"][0]), p["reachable"], p["max_K"], p["manifolds"], p["capped"]
-    )
+    return WorkspaceChunk(int(p["index"][0]), *(p[k] for k in _FIELDS))
 
 
 def _warmup(setup: WorkspaceSetup) -> None:

@@ -7,7 +7,6 @@ Monte Carlo points of step 3.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -26,7 +25,7 @@ from fault_tolerant_design.design.reach import maximize_distance
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from fault_tolerant_design.seeds import DEFAULT_SEED, make_rng
-from fault_tolerant_design.validation import positive_count
+from fault_tolerant_design.validation import finite_float, positive_count
 
 __all__ = [
     "WorkspaceCloud",
@@ -45,9 +44,8 @@ def uniform_ball(count: int, radius: float, *, seed: int | None = None) -> Float
         InvalidArgumentError: If ``count`` is not a positive integer or ``radius <= 0``.
     """
     count = positive_count(count, "count")
-    if not (isinstance(radius, (int, float)) and radius > 0 and math.isfinite(radius)):
-        raise InvalidArgumentError(f"radius must be a positive number; got {radius!r}", radius)
-    return ball_points(make_rng(seed), count, float(radius))
+    radius = finite_float(radius, "radius", minimum=0.0, open_minimum=True)
+    return ball_points(make_rng(seed), count, radius)
 
 
 def ball_points(rng: np.random.Generator, count: int, radius: float) -> FloatArray:
