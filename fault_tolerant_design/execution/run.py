@@ -32,6 +32,7 @@ The job model (:class:`~fault_tolerant_design.execution.job.ChunkedJob`, ...) is
 from __future__ import annotations
 
 import time
+from collections import deque
 from collections.abc import Callable, Iterator
 from dataclasses import replace
 
@@ -149,7 +150,8 @@ def run_chunked(
         InvalidArgumentError: See :func:`iter_chunks`.
         InputFileError: See :func:`iter_chunks`.
     """
-    *_, (parts, last) = iter_prefixes(job, config, progress=progress)
+    # the last prefix is the whole job (_validate_job guarantees a chunk); keep only that one
+    [(parts, last)] = deque(iter_prefixes(job, config, progress=progress), maxlen=1)
     return parts, last.timings
 
 
