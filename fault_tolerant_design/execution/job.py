@@ -5,6 +5,7 @@ See :mod:`fault_tolerant_design.execution` for how jobs run.
 
 from __future__ import annotations
 
+import hashlib
 import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -27,6 +28,7 @@ __all__ = [
     "ProgressUpdate",
     "RunningEstimate",
     "Started",
+    "arrays_sha256",
     "chunk_rng",
     "compute_chunk",
 ]
@@ -35,6 +37,15 @@ __all__ = [
 Partial = dict[str, NDArray[Any]]
 #: The type of a job's shared context (what its chunks read).
 ContextT = TypeVar("ContextT")
+
+
+def arrays_sha256(*arrays: NDArray[Any]) -> str:
+    """SHA-256 (hex) of the arrays' bytes in C order, one after the other: the fingerprint of a
+    job's data that its parameters record (a resume with other data is refused)."""
+    h = hashlib.sha256()
+    for a in arrays:
+        h.update(np.ascontiguousarray(a).tobytes())
+    return h.hexdigest()
 
 
 def chunk_rng(seed: int, index: int) -> np.random.Generator:

@@ -3,7 +3,7 @@
 :func:`workspace_setup` fixes everything random (cloud, ``R_max``, points) from the seed;
 :func:`evaluate_chunk` evaluates a slice of the points with :func:`evaluate_points` (the
 converged manifold search of :mod:`~fault_tolerant_design.analysis.selfmotion.search`);
-:func:`combine_chunks` turns the chunks evaluated so far into a
+:func:`result_from_chunks` turns the chunks evaluated so far into a
 :class:`~fault_tolerant_design.analysis.workspace.result.WorkspaceResult` (eq 83 and the
 binomial standard errors). The results do not depend on the chunking.
 """
@@ -33,7 +33,7 @@ from fault_tolerant_design.analysis.selfmotion.search_options import (
 from fault_tolerant_design.analysis.selfmotion.search_seeds import seed_configurations
 from fault_tolerant_design.analysis.selfmotion.task import TaskSource
 from fault_tolerant_design.analysis.selfmotion.trace_options import TraceOptions
-from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
+from fault_tolerant_design.analysis.workspace.result import WorkspaceResult, fault_tolerant_fraction
 from fault_tolerant_design.analysis.workspace.setup import (
     WorkspaceCloud,
     ball_points,
@@ -44,14 +44,14 @@ from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import make_rng, resolve_seed
-from fault_tolerant_design.validation import positive_count
+from fault_tolerant_design.validation import finite_float, positive_count
 
 __all__ = [
     "WorkspaceChunk",
     "WorkspaceSetup",
-    "combine_chunks",
     "evaluate_chunk",
     "evaluate_points",
+    "result_from_chunks",
     "workspace_setup",
 ]
 
@@ -167,7 +167,7 @@ class WorkspaceSetup:
 
 @dataclass(frozen=True)
 class WorkspaceChunk:
-    """Per-point results of one chunk (summable: :func:`combine_chunks` concatenates them).
+    """Per-point results of one chunk (summable: :func:`result_from_chunks` concatenates them).
 
     Attributes:
         index: Chunk index.
@@ -236,10 +236,8 @@ def workspace_setup(
         raise InvalidArgumentError(f"gamma must be in (0, 1]; got {gamma!r}", gamma)
     fn = check_measure(measure)
     mode = check_search_mode(search)
-    if k_max is not None and not (
-        isinstance(k_max, (int, float)) and k_max > 0 and math.isfinite(k_max)
-    ):
-        raise InvalidArgumentError(f"k_max must be a positive number; got {k_max!r}", k_max)
+    if k_max is not None:
+        k_max = finite_float(k_max, "k_max", minimum=0.0, open_minimum=True)
     seed_used = resolve_seed(seed)
     rng = make_rng(seed_used)
     if k_max is None and fn != "k":
@@ -297,7 +295,7 @@ def _concat(chunks: Sequence[WorkspaceChunk], name: str, dtype: Any) -> NDArray[
     return np.concatenate([getattr(c, name) for c in chunks]).astype(dtype)
 
 
-def combine_chunks(
+def result_from_chunks(
     setup: WorkspaceSetup, chunks: Sequence[WorkspaceChunk], seconds: float = 0.0
 ) -> WorkspaceResult:
     """The estimate from the chunks evaluated so far (in index order, from chunk 0).
@@ -312,18 +310,17 @@ def combine_chunks(
     maxk = _concat(chunks, "max_K", np.float64)
     mans = _concat(chunks, "manifolds", np.int64)
     capped = _concat(chunks, "capped", bool)
-    N, nr = len(reach), int(reach.sum())
-    nf = int((reach & (np.nan_to_num(maxk, nan=-np.inf) >= setup.threshold * (1 - 1e-12))).sum())
+    N = len(reach)
+    nr, nf, W, W_se = fault_tolerant_fraction(reach, maxk, setup.threshold)
     ball = 4.0 / 3.0 * math.pi * setup.radius**3
     f = nr / N if N else float("nan")
-    W = nf / nr if nr else float("nan")
     return WorkspaceResult(
         R_max=setup.cloud.R_max,
         radius=setup.radius,
         V_r=f * ball,
         V_r_stderr=ball * math.sqrt(f * (1 - f) / N) if N else float("nan"),
         W_K=W,
-        W_K_stderr=math.sqrt(W * (1 - W) / nr) if nr else float("nan"),
+        W_K_stderr=W_se,
         n_points=N,
         n_points_requested=len(setup.points),
         n_reachable=nr,

@@ -34,7 +34,7 @@ configurations nearest it, as Section 6.4.2 did. It misses manifolds and biases 
 printed figures are what that procedure gives.
 
 The Monte Carlo loop is a pure function of the chunk (:func:`~fault_tolerant_design.analysis.workspace.chunks.evaluate_chunk`) plus a combine
-step (:func:`~fault_tolerant_design.analysis.workspace.chunks.combine_chunks`): the points are drawn once from the seed, each chunk evaluates a
+step (:func:`~fault_tolerant_design.analysis.workspace.chunks.result_from_chunks`): the points are drawn once from the seed, each chunk evaluates a
 slice of them, so results do not depend on the chunking. :func:`workspace_job` hands the chunks
 to the execution layer (:mod:`fault_tolerant_design.execution`: in-process, on Dask,
 checkpointed and resumable, the same result everywhere). :func:`iter_workspace` yields the running
@@ -45,8 +45,6 @@ estimate after every chunk (an interrupted run still reports a partial estimate)
 from __future__ import annotations
 
 import functools
-import hashlib
-import math
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import replace
@@ -60,12 +58,12 @@ from fault_tolerant_design.analysis.selfmotion.task import TaskSource
 from fault_tolerant_design.analysis.workspace.chunks import (
     WorkspaceChunk,
     WorkspaceSetup,
-    combine_chunks,
     evaluate_chunk,
     evaluate_points,
+    result_from_chunks,
     workspace_setup,
 )
-from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
+from fault_tolerant_design.analysis.workspace.result import WorkspaceResult, fault_tolerant_fraction
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction
 from fault_tolerant_design.execution import (
     ChunkedJob,
@@ -73,7 +71,8 @@ from fault_tolerant_design.execution import (
     Partial,
     ProgressUpdate,
     RunningEstimate,
-    iter_chunks,
+    arrays_sha256,
+    iter_prefixes,
 )
 from fault_tolerant_design.validation import positive_count
 
@@ -114,8 +113,6 @@ def workspace_job(setup: WorkspaceSetup) -> ChunkedJob[WorkspaceSetup]:
     Returns:
         The :class:`~fault_tolerant_design.execution.ChunkedJob`.
     """
-    h = hashlib.sha256(np.ascontiguousarray(setup.cloud.positions).tobytes())
-    h.update(np.ascontiguousarray(setup.points).tobytes())
     n, size = len(setup.points), setup.chunk_size
     extra: dict[str, object] = (
         {} if setup.measure == "k" else {"measure": measure_name(setup.measure)}
@@ -134,7 +131,7 @@ def workspace_job(setup: WorkspaceSetup) -> ChunkedJob[WorkspaceSetup]:
             "k_max": setup.k_max,
             "effort": setup.effort,
             "step": setup.step,
-            "setup_sha256": h.hexdigest(),
+            "setup_sha256": arrays_sha256(setup.cloud.positions, setup.points),
             **extra,
         },
         context=setup,
@@ -144,21 +141,17 @@ def workspace_job(setup: WorkspaceSetup) -> ChunkedJob[WorkspaceSetup]:
     )
 
 
+#: The per-point fields of a :class:`WorkspaceChunk`, as stored in a partial.
+_FIELDS = ("reachable", "max_K", "manifolds", "capped")
+
+
 def _chunk_partial(setup: WorkspaceSetup, index: int, rng: np.random.Generator) -> Partial:
     c = evaluate_chunk(setup, index, rng)
-    return {
-        "index": np.array([c.index]),
-        "reachable": np.asarray(c.reachable, dtype=bool),
-        "max_K": np.asarray(c.max_K, dtype=np.float64),
-        "manifolds": np.asarray(c.manifolds, dtype=np.int64),
-        "capped": np.asarray(c.capped, dtype=bool),
-    }
+    return {"index": np.array([c.index]), **{k: np.asarray(getattr(c, k)) for k in _FIELDS}}
 
 
 def _from_partial(p: Partial) -> WorkspaceChunk:
-    return WorkspaceChunk(
-        int(p["index"][0]), p["reachable"], p["max_K"], p["manifolds"], p["capped"]
-    )
+    return WorkspaceChunk(int(p["index"][0]), *(p[k] for k in _FIELDS))
 
 
 def _warmup(setup: WorkspaceSetup) -> None:
@@ -171,15 +164,9 @@ def _warmup(setup: WorkspaceSetup) -> None:
 
 def _running_W_K(threshold: float, parts: Sequence[Partial]) -> RunningEstimate:
     """Running ``W_K`` [%] and its 95 % interval over finished chunks (any order)."""
-    nr = nf = 0
-    for p in parts:
-        r = p["reachable"]
-        nr += int(r.sum())
-        nf += int((r & (np.nan_to_num(p["max_K"], nan=-np.inf) >= threshold * (1 - 1e-12))).sum())
-    if nr == 0:
-        return RunningEstimate("W_K %", math.nan, math.nan, math.nan)
-    w = nf / nr
-    h = 1.96 * math.sqrt(w * (1 - w) / nr)
+    cat = {k: np.concatenate([p[k] for p in parts]) for k in ("reachable", "max_K")}
+    _, _, w, se = fault_tolerant_fraction(cat["reachable"], cat["max_K"], threshold)
+    h = 1.96 * se
     return RunningEstimate("W_K %", 100 * w, 100 * (w - h), 100 * (w + h))
 
 
@@ -220,19 +207,28 @@ def iter_workspace(
     """
     t0 = time.perf_counter()
     setup = workspace_setup(robot, **kwargs)
-    job = workspace_job(setup)
-    t_setup = time.perf_counter() - t0
-    done: dict[int, WorkspaceChunk] = {}
-    for ev in iter_chunks(job, execution, progress=monitor):
-        done[ev.index] = _from_partial(ev.partial)
+    yield from _results(setup, t0, time.perf_counter() - t0, progress, execution, monitor)
+
+
+def _results(
+    setup: WorkspaceSetup,
+    t0: float,
+    t_setup: float,
+    progress: Callable[[int], None] | None,
+    execution: ExecutionConfig | None = None,
+    monitor: Callable[[ProgressUpdate], None] | None = None,
+) -> Iterator[WorkspaceResult]:
+    """The results over the chunks ``0 .. k`` of ``setup``'s job, for every ``k``."""
+
+    def update(u: ProgressUpdate) -> None:
         if progress is not None:
-            progress(job.units[ev.index])
-        prefix = 0
-        while prefix in done:
-            prefix += 1
-        if ev.index >= prefix:
-            continue  # beyond a gap: reported once the gap is filled
-        res = combine_chunks(setup, [done[i] for i in range(prefix)], time.perf_counter() - t0)
+            progress(u.units_new)
+        if monitor is not None:
+            monitor(u)
+
+    for parts, ev in iter_prefixes(workspace_job(setup), execution, progress=update):
+        chunks = [_from_partial(p) for p in parts]
+        res = result_from_chunks(setup, chunks, time.perf_counter() - t0)
         yield replace(res, timings={**ev.timings.to_dict(), "seconds_setup": t_setup})
 
 
@@ -321,12 +317,6 @@ def effort_check(
     base = workspace_setup(robot, **kwargs)
     out = []
     for e in efforts:
-        setup = replace(base, effort=positive_count(e, "effort"))
-        job = workspace_job(setup)
-        chunks = []
-        for ev in iter_chunks(job):
-            chunks.append(_from_partial(ev.partial))
-            if progress is not None:
-                progress(job.units[ev.index])
-        out.append(combine_chunks(setup, chunks, time.perf_counter() - t0))
+        *_, last = _results(replace(base, effort=positive_count(e, "effort")), t0, 0.0, progress)
+        out.append(last)
     return out

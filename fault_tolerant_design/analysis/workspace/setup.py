@@ -1,13 +1,12 @@
 """Steps 1-2 of the workspace estimate (Section 6.4.1): the task, the seed cloud and the maximum reach.
 
 :func:`workspace_task` validates a 4-joint positioning arm, :func:`workspace_cloud` draws the
-configuration cloud and finds ``R_max`` with :func:`max_reach`; :func:`uniform_ball` draws the
+configuration cloud and finds ``R_max`` with :func:`task_max_reach`; :func:`uniform_ball` draws the
 Monte Carlo points of step 3.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,12 +25,12 @@ from fault_tolerant_design.design.reach import maximize_distance
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from fault_tolerant_design.seeds import make_rng, resolve_seed
-from fault_tolerant_design.validation import positive_count
+from fault_tolerant_design.validation import finite_float, positive_count
 
 __all__ = [
     "WorkspaceCloud",
     "ball_points",
-    "max_reach",
+    "task_max_reach",
     "uniform_ball",
     "workspace_cloud",
     "workspace_task",
@@ -45,9 +44,8 @@ def uniform_ball(count: int, radius: float, *, seed: int | None = None) -> Float
         InvalidArgumentError: If ``count`` is not a positive integer or ``radius <= 0``.
     """
     count = positive_count(count, "count")
-    if not (isinstance(radius, (int, float)) and radius > 0 and math.isfinite(radius)):
-        raise InvalidArgumentError(f"radius must be a positive number; got {radius!r}", radius)
-    return ball_points(make_rng(seed), count, float(radius))
+    radius = finite_float(radius, "radius", minimum=0.0, open_minimum=True)
+    return ball_points(make_rng(seed), count, radius)
 
 
 def ball_points(rng: np.random.Generator, count: int, radius: float) -> FloatArray:
@@ -94,7 +92,7 @@ def _name(robot: object) -> str:
     return robot if isinstance(robot, str) else str(getattr(robot, "name", type(robot).__name__))
 
 
-def max_reach(
+def task_max_reach(
     task: TaskKinematics,
     cloud_q: FloatArray,
     cloud_x: FloatArray,
@@ -102,7 +100,9 @@ def max_reach(
     candidates: int = 32,
     iterations: int = 400,
 ) -> tuple[float, FloatArray]:
-    """Maximum reach: the farthest cloud points driven to a local maximum of ``|p|``.
+    """Maximum reach of one engine task: its farthest cloud points driven to a maximum of ``|p|``.
+
+    (:func:`~fault_tolerant_design.design.reach.max_reach` is the same for many DH tables at once.)
 
     The ``candidates`` farthest cloud configurations are refined by the package's one local
     maximiser of the tool distance (:func:`~fault_tolerant_design.design.reach.maximize_distance`,
@@ -126,7 +126,7 @@ def max_reach(
     """
     if not isinstance(task, EngineTask):
         raise InvalidArgumentError(
-            f"max_reach needs an engine task (analysis.selfmotion.task.as_task); got {type(task).__name__}",
+            f"task_max_reach needs an engine task (analysis.selfmotion.task.as_task); got {type(task).__name__}",
             task,
         )
     full = Kinematics(task.kinematics.robot, task="full")
@@ -154,7 +154,7 @@ class WorkspaceCloud:
     Attributes:
         task: The arm's positional task.
         seeds: The indexed cloud (configurations, positions, KD-tree).
-        R_max: Maximum reach [m] (:func:`max_reach`).
+        R_max: Maximum reach [m] (:func:`task_max_reach`).
         seed: The seed the cloud was drawn with.
     """
 
@@ -195,5 +195,5 @@ def workspace_cloud(
     seed_used = resolve_seed(seed)
     task = workspace_task(robot)
     sc = seed_cloud(task, max(2, n_cloud), seed=seed_used)
-    R_max, _ = max_reach(task, sc.configurations, sc.points)
+    R_max, _ = task_max_reach(task, sc.configurations, sc.points)
     return WorkspaceCloud(task, sc, R_max, seed_used)
