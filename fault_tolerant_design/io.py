@@ -5,6 +5,16 @@ mid-write (SIGKILL, power loss) leaves it behind; the next write of the same tar
 temporary files of that pattern whose process is gone. :func:`check_output_file` and
 :func:`check_output_dir` tell before any work whether an output can be written at all.
 
+Only regular files are written. A target that exists and is not a regular file -- a device node
+(``/dev/null``), a FIFO, a socket, or a symlink resolving to one (``/proc/self/fd/1``) -- is
+refused, never replaced by the rename and never written through. A path longer than the file
+system allows (a name over ``NAME_MAX`` bytes, the whole over ``PATH_MAX``) is refused by
+:func:`check_path`, which every check and write applies first. Every failure is an
+:class:`~fault_tolerant_design.errors.InputFileError` naming the path and the reason.
+
+:func:`captured_stderr` runs native code (urdfdom, Pinocchio's C++) with file descriptor 2
+redirected into a buffer, so that its own lines never reach the user's terminal.
+
 JSON. :func:`to_jsonable` is the one JSON policy of every output (``--json``, ``results.json``,
 checkpoint manifests): plain Python values, non-finite floats as ``null``, so the text is strict
 JSON (RFC 8259) that any parser reads.
@@ -12,10 +22,15 @@ JSON (RFC 8259) that any parser reads.
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import json
 import math
 import os
+import stat
+import sys
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path, PurePath
 from typing import Any
 
@@ -27,8 +42,10 @@ __all__ = [
     "atomic_write_bytes",
     "atomic_write_json",
     "atomic_write_text",
+    "captured_stderr",
     "check_output_dir",
     "check_output_file",
+    "check_path",
     "remove_stale_temporaries",
     "to_jsonable",
 ]
@@ -76,7 +93,34 @@ def _json_key(key: object) -> str:
     return str(key)
 
 
-def _nonempty(path: str | os.PathLike[str] | None, what: str) -> Path:
+def _limit(name: str, default: int) -> int:
+    try:
+        return int(os.pathconf("/", name))
+    except (OSError, ValueError):  # pragma: no cover - every POSIX system answers
+        return default
+
+
+NAME_MAX = _limit("PC_NAME_MAX", 255)
+"""The longest file name (one path component) in bytes (``pathconf("/", NAME_MAX)``)."""
+PATH_MAX = _limit("PC_PATH_MAX", 4096)
+"""The longest path in bytes (``pathconf("/", PATH_MAX)``)."""
+
+
+def check_path(path: str | os.PathLike[str] | None, what: str = "path") -> Path:
+    """``path`` as a :class:`~pathlib.Path` if the operating system can name it at all.
+
+    Args:
+        path: A path given by the user (to read or to write).
+        what: Its description in messages (e.g. ``"--urdf"``).
+
+    Returns:
+        The path.
+
+    Raises:
+        InputFileError: If ``path`` is not a path, is empty, contains a NUL byte, cannot be
+            encoded for the file system, or has a component longer than :data:`NAME_MAX` bytes
+            or is longer than :data:`PATH_MAX` bytes (``ENAMETOOLONG``).
+    """
     if path is None or not isinstance(path, (str, os.PathLike)):
         raise InputFileError(f"{what} must be a path; got {path!r}", path)
     s = os.fspath(path)
@@ -84,7 +128,69 @@ def _nonempty(path: str | os.PathLike[str] | None, what: str) -> Path:
         raise InputFileError(f"{what} is an empty path; give a name", s)
     if "\0" in s:
         raise InputFileError(f"{what} {s!r} contains a NUL byte", s)
+    try:
+        raw = os.fsencode(s)
+    except UnicodeError:
+        raise InputFileError(f"{what} {s!r} cannot be encoded for the file system", s) from None
+    shown = s if len(s) <= 80 else s[:60] + "..." + s[-17:]
+    longest = max(len(c) for c in raw.split(b"/"))
+    if longest > NAME_MAX:
+        raise InputFileError(
+            f"{what} {shown!r}: a file name is {longest} bytes long, the file system allows "
+            f"{NAME_MAX}",
+            s,
+        )
+    if len(raw) >= PATH_MAX:
+        raise InputFileError(
+            f"{what} {shown!r} is {len(raw)} bytes long, the file system allows {PATH_MAX - 1}",
+            s,
+        )
     return Path(s)
+
+
+def _nonempty(path: str | os.PathLike[str] | None, what: str) -> Path:
+    return check_path(path, what)
+
+
+_SPECIAL = (
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISFIFO, "a FIFO (named pipe)"),
+    (stat.S_ISSOCK, "a socket"),
+)
+
+
+def _kind(p: Path, what: str) -> str | None:
+    """``None`` if nothing is at ``p`` (or a dangling symlink), else ``"file"``, ``"dir"`` or
+    the name of a special file that must never be written through."""
+    try:
+        mode = os.stat(p).st_mode  # follows symlinks: /proc/self/fd/1 is what it points at
+    except FileNotFoundError:
+        return None
+    except OSError as exc:
+        if exc.errno in (errno.ENOTDIR, errno.ELOOP):
+            return None if exc.errno == errno.ENOTDIR else "loop"
+        raise InputFileError(f"cannot write {what} {str(p)!r}: {exc.strerror}", str(p)) from None
+    if stat.S_ISREG(mode):
+        return "file"
+    if stat.S_ISDIR(mode):
+        return "dir"
+    for test, name in _SPECIAL:
+        if test(mode):
+            return name
+    return "a special file"  # pragma: no cover - door, whiteout, ...
+
+
+def _refuse_special(p: Path, kind: str | None, what: str) -> None:
+    if kind == "loop":
+        raise InputFileError(f"cannot write {what} {str(p)!r}: a loop of symbolic links", str(p))
+    if kind not in (None, "file", "dir"):
+        via = f" (a link to {os.path.realpath(p)!r})" if os.path.islink(p) else ""
+        raise InputFileError(
+            f"cannot write {what} {str(p)!r}: it is {kind}{via}; only regular files are "
+            "written (give a file name)",
+            str(p),
+        )
 
 
 def _existing_ancestor(p: Path, what: str) -> Path:
@@ -126,12 +232,15 @@ def check_output_file(path: str | os.PathLike[str], what: str = "output file") -
         The path.
 
     Raises:
-        InputFileError: If the path is empty, is a directory, its directory does not exist, lies
-            under a file, or is not writable.
+        InputFileError: If the path is empty or too long (:func:`check_path`), is a directory,
+            a device node, a FIFO, a socket or a symlink to one, its directory does not exist,
+            lies under a file, or is not writable.
     """
     p = _nonempty(path, what)
-    if p.is_dir():
+    kind = _kind(p, what)
+    if kind == "dir":
         raise InputFileError(f"cannot write {what} {str(p)!r}: it is a directory", str(p))
+    _refuse_special(p, kind, what)
     parent = p.parent if str(p.parent) else Path(".")
     if not parent.is_dir():
         anc = _existing_ancestor(p, what)
@@ -155,11 +264,14 @@ def check_output_dir(path: str | os.PathLike[str], what: str = "output directory
         The path.
 
     Raises:
-        InputFileError: If the path is empty, is a file, lies under a file, or cannot be written.
+        InputFileError: If the path is empty or too long (:func:`check_path`), is a file or a
+            special file, lies under a file, or cannot be written.
     """
     p = _nonempty(path, what)
-    if p.exists():
-        if not p.is_dir():
+    kind = _kind(p, what)
+    if kind is not None:
+        _refuse_special(p, kind, what)
+        if kind != "dir":
             raise InputFileError(f"cannot write {what} {str(p)!r}: it is a file", str(p))
         _probe(p, what, p)
         return p
@@ -224,12 +336,16 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
         The destination path.
 
     Raises:
-        InputFileError: If the path is empty or a directory, or the destination directory does
-            not exist or is not writable.
+        InputFileError: If the path is empty or too long, a directory, a device node, a FIFO, a
+            socket or a symlink to one (never replaced, never written through), the destination
+            directory does not exist or is not writable, or the write fails (e.g. the device is
+            full); no partial file remains then.
     """
     dest = _nonempty(path, "output file")
-    if dest.is_dir():
+    kind = _kind(dest, "output file")
+    if kind == "dir":
         raise InputFileError(f"cannot write {str(dest)!r}: it is a directory", str(dest))
+    _refuse_special(dest, kind, "output file")
     directory = dest.parent if str(dest.parent) else Path(".")
     if not directory.is_dir():
         raise InputFileError(
@@ -295,3 +411,31 @@ def atomic_write_json(path: str | os.PathLike[str], obj: Any, *, indent: int = 2
         InputFileError: If the destination cannot be written.
     """
     return atomic_write_text(path, json.dumps(obj, indent=indent, sort_keys=True) + "\n")
+
+
+@contextlib.contextmanager
+def captured_stderr(limit: int = 4000) -> Iterator[list[str]]:
+    """Run the block with file descriptor 2 redirected into a temporary file.
+
+    Native code (urdfdom, Pinocchio's C++ parsers) writes its diagnostics straight to file
+    descriptor 2, past ``sys.stderr``; inside this block they are kept instead.
+
+    Args:
+        limit: At most this many bytes of the captured output are kept.
+
+    Yields:
+        A list that holds, after the block, the captured text (one string, possibly empty).
+    """
+    out: list[str] = []
+    with contextlib.suppress(OSError, ValueError, AttributeError):
+        sys.stderr.flush()
+    with tempfile.TemporaryFile() as sink:
+        saved = os.dup(2)
+        try:
+            os.dup2(sink.fileno(), 2)
+            yield out
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            out.append(sink.read(limit).decode("utf-8", "replace"))

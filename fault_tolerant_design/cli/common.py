@@ -1,37 +1,193 @@
-"""Helpers shared by the CLI subcommands: JSON output, argument types, ``--seed``, progress bars."""
+"""Helpers shared by the CLI subcommands: JSON output, argument types, ``--seed``, progress bars,
+and the guards of the standard streams.
+
+Streams. While ``ftd`` runs (:func:`guarded_streams`, installed by
+:func:`fault_tolerant_design.cli.main`), ``sys.stdout`` raises :class:`OutputStreamError` (one line,
+exit status 2) when the output cannot be written -- a full device, an I/O error, a closed stream,
+a character the stream's encoding cannot represent -- and :class:`BrokenPipeError` when the reader
+went away (``ftd ... | head``; ``main`` then ends quietly with 141, the status of a process killed
+by ``SIGPIPE``). ``sys.stderr`` never fails a run: what cannot be written there is dropped. After
+a failure the stream's file descriptor points at ``/dev/null``, so nothing is left to fail again
+at interpreter exit.
+"""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
+import os
 import sys
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
-from typing import Any
+from typing import IO, Any
 
-from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.errors import InputFileError, InvalidArgumentError
 from fault_tolerant_design.io import to_jsonable
 from fault_tolerant_design.seeds import DEFAULT_SEED
 from fault_tolerant_design.validation import MAX_ITEMS
 
 __all__ = [
+    "OutputStreamError",
     "add_seed_option",
     "dh_table_lines",
     "emit_json",
     "finite_numbers",
+    "guarded_streams",
+    "new_bar",
     "nonnegative_float",
     "nonnegative_int",
     "positive_float",
     "positive_int",
     "progress_bar",
+    "stdout_closed",
     "unit_interval",
 ]
 
 
+class OutputStreamError(InputFileError):
+    """The standard output cannot be written (full device, I/O error, closed, encoding)."""
+
+
+def _silence(stream: Any) -> None:
+    """Point ``stream``'s file descriptor at ``/dev/null`` (pending output then goes nowhere)."""
+    try:
+        fd = stream.fileno()
+    except (OSError, ValueError, AttributeError):
+        return
+    with contextlib.suppress(OSError):
+        null = os.open(os.devnull, os.O_WRONLY)
+        try:
+            os.dup2(null, fd)
+        finally:
+            os.close(null)
+
+
+class _GuardedStream:
+    """A text stream whose write errors follow the CLI's output rules (see the module doc)."""
+
+    def __init__(self, stream: IO[str], name: str, *, quiet: bool) -> None:
+        self._stream = stream
+        self._name = name
+        self._quiet = quiet  # stderr: drop what cannot be written
+        self.failed = False
+        self.error: BaseException | None = None
+
+    def _fail(self, exc: BaseException) -> None:
+        first = not self.failed
+        self.failed = True
+        _silence(self._stream)
+        if self._quiet or not first:
+            return
+        if isinstance(exc, BrokenPipeError):
+            self.error = exc
+        elif isinstance(exc, UnicodeEncodeError):
+            bad = exc.object[exc.start : exc.end]
+            self.error = OutputStreamError(
+                f"cannot write {bad!r} to {self._name}: its encoding {exc.encoding!r} cannot "
+                "represent it; set PYTHONIOENCODING=utf-8 (or use --json, which is ASCII)",
+                self._name,
+            )
+        else:
+            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+            self.error = OutputStreamError(f"cannot write {self._name}: {reason}", self._name)
+        self.check()
+
+    def check(self) -> None:
+        """Raise the first failure again (e.g. after a caller swallowed it: argparse does)."""
+        if self.error is not None:
+            raise self.error.with_traceback(None)
+
+    def write(self, text: str) -> int:
+        if self.failed:
+            return len(text)
+        try:
+            return self._stream.write(text)
+        except (OSError, ValueError, UnicodeEncodeError) as exc:  # ValueError: closed file
+            self._fail(exc)
+            return len(text)
+
+    def writelines(self, lines: Iterable[str]) -> None:
+        for line in lines:
+            self.write(line)
+
+    def flush(self) -> None:
+        if self.failed:
+            return
+        try:
+            self._stream.flush()
+        except (OSError, ValueError) as exc:
+            self._fail(exc)
+
+    def isatty(self) -> bool:
+        try:
+            return bool(self._stream.isatty())
+        except (OSError, ValueError, AttributeError):
+            return False
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+
+def stdout_closed() -> bool:
+    """Whether the process was started with its standard output closed (``ftd ... >&-``)."""
+    stream = sys.stdout
+    if stream is None:
+        return True
+    if stream is sys.__stdout__:
+        try:
+            os.fstat(stream.fileno())
+        except (OSError, ValueError):
+            return True
+    return False
+
+
+@contextmanager
+def guarded_streams() -> Iterator[_GuardedStream]:
+    """Install the stream guards of the module doc on ``sys.stdout``/``sys.stderr`` for the block.
+
+    A closed standard error (``2>&-``) becomes ``/dev/null`` (its descriptor too, so that no file
+    opened later takes descriptor 2). On ``SystemExit`` (argparse's ``--help``, which swallows
+    write errors) ``sys.stdout`` is flushed and a failure raised as above; both streams are
+    restored at the end.
+
+    Yields:
+        The guard of ``sys.stdout``: ``flush()`` then ``check()`` it at the end of a successful
+        run (a write failure that was swallowed on the way is still a failure).
+    """
+    if sys.stderr is None:
+        try:
+            os.fstat(2)
+        except OSError:
+            null = os.open(os.devnull, os.O_WRONLY)
+            if null != 2:
+                os.dup2(null, 2)
+                os.close(null)
+        sys.stderr = open(os.devnull, "w")  # lives as long as the process
+    out, err = sys.stdout, sys.stderr
+    guard_out = _GuardedStream(out, "stdout", quiet=False)
+    sys.stdout = guard_out  # type: ignore[assignment]
+    sys.stderr = _GuardedStream(err, "stderr", quiet=True)  # type: ignore[assignment]
+    try:
+        try:
+            yield guard_out
+        except SystemExit:  # argparse's --help and usage errors: their text must reach stdout
+            guard_out.flush()
+            guard_out.check()
+            raise
+    finally:
+        sys.stdout, sys.stderr = out, err
+
+
 def emit_json(obj: Any) -> None:
     """Print exactly one JSON object on stdout (strict JSON: NaN and inf as ``null``, see
-    :func:`~fault_tolerant_design.io.to_jsonable`)."""
+    :func:`~fault_tolerant_design.io.to_jsonable`; ASCII, so any stream encoding takes it).
+
+    Raises:
+        OutputStreamError: If stdout cannot be written (see the module doc).
+        BrokenPipeError: If the reader of stdout went away.
+    """
     sys.stdout.write(json.dumps(to_jsonable(obj), indent=2) + "\n")
 
 
@@ -129,22 +285,40 @@ def add_seed_option(parser: argparse.ArgumentParser, what: str = "random seed") 
     )
 
 
-@contextmanager
-def progress_bar(total: int, desc: str) -> Iterator[Callable[[int], None]]:
-    """A tqdm progress bar on stderr; yields ``advance(n)``. Hidden when stderr is not a
-    terminal (a log or a pipe then holds only the result and at most one error line); library
-    code receives ``advance`` as a ``progress`` callback and never prints."""
+def new_bar(total: int | None, desc: str) -> Any:
+    """The one way the CLI makes a tqdm progress bar: on stderr, cleared when closed, and
+    disabled (draws nothing) when stderr is not a terminal -- a log or a pipe then holds only
+    the result and at most one error line, and ``2>/dev/full`` cannot fail the run.
+
+    Args:
+        total: Number of units, ``None`` when unknown.
+        desc: The bar's label.
+
+    Returns:
+        A ``tqdm`` object (close it, or use it as a context manager).
+    """
     from tqdm import tqdm
 
-    quiet = not (hasattr(sys.stderr, "isatty") and sys.stderr.isatty())
-    with tqdm(
+    isatty = getattr(sys.stderr, "isatty", None)
+    try:
+        terminal = bool(isatty()) if isatty is not None else False
+    except (OSError, ValueError):
+        terminal = False
+    return tqdm(
         total=total,
         desc=desc,
         file=sys.stderr,
         leave=False,
         dynamic_ncols=True,
-        disable=quiet,
-    ) as bar:
+        disable=not terminal,
+    )
+
+
+@contextmanager
+def progress_bar(total: int, desc: str) -> Iterator[Callable[[int], None]]:
+    """A progress bar (:func:`new_bar`) as a context; yields ``advance(n)``. Library code
+    receives ``advance`` as a ``progress`` callback and never prints."""
+    with new_bar(total, desc) as bar:
         yield bar.update
 
 
