@@ -132,14 +132,15 @@ class _GuardedStream:
 
 def stdout_closed() -> bool:
     """Whether the process was started with its standard output closed (``ftd ... >&-``)."""
-    stream = sys.stdout
+    stream: Any = sys.stdout
     if stream is None:
         return True
-    if stream is sys.__stdout__:
-        try:
-            os.fstat(stream.fileno())
-        except (OSError, ValueError):
-            return True
+    if stream is not sys.__stdout__:  # e.g. a test's capture
+        return False
+    try:
+        os.fstat(stream.fileno())
+    except (OSError, ValueError):
+        return True
     return False
 
 
