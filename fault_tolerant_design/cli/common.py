@@ -138,7 +138,7 @@ def stdout_closed() -> bool:
     if stream is not sys.__stdout__:  # e.g. a test's capture
         return False
     try:
-        os.fstat(stream.fileno())
+        os.fstat(1)  # sys.__stdout__ is descriptor 1
     except (OSError, ValueError):
         return True
     return False
