@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 from fault_tolerant_design.errors import InvalidArgumentError
 
-from .common import add_seed_option, progress_bar
+from .common import add_seed_option, new_bar, progress_bar
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -26,8 +25,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
     from fault_tolerant_design.io import check_output_dir
     from fault_tolerant_design.report.runner import reproduce, section_names
 
@@ -48,8 +45,7 @@ def run(args: argparse.Namespace) -> int:
             )
     check_output_dir(args.out, "--out")
     total = len(only) if only else len(section_names())
-    quiet = not sys.stderr.isatty()
-    with tqdm(total=total, desc="reproduce", file=sys.stderr, leave=False, disable=quiet) as bar:
+    with new_bar(total, "reproduce") as bar:
         started: list[str] = []
 
         def progress(key: str) -> None:

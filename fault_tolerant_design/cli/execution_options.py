@@ -22,7 +22,7 @@ from collections.abc import Callable, Iterable, Iterator, Mapping
 from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any, Protocol, TypeVar
 
-from .common import emit_json, positive_int
+from .common import emit_json, new_bar, positive_int
 
 if TYPE_CHECKING:
     from fault_tolerant_design.execution import ExecutionConfig, ProgressUpdate
@@ -125,17 +125,14 @@ def execution_progress(total: int | None, desc: str) -> Iterator[Callable[[Progr
     The bar counts work units (e.g. points, checkpointed ones included; ``total=None`` for an
     adaptive run of unknown length), shows the running
     estimate with its 95 % interval, and appears with the first finished chunk (an error
-    before it, e.g. a refused resume, stays one line on stderr).
+    before it, e.g. a refused resume, stays one line on stderr); drawn only when stderr is a
+    terminal (:func:`~fault_tolerant_design.cli.common.new_bar`).
     """
-    from tqdm import tqdm
-
     bars: list[Any] = []
 
     def monitor(update: ProgressUpdate) -> None:
         if not bars:
-            bars.append(
-                tqdm(total=total, desc=desc, file=sys.stderr, leave=False, dynamic_ncols=True)
-            )
+            bars.append(new_bar(total, desc))
         text = _postfix(update)
         if text:
             bars[0].set_postfix_str(text, refresh=False)
