@@ -181,14 +181,14 @@ def _kind(p: Path, what: str) -> str | None:
     return "a special file"  # pragma: no cover - door, whiteout, ...
 
 
-def _refuse_special(p: Path, kind: str | None, what: str) -> None:
+def _refuse_special(p: Path, kind: str | None, what: str, hint: str = "a file name") -> None:
     if kind == "loop":
         raise InputFileError(f"cannot write {what} {str(p)!r}: a loop of symbolic links", str(p))
     if kind not in (None, "file", "dir"):
         via = f" (a link to {os.path.realpath(p)!r})" if os.path.islink(p) else ""
         raise InputFileError(
-            f"cannot write {what} {str(p)!r}: it is {kind}{via}; only regular files are "
-            "written (give a file name)",
+            f"cannot write {what} {str(p)!r}: it is {kind}{via}; only regular files and "
+            f"directories are written (give {hint})",
             str(p),
         )
 
@@ -270,7 +270,7 @@ def check_output_dir(path: str | os.PathLike[str], what: str = "output directory
     p = _nonempty(path, what)
     kind = _kind(p, what)
     if kind is not None:
-        _refuse_special(p, kind, what)
+        _refuse_special(p, kind, what, "a directory")
         if kind != "dir":
             raise InputFileError(f"cannot write {what} {str(p)!r}: it is a file", str(p))
         _probe(p, what, p)

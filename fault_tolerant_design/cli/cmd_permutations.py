@@ -21,6 +21,7 @@ from fault_tolerant_design.design.column_orders import (
 from fault_tolerant_design.design.dh_from_jacobian import nearest_revolute_jacobian
 from fault_tolerant_design.design.reference_designs import order_design
 from fault_tolerant_design.errors import InputFileError, InvalidArgumentError
+from fault_tolerant_design.io import check_output_dir
 
 from .common import add_seed_option, emit_json, positive_int
 from .execution_options import (
@@ -99,7 +100,9 @@ def run(args: argparse.Namespace) -> int:
     nearest_revolute_jacobian(J)  # not revolute: error before any work
     n = J.shape[1]
     tokens = _selection(args.write) if args.urdf_dir else []
-    out_dir = Path(args.urdf_dir) if args.urdf_dir else None
+    out_dir = None
+    if args.urdf_dir is not None:  # refuse an unwritable place before the work
+        out_dir = check_output_dir(args.urdf_dir, "--urdf-dir")
     if out_dir is not None and not out_dir.is_dir():
         raise InputFileError(
             f"--urdf-dir {str(out_dir)!r} is not an existing directory", str(out_dir)

@@ -97,8 +97,15 @@ def execution_config(args: argparse.Namespace) -> ExecutionConfig:
 
     Raises:
         InvalidArgumentError: On an inconsistent combination (see ``ExecutionConfig``).
+        InputFileError: If the ``--checkpoint`` or ``--resume`` directory cannot be written
+            (too long a name, a file or special file, no permission), before any work.
     """
     from fault_tolerant_design.execution import ExecutionConfig
+    from fault_tolerant_design.io import check_output_dir
+
+    for option in ("checkpoint", "resume"):
+        if getattr(args, option, None) is not None:
+            check_output_dir(getattr(args, option), f"--{option}")
 
     scheduler = args.scheduler
     if scheduler is None and args.workers is None:

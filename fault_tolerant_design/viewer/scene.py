@@ -44,7 +44,7 @@ from numpy.typing import ArrayLike, NDArray
 from fault_tolerant_design.engine.forward import Task
 from fault_tolerant_design.engine.loading import RobotLike
 from fault_tolerant_design.errors import InvalidArgumentError, ViewerError
-from fault_tolerant_design.io import atomic_write_text, check_output_file
+from fault_tolerant_design.io import atomic_write_text, captured_stderr, check_output_file
 from fault_tolerant_design.viewer.meshcat_backend import (
     RecordingWindow,
     connect,
@@ -130,14 +130,19 @@ def _draw_arm(vis: meshcat.Visualizer, pose: ArmPose, offset: NDArray[np.float64
     vis.set_transform(_translation(offset))
     rob = pose.robot
     L = _link_scale(pose)
-    visual = rob.visual_model()
-    if visual is not None and len(visual.geometryObjects) > 0:
-        with warnings_ignored():
-            pv = MeshcatVisualizer(rob.model, None, visual)
-            pv.initViewer(viewer=vis)
-            pv.loadViewerModel(rootNodeName="model")
-            pv.display(pose.q)
-    else:
+    # the visual path parses the URDF and its meshes again (urdfdom, Pinocchio, the mesh
+    # loaders): their own lines on file descriptor 2 are captured, as the input gate's are, and
+    # reported as one warning
+    with captured_stderr() as native:
+        visual = rob.visual_model()
+        if visual is not None and len(visual.geometryObjects) > 0:
+            with warnings_ignored():
+                pv = MeshcatVisualizer(rob.model, None, visual)
+                pv.initViewer(viewer=vis)
+                pv.loadViewerModel(rootNodeName="model")
+                pv.display(pose.q)
+    _warn_native(rob.name, native[0])
+    if visual is None or len(visual.geometryObjects) == 0:
         chain = np.vstack([np.zeros((1, 3)), pose.joint_origins, pose.tool_transform[None, :3, 3]])
         for i in range(chain.shape[0] - 1):
             _segment(vis[f"links/link_{i}"], chain[i], chain[i + 1], 0.03 * L, LINK_COLOR)
@@ -156,6 +161,18 @@ def _draw_arm(vis: meshcat.Visualizer, pose: ArmPose, offset: NDArray[np.float64
     T = pose.tool_transform
     for k, (label, color) in enumerate(zip("xyz", TOOL_COLORS, strict=True)):
         _segment(vis[f"tool/{label}"], T[:3, 3], T[:3, 3] + 0.4 * L * T[:3, k], 0.02 * L, color)
+
+
+def _warn_native(name: str, text: str) -> None:
+    """One warning for what native code printed while loading ``name``'s visual geometry."""
+    lines = [ln.strip() for ln in text.splitlines()]
+    lines = [ln for ln in lines if ln and not ln.startswith("at line ")]
+    if lines:
+        first = " ".join(dict.fromkeys(ln.removeprefix("Error:").strip() for ln in lines))
+        warnings.warn(
+            f"the visual geometry of {name} is incomplete (urdfdom: {first[:200]})",
+            stacklevel=3,
+        )
 
 
 def _translation(p: ArrayLike) -> NDArray[np.float64]:
