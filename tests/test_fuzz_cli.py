@@ -290,14 +290,11 @@ def test_unexpected_errors_are_one_line_naming_a_bug_report(monkeypatch, capfd):
     assert rc == 1 and "Traceback" in err
 
 
-def test_library_error_under_debug_shows_the_traceback(capfd):
+def test_library_error_under_debug_stays_one_line(capfd):
+    # --debug is for bugs: an input error is one line with or without it
     rc, out, err = run(["--debug", "measure", "nosuch"], capfd)
-    assert (
-        rc == 2
-        and out == ""
-        and "Traceback" in err
-        and err.splitlines()[-1].startswith("ftd measure: error")
-    )
+    assert rc == 2 and out == "" and "Traceback" not in err
+    assert len(err.splitlines()) == 1 and err.startswith("ftd measure: error")
 
 
 def test_keyboard_interrupt_during_start_up(monkeypatch, capfd):
