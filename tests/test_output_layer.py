@@ -205,6 +205,36 @@ def test_regular_files_and_new_paths_as_before(tmp_path, capfd):
     assert atomic_write_text(dangling, "x") == dangling and dangling.read_text() == "x"
 
 
+@pytest.mark.parametrize("code", ["ENOSPC", "EDQUOT", "EIO", "EROFS", "EACCES", "EFBIG"])
+@pytest.mark.parametrize("where", ["fsync", "replace", "mkstemp"])
+def test_write_errors_are_one_line_and_leave_nothing(code, where, tmp_path, capfd, monkeypatch):
+    import fault_tolerant_design.io as ftd_io
+
+    number = getattr(errno, code)
+
+    def fail(*a, **k):  # type: ignore[no-untyped-def]
+        raise OSError(number, os.strerror(number))
+
+    target = {"fsync": ftd_io.os, "replace": ftd_io.os, "mkstemp": ftd_io.tempfile}[where]
+    dest = tmp_path / "arm.urdf"
+    with monkeypatch.context() as m:
+        if where == "mkstemp":  # the up-front probe passes, the write itself fails
+            real = ftd_io.tempfile.mkstemp
+
+            def mkstemp(*a, **k):  # type: ignore[no-untyped-def]
+                if str(k.get("prefix", "")).startswith(".ftd-write-check"):
+                    return real(*a, **k)
+                fail()
+
+            m.setattr(target, "mkstemp", mkstemp)
+        else:
+            m.setattr(target, where, fail)
+        rc, _out, err, _ = run(["dh", "eq98", "--urdf", dest], capfd)
+    assert rc == 2 and len(err.splitlines()) == 1, err
+    assert os.strerror(number).lower() in err.lower() and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == []  # no partial file, no temporary
+
+
 # ---------------------------------------------------------------------------------------------
 # Streams, in-process
 
@@ -477,7 +507,9 @@ def test_ascii_stdout_with_a_non_ascii_name(tmp_path):
 
 
 def _hostile_target(rng: random.Random, base: Path, specials: dict[str, Path]) -> Path:
-    kind = rng.choice(["long_name", "long_path", "special", "dir_is_file", "under_file"])
+    kind = rng.choice(
+        ["long_name", "long_path", "special", "dir_is_file", "under_file", "existing_dir"]
+    )
     alphabet = "abcXYZ019_-.\u00e4\u20ac "
     if kind == "long_name":
         n = rng.randint(NAME_MAX + 1, NAME_MAX + 200)
@@ -491,6 +523,10 @@ def _hostile_target(rng: random.Random, base: Path, specials: dict[str, Path]) -
         return base.joinpath(*parts)
     if kind == "special":
         return specials[rng.choice(sorted(k for k in specials if k != "/proc/self/fd/1"))]
+    if kind == "existing_dir":
+        d = base / f"dir{rng.randint(0, 10**6)}"
+        d.mkdir(exist_ok=True)
+        return d
     blocker = base / f"file{rng.randint(0, 10**6)}"
     blocker.write_text("x")
     if kind == "dir_is_file":
@@ -506,6 +542,8 @@ def test_generated_hostile_outputs(specials, tmp_path, capfd):
         target = _hostile_target(rng, tmp_path, specials)
         if option in FILE_OPTIONS and target.name.startswith("file") and target.is_file():
             continue  # an existing regular file is a valid file target
+        if option in DIR_OPTIONS and target.name.startswith("dir") and target.is_dir():
+            continue  # an existing directory is a valid directory target
         before = {k: _mode(p) for k, p in specials.items()}
         rc, out, err, s = run(argv_for(option, target), capfd)
         assert_refused(rc, out, err, s)
