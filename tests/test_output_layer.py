@@ -562,3 +562,12 @@ def test_generated_stream_states():
         if not stderr_broken:
             lines = err.getvalue().splitlines()
             assert len(lines) == (0 if match is None else 1), (fault, argv, lines)
+
+
+def test_a_loop_of_links_is_refused(tmp_path, capfd):
+    a, b = tmp_path / "a.urdf", tmp_path / "b.urdf"
+    a.symlink_to(b)
+    b.symlink_to(a)
+    rc, out, err, s = run(argv_for("dh --urdf", a), capfd)
+    assert_refused(rc, out, err, s, "loop of symbolic links")
+    assert a.is_symlink() and b.is_symlink()
