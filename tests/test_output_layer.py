@@ -571,3 +571,45 @@ def test_a_loop_of_links_is_refused(tmp_path, capfd):
     rc, out, err, s = run(argv_for("dh --urdf", a), capfd)
     assert_refused(rc, out, err, s, "loop of symbolic links")
     assert a.is_symlink() and b.is_symlink()
+
+
+def test_a_reader_leaving_mid_write_is_a_quiet_141():
+    # ``ftd planar-designs eq41 --json | head -c 20``: 80 kB, more than a pipe holds; the
+    # reader takes 20 bytes and leaves while ftd writes (CPython's TextIOWrapper alone would
+    # drop the rest silently and exit 0)
+    p = subprocess.Popen(
+        [sys.executable, "-m", "fault_tolerant_design", "planar-designs", "eq41", "--json"],
+        cwd=REPO,
+        env=dict(os.environ, PYTHONPATH=str(REPO)),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    assert p.stdout is not None and p.stderr is not None
+    assert len(os.read(p.stdout.fileno(), 20)) > 0
+    p.stdout.close()
+    err = p.stderr.read()
+    assert p.wait(timeout=60) == EXIT_BROKEN_PIPE
+    assert err == b""
+
+
+def test_long_writes_reach_a_pipe_whole():
+    r, w = os.pipe()
+    out = io.TextIOWrapper(io.FileIO(w, "w"), encoding="utf-8")
+    guard = common._GuardedStream(out, "stdout", quiet=False)
+    text = "".join(f"line {i} \u00e4\n" for i in range(20000))
+    got = bytearray()
+    import threading
+
+    def drain() -> None:
+        while chunk := os.read(r, 65536):
+            got.extend(chunk)
+
+    t = threading.Thread(target=drain)
+    t.start()
+    guard.write("start\n")
+    guard.write(text)
+    guard.flush()
+    out.close()
+    t.join()
+    os.close(r)
+    assert got.decode() == "start\n" + text

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import errno
 import json
 import math
 import os
@@ -64,6 +65,9 @@ def _silence(stream: Any) -> None:
             os.close(null)
 
 
+_DIRECT = 1024  # longer texts bypass TextIOWrapper.write (see _GuardedStream._write_all)
+
+
 class _GuardedStream:
     """A text stream whose write errors follow the CLI's output rules (see the module doc)."""
 
@@ -103,10 +107,32 @@ class _GuardedStream:
         if self.failed:
             return len(text)
         try:
+            if len(text) > _DIRECT and getattr(self._stream, "buffer", None) is not None:
+                self._write_all(text)
+                return len(text)
             return self._stream.write(text)
         except (OSError, ValueError, UnicodeEncodeError) as exc:  # ValueError: closed file
             self._fail(exc)
             return len(text)
+
+    def _write_all(self, text: str) -> None:
+        """Write a long text through the binary buffer until every byte is taken.
+
+        ``TextIOWrapper.write`` ignores a short count of its buffer: a pipe whose reader leaves
+        mid-write (``| head -c 20``) takes a part, and the rest is dropped without an error. Here
+        the rest is offered again, and the next write meets the broken pipe.
+        """
+        stream: Any = self._stream
+        data = text.encode(stream.encoding or "utf-8", stream.errors or "strict")
+        stream.flush()  # what is already buffered goes first
+        view = memoryview(data)
+        while len(view):
+            n = stream.buffer.write(view)
+            if not n:
+                raise OSError(errno.EAGAIN, "the stream takes no more data")
+            view = view[n:]
+        if getattr(stream, "line_buffering", False):
+            stream.buffer.flush()
 
     def writelines(self, lines: Iterable[str]) -> None:
         for line in lines:
