@@ -8,6 +8,13 @@ temporary files of that pattern whose process is gone. :func:`check_output_file`
 JSON. :func:`to_jsonable` is the one JSON policy of every output (``--json``, ``results.json``,
 checkpoint manifests): plain Python values, non-finite floats as ``null``, so the text is strict
 JSON (RFC 8259) that any parser reads.
+
+Input files. :func:`read_input_bytes` and :func:`read_input_json` are the one reader of the small
+files a user hands in (URDFs, sidecars, ``--limits``): only a regular file is opened (a FIFO, a
+device such as ``/dev/zero`` or a directory is refused before reading, and the file is opened
+non-blocking so one swapped in cannot hang), at most ``max_bytes`` are read, and JSON is UTF-8
+text whose integers have at most :data:`MAX_JSON_DIGITS` digits and whose nesting fits the
+interpreter. Every failure is one :class:`~fault_tolerant_design.errors.InputFileError`.
 """
 
 from __future__ import annotations
@@ -15,6 +22,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import stat
 import tempfile
 from pathlib import Path, PurePath
 from typing import Any
@@ -29,6 +37,8 @@ __all__ = [
     "atomic_write_text",
     "check_output_dir",
     "check_output_file",
+    "read_input_bytes",
+    "read_input_json",
     "remove_stale_temporaries",
     "to_jsonable",
 ]
@@ -74,6 +84,120 @@ def _json_key(key: object) -> str:
     if key is None or isinstance(key, bool):
         return json.dumps(key)
     return str(key)
+
+
+#: Most digits of an integer in a JSON input file (a longer one is refused, not converted).
+MAX_JSON_DIGITS = 100
+
+_FILE_KINDS = (
+    (stat.S_ISDIR, "a directory"),
+    (stat.S_ISFIFO, "a FIFO"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISSOCK, "a socket"),
+)
+
+
+def _not_regular(mode: int) -> str | None:
+    if stat.S_ISREG(mode):
+        return None
+    return next((name for test, name in _FILE_KINDS if test(mode)), "not a regular file")
+
+
+def read_input_bytes(path: str | os.PathLike[str], what: str, max_bytes: int) -> bytes:
+    """The bytes of a small input file, read only if it is a regular file of at most
+    ``max_bytes`` bytes.
+
+    Args:
+        path: The file.
+        what: What the file is, for messages (``"limits file"``).
+        max_bytes: The largest size read [bytes].
+
+    Returns:
+        The file's content.
+
+    Raises:
+        InputFileError: If the path is empty, does not exist, is not a regular file (a FIFO, a
+            device, a directory), is larger than ``max_bytes`` or cannot be read.
+    """
+    s = os.fspath(path) if isinstance(path, (str, os.PathLike)) else None
+    if not isinstance(s, str) or not s.strip() or "\0" in s:
+        raise InputFileError(f"{what} must be a file path; got {path!r}", path)
+    try:
+        kind = _not_regular(os.stat(s).st_mode)
+        if kind is not None:
+            raise InputFileError(f"{what} {s!r} is {kind}; give a regular file", s)
+        fd = os.open(s, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0))
+        try:
+            st = os.fstat(fd)
+            kind = _not_regular(st.st_mode)  # replaced between the two looks
+            if kind is not None:
+                raise InputFileError(f"{what} {s!r} is {kind}; give a regular file", s)
+            if st.st_size > max_bytes:
+                raise InputFileError(
+                    f"{what} {s!r} is larger than {max_bytes} bytes ({st.st_size} bytes)", s
+                )
+            with os.fdopen(os.dup(fd), "rb") as fh:
+                data = fh.read(max_bytes + 1)
+        finally:
+            os.close(fd)
+    except InputFileError:
+        raise
+    except (OSError, ValueError) as exc:
+        reason = getattr(exc, "strerror", None) or " ".join(str(exc).split())[:200]
+        raise InputFileError(f"cannot read {what} {s!r}: {reason}", s) from None
+    if len(data) > max_bytes:  # it grew while being read
+        raise InputFileError(f"{what} {s!r} is larger than {max_bytes} bytes", s)
+    return data
+
+
+def _json_int(text: str) -> int:
+    digits = len(text.lstrip("-"))
+    if digits > MAX_JSON_DIGITS:
+        raise InputFileError(
+            f"an integer with {digits} digits ({text[:12]}...); at most {MAX_JSON_DIGITS} digits",
+            text[:40],
+        )
+    return int(text)
+
+
+def read_input_json(path: str | os.PathLike[str], what: str, max_bytes: int = 1 << 20) -> Any:
+    """The JSON value of a small input file (read with :func:`read_input_bytes`).
+
+    Args:
+        path: The file.
+        what: What the file is, for messages (``"limits file"``).
+        max_bytes: The largest size read [bytes] (default 1 MiB).
+
+    Returns:
+        The parsed value (``NaN`` and ``Infinity`` are read as floats; callers check finiteness).
+
+    Raises:
+        InputFileError: If the file cannot be read (see :func:`read_input_bytes`), is not UTF-8
+            text, not JSON, nested too deeply or holds an integer of more than
+            :data:`MAX_JSON_DIGITS` digits.
+    """
+    s = os.fspath(path)
+    data = read_input_bytes(path, what, max_bytes)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputFileError(
+            f"{what} {s!r} is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset {exc.start})",
+            s,
+        ) from None
+    try:
+        return json.loads(text, parse_int=_json_int)
+    except InputFileError as exc:
+        raise InputFileError(f"{what} {s!r} holds {exc}", s) from None
+    except RecursionError:
+        raise InputFileError(f"{what} {s!r} is nested too deeply to be read", s) from None
+    except json.JSONDecodeError as exc:
+        raise InputFileError(
+            f"{what} {s!r} is not JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})", s
+        ) from None
+    except ValueError as exc:  # pragma: no cover - json raises JSONDecodeError
+        raise InputFileError(f"{what} {s!r} is not JSON: {exc}", s) from None
 
 
 def _nonempty(path: str | os.PathLike[str] | None, what: str) -> Path:

@@ -8,16 +8,19 @@ takes its tool frame, design angles and task from it. Both read the file through
 
 from __future__ import annotations
 
-import json
-import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from fault_tolerant_design.errors import InputFileError
+from fault_tolerant_design.io import read_input_json
+from fault_tolerant_design.validation import MAX_JOINT_ANGLE
 
-__all__ = ["SIDECAR_TASKS", "Sidecar", "read_sidecar", "read_sidecar_json"]
+__all__ = ["MAX_SIDECAR_BYTES", "SIDECAR_TASKS", "Sidecar", "read_sidecar", "read_sidecar_json"]
+
+#: Largest sidecar read [bytes].
+MAX_SIDECAR_BYTES = 1 << 20
 
 #: The task spaces a sidecar's ``task`` may name.
 SIDECAR_TASKS = ("full", "position", "planar")
@@ -51,14 +54,15 @@ def read_sidecar_json(side: str | os.PathLike[str], hint: str = "") -> dict[str,
         The parsed JSON object.
 
     Raises:
-        InputFileError: If the file cannot be read, is not JSON or not a JSON object.
+        InputFileError: If the file cannot be read (a regular file of at most
+            :data:`MAX_SIDECAR_BYTES` bytes, see :func:`fault_tolerant_design.io.read_input_json`),
+            is not UTF-8 JSON or not a JSON object.
     """
     side = Path(side)
     try:
-        meta = json.loads(side.read_text(encoding="utf-8"))
-    except (OSError, ValueError, RecursionError) as exc:
-        msg = " ".join(str(exc).split())[:200]
-        raise InputFileError(f"cannot read sidecar {str(side)!r}: {msg}{hint}", str(side)) from None
+        meta = read_input_json(side, "sidecar", MAX_SIDECAR_BYTES)
+    except InputFileError as exc:
+        raise InputFileError(f"{exc}{hint}", str(side)) from None
     if not isinstance(meta, dict):
         raise InputFileError(
             f"sidecar {str(side)!r} must hold a JSON object; got a {type(meta).__name__}",
@@ -72,7 +76,7 @@ def read_sidecar(urdf_path: str | os.PathLike[str]) -> Sidecar:
 
     One rule for every command: a sidecar that exists must be a JSON object whose
     ``tool_frame`` (if present and not null) is a non-empty string, ``design_q_rad`` a list of
-    finite numbers and ``task`` one of :data:`SIDECAR_TASKS`; anything else is an error, never
+    finite numbers within ``+-MAX_JOINT_ANGLE`` and ``task`` one of :data:`SIDECAR_TASKS`; anything else is an error, never
     silently ignored. Other keys (``dh``, ``source``, ...) are free.
 
     Args:
@@ -86,7 +90,7 @@ def read_sidecar(urdf_path: str | os.PathLike[str]) -> Sidecar:
             ``tool_frame``, ``design_q_rad`` or ``task``.
     """
     side = Path(urdf_path).with_suffix(".json")
-    if not side.is_file():
+    if not os.path.lexists(side):
         return Sidecar()
     meta = read_sidecar_json(side)
     where = f"sidecar {str(side)!r}"
@@ -109,12 +113,15 @@ def _design_angles(dq: object, side: Path) -> tuple[float, ...] | None:
     if dq is None:
         return None
     ok = isinstance(dq, list) and all(
-        isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in dq
+        isinstance(x, (int, float))
+        and not isinstance(x, bool)
+        and abs(x) <= MAX_JOINT_ANGLE  # also false for NaN; an int is compared exactly
+        for x in dq
     )
     if not ok or not isinstance(dq, list) or not dq:
         raise InputFileError(
-            f"sidecar {str(side)!r}: design_q_rad must be a list of finite joint angles [rad]; "
-            f"got {str(dq)[:80]}",
+            f"sidecar {str(side)!r}: design_q_rad must be a list of finite joint angles within "
+            f"+-{MAX_JOINT_ANGLE:g} rad; got {str(dq)[:80]}",
             str(side),
         )
     return tuple(float(x) for x in dq)

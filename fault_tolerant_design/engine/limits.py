@@ -17,7 +17,6 @@ into the box an analysis enforces:
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from collections.abc import Mapping, Sequence
@@ -28,13 +27,17 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fault_tolerant_design.arrays import FloatArray
+from fault_tolerant_design.engine.urdf_input import MAX_URDF_ANGLE
 from fault_tolerant_design.errors import InputFileError, InvalidArgumentError, UnknownNameError
+from fault_tolerant_design.io import read_input_json
 
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.engine.model import RobotModel
 
 __all__ = [
     "FULL_TURN",
+    "MAX_LIMIT",
+    "MAX_LIMITS_BYTES",
     "bounded_limits",
     "has_active_limits",
     "read_limits",
@@ -44,6 +47,12 @@ __all__ = [
     "without_limits",
 ]
 
+
+#: Largest ``|lower|``, ``|upper|`` of a limits override [rad] ([m] for a prismatic joint): the
+#: URDF gate's bound (``engine.urdf_input.MAX_URDF_ANGLE``, equal to ``MAX_URDF_LENGTH``).
+MAX_LIMIT = MAX_URDF_ANGLE
+#: Largest limits file read [bytes].
+MAX_LIMITS_BYTES = 1 << 20
 
 #: A joint range at least this wide [rad] is no constraint modulo a turn (1e-9 slack for text
 #: round trips of ``2 pi``).
@@ -92,20 +101,19 @@ def within_limits(
 
 
 def read_limits(path: str | os.PathLike[str]) -> dict[str, tuple[float, float]]:
-    """Read a limits file: a JSON object ``{"joint name": [lower, upper], ...}`` [rad].
+    """Read a limits file: a JSON object ``{"joint name": [lower, upper], ...}`` [rad] ([m] for
+    a prismatic joint), every bound within ``+-MAX_LIMIT``.
+
+    The file is read by :func:`fault_tolerant_design.io.read_input_json`: a regular file of at
+    most :data:`MAX_LIMITS_BYTES` bytes of UTF-8 JSON (a FIFO, a device, a huge, non-UTF-8,
+    deeply nested file or a 400-digit integer is refused before or while reading).
 
     Raises:
         InputFileError: If the file cannot be read, is not JSON, or an entry is not a pair of
-            finite numbers with ``lower < upper``.
+            finite numbers with ``lower < upper`` within ``+-MAX_LIMIT``.
     """
     where = str(path)
-    try:
-        with open(path, encoding="utf-8") as fh:
-            data = json.load(fh)
-    except OSError as exc:
-        raise InputFileError(f"cannot read limits file {where!r}: {exc.strerror}", where) from None
-    except json.JSONDecodeError as exc:
-        raise InputFileError(f"limits file {where!r} is not JSON: {exc.msg}", where) from None
+    data = read_input_json(path, "limits file", MAX_LIMITS_BYTES)
     if not isinstance(data, dict) or not data:
         raise InputFileError(
             f"limits file {where!r} must hold an object {{joint name: [lower, upper]}}", where
@@ -125,9 +133,18 @@ def _checked(limits: Mapping[str, object]) -> dict[str, tuple[float, float]]:
             raise InvalidArgumentError(
                 f"joint {name!r}: limits must be [lower, upper] in rad; got {pair!r}", pair
             )
-        a, b = float(vals[0]), float(vals[1])
+        try:
+            a, b = float(vals[0]), float(vals[1])
+        except OverflowError:  # an integer beyond the float range
+            a = b = math.inf
         if not (math.isfinite(a) and math.isfinite(b)):
             raise InvalidArgumentError(f"joint {name!r}: limits must be finite; got {pair!r}", pair)
+        if max(abs(a), abs(b)) > MAX_LIMIT:
+            raise InvalidArgumentError(
+                f"joint {name!r}: limits [{a:g}, {b:g}] are beyond +-{MAX_LIMIT:g} (rad, or m "
+                "for a prismatic joint)",
+                pair,
+            )
         if not a < b:
             raise InvalidArgumentError(
                 f"joint {name!r}: need lower < upper; got [{a:g}, {b:g}]", pair

@@ -8,9 +8,15 @@ refused, never expanded), and the Pinocchio build itself runs with the C++ stder
 the error message (:func:`build_model`), so a caller sees one error and nothing else.
 
 The checks (each failure is a :class:`~fault_tolerant_design.errors.URDFError` naming the joint
-or link): UTF-8 text; well-formed XML with a ``<robot>`` root; named, unique links; joints with a
-known type, existing parent and child links, one parent per link and one root (no loop); joint
-axes of three finite numbers with a non-zero norm; origins ``xyz`` / ``rpy`` of three finite numbers
+or link), all made in milliseconds before Pinocchio is called: at most :data:`MAX_URDF_BYTES`
+bytes of UTF-8 text; well-formed XML with a ``<robot>`` root and no DTD (``<!DOCTYPE>``: no entity,
+no default attribute); elements nested at most :data:`MAX_URDF_DEPTH` deep and at most
+:data:`MAX_URDF_JOINTS` joints (counted while expat streams, before a tree is built); named, unique
+links; joints with a known type, existing parent and child links, one parent per link, at most
+:data:`MAX_URDF_CHILDREN` joints branching from one link and one root (no loop); joint axes of
+three finite numbers with a norm in ``[1 / MAX_URDF_AXIS_NORM, MAX_URDF_AXIS_NORM]`` (refused,
+never rescaled, outside); origins ``xyz`` / ``rpy`` of joints and of links' visual, collision and
+inertial elements of three finite numbers
 with ``|xyz| <= MAX_URDF_LENGTH`` [m] and ``|rpy| <= MAX_URDF_ANGLE`` [rad]; revolute and prismatic
 joints with a ``<limit>`` whose ``lower < upper`` (both finite; a prismatic joint's within
 ``+-MAX_URDF_LENGTH`` [m]); at least one revolute, continuous or prismatic joint. Mimic joints are listed by :func:`mimic_joints`: Pinocchio would treat them as independent,
@@ -29,13 +35,18 @@ from typing import TYPE_CHECKING, Any
 from xml.parsers import expat
 
 from fault_tolerant_design.errors import InputFileError, URDFError
+from fault_tolerant_design.io import read_input_bytes
 
 if TYPE_CHECKING:  # pragma: no cover
     import pinocchio as pin
 
 __all__ = [
     "MAX_URDF_ANGLE",
+    "MAX_URDF_AXIS_NORM",
     "MAX_URDF_BYTES",
+    "MAX_URDF_CHILDREN",
+    "MAX_URDF_DEPTH",
+    "MAX_URDF_JOINTS",
     "MAX_URDF_LENGTH",
     "build_model",
     "check_urdf",
@@ -47,8 +58,19 @@ __all__ = [
 MAX_URDF_LENGTH = 1e3
 #: Largest accepted ``|rpy|`` entry of a URDF origin and ``|lower|``, ``|upper|`` limit [rad].
 MAX_URDF_ANGLE = 1e3
-#: Largest URDF read [bytes].
-MAX_URDF_BYTES = 32 << 20
+#: Largest URDF read [bytes] (file or text; the largest example-robot-data URDF has 0.2 MB).
+MAX_URDF_BYTES = 4 << 20
+#: Most ``<joint>`` elements of a URDF (example-robot-data's largest, tiago_dual, has 129). An
+#: analysis's memory grows with the square of the joints: 200 joints take 0.6 GB and 25 s for
+#: ``ftd analyze``, 500 take 8 GB and 4 min; urdfdom's parser crashes from about 5,000.
+MAX_URDF_JOINTS = 200
+#: Most child joints of one link (the tree's width; example-robot-data's widest has 18).
+MAX_URDF_CHILDREN = 64
+#: Deepest nesting of XML elements in a URDF (a URDF needs about 6 levels).
+MAX_URDF_DEPTH = 64
+#: A joint axis's norm must lie in ``[1 / MAX_URDF_AXIS_NORM, MAX_URDF_AXIS_NORM]``; the gate
+#: refuses, never rescales, one outside (urdfdom normalises it with overflowing squares).
+MAX_URDF_AXIS_NORM = 1e9
 
 _JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 _MOVABLE = ("revolute", "continuous", "prismatic")
@@ -64,7 +86,8 @@ def read_urdf_text(source: str | os.PathLike[str]) -> tuple[str, str]:
         ``(text, where)``: the text, and ``"<string>"`` or the path.
 
     Raises:
-        InputFileError: If the path is empty, does not exist, is not a file or cannot be read.
+        InputFileError: If the path is empty, does not exist, is not a regular file, is larger
+            than :data:`MAX_URDF_BYTES` or cannot be read.
         URDFError: If the file is not UTF-8 text.
     """
     s = os.fspath(source) if isinstance(source, os.PathLike) else source
@@ -76,17 +99,14 @@ def read_urdf_text(source: str | os.PathLike[str]) -> tuple[str, str]:
         return s, "<string>"
     if not s.strip():
         raise InputFileError("empty URDF path; give a .urdf file", s)
-    path = Path(s)
     try:
-        if not path.is_file():
+        if not Path(s).is_file():
             raise InputFileError(f"cannot read URDF {s!r}: no such file", s)
-        if path.stat().st_size > MAX_URDF_BYTES:
-            raise InputFileError(f"URDF file {s!r} is larger than {MAX_URDF_BYTES} bytes", s)
-        data = path.read_bytes()
     except (OSError, ValueError) as exc:
         if isinstance(exc, InputFileError):
             raise
         raise InputFileError(f"cannot read URDF {s!r}: {exc}", s) from None
+    data = read_input_bytes(s, "URDF file", MAX_URDF_BYTES)
     try:
         return data.decode("utf-8"), s
     except UnicodeDecodeError as exc:
@@ -96,26 +116,82 @@ def read_urdf_text(source: str | os.PathLike[str]) -> tuple[str, str]:
         ) from None
 
 
-def _forbid(*_args: Any) -> Any:
-    raise URDFError("entities", None)
+class _Refused(Exception):
+    """Raised inside expat's callbacks: the document is refused (the message is the reason)."""
+
+
+def _forbid_entities(*_args: Any) -> Any:
+    raise _Refused("declares XML entities (DTD); they are refused, not expanded")
+
+
+def _forbid_dtd(*_args: Any) -> Any:
+    raise _Refused(
+        "declares a DTD (<!DOCTYPE>); a URDF needs none (its declarations, such as default "
+        "attributes, would be read differently by urdfdom), so it is refused"
+    )
+
+
+class _Counter:
+    """expat's start/end element callbacks: element depth and the robot's joints and links."""
+
+    def __init__(self) -> None:
+        self.depth = 0
+        self.joints = 0
+        self.links = 0
+
+    def start(self, tag: str, _attrs: Any) -> None:
+        self.depth += 1
+        if self.depth > MAX_URDF_DEPTH:
+            raise _Refused(
+                f"nests XML elements more than {MAX_URDF_DEPTH} deep; a URDF needs a few levels"
+            )
+        if self.depth == 2 and tag == "joint":
+            self.joints += 1
+            if self.joints > MAX_URDF_JOINTS:
+                raise _Refused(
+                    f"has more than {MAX_URDF_JOINTS} joints; at most {MAX_URDF_JOINTS} are "
+                    "supported (an analysis's memory grows with the square of the joints)"
+                )
+        elif self.depth == 2 and tag == "link":
+            self.links += 1
+            if self.links > MAX_URDF_JOINTS + 1:
+                raise _Refused(
+                    f"has more than {MAX_URDF_JOINTS + 1} links; at most {MAX_URDF_JOINTS} joints "
+                    f"(and {MAX_URDF_JOINTS + 1} links) are supported"
+                )
+
+    def end(self, _tag: str) -> None:
+        self.depth -= 1
 
 
 def _parse_safely(text: str, where: str) -> ET.Element:
-    """Parse without expanding entities: any entity declaration or external reference is refused."""
+    """Parse without expanding entities: any DTD (``<!DOCTYPE>``, hence any entity declaration,
+    default attribute or external reference) is refused, and so are more than
+    :data:`MAX_URDF_JOINTS` joints or elements nested deeper than :data:`MAX_URDF_DEPTH`, while
+    expat streams, before any tree is built."""
+    data = text.encode("utf-8", "surrogatepass")
+    if len(data) > MAX_URDF_BYTES:
+        raise URDFError(
+            f"URDF {where} is larger than {MAX_URDF_BYTES} bytes ({len(data)} bytes)", where
+        )
     p = expat.ParserCreate()
     p.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
-    p.EntityDeclHandler = _forbid
-    p.UnparsedEntityDeclHandler = _forbid
-    p.ExternalEntityRefHandler = _forbid
+    p.EndDoctypeDeclHandler = _forbid_dtd  # at its end: an entity declared in it is named first
+    p.EntityDeclHandler = _forbid_entities
+    p.UnparsedEntityDeclHandler = _forbid_entities
+    p.ExternalEntityRefHandler = _forbid_entities
+    p.AttlistDeclHandler = _forbid_dtd
+    p.ElementDeclHandler = _forbid_dtd
+    counter = _Counter()
+    p.StartElementHandler = counter.start
+    p.EndElementHandler = counter.end
     try:
-        p.Parse(text.encode("utf-8"), True)
-    except URDFError:
-        raise URDFError(
-            f"URDF {where} declares XML entities (DTD); they are refused, not expanded", where
-        ) from None
+        p.Parse(data, True)
+    except _Refused as exc:
+        raise URDFError(f"URDF {where} {exc}", where) from None
     except expat.ExpatError as exc:
         raise URDFError(f"URDF {where} is not well-formed XML: {exc}", where) from None
-    # No entity can be declared now, so ElementTree has nothing to expand.
+    # No DTD now, so ElementTree has nothing to expand or default.
     try:
         return ET.fromstring(text)
     except ET.ParseError as exc:  # pragma: no cover - expat accepted it above
@@ -187,10 +263,17 @@ def _check_joint(j: ET.Element, links: set[str], where: str) -> tuple[str, str, 
     axis = j.find("axis")
     if axis is not None and jtype not in ("fixed", "floating"):
         v = _triple(axis.get("xyz"), f"joint {name!r} axis", where, default=1.0)
-        if math.sqrt(sum(x * x for x in v)) < 1e-9:
+        norm = math.hypot(*v)  # no overflow for entries of 1e300
+        if norm < 1 / MAX_URDF_AXIS_NORM:
             raise URDFError(
                 f"URDF {where}: joint {name!r} has a zero axis {axis.get('xyz')!r}; give a "
                 "non-zero direction",
+                name,
+            )
+        if norm > MAX_URDF_AXIS_NORM:
+            raise URDFError(
+                f"URDF {where}: joint {name!r} has an axis {axis.get('xyz')!r} of norm {norm:.3g}; "
+                f"give a direction of norm at most {MAX_URDF_AXIS_NORM:g} (a unit vector)",
                 name,
             )
     if jtype in ("revolute", "prismatic"):
@@ -221,6 +304,16 @@ def _check_joint(j: ET.Element, links: set[str], where: str) -> tuple[str, str, 
 
 
 def _check_tree(parent_of: dict[str, str], links: list[str], where: str) -> None:
+    children: dict[str, int] = {}
+    for parent in parent_of.values():
+        children[parent] = children.get(parent, 0) + 1
+    widest = max(children, key=lambda lk: children[lk], default=None)
+    if widest is not None and children[widest] > MAX_URDF_CHILDREN:
+        raise URDFError(
+            f"URDF {where}: link {widest!r} is the parent of {children[widest]} joints; at most "
+            f"{MAX_URDF_CHILDREN} joints may branch from one link",
+            widest,
+        )
     roots = [lk for lk in links if lk not in parent_of]
     if len(roots) != 1:
         raise URDFError(
@@ -263,6 +356,9 @@ def check_urdf(text: str, where: str = "<string>") -> ET.Element:
             raise URDFError(f"URDF {where}: a <link> has no name", where)
         if nm in links:
             raise URDFError(f"URDF {where}: link {nm!r} is defined twice", nm)
+        for part in ("visual", "collision", "inertial"):
+            for el in lk.findall(part):
+                _check_origin(el, f"link {nm!r} {part}", where)
         links.append(nm)
     if not links:
         raise URDFError(f"URDF {where} has no <link>", where)
