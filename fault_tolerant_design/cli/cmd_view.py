@@ -66,6 +66,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "full when it has none)",
     )
     p.add_argument(
+        "--allow-external-meshes",
+        action="store_true",
+        help="embed mesh files a URDF names outside its own folder and package folders "
+        "(default: refuse them, so a URDF cannot copy other files into the page)",
+    )
+    p.add_argument(
         "--port",
         type=int,
         default=7000,
@@ -116,7 +122,14 @@ def run(args: argparse.Namespace) -> int:
         from fault_tolerant_design.io import check_output_file
 
         check_output_file(args.html, "--html")
-        written = write_arms_html(args.robots, args.html, q, highlight=highlight, task=args.task)
+        written = write_arms_html(
+            args.robots,
+            args.html,
+            q,
+            highlight=highlight,
+            task=args.task,
+            allow_external_meshes=args.allow_external_meshes,
+        )
         print(f"wrote {args.html} ({len(written.poses)} arm(s), renders offline)")
         print("\n".join(_summary(written)))
         return 0
@@ -127,7 +140,14 @@ def run(args: argparse.Namespace) -> int:
     old[signal.SIGINT] = signal.signal(signal.SIGINT, signal.default_int_handler)
     viewer: ArmViewer | None = None
     try:
-        viewer = show_arms(args.robots, q, highlight=highlight, task=args.task, port=args.port)
+        viewer = show_arms(
+            args.robots,
+            q,
+            highlight=highlight,
+            task=args.task,
+            port=args.port,
+            allow_external_meshes=args.allow_external_meshes,
+        )
         if viewer.port != args.port:
             print(
                 f"ftd view: port {args.port} is in use; serving on {viewer.port}", file=sys.stderr

@@ -49,6 +49,7 @@ from fault_tolerant_design.engine.dh_model import dh_model
 from fault_tolerant_design.engine.example_robots import example_robot
 from fault_tolerant_design.engine.urdf_input import (
     build_model,
+    check_mesh_files,
     check_urdf,
     mimic_joints,
     read_urdf_text,
@@ -373,19 +374,36 @@ class RobotModel(PinocchioReference):
         """Joint names, base to tool."""
         return tuple(str(self.model.names[j]) for j in range(1, self.model.njoints))
 
-    def visual_model(self) -> pin.GeometryModel | None:
+    def visual_model(self, allow_external_meshes: bool = False) -> pin.GeometryModel | None:
         """The visual geometry of :attr:`urdf`, reduced to :attr:`model`'s joints.
 
         The full URDF model is reduced exactly as the kinematics were (every joint not
-        supporting the tool frame locked at the neutral configuration).
+        supporting the tool frame locked at the neutral configuration). A viewer page embeds
+        the mesh files, so by default every mesh (and Collada texture) must lie in the URDF's
+        folder or one of :attr:`package_dirs`, or below
+        (:func:`~fault_tolerant_design.engine.urdf_input.check_mesh_files`).
+
+        Args:
+            allow_external_meshes: Accept mesh files from anywhere (for a URDF you trust).
 
         Returns:
             The geometry, or ``None`` when the robot has no URDF or its meshes cannot be loaded
             (a viewer then draws a skeleton).
+
+        Raises:
+            URDFError: If a mesh file lies outside those folders and ``allow_external_meshes``
+                is false.
         """
         if self.urdf is None:
             return None
-        return reduced_visual_model(self.urdf, self.package_dirs, self.tool_frame, self.model)
+        visual = reduced_visual_model(self.urdf, self.package_dirs, self.tool_frame, self.model)
+        if visual is not None and not allow_external_meshes:
+            check_mesh_files(
+                [(str(g.name), str(g.meshPath)) for g in visual.geometryObjects],
+                (str(Path(self.urdf).parent), *self.package_dirs),
+                str(self.urdf),
+            )
+        return visual
 
     # ------------------------------------------------------------------ conversions
     def angles_to_q(self, angles: ArrayLike) -> NDArray[np.float64]:

@@ -30,6 +30,7 @@ import os
 import sys
 import tempfile
 import xml.etree.ElementTree as ET
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 from xml.parsers import expat
@@ -49,6 +50,7 @@ __all__ = [
     "MAX_URDF_JOINTS",
     "MAX_URDF_LENGTH",
     "build_model",
+    "check_mesh_files",
     "check_urdf",
     "mimic_joints",
     "read_urdf_text",
@@ -435,3 +437,91 @@ def build_model(text: str, where: str = "<string>") -> pin.Model:
         detail = " ".join(f"{failure} {captured}".split())[:300]
         raise URDFError(f"Pinocchio cannot build URDF {where}: {detail}", where)
     return model
+
+
+def _inside(path: str, roots: Sequence[str]) -> bool:
+    real = os.path.realpath(path)
+    return any(os.path.commonpath([real, r]) == r for r in roots)
+
+
+def _collada_images(dae: str, where: str) -> list[str]:
+    """The ``<init_from>`` texts of a Collada file (its texture images), read with expat and no
+    DTD (a document with one is refused, as a URDF's is)."""
+    found: list[str] = []
+    buf: list[str] | None = None
+
+    def start(tag: str, _attrs: Any) -> None:
+        nonlocal buf
+        if tag.rsplit("}", 1)[-1].endswith("init_from"):
+            buf = []
+
+    def end(tag: str) -> None:
+        nonlocal buf
+        if buf is not None and tag.rsplit("}", 1)[-1].endswith("init_from"):
+            found.append("".join(buf))
+            buf = None
+
+    def text(data: str) -> None:
+        if buf is not None:
+            buf.append(data)
+
+    p = expat.ParserCreate()
+    p.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
+    p.StartDoctypeDeclHandler = _forbid_dtd
+    p.EntityDeclHandler = _forbid_entities
+    p.ExternalEntityRefHandler = _forbid_entities
+    p.StartElementHandler = start
+    p.EndElementHandler = end
+    p.CharacterDataHandler = text
+    try:
+        with open(dae, "rb") as fh:
+            p.ParseFile(fh)
+    except _Refused as exc:
+        raise URDFError(f"URDF {where}: mesh {dae!r} {exc}", dae) from None
+    except (OSError, expat.ExpatError) as exc:
+        raise URDFError(f"URDF {where}: mesh {dae!r} cannot be read: {exc}", dae) from None
+    return found
+
+
+def check_mesh_files(
+    meshes: Sequence[tuple[str, str]], roots: Sequence[str | os.PathLike[str]], where: str
+) -> None:
+    """Refuse a mesh file (or a Collada mesh's texture image) outside ``roots``.
+
+    A viewer page embeds every mesh and texture file it draws; a URDF from someone else must
+    not copy a user's files into it. So every file must lie, after resolving symbolic links, in
+    one of ``roots`` or below (the URDF's folder and its ``package://`` folders).
+
+    Args:
+        meshes: ``(geometry name, mesh file path)`` pairs (Pinocchio's resolved ``meshPath``;
+            an empty path, a primitive, is skipped).
+        roots: The folders allowed.
+        where: The URDF, for messages.
+
+    Raises:
+        URDFError: Naming the first file outside ``roots`` (its value), or a Collada mesh that
+            cannot be read or declares a DTD.
+    """
+    allowed = list(dict.fromkeys(os.path.realpath(r) for r in roots))
+    folders = ", ".join(repr(r) for r in allowed) or "none"
+    for name, mesh in meshes:
+        if not mesh:
+            continue
+        files = [(mesh, f"mesh {mesh!r} of {name!r}")]
+        if _inside(mesh, allowed) and mesh.lower().endswith(".dae"):
+            base = os.path.dirname(mesh)
+            files += [
+                (
+                    img if os.path.isabs(img) else os.path.join(base, img),
+                    f"texture {img!r} of mesh {mesh!r}",
+                )
+                for img in _collada_images(mesh, where)
+            ]
+        for path, what in files:
+            if not _inside(path, allowed):
+                raise URDFError(
+                    f"URDF {where}: {what} is outside the URDF's folder and package folders "
+                    f"({folders}); a page embeds only files from there (pass "
+                    "--allow-external-meshes, or allow_external_meshes=True, to embed it)",
+                    path,
+                )

@@ -120,7 +120,12 @@ def _link_scale(pose: ArmPose) -> float:
     return max(float(np.max(np.linalg.norm(np.diff(chain, axis=0), axis=1))), 0.02)
 
 
-def _draw_arm(vis: meshcat.Visualizer, pose: ArmPose, offset: NDArray[np.float64]) -> None:
+def _draw_arm(
+    vis: meshcat.Visualizer,
+    pose: ArmPose,
+    offset: NDArray[np.float64],
+    allow_external_meshes: bool = False,
+) -> None:
     """Draw one arm below ``vis``; marker sizes are fractions of the longest link ``L`` (the
     catalog's URDF joint cylinders have radius 0.06 L: a highlighted joint, 0.1 L thick with a
     0.16 L ball, covers them)."""
@@ -130,7 +135,7 @@ def _draw_arm(vis: meshcat.Visualizer, pose: ArmPose, offset: NDArray[np.float64
     vis.set_transform(_translation(offset))
     rob = pose.robot
     L = _link_scale(pose)
-    visual = rob.visual_model()
+    visual = rob.visual_model(allow_external_meshes)
     if visual is not None and len(visual.geometryObjects) > 0:
         with warnings_ignored():
             pv = MeshcatVisualizer(rob.model, None, visual)
@@ -305,6 +310,7 @@ def show_arms(
     task: Task | None = None,
     live: bool = True,
     port: int = DEFAULT_PORT,
+    allow_external_meshes: bool = False,
 ) -> ArmViewer:
     """Show one or several arms at a configuration in MeshCat.
 
@@ -317,6 +323,9 @@ def show_arms(
             :func:`~fault_tolerant_design.viewer.pose.pose_arm`).
         live: Start a MeshCat server (else record offline: use ``static_html()``).
         port: First web port to try (the next free one is taken when it is busy).
+        allow_external_meshes: Embed mesh files from outside each URDF's folder and package
+            folders (default: refuse them; see
+            :meth:`~fault_tolerant_design.engine.model.RobotModel.visual_model`).
 
     Returns:
         The viewer; ``close()`` it (or use ``with``) to stop a live server.
@@ -327,6 +336,8 @@ def show_arms(
         ModelError: See :func:`~fault_tolerant_design.viewer.pose.pose_arm`.
         InputFileError: See :func:`~fault_tolerant_design.viewer.pose.pose_arm`.
         ViewerError: If the MeshCat server cannot be started or does not answer.
+        URDFError: If a mesh file lies outside its URDF's folder and package folders and
+            ``allow_external_meshes`` is false.
     """
     meshcat = import_meshcat()
 
@@ -360,7 +371,9 @@ def show_arms(
     viewer = ArmViewer(poses, offsets, vis, proc)
     try:
         for i, (pose, off) in enumerate(zip(poses, offsets, strict=True)):
-            _draw_arm(vis[f"arms/{_node_name(i, pose.robot.name)}"], pose, off)
+            _draw_arm(
+                vis[f"arms/{_node_name(i, pose.robot.name)}"], pose, off, allow_external_meshes
+            )
         _set_camera(vis, poses, offsets)
     except BaseException as exc:
         viewer.close()  # never leave a server behind
@@ -379,6 +392,7 @@ def write_arms_html(
     *,
     highlight: str | Sequence[int] | None = None,
     task: Task | None = None,
+    allow_external_meshes: bool = False,
 ) -> ArmViewer:
     """Write the scene of :func:`show_arms` as one self-contained HTML file, atomically, no server.
 
@@ -388,6 +402,7 @@ def write_arms_html(
         q: See :func:`show_arms`.
         highlight: See :func:`show_arms`.
         task: See :func:`show_arms`.
+        allow_external_meshes: See :func:`show_arms`.
 
     Returns:
         The (offline) viewer whose page was written.
@@ -397,8 +412,16 @@ def write_arms_html(
         InvalidArgumentError: See :func:`show_arms`.
         UnknownNameError: See :func:`show_arms`.
         ModelError: See :func:`show_arms`.
+        URDFError: See :func:`show_arms`.
     """
     dest = check_output_file(path, "HTML file")
-    viewer = show_arms(robots, q, highlight=highlight, task=task, live=False)
+    viewer = show_arms(
+        robots,
+        q,
+        highlight=highlight,
+        task=task,
+        live=False,
+        allow_external_meshes=allow_external_meshes,
+    )
     viewer.save_html(dest)
     return viewer
