@@ -87,6 +87,35 @@ BAD_URDFS: dict[str, str | bytes] = {
         + "]>"
         + GOOD.split("?>", 1)[1].replace('name="arm"', 'name="&i;"')
     ),
+    "axis_1e300": planar3r_urdf(**{"2": {"axis": "1e300 0 0"}}),
+    "axis_1e200": planar3r_urdf(**{"2": {"axis": "0 1e200 1e200"}}),
+    "attlist_default_axis": (
+        '<?xml version="1.0"?><!DOCTYPE robot [<!ATTLIST axis xyz CDATA "1e300 0 0">]>'
+        + GOOD.split("?>", 1)[1].replace('<axis xyz="0 0 1"/>', "<axis/>")
+    ),
+    "doctype_external": (
+        '<?xml version="1.0"?><!DOCTYPE robot SYSTEM "robot.dtd">' + GOOD.split("?>", 1)[1]
+    ),
+    "rpy_1e5": planar3r_urdf(**{"2": {"extra": ""}}).replace(
+        '<origin xyz="1 0 0" rpy="0 0 0"/>', '<origin xyz="1 0 0" rpy="0 0 1e5"/>', 1
+    ),
+    "visual_origin_1e308": GOOD.replace(
+        '<link name="link1"/>',
+        '<link name="link1"><visual><origin xyz="1e308 0 0"/><geometry><box size="1 1 1"/>'
+        "</geometry></visual></link>",
+    ),
+    "wide_tree": GOOD.replace(
+        "</robot>",
+        "".join(
+            f'<link name="leaf{i}"/><joint name="leaf_joint{i}" type="fixed">'
+            f'<parent link="link1"/><child link="leaf{i}"/></joint>'
+            for i in range(70)
+        )
+        + "</robot>",
+    ),
+    "deep_xml": GOOD.replace(
+        '<link name="tool"/>', '<link name="tool">' + "<a>" * 70 + "</a>" * 70 + "</link>"
+    ),
 }
 
 #: name -> sidecar content beside a good URDF that must be refused (by analyze and view alike).
@@ -97,6 +126,9 @@ BAD_SIDECARS: dict[str, str] = {
     "design_q_wrong_length": json.dumps({"design_q_rad": [0.1, 0.2]}),
     "design_q_text": json.dumps({"design_q_rad": ["a", "b", "c"]}),
     "design_q_nan": '{"design_q_rad": [NaN, 0, 0]}',
+    "design_q_400_digits": '{"design_q_rad": [' + "9" * 400 + ", 0, 0]}",
+    "design_q_huge": json.dumps({"design_q_rad": [1e300, 0, 0]}),
+    "deeply_nested": '{"x": ' + "[" * 100_000 + "]" * 100_000 + "}",
     "task_unknown": json.dumps({"task": "orbit"}),
     "not_json": "{design_q_rad: [",
 }

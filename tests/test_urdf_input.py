@@ -4,6 +4,9 @@ reading files and text, mimic joints, and the Pinocchio build with urdfdom's std
 from __future__ import annotations
 
 import os
+import random
+import re
+import time
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -11,7 +14,11 @@ from fuzz_inputs import BAD_URDFS, GOOD, planar3r_urdf
 
 from fault_tolerant_design.engine.urdf_input import (
     MAX_URDF_ANGLE,
+    MAX_URDF_AXIS_NORM,
     MAX_URDF_BYTES,
+    MAX_URDF_CHILDREN,
+    MAX_URDF_DEPTH,
+    MAX_URDF_JOINTS,
     MAX_URDF_LENGTH,
     build_model,
     check_urdf,
@@ -53,6 +60,14 @@ REFUSED: dict[str, tuple[str, object]] = {
     "link_with_two_parents": ("link 'link2' is the child of two joints", "link2"),
     "xxe_entity": ("declares XML entities (DTD); they are refused, not expanded", "<string>"),
     "billion_laughs": ("declares XML entities", "<string>"),
+    "axis_1e300": ("joint 'joint2' has an axis '1e300 0 0' of norm 1e+300", "joint2"),
+    "axis_1e200": ("axis '0 1e200 1e200' of norm 1.41e+200; give a direction of norm", "joint2"),
+    "attlist_default_axis": ("declares a DTD (<!DOCTYPE>); a URDF needs none", "<string>"),
+    "doctype_external": ("declares a DTD (<!DOCTYPE>)", "<string>"),
+    "rpy_1e5": ("joint 'joint2' origin rpy '0 0 1e5' is beyond +-1000 rad", "0 0 1e5"),
+    "visual_origin_1e308": ("link 'link1' visual origin xyz '1e308 0 0' is beyond", "1e308 0 0"),
+    "wide_tree": ("link 'link1' is the parent of 71 joints; at most 64", "link1"),
+    "deep_xml": ("nests XML elements more than 64 deep", "<string>"),
 }
 
 
@@ -199,3 +214,143 @@ def test_build_model_reports_urdfdom_on_one_line(capfd):
     assert "effort value (abc) is not a valid float" in msg  # urdfdom's own words, captured
     assert "\n" not in msg and len(msg) < 400 and info.value.value == "<string>"
     assert capfd.readouterr().err == ""  # nothing reached the process's stderr
+
+
+# ---------------------------------------------------------------- size and magnitude caps
+
+
+def chain_urdf(n: int, axis: str = "0 0 1", fixed_leaves: int = 0) -> str:
+    """A serial chain of ``n`` revolute joints as text (never given to Pinocchio when huge)."""
+    parts = ['<robot name="chain">', '<link name="l0"/>']
+    for i in range(1, n + 1):
+        parts.append(
+            f'<link name="l{i}"/><joint name="j{i}" type="revolute"><parent link="l{i - 1}"/>'
+            f'<child link="l{i}"/><origin xyz="0.1 0 0" rpy="0 0 0"/><axis xyz="{axis}"/>'
+            '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        )
+    for k in range(fixed_leaves):
+        parts.append(
+            f'<link name="leaf{k}"/><joint name="f{k}" type="fixed"><parent link="l0"/>'
+            f'<child link="leaf{k}"/></joint>'
+        )
+    return "".join(parts) + "</robot>"
+
+
+@pytest.mark.parametrize("n", [201, 1_000, 5_000, 10_000])
+def test_a_huge_chain_is_refused_in_milliseconds_before_pinocchio(n):
+    t0 = time.perf_counter()
+    with pytest.raises(URDFError, match=f"at most {MAX_URDF_JOINTS} joints") as info:
+        check_urdf(chain_urdf(n))
+    assert time.perf_counter() - t0 < 1.0
+    assert "\n" not in str(info.value) and info.value.value == "<string>"
+
+
+def test_the_joint_cap_is_inclusive_and_counts_joints_not_links():
+    check_urdf(chain_urdf(MAX_URDF_JOINTS))  # 200 joints, 201 links: accepted
+    joints_first = chain_urdf(MAX_URDF_JOINTS + 1).replace(
+        '<robot name="chain">', '<robot name="c">'
+    )
+    # joints listed before links: the joint count trips first
+    body = re.findall(r"<joint .*?</joint>", joints_first)
+    links = re.findall(r'<link name="[^"]+"/>', joints_first)
+    text = '<robot name="c">' + "".join(body) + "".join(links) + "</robot>"
+    with pytest.raises(URDFError, match=f"has more than {MAX_URDF_JOINTS} joints"):
+        check_urdf(text)
+
+
+def test_tree_width_cap():
+    check_urdf(chain_urdf(2, fixed_leaves=MAX_URDF_CHILDREN - 1))  # l0: 1 joint + 63 leaves
+    with pytest.raises(URDFError, match="link 'l0' is the parent of 65 joints; at most 64"):
+        check_urdf(chain_urdf(2, fixed_leaves=MAX_URDF_CHILDREN))
+
+
+def test_axis_norm_bounds_are_inclusive():
+    check_urdf(chain_urdf(2, axis="0 0 2"))  # urdfdom normalises a moderate axis
+    check_urdf(chain_urdf(2, axis=f"0 0 {MAX_URDF_AXIS_NORM:g}"))
+    check_urdf(chain_urdf(2, axis=f"0 0 {1 / MAX_URDF_AXIS_NORM:g}"))
+    with pytest.raises(
+        URDFError, match="of norm 1e\\+10; give a direction of norm at most 1e\\+09"
+    ):
+        check_urdf(chain_urdf(2, axis="0 0 1e10"))
+    with pytest.raises(URDFError, match="has a zero axis '0 0 1e-10'"):
+        check_urdf(chain_urdf(2, axis="0 0 1e-10"))
+
+
+def test_text_over_the_byte_cap_is_refused(monkeypatch):
+    monkeypatch.setattr("fault_tolerant_design.engine.urdf_input.MAX_URDF_BYTES", 100)
+    with pytest.raises(URDFError, match=r"is larger than 100 bytes \(\d+ bytes\)"):
+        check_urdf(GOOD)
+
+
+def test_a_fifo_or_device_is_never_opened_as_a_urdf(tmp_path):
+    fifo = tmp_path / "arm.urdf"
+    os.mkfifo(fifo)
+    with pytest.raises(InputFileError, match="no such file"):
+        read_urdf_text(str(fifo))  # would block forever if opened
+    with pytest.raises(InputFileError, match="no such file"):
+        read_urdf_text("/dev/zero")
+
+
+#: Hostile mutations of a good chain: huge counts, magnitudes, widths, depths and DTD tricks.
+def _mutations(rng: random.Random) -> str:
+    kind = rng.choice(
+        ["chain", "wide", "axis", "origin", "rpy", "visual", "dtd", "entity", "deep", "limit"]
+    )
+    if kind == "chain":
+        return chain_urdf(rng.randint(MAX_URDF_JOINTS + 1, 12_000))
+    if kind == "wide":
+        return chain_urdf(1, fixed_leaves=rng.randint(MAX_URDF_CHILDREN, 3_000))
+    big = f"{rng.choice(['', '-'])}{rng.randint(1, 9)}e{rng.randint(10, 308)}"
+    good = chain_urdf(rng.randint(1, 12))
+    if kind == "axis":
+        v = ["0", "0", "0"]
+        v[rng.randrange(3)] = big
+        return good.replace('<axis xyz="0 0 1"/>', f'<axis xyz="{" ".join(v)}"/>', 1)
+    if kind == "origin":
+        return good.replace('xyz="0.1 0 0"', f'xyz="0 {big} 0"', 1)
+    if kind == "rpy":
+        return good.replace('rpy="0 0 0"', f'rpy="{big} 0 0"', 1)
+    if kind == "visual":
+        tag = rng.choice(["visual", "collision", "inertial"])
+        return good.replace(
+            '<link name="l1"/>', f'<link name="l1"><{tag}><origin xyz="{big} 0 0"/></{tag}></link>'
+        )
+    if kind == "dtd":
+        decl = rng.choice(
+            [
+                '<!ATTLIST axis xyz CDATA "1e300 0 0">',
+                '<!ATTLIST limit upper CDATA "-5">',
+                "<!ELEMENT robot ANY>",
+                "",
+            ]
+        )
+        return f"<!DOCTYPE robot [{decl}]>" + good.replace('<axis xyz="0 0 1"/>', "<axis/>")
+    if kind == "entity":
+        ent = rng.choice(['<!ENTITY x "1e300 0 0">', '<!ENTITY x SYSTEM "file:///etc/passwd">'])
+        return f"<!DOCTYPE robot [{ent}]>" + good.replace('xyz="0 0 1"', 'xyz="&x;"', 1)
+    if kind == "deep":
+        d = rng.randint(MAX_URDF_DEPTH, 5_000)
+        return good.replace(
+            '<link name="l0"/>', '<link name="l0">' + "<a>" * d + "</a>" * d + "</link>"
+        )
+    return good.replace('lower="-1"', f'lower="-{big}"', 1)
+
+
+def test_generated_hostile_urdfs_are_refused_with_one_line_exit_2_fast(tmp_path, capsys):
+    from fault_tolerant_design.cli import main
+
+    rng = random.Random(20261224)
+    for k in range(30):
+        text = _mutations(rng)
+        with pytest.raises(URDFError) as info:
+            check_urdf(text)
+        assert "\n" not in str(info.value)
+        path = tmp_path / f"hostile{k}.urdf"
+        path.write_text(text)
+        t0 = time.perf_counter()
+        status = main(["analyze", str(path), "--samples", "10"])
+        elapsed = time.perf_counter() - t0
+        out, err = capsys.readouterr()
+        assert status == 2, (text[:300], err)
+        assert out == "" and err.count("\n") == 1 and err.startswith("ftd analyze: error: URDF")
+        assert elapsed < 1.0, (text[:200], elapsed)
