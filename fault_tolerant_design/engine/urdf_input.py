@@ -444,6 +444,13 @@ def _inside(path: str, roots: Sequence[str]) -> bool:
     return any(os.path.commonpath([real, r]) == r for r in roots)
 
 
+def _forbid_collada_dtd(*_args: Any) -> Any:
+    raise _Refused(
+        "declares a DTD (<!DOCTYPE>); a Collada mesh needs none (its entities would be expanded "
+        "into the page), so it is refused"
+    )
+
+
 def _collada_images(dae: str, where: str) -> list[str]:
     """The ``<init_from>`` texts of a Collada file (its texture images), read with expat and no
     DTD (a document with one is refused, as a URDF's is)."""
@@ -467,9 +474,7 @@ def _collada_images(dae: str, where: str) -> list[str]:
 
     p = expat.ParserCreate()
     p.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
-    p.StartDoctypeDeclHandler = _forbid_dtd
-    p.EntityDeclHandler = _forbid_entities
-    p.ExternalEntityRefHandler = _forbid_entities
+    p.StartDoctypeDeclHandler = _forbid_collada_dtd
     p.StartElementHandler = start
     p.EndElementHandler = end
     p.CharacterDataHandler = text
