@@ -92,7 +92,7 @@ def test_a_collada_texture_outside_is_refused(tmp_path, outside):
         check_mesh_files([("link1_0", str(dae))], [str(d)], "arm.urdf")
     assert info.value.value == str(outside)
     dae.write_text(dae.read_text().replace(str(outside), "sub/ok.png"))
-    check_mesh_files([("link1_0", str(dae)), ("box", "")], [str(d)], "arm.urdf")
+    check_mesh_files([("link1_0", str(dae)), ("b", ""), ("c", "BOX")], [str(d)], "arm.urdf")
     dae.write_text('<!DOCTYPE c [<!ENTITY x SYSTEM "file:///etc/passwd">]><c>&x;</c>')
     with pytest.raises(URDFError, match=r"m\.dae' declares a DTD \(<!DOCTYPE>\); a Collada mesh"):
         check_mesh_files([("link1_0", str(dae))], [str(d)], "arm.urdf")

@@ -499,7 +499,7 @@ def check_mesh_files(
 
     Args:
         meshes: ``(geometry name, mesh file path)`` pairs (Pinocchio's resolved ``meshPath``;
-            an empty path, a primitive, is skipped).
+            a primitive's, a bare name such as ``"BOX"`` or an empty one, is skipped).
         roots: The folders allowed.
         where: The URDF, for messages.
 
@@ -510,8 +510,8 @@ def check_mesh_files(
     allowed = list(dict.fromkeys(os.path.realpath(r) for r in roots))
     folders = ", ".join(repr(r) for r in allowed) or "none"
     for name, mesh in meshes:
-        if not mesh:
-            continue
+        if not (os.path.isabs(mesh) or os.sep in mesh):
+            continue  # a primitive: Pinocchio names it ("BOX", "CYLINDER"), no file
         files = [(mesh, f"mesh {mesh!r} of {name!r}")]
         if _inside(mesh, allowed) and mesh.lower().endswith(".dae"):
             base = os.path.dirname(mesh)
