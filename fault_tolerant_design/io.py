@@ -40,6 +40,7 @@ __all__ = [
     "read_input_bytes",
     "read_input_json",
     "remove_stale_temporaries",
+    "short_path",
     "to_jsonable",
 ]
 
@@ -104,6 +105,11 @@ def _not_regular(mode: int) -> str | None:
     return next((name for test, name in _FILE_KINDS if test(mode)), "not a regular file")
 
 
+def short_path(path: str) -> str:
+    """A path for a message: a very long one shortened (its length named)."""
+    return path if len(path) <= 200 else f"{path[:120]}...{path[-40:]} ({len(path)} characters)"
+
+
 def read_input_bytes(path: str | os.PathLike[str], what: str, max_bytes: int) -> bytes:
     """The bytes of a small input file, read only if it is a regular file of at most
     ``max_bytes`` bytes.
@@ -123,19 +129,20 @@ def read_input_bytes(path: str | os.PathLike[str], what: str, max_bytes: int) ->
     s = os.fspath(path) if isinstance(path, (str, os.PathLike)) else None
     if not isinstance(s, str) or not s.strip() or "\0" in s:
         raise InputFileError(f"{what} must be a file path; got {path!r}", path)
+    label = short_path(s)
     try:
         kind = _not_regular(os.stat(s).st_mode)
         if kind is not None:
-            raise InputFileError(f"{what} {s!r} is {kind}; give a regular file", s)
+            raise InputFileError(f"{what} {label!r} is {kind}; give a regular file", s)
         fd = os.open(s, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0))
         try:
             st = os.fstat(fd)
             kind = _not_regular(st.st_mode)  # replaced between the two looks
             if kind is not None:
-                raise InputFileError(f"{what} {s!r} is {kind}; give a regular file", s)
+                raise InputFileError(f"{what} {label!r} is {kind}; give a regular file", s)
             if st.st_size > max_bytes:
                 raise InputFileError(
-                    f"{what} {s!r} is larger than {max_bytes} bytes ({st.st_size} bytes)", s
+                    f"{what} {label!r} is larger than {max_bytes} bytes ({st.st_size} bytes)", s
                 )
             with os.fdopen(os.dup(fd), "rb") as fh:
                 data = fh.read(max_bytes + 1)
@@ -145,9 +152,9 @@ def read_input_bytes(path: str | os.PathLike[str], what: str, max_bytes: int) ->
         raise
     except (OSError, ValueError) as exc:
         reason = getattr(exc, "strerror", None) or " ".join(str(exc).split())[:200]
-        raise InputFileError(f"cannot read {what} {s!r}: {reason}", s) from None
+        raise InputFileError(f"cannot read {what} {label!r}: {reason}", s) from None
     if len(data) > max_bytes:  # it grew while being read
-        raise InputFileError(f"{what} {s!r} is larger than {max_bytes} bytes", s)
+        raise InputFileError(f"{what} {label!r} is larger than {max_bytes} bytes", s)
     return data
 
 
@@ -178,26 +185,27 @@ def read_input_json(path: str | os.PathLike[str], what: str, max_bytes: int = 1 
             :data:`MAX_JSON_DIGITS` digits.
     """
     s = os.fspath(path)
+    label = short_path(s)
     data = read_input_bytes(path, what, max_bytes)
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise InputFileError(
-            f"{what} {s!r} is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset {exc.start})",
+            f"{what} {label!r} is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset {exc.start})",
             s,
         ) from None
     try:
         return json.loads(text, parse_int=_json_int)
     except InputFileError as exc:
-        raise InputFileError(f"{what} {s!r} holds {exc}", s) from None
+        raise InputFileError(f"{what} {label!r} holds {exc}", s) from None
     except RecursionError:
-        raise InputFileError(f"{what} {s!r} is nested too deeply to be read", s) from None
+        raise InputFileError(f"{what} {label!r} is nested too deeply to be read", s) from None
     except json.JSONDecodeError as exc:
         raise InputFileError(
-            f"{what} {s!r} is not JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})", s
+            f"{what} {label!r} is not JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})", s
         ) from None
     except ValueError as exc:  # pragma: no cover - json raises JSONDecodeError
-        raise InputFileError(f"{what} {s!r} is not JSON: {exc}", s) from None
+        raise InputFileError(f"{what} {label!r} is not JSON: {exc}", s) from None
 
 
 def _nonempty(path: str | os.PathLike[str] | None, what: str) -> Path:

@@ -166,3 +166,16 @@ def test_generated_hostile_json_files_give_one_line_exit_2_fast(tmp_path, capsys
         assert status == 2 and out == "" and err.count("\n") == 1, (kind, err)
         assert err.startswith("ftd analyze: error: limits file"), (kind, err)
         assert elapsed < 1.0, (kind, elapsed)
+
+
+@pytest.mark.parametrize("suffix", ["", ".urdf"])
+def test_a_robot_path_too_long_for_the_file_system_is_one_line(tmp_path, capsys, suffix):
+    name = str(tmp_path / ("a" * 5000)) + suffix
+    assert main(["analyze", name, "--samples", "10"]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and "File name too long" in err, err
+    assert "(5" in err and len(err) < 400  # the path is shortened, its length named
+    limits = str(tmp_path / ("b" * 5000)) + ".json"
+    assert main(["analyze", "planar3r_1", "--samples", "10", "--limits", limits]) == 2
+    out, err = capsys.readouterr()
+    assert err.count("\n") == 1 and "File name too long" in err and len(err) < 400, err

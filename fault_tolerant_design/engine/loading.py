@@ -43,7 +43,11 @@ def load_robot(spec: RobotLike, tool_frame: str | None = None) -> RobotModel:
     if text in catalog.catalog_names():
         return RobotModel.from_catalog(text, tool_frame)
     p = Path(text)
-    if p.suffix.lower() == ".urdf" or p.is_file():
+    try:
+        is_file = p.is_file()
+    except OSError:  # a name too long for the file system: reading it says so, on one line
+        is_file = True
+    if p.suffix.lower() == ".urdf" or is_file:
         return RobotModel.from_urdf_file(p, tool_frame)
     from example_robot_data.robots_loader import ROBOTS
 

@@ -299,7 +299,11 @@ class RobotModel(PinocchioReference):
             ModelError: If the arm is not a serial revolute chain.
         """
         path = Path(path)
-        meta = read_sidecar(path) if path.is_file() else Sidecar()
+        try:
+            is_file = path.is_file()
+        except OSError:  # ENAMETOOLONG: read_urdf_text (from_urdf) refuses it on one line
+            is_file = False
+        meta = read_sidecar(path) if is_file else Sidecar()
         robot = cls.from_urdf(path, tool_frame or meta.tool_frame, name=name)
         design = robot.design_q
         if meta.design_q_rad is not None:

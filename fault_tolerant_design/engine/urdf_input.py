@@ -36,7 +36,7 @@ from typing import TYPE_CHECKING, Any
 from xml.parsers import expat
 
 from fault_tolerant_design.errors import InputFileError, URDFError
-from fault_tolerant_design.io import read_input_bytes
+from fault_tolerant_design.io import read_input_bytes, short_path
 
 if TYPE_CHECKING:  # pragma: no cover
     import pinocchio as pin
@@ -107,7 +107,8 @@ def read_urdf_text(source: str | os.PathLike[str]) -> tuple[str, str]:
     except (OSError, ValueError) as exc:
         if isinstance(exc, InputFileError):
             raise
-        raise InputFileError(f"cannot read URDF {s!r}: {exc}", s) from None
+        reason = getattr(exc, "strerror", None) or str(exc)
+        raise InputFileError(f"cannot read URDF {short_path(s)!r}: {reason}", s) from None
     data = read_input_bytes(s, "URDF file", MAX_URDF_BYTES)
     try:
         return data.decode("utf-8"), s
