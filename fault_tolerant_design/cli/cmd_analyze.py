@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING, Any, cast
 
-from .common import add_seed_option, emit_json, positive_int
+from .common import add_seed_option, emit_json, nonnegative_int, positive_int
 from .limit_options import add_limit_options, apply_limit_options, limits_summary
 
 if TYPE_CHECKING:
@@ -43,7 +43,11 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     )
     p.add_argument("--tool-frame", default=None, metavar="NAME", help="tool frame of the arm")
     p.add_argument(
-        "--starts", type=int, default=8, metavar="M", help="gradient-ascent starts (default 8)"
+        "--starts",
+        type=nonnegative_int,
+        default=8,
+        metavar="M",
+        help="gradient-ascent starts (default 8; 0: none)",
     )
     p.add_argument(
         "--measure",
@@ -95,7 +99,7 @@ def run(args: argparse.Namespace) -> int:
             seed=args.seed,
             failures=args.failures,
             task=args.task,
-            starts=max(0, args.starts),
+            starts=args.starts,
             progress=advance,
         )
     extra = (

@@ -56,7 +56,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument(
         "--q", metavar="LIST", help="with --from-urdf: comma-separated joint values [rad]"
     )
-    p.add_argument("--degrees", action="store_true", help="--q is in degrees")
+    p.add_argument("--degrees", action="store_true", help="with --from-urdf: --q is in degrees")
     p.add_argument(
         "--tool-frame",
         metavar="NAME",
@@ -110,8 +110,8 @@ def run(args: argparse.Namespace) -> int:
     else:
         if args.jac is None:
             raise InvalidArgumentError("give a Jacobian JAC or --from-urdf FILE --q LIST", None)
-        for opt in ("q", "tool_frame"):
-            if getattr(args, opt) is not None:
+        for opt in ("q", "tool_frame", "degrees"):
+            if getattr(args, opt) not in (None, False):
                 raise InvalidArgumentError(
                     f"--{opt.replace('_', '-')} is only valid with --from-urdf", opt
                 )

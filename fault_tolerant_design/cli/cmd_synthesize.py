@@ -10,9 +10,9 @@ import argparse
 
 from fault_tolerant_design.design.equivalence import synthesis_study
 from fault_tolerant_design.design.synthesis import APPROACHES, METHODS, TASK_ROWS
-from fault_tolerant_design.errors import UnknownNameError
+from fault_tolerant_design.errors import InvalidArgumentError, UnknownNameError
 
-from .common import add_seed_option, emit_json, progress_bar
+from .common import add_seed_option, emit_json, positive_int, progress_bar
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -32,7 +32,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument(
         "--approach", default="isotropy", help=f"{' | '.join(APPROACHES)} (default isotropy)"
     )
-    p.add_argument("--starts", type=int, default=8, help="random starts (default 8)")
+    p.add_argument("--starts", type=positive_int, default=8, help="random starts (default 8)")
     add_seed_option(p, "seed of the starts")
     p.add_argument("--method", default="auto", help=f"{' | '.join(METHODS)} (default auto)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -40,13 +40,21 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def _rows(args: argparse.Namespace) -> int:
-    if args.task is not None:
-        if args.task not in TASK_ROWS:
-            raise UnknownNameError(
-                f"unknown task {args.task!r}; valid: {', '.join(TASK_ROWS)}", args.task
-            )
-        return TASK_ROWS[args.task]
-    return 6 if args.rows is None else int(args.rows)
+    """Task rows from ``--rows`` or ``--task`` (both: they must agree)."""
+    if args.task is None:
+        return 6 if args.rows is None else int(args.rows)
+    if args.task not in TASK_ROWS:
+        raise UnknownNameError(
+            f"unknown task {args.task!r}; valid: {', '.join(TASK_ROWS)}", args.task
+        )
+    want = TASK_ROWS[args.task]
+    if args.rows is not None and args.rows != want:
+        raise InvalidArgumentError(
+            f"--rows {args.rows} and --task {args.task} ({want} rows) contradict each other; "
+            "give one of them",
+            args.rows,
+        )
+    return want
 
 
 def run(args: argparse.Namespace) -> int:

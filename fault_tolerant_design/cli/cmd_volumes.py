@@ -79,7 +79,9 @@ def _add_sample_options(p: argparse.ArgumentParser) -> None:
         type=positive_float,
         default=None,
         metavar="X",
-        help="stop when every 95 %% half-width is <= X percentage points",
+        help="stop when every 95 %% half-width is <= X percentage points, or at the sample cap "
+        "of 200000 positions (the result then says the target was missed); a target the cap "
+        "cannot reach is refused",
     )
     p.add_argument(
         "--orientations",
@@ -158,6 +160,11 @@ def _add_search_options(p: argparse.ArgumentParser) -> None:
 def summary(r: VolumeResult) -> str:
     """Human-readable lines for a :class:`VolumeResult`."""
     state = "" if r.complete else "  (PARTIAL: interrupted)"
+    if r.complete and r.target_reached is False:
+        state = (
+            f"  (STOPPED at the sample cap of {r.points} positions: a 95 % half-width is "
+            f"{r.max_ci95_pct:.3g} points, above --target-ci {r.target_ci:g})"
+        )
     thr = "K > 0" if r.k_threshold <= 0 else f"K >= {r.k_threshold:g}"
     lines = [
         f"6-D volumes of {r.robot}{state}",
@@ -178,11 +185,30 @@ def summary(r: VolumeResult) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.analysis.volumes.estimate import iter_volumes
-    from fault_tolerant_design.analysis.volumes.setup import prepare_volumes
+    from fault_tolerant_design.analysis.volumes.setup import (
+        MAX_ADAPTIVE_POINTS,
+        check_target_ci,
+        check_volume_work,
+        prepare_volumes,
+    )
     from fault_tolerant_design.engine.loading import load_robot
 
-    config = execution_config(args)
     points = (args.points or 256) if args.target_ci is None else None
+    if args.target_ci is not None:
+        check_target_ci(args.target_ci)
+    check_volume_work(  # every option's product, before the robot, the clouds or a worker
+        MAX_ADAPTIVE_POINTS if points is None else points,
+        n_orientations=args.orientations,
+        n_cloud=args.cloud,
+        n_starts=args.starts,
+        effort=args.effort,
+        fiber_starts=args.fiber_starts,
+        fiber_cloud=args.fiber_cloud,
+        chunk_points=256,
+        algorithm=args.algorithm,
+        technique=args.technique,
+    )
+    config = execution_config(args)
     robot = apply_limit_options(load_robot(args.robot), args)  # bad robots fail here, first
     ctx = prepare_volumes(
         robot,

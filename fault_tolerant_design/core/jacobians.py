@@ -8,7 +8,9 @@ permutation ``S``) lives in :mod:`fault_tolerant_design.core.signed_permutations
 from __future__ import annotations
 
 import csv
+import io
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +22,7 @@ from fault_tolerant_design.errors import (
     InvalidJacobianError,
     UnknownNameError,
 )
-from fault_tolerant_design.validation import finite_float
+from fault_tolerant_design.validation import check_work, finite_float
 
 __all__ = [
     "JACOBIAN_NAMES",
@@ -278,14 +280,17 @@ def _read_jacobian_file(path: Path, s: str) -> Any:
         raise InputFileError(
             f"Jacobian file {s!r} has {size} bytes; at most {MAX_JACOBIAN_FILE_BYTES} are read", s
         )
+    if suffix == ".npy":
+        _check_npy_header(path, s, size)
     try:
         if suffix == ".npy":
             return np.load(path, allow_pickle=False)
         text = path.read_text(encoding="utf-8")
         if suffix == ".csv":
-            rows = [r for r in csv.reader(text.splitlines()) if r and any(c.strip() for c in r)]
-            return [[float(c) for c in r] for r in rows]
+            return _csv_rows(text, s)
         return json.loads(text)
+    except InputFileError:
+        raise
     except RecursionError:
         raise InputFileError(
             f"Jacobian file {s!r} is nested too deeply; a Jacobian is a list of rows", s
@@ -293,6 +298,73 @@ def _read_jacobian_file(path: Path, s: str) -> Any:
     except (OSError, ValueError, EOFError, OverflowError) as exc:
         msg = " ".join(str(exc).split())[:200]
         raise InputFileError(f"cannot read Jacobian file {s!r}: {msg}", s) from None
+
+
+def _check_npy_header(path: Path, s: str, size: int) -> None:
+    """Refuse a ``.npy`` file whose header promises more than the file holds or than fits.
+
+    The header is read alone (``numpy.lib.format``), so a small file claiming ``10**10``
+    elements is refused before :func:`numpy.load` allocates anything.
+
+    Raises:
+        InputFileError: If the header cannot be read, the dtype is not a plain number type,
+            or ``shape x itemsize`` differs from the bytes after the header.
+        InvalidArgumentError: If the array is more than
+            :data:`~fault_tolerant_design.validation.MAX_ITEMS` elements or cannot fit in
+            memory (:func:`~fault_tolerant_design.validation.check_work`).
+    """
+    from numpy.lib import format as npy_format
+
+    try:
+        with open(path, "rb") as fh:
+            version = npy_format.read_magic(fh)
+            if version == (1, 0):
+                shape, _, dtype = npy_format.read_array_header_1_0(fh)
+            else:  # read_magic refuses unknown major versions; 3.0 has the 2.0 layout
+                shape, _, dtype = npy_format.read_array_header_2_0(fh)
+            offset = fh.tell()
+    except (OSError, ValueError, EOFError, SyntaxError, TypeError) as exc:
+        msg = " ".join(str(exc).split())[:200]
+        raise InputFileError(f"cannot read the .npy header of {s!r}: {msg}", s) from None
+    if dtype.hasobject or dtype.kind not in "biuf":
+        raise InputFileError(
+            f"Jacobian file {s!r} holds dtype {dtype} (.npy header); a Jacobian is real numbers",
+            s,
+        )
+    count = math.prod(int(d) for d in shape)
+    check_work(
+        f"Jacobian file {s!r} (.npy header: shape {tuple(shape)}, dtype {dtype})",
+        count,
+        count * max(dtype.itemsize, 8) * 2.0,
+    )
+    if count * dtype.itemsize != size - offset:
+        raise InputFileError(
+            f"Jacobian file {s!r}: its .npy header claims shape {tuple(shape)} of {dtype} "
+            f"({count * dtype.itemsize} bytes) but the file holds {size - offset} bytes of data "
+            "after it",
+            s,
+        )
+
+
+def _csv_rows(text: str, s: str) -> list[list[float]]:
+    """The numeric rows of a CSV text (blank lines skipped).
+
+    Raises:
+        InputFileError: If a field holds a line break (a quoted field spanning lines is never
+            one number).
+        ValueError: If a field is not a number.
+    """
+    out = []
+    for k, r in enumerate(csv.reader(io.StringIO(text, newline="")), start=1):
+        if any(("\n" in c or "\r" in c) for c in r):
+            raise InputFileError(
+                f"Jacobian file {s!r}: record {k} has a quoted field spanning lines; a CSV "
+                "Jacobian has one number per field and one row per line",
+                s,
+            )
+        if r and any(c.strip() for c in r):
+            out.append([float(c) for c in r])
+    return out
 
 
 def gram(J: ArrayLike) -> NDArray[np.float64]:

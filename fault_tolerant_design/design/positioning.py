@@ -104,11 +104,17 @@ def j_v() -> NDArray[np.float64]:
     return named_jacobian("eq46")
 
 
+#: Largest accepted ``|beta_i|`` [rad]: one full turn (``omega_i`` is ``2 pi``-periodic in
+#: ``beta_i``; beyond a turn the angle only loses digits, and at ``1e20`` deg none are left).
+MAX_BETA = 2 * np.pi * (1 + 1e-12)
+
+
 def as_beta(beta: ArrayLike, *, single: bool = False) -> NDArray[np.float64]:
     """``beta`` as a finite float array of shape ``(..., 4)`` [rad] (``(4,)`` with ``single``).
 
     Raises:
-        InvalidArgumentError: If ``beta`` is not numeric, finite and of that shape.
+        InvalidArgumentError: If ``beta`` is not numeric, finite, within ``+-2 pi`` and of that
+            shape.
     """
     try:
         b = np.asarray(beta, dtype=float)
@@ -122,6 +128,13 @@ def as_beta(beta: ArrayLike, *, single: bool = False) -> NDArray[np.float64]:
         )
     if not np.all(np.isfinite(b)):
         raise InvalidArgumentError("beta must be finite angles [rad]", beta)
+    if b.size and float(np.max(np.abs(b))) > MAX_BETA:
+        worst = float(b.flat[int(np.argmax(np.abs(b)))])
+        raise InvalidArgumentError(
+            f"beta must be angles within +-2 pi rad (+-360 deg; omega_i is 2 pi-periodic in "
+            f"beta_i, eqs 52, 66, 73, 74); got {worst:g} rad ({np.rad2deg(worst):g} deg)",
+            worst,
+        )
     if single and b.shape != (4,):
         raise InvalidArgumentError(f"beta must have shape (4,); got {b.shape}", b.shape)
     return b

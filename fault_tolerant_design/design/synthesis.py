@@ -42,6 +42,7 @@ from fault_tolerant_design.validation import positive_count
 
 __all__ = [
     "APPROACHES",
+    "MAX_SYNTHESIS_JOINTS",
     "METHODS",
     "TASK_ROWS",
     "Optimum",
@@ -71,8 +72,14 @@ METHODS = ("auto", "SLSQP", "trust-constr")
 TASK_ROWS: dict[str, int] = {"planar": 2, "position": 3, "full": 6}
 
 
+#: Most joints one synthesis accepts: one start of a 6 x 20 problem (120 variables) takes about
+#: a second, a 6 x 24 one about twenty and a 6 x 60 one does not return in minutes (the
+#: optimisers' cost grows with a high power of ``m n``).
+MAX_SYNTHESIS_JOINTS = 20
+
+
 def _check_shape(m: int, n: int) -> None:
-    if m not in (2, 3, 6):
+    if isinstance(m, bool) or m not in (2, 3, 6):
         raise UnknownNameError(
             f"unsupported number of task rows {m!r}; valid: 2 (planar), 3 (position), 6 (full)", m
         )
@@ -80,6 +87,13 @@ def _check_shape(m: int, n: int) -> None:
         raise InvalidArgumentError(
             f"a redundant arm needs more joints than task rows: got {n!r} joints for {m} rows "
             f"(use at least {m + 1})",
+            n,
+        )
+    if n > MAX_SYNTHESIS_JOINTS:
+        raise InvalidArgumentError(
+            f"{n} joints is more than a synthesis finishes in reasonable time (at most "
+            f"{MAX_SYNTHESIS_JOINTS} joints; a start of a {m} x {MAX_SYNTHESIS_JOINTS} problem "
+            "takes about a second, the cost grows with a high power of m n)",
             n,
         )
 

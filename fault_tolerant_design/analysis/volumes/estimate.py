@@ -73,6 +73,11 @@ from fault_tolerant_design.analysis.volumes.result import (
     result_from,
     sum_partials,
 )
+from fault_tolerant_design.analysis.volumes.setup import (
+    MAX_ADAPTIVE_POINTS,
+    check_target_ci,
+    check_volume_work,
+)
 from fault_tolerant_design.analysis.workspace.setup import ball_points
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.errors import InvalidArgumentError
@@ -85,7 +90,7 @@ from fault_tolerant_design.execution import (
     iter_prefixes,
 )
 from fault_tolerant_design.execution.job import chunk_rng
-from fault_tolerant_design.validation import finite_float, integer
+from fault_tolerant_design.validation import integer
 
 __all__ = [
     "iter_volumes",
@@ -203,7 +208,9 @@ def iter_volumes(
         points: Fixed number of positions (rounded up to whole chunks).
         target_ci: Stop when every 95 % half-width (percentage points) is ``<= target_ci``
             (after at least ``min_points`` positions).
-        max_points: Cap for the adaptive mode.
+        max_points: Cap for the adaptive mode (at most
+            :data:`~fault_tolerant_design.analysis.volumes.setup.MAX_ADAPTIVE_POINTS`); the
+            run stops there, its result's ``target_reached`` False if the target was missed.
         min_points: Smallest sample for the adaptive stop.
         execution: Backend and checkpointing (default: in-process).
         monitor: Called after each chunk with a
@@ -211,8 +218,10 @@ def iter_volumes(
             ``V_FT`` and its 95 % interval).
 
     Raises:
-        InvalidArgumentError: If neither or both of ``points`` / ``target_ci`` are given, or
-            either is not positive; a checkpoint that cannot be resumed; an unreachable
+        InvalidArgumentError: If neither or both of ``points`` / ``target_ci`` are given,
+            either is not positive, ``target_ci`` is below what ``max_points`` can reach
+            (:func:`~fault_tolerant_design.analysis.volumes.setup.check_target_ci`), the work
+            is too large (:func:`~fault_tolerant_design.analysis.volumes.setup.check_volume_work`); a checkpoint that cannot be resumed; an unreachable
             scheduler.
         InputFileError: If a checkpoint cannot be written or read.
     """
@@ -220,9 +229,15 @@ def iter_volumes(
         raise InvalidArgumentError("give exactly one of points or target_ci", (points, target_ci))
     if points is not None:
         points = integer(points, "points", minimum=1)
+    max_points = integer(max_points, "max_points", minimum=1, maximum=MAX_ADAPTIVE_POINTS)
     if target_ci is not None:
-        target_ci = finite_float(target_ci, "target_ci", minimum=0.0, open_minimum=True)
+        target_ci = check_target_ci(target_ci, max_points)
     limit = points if points is not None else max_points
+    check_volume_work(
+        limit, n_orientations=ctx.n_orientations, n_cloud=0, n_starts=ctx.n_starts,
+        effort=ctx.effort, fiber_starts=ctx.fiber_starts, fiber_cloud=0,
+        chunk_points=ctx.chunk_points,
+    )  # fmt: skip
     n_chunks = -(-limit // ctx.chunk_points)
     job = volumes_job(ctx, n_chunks)
     t0 = time.perf_counter()
@@ -235,7 +250,10 @@ def iter_volumes(
             complete=len(parts) == n_chunks,
         )
         res = replace(res, timings=ev.timings.to_dict())
-        if target_ci is not None and res.points >= min_points and res.max_ci95_pct <= target_ci:
-            yield replace(res, complete=True)
-            return  # closing iter_prefixes cancels the chunks still running
+        if target_ci is not None:
+            reached = res.points >= min_points and res.max_ci95_pct <= target_ci
+            res = replace(res, target_ci=target_ci, target_reached=reached)
+            if reached:
+                yield replace(res, complete=True)
+                return  # closing iter_prefixes cancels the chunks still running
         yield res

@@ -81,6 +81,10 @@ class VolumeResult:
             start-up and execution seconds); with ``seconds`` the only part of
             :meth:`to_dict` that varies between runs of the same job.
         measure: Name of the local measure thresholded (``"k"``: ``K``).
+        target_ci: The adaptive run's target half-width [percentage points] (``None``: a
+            fixed number of points).
+        target_reached: Whether every half-width reached ``target_ci``; False for a run that
+            stopped at its sample cap (``max_points``) without reaching it (``None``: fixed).
     """
 
     robot: str
@@ -103,6 +107,8 @@ class VolumeResult:
     values: FloatArray = field(repr=False)
     timings: dict[str, Any] = field(default_factory=dict, repr=False)
     measure: str = "k"
+    target_ci: float | None = None
+    target_reached: bool | None = None
 
     @property
     def max_ci95_pct(self) -> float:
@@ -129,6 +135,8 @@ class VolumeResult:
             partial=not self.complete,
             timings={**self.timings, "seconds": self.seconds},
         )
+        if self.target_ci is not None:
+            d.update(target_ci=self.target_ci, target_reached=self.target_reached)
         return d
 
 

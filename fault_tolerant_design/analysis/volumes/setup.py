@@ -16,7 +16,7 @@ from fault_tolerant_design.analysis.volumes.fiber import FiberCloud
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from fault_tolerant_design.seeds import resolve_seed
-from fault_tolerant_design.validation import integer
+from fault_tolerant_design.validation import check_work, finite_float, integer
 
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.analysis.volumes.chunks import VolumeSearch
@@ -24,9 +24,97 @@ if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.engine.model import RobotModel
 
 __all__ = [
+    "MAX_ADAPTIVE_POINTS",
+    "adaptive_floor_pct",
+    "check_target_ci",
+    "check_volume_work",
     "prepare_volumes",
     "volume_robot",
 ]
+
+
+#: Absolute cap on the positions of an adaptive (``target_ci``) run: it stops there, reached or
+#: not, and says so (:attr:`~fault_tolerant_design.analysis.volumes.result.VolumeResult.target_reached`).
+MAX_ADAPTIVE_POINTS = 200_000
+
+#: Bytes per cloud or fiber-cloud configuration and per seed of a pose in flight, for
+#: :func:`check_volume_work`.
+_CLOUD_BYTES = 256
+_SEED_BYTES = 1024
+_Z95 = 1.959963984540054
+
+
+def adaptive_floor_pct(max_points: int = MAX_ADAPTIVE_POINTS) -> float:
+    """Smallest non-zero 95 % half-width of ``V_r`` [percentage points] ``max_points`` positions
+    can give.
+
+    ``V_r`` is a mean of 0/1 indicators over positions drawn in the ball of radius
+    ``1.1 R_max``, reported as a percentage of ``4/3 pi R_max^3``; with ``N`` positions its
+    half-width ``1.96 sqrt(p (1 - p) / (N - 1))`` is smallest at ``p = 1/N``: ``1.96 / N``,
+    times ``100 x 1.1^3``. A target below it is never reached (unless no position is reached at
+    all), so it is refused up front.
+    """
+    return 100.0 * 1.1**3 * _Z95 / max(int(max_points), 1)
+
+
+def check_target_ci(target_ci: object, max_points: int = MAX_ADAPTIVE_POINTS) -> float:
+    """``target_ci`` [percentage points] as a float the cap of ``max_points`` positions can reach.
+
+    Raises:
+        InvalidArgumentError: If ``target_ci`` is not a finite number ``> 0`` or lies below
+            :func:`adaptive_floor_pct` of ``max_points``, naming the cap.
+    """
+    t = finite_float(target_ci, "target_ci", minimum=0.0, open_minimum=True)
+    floor = adaptive_floor_pct(max_points)
+    if t < floor:
+        raise InvalidArgumentError(
+            f"target_ci {t:g} percentage points cannot be reached: an adaptive run stops at "
+            f"{max_points} positions (the sample cap), where a 95 % half-width of V_r is at "
+            f"least {floor:.3g} points; ask for a target >= {floor:.3g} or run a fixed number of "
+            "points",
+            t,
+        )
+    return t
+
+
+def check_volume_work(
+    points: int,
+    *,
+    n_orientations: int = 8,
+    n_cloud: int = 200_000,
+    n_starts: int = 8,
+    effort: int = 1,
+    fiber_starts: int = 128,
+    fiber_cloud: int = 1_000_000,
+    chunk_points: int = 256,
+    algorithm: str = "B",
+    technique: str = "manifolds",
+) -> None:
+    """Refuse, before any cloud is drawn, a volume estimate too large to run (every option).
+
+    The work is ``points x N_o`` poses with ``n_starts x effort`` seeds each, ``points x
+    fiber_starts x effort`` fiber seeds, the cloud and the fiber cloud (``fiber_cloud x
+    effort``, manifolds technique); the peak memory is both clouds and one chunk of poses with
+    their seeds.
+
+    Raises:
+        InvalidArgumentError: If the work exceeds
+            :data:`~fault_tolerant_design.validation.MAX_ITEMS` or cannot fit in memory
+            (:func:`~fault_tolerant_design.validation.check_work`), naming the options.
+    """
+    n_o = 1 if algorithm == "A" else int(n_orientations)
+    fiber = int(fiber_cloud) * int(effort) if technique == "manifolds" else 2
+    seeds = int(n_starts) * int(effort)
+    poses = int(points) * n_o
+    chunk_poses = min(int(chunk_points), int(points)) * n_o
+    check_work(
+        f"{points} positions x {n_o} orientations x {seeds} seeds (starts x effort {effort}) "
+        f"+ {int(points) * int(fiber_starts) * int(effort)} fiber seeds + clouds of {n_cloud} "
+        f"and {fiber}",
+        poses * seeds + int(points) * int(fiber_starts) * int(effort) + int(n_cloud) + fiber,
+        (int(n_cloud) + fiber) * float(_CLOUD_BYTES)
+        + chunk_poses * (seeds + 1) * float(_SEED_BYTES),
+    )
 
 
 def volume_robot(robot: RobotLike) -> RobotModel:
@@ -115,6 +203,10 @@ def prepare_volumes(
         fiber_cloud=fiber_cloud,
         chunk_points=chunk_points,
     )
+    check_volume_work(
+        c["chunk_points"], **{k: v for k, v in c.items() if k != "chunk_points"},
+        chunk_points=c["chunk_points"], algorithm=algorithm, technique=technique,
+    )  # fmt: skip
     measure = check_measure(measure)
     if not (isinstance(k_threshold, (int, float)) and 0.0 <= k_threshold < 1e3):
         raise InvalidArgumentError(f"k_threshold must be >= 0; got {k_threshold!r}", k_threshold)

@@ -44,11 +44,12 @@ from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import make_rng, resolve_seed
-from fault_tolerant_design.validation import finite_float, positive_count
+from fault_tolerant_design.validation import check_work, finite_float, positive_count
 
 __all__ = [
     "WorkspaceChunk",
     "WorkspaceSetup",
+    "check_workspace_work",
     "evaluate_chunk",
     "evaluate_points",
     "result_from_chunks",
@@ -70,6 +71,43 @@ def _options(step: float, tol: float, effort: int, search: SearchMode) -> Search
         ),
     )
     return reference_search_options(opt) if search == "reference" else opt
+
+
+#: Bytes per cloud configuration (joints, tool point, measure and the neighbour index) and per
+#: seed of a chunk in flight (its trace state), for :func:`check_workspace_work`.
+_CLOUD_BYTES = 256
+_SEED_BYTES = 1024
+
+
+def check_workspace_work(
+    n_points: int,
+    n_cloud: int,
+    effort: int,
+    chunk_size: int,
+    search: SearchMode = "converged",
+    *,
+    arms: int = 1,
+) -> None:
+    """Refuse, before the cloud is drawn, an estimate too large to run (every option counted).
+
+    The work is ``arms x n_points x`` the seed cap per point (``effort x`` 12 seeds, 5 for the
+    reference search) manifold searches plus ``arms x n_cloud`` cloud configurations; the peak
+    memory is one cloud and one chunk of ``chunk_size`` points with all their seeds.
+
+    Raises:
+        InvalidArgumentError: If the work exceeds
+            :data:`~fault_tolerant_design.validation.MAX_ITEMS` or the memory does not fit
+            (:func:`~fault_tolerant_design.validation.check_work`), naming the options.
+    """
+    seeds = _options(0.05, 1.0, effort, search).max_seeds
+    what = f"{n_points} points x {seeds} seeds (effort {effort}) + a cloud of {n_cloud}" + (
+        f", for {arms} arms" if arms != 1 else ""
+    )
+    check_work(
+        what,
+        arms * (n_points * seeds + n_cloud),
+        n_cloud * float(_CLOUD_BYTES) + min(chunk_size, n_points) * seeds * float(_SEED_BYTES),
+    )
 
 
 def evaluate_points(
@@ -236,6 +274,7 @@ def workspace_setup(
         raise InvalidArgumentError(f"gamma must be in (0, 1]; got {gamma!r}", gamma)
     fn = check_measure(measure)
     mode = check_search_mode(search)
+    check_workspace_work(n_points, n_cloud, effort, chunk_size, mode)
     if k_max is not None:
         k_max = finite_float(k_max, "k_max", minimum=0.0, open_minimum=True)
     seed_used = resolve_seed(seed)
