@@ -36,7 +36,7 @@ from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import resolve_seed
-from fault_tolerant_design.validation import positive_count
+from fault_tolerant_design.validation import check_work, positive_count
 
 __all__ = [
     "PA10",
@@ -153,6 +153,25 @@ class SizingSweep:
         ]
 
 
+def _check_sizing_work(configurations: int, arms: int, chunk: int) -> None:
+    """Refuse a sizing sweep of more SVDs than one request runs (before any work)."""
+    check_work(
+        f"--configurations {configurations} x {arms} arms (eq 113)",
+        configurations * arms,
+        min(chunk, configurations) * arms * 1024.0,
+    )
+
+
+def _check_d7_work(cloud: int, starts: int, iterations: int, arms: int) -> None:
+    """Refuse a d7 sweep larger than one request runs: ``1.5 cloud`` K evaluations and
+    ``1.5 starts x iterations`` ascent steps per arm (before any work)."""
+    check_work(
+        f"--cloud {cloud} and --starts {starts} x {iterations} iterations for {arms} arms (eq 115)",
+        arms * (cloud + cloud // 2 + (starts + starts // 2) * iterations),
+        (cloud + cloud // 2) * 1024.0,
+    )
+
+
 def sizing_sweep(
     *,
     a_values: Sequence[float] = (1.0, 2.0, 3.0),
@@ -165,10 +184,12 @@ def sizing_sweep(
     """Eq 113: mean ``sigma_ave`` of each ``(a, d7 = fraction a)`` arm; the closest to (98)'s.
 
     Raises:
-        InvalidArgumentError: If a count, length or the seed is invalid.
+        InvalidArgumentError: If a count, length or the seed is invalid, or ``configurations x``
+            the arms exceed :data:`~fault_tolerant_design.validation.MAX_ITEMS`.
     """
     configurations = positive_count(configurations, "configurations")
     chunk = positive_count(chunk, "chunk")
+    _check_sizing_work(configurations, len(a_values) * len(fractions), chunk)
     seed = resolve_seed(seed)
     a = np.array([float(x) for x in a_values for _ in fractions])
     d7 = np.array([float(x) * float(f) for x in a_values for f in fractions])
@@ -256,10 +277,14 @@ def d7_sweep(
     """Eq 115: ``K + I`` null-space ascent for each ``d_7``; the arm with the largest ``K``.
 
     Raises:
-        InvalidArgumentError: If a count, length or the seed is invalid.
+        InvalidArgumentError: If a count, length or the seed is invalid, or the work (cloud and
+            ascents of every arm) exceeds :data:`~fault_tolerant_design.validation.MAX_ITEMS`
+            or the memory.
     """
     cloud = positive_count(cloud, "cloud")
     starts = positive_count(starts, "starts")
+    iterations = positive_count(iterations, "iterations")
+    _check_d7_work(cloud, starts, iterations, len(d7_values))
     seed = resolve_seed(seed)
     full_ss, half_ss = np.random.SeedSequence(seed).spawn(2)
     Q = np.random.default_rng(full_ss).uniform(-np.pi, np.pi, size=(cloud, 7))
@@ -360,12 +385,18 @@ def anthropomorphic_study(
         The :class:`AnthropomorphicStudy`.
 
     Raises:
-        InvalidArgumentError: If a count or the seed is invalid.
+        InvalidArgumentError: If a count or the seed is invalid, or the work of either stage
+            exceeds :data:`~fault_tolerant_design.validation.MAX_ITEMS` or the memory.
     """
 
     def step(stage: str) -> Callable[[int], None] | None:
         return None if progress is None else (lambda k: progress(stage, k))
 
+    configurations = positive_count(configurations, "configurations")
+    cloud = positive_count(cloud, "cloud")
+    starts = positive_count(starts, "starts")
+    _check_sizing_work(configurations, 3 * 11, _CHUNK)  # both stages (3 a x 11 d7) first
+    _check_d7_work(cloud, starts, 200, len(_D7_VALUES))
     sz = sizing_sweep(configurations=configurations, seed=seed, progress=step("sizing"))
     a = float(sz.a[sz.chosen])
     dw = d7_sweep(a=a, cloud=cloud, starts=starts, seed=seed, progress=step("d7"))

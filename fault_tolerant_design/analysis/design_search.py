@@ -95,6 +95,9 @@ def search_group8(
     Raises:
         InvalidArgumentError: On a bad step, count or seed.
     """
+    n_points_coarse = positive_count(n_points_coarse, "n_points_coarse")
+    n_points = positive_count(n_points, "n_points")
+    n_cloud = positive_count(n_cloud, "n_cloud")
     if not (isinstance(beta1_step_deg, (int, float)) and 0 < beta1_step_deg <= 180):
         raise InvalidArgumentError(
             f"beta1_step_deg must be in (0, 180]; got {beta1_step_deg!r}", beta1_step_deg

@@ -140,6 +140,7 @@ def gradient_ascent(
     Raises:
         InvalidArgumentError: If an argument is invalid.
     """
+    iterations = integer(iterations, "iterations", minimum=0)
     lo, hi = kin.robot.lower, kin.robot.upper
     Q = np.clip(np.array(Q0, dtype=np.float64), lo, hi)
     r = kin.fault_tolerance_details(Q, failures, tie_tolerance=tie_tolerance)

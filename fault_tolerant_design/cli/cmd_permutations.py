@@ -15,8 +15,10 @@ from fault_tolerant_design.core.jacobians import JACOBIAN_NAMES, load_jacobian
 from fault_tolerant_design.design.catalog import write_design
 from fault_tolerant_design.design.column_order_runs import run_column_order_sweep
 from fault_tolerant_design.design.column_orders import (
+    MAX_ORDERS,
     MAX_UNLIMITED_JOINTS,
     ColumnOrderSweep,
+    order_count,
 )
 from fault_tolerant_design.design.dh_from_jacobian import nearest_revolute_jacobian
 from fault_tolerant_design.design.reference_designs import order_design
@@ -51,7 +53,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "--limit",
         type=positive_int,
         metavar="N",
-        help=f"sweep only the first N orders (required for n > {MAX_UNLIMITED_JOINTS})",
+        help=f"sweep only the first N orders (required for n > {MAX_UNLIMITED_JOINTS}; at most "
+        f"{MAX_ORDERS})",
     )
     add_seed_option(p, "seed of the configuration cloud")
     p.add_argument(
@@ -96,8 +99,10 @@ def _picked(tokens: list[str], s: ColumnOrderSweep) -> list[tuple[str, int]]:
 
 def run(args: argparse.Namespace) -> int:
     J = load_jacobian(args.jac)
-    nearest_revolute_jacobian(J)  # not revolute: error before any work
     n = J.shape[1]
+    if args.limit is not None or n <= MAX_UNLIMITED_JOINTS:
+        order_count(n, args.limit)  # too many orders: refused before the solver runs
+    nearest_revolute_jacobian(J)  # not revolute: error before any work
     tokens = _selection(args.write) if args.urdf_dir else []
     out_dir = Path(args.urdf_dir) if args.urdf_dir else None
     if out_dir is not None and not out_dir.is_dir():
@@ -110,8 +115,8 @@ def run(args: argparse.Namespace) -> int:
             f"{MAX_UNLIMITED_JOINTS}",
             n,
         )
+    total = order_count(n, args.limit)  # at most MAX_ORDERS, before any worker or cloud
     config = execution_config(args)
-    total = min(math.factorial(n), args.limit or math.factorial(n))
     with execution_progress(total, "column orders") as monitor:
         sweep, timings = run_column_order_sweep(
             J, limit=args.limit, seed=args.seed, execution=config, monitor=monitor

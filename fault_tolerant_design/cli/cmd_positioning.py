@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.io import check_output_dir, check_output_file
 
 from .common import (
@@ -59,14 +60,19 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     g.add_argument(
         "--points",
         type=positive_int,
-        default=2000,
+        default=None,
         metavar="N",
-        help="Monte Carlo points per arm (default 2000; the group-8 search uses N/4 per arm)",
+        help="with --evaluate: Monte Carlo points per arm (default 2000; the group-8 search uses "
+        "N/4 per arm)",
     )
     g.add_argument(
-        "--cloud", type=positive_int, default=100_000, metavar="M", help="cloud size per arm"
+        "--cloud",
+        type=positive_int,
+        default=None,
+        metavar="M",
+        help="with --evaluate: cloud size per arm (default 100000)",
     )
-    add_seed_option(g)
+    add_seed_option(g, "with --evaluate: random seed")
     g.add_argument("--figures", metavar="DIR", help="write Figs 16-17 (alpha_1, a_1) as PNG")
     g.add_argument("--json", action="store_true", help="print one JSON object")
     g.set_defaults(func=run_groups)
@@ -141,7 +147,7 @@ def _evaluate_groups(
     from fault_tolerant_design.analysis.design_search import evaluate_design, search_group8
 
     n_arms = sum(len(g.arms) for g in groups if g.size)
-    total = n_arms + 8 * 18 + 3 * 6
+    total = n_arms + _GROUP8_EVALUATIONS
     results: dict[tuple[float, ...], WorkspaceResult] = {}
     with progress_bar(total, "arms") as advance:
         for g in groups:
@@ -214,10 +220,34 @@ def _group_lines(out_groups: list[dict[str, Any]], evaluated: bool) -> list[str]
     return lines
 
 
+_GROUP8_EVALUATIONS = 8 * 18 + 3 * 6  # the coarse grid and the refinement of search_group8
+
+
+def _check_group_options(args: argparse.Namespace) -> None:
+    """Refuse options that only --evaluate reads, fill their defaults, and check the whole
+    evaluation's work (every arm, the group-8 search) before any of it starts."""
+    given = [f"--{o}" for o in ("points", "cloud", "seed") if getattr(args, o) is not None]
+    if given and not args.evaluate:
+        verb, it = ("is", "it") if len(given) == 1 else ("are", "them")
+        raise InvalidArgumentError(
+            f"{', '.join(given)} {verb} only read with --evaluate; add --evaluate or drop {it}",
+            given[0],
+        )
+    args.points = 2000 if args.points is None else args.points
+    args.cloud = 100_000 if args.cloud is None else args.cloud
+    if args.evaluate:
+        from fault_tolerant_design.analysis.workspace.chunks import check_workspace_work
+        from fault_tolerant_design.design.robot_groups import robot_groups
+
+        arms = sum(len(g.arms) for g in robot_groups() if g.size)
+        check_workspace_work(args.points, args.cloud, 1, 1000, arms=arms + _GROUP8_EVALUATIONS)
+
+
 def run_groups(args: argparse.Namespace) -> int:
     from fault_tolerant_design.design.robot_groups import robot_groups, twist_combinations
     from fault_tolerant_design.report.figures_positioning import plot_link_parameters
 
+    _check_group_options(args)
     if args.figures is not None:
         check_output_dir(args.figures, "--figures")
     groups = list(robot_groups())

@@ -154,11 +154,14 @@ def _summary(r: WorkspaceResult, robot: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.analysis.selfmotion.objective import design_value
+    from fault_tolerant_design.analysis.workspace.chunks import check_workspace_work
     from fault_tolerant_design.analysis.workspace.estimate import iter_workspace
     from fault_tolerant_design.analysis.workspace.setup import workspace_task
     from fault_tolerant_design.engine.loading import load_robot
 
     measure = check_measure(args.measure)  # a bad name lists the valid ones
+    for effort in {args.effort, 4} if args.effort_check else {args.effort}:
+        check_workspace_work(args.points, args.cloud, effort, args.chunk_size, args.search)
     if args.figure is not None:
         check_output_file(args.figure, "--figure")
     config = execution_config(args)

@@ -40,15 +40,17 @@ from fault_tolerant_design.design.reach import (
 )
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import resolve_seed
-from fault_tolerant_design.validation import positive_count
+from fault_tolerant_design.validation import check_work, positive_count
 
 __all__ = [
     "DEFAULT_TIE_TOLERANCE",
+    "MAX_ORDERS",
     "MAX_UNLIMITED_JOINTS",
     "ColumnOrderPlan",
     "ColumnOrderSweep",
     "column_orders",
     "finish_sweep",
+    "order_count",
     "order_designs",
     "plan_chunk",
     "plan_column_orders",
@@ -61,14 +63,18 @@ __all__ = [
 DEFAULT_TIE_TOLERANCE = 1e-6
 #: Largest ``n`` swept without an explicit ``limit`` (``9! = 362880``; ``10!`` is 3.6 million).
 MAX_UNLIMITED_JOINTS = 9
+#: Most column orders one sweep evaluates (``9!``), with or without a limit.
+MAX_ORDERS = math.factorial(MAX_UNLIMITED_JOINTS)
 _CHUNK = 256
 
 
-def column_orders(n: int, limit: int | None = None) -> Iterator[tuple[int, ...]]:
-    """The column orders of ``1..n`` in lexicographic order (the first ``limit`` of them).
+def order_count(n: int, limit: int | None = None) -> int:
+    """How many column orders a sweep of ``n`` columns (the first ``limit``) evaluates.
 
     Raises:
-        InvalidArgumentError: If ``n < 1``, ``limit < 1``, or ``n > 9`` without a ``limit``.
+        InvalidArgumentError: If ``n < 1``, ``limit < 1``, ``n > 9`` without a ``limit``, or
+            the count exceeds :data:`MAX_ORDERS` (each order is a DH solve and a reach search;
+            ``9!`` is the largest sweep run).
     """
     n = positive_count(n, "n")
     if limit is not None:
@@ -79,6 +85,25 @@ def column_orders(n: int, limit: int | None = None) -> Iterator[tuple[int, ...]]
             f"{MAX_UNLIMITED_JOINTS}",
             n,
         )
+    count = math.factorial(n) if limit is None else min(limit, math.factorial(min(n, 20)))
+    if count > MAX_ORDERS:
+        raise InvalidArgumentError(
+            f"limit {limit} asks for {count} column orders of {n} columns; at most {MAX_ORDERS} "
+            f"(= {MAX_UNLIMITED_JOINTS}!) are swept in one request (each is a DH solve and a "
+            "reach search); ask for fewer",
+            limit,
+        )
+    check_work(f"{count} column orders of {n} columns", count, count * n * 8.0 * 16)
+    return count
+
+
+def column_orders(n: int, limit: int | None = None) -> Iterator[tuple[int, ...]]:
+    """The column orders of ``1..n`` in lexicographic order (the first ``limit`` of them).
+
+    Raises:
+        InvalidArgumentError: As :func:`order_count`.
+    """
+    order_count(n, limit)
     return itertools.islice(itertools.permutations(range(1, n + 1)), limit)
 
 
@@ -272,6 +297,8 @@ def plan_column_orders(
         InvalidArgumentError: If ``limit``, ``cloud``, ``candidates``, ``chunk`` or the seed is
             invalid, or ``n > 9`` without ``limit``.
     """
+    cloud = positive_count(cloud, "cloud")
+    candidates = positive_count(candidates, "candidates")
     Jrev, residual = _projected(J, tolerance)
     n = Jrev.shape[1]
     chunk = positive_count(chunk, "chunk")

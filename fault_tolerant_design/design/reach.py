@@ -33,7 +33,7 @@ from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.design.dh import DHTable, dh_link_transform
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import make_rng, resolve_seed
-from fault_tolerant_design.validation import positive_count
+from fault_tolerant_design.validation import integer, positive_count
 
 __all__ = [
     "DEFAULT_CANDIDATES",
@@ -264,6 +264,8 @@ def max_reach_chunk(
     Returns:
         ``(R_max (D,) [m], q_at_R_max (D, n) [rad])``.
     """
+    candidates = positive_count(candidates, "candidates")
+    iterations = integer(iterations, "iterations", minimum=0)
     D, n = params.shape[0], params.shape[2]
     r = np.linalg.norm(dh_positions(params, cloud_q), axis=-1)  # (D, M)
     k = min(candidates, r.shape[1])

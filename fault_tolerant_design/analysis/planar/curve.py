@@ -31,7 +31,7 @@ from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.measures import failure_sets, sigma_after_failure
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.validation import check_work
+from fault_tolerant_design.validation import check_work, positive_count
 
 __all__ = ["MaxKCurve", "check_planar", "max_k_curve", "on_axis", "reach_limits"]
 
@@ -155,6 +155,8 @@ def max_k_curve(
     Raises:
         InvalidArgumentError: If the task is not planar 3R/4R or distances are not positive.
     """
+    starts = positive_count(starts, "starts")
+    cloud_size = positive_count(cloud_size, "cloud_size")
     task = as_task(task, "planar")
     check_planar(task)
     n = task.dof

@@ -381,10 +381,10 @@ def _design_point(
         raise InvalidArgumentError(f"design_q must have {n} angles; got {q_d.shape}", q_d.shape)
     if not (0 <= rtol < 1):
         raise InvalidArgumentError(f"rtol must be in [0, 1); got {rtol}", rtol)
+    keep = kept_failure_sets(n, k, only)  # before the reach search: a bad set fails at once
     r0, r1 = reach_limits(task)
     d0 = float(np.linalg.norm(task.point(q_d[None])[0]))
     grid = _grid(distances, r0, r1, d0)
-    keep = kept_failure_sets(n, k, only)
     K_d = float(sigma_after_failure(task.jacobian(q_d[None]), k)[0, keep].min())
     return _DesignPoint(k, q_d, (r0, r1), d0, grid, int(np.argmin(np.abs(grid - d0))), K_d)
 

@@ -24,6 +24,7 @@ from fault_tolerant_design.analysis.selfmotion.trace_options import TraceOptions
 from fault_tolerant_design.analysis.selfmotion.traces import ManifoldTrace
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.validation import positive_count
 
 __all__ = [
     "ManifoldSet",
@@ -95,6 +96,8 @@ def find_all_manifolds(
     Raises:
         InvalidArgumentError: On bad shapes or counts.
     """
+    starts = positive_count(starts, "starts")
+    cloud_size = positive_count(cloud_size, "cloud_size")
     P = np.array(targets, dtype=np.float64, ndmin=2)
     if P.shape[1] != task.point_dim:
         raise InvalidArgumentError(

@@ -20,6 +20,7 @@ from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.nullspace import project_gradient
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.validation import integer
 
 __all__ = ["AscentResult", "ValueAndGradient", "ascend_in_nullspace"]
 
@@ -114,10 +115,7 @@ def ascend_in_nullspace(
     """
     if not (isinstance(step, (int, float)) and step > 0):
         raise InvalidArgumentError(f"step must be > 0; got {step!r}", step)
-    if not (isinstance(max_iterations, (int, np.integer)) and max_iterations >= 0):
-        raise InvalidArgumentError(
-            f"max_iterations must be >= 0; got {max_iterations!r}", max_iterations
-        )
+    max_iterations = integer(max_iterations, "max_iterations", minimum=0)
     f = objective if callable(objective) else _by_name(kin, objective, failures, tie_tolerance)
     task = EngineTask(kin)
     Q = kinematics_angles(kin, Q0)

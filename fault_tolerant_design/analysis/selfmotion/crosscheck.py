@@ -23,6 +23,7 @@ from fault_tolerant_design.core.measures import fault_tolerance_index
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import make_rng, resolve_seed
+from fault_tolerant_design.validation import integer, positive_count
 
 __all__ = ["DenseBound", "Disagreement", "compare_with_search", "dense_lower_bound"]
 
@@ -75,6 +76,8 @@ def dense_lower_bound(
     Raises:
         InvalidArgumentError: On a full-pose task, a bad shape or a bad count.
     """
+    samples = positive_count(samples, "samples")
+    iterations = integer(iterations, "iterations", minimum=0)
     if kinematics.task == "full":
         raise InvalidArgumentError("the dense cross-check handles positional tasks only", "full")
     X = np.array(targets, dtype=np.float64, ndmin=2)

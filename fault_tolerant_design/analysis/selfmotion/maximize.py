@@ -26,6 +26,7 @@ from fault_tolerant_design.analysis.selfmotion.task import TaskKinematics, task_
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.validation import integer
 
 __all__ = ["MaximizeResult", "maximize_on_manifold", "null_basis"]
 
@@ -212,6 +213,7 @@ def maximize_on_manifold(
             is unknown, or both ``objective`` and a ``measure`` other than ``"k"`` are
             given.
     """
+    max_iterations = integer(max_iterations, "max_iterations", minimum=0)
     n, m = task.dof, task.task_dim
     r = n - m
     if r not in (1, 2):

@@ -57,6 +57,7 @@ from fault_tolerant_design.analysis.selfmotion.traces import ManifoldTrace, refi
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.validation import positive_count
 
 __all__ = [
     "ManifoldSearchResult",
@@ -398,6 +399,7 @@ def max_k_on_manifolds(
             message lists the valid names), or both ``objective`` and a ``measure`` other
             than ``"k"``.
     """
+    cloud_size = positive_count(cloud_size, "cloud_size")
     obj = resolve_objective(task, objective, measure)
     opt = SearchOptions() if options is None else options
     opt.check()

@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction, check_measure
+from fault_tolerant_design.validation import positive_count
 
 if TYPE_CHECKING:
     from fault_tolerant_design.engine.kinematics import Kinematics
@@ -124,6 +125,7 @@ def reach_position(cloud: FiberCloud, positions: FloatArray, starts: int = 16) -
     Returns:
         ``(P,)`` reached to 1e-6 m.
     """
+    starts = positive_count(starts, "starts")
     from fault_tolerant_design.analysis.selfmotion.ik import solve_ik
 
     P = positions.shape[0]

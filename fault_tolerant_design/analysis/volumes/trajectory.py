@@ -29,6 +29,7 @@ import numpy as np
 from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.validation import check_work, finite_float, integer, positive_count
 
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.engine.loading import RobotLike
@@ -36,6 +37,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = [
     "AXES",
+    "MAX_PATH_POINTS",
     "ManifoldSwitch",
     "TrajectoryResult",
     "manifold_switch",
@@ -49,6 +51,9 @@ AXES: dict[str, tuple[float, float, float]] = {
     "z": (0.0, 0.0, 1.0),
 }
 TECHNIQUES: tuple[str, ...] = ("manifolds", "gradient", "pseudoinverse")
+#: Most path points one trajectory evaluates: the local techniques walk the path one point after
+#: the other (an IK solve and an ascent each), so the count bounds the run time, not memory only.
+MAX_PATH_POINTS = 100_000
 
 
 @dataclass(frozen=True)
@@ -91,8 +96,15 @@ def _grid(span: tuple[float, float], ds: float) -> tuple[FloatArray, int]:
         raise InvalidArgumentError(
             f"the span must contain the design point 0 with lo < hi; got {lo}:{hi}", span
         )
-    if not (isinstance(ds, (int, float)) and ds > 0):
-        raise InvalidArgumentError(f"step must be > 0; got {ds!r}", ds)
+    ds = finite_float(ds, "step", minimum=0.0, open_minimum=True)
+    count = (hi - lo) / ds + 2  # an upper bound of the grid below, before it is built
+    if count > MAX_PATH_POINTS:
+        raise InvalidArgumentError(
+            f"span {lo:g}:{hi:g} at step {ds:g} gives about {count:.4g} path points; at most "
+            f"{MAX_PATH_POINTS} are walked (each is an IK solve per technique, in sequence); "
+            f"use a step >= {(hi - lo) / (MAX_PATH_POINTS - 2):.3g}",
+            ds,
+        )
     neg = np.arange(0.0, lo - 1e-12, -ds)[::-1]
     pos = np.arange(ds, hi + 1e-12, ds)
     s = np.concatenate([neg, pos])
@@ -183,7 +195,8 @@ def trace_trajectory(
         The :class:`TrajectoryResult`.
 
     Raises:
-        InvalidArgumentError: If the axis, span, spacing or a technique is invalid.
+        InvalidArgumentError: If the axis, span, spacing, a count or a technique is invalid, or
+            the path has more than :data:`MAX_PATH_POINTS` points.
         ModelError: If the arm does not have 7 joints.
     """
     from fault_tolerant_design.analysis.selfmotion.ascent import ascend_in_nullspace
@@ -198,6 +211,13 @@ def trace_trajectory(
             f"unknown technique {bad or techniques!r}; valid: {', '.join(TECHNIQUES)}", bad
         )
     s, i0 = _grid(span, ds)
+    n_starts = positive_count(n_starts, "n_starts")
+    ascent_steps = positive_count(ascent_steps, "ascent_steps")
+    check_work(
+        f"{s.size} path points x {len(techniques)} techniques x {n_starts} seeds",
+        s.size * len(techniques) * n_starts,
+        s.size * (n_starts + 1) * 1024.0 + positive_count(n_cloud, "n_cloud") * 256.0,
+    )
     ctx = prepare_volumes(robot, n_cloud=n_cloud, n_starts=n_starts, seed=seed)
     kin = ctx.kinematics
     qD = ctx.design_q
@@ -258,6 +278,7 @@ def manifold_switch(
     Raises:
         InvalidArgumentError: If the technique is not in the result or nothing moved.
     """
+    samples = integer(samples, "samples", minimum=2)
     from fault_tolerant_design.engine.kinematics import Kinematics
 
     if technique not in result.joint_step_rad:

@@ -25,7 +25,7 @@ from fault_tolerant_design.design.reach import maximize_distance
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 from fault_tolerant_design.seeds import make_rng, resolve_seed
-from fault_tolerant_design.validation import finite_float, positive_count
+from fault_tolerant_design.validation import finite_float, integer, positive_count
 
 __all__ = [
     "WorkspaceCloud",
@@ -124,6 +124,8 @@ def task_max_reach(
     Raises:
         InvalidArgumentError: If ``task`` is not an engine task.
     """
+    candidates = positive_count(candidates, "candidates")
+    iterations = integer(iterations, "iterations", minimum=0)
     if not isinstance(task, EngineTask):
         raise InvalidArgumentError(
             f"task_max_reach needs an engine task (analysis.selfmotion.task.as_task); got {type(task).__name__}",
