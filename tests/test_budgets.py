@@ -362,3 +362,32 @@ def test_adaptive_run_stops_at_its_cap_and_says_so() -> None:
     assert "STOPPED at the sample cap of 64 positions" in summary(last)
     fixed = list(iter_volumes(ctx, points=32))[-1]
     assert fixed.target_reached is None and "target_reached" not in fixed.to_dict()
+
+
+def test_text_jacobian_is_budgeted_by_its_size(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    f = tmp_path / "j.json"
+    f.write_text("[[1, 0, 0], [0, 1, 0]]")
+    assert load_jacobian(f).shape == (2, 3)
+    monkeypatch.setattr(validation, "available_memory_bytes", lambda: 100)
+    for suffix in (".json", ".csv"):
+        g = f.with_suffix(suffix)
+        g.write_text("1,0,0\n0,1,0\n" if suffix == ".csv" else f.read_text())
+        with pytest.raises(InvalidArgumentError, match="bytes of text"):
+            load_jacobian(g)
+
+
+@pytest.mark.parametrize(
+    ("argv", "match"),
+    [
+        (["--algorithm", "A", "--orientations", "4"], "--orientations is only read by"),
+        (["--technique", "gradient", "--effort", "2"], "--effort only tunes the manifold"),
+        (["--technique", "pseudoinverse", "--starts", "2", "--fiber-cloud", "9"], "them"),
+        (["--technique", "gradient", "--fiber-starts", "0"], "--fiber-starts"),
+    ],
+)
+def test_volume_options_the_run_would_ignore_are_refused(
+    argv: list[str], match: str, capfd: pytest.CaptureFixture[str]
+) -> None:
+    assert_refused(["volumes", "7r_eq98", *argv], capfd, match)

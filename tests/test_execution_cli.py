@@ -168,7 +168,7 @@ def test_permutations_and_volumes_same_json_on_a_local_cluster(tmp_path):
     )
 
     vol = ["volumes", "modified_arm", "--algorithm", "A", "--points", "8", "--cloud", "3000",
-           "--technique", "pseudoinverse", "--fiber-starts", "2", "--seed", "5", "--json"]  # fmt: skip
+           "--technique", "pseudoinverse", "--seed", "5", "--json"]  # fmt: skip
     ck = tmp_path / "vol"
     c = _ftd(*vol, "--checkpoint", str(ck))
     assert c.returncode == 0, c.stderr

@@ -14,6 +14,7 @@ import argparse
 from typing import TYPE_CHECKING
 
 from fault_tolerant_design.core.local_measures import LOCAL_MEASURES
+from fault_tolerant_design.errors import InvalidArgumentError
 
 from .common import (
     add_seed_option,
@@ -86,9 +87,9 @@ def _add_sample_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--orientations",
         type=positive_int,
-        default=8,
+        default=None,
         metavar="N_o",
-        help="orientations per position for Algorithm B (default 8)",
+        help="orientations per position for Algorithm B (default 8; Algorithm A has one)",
     )
 
 
@@ -121,14 +122,14 @@ def _add_search_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--starts",
         type=positive_int,
-        default=8,
+        default=None,
         metavar="S",
         help="cloud seeds per pose (default 8)",
     )
     p.add_argument(
         "--effort",
         type=positive_int,
-        default=1,
+        default=None,
         metavar="E",
         help="effort multiplier of every search: the manifold search, the 4-D fiber seeds and "
         "the fiber cloud (default 1; 2 must not move a result)",
@@ -136,7 +137,7 @@ def _add_search_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--fiber-starts",
         type=nonnegative_int,
-        default=128,
+        default=None,
         metavar="S",
         help="seeds per position for the 4-D fiber search of V_FT3d (default 128; 0: only the "
         "sampled orientations, as the reference)",
@@ -144,7 +145,7 @@ def _add_search_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--fiber-cloud",
         type=positive_int,
-        default=1_000_000,
+        default=None,
         metavar="F",
         help="random configurations the fiber search ranks by K (default 1000000)",
     )
@@ -183,6 +184,36 @@ def summary(r: VolumeResult) -> str:
     return "\n".join(lines)
 
 
+#: Options only the manifold technique reads (the local techniques start from the design
+#: configuration), with their defaults; and the default of --orientations (Algorithm B only).
+_SEARCH_DEFAULTS = {"starts": 8, "effort": 1, "fiber_starts": 128, "fiber_cloud": 1_000_000}
+_ORIENTATIONS = 8
+
+
+def _check_read_options(args: argparse.Namespace) -> None:
+    """Refuse options the chosen algorithm or technique would ignore; fill in the defaults."""
+    if args.algorithm == "A" and args.orientations is not None:
+        raise InvalidArgumentError(
+            "--orientations is only read by --algorithm B (Algorithm A samples one orientation "
+            "per position); drop it or use --algorithm B",
+            args.orientations,
+        )
+    given = [k for k in _SEARCH_DEFAULTS if getattr(args, k) is not None]
+    if args.technique != "manifolds" and given:
+        names = ", ".join("--" + k.replace("_", "-") for k in given)
+        raise InvalidArgumentError(
+            f"{names} only tune{'s' if len(given) == 1 else ''} the manifold search; "
+            f"--technique {args.technique} starts from the design configuration and ignores "
+            f"{'it' if len(given) == 1 else 'them'}",
+            given[0],
+        )
+    for k, v in _SEARCH_DEFAULTS.items():
+        if getattr(args, k) is None:
+            setattr(args, k, v)
+    if args.orientations is None:
+        args.orientations = _ORIENTATIONS
+
+
 def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.analysis.volumes.estimate import iter_volumes
     from fault_tolerant_design.analysis.volumes.setup import (
@@ -193,6 +224,7 @@ def run(args: argparse.Namespace) -> int:
     )
     from fault_tolerant_design.engine.loading import load_robot
 
+    _check_read_options(args)
     points = (args.points or 256) if args.target_ci is None else None
     if args.target_ci is not None:
         check_target_ci(args.target_ci)

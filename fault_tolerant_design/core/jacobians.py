@@ -282,6 +282,8 @@ def _read_jacobian_file(path: Path, s: str) -> Any:
         )
     if suffix == ".npy":
         _check_npy_header(path, s, size)
+    else:  # text: at most one number per two characters, each a Python float in a list
+        check_work(f"Jacobian file {s!r} ({size} bytes of text)", size // 2, size * 20.0)
     try:
         if suffix == ".npy":
             return np.load(path, allow_pickle=False)
