@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -87,30 +87,16 @@ class RobotAnalysis:
     ascent_starts: int = 0
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary."""
-        return {
-            "robot": self.robot,
-            "tool_frame": self.tool_frame,
-            "task": self.task,
-            "dof": self.dof,
-            "task_dim": self.task_dim,
-            "failures": self.failures,
-            "samples": self.samples,
-            "seed": self.seed,
-            "K_design": self.K_design,
-            "design_q_rad": self.design_q_rad,
-            "K_quantiles": dict(self.K_quantiles),
-            "K_mean": self.K_mean,
-            "K_mean_stderr": self.K_mean_stderr,
-            "critical_joint_counts": {str(k): v for k, v in self.critical_joint_counts.items()},
-            "K_best": self.K_best,
-            "q_best_rad": list(self.q_best_rad),
-            "zero_everywhere": self.zero_everywhere,
-            "reason": self.reason,
-            "rank_deficient_failures": [list(s) for s in self.rank_deficient_failures],
-            "max_sigma_after_failure": list(self.max_sigma_after_failure),
-            "ascent_starts": self.ascent_starts,
-        }
+        """JSON-ready dictionary (every field, in order; containers copied)."""
+        d = {f.name: getattr(self, f.name) for f in fields(self)}
+        d.update(
+            K_quantiles=dict(self.K_quantiles),
+            critical_joint_counts={str(k): v for k, v in self.critical_joint_counts.items()},
+            q_best_rad=list(self.q_best_rad),
+            rank_deficient_failures=[list(s) for s in self.rank_deficient_failures],
+            max_sigma_after_failure=list(self.max_sigma_after_failure),
+        )
+        return d
 
 
 def gradient_ascent(

@@ -12,7 +12,7 @@ the best optimum with the printed (98) or (99) after the best alignment.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -128,17 +128,9 @@ class PrintedComparison:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary."""
-        return {
-            "name": self.name,
-            "K_printed": self.K_printed,
-            "sigma_printed": self.sigma_printed.tolist(),
-            "objective_printed": self.objective_printed,
-            "K_best": self.K_best,
-            "distance": self.distance,
-            "max_entry_error": self.max_entry_error,
-            "columns": list(self.columns),
-            "beats": self.beats,
-        }
+        d = {f.name: getattr(self, f.name) for f in fields(self)}
+        d.update(sigma_printed=self.sigma_printed.tolist(), columns=list(self.columns))
+        return d
 
 
 def compare_with_printed(

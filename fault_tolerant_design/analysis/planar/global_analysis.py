@@ -10,7 +10,7 @@ point, joint motion per metre along the max-K configurations
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -96,29 +96,22 @@ class PlanarAnalysis:
     def to_dict(self) -> dict[str, object]:
         """JSON-ready dictionary (the ``ftd planar-analysis --json`` object)."""
         c = self.curve
-        return {
+        d: dict[str, object] = {
             "distance": c.distance.tolist(),
             "K_max": c.K_max.tolist(),
             "failure_sets": c.failure_sets.tolist(),
             "used_failure_sets": (c.failure_sets[c.used_sets]).tolist(),
             "sigma_after_failure": c.sigma_after_failure.T.tolist(),
             "K_local": self.K_local.tolist(),
-            "reach": self.reach,
-            "inner_radius": self.inner_radius,
-            "design_distance": self.design_distance,
-            "K_design": self.K_design,
-            "tolerance": self.tolerance,
-            "ft_intervals": [list(iv) for iv in self.ft_intervals],
-            "ft_workspace_pct": self.ft_workspace_pct,
-            "ft_workspace_pct_by_distance": self.ft_workspace_pct_by_distance,
-            "ft_smaller_piece_pct": self.ft_smaller_piece_pct,
-            "joint_motion_deg_per_m": self.joint_motion_deg_per_m,
-            "joint_motion_l1_deg_per_m": self.joint_motion_l1_deg_per_m,
-            "algorithmic_singularities": list(self.algorithmic_singularities),
-            "ft_workspace_pct_before_singularity": self.ft_workspace_pct_before_singularity,
-            "joint_motion_before_singularity": self.joint_motion_before_singularity,
-            "seed": c.seed,
         }
+        skip = ("curve", "path", "K_local")
+        d.update((f.name, getattr(self, f.name)) for f in fields(self) if f.name not in skip)
+        d.update(
+            ft_intervals=[list(iv) for iv in self.ft_intervals],
+            algorithmic_singularities=list(self.algorithmic_singularities),
+            seed=c.seed,
+        )
+        return d
 
 
 def _intervals(
