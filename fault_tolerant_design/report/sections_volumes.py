@@ -106,12 +106,15 @@ def _run(
     return last
 
 
+def _reach_comparison(robot: str, R_max: float, pub: Any) -> list[Comparison]:
+    """The R_max row (none where the reference withholds R_max)."""
+    if pub.get("R_max") is None:
+        return []
+    return [compare(f"{robot} R_max [m]", round(R_max, 2), pub["R_max"], 0.05, "printed to 0.1 m")]
+
+
 def _volume_comparisons(robot: str, r: Any, pub: Any) -> list[Comparison]:
-    out = (
-        [compare(f"{robot} R_max [m]", round(r.R_max, 2), pub["R_max"], 0.05, "printed to 0.1 m")]
-        if pub.get("R_max") is not None
-        else []
-    )
+    out = _reach_comparison(robot, r.R_max, pub)
     for k in _KEYS:
         tol = max(r.ci95_pct[k], 3.0)
         out.append(
@@ -188,16 +191,7 @@ def section_table_15(ctx: ReportContext) -> Section:
                 fiber_cloud=s["fiber_cloud"],
                 seed=ctx.derive_seed("t15", robot),
             )
-            if pub.get("R_max") is not None:
-                comps.append(
-                    compare(
-                        f"{robot} R_max [m]",
-                        round(vc.R_max, 2),
-                        pub["R_max"],
-                        0.05,
-                        "printed to 0.1 m",
-                    )
-                )
+            comps += _reach_comparison(robot, vc.R_max, pub)
             data[robot] = {"R_max": vc.R_max, "seed": vc.seed}
             continue
         r = _run(ctx, robot, "table15", points=s["t15_points"], target_ci=s.get("target_ci"))
