@@ -266,24 +266,13 @@ def _solve(
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         if method == "SLSQP":
-            res = minimize(
-                fun,
-                x0,
-                jac=True,
-                method="SLSQP",
-                constraints=[{"type": "eq", "fun": cfun, "jac": cjac}],
-                options={"maxiter": maxiter, "ftol": 1e-12},
-            )
-        else:
+            cons: list[Any] = [{"type": "eq", "fun": cfun, "jac": cjac}]
+            opts: dict[str, float] = {"maxiter": maxiter, "ftol": 1e-12}
+        else:  # "trust-constr"
             k = len(cfun(x0))
-            res = minimize(
-                fun,
-                x0,
-                jac=True,
-                method="trust-constr",
-                constraints=[NonlinearConstraint(cfun, np.zeros(k), np.zeros(k), jac=cjac)],
-                options={"maxiter": maxiter, "gtol": 1e-12, "xtol": 1e-14},
-            )
+            cons = [NonlinearConstraint(cfun, np.zeros(k), np.zeros(k), jac=cjac)]
+            opts = {"maxiter": maxiter, "gtol": 1e-12, "xtol": 1e-14}
+        res = minimize(fun, x0, jac=True, method=method, constraints=cons, options=opts)
     return np.asarray(res.x), res
 
 
