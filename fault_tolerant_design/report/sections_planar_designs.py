@@ -12,12 +12,10 @@ from numpy.typing import ArrayLike
 
 from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.design.catalog import catalog_dh
-from fault_tolerant_design.design.planar_designs import planar_designs
+from fault_tolerant_design.design.planar_designs import PlanarDesign, planar_designs
 from fault_tolerant_design.report import published as P
 from fault_tolerant_design.report.base import Comparison, ReportContext, Section, compare
-from fault_tolerant_design.report.figures import (
-    draw_planar_arms,
-)
+from fault_tolerant_design.report.figures import draw_planar_arms
 
 __all__ = [
     "section_table_2",
@@ -30,14 +28,24 @@ _SYMBOLS_4R = {"La": P.L_A, "Lb": P.L_B, "Lc": P.L_C, "Ld": P.L_D}
 
 
 def _symbols(lengths: ArrayLike, table: dict[str, float], scale: float = 1.0) -> str:
-    out = []
-    for a in np.asarray(lengths, dtype=np.float64):
-        name = next((k for k, v in table.items() if abs(a - v * scale) <= 1e-9), f"{a:.6g}")
-        out.append(name)
-    return ", ".join(out)
+    return ", ".join(
+        next((k for k, v in table.items() if abs(a - v * scale) <= 1e-9), f"{a:.6g}")
+        for a in np.asarray(lengths, dtype=np.float64)
+    )
 
 
 # --------------------------------------------------------------------------- Table 2, Fig 6
+def _design_data(d: PlanarDesign) -> dict[str, Any]:
+    """A design's row of the section data (angles [deg] to 9 decimals)."""
+    return {
+        "number": d.number,
+        "label": d.label,
+        "link_lengths": d.link_lengths,
+        "theta_deg": np.round(np.degrees(d.theta), 9),
+        "reach": d.reach,
+    }
+
+
 def section_table_2(ctx: ReportContext) -> Section:
     """Table 2: the four planar 3R arms of eq (32) and Fig 6."""
     designs = planar_designs(named_jacobian("eq32"))
@@ -66,15 +74,7 @@ def section_table_2(ctx: ReportContext) -> Section:
                     "angles: half a unit of the printed integer degree",
                 )
             )
-        data["designs"].append(
-            {
-                "number": d.number,
-                "label": d.label,
-                "link_lengths": d.link_lengths,
-                "theta_deg": np.round(theta, 9),
-                "reach": d.reach,
-            }
-        )
+        data["designs"].append(_design_data(d))
     names = [f"planar3r_{k}" for k in range(1, 5)]
     fig = draw_planar_arms(
         [catalog_dh(n) for n in names],
@@ -112,15 +112,7 @@ def section_table_3(ctx: ReportContext) -> Section:
                 "link lengths exact (L_a..L_d of Section 5.3) to 1e-9",
             )
         )
-        data["designs"].append(
-            {
-                "number": d.number,
-                "label": d.label,
-                "link_lengths": d.link_lengths,
-                "theta_deg": np.round(np.degrees(d.theta), 9),
-                "reach": d.reach,
-            }
-        )
+        data["designs"].append(_design_data(d))
     names = [f"planar4r_{k}" for k in range(1, 15)]
     fig = draw_planar_arms(
         [catalog_dh(n) for n in names],
