@@ -168,26 +168,22 @@ def _dh_markdown(dh: Any) -> str:
 def _table13(dh: Any) -> list[Comparison]:
     t = P.TABLE_13
     basis = "one unit of the last printed digit (four entries differ by one unit; docs/errata.md)"
-    da, dt = (
-        float(np.max(np.abs(wrap_angle(np.degrees(x) - np.array(t[key]), period=360.0))))
-        for x, key in ((dh.alpha, "alpha_deg"), (dh.theta, "theta_deg"))
-    )
-    dl = float(np.max(np.abs(dh.a - np.array(t["a"]))))
-    dd = float(np.max(np.abs(dh.d - np.array(t["d"]))))
-    return [
-        compare(
-            "Table 13 from the sweep: max abs(alpha - printed) [deg]", round(da, 3), 0.0, 1.0, basis
-        ),
-        compare(
-            "Table 13 from the sweep: max abs(theta - printed) [deg]", round(dt, 3), 0.0, 1.0, basis
-        ),
-        compare(
-            "Table 13 from the sweep: max abs(a - printed) [m]", round(dl, 4), 0.0, 0.01, basis
-        ),
-        compare(
-            "Table 13 from the sweep: max abs(d - printed) [m]", round(dd, 4), 0.0, 0.01, basis
-        ),
-    ]
+    comps = []
+    for key, unit, tol in (
+        ("alpha", "deg", 1.0),
+        ("theta", "deg", 1.0),
+        ("a", "m", 0.01),
+        ("d", "m", 0.01),
+    ):
+        ours = getattr(dh, key)
+        if unit == "deg":
+            diff = wrap_angle(np.degrees(ours) - np.array(t[key + "_deg"]), period=360.0)
+        else:
+            diff = ours - np.array(t[key])
+        item = f"Table 13 from the sweep: max abs({key} - printed) [{unit}]"
+        ours_max = round(float(np.max(np.abs(diff))), 3 if unit == "deg" else 4)
+        comps.append(compare(item, ours_max, 0.0, tol, basis))
+    return comps
 
 
 def _order_comparisons(jac: str, s: Any) -> tuple[list[Comparison], str]:
