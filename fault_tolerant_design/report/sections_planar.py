@@ -57,11 +57,8 @@ def _task(name: str) -> tuple[Any, np.ndarray]:
 
 def _curve_data(res: PlanarAnalysis) -> dict[str, Any]:
     d = res.to_dict()
-    for key in ("distance", "K_max", "K_local"):
+    for key in ("distance", "K_max", "K_local", "sigma_after_failure"):
         d[key] = np.round(np.asarray(d[key], dtype=np.float64), _ROUND).tolist()
-    d["sigma_after_failure"] = np.round(
-        np.asarray(d["sigma_after_failure"], dtype=np.float64), _ROUND
-    ).tolist()
     return d
 
 
