@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import as_jacobian, named_jacobian
+from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.design.dh_from_jacobian import (
     DEFAULT_REVOLUTE_TOLERANCE,
@@ -82,11 +82,6 @@ def column_orders(n: int, limit: int | None = None) -> Iterator[tuple[int, ...]]
     return itertools.islice(itertools.permutations(range(1, n + 1)), limit)
 
 
-def _projected(J: ArrayLike, tolerance: float) -> tuple[NDArray[np.float64], float]:
-    A = as_jacobian(J, batched=False)
-    return nearest_revolute_jacobian(A, tolerance=tolerance)
-
-
 def order_designs(
     J: ArrayLike,
     orders: list[tuple[int, ...]] | NDArray[np.int64],
@@ -108,7 +103,7 @@ def order_designs(
         NotRevoluteError: If a column is not revolute within ``tolerance``.
         InvalidArgumentError: If an order is not a permutation of ``1..n``.
     """
-    Jrev, _ = _projected(J, tolerance)
+    Jrev, _ = nearest_revolute_jacobian(J, tolerance=tolerance)
     return [dh_from_jacobian(Jrev, columns=[int(c) for c in o], exact=True).dh for o in orders]
 
 
@@ -272,7 +267,7 @@ def plan_column_orders(
         InvalidArgumentError: If ``limit``, ``cloud``, ``candidates``, ``chunk`` or the seed is
             invalid, or ``n > 9`` without ``limit``.
     """
-    Jrev, residual = _projected(J, tolerance)
+    Jrev, residual = nearest_revolute_jacobian(J, tolerance=tolerance)
     n = Jrev.shape[1]
     chunk = positive_count(chunk, "chunk")
     orders = np.array(list(column_orders(n, limit)), dtype=np.int64)
