@@ -264,12 +264,16 @@ def analyze_planar(
     )  # fmt: skip
     q_start = _path_start(task, curve, q_d, dp.index, failures=k, only=only, tol=tol)
     K_loc = local_K(task, curve, dp.index, q_start, failures=k, only=only, tol=max(tol, 1e-9))
-    ivs, pct_d, smaller = _ft_region(
-        task, curve, dp.K - tol, dp.radii, d0, failures=k, only=only,
-        rounds=bisection_rounds, starts=starts, seed=seed,
-    )  # fmt: skip
+    level = dp.K - tol  # the fault-tolerant distances: K_max >= level, boundaries bisected
+    cross = _bisect_crossings(
+        task, curve, level, failures=k, only=only, rounds=bisection_rounds, starts=starts, seed=seed
+    )
+    ivs = [iv for iv in _intervals(curve.distance, curve.K_max - level, cross) if iv[1] > iv[0]]
+    pct_d = float(100 * sum(b - a for a, b in ivs) / (r1 - r0))
+    piece = next((iv for iv in ivs if iv[0] - 1e-12 <= d0 <= iv[1] + 1e-12), None)
+    smaller = _area_pct([piece], r0, r1) if (len(ivs) > 1 and piece is not None) else None
     paths = _path_fields(
-        task, curve, curve.K_max >= dp.K - tol, k, only, tol, np.radians(jump_deg_per_m),
+        task, curve, curve.K_max >= level, k, only, tol, np.radians(jump_deg_per_m),
         jump_factor, motion=pct_d >= min_motion_pct, d0=d0, intervals=ivs, radii=dp.radii,
     )  # fmt: skip
     if progress is not None:
@@ -279,36 +283,6 @@ def analyze_planar(
         ft_intervals=tuple(ivs), ft_workspace_pct=_area_pct(ivs, r0, r1),
         ft_workspace_pct_by_distance=pct_d, ft_smaller_piece_pct=smaller, K_local=K_loc, **paths,
     )  # fmt: skip
-
-
-def _ft_region(
-    task: TaskKinematics,
-    curve: MaxKCurve,
-    level: float,
-    radii: tuple[float, float],
-    d0: float,
-    *,
-    failures: int,
-    only: Sequence[Sequence[int]] | None,
-    rounds: int,
-    starts: int,
-    seed: int | None,
-) -> tuple[list[tuple[float, float]], float, float | None]:
-    """The fault-tolerant distance intervals (``K_max >= level``, boundaries bisected).
-
-    Returns:
-        ``(intervals [m], share of the distance range [%], area [%] of the piece holding the
-        design distance d0 when there are several pieces, else None)``.
-    """
-    r0, r1 = radii
-    cross = _bisect_crossings(
-        task, curve, level, failures=failures, only=only, rounds=rounds, starts=starts, seed=seed
-    )
-    ivs = [iv for iv in _intervals(curve.distance, curve.K_max - level, cross) if iv[1] > iv[0]]
-    pct_d = float(100 * sum(b - a for a, b in ivs) / (r1 - r0))
-    piece = next((iv for iv in ivs if iv[0] - 1e-12 <= d0 <= iv[1] + 1e-12), None)
-    smaller = _area_pct([piece], r0, r1) if (len(ivs) > 1 and piece is not None) else None
-    return ivs, pct_d, smaller
 
 
 def _path_fields(
