@@ -38,6 +38,7 @@ numba loop per manifold (:func:`trace_compiled`, kernel in ``_tracer_kernel``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -270,7 +271,8 @@ def trace(
             break
         _advance(task, obj, opt, box, st, A, X, thr, P, radius, log if record else None)
     samples = _assemble(log, st.q0, np.where(ok0, k0, -np.inf), ok0) if record else ()
-    return _result(st, ok0, samples)
+    state = (st.q0, ok0, st.kbest, st.qbest, st.closed, st.ends, st.length, st.steps)
+    return _batch((*state, st.max_err, st.hit, st.qend), samples)
 
 
 def task_points(task: TaskKinematics, Q0: FloatArray, targets: ArrayLike | None) -> FloatArray:
@@ -282,24 +284,16 @@ def task_points(task: TaskKinematics, Q0: FloatArray, targets: ArrayLike | None)
     return np.broadcast_to(np.asarray(targets, dtype=np.float64), shape).copy()
 
 
-def _result(
-    st: _State, ok0: NDArray[np.bool_], samples: tuple[tuple[FloatArray, FloatArray], ...]
+def _batch(
+    arrays: tuple[Any, ...], samples: tuple[tuple[FloatArray, FloatArray], ...] = ()
 ) -> TraceBatch:
-    """The :class:`TraceBatch` of a finished numpy trace."""
-    return TraceBatch(
-        start=st.q0,
-        start_ok=ok0,
-        K_max=st.kbest,
-        q_max=st.qbest,
-        closed=st.closed,
-        end_codes=np.where(st.closed[:, None], 0, st.ends).astype(np.int8),
-        length=st.length,
-        steps=st.steps,
-        max_error=st.max_err,
-        probes_hit=st.hit,
-        samples=samples,
-        end_configurations=np.where(st.closed[:, None, None], np.nan, st.qend),
-    )
+    """The :class:`TraceBatch` of finished traces (numpy or compiled): ``arrays`` are the
+    start, start_ok, K_max, q_max, closed, end codes, length, steps, max_error, probes_hit and
+    end configurations; a closed trace keeps no end code and no end configuration."""
+    start, ok, K, Q, closed, ends, length, steps, err, hit, qend = arrays
+    codes = np.where(closed[:, None], 0, ends).astype(np.int8)
+    qend = np.where(closed[:, None, None], np.nan, qend)
+    return TraceBatch(start, ok, K, Q, closed, codes, length, steps, err, hit, samples, qend)
 
 
 def _advance(
@@ -461,16 +455,4 @@ def trace_compiled(
         d["joint_translations"], d["tool_rotation"], d["tool_translation"], options, lo, hi,
         lims, rm, thresholds, probes, float(radius), *out.values(),
     )  # fmt: skip
-    return TraceBatch(
-        start=out["start"],
-        start_ok=out["ok"],
-        K_max=out["K"],
-        q_max=out["Q"],
-        closed=out["closed"],
-        end_codes=np.where(out["closed"][:, None], 0, out["ends"]).astype(np.int8),
-        length=out["len"],
-        steps=out["steps"],
-        max_error=out["err"],
-        probes_hit=out["hit"],
-        end_configurations=np.where(out["closed"][:, None, None], np.nan, out["qend"]),
-    )
+    return _batch(tuple(out.values()))
