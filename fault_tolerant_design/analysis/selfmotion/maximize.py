@@ -23,6 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 from fault_tolerant_design.analysis.selfmotion.ik import project
 from fault_tolerant_design.analysis.selfmotion.objective import FailureSetMeasure, resolve_objective
 from fault_tolerant_design.analysis.selfmotion.task import TaskKinematics, task_limits
+from fault_tolerant_design.analysis.selfmotion.tracer import task_points
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction
 from fault_tolerant_design.errors import InvalidArgumentError
@@ -281,11 +282,7 @@ class _Climb:
         """The starts projected onto their task points (clamped into the joint limits)."""
         Q = np.array(Q0, dtype=np.float64, ndmin=2)
         N = len(Q)
-        X = (
-            task.point(Q)
-            if targets is None
-            else np.broadcast_to(np.asarray(targets, dtype=np.float64), (N, task.point_dim)).copy()
-        )
+        X = task_points(task, Q, targets)
         keep = obj.keep
         box = task_limits(task)
         pr = project(task, Q, X, tolerance=tolerance, limits=box)
