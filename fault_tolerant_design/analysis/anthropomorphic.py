@@ -35,6 +35,7 @@ from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.execution.job import chunk_rng
 from fault_tolerant_design.seeds import resolve_seed
 from fault_tolerant_design.validation import positive_count
 
@@ -173,12 +174,10 @@ def sizing_sweep(
     a = np.array([float(x) for x in a_values for _ in fractions])
     d7 = np.array([float(x) * float(f) for x in a_values for f in fractions])
     kins = [_kin(modified_arm(ai, di)) for ai, di in zip(a, d7, strict=True)]
-    n_chunks = -(-configurations // chunk)
-    children = np.random.SeedSequence(seed).spawn(n_chunks)
     S1, S2, N = np.zeros(len(a)), np.zeros(len(a)), 0
-    for c, ss in enumerate(children):
+    for c in range(-(-configurations // chunk)):
         size = min(chunk, configurations - c * chunk)
-        s1, s2, k = sigma_mean_chunk(kins, np.random.default_rng(ss), size)
+        s1, s2, k = sigma_mean_chunk(kins, chunk_rng(seed, c), size)
         S1, S2, N = S1 + s1, S2 + s2, N + k
         if progress is not None:
             progress(size)
@@ -201,8 +200,11 @@ def sizing_sweep(
 
 
 def _ascend_best(
-    kin: Kinematics, Q: FloatArray, K: FloatArray, starts: int, iterations: int
+    kin: Kinematics, Q: FloatArray, starts: int, iterations: int
 ) -> tuple[float, FloatArray]:
+    """``K + I`` ascents from the ``starts`` configurations of ``Q`` with the largest ``K``;
+    the best ``K`` reached and its configuration."""
+    K = np.asarray(kin.fault_tolerance(Q))
     idx = np.argsort(-K, kind="stable")[:starts]
     res = ascend_in_nullspace(kin, Q[idx], "K+I", max_iterations=iterations)
     Ka = np.asarray(kin.fault_tolerance(res.q))
@@ -265,26 +267,22 @@ def d7_sweep(
     Q = np.random.default_rng(full_ss).uniform(-np.pi, np.pi, size=(cloud, 7))
     Qh = np.random.default_rng(half_ss).uniform(-np.pi, np.pi, size=(max(1, cloud // 2), 7))
     d7 = np.array([float(x) for x in d7_values])
-    Ks, Kh, qs = [], [], []
+    best = []
     for dv in d7:
         kin = _kin(modified_arm(a, float(dv)))
-        K = np.asarray(kin.fault_tolerance(Q))
-        k_full, q_full = _ascend_best(kin, Q, K, starts, iterations)
-        Kq = np.asarray(kin.fault_tolerance(Qh))
-        k_half, _ = _ascend_best(kin, Qh, Kq, max(1, starts // 2), iterations)
-        Ks.append(k_full)
-        Kh.append(k_half)
-        qs.append(q_full)
+        k_full, q_full = _ascend_best(kin, Q, starts, iterations)
+        k_half, _ = _ascend_best(kin, Qh, max(1, starts // 2), iterations)
+        best.append((k_full, k_half, q_full))
         if progress is not None:
             progress(1)
-    Karr = np.array(Ks)
+    Ks, Kh, qs = (np.array(x) for x in zip(*best, strict=True))
     return D7Sweep(
         a=float(a),
         d7=d7,
-        K=Karr,
-        K_half=np.array(Kh),
-        q=np.array(qs),
-        chosen=int(np.argmax(Karr)),
+        K=Ks,
+        K_half=Kh,
+        q=qs,
+        chosen=int(np.argmax(Ks)),
         cloud=cloud,
         starts=starts,
         seed=int(seed),
@@ -372,13 +370,9 @@ def anthropomorphic_study(
     t18 = _kin(modified_arm(2.0, 1.1))
     K125 = float(t18.fault_tolerance(np.deg2rad([0, 23, 132, 316, 307, 273, 114])))
     pk = _kin(PA10)
-    rng = np.random.default_rng(np.random.SeedSequence(sz.seed).spawn(1)[0])
-    s1, _, nn = sigma_mean_chunk([pk], rng, min(configurations, _CHUNK))
-    Qc = np.random.default_rng(np.random.SeedSequence(sz.seed).spawn(1)[0]).uniform(
-        -np.pi, np.pi, size=(cloud, 7)
-    )
-    Kp = np.asarray(pk.fault_tolerance(Qc))
-    pbest, _ = _ascend_best(pk, Qc, Kp, starts, 200)
+    s1, _, nn = sigma_mean_chunk([pk], chunk_rng(sz.seed, 0), min(configurations, _CHUNK))
+    Qc = chunk_rng(sz.seed, 0).uniform(-np.pi, np.pi, size=(cloud, 7))
+    pbest, _ = _ascend_best(pk, Qc, starts, 200)
     return AnthropomorphicStudy(
         sizing=sz,
         d7=dw,

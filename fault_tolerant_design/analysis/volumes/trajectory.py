@@ -223,9 +223,8 @@ def trace_trajectory(
             continue
         up = _walk(kin, qD, X[i0:], RD, fns[t])
         dn = _walk(kin, qD, X[i0::-1], RD, fns[t])
-        Qs[t] = np.concatenate([dn[0][::-1], up[0][1:]])
-        Ks[t] = np.concatenate([dn[1][::-1], up[1][1:]])
-        steps[t] = np.concatenate([dn[2][::-1], up[2][1:]])
+        both = (np.concatenate([d[::-1], u[1:]]) for d, u in zip(dn, up, strict=True))
+        Qs[t], Ks[t], steps[t] = both
     return TrajectoryResult(ctx.robot_name, axis, s, np.asarray(xD), Ks, steps, Qs, ctx.seed)
 
 
