@@ -37,6 +37,7 @@ import numpy as np
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.measures import sigma_after_failure, singular_values
 from fault_tolerant_design.errors import InvalidArgumentError, UnknownNameError
+from fault_tolerant_design.execution.job import chunk_rng
 from fault_tolerant_design.seeds import resolve_seed
 from fault_tolerant_design.validation import positive_count
 
@@ -376,13 +377,12 @@ def synthesize(
     _check_shape(rows, joints)
     starts = positive_count(starts, "starts")
     seed = resolve_seed(seed)
-    children = np.random.SeedSequence(seed).spawn(int(starts))
     out = []
-    for i, ss in enumerate(children):
+    for i in range(starts):
         out.append(
             synthesize_start(
                 i,
-                np.random.default_rng(ss),
+                chunk_rng(seed, i),
                 rows=rows,
                 joints=joints,
                 approach=approach,
