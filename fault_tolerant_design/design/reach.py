@@ -22,7 +22,7 @@ chunks, so the execution layer can run the sweep chunked; :func:`max_reach` runs
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -294,11 +294,6 @@ def combine_reach(
     )
 
 
-def _chunks(D: int, size: int) -> Iterator[slice]:
-    for lo in range(0, D, size):
-        yield slice(lo, min(D, lo + size))
-
-
 def max_reach(
     designs: Sequence[DHTable] | tuple[ArrayLike, ArrayLike, ArrayLike],
     *,
@@ -332,8 +327,8 @@ def max_reach(
     seed = resolve_seed(seed)
     Q = reach_cloud(params.shape[2], cloud, seed)
     parts = []
-    for sl in _chunks(params.shape[0], chunk):
-        parts.append(max_reach_chunk(params[sl], Q, candidates=candidates))
+    for lo in range(0, params.shape[0], chunk):
+        parts.append(max_reach_chunk(params[lo : lo + chunk], Q, candidates=candidates))
         if progress is not None:
-            progress(sl.stop - sl.start)
+            progress(len(parts[-1][0]))
     return combine_reach(parts, cloud=int(cloud), candidates=candidates, seed=seed)
