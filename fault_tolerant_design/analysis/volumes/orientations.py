@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fault_tolerant_design.arrays import FloatArray
+from fault_tolerant_design.arrays import BoolArray, FloatArray
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.validation import positive_count
 
@@ -134,6 +134,16 @@ def parameterized_quaternions(
     return ParameterizedSample(_polar_to_quaternion(ang), ang, w, box)
 
 
+def _mask(sample: ParameterizedSample, achievable: ArrayLike) -> BoolArray:
+    """``achievable`` as a bool mask of the sample's shape (raises on another shape)."""
+    a = np.asarray(achievable, dtype=bool)
+    if a.shape != sample.weights.shape:
+        raise InvalidArgumentError(
+            f"achievable must have shape {sample.weights.shape}; got {a.shape}", a.shape
+        )
+    return a
+
+
 def orientation_volume_parameterized(sample: ParameterizedSample, achievable: ArrayLike) -> float:
     """Orientation volume by eq 104, ``vol(box) / N_o * sum_{achievable} sin^2 psi sin phi`` [rad^3].
 
@@ -142,11 +152,7 @@ def orientation_volume_parameterized(sample: ParameterizedSample, achievable: Ar
     Raises:
         InvalidArgumentError: If ``achievable`` does not have one entry per sample.
     """
-    a = np.asarray(achievable, dtype=bool)
-    if a.shape != sample.weights.shape:
-        raise InvalidArgumentError(
-            f"achievable must have shape {sample.weights.shape}; got {a.shape}", a.shape
-        )
+    a = _mask(sample, achievable)
     return float(sample.box.volume * np.sum(sample.weights[a]) / a.size)
 
 
@@ -159,11 +165,7 @@ def refined_box(sample: ParameterizedSample, achievable: ArrayLike) -> AngleBox:
     Raises:
         InvalidArgumentError: If no sample is achievable or the mask has the wrong shape.
     """
-    a = np.asarray(achievable, dtype=bool)
-    if a.shape != sample.weights.shape:
-        raise InvalidArgumentError(
-            f"achievable must have shape {sample.weights.shape}; got {a.shape}", a.shape
-        )
+    a = _mask(sample, achievable)
     if not a.any():
         raise InvalidArgumentError("no achievable orientation to refine around", 0)
     full = AngleBox.full()
