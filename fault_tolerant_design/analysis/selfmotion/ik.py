@@ -29,6 +29,7 @@ from fault_tolerant_design.core.nullspace import damped_least_squares
 from fault_tolerant_design.engine.forward import Task
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.validation import positive_count
 
 __all__ = [
     "IKResult",
@@ -65,10 +66,7 @@ def _check(gain: float, damping: float, max_iterations: int, tolerance: float) -
         raise InvalidArgumentError(f"gain K_p must be in (0, 1]; got {gain!r}", gain)
     if not (isinstance(damping, (int, float)) and damping >= 0):
         raise InvalidArgumentError(f"damping must be a number >= 0; got {damping!r}", damping)
-    if not (isinstance(max_iterations, (int, np.integer)) and max_iterations >= 1):
-        raise InvalidArgumentError(
-            f"max_iterations must be a positive integer; got {max_iterations!r}", max_iterations
-        )
+    positive_count(max_iterations, "max_iterations")
     if not (isinstance(tolerance, (int, float)) and tolerance > 0):
         raise InvalidArgumentError(f"tolerance must be > 0; got {tolerance!r}", tolerance)
 

@@ -15,10 +15,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Literal, get_args
 
-import numpy as np
-
 from fault_tolerant_design.analysis.selfmotion.trace_options import TraceOptions
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.validation import positive_count
 
 __all__ = [
     "SEARCH_MODES",
@@ -80,9 +79,7 @@ class SearchOptions:
     def check(self) -> None:
         """Raise :class:`InvalidArgumentError` on a non-positive count."""
         for name in ("effort", "seeds_per_effort", "confirmations"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-                raise InvalidArgumentError(f"{name} must be a positive integer; got {v!r}", v)
+            positive_count(getattr(self, name), name)
         self.trace.check()
 
     @property
