@@ -91,10 +91,7 @@ def default_prismatic_stroke(dh: DHTable) -> float:
 
 def _f(x: float) -> str:
     """Shortest round-tripping decimal of a float (exact in the URDF)."""
-    x = float(x)
-    if x == 0.0:
-        return "0"
-    return repr(x)
+    return "0" if float(x) == 0.0 else repr(float(x))
 
 
 def _xyz_rpy(xyz: tuple[float, float, float], rpy: tuple[float, float, float]) -> str:
@@ -121,17 +118,16 @@ def _geometry_block(
     return lines
 
 
-def _shapes(
-    name: str, shapes: list[tuple[str, str, str, str]], with_inertial: bool, mass: float
-) -> list[str]:
-    """A link with (label, origin, geometry, material) shapes as visual and collision."""
+def _shapes(name: str, shapes: list[tuple[str, str, str, str]], with_inertial: bool) -> list[str]:
+    """A link with (label, origin, geometry, material) shapes as visual and collision (the
+    inertial, when asked for, of 1 kg)."""
     lines = [f'  <link name="{name}">']
     if with_inertial:
-        inertia = f"{_f(mass * 1e-2)}"
+        inertia = "0.01"
         lines += [
             "    <inertial>",
             '      <origin xyz="0 0 0" rpy="0 0 0"/>',
-            f'      <mass value="{_f(mass)}"/>',
+            '      <mass value="1.0"/>',
             f'      <inertia ixx="{inertia}" ixy="0" ixz="0" iyy="{inertia}" iyz="0" izz="{inertia}"/>',
             "    </inertial>",
         ]
@@ -253,13 +249,13 @@ def _links(dh: DHTable, r: float) -> list[str]:
         f'<box size="{_f(6 * r)} {_f(6 * r)} {_f(r)}"/>',
         "ftd_base",
     )
-    out = _shapes("base_link", [base], with_inertial=False, mass=1.0)
+    out = _shapes("base_link", [base], with_inertial=False)
     for i in range(dh.n):
         theta = float(dh.theta[i]) if dh.prismatic[i] else None
         shapes = _link_shapes(float(dh.a[i]), float(dh.d[i]), r, theta)
-        out += _shapes(f"link_{i + 1}", shapes, with_inertial=True, mass=1.0)
+        out += _shapes(f"link_{i + 1}", shapes, with_inertial=True)
     tip = ("tip", _xyz_rpy((0, 0, 0), (0, 0, 0)), f'<sphere radius="{_f(1.2 * r)}"/>', "ftd_tool")
-    return out + _shapes(TOOL_FRAME, [tip], with_inertial=False, mass=1.0)
+    return out + _shapes(TOOL_FRAME, [tip], with_inertial=False)
 
 
 def _dh_origin(dh: DHTable, i: int) -> str:
