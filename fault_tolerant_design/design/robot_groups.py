@@ -29,7 +29,6 @@ from fault_tolerant_design.design.twist_constraints import (
     perpendicular_beta_previous,
     round_deg,
 )
-from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.validation import finite_float
 
 __all__ = [
@@ -205,12 +204,7 @@ def group8_arms(beta1: float) -> list[GroupArm]:
     Raises:
         InvalidArgumentError: If ``beta1`` is not a finite number.
     """
-    try:
-        b1 = float(beta1)
-    except (TypeError, ValueError):
-        raise InvalidArgumentError(f"beta1 must be a number [rad]; got {beta1!r}", beta1) from None
-    if not math.isfinite(b1):
-        raise InvalidArgumentError(f"beta1 must be finite; got {beta1!r}", beta1)
+    b1 = finite_float(beta1, "beta1 [rad]")
     out = []
     for k2, k3, k4 in itertools.product((0, 1), repeat=3):
         b2 = perpendicular_beta(1, b1)[k2]
