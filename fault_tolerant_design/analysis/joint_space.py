@@ -20,9 +20,8 @@ from fault_tolerant_design.core.measures import failure_sets
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.engine.loading import load_robot
 from fault_tolerant_design.engine.model import RobotModel
-from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import resolve_seed
-from fault_tolerant_design.validation import positive_count
+from fault_tolerant_design.validation import integer, positive_count
 
 __all__ = ["QUANTILES", "RobotAnalysis", "analyze", "gradient_ascent"]
 
@@ -188,8 +187,7 @@ def analyze(
         UnknownNameError: If ``robot`` cannot be resolved.
     """
     samples = positive_count(samples, "samples")
-    if not isinstance(starts, (int, np.integer)) or starts < 0:
-        raise InvalidArgumentError(f"starts must be a non-negative integer; got {starts!r}", starts)
+    integer(starts, "starts", minimum=0)
     rob = load_robot(robot, tool_frame)
     task = rob.task if task is None else task
     kin = Kinematics(rob, task)  # type: ignore[arg-type]

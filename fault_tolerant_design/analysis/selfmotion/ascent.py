@@ -20,6 +20,7 @@ from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.nullspace import project_gradient
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.validation import finite_float, integer
 
 __all__ = ["AscentResult", "ValueAndGradient", "ascend_in_nullspace"]
 
@@ -112,12 +113,8 @@ def ascend_in_nullspace(
     Raises:
         InvalidArgumentError: If an argument is invalid.
     """
-    if not (isinstance(step, (int, float)) and step > 0):
-        raise InvalidArgumentError(f"step must be > 0; got {step!r}", step)
-    if not (isinstance(max_iterations, (int, np.integer)) and max_iterations >= 0):
-        raise InvalidArgumentError(
-            f"max_iterations must be >= 0; got {max_iterations!r}", max_iterations
-        )
+    finite_float(step, "step", minimum=0.0, open_minimum=True)
+    integer(max_iterations, "max_iterations", minimum=0)
     f = objective if callable(objective) else _by_name(kin, objective, failures, tie_tolerance)
     task = EngineTask(kin)
     Q = kinematics_angles(kin, Q0)

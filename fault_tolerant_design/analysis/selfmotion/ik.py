@@ -29,7 +29,7 @@ from fault_tolerant_design.core.nullspace import damped_least_squares
 from fault_tolerant_design.engine.forward import Task
 from fault_tolerant_design.engine.kinematics import Kinematics
 from fault_tolerant_design.errors import InvalidArgumentError
-from fault_tolerant_design.validation import positive_count
+from fault_tolerant_design.validation import finite_float, positive_count
 
 __all__ = [
     "IKResult",
@@ -62,13 +62,10 @@ class Projection:
 
 
 def _check(gain: float, damping: float, max_iterations: int, tolerance: float) -> None:
-    if not (isinstance(gain, (int, float)) and 0 < gain <= 1):
-        raise InvalidArgumentError(f"gain K_p must be in (0, 1]; got {gain!r}", gain)
-    if not (isinstance(damping, (int, float)) and damping >= 0):
-        raise InvalidArgumentError(f"damping must be a number >= 0; got {damping!r}", damping)
+    finite_float(gain, "gain K_p", minimum=0.0, maximum=1.0, open_minimum=True)
+    finite_float(damping, "damping", minimum=0.0)
     positive_count(max_iterations, "max_iterations")
-    if not (isinstance(tolerance, (int, float)) and tolerance > 0):
-        raise InvalidArgumentError(f"tolerance must be > 0; got {tolerance!r}", tolerance)
+    finite_float(tolerance, "tolerance", minimum=0.0, open_minimum=True)
 
 
 def project(
