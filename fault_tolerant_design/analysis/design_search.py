@@ -20,9 +20,8 @@ from fault_tolerant_design.analysis.workspace.estimate import WorkspaceOptions, 
 from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
 from fault_tolerant_design.design.positioning import positioning_design
 from fault_tolerant_design.design.robot_groups import group8_arms
-from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import resolve_seed
-from fault_tolerant_design.validation import positive_count
+from fault_tolerant_design.validation import finite_float, positive_count
 
 __all__ = ["Group8Search", "evaluate_design", "search_group8"]
 
@@ -95,10 +94,7 @@ def search_group8(
     Raises:
         InvalidArgumentError: On a bad step, count or seed.
     """
-    if not (isinstance(beta1_step_deg, (int, float)) and 0 < beta1_step_deg <= 180):
-        raise InvalidArgumentError(
-            f"beta1_step_deg must be in (0, 180]; got {beta1_step_deg!r}", beta1_step_deg
-        )
+    finite_float(beta1_step_deg, "beta1_step_deg", minimum=0.0, maximum=180.0, open_minimum=True)
     refine_top = positive_count(refine_top, "refine_top")
     seed_used = resolve_seed(seed)
     grid: list[tuple[float, tuple[int, int, int], float]] = []

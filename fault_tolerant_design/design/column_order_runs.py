@@ -24,7 +24,6 @@ from fault_tolerant_design.design.column_orders import (
     plan_chunk,
     plan_column_orders,
 )
-from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.execution import (
     ChunkedJob,
     ExecutionConfig,
@@ -35,6 +34,7 @@ from fault_tolerant_design.execution import (
     arrays_sha256,
     run_chunked,
 )
+from fault_tolerant_design.validation import finite_float
 
 __all__ = ["ColumnOrderOptions", "column_order_job", "run_column_order_sweep"]
 
@@ -114,10 +114,7 @@ def run_column_order_sweep(
             unreachable scheduler.
         InputFileError: If a checkpoint cannot be written or read.
     """
-    if not (isinstance(tie_tolerance, (int, float)) and tie_tolerance >= 0):
-        raise InvalidArgumentError(
-            f"tie_tolerance must be a number >= 0; got {tie_tolerance!r}", tie_tolerance
-        )
+    finite_float(tie_tolerance, "tie_tolerance", minimum=0.0)
     plan = plan_column_orders(J, **plan_kwargs)
     parts, timings = run_chunked(column_order_job(plan), execution, progress=monitor)
     return finish_sweep(plan, parts, tie_tolerance=tie_tolerance), timings

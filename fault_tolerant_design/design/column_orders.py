@@ -40,7 +40,7 @@ from fault_tolerant_design.design.reach import (
 )
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import resolve_seed
-from fault_tolerant_design.validation import positive_count
+from fault_tolerant_design.validation import finite_float, positive_count
 
 __all__ = [
     "DEFAULT_TIE_TOLERANCE",
@@ -300,10 +300,7 @@ def finish_sweep(
     Raises:
         InvalidArgumentError: If ``tie_tolerance`` is not a number >= 0.
     """
-    if not (isinstance(tie_tolerance, (int, float)) and tie_tolerance >= 0):
-        raise InvalidArgumentError(
-            f"tie_tolerance must be a number >= 0; got {tie_tolerance!r}", tie_tolerance
-        )
+    finite_float(tie_tolerance, "tie_tolerance", minimum=0.0)
     R_all = np.concatenate([p["R_max"] for p in parts])
     chosen, ties = _choose(R_all, float(tie_tolerance))
     return ColumnOrderSweep(
@@ -360,10 +357,7 @@ def sweep_column_orders(
         InvalidArgumentError: If ``limit``, ``cloud``, ``candidates``, ``chunk``, the seed or
             ``tie_tolerance`` is invalid, or ``n > 9`` without ``limit``.
     """
-    if not (isinstance(tie_tolerance, (int, float)) and tie_tolerance >= 0):
-        raise InvalidArgumentError(
-            f"tie_tolerance must be a number >= 0; got {tie_tolerance!r}", tie_tolerance
-        )
+    finite_float(tie_tolerance, "tie_tolerance", minimum=0.0)
     plan = plan_column_orders(
         J, limit=limit, cloud=cloud, candidates=candidates, seed=seed, tolerance=tolerance,
         chunk=chunk,

@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 from fault_tolerant_design.design.positioning import positioning_design
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.report.figures import pyplot, save_png
+from fault_tolerant_design.validation import finite_float
 
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
@@ -46,10 +47,7 @@ def link_parameter_grid(
     Raises:
         InvalidArgumentError: If ``resolution_deg`` is out of range.
     """
-    if not (isinstance(resolution_deg, (int, float)) and 0 < resolution_deg <= 90):
-        raise InvalidArgumentError(
-            f"resolution_deg must be in (0, 90]; got {resolution_deg!r}", resolution_deg
-        )
+    finite_float(resolution_deg, "resolution_deg", minimum=0.0, maximum=90.0, open_minimum=True)
     b = np.arange(0.0, 360.0 + 1e-9, float(resolution_deg))
     alpha = np.empty((b.size, b.size))
     a1 = np.empty((b.size, b.size))

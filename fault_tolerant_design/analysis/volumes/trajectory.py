@@ -29,6 +29,7 @@ import numpy as np
 from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.validation import finite_float
 
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design.engine.loading import RobotLike
@@ -91,8 +92,7 @@ def _grid(span: tuple[float, float], ds: float) -> tuple[FloatArray, int]:
         raise InvalidArgumentError(
             f"the span must contain the design point 0 with lo < hi; got {lo}:{hi}", span
         )
-    if not (isinstance(ds, (int, float)) and ds > 0):
-        raise InvalidArgumentError(f"step must be > 0; got {ds!r}", ds)
+    finite_float(ds, "step", minimum=0.0, open_minimum=True)
     neg = np.arange(0.0, lo - 1e-12, -ds)[::-1]
     pos = np.arange(ds, hi + 1e-12, ds)
     s = np.concatenate([neg, pos])

@@ -232,8 +232,7 @@ def workspace_setup(
     n_cloud = positive_count(n_cloud, "n_cloud")
     effort = positive_count(effort, "effort")
     chunk_size = positive_count(chunk_size, "chunk_size")
-    if not (isinstance(gamma, (int, float)) and 0.0 < gamma <= 1.0):
-        raise InvalidArgumentError(f"gamma must be in (0, 1]; got {gamma!r}", gamma)
+    finite_float(gamma, "gamma", minimum=0.0, maximum=1.0, open_minimum=True)
     fn = check_measure(measure)
     mode = check_search_mode(search)
     if k_max is not None:
