@@ -18,8 +18,8 @@ from fault_tolerant_design.analysis.selfmotion.ik import project
 from fault_tolerant_design.analysis.selfmotion.search_options import SearchOptions
 from fault_tolerant_design.analysis.selfmotion.task import TaskKinematics, task_limits
 from fault_tolerant_design.arrays import FloatArray
-from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import resolve_seed
+from fault_tolerant_design.validation import integer
 
 __all__ = [
     "SeedCloud",
@@ -67,10 +67,9 @@ def seed_cloud(task: TaskKinematics, count: int, *, seed: int | None = None) -> 
     """
     from scipy.spatial import cKDTree
 
-    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 2:
-        raise InvalidArgumentError(f"cloud size must be an integer >= 2; got {count!r}", count)
+    count = integer(count, "cloud size", minimum=2)
     seed_used = resolve_seed(seed)
-    Q = task.random_angles(int(count), seed_used)
+    Q = task.random_angles(count, seed_used)
     X = np.concatenate([task.point(Q[i : i + 8192]) for i in range(0, len(Q), 8192)])
     scale = float(np.sqrt(np.mean(np.sum(X[:, :3] ** 2, axis=1)))) if X.shape[1] == 12 else 1.0
     F = X.copy()
