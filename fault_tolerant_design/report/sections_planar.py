@@ -50,11 +50,6 @@ def _settings(ctx: ReportContext, dof: int = 4) -> dict[str, Any]:
     return {"distances": 200, "starts": 8, "cloud_size": 10000}
 
 
-def _task(name: str) -> tuple[Any, np.ndarray]:
-    task, q, _ = load_planar_task(name)
-    return task, q
-
-
 def _curve_data(res: PlanarAnalysis) -> dict[str, Any]:
     d = res.to_dict()
     for key in ("distance", "K_max", "K_local", "sigma_after_failure"):
@@ -75,7 +70,7 @@ def section_planar3r_global(ctx: ReportContext) -> Section:
     with ctx.steps(4 * 5, "planar 3R max-K curves") as advance:
         for k in range(4):
             name = f"planar3r_{k + 1}"
-            task, q = _task(name)
+            task, q, _ = load_planar_task(name)
             seed = ctx.derive_seed("planar3r", name)
             res = analyze_planar(task, q, seed=seed, progress=advance, **st)
             fig = plot_planar_analysis(
@@ -160,7 +155,7 @@ def _flat_region_scan(ctx: ReportContext, st: _FlatSettings) -> _FlatScan:
     """Max sigma_2 with joint 3 locked on a coarse grid, refined around each edge of the region."""
     n_fine, starts, cloud, seed = st.n_fine, st.starts, st.cloud, st.seed
     with ctx.steps(3, "Section 4.5 flat region") as advance:
-        task, _ = _task("planar3r_3")
+        task, _, _ = load_planar_task("planar3r_3")
 
         def curve(d: NDArray[np.float64]) -> NDArray[np.float64]:
             c = max_k_curve(task, d, only=[[3]], starts=starts, cloud_size=cloud, seed=seed)
@@ -276,7 +271,7 @@ def _table_4_analyses(
     with ctx.steps(14 * 5, "Table 4: planar 4R analyses") as advance:
         for k in range(1, 15):
             name = f"planar4r_{k}"
-            task, q = _task(name)
+            task, q, _ = load_planar_task(name)
             seed = ctx.derive_seed("table4", name)
             res = analyze_planar(task, q, seed=seed, progress=advance, **st)
             results.append(res)
