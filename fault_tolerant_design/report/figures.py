@@ -70,6 +70,16 @@ def _planar_axes(ax: Axes, pts: NDArray[np.float64], color: str = "k", label: st
     ax.plot(pts[-1, 0], pts[-1, 1], "s", color=color, ms=5)
 
 
+def _planar_panel(ax: Axes, r: float, title: str) -> None:
+    """The base marker, equal axes of half-width ``r`` [m], the title and a grid."""
+    ax.plot(0, 0, "k^", ms=9)
+    ax.set_aspect("equal")
+    ax.set_xlim(-r, r)
+    ax.set_ylim(-r, r)
+    ax.set_title(title, fontsize=9)
+    ax.grid(alpha=0.3)
+
+
 def draw_planar_arms(
     arms: Sequence[DHTable], labels: Sequence[str], path: str | Path, *, title: str = ""
 ) -> Path:
@@ -95,14 +105,8 @@ def draw_planar_arms(
             continue
         pts = _joint_points(arms[k])
         _planar_axes(ax, pts)
-        ax.plot(0, 0, "k^", ms=9)
-        ax.set_title(labels[k], fontsize=9)
-        ax.set_aspect("equal")
-        r = float(np.max(np.abs(pts[:, :2]))) * 1.15 + 0.1
-        ax.set_xlim(-r, r)
-        ax.set_ylim(-r, r)
+        _planar_panel(ax, float(np.max(np.abs(pts[:, :2]))) * 1.15 + 0.1, labels[k])
         ax.tick_params(labelsize=7)
-        ax.grid(alpha=0.3)
     if title:
         fig.suptitle(title)
     return save_png(fig, path)
@@ -144,12 +148,7 @@ def draw_planar_configurations(
             name = legend[j] if j < len(legend) else ""
             _planar_axes(ax, pts, colors[j % len(colors)], name)
             r = max(r, float(np.max(np.abs(pts[:, :2]))) * 1.15)
-        ax.plot(0, 0, "k^", ms=9)
-        ax.set_aspect("equal")
-        ax.set_xlim(-r, r)
-        ax.set_ylim(-r, r)
-        ax.set_title(lab, fontsize=9)
-        ax.grid(alpha=0.3)
+        _planar_panel(ax, r, lab)
         if legend:
             ax.legend(fontsize=7, loc="lower left")
     if title:
