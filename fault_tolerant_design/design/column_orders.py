@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import as_jacobian, named_jacobian
+from fault_tolerant_design.core.jacobians import named_jacobian
 from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.design.dh_from_jacobian import (
     DEFAULT_REVOLUTE_TOLERANCE,
@@ -40,7 +40,7 @@ from fault_tolerant_design.design.reach import (
 )
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.seeds import resolve_seed
-from fault_tolerant_design.validation import check_work, positive_count
+from fault_tolerant_design.validation import check_work, finite_float, positive_count
 
 __all__ = [
     "DEFAULT_TIE_TOLERANCE",
@@ -107,11 +107,6 @@ def column_orders(n: int, limit: int | None = None) -> Iterator[tuple[int, ...]]
     return itertools.islice(itertools.permutations(range(1, n + 1)), limit)
 
 
-def _projected(J: ArrayLike, tolerance: float) -> tuple[NDArray[np.float64], float]:
-    A = as_jacobian(J, batched=False)
-    return nearest_revolute_jacobian(A, tolerance=tolerance)
-
-
 def order_designs(
     J: ArrayLike,
     orders: list[tuple[int, ...]] | NDArray[np.int64],
@@ -133,7 +128,7 @@ def order_designs(
         NotRevoluteError: If a column is not revolute within ``tolerance``.
         InvalidArgumentError: If an order is not a permutation of ``1..n``.
     """
-    Jrev, _ = _projected(J, tolerance)
+    Jrev, _ = nearest_revolute_jacobian(J, tolerance=tolerance)
     return [dh_from_jacobian(Jrev, columns=[int(c) for c in o], exact=True).dh for o in orders]
 
 
@@ -299,7 +294,7 @@ def plan_column_orders(
     """
     cloud = positive_count(cloud, "cloud")
     candidates = positive_count(candidates, "candidates")
-    Jrev, residual = _projected(J, tolerance)
+    Jrev, residual = nearest_revolute_jacobian(J, tolerance=tolerance)
     n = Jrev.shape[1]
     chunk = positive_count(chunk, "chunk")
     orders = np.array(list(column_orders(n, limit)), dtype=np.int64)
@@ -332,10 +327,7 @@ def finish_sweep(
     Raises:
         InvalidArgumentError: If ``tie_tolerance`` is not a number >= 0.
     """
-    if not (isinstance(tie_tolerance, (int, float)) and tie_tolerance >= 0):
-        raise InvalidArgumentError(
-            f"tie_tolerance must be a number >= 0; got {tie_tolerance!r}", tie_tolerance
-        )
+    finite_float(tie_tolerance, "tie_tolerance", minimum=0.0)
     R_all = np.concatenate([p["R_max"] for p in parts])
     chosen, ties = _choose(R_all, float(tie_tolerance))
     return ColumnOrderSweep(
@@ -392,10 +384,7 @@ def sweep_column_orders(
         InvalidArgumentError: If ``limit``, ``cloud``, ``candidates``, ``chunk``, the seed or
             ``tie_tolerance`` is invalid, or ``n > 9`` without ``limit``.
     """
-    if not (isinstance(tie_tolerance, (int, float)) and tie_tolerance >= 0):
-        raise InvalidArgumentError(
-            f"tie_tolerance must be a number >= 0; got {tie_tolerance!r}", tie_tolerance
-        )
+    finite_float(tie_tolerance, "tie_tolerance", minimum=0.0)
     plan = plan_column_orders(
         J, limit=limit, cloud=cloud, candidates=candidates, seed=seed, tolerance=tolerance,
         chunk=chunk,

@@ -37,6 +37,7 @@ import numpy as np
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.measures import sigma_after_failure, singular_values
 from fault_tolerant_design.errors import InvalidArgumentError, UnknownNameError
+from fault_tolerant_design.execution.job import chunk_rng
 from fault_tolerant_design.seeds import resolve_seed
 from fault_tolerant_design.validation import positive_count
 
@@ -280,24 +281,13 @@ def _solve(
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         if method == "SLSQP":
-            res = minimize(
-                fun,
-                x0,
-                jac=True,
-                method="SLSQP",
-                constraints=[{"type": "eq", "fun": cfun, "jac": cjac}],
-                options={"maxiter": maxiter, "ftol": 1e-12},
-            )
-        else:
+            cons: list[Any] = [{"type": "eq", "fun": cfun, "jac": cjac}]
+            opts: dict[str, float] = {"maxiter": maxiter, "ftol": 1e-12}
+        else:  # "trust-constr"
             k = len(cfun(x0))
-            res = minimize(
-                fun,
-                x0,
-                jac=True,
-                method="trust-constr",
-                constraints=[NonlinearConstraint(cfun, np.zeros(k), np.zeros(k), jac=cjac)],
-                options={"maxiter": maxiter, "gtol": 1e-12, "xtol": 1e-14},
-            )
+            cons = [NonlinearConstraint(cfun, np.zeros(k), np.zeros(k), jac=cjac)]
+            opts = {"maxiter": maxiter, "gtol": 1e-12, "xtol": 1e-14}
+        res = minimize(fun, x0, jac=True, method=method, constraints=cons, options=opts)
     return np.asarray(res.x), res
 
 
@@ -401,13 +391,12 @@ def synthesize(
     _check_shape(rows, joints)
     starts = positive_count(starts, "starts")
     seed = resolve_seed(seed)
-    children = np.random.SeedSequence(seed).spawn(int(starts))
     out = []
-    for i, ss in enumerate(children):
+    for i in range(starts):
         out.append(
             synthesize_start(
                 i,
-                np.random.default_rng(ss),
+                chunk_rng(seed, i),
                 rows=rows,
                 joints=joints,
                 approach=approach,

@@ -10,7 +10,7 @@ point, joint motion per metre along the max-K configurations
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -96,29 +96,22 @@ class PlanarAnalysis:
     def to_dict(self) -> dict[str, object]:
         """JSON-ready dictionary (the ``ftd planar-analysis --json`` object)."""
         c = self.curve
-        return {
+        d: dict[str, object] = {
             "distance": c.distance.tolist(),
             "K_max": c.K_max.tolist(),
             "failure_sets": c.failure_sets.tolist(),
             "used_failure_sets": (c.failure_sets[c.used_sets]).tolist(),
             "sigma_after_failure": c.sigma_after_failure.T.tolist(),
             "K_local": self.K_local.tolist(),
-            "reach": self.reach,
-            "inner_radius": self.inner_radius,
-            "design_distance": self.design_distance,
-            "K_design": self.K_design,
-            "tolerance": self.tolerance,
-            "ft_intervals": [list(iv) for iv in self.ft_intervals],
-            "ft_workspace_pct": self.ft_workspace_pct,
-            "ft_workspace_pct_by_distance": self.ft_workspace_pct_by_distance,
-            "ft_smaller_piece_pct": self.ft_smaller_piece_pct,
-            "joint_motion_deg_per_m": self.joint_motion_deg_per_m,
-            "joint_motion_l1_deg_per_m": self.joint_motion_l1_deg_per_m,
-            "algorithmic_singularities": list(self.algorithmic_singularities),
-            "ft_workspace_pct_before_singularity": self.ft_workspace_pct_before_singularity,
-            "joint_motion_before_singularity": self.joint_motion_before_singularity,
-            "seed": c.seed,
         }
+        skip = ("curve", "path", "K_local")
+        d.update((f.name, getattr(self, f.name)) for f in fields(self) if f.name not in skip)
+        d.update(
+            ft_intervals=[list(iv) for iv in self.ft_intervals],
+            algorithmic_singularities=list(self.algorithmic_singularities),
+            seed=c.seed,
+        )
+        return d
 
 
 def _intervals(
@@ -271,12 +264,16 @@ def analyze_planar(
     )  # fmt: skip
     q_start = _path_start(task, curve, q_d, dp.index, failures=k, only=only, tol=tol)
     K_loc = local_K(task, curve, dp.index, q_start, failures=k, only=only, tol=max(tol, 1e-9))
-    ivs, pct_d, smaller = _ft_region(
-        task, curve, dp.K - tol, dp.radii, d0, failures=k, only=only,
-        rounds=bisection_rounds, starts=starts, seed=seed,
-    )  # fmt: skip
+    level = dp.K - tol  # the fault-tolerant distances: K_max >= level, boundaries bisected
+    cross = _bisect_crossings(
+        task, curve, level, failures=k, only=only, rounds=bisection_rounds, starts=starts, seed=seed
+    )
+    ivs = [iv for iv in _intervals(curve.distance, curve.K_max - level, cross) if iv[1] > iv[0]]
+    pct_d = float(100 * sum(b - a for a, b in ivs) / (r1 - r0))
+    piece = next((iv for iv in ivs if iv[0] - 1e-12 <= d0 <= iv[1] + 1e-12), None)
+    smaller = _area_pct([piece], r0, r1) if (len(ivs) > 1 and piece is not None) else None
     paths = _path_fields(
-        task, curve, curve.K_max >= dp.K - tol, k, only, tol, np.radians(jump_deg_per_m),
+        task, curve, curve.K_max >= level, k, only, tol, np.radians(jump_deg_per_m),
         jump_factor, motion=pct_d >= min_motion_pct, d0=d0, intervals=ivs, radii=dp.radii,
     )  # fmt: skip
     if progress is not None:
@@ -286,36 +283,6 @@ def analyze_planar(
         ft_intervals=tuple(ivs), ft_workspace_pct=_area_pct(ivs, r0, r1),
         ft_workspace_pct_by_distance=pct_d, ft_smaller_piece_pct=smaller, K_local=K_loc, **paths,
     )  # fmt: skip
-
-
-def _ft_region(
-    task: TaskKinematics,
-    curve: MaxKCurve,
-    level: float,
-    radii: tuple[float, float],
-    d0: float,
-    *,
-    failures: int,
-    only: Sequence[Sequence[int]] | None,
-    rounds: int,
-    starts: int,
-    seed: int | None,
-) -> tuple[list[tuple[float, float]], float, float | None]:
-    """The fault-tolerant distance intervals (``K_max >= level``, boundaries bisected).
-
-    Returns:
-        ``(intervals [m], share of the distance range [%], area [%] of the piece holding the
-        design distance d0 when there are several pieces, else None)``.
-    """
-    r0, r1 = radii
-    cross = _bisect_crossings(
-        task, curve, level, failures=failures, only=only, rounds=rounds, starts=starts, seed=seed
-    )
-    ivs = [iv for iv in _intervals(curve.distance, curve.K_max - level, cross) if iv[1] > iv[0]]
-    pct_d = float(100 * sum(b - a for a, b in ivs) / (r1 - r0))
-    piece = next((iv for iv in ivs if iv[0] - 1e-12 <= d0 <= iv[1] + 1e-12), None)
-    smaller = _area_pct([piece], r0, r1) if (len(ivs) > 1 and piece is not None) else None
-    return ivs, pct_d, smaller
 
 
 def _path_fields(
