@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -26,9 +27,11 @@ __all__ = [
     "JACOBIAN_NAMES",
     "are_equivalent",
     "as_jacobian",
+    "from_unit",
     "gram",
     "load_jacobian",
     "named_jacobian",
+    "unit_exponents",
     "unit_scale",
 ]
 
@@ -331,13 +334,79 @@ def are_equivalent(J1: ArrayLike, J2: ArrayLike, *, atol: float = 1e-9) -> bool:
     return G1.shape == G2.shape and bool(np.allclose(G1, G2, atol=atol, rtol=0.0))
 
 
+#: Largest exponent :func:`unit_exponents` returns: ``2**1024`` is not a float64, so a Jacobian
+#: with entries in ``[2**1023, 2**1024)`` is scaled into ``[1, 2)`` instead of ``[0.5, 1)``.
+_MAX_UNIT_EXPONENT = int(np.finfo(np.float64).maxexp) - 1
+
+
+def unit_exponents(A: NDArray[np.float64]) -> NDArray[np.int_]:
+    """Per Jacobian of a validated stack, the exponent ``e`` with ``max |A| / 2**e`` in ``[0.5, 1)``.
+
+    ``np.ldexp(A, -e[..., None, None])`` is then exact (a power of two) and of order one, so the
+    measures' kernels (``J J^T``, eigen-decompositions, secular equations) neither overflow near
+    1e308 nor underflow near 1e-308; a quantity homogeneous of degree ``d`` in ``J`` is scaled
+    back by :func:`from_unit` (``d = 1``: singular values, ``K``; ``d = 0``: ratios need none).
+    ``e`` is at most 1023 (entries in ``[2**1023, 2**1024)`` land in ``[1, 2)``) and 0 for an
+    all-zero Jacobian.
+
+    Args:
+        A: Finite float64 array of shape ``(..., m, n)`` (as returned by :func:`as_jacobian`).
+
+    Returns:
+        Integer exponents, shape ``(...)``.
+    """
+    top = np.max(np.abs(A), axis=(-2, -1)) if A.size else np.zeros(A.shape[:-2])
+    return np.minimum(np.frexp(top)[1], _MAX_UNIT_EXPONENT)
+
+
+def from_unit(
+    values: ArrayLike, exponents: ArrayLike, what: str, degree: int = 1
+) -> NDArray[np.float64]:
+    """``values * 2**(degree * exponents)`` exactly, refusing a result beyond the float64 range.
+
+    Args:
+        values: Values computed on Jacobians scaled by :func:`unit_exponents`, shape
+            ``(...)`` or ``(..., C)``.
+        exponents: The exponents of :func:`unit_exponents`, shape ``(...)`` (broadcast over
+            trailing value axes).
+        what: What the values are, for the message (``"K"``, ``"sigma_1"``, ...).
+        degree: Homogeneity degree of the values in ``J``.
+
+    Returns:
+        The values for the unscaled Jacobians (subnormal results round as float64 does).
+
+    Raises:
+        InvalidJacobianError: If a value is too large for a float64 (it would be ``inf``); the
+            message gives its size.
+    """
+    v = np.asarray(values, dtype=np.float64)
+    e = np.asarray(exponents, dtype=np.int_) * int(degree)
+    e = e.reshape(e.shape + (1,) * (v.ndim - e.ndim))
+    with np.errstate(over="ignore"):
+        out = np.asarray(np.ldexp(v, e), dtype=np.float64)
+    bad = np.isinf(out) & np.isfinite(v)
+    if np.any(bad):
+        i = tuple(int(x) for x in np.argwhere(bad)[0])
+        mant, exp = float(v[i]), int(np.broadcast_to(e, v.shape)[i])
+        log10 = math.log10(abs(mant)) + exp * math.log10(2.0)
+        raise InvalidJacobianError(
+            f"{what} of this Jacobian is about {10 ** (log10 % 1):.4g}e{int(log10 // 1)}, beyond "
+            f"the float64 range (max {np.finfo(np.float64).max:.4g}); scale the Jacobian down "
+            "(K and the singular values scale linearly with J)",
+            i,
+        )
+    return out
+
+
 def unit_scale(J: ArrayLike) -> tuple[NDArray[np.float64], float]:
     """Scale a Jacobian by a power of two so that its largest entry lies in ``[0.5, 1)``.
 
     Multiplying by a power of two is exact in floating point, so quantities that scale linearly
     with ``J`` (singular values, K, link lengths) computed on the scaled matrix and multiplied by
     ``scale`` are what they would be in exact arithmetic, without the overflow of ``J^T J`` at
-    entries near 1e308 or the underflow near 1e-308.
+    entries near 1e308 or the underflow near 1e-308. The exponent is that of
+    :func:`unit_exponents` over the whole array (at most 1023, so ``scale`` is finite; entries
+    in ``[2**1023, 2**1024)`` land in ``[1, 2)``).
 
     Args:
         J: Jacobian(s), shape ``(..., m, n)``.
@@ -349,10 +418,7 @@ def unit_scale(J: ArrayLike) -> tuple[NDArray[np.float64], float]:
         InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array.
     """
     A = as_jacobian(J)
-    top = float(np.max(np.abs(A)))
-    if top == 0.0:
-        return A, 1.0
-    e = int(np.frexp(top)[1])
+    e = int(unit_exponents(A.reshape(1, 1, -1))[0])
     if e == 0:
         return A, 1.0
     return np.ldexp(A, -e), float(np.ldexp(1.0, e))

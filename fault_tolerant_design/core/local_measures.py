@@ -14,7 +14,10 @@ By the matrix determinant lemma, ``prod sigma(^F J)^2 / prod sigma(J)^2 = det(P_
 ``f`` of an orthonormal null-space basis, ``sqrt(1 - j_f^T (J J^T)^{-1} j_f)``: the
 equal-null-row-norm condition of Section 2.2 reappears as the optimum of this measure too.
 Values are computed that way, from one SVD per Jacobian (absolute accuracy ``eps``, as the
-ratio of singular-value products it equals); every function is batched.
+ratio of singular-value products it equals); every function is batched. The ratio is homogeneous
+of degree 0 in ``J``: each Jacobian is scaled by an exact power of two into ``[0.5, 1)``
+(:func:`~fault_tolerant_design.core.jacobians.unit_exponents`, the scaling of every measure)
+before its SVD, so entries from 1e-308 to 1.8e308 give the same value as ``J`` of order one.
 """
 
 from __future__ import annotations
@@ -25,7 +28,7 @@ from typing import Literal, get_args
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import as_jacobian
+from fault_tolerant_design.core.jacobians import as_jacobian, unit_exponents
 from fault_tolerant_design.core.measures import failure_sets, fault_tolerance_index
 from fault_tolerant_design.errors import InvalidArgumentError
 
@@ -86,6 +89,7 @@ def relative_manipulability_after_failure(J: ArrayLike, k: int = 1) -> NDArray[n
     out = np.zeros((*A.shape[:-2], sets.shape[0]))
     if n - k < m or out.size == 0:
         return out
+    A = np.ldexp(A, -unit_exponents(A)[..., None, None])  # degree 0: nothing to scale back
     _, s, Vt = np.linalg.svd(A)  # s (..., m), Vt (..., n, n)
     N = Vt[..., m:, :]  # orthonormal null-space basis, as rows (..., n - m, n)
     if k == 1:

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import as_jacobian, unit_scale
+from fault_tolerant_design.core.jacobians import as_jacobian, from_unit, unit_exponents
 from fault_tolerant_design.core.measures import CHUNK_ENTRIES, failure_sets, sigma_after_failure
 from fault_tolerant_design.errors import InvalidArgumentError, InvalidJacobianError
 from fault_tolerant_design.validation import check_work
@@ -113,7 +113,8 @@ def measure(J: ArrayLike, failures: int = 1, *, tolerance: float = 1e-6) -> Faul
         The report.
 
     Raises:
-        InvalidJacobianError: If ``J`` is not a finite 2-D array or ``n <= m``.
+        InvalidJacobianError: If ``J`` is not a finite 2-D array or ``n <= m``, or if
+            ``sigma_1`` (which bounds every reported length) is beyond the float64 range.
         InvalidArgumentError: If ``failures`` or ``tolerance`` is out of range.
     """
     A = as_jacobian(J, batched=False)
@@ -122,42 +123,53 @@ def measure(J: ArrayLike, failures: int = 1, *, tolerance: float = 1e-6) -> Faul
     check_work(
         f"{m} x {n} Jacobian with {k} locked joint(s)", math.comb(n, k), _work_bytes(m, n, k)
     )
-    # Exact power-of-two scaling (no overflow near 1e308, no underflow near 1e-308); every
-    # length-like quantity is multiplied back by `unit`, the verdict is scale-free.
-    A, unit = unit_scale(A)
+    # Exact power-of-two scaling (no overflow near 1e308, no underflow near 1e-308), the one of
+    # every measure: the verdict is decided on the scaled matrix (`_u` values, scale-free), and
+    # the reported lengths are scaled back by `from_unit`, refused where a true value is beyond
+    # the float64 range (sigma_1 bounds them all).
+    e = unit_exponents(A)
+    A = np.ldexp(A, -e)
     _U, s, Vt = np.linalg.svd(A)
-    sig = s[:m] * unit
-    s1 = float(sig[0])
-    scale = s1 if s1 > 0 else 1.0
+    sig_u = s[:m]
+    s1_u = float(sig_u[0])
+    scale = s1_u if s1_u > 0 else 1.0
     sets = failure_sets(n, k)
-    saf = sigma_after_failure(A, k) * unit
-    K = float(np.min(saf))
+    saf_u = sigma_after_failure(A, k)
+    K_u = float(np.min(saf_u))
     crit = tuple(
-        tuple(int(j) + 1 for j in sets[i]) for i in np.flatnonzero(saf <= K + tolerance * scale)
+        tuple(int(j) + 1 for j in sets[i])
+        for i in np.flatnonzero(saf_u <= K_u + tolerance * scale)
     )
-    rank_def = bool(sig[-1] <= tolerance * scale)
-    isotropic = bool(not rank_def and sig[0] - sig[-1] <= tolerance * scale)
-    norms = np.linalg.norm(A, axis=0) * unit
-    eq_cols = bool(norms.max() - norms.min() <= tolerance * max(norms.max(), 1e-300))
+    rank_def = bool(sig_u[-1] <= tolerance * scale)
+    isotropic = bool(not rank_def and sig_u[0] - sig_u[-1] <= tolerance * scale)
+    norms_u = np.linalg.norm(A, axis=0)
+    eq_cols = bool(norms_u.max() - norms_u.min() <= tolerance * max(norms_u.max(), 1e-300))
     N = Vt[m:].T  # (n, n - m) orthonormal null-space basis (when rank m)
     rn = np.linalg.norm(N, axis=1)
     eq_null = bool(not rank_def and rn.max() - rn.min() <= tolerance * max(rn.max(), 1e-300))
     too_many = n - k < m
+    sig = from_unit(sig_u, e, "sigma_1")
+    saf = from_unit(saf_u, e, f"sigma_m after {k} locked joint(s)")
+    norms = from_unit(norms_u, e, "a column norm")
     reasons = _reasons(
         sig, norms, rn, k, tolerance, rank_def=rank_def, isotropic=isotropic, eq_cols=eq_cols,
         eq_null=eq_null, too_many=too_many,
     )  # fmt: skip
-    bound = s1 * math.sqrt((n - m) / n) if (isotropic and k == 1) else None
+    bound = (
+        float(from_unit(s1_u * math.sqrt((n - m) / n), e, "the bound of eq 6"))
+        if (isotropic and k == 1)
+        else None
+    )
     optimal = isotropic and eq_cols and eq_null and not rank_def and not too_many
     return FaultToleranceReport(
-        K=K,
+        K=float(from_unit(K_u, e, f"K for {k} locked joint(s)")),
         failures=k,
         shape=(m, n),
         sigma=sig.copy(),
         failure_sets=sets + 1,
         sigma_after_failure=saf,
         critical=crit,
-        isotropy=float(sig[-1] / s1) if s1 > 0 else 0.0,
+        isotropy=float(sig_u[-1] / s1_u) if s1_u > 0 else 0.0,
         bound=bound,
         rank_deficient=rank_def,
         isotropic=isotropic,

@@ -35,6 +35,13 @@ The eigenvalue routes have an absolute error of about ``eps * ||J||^2 / sigma``,
 therefore recomputed by an SVD of the reduced matrix, and small values (e.g. ``K = 0`` of a
 structurally singular arm) come out at the ``eps ||J||`` level. Further backends drop in as
 routes of :func:`sigma_after_failure` with the same ``(..., m, n) -> (..., C)`` contract.
+
+Every route sees each Jacobian scaled by an exact power of two so that its largest entry lies in
+``[0.5, 1)`` (:func:`~fault_tolerant_design.core.jacobians.unit_exponents`); singular values and
+``K`` (homogeneous of degree 1 in ``J``) are scaled back exactly
+(:func:`~fault_tolerant_design.core.jacobians.from_unit`), so entries from 1e-308 to 1.8e308 give
+the answer of the SVD, and a value beyond the float64 range is refused, never returned as
+``inf``.
 """
 
 from __future__ import annotations
@@ -47,7 +54,7 @@ from typing import Literal, get_args
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import as_jacobian
+from fault_tolerant_design.core.jacobians import as_jacobian, from_unit, unit_exponents
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.validation import check_work, integer
 
@@ -124,10 +131,23 @@ def singular_values(J: ArrayLike) -> NDArray[np.float64]:
         Shape ``(..., min(m, n))``.
 
     Raises:
-        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array.
+        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array, or if ``sigma_1``
+            is beyond the float64 range (entries near 1.8e308).
     """
-    A = as_jacobian(J)
-    return np.asarray(np.linalg.svd(A, compute_uv=False), dtype=np.float64)
+    s, e = _unit_singular_values(as_jacobian(J))
+    return from_unit(s, e, "sigma_1")
+
+
+def _unit(A: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.int_]]:
+    """Each Jacobian of ``A`` scaled into ``[0.5, 1)`` by a power of two, and the exponents."""
+    e = unit_exponents(A)
+    return np.ldexp(A, -e[..., None, None]), e
+
+
+def _unit_singular_values(A: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.int_]]:
+    """Singular values of the scaled Jacobians (largest first) and the exponents of :func:`_unit`."""
+    U, e = _unit(A)
+    return np.asarray(np.linalg.svd(U, compute_uv=False), dtype=np.float64), e
 
 
 def _validate(J: ArrayLike, k: int, method: str) -> NDArray[np.float64]:
@@ -343,10 +363,19 @@ def sigma_after_failure(
         Shape ``(..., binom(n, k))``.
 
     Raises:
-        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array or ``n <= m``.
+        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array or ``n <= m``, or
+            a value is beyond the float64 range (entries near 1.8e308).
         InvalidArgumentError: If ``k`` is out of range, ``method`` unknown, ``"secular"`` /
             ``"numba"`` is asked for ``k != 1`` or ``"closed-form"`` for ``m != 3``.
     """
+    sig, e = _unit_sigma_after_failure(J, k, method)
+    return from_unit(sig, e, f"sigma_m after {k} locked joint(s)")
+
+
+def _unit_sigma_after_failure(
+    J: ArrayLike, k: int, method: Method
+) -> tuple[NDArray[np.float64], NDArray[np.int_]]:
+    """:func:`sigma_after_failure` of the scaled Jacobians ``(..., C)`` and their exponents."""
     A = _validate(J, k, method)
     m, n = A.shape[-2:]
     C = _kept_columns(n, k).shape[0]
@@ -364,9 +393,11 @@ def sigma_after_failure(
     else:
         per = C * m * (n - k)  # the reduced matrices of every failure set
     step = max(1, CHUNK_ENTRIES // max(1, per))
+    exps = np.zeros(flat.shape[0], dtype=np.int_)
     for lo in range(0, flat.shape[0], step):
-        out[lo : lo + step] = _sigma_after_failure_chunk(flat[lo : lo + step], k, method)
-    return out.reshape(*batch, C)
+        chunk, exps[lo : lo + step] = _unit(flat[lo : lo + step])
+        out[lo : lo + step] = _sigma_after_failure_chunk(chunk, k, method)
+    return out.reshape(*batch, C), exps.reshape(batch)
 
 
 def fault_tolerance_index(
@@ -383,11 +414,13 @@ def fault_tolerance_index(
         Shape ``(...)``.
 
     Raises:
-        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array or ``n <= m``.
+        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array or ``n <= m``, or
+            ``K`` is beyond the float64 range (entries near 1.8e308).
         InvalidArgumentError: If ``k`` is out of range, ``method`` unknown or not applicable
             (see :func:`sigma_after_failure`).
     """
-    return np.min(sigma_after_failure(J, k, method=method), axis=-1)
+    sig, e = _unit_sigma_after_failure(J, k, method)
+    return from_unit(np.min(sig, axis=-1), e, f"K for {k} locked joint(s)")
 
 
 def isotropy_index(J: ArrayLike) -> NDArray[np.float64]:
@@ -402,7 +435,7 @@ def isotropy_index(J: ArrayLike) -> NDArray[np.float64]:
     Raises:
         InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array.
     """
-    s = singular_values(J)
+    s = _unit_singular_values(as_jacobian(J))[0]  # a ratio: no scaling back
     with np.errstate(invalid="ignore", divide="ignore"):
         out = np.where(s[..., 0] > 0, s[..., -1] / np.where(s[..., 0] > 0, s[..., 0], 1.0), 0.0)
     return out
