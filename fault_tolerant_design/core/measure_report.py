@@ -137,8 +137,7 @@ def measure(J: ArrayLike, failures: int = 1, *, tolerance: float = 1e-6) -> Faul
     saf_u = sigma_after_failure(A, k)
     K_u = float(np.min(saf_u))
     crit = tuple(
-        tuple(int(j) + 1 for j in sets[i])
-        for i in np.flatnonzero(saf_u <= K_u + tolerance * scale)
+        tuple(int(j) + 1 for j in sets[i]) for i in np.flatnonzero(saf_u <= K_u + tolerance * scale)
     )
     rank_def = bool(sig_u[-1] <= tolerance * scale)
     isotropic = bool(not rank_def and sig_u[0] - sig_u[-1] <= tolerance * scale)
