@@ -355,7 +355,13 @@ def unit_exponents(A: NDArray[np.float64]) -> NDArray[np.int_]:
     Returns:
         Integer exponents, shape ``(...)``.
     """
-    top = np.max(np.abs(A), axis=(-2, -1)) if A.size else np.zeros(A.shape[:-2])
+    if A.size == 0:
+        return np.zeros(A.shape[:-2], dtype=np.int_)
+    # max |entry| per Jacobian as an integer max of the bit patterns without the sign bit (the
+    # order of non-negative doubles, subnormals included): several times faster than a float
+    # max over the small trailing axes, and exact.
+    bits = np.ascontiguousarray(A, dtype=np.float64).reshape(*A.shape[:-2], -1).view(np.uint64)
+    top = (bits & np.uint64(0x7FFF_FFFF_FFFF_FFFF)).max(axis=-1).view(np.float64)
     return np.minimum(np.frexp(top)[1], _MAX_UNIT_EXPONENT)
 
 
