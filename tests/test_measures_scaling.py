@@ -297,3 +297,28 @@ def test_generated_scalings_match_svd_or_refuse(shape, seed, exponent, decimal, 
         elif np.any(~np.isfinite(s_ref)):
             with pytest.raises(InvalidJacobianError, match=r"^sigma_1 .*beyond the float64"):
                 singular_values(J)
+
+
+# ---------------------------------------------------------------------------------------------
+# The engine: the URDF gate bounds lengths from above only, so an arm of 1e-90 m reaches the
+# batched K; below 2^-128 m it takes the scaled route of core.measures.
+@pytest.mark.parametrize("length", ["1e-90", "1e-200", "1e-300"])
+def test_engine_k_of_a_tiny_arm_matches_svd(length, tmp_path):
+    from fuzz_inputs import planar3r_urdf
+
+    from fault_tolerant_design.engine.kinematics import Kinematics
+    from fault_tolerant_design.engine.loading import load_robot
+
+    text = planar3r_urdf(**{str(i): {"xyz": f"{length} 0 0"} for i in (2, 3)})
+    path = tmp_path / "tiny.urdf"
+    path.write_text(
+        text.replace('<origin xyz="1 0 0"/></joint>', f'<origin xyz="{length} 0 0"/></joint>')
+    )
+    kin = Kinematics(load_robot(str(path)), task="planar")
+    Q = np.random.default_rng(10).uniform(-3, 3, (200, 3))
+    J = kin.jacobian(Q)
+    assert np.max(np.abs(J)) < 1e-80
+    assert_close_to_svd(kin.fault_tolerance(Q), svd_k(J), J)
+    K, G = kin.fault_tolerance_and_gradient(Q)
+    assert_close_to_svd(K, svd_k(J), J)
+    assert np.all(np.isfinite(G))

@@ -119,7 +119,7 @@ class Kinematics(ForwardKinematics):
         C = math.comb(n, k)
         if n - k < m:
             return (np.zeros((N, C)), np.zeros((N, n)), np.zeros(N, bool))
-        if k == 1 and self._compiled:
+        if k == 1 and self._compiled and self._lengths_in_kernel_range():
             K = np.empty(N)
             SIG = np.empty((N, n))
             LOW = np.empty(N, dtype=np.bool_)
@@ -144,6 +144,19 @@ class Kinematics(ForwardKinematics):
             sets = failure_sets(n, k)
             GRAD = self._grad_svd(J6, sets[np.argmin(SIG, axis=1)])
         return SIG, GRAD, np.zeros(N, bool)
+
+    def _lengths_in_kernel_range(self) -> bool:
+        """Whether the compiled single-failure kernel suits this arm's length scale.
+
+        It works on ``J J^T`` unscaled, so an arm whose lengths are all below ``2**-128`` m
+        (the URDF gate bounds them only from above) would underflow; such an arm takes the
+        route of :func:`~fault_tolerant_design.core.measures.sigma_after_failure`, which scales
+        every Jacobian by a power of two first.
+        """
+        top = max(
+            float(np.max(np.abs(self._arm[1]), initial=0.0)), float(np.max(np.abs(self._arm[3])))
+        )
+        return top == 0.0 or top >= 2.0**-128
 
     def _grad_svd(self, J6: NDArray[np.float64], F: NDArray[np.intp]) -> NDArray[np.float64]:
         """Gradient of ``sigma_m(^F J)`` by SVD for each row's failure set ``F`` ``(M, k)``."""
