@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.errors import (
     InputFileError,
+    InvalidArgumentError,
     InvalidJacobianError,
     UnknownNameError,
 )
@@ -339,8 +340,8 @@ def are_equivalent(J1: ArrayLike, J2: ArrayLike, *, atol: float = 1e-9) -> bool:
 _MAX_UNIT_EXPONENT = int(np.finfo(np.float64).maxexp) - 1
 
 
-def unit_exponents(A: NDArray[np.float64]) -> NDArray[np.int_]:
-    """Per Jacobian of a validated stack, the exponent ``e`` with ``max |A| / 2**e`` in ``[0.5, 1)``.
+def unit_exponents(J: ArrayLike) -> NDArray[np.int_]:
+    """Per Jacobian of a stack, the exponent ``e`` with ``max |J| / 2**e`` in ``[0.5, 1)``.
 
     ``np.ldexp(A, -e[..., None, None])`` is then exact (a power of two) and of order one, so the
     measures' kernels (``J J^T``, eigen-decompositions, secular equations) neither overflow near
@@ -350,11 +351,19 @@ def unit_exponents(A: NDArray[np.float64]) -> NDArray[np.int_]:
     all-zero Jacobian.
 
     Args:
-        A: Finite float64 array of shape ``(..., m, n)`` (as returned by :func:`as_jacobian`).
+        J: Jacobian(s), shape ``(..., m, n)``.
 
     Returns:
         Integer exponents, shape ``(...)``.
+
+    Raises:
+        InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array.
     """
+    return _unit_exponents(as_jacobian(J))
+
+
+def _unit_exponents(A: NDArray[np.float64]) -> NDArray[np.int_]:
+    """:func:`unit_exponents` of an array already checked by :func:`as_jacobian`."""
     if A.size == 0:
         return np.zeros(A.shape[:-2], dtype=np.int_)
     # max |entry| per Jacobian as an integer max of the bit patterns without the sign bit (the
@@ -384,14 +393,34 @@ def from_unit(
     Raises:
         InvalidJacobianError: If a value is too large for a float64 (it would be ``inf``); the
             message gives its size.
+        InvalidArgumentError: If ``values`` is not a real array, ``exponents`` not integers
+            whose shape is a prefix of it, ``what`` not a string or ``degree`` not an integer.
     """
-    v = np.asarray(values, dtype=np.float64)
-    e = np.asarray(exponents, dtype=np.int_) * int(degree)
-    e = e.reshape(e.shape + (1,) * (v.ndim - e.ndim))
+    try:
+        v = np.asarray(values, dtype=np.float64)
+        e = np.asarray(exponents)
+    except (TypeError, ValueError, OverflowError) as exc:
+        msg = " ".join(str(exc).split())[:200]
+        raise InvalidArgumentError(f"from_unit needs numeric arrays: {msg}", None) from None
+    if e.dtype.kind not in "iu" or v.shape[: e.ndim] != e.shape:
+        raise InvalidArgumentError(
+            f"exponents must be integers of shape {v.shape[: e.ndim]} (a prefix of the values' "
+            f"shape {v.shape}); got {e.dtype} of shape {e.shape}",
+            exponents,
+        )
+    if not isinstance(what, str) or isinstance(degree, bool) or not isinstance(degree, int):
+        raise InvalidArgumentError(
+            f"what must be a string and degree an integer; got {what!r}, {degree!r}", degree
+        )
+    e = e.astype(np.int_, copy=False)
+    if degree != 1:
+        e = e * int(degree)
+    if e.ndim < v.ndim:
+        e = e.reshape(e.shape + (1,) * (v.ndim - e.ndim))
     with np.errstate(over="ignore"):
         out = np.asarray(np.ldexp(v, e), dtype=np.float64)
-    bad = np.isinf(out) & np.isfinite(v)
-    if np.any(bad):
+    bad = np.isinf(out) & np.isfinite(v) if np.isinf(out).any() else None
+    if bad is not None and bad.any():
         i = tuple(int(x) for x in np.argwhere(bad)[0])
         mant, exp = float(v[i]), int(np.broadcast_to(e, v.shape)[i])
         log10 = math.log10(abs(mant)) + exp * math.log10(2.0)
@@ -424,7 +453,7 @@ def unit_scale(J: ArrayLike) -> tuple[NDArray[np.float64], float]:
         InvalidJacobianError: If ``J`` is not a finite ``(..., m, n)`` array.
     """
     A = as_jacobian(J)
-    e = int(unit_exponents(A.reshape(1, 1, -1))[0])
+    e = int(_unit_exponents(A.reshape(1, 1, -1))[0])
     if e == 0:
         return A, 1.0
     return np.ldexp(A, -e), float(np.ldexp(1.0, e))

@@ -28,7 +28,7 @@ from typing import Literal, get_args
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import as_jacobian, unit_exponents
+from fault_tolerant_design.core.jacobians import _unit_exponents, as_jacobian
 from fault_tolerant_design.core.measures import failure_sets, fault_tolerance_index
 from fault_tolerant_design.errors import InvalidArgumentError
 
@@ -89,7 +89,7 @@ def relative_manipulability_after_failure(J: ArrayLike, k: int = 1) -> NDArray[n
     out = np.zeros((*A.shape[:-2], sets.shape[0]))
     if n - k < m or out.size == 0:
         return out
-    A = np.ldexp(A, -unit_exponents(A)[..., None, None])  # degree 0: nothing to scale back
+    A = np.ldexp(A, -_unit_exponents(A)[..., None, None])  # degree 0: nothing to scale back
     _, s, Vt = np.linalg.svd(A)  # s (..., m), Vt (..., n, n)
     N = Vt[..., m:, :]  # orthonormal null-space basis, as rows (..., n - m, n)
     if k == 1:

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import as_jacobian, from_unit, unit_exponents
+from fault_tolerant_design.core.jacobians import _unit_exponents, as_jacobian, from_unit
 from fault_tolerant_design.core.measures import CHUNK_ENTRIES, failure_sets, sigma_after_failure
 from fault_tolerant_design.errors import InvalidArgumentError, InvalidJacobianError
 from fault_tolerant_design.validation import check_work
@@ -127,7 +127,7 @@ def measure(J: ArrayLike, failures: int = 1, *, tolerance: float = 1e-6) -> Faul
     # every measure: the verdict is decided on the scaled matrix (`_u` values, scale-free), and
     # the reported lengths are scaled back by `from_unit`, refused where a true value is beyond
     # the float64 range (sigma_1 bounds them all).
-    e = unit_exponents(A)
+    e = _unit_exponents(A)
     A = np.ldexp(A, -e)
     _U, s, Vt = np.linalg.svd(A)
     sig_u = s[:m]

@@ -54,7 +54,7 @@ from typing import Literal, get_args
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from fault_tolerant_design.core.jacobians import as_jacobian, from_unit, unit_exponents
+from fault_tolerant_design.core.jacobians import _unit_exponents, as_jacobian, from_unit
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.validation import check_work, integer
 
@@ -140,7 +140,7 @@ def singular_values(J: ArrayLike) -> NDArray[np.float64]:
 
 def _unit(A: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.int_]]:
     """Each Jacobian of ``A`` scaled into ``[0.5, 1)`` by a power of two, and the exponents."""
-    e = unit_exponents(A)
+    e = _unit_exponents(A)
     return np.ldexp(A, -e[..., None, None]), e
 
 
