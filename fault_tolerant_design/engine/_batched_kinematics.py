@@ -202,19 +202,27 @@ def _contract_lanes(J6, u6, v, out, acc):  # pragma: no cover - compiled
             acc[2, l] = az + v[i, l] * J6[5, i, l]
 
 
+@nb.njit(cache=True, nogil=True, inline="always")
+def _fk_scratch(n):  # pragma: no cover - compiled
+    """The scratch of :func:`_fk_lanes` for ``n`` joints: ``(Cb, Sb, J6, pos, rot, R, A, P, Z, O)``."""
+    return (
+        np.empty((n, L)),
+        np.empty((n, L)),
+        np.empty((6, n, L)),
+        np.empty((3, L)),
+        np.empty((3, 3, L)),
+        np.empty((3, 3, L)),
+        np.empty((3, 3, L)),
+        np.empty((3, L)),
+        np.empty((n, 3, L)),
+        np.empty((n, 3, L)),
+    )
+
+
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
 def fk_range(b0, b1, N, Q, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no cover
     n = Xp.shape[0]
-    Cb = np.empty((n, L))
-    Sb = np.empty((n, L))
-    J6 = np.empty((6, n, L))
-    pos = np.empty((3, L))
-    rot = np.empty((3, 3, L))
-    R = np.empty((3, 3, L))
-    A = np.empty((3, 3, L))
-    P = np.empty((3, L))
-    Z = np.empty((n, 3, L))
-    O = np.empty((n, 3, L))
+    Cb, Sb, J6, pos, rot, R, A, P, Z, O = _fk_scratch(n)
     for blk in range(b0, b1):
         base = blk * L
         cnt = min(L, N - base)
@@ -240,16 +248,7 @@ def k1_range(b0, b1, N, Q, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD): 
     """
     n = Xp.shape[0]
     m = len(rows)
-    Cb = np.empty((n, L))
-    Sb = np.empty((n, L))
-    J6 = np.empty((6, n, L))
-    pos = np.empty((3, L))
-    rot = np.empty((3, 3, L))
-    R = np.empty((3, 3, L))
-    A3 = np.empty((3, 3, L))
-    P = np.empty((3, L))
-    Z = np.empty((n, 3, L))
-    O = np.empty((n, 3, L))
+    Cb, Sb, J6, pos, rot, R, A3, P, Z, O = _fk_scratch(n)
     S = k1_scratch(m, n)
     U, lam, lmin, thr, uf = S[k1.S_U], S[k1.S_LAM], S[k1.S_LMIN], S[k1.S_THR], S[k1.S_UF]
     ub, zb, taub, w1, w2 = S[k1.S_UB], S[k1.S_ZB], S[k1.S_TAUB], S[k1.S_W1], S[k1.S_W2]
