@@ -6,6 +6,7 @@ SIGKILL tests of the CLI are in tests/test_execution_cli.py.
 
 from __future__ import annotations
 
+import json
 import pickle
 from dataclasses import replace
 
@@ -127,7 +128,7 @@ def test_corrupt_chunk_is_detected_and_recomputed(tmp_path, damage):
         p1.write_bytes(p2.read_bytes())
     else:
         p1.write_bytes(b"not a chunk")
-    store = CheckpointStore(ck, {})
+    store = CheckpointStore(ck, json.loads((ck / "run.json").read_text()))
     assert store.load(1) is None and store.load(0) is not None
     again, t = E.run_chunked(job, E.ExecutionConfig(resume=ck))
     assert t.chunks_corrupt == (1,) and t.chunks_computed == 1 and t.chunks_loaded == 2

@@ -1,8 +1,10 @@
 """Options every Monte Carlo command shares: where it runs, checkpoints, one progress bar.
 
 Contract (scripts depend on it): ``--workers N`` (a local Dask cluster), ``--scheduler ADDRESS``
-(a running one; default ``$FTD_SCHEDULER``), ``--checkpoint DIR`` and ``--resume DIR``. The JSON
-result is the same with or without them except its ``timings`` key.
+(a running one; default ``$FTD_SCHEDULER``), ``--timeout SECONDS`` (Dask waits; default
+``$FTD_DASK_TIMEOUT`` or 5), ``--checkpoint DIR`` and ``--resume DIR``. The JSON result is the
+same with or without them except its ``timings`` key. SIGTERM ends a run like Ctrl-C (the
+partial estimate on stdout, the checkpoint kept for ``--resume``) with exit status 143.
 
 A command wires them in four lines::
 
@@ -17,12 +19,14 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import signal
 import sys
+import threading
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any, Protocol, TypeVar
 
-from .common import emit_json, positive_int
+from .common import emit_json, positive_float, positive_int
 
 if TYPE_CHECKING:
     from fault_tolerant_design.execution import ExecutionConfig, ProgressUpdate
@@ -44,6 +48,7 @@ E = TypeVar("E", bound=_Estimate)
 
 __all__ = [
     "SCHEDULER_ENV",
+    "TIMEOUT_ENV",
     "add_execution_options",
     "execution_config",
     "execution_progress",
@@ -54,10 +59,12 @@ __all__ = [
 
 #: Environment variable giving the default ``--scheduler`` address.
 SCHEDULER_ENV = "FTD_SCHEDULER"
+#: Environment variable giving the default ``--timeout`` [s].
+TIMEOUT_ENV = "FTD_DASK_TIMEOUT"
 
 
 def add_execution_options(parser: argparse.ArgumentParser) -> None:
-    """Add ``--workers``, ``--scheduler``, ``--checkpoint`` and ``--resume`` to ``parser``."""
+    """Add ``--workers``, ``--scheduler``, ``--timeout``, ``--checkpoint``, ``--resume``."""
     g = parser.add_argument_group(
         "execution", "where the chunks run and where finished chunks are kept"
     )
@@ -74,6 +81,14 @@ def add_execution_options(parser: argparse.ArgumentParser) -> None:
         default=None,
         metavar="ADDRESS",
         help=f"run on a running Dask cluster, e.g. tcp://HOST:8786 (default: ${SCHEDULER_ENV})",
+    )
+    g.add_argument(
+        "--timeout",
+        type=positive_float,
+        default=None,
+        metavar="SECONDS",
+        help=f"Dask: wait this long to connect and for a first worker; a worker silent for 6x "
+        f"this is dropped and its chunks rerun (default: ${TIMEOUT_ENV} or 5)",
     )
     keep = g.add_mutually_exclusive_group()
     keep.add_argument(
@@ -93,22 +108,39 @@ def add_execution_options(parser: argparse.ArgumentParser) -> None:
 def execution_config(args: argparse.Namespace) -> ExecutionConfig:
     """The :class:`~fault_tolerant_design.execution.ExecutionConfig` of parsed options.
 
-    ``--scheduler`` defaults to ``$FTD_SCHEDULER`` unless ``--workers`` is given.
+    ``--scheduler`` defaults to ``$FTD_SCHEDULER`` unless ``--workers`` is given, ``--timeout``
+    to ``$FTD_DASK_TIMEOUT``. The checkpoint directory is checked here, before any work
+    (:func:`~fault_tolerant_design.execution.checkpoint.check_checkpoint_dir`).
 
     Raises:
-        InvalidArgumentError: On an inconsistent combination (see ``ExecutionConfig``).
+        InvalidArgumentError: On an inconsistent combination (see ``ExecutionConfig``), a bad
+            ``$FTD_DASK_TIMEOUT``, or a ``--checkpoint`` directory that already holds a run.
+        InputFileError: If the checkpoint directory cannot be written or (``--resume``) holds
+            no well-formed checkpoint.
     """
-    from fault_tolerant_design.execution import ExecutionConfig
+    from fault_tolerant_design.errors import InvalidArgumentError
+    from fault_tolerant_design.execution import DEFAULT_TIMEOUT_S, ExecutionConfig
+    from fault_tolerant_design.execution.checkpoint import check_checkpoint_dir
 
     scheduler = args.scheduler
     if scheduler is None and args.workers is None:
         scheduler = os.environ.get(SCHEDULER_ENV) or None
-    return ExecutionConfig(
+    timeout = getattr(args, "timeout", None)
+    if timeout is None:
+        env = os.environ.get(TIMEOUT_ENV, "").strip()
+        try:
+            timeout = positive_float(env) if env else DEFAULT_TIMEOUT_S
+        except (argparse.ArgumentTypeError, ValueError) as exc:
+            raise InvalidArgumentError(f"${TIMEOUT_ENV}={env!r}: {exc}", env) from None
+    config = ExecutionConfig(
         workers=args.workers,
         scheduler=scheduler,
         checkpoint=args.checkpoint,
         resume=args.resume,
+        timeout=timeout,
     )
+    check_checkpoint_dir(config.checkpoint, config.resume)
+    return config
 
 
 def _postfix(update: ProgressUpdate) -> str:
@@ -134,7 +166,14 @@ def execution_progress(total: int | None, desc: str) -> Iterator[Callable[[Progr
     def monitor(update: ProgressUpdate) -> None:
         if not bars:
             bars.append(
-                tqdm(total=total, desc=desc, file=sys.stderr, leave=False, dynamic_ncols=True)
+                tqdm(
+                    total=total,
+                    desc=desc,
+                    file=sys.stderr,
+                    leave=False,
+                    dynamic_ncols=True,
+                    disable=not _is_terminal(sys.stderr),  # no bar in logs or a full device
+                )
             )
         text = _postfix(update)
         if text:
@@ -148,6 +187,13 @@ def execution_progress(total: int | None, desc: str) -> Iterator[Callable[[Progr
             bar.close()
 
 
+def _is_terminal(stream: Any) -> bool:
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, OSError, ValueError):
+        return False
+
+
 def warn_corrupt_chunks(command: str, timings: Mapping[str, Any]) -> None:
     """One line on stderr if checkpoint chunks failed their checksum (and were recomputed)."""
     bad = list(timings.get("chunks_corrupt") or [])
@@ -159,24 +205,50 @@ def warn_corrupt_chunks(command: str, timings: Mapping[str, Any]) -> None:
         )
 
 
-def last_until_interrupt(results: Iterable[T]) -> tuple[T | None, bool]:
-    """Drain a running-estimate iterator: ``(last result or None, interrupted by Ctrl-C)``.
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, raised like Ctrl-C so that the run ends the same way (partial result)."""
 
-    The CLI's partial-result rule: on ``KeyboardInterrupt`` the last finished estimate is kept and
-    reported as partial by the caller.
+
+def _raise_terminated(signum: int, frame: object) -> None:
+    raise _Terminated
+
+
+#: Exit status of a run ended by Ctrl-C (SIGINT) and by SIGTERM: 128 + the signal number.
+EXIT_SIGINT = 128 + int(signal.SIGINT)
+EXIT_SIGTERM = 128 + int(signal.SIGTERM)
+
+
+def last_until_interrupt(results: Iterable[T]) -> tuple[T | None, int]:
+    """Drain a running-estimate iterator: ``(last result or None, interruption status)``.
+
+    The CLI's partial-result rule: on Ctrl-C (``KeyboardInterrupt``) or SIGTERM (a job
+    scheduler's stop; handled like Ctrl-C while the iterator is drained) the last finished
+    estimate is kept and reported as partial by the caller. Chunks already finished are in
+    the checkpoint (every chunk file is written atomically as it finishes), so the run resumes.
+
+    Returns:
+        ``(last, status)`` with ``status`` 0 if the iterator ran out, 130 after Ctrl-C and 143
+        after SIGTERM.
     """
     last: T | None = None
+    main = threading.current_thread() is threading.main_thread()
+    old = signal.signal(signal.SIGTERM, _raise_terminated) if main else None
     try:
         for res in results:
             last = res
+    except _Terminated:
+        return last, EXIT_SIGTERM
     except KeyboardInterrupt:
-        return last, True
-    return last, False
+        return last, EXIT_SIGINT
+    finally:
+        if main:
+            signal.signal(signal.SIGTERM, old)
+    return last, 0
 
 
 def finish_estimate(
     command: str,
-    drained: tuple[E | None, bool],
+    drained: tuple[E | None, int],
     show: Callable[[E], Mapping[str, Any] | str],
     *,
     done: Callable[[E], str],
@@ -185,8 +257,8 @@ def finish_estimate(
 
     Warns of corrupt checkpoint chunks, prints ``show(last)`` (a mapping as one JSON object, a
     string as text) and returns 0. Interrupted (:func:`last_until_interrupt`) before its last
-    chunk, it adds ``interrupted; partial estimate from done(last)`` on stderr and returns 130;
-    before its first chunk it prints only that on stderr and returns 130.
+    chunk, it adds ``interrupted; partial estimate from done(last)`` on stderr and returns 130
+    (Ctrl-C) or 143 (SIGTERM); before its first chunk it prints only that on stderr.
 
     Args:
         command: The subcommand's name, for the stderr lines.
@@ -195,12 +267,13 @@ def finish_estimate(
         done: How much a partial result covers, e.g. ``"40 of 100 points"``.
 
     Returns:
-        The exit status, 0 or 130.
+        The exit status, 0, 130 or 143.
     """
     last, interrupted = drained
+    status = int(interrupted) if interrupted not in (True, False) else EXIT_SIGINT * interrupted
     if last is None:
         print(f"ftd {command}: interrupted before any chunk finished", file=sys.stderr)
-        return 130
+        return status or EXIT_SIGINT
     warn_corrupt_chunks(command, last.timings)
     out = show(last)
     if isinstance(out, str):
@@ -209,5 +282,5 @@ def finish_estimate(
         emit_json(out)
     if interrupted and not last.complete:
         print(f"ftd {command}: interrupted; partial estimate from {done(last)}", file=sys.stderr)
-        return 130
+        return status
     return 0

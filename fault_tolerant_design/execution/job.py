@@ -19,6 +19,8 @@ from fault_tolerant_design.seeds import resolve_seed
 from fault_tolerant_design.validation import integer
 
 __all__ = [
+    "DEFAULT_TIMEOUT_S",
+    "SCHEDULER_SCHEMES",
     "ChunkDone",
     "ChunkedJob",
     "ContextT",
@@ -144,27 +146,80 @@ class ChunkedJob(Generic[ContextT]):
         return len(self.units)
 
 
+#: Default Dask timeout [s]: connecting to a scheduler, waiting for its first worker.
+DEFAULT_TIMEOUT_S = 5.0
+#: Scheduler address schemes the Dask backend supports (besides a plain ``HOST:PORT``).
+SCHEDULER_SCHEMES = ("tcp", "inproc")
+
+
+def _check_scheduler(address: object) -> None:
+    if not isinstance(address, str) or not address.strip():
+        raise InvalidArgumentError(
+            f"scheduler address is empty or not a string; got {address!r}", address
+        )
+    scheme, sep, rest = address.strip().partition("://")
+    valid = "tcp://HOST:PORT, HOST:PORT or inproc://ADDRESS"
+    if sep and scheme.lower() not in SCHEDULER_SCHEMES:
+        raise InvalidArgumentError(
+            f"scheduler address {address!r}: scheme {scheme + '://'!r} is not supported; "
+            f"use {valid}",
+            address,
+        )
+    if sep and not rest.strip():
+        raise InvalidArgumentError(
+            f"scheduler address {address!r} names no host; use {valid}", address
+        )
+
+
+def _check_dir(value: object, what: str) -> None:
+    if value is None:
+        return
+    if not isinstance(value, (str, os.PathLike)) or not str(os.fspath(value)).strip():
+        raise InvalidArgumentError(
+            f"{what} directory is an empty path or not a path; got {value!r}; give a directory",
+            value,
+        )
+
+
 @dataclass(frozen=True)
 class ExecutionConfig:
     """Where and how a chunked job runs.
 
     Attributes:
         workers: Start a local Dask cluster with this many worker processes (``None``: none).
-        scheduler: Address of a running Dask scheduler (e.g. ``"tcp://127.0.0.1:8786"``).
+        scheduler: Address of a running Dask scheduler: ``"tcp://HOST:PORT"``, ``"HOST:PORT"``
+            or ``"inproc://..."`` (other schemes, e.g. ``tls://``, are refused by name).
         checkpoint: Directory to write a new checkpoint to (must not hold a run yet).
         resume: Directory of a checkpoint to continue (and keep writing to).
+        timeout: Dask timeout [s] (default :data:`DEFAULT_TIMEOUT_S`): for connecting to the
+            scheduler and for a first worker; a worker silent (no heartbeat) for 6 x
+            ``timeout`` is dropped and its chunks resubmitted to the others.
 
     Raises:
         InvalidArgumentError: If ``workers < 1``, or both ``workers`` and ``scheduler``, or both
-            ``checkpoint`` and ``resume`` are given.
+            ``checkpoint`` and ``resume`` are given, a directory is empty, the scheduler's
+            scheme is not supported, or ``timeout`` is not a positive finite number.
     """
 
     workers: int | None = None
     scheduler: str | None = None
     checkpoint: str | os.PathLike[str] | None = None
     resume: str | os.PathLike[str] | None = None
+    timeout: float = DEFAULT_TIMEOUT_S
 
     def __post_init__(self) -> None:
+        t = self.timeout
+        if (
+            isinstance(t, bool)
+            or not isinstance(t, (int, float))
+            or not np.isfinite(t)
+            or not 0 < t <= 86400
+        ):
+            raise InvalidArgumentError(
+                f"timeout must be a number of seconds in (0, 86400]; got {t!r}", t
+            )
+        _check_dir(self.checkpoint, "checkpoint")
+        _check_dir(self.resume, "resume")
         w = self.workers
         if w is not None and (isinstance(w, bool) or not isinstance(w, int) or w < 1):
             raise InvalidArgumentError(f"workers must be a positive integer; got {w!r}", w)
@@ -178,8 +233,8 @@ class ExecutionConfig:
                 "give either checkpoint (a new run) or resume (continue one), not both",
                 (self.checkpoint, self.resume),
             )
-        if self.scheduler is not None and not str(self.scheduler).strip():
-            raise InvalidArgumentError("scheduler address is empty", self.scheduler)
+        if self.scheduler is not None:
+            _check_scheduler(self.scheduler)
 
     @property
     def backend(self) -> str:
