@@ -2,7 +2,7 @@
 
 Contract (scripts depend on it): ``--workers N`` (a local Dask cluster), ``--scheduler ADDRESS``
 (a running one; default ``$FTD_SCHEDULER``), ``--timeout SECONDS`` (Dask waits; default
-``$FTD_DASK_TIMEOUT`` or 5), ``--checkpoint DIR`` and ``--resume DIR``. The JSON result is the
+``$FTD_DASK_TIMEOUT`` or 4), ``--checkpoint DIR`` and ``--resume DIR``. The JSON result is the
 same with or without them except its ``timings`` key. SIGTERM ends a run like Ctrl-C (the
 partial estimate on stdout, the checkpoint kept for ``--resume``) with exit status 143.
 
@@ -88,7 +88,7 @@ def add_execution_options(parser: argparse.ArgumentParser) -> None:
         default=None,
         metavar="SECONDS",
         help=f"Dask: wait this long to connect and for a first worker; a worker silent for 6x "
-        f"this is dropped and its chunks rerun (default: ${TIMEOUT_ENV} or 5)",
+        f"this is dropped and its chunks rerun (default: ${TIMEOUT_ENV} or 4)",
     )
     keep = g.add_mutually_exclusive_group()
     keep.add_argument(
@@ -114,13 +114,15 @@ def execution_config(args: argparse.Namespace) -> ExecutionConfig:
 
     Raises:
         InvalidArgumentError: On an inconsistent combination (see ``ExecutionConfig``), a bad
-            ``$FTD_DASK_TIMEOUT``, or a ``--checkpoint`` directory that already holds a run.
+            ``$FTD_DASK_TIMEOUT``, a ``--checkpoint`` directory that already holds a run, or a
+            ``--scheduler`` where no Dask scheduler answers within the timeout.
         InputFileError: If the checkpoint directory cannot be written or (``--resume``) holds
             no well-formed checkpoint.
     """
     from fault_tolerant_design.errors import InvalidArgumentError
     from fault_tolerant_design.execution import DEFAULT_TIMEOUT_S, ExecutionConfig
     from fault_tolerant_design.execution.checkpoint import check_checkpoint_dir
+    from fault_tolerant_design.execution.dask_backend import check_scheduler
 
     scheduler = args.scheduler
     if scheduler is None and args.workers is None:
@@ -140,6 +142,7 @@ def execution_config(args: argparse.Namespace) -> ExecutionConfig:
         timeout=timeout,
     )
     check_checkpoint_dir(config.checkpoint, config.resume)
+    check_scheduler(config)
     return config
 
 

@@ -102,6 +102,16 @@ _SCHEMA: dict[str, type] = {
 }
 
 
+_JSON_TYPES = {
+    list: "array",
+    str: "string",
+    type(None): "null",
+    int: "number",
+    float: "number",
+    bool: "boolean",
+}
+
+
 def _check_manifest(old: Any, path: Path) -> dict[str, Any]:
     """``old`` if it has the shape of a ``run.json``, else one-line InputFileError."""
 
@@ -113,7 +123,7 @@ def _check_manifest(old: Any, path: Path) -> dict[str, Any]:
         )
 
     if not isinstance(old, dict):
-        raise bad(f"a JSON {type(old).__name__}, not an object")
+        raise bad(f"a JSON {_JSON_TYPES.get(type(old), type(old).__name__)}, not an object")
     missing = [k for k in _SCHEMA if k not in old]
     if missing:
         raise bad("missing " + ", ".join(missing))

@@ -5,7 +5,7 @@ by the OS, closed when the run ends), or a ``Client`` of a running scheduler. Th
 is scattered by value to every worker once, each worker runs the job's warm-up and reports its
 code version (a worker running other code is refused), then every chunk is one task.
 
-Every wait is bounded by ``ExecutionConfig.timeout`` (``T``, default 5 s): connecting to the
+Every wait is bounded by ``ExecutionConfig.timeout`` (``T``, default 4 s): connecting to the
 scheduler (an unreachable address, one that accepts the connection but never answers, or one
 that answers something else is refused with one line), a first worker (``T``), and a watchdog
 while the chunks run: a worker whose last heartbeat is older than ``6 T`` (stopped, hung,
@@ -33,7 +33,7 @@ from fault_tolerant_design.execution.job import (
     compute_chunk,
 )
 
-__all__ = ["WATCHDOG_FACTOR", "dask_chunks"]
+__all__ = ["WATCHDOG_FACTOR", "check_scheduler", "dask_chunks"]
 
 #: A worker silent for this many times ``ExecutionConfig.timeout`` is dropped (its chunks rerun).
 WATCHDOG_FACTOR = 6.0
@@ -66,6 +66,85 @@ def _quiet() -> Iterator[None]:
             lg.setLevel(level)
 
 
+async def _identity(connect: Any, address: str, timeout: float) -> Any:
+    """The scheduler's ``identity`` reply over a throwaway connection."""
+    comm = await connect(address, timeout=timeout)
+    try:
+        await comm.write({"op": "identity", "reply": True})
+        return await comm.read()
+    finally:
+        comm.abort()
+
+
+def _probe(address: str, timeout: float) -> dict[str, Any]:
+    """Refuse, within ``timeout`` s, an address where no Dask scheduler answers.
+
+    distributed's own connect bounds the TCP connection but not a peer that accepts it and
+    never answers (or answers something else), so one ``identity`` request is made first on a
+    private event loop under a hard deadline.
+
+    Returns:
+        The scheduler's identity (``"workers"``: the workers it has).
+
+    Raises:
+        InvalidArgumentError: If nothing answers in time or the answer is not a scheduler's.
+    """
+    import asyncio
+
+    from distributed.comm import connect  # imported before the clock starts
+
+    async def bounded() -> Any:
+        return await asyncio.wait_for(_identity(connect, address, timeout), timeout)
+
+    try:
+        reply = asyncio.run(bounded())
+    except TimeoutError:
+        why = f"no answer within {timeout:g} s"
+    except Exception as exc:  # refused, reset, garbage on the wire: all one line
+        why = _one_line(exc)
+    else:
+        if isinstance(reply, dict) and reply.get("type") == "Scheduler":
+            return reply
+        why = f"the peer answered, but not as a Dask scheduler ({type(reply).__name__})"
+    raise InvalidArgumentError(
+        f"cannot reach the Dask scheduler at {address!r}: {why} (--timeout SECONDS sets the wait)",
+        address,
+    )
+
+
+def check_scheduler(cfg: ExecutionConfig) -> None:
+    """Refuse, before any work and within ``cfg.timeout`` s, a scheduler that does not answer.
+
+    Nothing is checked for an in-process run, a local cluster or an ``inproc://`` address.
+
+    Args:
+        cfg: The execution configuration.
+
+    Raises:
+        InvalidArgumentError: If nothing answers at ``cfg.scheduler`` in time, the answer is
+            not a Dask scheduler's, or the scheduler has no worker after ``cfg.timeout`` s.
+    """
+    if cfg.scheduler is None:
+        return
+    address = str(cfg.scheduler).strip()
+    if address.lower().startswith("inproc://"):
+        return
+    t = float(cfg.timeout)
+    deadline = time.monotonic() + t
+    while not _probe(address, t).get("workers"):
+        if time.monotonic() >= deadline:
+            raise _no_worker(cfg)
+        time.sleep(min(0.25, max(0.0, deadline - time.monotonic())))
+
+
+def _no_worker(cfg: ExecutionConfig) -> InvalidArgumentError:
+    return InvalidArgumentError(
+        f"the Dask scheduler at {cfg.scheduler!r} has no worker after {float(cfg.timeout):g} s; "
+        "start one with: dask worker ADDRESS (--timeout SECONDS sets the wait)",
+        cfg.scheduler,
+    )
+
+
 def _connect(cfg: ExecutionConfig) -> tuple[Any, Any]:
     """``(client, cluster or None)`` for the configured Dask backend."""
     import dask
@@ -89,6 +168,7 @@ def _connect(cfg: ExecutionConfig) -> tuple[Any, Any]:
             cluster.close()
             raise
     address = str(cfg.scheduler).strip()
+    check_scheduler(cfg)
     try:
         with dask.config.set({"distributed.comm.timeouts.connect": f"{t}s"}):
             client = Client(address, timeout=t)
@@ -102,31 +182,45 @@ def _connect(cfg: ExecutionConfig) -> tuple[Any, Any]:
         client.wait_for_workers(1, timeout=t)
     except Exception:
         client.close(timeout=t)
-        raise InvalidArgumentError(
-            f"the Dask scheduler at {cfg.scheduler!r} has no worker after {t:g} s; "
-            "start one with: dask worker ADDRESS (--timeout SECONDS sets the wait)",
-            cfg.scheduler,
-        ) from None
+        raise _no_worker(cfg) from None
     return client, None
 
 
-def _ship(client: Any, job: ChunkedJob[ContextT]) -> Any:
-    """Scatter the context to every worker, warm them up and check their code version."""
-    ctx = client.scatter(job.context, broadcast=True, hash=False)
+def _ship(client: Any, job: ChunkedJob[ContextT], cfg: ExecutionConfig) -> Any:
+    """Scatter the context to every worker, warm them up and check their code version.
+
+    The scatter is bounded by the watchdog's limit; the warm-up (which may compile kernels for
+    minutes) is watched like the chunks: a worker that stops answering is dropped.
+    """
+    from distributed import wait
+
+    limit = WATCHDOG_FACTOR * float(cfg.timeout)
+    ctx = client.scatter(job.context, broadcast=True, hash=False, timeout=limit)
     warmup = job.warmup if job.warmup is not None else _no_warmup
     workers = list(client.scheduler_info()["workers"])
-    futs = [
-        client.submit(_warm, warmup, ctx, workers=[w], allow_other_workers=False, pure=False)
+    futs = {
+        client.submit(_warm, warmup, ctx, workers=[w], allow_other_workers=False, pure=False): w
         for w in workers
-    ]
+    }
     mine = code_version()
-    for w, v in zip(workers, client.gather(futs), strict=True):
-        if v != mine:
-            raise InvalidArgumentError(
-                f"Dask worker {w} runs code version {v}, this client {mine}: install the same "
-                "fault_tolerant_design on every worker",
-                w,
-            )
+    since = [time.monotonic()]
+    while futs:
+        try:
+            finished = wait(list(futs), timeout=_POLL_S, return_when="FIRST_COMPLETED")
+        except TimeoutError:
+            alive = _watch(client, cfg, since)
+            for f in [f for f, w in futs.items() if w not in alive]:
+                del futs[f]  # its worker was dropped; the others carry the run
+            continue
+        for fut in finished.done:
+            w = futs.pop(fut)
+            v = fut.result()
+            if v != mine:
+                raise InvalidArgumentError(
+                    f"Dask worker {w} runs code version {v}, this client {mine}: install the "
+                    "same fault_tolerant_design on every worker",
+                    w,
+                )
     return ctx
 
 
@@ -134,23 +228,33 @@ def _no_warmup(context: object) -> None:
     """Default warm-up: nothing."""
 
 
-async def _drop_silent(dask_scheduler: Any, ttl: float) -> tuple[list[str], int]:
-    """On the scheduler: remove workers without a heartbeat for ``ttl`` s (their tasks are
-    rescheduled); returns ``(removed, workers left)``."""
-    from time import time as now
+def _drop_silent_fn() -> Callable[..., Any]:
+    """The scheduler-side watchdog, built here so that it is pickled by value (a scheduler
+    needs no fault_tolerant_design installed)."""
 
-    t = now()
-    silent = [a for a, ws in dask_scheduler.workers.items() if t - ws.last_seen > ttl]
-    for a in silent:
-        await dask_scheduler.remove_worker(a, stimulus_id=f"ftd-silent-{t}", close=True)
-    return silent, len(dask_scheduler.workers)
+    async def drop_silent(ttl: float, dask_scheduler: Any = None) -> list[str]:
+        """Remove workers without a heartbeat for ``ttl`` s (the scheduler reschedules their
+        tasks); returns the workers left."""
+        from time import time as now
+
+        t = now()
+        silent = [a for a, ws in dask_scheduler.workers.items() if t - ws.last_seen > ttl]
+        for a in silent:
+            await dask_scheduler.remove_worker(a, stimulus_id=f"ftd-silent-{t}", close=False)
+        return list(dask_scheduler.workers)
+
+    return drop_silent
 
 
-def _watch(client: Any, cfg: ExecutionConfig, since: list[float]) -> None:
-    """One watchdog check: drop silent workers; fail if none is left for ``timeout`` s."""
+def _watch(client: Any, cfg: ExecutionConfig, since: list[float]) -> set[str]:
+    """One watchdog check: drop silent workers; fail if none is left for ``timeout`` s.
+
+    Returns:
+        The workers left.
+    """
     t = float(cfg.timeout)
     try:
-        _, left = client.run_on_scheduler(_drop_silent, WATCHDOG_FACTOR * t)
+        left = client.run_on_scheduler(_drop_silent_fn(), WATCHDOG_FACTOR * t)
     except Exception as exc:
         raise InvalidArgumentError(
             f"lost the Dask scheduler {cfg.scheduler or 'of the local cluster'!r} mid-run: "
@@ -166,6 +270,23 @@ def _watch(client: Any, cfg: ExecutionConfig, since: list[float]) -> None:
             "was given",
             cfg.scheduler,
         )
+    return set(left)
+
+
+def _lost_on_error(cfg: ExecutionConfig, call: Callable[..., Any], *args: Any) -> Any:
+    """``call(*args)``, with a lost connection or worker (not a chunk's own error) one line."""
+    from distributed import KilledWorker
+    from distributed.comm import CommClosedError
+
+    try:
+        return call(*args)
+    except (CommClosedError, KilledWorker, TimeoutError) as exc:
+        where = cfg.scheduler or "the local cluster"
+        raise InvalidArgumentError(
+            f"the Dask run on {where!r} failed: {_one_line(exc)}; the finished chunks are "
+            "kept if --checkpoint was given",
+            where,
+        ) from None
 
 
 def dask_chunks(
@@ -186,7 +307,7 @@ def dask_chunks(
         t0 = time.perf_counter()
         client, cluster = _connect(cfg)
         try:
-            ctx = _ship(client, job)
+            ctx = _lost_on_error(cfg, _ship, client, job, cfg)
             yield Started(len(client.scheduler_info()["workers"]), time.perf_counter() - t0)
             pending = {
                 client.submit(compute_chunk, job.chunk, ctx, job.seed, i, pure=False): i
@@ -206,7 +327,7 @@ def dask_chunks(
                     continue
                 for fut in finished.done:
                     i = pending.pop(fut)
-                    part = fut.result()
+                    part = _lost_on_error(cfg, fut.result)
                     fut.release()
                     yield i, part
         finally:

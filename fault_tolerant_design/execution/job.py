@@ -147,7 +147,7 @@ class ChunkedJob(Generic[ContextT]):
 
 
 #: Default Dask timeout [s]: connecting to a scheduler, waiting for its first worker.
-DEFAULT_TIMEOUT_S = 5.0
+DEFAULT_TIMEOUT_S = 4.0
 #: Scheduler address schemes the Dask backend supports (besides a plain ``HOST:PORT``).
 SCHEDULER_SCHEMES = ("tcp", "inproc")
 
