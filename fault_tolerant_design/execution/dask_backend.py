@@ -273,14 +273,31 @@ def _watch(client: Any, cfg: ExecutionConfig, since: list[float]) -> set[str]:
     return set(left)
 
 
+def _first_done(wait: Callable[..., Any], futures: list[Any]) -> Any:
+    """The first finished of ``futures`` within a poll interval, or ``None``."""
+    try:
+        return wait(futures, timeout=_POLL_S, return_when="FIRST_COMPLETED")
+    except TimeoutError:
+        return None
+
+
 def _lost_on_error(cfg: ExecutionConfig, call: Callable[..., Any], *args: Any) -> Any:
     """``call(*args)``, with a lost connection or worker (not a chunk's own error) one line."""
+    from concurrent.futures import CancelledError
+
     from distributed import KilledWorker
+    from distributed.client import FuturesCancelledError
     from distributed.comm import CommClosedError
 
     try:
         return call(*args)
-    except (CommClosedError, KilledWorker, TimeoutError) as exc:
+    except (
+        CommClosedError,
+        KilledWorker,
+        TimeoutError,
+        CancelledError,
+        FuturesCancelledError,
+    ) as exc:
         where = cfg.scheduler or "the local cluster"
         raise InvalidArgumentError(
             f"the Dask run on {where!r} failed: {_one_line(exc)}; the finished chunks are "
@@ -315,11 +332,20 @@ def dask_chunks(
             }
             since = [time.monotonic()]
             checked = time.monotonic()
+            retries = 0
             while pending:
                 try:
-                    finished = wait(list(pending), timeout=_POLL_S, return_when="FIRST_COMPLETED")
-                except TimeoutError:
-                    finished = None
+                    finished = _lost_on_error(cfg, _first_done, wait, list(pending))
+                except InvalidArgumentError:
+                    if retries >= len(todo):
+                        raise
+                    retries += 1  # futures a dropped worker took with it: submit them again
+                    ctx = _lost_on_error(cfg, _ship, client, job, cfg)
+                    pending = {
+                        client.submit(compute_chunk, job.chunk, ctx, job.seed, i, pure=False): i
+                        for i in pending.values()
+                    }
+                    continue
                 if time.monotonic() - checked >= _POLL_S:
                     _watch(client, cfg, since)
                     checked = time.monotonic()
