@@ -262,3 +262,42 @@ def test_numba_cache_is_set_before_numba_in_a_fresh_process(tmp_path, monkeypatc
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     want = str(tmp_path / "fault_tolerant_design" / "numba")
     assert r.stdout.split() == [want, want], r.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGSTOP, signal.SIGKILL])
+def test_a_stopped_or_killed_worker_does_not_change_the_result(tmp_path, sig):
+    """One of two workers stopped (or killed) mid-run: same JSON, nothing on stderr."""
+    from distributed import Client, LocalCluster
+
+    args = [sys.executable, "-m", "fault_tolerant_design", "workspace", "positioning_table8"]
+    args += ["--points", "120", "--cloud", "2000", "--chunk-size", "10", "--json", "--seed", "5"]
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    ref = subprocess.run(args, capture_output=True, text=True, env=env, cwd=ROOT, timeout=600)
+    assert ref.returncode == 0, ref.stderr
+    ck = tmp_path / "ck"
+    with (
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, host="127.0.0.1", dashboard_address=":0"
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        victim = next(iter(client.run(os.getpid).values()))
+        more = ["--scheduler", cluster.scheduler_address, "--timeout", "1", "--checkpoint", str(ck)]
+        proc = subprocess.Popen(
+            [*args, *more], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
+        )
+        deadline = time.monotonic() + 300
+        while len(list(ck.glob("chunk-*.bin"))) < 2 and proc.poll() is None:
+            assert time.monotonic() < deadline
+            time.sleep(0.05)
+        os.kill(victim, sig)
+        try:
+            out, err = proc.communicate(timeout=120)
+        finally:
+            if sig == signal.SIGSTOP:
+                os.kill(victim, signal.SIGCONT)
+    assert proc.returncode == 0 and err == "", err
+    a, b = json.loads(ref.stdout), json.loads(out)
+    a.pop("timings"), b.pop("timings")
+    assert a == b
