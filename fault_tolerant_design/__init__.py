@@ -24,11 +24,6 @@ from typing import TYPE_CHECKING
 
 __version__ = "0.1.0"
 
-# before any module of the package imports numba: its kernel cache where the user can write
-from fault_tolerant_design._numba_cache import use_user_cache_if_needed
-
-use_user_cache_if_needed()
-
 if TYPE_CHECKING:  # pragma: no cover
     from fault_tolerant_design import errors
     from fault_tolerant_design.analysis.joint_space import analyze

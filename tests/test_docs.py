@@ -234,7 +234,11 @@ def test_short_module_paths_resolve():
             if rest == ".py":  # a bare file name: a module of the package or a file of the repo
                 if head not in stems and not any(ROOT.glob(f"[!.]*/**/{head}.py")):
                     missing.append(f"{p.relative_to(ROOT)}: {head}{rest}")
-            elif head in stems and head not in _NOT_MODULES and not rest.endswith((".md", ".html")):
+            elif (
+                head in stems
+                and head not in _NOT_MODULES
+                and not rest.endswith((".md", ".html", ".json"))
+            ):
                 if not any(_resolves(mod + rest) for mod in stems[head]):
                     missing.append(f"{p.relative_to(ROOT)}: {head}{rest}")
         for m in sorted(set(_SHORT_DOTTED.findall(text))):

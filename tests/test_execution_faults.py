@@ -19,8 +19,8 @@ import numpy as np
 import pytest
 
 import fault_tolerant_design.execution as E
-from fault_tolerant_design import _numba_cache
 from fault_tolerant_design.cli import main
+from fault_tolerant_design.core import _numba_cache
 from fault_tolerant_design.errors import InputFileError, InvalidArgumentError
 from fault_tolerant_design.execution import checkpoint as C
 
@@ -252,9 +252,9 @@ def test_numba_cache_goes_to_the_user_cache_when_the_package_is_read_only(tmp_pa
 
 def test_numba_cache_is_set_before_numba_in_a_fresh_process(tmp_path, monkeypatch):
     code = (
-        "import os, fault_tolerant_design._numba_cache as m;"
+        "import os, fault_tolerant_design.core._numba_cache as m;"
         "m.package_writable = lambda *a: False;"
-        "import importlib, fault_tolerant_design as f; importlib.reload(f);"
+        "import fault_tolerant_design.core._eigh;"  # a kernel module: numba through load_numba
         "import numba.core.config as c; print(os.environ['NUMBA_CACHE_DIR'], c.CACHE_DIR)"
     )
     env = {**os.environ, "PYTHONPATH": str(ROOT), "XDG_CACHE_HOME": str(tmp_path)}

@@ -11,7 +11,10 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
+from fault_tolerant_design.core._numba_cache import load_numba
+
+nb = load_numba()  # the cache directory is chosen before numba is imported
+
 
 __all__ = ["eigh_small", "tqli", "tred2"]
 

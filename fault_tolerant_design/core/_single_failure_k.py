@@ -25,11 +25,13 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
 
 from fault_tolerant_design.core._eigh import eigh_small
 from fault_tolerant_design.core._jacobi import JACOBI_SIZES, L, jacobi_lanes
+from fault_tolerant_design.core._numba_cache import load_numba
+
+nb = load_numba()  # the cache directory is chosen before numba is imported
 
 __all__ = ["RECHECK", "gram_u", "k1_lanes", "k1_scratch", "secular_batch"]
 

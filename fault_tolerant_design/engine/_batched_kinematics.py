@@ -20,11 +20,13 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
 
 from fault_tolerant_design.core import _single_failure_k as k1
+from fault_tolerant_design.core._numba_cache import load_numba
 from fault_tolerant_design.core._single_failure_k import L, gram_u, k1_lanes, k1_scratch
+
+nb = load_numba()  # the cache directory is chosen before numba is imported
 
 __all__ = ["L", "contract_batch", "djdq_batch", "fk_range", "k1_range"]
 

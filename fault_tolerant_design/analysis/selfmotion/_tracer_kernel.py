@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
 
 from fault_tolerant_design.analysis.selfmotion.trace_options import (
@@ -24,7 +23,10 @@ from fault_tolerant_design.analysis.selfmotion.trace_options import (
     END_SINGULARITY,
     END_THRESHOLD,
 )
+from fault_tolerant_design.core._numba_cache import load_numba
 from fault_tolerant_design.engine._batched_kinematics import fk_range, k1_range
+
+nb = load_numba()  # the cache directory is chosen before numba is imported
 
 __all__: list[str] = []
 

@@ -5,8 +5,9 @@ installed package cannot be written (a system-wide install, a read-only image), 
 to ``$XDG_CACHE_HOME/fault_tolerant_design/numba`` (default ``~/.cache/...``), or, if that cannot
 be created either, to a private ``fault_tolerant_design-numba-<uid>`` in the temporary directory,
 so that the kernels are compiled once per user, not on every run. A ``NUMBA_CACHE_DIR`` the
-user set is always kept. :func:`use_user_cache_if_needed` runs once, when the package is
-imported, before any module of it imports numba.
+user set is always kept. Every kernel module gets numba from :func:`load_numba`, which runs
+:func:`use_user_cache_if_needed` before the first ``import numba``; importing the package does
+nothing.
 """
 
 from __future__ import annotations
@@ -17,10 +18,11 @@ import sys
 import tempfile
 from collections.abc import MutableMapping
 from pathlib import Path
+from types import ModuleType
 
-__all__ = ["cache_candidates", "package_writable", "use_user_cache_if_needed"]
+__all__ = ["cache_candidates", "load_numba", "package_writable", "use_user_cache_if_needed"]
 
-_PACKAGE = Path(__file__).resolve().parent
+_PACKAGE = Path(__file__).resolve().parents[1]  # fault_tolerant_design/
 
 
 def package_writable(package: Path = _PACKAGE) -> bool:
@@ -81,3 +83,12 @@ def use_user_cache_if_needed(
                 config.CACHE_DIR = str(d)  # type: ignore[attr-defined]
             return d
     return None
+
+
+def load_numba() -> ModuleType:
+    """numba, imported after its cache directory is chosen (:func:`use_user_cache_if_needed`)."""
+    if "numba" not in sys.modules:
+        use_user_cache_if_needed()
+    import numba
+
+    return numba
