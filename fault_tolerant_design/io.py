@@ -283,14 +283,6 @@ def _nonempty(path: str | os.PathLike[str] | None, what: str) -> Path:
     return check_path(path, what)
 
 
-_SPECIAL = (
-    (stat.S_ISCHR, "a character device"),
-    (stat.S_ISBLK, "a block device"),
-    (stat.S_ISFIFO, "a FIFO (named pipe)"),
-    (stat.S_ISSOCK, "a socket"),
-)
-
-
 def _kind(p: Path, what: str) -> str | None:
     """``None`` if nothing is at ``p`` (or a dangling symlink), else ``"file"``, ``"dir"`` or
     the name of a special file that must never be written through."""
@@ -302,14 +294,8 @@ def _kind(p: Path, what: str) -> str | None:
         if exc.errno in (errno.ENOTDIR, errno.ELOOP):
             return None if exc.errno == errno.ENOTDIR else "loop"
         raise InputFileError(f"cannot write {what} {str(p)!r}: {exc.strerror}", str(p)) from None
-    if stat.S_ISREG(mode):
-        return "file"
-    if stat.S_ISDIR(mode):
-        return "dir"
-    for test, name in _SPECIAL:
-        if test(mode):
-            return name
-    return "a special file"  # pragma: no cover - door, whiteout, ...
+    name = _not_regular(mode)  # the one naming of file kinds, as for inputs
+    return "file" if name is None else "dir" if name == "a directory" else name
 
 
 def _refuse_special(p: Path, kind: str | None, what: str, hint: str = "a file name") -> None:
