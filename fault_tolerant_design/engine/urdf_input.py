@@ -27,8 +27,6 @@ from __future__ import annotations
 
 import math
 import os
-import sys
-import tempfile
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from pathlib import Path
@@ -36,7 +34,7 @@ from typing import TYPE_CHECKING, Any
 from xml.parsers import expat
 
 from fault_tolerant_design.errors import InputFileError, URDFError
-from fault_tolerant_design.io import read_input_bytes, short_path
+from fault_tolerant_design.io import captured_stderr, read_input_bytes, short_path
 
 if TYPE_CHECKING:  # pragma: no cover
     import pinocchio as pin
@@ -419,23 +417,14 @@ def build_model(text: str, where: str = "<string>") -> pin.Model:
     """
     import pinocchio as pin
 
-    sys.stderr.flush()
-    with tempfile.TemporaryFile() as sink:
-        saved = os.dup(2)
+    with captured_stderr() as native:  # urdfdom writes to file descriptor 2 directly
         try:
-            os.dup2(sink.fileno(), 2)
-            try:
-                model = pin.buildModelFromXML(text)
-                failure = None
-            except (RuntimeError, ValueError) as exc:
-                failure = str(exc)
-        finally:
-            os.dup2(saved, 2)
-            os.close(saved)
-        sink.seek(0)
-        captured = sink.read(4000).decode("utf-8", "replace")
+            model = pin.buildModelFromXML(text)
+            failure = None
+        except (RuntimeError, ValueError) as exc:
+            failure = str(exc)
     if failure is not None:
-        detail = " ".join(f"{failure} {captured}".split())[:300]
+        detail = " ".join(f"{failure} {native[0]}".split())[:300]
         raise URDFError(f"Pinocchio cannot build URDF {where}: {detail}", where)
     return model
 
