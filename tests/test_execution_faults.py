@@ -235,6 +235,30 @@ def test_sigterm_gives_partial_json_143_and_a_resumable_checkpoint(tmp_path):
     assert len(good) >= 2 and bad == ()
 
 
+def test_sigterm_ends_any_command_with_one_line_and_143():
+    """A command without a running estimate (the column-order sweep) ends on SIGTERM as on
+    Ctrl-C: one line, status 128 + 15, nothing on stdout."""
+    args = [sys.executable, "-m", "fault_tolerant_design", "permutations", "eq98", "--json"]
+    proc = subprocess.Popen(
+        args,
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+    )
+    try:
+        time.sleep(6)  # the full sweep of 5040 orders runs far longer than this
+        assert proc.poll() is None
+        proc.send_signal(signal.SIGTERM)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 143 and out == ""
+    assert err == "ftd permutations: interrupted by SIGTERM\n"
+
+
 def test_numba_cache_goes_to_the_user_cache_when_the_package_is_read_only(tmp_path):
     env: dict[str, str] = {"XDG_CACHE_HOME": str(tmp_path / "xdg")}
     got = _numba_cache.use_user_cache_if_needed(env, writable=False)
@@ -264,28 +288,52 @@ def test_numba_cache_is_set_before_numba_in_a_fresh_process(tmp_path, monkeypatc
     assert r.stdout.split() == [want, want], r.stderr
 
 
+def test_a_result_held_by_a_stopped_worker_is_recomputed_elsewhere():
+    """The case behind the stopped-worker hang: a chunk finished on a worker that is then
+    stopped before its result was fetched. A plain ``Future.result()`` waits forever (the
+    watchdog never runs); ``_fetch`` bounds each try, lets the watchdog drop the worker and gets
+    the result the scheduler recomputes on the other worker."""
+    import operator
+    from concurrent.futures import ThreadPoolExecutor
+
+    from distributed import Client, LocalCluster
+
+    from fault_tolerant_design.execution import dask_backend as B
+
+    with (
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, host="127.0.0.1", dashboard_address=":0"
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        pids = client.run(os.getpid)
+        victim = sorted(pids)[0]
+        fut = client.submit(
+            operator.add, 41, 1, workers=[victim], allow_other_workers=True, pure=False
+        )
+        while fut.status != "finished":
+            time.sleep(0.01)
+        os.kill(pids[victim], signal.SIGSTOP)
+        pool = ThreadPoolExecutor(1)  # a guard against a hang, not a timing
+        try:
+            cfg = E.ExecutionConfig(scheduler=cluster.scheduler_address, timeout=1.0)
+            got = pool.submit(B._fetch, client, cfg, fut, [time.monotonic()])
+            assert got.result(timeout=120) == 42
+            assert victim not in client.scheduler_info()["workers"]
+        finally:
+            os.kill(pids[victim], signal.SIGCONT)
+            pool.shutdown(wait=False)
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "sig",
-    [
-        pytest.param(
-            signal.SIGSTOP,
-            marks=pytest.mark.xfail(
-                strict=False,
-                reason="flaky: in one of two fresh-clone CI runs the run with a stopped worker "
-                "did not finish within 120 s (its chunks not resubmitted); open work",
-            ),
-        ),
-        signal.SIGKILL,
-    ],
-)
+@pytest.mark.parametrize("sig", [signal.SIGSTOP, signal.SIGKILL])
 def test_a_stopped_or_killed_worker_does_not_change_the_result(tmp_path, sig):
     """One of two workers stopped (or killed) mid-run: same JSON, nothing on stderr."""
     from distributed import Client, LocalCluster
 
     args = [sys.executable, "-m", "fault_tolerant_design", "workspace", "positioning_table8"]
     args += ["--points", "120", "--cloud", "2000", "--chunk-size", "10", "--json", "--seed", "5"]
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "PYTHONFAULTHANDLER": "1"}
     ref = subprocess.run(args, capture_output=True, text=True, env=env, cwd=ROOT, timeout=600)
     assert ref.returncode == 0, ref.stderr
     ck = tmp_path / "ck"
@@ -307,6 +355,10 @@ def test_a_stopped_or_killed_worker_does_not_change_the_result(tmp_path, sig):
         os.kill(victim, sig)
         try:
             out, err = proc.communicate(timeout=120)
+        except subprocess.TimeoutExpired:
+            proc.send_signal(signal.SIGABRT)  # PYTHONFAULTHANDLER: every thread's stack on stderr
+            out, err = proc.communicate(timeout=30)
+            raise AssertionError(f"no result 120 s after the signal; stacks:\n{err}") from None
         finally:
             if sig == signal.SIGSTOP:
                 os.kill(victim, signal.SIGCONT)

@@ -149,20 +149,24 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _run(args_list: list[str], prog: str, debug: bool) -> int:
+    from .execution_options import EXIT_SIGINT, EXIT_SIGTERM, Terminated, sigterm_as_interrupt
+
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             parser = build_parser()
             args = parser.parse_args(args_list)
             prog = f"ftd {args.command}"
-            result = args.func(args)
+            with sigterm_as_interrupt():
+                result = args.func(args)
     except FaultTolerantDesignError as exc:
         print(f"{prog}: error: {_one_line(str(exc))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:
         detail = f"; {_one_line(str(exc))}" if str(exc) else ""
-        print(f"{prog}: interrupted{detail}", file=sys.stderr)
-        return 130
+        by = " by SIGTERM" if isinstance(exc, Terminated) else ""
+        print(f"{prog}: interrupted{by}{detail}", file=sys.stderr)
+        return EXIT_SIGTERM if by else EXIT_SIGINT
     except BrokenPipeError:
         raise
     except SystemExit:

@@ -47,13 +47,17 @@ class _Estimate(Protocol):
 E = TypeVar("E", bound=_Estimate)
 
 __all__ = [
+    "EXIT_SIGINT",
+    "EXIT_SIGTERM",
     "SCHEDULER_ENV",
     "TIMEOUT_ENV",
+    "Terminated",
     "add_execution_options",
     "execution_config",
     "execution_progress",
     "finish_estimate",
     "last_until_interrupt",
+    "sigterm_as_interrupt",
     "warn_corrupt_chunks",
 ]
 
@@ -197,12 +201,12 @@ def warn_corrupt_chunks(command: str, timings: Mapping[str, Any]) -> None:
         )
 
 
-class _Terminated(KeyboardInterrupt):
+class Terminated(KeyboardInterrupt):
     """SIGTERM, raised like Ctrl-C so that the run ends the same way (partial result)."""
 
 
 def _raise_terminated(signum: int, frame: object) -> None:
-    raise _Terminated
+    raise Terminated
 
 
 #: Exit status of a run ended by Ctrl-C (SIGINT) and by SIGTERM: 128 + the signal number.
@@ -210,31 +214,42 @@ EXIT_SIGINT = 128 + int(signal.SIGINT)
 EXIT_SIGTERM = 128 + int(signal.SIGTERM)
 
 
+@contextmanager
+def sigterm_as_interrupt() -> Iterator[None]:
+    """SIGTERM (a job scheduler's stop) raises :class:`Terminated`, a ``KeyboardInterrupt``,
+    while the block runs: every command ends on it as on Ctrl-C (one line; a running estimate
+    reports its partial result), with status :data:`EXIT_SIGTERM`. Main thread only."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.signal(signal.SIGTERM, _raise_terminated)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
 def last_until_interrupt(results: Iterable[T]) -> tuple[T | None, int]:
     """Drain a running-estimate iterator: ``(last result or None, interruption status)``.
 
     The CLI's partial-result rule: on Ctrl-C (``KeyboardInterrupt``) or SIGTERM (a job
-    scheduler's stop; handled like Ctrl-C while the iterator is drained) the last finished
-    estimate is kept and reported as partial by the caller. Chunks already finished are in
-    the checkpoint (every chunk file is written atomically as it finishes), so the run resumes.
+    scheduler's stop, raised as :class:`Terminated` under :func:`sigterm_as_interrupt`) the last
+    finished estimate is kept and reported as partial by the caller. Chunks already finished are
+    in the checkpoint (every chunk file is written atomically as it finishes), so the run resumes.
 
     Returns:
         ``(last, status)`` with ``status`` 0 if the iterator ran out, 130 after Ctrl-C and 143
         after SIGTERM.
     """
     last: T | None = None
-    main = threading.current_thread() is threading.main_thread()
-    old = signal.signal(signal.SIGTERM, _raise_terminated) if main else None
-    try:
-        for res in results:
-            last = res
-    except _Terminated:
-        return last, EXIT_SIGTERM
-    except KeyboardInterrupt:
-        return last, EXIT_SIGINT
-    finally:
-        if main:
-            signal.signal(signal.SIGTERM, old)
+    with sigterm_as_interrupt():
+        try:
+            for res in results:
+                last = res
+        except Terminated:
+            return last, EXIT_SIGTERM
+        except KeyboardInterrupt:
+            return last, EXIT_SIGINT
     return last, 0
 
 

@@ -9,9 +9,10 @@ Every wait is bounded by ``ExecutionConfig.timeout`` (``T``, default 4 s): conne
 scheduler (an unreachable address, one that accepts the connection but never answers, or one
 that answers something else is refused with one line), a first worker (``T``), and a watchdog
 while the chunks run: a worker whose last heartbeat is older than ``6 T`` (stopped, hung,
-cut off) is removed from the scheduler, which resubmits its chunks to the other workers; with
-no worker left for ``T`` the run fails with one line. distributed's own log lines are silenced
-while a run is on (a lost worker is handled here, and the result is the same).
+cut off) is removed from the scheduler, which resubmits its chunks to the other workers (also
+the finished chunks whose results it still holds: fetching a result is bounded and watched the
+same way); with no worker left for ``T`` the run fails with one line. distributed's own log
+lines are silenced while a run is on (a lost worker is handled here, and the result is the same).
 """
 
 from __future__ import annotations
@@ -281,6 +282,22 @@ def _first_done(wait: Callable[..., Any], futures: list[Any]) -> Any:
         return None
 
 
+def _fetch(client: Any, cfg: ExecutionConfig, fut: Any, since: list[float]) -> Any:
+    """The result of a finished chunk, watched like the chunks themselves.
+
+    The result lives in the memory of the worker that computed it and is fetched through the
+    scheduler; a worker stopped after finishing a chunk holds the fetch forever. Each try is
+    bounded, and between tries the watchdog runs: once it drops the silent worker, the
+    scheduler recomputes the chunk on another one and the fetch completes.
+    """
+    wait_s = max(_POLL_S, float(cfg.timeout))
+    while True:
+        try:
+            return fut.result(timeout=wait_s)
+        except TimeoutError:
+            _watch(client, cfg, since)
+
+
 def _lost_on_error(cfg: ExecutionConfig, call: Callable[..., Any], *args: Any) -> Any:
     """``call(*args)``, with a lost connection or worker (not a chunk's own error) one line."""
     from concurrent.futures import CancelledError
@@ -353,7 +370,7 @@ def dask_chunks(
                     continue
                 for fut in finished.done:
                     i = pending.pop(fut)
-                    part = _lost_on_error(cfg, fut.result)
+                    part = _lost_on_error(cfg, _fetch, client, cfg, fut, since)
                     fut.release()
                     yield i, part
         finally:
