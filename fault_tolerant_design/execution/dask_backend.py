@@ -55,8 +55,16 @@ def _one_line(exc: BaseException) -> str:
 
 @contextlib.contextmanager
 def _quiet() -> Iterator[None]:
-    """Silence distributed's (and tornado's) loggers in this process while a run is on."""
-    loggers = [logging.getLogger(n) for n in ("distributed", "tornado", "asyncio")]
+    """Silence distributed's (and tornado's) loggers in this process while a run is on.
+
+    Every logger of those packages is set, not only the top ones: distributed's logging
+    configuration gives some children their own level (``distributed.client: warning``).
+    """
+    import distributed  # noqa: F401  (its loggers and their configured levels exist from here)
+
+    tops = ("distributed", "tornado", "asyncio")
+    names = [n for n in logging.root.manager.loggerDict if n.split(".")[0] in tops]
+    loggers = [logging.getLogger(n) for n in sorted({*tops, *names})]
     levels = [lg.level for lg in loggers]
     for lg in loggers:
         lg.setLevel(logging.CRITICAL + 1)
