@@ -49,6 +49,7 @@ THIRD_PARTY: dict[str, str] = {
     "dask": "execution",
     "numba": "core",
     "pinocchio": "engine",
+    "h5py": "analysis",  # fault-tolerance map files (reuleaux's HDF5 layout)
     "example_robot_data": "engine",
     "yourdfpy": "engine",
     "meshcat": "viewer",

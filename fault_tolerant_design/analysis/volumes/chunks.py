@@ -191,6 +191,8 @@ class PointEvaluation:
         pose_K: ``(P, N_o)`` best ``K`` found at the pose (``-1`` unreachable).
         position_reached: ``(P,)``.
         position_K: ``(P,)`` best ``K`` found over the 4-D fiber and the sampled poses.
+        position_q: ``(P, n)`` [rad] a configuration at the position with ``position_K`` (its
+            witness; NaN where the position was not reached or the technique keeps none).
     """
 
     positions: FloatArray
@@ -199,6 +201,7 @@ class PointEvaluation:
     pose_K: FloatArray
     position_reached: NDArray[np.bool_]
     position_K: FloatArray
+    position_q: FloatArray | None = None
 
 
 def _position_pass(
@@ -206,23 +209,27 @@ def _position_pass(
     X: FloatArray,
     have: NDArray[np.bool_],
     Kpose: FloatArray,
-) -> tuple[NDArray[np.bool_], FloatArray]:
+    qpose: FloatArray,
+) -> tuple[NDArray[np.bool_], FloatArray, FloatArray]:
     """Position-only reachability and the 4-D fiber search (manifolds technique).
 
     A position none of whose sampled poses was reached is tried by position IK from its nearest
     fiber-cloud configurations; a reached position that has not yet passed the threshold goes to
-    :func:`~fault_tolerant_design.analysis.volumes.fiber.fiber_search`.
+    :func:`~fault_tolerant_design.analysis.volumes.fiber.fiber_search`. Returns ``(reached, K,
+    q)``, ``q`` the witness of ``K`` (``qpose``, the best pose's, unless the fiber beat it).
     """
     reached = have.copy()
     miss = np.flatnonzero(~have)
     if miss.size:
         reached[miss] = reach_position(ctx.fiber, X[miss])
     Kpos = np.where(have, Kpose, -1.0)
+    qpos = np.where(have[:, None], qpose, np.nan)
     todo = np.flatnonzero(reached & ~ctx.passes(Kpos))
     if todo.size:
-        K, _ = fiber_search(ctx.fiber, X[todo], starts=ctx.fiber_seeds, passes=ctx.passes)
-        Kpos[todo] = np.maximum(Kpos[todo], K)
-    return reached, Kpos
+        K, Q = fiber_search(ctx.fiber, X[todo], starts=ctx.fiber_seeds, passes=ctx.passes)
+        up = K > Kpos[todo]
+        Kpos[todo[up]], qpos[todo[up]] = K[up], Q[up]
+    return reached, Kpos, qpos
 
 
 def evaluate_positions(
@@ -245,12 +252,15 @@ def evaluate_positions(
     R = quaternion_to_matrix(quaternions.reshape(P * No, 4))
     if ctx.technique == "manifolds":
         thr = ctx.k_threshold if ctx.k_threshold > 0 else 1e-9
-        reached, K, _ = ctx.search(ctx, X, R, thr)
+        reached, K, Q = ctx.search(ctx, X, R, thr)
         K = np.where(reached, K, -1.0)
         pr, pk = reached.reshape(P, No), K.reshape(P, No)
         have = np.asarray(pr.any(axis=1))
-        best = pk.max(axis=1)
-        preach, pK = _position_pass(ctx, positions, have, best)
+        j = np.argmax(pk, axis=1)
+        best = pk[np.arange(P), j]
+        qbest = np.asarray(Q).reshape(P, No, -1)[np.arange(P), j]
+        preach, pK, pq = _position_pass(ctx, positions, have, best, qbest)
+        return PointEvaluation(positions, quaternions, pr, pk, preach, pK, pq)
     else:
         reached, K = _local_technique(ctx, X, R)
         pr, pk = reached.reshape(P, No), np.where(reached, K, -1.0).reshape(P, No)
