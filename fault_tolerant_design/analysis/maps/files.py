@@ -129,7 +129,7 @@ def _arrays(m: MapData) -> dict[str, np.ndarray]:
 
 
 def _metadata_json(m: MapData) -> str:
-    return json.dumps({**m.metadata(), "seconds": m.seconds}, sort_keys=True)
+    return json.dumps(m.metadata(), sort_keys=True)
 
 
 def write_hdf5(m: MapData, path: str) -> str:

@@ -252,7 +252,9 @@ class FaultToleranceMap:
         }
 
     def to_dict(self, files: list[str] | None = None) -> dict[str, Any]:
-        """The JSON summary of ``ftd map --json`` (the contract keys first, then the totals)."""
+        """The JSON summary of ``ftd map --json`` (the contract keys first, then the totals).
+
+        Only ``timings`` depends on where and how fast the chunks ran."""
         t = self.totals()
         return {
             "robot": self.robot,
@@ -270,7 +272,6 @@ class FaultToleranceMap:
             "files": list(files or []),
             "totals": t.to_dict(),
             **{k: v for k, v in self.metadata().items() if k not in ("robot", "task", "seed")},
-            "seconds": self.seconds,
             "timings": self.timings,
         }
 
