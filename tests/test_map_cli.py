@@ -87,18 +87,9 @@ def _maps_equal(a: FaultToleranceMap, b: FaultToleranceMap) -> None:
 
 @pytest.mark.slow
 def test_two_workers_and_kill_resume_give_the_same_map(tmp_path: Path) -> None:
-    args = [
-        *SMALL[:3],
-        "--resolution",
-        "0.9",
-        "--cloud",
-        "4000",
-        "--seed",
-        "5",
-        "--json",
-        "--chunk-size",
-        "40",
-    ]  # fmt: skip  (a 13^3 grid, about 21 chunks)
+    # a 13^3 grid, about 21 chunks of 40 voxels
+    args = [*SMALL[:2], "--resolution", "0.9", "--cloud", "4000", "--seed", "5", "--json"]
+    args += ["--chunk-size", "40"]
     ref = _ftd(*args, "--out", str(tmp_path / "ref.npz"))
     assert ref.returncode == 0, ref.stderr
     j_ref, _ = _without_timings(ref.stdout)

@@ -11,6 +11,7 @@ import argparse
 import signal
 import sys
 import time
+from collections.abc import Callable
 from types import FrameType
 from typing import TYPE_CHECKING, Any
 
@@ -72,6 +73,18 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "(default: refuse them, so a URDF cannot copy other files into the page)",
     )
     p.add_argument(
+        "--map",
+        metavar="FILE",
+        default=None,
+        help="draw a fault-tolerance map (`ftd map --out FILE.h5|.npz`) around the arm",
+    )
+    p.add_argument(
+        "--map-color",
+        choices=("k", "worst"),
+        default="k",
+        help="colour the map's voxels by fault tolerance (default) or by the worst joint",
+    )
+    p.add_argument(
         "--port",
         type=int,
         default=7000,
@@ -112,10 +125,45 @@ def _raise_stop(signum: int, frame: FrameType | None) -> None:
     raise _Stop(signum)
 
 
+def _map_summary(m: Any, drawn: int) -> str:
+    t = m.totals()
+    return (
+        f"  map: {drawn} reachable voxels of {m.resolution:g} m ({m.task} task), fault tolerant "
+        f"{100 * t.fault_tolerant_fraction:.1f} % (K >= {m.k_threshold:g})"
+    )
+
+
+def _run_map(args: argparse.Namespace) -> int | None:
+    """``--map FILE``: one arm with the map's voxels (offline with ``--html``); ``None`` if absent."""
+    if args.map is None:
+        return None
+    from fault_tolerant_design.analysis.maps.result import FaultToleranceMap
+    from fault_tolerant_design.viewer.map_layer import show_map, write_map_html
+
+    if len(args.robots) != 1 or args.q != "design" or args.highlight is not None:
+        raise InvalidArgumentError(
+            "--map draws one arm at its design pose: give one ROBOT and no --q or --highlight",
+            args.robots,
+        )
+    m = FaultToleranceMap.read(args.map)
+    if args.html is not None:
+        from fault_tolerant_design.io import check_output_file
+
+        check_output_file(args.html, "--html")
+        viewer = write_map_html(args.robots[0], m, args.html, color=args.map_color)
+        print(f"wrote {args.html} (renders offline)")
+        print("\n".join([*_summary(viewer), _map_summary(m, int(m.reachable.sum()))]))
+        return 0
+    return _serve(args, lambda: show_map(args.robots[0], m, color=args.map_color, port=args.port))
+
+
 def run(args: argparse.Namespace) -> int:
     from fault_tolerant_design.viewer.pose import parse_highlight
     from fault_tolerant_design.viewer.scene import show_arms, write_arms_html
 
+    status = _run_map(args)
+    if status is not None:
+        return status
     q = _parse_q(args.q)
     highlight = parse_highlight(args.highlight)
     if args.html is not None:
@@ -133,6 +181,21 @@ def run(args: argparse.Namespace) -> int:
         print(f"wrote {args.html} ({len(written.poses)} arm(s), renders offline)")
         print("\n".join(_summary(written)))
         return 0
+    return _serve(
+        args,
+        lambda: show_arms(
+            args.robots,
+            q,
+            highlight=highlight,
+            task=args.task,
+            port=args.port,
+            allow_external_meshes=args.allow_external_meshes,
+        ),
+    )
+
+
+def _serve(args: argparse.Namespace, start: Callable[[], ArmViewer]) -> int:
+    """Start the live viewer with ``start()`` and serve until a stop signal; the exit status."""
     if not 1 <= args.port <= 65535:
         raise InvalidArgumentError(f"--port {args.port} is not in 1..65535", args.port)
     old = {s: signal.signal(s, _raise_stop) for s in _STOP_SIGNALS}
@@ -140,14 +203,7 @@ def run(args: argparse.Namespace) -> int:
     old[signal.SIGINT] = signal.signal(signal.SIGINT, signal.default_int_handler)
     viewer: ArmViewer | None = None
     try:
-        viewer = show_arms(
-            args.robots,
-            q,
-            highlight=highlight,
-            task=args.task,
-            port=args.port,
-            allow_external_meshes=args.allow_external_meshes,
-        )
+        viewer = start()
         if viewer.port != args.port:
             print(
                 f"ftd view: port {args.port} is in use; serving on {viewer.port}", file=sys.stderr

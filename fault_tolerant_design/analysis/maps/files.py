@@ -184,7 +184,8 @@ def read_map_data(path: str) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     """
     p = Path(path)
     try:
-        head = p.open("rb").read(8)
+        with p.open("rb") as fh:
+            head = fh.read(8)
     except OSError as exc:
         raise InputFileError(f"cannot read map file {path}: {exc.strerror or exc}", path) from exc
     try:
