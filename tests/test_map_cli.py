@@ -34,7 +34,8 @@ def _ftd(*args: str) -> subprocess.CompletedProcess[str]:
 
 def _without_timings(stdout: str) -> tuple[str, dict]:
     d = json.loads(stdout)
-    return json.dumps(d, indent=2), d.pop("timings")
+    timings = d.pop("timings")
+    return json.dumps(d, indent=2), timings
 
 
 def test_json_contract_and_files(tmp_path: Path) -> None:

@@ -81,7 +81,7 @@ def test_cli_html_renders_the_voxels(panda_map, tmp_path, color) -> None:
         hidden = screenshot(page)
         page.close()
     assert blocked == []
-    assert len(points) == 1 and points[0]["path"].endswith("/map")
+    assert len(points) == 1 and "/map/" in points[0]["path"]
     assert points[0]["count"] == int(m.reachable.sum())
     assert pixels_changed(img, hidden) > 1000
 

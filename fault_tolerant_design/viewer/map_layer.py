@@ -1,6 +1,6 @@
 """A fault-tolerance map drawn around its arm in MeshCat (``ftd view ROBOT --map FILE``).
 
-Every reachable voxel is one point of a MeshCat point cloud at its centre, as large as the voxel,
+Every reachable voxel is one point of a MeshCat point cloud at its centre, half a voxel wide,
 coloured either by fault tolerance (``color="k"``: fault-tolerant voxels from
 :data:`FT_LOW` to :data:`FT_HIGH` as their best ``K`` -- full task: the share of fault-tolerant
 orientations -- rises, the others :data:`NOT_FT`) or by the worst joint (``color="worst"``: one
@@ -86,7 +86,7 @@ def draw_map(viewer: ArmViewer, m: FaultToleranceMap, *, color: str = "k", arm: 
     """
     import meshcat.geometry as mg
 
-    from fault_tolerant_design.viewer.scene import _node_name
+    from fault_tolerant_design.viewer.scene import _node_name, _set_camera
 
     if not 0 <= arm < len(viewer.poses):
         raise InvalidArgumentError(f"arm {arm} is not in 0..{len(viewer.poses) - 1}", arm)
@@ -95,9 +95,11 @@ def draw_map(viewer: ArmViewer, m: FaultToleranceMap, *, color: str = "k", arm: 
     if len(centres):
         node.set_object(
             mg.PointCloud(
-                centres.T.astype(np.float32), rgb.T.astype(np.float32), size=0.9 * m.resolution
+                centres.T.astype(np.float32), rgb.T.astype(np.float32), size=0.5 * m.resolution
             )
         )
+        # refit the camera to the arms and the map together
+        _set_camera(viewer.visualizer, viewer.poses, viewer.offsets, centres + viewer.offsets[arm])
     return len(centres)
 
 

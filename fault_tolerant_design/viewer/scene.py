@@ -194,13 +194,18 @@ def warnings_ignored() -> Iterator[None]:
 
 
 def _set_camera(
-    vis: meshcat.Visualizer, poses: Sequence[ArmPose], offsets: NDArray[np.float64]
+    vis: meshcat.Visualizer,
+    poses: Sequence[ArmPose],
+    offsets: NDArray[np.float64],
+    extra: NDArray[np.float64] | None = None,
 ) -> None:
+    """Centre the arms (and ``extra`` world points ``(E, 3)`` [m], e.g. a map) and fit the camera."""
     pts = np.vstack(
         [
             off + np.vstack([np.zeros((1, 3)), p.joint_origins, p.tool_transform[None, :3, 3]])
             for p, off in zip(poses, offsets, strict=True)
         ]
+        + ([] if extra is None else [np.asarray(extra, dtype=np.float64).reshape(-1, 3)])
     )
     pad = 0.2 * max(_link_scale(p) for p in poses)
     lo, hi = pts.min(axis=0) - pad, pts.max(axis=0) + pad
