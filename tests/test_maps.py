@@ -141,3 +141,20 @@ def _same(a: FaultToleranceMap, b: FaultToleranceMap) -> None:
         np.testing.assert_array_equal(x, y, err_msg=k)
     assert a.metadata() == b.metadata()
     assert math.isclose(a.totals().fault_tolerant_fraction, b.totals().fault_tolerant_fraction)
+
+
+def test_arm_without_redundancy_gets_a_map_saying_so() -> None:
+    # UR5, full pose: 6 joints for 6 rows, K = 0 by structure (a locked joint leaves 6 x 5)
+    m = fault_tolerance_map("ur5", task="full", resolution=0.5, n_orientations=2, n_cloud=5000)
+    assert m.method == "no-redundancy" and m.reachable.any()
+    np.testing.assert_array_equal(m.K[m.reachable], 0.0)
+    assert not m.fault_tolerant.any() and np.all(m.worst_set == -1)
+    assert m.worst_joint_counts() == {}
+    t = m.totals()
+    assert t.fault_tolerant_fraction == 0.0 and t.V_6d > 0 and t.V_FT == 0.0
+
+
+def test_a_pinocchio_model_with_its_frame() -> None:
+    rob = load_robot("positioning_table8")
+    m = fault_tolerance_map(rob.model, tool_frame=rob.tool_frame, resolution=2.0, n_cloud=2000)
+    assert m.joint_names == rob.joint_names and m.reachable.any()
