@@ -20,6 +20,7 @@ from fault_tolerant_design.report import published as P
 from fault_tolerant_design.report import sections_7r_arms as arms7r
 from fault_tolerant_design.report import sections_design7r as design7r
 from fault_tolerant_design.report import sections_limits as limits
+from fault_tolerant_design.report import sections_maps as maps
 from fault_tolerant_design.report import sections_measures as measures
 from fault_tolerant_design.report import sections_planar as planar
 from fault_tolerant_design.report import sections_planar_designs as planar_designs
@@ -144,6 +145,7 @@ SECTIONS: dict[str, SectionFunction] = {
     "trajectories": volumes.section_trajectories,
     "appendix_f": volumes.section_appendix_f,
     "joint_limits": limits.section_joint_limits,
+    "maps": maps.section_maps,
     "measures": measures.section_measures,
     "catalog": _catalog,
 }
