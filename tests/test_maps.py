@@ -158,3 +158,20 @@ def test_a_pinocchio_model_with_its_frame() -> None:
     rob = load_robot("positioning_table8")
     m = fault_tolerance_map(rob.model, tool_frame=rob.tool_frame, resolution=2.0, n_cloud=2000)
     assert m.joint_names == rob.joint_names and m.reachable.any()
+
+
+@pytest.mark.slow
+def test_full_task_map_is_the_same_on_two_workers() -> None:
+    """The Panda's full-task route (orientations drawn per chunk) on a 2-worker LocalCluster:
+    every array identical to the in-process map (exact)."""
+    from fault_tolerant_design.execution import ExecutionConfig
+
+    opts = {"task": "full", "resolution": 0.5, "n_orientations": 2, "n_cloud": 3000,
+            "fiber_cloud": 3000, "fiber_starts": 4, "k_threshold": 0.02, "chunk_size": 8,
+            "seed": 2}  # fmt: skip
+    a = fault_tolerance_map("panda", **opts)
+    b = fault_tolerance_map("panda", execution=ExecutionConfig(workers=2), **opts)
+    assert b.timings["n_workers"] == 2 and b.timings["n_chunks"] >= 4
+    for k in ("reachable", "K", "fault_tolerant", "worst_set", "witness", "quaternions",
+              "pose_reached", "pose_K", "reach_index", "ft_index"):  # fmt: skip
+        np.testing.assert_array_equal(getattr(a, k), getattr(b, k), err_msg=k)
