@@ -74,9 +74,9 @@ def test_bad_input_is_one_line(extra: list[str], message: str) -> None:
     assert r.stderr.strip().count("\n") <= 1  # argparse adds its usage line for option types
 
 
-def test_seven_joint_arm_position_task_is_one_line() -> None:
-    r = _ftd("map", "7r_eq98_min", "--task", "position")
-    assert r.returncode == 2 and "use --task full" in r.stderr
+def test_two_locks_on_the_fiber_search_is_one_line() -> None:
+    r = _ftd("map", "7r_eq98_min", "--task", "position", "--failures", "2")
+    assert r.returncode == 2 and "one locked joint only" in r.stderr
     assert r.stderr.strip().count("\n") == 0
 
 

@@ -67,8 +67,9 @@ def test_methods_and_failures_refusals() -> None:
     assert map_method("ur5", 6, "full") == "no-redundancy"
     with pytest.raises(ModelError, match="fewer than the 6 rows"):
         map_method("a", 4, "full")
-    with pytest.raises(ModelError, match="--task full"):
-        map_method("panda", 7, "position")
+    assert map_method("panda", 7, "position") == "fiber"
+    with pytest.raises(ModelError, match="supports 6 or 7 joints"):
+        map_method("a", 8, "full")
     with pytest.raises(InvalidArgumentError, match="exceeds the redundancy"):
         check_failures(2, 7, "full")
     assert check_failures(1, 6, "full") == 1
@@ -175,3 +176,20 @@ def test_full_task_map_is_the_same_on_two_workers() -> None:
     for k in ("reachable", "K", "fault_tolerant", "worst_set", "witness", "quaternions",
               "pose_reached", "pose_K", "reach_index", "ft_index"):  # fmt: skip
         np.testing.assert_array_equal(getattr(a, k), getattr(b, k), err_msg=k)
+
+
+def test_position_map_of_a_seven_joint_arm_searches_the_fiber() -> None:
+    # Panda, position task: a 4-D fiber per voxel; K of the 3 x 7 position Jacobian
+    m = fault_tolerance_map("panda", resolution=0.5, fiber_cloud=5000, fiber_starts=4,
+                            k_threshold=0.1, seed=4)  # fmt: skip
+    assert m.method == "fiber" and m.reachable.any()
+    from fault_tolerant_design.engine.kinematics import Kinematics
+
+    kin = Kinematics(load_robot("panda"), task="position")
+    r = np.flatnonzero(m.reachable & np.isfinite(m.K))
+    assert r.size
+    # the witness is at the centre (IK tolerance 1e-6 m) and has the recorded K (to 1e-9)
+    np.testing.assert_allclose(kin.tool_position(m.witness[r]), m.centres[r], atol=1e-6)
+    np.testing.assert_allclose(kin.fault_tolerance(m.witness[r]), m.K[r], atol=1e-9)
+    with pytest.raises(InvalidArgumentError, match="one locked joint only"):
+        fault_tolerance_map("panda", resolution=0.5, failures=2)

@@ -48,7 +48,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "robot", metavar="ROBOT", help="catalog name, URDF file or example-robot-data name"
     )
     p.add_argument("--task", choices=("position", "full"), default="position",
-                   help="position (3 rows, 4-joint arms) or full pose (6 rows; default position)")  # fmt: skip
+                   help="position (3 rows) or full pose (6 rows, 6- and 7-joint arms; default position)")  # fmt: skip
     p.add_argument("--resolution", type=positive_float, default=0.05, metavar="M",
                    help="voxel edge [m] (default 0.05)")  # fmt: skip
     p.add_argument("--orientations", type=positive_int, default=8, metavar="N",
@@ -76,11 +76,11 @@ def _add_search_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--cloud", type=positive_int, default=200_000, metavar="M",
                    help="random configurations for seeds and R_max (default 200000)")  # fmt: skip
     p.add_argument("--fiber-cloud", type=positive_int, default=1_000_000, metavar="F",
-                   help="configurations of the full task's 4-D fiber search (default 1000000)")  # fmt: skip
+                   help="configurations of the fiber search (full task; position task of 5+ joints; default 1000000)")  # fmt: skip
     p.add_argument("--fiber-starts", type=positive_int, default=128, metavar="S",
-                   help="fiber-search seeds per voxel, full task (default 128)")  # fmt: skip
+                   help="fiber-search seeds per voxel (default 128)")  # fmt: skip
     p.add_argument("--chunk-size", type=positive_int, default=None, metavar="V",
-                   help="voxels per chunk (default 256, 32 for the full task of a 7-joint arm)")  # fmt: skip
+                   help="voxels per chunk (default 256; 32 for the full task of 7 joints, 128 for the fiber search)")  # fmt: skip
 
 
 def _check_outputs(args: argparse.Namespace) -> list[tuple[str, str]]:

@@ -9,6 +9,11 @@ The per-point evaluations are the package's existing ones, called on voxel centr
   of the 6-D volumes (Section 7.3.4): ``N_o`` orientations per voxel drawn uniformly (eqs
   105-106) from the chunk's generator, each searched over all its self-motion manifolds, plus
   the 4-D fiber search at the centre (eq 110);
+* **position task, 5 or more joints** (a null space of 2 or more dimensions, e.g. the Panda's
+  4-D fiber): the multi-start ascent of ``K`` inside the null space of the position Jacobian of
+  :func:`~fault_tolerant_design.analysis.volumes.fiber.fiber_search` (eq 110's search, here on
+  the ``3 x n`` Jacobian), seeded by the largest-``K`` configurations of a fiber cloud near the
+  centre; one locked joint;
 * **no redundancy** (3 joints for the position task, 6 for the full pose, e.g. UR5): ``K = 0``
   by structure (a locked joint leaves fewer columns than task rows); only reachability is
   evaluated, by damped-least-squares IK from the nearest configurations of a random cloud.
@@ -38,13 +43,15 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["MAP_METHODS", "MapContext", "check_failures", "map_chunk", "map_method", "worst_sets"]
 
-#: How ``K`` is maximised at a voxel, by task and number of joints (see the module docstring).
+#: How ``K`` is maximised at a voxel, by task and number of joints (see the module docstring);
+#: the position task of an arm with more than 4 joints uses ``"fiber"``.
 MAP_METHODS: dict[tuple[str, int], str] = {
     ("position", 4): "manifolds",
     ("position", 3): "no-redundancy",
     ("full", 7): "volumes",
     ("full", 6): "no-redundancy",
 }
+_FIBER_MIN_JOINTS = 5
 _ROWS = {"position": 3, "full": 6}
 _IK_STARTS = 16
 _IK_TOL = 1e-6  # [m] and [rad]: reached below this error (as the volume estimate)
@@ -67,12 +74,14 @@ def map_method(name: str, n_joints: int, task: str) -> str:
             + ("use --task position" if task == "full" and n_joints >= 3 else "no map")
             , n_joints,
         )  # fmt: skip
+    if task == "position" and n_joints >= _FIBER_MIN_JOINTS:
+        return "fiber"
     if (task, n_joints) not in MAP_METHODS:
         ok = sorted(n for t, n in MAP_METHODS if t == task)
-        hint = "; use --task full for a 7-joint arm" if task == "position" and n_joints == 7 else ""
         raise ModelError(
             f"{name} has {n_joints} joints: a {task}-task map supports {' or '.join(map(str, ok))} "
-            f"joints (the manifold search needs a 1-D null space){hint}",
+            "joints (the manifold search needs a 1-D null space; the position task also any arm "
+            f"of {_FIBER_MIN_JOINTS} or more)",
             n_joints,
         )
     return MAP_METHODS[(task, n_joints)]
@@ -122,7 +131,9 @@ class MapContext:
         full_kinematics: Engine kinematics of the full pose (witness orientations).
         cloud: The position task's seed cloud (``"manifolds"``).
         volume: The volume estimate's context (``"volumes"``).
-        fiber: A random cloud for IK seeds (``"no-redundancy"``).
+        fiber: A random cloud for IK seeds (``"no-redundancy"``) or the fiber search's cloud
+            of the position task (``"fiber"``).
+        fiber_starts: Fiber-search seeds per voxel (``"fiber"``).
     """
 
     robot_name: str
@@ -146,6 +157,7 @@ class MapContext:
     cloud: WorkspaceCloud | None = field(default=None, repr=False)
     volume: VolumeContext | None = field(default=None, repr=False)
     fiber: FiberCloud | None = field(default=None, repr=False)
+    fiber_starts: int = 0
 
     @property
     def n_chunks(self) -> int:
@@ -242,6 +254,26 @@ def _volumes(ctx: MapContext, X: FloatArray, rng: np.random.Generator) -> dict[s
         "ft_index": 100.0 * pose_ft.mean(axis=1)}  # fmt: skip
 
 
+def _fiber(ctx: MapContext, X: FloatArray) -> dict[str, Any]:
+    from fault_tolerant_design.analysis.volumes.fiber import fiber_search, reach_position
+
+    fib = _need(ctx.fiber, "fiber")
+    P, n = X.shape[0], len(ctx.joint_names)
+    reach = np.asarray(reach_position(fib, X), dtype=bool)
+    K, q = np.full(P, np.nan), np.full((P, n), np.nan)
+    idx = np.flatnonzero(reach)
+    G = ctx.k_threshold * (1 - 1e-12)
+    if idx.size:
+        k, Q = fiber_search(fib, X[idx], starts=ctx.fiber_starts, passes=lambda v: v >= G)
+        ok = k >= 0
+        K[idx[ok]], q[idx[ok]] = k[ok], Q[ok]
+    ft = reach & (np.nan_to_num(K, nan=-np.inf) >= G)
+    return {"reachable": reach, "K": K, "fault_tolerant": ft, "witness": q,
+            "quaternions": _quaternions_of(ctx.full_kinematics, q)[:, None, :],
+            "pose_reached": reach[:, None], "pose_K": np.where(reach, np.nan_to_num(K, nan=-1.0),
+                                                              -1.0)[:, None]}  # fmt: skip
+
+
 def _no_redundancy(ctx: MapContext, X: FloatArray, rng: np.random.Generator) -> dict[str, Any]:
     from fault_tolerant_design.analysis.selfmotion.ik import solve_ik
     from fault_tolerant_design.analysis.volumes.orientations import (
@@ -309,6 +341,8 @@ def map_chunk(ctx: MapContext, index: int, rng: np.random.Generator) -> dict[str
         out = _manifolds(ctx, idx, X)
     elif ctx.method == "volumes":
         out = _volumes(ctx, X, rng)
+    elif ctx.method == "fiber":
+        out = _fiber(ctx, X)
     else:
         out = _no_redundancy(ctx, X, rng)
     _, worst = worst_sets(ctx.objective_task, out["witness"], ctx.failures)

@@ -63,8 +63,8 @@ __all__ = [
 #: Default ``G`` per task: ``gamma K_max = 0.9 x 1/2`` of ``ftd workspace`` for the position task,
 #: the reference's ``0.2`` of ``ftd volumes`` for the full pose.
 DEFAULT_K_THRESHOLD = {"position": 0.45, "full": 0.2}
-_CHUNK = {"manifolds": 256, "volumes": 32, "no-redundancy": 256}
-_SEEDS = {"manifolds": 12, "volumes": 8, "no-redundancy": 16}
+_CHUNK = {"manifolds": 256, "volumes": 32, "no-redundancy": 256, "fiber": 128}
+_SEEDS = {"manifolds": 12, "volumes": 8, "no-redundancy": 16, "fiber": 16}
 
 
 def load_map_robot(robot: Any, tool_frame: str | None = None) -> RobotModel:
@@ -111,8 +111,9 @@ def prepare_map(
         k_threshold: ``G`` (default :data:`DEFAULT_K_THRESHOLD` of the task).
         effort: Effort multiplier of the manifold and fiber searches.
         n_cloud: Seed-cloud configurations (and ``R_max``).
-        fiber_cloud: Fiber-cloud configurations of the full task's 4-D fiber search.
-        fiber_starts: Fiber-search seeds per voxel (full task).
+        fiber_cloud: Fiber-cloud configurations of the fiber search (full task of 7 joints,
+            position task of 5 or more).
+        fiber_starts: Fiber-search seeds per voxel (times ``effort``).
         chunk_size: Voxels per chunk (default by method).
         seed: Seed (``None``: the package seed).
         tool_frame: Tool frame override.
@@ -135,7 +136,13 @@ def prepare_map(
     model = load_map_robot(robot, tool_frame)
     method = map_method(model.name, model.nv, task)
     failures = check_failures(failures, model.nv, task)
-    fs = fiber_starts * effort if method == "volumes" else 0
+    if method == "fiber" and failures != 1:
+        raise InvalidArgumentError(
+            f"--failures {failures}: the fiber search of a position-task map of a "
+            f"{model.nv}-joint arm climbs K of one locked joint only; use --failures 1",
+            failures,
+        )
+    fs = fiber_starts * effort if method in ("volumes", "fiber") else 0
     work = {"task": task, "n_orientations": n_orientations, "n_joints": model.nv,
             "seeds_per_pose": _SEEDS[method] * effort, "fiber_seeds": fs}  # fmt: skip
     check_map_work(reach_bound(model), resolution, **work)  # type: ignore[arg-type]
@@ -151,7 +158,7 @@ def prepare_map(
         candidates=grid.within(R_max), chunk_size=size, k_threshold=G, failures=failures,
         n_orientations=n_orientations if task == "full" else 0, effort=effort, seed=seed_used,
         joint_names=model.joint_names, lower=np.asarray(model.lower, dtype=np.float64),
-        upper=np.asarray(model.upper, dtype=np.float64), **parts,
+        upper=np.asarray(model.upper, dtype=np.float64), fiber_starts=fs, **parts,
     )  # fmt: skip
 
 
@@ -177,7 +184,10 @@ def _build(
                             seed=seed)  # fmt: skip
         return {"R_max": v.R_max, "volume": v, "objective_task": v.task, "full_kinematics": full}
     pos = Kinematics(model, task="position")
-    fib = FiberCloud.draw(full, pos, positive_count(n_cloud, "n_cloud"), seed)
+    if method == "fiber":  # K of the 3 x n position Jacobian, on the fiber of the position
+        fib = FiberCloud.draw(pos, pos, positive_count(fiber_cloud, "fiber_cloud"), seed)
+    else:
+        fib = FiberCloud.draw(full, pos, positive_count(n_cloud, "n_cloud"), seed)
     R_max, _ = task_max_reach(as_task(pos), fib.q, np.asarray(fib.tree.data))  # type: ignore[attr-defined]
     return {"R_max": R_max, "fiber": fib, "objective_task": as_task(full if task == "full" else pos),
             "full_kinematics": full}  # fmt: skip
@@ -213,6 +223,7 @@ def map_job(ctx: MapContext) -> ChunkedJob[MapContext]:
             "n_orientations": ctx.n_orientations,
             "effort": ctx.effort,
             "chunk_size": ctx.chunk_size,
+            "fiber_starts": ctx.fiber_starts,
             "clouds_sha256": _fingerprint(ctx),
         },
         context=ctx,
