@@ -54,6 +54,7 @@ THIRD_PARTY: dict[str, str] = {
     "meshcat": "viewer",
     "zmq": "viewer",  # meshcat's transport
     "umsgpack": "viewer",  # meshcat's wire format
+    "optuna": "analysis",  # the design search's study storage (analysis.design_search)
     "matplotlib": "report",
     "markdown": "report",
     "tqdm": "cli",

@@ -1,0 +1,299 @@
+"""Design families of the search: finite pools of real arms, each with its DH table.
+
+A family turns a Jacobian into a pool of candidate arms and evaluates objectives on any subset
+of the pool (vectorised over the subset where the underlying analysis is):
+
+* ``planar`` -- the physically distinct planar arms of the signed column permutations of a
+  ``2 x n`` Jacobian (Sections 4.3, 5.3; :func:`~fault_tolerant_design.design.planar_designs.planar_designs`:
+  the 4 arms of Table 2 for eq (32), the 14 of Table 3 for eq (41)); ``ft`` is the
+  fault-tolerant share of the workspace of Table 4
+  (:func:`~fault_tolerant_design.analysis.planar.global_analysis.analyze_planar`).
+* ``column-orders`` -- the ``n!`` column orders of a ``6 x n`` revolute Jacobian, each solved to
+  a DH arm (Chapter 3) and ranked by maximum reach (Section 7.4.1, Figure 32;
+  :mod:`~fault_tolerant_design.design.column_orders`). A sign change of a column reverses a
+  joint axis of the same arm, so signs are not searched.
+
+Every candidate is an index into the pool. :meth:`Family.features` gives the one-hot
+description the search's surrogate regresses on (link-length lists for planar arms; adjacent
+pairs and triples of columns for column orders, which set the DH link parameters).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from abc import ABC, abstractmethod
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from fault_tolerant_design.analysis.planar.global_analysis import analyze_planar
+from fault_tolerant_design.analysis.selfmotion.task import EngineTask
+from fault_tolerant_design.arrays import FloatArray
+from fault_tolerant_design.core.jacobians import load_jacobian
+from fault_tolerant_design.core.measures import fault_tolerance_index
+from fault_tolerant_design.core.signed_permutations import apply_signed_permutation
+from fault_tolerant_design.design.column_orders import column_orders
+from fault_tolerant_design.design.dh import DHTable
+from fault_tolerant_design.design.dh_from_jacobian import (
+    dh_from_jacobian,
+    nearest_revolute_jacobian,
+)
+from fault_tolerant_design.design.planar_designs import PlanarDesign, planar_designs
+from fault_tolerant_design.design.reach import max_reach_chunk, reach_cloud
+from fault_tolerant_design.design.reference_designs import planar_dh_from_jacobian
+from fault_tolerant_design.engine.kinematics import Kinematics
+from fault_tolerant_design.engine.model import RobotModel
+from fault_tolerant_design.errors import InvalidArgumentError, UnknownNameError
+
+__all__ = [
+    "FAMILY_NAMES",
+    "ColumnOrderFamily",
+    "Family",
+    "PlanarFamily",
+    "make_family",
+]
+
+#: The families :func:`make_family` builds, with their default Jacobian.
+FAMILY_NAMES: dict[str, str] = {"planar": "eq41", "column-orders": "eq98"}
+
+
+class Family(ABC):
+    """A finite pool of candidate arms and the objectives evaluated on them.
+
+    Attributes:
+        name: Family name (one of :data:`FAMILY_NAMES`).
+        objective_names: The objectives the family evaluates.
+        rungs: Fidelity levels ``0 .. rungs - 1`` (more samples per level).
+        default_rung: The level of a search's final figures unless told.
+        chunk: Candidates per chunk of the execution layer.
+        task: Rows of the candidates' Jacobian (``"planar"`` or ``"full"``), for the sidecar.
+    """
+
+    name: ClassVar[str]
+    objective_names: ClassVar[tuple[str, ...]]
+    rungs: ClassVar[int]
+    default_rung: ClassVar[int]
+    chunk: ClassVar[int]
+    task: ClassVar[str]
+
+    def __init__(self, jacobian: str | ArrayLike | None = None) -> None:
+        spec = FAMILY_NAMES[self.name] if jacobian is None else jacobian
+        self.source = spec if isinstance(spec, str) else "array"
+        self.J = load_jacobian(spec) if isinstance(spec, str) else np.asarray(spec, dtype=float)
+
+    @property
+    def fingerprint(self) -> dict[str, Any]:
+        """What a stored study must match to be continued: family, Jacobian (SHA-256), size."""
+        digest = hashlib.sha256(np.ascontiguousarray(self.J, dtype=np.float64).tobytes())
+        return {"family": self.name, "jacobian_sha256": digest.hexdigest(), "pool": self.pool_size}
+
+    @property
+    @abstractmethod
+    def pool_size(self) -> int:
+        """Number of candidates."""
+
+    @abstractmethod
+    def features(self, idx: NDArray[np.intp]) -> FloatArray:
+        """Surrogate features of candidates ``idx``, shape ``(len(idx), F)``."""
+
+    @abstractmethod
+    def design(self, i: int) -> dict[str, Any]:
+        """The family's parameters of candidate ``i`` (JSON-ready)."""
+
+    @abstractmethod
+    def dh(self, i: int) -> DHTable:
+        """The DH table of candidate ``i`` (``theta``: its design configuration)."""
+
+    @abstractmethod
+    def evaluate(
+        self, idx: NDArray[np.intp], names: tuple[str, ...], seed: int, rung: int
+    ) -> tuple[FloatArray, FloatArray]:
+        """Objectives ``names`` of candidates ``idx`` at fidelity ``rung``.
+
+        Returns:
+            ``(values, se)``, each ``(len(idx), len(names))``; ``se`` is NaN where a figure has
+            no sampling error to report.
+        """
+
+
+def _one_hot(codes: NDArray[np.intp], size: int) -> FloatArray:
+    out = np.zeros((codes.shape[0], size))
+    np.add.at(out, (np.repeat(np.arange(codes.shape[0]), codes.shape[1]), codes.ravel()), 1.0)
+    return out
+
+
+class PlanarFamily(Family):
+    """The distinct planar arms of a ``2 x n`` Jacobian's signed column permutations.
+
+    Objectives: ``ft`` the fault-tolerant share of the workspace area [%] (Table 4), ``motion``
+    the joint motion along it [deg/m] (NaN without a region), ``reach`` and ``size`` the sum
+    of the link lengths [m], ``k-design`` ``K`` for ``n - 2`` locked joints at the design
+    configuration. Fidelity levels set the max-K curve's distances, starts and cloud.
+    """
+
+    name = "planar"
+    objective_names = ("ft", "reach", "motion", "size", "k-design")
+    #: ``(distances, starts, cloud_size, bisection_rounds)`` of each fidelity level.
+    RUNG_SETTINGS: ClassVar[tuple[tuple[int, int, int, int], ...]] = (
+        (12, 1, 400, 2),
+        (24, 2, 1000, 4),
+        (60, 4, 4000, 6),
+        (200, 8, 10000, 10),
+    )
+    rungs = len(RUNG_SETTINGS)
+    default_rung = 1
+    chunk = 1
+    task = "planar"
+
+    def __init__(self, jacobian: str | ArrayLike | None = None) -> None:
+        super().__init__(jacobian)
+        self.designs: tuple[PlanarDesign, ...] = planar_designs(self.J)
+
+    @property
+    def pool_size(self) -> int:
+        return len(self.designs)
+
+    def features(self, idx: NDArray[np.intp]) -> FloatArray:
+        a = np.stack([self.designs[int(i)].link_lengths for i in idx])
+        return np.concatenate([a, np.sort(a, axis=1)], axis=1) / max(float(np.abs(a).max()), 1e-300)
+
+    def design(self, i: int) -> dict[str, Any]:
+        d = self.designs[i]
+        return {
+            "number": d.number,
+            "label": d.label,
+            "columns": list(d.representative),
+            "link_lengths": d.link_lengths.tolist(),
+            "theta_deg": d.theta_deg.tolist(),
+        }
+
+    def _jacobian(self, i: int) -> NDArray[np.float64]:
+        return apply_signed_permutation(self.J, self.designs[i].representative)
+
+    def dh(self, i: int) -> DHTable:
+        return planar_dh_from_jacobian(self._jacobian(i))
+
+    def _analysis(self, i: int, seed: int, rung: int) -> tuple[float, float]:
+        n_d, starts, cloud, rounds = self.RUNG_SETTINGS[rung]
+        dh = self.dh(i)
+        task = EngineTask(Kinematics(RobotModel.from_dh(dh, name=f"planar_{i}"), task="planar"))
+        res = analyze_planar(
+            task, dh.theta, distances=n_d, starts=starts, cloud_size=cloud,
+            bisection_rounds=rounds, seed=seed,
+        )  # fmt: skip
+        motion = res.joint_motion_deg_per_m
+        return res.ft_workspace_pct, math.nan if motion is None else motion
+
+    def evaluate(
+        self, idx: NDArray[np.intp], names: tuple[str, ...], seed: int, rung: int
+    ) -> tuple[FloatArray, FloatArray]:
+        vals = np.full((len(idx), len(names)), np.nan)
+        se = np.full_like(vals, np.nan)
+        for r, i in enumerate(int(x) for x in idx):
+            d = self.designs[i]
+            ft = motion = math.nan
+            if "ft" in names or "motion" in names:
+                ft, motion = self._analysis(i, seed, rung)
+            k = max(d.link_lengths.shape[0] - 2, 1)
+            K = float(fault_tolerance_index(self._jacobian(i), k))
+            table = {"ft": ft, "motion": motion, "reach": d.reach, "size": d.reach, "k-design": K}
+            vals[r] = [table[nm] for nm in names]
+            se[r] = [math.nan if nm in ("ft", "motion") else 0.0 for nm in names]
+        return vals, se
+
+
+class ColumnOrderFamily(Family):
+    """The ``n!`` column orders of a ``6 x n`` revolute Jacobian as DH arms (Section 7.4.1).
+
+    Objectives: ``reach`` the maximum reach ``R_max`` [m] (the sweep's cloud search, converged
+    to 1e-9 at the default level), ``size`` the total link length ``sum(|a_i| + |d_i|)`` [m],
+    ``k-design`` ``K`` of the Jacobian (equal for every order: a column order keeps every local
+    property). Fidelity levels set the reach search's cloud and candidates.
+    """
+
+    name = "column-orders"
+    objective_names = ("reach", "size", "k-design")
+    #: ``(cloud, candidates)`` of the reach search at each fidelity level.
+    RUNG_SETTINGS: ClassVar[tuple[tuple[int, int], ...]] = ((512, 2), (2048, 6), (8192, 12))
+    rungs = len(RUNG_SETTINGS)
+    default_rung = 1
+    chunk = 16
+    task = "full"
+
+    def __init__(self, jacobian: str | ArrayLike | None = None) -> None:
+        super().__init__(jacobian)
+        self.Jrev, self.residual = nearest_revolute_jacobian(self.J)
+        self.n = int(self.Jrev.shape[1])
+        self.orders = np.array(list(column_orders(self.n)), dtype=np.intp)
+        self.K = float(fault_tolerance_index(self.Jrev, 1))
+
+    @property
+    def pool_size(self) -> int:
+        return len(self.orders)
+
+    def features(self, idx: NDArray[np.intp]) -> FloatArray:
+        P = self.orders[np.asarray(idx, dtype=np.intp)] - 1
+        n = self.n
+        parts = [
+            _one_hot(P[:, :-1] * n + P[:, 1:], n * n),
+            _one_hot(P[:, :1], n),
+            _one_hot(P[:, -1:], n),
+            _one_hot(P[:, :1] * n + P[:, 1:2], n * n),
+            _one_hot(P[:, -2:-1] * n + P[:, -1:], n * n),
+        ]
+        if n <= 7:  # triples (the DH offsets d_i depend on three consecutive axes)
+            parts.append(_one_hot((P[:, :-2] * n + P[:, 1:-1]) * n + P[:, 2:], n**3))
+        return np.concatenate(parts, axis=1)
+
+    def design(self, i: int) -> dict[str, Any]:
+        return {"order": [int(c) for c in self.orders[i]]}
+
+    def dh(self, i: int) -> DHTable:
+        return dh_from_jacobian(self.Jrev, columns=[int(c) for c in self.orders[i]], exact=True).dh
+
+    def evaluate(
+        self, idx: NDArray[np.intp], names: tuple[str, ...], seed: int, rung: int
+    ) -> tuple[FloatArray, FloatArray]:
+        tables = [self.dh(int(i)) for i in idx]
+        params = np.stack([np.stack([t.alpha, t.a, t.d]) for t in tables])
+        table: dict[str, FloatArray] = {
+            "size": np.abs(params[:, 1]).sum(-1) + np.abs(params[:, 2]).sum(-1),
+            "k-design": np.full(len(tables), self.K),
+        }
+        if "reach" in names:
+            cloud, candidates = self.RUNG_SETTINGS[rung]
+            R, _q = max_reach_chunk(params, reach_cloud(self.n, cloud, seed), candidates=candidates)
+            table["reach"] = np.asarray(R, dtype=np.float64)
+        vals = np.stack([table[nm] for nm in names], axis=1)
+        return vals, np.zeros_like(vals)
+
+
+_FAMILIES: dict[str, type[Family]] = {"planar": PlanarFamily, "column-orders": ColumnOrderFamily}
+
+
+def make_family(name: str, jacobian: str | ArrayLike | None = None) -> Family:
+    """The family ``name`` of a Jacobian (built-in name, file or array).
+
+    Args:
+        name: One of :data:`FAMILY_NAMES`.
+        jacobian: The Jacobian (default: the family's reference one, :data:`FAMILY_NAMES`).
+
+    Returns:
+        The family.
+
+    Raises:
+        UnknownNameError: If ``name`` is not a family or the Jacobian name is unknown.
+        InvalidJacobianError: If the Jacobian does not fit the family.
+        InputFileError: If a Jacobian file cannot be read.
+        InvalidArgumentError: If the family is too large to search.
+    """
+    if name not in _FAMILIES:
+        raise UnknownNameError(
+            f"unknown design family {name!r}; valid: {', '.join(FAMILY_NAMES)}", name
+        )
+    family = _FAMILIES[name](jacobian)
+    if family.pool_size < 1:  # pragma: no cover - every valid Jacobian gives one arm
+        raise InvalidArgumentError(f"family {name!r} has no candidates", name)
+    return family

@@ -1,0 +1,415 @@
+"""Multi-objective design search over a family's pool: the Pareto front of real arms.
+
+:func:`optimize` evaluates candidates in batches of fixed size on the execution layer and keeps
+every evaluation in an optuna study (:mod:`.study`). Batch 0 is a seeded random sample of the
+pool; every later batch is proposed from the evaluated candidates by the surrogate of
+:func:`~.pareto.propose`, so each batch is a function of the seed and the batches before it:
+the same seed gives the same front, at any worker count and after a resume from the study
+(an interrupted batch is evaluated again). Candidate evaluations use the seed itself
+(common random numbers), never their position in the run.
+
+Cheap fidelity first (successive halving): a batch is evaluated at ``min_rung``; the members on
+the Pareto front of the evaluated candidates and the batch are evaluated again one level higher,
+up to ``rung``. The front is taken over the candidates evaluated at ``rung``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fault_tolerant_design.analysis.design_search.families import Family, make_family
+from fault_tolerant_design.analysis.design_search.objectives import (
+    ObjectiveSpec,
+    ObjectiveValue,
+    parse_objectives,
+)
+from fault_tolerant_design.analysis.design_search.pareto import pareto_mask, propose
+from fault_tolerant_design.analysis.design_search.study import (
+    StoredCandidate,
+    add_candidates,
+    open_study,
+    stored_candidates,
+)
+from fault_tolerant_design.arrays import FloatArray
+from fault_tolerant_design.errors import InvalidArgumentError
+from fault_tolerant_design.execution import ChunkedJob, ExecutionConfig, run_chunked
+from fault_tolerant_design.seeds import resolve_seed
+from fault_tolerant_design.validation import check_work, finite_float, integer, positive_count
+
+__all__ = ["Candidate", "OptimizationResult", "evaluate_all", "optimize"]
+
+#: Default tie tolerance of the front (objective units).
+DEFAULT_TIE_TOLERANCE = 1e-5
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One evaluated arm.
+
+    Attributes:
+        number: Evaluation number (0-based, in run order).
+        index: Index in the family's pool.
+        batch: The batch it was proposed in.
+        design: The family's parameters (JSON-ready: column order, link lengths, ...).
+        objectives: Objective name -> value with standard error.
+        rung: The fidelity level of these values.
+    """
+
+    number: int
+    index: int
+    batch: int
+    design: dict[str, Any]
+    objectives: dict[str, ObjectiveValue]
+    rung: int
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{"number", "index", "batch", "rung", "design", "objectives"}``."""
+        return {
+            "number": self.number,
+            "index": self.index,
+            "batch": self.batch,
+            "rung": self.rung,
+            "design": self.design,
+            "objectives": {k: v.to_dict() for k, v in self.objectives.items()},
+        }
+
+
+@dataclass(frozen=True)
+class OptimizationResult:
+    """A design search: its front, every candidate and where the study is stored.
+
+    Attributes:
+        family: Family name.
+        jacobian: The family's Jacobian (name, file or ``"array"``).
+        objectives: The objectives, in order.
+        seed: The seed.
+        budget: Most candidates evaluated.
+        n_evaluated: Candidates evaluated (``<= budget``; fewer when the pool is smaller).
+        candidates: Every evaluated candidate, by evaluation number.
+        front: The Pareto front (candidates at fidelity ``rung``), best first objective first.
+        study: The study's storage URL (``sqlite:///...``) or ``None`` (in memory).
+        rung: Fidelity level of the front; ``min_rung`` the level every candidate gets first.
+        n_promoted: Re-evaluations at a higher level (successive halving).
+        tie_tolerance: Objective differences within which candidates tie on the front.
+        exhausted: Whether every candidate of the pool was evaluated.
+    """
+
+    family: str
+    jacobian: str
+    objectives: tuple[ObjectiveSpec, ...]
+    seed: int
+    budget: int
+    n_evaluated: int
+    candidates: tuple[Candidate, ...] = field(repr=False)
+    front: tuple[Candidate, ...]
+    study: str | None
+    rung: int
+    min_rung: int
+    n_promoted: int
+    tie_tolerance: float
+    exhausted: bool
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``ftd optimize --json`` object (without URDF paths, which the CLI adds)."""
+        return {
+            "family": self.family,
+            "jacobian": self.jacobian,
+            "objectives": [o.label for o in self.objectives],
+            "seed": self.seed,
+            "budget": self.budget,
+            "n_evaluated": self.n_evaluated,
+            "front": [c.to_dict() for c in self.front],
+            "study": self.study,
+            "rung": self.rung,
+            "min_rung": self.min_rung,
+            "n_promoted": self.n_promoted,
+            "tie_tolerance": self.tie_tolerance,
+            "exhausted": self.exhausted,
+        }
+
+
+@dataclass(frozen=True)
+class _Batch:
+    """What every chunk of one batch evaluation reads."""
+
+    family: Family
+    idx: NDArray[np.intp]
+    names: tuple[str, ...]
+    seed: int
+    rung: int
+
+
+def _batch_chunk(ctx: _Batch, index: int, rng: np.random.Generator) -> dict[str, FloatArray]:
+    """Chunk ``index`` of a batch: ``{"values", "se"}`` of its candidates (pure; the candidates
+    use the run's seed, not ``rng``: common random numbers)."""
+    del rng
+    c = ctx.family.chunk
+    v, s = ctx.family.evaluate(ctx.idx[index * c : (index + 1) * c], ctx.names, ctx.seed, ctx.rung)
+    return {"values": v, "se": s}
+
+
+def _evaluate(
+    fam: Family,
+    idx: NDArray[np.intp],
+    names: tuple[str, ...],
+    seed: int,
+    rung: int,
+    execution: ExecutionConfig | None,
+) -> tuple[FloatArray, FloatArray]:
+    c = fam.chunk
+    units = tuple(min(c, len(idx) - lo) for lo in range(0, len(idx), c))
+    digest = hashlib.sha256(np.asarray(idx, dtype=np.int64).tobytes()).hexdigest()
+    job = ChunkedJob(
+        name="optimize",
+        seed=seed,
+        units=units,
+        params={"family": fam.name, "rung": rung, "names": list(names), "idx_sha256": digest},
+        context=_Batch(fam, np.asarray(idx, dtype=np.intp), names, seed, rung),
+        chunk=_batch_chunk,
+    )
+    parts, _ = run_chunked(job, execution)
+    return np.concatenate([p["values"] for p in parts]), np.concatenate([p["se"] for p in parts])
+
+
+def _signed(values: FloatArray, specs: Sequence[ObjectiveSpec]) -> FloatArray:
+    return np.asarray(values, dtype=np.float64) * np.array([o.sign for o in specs])
+
+
+@dataclass
+class _Run:
+    """The state of a search between batches."""
+
+    fam: Family
+    specs: tuple[ObjectiveSpec, ...]
+    seed: int
+    rung: int
+    min_rung: int
+    tol: float
+    execution: ExecutionConfig | None
+    rows: list[StoredCandidate]
+    promoted: int = 0
+
+    def signed(self) -> FloatArray:
+        Y = np.array([r[5] for r in self.rows], dtype=np.float64).reshape(len(self.rows), -1)
+        return _signed(Y, self.specs)
+
+    def evaluate_batch(
+        self, idx: NDArray[np.intp]
+    ) -> tuple[FloatArray, FloatArray, NDArray[np.intp]]:
+        """Values, standard errors and fidelity level of a batch (successive halving)."""
+        names = tuple(o.name for o in self.specs)
+        vals, se = _evaluate(self.fam, idx, names, self.seed, self.min_rung, self.execution)
+        level = np.full(len(idx), self.min_rung, dtype=np.intp)
+        top = np.array([r[4] == self.rung for r in self.rows], dtype=bool)
+        prior = self.signed()[top] if self.rows else np.zeros((0, len(names)))
+        for r in range(self.min_rung + 1, self.rung + 1):
+            active = np.flatnonzero(level == r - 1)
+            mask = pareto_mask(np.concatenate([prior, _signed(vals[active], self.specs)]), self.tol)
+            up = active[mask[len(prior) :]]
+            if up.size == 0:
+                break
+            vals[up], se[up] = _evaluate(self.fam, idx[up], names, self.seed, r, self.execution)
+            level[up] = r
+            self.promoted += int(up.size)
+        return vals, se, level
+
+
+def _propose(run: _Run, batch: int, size: int) -> NDArray[np.intp]:
+    rng = np.random.default_rng([run.seed, batch])
+    seen = np.array([r[1] for r in run.rows], dtype=np.intp)
+    if batch == 0:
+        return np.asarray(rng.choice(run.fam.pool_size, size, replace=False), dtype=np.intp)
+    rest = np.setdiff1d(np.arange(run.fam.pool_size, dtype=np.intp), seen)
+    return propose(run.fam.features(seen), run.signed(), rest, run.fam.features, size, rng)
+
+
+def _candidate(fam: Family, specs: Sequence[ObjectiveSpec], row: StoredCandidate) -> Candidate:
+    number, index, batch, _size, rung, values, se = row
+    objs = {
+        o.name: ObjectiveValue(float(v), None if s is None or math.isnan(s) else float(s))
+        for o, v, s in zip(specs, values, se, strict=True)
+    }
+    return Candidate(number, index, batch, fam.design(index), objs, rung)
+
+
+def _check_rungs(
+    fam: Family, rung: int | None, min_rung: int | None, specs: Sequence[ObjectiveSpec]
+) -> tuple[int, int]:
+    top = (
+        fam.default_rung
+        if rung is None
+        else integer(rung, "rung", minimum=0, maximum=fam.rungs - 1)
+    )
+    low_default = 0 if any(o.name in ("ft", "motion") for o in specs) else top
+    low = low_default if min_rung is None else integer(min_rung, "min_rung", minimum=0, maximum=top)
+    return int(top), int(min(low, top))
+
+
+def optimize(
+    family: str | Family,
+    objectives: Sequence[str | ObjectiveSpec],
+    task: object = None,
+    *,
+    budget: int = 100,
+    seed: int | None = None,
+    jacobian: str | None = None,
+    batch: int = 16,
+    initial: int | None = None,
+    rung: int | None = None,
+    min_rung: int | None = None,
+    tie_tolerance: float = DEFAULT_TIE_TOLERANCE,
+    storage: str | None = None,
+    resume: bool = False,
+    execution: ExecutionConfig | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> OptimizationResult:
+    """Search a design family for the Pareto front of ``objectives``.
+
+    Args:
+        family: A family name (``"planar"``, ``"column-orders"``) or a
+            :class:`~.families.Family`.
+        objectives: ``"NAME"`` (maximised), ``"NAME:min"`` or specs; see
+            :data:`~.objectives.OBJECTIVE_NAMES` and the family's ``objective_names``.
+        task: A task region; not supported by these families yet (must be ``None``).
+        budget: Most candidates to evaluate (at least 1).
+        seed: Seed (default :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`): batch 0's sample,
+            the proposals' weights and every candidate's evaluation.
+        jacobian: The family's Jacobian when ``family`` is a name (default: the family's own).
+        batch: Candidates per later batch (results depend on it, not on the workers).
+        initial: Size of the random batch 0 (default ``max(batch, budget // 5)``).
+        rung: Fidelity level of the front (default the family's).
+        min_rung: First fidelity level of every candidate (default 0 for ``ft``/``motion``,
+            else ``rung``).
+        tie_tolerance: Objective differences within which candidates tie on the front.
+        storage: SQLite file of the study (``None``: in memory).
+        resume: Continue the study in ``storage`` (same settings; a larger budget continues it).
+        execution: Where candidate evaluations run (default in-process); checkpoints are not
+            used (the study is the checkpoint).
+        progress: Called with the number of candidates finished after each batch.
+
+    Returns:
+        The :class:`OptimizationResult`.
+
+    Raises:
+        UnknownNameError: If the family or an objective is unknown (the message lists the
+            valid names).
+        InvalidArgumentError: If the budget, batch, levels, tolerance or seed is invalid, a task
+            is given, the execution config has a checkpoint, or the study cannot be continued.
+        InvalidJacobianError: If the Jacobian does not fit the family.
+        InputFileError: If the Jacobian or the study file cannot be read.
+    """
+    budget = positive_count(budget, "budget")
+    batch = positive_count(batch, "batch")
+    tol = finite_float(tie_tolerance, "tie_tolerance", minimum=0.0)
+    if execution is not None and (execution.checkpoint is not None or execution.resume is not None):
+        raise InvalidArgumentError(
+            "a design search keeps its evaluations in the study; pass storage/resume, not an "
+            "execution checkpoint",
+            execution.checkpoint or execution.resume,
+        )
+    fam = family if isinstance(family, Family) else make_family(family, jacobian)
+    specs = parse_objectives(objectives, fam.objective_names)
+    if task is not None:
+        raise InvalidArgumentError(
+            f"task regions are not available for family {fam.name!r}; give task=None", task
+        )
+    top, low = _check_rungs(fam, rung, min_rung, specs)
+    seed_used = resolve_seed(seed)
+    limit = min(budget, fam.pool_size)
+    check_work(f"a design search of {limit} candidates", limit)
+    n0 = min(
+        limit,
+        positive_count(initial, "initial") if initial is not None else max(batch, budget // 5),
+    )
+    config = {
+        **fam.fingerprint,
+        "objectives": [o.label for o in specs],
+        "seed": seed_used,
+        "batch": batch,
+        "initial": n0,
+        "rung": top,
+        "min_rung": low,
+        "tie_tolerance": tol,
+    }
+    study, url = open_study(
+        storage, resume=resume, config=config, maximize=[o.maximize for o in specs]
+    )
+    stored = stored_candidates(study)
+    run = _Run(fam, specs, seed_used, top, low, tol, execution, [])
+    batches = sorted({r[2] for r in stored})
+    for b in batches:  # complete batches are kept; an interrupted one is evaluated again
+        rows = [r for r in stored if r[2] == b]
+        if len(rows) == rows[0][3]:
+            run.rows.extend(rows)
+        else:
+            break
+    have = {r[0] for r in stored}
+    b = len({r[2] for r in run.rows})
+    while len(run.rows) < limit:
+        size = n0 if b == 0 else min(batch, limit - len(run.rows))
+        idx = _propose(run, b, size)
+        vals, se, level = run.evaluate_batch(idx)
+        start = len(run.rows)
+        new = [
+            (start + k, int(i), b, len(idx), int(level[k]), [float(x) for x in vals[k]],
+             [None if math.isnan(s) else float(s) for s in se[k]])
+            for k, i in enumerate(idx)
+        ]  # fmt: skip
+        add_candidates(study, fam.pool_size, [r for r in new if r[0] not in have])
+        run.rows.extend(new)
+        b += 1
+        if progress is not None:
+            progress(len(idx))
+    return _result(run, fam, specs, budget, url)
+
+
+def _result(
+    run: _Run, fam: Family, specs: tuple[ObjectiveSpec, ...], budget: int, url: str | None
+) -> OptimizationResult:
+    cands = tuple(_candidate(fam, specs, r) for r in run.rows)
+    top = np.array([c.rung == run.rung for c in cands], dtype=bool)
+    mask = np.zeros(len(cands), dtype=bool)
+    if cands:
+        Y = run.signed()
+        mask[top] = pareto_mask(Y[top], run.tol)
+        order = sorted(np.flatnonzero(mask), key=lambda i: (-Y[i, 0], cands[i].number))
+    else:  # pragma: no cover - the budget is at least one
+        order = []
+    return OptimizationResult(
+        family=fam.name, jacobian=fam.source, objectives=specs, seed=run.seed, budget=budget,
+        n_evaluated=len(cands), candidates=cands, front=tuple(cands[i] for i in order),
+        study=url, rung=run.rung, min_rung=run.min_rung, n_promoted=run.promoted,
+        tie_tolerance=run.tol, exhausted=len(cands) == fam.pool_size,
+    )  # fmt: skip
+
+
+def evaluate_all(
+    family: str | Family,
+    objectives: Sequence[str | ObjectiveSpec],
+    *,
+    seed: int | None = None,
+    jacobian: str | None = None,
+    rung: int | None = None,
+    tie_tolerance: float = DEFAULT_TIE_TOLERANCE,
+    execution: ExecutionConfig | None = None,
+) -> OptimizationResult:
+    """Every candidate of a family at one fidelity level: the exhaustive front (the baseline
+    the search is checked against).
+
+    Raises:
+        As :func:`optimize`.
+    """
+    fam = family if isinstance(family, Family) else make_family(family, jacobian)
+    specs = parse_objectives(objectives, fam.objective_names)
+    top, _ = _check_rungs(fam, rung, rung, specs)
+    return optimize(
+        fam, specs, budget=fam.pool_size, seed=seed, initial=fam.pool_size, rung=top,
+        min_rung=top, tie_tolerance=tie_tolerance, execution=execution,
+    )  # fmt: skip

@@ -1,0 +1,182 @@
+"""The multi-objective design search (analysis.design_search.optimizer) and ``ftd optimize``.
+
+Reach values are compared to the printed precision of Section 7.4.1 (6.036 and 12.099 m, three
+decimals); the reach search itself converges to 1e-9 (tests/test_reach.py). Fronts of the search
+are compared with the exhaustive front of the same evaluator (same seed, same fidelity level),
+so they must be equal exactly.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from fault_tolerant_design.analysis.design_search import (
+    ColumnOrderFamily,
+    evaluate_all,
+    optimize,
+    pareto_mask,
+)
+from fault_tolerant_design.analysis.design_search import optimizer as OPT
+from fault_tolerant_design.errors import InputFileError, InvalidArgumentError, UnknownNameError
+from fault_tolerant_design.execution import ExecutionConfig
+
+
+@pytest.fixture(scope="module")
+def eq98() -> ColumnOrderFamily:
+    return ColumnOrderFamily("eq98")
+
+
+def _orders(result: OPT.OptimizationResult) -> list[list[int]]:
+    return [c.design["order"] for c in result.front]
+
+
+def test_pareto_mask_ties_and_nan() -> None:
+    Y = np.array([[1.0, 0.0], [0.0, 1.0], [0.5, 0.5], [0.4, 0.4], [1.0 - 1e-7, 0.0], [np.nan, 2.0]])
+    assert pareto_mask(Y, 1e-5).tolist() == [True, True, True, False, True, False]
+    assert pareto_mask(Y, 0.0).tolist() == [True, True, True, False, False, False]
+
+
+def test_column_orders_max_reach_within_ten_percent(eq98: ColumnOrderFamily) -> None:
+    # 504 = 10 % of the 5040 orders of (98); Section 7.4.1's largest R_max, 12.099 m.
+    r = optimize(eq98, ["reach"], budget=504)
+    assert r.n_evaluated == 504
+    assert _orders(r) == [[2, 7, 3, 5, 4, 1, 6]]
+    assert round(r.front[0].objectives["reach"].value, 3) == 12.099
+    assert r.front[0].objectives["reach"].se == 0.0
+
+
+def test_column_orders_min_reach_with_ties(eq98: ColumnOrderFamily) -> None:
+    # the two smallest R_max (6.036 m) differ by 3.4e-7 m: a tie within 1e-5, both reported
+    r = optimize(eq98, ["reach:min"], budget=504)
+    assert _orders(r) == [[1, 2, 5, 7, 4, 3, 6], [1, 2, 5, 7, 4, 6, 3]]
+    assert all(round(c.objectives["reach"].value, 3) == 6.036 for c in r.front)
+    strict = optimize(eq98, ["reach:min"], budget=504, tie_tolerance=0.0)
+    assert _orders(strict) == [[1, 2, 5, 7, 4, 3, 6]]
+
+
+def test_same_seed_same_candidates(eq98: ColumnOrderFamily) -> None:
+    a = optimize(eq98, ["reach", "size:min"], budget=40, batch=8, seed=5)
+    b = optimize(eq98, ["reach", "size:min"], budget=40, batch=8, seed=5)
+    assert [c.index for c in a.candidates] == [c.index for c in b.candidates]
+    assert [c.index for c in a.front] == [c.index for c in b.front]
+    c = optimize(eq98, ["reach", "size:min"], budget=40, batch=8, seed=6)
+    assert [x.index for x in c.candidates] != [x.index for x in a.candidates]
+    assert a.seed == 5 and a.study is None
+
+
+def test_planar3r_front_equals_exhaustive() -> None:
+    # eq (32): the four 3R arms of Table 2; fast enough for the default run
+    ex = evaluate_all("planar", ["ft", "reach:min"], jacobian="eq32", rung=0)
+    r = optimize(
+        "planar", ["ft", "reach:min"], jacobian="eq32", budget=4, rung=0, batch=1, initial=2
+    )
+    assert r.exhausted and ex.exhausted
+    assert [c.index for c in r.front] == [c.index for c in ex.front]
+    assert all(c.objectives["ft"].se is None for c in r.front)
+
+
+@pytest.mark.slow
+def test_planar4r_front_equals_exhaustive() -> None:
+    # the 14 arms of Table 3 (eq 41), FT % maximised and reach minimised: the compact arms
+    ex = evaluate_all("planar", ["ft", "reach:min"], rung=0)
+    r = optimize("planar", ["ft", "reach:min"], budget=14, rung=0, batch=4, initial=4)
+    assert [c.index for c in r.front] == [c.index for c in ex.front]
+    numbers = [c.design["number"] for c in r.front]
+    assert numbers[0] == 14 and numbers[-1] == 1  # the largest arm tops FT %, the smallest reach
+
+
+def test_successive_halving_promotes_the_front_only() -> None:
+    r = optimize("planar", ["ft", "reach:min"], jacobian="eq32", budget=4, rung=1, min_rung=0)
+    top = [c for c in r.candidates if c.rung == 1]
+    assert r.n_promoted == len(top) and 0 < len(top) <= 4
+    assert {c.index for c in r.front} <= {c.index for c in top}
+
+
+def test_resume_after_interruption_gives_same_front(tmp_path, eq98, monkeypatch) -> None:
+    args = dict(budget=48, batch=8, seed=3)
+    full = optimize(eq98, ["reach"], storage=str(tmp_path / "full.db"), **args)
+    db = tmp_path / "cut.db"
+    real = OPT.add_candidates
+    calls = {"n": 0}
+
+    def cut(study, pool, rows):  # store batch 2 half-way, then die
+        calls["n"] += 1
+        if calls["n"] == 3:
+            real(study, pool, rows[: len(rows) // 2])
+            raise KeyboardInterrupt
+        real(study, pool, rows)
+
+    monkeypatch.setattr(OPT, "add_candidates", cut)
+    with pytest.raises(KeyboardInterrupt):
+        optimize(eq98, ["reach"], storage=str(db), **args)
+    monkeypatch.setattr(OPT, "add_candidates", real)
+    resumed = optimize(eq98, ["reach"], storage=str(db), resume=True, **args)
+    assert [c.index for c in resumed.candidates] == [c.index for c in full.candidates]
+    assert [c.index for c in resumed.front] == [c.index for c in full.front]
+    assert resumed.study is not None and resumed.study.endswith("cut.db")
+    again = optimize(eq98, ["reach"], storage=str(db), resume=True, **args)  # nothing left
+    assert [c.index for c in again.candidates] == [c.index for c in full.candidates]
+
+
+def test_resume_refusals(tmp_path, eq98) -> None:
+    db = tmp_path / "s.db"
+    optimize(eq98, ["reach"], budget=8, batch=8, storage=str(db))
+    with pytest.raises(InvalidArgumentError, match="exists"):
+        optimize(eq98, ["reach"], budget=8, storage=str(db))
+    with pytest.raises(InvalidArgumentError, match="seed"):
+        optimize(eq98, ["reach"], budget=8, batch=8, seed=9, storage=str(db), resume=True)
+    with pytest.raises(InputFileError, match="does not exist"):
+        optimize(eq98, ["reach"], budget=8, storage=str(tmp_path / "no.db"), resume=True)
+
+
+@pytest.mark.slow
+def test_two_workers_same_front(eq98) -> None:
+    a = optimize(eq98, ["reach", "size:min"], budget=32, batch=16, seed=4)
+    b = optimize(eq98, ["reach", "size:min"], budget=32, batch=16, seed=4,
+                 execution=ExecutionConfig(workers=2))  # fmt: skip
+    assert [c.index for c in a.candidates] == [c.index for c in b.candidates]
+    va = [c.objectives["reach"].value for c in a.candidates]
+    vb = [c.objectives["reach"].value for c in b.candidates]
+    assert va == vb
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "error", "match"),
+    [
+        (dict(family="nope", objectives=["reach"]), UnknownNameError, "planar, column-orders"),
+        (dict(family="column-orders", objectives=["speed"]), UnknownNameError, "reach, size"),
+        (dict(family="column-orders", objectives=["ft"]), UnknownNameError, "not available"),
+        (dict(family="column-orders", objectives=["reach:up"]), InvalidArgumentError, "min"),
+        (
+            dict(family="column-orders", objectives=["reach", "reach:min"]),
+            InvalidArgumentError,
+            "twice",
+        ),
+        (dict(family="column-orders", objectives=[]), InvalidArgumentError, "at least one"),
+        (
+            dict(family="column-orders", objectives=["reach"], budget=0),
+            InvalidArgumentError,
+            "budget",
+        ),
+        (
+            dict(family="column-orders", objectives=["reach"], task={"box": 1}),
+            InvalidArgumentError,
+            "task",
+        ),
+        (dict(family="column-orders", objectives=["reach"], rung=7), InvalidArgumentError, "rung"),
+    ],
+)
+def test_bad_input(kwargs, error, match) -> None:
+    with pytest.raises(error, match=match):
+        optimize(**kwargs)
+
+
+def test_nan_objective_is_stored_and_never_on_front() -> None:
+    # planar 3R arm 1 of eq (32) has no fault-tolerant region: no joint motion (NaN)
+    r = optimize("planar", ["motion:min"], jacobian="eq32", budget=4, rung=0)
+    values = [c.objectives["motion"].value for c in r.candidates]
+    assert any(math.isnan(v) for v in values)
+    assert all(not math.isnan(c.objectives["motion"].value) for c in r.front)
