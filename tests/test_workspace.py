@@ -19,7 +19,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from fault_tolerant_design.analysis import design_search as DS
+from fault_tolerant_design.analysis.design_search import beta as DS
 from fault_tolerant_design.analysis.selfmotion.ik import project
 from fault_tolerant_design.analysis.selfmotion.objective import failure_objective
 from fault_tolerant_design.analysis.selfmotion.task import as_task
