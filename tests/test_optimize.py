@@ -8,7 +8,10 @@ so they must be equal exactly.
 
 from __future__ import annotations
 
+import csv
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,6 +23,7 @@ from fault_tolerant_design.analysis.design_search import (
     pareto_mask,
 )
 from fault_tolerant_design.analysis.design_search import optimizer as OPT
+from fault_tolerant_design.cli import main
 from fault_tolerant_design.errors import InputFileError, InvalidArgumentError, UnknownNameError
 from fault_tolerant_design.execution import ExecutionConfig
 
@@ -180,3 +184,51 @@ def test_nan_objective_is_stored_and_never_on_front() -> None:
     values = [c.objectives["motion"].value for c in r.candidates]
     assert any(math.isnan(v) for v in values)
     assert all(not math.isnan(c.objectives["motion"].value) for c in r.front)
+
+
+# --------------------------------------------------------------------------- CLI
+def test_cli_json_contract_tables_and_urdfs(tmp_path, capsys) -> None:
+    out = tmp_path / "run"
+    argv = ["optimize", "column-orders", "--objective", "reach", "--objective", "size:min",
+            "--budget", "24", "--batch", "8", "--seed", "2", "--out", str(out), "--json"]  # fmt: skip
+    assert main(argv) == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert set(obj) >= {"family", "objectives", "seed", "n_evaluated", "front", "study"}
+    assert obj["family"] == "column-orders" and obj["objectives"] == ["reach", "size:min"]
+    assert obj["seed"] == 2 and obj["n_evaluated"] == 24
+    assert obj["study"].endswith("study.db") and (out / "study.db").is_file()
+    for c in obj["front"]:
+        assert set(c) >= {"design", "objectives", "urdf"}
+        assert set(c["objectives"]["reach"]) == {"value", "se"}
+        urdf = Path(c["urdf"])
+        assert urdf.is_file() and urdf.with_suffix(".json").is_file()
+        side = json.loads(urdf.with_suffix(".json").read_text())
+        assert side["source"]["design"] == c["design"]
+    rows = list(csv.DictReader((out / "candidates.csv").open()))
+    assert len(rows) == 24 and sum(int(r["front"]) for r in rows) == len(obj["front"])
+    assert len(list((out / "urdf").glob("*.urdf"))) == 24
+    assert json.loads((out / "front.json").read_text())["front"] == obj["front"]
+    # the same run resumed from its study: nothing new to evaluate, the same front
+    assert main([*argv[:-3], "--resume", str(out / "study.db"), "--json"]) == 0
+    again = json.loads(capsys.readouterr().out)
+    assert [c["design"] for c in again["front"]] == [c["design"] for c in obj["front"]]
+
+
+@pytest.mark.parametrize(
+    ("argv", "match"),
+    [
+        (["nope", "--objective", "reach"], "valid: planar, column-orders"),
+        (["column-orders", "--objective", "speed"], "valid: reach, size, k-design"),
+        (["column-orders", "--objective", "reach", "--budget", "0"], "--budget"),
+        (["planar", "--jacobian", "eq98", "--objective", "reach"], "2 rows"),
+        (["column-orders", "--objective", "reach", "--resume", "/nonexistent/s.db"], "not exist"),
+    ],
+)
+def test_cli_bad_input_one_line(argv, match, capsys) -> None:
+    try:
+        rc = main(["optimize", *argv])
+    except SystemExit as exc:  # argparse's usage errors
+        rc = exc.code
+    assert rc == 2
+    err = capsys.readouterr().err.strip()
+    assert match in err and len(err.splitlines()) == 1 and "Traceback" not in err

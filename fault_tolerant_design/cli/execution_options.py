@@ -63,8 +63,9 @@ SCHEDULER_ENV = "FTD_SCHEDULER"
 TIMEOUT_ENV = "FTD_DASK_TIMEOUT"
 
 
-def add_execution_options(parser: argparse.ArgumentParser) -> None:
-    """Add ``--workers``, ``--scheduler``, ``--timeout``, ``--checkpoint``, ``--resume``."""
+def add_execution_options(parser: argparse.ArgumentParser, *, checkpoints: bool = True) -> None:
+    """Add ``--workers``, ``--scheduler``, ``--timeout`` and (``checkpoints``) ``--checkpoint``,
+    ``--resume`` (a command that keeps its own state, e.g. ``ftd optimize``'s study, omits them)."""
     g = parser.add_argument_group(
         "execution", "where the chunks run and where finished chunks are kept"
     )
@@ -90,6 +91,8 @@ def add_execution_options(parser: argparse.ArgumentParser) -> None:
         help=f"Dask: wait this long to connect and for a first worker; a worker silent for 6x "
         f"this is dropped and its chunks rerun (default: ${TIMEOUT_ENV} or 4)",
     )
+    if not checkpoints:
+        return
     keep = g.add_mutually_exclusive_group()
     keep.add_argument(
         "--checkpoint",
@@ -143,8 +146,8 @@ def execution_config(args: argparse.Namespace) -> ExecutionConfig:
     config = ExecutionConfig(
         workers=args.workers,
         scheduler=scheduler,
-        checkpoint=args.checkpoint,
-        resume=args.resume,
+        checkpoint=getattr(args, "checkpoint", None),
+        resume=getattr(args, "resume", None),
         timeout=timeout,
     )
     check_checkpoint_dir(config.checkpoint, config.resume)
