@@ -59,6 +59,7 @@ nav:
       - Manifolds: manifolds.md
       - Positioning arms: positioning.md
       - Volumes: volumes.md
+      - Design search: optimize.md
       - Execution: execution.md
       - Viewer: viewer.md
       - Reproduce: reproduce.md
@@ -76,6 +77,7 @@ nav:
       - analysis.planar: api/analysis-planar.md
       - analysis.workspace: api/analysis-workspace.md
       - analysis.volumes: api/analysis-volumes.md
+      - analysis.design_search: api/analysis-design-search.md
       - viewer: api/viewer.md
       - report: api/report.md
       - cli: api/cli.md
