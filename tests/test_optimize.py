@@ -57,8 +57,9 @@ def test_column_orders_min_reach_with_ties(eq98: ColumnOrderFamily) -> None:
     r = optimize(eq98, ["reach:min"], budget=504)
     assert _orders(r) == [[1, 2, 5, 7, 4, 3, 6], [1, 2, 5, 7, 4, 6, 3]]
     assert all(round(c.objectives["reach"].value, 3) == 6.036 for c in r.front)
-    strict = optimize(eq98, ["reach:min"], budget=504, tie_tolerance=0.0)
-    assert _orders(strict) == [[1, 2, 5, 7, 4, 3, 6]]
+    Y = -np.array([[c.objectives["reach"].value] for c in r.candidates])
+    strict = [r.candidates[i].design["order"] for i in np.flatnonzero(pareto_mask(Y, 0.0))]
+    assert strict == [[1, 2, 5, 7, 4, 3, 6]]  # without the tolerance only the smaller one
 
 
 def test_same_seed_same_candidates(eq98: ColumnOrderFamily) -> None:
@@ -92,6 +93,7 @@ def test_planar4r_front_equals_exhaustive() -> None:
     assert numbers[0] == 14 and numbers[-1] == 1  # the largest arm tops FT %, the smallest reach
 
 
+@pytest.mark.slow
 def test_successive_halving_promotes_the_front_only() -> None:
     r = optimize("planar", ["ft", "reach:min"], jacobian="eq32", budget=4, rung=1, min_rung=0)
     top = [c for c in r.candidates if c.rung == 1]
@@ -178,6 +180,7 @@ def test_bad_input(kwargs, error, match) -> None:
         optimize(**kwargs)
 
 
+@pytest.mark.slow
 def test_nan_objective_is_stored_and_never_on_front() -> None:
     # planar 3R arm 1 of eq (32) has no fault-tolerant region: no joint motion (NaN)
     r = optimize("planar", ["motion:min"], jacobian="eq32", budget=4, rung=0)
@@ -232,3 +235,19 @@ def test_cli_bad_input_one_line(argv, match, capsys) -> None:
     assert rc == 2
     err = capsys.readouterr().err.strip()
     assert match in err and len(err.splitlines()) == 1 and "Traceback" not in err
+
+
+def test_positioning_family_continuous_betas_seeded() -> None:
+    # the beta family of eq (46) through optuna's TPE proposals; W_K at the lowest level
+    # (40 points): a Monte Carlo figure, so its standard error is positive where 0 < W_K < 100
+    a = optimize("positioning", ["ft", "size:min"], budget=4, batch=2, rung=0, seed=1)
+    b = optimize("positioning", ["ft", "size:min"], budget=4, batch=2, rung=0, seed=1)
+    assert [c.params for c in a.candidates] == [c.params for c in b.candidates]
+    assert a.n_evaluated == 4 and not a.exhausted and a.front
+    for c in a.candidates:
+        assert len(c.design["beta_deg"]) == 4 and c.index is None
+        ft = c.objectives["ft"]
+        assert 0.0 <= ft.value <= 100.0 and ft.se is not None
+        assert (ft.se > 0) == (0.0 < ft.value < 100.0)
+    with pytest.raises(InvalidArgumentError, match="continuous"):
+        evaluate_all("positioning", ["ft"])

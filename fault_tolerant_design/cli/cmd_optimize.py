@@ -32,7 +32,7 @@ from .execution_options import add_execution_options, execution_config
 if TYPE_CHECKING:
     from fault_tolerant_design.analysis.design_search import Family, OptimizationResult
 
-_FAMILIES = ("planar", "column-orders")
+_FAMILIES = ("planar", "column-orders", "positioning")
 _OBJECTIVES = ("ft", "reach", "motion", "size", "k-design")
 
 
@@ -41,7 +41,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "optimize",
         help="multi-objective design search over a design family: the Pareto front of arms",
         description="Search a design family (planar: the distinct planar arms of a 2 x n "
-        "Jacobian; column-orders: the n! column orders of a 6 x n Jacobian as DH arms) for the "
+        "Jacobian; column-orders: the n! column orders of a 6 x n Jacobian as DH arms; positioning: "
+        "the beta family of 4R positioning arms of Chapter 6) for the "
         "Pareto front of the named objectives, each maximised unless written NAME:min. Seeded "
         "(the same seed gives the same front at any --workers); every evaluation is kept in an "
         "optuna SQLite study that --resume continues.",
@@ -111,7 +112,7 @@ def _write_urdfs(result: OptimizationResult, fam: Family, out: Path, which: str)
             "objectives": {k: v.to_dict() for k, v in c.objectives.items()},
             "method": "analysis.design_search.optimize",
         }
-        design = ReferenceDesign(_name(result, c.number), fam.dh(c.index), fam.task, source)
+        design = ReferenceDesign(_name(result, c.number), fam.dh(c.params), fam.task, source)
         paths[c.number] = str(write_design(design, folder)[0])
     return paths
 
@@ -174,7 +175,8 @@ def run(args: argparse.Namespace) -> int:
     storage = args.resume_study or args.study
     if storage is None and out is not None:
         storage = str(out / "study.db")
-    with progress_bar(min(args.budget, fam.pool_size), "candidates") as advance:
+    total = args.budget if fam.pool_size is None else min(args.budget, fam.pool_size)
+    with progress_bar(total, "candidates") as advance:
         result = optimize(
             fam, args.objective, budget=args.budget, seed=args.seed, batch=args.batch,
             rung=args.fidelity, min_rung=args.min_fidelity, tie_tolerance=args.tie_tolerance,

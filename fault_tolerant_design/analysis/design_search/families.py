@@ -23,11 +23,14 @@ from __future__ import annotations
 import hashlib
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Mapping, Sequence
 from typing import Any, ClassVar
 
 import numpy as np
+import optuna
 from numpy.typing import ArrayLike, NDArray
 
+from fault_tolerant_design.analysis.design_search.beta import evaluate_design
 from fault_tolerant_design.analysis.planar.global_analysis import analyze_planar
 from fault_tolerant_design.analysis.selfmotion.task import EngineTask
 from fault_tolerant_design.arrays import FloatArray
@@ -41,6 +44,7 @@ from fault_tolerant_design.design.dh_from_jacobian import (
     nearest_revolute_jacobian,
 )
 from fault_tolerant_design.design.planar_designs import PlanarDesign, planar_designs
+from fault_tolerant_design.design.positioning import positioning_design
 from fault_tolerant_design.design.reach import max_reach_chunk, reach_cloud
 from fault_tolerant_design.design.reference_designs import planar_dh_from_jacobian
 from fault_tolerant_design.engine.kinematics import Kinematics
@@ -52,15 +56,20 @@ __all__ = [
     "ColumnOrderFamily",
     "Family",
     "PlanarFamily",
+    "PoolFamily",
+    "PositioningFamily",
     "make_family",
 ]
 
 #: The families :func:`make_family` builds, with their default Jacobian.
-FAMILY_NAMES: dict[str, str] = {"planar": "eq41", "column-orders": "eq98"}
+FAMILY_NAMES: dict[str, str] = {"planar": "eq41", "column-orders": "eq98", "positioning": "eq46"}
 
 
 class Family(ABC):
-    """A finite pool of candidate arms and the objectives evaluated on them.
+    """A set of candidate arms and the objectives evaluated on them.
+
+    A candidate is a dict of the family's parameters (:meth:`space`: their optuna
+    distributions); a finite family (:class:`PoolFamily`) has one parameter, ``index``.
 
     Attributes:
         name: Family name (one of :data:`FAMILY_NAMES`).
@@ -68,7 +77,8 @@ class Family(ABC):
         rungs: Fidelity levels ``0 .. rungs - 1`` (more samples per level).
         default_rung: The level of a search's final figures unless told.
         chunk: Candidates per chunk of the execution layer.
-        task: Rows of the candidates' Jacobian (``"planar"`` or ``"full"``), for the sidecar.
+        task: Rows of the candidates' Jacobian (``"planar"``, ``"position"`` or ``"full"``), for
+            the sidecar.
     """
 
     name: ClassVar[str]
@@ -90,32 +100,74 @@ class Family(ABC):
         return {"family": self.name, "jacobian_sha256": digest.hexdigest(), "pool": self.pool_size}
 
     @property
+    def pool_size(self) -> int | None:
+        """Number of candidates of a finite family (``None``: continuous parameters)."""
+        return None
+
+    @abstractmethod
+    def space(self) -> dict[str, optuna.distributions.BaseDistribution]:
+        """The parameters and their ranges."""
+
+    @abstractmethod
+    def design(self, params: Mapping[str, Any]) -> dict[str, Any]:
+        """The family's description of a candidate (JSON-ready)."""
+
+    @abstractmethod
+    def dh(self, params: Mapping[str, Any]) -> DHTable:
+        """The DH table of a candidate (``theta``: its design configuration)."""
+
+    @abstractmethod
+    def evaluate(
+        self, params: Sequence[Mapping[str, Any]], names: tuple[str, ...], seed: int, rung: int
+    ) -> tuple[FloatArray, FloatArray]:
+        """Objectives ``names`` of candidates at fidelity ``rung``.
+
+        Returns:
+            ``(values, se)``, each ``(len(params), len(names))``; ``se`` is NaN where a figure
+            has no sampling error to report.
+        """
+
+
+class PoolFamily(Family):
+    """A finite family: candidates are indices ``0 .. pool_size - 1`` of a pool."""
+
+    @property
     @abstractmethod
     def pool_size(self) -> int:
         """Number of candidates."""
+
+    def space(self) -> dict[str, optuna.distributions.BaseDistribution]:
+        return {"index": optuna.distributions.IntDistribution(0, max(self.pool_size - 1, 0))}
 
     @abstractmethod
     def features(self, idx: NDArray[np.intp]) -> FloatArray:
         """Surrogate features of candidates ``idx``, shape ``(len(idx), F)``."""
 
     @abstractmethod
-    def design(self, i: int) -> dict[str, Any]:
+    def design_of(self, i: int) -> dict[str, Any]:
         """The family's parameters of candidate ``i`` (JSON-ready)."""
 
     @abstractmethod
-    def dh(self, i: int) -> DHTable:
-        """The DH table of candidate ``i`` (``theta``: its design configuration)."""
+    def dh_of(self, i: int) -> DHTable:
+        """The DH table of candidate ``i``."""
 
     @abstractmethod
-    def evaluate(
+    def evaluate_index(
         self, idx: NDArray[np.intp], names: tuple[str, ...], seed: int, rung: int
     ) -> tuple[FloatArray, FloatArray]:
-        """Objectives ``names`` of candidates ``idx`` at fidelity ``rung``.
+        """:meth:`Family.evaluate` of candidates ``idx``."""
 
-        Returns:
-            ``(values, se)``, each ``(len(idx), len(names))``; ``se`` is NaN where a figure has
-            no sampling error to report.
-        """
+    def design(self, params: Mapping[str, Any]) -> dict[str, Any]:
+        return self.design_of(int(params["index"]))
+
+    def dh(self, params: Mapping[str, Any]) -> DHTable:
+        return self.dh_of(int(params["index"]))
+
+    def evaluate(
+        self, params: Sequence[Mapping[str, Any]], names: tuple[str, ...], seed: int, rung: int
+    ) -> tuple[FloatArray, FloatArray]:
+        idx = np.array([int(p["index"]) for p in params], dtype=np.intp)
+        return self.evaluate_index(idx, names, seed, rung)
 
 
 def _one_hot(codes: NDArray[np.intp], size: int) -> FloatArray:
@@ -124,7 +176,7 @@ def _one_hot(codes: NDArray[np.intp], size: int) -> FloatArray:
     return out
 
 
-class PlanarFamily(Family):
+class PlanarFamily(PoolFamily):
     """The distinct planar arms of a ``2 x n`` Jacobian's signed column permutations.
 
     Objectives: ``ft`` the fault-tolerant share of the workspace area [%] (Table 4), ``motion``
@@ -159,7 +211,7 @@ class PlanarFamily(Family):
         a = np.stack([self.designs[int(i)].link_lengths for i in idx])
         return np.concatenate([a, np.sort(a, axis=1)], axis=1) / max(float(np.abs(a).max()), 1e-300)
 
-    def design(self, i: int) -> dict[str, Any]:
+    def design_of(self, i: int) -> dict[str, Any]:
         d = self.designs[i]
         return {
             "number": d.number,
@@ -172,12 +224,12 @@ class PlanarFamily(Family):
     def _jacobian(self, i: int) -> NDArray[np.float64]:
         return apply_signed_permutation(self.J, self.designs[i].representative)
 
-    def dh(self, i: int) -> DHTable:
+    def dh_of(self, i: int) -> DHTable:
         return planar_dh_from_jacobian(self._jacobian(i))
 
     def _analysis(self, i: int, seed: int, rung: int) -> tuple[float, float]:
         n_d, starts, cloud, rounds = self.RUNG_SETTINGS[rung]
-        dh = self.dh(i)
+        dh = self.dh_of(i)
         task = EngineTask(Kinematics(RobotModel.from_dh(dh, name=f"planar_{i}"), task="planar"))
         res = analyze_planar(
             task, dh.theta, distances=n_d, starts=starts, cloud_size=cloud,
@@ -186,7 +238,7 @@ class PlanarFamily(Family):
         motion = res.joint_motion_deg_per_m
         return res.ft_workspace_pct, math.nan if motion is None else motion
 
-    def evaluate(
+    def evaluate_index(
         self, idx: NDArray[np.intp], names: tuple[str, ...], seed: int, rung: int
     ) -> tuple[FloatArray, FloatArray]:
         vals = np.full((len(idx), len(names)), np.nan)
@@ -204,7 +256,7 @@ class PlanarFamily(Family):
         return vals, se
 
 
-class ColumnOrderFamily(Family):
+class ColumnOrderFamily(PoolFamily):
     """The ``n!`` column orders of a ``6 x n`` revolute Jacobian as DH arms (Section 7.4.1).
 
     Objectives: ``reach`` the maximum reach ``R_max`` [m] (the sweep's cloud search, converged
@@ -247,16 +299,16 @@ class ColumnOrderFamily(Family):
             parts.append(_one_hot((P[:, :-2] * n + P[:, 1:-1]) * n + P[:, 2:], n**3))
         return np.concatenate(parts, axis=1)
 
-    def design(self, i: int) -> dict[str, Any]:
+    def design_of(self, i: int) -> dict[str, Any]:
         return {"order": [int(c) for c in self.orders[i]]}
 
-    def dh(self, i: int) -> DHTable:
+    def dh_of(self, i: int) -> DHTable:
         return dh_from_jacobian(self.Jrev, columns=[int(c) for c in self.orders[i]], exact=True).dh
 
-    def evaluate(
+    def evaluate_index(
         self, idx: NDArray[np.intp], names: tuple[str, ...], seed: int, rung: int
     ) -> tuple[FloatArray, FloatArray]:
-        tables = [self.dh(int(i)) for i in idx]
+        tables = [self.dh_of(int(i)) for i in idx]
         params = np.stack([np.stack([t.alpha, t.a, t.d]) for t in tables])
         table: dict[str, FloatArray] = {
             "size": np.abs(params[:, 1]).sum(-1) + np.abs(params[:, 2]).sum(-1),
@@ -270,7 +322,75 @@ class ColumnOrderFamily(Family):
         return vals, np.zeros_like(vals)
 
 
-_FAMILIES: dict[str, type[Family]] = {"planar": PlanarFamily, "column-orders": ColumnOrderFamily}
+class PositioningFamily(Family):
+    """The beta family of 4R positioning arms of eq (46) (Chapter 6): ``beta_1 .. beta_4`` in
+    ``[0, 360)`` degrees, each arm through the DH solver
+    (:func:`~fault_tolerant_design.design.positioning.positioning_design`).
+
+    Objectives: ``ft`` the Monte Carlo fault-tolerant fraction ``W_K`` [%] with its standard
+    error (:func:`~fault_tolerant_design.analysis.design_search.beta.evaluate_design`, Section
+    6.4), ``reach`` the arm's maximum reach [m], ``size`` the total link length [m].
+    Fidelity levels set the workspace points and the cloud.
+    """
+
+    name = "positioning"
+    objective_names = ("ft", "reach", "size")
+    #: ``(n_points, n_cloud)`` of the workspace estimate at each fidelity level.
+    RUNG_SETTINGS: ClassVar[tuple[tuple[int, int], ...]] = (
+        (40, 4000),
+        (150, 15000),
+        (600, 40000),
+        (2000, 50000),
+    )
+    rungs = len(RUNG_SETTINGS)
+    default_rung = 1
+    chunk = 1
+    task = "position"
+
+    def __init__(self, jacobian: str | ArrayLike | None = None) -> None:
+        if jacobian is not None and not (isinstance(jacobian, str) and jacobian == "eq46"):
+            raise InvalidArgumentError(
+                f"the positioning family is the beta family of eq46; got jacobian {jacobian!r}",
+                jacobian,
+            )
+        super().__init__("eq46")
+
+    def space(self) -> dict[str, optuna.distributions.BaseDistribution]:
+        return {f"beta{i}": optuna.distributions.FloatDistribution(0.0, 360.0) for i in range(1, 5)}
+
+    @staticmethod
+    def _beta(params: Mapping[str, Any]) -> NDArray[np.float64]:
+        return np.radians([float(params[f"beta{i}"]) for i in range(1, 5)])
+
+    def design(self, params: Mapping[str, Any]) -> dict[str, Any]:
+        return {"beta_deg": [float(params[f"beta{i}"]) for i in range(1, 5)]}
+
+    def dh(self, params: Mapping[str, Any]) -> DHTable:
+        return positioning_design(self._beta(params)).dh
+
+    def evaluate(
+        self, params: Sequence[Mapping[str, Any]], names: tuple[str, ...], seed: int, rung: int
+    ) -> tuple[FloatArray, FloatArray]:
+        vals = np.full((len(params), len(names)), np.nan)
+        se = np.zeros_like(vals)
+        n_points, n_cloud = self.RUNG_SETTINGS[rung]
+        for r, p in enumerate(params):
+            dh = self.dh(p)
+            table = {"size": (float(np.abs(dh.a).sum() + np.abs(dh.d).sum()), 0.0)}
+            if "ft" in names or "reach" in names:
+                w = evaluate_design(self._beta(p), n_points=n_points, n_cloud=n_cloud, seed=seed)
+                table["ft"] = (100.0 * w.W_K, 100.0 * w.W_K_stderr)
+                table["reach"] = (float(w.R_max), 0.0)
+            vals[r] = [table[nm][0] for nm in names]
+            se[r] = [table[nm][1] for nm in names]
+        return vals, se
+
+
+_FAMILIES: dict[str, type[Family]] = {
+    "planar": PlanarFamily,
+    "column-orders": ColumnOrderFamily,
+    "positioning": PositioningFamily,
+}
 
 
 def make_family(name: str, jacobian: str | ArrayLike | None = None) -> Family:
@@ -294,6 +414,4 @@ def make_family(name: str, jacobian: str | ArrayLike | None = None) -> Family:
             f"unknown design family {name!r}; valid: {', '.join(FAMILY_NAMES)}", name
         )
     family = _FAMILIES[name](jacobian)
-    if family.pool_size < 1:  # pragma: no cover - every valid Jacobian gives one arm
-        raise InvalidArgumentError(f"family {name!r} has no candidates", name)
     return family

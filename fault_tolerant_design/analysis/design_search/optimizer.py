@@ -3,7 +3,8 @@
 :func:`optimize` evaluates candidates in batches of fixed size on the execution layer and keeps
 every evaluation in an optuna study (:mod:`.study`). Batch 0 is a seeded random sample of the
 pool; every later batch is proposed from the evaluated candidates by the surrogate of
-:func:`~.pareto.propose`, so each batch is a function of the seed and the batches before it:
+:func:`~.pareto.propose` (a finite family) or by optuna's TPE sampler (:func:`~.pareto.propose_sampled`,
+a family of continuous parameters, whose batch 0 is the sampler's random start), so each batch is a function of the seed and the batches before it:
 the same seed gives the same front, at any worker count and after a resume from the study
 (an interrupted batch is evaluated again). Candidate evaluations use the seed itself
 (common random numbers), never their position in the run.
@@ -16,6 +17,7 @@ up to ``rung``. The front is taken over the candidates evaluated at ``rung``.
 from __future__ import annotations
 
 import hashlib
+import json
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -24,13 +26,17 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from fault_tolerant_design.analysis.design_search.families import Family, make_family
+from fault_tolerant_design.analysis.design_search.families import Family, PoolFamily, make_family
 from fault_tolerant_design.analysis.design_search.objectives import (
     ObjectiveSpec,
     ObjectiveValue,
     parse_objectives,
 )
-from fault_tolerant_design.analysis.design_search.pareto import pareto_mask, propose
+from fault_tolerant_design.analysis.design_search.pareto import (
+    pareto_mask,
+    propose,
+    propose_sampled,
+)
 from fault_tolerant_design.analysis.design_search.study import (
     StoredCandidate,
     add_candidates,
@@ -55,7 +61,8 @@ class Candidate:
 
     Attributes:
         number: Evaluation number (0-based, in run order).
-        index: Index in the family's pool.
+        params: The family's search parameters (``index`` into a finite pool, or e.g. betas).
+        index: Index in the family's pool (``None`` for a continuous family).
         batch: The batch it was proposed in.
         design: The family's parameters (JSON-ready: column order, link lengths, ...).
         objectives: Objective name -> value with standard error.
@@ -63,17 +70,19 @@ class Candidate:
     """
 
     number: int
-    index: int
+    params: dict[str, Any]
+    index: int | None
     batch: int
     design: dict[str, Any]
     objectives: dict[str, ObjectiveValue]
     rung: int
 
     def to_dict(self) -> dict[str, Any]:
-        """``{"number", "index", "batch", "rung", "design", "objectives"}``."""
+        """``{"number", "index", "params", "batch", "rung", "design", "objectives"}``."""
         return {
             "number": self.number,
             "index": self.index,
+            "params": self.params,
             "batch": self.batch,
             "rung": self.rung,
             "design": self.design,
@@ -140,7 +149,7 @@ class _Batch:
     """What every chunk of one batch evaluation reads."""
 
     family: Family
-    idx: NDArray[np.intp]
+    params: tuple[dict[str, Any], ...]
     names: tuple[str, ...]
     seed: int
     rung: int
@@ -151,27 +160,28 @@ def _batch_chunk(ctx: _Batch, index: int, rng: np.random.Generator) -> dict[str,
     use the run's seed, not ``rng``: common random numbers)."""
     del rng
     c = ctx.family.chunk
-    v, s = ctx.family.evaluate(ctx.idx[index * c : (index + 1) * c], ctx.names, ctx.seed, ctx.rung)
+    part = ctx.params[index * c : (index + 1) * c]
+    v, s = ctx.family.evaluate(part, ctx.names, ctx.seed, ctx.rung)
     return {"values": v, "se": s}
 
 
 def _evaluate(
     fam: Family,
-    idx: NDArray[np.intp],
+    params: Sequence[dict[str, Any]],
     names: tuple[str, ...],
     seed: int,
     rung: int,
     execution: ExecutionConfig | None,
 ) -> tuple[FloatArray, FloatArray]:
     c = fam.chunk
-    units = tuple(min(c, len(idx) - lo) for lo in range(0, len(idx), c))
-    digest = hashlib.sha256(np.asarray(idx, dtype=np.int64).tobytes()).hexdigest()
+    units = tuple(min(c, len(params) - lo) for lo in range(0, len(params), c))
+    digest = hashlib.sha256(json.dumps(list(params), sort_keys=True).encode()).hexdigest()
     job = ChunkedJob(
         name="optimize",
         seed=seed,
         units=units,
-        params={"family": fam.name, "rung": rung, "names": list(names), "idx_sha256": digest},
-        context=_Batch(fam, np.asarray(idx, dtype=np.intp), names, seed, rung),
+        params={"family": fam.name, "rung": rung, "names": list(names), "params_sha256": digest},
+        context=_Batch(fam, tuple(params), names, seed, rung),
         chunk=_batch_chunk,
     )
     parts, _ = run_chunked(job, execution)
@@ -201,12 +211,12 @@ class _Run:
         return _signed(Y, self.specs)
 
     def evaluate_batch(
-        self, idx: NDArray[np.intp]
+        self, params: list[dict[str, Any]]
     ) -> tuple[FloatArray, FloatArray, NDArray[np.intp]]:
         """Values, standard errors and fidelity level of a batch (successive halving)."""
         names = tuple(o.name for o in self.specs)
-        vals, se = _evaluate(self.fam, idx, names, self.seed, self.min_rung, self.execution)
-        level = np.full(len(idx), self.min_rung, dtype=np.intp)
+        vals, se = _evaluate(self.fam, params, names, self.seed, self.min_rung, self.execution)
+        level = np.full(len(params), self.min_rung, dtype=np.intp)
         top = np.array([r[4] == self.rung for r in self.rows], dtype=bool)
         prior = self.signed()[top] if self.rows else np.zeros((0, len(names)))
         for r in range(self.min_rung + 1, self.rung + 1):
@@ -215,28 +225,37 @@ class _Run:
             up = active[mask[len(prior) :]]
             if up.size == 0:
                 break
-            vals[up], se[up] = _evaluate(self.fam, idx[up], names, self.seed, r, self.execution)
+            sub = [params[int(i)] for i in up]
+            vals[up], se[up] = _evaluate(self.fam, sub, names, self.seed, r, self.execution)
             level[up] = r
             self.promoted += int(up.size)
         return vals, se, level
 
 
-def _propose(run: _Run, batch: int, size: int) -> NDArray[np.intp]:
+def _propose(run: _Run, batch: int, size: int) -> list[dict[str, Any]]:
+    fam = run.fam
+    if not isinstance(fam, PoolFamily):
+        maximize = [o.maximize for o in run.specs]
+        prior = [(r[1], r[5]) for r in run.rows]
+        return propose_sampled(fam.space(), prior, maximize, size, [run.seed, batch])
     rng = np.random.default_rng([run.seed, batch])
-    seen = np.array([r[1] for r in run.rows], dtype=np.intp)
+    seen = np.array([r[1]["index"] for r in run.rows], dtype=np.intp)
     if batch == 0:
-        return np.asarray(rng.choice(run.fam.pool_size, size, replace=False), dtype=np.intp)
-    rest = np.setdiff1d(np.arange(run.fam.pool_size, dtype=np.intp), seen)
-    return propose(run.fam.features(seen), run.signed(), rest, run.fam.features, size, rng)
+        idx = np.asarray(rng.choice(fam.pool_size, size, replace=False), dtype=np.intp)
+    else:
+        rest = np.setdiff1d(np.arange(fam.pool_size, dtype=np.intp), seen)
+        idx = propose(fam.features(seen), run.signed(), rest, fam.features, size, rng)
+    return [{"index": int(i)} for i in idx]
 
 
 def _candidate(fam: Family, specs: Sequence[ObjectiveSpec], row: StoredCandidate) -> Candidate:
-    number, index, batch, _size, rung, values, se = row
+    number, params, batch, _size, rung, values, se = row
     objs = {
         o.name: ObjectiveValue(float(v), None if s is None or math.isnan(s) else float(s))
         for o, v, s in zip(specs, values, se, strict=True)
     }
-    return Candidate(number, index, batch, fam.design(index), objs, rung)
+    index = int(params["index"]) if isinstance(fam, PoolFamily) else None
+    return Candidate(number, dict(params), index, batch, fam.design(params), objs, rung)
 
 
 def _check_rungs(
@@ -273,7 +292,7 @@ def optimize(
     """Search a design family for the Pareto front of ``objectives``.
 
     Args:
-        family: A family name (``"planar"``, ``"column-orders"``) or a
+        family: A family name (``"planar"``, ``"column-orders"``, ``"positioning"``) or a
             :class:`~.families.Family`.
         objectives: ``"NAME"`` (maximised), ``"NAME:min"`` or specs; see
             :data:`~.objectives.OBJECTIVE_NAMES` and the family's ``objective_names``.
@@ -322,7 +341,7 @@ def optimize(
         )
     top, low = _check_rungs(fam, rung, min_rung, specs)
     seed_used = resolve_seed(seed)
-    limit = min(budget, fam.pool_size)
+    limit = budget if fam.pool_size is None else min(budget, fam.pool_size)
     check_work(f"a design search of {limit} candidates", limit)
     n0 = min(
         limit,
@@ -354,19 +373,19 @@ def optimize(
     b = len({r[2] for r in run.rows})
     while len(run.rows) < limit:
         size = n0 if b == 0 else min(batch, limit - len(run.rows))
-        idx = _propose(run, b, size)
-        vals, se, level = run.evaluate_batch(idx)
+        params = _propose(run, b, size)
+        vals, se, level = run.evaluate_batch(params)
         start = len(run.rows)
-        new = [
-            (start + k, int(i), b, len(idx), int(level[k]), [float(x) for x in vals[k]],
+        new: list[StoredCandidate] = [
+            (start + k, p, b, len(params), int(level[k]), [float(x) for x in vals[k]],
              [None if math.isnan(s) else float(s) for s in se[k]])
-            for k, i in enumerate(idx)
+            for k, p in enumerate(params)
         ]  # fmt: skip
-        add_candidates(study, fam.pool_size, [r for r in new if r[0] not in have])
+        add_candidates(study, fam.space(), [r for r in new if r[0] not in have])
         run.rows.extend(new)
         b += 1
         if progress is not None:
-            progress(len(idx))
+            progress(len(params))
     return _result(run, fam, specs, budget, url)
 
 
@@ -386,7 +405,7 @@ def _result(
         family=fam.name, jacobian=fam.source, objectives=specs, seed=run.seed, budget=budget,
         n_evaluated=len(cands), candidates=cands, front=tuple(cands[i] for i in order),
         study=url, rung=run.rung, min_rung=run.min_rung, n_promoted=run.promoted,
-        tie_tolerance=run.tol, exhausted=len(cands) == fam.pool_size,
+        tie_tolerance=run.tol, exhausted=fam.pool_size is not None and len(cands) == fam.pool_size,
     )  # fmt: skip
 
 
@@ -407,6 +426,11 @@ def evaluate_all(
         As :func:`optimize`.
     """
     fam = family if isinstance(family, Family) else make_family(family, jacobian)
+    if not isinstance(fam, PoolFamily):
+        raise InvalidArgumentError(
+            f"family {fam.name!r} has continuous parameters; it cannot be evaluated exhaustively",
+            fam.name,
+        )
     specs = parse_objectives(objectives, fam.objective_names)
     top, _ = _check_rungs(fam, rung, rung, specs)
     return optimize(

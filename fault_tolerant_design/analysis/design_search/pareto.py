@@ -7,16 +7,24 @@
   on the family's one-hot features, fitted to the evaluated candidates, predicts the rest; a
   single objective takes the best predictions, several take the best of random Chebyshev
   scalarisations (ParEGO-style weights drawn from the batch's seeded generator).
+* :func:`propose_sampled` -- the next candidates of continuous parameters: optuna's TPE sampler
+  (multi-objective for several), seeded per batch, on a fresh in-memory study holding the
+  evaluated candidates, so a proposal depends only on the seed, the batch and the history.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
+from typing import Any
+
 import numpy as np
+import optuna
 from numpy.typing import NDArray
 
 from fault_tolerant_design.arrays import FloatArray
 
-__all__ = ["pareto_mask", "propose"]
+__all__ = ["pareto_mask", "propose", "propose_sampled"]
 
 #: Most unevaluated candidates scored per proposal (a seeded subsample of larger pools).
 MAX_SCORED = 50_000
@@ -95,3 +103,46 @@ def propose(
         taken[j] = True
         chosen.append(j)
     return pool[np.asarray(chosen, dtype=np.intp)]
+
+
+def propose_sampled(
+    space: dict[str, optuna.distributions.BaseDistribution],
+    history: Sequence[tuple[dict[str, Any], Sequence[float]]],
+    maximize: Sequence[bool],
+    k: int,
+    seed: Sequence[int],
+) -> list[dict[str, Any]]:
+    """``k`` parameter sets from optuna's TPE sampler given the evaluated ``history``.
+
+    Args:
+        space: The parameters' distributions.
+        history: ``(params, values)`` of the evaluated candidates, in evaluation order
+            (candidates with a non-finite value are left out).
+        maximize: Direction of each objective.
+        k: How many to propose.
+        seed: Entropy of the sampler's seed (the run's seed and the batch number).
+
+    Returns:
+        ``k`` parameter dicts.
+    """
+    optuna.logging.set_verbosity(optuna.logging.WARNING)  # the library never prints
+    state = int(np.random.SeedSequence(list(seed)).generate_state(1)[0])
+    sampler = optuna.samplers.TPESampler(seed=state, multivariate=True)
+    directions = [
+        optuna.study.StudyDirection.MAXIMIZE if m else optuna.study.StudyDirection.MINIMIZE
+        for m in maximize
+    ]
+    study = optuna.create_study(directions=directions, sampler=sampler)
+    study.add_trials(
+        [
+            optuna.trial.create_trial(params=p, distributions=space, values=list(v))
+            for p, v in history
+            if all(math.isfinite(x) for x in v)
+        ]
+    )
+    out = []
+    for _ in range(k):
+        trial = study.ask(space)
+        out.append(dict(trial.params))
+        study.tell(trial, state=optuna.trial.TrialState.FAIL)  # a proposal, not a result
+    return out

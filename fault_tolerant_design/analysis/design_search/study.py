@@ -1,7 +1,7 @@
 """The optuna study of a design search: where evaluated candidates are stored and resumed from.
 
-A search stores each evaluated candidate as one finished optuna trial (parameter ``index``: the
-candidate's index in the family's pool; values: its objectives; user attributes: evaluation
+A search stores each evaluated candidate as one finished optuna trial (parameters: the
+family's, e.g. ``index`` into a finite pool or the four betas; values: its objectives; user attributes: evaluation
 number, batch, fidelity level, values and standard errors as JSON). Its settings are the study's
 ``config`` attribute; a study is continued only with the same settings. SQLite is the
 embedded storage (one file, resumable, copied or shared between machines); without a path the
@@ -26,8 +26,8 @@ __all__ = ["STUDY_NAME", "StoredCandidate", "add_candidates", "open_study", "sto
 #: The study name inside a storage (one search per storage).
 STUDY_NAME = "ftd-optimize"
 
-#: ``(number, index, batch, batch_size, rung, values, se)`` of a stored candidate.
-StoredCandidate = tuple[int, int, int, int, int, list[float], list[float | None]]
+#: ``(number, params, batch, batch_size, rung, values, se)`` of a stored candidate.
+StoredCandidate = tuple[int, dict[str, Any], int, int, int, list[float], list[float | None]]
 
 
 def _storage_url(path: Path) -> str:
@@ -104,18 +104,19 @@ def stored_candidates(study: optuna.Study) -> list[StoredCandidate]:
             continue
         values = [math.nan if v is None else float(v) for v in a["values"]]
         out.append(
-            (int(a["number"]), int(t.params["index"]), int(a["batch"]), int(a["batch_size"]),
+            (int(a["number"]), dict(t.params), int(a["batch"]), int(a["batch_size"]),
              int(a["rung"]), values, list(a["se"]))
         )  # fmt: skip
-    return sorted(out)
+    return sorted(out, key=lambda r: r[0])
 
 
-def add_candidates(study: optuna.Study, pool_size: int, rows: Sequence[StoredCandidate]) -> None:
+def add_candidates(
+    study: optuna.Study,
+    space: dict[str, optuna.distributions.BaseDistribution],
+    rows: Sequence[StoredCandidate],
+) -> None:
     """Store candidates as finished trials (failed state where a value is not finite)."""
-    dist: dict[str, optuna.distributions.BaseDistribution] = {
-        "index": optuna.distributions.IntDistribution(0, max(pool_size - 1, 0))
-    }
-    for number, index, batch, size, rung, values, se in rows:
+    for number, params, batch, size, rung, values, se in rows:
         finite = all(math.isfinite(v) for v in values)
         attrs = {
             "number": number,
@@ -126,8 +127,8 @@ def add_candidates(study: optuna.Study, pool_size: int, rows: Sequence[StoredCan
             "se": se,
         }
         trial = optuna.trial.create_trial(
-            params={"index": index},
-            distributions=dist,
+            params=params,
+            distributions=space,
             values=values if finite else None,
             state=optuna.trial.TrialState.COMPLETE if finite else optuna.trial.TrialState.FAIL,
             user_attrs=attrs,
