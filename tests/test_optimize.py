@@ -211,6 +211,7 @@ def test_cli_json_contract_tables_and_urdfs(tmp_path, capsys) -> None:
     assert len(rows) == 24 and sum(int(r["front"]) for r in rows) == len(obj["front"])
     assert len(list((out / "urdf").glob("*.urdf"))) == 24
     assert json.loads((out / "front.json").read_text())["front"] == obj["front"]
+    assert obj["plot"].endswith("front.png") and (out / "front.png").stat().st_size > 1000
     # the same run resumed from its study: nothing new to evaluate, the same front
     assert main([*argv[:-3], "--resume", str(out / "study.db"), "--json"]) == 0
     again = json.loads(capsys.readouterr().out)

@@ -4,8 +4,9 @@
 
 Multi-objective design search over a design family (:mod:`fault_tolerant_design.analysis.design_search`):
 the Pareto front of real arms, every candidate in an optuna SQLite study. ``--out DIR`` writes
-``front.json``, ``front.csv``, ``candidates.json``, ``candidates.csv``, ``study.db`` and each
-candidate's URDF + sidecar under ``DIR/urdf/``.
+``front.json``, ``front.csv``, ``candidates.json``, ``candidates.csv``, ``study.db``, the Pareto
+plot ``front.png`` (two or more objectives) and each candidate's URDF + sidecar under
+``DIR/urdf/``.
 """
 
 from __future__ import annotations
@@ -60,7 +61,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="JAC",
         default=None,
         help=f"the family's Jacobian: built-in name ({', '.join(JACOBIAN_NAMES)}) or a "
-        ".npy/.csv/.json file (default: eq41 for planar, eq98 for column-orders)",
+        ".npy/.csv/.json file (default: eq41 for planar, eq98 for column-orders; positioning: eq46)",
     )
     p.add_argument("--budget", type=positive_int, default=100, metavar="N",
                    help="most candidates to evaluate (default 100)")  # fmt: skip
@@ -188,6 +189,10 @@ def run(args: argparse.Namespace) -> int:
     for entry in obj["front"]:
         entry["urdf"] = urdfs.get(entry["number"])
     if out is not None:
+        if len(result.objectives) >= 2:
+            from fault_tolerant_design.report.figures_optimize import plot_front
+
+            obj["plot"] = str(plot_front(result, out / "front.png"))
         _write_tables(result, out, obj)
     if args.json:
         emit_json(obj)
