@@ -154,7 +154,7 @@ def test_two_workers_same_front(eq98) -> None:
     [
         (dict(family="nope", objectives=["reach"]), UnknownNameError, "planar, column-orders"),
         (dict(family="column-orders", objectives=["speed"]), UnknownNameError, "reach, size"),
-        (dict(family="column-orders", objectives=["ft"]), UnknownNameError, "not available"),
+        (dict(family="planar", objectives=["ft3d"]), UnknownNameError, "not available"),
         (dict(family="column-orders", objectives=["reach:up"]), InvalidArgumentError, "min"),
         (
             dict(family="column-orders", objectives=["reach", "reach:min"]),
@@ -252,3 +252,13 @@ def test_positioning_family_continuous_betas_seeded() -> None:
         assert (ft.se > 0) == (0.0 < ft.value < 100.0)
     with pytest.raises(InvalidArgumentError, match="continuous"):
         evaluate_all("positioning", ["ft"])
+
+
+@pytest.mark.slow
+def test_column_orders_v_ft_objective_with_intervals(eq98) -> None:
+    # V_FT at the lowest level (32 positions x 4 orientations): Monte Carlo, so se > 0
+    r = optimize(eq98, ["ft", "reach"], budget=4, batch=2, rung=0, seed=1)
+    for c in r.candidates:
+        ft = c.objectives["ft"]
+        assert 0.0 <= ft.value <= 100.0 and ft.se is not None and ft.se > 0
+    assert r.front

@@ -23,6 +23,7 @@ from __future__ import annotations
 import hashlib
 import math
 from abc import ABC, abstractmethod
+from collections import deque
 from collections.abc import Mapping, Sequence
 from typing import Any, ClassVar
 
@@ -33,6 +34,8 @@ from numpy.typing import ArrayLike, NDArray
 from fault_tolerant_design.analysis.design_search.beta import evaluate_design
 from fault_tolerant_design.analysis.planar.global_analysis import analyze_planar
 from fault_tolerant_design.analysis.selfmotion.task import EngineTask
+from fault_tolerant_design.analysis.volumes.estimate import iter_volumes
+from fault_tolerant_design.analysis.volumes.setup import prepare_volumes
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.jacobians import load_jacobian
 from fault_tolerant_design.core.measures import fault_tolerance_index
@@ -60,6 +63,8 @@ __all__ = [
     "PositioningFamily",
     "make_family",
 ]
+
+_Z95 = 1.959963984540054  # 95 % half-width / standard error
 
 #: The families :func:`make_family` builds, with their default Jacobian.
 FAMILY_NAMES: dict[str, str] = {"planar": "eq41", "column-orders": "eq98", "positioning": "eq46"}
@@ -262,13 +267,22 @@ class ColumnOrderFamily(PoolFamily):
     Objectives: ``reach`` the maximum reach ``R_max`` [m] (the sweep's cloud search, converged
     to 1e-9 at the default level), ``size`` the total link length ``sum(|a_i| + |d_i|)`` [m],
     ``k-design`` ``K`` of the Jacobian (equal for every order: a column order keeps every local
-    property). Fidelity levels set the reach search's cloud and candidates.
+    property), and for 7 joints ``ft`` the fault-tolerant six-dimensional volume ``V_FT`` and
+    ``ft3d`` the three-dimensional ``V_FT3d`` [% of their maxima] with their standard errors
+    (Section 7.3.4, Algorithm B of ``ftd volumes``, ``K >= 0.2``). Fidelity levels set the reach
+    search's cloud and candidates and the volumes' positions, orientations and clouds.
     """
 
     name = "column-orders"
-    objective_names = ("reach", "size", "k-design")
+    objective_names = ("reach", "size", "k-design", "ft", "ft3d")
     #: ``(cloud, candidates)`` of the reach search at each fidelity level.
     RUNG_SETTINGS: ClassVar[tuple[tuple[int, int], ...]] = ((512, 2), (2048, 6), (8192, 12))
+    #: ``(points, n_orientations, n_cloud, fiber_starts, fiber_cloud)`` of the volumes.
+    VOLUME_SETTINGS: ClassVar[tuple[tuple[int, int, int, int, int], ...]] = (
+        (32, 4, 5000, 8, 5000),
+        (128, 8, 20000, 32, 20000),
+        (512, 8, 100000, 128, 200000),
+    )
     rungs = len(RUNG_SETTINGS)
     default_rung = 1
     chunk = 16
@@ -310,7 +324,7 @@ class ColumnOrderFamily(PoolFamily):
     ) -> tuple[FloatArray, FloatArray]:
         tables = [self.dh_of(int(i)) for i in idx]
         params = np.stack([np.stack([t.alpha, t.a, t.d]) for t in tables])
-        table: dict[str, FloatArray] = {
+        table: dict[str, FloatArray | float] = {
             "size": np.abs(params[:, 1]).sum(-1) + np.abs(params[:, 2]).sum(-1),
             "k-design": np.full(len(tables), self.K),
         }
@@ -318,8 +332,32 @@ class ColumnOrderFamily(PoolFamily):
             cloud, candidates = self.RUNG_SETTINGS[rung]
             R, _q = max_reach_chunk(params, reach_cloud(self.n, cloud, seed), candidates=candidates)
             table["reach"] = np.asarray(R, dtype=np.float64)
-        vals = np.stack([table[nm] for nm in names], axis=1)
-        return vals, np.zeros_like(vals)
+        vals = np.zeros((len(tables), len(names)))
+        se = np.zeros_like(vals)
+        if "ft" in names or "ft3d" in names:
+            pct, hw = self._volumes(tables, seed, rung)
+            for key, col in (("ft", 0), ("ft3d", 1)):
+                table[key], table[key + "_se"] = pct[:, col], hw[:, col] / _Z95
+        for j, nm in enumerate(names):
+            vals[:, j] = table[nm]
+            se[:, j] = table.get(nm + "_se", 0.0)
+        return vals, se
+
+    def _volumes(
+        self, tables: list[DHTable], seed: int, rung: int
+    ) -> tuple[FloatArray, FloatArray]:
+        """``V_FT`` and ``V_FT3d`` [%] and their 95 % half-widths, ``(len(tables), 2)`` each."""
+        points, n_o, cloud, f_starts, f_cloud = self.VOLUME_SETTINGS[rung]
+        pct, hw = np.zeros((len(tables), 2)), np.zeros((len(tables), 2))
+        for r, t in enumerate(tables):
+            ctx = prepare_volumes(
+                RobotModel.from_dh(t, name="column_order"), n_orientations=n_o, n_cloud=cloud,
+                fiber_starts=f_starts, fiber_cloud=f_cloud, chunk_points=32, seed=seed,
+            )  # fmt: skip
+            res = deque(iter_volumes(ctx, points=points), maxlen=1)[0]
+            pct[r] = res.pct["V_FT"], res.pct["V_FT3d"]
+            hw[r] = res.ci95_pct["V_FT"], res.ci95_pct["V_FT3d"]
+        return pct, hw
 
 
 class PositioningFamily(Family):

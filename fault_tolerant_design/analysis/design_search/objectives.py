@@ -23,6 +23,7 @@ __all__ = [
 #: Every objective name, with its meaning (the family decides how it is computed).
 OBJECTIVE_NAMES: dict[str, str] = {
     "ft": "the family's fault-tolerant fraction or volume [%]",
+    "ft3d": "the three-dimensional fault-tolerant volume V_FT3d [% of its maximum]",
     "reach": "maximum reach R_max [m]",
     "motion": "joint motion along the fault-tolerant path [deg/m]",
     "size": "total link length sum(|a_i| + |d_i|) [m] (a size proxy)",
