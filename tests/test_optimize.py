@@ -72,8 +72,19 @@ def test_same_seed_same_candidates(eq98: ColumnOrderFamily) -> None:
     assert a.seed == 5 and a.study is None
 
 
+def test_planar4r_cheap_objectives_pool_and_design() -> None:
+    # reach and K need no max-K curve: the 14 arms of Table 3 in a few seconds
+    r = optimize("planar", ["reach:min", "k-design"], budget=20, batch=4, initial=4)
+    assert r.n_evaluated == 14 and r.exhausted  # the budget is capped at the pool
+    assert sorted(c.design["number"] for c in r.candidates) == list(range(1, 15))
+    # every arm of eq (41) has K = sin(22.5 deg) for two locked joints: the front is the shortest
+    assert [c.design["number"] for c in r.front] == [1]
+    assert round(r.front[0].objectives["reach"].value, 4) == 2.3307  # Table 4, robot 1: 2.33
+
+
+@pytest.mark.slow
 def test_planar3r_front_equals_exhaustive() -> None:
-    # eq (32): the four 3R arms of Table 2; fast enough for the default run
+    # eq (32): the four 3R arms of Table 2
     ex = evaluate_all("planar", ["ft", "reach:min"], jacobian="eq32", rung=0)
     r = optimize(
         "planar", ["ft", "reach:min"], jacobian="eq32", budget=4, rung=0, batch=1, initial=2

@@ -34,7 +34,7 @@ if TYPE_CHECKING:
     from fault_tolerant_design.analysis.design_search import Family, OptimizationResult
 
 _FAMILIES = ("planar", "column-orders", "positioning")
-_OBJECTIVES = ("ft", "reach", "motion", "size", "k-design")
+_OBJECTIVES = ("ft", "ft3d", "reach", "motion", "size", "k-design")
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
