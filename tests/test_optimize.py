@@ -19,6 +19,7 @@ import pytest
 from fault_tolerant_design.analysis.design_search import (
     ColumnOrderFamily,
     evaluate_all,
+    load_task,
     optimize,
     pareto_mask,
 )
@@ -273,3 +274,55 @@ def test_column_orders_v_ft_objective_with_intervals(eq98) -> None:
         ft = c.objectives["ft"]
         assert 0.0 <= ft.value <= 100.0 and ft.se is not None and ft.se > 0
     assert r.front
+
+
+# --------------------------------------------------------------------------- task regions
+@pytest.mark.parametrize(
+    ("obj", "match"),
+    [
+        ({}, "missing field 'region'"),
+        ({"region": {"box": {"min": [0, 0, 0]}}}, "'region.box': missing field 'max'"),
+        ({"region": {"box": {"min": [0, 0], "max": [1, 1, 1]}}}, "'region.box.min' must be 3"),
+        ({"region": {"box": {"min": [1, 0, 0], "max": [0, 1, 1]}}}, "min must be below max"),
+        ({"region": {"sphere": {"center": [0, 0, 0], "radius": -1}}}, "positive number"),
+        ({"region": {"cube": {}}}, "one of box, sphere, points"),
+        ({"region": {"points": [[0, 0, 0], [1, 2]]}}, r"region.points\[1\]"),
+        ({"region": {"points": []}, "poses": 1}, "unknown field 'poses'"),
+    ],
+)
+def test_task_file_errors_name_the_field(obj, match) -> None:
+    with pytest.raises(InvalidArgumentError, match=match):
+        load_task(obj)
+
+
+def test_task_region_sampling_and_round_trip() -> None:
+    box = load_task({"region": {"box": {"min": [0, 0, 0], "max": [1, 2, 3]}}})
+    X = box.sample(500, 1)
+    assert X.shape == (500, 3) and np.all(X >= 0) and np.all(X <= [1, 2, 3])
+    assert np.array_equal(X, box.sample(500, 1))
+    ball = load_task({"region": {"sphere": {"center": [1, 0, 0], "radius": 0.5}}})
+    assert np.all(np.linalg.norm(ball.sample(500, 2) - [1, 0, 0], axis=1) <= 0.5)
+    assert load_task(box.to_dict()) == box
+
+
+def test_positioning_in_a_task_region_and_unreachable_note() -> None:
+    near = {"region": {"sphere": {"center": [0.8, 0.0, 0.3], "radius": 0.3}}}
+    r = optimize("positioning", ["ft", "coverage"], task=near, budget=2, batch=2, rung=0)
+    assert r.note is None
+    for c in r.candidates:
+        assert 0 <= c.objectives["ft"].value <= c.objectives["coverage"].value <= 100
+    far = {"region": {"box": {"min": [50, 50, 50], "max": [51, 51, 51]}}}
+    r = optimize("positioning", ["ft"], task=far, budget=2, batch=2, rung=0)
+    assert r.note is not None and "no candidate" in r.note and "0.0 %" in r.note
+    with pytest.raises(InvalidArgumentError, match="positioning family only"):
+        optimize("column-orders", ["reach"], task=far)
+    with pytest.raises(InvalidArgumentError, match="needs a task region"):
+        optimize("positioning", ["coverage"])
+
+
+def test_cli_bad_task_file_one_line(tmp_path, capsys) -> None:
+    bad = tmp_path / "task.json"
+    bad.write_text(json.dumps({"region": {"sphere": {"center": [0, 0, 0]}}}))
+    assert main(["optimize", "positioning", "--objective", "ft", "--task", str(bad)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "missing field 'radius'" in err and len(err.splitlines()) == 1

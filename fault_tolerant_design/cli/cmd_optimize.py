@@ -1,5 +1,5 @@
 """``ftd optimize FAMILY --objective NAME [--objective NAME:min ...] [--jacobian JAC]
-[--budget N] [--seed S] [--out DIR] [--study FILE | --resume STUDY] [--json]
+[--task FILE] [--budget N] [--seed S] [--out DIR] [--study FILE | --resume STUDY] [--json]
 [--workers N | --scheduler ADDRESS]``.
 
 Multi-objective design search over a design family (:mod:`fault_tolerant_design.analysis.design_search`):
@@ -34,7 +34,7 @@ if TYPE_CHECKING:
     from fault_tolerant_design.analysis.design_search import Family, OptimizationResult
 
 _FAMILIES = ("planar", "column-orders", "positioning")
-_OBJECTIVES = ("ft", "ft3d", "reach", "motion", "size", "k-design")
+_OBJECTIVES = ("ft", "ft3d", "reach", "motion", "size", "k-design", "coverage")
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -62,6 +62,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         default=None,
         help=f"the family's Jacobian: built-in name ({', '.join(JACOBIAN_NAMES)}) or a "
         ".npy/.csv/.json file (default: eq41 for planar, eq98 for column-orders; positioning: eq46)",
+    )
+    p.add_argument(
+        "--task",
+        metavar="FILE",
+        default=None,
+        help="JSON task file with a region (box, sphere or points; positioning only): ft is "
+        "then the fault-tolerant share of the region",
     )
     p.add_argument("--budget", type=positive_int, default=100, metavar="N",
                    help="most candidates to evaluate (default 100)")  # fmt: skip
@@ -161,18 +168,21 @@ def _lines(result: OptimizationResult) -> list[str]:
         )
         lines.append(f"  #{c.number:<5} {design:<32} {vals}")
     lines.append(f"  study: {result.study or 'in memory (use --out or --study to keep it)'}")
+    if result.note:
+        lines.append(f"  note: {result.note}")
     return lines
 
 
 def run(args: argparse.Namespace) -> int:
-    from fault_tolerant_design.analysis.design_search import make_family, optimize
+    from fault_tolerant_design.analysis.design_search import load_task, make_family, optimize
     from fault_tolerant_design.io import check_output_dir
 
     out = check_output_dir(args.out, "--out") if args.out is not None else None
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
     config = execution_config(args)
-    fam = make_family(args.family, args.jacobian)
+    region = load_task(args.task) if args.task is not None else None
+    fam = make_family(args.family, args.jacobian, region)
     storage = args.resume_study or args.study
     if storage is None and out is not None:
         storage = str(out / "study.db")

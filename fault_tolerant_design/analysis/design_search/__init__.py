@@ -3,7 +3,7 @@
 The Chapter 6 beta family's group-8 search (:mod:`.beta`), and the multi-objective search over
 a family's pool (:mod:`.optimizer`) with its families (:mod:`.families`), objectives
 (:mod:`.objectives`), fronts and surrogate proposals (:mod:`.pareto`) and optuna study
-(:mod:`.study`).
+(:mod:`.study`) and task regions (:mod:`.task`).
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ from fault_tolerant_design.analysis.design_search import (
     optimizer,
     pareto,
     study,
+    task,
 )
 from fault_tolerant_design.analysis.design_search.beta import *  # noqa: F403
 from fault_tolerant_design.analysis.design_search.families import *  # noqa: F403
@@ -22,6 +23,7 @@ from fault_tolerant_design.analysis.design_search.objectives import *  # noqa: F
 from fault_tolerant_design.analysis.design_search.optimizer import *  # noqa: F403
 from fault_tolerant_design.analysis.design_search.pareto import *  # noqa: F403
 from fault_tolerant_design.analysis.design_search.study import *  # noqa: F403
+from fault_tolerant_design.analysis.design_search.task import *  # noqa: F403
 
 __all__ = [
     *beta.__all__,
@@ -30,4 +32,5 @@ __all__ = [
     *optimizer.__all__,
     *pareto.__all__,
     *study.__all__,
+    *task.__all__,
 ]

@@ -25,6 +25,7 @@ import math
 from abc import ABC, abstractmethod
 from collections import deque
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from typing import Any, ClassVar
 
 import numpy as np
@@ -32,10 +33,13 @@ import optuna
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.design_search.beta import evaluate_design
+from fault_tolerant_design.analysis.design_search.task import TaskRegion
 from fault_tolerant_design.analysis.planar.global_analysis import analyze_planar
 from fault_tolerant_design.analysis.selfmotion.task import EngineTask
 from fault_tolerant_design.analysis.volumes.estimate import iter_volumes
 from fault_tolerant_design.analysis.volumes.setup import prepare_volumes
+from fault_tolerant_design.analysis.workspace.chunks import evaluate_chunk, workspace_setup
+from fault_tolerant_design.analysis.workspace.result import fault_tolerant_fraction
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.core.jacobians import load_jacobian
 from fault_tolerant_design.core.measures import fault_tolerance_index
@@ -93,6 +97,9 @@ class Family(ABC):
     chunk: ClassVar[int]
     task: ClassVar[str]
 
+    #: The task region the objectives refer to (``None``: the whole workspace).
+    region: TaskRegion | None = None
+
     def __init__(self, jacobian: str | ArrayLike | None = None) -> None:
         spec = FAMILY_NAMES[self.name] if jacobian is None else jacobian
         self.source = spec if isinstance(spec, str) else "array"
@@ -100,9 +107,16 @@ class Family(ABC):
 
     @property
     def fingerprint(self) -> dict[str, Any]:
-        """What a stored study must match to be continued: family, Jacobian (SHA-256), size."""
+        """What a stored study must match to be continued: family, Jacobian (SHA-256), size,
+        task region."""
         digest = hashlib.sha256(np.ascontiguousarray(self.J, dtype=np.float64).tobytes())
-        return {"family": self.name, "jacobian_sha256": digest.hexdigest(), "pool": self.pool_size}
+        task = None if self.region is None else self.region.to_dict()
+        return {
+            "family": self.name,
+            "jacobian_sha256": digest.hexdigest(),
+            "pool": self.pool_size,
+            "task": task,
+        }
 
     @property
     def pool_size(self) -> int | None:
@@ -367,12 +381,14 @@ class PositioningFamily(Family):
 
     Objectives: ``ft`` the Monte Carlo fault-tolerant fraction ``W_K`` [%] with its standard
     error (:func:`~fault_tolerant_design.analysis.design_search.beta.evaluate_design`, Section
-    6.4), ``reach`` the arm's maximum reach [m], ``size`` the total link length [m].
-    Fidelity levels set the workspace points and the cloud.
+    6.4), ``reach`` the arm's maximum reach [m], ``size`` the total link length [m]. With a task
+    region (:mod:`.task`) ``ft`` is the share of the region's points that are fault tolerant and
+    ``coverage`` the share the arm reaches [%] (same search and threshold as ``W_K``). Fidelity
+    levels set the workspace points and the cloud.
     """
 
     name = "positioning"
-    objective_names = ("ft", "reach", "size")
+    objective_names = ("ft", "reach", "size", "coverage")
     #: ``(n_points, n_cloud)`` of the workspace estimate at each fidelity level.
     RUNG_SETTINGS: ClassVar[tuple[tuple[int, int], ...]] = (
         (40, 4000),
@@ -385,13 +401,16 @@ class PositioningFamily(Family):
     chunk = 1
     task = "position"
 
-    def __init__(self, jacobian: str | ArrayLike | None = None) -> None:
+    def __init__(
+        self, jacobian: str | ArrayLike | None = None, task: TaskRegion | None = None
+    ) -> None:
         if jacobian is not None and not (isinstance(jacobian, str) and jacobian == "eq46"):
             raise InvalidArgumentError(
                 f"the positioning family is the beta family of eq46; got jacobian {jacobian!r}",
                 jacobian,
             )
         super().__init__("eq46")
+        self.region = task
 
     def space(self) -> dict[str, optuna.distributions.BaseDistribution]:
         return {f"beta{i}": optuna.distributions.FloatDistribution(0.0, 360.0) for i in range(1, 5)}
@@ -415,13 +434,37 @@ class PositioningFamily(Family):
         for r, p in enumerate(params):
             dh = self.dh(p)
             table = {"size": (float(np.abs(dh.a).sum() + np.abs(dh.d).sum()), 0.0)}
-            if "ft" in names or "reach" in names:
+            if self.region is not None:
+                table.update(_in_region(self.region, dh, n_points, n_cloud, seed))
+            elif "ft" in names or "reach" in names or "coverage" in names:
                 w = evaluate_design(self._beta(p), n_points=n_points, n_cloud=n_cloud, seed=seed)
                 table["ft"] = (100.0 * w.W_K, 100.0 * w.W_K_stderr)
                 table["reach"] = (float(w.R_max), 0.0)
+                table["coverage"] = (math.nan, math.nan)  # no region
             vals[r] = [table[nm][0] for nm in names]
             se[r] = [table[nm][1] for nm in names]
         return vals, se
+
+
+def _in_region(
+    region: TaskRegion, dh: DHTable, n_points: int, n_cloud: int, seed: int
+) -> dict[str, tuple[float, float]]:
+    """``ft`` and ``coverage`` [%] of the task region, and ``reach``: the ``W_K`` search
+    on the region's points instead of the ball's."""
+    setup = workspace_setup(dh, n_points=n_points, n_cloud=n_cloud, seed=seed)
+    setup = replace(setup, points=region.sample(n_points, seed))
+    chunks = [evaluate_chunk(setup, i) for i in range(setup.n_chunks)]
+    reach = np.concatenate([c.reachable for c in chunks])
+    maxk = np.concatenate([c.max_K for c in chunks])
+    nr, nf, _w, _se = fault_tolerant_fraction(reach, maxk, setup.threshold)
+    N = len(reach)
+    sampled = region.points is None  # a given list of points has no sampling error
+
+    def pct(k: int) -> tuple[float, float]:
+        p = k / N
+        return 100.0 * p, 100.0 * math.sqrt(p * (1 - p) / N) if sampled else 0.0
+
+    return {"ft": pct(nf), "coverage": pct(nr), "reach": (float(setup.cloud.R_max), 0.0)}
 
 
 _FAMILIES: dict[str, type[Family]] = {
@@ -431,12 +474,15 @@ _FAMILIES: dict[str, type[Family]] = {
 }
 
 
-def make_family(name: str, jacobian: str | ArrayLike | None = None) -> Family:
+def make_family(
+    name: str, jacobian: str | ArrayLike | None = None, task: TaskRegion | None = None
+) -> Family:
     """The family ``name`` of a Jacobian (built-in name, file or array).
 
     Args:
         name: One of :data:`FAMILY_NAMES`.
         jacobian: The Jacobian (default: the family's reference one, :data:`FAMILY_NAMES`).
+        task: A task region (the ``positioning`` family only).
 
     Returns:
         The family.
@@ -445,11 +491,18 @@ def make_family(name: str, jacobian: str | ArrayLike | None = None) -> Family:
         UnknownNameError: If ``name`` is not a family or the Jacobian name is unknown.
         InvalidJacobianError: If the Jacobian does not fit the family.
         InputFileError: If a Jacobian file cannot be read.
-        InvalidArgumentError: If the family is too large to search.
+        InvalidArgumentError: If the family is too large to search, or a task region is given
+            to a family other than ``positioning``.
     """
     if name not in _FAMILIES:
         raise UnknownNameError(
             f"unknown design family {name!r}; valid: {', '.join(FAMILY_NAMES)}", name
         )
+    if task is not None:
+        if name != "positioning":
+            raise InvalidArgumentError(
+                f"task regions are available for the positioning family only; got {name!r}", name
+            )
+        return PositioningFamily(jacobian, task)
     family = _FAMILIES[name](jacobian)
     return family

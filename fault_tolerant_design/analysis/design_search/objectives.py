@@ -28,6 +28,7 @@ OBJECTIVE_NAMES: dict[str, str] = {
     "motion": "joint motion along the fault-tolerant path [deg/m]",
     "size": "total link length sum(|a_i| + |d_i|) [m] (a size proxy)",
     "k-design": "K at the design configuration (single locked joint unless the family says)",
+    "coverage": "the share of the task region the arm reaches [%] (with a task region)",
 }
 
 

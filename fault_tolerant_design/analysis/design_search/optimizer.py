@@ -19,7 +19,8 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from collections.abc import Callable, Sequence
+import os
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -43,6 +44,7 @@ from fault_tolerant_design.analysis.design_search.study import (
     open_study,
     stored_candidates,
 )
+from fault_tolerant_design.analysis.design_search.task import TaskRegion, load_task
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.execution import ChunkedJob, ExecutionConfig, run_chunked
@@ -108,6 +110,8 @@ class OptimizationResult:
         n_promoted: Re-evaluations at a higher level (successive halving).
         tie_tolerance: Objective differences within which candidates tie on the front.
         exhausted: Whether every candidate of the pool was evaluated.
+        note: Set when no candidate is fault tolerant anywhere in the task region: says so, with
+            the best coverage of the region found (``None`` otherwise).
     """
 
     family: str
@@ -124,6 +128,7 @@ class OptimizationResult:
     n_promoted: int
     tie_tolerance: float
     exhausted: bool
+    note: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """The ``ftd optimize --json`` object (without URDF paths, which the CLI adds)."""
@@ -141,6 +146,7 @@ class OptimizationResult:
             "n_promoted": self.n_promoted,
             "tie_tolerance": self.tie_tolerance,
             "exhausted": self.exhausted,
+            "note": self.note,
         }
 
 
@@ -274,7 +280,7 @@ def _check_rungs(
 def optimize(
     family: str | Family,
     objectives: Sequence[str | ObjectiveSpec],
-    task: object = None,
+    task: str | os.PathLike[str] | Mapping[str, Any] | TaskRegion | None = None,
     *,
     budget: int = 100,
     seed: int | None = None,
@@ -296,7 +302,8 @@ def optimize(
             :class:`~.families.Family`.
         objectives: ``"NAME"`` (maximised), ``"NAME:min"`` or specs; see
             :data:`~.objectives.OBJECTIVE_NAMES` and the family's ``objective_names``.
-        task: A task region; not supported by these families yet (must be ``None``).
+        task: A task region (file, object or :class:`~.task.TaskRegion`; the ``positioning``
+            family only): ``ft`` then refers to the region's points.
         budget: Most candidates to evaluate (at least 1).
         seed: Seed (default :data:`~fault_tolerant_design.seeds.DEFAULT_SEED`): batch 0's sample,
             the proposals' weights and every candidate's evaluation.
@@ -320,9 +327,11 @@ def optimize(
         UnknownNameError: If the family or an objective is unknown (the message lists the
             valid names).
         InvalidArgumentError: If the budget, batch, levels, tolerance or seed is invalid, a task
-            is given, the execution config has a checkpoint, or the study cannot be continued.
+            file field is missing or malformed, a task is given to another family, ``coverage``
+            without a task, the execution config has a checkpoint, or the study cannot be
+            continued.
         InvalidJacobianError: If the Jacobian does not fit the family.
-        InputFileError: If the Jacobian or the study file cannot be read.
+        InputFileError: If the Jacobian, the task file or the study file cannot be read.
     """
     budget = positive_count(budget, "budget")
     batch = positive_count(batch, "batch")
@@ -333,11 +342,17 @@ def optimize(
             "execution checkpoint",
             execution.checkpoint or execution.resume,
         )
-    fam = family if isinstance(family, Family) else make_family(family, jacobian)
+    region = None if task is None else load_task(task)
+    if isinstance(family, Family):
+        if region is not None:
+            raise InvalidArgumentError("give the task region to make_family with the family", task)
+        fam = family
+    else:
+        fam = make_family(family, jacobian, region)
     specs = parse_objectives(objectives, fam.objective_names)
-    if task is not None:
+    if fam.region is None and any(o.name == "coverage" for o in specs):
         raise InvalidArgumentError(
-            f"task regions are not available for family {fam.name!r}; give task=None", task
+            "objective 'coverage' needs a task region (task=...)", "coverage"
         )
     top, low = _check_rungs(fam, rung, min_rung, specs)
     seed_used = resolve_seed(seed)
@@ -406,7 +421,26 @@ def _result(
         n_evaluated=len(cands), candidates=cands, front=tuple(cands[i] for i in order),
         study=url, rung=run.rung, min_rung=run.min_rung, n_promoted=run.promoted,
         tie_tolerance=run.tol, exhausted=fam.pool_size is not None and len(cands) == fam.pool_size,
+        note=_unreachable_note(run, cands),
     )  # fmt: skip
+
+
+def _unreachable_note(run: _Run, cands: tuple[Candidate, ...]) -> str | None:
+    """The note of a task region where no candidate is fault tolerant (best coverage)."""
+    if run.fam.region is None or not cands:
+        return None
+    ft = [c.objectives["ft"].value for c in cands if "ft" in c.objectives]
+    if not ft or max(ft) > 0:
+        return None
+    if "coverage" in cands[0].objectives:
+        cover = [c.objectives["coverage"].value for c in cands]
+    else:  # one extra evaluation of coverage per candidate, at the first level
+        vals, _ = run.fam.evaluate([c.params for c in cands], ("coverage",), run.seed, run.min_rung)
+        cover = [float(v) for v in vals[:, 0]]
+    return (
+        f"no candidate is fault tolerant anywhere in the task region ({len(cands)} evaluated); "
+        f"the best reaches {max(cover):.1f} % of it"
+    )
 
 
 def evaluate_all(
