@@ -25,9 +25,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import optuna
 from numpy.typing import NDArray
 
-from fault_tolerant_design.analysis.design_search.families import Family, PoolFamily, make_family
+from fault_tolerant_design.analysis.design_search.families import Family, PoolFamily
 from fault_tolerant_design.analysis.design_search.objectives import (
     ObjectiveSpec,
     ObjectiveValue,
@@ -38,6 +39,7 @@ from fault_tolerant_design.analysis.design_search.pareto import (
     propose,
     propose_sampled,
 )
+from fault_tolerant_design.analysis.design_search.registry import make_family
 from fault_tolerant_design.analysis.design_search.study import (
     StoredCandidate,
     add_candidates,
@@ -342,18 +344,7 @@ def optimize(
             "execution checkpoint",
             execution.checkpoint or execution.resume,
         )
-    region = None if task is None else load_task(task)
-    if isinstance(family, Family):
-        if region is not None:
-            raise InvalidArgumentError("give the task region to make_family with the family", task)
-        fam = family
-    else:
-        fam = make_family(family, jacobian, region)
-    specs = parse_objectives(objectives, fam.objective_names)
-    if fam.region is None and any(o.name == "coverage" for o in specs):
-        raise InvalidArgumentError(
-            "objective 'coverage' needs a task region (task=...)", "coverage"
-        )
+    fam, specs = _family_and_specs(family, objectives, task, jacobian)
     top, low = _check_rungs(fam, rung, min_rung, specs)
     seed_used = resolve_seed(seed)
     limit = budget if fam.pool_size is None else min(budget, fam.pool_size)
@@ -375,8 +366,43 @@ def optimize(
     study, url = open_study(
         storage, resume=resume, config=config, maximize=[o.maximize for o in specs]
     )
-    stored = stored_candidates(study)
     run = _Run(fam, specs, seed_used, top, low, tol, execution, [])
+    _continue(run, study, limit, n0, batch, progress)
+    return _result(run, fam, specs, budget, url)
+
+
+def _family_and_specs(
+    family: str | Family,
+    objectives: Sequence[str | ObjectiveSpec],
+    task: str | os.PathLike[str] | Mapping[str, Any] | TaskRegion | None,
+    jacobian: str | None,
+) -> tuple[Family, tuple[ObjectiveSpec, ...]]:
+    region = None if task is None else load_task(task)
+    if isinstance(family, Family):
+        if region is not None:
+            raise InvalidArgumentError("give the task region to make_family with the family", task)
+        fam = family
+    else:
+        fam = make_family(family, jacobian, region)
+    specs = parse_objectives(objectives, fam.objective_names)
+    if fam.region is None and any(o.name == "coverage" for o in specs):
+        raise InvalidArgumentError(
+            "objective 'coverage' needs a task region (task=...)", "coverage"
+        )
+    return fam, specs
+
+
+def _continue(
+    run: _Run,
+    study: optuna.Study,
+    limit: int,
+    n0: int,
+    batch: int,
+    progress: Callable[[int], None] | None,
+) -> None:
+    """Keep the study's complete batches, then propose, evaluate and store batches until
+    ``limit`` candidates (an interrupted batch is evaluated again; its stored rows are kept)."""
+    stored = stored_candidates(study)
     batches = sorted({r[2] for r in stored})
     for b in batches:  # complete batches are kept; an interrupted one is evaluated again
         rows = [r for r in stored if r[2] == b]
@@ -396,12 +422,11 @@ def optimize(
              [None if math.isnan(s) else float(s) for s in se[k]])
             for k, p in enumerate(params)
         ]  # fmt: skip
-        add_candidates(study, fam.space(), [r for r in new if r[0] not in have])
+        add_candidates(study, run.fam.space(), [r for r in new if r[0] not in have])
         run.rows.extend(new)
         b += 1
         if progress is not None:
             progress(len(params))
-    return _result(run, fam, specs, budget, url)
 
 
 def _result(
