@@ -212,7 +212,6 @@ class _Run:
     tol: float
     execution: ExecutionConfig | None
     rows: list[StoredCandidate]
-    promoted: int = 0
 
     def signed(self) -> FloatArray:
         Y = np.array([r[5] for r in self.rows], dtype=np.float64).reshape(len(self.rows), -1)
@@ -236,7 +235,6 @@ class _Run:
             sub = [params[int(i)] for i in up]
             vals[up], se[up] = _evaluate(self.fam, sub, names, self.seed, r, self.execution)
             level[up] = r
-            self.promoted += int(up.size)
         return vals, se, level
 
 
@@ -433,6 +431,7 @@ def _result(
     run: _Run, fam: Family, specs: tuple[ObjectiveSpec, ...], budget: int, url: str | None
 ) -> OptimizationResult:
     cands = tuple(_candidate(fam, specs, r) for r in run.rows)
+    promoted = sum(r[4] - run.min_rung for r in run.rows)  # re-evaluations one level up
     top = np.array([c.rung == run.rung for c in cands], dtype=bool)
     mask = np.zeros(len(cands), dtype=bool)
     if cands:
@@ -444,7 +443,7 @@ def _result(
     return OptimizationResult(
         family=fam.name, jacobian=fam.source, objectives=specs, seed=run.seed, budget=budget,
         n_evaluated=len(cands), candidates=cands, front=tuple(cands[i] for i in order),
-        study=url, rung=run.rung, min_rung=run.min_rung, n_promoted=run.promoted,
+        study=url, rung=run.rung, min_rung=run.min_rung, n_promoted=promoted,
         tie_tolerance=run.tol, exhausted=fam.pool_size is not None and len(cands) == fam.pool_size,
         note=_unreachable_note(run, cands),
     )  # fmt: skip
