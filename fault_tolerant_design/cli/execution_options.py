@@ -67,7 +67,10 @@ def add_execution_options(parser: argparse.ArgumentParser, *, checkpoints: bool 
     """Add ``--workers``, ``--scheduler``, ``--timeout`` and (``checkpoints``) ``--checkpoint``,
     ``--resume`` (a command that keeps its own state, e.g. ``ftd optimize``'s study, omits them)."""
     g = parser.add_argument_group(
-        "execution", "where the chunks run and where finished chunks are kept"
+        "execution",
+        "where the chunks run and where finished chunks are kept"
+        if checkpoints
+        else "where the chunks run",
     )
     where = g.add_mutually_exclusive_group()
     where.add_argument(
