@@ -22,6 +22,7 @@ from fault_tolerant_design.analysis.design_search import (
     load_task,
     optimize,
     pareto_mask,
+    promotion_mask,
 )
 from fault_tolerant_design.analysis.design_search import optimizer as OPT
 from fault_tolerant_design.cli import main
@@ -42,6 +43,19 @@ def test_pareto_mask_ties_and_nan() -> None:
     Y = np.array([[1.0, 0.0], [0.0, 1.0], [0.5, 0.5], [0.4, 0.4], [1.0 - 1e-7, 0.0], [np.nan, 2.0]])
     assert pareto_mask(Y, 1e-5).tolist() == [True, True, True, False, True, False]
     assert pareto_mask(Y, 0.0).tolist() == [True, True, True, False, False, False]
+
+
+def test_promotion_mask_slack() -> None:
+    # ranges are 1 in both objectives: the slack is 0.05 unless 1.96 se is larger
+    batch = np.array([[1.0, 1.0], [0.98, 0.98], [0.0, 0.0]])
+    none = np.full_like(batch, np.nan)
+    assert promotion_mask(np.zeros((0, 2)), batch, none).tolist() == [True, True, False]
+    assert pareto_mask(batch).tolist() == [True, False, False]  # without the slack
+    se = none.copy()
+    se[2] = [0.6, 0.6]  # 1.96 se = 1.18: (1.18, 1.18) is not dominated
+    assert promotion_mask(np.zeros((0, 2)), batch, se).tolist() == [True, True, True]
+    prior = np.array([[3.0, 3.0]])  # dominates everything by far
+    assert not promotion_mask(prior, batch, none).any()
 
 
 def test_column_orders_max_reach_within_ten_percent(eq98: ColumnOrderFamily) -> None:

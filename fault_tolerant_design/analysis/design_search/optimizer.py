@@ -9,9 +9,10 @@ the same seed gives the same front, at any worker count and after a resume from 
 (an interrupted batch is evaluated again). Candidate evaluations use the seed itself
 (common random numbers), never their position in the run.
 
-Cheap fidelity first (successive halving): a batch is evaluated at ``min_rung``; the members on
-the Pareto front of the evaluated candidates and the batch are evaluated again one level higher,
-up to ``rung``. The front is taken over the candidates evaluated at ``rung``.
+Cheap fidelity first (successive halving): a batch is evaluated at ``min_rung``; the members that
+might be on the Pareto front of the evaluated candidates and the batch (within the slack of
+:func:`~.pareto.promotion_mask`) are evaluated again one level higher, up to ``rung``. The
+front is taken over the candidates evaluated at ``rung``.
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ from fault_tolerant_design.analysis.design_search.objectives import (
 )
 from fault_tolerant_design.analysis.design_search.pareto import (
     pareto_mask,
+    promotion_mask,
     propose,
     propose_sampled,
 )
@@ -228,8 +230,8 @@ class _Run:
         prior = self.signed()[top] if self.rows else np.zeros((0, len(names)))
         for r in range(self.min_rung + 1, self.rung + 1):
             active = np.flatnonzero(level == r - 1)
-            mask = pareto_mask(np.concatenate([prior, _signed(vals[active], self.specs)]), self.tol)
-            up = active[mask[len(prior) :]]
+            mask = promotion_mask(prior, _signed(vals[active], self.specs), se[active], self.tol)
+            up = active[mask]
             if up.size == 0:
                 break
             sub = [params[int(i)] for i in up]

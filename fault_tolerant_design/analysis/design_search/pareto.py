@@ -24,7 +24,11 @@ from numpy.typing import NDArray
 
 from fault_tolerant_design.arrays import FloatArray
 
-__all__ = ["pareto_mask", "propose", "propose_sampled"]
+__all__ = ["PROMOTION_SLACK", "pareto_mask", "promotion_mask", "propose", "propose_sampled"]
+
+#: Successive halving promotes a candidate that would be on the front if it were better by this
+#: share of each objective's observed range (or by 1.96 of its standard error, if larger).
+PROMOTION_SLACK = 0.05
 
 #: Most unevaluated candidates scored per proposal (a seeded subsample of larger pools).
 MAX_SCORED = 50_000
@@ -51,6 +55,41 @@ def pareto_mask(Y: FloatArray, tol: float = 0.0) -> NDArray[np.bool_]:
         gt = np.any(V > V[r] + tol, axis=1)
         mask[i] = not np.any(ge & gt)
     return mask
+
+
+def promotion_mask(
+    prior: FloatArray, batch: FloatArray, batch_se: FloatArray, tol: float = 0.0
+) -> NDArray[np.bool_]:
+    """Batch rows that might be on the front at a higher fidelity level (all maximised).
+
+    A row is promoted when, improved by its slack (:data:`PROMOTION_SLACK` of each objective's
+    range over ``prior`` and ``batch``, or 1.96 of its standard error if larger), no row of
+    ``prior`` or of the rest of ``batch`` dominates it.
+
+    Args:
+        prior: Values of the candidates already at the higher level ``(P, m)``.
+        batch: Values of the batch at the lower level ``(B, m)``.
+        batch_se: Their standard errors ``(B, m)`` (NaN where none).
+        tol: The front's tie tolerance.
+
+    Returns:
+        ``(B,)`` mask.
+    """
+    V = np.concatenate([prior, batch]).astype(np.float64)
+    ok = np.all(np.isfinite(V), axis=1)
+    span = np.ptp(V[ok], axis=0) if ok.any() else np.zeros(V.shape[1])
+    se = np.where(np.isfinite(batch_se), np.abs(batch_se), 0.0)
+    slack = np.maximum(PROMOTION_SLACK * span, 1.959963984540054 * se)
+    out = np.zeros(len(batch), dtype=bool)
+    others = V[ok]
+    for r in range(len(batch)):
+        if not np.all(np.isfinite(batch[r])):
+            continue
+        b = batch[r] + slack[r]
+        ge = np.all(others >= b, axis=1)
+        gt = np.any(others > b + tol, axis=1)
+        out[r] = not np.any(ge & gt)
+    return out
 
 
 def _fit_predict(Xs: FloatArray, y: FloatArray, Xp: FloatArray) -> FloatArray:
