@@ -78,7 +78,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="fidelity level of the front (default: the family's)")  # fmt: skip
     p.add_argument("--min-fidelity", type=nonnegative_int, default=None, metavar="R",
                    help="first level of every candidate (successive halving; default 0 for "
-                   "ft and motion, else --fidelity)")  # fmt: skip
+                   "the Monte Carlo ft of column-orders and positioning, else --fidelity)")  # fmt: skip
     p.add_argument("--tie-tolerance", type=nonnegative_float, default=1e-5, metavar="X",
                    help="objective differences counted as ties on the front (default 1e-5)")  # fmt: skip
     add_seed_option(p, "seed of the search and of every candidate's evaluation")

@@ -55,6 +55,7 @@ class PositioningFamily(Family):
     default_rung = 1
     chunk = 1
     task = "position"
+    halving_objectives = ("ft", "coverage")
 
     def __init__(
         self, jacobian: str | ArrayLike | None = None, task: TaskRegion | None = None

@@ -80,6 +80,8 @@ class Family(ABC):
         chunk: Candidates per chunk of the execution layer.
         task: Rows of the candidates' Jacobian (``"planar"``, ``"position"`` or ``"full"``), for
             the sidecar.
+        halving_objectives: Objectives that start at fidelity level 0 by default (successive
+            halving): the Monte Carlo ones, whose standard errors set the promotion slack.
     """
 
     name: ClassVar[str]
@@ -88,6 +90,7 @@ class Family(ABC):
     default_rung: ClassVar[int]
     chunk: ClassVar[int]
     task: ClassVar[str]
+    halving_objectives: ClassVar[tuple[str, ...]] = ()
 
     #: The task region the objectives refer to (``None``: the whole workspace; a
     #: :class:`~.task.TaskRegion` for the positioning family).
@@ -294,6 +297,7 @@ class ColumnOrderFamily(PoolFamily):
     default_rung = 1
     chunk = 16
     task = "full"
+    halving_objectives = ("ft", "ft3d")
 
     def __init__(self, jacobian: str | ArrayLike | None = None) -> None:
         super().__init__(jacobian)

@@ -274,7 +274,8 @@ def _check_rungs(
         if rung is None
         else integer(rung, "rung", minimum=0, maximum=fam.rungs - 1)
     )
-    low_default = 0 if any(o.name in ("ft", "motion") for o in specs) else top
+    sampled = any(o.name in fam.halving_objectives for o in specs)
+    low_default = 0 if sampled else top
     low = low_default if min_rung is None else integer(min_rung, "min_rung", minimum=0, maximum=top)
     return int(top), int(min(low, top))
 
@@ -313,8 +314,8 @@ def optimize(
         batch: Candidates per later batch (results depend on it, not on the workers).
         initial: Size of the random batch 0 (default ``max(batch, budget // 5)``).
         rung: Fidelity level of the front (default the family's).
-        min_rung: First fidelity level of every candidate (default 0 for ``ft``/``motion``,
-            else ``rung``).
+        min_rung: First fidelity level of every candidate (default 0 when an objective is one
+            of the family's ``halving_objectives`` (Monte Carlo figures), else ``rung``).
         tie_tolerance: Objective differences within which candidates tie on the front.
         storage: SQLite file of the study (``None``: in memory).
         resume: Continue the study in ``storage`` (same settings; a larger budget continues it).
