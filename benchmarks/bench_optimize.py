@@ -10,9 +10,9 @@
   ``s_exhaustive / s_to_front``; ``found``: the search's optimum equals the sweep's (ties
   within 1e-5 m).
 * ``planar`` (eq 41, ``ft`` maximised, ``reach:min``): every one of the 14 arms with successive
-  halving (level 0 first, the members within the promotion slack of the front at level 1) against the baseline of every arm at
-  level 1; ``evals_per_min``, ``ratio_halving`` = baseline seconds / halving seconds,
-  ``same_front``.
+  halving (level 0 first, the members within the promotion slack of the front at level 1)
+  against the baseline of every arm at level 1; ``evals_per_min``, ``ratio_halving`` =
+  baseline seconds / halving seconds, ``same_front``.
 
 Prints the load average (``os.getloadavg``) at the start and the end.
 """
