@@ -1,6 +1,7 @@
 """Benchmark of ``ftd optimize``: evaluations per minute per family and the time to the front.
 
-    python benchmarks/bench_optimize.py [--budget 504] [--skip-planar] [--json]
+    python benchmarks/bench_optimize.py [--budget 504] [--skip-planar] [--positioning-budget 16]
+        [--json]
 
 * ``column-orders`` (eq 98): the search for the largest (``reach``) and the smallest
   (``reach:min``) R_max with ``--budget`` evaluations; ``evals_per_min``, the evaluation at which
@@ -13,6 +14,11 @@
   halving (level 0 first, the members within the promotion slack of the front at level 1)
   against the baseline of every arm at level 1; ``evals_per_min``, ``ratio_halving`` =
   baseline seconds / halving seconds, ``same_front``.
+* ``positioning`` (eq 46, ``ft`` = W_K maximised, ``size:min``): ``--positioning-budget``
+  candidates proposed by optuna's TPE sampler, W_K at level 0 (40 points) with the members within
+  the promotion slack at level 1 (150 points); ``evals_per_min``, ``n_promoted``. Its baseline is
+  the candidates' level-1 evaluation alone (``s_level1_only``, every candidate at level 1 with
+  the same proposals is not run: it would change the proposals), so no ratio is given.
 
 Prints the load average (``os.getloadavg``) at the start and the end.
 """
@@ -90,10 +96,26 @@ def _planar() -> dict[str, object]:
     }
 
 
+def _positioning(budget: int) -> dict[str, object]:
+    res, s, _ = _timed(optimize, "positioning", ["ft", "size:min"], budget=budget, batch=4)
+    best = res.front[0].objectives["ft"]
+    return {
+        "n_evaluated": res.n_evaluated,
+        "n_promoted": res.n_promoted,
+        "s_total": s,
+        "evals_per_min": 60 * res.n_evaluated / s,
+        "front_size": len(res.front),
+        "best_ft_pct": best.value,
+        "best_ft_se": best.se,
+        "best_beta_deg": res.front[0].design["beta_deg"],
+    }
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--budget", type=int, default=504)
     ap.add_argument("--skip-planar", action="store_true")
+    ap.add_argument("--positioning-budget", type=int, default=16)
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     load0 = os.getloadavg()
@@ -101,6 +123,7 @@ def main() -> int:
     out: dict[str, object] = {"column-orders": _column_orders(args.budget)}
     if not args.skip_planar:
         out["planar"] = _planar()
+    out["positioning"] = _positioning(args.positioning_budget)
     out["loadavg_start"] = load0
     out["loadavg_end"] = os.getloadavg()
     if args.json:
