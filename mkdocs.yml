@@ -60,6 +60,7 @@ nav:
       - Positioning arms: positioning.md
       - Volumes: volumes.md
       - Maps: maps.md
+      - Design search: optimize.md
       - Execution: execution.md
       - Viewer: viewer.md
       - Reproduce: reproduce.md
@@ -78,6 +79,7 @@ nav:
       - analysis.workspace: api/analysis-workspace.md
       - analysis.volumes: api/analysis-volumes.md
       - analysis.maps: api/analysis-maps.md
+      - analysis.design_search: api/analysis-design-search.md
       - viewer: api/viewer.md
       - report: api/report.md
       - cli: api/cli.md
