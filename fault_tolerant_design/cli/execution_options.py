@@ -54,6 +54,7 @@ __all__ = [
     "execution_progress",
     "finish_estimate",
     "last_until_interrupt",
+    "sigterm_as_interrupt",
     "warn_corrupt_chunks",
 ]
 
@@ -201,8 +202,28 @@ class _Terminated(KeyboardInterrupt):
     """SIGTERM, raised like Ctrl-C so that the run ends the same way (partial result)."""
 
 
-def _raise_terminated(signum: int, frame: object) -> None:
-    raise _Terminated
+@contextmanager
+def sigterm_as_interrupt() -> Iterator[Callable[[], bool]]:
+    """Within the block SIGTERM (a job scheduler's stop) raises like Ctrl-C: a
+    ``KeyboardInterrupt``, so a run ends the same way (partial result). Outside the main thread
+    nothing changes.
+
+    Yields:
+        A function telling whether SIGTERM arrived (the exit status is then 143, not 130).
+    """
+    seen: list[bool] = []
+
+    def handler(signum: int, frame: object) -> None:
+        seen.append(True)
+        raise _Terminated
+
+    main = threading.current_thread() is threading.main_thread()
+    old = signal.signal(signal.SIGTERM, handler) if main else None
+    try:
+        yield lambda: bool(seen)
+    finally:
+        if main:
+            signal.signal(signal.SIGTERM, old)
 
 
 #: Exit status of a run ended by Ctrl-C (SIGINT) and by SIGTERM: 128 + the signal number.
@@ -223,18 +244,14 @@ def last_until_interrupt(results: Iterable[T]) -> tuple[T | None, int]:
         after SIGTERM.
     """
     last: T | None = None
-    main = threading.current_thread() is threading.main_thread()
-    old = signal.signal(signal.SIGTERM, _raise_terminated) if main else None
-    try:
-        for res in results:
-            last = res
-    except _Terminated:
-        return last, EXIT_SIGTERM
-    except KeyboardInterrupt:
-        return last, EXIT_SIGINT
-    finally:
-        if main:
-            signal.signal(signal.SIGTERM, old)
+    with sigterm_as_interrupt():
+        try:
+            for res in results:
+                last = res
+        except _Terminated:
+            return last, EXIT_SIGTERM
+        except KeyboardInterrupt:
+            return last, EXIT_SIGINT
     return last, 0
 
 

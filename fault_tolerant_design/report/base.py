@@ -11,11 +11,11 @@ from __future__ import annotations
 import contextlib
 import math
 import zlib
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Hashable, Iterator, Mapping
 from contextlib import AbstractContextManager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 
@@ -30,6 +30,7 @@ __all__ = [
     "ReportContext",
     "Section",
     "SectionFunction",
+    "SharedResults",
     "compare",
     "dh_comparisons",
 ]
@@ -129,6 +130,43 @@ def _no_progress(total: int, desc: str) -> Iterator[Callable[[int], None]]:
     yield lambda n: None
 
 
+T = TypeVar("T")
+
+
+class SharedResults:
+    """The computations of one report run that more than one section uses, by key.
+
+    A key names a computation completely (what is computed, the arm, the derived seed and
+    every sample size), so the value under a key is the same whichever section computes it:
+    a section asks with :meth:`get` and the first asker computes. The report runner hands the
+    results of the sections named in
+    :data:`~fault_tolerant_design.report.sections.SHARES` forward to the sections that reuse
+    them, also across worker processes; a section run alone computes what it needs itself.
+    """
+
+    def __init__(self, known: Mapping[Hashable, Any] | None = None) -> None:
+        self._values: dict[Hashable, Any] = dict(known or {})
+        self._computed: dict[Hashable, Any] = {}
+        self.reused: list[Hashable] = []
+
+    def __contains__(self, key: Hashable) -> bool:
+        return key in self._values
+
+    def get(self, key: Hashable, compute: Callable[[], T]) -> T:
+        """The value under ``key``, computed by ``compute()`` (once per run) if not known."""
+        if key in self._values:
+            self.reused.append(key)
+            value: T = self._values[key]
+            return value
+        value = compute()
+        self._values[key] = self._computed[key] = value
+        return value
+
+    def computed(self) -> dict[Hashable, Any]:
+        """What was computed here (not handed in), by key."""
+        return dict(self._computed)
+
+
 @dataclass(frozen=True)
 class ReportContext:
     """What every section function receives.
@@ -138,12 +176,14 @@ class ReportContext:
         quick: Small samples (CI).
         seed: Base seed; sections derive their own seeds from it deterministically.
         progress_factory: Shows the progress of long steps (``None``: silent).
+        shared: Results shared between sections (:class:`SharedResults`).
     """
 
     out_dir: Path
     quick: bool
     seed: int
     progress_factory: ProgressFactory | None = None
+    shared: SharedResults = field(default_factory=SharedResults, compare=False, repr=False)
 
     def steps(self, total: int, desc: str) -> AbstractContextManager[Callable[[int], None]]:
         """A context manager yielding ``advance(n)`` for a long step of ``total`` units."""

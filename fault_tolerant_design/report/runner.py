@@ -14,14 +14,15 @@ writes into a directory:
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.io import atomic_write_json, atomic_write_text, check_output_dir
 from fault_tolerant_design.report.base import ProgressFactory, ReportContext, Section
+from fault_tolerant_design.report.parallel import handed_forward, run_section, run_sections_parallel
 from fault_tolerant_design.report.render import (
     count_comparisons,
     report_html,
@@ -30,6 +31,7 @@ from fault_tolerant_design.report.render import (
 )
 from fault_tolerant_design.report.sections import SECTIONS
 from fault_tolerant_design.seeds import resolve_seed
+from fault_tolerant_design.validation import integer
 
 __all__ = [
     "ReproduceResult",
@@ -85,19 +87,27 @@ def _checked_keys(only: Sequence[str] | None) -> list[str]:
 
 
 def _run_sections(
-    ctx: ReportContext, keys: Sequence[str], progress: Callable[[str], None] | None
-) -> tuple[list[Section], dict[str, float]]:
-    """Run the sections in order; their wall times [s] go beside them (never into results).
-    Ctrl-C stops the run: the sections finished so far are returned."""
-    sections: list[Section] = []
+    ctx: ReportContext,
+    keys: Sequence[str],
+    progress: Callable[[str], None] | None,
+    done: Callable[[str], None] | None,
+) -> tuple[dict[str, Section], dict[str, float]]:
+    """Run the sections in order, each handed the shared results of the sections it reuses
+    (:data:`~fault_tolerant_design.report.sections.SHARES`, as in a parallel run); their wall
+    times [s] go beside them (never into results). Ctrl-C stops the run: the sections finished
+    so far are returned."""
+    sections: dict[str, Section] = {}
     seconds: dict[str, float] = {}
+    computed: dict[str, dict[Hashable, Any]] = {}
     try:
         for key in keys:
             if progress is not None:
                 progress(key)
-            t0 = time.perf_counter()
-            sections.append(SECTIONS[key](ctx))
-            seconds[key] = round(time.perf_counter() - t0, 3)
+            sections[key], seconds[key], computed[key] = run_section(
+                key, ctx, handed_forward(key, computed)
+            )
+            if done is not None:
+                done(key)
     except KeyboardInterrupt:
         pass
     return sections, seconds
@@ -111,6 +121,8 @@ def reproduce(
     only: Sequence[str] | None = None,
     progress: Callable[[str], None] | None = None,
     progress_factory: ProgressFactory | None = None,
+    workers: int = 1,
+    done: Callable[[str], None] | None = None,
 ) -> ReproduceResult:
     """Regenerate the reference's results and write the report.
 
@@ -121,25 +133,35 @@ def reproduce(
         only: Section keys to run (default: all); see :func:`section_names`.
         progress: Called with a section key when that section starts.
         progress_factory: Progress of long steps inside sections (see
-            :data:`~fault_tolerant_design.report.base.ProgressFactory`).
+            :data:`~fault_tolerant_design.report.base.ProgressFactory`); serial runs only.
+        workers: Sections run on this many worker processes (1: one after the other in this
+            process; :mod:`~fault_tolerant_design.report.parallel`). ``results.json`` is the
+            same for every value.
+        done: Called with a section key when that section has finished.
 
     Returns:
         The result, with counts of items reproduced, within tolerance and differing.
 
     Raises:
-        InvalidArgumentError: If ``only`` is empty, names an unknown section, or ``seed`` is
-            invalid.
+        InvalidArgumentError: If ``only`` is empty, names an unknown section, or ``seed`` or
+            ``workers`` is invalid.
         InputFileError: If ``out_dir`` is not a path that can be created and written.
         KeyboardInterrupt: Re-raised after an interruption, once report.md, report.html and
             results.json of the finished sections are written, marked partial.
     """
     seed = resolve_seed(seed)
     keys = _checked_keys(only)
+    workers = integer(workers, "workers", minimum=1, maximum=64)
     out = check_output_dir(out_dir, "report directory")
     out.mkdir(parents=True, exist_ok=True)
     ctx = ReportContext(out_dir=out, quick=quick, seed=seed, progress_factory=progress_factory)
-    sections, seconds = _run_sections(ctx, keys, progress)
-    not_run = list(keys[len(sections) :])  # left out by an interruption
+    if workers > 1 and len(keys) > 1:
+        by_key, times = run_sections_parallel(ctx, keys, workers, progress, done)
+    else:
+        by_key, times = _run_sections(ctx, keys, progress, done)
+    sections = [by_key[k] for k in keys if k in by_key]  # report order
+    seconds = {k: times[k] for k in keys if k in times}
+    not_run = [k for k in keys if k not in by_key]  # left out by an interruption
     md_text = report_markdown(sections, seed=seed, quick=quick)
     if not_run:
         note = f"**PARTIAL REPORT** (interrupted): sections not run: {', '.join(not_run)}."

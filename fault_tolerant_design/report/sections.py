@@ -5,8 +5,10 @@ Each function takes a :class:`~fault_tolerant_design.report.base.ReportContext` 
 ``ctx.seed`` and record them with their sample counts.
 
 To add sections: write them in a module ``sections_<topic>.py`` that imports only
-:mod:`~fault_tolerant_design.report.base` of the report machinery, import it here and add its
-keys to :data:`SECTIONS` where they belong in the report's order.
+:mod:`~fault_tolerant_design.report.base` and :mod:`~fault_tolerant_design.report.shared` of the
+report machinery, import it here and add its keys to :data:`SECTIONS` where they belong in the
+report's order. A section that reuses a computation of another (through ``ctx.shared``, under
+the same key) names it in :data:`SHARES`, after it in the report's order.
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from fault_tolerant_design.report import sections_workspace as workspace
 from fault_tolerant_design.report.base import ReportContext, Section, SectionFunction, compare
 from fault_tolerant_design.viewer import scene as viewer
 
-__all__ = ["SECTIONS"]
+__all__ = ["SECTIONS", "SHARES"]
 
 
 def _named_jacobians(ctx: ReportContext) -> Section:
@@ -146,4 +148,15 @@ SECTIONS: dict[str, SectionFunction] = {
     "joint_limits": limits.section_joint_limits,
     "measures": measures.section_measures,
     "catalog": _catalog,
+}
+
+#: Section key -> the earlier sections whose shared results it reuses (``ctx.shared``): Table 15's
+#: row of the min robot of (98) is Table 19's estimate, Appendix F's manifold plots of that arm
+#: are Figure 34's, the measures section's K row is the Table 8 estimate (and its cloud). The
+#: runner hands what those sections computed forward; a parallel run starts the section after
+#: them.
+SHARES: dict[str, tuple[str, ...]] = {
+    "table15": ("table19",),
+    "appendix_f": ("table19",),
+    "measures": ("table8",),
 }

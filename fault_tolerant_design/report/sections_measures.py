@@ -6,7 +6,8 @@ Jacobian the same way. For the globally optimal positioning arm of Section 6
 (``positioning_table8``, beta = (30, 330, 0, 300) degrees) this section runs the workspace
 estimate of Section 6.4 (:func:`~fault_tolerant_design.analysis.workspace.estimate.estimate_workspace`)
 once per measure, on the same cloud and Monte Carlo points (the Table 8 section's seed and
-sample sizes, so the ``K`` row is that section's estimate):
+sample sizes, so the ``K`` row is that section's estimate, computed once per run and the cloud
+drawn once: :mod:`~fault_tolerant_design.report.shared`):
 
 * ``k``: the best ``K`` over all self-motion manifolds ``>= 0.9 K_max`` (``K_max = 1/2``);
 * ``relative-manipulability``: the best ``min_f prod sigma(^f J) / prod sigma(J)`` over all
@@ -23,10 +24,10 @@ from typing import Any
 import numpy as np
 
 from fault_tolerant_design.analysis.selfmotion.task import as_task
-from fault_tolerant_design.analysis.workspace.estimate import estimate_workspace
 from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
 from fault_tolerant_design.core.local_measures import LOCAL_MEASURES, local_measure
 from fault_tolerant_design.report.base import ReportContext, Section
+from fault_tolerant_design.report.shared import workspace_estimate
 
 __all__ = ["ARM", "SETTINGS", "section_measures"]
 
@@ -95,7 +96,8 @@ def section_measures(ctx: ReportContext) -> Section:
         for name in LOCAL_MEASURES:
             design = float(local_measure(J, name)[0])
             runs = [
-                estimate_workspace(
+                workspace_estimate(
+                    ctx,
                     ARM,
                     seed=seed,
                     n_points=st["n_points"],

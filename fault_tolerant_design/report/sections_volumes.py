@@ -79,6 +79,29 @@ def _run(
     target_ci: float | None = None,
     orientations: int | None = None,
 ) -> Any:
+    """A volume estimate, computed once per run (``ctx.shared``): the same ``label`` and options
+    name the same estimate, whichever section asks (the seed derives from them)."""
+    key = ("volumes", robot, label, algorithm, technique, k_threshold, points, target_ci,
+           orientations)  # fmt: skip
+    return ctx.shared.get(
+        key,
+        lambda: _compute(ctx, robot, label, algorithm, technique, k_threshold, points, target_ci,
+                         orientations),
+    )  # fmt: skip
+
+
+def _compute(
+    ctx: ReportContext,
+    robot: str,
+    label: str,
+    algorithm: str,
+    technique: str,
+    k_threshold: float,
+    points: int | None,
+    target_ci: float | None,
+    orientations: int | None,
+) -> Any:
+    """The volume estimate that :func:`_run` names."""
     from fault_tolerant_design.analysis.volumes.estimate import iter_volumes
     from fault_tolerant_design.analysis.volumes.setup import prepare_volumes
 
@@ -136,20 +159,31 @@ def _data(r: Any) -> dict[str, Any]:
     return d
 
 
+def _table_19_run(ctx: ReportContext, robot: str) -> Any:
+    """Algorithm A on one arm of Table 19; Table 15's row of the same arm is this estimate."""
+    s = SETTINGS[ctx.quick]
+    return _run(ctx, robot, "table19", points=s["points"], target_ci=s.get("target_ci"))
+
+
+def _fig_34_run(ctx: ReportContext, robot: str) -> Any:
+    """Algorithm B, manifolds, K >= 0.2 (Figures 34, 35); Appendix F's plots of the same arm
+    with the same technique and threshold are this estimate."""
+    return _run(ctx, robot, "fig34", algorithm="B")
+
+
 def section_table_19(ctx: ReportContext) -> Section:
     """Table 19 (min robot of (98) vs modified arm) and Figures 26, 34, 35."""
     from fault_tolerant_design.report.figures_volumes import plot_convergence, plot_volume_cloud
 
-    s = SETTINGS[ctx.quick]
     comps: list[Comparison] = []
     data: dict[str, Any] = {}
     for robot in ("7r_eq98_min", "modified_arm"):
-        r = _run(ctx, robot, "table19", points=s["points"], target_ci=s.get("target_ci"))
+        r = _table_19_run(ctx, robot)
         comps += _volume_comparisons(robot, r, P.TABLE_19[robot])
         data[robot] = _data(r)
         if robot == "7r_eq98_min":
             f26 = plot_convergence(r, ctx.figure_path("fig26_convergence.png"))
-    rb = _run(ctx, "7r_eq98_min", "fig34", algorithm="B")
+    rb = _fig_34_run(ctx, "7r_eq98_min")
     f34 = plot_volume_cloud(
         rb,
         ctx.figure_path("fig34_ft_volume.png"),
@@ -182,7 +216,16 @@ def section_table_15(ctx: ReportContext) -> Section:
     comps: list[Comparison] = []
     data: dict[str, Any] = {}
     for robot, pub in P.TABLE_15.items():
-        if s["t15_points"] == 0:  # quick: R_max only (the volumes need the full run)
+        if robot in P.TABLE_19:  # the same arm and estimate as Table 19's row: computed once
+            r = _table_19_run(ctx, robot)
+            if s["t15_points"] == 0:  # quick: R_max only (the volumes need the full run)
+                comps += _reach_comparison(robot, r.R_max, pub)
+                data[robot] = {"R_max": r.R_max, "seed": r.seed}
+            else:
+                comps += _volume_comparisons(robot, r, pub)
+                data[robot] = _data(r)
+            continue
+        if s["t15_points"] == 0:
             from fault_tolerant_design.analysis.volumes.setup import prepare_volumes
 
             vc = prepare_volumes(
@@ -202,7 +245,8 @@ def section_table_15(ctx: ReportContext) -> Section:
         title="Table 15: workspace volumes of six 7R arms",
         comparisons=tuple(comps),
         data=data,
-        text="Algorithm A, K >= 0.2; withheld entries are reported without comparison.",
+        text="Algorithm A, K >= 0.2; withheld entries are reported without comparison. The min "
+        "robot of (98) is Table 19's arm: its row is Table 19's estimate (computed once).",
     )
 
 
@@ -352,6 +396,8 @@ def section_appendix_f(ctx: ReportContext) -> Section:
         ):
             if which == "reach":
                 r = last
+            elif robot == "7r_eq98_min" and (tech, thr) == ("manifolds", 0.2):
+                r = last = _fig_34_run(ctx, robot)  # Figure 34's estimate
             else:
                 r = _run(ctx, robot, "appF", algorithm="B", technique=tech, k_threshold=thr)
                 last = r

@@ -15,7 +15,6 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fault_tolerant_design.analysis.selfmotion.search_options import SearchMode
-from fault_tolerant_design.analysis.workspace.estimate import estimate_workspace
 from fault_tolerant_design.analysis.workspace.result import WorkspaceResult
 from fault_tolerant_design.angles import wrap_angle
 from fault_tolerant_design.core.jacobians import are_equivalent, named_jacobian
@@ -25,7 +24,6 @@ from fault_tolerant_design.design.dh import DHTable
 from fault_tolerant_design.design.dh_from_jacobian import dh_from_jacobian
 from fault_tolerant_design.design.positioning import family_jacobian, j_omega, positioning_design
 from fault_tolerant_design.design.robot_groups import GroupArm, robot_groups
-from fault_tolerant_design.engine.model import RobotModel
 from fault_tolerant_design.report import published as P
 from fault_tolerant_design.report.base import (
     Comparison,
@@ -38,6 +36,7 @@ from fault_tolerant_design.report.figures import draw_spatial_arms
 from fault_tolerant_design.report.figures_positioning import (
     plot_workspace_sections,
 )
+from fault_tolerant_design.report.shared import workspace_estimate
 
 __all__ = [
     "section_table_7",
@@ -53,16 +52,19 @@ def _ws_settings(ctx: ReportContext, *, main: bool) -> dict[str, int]:
 
 
 def _workspace(
-    robot: RobotModel | DHTable | str,
+    ctx: ReportContext,
+    robot: DHTable | str,
     seed: int,
     st: dict[str, int],
     advance: Callable[[int], None] | None = None,
     search: SearchMode = "converged",
+    label: str | None = None,
 ) -> WorkspaceResult:
-    n_points, n_cloud = st["n_points"], st["n_cloud"]
-    return estimate_workspace(
-        robot, n_points=n_points, n_cloud=n_cloud, seed=seed, progress=advance, search=search
-    )
+    """The estimate of ``robot`` (named by ``label`` if a DH table), computed once per run."""
+    return workspace_estimate(
+        ctx, robot, seed=seed, n_points=st["n_points"], n_cloud=st["n_cloud"], label=label,
+        search=search, progress=advance,
+    )  # fmt: skip
 
 
 def _ws_data(r: WorkspaceResult) -> dict[str, Any]:
@@ -99,11 +101,17 @@ def _wk_compare(item: str, r: WorkspaceResult, pub: float) -> Comparison:
 
 
 def _reference_wk(
-    item: str, robot: RobotModel | DHTable | str, seed: int, st: dict[str, int], pub: float
+    ctx: ReportContext,
+    item: str,
+    robot: DHTable | str,
+    seed: int,
+    st: dict[str, int],
+    pub: float,
+    label: str | None = None,
 ) -> tuple[Comparison, dict[str, Any]]:
     """W_K by the reference's own search (five nearest cloud seeds per point, no polish) on
-    the same points as the converged run: the procedure behind the printed value."""
-    r = _workspace(robot, seed, st, search="reference")
+    the same cloud and points as the converged run: the procedure behind the printed value."""
+    r = _workspace(ctx, robot, seed, st, search="reference", label=label)
     data = {"W_K_pct": 100 * r.W_K, "W_K_stderr_pct": 100 * r.W_K_stderr, "n_starts": r.n_starts}
     return _wk_compare(f"{item}, the reference's search", r, pub), data
 
@@ -119,8 +127,10 @@ def _table_7_row(
     alpha_pub, beta_pub, wk_pub, reach_pub = P.TABLE_7[group]
     dh = _family_dh(beta_pub)
     seed = ctx.derive_seed("table7", group)
-    r = _workspace(dh, seed, settings)
-    ref_comp, ref_data = _reference_wk(f"group {group}: W_K [%]", dh, seed, settings, wk_pub)
+    arm = f"positioning beta={tuple(beta_pub)}"
+    r = _workspace(ctx, dh, seed, settings, label=arm)
+    item = f"group {group}: W_K [%]"
+    ref_comp, ref_data = _reference_wk(ctx, item, dh, seed, settings, wk_pub, arm)
     alpha_deg = wrap_angle(np.degrees(dh.alpha), period=360.0, upper=True)
     alpha = tuple(round(float(x)) for x in alpha_deg)
     same_twists = tuple(abs(x) for x in alpha) == tuple(abs(x) for x in alpha_pub)
@@ -159,7 +169,8 @@ def _table_7_ranking(
     ranked = []
     for arm in arms:
         seed = ctx.derive_seed("table7-rank", group, arm.beta_deg)
-        r = _workspace(_family_dh(arm.beta_deg), seed, settings)
+        label = f"positioning beta={tuple(arm.beta_deg)}"
+        r = _workspace(ctx, _family_dh(arm.beta_deg), seed, settings, label=label)
         ranked.append((100 * r.W_K, 100 * r.W_K_stderr, arm.beta_deg, r.R_max, seed))
         advance(1)
     ranked.sort(key=lambda t: -t[0])
@@ -304,10 +315,10 @@ def section_table_8(ctx: ReportContext) -> Section:
     st = _ws_settings(ctx, main=True)
     seed = ctx.derive_seed("table8")
     with ctx.steps(st["n_points"], "Table 8 arm: V_r and W_K") as advance:
-        r = _workspace("positioning_table8", seed, st, advance)
+        r = _workspace(ctx, "positioning_table8", seed, st, advance)
     comps += _table_8_global(r)
     wk = P.TABLE_8_ARM_GLOBAL["W_K_pct"]
-    ref_comp, ref_data = _reference_wk("W_K [%]", "positioning_table8", seed, st, wk)
+    ref_comp, ref_data = _reference_wk(ctx, "W_K [%]", "positioning_table8", seed, st, wk)
     comps.insert(len(comps) - 2, ref_comp)  # beside the converged W_K
     fig22 = draw_spatial_arms(
         [catalog_dh("positioning_table8")],

@@ -218,7 +218,8 @@ def trace_trajectory(
         s.size * len(techniques) * n_starts,
         s.size * (n_starts + 1) * 1024.0 + positive_count(n_cloud, "n_cloud") * 256.0,
     )
-    ctx = prepare_volumes(robot, n_cloud=n_cloud, n_starts=n_starts, seed=seed)
+    # no fiber search along a path: the smallest fiber cloud (it only carries the measure)
+    ctx = prepare_volumes(robot, n_cloud=n_cloud, n_starts=n_starts, fiber_cloud=2, seed=seed)
     kin = ctx.kinematics
     qD = ctx.design_q
     xD, RD = kin.forward(qD)

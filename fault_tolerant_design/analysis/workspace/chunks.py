@@ -235,6 +235,7 @@ def workspace_setup(
     step: float = 0.05,
     measure: LocalMeasure | MeasureFunction = "k",
     search: SearchMode = "converged",
+    cloud: WorkspaceCloud | None = None,
 ) -> WorkspaceSetup:
     """Draw the cloud, find ``R_max`` and draw the points (the seeded part of the estimate).
 
@@ -256,9 +257,13 @@ def workspace_setup(
             ``(B, m, n) -> (B,)`` (:mod:`~fault_tolerant_design.core.local_measures`).
         search: ``"converged"`` (default) or ``"reference"`` (Section 6.4.2's five nearest
             cloud seeds per point, to reproduce the printed figures; biased low).
+        cloud: The cloud of :func:`workspace_cloud` for this ``robot``, ``n_cloud`` and
+            ``seed``, when another estimate drew it already (e.g. the same points at another
+            effort, measure or search); ``None``: drawn here.
 
     Raises:
-        InvalidArgumentError: On non-positive counts, an unknown ``search``, ``gamma``
+        InvalidArgumentError: On non-positive counts, a ``cloud`` of another seed or size, an
+            unknown ``search``, ``gamma``
             outside ``(0, 1]``, ``k_max <= 0``, a bad seed, an unknown ``measure`` (the message
             lists the valid names), or ``k_max=None`` for a measure other than ``K`` on a robot without a
             design configuration (or whose design value is not positive).
@@ -281,7 +286,14 @@ def workspace_setup(
     if k_max is None and fn != "k":
         k_max = design_value(workspace_task(robot), fn)  # before the (slow) cloud
     ref = 0.5 if k_max is None else float(k_max)
-    cloud = workspace_cloud(robot, n_cloud=n_cloud, seed=seed_used)
+    if cloud is None:
+        cloud = workspace_cloud(robot, n_cloud=n_cloud, seed=seed_used)
+    elif cloud.seed != seed_used or len(cloud.configurations) != max(2, n_cloud):
+        raise InvalidArgumentError(
+            f"the cloud given was drawn with seed {cloud.seed} and {len(cloud.configurations)} "
+            f"configurations; this estimate needs seed {seed_used} and n_cloud {n_cloud}",
+            cloud.seed,
+        )
     radius = 1.1 * cloud.R_max
     points = ball_points(rng, n_points, radius)
     return WorkspaceSetup(

@@ -64,6 +64,7 @@ from fault_tolerant_design.analysis.workspace.chunks import (
     workspace_setup,
 )
 from fault_tolerant_design.analysis.workspace.result import WorkspaceResult, fault_tolerant_fraction
+from fault_tolerant_design.analysis.workspace.setup import WorkspaceCloud
 from fault_tolerant_design.core.local_measures import LocalMeasure, MeasureFunction
 from fault_tolerant_design.execution import (
     ChunkedJob,
@@ -98,6 +99,7 @@ class WorkspaceOptions(TypedDict, total=False):
     step: float
     measure: LocalMeasure | MeasureFunction
     search: SearchMode
+    cloud: WorkspaceCloud | None
 
 
 def workspace_job(setup: WorkspaceSetup) -> ChunkedJob[WorkspaceSetup]:
@@ -245,6 +247,7 @@ def estimate_workspace(
     step: float = 0.05,
     measure: LocalMeasure | MeasureFunction = "k",
     search: SearchMode = "converged",
+    cloud: WorkspaceCloud | None = None,
     progress: Callable[[int], None] | None = None,
     execution: ExecutionConfig | None = None,
     monitor: Callable[[ProgressUpdate], None] | None = None,
@@ -266,6 +269,8 @@ def estimate_workspace(
             ``(B, m, n) -> (B,)`` (:mod:`~fault_tolerant_design.core.local_measures`).
         search: ``"converged"`` (default) or ``"reference"`` (Section 6.4.2's five nearest
             cloud seeds per point; biased low).
+        cloud: A cloud already drawn for this robot, ``n_cloud`` and ``seed`` (see
+            :func:`workspace_setup`); ``None``: drawn here.
         progress: Called with the number of points finished after each chunk.
         execution: Backend and checkpointing (default: in-process).
         monitor: Called after each chunk with a
@@ -283,7 +288,7 @@ def estimate_workspace(
     results = list(iter_workspace(
         robot, progress=progress, execution=execution, monitor=monitor, n_points=n_points,
         n_cloud=n_cloud, gamma=gamma, k_max=k_max, effort=effort, seed=seed,
-        chunk_size=chunk_size, step=step, measure=measure, search=search,
+        chunk_size=chunk_size, step=step, measure=measure, search=search, cloud=cloud,
     ))  # fmt: skip
     return results[-1]  # n_points >= 1 guarantees one chunk
 
