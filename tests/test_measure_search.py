@@ -233,7 +233,8 @@ def test_report_section_measures(tmp_path, monkeypatch):
     monkeypatch.setitem(SM.SETTINGS, True, {**small, "efforts": (1,)})
     ctx = ReportContext(out_dir=tmp_path, quick=True, seed=7)
     sec = SM.section_measures(ctx)
-    t8 = SS._workspace(ARM, ctx.derive_seed("table8"), small)
+    fresh = ReportContext(out_dir=tmp_path, quick=True, seed=7)  # nothing shared: computed anew
+    t8 = SS._workspace(fresh, ARM, ctx.derive_seed("table8"), small)
     k = sec.data["k"]["runs"][0]
     assert (k["W_pct"], k["W_stderr_pct"], k["V_r"], k["V_r_stderr"]) == (
         100 * t8.W_K,

@@ -18,7 +18,7 @@ from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.report import sections_measures as SM
 from fault_tolerant_design.report import sections_workspace as SS
 from fault_tolerant_design.report.base import ReportContext, SharedResults
-from fault_tolerant_design.report.parallel import run_section
+from fault_tolerant_design.report.parallel import COST_HINT, run_section
 from fault_tolerant_design.report.runner import reproduce
 from fault_tolerant_design.report.sections import SECTIONS, SHARES
 
@@ -33,6 +33,12 @@ def test_shares_name_earlier_sections():
     for key, producers in SHARES.items():
         for p in producers:
             assert order.index(p) < order.index(key), (p, key)
+
+
+def test_cost_hints_name_sections():
+    for quick in (True, False):
+        assert set(COST_HINT[quick]) <= set(SECTIONS)
+        assert all(v > 0 for v in COST_HINT[quick].values())
 
 
 def test_shared_results_compute_once_and_report_what_was_computed():
@@ -61,7 +67,7 @@ def test_parallel_results_json_is_the_serial_one(tmp_path):
     assert [s.key for s in par.sections] == FAST == [s.key for s in serial.sections]
     assert sorted(started) == sorted(finished) == sorted(FAST)
     timings = json.loads((tmp_path / "p" / "timings.json").read_text())
-    assert list(timings) == FAST and all(t >= 0 for t in timings.values())
+    assert set(timings) == set(FAST) and all(t >= 0 for t in timings.values())
 
 
 def test_workers_is_checked(tmp_path):

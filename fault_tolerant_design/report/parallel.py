@@ -29,6 +29,7 @@ import signal
 import time
 from collections.abc import Callable, Hashable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
 
@@ -40,9 +41,13 @@ __all__ = ["COST_HINT", "handed_forward", "needs", "run_section", "run_sections_
 #: Rough wall time [s] of the slowest sections, quick and full (the rest count as 1 s), from
 #: ``timings.json`` of runs on a 2-core machine: only the order in which ready sections start.
 COST_HINT: dict[bool, dict[str, float]] = {
-    True: {},
+    True: {
+        "planar3r": 36, "table4": 28, "column_orders": 16, "table7": 13, "table19": 6,
+        "trajectories": 5, "measures": 5, "synthesis": 4, "table3": 3, "joint_limits": 3,
+        "anthropomorphic": 3, "table8": 2, "figs16_17": 2, "appendix_f": 2,
+    },
     False: {},
-}
+}  # fmt: skip
 
 #: A finished section: the section, its wall time [s] and the shared results it computed.
 SectionOutcome = tuple[Section, float, dict[Hashable, Any]]
@@ -94,8 +99,12 @@ def _sigint_blocked() -> Iterator[None]:
         signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
-def _task(key: str, out_dir: str, quick: bool, seed: int, known: dict[Hashable, Any]) -> Any:
-    return run_section(key, ReportContext(Path(out_dir), quick, seed), known)
+def _task(
+    key: str, out_dir: str, quick: bool, seed: int, known: dict[Hashable, Any], export: bool
+) -> SectionOutcome:
+    """One section in a worker; its shared results travel back only if a later one reuses them."""
+    section, seconds, computed = run_section(key, ReportContext(Path(out_dir), quick, seed), known)
+    return section, seconds, computed if export else {}
 
 
 def _priority(keys: Sequence[str], quick: bool) -> dict[str, tuple[float, int]]:
@@ -139,8 +148,10 @@ def run_sections_parallel(
 
     Raises:
         Exception: The first error of a section, as raised by it.
+        RuntimeError: If a worker process ended abruptly.
     """
     order = _priority(keys, ctx.quick)
+    reused = {p for k in keys for p in needs(k, keys)}
     pending = list(keys)
     sections: dict[str, Section] = {}
     seconds: dict[str, float] = {}
@@ -160,12 +171,20 @@ def run_sections_parallel(
                 if progress is not None:
                     progress(key)
                 with _sigint_blocked():  # submit starts a worker if none is idle
-                    fut = pool.submit(_task, key, str(ctx.out_dir), ctx.quick, ctx.seed, known)
+                    fut = pool.submit(
+                        _task, key, str(ctx.out_dir), ctx.quick, ctx.seed, known, key in reused
+                    )
                 running[fut] = key
             finished, _ = wait(running, return_when=FIRST_COMPLETED)
             for fut in finished:
                 key = running.pop(fut)
-                sections[key], seconds[key], computed[key] = fut.result()
+                try:
+                    sections[key], seconds[key], computed[key] = fut.result()
+                except BrokenProcessPool:
+                    raise RuntimeError(
+                        f"the worker process of report section {key!r} ended abruptly (killed, "
+                        "or out of memory)"
+                    ) from None
                 if done is not None:
                     done(key)
     except KeyboardInterrupt:
