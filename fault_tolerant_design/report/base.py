@@ -1,9 +1,10 @@
 """What a report section is: :class:`Section`, its :class:`Comparison` rows and the
 :class:`ReportContext` every section function receives.
 
-Section modules (``sections_*.py``) import from here only; :mod:`~fault_tolerant_design.report.sections`
-registers them and :mod:`~fault_tolerant_design.report.runner` runs them, so the data flows one way:
-base <- sections_* <- sections <- runner.
+Section modules (``sections_*.py``) import from here and ``shared`` only; :mod:`~fault_tolerant_design.report.sections`
+registers them and :mod:`~fault_tolerant_design.report.runner` runs them (on worker processes:
+:mod:`~fault_tolerant_design.report.parallel`), so the data flows one way:
+base <- shared <- sections_* <- sections <- parallel <- runner.
 """
 
 from __future__ import annotations

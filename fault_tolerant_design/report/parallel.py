@@ -38,15 +38,22 @@ from fault_tolerant_design.report.sections import SECTIONS, SHARES
 
 __all__ = ["COST_HINT", "handed_forward", "needs", "run_section", "run_sections_parallel"]
 
-#: Rough wall time [s] of the slowest sections, quick and full (the rest count as 1 s), from
-#: ``timings.json`` of runs on a 2-core machine: only the order in which ready sections start.
+#: Rough wall time [s] of the slowest sections, quick and full (the rest count as 1 s): quick
+#: from ``timings.json`` of a serial run on a 2-core machine, full estimated from per-point
+#: costs at the full sample sizes (docs/reproduce.md). Only the order in which ready sections
+#: start depends on them (longest first), never a result.
 COST_HINT: dict[bool, dict[str, float]] = {
     True: {
         "planar3r": 36, "table4": 28, "column_orders": 16, "table7": 13, "table19": 6,
         "trajectories": 5, "measures": 5, "synthesis": 4, "table3": 3, "joint_limits": 3,
         "anthropomorphic": 3, "table8": 2, "figs16_17": 2, "appendix_f": 2,
     },
-    False: {},
+    False: {
+        "appendix_f": 1570, "table15": 560, "table12": 500, "table4": 480, "table19": 400,
+        "table7": 250, "trajectories": 175, "planar3r": 160, "anthropomorphic": 130,
+        "measures": 115, "joint_limits": 50, "table8": 45, "synthesis": 25, "column_orders": 16,
+        "section4_5": 10,
+    },
 }  # fmt: skip
 
 #: A finished section: the section, its wall time [s] and the shared results it computed.
