@@ -78,19 +78,20 @@ def test_jacobian_section_and_files(tmp_path):
 
 @pytest.mark.slow
 def test_quick_report_complete_and_results_json_identical_across_runs(tmp_path):
-    """Two --quick runs with the same seed (run concurrently): identical results.json; every
-    section of issue 8 present with numbers, figures, the URDF catalog and MeshCat pages."""
+    """Two --quick runs with the same seed (run concurrently), one serial and one on two worker
+    processes: identical results.json; every section of issue 8 present with numbers, figures,
+    the URDF catalog and MeshCat pages."""
     a, b = tmp_path / "a", tmp_path / "b"
     cmd = [sys.executable, "-m", "fault_tolerant_design", "reproduce", "--quick", "--seed", "7"]
     procs = [
         subprocess.Popen(
-            [*cmd, "--out", str(d)],
+            [*cmd, "--out", str(d), "--workers", str(w)],
             cwd=ROOT,
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
             text=True,
         )
-        for d in (a, b)
+        for d, w in ((a, 1), (b, 2))
     ]
     outs = [p.communicate(timeout=900) for p in procs]
     for p, (out, err) in zip(procs, outs, strict=True):

@@ -18,7 +18,7 @@ from fault_tolerant_design.errors import InvalidArgumentError
 from fault_tolerant_design.report import sections_measures as SM
 from fault_tolerant_design.report import sections_workspace as SS
 from fault_tolerant_design.report.base import ReportContext, SharedResults
-from fault_tolerant_design.report.parallel import COST_HINT, run_section
+from fault_tolerant_design.report.parallel import COST_HINT, _priority, run_section
 from fault_tolerant_design.report.runner import reproduce
 from fault_tolerant_design.report.sections import SECTIONS, SHARES
 
@@ -39,6 +39,13 @@ def test_cost_hints_name_sections():
     for quick in (True, False):
         assert set(COST_HINT[quick]) <= set(SECTIONS)
         assert all(v > 0 for v in COST_HINT[quick].values())
+
+
+def test_sections_others_wait_for_start_first_then_the_longest():
+    keys = ["jacobians", "table4", "table8", "measures", "planar3r"]
+    order = sorted(keys, key=_priority(keys, True).__getitem__)
+    assert order == ["table8", "planar3r", "table4", "measures", "jacobians"]
+    assert _priority(["table8"], True)["table8"][0] == -COST_HINT[True]["table8"]  # none waits
 
 
 def test_shared_results_compute_once_and_report_what_was_computed():
@@ -117,13 +124,16 @@ def test_a_section_error_is_one_line(tmp_path, capfd, workers):
     assert "ftd reproduce" in err and "figures" in err
 
 
-@pytest.mark.parametrize(("sig", "status"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-def test_an_interrupted_parallel_run_ends_with_one_line(tmp_path, sig, status):
+@pytest.mark.parametrize(
+    ("sig", "status", "workers"),
+    [(signal.SIGINT, 130, 2), (signal.SIGTERM, 143, 2), (signal.SIGTERM, 143, 1)],
+)
+def test_an_interrupted_run_ends_with_one_line(tmp_path, sig, status, workers):
     """Ctrl-C reaches the whole process group (the workers ignore it), SIGTERM the main
     process: either ends the run with one line and writes the finished sections, marked partial."""
     out_dir = tmp_path / "r"
     cmd = [sys.executable, "-m", "fault_tolerant_design", "reproduce", "--quick"]
-    cmd += ["--out", str(out_dir), "--only", "jacobians,planar3r,table4", "--workers", "2"]
+    cmd += ["--out", str(out_dir), "--only", "jacobians,planar3r,table4", "--workers", str(workers)]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     p = subprocess.Popen(
         cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
