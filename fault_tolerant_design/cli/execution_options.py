@@ -211,28 +211,35 @@ class Terminated(KeyboardInterrupt):
     """SIGTERM, raised like Ctrl-C so that the run ends the same way (partial result)."""
 
 
-def _raise_terminated(signum: int, frame: object) -> None:
-    raise Terminated
-
-
 #: Exit status of a run ended by Ctrl-C (SIGINT) and by SIGTERM: 128 + the signal number.
 EXIT_SIGINT = 128 + int(signal.SIGINT)
 EXIT_SIGTERM = 128 + int(signal.SIGTERM)
 
 
 @contextmanager
-def sigterm_as_interrupt() -> Iterator[None]:
+def sigterm_as_interrupt() -> Iterator[Callable[[], bool]]:
     """SIGTERM (a job scheduler's stop) raises :class:`Terminated`, a ``KeyboardInterrupt``,
     while the block runs: every command ends on it as on Ctrl-C (one line; a running estimate
-    reports its partial result), with status :data:`EXIT_SIGTERM`. Main thread only."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    old = signal.signal(signal.SIGTERM, _raise_terminated)
+    reports its partial result), with status :data:`EXIT_SIGTERM`. Outside the main thread
+    nothing changes.
+
+    Yields:
+        A function telling whether SIGTERM arrived (for a caller that catches the interrupt
+        itself, e.g. to stop worker processes, and must still exit 143, not 130).
+    """
+    seen: list[bool] = []
+
+    def handler(signum: int, frame: object) -> None:
+        seen.append(True)
+        raise Terminated
+
+    main = threading.current_thread() is threading.main_thread()
+    old = signal.signal(signal.SIGTERM, handler) if main else None
     try:
-        yield
+        yield lambda: bool(seen)
     finally:
-        signal.signal(signal.SIGTERM, old)
+        if main:
+            signal.signal(signal.SIGTERM, old)
 
 
 def last_until_interrupt(results: Iterable[T]) -> tuple[T | None, int]:
