@@ -79,12 +79,12 @@ def stages(kin: Kinematics, Q: np.ndarray) -> dict[str, float]:
         "fk_j": cpu(lambda: _batched_kinematics.fk_range(0, nblk, N, Q, *desc, pos, rot, J6)),
         "fk_j_k": cpu(
             lambda: _batched_kinematics.k1_range(
-                0, nblk, N, Q, *desc, tuple(kin.rows.tolist()), False, K, SIG, LOW, GRAD
+                0, nblk, N, Q, *desc, tuple(kin.rows.tolist()), True, False, K, SIG, LOW, GRAD
             )
         ),
         "fk_j_k_grad": cpu(
             lambda: _batched_kinematics.k1_range(
-                0, nblk, N, Q, *desc, tuple(kin.rows.tolist()), True, K, SIG, LOW, GRAD
+                0, nblk, N, Q, *desc, tuple(kin.rows.tolist()), True, True, K, SIG, LOW, GRAD
             )
         ),
     }

@@ -235,6 +235,46 @@ def test_near_singular_configurations_agree_with_svd():
     assert np.abs(S - ref).max() <= 1e-12
 
 
+def _near_ties(kin, Q0, Q1):
+    """Points on the segments ``Q0 -> Q1`` where the critical joint changes (bisection to
+    ~1e-15 rad): two failures attain ``K`` there to about ``1e-15 ||J||``."""
+    crit = lambda Q: np.argmin(kin.sigma_after_failure(Q), axis=1)  # noqa: E731
+    lo, hi = np.zeros(len(Q0)), np.ones(len(Q0))
+    c0 = crit(Q0)
+    keep = c0 != crit(Q1)
+    Q0, Q1, lo, hi, c0 = Q0[keep], Q1[keep], lo[keep], hi[keep], c0[keep]
+    for _ in range(52):
+        mid = 0.5 * (lo + hi)
+        same = crit(Q0 + mid[:, None] * (Q1 - Q0)) == c0
+        lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
+    return Q0 + lo[:, None] * (Q1 - Q0)
+
+
+@pytest.mark.parametrize(
+    ("name", "task"),
+    [("modified_arm", "full"), ("modified_arm", "position"), ("positioning_table8", "position"),
+     ("pa10", "full"), ("panda", "full")],
+)  # fmt: skip
+def test_k_alone_equals_the_minimum_over_failures(name, task):
+    # fault_tolerance() takes the K-alone kernel, which settles most failures without a secular
+    # solve (core/_min_failure_k.py); it must return the minimum of the per-failure kernel's
+    # values bit for bit, on random, tied (critical joint switching), near-singular (angles at
+    # multiples of pi/2, perturbed by 1e-9) and singular inputs; and SVD's value to 1e-12
+    # (the kernel's accuracy; these arms have ||J|| of order 1).
+    kin = Kinematics(load_robot(name), task)
+    rng = np.random.default_rng(4)
+    Q = kin.robot.random_angles(1200, seed=4)
+    grid = rng.integers(-2, 3, size=(400, kin.n)) * (np.pi / 2)
+    Q = np.vstack(
+        [Q, _near_ties(kin, Q[:200], Q[200:400]), grid, grid + 1e-9 * rng.standard_normal(grid.shape)]
+    )  # fmt: skip
+    K = kin.fault_tolerance(Q)
+    S = kin.sigma_after_failure(Q)
+    assert np.array_equal(K, S.min(axis=1))
+    ref = sigma_after_failure(kin.jacobian(Q), 1, method="svd").min(axis=1)
+    assert np.abs(K - ref).max() <= 1e-12
+
+
 def test_isotropy_zero_when_fewer_joints_than_rows():
     kin = Kinematics("planar3r_1", "full")  # 3 joints, 6 rows
     I, g = kin.isotropy_and_gradient(np.zeros((2, 3)))

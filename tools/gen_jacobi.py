@@ -30,6 +30,13 @@ convergence: 5-7 sweeps for 6 x 6 Gram matrices), at most ``MAX_SWEEPS``. Rotati
 Numerical Recipes' ``jacobi`` (``t = sgn(theta) / (|theta| + sqrt(theta^2 + 1))``, with
 ``t = 0`` where the pivot is already zero), so eigenvalues have the absolute accuracy
 ``eps ||G||`` and the eigenvectors are orthonormal to ``eps``.
+
+Compiled code calls :func:`jacobi_rows`, which picks the size's driver when numba types the call
+(from the length of the task-row tuple), so only that size's sweep is compiled into the caller;
+the drivers are inlined at numba's IR level (``inline="always"``) and compiled only as part
+of its caller, except the sweeps themselves (numba's SSA pass is slow on thousands of
+reassignments, so a sweep is compiled once on its own). :func:`jacobi_lanes` (the size read at run
+time, so every sweep compiles) is for tests and benchmarks.
 """
 
 from __future__ import annotations
@@ -40,14 +47,18 @@ from fault_tolerant_design.core._numba_cache import load_numba
 
 nb = load_numba()  # the cache directory is chosen before numba is imported
 
+from numba.extending import overload  # noqa: E402  (after the cache directory is chosen)
 
-__all__ = ["JACOBI_SIZES", "MAX_SWEEPS", "L", "jacobi_lanes"]
+__all__ = ["JACOBI_SIZES", "MAX_SWEEPS", "L", "jacobi_lanes", "jacobi_rows"]
 
 L = 8  # lanes per block (the last axis of every lane array)
 JACOBI_SIZES = {sizes}  # a tuple: numba types it
 MAX_SWEEPS = 12
 _TOL = 1e-18
 '''
+
+
+_OPTS = 'cache=True, nogil=True, error_model="numpy", fastmath={"contract"}'
 
 
 def _g(i: int, j: int) -> str:
@@ -58,7 +69,7 @@ def _sweep(m: int) -> str:
     out = [
         "",
         "",
-        '@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})',
+        "@nb.njit(" + _OPTS + ")",
         f"def _sweep{m}(G, U, off, dia):  # pragma: no cover - compiled",
         f'    """One cyclic Jacobi sweep of every lane of ``G ({m}, {m}, L)``, rotations into ``U``."""',
         "    Ln = G.shape[-1]",
@@ -124,7 +135,40 @@ def _sweep(m: int) -> str:
 
 DRIVER = '''
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={{"contract"}})
+@nb.njit({opts}, inline="always")
+def _jacobi_start(G, U):  # pragma: no cover - compiled
+    """``U = I`` for every lane."""
+    m = G.shape[0]
+    Ln = G.shape[-1]
+    for i in range(m):
+        for j in range(m):
+            v = 1.0 if i == j else 0.0
+            for l in range(Ln):
+                U[i, j, l] = v
+
+
+@nb.njit({opts}, inline="always")
+def _jacobi_done(off, dia):  # pragma: no cover - compiled
+    """Whether every lane's off-diagonal part is below ``_TOL`` of its diagonal."""
+    done = True
+    for l in range(off.shape[0]):
+        done = done and off[l] <= _TOL * dia[l]
+    return done
+
+
+@nb.njit({opts}, inline="always")
+def _jacobi_end(G, lam):  # pragma: no cover - compiled
+    """``lam`` the diagonal of every lane."""
+    for i in range(G.shape[0]):
+        for l in range(G.shape[-1]):
+            lam[i, l] = G[i, i, l]
+{drivers}
+
+_BY_SIZE = {{{by_size}}}
+_JIT = {{"nogil": True, "error_model": "numpy", "fastmath": {{"contract"}}}}
+
+
+@nb.njit({opts})
 def jacobi_lanes(G, U, lam, off, dia):  # pragma: no cover - compiled
     """Eigendecomposition of every lane of ``G (m, m, L)`` (C-contiguous, destroyed).
 
@@ -134,22 +178,39 @@ def jacobi_lanes(G, U, lam, off, dia):  # pragma: no cover - compiled
     ``U (m, m, L)`` the orthonormal eigenvectors. Scratch: ``off``, ``dia`` of shape ``(L,)``.
     """
     m = G.shape[0]
-    Ln = G.shape[-1]
-    for i in range(m):
-        for j in range(m):
-            v = 1.0 if i == j else 0.0
-            for l in range(Ln):
-                U[i, j, l] = v
-    for _sweep in range(MAX_SWEEPS):
 {dispatch}
-        done = True
-        for l in range(Ln):
-            done = done and off[l] <= _TOL * dia[l]
-        if done:
+
+
+def jacobi_rows(rows, G, U, lam, off, dia):  # pragma: no cover - compiled callers only
+    """:func:`jacobi_lanes` for ``m = len(rows)`` (a tuple of ints), the size's sweep chosen
+    when numba compiles the caller; ``m`` must be in ``JACOBI_SIZES``."""
+    jacobi_lanes(G, U, lam, off, dia)
+
+
+@overload(jacobi_rows, jit_options=_JIT)
+def _jacobi_rows(rows, G, U, lam, off, dia):  # pragma: no cover - typing only
+    run = _BY_SIZE.get(getattr(rows, "count", -1))
+    if run is None:
+        return None
+
+    def impl(rows, G, U, lam, off, dia):  # pragma: no cover - compiled
+        run(G, U, lam, off, dia)
+
+    return impl
+'''
+
+
+_DRIVER_M = '''
+
+@nb.njit({opts}, inline="always")
+def _jacobi{m}(G, U, lam, off, dia):  # pragma: no cover - compiled
+    """Cyclic Jacobi of every lane of ``G ({m}, {m}, L)`` (see :func:`jacobi_lanes`)."""
+    _jacobi_start(G, U)
+    for _sweep in range(MAX_SWEEPS):
+        _sweep{m}(G, U, off, dia)
+        if _jacobi_done(off, dia):
             break
-    for i in range(m):
-        for l in range(Ln):
-            lam[i, l] = G[i, i, l]
+    _jacobi_end(G, lam)
 '''
 
 
@@ -160,8 +221,12 @@ def generate() -> str:
     lines = []
     for k, m in enumerate(SIZES):
         kw = "if" if k == 0 else "elif"
-        lines += [f"        {kw} m == {m}:", f"            _sweep{m}(G, U, off, dia)"]
-    return text + DRIVER.format(dispatch="\n".join(lines))
+        lines += [f"    {kw} m == {m}:", f"        _jacobi{m}(G, U, lam, off, dia)"]
+    drivers = "".join(_DRIVER_M.format(opts=_OPTS, m=m) for m in SIZES)
+    by_size = ", ".join(f"{m}: _jacobi{m}" for m in SIZES)
+    return text + DRIVER.format(
+        opts=_OPTS, drivers=drivers, by_size=by_size, dispatch="\n".join(lines)
+    )
 
 
 def main() -> int:

@@ -10,6 +10,13 @@ convergence: 5-7 sweeps for 6 x 6 Gram matrices), at most ``MAX_SWEEPS``. Rotati
 Numerical Recipes' ``jacobi`` (``t = sgn(theta) / (|theta| + sqrt(theta^2 + 1))``, with
 ``t = 0`` where the pivot is already zero), so eigenvalues have the absolute accuracy
 ``eps ||G||`` and the eigenvectors are orthonormal to ``eps``.
+
+Compiled code calls :func:`jacobi_rows`, which picks the size's driver when numba types the call
+(from the length of the task-row tuple), so only that size's sweep is compiled into the caller;
+the drivers are inlined at numba's IR level (``inline="always"``) and compiled only as part
+of its caller, except the sweeps themselves (numba's SSA pass is slow on thousands of
+reassignments, so a sweep is compiled once on its own). :func:`jacobi_lanes` (the size read at run
+time, so every sweep compiles) is for tests and benchmarks.
 """
 
 from __future__ import annotations
@@ -20,8 +27,9 @@ from fault_tolerant_design.core._numba_cache import load_numba
 
 nb = load_numba()  # the cache directory is chosen before numba is imported
 
+from numba.extending import overload  # noqa: E402  (after the cache directory is chosen)
 
-__all__ = ["JACOBI_SIZES", "MAX_SWEEPS", "L", "jacobi_lanes"]
+__all__ = ["JACOBI_SIZES", "MAX_SWEEPS", "L", "jacobi_lanes", "jacobi_rows"]
 
 L = 8  # lanes per block (the last axis of every lane array)
 JACOBI_SIZES = (2, 3, 6)  # a tuple: numba types it
@@ -1159,6 +1167,72 @@ def _sweep6(G, U, off, dia):  # pragma: no cover - compiled
         Uf[35 * L + l] = u55
 
 
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
+def _jacobi_start(G, U):  # pragma: no cover - compiled
+    """``U = I`` for every lane."""
+    m = G.shape[0]
+    Ln = G.shape[-1]
+    for i in range(m):
+        for j in range(m):
+            v = 1.0 if i == j else 0.0
+            for l in range(Ln):
+                U[i, j, l] = v
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
+def _jacobi_done(off, dia):  # pragma: no cover - compiled
+    """Whether every lane's off-diagonal part is below ``_TOL`` of its diagonal."""
+    done = True
+    for l in range(off.shape[0]):
+        done = done and off[l] <= _TOL * dia[l]
+    return done
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
+def _jacobi_end(G, lam):  # pragma: no cover - compiled
+    """``lam`` the diagonal of every lane."""
+    for i in range(G.shape[0]):
+        for l in range(G.shape[-1]):
+            lam[i, l] = G[i, i, l]
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
+def _jacobi2(G, U, lam, off, dia):  # pragma: no cover - compiled
+    """Cyclic Jacobi of every lane of ``G (2, 2, L)`` (see :func:`jacobi_lanes`)."""
+    _jacobi_start(G, U)
+    for _sweep in range(MAX_SWEEPS):
+        _sweep2(G, U, off, dia)
+        if _jacobi_done(off, dia):
+            break
+    _jacobi_end(G, lam)
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
+def _jacobi3(G, U, lam, off, dia):  # pragma: no cover - compiled
+    """Cyclic Jacobi of every lane of ``G (3, 3, L)`` (see :func:`jacobi_lanes`)."""
+    _jacobi_start(G, U)
+    for _sweep in range(MAX_SWEEPS):
+        _sweep3(G, U, off, dia)
+        if _jacobi_done(off, dia):
+            break
+    _jacobi_end(G, lam)
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
+def _jacobi6(G, U, lam, off, dia):  # pragma: no cover - compiled
+    """Cyclic Jacobi of every lane of ``G (6, 6, L)`` (see :func:`jacobi_lanes`)."""
+    _jacobi_start(G, U)
+    for _sweep in range(MAX_SWEEPS):
+        _sweep6(G, U, off, dia)
+        if _jacobi_done(off, dia):
+            break
+    _jacobi_end(G, lam)
+
+
+_BY_SIZE = {2: _jacobi2, 3: _jacobi3, 6: _jacobi6}
+_JIT = {"nogil": True, "error_model": "numpy", "fastmath": {"contract"}}
+
+
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
 def jacobi_lanes(G, U, lam, off, dia):  # pragma: no cover - compiled
     """Eigendecomposition of every lane of ``G (m, m, L)`` (C-contiguous, destroyed).
@@ -1169,24 +1243,27 @@ def jacobi_lanes(G, U, lam, off, dia):  # pragma: no cover - compiled
     ``U (m, m, L)`` the orthonormal eigenvectors. Scratch: ``off``, ``dia`` of shape ``(L,)``.
     """
     m = G.shape[0]
-    Ln = G.shape[-1]
-    for i in range(m):
-        for j in range(m):
-            v = 1.0 if i == j else 0.0
-            for l in range(Ln):
-                U[i, j, l] = v
-    for _sweep in range(MAX_SWEEPS):
-        if m == 2:
-            _sweep2(G, U, off, dia)
-        elif m == 3:
-            _sweep3(G, U, off, dia)
-        elif m == 6:
-            _sweep6(G, U, off, dia)
-        done = True
-        for l in range(Ln):
-            done = done and off[l] <= _TOL * dia[l]
-        if done:
-            break
-    for i in range(m):
-        for l in range(Ln):
-            lam[i, l] = G[i, i, l]
+    if m == 2:
+        _jacobi2(G, U, lam, off, dia)
+    elif m == 3:
+        _jacobi3(G, U, lam, off, dia)
+    elif m == 6:
+        _jacobi6(G, U, lam, off, dia)
+
+
+def jacobi_rows(rows, G, U, lam, off, dia):  # pragma: no cover - compiled callers only
+    """:func:`jacobi_lanes` for ``m = len(rows)`` (a tuple of ints), the size's sweep chosen
+    when numba compiles the caller; ``m`` must be in ``JACOBI_SIZES``."""
+    jacobi_lanes(G, U, lam, off, dia)
+
+
+@overload(jacobi_rows, jit_options=_JIT)
+def _jacobi_rows(rows, G, U, lam, off, dia):  # pragma: no cover - typing only
+    run = _BY_SIZE.get(getattr(rows, "count", -1))
+    if run is None:
+        return None
+
+    def impl(rows, G, U, lam, off, dia):  # pragma: no cover - compiled
+        run(G, U, lam, off, dia)
+
+    return impl

@@ -28,26 +28,37 @@ import math
 import numpy as np
 
 from fault_tolerant_design.core._eigh import eigh_small
-from fault_tolerant_design.core._jacobi import JACOBI_SIZES, L, jacobi_lanes
+from fault_tolerant_design.core._jacobi import JACOBI_SIZES, L, jacobi_rows
+from fault_tolerant_design.core._min_failure_k import kmin_failures
 from fault_tolerant_design.core._numba_cache import load_numba
+from fault_tolerant_design.core._secular import gram_u, refine_lanes, secular_lanes
 
 nb = load_numba()  # the cache directory is chosen before numba is imported
+
+from numba.extending import overload  # noqa: E402  (after the cache directory is chosen)
 
 __all__ = ["RECHECK", "gram_u", "k1_lanes", "k1_scratch", "secular_batch"]
 
 #: Values below ``RECHECK * ||J||`` are recomputed without a Gram matrix (QR + inverse
 #: iteration); above it the Gram route's error ``eps ||J||^2 / sigma`` is below ``3e-12 ||J||``.
 RECHECK = 1e-4
+#: Task rows from which ``k1_lanes(..., only_k=True)`` takes the K-alone route.
+KMIN_ROWS = 4
+_JIT = {"nogil": True, "error_model": "numpy", "fastmath": {"contract"}}
 
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _eig_lanes(G, U, lam, m, a, d, e, off, dia):  # pragma: no cover - compiled
-    """Eigen-decomposition of every lane of ``G (m, m, L)`` (destroyed): ``lam (m, L)``,
-    ``U (m, m, L)``. Sizes with a generated SIMD Jacobi (:mod:`._jacobi`) use it; others run
-    :func:`~._eigh.eigh_small` lane by lane."""
-    if m in JACOBI_SIZES:
-        jacobi_lanes(G, U, lam, off, dia)
-        return
+def _eig_rows(rows, G, U, lam, a, d, e, off, dia):  # pragma: no cover - compiled callers only
+    """Eigen-decomposition of every lane of ``G (m, m, L)`` (destroyed), ``m = len(rows)``:
+    ``lam (m, L)``, ``U (m, m, L)``. Sizes with a generated SIMD Jacobi (:mod:`._jacobi`) use
+    it; others run :func:`~._eigh.eigh_small` lane by lane (scratch ``a``, ``d``, ``e``). The
+    route is chosen when numba compiles the caller, so only one of them is compiled."""
+    raise NotImplementedError("compiled callers only")
+
+
+@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
+def _eigh_lanes(G, U, lam, a, d, e):  # pragma: no cover - compiled
+    """:func:`~._eigh.eigh_small` on every lane of ``G (m, m, L)``."""
+    m = G.shape[0]
     Ln = G.shape[-1]
     for l in range(Ln):
         for i in range(m):
@@ -60,188 +71,19 @@ def _eig_lanes(G, U, lam, m, a, d, e, off, dia):  # pragma: no cover - compiled
                 U[i, j, l] = a[i + 1, j + 1]
 
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _secular_lanes(lam, lmin, z, rows, s, act, tau):  # pragma: no cover - compiled
-    """``tau = lam_min - mu`` for the smallest eigenvalue ``mu`` of ``diag(lam) - z z^T`` per lane.
+@overload(_eig_rows, jit_options=_JIT)
+def _eig_rows_typed(rows, G, U, lam, a, d, e, off, dia):  # pragma: no cover - typing only
+    if getattr(rows, "count", -1) in JACOBI_SIZES:
 
-    The secular function ``g(s) = 1 - sum_a z_a^2 s / ((lam_a - lam_min) s + 1)`` of
-    ``s = 1 / tau`` is convex and decreasing, so Newton's method started left of the root
-    (``tau_0 = min(lam_min, ||z||^2)``, both upper bounds of ``tau``) increases monotonically to
-    it. No sorting is needed: the pole term has ``lam_a - lam_min = 0``. Since
-    ``|g'' / g'| <= 2 / s``, the error after a step is at most ``s (e / s)^2`` for an error ``e``
-    before it, so iterating stops after the first step below ``1e-8 s`` (error ``<= 1e-16 s``).
-    ``m = len(rows)`` is a compile-time constant (``rows`` is a tuple), so the sum over ``a``
-    unrolls and each Newton step is one loop over the lanes, which LLVM vectorises (``lam`` and
-    ``z`` are read through flat views with the compile-time lane stride ``L``).
-    """
-    m = len(rows)
-    Ln = s.shape[-1]
-    lf = lam.reshape(-1)
-    zf = z.reshape(-1)
-    for l in range(Ln):
-        nz2 = 0.0
-        for a in range(m):
-            nz2 += zf[a * L + l] * zf[a * L + l]
-        t0 = min(lmin[l], nz2)
-        ok = t0 > 0.0
-        s[l] = 1.0 / t0 if ok else 0.0
-        act[l] = ok
-    for _it in range(60):
-        busy = 0
-        for l in range(Ln):
-            sl = s[l]
-            lm = lmin[l]
-            gv = 1.0
-            gp = 0.0
-            for a in range(m):
-                inv = 1.0 / ((lf[a * L + l] - lm) * sl + 1.0)
-                zi = zf[a * L + l] * zf[a * L + l] * inv
-                gv -= zi * sl
-                gp -= zi * inv
-            ds = -gv / gp if gp < 0.0 else 0.0
-            step = act[l] and gv > 0.0
-            live = step and ds > 1e-8 * sl
-            s[l] = sl + ds if step else sl
-            act[l] = live
-            busy += 1 if live else 0
-        if busy == 0:
-            break
-    for l in range(Ln):
-        tau[l] = 1.0 / s[l] if s[l] > 0.0 else 0.0
+        def jacobi(rows, G, U, lam, a, d, e, off, dia):  # pragma: no cover - compiled
+            jacobi_rows(rows, G, U, lam, off, dia)
 
+        return jacobi
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def gram_u(U, lam, lmin, z, tau, m, u, w1, w2):  # pragma: no cover - compiled
-    """Gram-route left singular vector ``u = U y / ||y||``, ``y_a = z_a / (lam_a - mu)``, with
-    ``lam_a - mu = (lam_a - lam_min) + tau`` (no cancellation)."""
-    Ln = u.shape[-1]
-    for l in range(Ln):
-        w1[l] = 0.0
-    for a in range(m):
-        for l in range(Ln):
-            den = (lam[a, l] - lmin[l]) + tau[l]
-            y = z[a, l] / den if den > 0.0 else 0.0
-            w1[l] += y * y
-    for l in range(Ln):
-        w2[l] = 1.0 / math.sqrt(w1[l]) if w1[l] > 0.0 else 0.0
-    for r in range(m):
-        for l in range(Ln):
-            u[r, l] = 0.0
-        for a in range(m):
-            for l in range(Ln):
-                den = (lam[a, l] - lmin[l]) + tau[l]
-                y = z[a, l] / den if den > 0.0 else 0.0
-                u[r, l] += U[r, a, l] * y
-        for l in range(Ln):
-            u[r, l] = u[r, l] * w2[l] if w1[l] > 0.0 else (1.0 if r == 0 else 0.0)
+    def tridiagonal_ql(rows, G, U, lam, a, d, e, off, dia):  # pragma: no cover - compiled
+        _eigh_lanes(G, U, lam, a, d, e)
 
-
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def _refine_lanes(J6, rows, f, B, w, x, nv, sg):  # pragma: no cover - compiled
-    """Accurate small ``sigma_m(^f J)`` per lane, without a Gram matrix.
-
-    Householder QR of ``B = (^f J)^T`` (``p x m``) gives ``R`` with ``sigma(R) = sigma(^f J)``;
-    a few steps of inverse iteration ``w <- R^{-1} R^{-T} w`` from the Gram-route singular vector
-    ``w (m, L)`` converge at rate ``(sigma_m / sigma_{m-1})^2``, and ``sigma_m = 1 / ||R^{-T} w||``
-    then has the absolute accuracy of an SVD (``eps ||J||``) instead of the Gram route's
-    ``eps ||J||^2 / sigma``. On return ``w`` is the refined left singular vector and ``sg`` the
-    value. Scratch: ``B (p, m, L)``, ``x (m, L)``, ``nv (L,)``.
-    """
-    _qr_lanes(J6, rows, f, B, x, nv, sg)
-    _inverse_iteration(B, rows, w, x, nv, sg)
-
-
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
-def _qr_lanes(J6, rows, f, B, x, nv, sg):  # pragma: no cover - compiled
-    """Householder QR of ``B = (^f J)^T`` (``p x m``, ``p = n - 1``) per lane.
-
-    On return the upper triangle of ``B[:m, :m]`` is ``R`` (the reflectors below it are not
-    kept). Scratch: ``x[0] (L,)`` (the Householder factor), ``nv (L,)``, ``sg (L,)``.
-    """
-    Ln = x.shape[-1]
-    n = J6.shape[1]
-    m = len(rows)
-    p = 0
-    for c in range(n):
-        if c == f:
-            continue
-        for a in range(m):
-            ra = rows[a]
-            for l in range(Ln):
-                B[p, a, l] = J6[ra, c, l]
-        p += 1
-    for j in range(m):
-        for l in range(Ln):
-            nv[l] = 0.0
-        for r in range(j, p):
-            for l in range(Ln):
-                nv[l] += B[r, j, l] * B[r, j, l]
-        for l in range(Ln):
-            nrm = math.sqrt(nv[l])
-            alpha = -math.copysign(nrm, B[j, j, l])
-            v0 = B[j, j, l] - alpha
-            vtv = nv[l] - B[j, j, l] * B[j, j, l] + v0 * v0
-            B[j, j, l] = v0
-            x[0, l] = 2.0 / vtv if vtv > 0.0 else 0.0  # Householder factor
-            nv[l] = alpha
-        for k in range(j + 1, m):
-            for l in range(Ln):
-                sg[l] = 0.0
-            for r in range(j, p):
-                for l in range(Ln):
-                    sg[l] += B[r, j, l] * B[r, k, l]
-            for r in range(j, p):
-                for l in range(Ln):
-                    B[r, k, l] -= x[0, l] * sg[l] * B[r, j, l]
-        for l in range(Ln):
-            B[j, j, l] = nv[l]  # R[j, j]
-
-
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"}, inline="always")
-def _inverse_iteration(B, rows, w, x, nv, sg):  # pragma: no cover - compiled
-    """Four steps of ``w <- R^{-1} R^{-T} w`` (``R`` the upper triangle of ``B[:m, :m]``), then
-    ``sg = 1 / ||R^{-T} w||`` per lane (``0`` where it is not finite).
-
-    ``(R^T R)^{-1} = (^f J ^f J^T)^{-1}``, so ``w`` converges to the left singular vector of the
-    smallest singular value, which ``sg`` then is. Scratch: ``x (m, L)``, ``nv (L,)``.
-    """
-    Ln = w.shape[-1]
-    m = len(rows)
-    for _it in range(4):
-        for i in range(m):  # x = R^{-T} w (forward substitution)
-            for l in range(Ln):
-                acc = w[i, l]
-                for j in range(i):
-                    acc -= B[j, i, l] * x[j, l]
-                x[i, l] = acc / B[i, i, l]
-        for i in range(m - 1, -1, -1):  # w = R^{-1} x (back substitution)
-            for l in range(Ln):
-                acc = x[i, l]
-                for j in range(i + 1, m):
-                    acc -= B[i, j, l] * w[j, l]
-                w[i, l] = acc / B[i, i, l]
-        for l in range(Ln):
-            nv[l] = 0.0
-        for i in range(m):
-            for l in range(Ln):
-                nv[l] += w[i, l] * w[i, l]
-        for i in range(m):
-            for l in range(Ln):
-                w[i, l] = w[i, l] / math.sqrt(nv[l])
-    for i in range(m):
-        for l in range(Ln):
-            acc = w[i, l]
-            for j in range(i):
-                acc -= B[j, i, l] * x[j, l]
-            x[i, l] = acc / B[i, i, l]
-    for l in range(Ln):
-        nv[l] = 0.0
-    for i in range(m):
-        for l in range(Ln):
-            nv[l] += x[i, l] * x[i, l]
-    for l in range(Ln):
-        val = 1.0 / math.sqrt(nv[l])
-        sg[l] = val if val == val and val < np.inf else 0.0
+    return tridiagonal_ql
 
 
 #: Indices of the scratch arrays of :func:`k1_scratch` that callers read after :func:`k1_lanes`
@@ -285,12 +127,23 @@ def k1_scratch(m, n):  # pragma: no cover - compiled
         np.empty(L, dtype=np.int64),  # 28 Fb: best failure (critical joint)
         np.empty(L),  # 29 off (Jacobi scratch)
         np.empty(L),  # 30 dia
+        np.empty((n, m, L)),  # 31 Z: z of every failure (K alone)
+        np.empty((n, L)),  # 32 e: j_f^T G^-1 j_f (K alone: solve order)
+        np.empty((n, L), dtype=np.bool_),  # 33 pend: failure not settled (K alone)
+        np.empty(L),  # 34 sg: a round's value per lane (K alone)
+        np.empty(L),  # 35 marg: margin per lane (K alone)
     )
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def k1_lanes(J, rows, S):  # pragma: no cover - compiled
+def k1_lanes(J, rows, S, only_k):  # pragma: no cover - compiled
     """``sigma_m`` after each single failure for one block of lanes of Jacobians.
+
+    With ``only_k`` and at least :data:`KMIN_ROWS` task rows, ``S[S_BEST]`` (``K``) alone, from
+    :func:`~fault_tolerant_design.core._min_failure_k.kmin_failures` (the same values; most
+    failures are settled without a secular solve; ``S[S_SIG]`` and the critical failure's
+    quantities are not written). With fewer rows every failure is solved either way (measured
+    faster for ``m = 3``: the secular solves there are cheap).
 
     ``J (R, n, L)`` holds the lanes' Jacobians, of which the rows ``rows`` (a tuple of ``m``
     ints) are the task
@@ -313,11 +166,18 @@ def k1_lanes(J, rows, S):  # pragma: no cover - compiled
     zf = z.reshape(-1)
     zbf = zb.reshape(-1)
     _gram_lanes(Jf, rows, n, Ln, Gf, scale, w1)
-    _eig_lanes(G, U, lam, m, ea, ed, ee, off, dia)
+    _eig_rows(rows, G, U, lam, ea, ed, ee, off, dia)
     _start_lanes(lam, rows, scale, n, lmin, best, Fb, refb, thr)
+    if only_k and m >= KMIN_ROWS:  # m is a constant: for fewer rows this branch is not compiled
+        Z, e, pend, sg, marg = S[31:36]
+        kmin_failures(
+            J, Jf, Uf, rows, U, lam, lmin, thr, scale, best, z, uf, s, tau, act, low,
+            (w1, w2, wr, xq, nq, sref, Bq), Z, e, pend, Fb, sg, marg,
+        )  # fmt: skip
+        return
     for f in range(n):
         _downdate_vector(Uf, Jf, rows, n, f, Ln, zf)
-        _secular_lanes(lam, lmin, z, rows, s, act, tau)
+        secular_lanes(lam, lmin, z, rows, s, act, tau)
         nlow = _sigma_lanes(lmin, tau, thr, f, sig, low)
         if nlow > 0:
             gram_u(U, lam, lmin, z, tau, m, uf, w1, w2)
@@ -417,7 +277,7 @@ def _refine_low(J, rows, f, uf, low, wr, xq, nq, sref, Bq, sig):  # pragma: no c
     for r in range(m):
         for l in range(Ln):
             wr[r, l] = uf[r, l]
-    _refine_lanes(J, rows, f, Bq, wr, xq, nq, sref)
+    refine_lanes(J, rows, f, Bq, wr, xq, nq, sref)
     for l in range(Ln):
         sig[f, l] = sref[l] if low[l] else sig[f, l]
 
@@ -466,7 +326,7 @@ def secular_batch(A, rows, OUT):  # pragma: no cover - compiled
             for r in range(m):
                 for c in range(n):
                     J[r, c, l] = A[b, r, c]
-        k1_lanes(J, rows, S)
+        k1_lanes(J, rows, S, False)
         for l in range(cnt):
             for f in range(n):
                 OUT[base + l, f] = sig[f, l]

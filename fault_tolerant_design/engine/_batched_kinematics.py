@@ -241,13 +241,19 @@ def fk_range(b0, b1, N, Q, Xr, Xp, Tr, Tp, POS, ROT, J6o):  # pragma: no cover
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
-def k1_range(b0, b1, N, Q, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD):  # pragma: no cover
+def k1_range(
+    b0, b1, N, Q, Xr, Xp, Tr, Tp, rows, want_sig, want_grad, K, SIG, LOW, GRAD
+):  # pragma: no cover - compiled
     """FK + J + single-failure ``K`` (and its gradient) for blocks ``b0 .. b1 - 1``.
 
-    ``K (N,)``, ``SIG (N, n)`` (``sigma_m`` after each failure), ``LOW (N,)`` (K below the
-    refinement threshold), ``GRAD (N, n)`` (written when ``want_grad``): ``dK/dq_i = u^T
-    (d ^f J / dq_i) v`` (eq 118) with the critical failure's singular vectors.
+    ``K (N,)``, ``SIG (N, n)`` (``sigma_m`` after each failure, written when ``want_sig`` or
+    ``want_grad``), ``LOW (N,)`` (K below the refinement threshold), ``GRAD (N, n)`` (written
+    when ``want_grad``): ``dK/dq_i = u^T (d ^f J / dq_i) v`` (eq 118) with the critical
+    failure's singular vectors. With neither, ``K`` alone comes from
+    :func:`~fault_tolerant_design.core._min_failure_k.kmin_failures` (the same values, most
+    failures settled without a secular solve).
     """
+    only_k = not (want_sig or want_grad)
     n = Xp.shape[0]
     m = len(rows)
     Cb, Sb, J6, pos, rot, R, A3, P, Z, O = _fk_scratch(n)
@@ -265,10 +271,13 @@ def k1_range(b0, b1, N, Q, Xr, Xp, Tr, Tp, rows, want_grad, K, SIG, LOW, GRAD): 
         cnt = min(L, N - base)
         _load(Q, base, cnt, Cb, Sb)
         _fk_lanes(Cb, Sb, Xr, Xp, Tr, Tp, J6, pos, rot, R, A3, P, Z, O)
-        k1_lanes(J6, rows, S)
+        k1_lanes(J6, rows, S, only_k)
         for l in range(cnt):
             K[base + l] = best[l]
             LOW[base + l] = best[l] < thr[l]
+        if only_k:
+            continue
+        for l in range(cnt):
             for f in range(n):
                 SIG[base + l, f] = sig[f, l]
         if not want_grad:

@@ -130,6 +130,7 @@ class Kinematics(ForwardKinematics):
                 A,
                 *self._arm,
                 tuple(self.rows.tolist()),  # a tuple: the kernel specialises on the row count
+                True,
                 want_grad,
                 K,
                 SIG,
@@ -144,6 +145,22 @@ class Kinematics(ForwardKinematics):
             sets = failure_sets(n, k)
             GRAD = self._grad_svd(J6, sets[np.argmin(SIG, axis=1)])
         return SIG, GRAD, np.zeros(N, bool)
+
+    def _k_min(self, A: NDArray[np.float64], k: int) -> NDArray[np.float64]:
+        """``K_k`` ``(N,)`` alone: for one failure the compiled kernel settles most failures
+        without solving them (same values as ``_k_arrays(...).min(axis=1)``)."""
+        N, n = A.shape[0], self.n
+        failure_sets(n, k)  # validates k
+        if k == 1 and n - 1 >= self.m and self._compiled and self._lengths_in_kernel_range():
+            K = np.empty(N)
+            LOW = np.empty(N, dtype=np.bool_)
+            unused = np.empty((1, n))
+            rows = tuple(self.rows.tolist())
+            run_blocks(
+                lanes().k1_range, N, A, *self._arm, rows, False, False, K, unused, LOW, unused
+            )
+            return K
+        return self._k_arrays(A, k, False)[0].min(axis=1)
 
     def _lengths_in_kernel_range(self) -> bool:
         """Whether the compiled single-failure kernel suits this arm's length scale.
@@ -197,7 +214,7 @@ class Kinematics(ForwardKinematics):
             InvalidArgumentError: If ``Q`` or ``k`` is invalid.
         """
         A, single = self._q(Q)
-        K = self._k_arrays(A, k, False)[0].min(axis=1)
+        K = self._k_min(A, k)
         return K[0] if single else K
 
     def fault_tolerance_details(

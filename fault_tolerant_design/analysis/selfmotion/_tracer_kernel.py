@@ -142,7 +142,7 @@ def _kval(q, rows, Xr, Xp, Tr, Tp, KS):  # pragma: no cover - compiled
     CQ, _unused, K, SIG, LOW, GRAD = KS
     for j in range(q.shape[0]):
         CQ[0, j] = q[j]
-    k1_range(0, 1, 1, CQ, Xr, Xp, Tr, Tp, rows, False, K, SIG, LOW, GRAD)
+    k1_range(0, 1, 1, CQ, Xr, Xp, Tr, Tp, rows, False, False, K, SIG, LOW, GRAD)
     return K[0]
 
 
