@@ -165,7 +165,6 @@ def _jacobi_end(G, lam):  # pragma: no cover - compiled
 {drivers}
 
 _BY_SIZE = {{{by_size}}}
-_JIT = {{"nogil": True, "error_model": "numpy", "fastmath": {{"contract"}}}}
 
 
 @nb.njit({opts})
@@ -187,7 +186,9 @@ def jacobi_rows(rows, G, U, lam, off, dia):  # pragma: no cover - compiled calle
     jacobi_lanes(G, U, lam, off, dia)
 
 
-@overload(jacobi_rows, jit_options=_JIT)
+@overload(
+    jacobi_rows, jit_options={{"nogil": True, "error_model": "numpy", "fastmath": {{"contract"}}}}
+)
 def _jacobi_rows(rows, G, U, lam, off, dia):  # pragma: no cover - typing only
     run = _BY_SIZE.get(getattr(rows, "count", -1))
     if run is None:

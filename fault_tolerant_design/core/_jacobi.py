@@ -1230,7 +1230,6 @@ def _jacobi6(G, U, lam, off, dia):  # pragma: no cover - compiled
 
 
 _BY_SIZE = {2: _jacobi2, 3: _jacobi3, 6: _jacobi6}
-_JIT = {"nogil": True, "error_model": "numpy", "fastmath": {"contract"}}
 
 
 @nb.njit(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
@@ -1257,7 +1256,9 @@ def jacobi_rows(rows, G, U, lam, off, dia):  # pragma: no cover - compiled calle
     jacobi_lanes(G, U, lam, off, dia)
 
 
-@overload(jacobi_rows, jit_options=_JIT)
+@overload(
+    jacobi_rows, jit_options={"nogil": True, "error_model": "numpy", "fastmath": {"contract"}}
+)
 def _jacobi_rows(rows, G, U, lam, off, dia):  # pragma: no cover - typing only
     run = _BY_SIZE.get(getattr(rows, "count", -1))
     if run is None:

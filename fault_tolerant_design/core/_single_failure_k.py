@@ -44,7 +44,6 @@ __all__ = ["RECHECK", "gram_u", "k1_lanes", "k1_scratch", "secular_batch"]
 RECHECK = 1e-4
 #: Task rows from which ``k1_lanes(..., only_k=True)`` takes the K-alone route.
 KMIN_ROWS = 4
-_JIT = {"nogil": True, "error_model": "numpy", "fastmath": {"contract"}}
 
 
 def _eig_rows(rows, G, U, lam, a, d, e, off, dia):  # pragma: no cover - compiled callers only
@@ -71,7 +70,7 @@ def _eigh_lanes(G, U, lam, a, d, e):  # pragma: no cover - compiled
                 U[i, j, l] = a[i + 1, j + 1]
 
 
-@overload(_eig_rows, jit_options=_JIT)
+@overload(_eig_rows, jit_options={"nogil": True, "error_model": "numpy", "fastmath": {"contract"}})
 def _eig_rows_typed(rows, G, U, lam, a, d, e, off, dia):  # pragma: no cover - typing only
     if getattr(rows, "count", -1) in JACOBI_SIZES:
 
