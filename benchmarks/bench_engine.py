@@ -5,7 +5,11 @@
 Times per configuration (best of ``--repeat`` interleaved rounds, so that machine load affects
 both sides alike):
 
-* ``us_fk_j_k``  -- ``Kinematics.fault_tolerance(Q)``: FK + J + K (one failure) from joint angles;
+* ``us_fk_j_k``  -- ``Kinematics.fault_tolerance(Q)``: FK + J + K (one failure) from joint angles
+  (the K-alone kernel: most failures settled without a secular solve);
+* ``us_fk_j_sig`` -- ``Kinematics.sigma_after_failure(Q)``: every failure's ``sigma_m`` (the
+  per-failure kernel, what ``fault_tolerance`` cost before the K-alone kernel);
+  ``ratio_every_failure = us_fk_j_sig / us_fk_j_k``;
 * ``us_k_grad``  -- ``Kinematics.fault_tolerance_and_gradient(Q)``: K and grad K;
 * ``us_naive``   -- Pinocchio ``computeJointJacobians`` + ``updateFramePlacements`` +
   ``getFrameJacobian`` and ``n`` ``np.linalg.svd`` calls in a Python loop (on ``--naive``
@@ -16,9 +20,10 @@ Also checks that the two K agree (``max_abs_diff``) and reports CPU times (``cpu
 over threads), which other jobs on a shared machine disturb far less than wall times.
 
 ``--stages`` adds a single-thread CPU profile of the compiled kernels (``stage_cpu_us``): FK + J
-from joint angles (cos/sin included), the whole FK + J + K kernel, the same with grad K, and the
-single-failure kernel of ``core._single_failure_k`` on given Jacobians split into Gram + eigendecomposition
-and the secular solves.
+from joint angles (cos/sin included), the whole FK + J + K kernel (K alone, ``fk_j_k``; every
+failure's value, ``fk_j_k_every_failure``), the same with grad K, and the single-failure kernel of
+``core._single_failure_k`` on given Jacobians split into Gram + eigendecomposition and the secular
+solves.
 """
 
 from __future__ import annotations
@@ -79,6 +84,11 @@ def stages(kin: Kinematics, Q: np.ndarray) -> dict[str, float]:
         "fk_j": cpu(lambda: _batched_kinematics.fk_range(0, nblk, N, Q, *desc, pos, rot, J6)),
         "fk_j_k": cpu(
             lambda: _batched_kinematics.k1_range(
+                0, nblk, N, Q, *desc, tuple(kin.rows.tolist()), False, False, K, SIG, LOW, GRAD
+            )
+        ),
+        "fk_j_k_every_failure": cpu(
+            lambda: _batched_kinematics.k1_range(
                 0, nblk, N, Q, *desc, tuple(kin.rows.tolist()), True, False, K, SIG, LOW, GRAD
             )
         ),
@@ -123,14 +133,19 @@ def main() -> int:
     kin.fault_tolerance_and_gradient(Q[:16])  # compile / load the kernels
     kin.fault_tolerance(Q[:16])
     kin.fault_tolerance(Q[:4096])
+    kin.sigma_after_failure(Q[:4096])
 
-    t_k, t_g, t_n = [], [], []
-    c_k, c_g, c_n = [], [], []
+    t_k, t_g, t_n, t_s = [], [], [], []
+    c_k, c_g, c_n, c_s = [], [], [], []
     for _ in range(args.repeat):
         t, c = time.perf_counter(), time.process_time()
         K = kin.fault_tolerance(Q)
         t_k.append((time.perf_counter() - t) / args.n)
         c_k.append((time.process_time() - c) / args.n)
+        t, c = time.perf_counter(), time.process_time()
+        S = kin.sigma_after_failure(Q)
+        t_s.append((time.perf_counter() - t) / args.n)
+        c_s.append((time.process_time() - c) / args.n)
         t, c = time.perf_counter(), time.process_time()
         kin.fault_tolerance_and_gradient(Q)
         t_g.append((time.perf_counter() - t) / args.n)
@@ -139,8 +154,8 @@ def main() -> int:
         Kn = naive_K(robot, Q[: args.naive])
         t_n.append((time.perf_counter() - t) / args.naive)
         c_n.append((time.process_time() - c) / args.naive)
-    us_k, us_g, us_n = (1e6 * min(x) for x in (t_k, t_g, t_n))
-    cu_k, cu_g, cu_n = (1e6 * min(x) for x in (c_k, c_g, c_n))
+    us_k, us_g, us_n, us_s = (1e6 * min(x) for x in (t_k, t_g, t_n, t_s))
+    cu_k, cu_g, cu_n, cu_s = (1e6 * min(x) for x in (c_k, c_g, c_n, c_s))
     res = {
         "n": int(args.n),
         "dof": int(robot.nv),
@@ -149,13 +164,18 @@ def main() -> int:
         "us_k_grad": round(us_g, 4),
         "us_naive": round(us_n, 3),
         "ratio_naive": round(us_n / us_k, 2),
+        "us_fk_j_sig": round(us_s, 4),
+        "ratio_every_failure": round(us_s / us_k, 3),
         "max_abs_diff": float(np.abs(K[: args.naive] - Kn).max()),
+        "k_alone_equals_min_sigma": bool(np.array_equal(K, S.min(axis=1))),
         # CPU time per configuration (all threads): robust to other jobs on the machine; on an
         # idle machine the wall time of the threaded engine is about cpu / threads.
         "cpu_us_fk_j_k": round(cu_k, 4),
         "cpu_us_k_grad": round(cu_g, 4),
         "cpu_us_naive": round(cu_n, 3),
         "ratio_naive_cpu": round(cu_n / cu_k, 2),
+        "cpu_us_fk_j_sig": round(cu_s, 4),
+        "ratio_every_failure_cpu": round(cu_s / cu_k, 3),
         "threads": int(__import__("numba").get_num_threads()),
         "nproc": os.cpu_count(),
         "load_average": [round(x, 2) for x in os.getloadavg()],
