@@ -85,41 +85,6 @@ def _eig_rows_typed(rows, G, U, lam, a, d, e, off, dia):  # pragma: no cover - t
     return tridiagonal_ql
 
 
-def _k_alone(J, Jf, Uf, rows, U, lam, lmin, thr, scale, best, z, uf, s, tau, act, low, W, K5, Fb):
-    """:func:`~fault_tolerant_design.core._min_failure_k.kmin_failures` for at least
-    :data:`KMIN_ROWS` task rows (then ``True``); for fewer, nothing (``False``). Chosen when
-    numba compiles the caller, so the K-alone code is compiled only where it is used."""
-    raise NotImplementedError("compiled callers only")  # pragma: no cover
-
-
-@overload(
-    _k_alone, jit_options={"nogil": True, "error_model": "numpy", "fastmath": {"contract"}}
-)  # fmt: skip
-def _k_alone_typed(
-    J, Jf, Uf, rows, U, lam, lmin, thr, scale, best, z, uf, s, tau, act, low, W, K5, Fb
-):  # pragma: no cover - typing only
-    if getattr(rows, "count", -1) < KMIN_ROWS:
-
-        def every_failure(
-            J, Jf, Uf, rows, U, lam, lmin, thr, scale, best, z, uf, s, tau, act, low, W, K5, Fb
-        ):  # pragma: no cover - compiled
-            return False
-
-        return every_failure
-
-    def k_alone(
-        J, Jf, Uf, rows, U, lam, lmin, thr, scale, best, z, uf, s, tau, act, low, W, K5, Fb
-    ):  # pragma: no cover - compiled
-        Z, e, pend, sg, marg = K5
-        kmin_failures(
-            J, Jf, Uf, rows, U, lam, lmin, thr, scale, best, z, uf, s, tau, act, low, W, Z, e,
-            pend, Fb, sg, marg,
-        )  # fmt: skip
-        return True
-
-    return k_alone
-
-
 #: Indices of the scratch arrays of :func:`k1_scratch` that callers read after :func:`k1_lanes`
 #: (module-level ints, so numba compiles ``S[S_SIG]`` as a constant index into the tuple).
 S_U, S_LAM, S_LMIN, S_THR, S_UF, S_UB, S_ZB, S_TAUB = 1, 2, 3, 5, 6, 7, 8, 9
@@ -202,7 +167,12 @@ def k1_lanes(J, rows, S, only_k):  # pragma: no cover - compiled
     _gram_lanes(Jf, rows, n, Ln, Gf, scale, w1)
     _eig_rows(rows, G, U, lam, ea, ed, ee, off, dia)
     _start_lanes(lam, rows, scale, n, lmin, best, Fb, refb, thr)
-    if only_k and _k_alone(J, Jf, Uf, rows, U, lam, lmin, thr, scale, best, z, uf, s, tau, act, low, (w1, w2, wr, xq, nq, sref, Bq), S[31:36], Fb):  # fmt: skip
+    if only_k and m >= KMIN_ROWS:  # m is a constant: LLVM drops this branch for fewer rows
+        Z, e, pend, sg, marg = S[31:36]
+        kmin_failures(
+            J, Jf, Uf, rows, U, lam, lmin, thr, scale, best, z, uf, s, tau, act, low,
+            (w1, w2, wr, xq, nq, sref, Bq), Z, e, pend, Fb, sg, marg,
+        )  # fmt: skip
         return
     for f in range(n):
         _downdate_vector(Uf, Jf, rows, n, f, Ln, zf)

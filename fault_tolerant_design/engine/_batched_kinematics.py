@@ -11,9 +11,9 @@ z axis, and the tool placement ``Tr (3, 3)``, ``Tp (3,)``. The kernels take join
 computed in the kernel (:func:`_load`).
 
 Numba's on-disk cache of a kernel is keyed on its own file only: after editing
-``core/_single_failure_k.py``, ``core/_jacobi.py`` or ``core/_eigh.py`` (whose code is compiled into
-``k1_range``), delete ``engine/__pycache__/*.nbi`` / ``*.nbc`` or the engine keeps running the
-old code. A fresh install rewrites every file and is not affected.
+``core/_single_failure_k.py``, ``core/_secular.py``, ``core/_min_failure_k.py``,
+``core/_jacobi.py`` or ``core/_eigh.py`` (whose code is compiled into ``k1_range``), delete
+``engine/__pycache__/*.nbi`` / ``*.nbc`` or the engine keeps running the old code. A fresh install rewrites every file and is not affected.
 """
 
 from __future__ import annotations

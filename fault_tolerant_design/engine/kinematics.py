@@ -15,7 +15,12 @@ secular equation of the rank-one downdate ``G - j_f j_f^T`` (monotone Newton in
 every value below ``1e-4 ||J||`` is recomputed without a Gram matrix: Householder QR of
 ``(^f J)^T`` and inverse iteration on ``R`` from the Gram singular vector, which has the absolute
 accuracy of an SVD (``eps ||J||``; ``K`` of a structurally singular arm comes out ~1e-16). Values
-agree with :mod:`~fault_tolerant_design.core.measures` to ~1e-12. For ``k >= 2`` the engine calls
+agree with :mod:`~fault_tolerant_design.core.measures` to ~1e-12.
+:meth:`Kinematics.fault_tolerance` (``K`` alone, task spaces of 4 or more rows) settles most
+failures without their secular solve (a failure whose ``sigma_m^2`` provably exceeds the running
+minimum by a margin, by one determinant-lemma evaluation;
+:mod:`~fault_tolerant_design.core._min_failure_k`), with the same values bit for bit. For
+``k >= 2`` the engine calls
 :func:`~fault_tolerant_design.core.measures.sigma_after_failure` on the batch.
 
 Gradients. ``dK/dq_i = u^T (d ^F J / dq_i) v`` (eq 118) for the critical failure set ``F`` with
