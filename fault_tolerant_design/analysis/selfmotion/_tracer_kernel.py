@@ -9,6 +9,11 @@ read from the Pinocchio model); the corrector is the DLS of eq 126 with the task
 logarithm of ``R_D R_A^T`` for the full pose); the null vector is the generalised cross product
 of :func:`~fault_tolerant_design.analysis.selfmotion.tracer.null_vector`. ``tests/test_manifolds.py``
 checks it against the numpy path.
+
+The small wrappers around the engine kernels (``_kval``, ``_value``, ``_residual``) are inlined at
+numba's IR level: numba re-optimises every linked callee in each compiled caller's module, so each
+separately compiled wrapper would cost one more optimisation of the whole K or FK kernel on a
+fresh install.
 """
 
 from __future__ import annotations
@@ -59,7 +64,7 @@ def _log3(R, w):  # pragma: no cover - compiled
         w[0], w[1], w[2] = th * a[0], th * a[1], th * a[2]
 
 
-@nb.njit(cache=True, nogil=True)
+@nb.njit(cache=True, nogil=True, inline="always")
 def _residual(q, TP, TR, full, rows, Xr, Xp, Tr, Tp, S, e, J):  # pragma: no cover
     """Task error ``e (m,)`` and Jacobian ``J (m, n)`` at ``q``; returns ``||e||``."""
     n = q.shape[0]
@@ -137,7 +142,7 @@ def _null(J, t):  # pragma: no cover - compiled
     return s
 
 
-@nb.njit(cache=True, nogil=True)
+@nb.njit(cache=True, nogil=True, inline="always")
 def _kval(q, rows, Xr, Xp, Tr, Tp, KS):  # pragma: no cover - compiled
     CQ, _unused, K, SIG, LOW, GRAD = KS
     for j in range(q.shape[0]):
@@ -146,7 +151,7 @@ def _kval(q, rows, Xr, Xp, Tr, Tp, KS):  # pragma: no cover - compiled
     return K[0]
 
 
-@nb.njit(cache=True, nogil=True)
+@nb.njit(cache=True, nogil=True, inline="always")
 def _value(q, t, rm, rows, Xr, Xp, Tr, Tp, KS):  # pragma: no cover - compiled
     """The traced measure at ``q``: the one-failure ``K``, or (``rm``) the worst-case relative
     manipulability ``min_f |t_f|`` of the unit null vector ``t`` at ``q`` (for a 1-D null space
