@@ -15,7 +15,12 @@ secular equation of the rank-one downdate ``G - j_f j_f^T`` (monotone Newton in
 every value below ``1e-4 ||J||`` is recomputed without a Gram matrix: Householder QR of
 ``(^f J)^T`` and inverse iteration on ``R`` from the Gram singular vector, which has the absolute
 accuracy of an SVD (``eps ||J||``; ``K`` of a structurally singular arm comes out ~1e-16). Values
-agree with :mod:`~fault_tolerant_design.core.measures` to ~1e-12. For ``k >= 2`` the engine calls
+agree with :mod:`~fault_tolerant_design.core.measures` to ~1e-12.
+:meth:`Kinematics.fault_tolerance` (``K`` alone, task spaces of 4 or more rows) settles most
+failures without their secular solve (a failure whose ``sigma_m^2`` provably exceeds the running
+minimum by a margin, by one determinant-lemma evaluation;
+:mod:`~fault_tolerant_design.core._min_failure_k`), with the same values bit for bit. For
+``k >= 2`` the engine calls
 :func:`~fault_tolerant_design.core.measures.sigma_after_failure` on the batch.
 
 Gradients. ``dK/dq_i = u^T (d ^F J / dq_i) v`` (eq 118) for the critical failure set ``F`` with
@@ -130,6 +135,7 @@ class Kinematics(ForwardKinematics):
                 A,
                 *self._arm,
                 tuple(self.rows.tolist()),  # a tuple: the kernel specialises on the row count
+                True,
                 want_grad,
                 K,
                 SIG,
@@ -144,6 +150,22 @@ class Kinematics(ForwardKinematics):
             sets = failure_sets(n, k)
             GRAD = self._grad_svd(J6, sets[np.argmin(SIG, axis=1)])
         return SIG, GRAD, np.zeros(N, bool)
+
+    def _k_min(self, A: NDArray[np.float64], k: int) -> NDArray[np.float64]:
+        """``K_k`` ``(N,)`` alone: for one failure the compiled kernel settles most failures
+        without solving them (same values as ``_k_arrays(...).min(axis=1)``)."""
+        N, n = A.shape[0], self.n
+        failure_sets(n, k)  # validates k
+        if k == 1 and n - 1 >= self.m and self._compiled and self._lengths_in_kernel_range():
+            K = np.empty(N)
+            LOW = np.empty(N, dtype=np.bool_)
+            unused = np.empty((1, n))
+            rows = tuple(self.rows.tolist())
+            run_blocks(
+                lanes().k1_range, N, A, *self._arm, rows, False, False, K, unused, LOW, unused
+            )
+            return K
+        return self._k_arrays(A, k, False)[0].min(axis=1)
 
     def _lengths_in_kernel_range(self) -> bool:
         """Whether the compiled single-failure kernel suits this arm's length scale.
@@ -197,7 +219,7 @@ class Kinematics(ForwardKinematics):
             InvalidArgumentError: If ``Q`` or ``k`` is invalid.
         """
         A, single = self._q(Q)
-        K = self._k_arrays(A, k, False)[0].min(axis=1)
+        K = self._k_min(A, k)
         return K[0] if single else K
 
     def fault_tolerance_details(
