@@ -9,12 +9,17 @@
 2. A planar 4R max-K curve at 200 distances, against one distance at a time.
 
     .venv/bin/python benchmarks/bench_manifolds.py [--arm7 7r_eq98] [--manifolds M] [--step H]
-        [--measure k|relative-manipulability] [--skip-planar]
+        [--measure k|relative-manipulability] [--skip-planar] [--json]
+
+``--json`` prints one object: ``ms_per_manifold`` (wall, 7R full pose, the measure at each step),
+``ratio_python`` (CPU of the Python-stepped baseline over the compiled loop), the planar figures
+and ``load_average``.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 import time
@@ -122,8 +127,23 @@ def main() -> None:
     ap.add_argument("--distances", type=int, default=200)
     ap.add_argument("--skip-planar", action="store_true")
     ap.add_argument("--measure", default="k", choices=["k", "relative-manipulability"])
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
     args = ap.parse_args()
+    load_start = list(os.getloadavg())
     r = bench_7r(args.arm7, args.manifolds, args.step, args.measure)
+    p = None if args.skip_planar else bench_planar(args.planar, args.distances, 8)
+    if args.json:
+        out = {
+            "arm7": args.arm7,
+            "measure": args.measure,
+            "step_rad": args.step,
+            **r,
+            "ratio_python": r["ratio_cpu"],
+            **({} if p is None else {f"planar_{k}": v for k, v in p.items()}),
+            "load_average": {"start": load_start, "end": list(os.getloadavg())},
+        }
+        print(json.dumps(out))
+        return
     print(
         f"{args.arm7} full pose, {args.measure}, step {args.step} rad: {r['manifolds']} manifolds, "
         f"{100 * r['closed_fraction']:.0f} % closed, {r['mean_steps']:.0f} steps each: "
@@ -131,8 +151,7 @@ def main() -> None:
         f"({r['cpu_us_per_step']:.1f} us CPU per step); stepping from Python: "
         f"{r['cpu_ms_per_manifold_python_steps']:.1f} ms CPU; ratio {r['ratio_cpu']:.1f}x"
     )
-    if not args.skip_planar:
-        p = bench_planar(args.planar, args.distances, 8)
+    if p is not None:
         print(
             f"{args.planar}: max-K curve at {args.distances} distances {p['s_curve']:.2f} s, "
             f"one distance at a time {p['s_one_at_a_time']:.2f} s, ratio {p['ratio']:.1f}x"
