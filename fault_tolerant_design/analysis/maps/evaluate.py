@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fault_tolerant_design.analysis.maps.grid import VoxelGrid
+from fault_tolerant_design.analysis.workspace.result import meets_threshold
 from fault_tolerant_design.arrays import FloatArray
 from fault_tolerant_design.errors import InvalidArgumentError, ModelError
 
@@ -229,7 +230,7 @@ def _manifolds(ctx: MapContext, idx: NDArray[np.intp], X: FloatArray) -> dict[st
     reach = np.asarray(s.reachable, dtype=bool)
     q = np.where(reach[:, None], s.q_max, np.nan)
     K = np.where(reach, s.K_max, np.nan)
-    ft = reach & (np.nan_to_num(K, nan=-np.inf) >= ctx.k_threshold * (1 - 1e-12))
+    ft = reach & meets_threshold(K, ctx.k_threshold)
     return {"reachable": reach, "K": K, "fault_tolerant": ft, "witness": q,
             "quaternions": _quaternions_of(ctx.full_kinematics, q)[:, None, :],
             "pose_reached": reach[:, None], "pose_K": np.where(reach, K, -1.0)[:, None]}  # fmt: skip
@@ -262,12 +263,16 @@ def _fiber(ctx: MapContext, X: FloatArray) -> dict[str, Any]:
     reach = np.asarray(reach_position(fib, X), dtype=bool)
     K, q = np.full(P, np.nan), np.full((P, n), np.nan)
     idx = np.flatnonzero(reach)
-    G = ctx.k_threshold * (1 - 1e-12)
     if idx.size:
-        k, Q = fiber_search(fib, X[idx], starts=ctx.fiber_starts, passes=lambda v: v >= G)
+        k, Q = fiber_search(
+            fib,
+            X[idx],
+            starts=ctx.fiber_starts,
+            passes=lambda v: meets_threshold(v, ctx.k_threshold),
+        )
         ok = k >= 0
         K[idx[ok]], q[idx[ok]] = k[ok], Q[ok]
-    ft = reach & (np.nan_to_num(K, nan=-np.inf) >= G)
+    ft = reach & meets_threshold(K, ctx.k_threshold)
     return {"reachable": reach, "K": K, "fault_tolerant": ft, "witness": q,
             "quaternions": _quaternions_of(ctx.full_kinematics, q)[:, None, :],
             "pose_reached": reach[:, None], "pose_K": np.where(reach, np.nan_to_num(K, nan=-1.0),

@@ -18,7 +18,17 @@ from fault_tolerant_design.arrays import FloatArray
 __all__ = [
     "WorkspaceResult",
     "fault_tolerant_fraction",
+    "meets_threshold",
 ]
+
+
+def meets_threshold(max_K: FloatArray, threshold: float) -> NDArray[np.bool_]:
+    """Where the best value found is ``>= threshold`` (``gamma K_max``), with a relative slack
+    of ``1e-12`` (a value that equals the threshold up to rounding counts); ``nan`` never does.
+
+    The one fault-tolerance verdict of a point: :func:`fault_tolerant_fraction` and the maps.
+    """
+    return np.nan_to_num(max_K, nan=-np.inf) >= threshold * (1 - 1e-12)
 
 
 def fault_tolerant_fraction(
@@ -39,7 +49,7 @@ def fault_tolerant_fraction(
         ``(n_r, n_f, W_K, W_K_stderr)``; ``W_K`` and its error are ``nan`` if ``n_r = 0``.
     """
     nr = int(reachable.sum())
-    nf = int((reachable & (np.nan_to_num(max_K, nan=-np.inf) >= threshold * (1 - 1e-12))).sum())
+    nf = int((reachable & meets_threshold(max_K, threshold)).sum())
     w = nf / nr if nr else math.nan
     return nr, nf, w, math.sqrt(w * (1 - w) / nr) if nr else math.nan
 
